@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(absorber VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ABSORBER_BUILD_TESTS "Build the test suite" ON)
+option(ABSORBER_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every dependency is a Debian package (see setup.sh).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(absorber
+  src/quadrature.cpp
+  src/mode_shape.cpp
+  src/scenario.cpp
+  src/model.cpp
+  src/coefficients.cpp
+  src/impact.cpp
+  src/motion.cpp
+  src/metrics.cpp
+  src/simulate.cpp
+  src/summary.cpp
+  src/atomic_file.cpp
+)
+add_library(absorber::absorber ALIAS absorber)
+target_include_directories(absorber PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_options(absorber PRIVATE -Wall -Wextra -Wpedantic)
+# SUNDIALS stays private: no SUNDIALS type appears in a public header.
+target_link_libraries(absorber
+  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunnonlinsolfixedpoint_shared)
+
+add_executable(absorber-sim apps/absorber_sim.cpp apps/cli_common.cpp)
+target_link_libraries(absorber-sim PRIVATE absorber CLI11::CLI11)
+target_compile_options(absorber-sim PRIVATE -Wall -Wextra)
+
+if(ABSORBER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ABSORBER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,42 @@
+#include "cli_common.hpp"
+
+#include <iostream>
+
+#include "absorber/error.hpp"
+
+namespace absorber::cli {
+
+Scenario load_scenario(const ScenarioSource& src) {
+  if (!src.scenario_file.empty() && !src.bounds_file.empty())
+    throw InputError("--bounds", src.bounds_file, "give either --scenario or --bounds, not both");
+  Scenario s;
+  if (!src.scenario_file.empty()) {
+    s = parse_scenario(read_json_file(src.scenario_file));
+  } else if (!src.bounds_file.empty()) {
+    const nlohmann::json b = read_json_file(src.bounds_file);
+    if (!b.is_object()) throw InputError("/", b.dump(), "a bounds file must be a JSON object");
+    if (b.contains("scenario")) s = parse_scenario(b.at("scenario"), "/scenario");
+  } else {
+    s = parse_scenario(default_scenario_json());
+  }
+  for (const auto& o : src.overrides) apply_override(s, o);
+  if (src.no_absorber) s.absorber.enabled = false;
+  return s;
+}
+
+int run_guarded(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const SimulationError& e) {
+    std::cerr << program << ": simulation failed: " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+}
+
+}  // namespace absorber::cli

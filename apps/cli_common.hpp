@@ -1,0 +1,29 @@
+#pragma once
+// What the command-line programs share: loading a scenario from the flags, and turning errors
+// into exit statuses (2: bad input, 1: a run that failed).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absorber/scenario.hpp"
+
+namespace absorber::cli {
+
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitRunFailed = 1;
+
+struct ScenarioSource {
+  std::string scenario_file;  // --scenario
+  std::string bounds_file;    // --bounds: its "scenario" member
+  std::vector<std::string> overrides;  // --set
+  bool no_absorber = false;
+};
+
+// The embedded default, a scenario file, or the scenario of a bounds file; then --set and
+// --no-absorber. Throws InputError.
+Scenario load_scenario(const ScenarioSource& src);
+
+// Runs body(); InputError -> message on stderr and exit 2; other errors -> exit 1.
+int run_guarded(const std::string& program, const std::function<int()>& body);
+
+}  // namespace absorber::cli

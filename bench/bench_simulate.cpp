@@ -1,0 +1,68 @@
+// One 100 s simulation of the default design (issue 2's figure): wall time, RHS evaluations,
+// ns per evaluation, for both SUNDIALS integrators across tolerances, with the error of the
+// peak and t_a against a tight reference run (arkode-erk at rtol 1e-12) as counters.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "absorber/model.hpp"
+#include "absorber/simulate.hpp"
+
+using namespace absorber;
+
+namespace {
+
+Scenario scenario_with(IntegratorKind kind, double rtol, bool calibrated) {
+  Scenario s = parse_scenario(default_scenario_json());
+  s.simulation.integrator = kind;
+  s.simulation.rtol = rtol;
+  if (calibrated) s.impact.target_peak_m = 0.0881;
+  return s;
+}
+
+const Metrics& reference(bool calibrated) {
+  static Metrics ref[2];
+  static bool done[2] = {false, false};
+  if (!done[calibrated]) {
+    const Model m = Model::build(scenario_with(IntegratorKind::ArkodeErk, 1e-12, calibrated));
+    Workspace ws(m);
+    ref[calibrated] = simulate(m, ws).metrics;
+    done[calibrated] = true;
+  }
+  return ref[calibrated];
+}
+
+void BM_Simulate(benchmark::State& state) {
+  const auto kind = static_cast<IntegratorKind>(state.range(0));
+  const double rtol = std::pow(10.0, -static_cast<double>(state.range(1)));
+  const bool calibrated = state.range(2) != 0;
+  const Model model = Model::build(scenario_with(kind, rtol, calibrated));
+  Workspace ws(model);
+  SimulationResult r;
+  for (auto _ : state) {
+    r = simulate(model, ws);
+    // A pointer, not the double: GCC may bind a double to a general register in "+m,r" and lose it.
+    benchmark::DoNotOptimize(&r);
+    benchmark::ClobberMemory();
+  }
+  const Metrics& ref = reference(calibrated);
+  state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.counters["ns_per_rhs"] =
+      benchmark::Counter(static_cast<double>(r.rhs_evaluations), benchmark::Counter::kIsIterationInvariantRate |
+                                                                     benchmark::Counter::kInvert);
+  state.counters["peak_rel_err"] =
+      std::abs(r.metrics.peak_endpoint_deflection_m / ref.peak_endpoint_deflection_m - 1.0);
+  state.counters["ta_abs_err_s"] = std::abs(r.metrics.attenuation.time_s - ref.attenuation.time_s);
+  state.counters["ta_s"] = r.metrics.attenuation.time_s;
+  state.SetLabel(to_string(kind) + (calibrated ? " calibrated" : " table1"));
+}
+
+}  // namespace
+
+BENCHMARK(BM_Simulate)
+    ->ArgsProduct({{0, 1}, {6, 7, 8, 9, 10}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.2);
+
+BENCHMARK_MAIN();

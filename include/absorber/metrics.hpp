@@ -1,0 +1,64 @@
+#pragma once
+// Attenuation metrics of Sec 8 as MODEL-NOTES.md defines them, computed while the samples
+// stream in (no stored response needed), so the optimiser pays nothing for them.
+#include <array>
+#include <vector>
+
+namespace absorber {
+
+struct LevelCrossing {
+  double level_m = 0.0;
+  bool ever_reached = false;  // |delta| was at or above the level after the impact
+  double time_s = 0.0;        // last time at or above the level, minus the impact time
+  bool censored = false;      // still at or above it at the end of the horizon
+};
+
+struct Metrics {
+  double peak_endpoint_deflection_m = 0.0;  // max |delta(l2,t)| after the impact
+  double peak_time_s = 0.0;
+  LevelCrossing attenuation;                // the threshold of t_a
+  double residual_deflection_m = 0.0;       // max |delta| over the last residual window
+  // 50 %, 25 %, 10 % of the uncontrolled peak; empty level (0) when no reference is known.
+  std::array<LevelCrossing, 3> reductions{};
+  double max_abs_beta_rad = 0.0;
+};
+
+inline constexpr std::array<double, 3> kReductionFractions{0.5, 0.25, 0.1};
+
+struct MetricsConfig {
+  double impact_time_s = 0.0;
+  double t_end_s = 0.0;
+  double threshold_m = 0.01;
+  double reference_peak_m = 0.0;  // uncontrolled peak for reduction times (0: none)
+  double residual_window_s = 5.0;
+  // A level still reached within this span before t_end counts as not yet attenuated (censored).
+  double censor_window_s = 0.0;
+};
+
+// Streaming accumulator. Samples must come in increasing time. Peaks between samples are
+// recovered by a parabola through three consecutive samples of delta, so 32 samples per
+// period give the peak to ~1e-5 relative; level crossings are interpolated linearly.
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(const MetricsConfig& config);
+  void add(double t_s, double delta_m, double beta_rad);
+  Metrics finish() const;
+  // The last time |delta| was at or above the threshold so far (absolute time; -inf if never).
+  double last_above_threshold_s() const { return last_above_[0]; }
+
+ private:
+  void consider_level_peak(double t_peak, double value, double curvature, double t_next);
+  MetricsConfig cfg_;
+  std::vector<double> levels_;      // [threshold, reductions...]
+  std::vector<double> last_above_;  // absolute times
+  std::vector<bool> above_now_;
+  double t_prev_[2]{}, d_prev_[2]{};
+  int count_ = 0;
+  double peak_ = 0.0, peak_time_ = 0.0, residual_ = 0.0, max_beta_ = 0.0;
+};
+
+// Convenience for tests and post-processing: metrics of a stored signal.
+Metrics compute_metrics(const MetricsConfig& config, const std::vector<double>& t_s, const std::vector<double>& delta_m,
+                        const std::vector<double>& beta_rad = {});
+
+}  // namespace absorber

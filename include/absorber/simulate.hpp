@@ -1,0 +1,69 @@
+#pragma once
+// simulate(model, workspace, design): eqs (25)-(26) with f1 = f2 = 0 under the prescribed joint
+// motion, the impact, and the attenuation metrics. SUNDIALS stays behind the Workspace.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absorber/coefficients.hpp"
+#include "absorber/impact.hpp"
+#include "absorber/metrics.hpp"
+#include "absorber/model.hpp"
+
+namespace absorber {
+
+// The response on the sample grid (only when SimulateOptions::record is set).
+struct Response {
+  std::vector<double> t_s, endpoint_deflection_m, phi1_m, beta_rad, phi1_rate_m_s, beta_rate_rad_s;
+};
+
+struct SimulateOptions {
+  bool record = false;            // keep the sampled response
+  // Early stop: once |delta| is at or above the threshold later than this absolute time, the run's
+  // t_a is already worse than a known best; it stops and says so (metrics then partial).
+  std::optional<double> stop_if_above_after_s;
+  // Overrides the reference peak used for reduction times (default: the model's uncontrolled peak).
+  std::optional<double> reference_peak_m;
+};
+
+struct SimulationResult {
+  bool ok = false;
+  std::string failure;          // why it failed (ok == false)
+  bool stopped_early = false;   // by SimulateOptions::stop_if_above_after_s
+  Coefficients coefficients;
+  Metrics metrics;
+  ImpactOutcome impact;
+  long rhs_evaluations = 0;
+  long steps = 0;
+  double sample_interval_s = 0.0;
+  Response response;
+};
+
+class Workspace {
+ public:
+  explicit Workspace(const Model& model);
+  ~Workspace();
+  Workspace(Workspace&&) noexcept;
+  Workspace& operator=(Workspace&&) noexcept;
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// nullopt design: the arm without absorber. Never throws for a failed integration: the result
+// says ok = false and why.
+SimulationResult simulate(const Model& model, Workspace& ws, const std::optional<AbsorberDesign>& design,
+                          const SimulateOptions& options = {});
+
+// The scenario's own design (or none).
+SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptions& options = {});
+
+// Sample interval: samples_per_period samples per linear link period of this design.
+double sample_interval_s(const Model& model, const Coefficients& c);
+
+}  // namespace absorber

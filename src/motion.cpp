@@ -1,0 +1,23 @@
+#include "absorber/motion.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace absorber {
+
+JointState joint_motion(MotionKind kind, double t) {
+  JointState j;
+  if (kind == MotionKind::None) return j;
+  constexpr double w1 = std::numbers::pi / 7.0, w2 = std::numbers::sqrt2 / 5.0, a = 0.1;
+  const double s1 = std::sin(w1 * t), c1 = std::cos(w1 * t);
+  const double s2 = std::sin(w2 * t), c2 = std::cos(w2 * t);
+  j.q1 = a * s1;
+  j.q1_rate = a * w1 * c1;
+  j.q1_acc = -a * w1 * w1 * s1;
+  j.q2 = a * c2;
+  j.q2_rate = -a * w2 * s2;
+  j.q2_acc = -a * w2 * w2 * c2;
+  return j;
+}
+
+}  // namespace absorber

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(absorber_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE absorber GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    ABSORBER_SIM="$<TARGET_FILE:absorber-sim>"
+    ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+absorber_test(test_quadrature)
+absorber_test(test_mode_shape)
+absorber_test(test_coefficients)
+absorber_test(test_impact)
+absorber_test(test_energy)
+absorber_test(test_metrics)
+absorber_test(test_simulate)
+absorber_test(test_scenario)
+absorber_test(test_cli)
+add_dependencies(test_cli absorber-sim)

@@ -1,0 +1,19 @@
+#pragma once
+// Small scenario builders shared by the tests (short horizons keep the suite fast).
+#include "absorber/model.hpp"
+#include "absorber/scenario.hpp"
+
+namespace absorber::test_support {
+
+// No joint motion, no damping anywhere, impact at t = 0.5 s, horizon t_end.
+inline Scenario quiet_scenario(double t_end = 3.0) {
+  Scenario s;
+  s.motion = MotionKind::None;
+  s.impact.time_s = 0.5;
+  s.simulation.t_end_s = t_end;
+  s.metrics.residual_window_s = 0.5;
+  s.absorber.design.c2_N_m_s_per_rad = 0.0;
+  return s;
+}
+
+}  // namespace absorber::test_support

@@ -1,0 +1,111 @@
+// Metric definitions (MODEL-NOTES.md) on synthetic signals with known answers:
+// a decaying sine A e^{-t/tau} sin(w t) falls below L for good at tau ln(A/L) (to within the
+// quarter period where the last peak above L sits); a beating signal that rises again must give
+// the *last* time at or above L; a constant-amplitude signal is censored.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "absorber/metrics.hpp"
+
+using namespace absorber;
+
+namespace {
+constexpr double kW = 2 * std::numbers::pi * 36.0;  // about the link's frequency
+constexpr double kDt = 2 * std::numbers::pi / kW / 32;
+
+MetricsConfig config(double t_end) {
+  MetricsConfig c;
+  c.impact_time_s = 10.0;
+  c.t_end_s = t_end;
+  c.threshold_m = 0.01;
+  c.residual_window_s = 5.0;
+  c.censor_window_s = 2 * 2 * std::numbers::pi / kW;
+  return c;
+}
+
+template <class F>
+Metrics run(const MetricsConfig& c, F&& delta) {
+  MetricsAccumulator acc(c);
+  for (long k = 0; k * kDt <= c.t_end_s; ++k) {
+    const double t = k * kDt;
+    acc.add(t, t < c.impact_time_s ? 0.0 : delta(t - c.impact_time_s), 0.0);
+  }
+  return acc.finish();
+}
+}  // namespace
+
+TEST(Metrics, DecayingSine) {
+  const double A = 0.08, tau = 3.0;
+  const MetricsConfig c = config(40.0);
+  const Metrics m = run(c, [&](double s) { return A * std::exp(-s / tau) * std::sin(kW * s); });
+  const double period = 2 * std::numbers::pi / kW;
+  EXPECT_TRUE(m.attenuation.ever_reached);
+  EXPECT_FALSE(m.attenuation.censored);
+  EXPECT_NEAR(m.attenuation.time_s, tau * std::log(A / 0.01), 0.5 * period);
+  // Peak: first crest at w s = atan(w tau); parabolic refinement is good to ~1e-5.
+  const double s_peak = std::atan(kW * tau) / kW;
+  EXPECT_NEAR(m.peak_endpoint_deflection_m, A * std::exp(-s_peak / tau) * std::sin(kW * s_peak), 2e-5 * A);
+  // Residual over the last 5 s: the envelope at t = 25 s after the impact (30 s from start... of window).
+  EXPECT_NEAR(m.residual_deflection_m, A * std::exp(-25.0 / tau), 0.01 * A * std::exp(-25.0 / tau));
+}
+
+TEST(Metrics, BeatingSignalThatRisesAgainGivesTheLastTime) {
+  // Envelope 0.02 |cos(pi s / 20)|: below 0.01 from ~6.7 s to ~13.3 s, above again until ~26.7 s.
+  const MetricsConfig c = config(40.0);
+  const Metrics m = run(c, [](double s) { return 0.02 * std::abs(std::cos(std::numbers::pi * s / 20.0)) * std::sin(kW * s) *
+                                                 (s < 30.0 ? 1.0 : 0.0); });
+  const double last = 20.0 / std::numbers::pi * (std::numbers::pi - std::acos(0.5)) + 0.0;  // 13.33 s: first re-fall
+  const double second = 20.0 + 20.0 / std::numbers::pi * std::acos(0.5);                    // 26.67 s: for good
+  EXPECT_GT(m.attenuation.time_s, last + 5.0);
+  EXPECT_NEAR(m.attenuation.time_s, second, 0.05);
+}
+
+TEST(Metrics, ConstantAmplitudeIsCensored) {
+  const MetricsConfig c = config(30.0);
+  const Metrics m = run(c, [](double s) { return 0.03 * std::sin(kW * s); });
+  EXPECT_TRUE(m.attenuation.censored);
+  EXPECT_DOUBLE_EQ(m.attenuation.time_s, 20.0);  // t_end - impact: a lower bound
+  EXPECT_NEAR(m.residual_deflection_m, 0.03, 1e-6);
+}
+
+TEST(Metrics, NeverAboveThresholdGivesZero) {
+  const MetricsConfig c = config(30.0);
+  const Metrics m = run(c, [](double s) { return 0.005 * std::sin(kW * s); });
+  EXPECT_FALSE(m.attenuation.ever_reached);
+  EXPECT_EQ(m.attenuation.time_s, 0.0);
+}
+
+TEST(Metrics, ReductionTimesAgainstAReferencePeak) {
+  MetricsConfig c = config(40.0);
+  c.reference_peak_m = 0.1;  // the uncontrolled peak
+  const double A = 0.1, tau = 4.0;
+  const Metrics m = run(c, [&](double s) { return A * std::exp(-s / tau) * std::sin(kW * s); });
+  const double period = 2 * std::numbers::pi / kW;
+  const double fractions[3] = {0.5, 0.25, 0.1};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(m.reductions[k].level_m, fractions[k] * 0.1, 1e-15);
+    EXPECT_NEAR(m.reductions[k].time_s, tau * std::log(1.0 / fractions[k]), 0.5 * period) << k;
+  }
+}
+
+TEST(Metrics, PeakBetweenSamplesIsRecoveredForTheThreshold) {
+  // Crests of 0.010003 m halfway between samples (32 a period): the samples themselves reach only
+  // 0.010003 cos(pi/32) = 0.00995 m, the parabola recovers the crest to ~3e-5 and so the level.
+  MetricsConfig c = config(20.0);
+  MetricsAccumulator acc(c);
+  double sampled_max = 0;
+  const double s_cut = 0.5 * kDt + 72.5 * std::numbers::pi / kW;  // a zero of the signal, ~1 s
+  for (long k = 0; k * kDt <= c.t_end_s; ++k) {
+    const double t = k * kDt, s = t - c.impact_time_s;
+    const double d = (s >= 0 && s < s_cut) ? 0.010003 * std::cos(kW * (s - 0.5 * kDt)) : 0.0;
+    sampled_max = std::max(sampled_max, std::abs(d));
+    acc.add(t, d, 0.0);
+  }
+  const Metrics m = acc.finish();
+  EXPECT_LT(sampled_max, 0.01);
+  EXPECT_TRUE(m.attenuation.ever_reached);
+  EXPECT_NEAR(m.peak_endpoint_deflection_m, 0.010003, 1e-6 * 0.010003 * 50);
+  EXPECT_NEAR(m.attenuation.time_s, 1.0, 2 * 2 * std::numbers::pi / kW);
+}

@@ -1,0 +1,71 @@
+// Scenario parsing and validation: each class of bad input gets one message naming the JSON
+// pointer (or flag), the value and the rule. Reference: the rules of README.md's schema.
+#include <gtest/gtest.h>
+
+#include "absorber/error.hpp"
+#include "absorber/scenario.hpp"
+
+using namespace absorber;
+using nlohmann::json;
+
+namespace {
+std::string error_of(const json& j) {
+  try {
+    parse_scenario(j);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Scenario, DefaultRoundTrips) {
+  const Scenario s = parse_scenario(default_scenario_json());
+  EXPECT_EQ(to_json(s), default_scenario_json());
+  EXPECT_DOUBLE_EQ(s.absorber.design.m3_kg, 0.1);
+  EXPECT_DOUBLE_EQ(s.impact.speed_m_s, 0.3);
+  EXPECT_DOUBLE_EQ(s.arm.E2_Pa, 71e9);
+}
+
+TEST(Scenario, PartialFileOverlaysTheDefault) {
+  const Scenario s = parse_scenario(json::parse(R"({"impact": {"target_peak_m": 0.0881}})"));
+  ASSERT_TRUE(s.impact.target_peak_m.has_value());
+  EXPECT_DOUBLE_EQ(*s.impact.target_peak_m, 0.0881);
+  EXPECT_DOUBLE_EQ(s.arm.l2_m, 1.0);
+}
+
+TEST(Scenario, BadInputNamesPointerValueAndRule) {
+  EXPECT_EQ(error_of(json::parse(R"({"arm": {"l3_m": 1}})")).rfind("/arm/l3_m = 1: unknown key", 0), 0u);
+  EXPECT_EQ(error_of(json::parse(R"({"arm": {"l1_m": "long"}})")), "/arm/l1_m = \"long\": must be a number");
+  EXPECT_EQ(error_of(json::parse(R"({"absorber": {"m3_kg": null}})")), "/absorber/m3_kg = null: a value is required");
+  EXPECT_EQ(error_of(json::parse(R"({"absorber": {"m3_kg": -1}})")), "/absorber/m3_kg = -1: must be > 0");
+  EXPECT_EQ(error_of(json::parse(R"({"arm": {"l2_m": 0}})")), "/arm/l2_m = 0: must be > 0");
+  EXPECT_EQ(error_of(json::parse(R"({"absorber": {"r_m": 1.2}})")), "/absorber/r_m = 1.2: must be in (0, l2_m) = (0, 1)");
+  EXPECT_EQ(error_of(json::parse(R"({"impact": {"speed_m_s": 1, "target_peak_m": 0.1}})")),
+            "/impact/target_peak_m = given: give either speed_m_s or target_peak_m, not both");
+  EXPECT_EQ(error_of(json::parse(R"({"motion": "wave"})")), "/motion = \"wave\": must be one of \"sec8\", \"none\"");
+  EXPECT_EQ(error_of(json::parse(R"([1, 2])")), "/ = [1,2]: must be a JSON object");
+  EXPECT_EQ(error_of(json::parse(R"({"impact": {"time_s": 200}})")),
+            "/impact/time_s = 200: must be before the end of the horizon, t_end_s = 100");
+}
+
+TEST(Scenario, OverridesAreChecked) {
+  Scenario s = parse_scenario(default_scenario_json());
+  apply_override(s, "m3_kg=0.0507");
+  apply_override(s, "c2=0.0009");
+  EXPECT_DOUBLE_EQ(s.absorber.design.m3_kg, 0.0507);
+  EXPECT_DOUBLE_EQ(s.absorber.design.c2_N_m_s_per_rad, 0.0009);
+  auto msg = [&](const std::string& a) {
+    try {
+      apply_override(s, a);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(msg("m3_kg=nan"), "--set m3_kg = nan: must be a finite number");
+  EXPECT_EQ(msg("m3_kg="), "--set m3_kg = \"\": a value is required");
+  EXPECT_EQ(msg("r_m=2"), "--set r_m = 2: must be in (0, l2_m) = (0, 1)");
+  EXPECT_EQ(msg("mass=1").rfind("--set = mass: unknown name", 0), 0u);
+  EXPECT_EQ(msg("m3_kg=abc"), "--set m3_kg = abc: must be a number");
+}
