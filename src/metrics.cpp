@@ -16,25 +16,29 @@ MetricsAccumulator::MetricsAccumulator(const MetricsConfig& config) : cfg_(confi
   above_now_.assign(levels_.size(), false);
 }
 
-void MetricsAccumulator::consider_level_peak(double t_peak, double value, double curvature, double t_next) {
-  // A peak of |delta| between samples: the level is held from before the peak until the
-  // parabola falls back through it.
+void MetricsAccumulator::crest(double t, double d, double rate) {
+  // Fold the sign so that u > 0 near the crest: u(s) = A cos(w s - psi).
+  const double w = cfg_.omega_rad_s;
+  const double u = std::abs(d), v = (d < 0 ? -rate : rate) / w;
+  const double A = std::hypot(u, v);
+  const double t_crest = t + std::atan2(v, u) / w;
+  if (A > peak_) {
+    peak_ = A;
+    peak_time_ = t_crest;
+  }
+  if (t_crest >= cfg_.t_end_s - cfg_.residual_window_s && t_crest <= cfg_.t_end_s) residual_ = std::max(residual_, A);
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     const double level = levels_[k];
-    if (!(level > 0.0) || value < level) continue;
-    double t_down = t_peak;
-    if (curvature < 0.0) t_down += std::sqrt((value - level) / -curvature);
-    // The parabola is only trusted up to the next sample; the samples' own crossing takes over.
-    if (t_down > t_next) t_down = t_next;
+    if (!(level > 0.0) || A < level) continue;
+    const double t_down = std::min(t_crest + std::acos(level / A) / w, cfg_.t_end_s);
     if (t_down > last_above_[k]) last_above_[k] = t_down;
   }
 }
 
-void MetricsAccumulator::add(double t, double d, double beta) {
+void MetricsAccumulator::add(double t, double d, double rate, double beta) {
   max_beta_ = std::max(max_beta_, std::abs(beta));
-  const bool after = t >= cfg_.impact_time_s;
   const double a = std::abs(d);
-  if (after) {
+  if (t >= cfg_.impact_time_s) {
     if (a > peak_) {
       peak_ = a;
       peak_time_ = t;
@@ -44,10 +48,10 @@ void MetricsAccumulator::add(double t, double d, double beta) {
       const double level = levels_[k];
       if (!(level > 0.0)) continue;
       if (a >= level) {
-        last_above_[k] = t;
+        last_above_[k] = std::max(last_above_[k], t);
         above_now_[k] = true;
       } else if (above_now_[k] && count_ > 0) {
-        // Linear interpolation of the down-crossing between the previous sample and this one.
+        // Linear down-crossing between the samples (a lower bound; the crest model refines it).
         const double ap = std::abs(d_prev_[1]);
         const double f = (ap - level) / (ap - a);
         last_above_[k] = std::max(last_above_[k], t_prev_[1] + f * (t - t_prev_[1]));
@@ -55,41 +59,19 @@ void MetricsAccumulator::add(double t, double d, double beta) {
       }
     }
   }
-  // Parabola through the last three samples: refine an extremum of delta at the middle one.
-  if (count_ >= 2) {
-    const double t0 = t_prev_[0], t1 = t_prev_[1], t2 = t;
-    const double d0 = d_prev_[0], d1 = d_prev_[1], d2 = d;
-    const bool is_max = d1 >= d0 && d1 >= d2 && d1 > 0.0;
-    const bool is_min = d1 <= d0 && d1 <= d2 && d1 < 0.0;
-    // Only triples wholly after the impact: the velocity jumps there, so a parabola across it lies.
-    if ((is_max || is_min) && t0 >= cfg_.impact_time_s) {
-      // Newton divided differences of the quadratic through the three points.
-      const double f01 = (d1 - d0) / (t1 - t0), f12 = (d2 - d1) / (t2 - t1);
-      const double c2 = (f12 - f01) / (t2 - t0);
-      double tv = t1, dv = d1;
-      if (c2 != 0.0) {
-        tv = 0.5 * (t0 + t1) - f01 / (2.0 * c2);
-        if (tv >= t0 && tv <= t2) {
-          dv = d0 + f01 * (tv - t0) + c2 * (tv - t0) * (tv - t1);
-        } else {
-          tv = t1;
-          dv = d1;
-        }
-      }
-      const double av = std::abs(dv);
-      if (av > peak_) {
-        peak_ = av;
-        peak_time_ = tv;
-      }
-      if (tv >= cfg_.t_end_s - cfg_.residual_window_s) residual_ = std::max(residual_, av);
-      // Curvature of |delta| at the vertex (negative at a peak).
-      consider_level_peak(tv, av, is_max ? c2 : -c2, t2);
-    }
+  // The middle of the last three samples is a crest sample of |delta|: reconstruct the crest.
+  // Only triples wholly after the impact: the velocity jumps there.
+  if (count_ >= 2 && t_prev_[0] >= cfg_.impact_time_s) {
+    const double d0 = d_prev_[0], d1 = d_prev_[1];
+    const bool crest_sample = std::abs(d1) >= std::abs(d0) && std::abs(d1) >= a && d1 * d0 > 0.0 && d1 * d >= 0.0;
+    if (crest_sample) crest(t_prev_[1], d1, r_prev_[1]);
   }
   t_prev_[0] = t_prev_[1];
   d_prev_[0] = d_prev_[1];
+  r_prev_[0] = r_prev_[1];
   t_prev_[1] = t;
   d_prev_[1] = d;
+  r_prev_[1] = rate;
   ++count_;
 }
 
@@ -114,9 +96,9 @@ Metrics MetricsAccumulator::finish() const {
 }
 
 Metrics compute_metrics(const MetricsConfig& config, const std::vector<double>& t, const std::vector<double>& d,
-                        const std::vector<double>& beta) {
+                        const std::vector<double>& rate, const std::vector<double>& beta) {
   MetricsAccumulator acc(config);
-  for (std::size_t i = 0; i < t.size(); ++i) acc.add(t[i], d[i], beta.empty() ? 0.0 : beta[i]);
+  for (std::size_t i = 0; i < t.size(); ++i) acc.add(t[i], d[i], rate[i], beta.empty() ? 0.0 : beta[i]);
   return acc.finish();
 }
 

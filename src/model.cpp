@@ -50,9 +50,10 @@ Model Model::build(const Scenario& scenario) {
   validate(scenario);
   Model m(scenario);
   Workspace ws(m);
-  auto uncontrolled_peak = [&](bool record, SimulationResult* keep) {
+  auto uncontrolled_peak = [&](SimulationResult* keep) {
     SimulateOptions o;
-    o.record = record;
+    // Reductions are relative to this run's own peak: none yet.
+    o.reference_peak_m = 0.0;
     SimulationResult r = simulate(m, ws, std::nullopt, o);
     if (!r.ok) throw SimulationError("uncontrolled simulation failed: " + r.failure);
     const double peak = r.metrics.peak_endpoint_deflection_m;
@@ -65,39 +66,33 @@ Model Model::build(const Scenario& scenario) {
     // speed (impact response plus a small forced response): a secant iteration converges in a
     // few steps. Start from the printed speed.
     const double target = *scenario.impact.target_peak_m;
+    const double tolerance = std::min(1e-4, std::max(1e-6, 10.0 * scenario.simulation.rtol));
     double v0 = 0.3, p0 = 0.0;
     m.impact_speed_m_s_ = v0;
-    p0 = uncontrolled_peak(false, nullptr);
+    p0 = uncontrolled_peak(nullptr);
     double v1 = v0 * target / p0;
     for (int it = 1; it <= 30; ++it) {
       m.impact_speed_m_s_ = v1;
       m.calibration_iterations_ = it;
-      const double p1 = uncontrolled_peak(false, nullptr);
-      // 1e-8 is above the run-to-run noise of the peak estimate yet far inside the 0.1 % asked.
-      if (std::abs(p1 / target - 1.0) < 1e-8) break;
+      const double p1 = uncontrolled_peak(nullptr);
+      // Above the integration noise of the peak (~rtol), far inside the 0.1 % asked.
+      if (std::abs(p1 / target - 1.0) < tolerance) break;
       const double v2 = (p1 != p0) ? v1 + (target - p1) * (v1 - v0) / (p1 - p0) : v1 * target / p1;
       v0 = v1;
       p0 = p1;
       v1 = v2;
       if (!(v1 > 0.0) || !std::isfinite(v1)) throw SimulationError("impact calibration diverged");
-      if (it == 30 && std::abs(p1 / target - 1.0) > 1e-6) throw SimulationError("impact calibration did not converge");
+      if (it == 30) throw SimulationError("impact calibration did not converge in 30 iterations");
     }
   }
 
-  // The uncontrolled reference at the resolved speed; recorded, so that a relative threshold
-  // (a fraction of this very peak) can be applied to it afterwards.
+  // The uncontrolled reference at the resolved speed. A relative threshold is a fraction of this
+  // very peak, so its t_a needs a second run once the peak is known.
   SimulationResult unc;
-  const double peak = uncontrolled_peak(true, &unc);
-  m.uncontrolled_.peak_endpoint_deflection_m = peak;
-  MetricsConfig mc;
-  mc.impact_time_s = scenario.impact.enabled ? scenario.impact.time_s : 0.0;
-  mc.t_end_s = scenario.simulation.t_end_s;
-  mc.threshold_m = m.threshold_m();
-  mc.residual_window_s = scenario.metrics.residual_window_s;
-  mc.censor_window_s = 2.0 * 2.0 * 3.14159265358979 / unc.coefficients.omega_phi_rad_s;
-  const Metrics um = compute_metrics(mc, unc.response.t_s, unc.response.endpoint_deflection_m);
-  m.uncontrolled_.attenuation_time_s = um.attenuation.time_s;
-  m.uncontrolled_.censored = um.attenuation.censored;
+  m.uncontrolled_.peak_endpoint_deflection_m = uncontrolled_peak(&unc);
+  if (scenario.metrics.threshold_relative) uncontrolled_peak(&unc);
+  m.uncontrolled_.attenuation_time_s = unc.metrics.attenuation.time_s;
+  m.uncontrolled_.censored = unc.metrics.attenuation.censored;
   return m;
 }
 

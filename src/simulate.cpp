@@ -17,6 +17,9 @@ namespace absorber {
 
 namespace {
 
+// ~100 times what the default design needs over 100 s: a run past it is a runaway, not work.
+constexpr long kMaxStepsPerPhase = 10'000'000;
+
 // What the right-hand side needs; lives in the workspace, pointed to by SUNDIALS' user data.
 struct RhsData {
   const Coefficients* c = nullptr;
@@ -81,7 +84,7 @@ void on_sundials_error(int, const char* module, const char* function, char* msg,
 // context, so a thread owns a workspace.
 struct Workspace::Impl {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, atol = nullptr;
+  N_Vector y = nullptr, atol = nullptr, dense = nullptr;
   void* cvode = nullptr;
   SUNNonlinearSolver nls = nullptr;
   void* arkode = nullptr;
@@ -91,7 +94,8 @@ struct Workspace::Impl {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw SimulationError("SUNContext_Create failed");
     y = N_VNew_Serial(4, ctx);
     atol = N_VNew_Serial(4, ctx);
-    if (!y || !atol) throw SimulationError("N_VNew_Serial failed");
+    dense = N_VNew_Serial(4, ctx);
+    if (!y || !atol || !dense) throw SimulationError("N_VNew_Serial failed");
     // Fused vector kernels: fewer calls per step, which is what a 4-state problem pays for.
     N_VEnableFusedOps_Serial(y, SUNTRUE);
   }
@@ -101,6 +105,7 @@ struct Workspace::Impl {
     if (arkode) ERKStepFree(&arkode);
     if (y) N_VDestroy(y);
     if (atol) N_VDestroy(atol);
+    if (dense) N_VDestroy(dense);
     if (ctx) SUNContext_Free(&ctx);
   }
 
@@ -135,9 +140,14 @@ struct Workspace::Impl {
       ERKStepSetStopTime(arkode, t_stop);
     }
   }
-  int advance(IntegratorKind kind, double tout, double* t) {
-    return kind == IntegratorKind::CvodeAdams ? CVode(cvode, tout, y, t, CV_NORMAL)
-                                              : ERKStepEvolve(arkode, tout, y, t, ARK_NORMAL);
+  // One internal step toward t_stop (never past it): the metrics read the step points.
+  int step(IntegratorKind kind, double t_stop, double* t) {
+    return kind == IntegratorKind::CvodeAdams ? CVode(cvode, t_stop, y, t, CV_ONE_STEP)
+                                              : ERKStepEvolve(arkode, t_stop, y, t, ARK_ONE_STEP);
+  }
+  // The integrator's interpolant within the last step (for the recorded grid only).
+  int interpolate(IntegratorKind kind, double t, N_Vector out) {
+    return kind == IntegratorKind::CvodeAdams ? CVodeGetDky(cvode, t, 0, out) : ERKStepGetDky(arkode, t, 0, out);
   }
   void counters(IntegratorKind kind, long* nfe, long* nst) {
     if (kind == IntegratorKind::CvodeAdams) {
@@ -190,6 +200,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   mc.reference_peak_m = options.reference_peak_m.value_or(model.uncontrolled().peak_endpoint_deflection_m);
   mc.residual_window_s = s.metrics.residual_window_s;
   mc.censor_window_s = 2.0 * period;
+  mc.omega_rad_s = c.omega_phi_rad_s;
   MetricsAccumulator acc(mc);
 
   FlexState x;
@@ -209,18 +220,17 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   a[2] = sim.rtol * s_beta;
   a[3] = sim.rtol * s_beta * std::max(c.omega_beta_rad_s, 1.0);
 
-  auto record = [&](double t) {
-    const double delta = c.u1_tip * x.phi_m;  // eq (20) at x2 = l2
-    acc.add(t, delta, x.beta_rad);
-    if (options.record) {
-      Response& r = res.response;
-      r.t_s.push_back(t);
-      r.endpoint_deflection_m.push_back(delta);
-      r.phi1_m.push_back(x.phi_m);
-      r.beta_rad.push_back(x.beta_rad);
-      r.phi1_rate_m_s.push_back(x.phi_rate_m_s);
-      r.beta_rate_rad_s.push_back(x.beta_rate_rad_s);
-    }
+  // Metrics from the step points; the recorded response on a uniform grid from the interpolant,
+  // so recording changes nothing that the metrics see.
+  auto observe = [&](double t) { acc.add(t, c.u1_tip * x.phi_m, c.u1_tip * x.phi_rate_m_s, x.beta_rad); };
+  auto record = [&](double t, const double* v) {
+    Response& r = res.response;
+    r.t_s.push_back(t);
+    r.endpoint_deflection_m.push_back(c.u1_tip * v[0]);  // eq (20) at x2 = l2
+    r.phi1_m.push_back(v[0]);
+    r.phi1_rate_m_s.push_back(v[1]);
+    r.beta_rad.push_back(v[2]);
+    r.beta_rate_rad_s.push_back(v[3]);
   };
   if (options.record) res.response.t_s.reserve(static_cast<std::size_t>(t_end / dt) + 8);
 
@@ -237,9 +247,14 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     phases = {{0.0, t_imp, false}, {t_imp, t_end, false}};
   }
 
-  record(0.0);
+  observe(0.0);
   double* y = N_VGetArrayPointer(w.y);
-  for (std::size_t p = 0; p < phases.size(); ++p) {
+  if (options.record) {
+    const double y0[4] = {x.phi_m, x.phi_rate_m_s, x.beta_rad, x.beta_rate_rad_s};
+    record(0.0, y0);
+  }
+  long next_grid = 1;  // index of the next recorded grid time k * dt
+  for (std::size_t p = 0; p < phases.size() && !res.stopped_early; ++p) {
     const Phase& ph = phases[p];
     if (p == 1 && im.enabled) {
       // Velocities jump (impulsive modes) or the pulse force switches on; positions are unchanged.
@@ -259,19 +274,14 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     y[2] = x.beta_rad;
     y[3] = x.beta_rate_rad_s;
     w.start(sim.integrator, ph.a, sim.rtol, ph.b);
-    long k = static_cast<long>(std::floor(ph.a / dt)) + 1;
-    bool last = false;
-    while (!last) {
-      double tout = k * dt;
-      if (tout >= ph.b - 1e-12 * t_end) {
-        tout = ph.b;
-        last = true;
-      } else if (tout <= ph.a + 1e-12 * t_end) {
-        ++k;  // the phase starts on a grid point already sampled
-        continue;
+    double t = ph.a;
+    long steps_here = 0;
+    while (t < ph.b) {
+      if (++steps_here > kMaxStepsPerPhase) {
+        res.failure = "integration needed more than " + std::to_string(kMaxStepsPerPhase) + " steps in one phase";
+        return res;
       }
-      double t = ph.a;
-      const int flag = w.advance(sim.integrator, tout, &t);
+      const int flag = w.step(sim.integrator, ph.b, &t);
       if (flag < 0) {
         std::ostringstream os;
         os << "integration failed near t = " << t << " s (" << to_string(sim.integrator) << " flag " << flag << ")";
@@ -279,25 +289,32 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
         res.failure = os.str();
         return res;
       }
-      x = {y[0], y[1], y[2], y[3]};
       if (!std::isfinite(y[0]) || !std::isfinite(y[1]) || !std::isfinite(y[2]) || !std::isfinite(y[3])) {
         std::ostringstream os;
         os << "non-finite state at t = " << t << " s";
         res.failure = os.str();
         return res;
       }
-      record(tout);
-      ++k;
+      if (options.record) {
+        for (; next_grid * dt <= t; ++next_grid) {
+          if (w.interpolate(sim.integrator, next_grid * dt, w.dense) < 0) {
+            res.failure = "interpolation of the recorded response failed";
+            return res;
+          }
+          record(next_grid * dt, N_VGetArrayPointer(w.dense));
+        }
+      }
+      x = {y[0], y[1], y[2], y[3]};
+      observe(t);
       if (options.stop_if_above_after_s && acc.last_above_threshold_s() > *options.stop_if_above_after_s) {
         res.stopped_early = true;
-        last = true;
+        break;
       }
     }
     long nfe = 0, nst = 0;
     w.counters(sim.integrator, &nfe, &nst);
     res.rhs_evaluations += nfe;
     res.steps += nst;
-    if (res.stopped_early) break;
   }
   res.metrics = acc.finish();
   res.ok = true;

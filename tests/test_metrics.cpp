@@ -13,7 +13,6 @@ using namespace absorber;
 
 namespace {
 constexpr double kW = 2 * std::numbers::pi * 36.0;  // about the link's frequency
-constexpr double kDt = 2 * std::numbers::pi / kW / 32;
 
 MetricsConfig config(double t_end) {
   MetricsConfig c;
@@ -22,15 +21,20 @@ MetricsConfig config(double t_end) {
   c.threshold_m = 0.01;
   c.residual_window_s = 5.0;
   c.censor_window_s = 2 * 2 * std::numbers::pi / kW;
+  c.omega_rad_s = kW;
   return c;
 }
 
+// Feeds delta and its rate (central difference of the closed form) at a step of `dt`,
+// irregular by +-20 % like an integrator's steps.
 template <class F>
-Metrics run(const MetricsConfig& c, F&& delta) {
+Metrics run(const MetricsConfig& c, F&& delta, double dt = 0.5 * 2 * std::numbers::pi / kW / 9) {
   MetricsAccumulator acc(c);
-  for (long k = 0; k * kDt <= c.t_end_s; ++k) {
-    const double t = k * kDt;
-    acc.add(t, t < c.impact_time_s ? 0.0 : delta(t - c.impact_time_s), 0.0);
+  auto at = [&](double t) { return t < c.impact_time_s ? 0.0 : delta(t - c.impact_time_s); };
+  long k = 0;
+  for (double t = 0; t <= c.t_end_s; t += dt * (1.0 + 0.2 * std::sin(1.7 * k++))) {
+    const double e = 1e-7;
+    acc.add(t, at(t), (at(t + e) - at(t - e)) / (2 * e), 0.0);
   }
   return acc.finish();
 }
@@ -44,7 +48,7 @@ TEST(Metrics, DecayingSine) {
   EXPECT_TRUE(m.attenuation.ever_reached);
   EXPECT_FALSE(m.attenuation.censored);
   EXPECT_NEAR(m.attenuation.time_s, tau * std::log(A / 0.01), 0.5 * period);
-  // Peak: first crest at w s = atan(w tau); parabolic refinement is good to ~1e-5.
+  // Peak: first crest at w s = atan(w tau); the crest model is good to ~1e-5 at ~18 steps a period.
   const double s_peak = std::atan(kW * tau) / kW;
   EXPECT_NEAR(m.peak_endpoint_deflection_m, A * std::exp(-s_peak / tau) * std::sin(kW * s_peak), 2e-5 * A);
   // Residual over the last 5 s: the envelope at t = 25 s after the impact (30 s from start... of window).
@@ -90,22 +94,27 @@ TEST(Metrics, ReductionTimesAgainstAReferencePeak) {
   }
 }
 
-TEST(Metrics, PeakBetweenSamplesIsRecoveredForTheThreshold) {
-  // Crests of 0.010003 m halfway between samples (32 a period): the samples themselves reach only
-  // 0.010003 cos(pi/32) = 0.00995 m, the parabola recovers the crest to ~3e-5 and so the level.
+TEST(Metrics, CrestBetweenSamplesIsRecoveredForTheThreshold) {
+  // Crests of 0.010003 m halfway between samples 6 a period apart: the samples reach only
+  // 0.010003 cos(pi/6) = 0.00866 m; the crest model recovers the crest, and so the level.
   MetricsConfig c = config(20.0);
+  const double dt = 2 * std::numbers::pi / kW / 6;
   MetricsAccumulator acc(c);
   double sampled_max = 0;
-  const double s_cut = 0.5 * kDt + 72.5 * std::numbers::pi / kW;  // a zero of the signal, ~1 s
-  for (long k = 0; k * kDt <= c.t_end_s; ++k) {
-    const double t = k * kDt, s = t - c.impact_time_s;
-    const double d = (s >= 0 && s < s_cut) ? 0.010003 * std::cos(kW * (s - 0.5 * kDt)) : 0.0;
+  const double offset = 0.5 * kW * dt + 0.01;  // crests nearly halfway; no sample on a zero
+  const double s_cut = (72.5 * std::numbers::pi - offset) / kW;  // a zero of the signal, ~1 s
+  for (long k = 0; k * dt <= c.t_end_s; ++k) {
+    const double t = k * dt, s = t - c.impact_time_s, ph = kW * s + offset;
+    const bool on = s >= 0 && s < s_cut;
+    const double d = on ? 0.010003 * std::cos(ph) : 0.0, rate = on ? -0.010003 * kW * std::sin(ph) : 0.0;
     sampled_max = std::max(sampled_max, std::abs(d));
-    acc.add(t, d, 0.0);
+    acc.add(t, d, rate, 0.0);
   }
   const Metrics m = acc.finish();
-  EXPECT_LT(sampled_max, 0.01);
+  EXPECT_LT(sampled_max, 0.0088);
   EXPECT_TRUE(m.attenuation.ever_reached);
-  EXPECT_NEAR(m.peak_endpoint_deflection_m, 0.010003, 1e-6 * 0.010003 * 50);
-  EXPECT_NEAR(m.attenuation.time_s, 1.0, 2 * 2 * std::numbers::pi / kW);
+  EXPECT_NEAR(m.peak_endpoint_deflection_m, 0.010003, 1e-12);
+  // The last crest is at w s + offset = 72 pi; it stays above 0.01 until acos(0.01 / 0.010003) / w later.
+  const double last = (72 * std::numbers::pi - offset + std::acos(0.01 / 0.010003)) / kW;
+  EXPECT_NEAR(m.attenuation.time_s, last, 1e-9);
 }

@@ -33,32 +33,37 @@ struct MetricsConfig {
   double residual_window_s = 5.0;
   // A level still reached within this span before t_end counts as not yet attenuated (censored).
   double censor_window_s = 0.0;
+  // Frequency of the crest model (the link's linear frequency omega_phi).
+  double omega_rad_s = 1.0;
 };
 
-// Streaming accumulator. Samples must come in increasing time. Peaks between samples are
-// recovered by a parabola through three consecutive samples of delta, so 32 samples per
-// period give the peak to ~1e-5 relative; level crossings are interpolated linearly.
+// Streaming accumulator, fed the integrator's own step points (irregular, ~18 a period).
+// Samples must come in increasing time. At each sample that is a local maximum of |delta| the
+// crest is reconstructed from delta and its rate with the local sinusoid model
+// delta(t1 + s) = A cos(w s - psi): A = hypot(delta, rate / w), exact for a pure oscillation at w
+// wherever the sample falls, and the level crossing after it at acos(L / A) / w. A frequency
+// error e of the model costs at most sin^2(w h / 2) e in A (h the step), ~0.03 e here.
 class MetricsAccumulator {
  public:
   explicit MetricsAccumulator(const MetricsConfig& config);
-  void add(double t_s, double delta_m, double beta_rad);
+  void add(double t_s, double delta_m, double delta_rate_m_s, double beta_rad);
   Metrics finish() const;
   // The last time |delta| was at or above the threshold so far (absolute time; -inf if never).
   double last_above_threshold_s() const { return last_above_[0]; }
 
  private:
-  void consider_level_peak(double t_peak, double value, double curvature, double t_next);
+  void crest(double t, double delta, double rate);
   MetricsConfig cfg_;
   std::vector<double> levels_;      // [threshold, reductions...]
   std::vector<double> last_above_;  // absolute times
   std::vector<bool> above_now_;
-  double t_prev_[2]{}, d_prev_[2]{};
+  double t_prev_[2]{}, d_prev_[2]{}, r_prev_[2]{};
   int count_ = 0;
   double peak_ = 0.0, peak_time_ = 0.0, residual_ = 0.0, max_beta_ = 0.0;
 };
 
 // Convenience for tests and post-processing: metrics of a stored signal.
 Metrics compute_metrics(const MetricsConfig& config, const std::vector<double>& t_s, const std::vector<double>& delta_m,
-                        const std::vector<double>& beta_rad = {});
+                        const std::vector<double>& delta_rate_m_s, const std::vector<double>& beta_rad = {});
 
 }  // namespace absorber

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The whole set-up on Debian 12, in one place:
+#   ./setup.sh run   installs what is missing, builds (Release) and runs the main job
+#   ./setup.sh test  installs what is missing, builds and runs the whole test suite
+# Every dependency is a Debian package listed here; nothing is installed by hand.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  g++ cmake make
+  libeigen3-dev libsundials-dev nlohmann-json3-dev libnlopt-cxx-dev libcli11-dev
+  libgtest-dev libbenchmark-dev
+)
+
+install_missing() {
+  local missing=() p
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "setup: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo=sudo
+    $sudo apt-get update
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+  cmake --build build -j"$(nproc)"
+}
+
+case "${1:-}" in
+  run)
+    install_missing
+    build
+    ./build/absorber-sim --out out/sim
+    ;;
+  test)
+    install_missing
+    build
+    ctest --test-dir build --output-on-failure -j"$(nproc)"
+    ;;
+  *)
+    echo "usage: ./setup.sh run|test" >&2
+    exit 2
+    ;;
+esac
