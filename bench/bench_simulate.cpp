@@ -61,7 +61,7 @@ void BM_Simulate(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Simulate)
-    ->ArgsProduct({{0, 1}, {6, 7, 8, 9, 10}, {0, 1}})
+    ->ArgsProduct({{0, 1}, {6, 7, 8, 9}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.2);
 
