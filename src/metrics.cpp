@@ -35,7 +35,7 @@ void MetricsAccumulator::crest(double t, double d, double rate) {
   }
 }
 
-void MetricsAccumulator::add(double t, double d, double rate, double beta) {
+void MetricsAccumulator::add(double t, double d, double rate, double beta, double beta_rate) {
   max_beta_ = std::max(max_beta_, std::abs(beta));
   const double a = std::abs(d);
   if (t >= cfg_.impact_time_s) {
@@ -66,12 +66,22 @@ void MetricsAccumulator::add(double t, double d, double rate, double beta) {
     const bool crest_sample = std::abs(d1) >= std::abs(d0) && std::abs(d1) >= a && d1 * d0 > 0.0 && d1 * d >= 0.0;
     if (crest_sample) crest(t_prev_[1], d1, r_prev_[1]);
   }
+  // The same crest model for the absorber angle, at omega_beta.
+  if (count_ >= 2) {
+    const double b0 = b_prev_[0], b1 = b_prev_[1];
+    if (std::abs(b1) >= std::abs(b0) && std::abs(b1) >= std::abs(beta) && b1 * b0 > 0.0 && b1 * beta >= 0.0)
+      max_beta_ = std::max(max_beta_, std::hypot(b1, br_prev_[1] / cfg_.omega_beta_rad_s));
+  }
   t_prev_[0] = t_prev_[1];
   d_prev_[0] = d_prev_[1];
   r_prev_[0] = r_prev_[1];
+  b_prev_[0] = b_prev_[1];
+  br_prev_[0] = br_prev_[1];
   t_prev_[1] = t;
   d_prev_[1] = d;
   r_prev_[1] = rate;
+  b_prev_[1] = beta;
+  br_prev_[1] = beta_rate;
   ++count_;
 }
 

@@ -66,6 +66,50 @@ int rhs(double t, N_Vector yv, N_Vector ydot, void* user) {
   return 0;
 }
 
+// Vector kernels for exactly four states. SUNDIALS' serial kernels are generic loops whose call
+// overhead dominates at this size (callgrind: 46 % of all instructions in the stage sums); these
+// replace them through the vector's operation table, SUNDIALS' own extension point. Results are
+// accumulated in registers first, so z may alias any input, as the interface allows.
+constexpr int kStates = 4;
+
+int linear_combination4(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+  for (int i = 0; i < nvec; ++i) {
+    const double* x = NV_DATA_S(X[i]);
+    a0 += c[i] * x[0];
+    a1 += c[i] * x[1];
+    a2 += c[i] * x[2];
+    a3 += c[i] * x[3];
+  }
+  double* out = NV_DATA_S(z);
+  out[0] = a0;
+  out[1] = a1;
+  out[2] = a2;
+  out[3] = a3;
+  return 0;
+}
+
+void linear_sum4(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const double* xd = NV_DATA_S(x);
+  const double* yd = NV_DATA_S(y);
+  double* zd = NV_DATA_S(z);
+  for (int i = 0; i < kStates; ++i) zd[i] = a * xd[i] + b * yd[i];
+}
+
+sunrealtype wrms_norm4(N_Vector x, N_Vector w) {
+  const double* xd = NV_DATA_S(x);
+  const double* wd = NV_DATA_S(w);
+  double s = 0;
+  for (int i = 0; i < kStates; ++i) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+  return std::sqrt(s / kStates);
+}
+
+void use_four_state_kernels(N_Vector v) {
+  v->ops->nvlinearcombination = linear_combination4;
+  v->ops->nvlinearsum = linear_sum4;
+  v->ops->nvwrmsnorm = wrms_norm4;
+}
+
 void on_sundials_error(int, const char* module, const char* function, char* msg, void* user) {
   auto& d = *static_cast<RhsData*>(user);
   if (d.error.empty()) d.error = std::string(module) + "/" + function + ": " + msg;
@@ -92,12 +136,13 @@ struct Workspace::Impl {
 
   Impl() {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw SimulationError("SUNContext_Create failed");
-    y = N_VNew_Serial(4, ctx);
-    atol = N_VNew_Serial(4, ctx);
-    dense = N_VNew_Serial(4, ctx);
+    y = N_VNew_Serial(kStates, ctx);
+    atol = N_VNew_Serial(kStates, ctx);
+    dense = N_VNew_Serial(kStates, ctx);
     if (!y || !atol || !dense) throw SimulationError("N_VNew_Serial failed");
     // Fused vector kernels: fewer calls per step, which is what a 4-state problem pays for.
     N_VEnableFusedOps_Serial(y, SUNTRUE);
+    use_four_state_kernels(y);  // the integrators clone y, and with it these kernels
   }
   ~Impl() {
     if (cvode) CVodeFree(&cvode);
@@ -201,6 +246,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   mc.residual_window_s = s.metrics.residual_window_s;
   mc.censor_window_s = 2.0 * period;
   mc.omega_rad_s = c.omega_phi_rad_s;
+  mc.omega_beta_rad_s = c.has_absorber ? c.omega_beta_rad_s : 1.0;
   MetricsAccumulator acc(mc);
 
   FlexState x;
@@ -222,7 +268,9 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
 
   // Metrics from the step points; the recorded response on a uniform grid from the interpolant,
   // so recording changes nothing that the metrics see.
-  auto observe = [&](double t) { acc.add(t, c.u1_tip * x.phi_m, c.u1_tip * x.phi_rate_m_s, x.beta_rad); };
+  auto observe = [&](double t) {
+    acc.add(t, c.u1_tip * x.phi_m, c.u1_tip * x.phi_rate_m_s, x.beta_rad, x.beta_rate_rad_s);
+  };
   auto record = [&](double t, const double* v) {
     Response& r = res.response;
     r.t_s.push_back(t);

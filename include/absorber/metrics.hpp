@@ -33,8 +33,9 @@ struct MetricsConfig {
   double residual_window_s = 5.0;
   // A level still reached within this span before t_end counts as not yet attenuated (censored).
   double censor_window_s = 0.0;
-  // Frequency of the crest model (the link's linear frequency omega_phi).
+  // Frequencies of the crest models: the link's omega_phi, the absorber's omega_beta.
   double omega_rad_s = 1.0;
+  double omega_beta_rad_s = 1.0;
 };
 
 // Streaming accumulator, fed the integrator's own step points (irregular, ~18 a period).
@@ -46,7 +47,7 @@ struct MetricsConfig {
 class MetricsAccumulator {
  public:
   explicit MetricsAccumulator(const MetricsConfig& config);
-  void add(double t_s, double delta_m, double delta_rate_m_s, double beta_rad);
+  void add(double t_s, double delta_m, double delta_rate_m_s, double beta_rad, double beta_rate_rad_s = 0.0);
   Metrics finish() const;
   // The last time |delta| was at or above the threshold so far (absolute time; -inf if never).
   double last_above_threshold_s() const { return last_above_[0]; }
@@ -57,7 +58,7 @@ class MetricsAccumulator {
   std::vector<double> levels_;      // [threshold, reductions...]
   std::vector<double> last_above_;  // absolute times
   std::vector<bool> above_now_;
-  double t_prev_[2]{}, d_prev_[2]{}, r_prev_[2]{};
+  double t_prev_[2]{}, d_prev_[2]{}, r_prev_[2]{}, b_prev_[2]{}, br_prev_[2]{};
   int count_ = 0;
   double peak_ = 0.0, peak_time_ = 0.0, residual_ = 0.0, max_beta_ = 0.0;
 };
