@@ -32,6 +32,10 @@ add_library(absorber
   src/simulate.cpp
   src/summary.cpp
   src/atomic_file.cpp
+  src/pso.cpp
+  src/objective.cpp
+  src/optimize.cpp
+  src/opt_report.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
 target_include_directories(absorber PUBLIC
@@ -40,13 +44,16 @@ target_include_directories(absorber PUBLIC
 target_compile_options(absorber PRIVATE -Wall -Wextra -Wpedantic)
 # SUNDIALS stays private: no SUNDIALS type appears in a public header.
 target_link_libraries(absorber
-  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-add_executable(absorber-sim apps/absorber_sim.cpp apps/cli_common.cpp)
-target_link_libraries(absorber-sim PRIVATE absorber CLI11::CLI11)
-target_compile_options(absorber-sim PRIVATE -Wall -Wextra)
+foreach(app absorber-sim absorber-opt)
+  string(REPLACE "-" "_" src ${app})
+  add_executable(${app} apps/${src}.cpp apps/cli_common.cpp)
+  target_link_libraries(${app} PRIVATE absorber CLI11::CLI11)
+  target_compile_options(${app} PRIVATE -Wall -Wextra)
+endforeach()
 
 if(ABSORBER_BUILD_TESTS)
   enable_testing()

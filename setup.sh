@@ -35,7 +35,7 @@ case "${1:-}" in
   run)
     install_missing
     build
-    ./build/absorber-sim --out out/sim
+    ./build/absorber-opt --bounds bounds/paper.json --out out
     ;;
   test)
     install_missing

@@ -210,6 +210,17 @@ Workspace::~Workspace() = default;
 Workspace::Workspace(Workspace&&) noexcept = default;
 Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
+double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c) {
+  if (model.scenario().motion == MotionKind::None) return 0.0;
+  // Sec 8 motion: |q1_ddot| <= 0.1 (pi/7)^2, |q2_ddot| <= 0.1 (sqrt 2/5)^2, |q1_dot| <= 0.1 pi/7,
+  // |q2_dot| <= 0.1 sqrt 2/5.
+  const double a1 = 0.1 * std::pow(std::numbers::pi / 7.0, 2), a2 = 0.1 * 0.08;
+  const double v1 = 0.1 * std::numbers::pi / 7.0, v2 = 0.1 * std::numbers::sqrt2 / 5.0;
+  auto mag = [](const TrigCoefficient& t) { return std::abs(t.c0) + std::hypot(t.ccos, t.csin); };
+  const double force = mag(c.b6) * a1 + std::abs(c.b7) * a2 + std::abs(c.b8) * (v1 + v2) * (v1 + v2) + mag(c.b9) * v1 * v1;
+  return 3.0 * c.u1_tip * force / c.k11_N_per_m;
+}
+
 double sample_interval_s(const Model& model, const Coefficients& c) {
   return 2.0 * std::numbers::pi / c.omega_phi_rad_s / model.scenario().simulation.samples_per_period;
 }
@@ -281,6 +292,13 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     r.beta_rate_rad_s.push_back(v[3]);
   };
   if (options.record) res.response.t_s.reserve(static_cast<std::size_t>(t_end / dt) + 8);
+  const double settle_level = 0.5 * mc.threshold_m - joint_driven_deflection_bound_m(model, c);
+  auto settled = [&](double t) {
+    const double forced_until = t_imp + (im.mode == ImpactMode::Pulse ? im.pulse_duration_s : 0.0);
+    if (!options.stop_when_settled || !im.enabled || t <= forced_until || !(settle_level > 0.0)) return false;
+    const double e = flexible_energy(c, x);
+    return c.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c.k11_N_per_m) < settle_level;
+  };
 
   struct Phase {
     double a, b;
@@ -302,7 +320,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     record(0.0, y0);
   }
   long next_grid = 1;  // index of the next recorded grid time k * dt
-  for (std::size_t p = 0; p < phases.size() && !res.stopped_early; ++p) {
+  for (std::size_t p = 0; p < phases.size() && !res.stopped_early && !res.settled_early; ++p) {
     const Phase& ph = phases[p];
     if (p == 1 && im.enabled) {
       // Velocities jump (impulsive modes) or the pulse force switches on; positions are unchanged.
@@ -358,11 +376,16 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
         res.stopped_early = true;
         break;
       }
+      if (settled(t)) {
+        res.settled_early = true;
+        break;
+      }
     }
     long nfe = 0, nst = 0;
     w.counters(sim.integrator, &nfe, &nst);
     res.rhs_evaluations += nfe;
     res.steps += nst;
+    res.end_time_s = t;
   }
   res.metrics = acc.finish();
   res.ok = true;

@@ -25,12 +25,19 @@ struct SimulateOptions {
   std::optional<double> stop_if_above_after_s;
   // Overrides the reference peak used for reduction times (default: the model's uncontrolled peak).
   std::optional<double> reference_peak_m;
+  // Early stop once the response is settled for good: after the impact, when the endpoint
+  // amplitude the remaining energy could produce, u1(l2) sqrt(2 E / k11), plus a bound on the
+  // joint-driven (quasi-static) deflection, is below half the threshold. t_a and the peak are
+  // then final; the residual is not (the run did not reach the last window).
+  bool stop_when_settled = false;
 };
 
 struct SimulationResult {
   bool ok = false;
   std::string failure;          // why it failed (ok == false)
-  bool stopped_early = false;   // by SimulateOptions::stop_if_above_after_s
+  bool stopped_early = false;   // by SimulateOptions::stop_if_above_after_s: metrics are lower bounds
+  bool settled_early = false;   // by SimulateOptions::stop_when_settled: residual not computed
+  double end_time_s = 0.0;      // where the run ended
   Coefficients coefficients;
   Metrics metrics;
   ImpactOutcome impact;
@@ -62,6 +69,10 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
 
 // The scenario's own design (or none).
 SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptions& options = {});
+
+// Bound on the endpoint deflection the prescribed joint motion drives quasi-statically
+// (3 x the static response to the largest joint accelerations and rates; 0 without motion).
+double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c);
 
 // Sample interval: samples_per_period samples per linear link period of this design.
 double sample_interval_s(const Model& model, const Coefficients& c);

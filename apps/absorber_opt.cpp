@@ -1,0 +1,134 @@
+// absorber-opt: the user's main job. Reads a bounds file (scenario + variable bounds + search
+// settings), runs PSO + NLopt polish on a thread-parallel simulation kernel, and writes the
+// optimum and Pareto reports (README.md, "absorber-opt").
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "absorber/error.hpp"
+#include "absorber/model.hpp"
+#include "absorber/opt_report.hpp"
+#include "absorber/optimize.hpp"
+#include "absorber/summary.hpp"
+#include "cli_common.hpp"
+
+using namespace absorber;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sigint(int) { g_stop.store(true); }
+
+// Progress on stderr: a bar redrawn in place on a terminal, one plain line per step otherwise.
+class Progress {
+ public:
+  Progress(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0) {}
+  void operator()(const OptimizeProgress& p) {
+    if (quiet_) return;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = t > 0 ? p.evaluations / t : 0.0;
+    const double done = p.iterations > 0 ? static_cast<double>(p.iteration) / p.iterations : 1.0;
+    const double eta = done > 0 ? t * (1.0 - done) / done : 0.0;
+    char line[256];
+    if (tty_) {
+      const int width = 24, filled = static_cast<int>(done * width + 0.5);
+      std::string bar(static_cast<std::size_t>(filled), '#');
+      bar.resize(width, '.');
+      std::snprintf(line, sizeof line, "\r%-6s [%s] %d/%d  best t_a %.4g s  %.1f eval/s  ETA %.0f s   ", p.phase.c_str(),
+                    bar.c_str(), p.iteration, p.iterations, p.best_objective_s, rate, eta);
+      std::cerr << line << std::flush;
+    } else {
+      std::snprintf(line, sizeof line, "%s %d/%d: best t_a %.6g s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
+                    p.iterations, p.best_objective_s, p.evaluations, rate);
+      std::cerr << line;
+    }
+    last_phase_ = p.phase;
+  }
+  void finish() {
+    if (!quiet_ && tty_) std::cerr << "\n";
+  }
+
+ private:
+  bool quiet_, tty_;
+  std::string last_phase_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"absorber-opt: PSO + NLopt polish of the absorber's m3, c2, rc3, r to minimise t_a"};
+  std::string bounds_file, out_dir = "out", polish;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::int64_t seed = -1;
+  int iterations = -1;
+  bool quiet = false, no_early = false;
+  app.add_option("--bounds", bounds_file, "bounds JSON file (scenario, variables, pso, polish)")->required();
+  app.add_option("--out", out_dir, "output directory (default out/)");
+  app.add_option("--threads", threads, "simulation threads (default: all cores)");
+  app.add_option("--seed", seed, "PSO seed (default: the file's, else 1)");
+  app.add_option("--iterations", iterations, "PSO iterations (default: the file's)");
+  app.add_option("--polish", polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
+  app.add_flag("--no-early-stopping", no_early, "simulate every candidate to the horizon");
+  app.add_flag("--quiet", quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "absorber-opt: error: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  }
+
+  return cli::run_guarded("absorber-opt", [&]() -> int {
+    OptimizeProblem problem = read_bounds_file(bounds_file);
+    OptimizeOptions& o = problem.options;
+    o.threads = threads;
+    if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");
+    if (seed >= 0) o.pso.seed = static_cast<std::uint64_t>(seed);
+    if (seed < -1) throw InputError("--seed", std::to_string(seed), "must be >= 0");
+    if (iterations != -1) {
+      if (iterations < 1) throw InputError("--iterations", std::to_string(iterations), "must be >= 1");
+      o.pso.iterations = iterations;
+    }
+    if (!polish.empty()) {
+      const std::vector<std::pair<std::string, PolishAlgorithm>> names = {{"none", PolishAlgorithm::None},
+                                                                          {"LN_SBPLX", PolishAlgorithm::Sbplx},
+                                                                          {"LN_BOBYQA", PolishAlgorithm::Bobyqa},
+                                                                          {"LN_NELDERMEAD", PolishAlgorithm::NelderMead}};
+      bool found = false;
+      for (const auto& [n, a] : names)
+        if (polish == n) {
+          o.polish.algorithm = a;
+          found = true;
+        }
+      if (!found) throw InputError("--polish", polish, "must be one of LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, none");
+    }
+    if (no_early) o.early_stopping = false;
+    std::string why;
+    if (!o.IsValid(&why)) throw InputError(why);
+
+    const Model model = Model::build(problem.scenario);
+    std::signal(SIGINT, on_sigint);
+    Progress bar(quiet);
+    const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
+    bar.finish();
+    write_optimizer_reports(out_dir, model, s);
+    if (!quiet) {
+      std::cout << "absorber-opt: model " << model.scenario().model << "; " << scenario_statement(model) << "\n";
+      std::cout << s.BriefReport();
+      std::cout << "reports in " << out_dir << "/ (optimum.json, optimum.md, history.csv, evaluations.csv, pareto.csv, pareto.json)\n";
+    }
+    if (s.interrupted) {
+      std::cerr << "absorber-opt: interrupted; the best design found so far is in " << out_dir << "/optimum.json\n";
+      return 130;
+    }
+    return 0;
+  });
+}
