@@ -34,6 +34,7 @@ add_library(absorber
   src/atomic_file.cpp
   src/pso.cpp
   src/objective.cpp
+  src/polish.cpp
   src/optimize.cpp
   src/opt_report.cpp
 )

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <sstream>
 
 #include "absorber/error.hpp"
@@ -19,16 +18,6 @@ Box DesignBounds::box() const {
 }
 AbsorberDesign to_design(const std::vector<double>& x) { return {x[0], x[1], x[2], x[3]}; }
 std::vector<double> to_vector(const AbsorberDesign& d) { return {d.m3_kg, d.c2_N_m_s_per_rad, d.rc3_m, d.r_m}; }
-
-std::string to_string(PolishAlgorithm a) {
-  switch (a) {
-    case PolishAlgorithm::None: return "none";
-    case PolishAlgorithm::Sbplx: return "LN_SBPLX";
-    case PolishAlgorithm::Bobyqa: return "LN_BOBYQA";
-    case PolishAlgorithm::NelderMead: return "LN_NELDERMEAD";
-  }
-  return "?";
-}
 
 bool OptimizeOptions::IsValid(std::string* error) const {
   auto bad = [&](const std::string& field, const std::string& value, const std::string& rule) {
@@ -103,26 +92,6 @@ class Clock {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-nlopt::algorithm nlopt_algorithm(PolishAlgorithm a) {
-  switch (a) {
-    case PolishAlgorithm::Bobyqa: return nlopt::LN_BOBYQA;
-    case PolishAlgorithm::NelderMead: return nlopt::LN_NELDERMEAD;
-    default: return nlopt::LN_SBPLX;
-  }
-}
-
-std::string nlopt_result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached";
-    default: return "code " + std::to_string(static_cast<int>(r));
-  }
-}
-
 }  // namespace
 
 OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
@@ -189,54 +158,27 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
   std::vector<double> best_x = s.pso.best_x;
   double best_f = s.pso.best_f;
 
-  // NLopt polish from the PSO best (exact objective values: the simplex compares them all).
-  if (options.polish.algorithm != PolishAlgorithm::None && options.polish.max_evaluations > 0 && !s.interrupted) {
-    nlopt::opt opt(nlopt_algorithm(options.polish.algorithm), 4);
-    opt.set_lower_bounds(box.lower);
-    opt.set_upper_bounds(box.upper);
-    opt.set_maxeval(options.polish.max_evaluations);
-    opt.set_xtol_rel(options.polish.xtol_rel);
-    std::vector<double> step(4);
-    for (std::size_t j = 0; j < 4; ++j) {
-      const double h = options.polish.initial_step_fraction * (box.upper[j] - box.lower[j]);
-      step[j] = best_x[j] + h <= box.upper[j] ? h : -h;  // step away from a near upper bound
-    }
-    opt.set_initial_step(step);
+  // NLopt polish from the PSO best. No cutoff here: the simplex compares exact values. The
+  // settled stop stays on (it leaves t_a exact).
+  if (!s.interrupted) {
     Workspace ws(model);  // NLopt is sequential: its callback runs on this thread
-    struct Ctx {
-      std::function<double(const std::vector<double>&)> f;
-    } ctx;
-    ctx.f = [&](const std::vector<double>& xin) {
-      std::vector<double> x = xin;
-      for (std::size_t j = 0; j < 4; ++j) x[j] = std::clamp(x[j], box.lower[j], box.upper[j]);
-      const DesignEvaluation e =
-          evaluate_design(model, ws, to_design(x), HUGE_VAL, EvaluationOptions{options.early_stopping});
+    const auto f = [&](const std::vector<double>& x) {
+      const DesignEvaluation e = evaluate_design(model, ws, to_design(x), HUGE_VAL, EvaluationOptions{options.early_stopping});
       count(e);
       s.evaluations.push_back(e);
-      ++s.polish_evaluations;
-      if (e.objective < best_f) {
-        best_f = e.objective;
-        best_x = x;
-      }
-      if (progress) progress({"polish", s.polish_evaluations, options.polish.max_evaluations, best_f, s.simulations});
-      if (stop && stop->load()) throw nlopt::forced_stop();
+      if (progress)
+        progress({"polish", static_cast<int>(s.evaluations.size() - s.pso.evaluations), options.polish.max_evaluations,
+                  std::min(best_f, e.objective), s.simulations});
       return e.objective;
     };
-    opt.set_min_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* data) { return static_cast<Ctx*>(data)->f(x); },
-        &ctx);
-    std::vector<double> x = best_x;
-    double fx = best_f;
-    try {
-      s.polish_result = nlopt_result_name(opt.optimize(x, fx));
-    } catch (const nlopt::roundoff_limited&) {
-      s.polish_result = "roundoff limited (result used)";
-    } catch (const nlopt::forced_stop&) {
-      s.polish_result = "interrupted";
+    const PolishResult p = polish_minimize(options.polish, box, f, best_x, best_f, stop);
+    s.polish_result = p.result;
+    s.polish_evaluations = p.evaluations;
+    best_x = p.x;
+    best_f = p.f;
+    if (p.interrupted) {
       s.interrupted = true;
       s.stop_reason = "interrupted";
-    } catch (const std::exception& e) {
-      s.polish_result = std::string("failed: ") + e.what();
     }
   } else {
     s.polish_result = "skipped";

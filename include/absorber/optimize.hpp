@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absorber/objective.hpp"
+#include "absorber/polish.hpp"
 #include "absorber/pso.hpp"
 
 namespace absorber {
@@ -33,16 +34,6 @@ struct DesignBounds {
 AbsorberDesign to_design(const std::vector<double>& x);
 std::vector<double> to_vector(const AbsorberDesign& d);
 inline const char* kVariableNames[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
-
-enum class PolishAlgorithm { None, Sbplx, Bobyqa, NelderMead };
-std::string to_string(PolishAlgorithm a);
-
-struct PolishOptions {
-  PolishAlgorithm algorithm = PolishAlgorithm::Sbplx;
-  int max_evaluations = 60;
-  double initial_step_fraction = 0.05;  // of each variable's range, pointed away from a near bound
-  double xtol_rel = 1e-4;
-};
 
 struct OptimizeOptions {
   DesignBounds bounds;
