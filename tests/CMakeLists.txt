@@ -6,6 +6,7 @@ function(absorber_test name)
   target_link_libraries(${name} PRIVATE absorber GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     ABSORBER_SIM="$<TARGET_FILE:absorber-sim>"
+    ABSORBER_OPT="$<TARGET_FILE:absorber-opt>"
     ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -18,5 +19,7 @@ absorber_test(test_energy)
 absorber_test(test_metrics)
 absorber_test(test_simulate)
 absorber_test(test_scenario)
+absorber_test(test_pso)
+absorber_test(test_optimize)
 absorber_test(test_cli)
-add_dependencies(test_cli absorber-sim)
+add_dependencies(test_cli absorber-sim absorber-opt)

@@ -110,3 +110,107 @@ TEST(Cli, CoefficientsAreAvailable) {
   EXPECT_TRUE(j["nondimensional"].contains("v"));
   EXPECT_NEAR(j["nondimensional"]["omega_phi_beta"].get<double>(), 2.0, 1e-12);
 }
+
+// ---- absorber-opt ----
+
+namespace {
+
+CliRun run_opt(const std::string& args) {
+  const std::string cmd = std::string(ABSORBER_OPT) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// A small problem: 30 s horizon, swarm 4, 2 iterations.
+std::string small_bounds(const std::string& pso_extra = "") {
+  return R"({"scenario": {"impact": {"target_peak_m": 0.0881}, "simulation": {"t_end_s": 30}},
+    "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+                  "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
+    "pso": {"swarm_size": 4, "iterations": 2)" +
+         pso_extra + R"(}, "polish": {"max_evaluations": 5}})";
+}
+
+void expect_bad_bounds(const std::string& text, const std::string& message) {
+  const fs::path d = temp_dir("badbounds");
+  const std::string file = write(d, "b.json", text);
+  const CliRun r = run_opt("--quiet --bounds " + file + " --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 2) << text << "\n" << r.output;
+  EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o"));
+  fs::remove_all(d);
+}
+
+}  // namespace
+
+TEST(CliOpt, BadBoundsFilesExitTwo) {
+  std::string s = small_bounds();
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = s;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  expect_bad_bounds(replaced(R"("lower": 0.05, "upper": 0.3)", R"("lower": 0.3, "upper": 0.05)"),
+                    "/variables/m3_kg = {\"lower\":0.3,\"upper\":0.05}: lower must be < upper");
+  expect_bad_bounds(replaced(R"("lower": 0.05, "upper": 0.3)", R"("lower": NaN, "upper": 0.3)"), "not valid JSON");
+  expect_bad_bounds(replaced(R"("lower": 0.05, "upper": 0.3)", R"("lower": "NaN", "upper": 0.3)"),
+                    "/variables/m3_kg/lower = \"NaN\": must be a number");
+  expect_bad_bounds(replaced(R"("rc3_m": {"lower": 0.1, "upper": 0.5},)", ""), "/variables/rc3_m = missing");
+  expect_bad_bounds(replaced(R"("swarm_size": 4)", R"("swarm_size": 4, "colour": 1)"), "/pso/colour = 1: unknown key");
+  expect_bad_bounds(replaced(R"("swarm_size": 4)", R"("swarm_size": 1)"), "/pso/swarm_size = 1: must be in [2,");
+  expect_bad_bounds(replaced(R"("iterations": 2)", R"("iterations": 0)"), "/pso/iterations = 0: must be in [1,");
+  expect_bad_bounds(replaced(R"("upper": 0.8})", R"("upper": 1.5})"), "/variables/r_m/upper = 1.5: must be < l2_m");
+  const fs::path d = temp_dir("flags");
+  const std::string file = write(d, "b.json", s);
+  EXPECT_EQ(run_opt("--quiet --bounds " + file + " --polish LN_FOO --out " + (d / "o").string()).status, 2);
+  EXPECT_EQ(run_opt("--quiet --bounds " + file + " --threads 0 --out " + (d / "o").string()).status, 2);
+  EXPECT_EQ(run_opt("--quiet --out " + (d / "o").string()).status, 2);  // --bounds is required
+  EXPECT_FALSE(fs::exists(d / "o"));
+  fs::remove_all(d);
+}
+
+TEST(CliOpt, SmallRunWritesEveryReport) {
+  const fs::path d = temp_dir("optrun");
+  const std::string file = write(d, "b.json", small_bounds());
+  const CliRun r = run_opt("--bounds " + file + " --threads 2 --seed 5 --out " + (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"optimum.json", "optimum.md", "history.csv", "evaluations.csv", "pareto.csv", "pareto.json"})
+    EXPECT_TRUE(fs::exists(d / "o" / f)) << f;
+  std::ifstream in(d / "o" / "optimum.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["seed"], 5);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_TRUE(j["scenario"]["calibrated"].get<bool>());
+  EXPECT_FALSE(j["interrupted"].get<bool>());
+  EXPECT_NEAR(j["paper_optimum"]["design"]["m3_kg"].get<double>(), 0.0507, 1e-12);
+  for (const char* k : {"attenuation_time_s", "censored", "residual_deflection_m", "peak_endpoint_deflection_m"})
+    EXPECT_TRUE(j["optimum"].contains(k)) << k;
+  std::ifstream h(d / "o" / "history.csv");
+  std::string line;
+  std::getline(h, line);
+  EXPECT_EQ(line, "iteration,best_objective_s,mean_objective_s,inertia_weight");
+  long rows = 0;
+  while (std::getline(h, line)) ++rows;
+  EXPECT_EQ(rows, 3);  // initial swarm + 2 iterations
+  EXPECT_NE(r.output.find("CALIBRATED"), std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST(CliOpt, InterruptStillWritesTheBestSoFar) {
+  const fs::path d = temp_dir("sigint");
+  const std::string file = write(d, "b.json", small_bounds().replace(small_bounds().find("\"iterations\": 2"), 15,
+                                                                      "\"iterations\": 100000"));
+  const std::string cmd = "timeout --preserve-status -s INT 4 " + std::string(ABSORBER_OPT) + " --quiet --bounds " + file +
+                          " --threads 1 --out " + (d / "o").string() + " > /dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  std::ifstream in(d / "o" / "optimum.json");
+  ASSERT_TRUE(in.good());
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["interrupted"].get<bool>());
+  EXPECT_GT(j["optimum"]["objective_s"].get<double>(), 0.0);
+  fs::remove_all(d);
+}

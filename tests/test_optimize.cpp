@@ -1,0 +1,154 @@
+// The optimiser on the real kernel, kept small (30 s horizon, swarm 8, 5 iterations).
+// References are invariants of the method: the thread count and early stopping change nothing
+// (bit for bit), the polish never makes the optimum worse, a Pareto front holds no dominated
+// point and only exact values; and a synthetic front with a known knee.
+#include <gtest/gtest.h>
+
+#include "absorber/error.hpp"
+#include "absorber/optimize.hpp"
+
+using namespace absorber;
+
+namespace {
+
+const Model& calibrated_model() {
+  static const Model m = [] {
+    Scenario s;
+    s.impact.target_peak_m = 0.0881;
+    s.simulation.t_end_s = 30.0;
+    return Model::build(s);
+  }();
+  return m;
+}
+
+OptimizeOptions small_options(int threads, bool early) {
+  OptimizeOptions o;
+  o.pso.swarm_size = 8;
+  o.pso.iterations = 5;
+  o.pso.seed = 3;
+  o.polish.max_evaluations = 10;
+  o.threads = threads;
+  o.early_stopping = early;
+  return o;
+}
+
+const OptimizeSummary& run(int threads, bool early) {
+  static std::map<std::pair<int, bool>, OptimizeSummary> cache;
+  auto key = std::make_pair(threads, early);
+  if (!cache.count(key)) cache[key] = optimize(calibrated_model(), small_options(threads, early));
+  return cache[key];
+}
+
+void expect_same_design(const AbsorberDesign& a, const AbsorberDesign& b) {
+  EXPECT_EQ(a.m3_kg, b.m3_kg);
+  EXPECT_EQ(a.c2_N_m_s_per_rad, b.c2_N_m_s_per_rad);
+  EXPECT_EQ(a.rc3_m, b.rc3_m);
+  EXPECT_EQ(a.r_m, b.r_m);
+}
+
+}  // namespace
+
+TEST(Optimize, OneAndTwoThreadsGiveTheSameResult) {
+  const OptimizeSummary& a = run(1, true);
+  const OptimizeSummary& b = run(2, true);
+  expect_same_design(a.optimum.design, b.optimum.design);
+  EXPECT_EQ(a.optimum.objective, b.optimum.objective);
+  ASSERT_EQ(a.pso.history.size(), b.pso.history.size());
+  for (std::size_t k = 0; k < a.pso.history.size(); ++k) {
+    EXPECT_EQ(a.pso.history[k].best, b.pso.history[k].best);
+    EXPECT_EQ(a.pso.history[k].mean, b.pso.history[k].mean);
+  }
+  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
+  for (std::size_t i = 0; i < a.evaluations.size(); ++i) EXPECT_EQ(a.evaluations[i].objective, b.evaluations[i].objective);
+}
+
+TEST(Optimize, EarlyStoppingChangesNoOptimum) {
+  const OptimizeSummary& on = run(2, true);
+  const OptimizeSummary& off = run(2, false);
+  EXPECT_GT(on.stopped_early, 0);
+  EXPECT_EQ(off.stopped_early, 0);
+  expect_same_design(on.optimum.design, off.optimum.design);
+  EXPECT_EQ(on.optimum.objective, off.optimum.objective);
+  expect_same_design(on.pso_best.design, off.pso_best.design);
+  for (std::size_t k = 0; k < on.pso.history.size(); ++k) EXPECT_EQ(on.pso.history[k].best, off.pso.history[k].best);
+}
+
+TEST(Optimize, PolishNeverWorseAndOptimumWithinBounds) {
+  const OptimizeSummary& s = run(2, true);
+  EXPECT_LE(s.optimum.objective, s.pso_best.objective);
+  EXPECT_GE(s.polish_gain_s, 0.0);
+  EXPECT_EQ(s.optimum.status, EvaluationStatus::Exact);
+  EXPECT_TRUE(s.optimum.residual_exact);
+  const Box b = s.options.bounds.box();
+  const auto x = to_vector(s.optimum.design);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_GE(x[j], b.lower[j]);
+    EXPECT_LE(x[j], b.upper[j]);
+  }
+  // The absorber shortens t_a against the uncontrolled arm (censored at the horizon).
+  EXPECT_TRUE(calibrated_model().uncontrolled().censored);
+  EXPECT_LT(s.optimum.metrics.attenuation.time_s, 20.0);
+}
+
+TEST(Optimize, ParetoFrontsHoldExactNonDominatedPoints) {
+  const OptimizeSummary& s = run(2, true);
+  for (int which = 0; which < 2; ++which) {
+    const auto& front = which == 0 ? s.pareto_mass : s.pareto_residual;
+    ASSERT_FALSE(front.empty());
+    int knees = 0;
+    for (const auto& p : front) {
+      const auto& e = s.evaluations[p.evaluation];
+      EXPECT_EQ(e.status, EvaluationStatus::Exact);
+      if (which == 1) EXPECT_TRUE(e.residual_exact);
+      knees += p.knee;
+      const double other = which == 0 ? e.design.m3_kg : e.metrics.residual_deflection_m;
+      EXPECT_EQ(p.other, other);
+      EXPECT_EQ(p.objective_s, e.objective);
+      // No exact evaluation of the same set dominates it.
+      for (const auto& q : s.evaluations) {
+        if (q.status != EvaluationStatus::Exact || (which == 1 && !q.residual_exact)) continue;
+        const double qo = which == 0 ? q.design.m3_kg : q.metrics.residual_deflection_m;
+        const bool dominates = q.objective <= e.objective && qo <= other && (q.objective < e.objective || qo < other);
+        EXPECT_FALSE(dominates);
+      }
+    }
+    EXPECT_EQ(knees, 1);
+  }
+}
+
+TEST(Optimize, SyntheticParetoFrontAndKnee) {
+  const auto f = pareto_front({{1, 5}, {2, 3}, {3, 4}, {4, 1}, {2, 3}, {5, 0.5}, {6, 0.5}});
+  ASSERT_EQ(f.size(), 4u);
+  const double expect[4][2] = {{1, 5}, {2, 3}, {4, 1}, {5, 0.5}};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(f[k].objective_s, expect[k][0]);
+    EXPECT_EQ(f[k].other, expect[k][1]);
+  }
+  // Farthest below the chord from (1, 5) to (5, 0.5) in span-normalised coordinates: (2, 3).
+  EXPECT_TRUE(f[1].knee);
+  EXPECT_FALSE(f[0].knee || f[2].knee || f[3].knee);
+}
+
+TEST(Optimize, NothingToAttenuateWithThePrintedImpact) {
+  Scenario sc;
+  sc.simulation.t_end_s = 30.0;
+  const Model m = Model::build(sc);
+  const OptimizeSummary s = optimize(m, small_options(2, true));
+  EXPECT_TRUE(s.nothing_to_attenuate);
+  EXPECT_TRUE(s.evaluations.empty());
+  EXPECT_EQ(s.optimum.metrics.attenuation.time_s, 0.0);
+  EXPECT_FALSE(s.absorber_engages(sc.absorber.beta0_rad));  // 5e-5 m does not drive it
+  EXPECT_NE(s.BriefReport().find("Nothing to attenuate"), std::string::npos);
+}
+
+TEST(Optimize, InvalidOptionsAreRejected) {
+  OptimizeOptions o = small_options(0, true);
+  std::string e;
+  EXPECT_FALSE(o.IsValid(&e));
+  EXPECT_EQ(e, "OptimizeOptions::threads = 0: must be >= 1");
+  EXPECT_THROW(optimize(calibrated_model(), o), InputError);
+  o = small_options(1, true);
+  o.bounds.r_m = {0.8, 0.2};
+  EXPECT_FALSE(o.IsValid(&e));
+  EXPECT_EQ(e, "OptimizeOptions::bounds.r_m = 0.8..0.2: must be finite with lower < upper");
+}
