@@ -56,6 +56,26 @@ foreach(app absorber-sim absorber-opt)
   target_compile_options(${app} PRIVATE -Wall -Wextra)
 endforeach()
 
+# A design script: sweeps one bound and calls the optimiser (also the find_package example).
+add_executable(absorber-sweep apps/sweep_mass_bound.cpp)
+target_link_libraries(absorber-sweep PRIVATE absorber)
+
+# cmake --install: headers, library, programs, and a package config for find_package(absorber).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS absorber EXPORT absorberTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS absorber-sim absorber-opt absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
+configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/absorberConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/absorberConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
+
 if(ABSORBER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

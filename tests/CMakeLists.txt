@@ -23,3 +23,8 @@ absorber_test(test_pso)
 absorber_test(test_optimize)
 absorber_test(test_cli)
 add_dependencies(test_cli absorber-sim absorber-opt)
+
+# find_package(absorber) from a separate project after cmake --install.
+add_test(NAME Install.ConsumerProjectBuildsAndRuns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.ConsumerProjectBuildsAndRuns PROPERTIES TIMEOUT 300)

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the build into a temporary prefix, builds apps/sweep_mass_bound.cpp as a separate
+# project with find_package(absorber), and runs it on a tiny problem. Reference: it must build,
+# run, and print one row per swept bound with the bound it was given.
+set -euo pipefail
+build_dir=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build_dir" --prefix "$work/prefix" > /dev/null
+cmake -S "$source_dir/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DSWEEP_SOURCE="$source_dir/apps/sweep_mass_bound.cpp" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$work/build" -j2 > /dev/null
+cat > "$work/b.json" <<'JSON'
+{"scenario": {"impact": {"target_peak_m": 0.0881}, "simulation": {"t_end_s": 20}},
+ "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+               "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
+ "pso": {"swarm_size": 2, "iterations": 1}, "polish": {"algorithm": "none"}}
+JSON
+out=$("$work/build/sweep" "$work/b.json" 0.1 0.2)
+echo "$out"
+rows=$(echo "$out" | grep -c -E '^0\.(1|2),')
+[ "$rows" -eq 2 ] || { echo "expected 2 rows, got $rows"; exit 1; }
