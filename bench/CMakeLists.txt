@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
-add_executable(bench_simulate bench_simulate.cpp)
-target_link_libraries(bench_simulate PRIVATE absorber benchmark::benchmark)
+foreach(b bench_simulate bench_optimize)
+  add_executable(${b} ${b}.cpp)
+  target_link_libraries(${b} PRIVATE absorber benchmark::benchmark)
+  target_compile_definitions(${b} PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

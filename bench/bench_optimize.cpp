@@ -1,0 +1,57 @@
+// The optimiser on 2 cores (issue 4): the whole bounds/paper.json run with 1 and 2 threads, and
+// one PSO batch of 20 full-horizon evaluations with 1 and 2 threads (early stopping off, so the
+// batch is the same work each time). Speedup = time(1 thread) / time(2 threads).
+#include <benchmark/benchmark.h>
+
+#include "absorber/model.hpp"
+#include "absorber/optimize.hpp"
+
+using namespace absorber;
+
+namespace {
+
+const OptimizeProblem& problem() {
+  static const OptimizeProblem p = read_bounds_file(ABSORBER_SOURCE_DIR "/bounds/paper.json");
+  return p;
+}
+const Model& model() {
+  static const Model m = Model::build(problem().scenario);
+  return m;
+}
+
+void BM_PaperRun(benchmark::State& state) {
+  OptimizeOptions o = problem().options;
+  o.threads = static_cast<int>(state.range(0));
+  OptimizeSummary s;
+  for (auto _ : state) {
+    s = optimize(model(), o);
+    benchmark::DoNotOptimize(&s);
+  }
+  state.counters["simulations"] = static_cast<double>(s.simulations);
+  state.counters["evals_per_s"] = s.simulations / s.wall_time_s;
+  state.counters["ta_s"] = s.optimum.objective;
+}
+
+void BM_PsoBatch20(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  BatchDesignEvaluator ev(model(), threads, EvaluationOptions{false});
+  // 20 designs spread over the box (a fixed Latin-square-like pattern, the same each run).
+  std::vector<AbsorberDesign> ds;
+  const Box b = problem().options.bounds.box();
+  for (int i = 0; i < 20; ++i) {
+    std::vector<double> x(4);
+    for (int j = 0; j < 4; ++j) x[j] = b.lower[j] + (b.upper[j] - b.lower[j]) * ((i * (2 * j + 3)) % 20 + 0.5) / 20.0;
+    ds.push_back(to_design(x));
+  }
+  for (auto _ : state) {
+    auto r = ev.evaluate(ds, {});
+    benchmark::DoNotOptimize(&r);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_PaperRun)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PsoBatch20)->Arg(1)->Arg(2)->Iterations(2)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
