@@ -77,14 +77,7 @@ int main(int argc, char** argv) {
   app.add_option("--polish", polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
   app.add_flag("--no-early-stopping", no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "absorber-opt: error: " << e.what() << "\n";
-    return cli::kExitBadInput;
-  }
+  if (const int status = cli::parse_command_line(app, "absorber-opt", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-opt", [&]() -> int {
     OptimizeProblem problem = read_bounds_file(bounds_file);

@@ -26,14 +26,7 @@ int main(int argc, char** argv) {
   app.add_flag("--coefficients", coefficients, "print the coefficients of eqs (25)-(29), (64) as JSON");
   app.add_flag("--print-default", print_default, "print the embedded default scenario and exit");
   app.add_flag("--quiet", quiet, "no summary on stdout");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "absorber-sim: error: " << e.what() << "\n";
-    return cli::kExitBadInput;
-  }
+  if (const int status = cli::parse_command_line(app, "absorber-sim", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-sim", [&]() -> int {
     if (print_default) {

@@ -24,6 +24,18 @@ Scenario load_scenario(const ScenarioSource& src) {
   return s;
 }
 
+int parse_command_line(CLI::App& app, const std::string& program, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return -1;
+}
+
 int run_guarded(const std::string& program, const std::function<int()>& body) {
   try {
     return body();

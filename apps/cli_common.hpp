@@ -1,6 +1,7 @@
 #pragma once
 // What the command-line programs share: loading a scenario from the flags, and turning errors
 // into exit statuses (2: bad input, 1: a run that failed).
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
@@ -22,6 +23,10 @@ struct ScenarioSource {
 // The embedded default, a scenario file, or the scenario of a bounds file; then --set and
 // --no-absorber. Throws InputError.
 Scenario load_scenario(const ScenarioSource& src);
+
+// Parses the command line; returns the exit status to leave with (help: 0, a bad flag: 2), or
+// -1 to go on.
+int parse_command_line(CLI::App& app, const std::string& program, int argc, char** argv);
 
 // Runs body(); InputError -> message on stderr and exit 2; other errors -> exit 1.
 int run_guarded(const std::string& program, const std::function<int()>& body);

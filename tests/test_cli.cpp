@@ -19,8 +19,8 @@ struct CliRun {
   std::string output;  // stdout + stderr
 };
 
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(ABSORBER_SIM) + " " + args + " 2>&1";
+CliRun run_program(const std::string& program, const std::string& args) {
+  const std::string cmd = program + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -28,6 +28,7 @@ CliRun run_cli(const std::string& args) {
   const int st = pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+CliRun run_cli(const std::string& args) { return run_program(ABSORBER_SIM, args); }
 
 fs::path temp_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("absorber-cli-" + name + "-" + std::to_string(::getpid()));
@@ -115,15 +116,7 @@ TEST(Cli, CoefficientsAreAvailable) {
 
 namespace {
 
-CliRun run_opt(const std::string& args) {
-  const std::string cmd = std::string(ABSORBER_OPT) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+CliRun run_opt(const std::string& args) { return run_program(ABSORBER_OPT, args); }
 
 // A small problem: 30 s horizon, swarm 4, 2 iterations.
 std::string small_bounds(const std::string& pso_extra = "") {
