@@ -40,8 +40,10 @@ class Progress {
       const int width = 24, filled = static_cast<int>(done * width + 0.5);
       std::string bar(static_cast<std::size_t>(filled), '#');
       bar.resize(width, '.');
-      std::snprintf(line, sizeof line, "\r%-6s [%s] %d/%d  best t_a %.4g s  %.1f eval/s  ETA %.0f s   ", p.phase.c_str(),
-                    bar.c_str(), p.iteration, p.iterations, p.best_objective_s, rate, eta);
+      char eta_text[32] = "?";
+      if (done > 0) std::snprintf(eta_text, sizeof eta_text, "%.0f s", eta);
+      std::snprintf(line, sizeof line, "\r%-6s [%s] %d/%d  best t_a %.4g s  %.1f eval/s  ETA %s   ", p.phase.c_str(),
+                    bar.c_str(), p.iteration, p.iterations, p.best_objective_s, rate, eta_text);
       std::cerr << line << std::flush;
     } else {
       std::snprintf(line, sizeof line, "%s %d/%d: best t_a %.6g s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,

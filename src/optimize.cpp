@@ -101,6 +101,7 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
   const Clock clock;
   OptimizeSummary s;
   s.options = options;
+  s.beta0_rad_ = model.scenario().absorber.beta0_rad;
   BatchDesignEvaluator evaluator(model, options.threads, {options.early_stopping});
   const EvaluationOptions exact_run{false};
 
@@ -270,7 +271,10 @@ std::string OptimizeSummary::BriefReport() const {
   std::ostringstream os;
   os.precision(6);
   if (nothing_to_attenuate) {
-    os << "Nothing to attenuate: the uncontrolled endpoint peak is already below the threshold.\n";
+    os << "Nothing to attenuate: the uncontrolled endpoint peak is already below the threshold, so no search was run.\n";
+    os << "The absorber " << (optimum.metrics.max_abs_beta_rad > 10.0 * std::abs(beta0_rad_) ? "engages" : "does not engage")
+       << " at this amplitude (max |beta| " << optimum.metrics.max_abs_beta_rad << " rad from beta0 " << beta0_rad_
+       << " rad).\n";
   }
   const auto& d = optimum.design;
   os << "optimum: m3 = " << d.m3_kg << " kg, c2 = " << d.c2_N_m_s_per_rad << " N m s/rad, rc3 = " << d.rc3_m

@@ -85,6 +85,7 @@ struct OptimizeSummary {
 
   bool absorber_engages(double beta0_rad) const;  // max |beta| at the optimum grew tenfold
   std::string BriefReport() const;
+  double beta0_rad_ = 0.0;  // the scenario's, for the report
 };
 
 // Runs the search. `progress` is called after each PSO iteration and polish step; `stop`, when
