@@ -29,6 +29,7 @@ add_library(absorber
   src/impact.cpp
   src/motion.cpp
   src/metrics.cpp
+  src/exact_model.cpp
   src/simulate.cpp
   src/summary.cpp
   src/atomic_file.cpp

@@ -14,27 +14,38 @@ double tip_mass_frequency_equation(double l, double mu) {
   return 1.0 + std::cos(l) * std::cosh(l) + mu * l * (std::cos(l) * std::sinh(l) - std::sin(l) * std::cosh(l));
 }
 
-double first_tip_mass_eigenvalue(double mu) {
+double tip_mass_eigenvalue(double mu, int n) {
   if (!(mu >= 0.0) || !std::isfinite(mu)) throw std::invalid_argument("tip-mass ratio must be finite and >= 0");
-  // f(0+) = 2 > 0 and f < 0 just past the first root; the root is below pi for every mu >= 0.
-  // Scan for the first sign change (the root tends to 0 like (3/mu)^(1/4) for large mu), then bisect.
+  if (n < 1) throw std::invalid_argument("mode index must be >= 1");
+  // Roots are simple and separated by about pi (the n-th lies below n pi); scan for the n-th sign
+  // change in steps of 1e-3, then bisect. The first tends to 0 like (3/mu)^(1/4) for large mu.
+  // f grows like cosh: scale it by 1/cosh to keep the scan well conditioned.
+  auto f = [&](double l) { return tip_mass_frequency_equation(l, mu) / std::cosh(l); };
   double lo = 1e-6, hi = lo;
   const double step = 1e-3;
-  while (tip_mass_frequency_equation(hi, mu) > 0.0) {
+  int found = 0;
+  double prev = f(lo);
+  while (found < n) {
     lo = hi;
     hi += step;
-    if (hi > std::numbers::pi) throw std::runtime_error("first_tip_mass_eigenvalue: no root below pi");
+    if (hi > (n + 1) * std::numbers::pi) throw std::runtime_error("tip_mass_eigenvalue: root not found");
+    const double cur = f(hi);
+    if ((prev > 0.0) != (cur > 0.0)) ++found;
+    prev = cur;
   }
+  const bool lo_positive = f(lo) > 0.0;
   for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (tip_mass_frequency_equation(mid, mu) > 0.0 ? lo : hi) = mid;
+    ((f(mid) > 0.0) == lo_positive ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }
 
-ModeShape::ModeShape(ModeShapeKind kind, double length_m, double mu)
+double first_tip_mass_eigenvalue(double mu) { return tip_mass_eigenvalue(mu, 1); }
+
+ModeShape::ModeShape(ModeShapeKind kind, double length_m, double mu, int index)
     : kind_(kind), length_(length_m), mu_(kind == ModeShapeKind::Cantilever ? 0.0 : mu) {
-  lambda_ = first_tip_mass_eigenvalue(mu_);
+  lambda_ = tip_mass_eigenvalue(mu_, index);
   k_ = lambda_ / length_;
   // u = cosh - cos - s (sinh - sin); u''(L) = 0 (no rotary inertia at the tip) fixes s.
   // The shear condition EI u'''(L) = -m_B w^2 u(L) holds because lambda solves the frequency equation.

@@ -124,8 +124,9 @@ Scenario parse_scenario(const json& j, const std::string& prefix) {
   Scenario s;
   ObjectReader r(j, prefix);
   r.text("description", s.description);
-  const int model = r.choice("model", {"paper"});
-  if (model >= 0) s.model = "paper";
+  const int model = r.choice("model", {"paper", "exact"});
+  if (model >= 0) s.model = model == 0 ? "paper" : "exact";
+  r.integer("modes", s.modes, 1, 5);
   if (const json* v = r.get("arm")) {
     ObjectReader sub(*v, r.at("arm"));
     read_arm(sub, s.arm);
@@ -188,6 +189,7 @@ json to_json(const Scenario& s) {
   json j;
   if (!s.description.empty()) j["description"] = s.description;
   j["model"] = s.model;
+  j["modes"] = s.modes;
   const auto& a = s.arm;
   j["arm"] = {{"l1_m", a.l1_m},       {"s1_m", a.s1_m},         {"rho1_kg_m3", a.rho1_kg_m3},
               {"l2_m", a.l2_m},       {"h2_m", a.h2_m},         {"b2_m", a.b2_m},

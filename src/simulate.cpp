@@ -7,10 +7,12 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
 #include "absorber/error.hpp"
+#include "absorber/exact_model.hpp"
 #include "absorber/motion.hpp"
 
 namespace absorber {
@@ -19,95 +21,171 @@ namespace {
 
 // ~100 times what the default design needs over 100 s: a run past it is a runaway, not work.
 constexpr long kMaxStepsPerPhase = 10'000'000;
+constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 1);
 
-// What the right-hand side needs; lives in the workspace, pointed to by SUNDIALS' user data.
-struct RhsData {
-  const Coefficients* c = nullptr;
-  MotionKind motion = MotionKind::Sec8;
-  double pulse_force_N = 0.0;  // rectangular pulse magnitude while it acts, else 0
-  double pulse_u = 0.0, pulse_B1 = 0.0, dir_x = 0.0, dir_y = 1.0;
-  std::string error;
+// The equations of one model. The state is (eta, eta_dot) with eta = (phi_1..phi_N, beta).
+class Dynamics {
+ public:
+  virtual ~Dynamics() = default;
+  virtual int dofs() const = 0;
+  virtual bool accelerations(double t, const double* eta, const double* eta_dot, double* eta_ddot, std::string* error) = 0;
+  virtual double tip(const double* eta) const = 0;
+  virtual double tip_rate(const double* eta, const double* eta_dot) const = 0;
+  virtual double energy(const double* eta, const double* eta_dot) const = 0;  // joints at rest
+  virtual double tip_amplitude_for_energy(double e) const = 0;
+  virtual ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) = 0;
+  virtual void start_pulse(double force_N) = 0;  // 0 switches it off
+  double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
 
 // Eqs (25)-(26), f1 = f2 = 0, solved for (phi_ddot, beta_ddot) through the 2x2 mass matrix of
 // the printed equations (the phi phi_ddot and beta beta_ddot terms are inertia, not forcing).
+class PaperDynamics final : public Dynamics {
+ public:
+  PaperDynamics(const Model& m, const Coefficients& c) : model_(m), c_(c) {
+    omega_phi = c.omega_phi_rad_s;
+    omega_beta = c.has_absorber ? c.omega_beta_rad_s : 1.0;
+    k22 = c.k22_N_m_per_rad;
+  }
+  int dofs() const override { return 2; }
+  bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
+    const Coefficients& c = c_;
+    const double phi = eta[0], beta = eta[1], phid = eta_dot[0], betad = eta_dot[1];
+    const JointState j = joint_motion(model_.scenario().motion, t);
+    const double cq = std::cos(j.q2), sq = std::sin(j.q2);
+    const double qsum = j.q1_rate + j.q2_rate;
+    double f1 = -c.c11_N_s_per_m * phid - (c.k11_N_per_m - c.b1.at(cq, sq) * j.q1_acc - c.b2 * j.q2_acc) * phi +
+                c.b3 * phid * phid + c.b5 * betad * betad - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc +
+                c.b8 * qsum * qsum - c.b9.at(cq, sq) * j.q1_rate * j.q1_rate;
+    if (pulse_force_ != 0.0) f1 += pulse_force_ * (dir_y_ * pulse_u_ - dir_x_ * pulse_B1_ * phi);
+    if (!c.has_absorber) {
+      a[0] = f1 / c.m11_kg;
+      a[1] = 0.0;
+      return true;
+    }
+    const double f2 =
+        -c.c22_N_m_s_per_rad * betad - (c.k22_N_m_per_rad - c.b10.at(cq, sq) * j.q1_acc - c.b11 * j.q2_acc) * beta;
+    const double m11 = c.m11_kg - c.b4 * phi, m12 = -c.b5 * beta, m22 = c.m22_kg_m2;
+    const double det = m11 * m22 - m12 * m12;
+    if (!(det > 1e-12 * std::abs(m11 * m22))) {
+      std::ostringstream os;
+      os << "mass matrix of eqs (25)-(26) singular at t = " << t << " s (phi1 = " << phi << " m, beta = " << beta << " rad)";
+      *error = os.str();
+      return false;
+    }
+    a[0] = (m22 * f1 - m12 * f2) / det;
+    a[1] = (m11 * f2 - m12 * f1) / det;
+    return true;
+  }
+  double tip(const double* eta) const override { return c_.u1_tip * eta[0]; }
+  double tip_rate(const double*, const double* eta_dot) const override { return c_.u1_tip * eta_dot[0]; }
+  double energy(const double* eta, const double* eta_dot) const override {
+    return flexible_energy(c_, {eta[0], eta_dot[0], eta[1], eta_dot[1]});
+  }
+  double tip_amplitude_for_energy(double e) const override {
+    return c_.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c_.k11_N_per_m);
+  }
+  ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
+    FlexState x{eta[0], eta_dot[0], eta[1], eta_dot[1]};
+    const ImpactOutcome out = apply_impact(model_, c_, j, x);
+    eta_dot[0] = x.phi_rate_m_s;
+    eta_dot[1] = x.beta_rate_rad_s;
+    return out;
+  }
+  void start_pulse(double force_N) override {
+    const ImpactSettings& im = model_.scenario().impact;
+    pulse_force_ = force_N;
+    pulse_u_ = model_.mode().u(model_.impact_position_m());
+    pulse_B1_ = model_.B1(model_.impact_position_m());
+    dir_x_ = im.direction_x2;
+    dir_y_ = im.direction_y2;
+  }
+
+ private:
+  const Model& model_;
+  const Coefficients& c_;
+  double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
+};
+
+// The exact-kinematics model (exact_model.hpp).
+class ExactDynamics final : public Dynamics {
+ public:
+  ExactDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d) {
+    omega_phi = arm_.omega_phi_rad_s();
+    omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
+    k22 = arm_.k22_N_m_per_rad();
+  }
+  int dofs() const override { return arm_.dofs(); }
+  bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
+    return arm_.accelerations(joint_motion(model_.scenario().motion, t), eta, eta_dot, pulse_force_, a, error);
+  }
+  double tip(const double* eta) const override { return arm_.tip_deflection(eta); }
+  double tip_rate(const double*, const double* eta_dot) const override { return arm_.tip_rate(eta_dot); }
+  double energy(const double* eta, const double* eta_dot) const override { return arm_.energy(eta, eta_dot); }
+  double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
+  ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
+    return arm_.apply_impact(j, eta, eta_dot);
+  }
+  void start_pulse(double force_N) override { pulse_force_ = force_N; }
+
+ private:
+  const Model& model_;
+  ExactArm arm_;
+  double pulse_force_ = 0.0;
+};
+
+// What the right-hand side needs; lives in the workspace, pointed to by SUNDIALS' user data.
+struct RhsData {
+  Dynamics* dynamics = nullptr;
+  std::string error;
+};
+
 int rhs(double t, N_Vector yv, N_Vector ydot, void* user) {
   auto& d = *static_cast<RhsData*>(user);
-  const Coefficients& c = *d.c;
+  const int n = d.dynamics->dofs();
   const double* y = N_VGetArrayPointer(yv);
   double* f = N_VGetArrayPointer(ydot);
-  const double phi = y[0], phid = y[1], beta = y[2], betad = y[3];
-  const JointState j = joint_motion(d.motion, t);
-  const double cq = std::cos(j.q2), sq = std::sin(j.q2);
-  const double qsum = j.q1_rate + j.q2_rate;
-
-  double f1 = -c.c11_N_s_per_m * phid - (c.k11_N_per_m - c.b1.at(cq, sq) * j.q1_acc - c.b2 * j.q2_acc) * phi +
-              c.b3 * phid * phid + c.b5 * betad * betad - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc +
-              c.b8 * qsum * qsum - c.b9.at(cq, sq) * j.q1_rate * j.q1_rate;
-  if (d.pulse_force_N != 0.0) f1 += d.pulse_force_N * (d.dir_y * d.pulse_u - d.dir_x * d.pulse_B1 * phi);
-  f[0] = phid;
-  f[2] = betad;
-  if (!c.has_absorber) {
-    f[1] = f1 / c.m11_kg;
-    f[3] = 0.0;
-    return 0;
-  }
-  const double f2 = -c.c22_N_m_s_per_rad * betad - (c.k22_N_m_per_rad - c.b10.at(cq, sq) * j.q1_acc - c.b11 * j.q2_acc) * beta;
-  const double m11 = c.m11_kg - c.b4 * phi, m12 = -c.b5 * beta, m22 = c.m22_kg_m2;
-  const double det = m11 * m22 - m12 * m12;
-  if (!(det > 1e-12 * std::abs(m11 * m22))) {
-    std::ostringstream os;
-    os << "mass matrix of eqs (25)-(26) singular at t = " << t << " s (phi1 = " << phi << " m, beta = " << beta << " rad)";
-    d.error = os.str();
-    return -1;
-  }
-  f[1] = (m22 * f1 - m12 * f2) / det;
-  f[3] = (m11 * f2 - m12 * f1) / det;
-  return 0;
+  for (int i = 0; i < n; ++i) f[i] = y[n + i];
+  return d.dynamics->accelerations(t, y, y + n, f + n, &d.error) ? 0 : -1;
 }
 
-// Vector kernels for exactly four states. SUNDIALS' serial kernels are generic loops whose call
+// Vector kernels for the few states here. SUNDIALS' serial kernels are generic loops whose call
 // overhead dominates at this size (callgrind: 46 % of all instructions in the stage sums); these
 // replace them through the vector's operation table, SUNDIALS' own extension point. Results are
-// accumulated in registers first, so z may alias any input, as the interface allows.
-constexpr int kStates = 4;
-
-int linear_combination4(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
-  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+// accumulated locally first, so z may alias any input, as the interface allows.
+int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
+  const int n = static_cast<int>(NV_LENGTH_S(z));
+  double acc[kMaxState] = {};
   for (int i = 0; i < nvec; ++i) {
     const double* x = NV_DATA_S(X[i]);
-    a0 += c[i] * x[0];
-    a1 += c[i] * x[1];
-    a2 += c[i] * x[2];
-    a3 += c[i] * x[3];
+    for (int k = 0; k < n; ++k) acc[k] += c[i] * x[k];
   }
   double* out = NV_DATA_S(z);
-  out[0] = a0;
-  out[1] = a1;
-  out[2] = a2;
-  out[3] = a3;
+  for (int k = 0; k < n; ++k) out[k] = acc[k];
   return 0;
 }
 
-void linear_sum4(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const int n = static_cast<int>(NV_LENGTH_S(z));
   const double* xd = NV_DATA_S(x);
   const double* yd = NV_DATA_S(y);
   double* zd = NV_DATA_S(z);
-  for (int i = 0; i < kStates; ++i) zd[i] = a * xd[i] + b * yd[i];
+  for (int i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
 }
 
-sunrealtype wrms_norm4(N_Vector x, N_Vector w) {
+sunrealtype wrms_norm(N_Vector x, N_Vector w) {
+  const int n = static_cast<int>(NV_LENGTH_S(x));
   const double* xd = NV_DATA_S(x);
   const double* wd = NV_DATA_S(w);
   double s = 0;
-  for (int i = 0; i < kStates; ++i) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-  return std::sqrt(s / kStates);
+  for (int i = 0; i < n; ++i) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+  return std::sqrt(s / n);
 }
 
-void use_four_state_kernels(N_Vector v) {
-  v->ops->nvlinearcombination = linear_combination4;
-  v->ops->nvlinearsum = linear_sum4;
-  v->ops->nvwrmsnorm = wrms_norm4;
+void use_small_state_kernels(N_Vector v) {
+  v->ops->nvlinearcombination = linear_combination;
+  v->ops->nvlinearsum = linear_sum;
+  v->ops->nvwrmsnorm = wrms_norm;
 }
 
 void on_sundials_error(int, const char* module, const char* function, char* msg, void* user) {
@@ -125,7 +203,8 @@ void on_sundials_error(int, const char* module, const char* function, char* msg,
 // so no implicit method is needed. Both stay selectable ("integrator" in the scenario).
 //
 // One SUNContext and one solver memory per workspace: SUNDIALS allows one live simulation per
-// context, so a thread owns a workspace.
+// context, so a thread owns a workspace. Vectors are rebuilt when the state size changes (the
+// exact model with N modes has 2 (N + 1) states, the paper's 4).
 struct Workspace::Impl {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr, atol = nullptr, dense = nullptr;
@@ -133,25 +212,38 @@ struct Workspace::Impl {
   SUNNonlinearSolver nls = nullptr;
   void* arkode = nullptr;
   RhsData data;
+  int size = 0;
 
   Impl() {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw SimulationError("SUNContext_Create failed");
-    y = N_VNew_Serial(kStates, ctx);
-    atol = N_VNew_Serial(kStates, ctx);
-    dense = N_VNew_Serial(kStates, ctx);
-    if (!y || !atol || !dense) throw SimulationError("N_VNew_Serial failed");
-    // Fused vector kernels: fewer calls per step, which is what a 4-state problem pays for.
-    N_VEnableFusedOps_Serial(y, SUNTRUE);
-    use_four_state_kernels(y);  // the integrators clone y, and with it these kernels
   }
   ~Impl() {
+    release();
+    if (ctx) SUNContext_Free(&ctx);
+  }
+  void release() {
     if (cvode) CVodeFree(&cvode);
     if (nls) SUNNonlinSolFree(nls);
     if (arkode) ERKStepFree(&arkode);
     if (y) N_VDestroy(y);
     if (atol) N_VDestroy(atol);
     if (dense) N_VDestroy(dense);
-    if (ctx) SUNContext_Free(&ctx);
+    cvode = arkode = nullptr;
+    nls = nullptr;
+    y = atol = dense = nullptr;
+    size = 0;
+  }
+  void ensure_size(int n) {
+    if (n == size) return;
+    release();
+    y = N_VNew_Serial(n, ctx);
+    atol = N_VNew_Serial(n, ctx);
+    dense = N_VNew_Serial(n, ctx);
+    if (!y || !atol || !dense) throw SimulationError("N_VNew_Serial failed");
+    // Fused vector kernels: fewer calls per step, which is what a small problem pays for.
+    N_VEnableFusedOps_Serial(y, SUNTRUE);
+    use_small_state_kernels(y);  // the integrators clone y, and with it these kernels
+    size = n;
   }
 
   // Starts (or restarts after a discontinuity) the chosen integrator at (t0, y).
@@ -221,8 +313,8 @@ double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c
   return 3.0 * c.u1_tip * force / c.k11_N_per_m;
 }
 
-double sample_interval_s(const Model& model, const Coefficients& c) {
-  return 2.0 * std::numbers::pi / c.omega_phi_rad_s / model.scenario().simulation.samples_per_period;
+double sample_interval_s(const Model& model, double omega_phi_rad_s) {
+  return 2.0 * std::numbers::pi / omega_phi_rad_s / model.scenario().simulation.samples_per_period;
 }
 
 SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptions& options) {
@@ -239,15 +331,24 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   SimulationResult res;
   res.coefficients = compute_coefficients(model, design);
   const Coefficients& c = res.coefficients;
+  std::unique_ptr<Dynamics> dyn;
+  if (s.model == "exact")
+    dyn = std::make_unique<ExactDynamics>(model, design);
+  else
+    dyn = std::make_unique<PaperDynamics>(model, c);
+  const int n = dyn->dofs();
+  res.omega_phi_rad_s = dyn->omega_phi;
+  res.omega_beta_rad_s = dyn->omega_beta;
+  res.k22_N_m_per_rad = dyn->k22;
+  w.ensure_size(2 * n);
   w.data = RhsData{};
-  w.data.c = &c;
-  w.data.motion = s.motion;
+  w.data.dynamics = dyn.get();
 
-  const double dt = sample_interval_s(model, c);
+  const double dt = sample_interval_s(model, dyn->omega_phi);
   res.sample_interval_s = dt;
   const double t_end = sim.t_end_s;
   const double t_imp = im.enabled ? im.time_s : 0.0;
-  const double period = 2.0 * std::numbers::pi / c.omega_phi_rad_s;
+  const double period = 2.0 * std::numbers::pi / dyn->omega_phi;
 
   MetricsConfig mc;
   mc.impact_time_s = t_imp;
@@ -256,12 +357,13 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   mc.reference_peak_m = options.reference_peak_m.value_or(model.uncontrolled().peak_endpoint_deflection_m);
   mc.residual_window_s = s.metrics.residual_window_s;
   mc.censor_window_s = 2.0 * period;
-  mc.omega_rad_s = c.omega_phi_rad_s;
-  mc.omega_beta_rad_s = c.has_absorber ? c.omega_beta_rad_s : 1.0;
+  mc.omega_rad_s = dyn->omega_phi;
+  mc.omega_beta_rad_s = dyn->omega_beta;
   MetricsAccumulator acc(mc);
 
-  FlexState x;
-  x.beta_rad = c.has_absorber ? s.absorber.beta0_rad : 0.0;
+  // State (eta, eta_dot); the absorber starts at beta0 (MODEL-NOTES.md).
+  double x[kMaxState] = {};
+  if (c.has_absorber) x[n - 1] = s.absorber.beta0_rad;
 
   // Absolute tolerances scaled by the expected size of each state, so rtol means the same
   // whether the impact gives micrometres (Table 1) or centimetres (calibrated).
@@ -270,34 +372,32 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   const double impact_amp = impulse * std::abs(model.mode().u(xp)) / (c.m11_kg * c.omega_phi_rad_s);
   const double forced_amp = (std::abs(c.b6.c0) + std::abs(c.b6.ccos) + std::abs(c.b7)) * 0.1 / c.k11_N_per_m;
   const double s_phi = std::max({impact_amp, forced_amp, 1e-12});
-  const double s_beta = std::max(std::abs(x.beta_rad), 1e-9);
+  const double s_beta = std::max(std::abs(s.absorber.beta0_rad), 1e-9);
   double* a = N_VGetArrayPointer(w.atol);
-  a[0] = sim.rtol * s_phi;
-  a[1] = sim.rtol * s_phi * c.omega_phi_rad_s;
-  a[2] = sim.rtol * s_beta;
-  a[3] = sim.rtol * s_beta * std::max(c.omega_beta_rad_s, 1.0);
+  for (int i = 0; i < n; ++i) {
+    const bool beta = i == n - 1;
+    a[i] = sim.rtol * (beta ? s_beta : s_phi);
+    a[n + i] = sim.rtol * (beta ? s_beta * std::max(dyn->omega_beta, 1.0) : s_phi * dyn->omega_phi);
+  }
 
   // Metrics from the step points; the recorded response on a uniform grid from the interpolant,
   // so recording changes nothing that the metrics see.
-  auto observe = [&](double t) {
-    acc.add(t, c.u1_tip * x.phi_m, c.u1_tip * x.phi_rate_m_s, x.beta_rad, x.beta_rate_rad_s);
-  };
+  auto observe = [&](double t) { acc.add(t, dyn->tip(x), dyn->tip_rate(x, x + n), x[n - 1], x[2 * n - 1]); };
   auto record = [&](double t, const double* v) {
     Response& r = res.response;
     r.t_s.push_back(t);
-    r.endpoint_deflection_m.push_back(c.u1_tip * v[0]);  // eq (20) at x2 = l2
+    r.endpoint_deflection_m.push_back(dyn->tip(v));  // eq (20) at x2 = l2
     r.phi1_m.push_back(v[0]);
-    r.phi1_rate_m_s.push_back(v[1]);
-    r.beta_rad.push_back(v[2]);
-    r.beta_rate_rad_s.push_back(v[3]);
+    r.phi1_rate_m_s.push_back(v[n]);
+    r.beta_rad.push_back(v[n - 1]);
+    r.beta_rate_rad_s.push_back(v[2 * n - 1]);
   };
   if (options.record) res.response.t_s.reserve(static_cast<std::size_t>(t_end / dt) + 8);
   const double settle_level = 0.5 * mc.threshold_m - joint_driven_deflection_bound_m(model, c);
+  const double forced_until = t_imp + (im.mode == ImpactMode::Pulse ? im.pulse_duration_s : 0.0);
   auto settled = [&](double t) {
-    const double forced_until = t_imp + (im.mode == ImpactMode::Pulse ? im.pulse_duration_s : 0.0);
     if (!options.stop_when_settled || !im.enabled || t <= forced_until || !(settle_level > 0.0)) return false;
-    const double e = flexible_energy(c, x);
-    return c.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c.k11_N_per_m) < settle_level;
+    return dyn->tip_amplitude_for_energy(dyn->energy(x, x + n)) < settle_level;
   };
 
   struct Phase {
@@ -315,30 +415,18 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
 
   observe(0.0);
   double* y = N_VGetArrayPointer(w.y);
-  if (options.record) {
-    const double y0[4] = {x.phi_m, x.phi_rate_m_s, x.beta_rad, x.beta_rate_rad_s};
-    record(0.0, y0);
-  }
+  if (options.record) record(0.0, x);
   long next_grid = 1;  // index of the next recorded grid time k * dt
   for (std::size_t p = 0; p < phases.size() && !res.stopped_early && !res.settled_early; ++p) {
     const Phase& ph = phases[p];
     if (p == 1 && im.enabled) {
       // Velocities jump (impulsive modes) or the pulse force switches on; positions are unchanged.
-      res.impact = apply_impact(model, c, joint_motion(s.motion, t_imp), x);
-      if (im.mode == ImpactMode::Pulse) {
-        w.data.pulse_force_N = res.impact.impulse_N_s / im.pulse_duration_s;
-        w.data.pulse_u = model.mode().u(xp);
-        w.data.pulse_B1 = model.B1(xp);
-        w.data.dir_x = im.direction_x2;
-        w.data.dir_y = im.direction_y2;
-      }
+      res.impact = dyn->impact(joint_motion(s.motion, t_imp), x, x + n);
+      if (im.mode == ImpactMode::Pulse) dyn->start_pulse(res.impact.impulse_N_s / im.pulse_duration_s);
     }
-    if (!ph.pulse) w.data.pulse_force_N = 0.0;
+    if (!ph.pulse) dyn->start_pulse(0.0);
     if (ph.b <= ph.a) continue;
-    y[0] = x.phi_m;
-    y[1] = x.phi_rate_m_s;
-    y[2] = x.beta_rad;
-    y[3] = x.beta_rate_rad_s;
+    for (int i = 0; i < 2 * n; ++i) y[i] = x[i];
     w.start(sim.integrator, ph.a, sim.rtol, ph.b);
     double t = ph.a;
     long steps_here = 0;
@@ -355,11 +443,13 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
         res.failure = os.str();
         return res;
       }
-      if (!std::isfinite(y[0]) || !std::isfinite(y[1]) || !std::isfinite(y[2]) || !std::isfinite(y[3])) {
-        std::ostringstream os;
-        os << "non-finite state at t = " << t << " s";
-        res.failure = os.str();
-        return res;
+      for (int i = 0; i < 2 * n; ++i) {
+        if (!std::isfinite(y[i])) {
+          std::ostringstream os;
+          os << "non-finite state at t = " << t << " s";
+          res.failure = os.str();
+          return res;
+        }
       }
       if (options.record) {
         for (; next_grid * dt <= t; ++next_grid) {
@@ -370,7 +460,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
           record(next_grid * dt, N_VGetArrayPointer(w.dense));
         }
       }
-      x = {y[0], y[1], y[2], y[3]};
+      for (int i = 0; i < 2 * n; ++i) x[i] = y[i];
       observe(t);
       if (options.stop_if_above_after_s && acc.last_above_threshold_s() > *options.stop_if_above_after_s) {
         res.stopped_early = true;

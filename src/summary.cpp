@@ -121,13 +121,14 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                    {"beta0_rad", s.absorber.beta0_rad}};
   else
     j["design"] = nullptr;
-  j["omega_phi_rad_s"] = c.omega_phi_rad_s;
-  j["omega_beta_rad_s"] = c.has_absorber ? json(c.omega_beta_rad_s) : json(nullptr);
-  j["k22_N_m_per_rad"] = c.has_absorber ? json(c.k22_N_m_per_rad) : json(nullptr);
+  j["omega_phi_rad_s"] = res.omega_phi_rad_s;
+  j["omega_beta_rad_s"] = c.has_absorber ? json(res.omega_beta_rad_s) : json(nullptr);
+  j["k22_N_m_per_rad"] = c.has_absorber ? json(res.k22_N_m_per_rad) : json(nullptr);
+  if (s.model == "exact") j["modes"] = s.modes;
   j["impact_speed_m_s"] = model.impact_speed_m_s();
   j["impact"] = {{"mode", to_string(res.impact.mode)},
                  {"impulse_N_s", res.impact.impulse_N_s},
-                 {"h", {res.impact.h(0), res.impact.h(1), res.impact.h(2), res.impact.h(3)}},
+                 {"h", std::vector<double>(res.impact.h.data(), res.impact.h.data() + res.impact.h.size())},
                  {"delta_phi1_rate_m_s", res.impact.dphi_rate_m_s},
                  {"delta_beta_rate_rad_s", res.impact.dbeta_rate_rad_s},
                  {"delta_q1_rate_rad_s", res.impact.dq1_rate_rad_s},
@@ -166,10 +167,10 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
                   design->m3_kg, design->c2_N_m_s_per_rad, design->rc3_m, design->r_m, model.scenario().absorber.beta0_rad);
     os << buf;
     std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s, omega_beta = %.6g rad/s, k22 = %.6g N m/rad\n",
-                  c.omega_phi_rad_s, c.omega_beta_rad_s, c.k22_N_m_per_rad);
+                  res.omega_phi_rad_s, res.omega_beta_rad_s, res.k22_N_m_per_rad);
   } else {
     os << "  no absorber\n";
-    std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s\n", c.omega_phi_rad_s);
+    std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s\n", res.omega_phi_rad_s);
   }
   os << buf;
   std::snprintf(buf, sizeof buf, "  impact: %.6g N s, delta phi1_rate = %.6g m/s\n", res.impact.impulse_N_s,

@@ -57,3 +57,20 @@ TEST(ModeShape, RayleighQuotientOfExactModeIsItsFrequency) {
   // The paper's printed form E I int(u'''' u) misses the tip-shear boundary term m_B w^2 u(L)^2.
   EXPECT_NEAR(I.k11_N_per_m - I.k11_paper_form_N_per_m, a.tip_mass_kg * w2, 1e-8 * w2);
 }
+
+TEST(ModeShape, HigherRootsOfTheFrequencyEquation) {
+  // mu = 0: the clamped-free beam, 1.875104, 4.694091, 7.854757 (Euler-Bernoulli textbook values).
+  EXPECT_NEAR(tip_mass_eigenvalue(0.0, 1), 1.875104, 1e-6);
+  EXPECT_NEAR(tip_mass_eigenvalue(0.0, 2), 4.694091, 1e-6);
+  EXPECT_NEAR(tip_mass_eigenvalue(0.0, 3), 7.854757, 1e-6);
+  for (int n = 1; n <= 4; ++n) {
+    const double l = tip_mass_eigenvalue(0.2, n);
+    EXPECT_NEAR(tip_mass_frequency_equation(l, 0.2) / std::cosh(l), 0.0, 1e-12) << n;
+    if (n > 1) EXPECT_GT(l, tip_mass_eigenvalue(0.2, n - 1) + 2.0);
+  }
+  // Each higher mode still satisfies the tip conditions.
+  const ModeShape m(ModeShapeKind::TipMass, 1.0, 0.2, 3);
+  const double k = m.lambda();
+  EXPECT_NEAR(m.d2u(1.0), 0.0, 1e-9 * k * k);
+  EXPECT_NEAR(m.d3u(1.0), -0.2 * std::pow(k, 4) * m.u(1.0), 1e-8 * std::pow(k, 3));
+}

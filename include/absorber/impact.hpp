@@ -38,7 +38,7 @@ double flexible_energy(const Coefficients& c, const FlexState& x);
 struct ImpactOutcome {
   ImpactMode mode = ImpactMode::JointsLocked;
   double impulse_N_s = 0.0;                  // M0 v0
-  Eigen::Vector4d h = Eigen::Vector4d::Zero();  // eq (18) right-hand side (N s, N m s)
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(4);  // eq (18) right-hand side over chi (N s, N m s)
   double dphi_rate_m_s = 0.0, dbeta_rate_rad_s = 0.0;
   double dq1_rate_rad_s = 0.0, dq2_rate_rad_s = 0.0;  // Full mode only; then not applied
 };

@@ -16,13 +16,17 @@ std::string to_string(ModeShapeKind kind);
 // mu = tip mass / beam mass. mu = 0 gives 1.8751040687...
 double first_tip_mass_eigenvalue(double mu);
 
+// The n-th root (n = 1, 2, ...): mu = 0 gives 1.875104, 4.694091, 7.854757, ...
+double tip_mass_eigenvalue(double mu, int n);
+
 // Frequency-equation residual, exposed so tests can check a root independently.
 double tip_mass_frequency_equation(double lambda, double mu);
 
 class ModeShape {
  public:
-  // length_m: beam length; mu: tip-mass ratio used for the *shape* (0 for Cantilever).
-  ModeShape(ModeShapeKind kind, double length_m, double mu);
+  // length_m: beam length; mu: tip-mass ratio used for the *shape* (0 for Cantilever);
+  // index: which mode (1 = the first).
+  ModeShape(ModeShapeKind kind, double length_m, double mu, int index = 1);
 
   ModeShapeKind kind() const { return kind_; }
   double length_m() const { return length_; }

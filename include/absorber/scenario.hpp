@@ -85,7 +85,8 @@ struct MetricSettings {
 };
 
 struct Scenario {
-  std::string model = "paper";  // which equations: "paper" = eqs (25)-(26)
+  std::string model = "paper";  // which equations: "paper" = eqs (25)-(26); "exact" (exact_model.hpp)
+  int modes = 1;                // assumed modes of the exact model (the paper model has one)
   std::string description;
   ArmParameters arm;
   ModeShapeKind mode_shape = ModeShapeKind::TipMass;

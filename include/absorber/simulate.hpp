@@ -38,7 +38,10 @@ struct SimulationResult {
   bool stopped_early = false;   // by SimulateOptions::stop_if_above_after_s: metrics are lower bounds
   bool settled_early = false;   // by SimulateOptions::stop_when_settled: residual not computed
   double end_time_s = 0.0;      // where the run ended
-  Coefficients coefficients;
+  Coefficients coefficients;        // of eqs (25)-(26) for this design (whatever the model)
+  double omega_phi_rad_s = 0.0;     // the model's own linear link frequency
+  double omega_beta_rad_s = 0.0;    // and absorber frequency (2:1 tuned to the former)
+  double k22_N_m_per_rad = 0.0;
   Metrics metrics;
   ImpactOutcome impact;
   long rhs_evaluations = 0;
@@ -74,7 +77,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptio
 // (3 x the static response to the largest joint accelerations and rates; 0 without motion).
 double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c);
 
-// Sample interval: samples_per_period samples per linear link period of this design.
-double sample_interval_s(const Model& model, const Coefficients& c);
+// Sample interval of the recorded response: samples_per_period per linear link period.
+double sample_interval_s(const Model& model, double omega_phi_rad_s);
 
 }  // namespace absorber
