@@ -65,4 +65,31 @@ BENCHMARK(BM_Simulate)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.2);
 
+
+namespace {
+// Issue 5: the exact model against the paper model, one 100 s simulation of the default design
+// on the calibrated scenario, default integrator and rtol. Arg: 0 = paper, N = exact with N modes.
+void BM_SimulateModel(benchmark::State& state) {
+  Scenario s = parse_scenario(default_scenario_json());
+  s.impact.target_peak_m = 0.0881;
+  if (state.range(0) > 0) {
+    s.model = "exact";
+    s.modes = static_cast<int>(state.range(0));
+  }
+  const Model model = Model::build(s);
+  Workspace ws(model);
+  SimulationResult r;
+  for (auto _ : state) {
+    r = simulate(model, ws);
+    benchmark::DoNotOptimize(&r);
+    benchmark::ClobberMemory();
+  }
+  state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
+  state.counters["ta_s"] = r.metrics.attenuation.time_s;
+  state.counters["max_beta"] = r.metrics.max_abs_beta_rad;
+  state.SetLabel(state.range(0) == 0 ? "paper" : "exact N=" + std::to_string(state.range(0)));
+}
+}  // namespace
+BENCHMARK(BM_SimulateModel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
 BENCHMARK_MAIN();

@@ -106,7 +106,6 @@ inline double value(double x) { return x; }
 
 constexpr int kMaxCols = 2 + ExactArm::kMaxModes + 1;
 constexpr int kMaxPoints = 48;
-using Jet = Dual<double, kMaxCols>;
 using Hyper = Dual<Dual<double, 1>, 1>;  // second directional derivative
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxCols, kMaxCols>;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCols, 1>;
@@ -130,7 +129,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   for (int i = 1; i <= N; ++i) shapes_.emplace_back(s.mode_shape, L, mu, i);
 
   // Beam nodes: enough Gauss points for products of two mode shapes (frequencies up to lambda_N).
-  const GaussLegendreRule beam = gauss_legendre(8 + 6 * N);
+  const GaussLegendreRule beam = gauss_legendre(4 + 6 * N);
   n_beam_ = static_cast<int>(beam.nodes.size());
   i_tip_ = n_beam_;
   i_impact_ = n_beam_ + 1;
@@ -213,7 +212,8 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
 }
 
 template <class S>
-void ExactArm::positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* z, bool with_link1) const {
+void ExactArm::positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* z, bool with_link1,
+                         bool with_impact) const {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -237,11 +237,14 @@ void ExactArm::positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* 
     X = x0 + v;
     Y = delta;
   };
-  for (int k = 0; k < n_beam_ + 2; ++k) {
+  // The massless impact point only where its partial velocities are needed (eq 18, the pulse).
+  const int beam_points = with_link1 || with_impact ? n_beam_ + 2 : n_beam_ + 1;
+  for (int k = 0; k < beam_points; ++k) {
     S X, Y;
     beam_point(&node_u_[k * N], &node_C_[k * N * N], node_x_[k], X, Y);
     place(k, X, Y, S(0.0));
   }
+  if (beam_points == n_beam_ + 1) x[i_impact_] = y[i_impact_] = z[i_impact_] = S(0.0);
   if (design_) {
     S X, Y, slope(0.0);
     beam_point(r_u_.data(), r_C_.data(), design_->r_m, X, Y);
@@ -273,21 +276,25 @@ void ExactArm::positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* 
 
 namespace {
 
-// Jacobians of every point: columns (q1, q2, eta) when `joints`, else eta only.
-void jacobians(const ExactArm& A, int n_points, double q1, double q2, const double* eta, bool joints, bool link1, Mat* J) {
+// Jacobians of every point: columns (q1, q2, eta) when `joints`, else eta only. W is the number
+// of columns, fixed at compile time so that a one-mode model carries 2 derivatives, not 8.
+template <int W>
+void jacobians_w(const ExactArm& A, int n_points, double q1, double q2, const double* eta, bool joints, bool link1,
+                 bool impact, Mat* J) {
+  using D = Dual<double, W>;
   const int n = A.dofs(), off = joints ? 2 : 0, cols = n + off;
-  Jet jq1(q1), jq2(q2);
+  D jq1(q1), jq2(q2);
   if (joints) {
     jq1.d[0] = 1.0;
     jq2.d[1] = 1.0;
   }
-  std::array<Jet, kMaxCols> je;
+  std::array<D, kMaxCols> je;
   for (int i = 0; i < n; ++i) {
-    je[i] = Jet(eta[i]);
+    je[i] = D(eta[i]);
     je[i].d[off + i] = 1.0;
   }
-  std::array<Jet, kMaxPoints> x, y, z;
-  A.positions(jq1, jq2, je.data(), x.data(), y.data(), z.data(), link1);
+  std::array<D, kMaxPoints> x, y, z;
+  A.positions(jq1, jq2, je.data(), x.data(), y.data(), z.data(), link1, impact);
   for (int k = 0; k < n_points; ++k) {
     J[k].resize(3, cols);
     for (int c = 0; c < cols; ++c) {
@@ -298,11 +305,24 @@ void jacobians(const ExactArm& A, int n_points, double q1, double q2, const doub
   }
 }
 
+void jacobians(const ExactArm& A, int n_points, double q1, double q2, const double* eta, bool joints, bool link1,
+               bool impact, Mat* J) {
+  switch (A.dofs() + (joints ? 2 : 0)) {
+    case 2: return jacobians_w<2>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+    case 3: return jacobians_w<3>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+    case 4: return jacobians_w<4>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+    case 5: return jacobians_w<5>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+    case 6: return jacobians_w<6>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+    case 7: return jacobians_w<7>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+    default: return jacobians_w<kMaxCols>(A, n_points, q1, q2, eta, joints, link1, impact, J);
+  }
+}
+
 }  // namespace
 
 Eigen::MatrixXd ExactArm::flexible_mass_matrix(const double* eta) const {
   std::array<Mat, kMaxPoints> J;
-  jacobians(*this, n_points_, 0.0, 0.0, eta, false, false, J.data());
+  jacobians(*this, n_points_, 0.0, 0.0, eta, false, false, false, J.data());
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(dofs(), dofs());
   for (int k = 0; k < n_points_; ++k)
     if (mass_[k] > 0.0) M += mass_[k] * J[k].transpose() * J[k];
@@ -312,7 +332,7 @@ Eigen::MatrixXd ExactArm::flexible_mass_matrix(const double* eta) const {
 
 Eigen::MatrixXd ExactArm::arm_mass_matrix(double q1, double q2, const double* eta) const {
   std::array<Mat, kMaxPoints> J;
-  jacobians(*this, n_points_, q1, q2, eta, true, true, J.data());
+  jacobians(*this, n_points_, q1, q2, eta, true, true, true, J.data());
   const int n = dofs() + 2;
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
   for (int k = 0; k < n_points_; ++k)
@@ -326,14 +346,14 @@ bool ExactArm::accelerations(const JointState& j, const double* eta, const doubl
                              double* eta_ddot, std::string* error) const {
   const int n = dofs();
   std::array<Mat, kMaxPoints> J;
-  jacobians(*this, n_points_, j.q1, j.q2, eta, false, false, J.data());
+  jacobians(*this, n_points_, j.q1, j.q2, eta, false, false, pulse_force_N != 0.0, J.data());
   // Convective accelerations with the prescribed joint accelerations: d^2/ds^2 of the positions
   // along chi(s) = chi + s chi_dot + s^2/2 (q_ddot, 0).
   std::array<Hyper, kMaxCols> he;
   for (int i = 0; i < n; ++i) he[i] = hyper(eta[i], eta_dot[i], 0.0);
   std::array<Hyper, kMaxPoints> x, y, z;
   positions(hyper(j.q1, j.q1_rate, j.q1_acc), hyper(j.q2, j.q2_rate, j.q2_acc), he.data(), x.data(), y.data(), z.data(),
-            false);
+            false, false);
   Mat M = Mat::Zero(n, n);
   Vec f = Vec::Zero(n);
   for (int k = 0; k < n_points_; ++k) {
@@ -368,12 +388,12 @@ Eigen::VectorXd ExactArm::residual(const JointState& j, const double* eta, const
                                    const double* eta_ddot) const {
   const int n = dofs();
   std::array<Mat, kMaxPoints> J;
-  jacobians(*this, n_points_, j.q1, j.q2, eta, false, false, J.data());
+  jacobians(*this, n_points_, j.q1, j.q2, eta, false, false, false, J.data());
   std::array<Hyper, kMaxCols> he;
   for (int i = 0; i < n; ++i) he[i] = hyper(eta[i], eta_dot[i], 0.0);
   std::array<Hyper, kMaxPoints> x, y, z;
   positions(hyper(j.q1, j.q1_rate, j.q1_acc), hyper(j.q2, j.q2_rate, j.q2_acc), he.data(), x.data(), y.data(), z.data(),
-            false);
+            false, false);
   Eigen::Map<const Eigen::VectorXd> e(eta, n), edd(eta_ddot, n);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
   for (int k = 0; k < n_points_; ++k) {
@@ -388,7 +408,7 @@ Eigen::VectorXd ExactArm::residual(const JointState& j, const double* eta, const
 
 Eigen::VectorXd ExactArm::impulse_partials(double q1, double q2, const double* eta) const {
   std::array<Mat, kMaxPoints> J;
-  jacobians(*this, n_points_, q1, q2, eta, true, true, J.data());
+  jacobians(*this, n_points_, q1, q2, eta, true, true, true, J.data());
   const ImpactSettings& im = model_.scenario().impact;
   const double th = q1 + q2;
   const Eigen::Vector3d d(std::cos(th) * im.direction_x2 - std::sin(th) * im.direction_y2,

@@ -71,19 +71,28 @@ Model Model::build(const Scenario& scenario) {
     m.impact_speed_m_s_ = v0;
     p0 = uncontrolled_peak(nullptr);
     double v1 = v0 * target / p0;
-    for (int it = 1; it <= 30; ++it) {
+    double best_v = v0, best_err = std::abs(p0 / target - 1.0);
+    for (int it = 1; it <= 12; ++it) {
       m.impact_speed_m_s_ = v1;
       m.calibration_iterations_ = it;
       const double p1 = uncontrolled_peak(nullptr);
+      const double err = std::abs(p1 / target - 1.0);
+      if (err < best_err) {
+        best_err = err;
+        best_v = v1;
+      }
       // Above the integration noise of the peak (~rtol), far inside the 0.1 % asked.
-      if (std::abs(p1 / target - 1.0) < tolerance) break;
+      if (err < tolerance) break;
       const double v2 = (p1 != p0) ? v1 + (target - p1) * (v1 - v0) / (p1 - p0) : v1 * target / p1;
       v0 = v1;
       p0 = p1;
       v1 = v2;
       if (!(v1 > 0.0) || !std::isfinite(v1)) throw SimulationError("impact calibration diverged");
-      if (it == 30) throw SimulationError("impact calibration did not converge in 30 iterations");
     }
+    // The peak estimate carries a little noise (more with several modes, whose sum is not one
+    // sinusoid): the best iterate is kept if it is within the 0.1 % promised.
+    if (best_err > 1e-3) throw SimulationError("impact calibration did not reach the target peak within 0.1 %");
+    m.impact_speed_m_s_ = best_v;
   }
 
   // The uncontrolled reference at the resolved speed. A relative threshold is a fraction of this

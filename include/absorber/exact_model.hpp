@@ -57,7 +57,7 @@ class ExactArm {
   Eigen::VectorXd linear_frequencies_rad_s() const;
 
   template <class S>
-  void positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* z, bool with_link1) const;
+  void positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* z, bool with_link1, bool with_impact) const;
 
  private:
   const Model& model_;
