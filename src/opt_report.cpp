@@ -80,6 +80,11 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["paper_optimum"]["paper_says"] = {{"attenuation_time_s", PaperStatements::optimum_attenuation_time_s},
                                       {"residual_deflection_m", PaperStatements::optimum_residual_m}};
   j["scenario_design"] = evaluation_json(s.scenario_design);
+  if (!s.other_model.empty()) {
+    j["in_other_model"] = {{"model", s.other_model},
+                           {"optimum", evaluation_json(s.optimum_other_model)},
+                           {"paper_optimum", evaluation_json(s.paper_optimum_other_model)}};
+  }
   const PsoOptions& p = s.options.pso;
   j["pso"] = {{"swarm_size", p.swarm_size},
               {"iterations", p.iterations},
@@ -138,6 +143,11 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   row("PSO best before polish", s.pso_best, "");
   row("paper's optimum, same model", s.paper_optimum, "t_a 2.3 s, residual 0.005 m");
   row("scenario's design", s.scenario_design, "");
+  if (!s.other_model.empty()) {
+    const std::string a = "optimum, in model `" + s.other_model + "`", b = "paper's optimum, in model `" + s.other_model + "`";
+    row(a.c_str(), s.optimum_other_model, "");
+    row(b.c_str(), s.paper_optimum_other_model, "");
+  }
   os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";

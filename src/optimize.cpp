@@ -194,6 +194,21 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
     s.simulations += 2;
   }
 
+  // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
+  {
+    Scenario other = model.scenario();
+    other.model = other.model == "exact" ? "paper" : "exact";
+    other.impact.target_peak_m.reset();
+    other.impact.speed_m_s = model.impact_speed_m_s();
+    const Model other_model = Model::build(other);
+    BatchDesignEvaluator ev(other_model, std::min(options.threads, 2), exact_run);
+    const auto r = ev.evaluate({s.optimum.design, paper_optimum_design()}, {});
+    s.other_model = other.model;
+    s.optimum_other_model = r[0];
+    s.paper_optimum_other_model = r[1];
+    s.simulations += 3;
+  }
+
   // Pareto fronts, on exact values only.
   // (t_a, m3): a point whose t_a is a lower bound is dominated for good if it is dominated on
   // it; the others are re-run in full until the front is all exact (each round turns at least one

@@ -74,6 +74,10 @@ struct OptimizeSummary {
   std::string polish_result;       // NLopt's result code, or "skipped"
   DesignEvaluation paper_optimum;  // m3 = 0.0507, c2 = 0.0009, rc3 = 0.1031, r = 0.6013, same model
   DesignEvaluation scenario_design;  // the scenario's own absorber (Sec 8: 0.1, 0.001, 0.2, 0.5)
+  // The optimum and the paper's optimum in the other model ("exact" when the search ran on
+  // "paper" and the reverse), at the same impact speed: does the other model agree?
+  std::string other_model;
+  DesignEvaluation optimum_other_model, paper_optimum_other_model;
 
   PsoResult pso;
   std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
