@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "absorber/error.hpp"
+#include "absorber/optimize.hpp"
 
 namespace absorber::cli {
 
@@ -15,7 +16,7 @@ Scenario load_scenario(const ScenarioSource& src) {
   } else if (!src.bounds_file.empty()) {
     const nlohmann::json b = read_json_file(src.bounds_file);
     if (!b.is_object()) throw InputError("/", b.dump(), "a bounds file must be a JSON object");
-    if (b.contains("scenario")) s = parse_scenario(b.at("scenario"), "/scenario");
+    s = bounds_scenario(b);  // as absorber-opt reads it (its default model is "exact")
   } else {
     s = parse_scenario(default_scenario_json());
   }

@@ -10,23 +10,27 @@ using namespace absorber;
 
 namespace {
 
-const OptimizeProblem& problem() {
-  static const OptimizeProblem p = read_bounds_file(ABSORBER_SOURCE_DIR "/bounds/paper.json");
-  return p;
+// 0: bounds/paper.json (exact model, the default), 1: bounds/paper-equations.json (eqs 25-26).
+const OptimizeProblem& problem(int which = 0) {
+  static const OptimizeProblem p[2] = {read_bounds_file(ABSORBER_SOURCE_DIR "/bounds/paper.json"),
+                                       read_bounds_file(ABSORBER_SOURCE_DIR "/bounds/paper-equations.json")};
+  return p[which];
 }
-const Model& model() {
-  static const Model m = Model::build(problem().scenario);
-  return m;
+const Model& model(int which = 0) {
+  static const Model m[2] = {Model::build(problem(0).scenario), Model::build(problem(1).scenario)};
+  return m[which];
 }
 
 void BM_PaperRun(benchmark::State& state) {
-  OptimizeOptions o = problem().options;
+  const int which = static_cast<int>(state.range(1));
+  OptimizeOptions o = problem(which).options;
   o.threads = static_cast<int>(state.range(0));
   OptimizeSummary s;
   for (auto _ : state) {
-    s = optimize(model(), o);
+    s = optimize(model(which), o);
     benchmark::DoNotOptimize(&s);
   }
+  state.SetLabel(which == 0 ? "bounds/paper.json (exact)" : "bounds/paper-equations.json (paper)");
   state.counters["simulations"] = static_cast<double>(s.simulations);
   state.counters["evals_per_s"] = s.simulations / s.wall_time_s;
   state.counters["ta_s"] = s.optimum.objective;
@@ -51,7 +55,7 @@ void BM_PsoBatch20(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_PaperRun)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PaperRun)->ArgsProduct({{1, 2}, {0, 1}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_PsoBatch20)->Arg(1)->Arg(2)->Iterations(2)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -313,10 +313,8 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
   OptimizeProblem p;
   ObjectReader r(j, "");
   r.text("description", p.description);
-  if (const auto* sc = r.get("scenario"))
-    p.scenario = parse_scenario(*sc, "/scenario");
-  else
-    p.scenario = parse_scenario(default_scenario_json());
+  r.get("scenario");
+  p.scenario = bounds_scenario(j);
   const auto* vars = r.get("variables");
   if (!vars) throw InputError("/variables", "missing", "the bounds of m3_kg, c2_N_m_s_per_rad, rc3_m and r_m are required");
   ObjectReader vr(*vars, "/variables");
@@ -374,6 +372,12 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
   r.boolean("early_stopping", p.options.early_stopping);
   r.finish();
   return p;
+}
+
+Scenario bounds_scenario(const nlohmann::json& b) {
+  nlohmann::json sc = b.contains("scenario") ? b.at("scenario") : nlohmann::json::object();
+  if (sc.is_object() && !sc.contains("model")) sc["model"] = "exact";
+  return parse_scenario(sc, "/scenario");
 }
 
 OptimizeProblem read_bounds_file(const std::string& path) { return parse_bounds(read_json_file(path)); }

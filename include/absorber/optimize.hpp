@@ -110,6 +110,10 @@ struct OptimizeProblem {
   OptimizeOptions options;
 };
 OptimizeProblem parse_bounds(const nlohmann::json& j);  // throws InputError with JSON pointers
+// The scenario of a bounds file. The optimiser's default model is "exact" (validated against the
+// paper's equations, tests/test_exact_model.cpp): a bounds file whose scenario names no model
+// gets it; "model": "paper" selects eqs (25)-(26) as printed.
+Scenario bounds_scenario(const nlohmann::json& bounds);
 OptimizeProblem read_bounds_file(const std::string& path);
 
 }  // namespace absorber
