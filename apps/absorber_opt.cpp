@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
   std::int64_t seed = -1;
   int iterations = -1;
   bool quiet = false, no_early = false;
+  std::string model;
+  int modes = 0;
+  app.add_option("--model", model, "paper or exact (default: the file's, else exact)");
+  app.add_option("--modes", modes, "assumed modes of the exact model (1-5)");
   app.add_option("--bounds", bounds_file, "bounds JSON file (scenario, variables, pso, polish)")->required();
   app.add_option("--out", out_dir, "output directory (default out/)");
   app.add_option("--threads", threads, "simulation threads (default: all cores)");
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
 
   return cli::run_guarded("absorber-opt", [&]() -> int {
     OptimizeProblem problem = read_bounds_file(bounds_file);
+    cli::apply_model_flags(problem.scenario, model, modes);
     OptimizeOptions& o = problem.options;
     o.threads = threads;
     if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("--bounds", src.bounds_file, "bounds JSON file: its \"scenario\" member is used");
   app.add_option("--set", src.overrides, "design override NAME=VALUE (m3_kg, c2, rc3_m, r_m, beta0_rad, speed_m_s)");
   app.add_flag("--no-absorber", src.no_absorber, "the arm without absorber");
+  app.add_option("--model", src.model, "paper (eqs 25-26, the default here) or exact");
+  app.add_option("--modes", src.modes, "assumed modes of the exact model (1-5)");
   app.add_option("--out", out_dir, "write DIR/summary.json and DIR/response.csv");
   app.add_flag("--coefficients", coefficients, "print the coefficients of eqs (25)-(29), (64) as JSON");
   app.add_flag("--print-default", print_default, "print the embedded default scenario and exit");

@@ -21,8 +21,20 @@ Scenario load_scenario(const ScenarioSource& src) {
     s = parse_scenario(default_scenario_json());
   }
   for (const auto& o : src.overrides) apply_override(s, o);
+  apply_model_flags(s, src.model, src.modes);
   if (src.no_absorber) s.absorber.enabled = false;
   return s;
+}
+
+void apply_model_flags(Scenario& s, const std::string& model, int modes) {
+  if (!model.empty()) {
+    if (model != "paper" && model != "exact") throw InputError("--model", model, "must be paper or exact");
+    s.model = model;
+  }
+  if (modes != 0) {
+    if (modes < 1 || modes > 5) throw InputError("--modes", std::to_string(modes), "must be in [1, 5]");
+    s.modes = modes;
+  }
 }
 
 int parse_command_line(CLI::App& app, const std::string& program, int argc, char** argv) {

@@ -18,7 +18,12 @@ struct ScenarioSource {
   std::string bounds_file;    // --bounds: its "scenario" member
   std::vector<std::string> overrides;  // --set
   bool no_absorber = false;
+  std::string model;  // --model paper|exact (empty: the file's)
+  int modes = 0;      // --modes N (0: the file's)
 };
+
+// --model / --modes on a scenario. Throws InputError naming the flag.
+void apply_model_flags(Scenario& s, const std::string& model, int modes);
 
 // The embedded default, a scenario file, or the scenario of a bounds file; then --set and
 // --no-absorber. Throws InputError.

@@ -38,10 +38,10 @@ void BM_PaperRun(benchmark::State& state) {
 
 void BM_PsoBatch20(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  BatchDesignEvaluator ev(model(), threads, EvaluationOptions{false});
+  BatchDesignEvaluator ev(model(1), threads, EvaluationOptions{false});  // the paper model: thread scaling
   // 20 designs spread over the box (a fixed Latin-square-like pattern, the same each run).
   std::vector<AbsorberDesign> ds;
-  const Box b = problem().options.bounds.box();
+  const Box b = problem(1).options.bounds.box();
   for (int i = 0; i < 20; ++i) {
     std::vector<double> x(4);
     for (int j = 0; j < 4; ++j) x[j] = b.lower[j] + (b.upper[j] - b.lower[j]) * ((i * (2 * j + 3)) % 20 + 0.5) / 20.0;

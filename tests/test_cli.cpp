@@ -207,3 +207,21 @@ TEST(CliOpt, InterruptStillWritesTheBestSoFar) {
   EXPECT_GT(j["optimum"]["objective_s"].get<double>(), 0.0);
   fs::remove_all(d);
 }
+
+TEST(Cli, ModelFlag) {
+  const CliRun bad = run_cli("--model wrong");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--model = wrong: must be paper or exact"), std::string::npos) << bad.output;
+  EXPECT_EQ(run_cli("--model exact --modes 9").status, 2);
+  const fs::path d = temp_dir("model");
+  const std::string scenario = write(d, "s.json", R"({"simulation": {"t_end_s": 12}, "metrics": {"residual_window_s": 1}})");
+  const CliRun r = run_cli("--scenario " + scenario + " --model exact --out " + (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(d / "o" / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["model"], "exact");
+  // The exact model tunes to its own omega_phi, a little below the paper model's (rod inertia).
+  EXPECT_LT(j["omega_phi_rad_s"].get<double>(), 226.64);
+  EXPECT_GT(j["omega_phi_rad_s"].get<double>(), 226.0);
+  fs::remove_all(d);
+}
