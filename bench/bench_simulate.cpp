@@ -68,10 +68,10 @@ BENCHMARK(BM_Simulate)
 
 namespace {
 // Issue 5: the exact model against the paper model, one 100 s simulation of the default design
-// on the calibrated scenario, default integrator and rtol. Arg: 0 = paper, N = exact with N modes.
+// at the calibrated impact speed, default integrator and rtol. Arg: 0 = paper, N = exact with N modes.
 void BM_SimulateModel(benchmark::State& state) {
   Scenario s = parse_scenario(default_scenario_json());
-  s.impact.target_peak_m = 0.0881;
+  s.impact.speed_m_s = 523.251;  // the calibrated speed (0.0881 m uncontrolled), not recalibrated per model
   if (state.range(0) > 0) {
     s.model = "exact";
     s.modes = static_cast<int>(state.range(0));
@@ -90,6 +90,6 @@ void BM_SimulateModel(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "paper" : "exact N=" + std::to_string(state.range(0)));
 }
 }  // namespace
-BENCHMARK(BM_SimulateModel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_SimulateModel)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 BENCHMARK_MAIN();
