@@ -384,6 +384,64 @@ bool ExactArm::accelerations(const JointState& j, const double* eta, const doubl
   return true;
 }
 
+bool ExactArm::free_accelerations(const double* chi, const double* chi_dot, const double tau[2], double pulse_force_N,
+                                  double* chi_ddot, std::string* error) const {
+  const int n = dofs(), m = n + 2;
+  const double* eta = chi + 2;
+  std::array<Mat, kMaxPoints> J;
+  jacobians(*this, n_points_, chi[0], chi[1], eta, true, true, pulse_force_N != 0.0, J.data());
+  std::array<Hyper, kMaxCols> he;
+  for (int i = 0; i < n; ++i) he[i] = hyper(eta[i], chi_dot[2 + i], 0.0);
+  std::array<Hyper, kMaxPoints> x, y, z;
+  positions(hyper(chi[0], chi_dot[0], 0.0), hyper(chi[1], chi_dot[1], 0.0), he.data(), x.data(), y.data(), z.data(), true,
+            false);
+  Mat M = Mat::Zero(m, m);
+  Vec f = Vec::Zero(m);
+  for (int k = 0; k < n_points_; ++k) {
+    if (!(mass_[k] > 0.0)) continue;
+    const Eigen::Vector3d a0(x[k].d[0].d[0], y[k].d[0].d[0], z[k].d[0].d[0]);
+    M.noalias() += mass_[k] * J[k].transpose() * J[k];
+    f.noalias() -= mass_[k] * J[k].transpose() * a0;
+  }
+  M(0, 0) += link1_extra_inertia_;
+  Eigen::Map<const Eigen::VectorXd> e(eta, n), ed(chi_dot + 2, n);
+  f.tail(n) -= K_ * e + D_ * ed;
+  f(0) += tau[0];
+  f(1) += tau[1];
+  if (pulse_force_N != 0.0) {
+    const ImpactSettings& im = model_.scenario().impact;
+    const double th = chi[0] + chi[1];
+    const Eigen::Vector3d d(std::cos(th) * im.direction_x2 - std::sin(th) * im.direction_y2,
+                            std::sin(th) * im.direction_x2 + std::cos(th) * im.direction_y2, 0.0);
+    f.noalias() += pulse_force_N * J[i_impact_].transpose() * d;
+  }
+  if (!design_) {
+    M.row(m - 1).setZero();
+    M.col(m - 1).setZero();
+    M(m - 1, m - 1) = 1.0;
+    f(m - 1) = 0.0;
+  }
+  const Eigen::LDLT<Mat> ldlt(M);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 1e-14 * M.diagonal().maxCoeff())) {
+    if (error) *error = "the exact model's mass matrix is not positive definite";
+    return false;
+  }
+  Eigen::Map<Eigen::VectorXd>(chi_ddot, m) = ldlt.solve(f);
+  return true;
+}
+
+double ExactArm::free_energy(const double* chi, const double* chi_dot) const {
+  const int n = dofs(), m = n + 2;
+  Eigen::Map<const Eigen::VectorXd> v(chi_dot, m), e(chi + 2, n);
+  Eigen::VectorXd w = v;
+  Eigen::MatrixXd Kn = K_;
+  if (!design_) {
+    w(m - 1) = 0.0;
+    Kn(n - 1, n - 1) = 0.0;
+  }
+  return 0.5 * w.dot(arm_mass_matrix(chi[0], chi[1], chi + 2) * w) + 0.5 * e.dot(Kn * e);
+}
+
 Eigen::VectorXd ExactArm::residual(const JointState& j, const double* eta, const double* eta_dot,
                                    const double* eta_ddot) const {
   const int n = dofs();

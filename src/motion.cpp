@@ -7,7 +7,7 @@ namespace absorber {
 
 JointState joint_motion(MotionKind kind, double t) {
   JointState j;
-  if (kind == MotionKind::None) return j;
+  if (kind != MotionKind::Sec8) return j;  // held, or free (then the joints are states)
   constexpr double w1 = std::numbers::pi / 7.0, w2 = std::numbers::sqrt2 / 5.0, a = 0.1;
   const double s1 = std::sin(w1 * t), c1 = std::cos(w1 * t);
   const double s2 = std::sin(w2 * t), c2 = std::cos(w2 * t);

@@ -141,8 +141,14 @@ Scenario parse_scenario(const json& j, const std::string& prefix) {
     ObjectReader sub(*v, r.at("impact"));
     read_impact(sub, s.impact);
   }
-  const int motion = r.choice("motion", {"sec8", "none"});
-  if (motion >= 0) s.motion = motion == 0 ? MotionKind::Sec8 : MotionKind::None;
+  const int motion = r.choice("motion", {"sec8", "none", "free"});
+  if (motion >= 0) s.motion = static_cast<MotionKind>(motion);
+  if (const json* tq = r.get("joint_torques_N_m")) {
+    if (!tq->is_array() || tq->size() != 2 || !(*tq)[0].is_number() || !(*tq)[1].is_number())
+      throw InputError(r.at("joint_torques_N_m"), show(*tq), "must be [tau1, tau2], two numbers");
+    s.joint_torques_N_m[0] = (*tq)[0].get<double>();
+    s.joint_torques_N_m[1] = (*tq)[1].get<double>();
+  }
   if (const json* v = r.get("simulation")) {
     ObjectReader sub(*v, r.at("simulation"));
     read_simulation(sub, s.simulation);
@@ -168,7 +174,11 @@ void validate(const Scenario& s, const std::string& prefix) {
     if (!std::isfinite(s.absorber.beta0_rad) || std::abs(s.absorber.beta0_rad) >= 3.14159)
       throw InputError(prefix + "/absorber/beta0_rad", show(s.absorber.beta0_rad), "must be in (-pi, pi)");
   }
+  if (s.motion == MotionKind::Free && s.model != "exact")
+    throw InputError(prefix + "/motion", "\"free\"", "free joints need \"model\": \"exact\" (eqs 25-26 have no joint rows)");
   const auto& im = s.impact;
+  if (s.motion == MotionKind::Free && im.enabled && im.mode == ImpactMode::JointsLocked)
+    throw InputError(prefix + "/impact/mode", "\"joints-locked\"", "with free joints the impact is \"full\" or \"pulse\"");
   if (im.position_m && !(*im.position_m > 0.0 && *im.position_m <= s.arm.l2_m))
     throw InputError(prefix + "/impact/position_m", show(*im.position_m),
                      "must be in (0, l2_m] = (0, " + show(s.arm.l2_m) + "]");
@@ -217,7 +227,8 @@ json to_json(const Scenario& s) {
   j["impact"]["direction"] = {im.direction_x2, im.direction_y2};
   j["impact"]["mode"] = to_string(im.mode);
   j["impact"]["pulse_duration_s"] = im.pulse_duration_s;
-  j["motion"] = s.motion == MotionKind::Sec8 ? "sec8" : "none";
+  j["motion"] = s.motion == MotionKind::Sec8 ? "sec8" : s.motion == MotionKind::None ? "none" : "free";
+  j["joint_torques_N_m"] = {s.joint_torques_N_m[0], s.joint_torques_N_m[1]};
   j["simulation"] = {{"t_end_s", s.simulation.t_end_s},
                      {"rtol", s.simulation.rtol},
                      {"integrator", to_string(s.simulation.integrator)},

@@ -21,7 +21,7 @@ namespace {
 
 // ~100 times what the default design needs over 100 s: a run past it is a runaway, not work.
 constexpr long kMaxStepsPerPhase = 10'000'000;
-constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 1);
+constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 3);
 
 // The equations of one model. The state is (eta, eta_dot) with eta = (phi_1..phi_N, beta).
 class Dynamics {
@@ -35,6 +35,7 @@ class Dynamics {
   virtual double tip_amplitude_for_energy(double e) const = 0;
   virtual ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) = 0;
   virtual void start_pulse(double force_N) = 0;  // 0 switches it off
+  virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
 
@@ -125,6 +126,48 @@ class ExactDynamics final : public Dynamics {
   double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
   ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
     return arm_.apply_impact(j, eta, eta_dot);
+  }
+  void start_pulse(double force_N) override { pulse_force_ = force_N; }
+
+ private:
+  const Model& model_;
+  ExactArm arm_;
+  double pulse_force_ = 0.0;
+};
+
+// The exact model with free joints: chi = (q1, q2, phi_1..phi_N, beta) all integrated, the joints
+// driven by constant torques; the impact is the full eq (18).
+class ExactFreeDynamics final : public Dynamics {
+ public:
+  ExactFreeDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d) {
+    omega_phi = arm_.omega_phi_rad_s();
+    omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
+    k22 = arm_.k22_N_m_per_rad();
+  }
+  int dofs() const override { return arm_.dofs() + 2; }
+  int joints() const override { return 2; }
+  bool accelerations(double, const double* chi, const double* chi_dot, double* a, std::string* error) override {
+    return arm_.free_accelerations(chi, chi_dot, model_.scenario().joint_torques_N_m, pulse_force_, a, error);
+  }
+  double tip(const double* chi) const override { return arm_.tip_deflection(chi + 2); }
+  double tip_rate(const double*, const double* chi_dot) const override { return arm_.tip_rate(chi_dot + 2); }
+  double energy(const double* chi, const double* chi_dot) const override { return arm_.free_energy(chi, chi_dot); }
+  double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
+  ImpactOutcome impact(const JointState&, const double* chi, double* chi_dot) override {
+    const ImpactSettings& im = model_.scenario().impact;
+    ImpactOutcome out;
+    out.mode = im.mode;
+    out.impulse_N_s = im.mass_kg * model_.impact_speed_m_s();
+    out.h = out.impulse_N_s * arm_.impulse_partials(chi[0], chi[1], chi + 2);
+    if (im.mode == ImpactMode::Pulse) return out;
+    Eigen::VectorXd d = arm_.arm_mass_matrix(chi[0], chi[1], chi + 2).ldlt().solve(out.h);
+    if (!arm_.has_absorber()) d(d.size() - 1) = 0.0;
+    for (int i = 0; i < d.size(); ++i) chi_dot[i] += d(i);
+    out.dq1_rate_rad_s = d(0);
+    out.dq2_rate_rad_s = d(1);
+    out.dphi_rate_m_s = arm_.tip_rate(d.data() + 2);
+    out.dbeta_rate_rad_s = d(d.size() - 1);
+    return out;
   }
   void start_pulse(double force_N) override { pulse_force_ = force_N; }
 
@@ -304,6 +347,8 @@ Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
 double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c) {
   if (model.scenario().motion == MotionKind::None) return 0.0;
+  // Free joints under torque: no bound is known, so the settled stop is off (infinite bound).
+  if (model.scenario().motion == MotionKind::Free) return HUGE_VAL;
   // Sec 8 motion: |q1_ddot| <= 0.1 (pi/7)^2, |q2_ddot| <= 0.1 (sqrt 2/5)^2, |q1_dot| <= 0.1 pi/7,
   // |q2_dot| <= 0.1 sqrt 2/5.
   const double a1 = 0.1 * std::pow(std::numbers::pi / 7.0, 2), a2 = 0.1 * 0.08;
@@ -332,7 +377,9 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   res.coefficients = compute_coefficients(model, design);
   const Coefficients& c = res.coefficients;
   std::unique_ptr<Dynamics> dyn;
-  if (s.model == "exact")
+  if (s.model == "exact" && s.motion == MotionKind::Free)
+    dyn = std::make_unique<ExactFreeDynamics>(model, design);
+  else if (s.model == "exact")
     dyn = std::make_unique<ExactDynamics>(model, design);
   else
     dyn = std::make_unique<PaperDynamics>(model, c);
@@ -375,9 +422,11 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   const double s_beta = std::max(std::abs(s.absorber.beta0_rad), 1e-9);
   double* a = N_VGetArrayPointer(w.atol);
   for (int i = 0; i < n; ++i) {
-    const bool beta = i == n - 1;
-    a[i] = sim.rtol * (beta ? s_beta : s_phi);
-    a[n + i] = sim.rtol * (beta ? s_beta * std::max(dyn->omega_beta, 1.0) : s_phi * dyn->omega_phi);
+    const bool beta = i == n - 1, joint = i < dyn->joints();
+    const double scale = joint ? 1e-2 : beta ? s_beta : s_phi;  // joint angles: ~0.01 rad
+    const double rate = joint ? 1.0 : beta ? std::max(dyn->omega_beta, 1.0) : dyn->omega_phi;
+    a[i] = sim.rtol * scale;
+    a[n + i] = sim.rtol * scale * rate;
   }
 
   // Metrics from the step points; the recorded response on a uniform grid from the interpolant,
@@ -387,8 +436,8 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     Response& r = res.response;
     r.t_s.push_back(t);
     r.endpoint_deflection_m.push_back(dyn->tip(v));  // eq (20) at x2 = l2
-    r.phi1_m.push_back(v[0]);
-    r.phi1_rate_m_s.push_back(v[n]);
+    r.phi1_m.push_back(v[dyn->joints()]);
+    r.phi1_rate_m_s.push_back(v[n + dyn->joints()]);
     r.beta_rad.push_back(v[n - 1]);
     r.beta_rate_rad_s.push_back(v[2 * n - 1]);
   };

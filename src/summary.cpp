@@ -156,7 +156,6 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
 
 std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
   const Metrics& m = res.metrics;
-  const Coefficients& c = res.coefficients;
   char buf[512];
   std::ostringstream os;
   os << "absorber-sim: model " << model.scenario().model << ", " << to_string(model.scenario().simulation.integrator)

@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "absorber/coefficients.hpp"
+#include "absorber/error.hpp"
 #include "absorber/exact_model.hpp"
 #include "absorber/simulate.hpp"
 #include "test_helpers.hpp"
@@ -228,4 +229,74 @@ TEST(ExactModel, SmallAmplitudeEnvelopesMatchThePaperModel) {
     }
   }
   for (std::size_t w = 0; w < env[0].size(); ++w) EXPECT_NEAR(env[1][w] / env[0][w], 1.0, 0.01) << "window " << w;
+}
+
+TEST(ExactModel, FreeJointsConserveEnergyAndAngularMomentum) {
+  // Free joints, no torque, no damping, no gravity: T + V is conserved, and so is the angular
+  // momentum about joint 1, p_q1 = (M chi_dot)_q1, because q1 is cyclic (turning the whole arm
+  // changes nothing). The impact is the full eq (18).
+  Scenario s = exact_scenario(3.5);
+  s.motion = MotionKind::Free;
+  s.impact.mode = ImpactMode::Full;
+  s.impact.speed_m_s = 300.0;
+  s.absorber.beta0_rad = 0.3;
+  s.simulation.rtol = 1e-10;
+  const Model m = Model::build(s);
+  Workspace ws(m);
+  SimulateOptions o;
+  o.record = true;
+  const SimulationResult r = simulate(m, ws, s.absorber.design, o);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_NE(r.impact.dq1_rate_rad_s, 0.0);
+  // The recorded response holds phi1 and beta only, so the invariants are checked on the full
+  // state, integrated here from the same impact with fixed-step RK4 (an independent integrator).
+  const ExactArm arm(m, s.absorber.design);
+  const int n = arm.dofs() + 2;
+  std::vector<double> chi(n, 0.0), v(n, 0.0);
+  chi[n - 1] = 0.3;
+  const double tau[2] = {0.0, 0.0};
+  const Eigen::VectorXd h = 1.5 * arm.impulse_partials(0.0, 0.0, chi.data() + 2);
+  const Eigen::VectorXd dv = arm.arm_mass_matrix(0.0, 0.0, chi.data() + 2).ldlt().solve(h);
+  for (int i = 0; i < n; ++i) v[i] = dv(i);
+  auto momentum = [&](const std::vector<double>& c, const std::vector<double>& w) {
+    return (arm.arm_mass_matrix(c[0], c[1], c.data() + 2) * Eigen::Map<const Eigen::VectorXd>(w.data(), n))(0);
+  };
+  const double e0 = arm.free_energy(chi.data(), v.data()), p0 = momentum(chi, v);
+  auto deriv = [&](const std::vector<double>& c, const std::vector<double>& w, std::vector<double>& dc, std::vector<double>& dw) {
+    std::string err;
+    ASSERT_TRUE(arm.free_accelerations(c.data(), w.data(), tau, 0.0, dw.data(), &err)) << err;
+    dc = w;
+  };
+  const double dt = 2e-5;  // ~220 steps per link period: RK4's drift is far below the tolerance
+  std::vector<double> k1c(n), k1v(n), k2c(n), k2v(n), k3c(n), k3v(n), k4c(n), k4v(n), tc(n), tv(n);
+  double worst_e = 0, worst_p = 0;
+  for (int step = 0; step < 10000; ++step) {  // 0.2 s
+    deriv(chi, v, k1c, k1v);
+    for (int i = 0; i < n; ++i) tc[i] = chi[i] + 0.5 * dt * k1c[i], tv[i] = v[i] + 0.5 * dt * k1v[i];
+    deriv(tc, tv, k2c, k2v);
+    for (int i = 0; i < n; ++i) tc[i] = chi[i] + 0.5 * dt * k2c[i], tv[i] = v[i] + 0.5 * dt * k2v[i];
+    deriv(tc, tv, k3c, k3v);
+    for (int i = 0; i < n; ++i) tc[i] = chi[i] + dt * k3c[i], tv[i] = v[i] + dt * k3v[i];
+    deriv(tc, tv, k4c, k4v);
+    for (int i = 0; i < n; ++i) {
+      chi[i] += dt / 6 * (k1c[i] + 2 * k2c[i] + 2 * k3c[i] + k4c[i]);
+      v[i] += dt / 6 * (k1v[i] + 2 * k2v[i] + 2 * k3v[i] + k4v[i]);
+    }
+    if (step % 100 == 0) {
+      worst_e = std::max(worst_e, std::abs(arm.free_energy(chi.data(), v.data()) / e0 - 1.0));
+      worst_p = std::max(worst_p, std::abs(momentum(chi, v) / p0 - 1.0));
+    }
+  }
+  EXPECT_LT(worst_e, 1e-7);
+  EXPECT_LT(worst_p, 1e-7);
+  EXPECT_GT(std::abs(chi[0]), 1e-3);  // the arm did turn
+}
+
+TEST(ExactModel, FreeJointsNeedTheExactModelAndAFullImpact) {
+  Scenario s = exact_scenario();
+  s.motion = MotionKind::Free;
+  EXPECT_THROW(validate(s), InputError);  // joints-locked impact with free joints
+  s.impact.mode = ImpactMode::Full;
+  s.model = "paper";
+  EXPECT_THROW(validate(s), InputError);
 }

@@ -37,6 +37,11 @@ class ExactArm {
   // Generalised accelerations; false with a message if the mass matrix is not positive definite.
   bool accelerations(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
                      double* eta_ddot, std::string* error) const;
+  // Free joints: accelerations of chi = (q1, q2, phi_1..phi_N, beta) under joint torques tau.
+  bool free_accelerations(const double* chi, const double* chi_dot, const double tau[2], double pulse_force_N,
+                          double* chi_ddot, std::string* error) const;
+  // Total energy with free joints: T(chi, chi_dot) + V.
+  double free_energy(const double* chi, const double* chi_dot) const;
   // Lagrange residual sum m J^T (J eta_ddot + a0) + K eta (no damping, no pulse): for checks.
   Eigen::VectorXd residual(const JointState& j, const double* eta, const double* eta_dot, const double* eta_ddot) const;
 

@@ -66,7 +66,9 @@ struct ImpactSettings {
   double pulse_duration_s = 0.05;  // Sec 8: "impact time period is 0.05 s"
 };
 
-enum class MotionKind { Sec8, None };
+// Sec8: prescribed (perfect tracking); None: joints held at 0; Free: joints free under the
+// constant torques joint_torques_N_m (exact model only).
+enum class MotionKind { Sec8, None, Free };
 
 enum class IntegratorKind { CvodeAdams, ArkodeErk };
 std::string to_string(IntegratorKind kind);
@@ -93,6 +95,7 @@ struct Scenario {
   AbsorberSettings absorber;
   ImpactSettings impact;
   MotionKind motion = MotionKind::Sec8;
+  double joint_torques_N_m[2] = {0.0, 0.0};  // with motion "free"
   SimulationSettings simulation;
   MetricSettings metrics;
 };
