@@ -43,7 +43,7 @@ TEST(Scenario, BadInputNamesPointerValueAndRule) {
   EXPECT_EQ(error_of(json::parse(R"({"absorber": {"r_m": 1.2}})")), "/absorber/r_m = 1.2: must be in (0, l2_m) = (0, 1)");
   EXPECT_EQ(error_of(json::parse(R"({"impact": {"speed_m_s": 1, "target_peak_m": 0.1}})")),
             "/impact/target_peak_m = given: give either speed_m_s or target_peak_m, not both");
-  EXPECT_EQ(error_of(json::parse(R"({"motion": "wave"})")), "/motion = \"wave\": must be one of \"sec8\", \"none\"");
+  EXPECT_EQ(error_of(json::parse(R"({"motion": "wave"})")), "/motion = \"wave\": must be one of \"sec8\", \"none\", \"free\"");
   EXPECT_EQ(error_of(json::parse(R"([1, 2])")), "/ = [1,2]: must be a JSON object");
   EXPECT_EQ(error_of(json::parse(R"({"impact": {"time_s": 200}})")),
             "/impact/time_s = 200: must be before the end of the horizon, t_end_s = 100");
