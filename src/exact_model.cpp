@@ -318,7 +318,25 @@ void jacobians(const ExactArm& A, int n_points, double q1, double q2, const doub
   }
 }
 
+// Solves M a = f for a positive definite M (the mass matrix); false with a message otherwise.
+bool solve_positive(const Mat& M, const Vec& f, double* a, std::string* error) {
+  const Eigen::LDLT<Mat> ldlt(M);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 1e-14 * M.diagonal().maxCoeff())) {
+    if (error) *error = "the exact model's mass matrix is not positive definite";
+    return false;
+  }
+  Eigen::Map<Eigen::VectorXd>(a, M.rows()) = ldlt.solve(f);
+  return true;
+}
+
 }  // namespace
+
+Eigen::Vector3d ExactArm::impulse_direction(double theta) const {
+  // The impulse's direction is given in link 2's frame; in the base frame it turns with q1 + q2.
+  const ImpactSettings& im = model_.scenario().impact;
+  return {std::cos(theta) * im.direction_x2 - std::sin(theta) * im.direction_y2,
+          std::sin(theta) * im.direction_x2 + std::cos(theta) * im.direction_y2, 0.0};
+}
 
 Eigen::MatrixXd ExactArm::flexible_mass_matrix(const double* eta) const {
   std::array<Mat, kMaxPoints> J;
@@ -364,24 +382,12 @@ bool ExactArm::accelerations(const JointState& j, const double* eta, const doubl
   }
   Eigen::Map<const Eigen::VectorXd> e(eta, n), ed(eta_dot, n);
   f -= K_ * e + D_ * ed;
-  if (pulse_force_N != 0.0) {
-    const ImpactSettings& im = model_.scenario().impact;
-    const double th = j.q1 + j.q2;
-    const Eigen::Vector3d d(std::cos(th) * im.direction_x2 - std::sin(th) * im.direction_y2,
-                            std::sin(th) * im.direction_x2 + std::cos(th) * im.direction_y2, 0.0);
-    f.noalias() += pulse_force_N * J[i_impact_].transpose() * d;
-  }
+  if (pulse_force_N != 0.0) f.noalias() += pulse_force_N * J[i_impact_].transpose() * impulse_direction(j.q1 + j.q2);
   if (!design_) {
     M(n - 1, n - 1) = 1.0;
     f(n - 1) = 0.0;
   }
-  const Eigen::LDLT<Mat> ldlt(M);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 1e-14 * M.diagonal().maxCoeff())) {
-    if (error) *error = "the exact model's mass matrix is not positive definite";
-    return false;
-  }
-  Eigen::Map<Eigen::VectorXd>(eta_ddot, n) = ldlt.solve(f);
-  return true;
+  return solve_positive(M, f, eta_ddot, error);
 }
 
 bool ExactArm::free_accelerations(const double* chi, const double* chi_dot, const double tau[2], double pulse_force_N,
@@ -408,26 +414,14 @@ bool ExactArm::free_accelerations(const double* chi, const double* chi_dot, cons
   f.tail(n) -= K_ * e + D_ * ed;
   f(0) += tau[0];
   f(1) += tau[1];
-  if (pulse_force_N != 0.0) {
-    const ImpactSettings& im = model_.scenario().impact;
-    const double th = chi[0] + chi[1];
-    const Eigen::Vector3d d(std::cos(th) * im.direction_x2 - std::sin(th) * im.direction_y2,
-                            std::sin(th) * im.direction_x2 + std::cos(th) * im.direction_y2, 0.0);
-    f.noalias() += pulse_force_N * J[i_impact_].transpose() * d;
-  }
+  if (pulse_force_N != 0.0) f.noalias() += pulse_force_N * J[i_impact_].transpose() * impulse_direction(chi[0] + chi[1]);
   if (!design_) {
     M.row(m - 1).setZero();
     M.col(m - 1).setZero();
     M(m - 1, m - 1) = 1.0;
     f(m - 1) = 0.0;
   }
-  const Eigen::LDLT<Mat> ldlt(M);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 1e-14 * M.diagonal().maxCoeff())) {
-    if (error) *error = "the exact model's mass matrix is not positive definite";
-    return false;
-  }
-  Eigen::Map<Eigen::VectorXd>(chi_ddot, m) = ldlt.solve(f);
-  return true;
+  return solve_positive(M, f, chi_ddot, error);
 }
 
 double ExactArm::free_energy(const double* chi, const double* chi_dot) const {
@@ -467,11 +461,7 @@ Eigen::VectorXd ExactArm::residual(const JointState& j, const double* eta, const
 Eigen::VectorXd ExactArm::impulse_partials(double q1, double q2, const double* eta) const {
   std::array<Mat, kMaxPoints> J;
   jacobians(*this, n_points_, q1, q2, eta, true, true, true, J.data());
-  const ImpactSettings& im = model_.scenario().impact;
-  const double th = q1 + q2;
-  const Eigen::Vector3d d(std::cos(th) * im.direction_x2 - std::sin(th) * im.direction_y2,
-                          std::sin(th) * im.direction_x2 + std::cos(th) * im.direction_y2, 0.0);
-  return J[i_impact_].transpose() * d;
+  return J[i_impact_].transpose() * impulse_direction(q1 + q2);
 }
 
 ImpactOutcome ExactArm::apply_impact(const JointState& j, const double* eta, double* eta_dot) const {

@@ -65,6 +65,7 @@ class ExactArm {
   void positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* z, bool with_link1, bool with_impact) const;
 
  private:
+  Eigen::Vector3d impulse_direction(double theta) const;
   const Model& model_;
   std::optional<AbsorberDesign> design_;
   std::vector<ModeShape> shapes_;
