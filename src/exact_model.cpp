@@ -360,30 +360,84 @@ Eigen::MatrixXd ExactArm::arm_mass_matrix(double q1, double q2, const double* et
   return M;
 }
 
+namespace {
+
+// M and the right-hand side -sum m J^T a0 of the prescribed-joint equations, assembled straight
+// from the dual numbers (no Jacobian matrices: at 2-6 columns their bookkeeping cost more than
+// the arithmetic). W = number of flexible coordinates.
+template <int W>
+void assemble_prescribed(const ExactArm& A, const std::vector<double>& mass, int n_points, const JointState& j,
+                         const double* eta, const double* eta_dot, bool impact, Mat& M, Vec& f, Eigen::Vector3d* impact_row,
+                         int i_impact) {
+  using D = Dual<double, W>;
+  std::array<D, kMaxCols> je;
+  for (int i = 0; i < W; ++i) {
+    je[i] = D(eta[i]);
+    je[i].d[i] = 1.0;
+  }
+  std::array<D, kMaxPoints> x, y, z;
+  A.positions(D(j.q1), D(j.q2), je.data(), x.data(), y.data(), z.data(), false, impact);
+  std::array<Hyper, kMaxCols> he;
+  for (int i = 0; i < W; ++i) he[i] = hyper(eta[i], eta_dot[i], 0.0);
+  std::array<Hyper, kMaxPoints> hx, hy, hz;
+  A.positions(hyper(j.q1, j.q1_rate, j.q1_acc), hyper(j.q2, j.q2_rate, j.q2_acc), he.data(), hx.data(), hy.data(), hz.data(),
+              false, false);
+  double m[W][W] = {}, r[W] = {};
+  for (int k = 0; k < n_points; ++k) {
+    const double mk = mass[k];
+    if (!(mk > 0.0)) continue;
+    const double ax = hx[k].d[0].d[0], ay = hy[k].d[0].d[0], az = hz[k].d[0].d[0];
+    for (int a = 0; a < W; ++a) {
+      const double ja_x = mk * x[k].d[a], ja_y = mk * y[k].d[a], ja_z = mk * z[k].d[a];
+      r[a] -= ja_x * ax + ja_y * ay + ja_z * az;
+      for (int b = a; b < W; ++b) m[a][b] += ja_x * x[k].d[b] + ja_y * y[k].d[b] + ja_z * z[k].d[b];
+    }
+  }
+  M.resize(W, W);
+  f.resize(W);
+  for (int a = 0; a < W; ++a) {
+    f(a) = r[a];
+    for (int b = a; b < W; ++b) M(a, b) = M(b, a) = m[a][b];
+  }
+  if (impact) {
+    // The impact point's partial velocities (columns of its Jacobian), for the pulse force.
+    for (int a = 0; a < W; ++a) impact_row[a] = Eigen::Vector3d(x[i_impact].d[a], y[i_impact].d[a], z[i_impact].d[a]);
+  }
+}
+
+}  // namespace
+
 bool ExactArm::accelerations(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
                              double* eta_ddot, std::string* error) const {
   const int n = dofs();
-  std::array<Mat, kMaxPoints> J;
-  jacobians(*this, n_points_, j.q1, j.q2, eta, false, false, pulse_force_N != 0.0, J.data());
-  // Convective accelerations with the prescribed joint accelerations: d^2/ds^2 of the positions
-  // along chi(s) = chi + s chi_dot + s^2/2 (q_ddot, 0).
-  std::array<Hyper, kMaxCols> he;
-  for (int i = 0; i < n; ++i) he[i] = hyper(eta[i], eta_dot[i], 0.0);
-  std::array<Hyper, kMaxPoints> x, y, z;
-  positions(hyper(j.q1, j.q1_rate, j.q1_acc), hyper(j.q2, j.q2_rate, j.q2_acc), he.data(), x.data(), y.data(), z.data(),
-            false, false);
-  Mat M = Mat::Zero(n, n);
-  Vec f = Vec::Zero(n);
-  for (int k = 0; k < n_points_; ++k) {
-    if (!(mass_[k] > 0.0)) continue;
-    const Eigen::Vector3d a0(x[k].d[0].d[0], y[k].d[0].d[0], z[k].d[0].d[0]);
-    M.noalias() += mass_[k] * J[k].transpose() * J[k];
-    f.noalias() -= mass_[k] * J[k].transpose() * a0;
+  const bool pulse = pulse_force_N != 0.0;
+  Mat M;
+  Vec f;
+  std::array<Eigen::Vector3d, kMaxCols> impact_cols;
+  switch (n) {
+#define ABSORBER_ASSEMBLE(W)                                                                                             \
+  case W:                                                                                                                \
+    assemble_prescribed<W>(*this, mass_, n_points_, j, eta, eta_dot, pulse, M, f, impact_cols.data(), i_impact_);        \
+    break;
+    ABSORBER_ASSEMBLE(2)
+    ABSORBER_ASSEMBLE(3)
+    ABSORBER_ASSEMBLE(4)
+    ABSORBER_ASSEMBLE(5)
+    ABSORBER_ASSEMBLE(6)
+#undef ABSORBER_ASSEMBLE
+    default:
+      if (error) *error = "unsupported number of modes";
+      return false;
   }
   Eigen::Map<const Eigen::VectorXd> e(eta, n), ed(eta_dot, n);
   f -= K_ * e + D_ * ed;
-  if (pulse_force_N != 0.0) f.noalias() += pulse_force_N * J[i_impact_].transpose() * impulse_direction(j.q1 + j.q2);
+  if (pulse) {
+    const Eigen::Vector3d d = impulse_direction(j.q1 + j.q2);
+    for (int a = 0; a < n; ++a) f(a) += pulse_force_N * impact_cols[a].dot(d);
+  }
   if (!design_) {
+    M.row(n - 1).setZero();
+    M.col(n - 1).setZero();
     M(n - 1, n - 1) = 1.0;
     f(n - 1) = 0.0;
   }
