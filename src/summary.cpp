@@ -37,6 +37,7 @@ json coefficients_json(const Model& model, const Coefficients& c) {
                      {"k11_strain_energy_N_per_m", I.k11_N_per_m},
                      {"k11_paper_form_N_per_m", I.k11_paper_form_N_per_m}};
   j["note"] = "b1, b6, b9, b10 and d1, d6, d9, d10 depend on q2 as const + cos_q2*cos(q2) + sin_q2*sin(q2)";
+  j["equations"] = "eqs (25)-(29) and (64) as printed (the paper model), whichever model ran";
   j["physical"] = {{"u1r", c.u1r},
                    {"beta_r_per_m", c.beta_r_per_m},
                    {"B1r_per_m", c.B1r_per_m},
