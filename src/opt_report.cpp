@@ -85,6 +85,12 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
                            {"optimum", evaluation_json(s.optimum_other_model)},
                            {"paper_optimum", evaluation_json(s.paper_optimum_other_model)}};
   }
+  j["beta0_sensitivity"] = json::array();
+  for (const auto& [b0, e] : s.beta0_sensitivity) {
+    json row = evaluation_json(e);
+    row["beta0_rad"] = b0;
+    j["beta0_sensitivity"].push_back(row);
+  }
   const PsoOptions& p = s.options.pso;
   j["pso"] = {{"swarm_size", p.swarm_size},
               {"iterations", p.iterations},
@@ -151,6 +157,17 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
+  if (!s.beta0_sensitivity.empty()) {
+    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; MODEL-NOTES.md):";
+    for (const auto& [b0, e] : s.beta0_sensitivity) {
+      os << " beta0 = " << num(b0) << " rad: ";
+      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected)
+        os << to_string(e.status) << ";";
+      else
+        os << num(e.metrics.attenuation.time_s) << " s" << (e.metrics.attenuation.censored ? " (censored)" : "") << ";";
+    }
+    os << "\n\n";
+  }
   os << "Search: PSO swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
      << s.options.pso.iterations << " iterations (stop: " << s.pso.stop_reason << "), seed " << s.options.pso.seed
      << "; polish " << to_string(s.options.polish.algorithm) << " (" << s.polish_result << ", " << s.polish_evaluations

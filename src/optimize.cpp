@@ -209,6 +209,25 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
     s.simulations += 3;
   }
 
+  // The optimum at beta0 / 10 and beta0 * 10 (same impact speed).
+  {
+    const double b0 = model.scenario().absorber.beta0_rad;
+    for (double f : {0.1, 1.0, 10.0}) {
+      if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
+        if (f == 1.0) s.beta0_sensitivity.emplace_back(b0, s.optimum);
+        continue;
+      }
+      Scenario sc = model.scenario();
+      sc.absorber.beta0_rad = b0 * f;
+      sc.impact.target_peak_m.reset();
+      sc.impact.speed_m_s = model.impact_speed_m_s();
+      const Model mb = Model::build(sc);
+      Workspace ws(mb);
+      s.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s.optimum.design, HUGE_VAL, exact_run));
+      s.simulations += 2;
+    }
+  }
+
   // Pareto fronts, on exact values only.
   // (t_a, m3): a point whose t_a is a lower bound is dominated for good if it is dominated on
   // it; the others are re-run in full until the front is all exact (each round turns at least one

@@ -179,6 +179,10 @@ TEST(CliOpt, SmallRunWritesEveryReport) {
   EXPECT_TRUE(j["scenario"]["calibrated"].get<bool>());
   EXPECT_FALSE(j["interrupted"].get<bool>());
   EXPECT_NEAR(j["paper_optimum"]["design"]["m3_kg"].get<double>(), 0.0507, 1e-12);
+  // t_a against beta0 (MODEL-NOTES.md asks every report to show it): beta0 / 10, beta0, beta0 * 10.
+  ASSERT_EQ(j["beta0_sensitivity"].size(), 3u);
+  EXPECT_NEAR(j["beta0_sensitivity"][0]["beta0_rad"].get<double>(), 1e-4, 1e-18);
+  EXPECT_EQ(j["beta0_sensitivity"][1]["attenuation_time_s"], j["optimum"]["attenuation_time_s"]);
   for (const char* k : {"attenuation_time_s", "censored", "residual_deflection_m", "peak_endpoint_deflection_m"})
     EXPECT_TRUE(j["optimum"].contains(k)) << k;
   std::ifstream h(d / "o" / "history.csv");

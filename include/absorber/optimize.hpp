@@ -78,6 +78,9 @@ struct OptimizeSummary {
   // "paper" and the reverse), at the same impact speed: does the other model agree?
   std::string other_model;
   DesignEvaluation optimum_other_model, paper_optimum_other_model;
+  // The optimum at other initial absorber angles (MODEL-NOTES.md: t_a depends on beta0 roughly
+  // like log(1 / beta0), and the reports show it): beta0 / 10, the scenario's, beta0 * 10.
+  std::vector<std::pair<double, DesignEvaluation>> beta0_sensitivity;
 
   PsoResult pso;
   std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
