@@ -10,6 +10,7 @@ PACKAGES=(
   g++ cmake make
   libeigen3-dev libsundials-dev nlohmann-json3-dev libnlopt-cxx-dev libcli11-dev
   libgtest-dev libbenchmark-dev
+  python3-scipy  # the independent SciPy implementation that a test compares against
 )
 
 install_missing() {

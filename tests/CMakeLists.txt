@@ -29,3 +29,10 @@ add_dependencies(test_cli absorber-sim absorber-opt)
 add_test(NAME Install.ConsumerProjectBuildsAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.ConsumerProjectBuildsAndRuns PROPERTIES TIMEOUT 300)
+
+# An independent implementation (Python/SciPy, bench/scipy_peer.py): the whole paper model written
+# again from the paper (mode shape, coefficients, impact, integration, metrics); peak, t_a and
+# residual of the Sec 8 design over 100 s must agree to 1e-3 relative.
+add_test(NAME Peer.ScipyAgreesOnTheSec8Design
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/scipy_peer.py --sim $<TARGET_FILE:absorber-sim> --check)
+set_tests_properties(Peer.ScipyAgreesOnTheSec8Design PROPERTIES TIMEOUT 300)
