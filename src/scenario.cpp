@@ -261,7 +261,6 @@ json read_json_file(const std::string& path) {
 }
 
 void apply_override(Scenario& s, const std::string& assignment) {
-  const std::string flag = "--set " + assignment;
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) throw InputError("--set", assignment, "must be name=value");
   const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);

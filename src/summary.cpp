@@ -141,7 +141,8 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                        {"censored", model.uncontrolled().censored}};
   json paper = {{"uncontrolled_peak_m", PaperStatements::uncontrolled_peak_m}};
   if (design && same_design(*design, paper_sec8_design())) {
-    paper["reduction_times_s"] = {{"50", 7.0}, {"25", 10.0}, {"10", 15.0}};
+    const auto& t = PaperStatements::sec8_reduction_times_s;
+    paper["reduction_times_s"] = {{"50", t[0]}, {"25", t[1]}, {"10", t[2]}};
     paper["attenuation_time_s"] = PaperStatements::sec8_attenuation_time_s;
   }
   if (design && same_design(*design, paper_optimum_design())) {

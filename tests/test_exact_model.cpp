@@ -152,10 +152,7 @@ TEST(ExactModel, EnergyConservedUndampedWithoutJointMotion) {
   s.simulation.rtol = 1e-10;
   const Model m = Model::build(s);
   const ExactArm arm(m, s.absorber.design);
-  Workspace ws(m);
-  SimulateOptions o;
-  o.record = true;
-  const SimulationResult r = simulate(m, ws, s.absorber.design, o);
+  const SimulationResult r = test_support::recorded_run(m);
   ASSERT_TRUE(r.ok) << r.failure;
   double e0 = 0, worst = 0;
   for (std::size_t i = 0; i < r.response.t_s.size(); ++i) {
@@ -213,11 +210,7 @@ TEST(ExactModel, SmallAmplitudeEnvelopesMatchThePaperModel) {
     s.impact.speed_m_s = 3.0;
     s.simulation.t_end_s = 20.0;
     s.metrics.residual_window_s = 1.0;
-    const Model m = Model::build(s);
-    Workspace ws(m);
-    SimulateOptions o;
-    o.record = true;
-    const SimulationResult r = simulate(m, ws, s.absorber.design, o);
+    const SimulationResult r = test_support::recorded_run(Model::build(s));
     ASSERT_TRUE(r.ok) << r.failure;
     EXPECT_LT(r.metrics.max_abs_beta_rad, 0.05);
     env[k].assign(40, 0.0);
@@ -242,10 +235,7 @@ TEST(ExactModel, FreeJointsConserveEnergyAndAngularMomentum) {
   s.absorber.beta0_rad = 0.3;
   s.simulation.rtol = 1e-10;
   const Model m = Model::build(s);
-  Workspace ws(m);
-  SimulateOptions o;
-  o.record = true;
-  const SimulationResult r = simulate(m, ws, s.absorber.design, o);
+  const SimulationResult r = test_support::recorded_run(m);
   ASSERT_TRUE(r.ok) << r.failure;
   EXPECT_NE(r.impact.dq1_rate_rad_s, 0.0);
   // The recorded response holds phi1 and beta only, so the invariants are checked on the full

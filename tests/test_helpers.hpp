@@ -1,6 +1,7 @@
 #pragma once
 // Small scenario builders shared by the tests (short horizons keep the suite fast).
 #include "absorber/model.hpp"
+#include "absorber/simulate.hpp"
 #include "absorber/scenario.hpp"
 
 namespace absorber::test_support {
@@ -14,6 +15,14 @@ inline Scenario quiet_scenario(double t_end = 3.0) {
   s.metrics.residual_window_s = 0.5;
   s.absorber.design.c2_N_m_s_per_rad = 0.0;
   return s;
+}
+
+// One run of the scenario's design with the response recorded.
+inline SimulationResult recorded_run(const Model& m) {
+  Workspace ws(m);
+  SimulateOptions o;
+  o.record = true;
+  return simulate(m, ws, m.default_design(), o);
 }
 
 }  // namespace absorber::test_support
