@@ -31,6 +31,9 @@ add_library(absorber
   src/metrics.cpp
   src/exact_model.cpp
   src/simulate.cpp
+  src/erk.cpp
+  src/small_nvector.cpp
+  src/slow_flow.cpp
   src/summary.cpp
   src/atomic_file.cpp
   src/pso.cpp

@@ -8,6 +8,7 @@
 #include "absorber/error.hpp"
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
+#include "absorber/slow_flow.hpp"
 #include "absorber/summary.hpp"
 #include "cli_common.hpp"
 
@@ -22,9 +23,17 @@ int main(int argc, char** argv) {
   app.add_option("--bounds", src.bounds_file, "bounds JSON file: its \"scenario\" member is used");
   app.add_option("--set", src.overrides, "design override NAME=VALUE (m3_kg, c2, rc3_m, r_m, beta0_rad, speed_m_s)");
   app.add_flag("--no-absorber", src.no_absorber, "the arm without absorber");
-  app.add_option("--model", src.model, "paper (eqs 25-26, the default here) or exact");
+  app.add_option("--model", src.model,
+                 "paper (eqs 25-26, the default here), exact, or slowflow (the modulation equations 56-61 of eqs 25-26)");
+  SlowFlowOptions slow;
+  slow.sample_interpolant_degree = 5;  // modal_amplitudes.csv is for people: the finer output
+  bool polar = false;
+  app.add_option("--epsilon", slow.epsilon, "slowflow: the bookkeeping epsilon of eq (30) (results do not depend on it)");
+  app.add_flag("--undamped", slow.undamped, "slowflow: zeta11 = zeta22 = 0 (the paper's Fig 7)");
+  app.add_flag("--polar", polar, "slowflow: integrate the polar form (56)-(61) after the impact (default: Cartesian)");
   app.add_option("--modes", src.modes, "assumed modes of the exact model (1-5)");
-  app.add_option("--out", out_dir, "write DIR/summary.json and DIR/response.csv");
+  app.add_option("--out", out_dir,
+                 "write DIR/summary.json, DIR/response.csv (not for slowflow) and DIR/modal_amplitudes.csv (with an absorber)");
   app.add_flag("--coefficients", coefficients, "print the coefficients of eqs (25)-(29), (64) as JSON");
   app.add_flag("--print-default", print_default, "print the embedded default scenario and exit");
   app.add_flag("--quiet", quiet, "no summary on stdout");
@@ -35,9 +44,35 @@ int main(int argc, char** argv) {
       std::cout << default_scenario_json().dump(2) << "\n";
       return 0;
     }
+    const bool slow_flow = src.model == "slowflow";
+    if (slow_flow) src.model = "paper";  // the slow flow is derived from eqs (25)-(26)
+    else if (!src.model.empty() && src.model != "paper" && src.model != "exact")
+      throw InputError("--model", src.model, "must be paper, exact or slowflow");
+    if (!(slow.epsilon > 0.0 && slow.epsilon <= 1.0))
+      throw InputError("--epsilon", std::to_string(slow.epsilon), "must be in (0, 1]");
+    if (polar) slow.form = SlowFlowForm::Polar;
     const Scenario scenario = cli::load_scenario(src);
     const Model model = Model::build(scenario);
     const auto design = model.default_design();
+    const auto dir = std::filesystem::path(out_dir);
+    auto write_modal_amplitudes = [&](const SlowFlowResult& sf) {
+      write_file_atomically((dir / "modal_amplitudes.csv").string(), [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
+    };
+    if (slow_flow) {
+      if (!design) throw InputError("--no-absorber", "set", "the slow flow needs an absorber (a2 is its mode)");
+      if (coefficients) std::cout << coefficients_json(model, compute_coefficients(model, design)).dump(2) << "\n";
+      const SlowFlowResult sf = run_slow_flow(model, design, slow);
+      if (!sf.ok) throw SimulationError(sf.failure);
+      if (!out_dir.empty()) {
+        ensure_directory(out_dir);
+        nlohmann::json summary = slow_flow_summary_json(model, *design, sf);
+        summary["scenario_input"] = to_json(scenario);
+        write_modal_amplitudes(sf);
+        write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+      }
+      if (!quiet && !coefficients) std::cout << slow_flow_summary_text(model, *design, sf);
+      return 0;
+    }
     Workspace ws(model);
     SimulateOptions opts;
     opts.record = !out_dir.empty();
@@ -47,7 +82,12 @@ int main(int argc, char** argv) {
     if (coefficients) std::cout << coeffs.dump(2) << "\n";
     if (!out_dir.empty()) {
       ensure_directory(out_dir);
-      const auto dir = std::filesystem::path(out_dir);
+      // The slow flow of the same design beside the full response (cheap; Figs 7-8 for any run).
+      if (design) {
+        const SlowFlowResult sf = run_slow_flow(model, design, slow);
+        if (!sf.ok) throw SimulationError("slow flow: " + sf.failure);
+        write_modal_amplitudes(sf);
+      }
       nlohmann::json summary = summary_json(model, design, res);
       summary["coefficients"] = coeffs;
       summary["scenario_input"] = to_json(scenario);

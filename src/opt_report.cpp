@@ -73,6 +73,8 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["nothing_to_attenuate"] = s.nothing_to_attenuate;
   j["absorber_engages"] = s.absorber_engages(sc.absorber.beta0_rad);
   j["optimum"] = evaluation_json(s.optimum);
+  // Whether the optimum engages by the slow flow's estimate, beside what the run showed.
+  if (s.optimum.status != EvaluationStatus::Rejected) add_activation_json(j["optimum"], activation_at_impact(model, s.optimum.design));
   j["uncontrolled"] = {{"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored},
                        {"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m}};
@@ -153,6 +155,14 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     const std::string a = "optimum, in model `" + s.other_model + "`", b = "paper's optimum, in model `" + s.other_model + "`";
     row(a.c_str(), s.optimum_other_model, "");
     row(b.c_str(), s.paper_optimum_other_model, "");
+  }
+  if (s.optimum.status != EvaluationStatus::Rejected) {
+    const ActivationEstimate a = activation_at_impact(model, s.optimum.design);
+    os << "\nActivation (slow flow of eqs 25-26 about a2 = 0): the optimum engages above a link amplitude of "
+       << num(a.threshold_m) << " m; the impact gives " << num(a.link_amplitude_m) << " m, so it "
+       << (a.engages ? "engages" : "does NOT engage");
+    if (a.first_exchange_time_s) os << ", first exchange predicted " << num(*a.first_exchange_time_s) << " s after the impact";
+    os << ".\n";
   }
   os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")

@@ -14,6 +14,7 @@
 #include "absorber/error.hpp"
 #include "absorber/exact_model.hpp"
 #include "absorber/motion.hpp"
+#include "small_nvector.hpp"
 
 namespace absorber {
 
@@ -22,6 +23,7 @@ namespace {
 // ~100 times what the default design needs over 100 s: a run past it is a runaway, not work.
 constexpr long kMaxStepsPerPhase = 10'000'000;
 constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 3);
+static_assert(kMaxState <= detail::kMaxSmallState);
 
 // The equations of one model. The state is (eta, eta_dot) with eta = (phi_1..phi_N, beta).
 class Dynamics {
@@ -192,45 +194,6 @@ int rhs(double t, N_Vector yv, N_Vector ydot, void* user) {
   return d.dynamics->accelerations(t, y, y + n, f + n, &d.error) ? 0 : -1;
 }
 
-// Vector kernels for the few states here. SUNDIALS' serial kernels are generic loops whose call
-// overhead dominates at this size (callgrind: 46 % of all instructions in the stage sums); these
-// replace them through the vector's operation table, SUNDIALS' own extension point. Results are
-// accumulated locally first, so z may alias any input, as the interface allows.
-int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
-  const int n = static_cast<int>(NV_LENGTH_S(z));
-  double acc[kMaxState] = {};
-  for (int i = 0; i < nvec; ++i) {
-    const double* x = NV_DATA_S(X[i]);
-    for (int k = 0; k < n; ++k) acc[k] += c[i] * x[k];
-  }
-  double* out = NV_DATA_S(z);
-  for (int k = 0; k < n; ++k) out[k] = acc[k];
-  return 0;
-}
-
-void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
-  const int n = static_cast<int>(NV_LENGTH_S(z));
-  const double* xd = NV_DATA_S(x);
-  const double* yd = NV_DATA_S(y);
-  double* zd = NV_DATA_S(z);
-  for (int i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
-}
-
-sunrealtype wrms_norm(N_Vector x, N_Vector w) {
-  const int n = static_cast<int>(NV_LENGTH_S(x));
-  const double* xd = NV_DATA_S(x);
-  const double* wd = NV_DATA_S(w);
-  double s = 0;
-  for (int i = 0; i < n; ++i) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-  return std::sqrt(s / n);
-}
-
-void use_small_state_kernels(N_Vector v) {
-  v->ops->nvlinearcombination = linear_combination;
-  v->ops->nvlinearsum = linear_sum;
-  v->ops->nvwrmsnorm = wrms_norm;
-}
-
 void on_sundials_error(int, const char* module, const char* function, char* msg, void* user) {
   auto& d = *static_cast<RhsData*>(user);
   if (d.error.empty()) d.error = std::string(module) + "/" + function + ": " + msg;
@@ -285,7 +248,7 @@ struct Workspace::Impl {
     if (!y || !atol || !dense) throw SimulationError("N_VNew_Serial failed");
     // Fused vector kernels: fewer calls per step, which is what a small problem pays for.
     N_VEnableFusedOps_Serial(y, SUNTRUE);
-    use_small_state_kernels(y);  // the integrators clone y, and with it these kernels
+    detail::use_small_state_kernels(y);  // the integrators clone y, and with it these kernels
     size = n;
   }
 

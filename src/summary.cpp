@@ -103,6 +103,23 @@ std::string scenario_statement(const Model& model) {
   return os.str();
 }
 
+namespace {
+// Whether the absorber will engage at all, for a person: the threshold beside the impact's amplitude.
+std::string activation_line(const ActivationEstimate& a) {
+  char buf[320];
+  if (a.engages)
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m < link amplitude %.4g m after the impact: the absorber engages; "
+                  "first exchange predicted %.4g s after the impact\n",
+                  a.threshold_m, a.link_amplitude_m, a.first_exchange_time_s.value_or(0.0));
+  else
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m > link amplitude %.4g m after the impact: the absorber does NOT engage\n",
+                  a.threshold_m, a.link_amplitude_m);
+  return buf;
+}
+}  // namespace
+
 json summary_json(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
   const Coefficients& c = res.coefficients;
   const Scenario& s = model.scenario();
@@ -153,7 +170,97 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
   j["rhs_evaluations"] = res.rhs_evaluations;
   j["steps"] = res.steps;
   j["sample_interval_s"] = res.sample_interval_s;
+  if (design) add_activation_json(j, activation_at_impact(model, design));
   return j;
+}
+
+void add_activation_json(json& j, const ActivationEstimate& a) {
+  j["activation_threshold_m"] = a.threshold_m;
+  j["engages"] = a.engages;
+  j["first_exchange_time_s"] = a.first_exchange_time_s ? json(*a.first_exchange_time_s) : json(nullptr);
+  j["activation"] = {{"basis", "slow flow of eqs (25)-(26) linearised about a2 = 0 at the impact (README)"},
+                     {"threshold_m", a.threshold_m},
+                     {"link_amplitude_m", a.link_amplitude_m},
+                     {"growth_rate_per_s", a.growth_rate_per_s},
+                     {"absorber_amplitude_rad", a.absorber_amplitude_rad},
+                     {"engages", a.engages},
+                     {"first_exchange_time_s", j["first_exchange_time_s"]}};
+}
+
+namespace {
+json complex_list(const Eigen::VectorXcd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back({v(i).real(), v(i).imag()});
+  return out;
+}
+}  // namespace
+
+json slow_flow_summary_json(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf) {
+  SimulationResult r;
+  r.ok = true;
+  r.coefficients = sf.coefficients;
+  r.omega_phi_rad_s = sf.coefficients.omega_phi_rad_s;
+  r.omega_beta_rad_s = sf.coefficients.omega_beta_rad_s;
+  r.k22_N_m_per_rad = sf.coefficients.k22_N_m_per_rad;
+  r.metrics = sf.metrics;
+  r.impact = sf.impact;
+  r.rhs_evaluations = sf.rhs_evaluations;
+  r.steps = sf.steps;
+  json j = summary_json(model, design, r);
+  j["model"] = "slowflow";
+  j["sample_interval_s"] = sf.samples.size() > 1 ? json(sf.samples[1].t_s - sf.samples[0].t_s) : json(nullptr);
+  j["metrics_basis"] = "envelope |x_static| + a1 of the slow flow (crest of |delta|), not the full response";
+  add_activation_json(j, sf.activation);  // of this flow (the same numbers unless undamped)
+  const SlowFlowParameters& p = sf.parameters;
+  const EquilibriumAnalysis e = equilibrium_analysis(p, sf.epsilon, 0.0, model.scenario().impact.time_s);
+  j["slow_flow"] = {
+      {"epsilon", sf.epsilon},
+      {"omega_phi_beta", p.omega},
+      {"detuning", p.detuning},
+      {"eta11", p.nd.eta11},
+      {"eta22", p.nd.eta22},
+      {"d4", p.nd.d4},
+      {"d5", p.nd.d5},
+      {"d12", p.nd.d12},
+      {"v", p.nd.v},
+      {"energy_after_impact", sf.energy_after_impact},
+      {"max_relative_energy_change", sf.max_relative_energy_change},
+      {"first_exchange_time_s", sf.first_exchange_time_s ? json(*sf.first_exchange_time_s) : json(nullptr)},
+      {"equilibrium",
+       {{"statement", "a1 = a2 = 0, any gamma (eq 70); eigenvalues in the scaled slow time T1 = epsilon omega_beta t"},
+        {"mu1", e.mu1},
+        {"mu2", e.mu2},
+        {"polar_eigenvalues", complex_list(e.polar_eigenvalues)},
+        {"cartesian_eigenvalues", complex_list(e.cartesian_eigenvalues)},
+        {"decay_rates_per_s", {-e.mu1 * sf.epsilon * p.omega_beta_rad_s, -e.mu2 * sf.epsilon * p.omega_beta_rad_s}}}}};
+  return j;
+}
+
+std::string slow_flow_summary_text(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf) {
+  const Metrics& m = sf.metrics;
+  const ActivationEstimate& a = sf.activation;
+  char buf[512];
+  std::ostringstream os;
+  os << "absorber-sim: slow flow of eqs (56)-(61) (2:1 internal resonance), epsilon " << sf.epsilon << "\n";
+  os << "  " << scenario_statement(model) << "\n";
+  std::snprintf(buf, sizeof buf, "  design: m3 = %.6g kg, c2 = %.6g N m s/rad, rc3 = %.6g m, r = %.6g m, beta0 = %.3g rad\n",
+                design.m3_kg, design.c2_N_m_s_per_rad, design.rc3_m, design.r_m, model.scenario().absorber.beta0_rad);
+  os << buf;
+  std::snprintf(buf, sizeof buf, "  omega_phi/omega_beta = %.9g, v = %.6g (eq 64)\n", sf.parameters.omega, sf.parameters.nd.v);
+  os << buf;
+  os << activation_line(a);
+  std::snprintf(buf, sizeof buf, "  envelope: peak %.6g m, t_a to %.6g m %.6g s%s, residual %.6g m, max a2 %.6g rad\n",
+                m.peak_endpoint_deflection_m, m.attenuation.level_m, m.attenuation.time_s,
+                m.attenuation.censored ? " (CENSORED)" : "", m.residual_deflection_m, m.max_abs_beta_rad);
+  os << buf;
+  if (sf.first_exchange_time_s) {
+    std::snprintf(buf, sizeof buf, "  first exchange (a1 minimum) %.4g s after the impact\n", *sf.first_exchange_time_s);
+    os << buf;
+  }
+  std::snprintf(buf, sizeof buf, "  E = a1^2 + v a2^2 after the impact %.6g, max relative change %.3g; %ld RHS, %ld steps\n",
+                sf.energy_after_impact, sf.max_relative_energy_change, sf.rhs_evaluations, sf.steps);
+  os << buf;
+  return os.str();
 }
 
 std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
@@ -194,6 +301,7 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
                 m.reductions[0].time_s, m.reductions[0].censored ? "+" : "", m.reductions[1].time_s,
                 m.reductions[1].censored ? "+" : "", m.reductions[2].time_s, m.reductions[2].censored ? "+" : "");
   os << buf;
+  if (design) os << activation_line(activation_at_impact(model, design));
   std::snprintf(buf, sizeof buf, "  %ld RHS evaluations, %ld steps\n", res.rhs_evaluations, res.steps);
   os << buf;
   return os.str();

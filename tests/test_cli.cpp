@@ -215,7 +215,7 @@ TEST(CliOpt, InterruptStillWritesTheBestSoFar) {
 TEST(Cli, ModelFlag) {
   const CliRun bad = run_cli("--model wrong");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.output.find("--model = wrong: must be paper or exact"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("--model = wrong: must be paper, exact or slowflow"), std::string::npos) << bad.output;
   EXPECT_EQ(run_cli("--model exact --modes 9").status, 2);
   const fs::path d = temp_dir("model");
   const std::string scenario = write(d, "s.json", R"({"simulation": {"t_end_s": 12}, "metrics": {"residual_window_s": 1}})");
@@ -227,5 +227,51 @@ TEST(Cli, ModelFlag) {
   // The exact model tunes to its own omega_phi, a little below the paper model's (rod inertia).
   EXPECT_LT(j["omega_phi_rad_s"].get<double>(), 226.64);
   EXPECT_GT(j["omega_phi_rad_s"].get<double>(), 226.0);
+  fs::remove_all(d);
+}
+
+// absorber-sim --model slowflow --out DIR: modal_amplitudes.csv (t, a1, a2, gamma, E) and the
+// activation keys in summary.json; the undamped flow keeps E (eq 66). References: the invariant,
+// and the activation estimate of the same design from the full run's summary.
+TEST(Cli, SlowFlowWritesModalAmplitudes) {
+  const fs::path d = temp_dir("slowflow");
+  const CliRun r = run_cli("--model slowflow --undamped --set speed_m_s=30 --out " + (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream csv(d / "o" / "modal_amplitudes.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t_s,a1_m,a2_rad,gamma_rad,E,envelope_m");
+  double e_first = -1, e_min = 1e300, e_max = 0, a1_min = 1e300;
+  while (std::getline(csv, line)) {
+    double t, a1, a2, g, e, env;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &t, &a1, &a2, &g, &e, &env), 6) << line;
+    if (t <= 10.0) continue;
+    if (e_first < 0) e_first = e;
+    e_min = std::min(e_min, e);
+    e_max = std::max(e_max, e);
+    a1_min = std::min(a1_min, a1);
+  }
+  ASSERT_GT(e_first, 0.0);
+  EXPECT_LT((e_max - e_min) / e_first, 1e-5);  // the output interpolant between steps (~2e-6)
+  EXPECT_LT(a1_min, 0.5 * 0.00502);            // the energy really went to the absorber and back
+  std::ifstream in(d / "o" / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["model"], "slowflow");
+  EXPECT_LT(j["slow_flow"]["max_relative_energy_change"].get<double>(), 1e-7);  // at the step points
+  EXPECT_TRUE(j["engages"].get<bool>());
+  EXPECT_GT(j["first_exchange_time_s"].get<double>(), 1.0);
+  EXPECT_FALSE(fs::exists(d / "o" / "response.csv"));
+
+  // The full run of the printed impact reports the same threshold and that it does not engage.
+  const CliRun full = run_cli("--out " + (d / "f").string());
+  ASSERT_EQ(full.status, 0) << full.output;
+  std::ifstream fin(d / "f" / "summary.json");
+  const auto jf = nlohmann::json::parse(fin);
+  EXPECT_FALSE(jf["engages"].get<bool>());
+  EXPECT_TRUE(jf["first_exchange_time_s"].is_null());
+  EXPECT_LT(jf["activation"]["link_amplitude_m"].get<double>(), jf["activation_threshold_m"].get<double>());
+  EXPECT_TRUE(fs::exists(d / "f" / "modal_amplitudes.csv"));
+  EXPECT_EQ(run_cli("--model slowflow --epsilon 0").status, 2);
+  EXPECT_EQ(run_cli("--model slowflow --no-absorber").status, 2);
   fs::remove_all(d);
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "absorber/simulate.hpp"
+#include "absorber/slow_flow.hpp"
 
 namespace absorber {
 
@@ -26,6 +27,15 @@ nlohmann::json metrics_json(const Metrics& m);
 // summary.json: the keys listed in README.md.
 nlohmann::json summary_json(const Model& model, const std::optional<AbsorberDesign>& design,
                             const SimulationResult& result);
+
+// The slow-flow run (absorber-sim --model slowflow): summary.json's keys with the envelope's
+// metrics, plus "slow_flow" (parameters, epsilon, the invariant, the equilibria of eqs 70-71).
+nlohmann::json slow_flow_summary_json(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf);
+std::string slow_flow_summary_text(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf);
+
+// The activation estimate as summary.json reports it (activation_threshold_m, engages,
+// first_exchange_time_s, and the details under "activation").
+void add_activation_json(nlohmann::json& j, const ActivationEstimate& a);
 
 // A short report for a person.
 std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design,
