@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
                  "paper (eqs 25-26, the default here), exact, or slowflow (the modulation equations 56-61 of eqs 25-26)");
   SlowFlowOptions slow;
   slow.sample_interpolant_degree = 5;  // modal_amplitudes.csv is for people: the finer output
+  slow.sample_interval_s = 0.01;
   bool polar = false;
   app.add_option("--epsilon", slow.epsilon, "slowflow: the bookkeeping epsilon of eq (30) (results do not depend on it)");
   app.add_flag("--undamped", slow.undamped, "slowflow: zeta11 = zeta22 = 0 (the paper's Fig 7)");

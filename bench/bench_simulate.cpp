@@ -7,6 +7,7 @@
 
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
+#include "absorber/slow_flow.hpp"
 
 using namespace absorber;
 
@@ -91,5 +92,52 @@ void BM_SimulateModel(benchmark::State& state) {
 }
 }  // namespace
 BENCHMARK(BM_SimulateModel)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+
+namespace {
+// Issue 3: the slow flow (the screening model) against the full simulation of the same design and
+// scenario, 100 s each. Case: 0 = Table 1 impact (5e-5 m, the absorber does not engage),
+// 1 = uncontrolled peak 5 mm (engages, one exchange every ~12 s), 2 = 0.0881 m (calibrated: an
+// exchange every ~3 s in ~0.1 s bursts). Slow flow: rtol 1e-8, envelope metrics on a 0.05 s grid
+// (cubic output), or no grid at all (the step points only: activation and the invariant).
+Scenario slow_case(int k) {
+  Scenario s = parse_scenario(default_scenario_json());
+  if (k == 1) s.impact.target_peak_m = 0.005;
+  if (k == 2) s.impact.target_peak_m = 0.0881;
+  return s;
+}
+const char* slow_case_name(int k) { return k == 0 ? "table1" : k == 1 ? "5 mm" : "0.0881 m"; }
+
+void BM_SlowFlow(benchmark::State& state) {
+  const Model model = Model::build(slow_case(static_cast<int>(state.range(0))));
+  SlowFlowOptions o;
+  o.record = false;
+  if (state.range(1) == 0) o.sample_interval_s = 0.0;
+  SlowFlowResult r;
+  for (auto _ : state) {
+    r = run_slow_flow(model, model.default_design(), o);
+    benchmark::DoNotOptimize(&r);
+    benchmark::ClobberMemory();
+  }
+  state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.SetLabel(std::string(slow_case_name(static_cast<int>(state.range(0)))) + (state.range(1) ? ", 0.05 s grid" : ", no grid"));
+}
+
+void BM_FullSameCase(benchmark::State& state) {
+  const Model model = Model::build(slow_case(static_cast<int>(state.range(0))));
+  Workspace ws(model);
+  SimulationResult r;
+  for (auto _ : state) {
+    r = simulate(model, ws);
+    benchmark::DoNotOptimize(&r);
+    benchmark::ClobberMemory();
+  }
+  state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
+  state.SetLabel(slow_case_name(static_cast<int>(state.range(0))));
+}
+}  // namespace
+BENCHMARK(BM_SlowFlow)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->MinTime(0.3);
+BENCHMARK(BM_FullSameCase)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 BENCHMARK_MAIN();

@@ -189,8 +189,12 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
       if (post_samples == 0) a1_at_impact = a1;
       // First exchange: the first local minimum of a1 well below its value at the impact.
       if (post_samples >= 2 && !res.first_exchange_time_s && a1_prev < a1_prev2 && a1_prev <= a1 &&
-          a1_prev < 0.9 * a1_at_impact)
-        res.first_exchange_time_s = t - dt - t_imp;
+          a1_prev < 0.9 * a1_at_impact) {
+        // The parabola through the three samples places the minimum between grid points.
+        const double curv = a1_prev2 - 2.0 * a1_prev + a1;
+        const double shift = curv > 0.0 ? 0.5 * (a1_prev2 - a1) / curv : 0.0;
+        res.first_exchange_time_s = t - dt * (1.0 - shift) - t_imp;
+      }
       a1_prev2 = a1_prev;
       a1_prev = a1;
       ++post_samples;
@@ -228,18 +232,20 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
   }
   if (dt > 0.0 && !stop_after_impact) sample(0.0, z), next_grid = 1;
 
+  Flow flow{SlowFlowForm::Cartesian, s};
+  // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
+  detail::ErkDriver erk(4, o.sample_interpolant_degree, [&](double T1, const double* y, double* dy, std::string* err) {
+    if (flow.form == SlowFlowForm::Cartesian) {
+      cartesian_rhs(s, T1, y, dy);
+      return true;
+    }
+    return polar_rhs(s, T1, y, dy, err);
+  });
   for (std::size_t k = 0; k < phases.size(); ++k) {
     const Phase& ph = phases[k];
     if (k > 0 && impact) do_impact();
     if (ph.b <= ph.a) continue;
-    const Flow flow{ph.form, s};
-    detail::ErkDriver erk(4, o.sample_interpolant_degree, [&](double T1, const double* y, double* dy, std::string* err) {
-      if (flow.form == SlowFlowForm::Cartesian) {
-        cartesian_rhs(s, T1, y, dy);
-        return true;
-      }
-      return polar_rhs(s, T1, y, dy, err);
-    });
+    flow.form = ph.form;
     // Absolute tolerances from the energy scale of the phase, so small amplitudes keep relative accuracy.
     const double sqv = std::sqrt(std::max(p.nd.v, 1e-300));
     const double s1 = std::max({std::abs(z.z1) + sqv * std::abs(z.z2), a1_impact_scale, 1e-200}) / o.epsilon;
@@ -273,9 +279,9 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
       }
     }
     z = flow.from_state(T_b, erk.state());
-    res.rhs_evaluations += erk.rhs_evaluations();
-    res.steps += erk.steps();
   }
+  res.rhs_evaluations = erk.rhs_evaluations();
+  res.steps = erk.steps();
   if (stop_after_impact && impact && t_imp > 0.0) do_impact();
 
   auto crossing = [&](std::size_t k) {

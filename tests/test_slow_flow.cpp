@@ -113,7 +113,7 @@ TEST(SlowFlow, PhysicalResultsDoNotDependOnEpsilon) {
   EXPECT_LT(da1 / a1max, 1e-7);
   EXPECT_LT(da2 / a2max, 1e-7);
   ASSERT_TRUE(ra.first_exchange_time_s && rb.first_exchange_time_s);
-  EXPECT_DOUBLE_EQ(*ra.first_exchange_time_s, *rb.first_exchange_time_s);
+  EXPECT_NEAR(*ra.first_exchange_time_s, *rb.first_exchange_time_s, 1e-6);
   EXPECT_NEAR(ra.activation.threshold_m, rb.activation.threshold_m, 1e-15);
 }
 
@@ -179,6 +179,7 @@ TEST(SlowFlow, EnvelopesAgreeWithTheEquationsOfMotion) {
   const Model m = sec8_model(0.002);
   SlowFlowOptions o;
   o.rtol = 1e-10;
+  o.sample_interval_s = 0.01;
   const SlowFlowResult sf = run_slow_flow(m, m.default_design(), o);
   ASSERT_TRUE(sf.ok);
   ASSERT_TRUE(sf.first_exchange_time_s);

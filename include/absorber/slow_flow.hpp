@@ -62,7 +62,7 @@ struct SlowFlowOptions {
   SlowFlowForm form = SlowFlowForm::Cartesian;  // polar: singular at a1 = 0 (used after the impact only)
   bool undamped = false;  // zeta11 = zeta22 = 0 (the paper's Fig 7)
   double rtol = 1e-8;  // the flow's own error is O(epsilon) of the amplitudes: far larger
-  double sample_interval_s = 0.01;  // grid of the recorded amplitudes and of the envelope metrics
+  double sample_interval_s = 0.05;  // grid of the recorded amplitudes and of the envelope metrics
   bool record = true;               // keep the samples (the metrics are computed either way)
   // Samples between the integrator's steps: 3 = cubic Hermite from the step ends (free; E of
   // eq 66 within ~3e-5 relative on the grid at rtol 1e-8: enough for the envelope metrics),
