@@ -41,6 +41,8 @@ add_library(absorber
   src/polish.cpp
   src/optimize.cpp
   src/opt_report.cpp
+  src/reproduction.cpp
+  src/report.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
 target_include_directories(absorber PUBLIC
@@ -53,7 +55,7 @@ target_link_libraries(absorber
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-foreach(app absorber-sim absorber-opt)
+foreach(app absorber-sim absorber-opt absorber-report)
   string(REPLACE "-" "_" src ${app})
   add_executable(${app} apps/${src}.cpp apps/cli_common.cpp)
   target_link_libraries(${app} PRIVATE absorber CLI11::CLI11)
@@ -71,7 +73,7 @@ install(TARGETS absorber EXPORT absorberTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS absorber-sim absorber-opt absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS absorber-sim absorber-opt absorber-report absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
 configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake

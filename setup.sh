@@ -2,6 +2,7 @@
 # The whole set-up on Debian 12, in one place:
 #   ./setup.sh run   installs what is missing, builds (Release) and runs the main job
 #   ./setup.sh test  installs what is missing, builds and runs the whole test suite
+#   ./setup.sh screenshot PAGE.html OUT.png   looks at a report as a reader would (installs Chromium)
 # Every dependency is a Debian package listed here; nothing is installed by hand.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -11,11 +12,13 @@ PACKAGES=(
   libeigen3-dev libsundials-dev nlohmann-json3-dev libnlopt-cxx-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   python3-scipy  # the independent SciPy implementation that a test compares against
+  libpagmo-dev   # the peer optimiser of bench/bench_pagmo (pagmo2's pso_gen)
+  gnuplot-nox    # the figures of report.html (without it the reports say how to get them)
 )
 
 install_missing() {
   local missing=() p
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -43,8 +46,16 @@ case "${1:-}" in
     build
     ctest --test-dir build --output-on-failure -j"$(nproc)"
     ;;
+  screenshot)
+    # Not needed to build or test: only to look at report.html the way a reader's browser shows it.
+    [ $# -eq 3 ] || { echo "usage: ./setup.sh screenshot PAGE.html OUT.png" >&2; exit 2; }
+    PACKAGES=()
+    install_missing chromium
+    chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,"${HEIGHT:-6000}" \
+      --screenshot="$3" "file://$(realpath "$2")"
+    ;;
   *)
-    echo "usage: ./setup.sh run|test" >&2
+    echo "usage: ./setup.sh run|test|screenshot" >&2
     exit 2
     ;;
 esac

@@ -16,6 +16,7 @@
 #include "absorber/opt_report.hpp"
 #include "absorber/optimize.hpp"
 #include "absorber/summary.hpp"
+#include "absorber/report.hpp"
 #include "cli_common.hpp"
 
 using namespace absorber;
@@ -83,6 +84,10 @@ int main(int argc, char** argv) {
   app.add_option("--polish", polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
   app.add_flag("--no-early-stopping", no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");
+  bool no_report = false, no_reproduction = false;
+  app.add_flag("--no-report", no_report, "no report.html (by default written, with its figures and their data)");
+  app.add_flag("--no-reproduction", no_reproduction,
+               "the report without the reproduction table (which simulates the paper's cases: ~20 s)");
   if (const int status = cli::parse_command_line(app, "absorber-opt", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-opt", [&]() -> int {
@@ -120,10 +125,18 @@ int main(int argc, char** argv) {
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
     bar.finish();
     write_optimizer_reports(out_dir, model, s);
+    if (!no_report && !s.interrupted) {
+      if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
+                            << (no_reproduction ? "" : ", the reproduction table") << "\n";
+      write_report_data(out_dir, model, s.optimum.design, {true, true, false});
+      if (!no_reproduction) cli::write_reproduction(out_dir, threads);
+      cli::report(out_dir);
+    }
     if (!quiet) {
       std::cout << "absorber-opt: model " << model.scenario().model << "; " << scenario_statement(model) << "\n";
       std::cout << s.BriefReport();
-      std::cout << "reports in " << out_dir << "/ (optimum.json, optimum.md, history.csv, evaluations.csv, pareto.csv, pareto.json)\n";
+      std::cout << "reports in " << out_dir << "/ (optimum.json, optimum.md, history.csv, evaluations.csv, pareto.csv, pareto.json"
+                << (no_report || s.interrupted ? "" : ", report.html") << ")\n";
     }
     if (s.interrupted) {
       std::cerr << "absorber-opt: interrupted; the best design found so far is in " << out_dir << "/optimum.json\n";

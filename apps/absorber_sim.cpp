@@ -1,6 +1,7 @@
 // absorber-sim: one simulation of the flexible arm with (or without) the absorber.
 // Entry point of the kernel: scenario -> Model -> simulate -> summary (README.md).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -9,6 +10,7 @@
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
 #include "absorber/slow_flow.hpp"
+#include "absorber/report.hpp"
 #include "absorber/summary.hpp"
 #include "cli_common.hpp"
 
@@ -38,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_flag("--coefficients", coefficients, "print the coefficients of eqs (25)-(29), (64) as JSON");
   app.add_flag("--print-default", print_default, "print the embedded default scenario and exit");
   app.add_flag("--quiet", quiet, "no summary on stdout");
+  bool report = false;
+  app.add_flag("--report", report,
+               "also write DIR/report.html (figures by gnuplot; 3 more simulations: the arm alone, beta0 / 10, 10 beta0)");
   if (const int status = cli::parse_command_line(app, "absorber-sim", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-sim", [&]() -> int {
@@ -52,6 +57,7 @@ int main(int argc, char** argv) {
     if (!(slow.epsilon > 0.0 && slow.epsilon <= 1.0))
       throw InputError("--epsilon", std::to_string(slow.epsilon), "must be in (0, 1]");
     if (polar) slow.form = SlowFlowForm::Polar;
+    if (report && out_dir.empty()) throw InputError("--report", "set", "needs --out DIR");
     const Scenario scenario = cli::load_scenario(src);
     const Model model = Model::build(scenario);
     const auto design = model.default_design();
@@ -70,6 +76,10 @@ int main(int argc, char** argv) {
         summary["scenario_input"] = to_json(scenario);
         write_modal_amplitudes(sf);
         write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+        if (report) {
+          write_report_data(out_dir, model, design, {false, false, false});
+          cli::report(out_dir);
+        }
       }
       if (!quiet && !coefficients) std::cout << slow_flow_summary_text(model, *design, sf);
       return 0;
@@ -77,7 +87,9 @@ int main(int argc, char** argv) {
     Workspace ws(model);
     SimulateOptions opts;
     opts.record = !out_dir.empty();
+    const auto t0 = std::chrono::steady_clock::now();
     const SimulationResult res = simulate(model, ws, design, opts);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!res.ok) throw SimulationError(res.failure);
     const auto coeffs = coefficients_json(model, res.coefficients);
     if (coefficients) std::cout << coeffs.dump(2) << "\n";
@@ -91,9 +103,14 @@ int main(int argc, char** argv) {
       }
       nlohmann::json summary = summary_json(model, design, res);
       summary["coefficients"] = coeffs;
+      summary["simulation_wall_time_s"] = wall_s;  // this one simulation (bench/scipy_peer.py reads it)
       summary["scenario_input"] = to_json(scenario);
       write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, res.response); });
       write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+      if (report) {
+        write_report_data(out_dir, model, design, {false, false, true});
+        cli::report(out_dir);
+      }
     }
     if (!quiet && !coefficients) std::cout << summary_text(model, design, res);
     return 0;

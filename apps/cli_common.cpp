@@ -4,6 +4,11 @@
 
 #include "absorber/error.hpp"
 #include "absorber/optimize.hpp"
+#include "absorber/atomic_file.hpp"
+#include "absorber/report.hpp"
+#include "absorber/reproduction.hpp"
+
+#include <filesystem>
 
 namespace absorber::cli {
 
@@ -47,6 +52,20 @@ int parse_command_line(CLI::App& app, const std::string& program, int argc, char
     return kExitBadInput;
   }
   return -1;
+}
+
+void write_reproduction(const std::string& dir, int threads) {
+  ensure_directory(dir);
+  const nlohmann::json r = run_reproduction(threads);
+  const std::filesystem::path d(dir);
+  write_file_atomically((d / "reproduction.md").string(), [&](std::ostream& o) { o << reproduction_markdown(r); });
+  write_file_atomically((d / "reproduction.json").string(), [&](std::ostream& o) { o << r.dump(2) << "\n"; });
+}
+
+int report(const std::string& dir, const std::string& gnuplot) {
+  const ReportOutcome r = write_report(dir, gnuplot);
+  if (!r.note.empty()) std::cerr << "report: " << r.note << "\n";
+  return 0;
 }
 
 int run_guarded(const std::string& program, const std::function<int()>& body) {

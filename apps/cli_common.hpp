@@ -33,6 +33,12 @@ Scenario load_scenario(const ScenarioSource& src);
 // -1 to go on.
 int parse_command_line(CLI::App& app, const std::string& program, int argc, char** argv);
 
+// Computes the reproduction table into DIR/reproduction.json and DIR/reproduction.md.
+void write_reproduction(const std::string& dir, int threads);
+
+// Writes DIR/report.html and says on stderr what it could not draw; returns 0.
+int report(const std::string& dir, const std::string& gnuplot = "gnuplot");
+
 // Runs body(); InputError -> message on stderr and exit 2; other errors -> exit 1.
 int run_guarded(const std::string& program, const std::function<int()>& body);
 

@@ -4,3 +4,13 @@ foreach(b bench_simulate bench_optimize)
   target_link_libraries(${b} PRIVATE absorber benchmark::benchmark)
   target_compile_definitions(${b} PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Peer 2 of issue 7: pagmo2's pso_gen on the same objective (Debian libpagmo-dev, in setup.sh).
+find_package(Pagmo QUIET)
+if(Pagmo_FOUND)
+  add_executable(bench_pagmo bench_pagmo.cpp)
+  target_link_libraries(bench_pagmo PRIVATE absorber Pagmo::pagmo)
+  target_compile_definitions(bench_pagmo PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "pagmo2 not found: bench_pagmo is not built (apt-get install libpagmo-dev)")
+endif()

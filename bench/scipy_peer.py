@@ -7,8 +7,11 @@ coefficients of eqs (25)-(26), the Sec 8 motion, the joints-locked impact of eq 
 integration (solve_ivp, DOP853 or LSODA) and the metrics (t_a, peak, residual from a fine grid of
 the dense output). It runs absorber-sim on the same inputs and compares.
 
-  /usr/bin/python3 bench/scipy_peer.py --sim build/absorber-sim [--t-end 30] [--method DOP853] [--check]
+  /usr/bin/python3 bench/scipy_peer.py --sim build/absorber-sim [--t-end 30] [--method DOP853|LSODA|both]
+                                       [--rtol 1e-9] [--check]
 
+Prints the wall time of one simulation in each (absorber-sim's own figure, simulation_wall_time_s,
+without process start-up), their ratio, and the agreement of peak, t_a and residual.
 --check: exit 1 unless peak, t_a and residual agree to 1e-3 relative (a cross-implementation test).
 """
 import argparse
@@ -113,8 +116,8 @@ def simulate(design, speed, t_end, method, rtol):
     return dict(peak=float(d.max()), ta=float(ta), residual=float(residual), wall_s=wall, nfev=a.nfev + b.nfev)
 
 
-def ours(sim, design, speed, t_end):
-    scen = {"impact": {"speed_m_s": speed}, "simulation": {"t_end_s": t_end, "rtol": 1e-9}}
+def ours(sim, design, speed, t_end, rtol):
+    scen = {"impact": {"speed_m_s": speed}, "simulation": {"t_end_s": t_end, "rtol": rtol}}
     with tempfile.TemporaryDirectory() as d:
         path = d + "/s.json"
         with open(path, "w") as f:
@@ -125,7 +128,8 @@ def ours(sim, design, speed, t_end):
         wall = time.perf_counter() - start
         with open(d + "/summary.json") as f:
             j = json.load(f)
-    return dict(peak=j["peak_endpoint_deflection_m"], ta=j["attenuation_time_s"], residual=j["residual_deflection_m"], wall_s=wall)
+    return dict(peak=j["peak_endpoint_deflection_m"], ta=j["attenuation_time_s"], residual=j["residual_deflection_m"],
+                wall_s=wall, sim_s=j["simulation_wall_time_s"], rhs=j["rhs_evaluations"])
 
 
 def main():
@@ -138,17 +142,19 @@ def main():
     ap.add_argument("--check", action="store_true")
     args = ap.parse_args()
     design = (0.1, 0.001, 0.2, 0.5)  # the Sec 8 absorber
-    py = simulate(design, args.speed, args.t_end, args.method, args.rtol)
-    cc = ours(args.sim, design, args.speed, args.t_end)
-    # absorber-sim's time is its whole process: start-up and the uncontrolled reference run too.
-    print(f"scipy {args.method} rtol {args.rtol}: {py['wall_s']:.2f} s ({py['nfev']} RHS); "
-          f"absorber-sim process (2 simulations, rtol 1e-9): {cc['wall_s']:.3f} s")
+    cc = ours(args.sim, design, args.speed, args.t_end, args.rtol)
+    print(f"absorber-sim (ARKODE ERK 8, rtol {args.rtol}): one simulation {cc['sim_s']:.3f} s ({cc['rhs']} RHS); "
+          f"whole process (start-up, uncontrolled reference, slow flow) {cc['wall_s']:.3f} s")
     bad = []
-    for k in ("peak", "ta", "residual"):
-        rel = abs(py[k] - cc[k]) / max(abs(cc[k]), 1e-300)
-        print(f"  {k}: scipy {py[k]:.9g}  absorber-sim {cc[k]:.9g}  relative difference {rel:.2e}")
-        if rel > 1e-3:
-            bad.append(k)
+    for method in (["DOP853", "LSODA"] if args.method == "both" else [args.method]):
+        py = simulate(design, args.speed, args.t_end, method, args.rtol)
+        print(f"scipy solve_ivp {method} rtol {args.rtol}: one simulation {py['wall_s']:.2f} s ({py['nfev']} RHS); "
+              f"ratio scipy / absorber-sim {py['wall_s'] / cc['sim_s']:.0f}")
+        for k in ("peak", "ta", "residual"):
+            rel = abs(py[k] - cc[k]) / max(abs(cc[k]), 1e-300)
+            print(f"  {k}: scipy {py[k]:.9g}  absorber-sim {cc[k]:.9g}  relative difference {rel:.2e}")
+            if rel > 1e-3:
+                bad.append(f"{method} {k}")
     if args.check and bad:
         print("disagree beyond 1e-3: " + ", ".join(bad))
         return 1

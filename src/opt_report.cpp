@@ -1,5 +1,6 @@
 #include "absorber/opt_report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -235,6 +236,27 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
               {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}}
              .dump(2)
       << "\n";
+  });
+  // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
+  // variable also as its fraction of the box.
+  write_file_atomically((d / "final_swarm.csv").string(), [&](std::ostream& o) {
+    o << "m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,status,m3_frac,c2_frac,rc3_frac,r_frac\n";
+    const Box b = s.options.bounds.box();
+    const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
+    for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
+      const auto& e = s.evaluations[static_cast<std::size_t>(i)];
+      const double x[4] = {e.design.m3_kg, e.design.c2_N_m_s_per_rad, e.design.rc3_m, e.design.r_m};
+      for (int k = 0; k < 4; ++k) o << num(x[k]) << ",";
+      o << num(e.objective) << "," << to_string(e.status);
+      for (int k = 0; k < 4; ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));
+      o << "\n";
+    }
+  });
+  write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
+    o << "beta0_rad,attenuation_time_s,censored,status\n";
+    for (const auto& [b0, e] : s.beta0_sensitivity)
+      o << num(b0) << "," << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
+        << to_string(e.status) << "\n";
   });
   write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
   // Last: optimum.json's presence means the set is complete.

@@ -1,0 +1,31 @@
+// absorber-report DIR: rebuilds DIR/report.html from the files of an earlier absorber-sim or
+// absorber-opt run, without simulating. --reproduce first computes the reproduction table (the
+// paper's Sec 8 numbers beside ours, by simulation) into DIR/reproduction.json and .md.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <thread>
+
+#include "absorber/atomic_file.hpp"
+#include "absorber/error.hpp"
+#include "absorber/report.hpp"
+#include "absorber/reproduction.hpp"
+#include "cli_common.hpp"
+
+using namespace absorber;
+
+int main(int argc, char** argv) {
+  CLI::App app{"absorber-report: report.html from the files of an absorber-sim or absorber-opt run"};
+  std::string dir, gnuplot = "gnuplot";
+  bool reproduce = false;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app.add_option("dir", dir, "the run's --out directory")->required();
+  app.add_flag("--reproduce", reproduce, "compute DIR/reproduction.json (simulates; ~20 s) before the report");
+  app.add_option("--threads", threads, "threads of --reproduce");
+  app.add_option("--gnuplot", gnuplot, "the gnuplot program (default: gnuplot on PATH)");
+  if (const int status = cli::parse_command_line(app, "absorber-report", argc, argv); status >= 0) return status;
+  return cli::run_guarded("absorber-report", [&]() -> int {
+    if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");
+    if (reproduce) cli::write_reproduction(dir, threads);
+    return cli::report(dir, gnuplot);
+  });
+}
