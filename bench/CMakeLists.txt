@@ -14,3 +14,9 @@ if(Pagmo_FOUND)
 else()
   message(STATUS "pagmo2 not found: bench_pagmo is not built (apt-get install libpagmo-dev)")
 endif()
+
+# CI runs each benchmark program once at a tiny size: they still build and run (no timing asserted).
+if(ABSORBER_BUILD_TESTS)
+  add_test(NAME Bench.Smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${PROJECT_BINARY_DIR} --quick)
+  set_tests_properties(Bench.Smoke PROPERTIES TIMEOUT 300)
+endif()

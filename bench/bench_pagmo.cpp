@@ -13,7 +13,7 @@
 //   pagmo our settings pso_gen variant 1 (inertia), gbest, eta1 = eta2 = 2, max_vel 0.5, omega 0.675
 //                      (pso_gen has no inertia schedule: the mean of ours, 0.95 -> 0.4)
 //   ours, PSO only     pso_minimize, (budget / 20 - 1) iterations
-//   ours, PSO + polish pso_minimize over budget - 60, then LN_SBPLX for 60
+//   ours, PSO + polish pso_minimize over budget - 60, then LN_SBPLX for 60 (budget / 4 if smaller)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -86,7 +86,7 @@ Outcome run_ours(const Model& model, const Box& box, int budget, unsigned seed, 
     for (std::size_t i = 0; i < r.size(); ++i) f[i] = r[i].objective;
     evals += static_cast<long>(xs.size());
   };
-  const int polish_evals = polish ? 60 : 0;
+  const int polish_evals = polish ? std::min(60, budget / 4) : 0;
   PsoOptions o;
   o.seed = seed;
   o.iterations = (budget - polish_evals) / 20 - 1;
@@ -113,21 +113,27 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   std::string bounds = std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper-equations.json";
   int budget = 400, seeds = 10, threads = 2;
+  double t_end = 0.0;  // 0: the bounds file's horizon
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bounds")) bounds = argv[i + 1];
     else if (!std::strcmp(argv[i], "--budget")) budget = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--t-end")) t_end = std::atof(argv[i + 1]);  // tiny runs (CTest smoke)
     else {
       std::fprintf(stderr, "bench_pagmo: unknown flag %s\n", argv[i]);
       return 2;
     }
   }
-  if (budget < 100 || budget % 20 != 0 || seeds < 1 || threads < 1) {
-    std::fprintf(stderr, "bench_pagmo: --budget must be a multiple of 20, >= 100; --seeds, --threads >= 1\n");
+  if (budget < 80 || budget % 20 != 0 || seeds < 1 || threads < 1) {
+    std::fprintf(stderr, "bench_pagmo: --budget must be a multiple of 20, >= 80; --seeds, --threads >= 1\n");
     return 2;
   }
-  const OptimizeProblem problem = read_bounds_file(bounds);
+  OptimizeProblem problem = read_bounds_file(bounds);
+  if (t_end > 0.0) {
+    problem.scenario.simulation.t_end_s = t_end;
+    problem.scenario.metrics.residual_window_s = std::min(problem.scenario.metrics.residual_window_s, 0.5 * (t_end - 10.0));
+  }
   const Model model = Model::build(problem.scenario);
   g_model = &model;
   const Box box = problem.options.bounds.box();

@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
@@ -121,6 +123,8 @@ void BM_SlowFlow(benchmark::State& state) {
   }
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(r.steps);
+  state.counters["ns_per_rhs"] = benchmark::Counter(static_cast<double>(r.rhs_evaluations),
+                                                    benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(slow_case_name(static_cast<int>(state.range(0)))) + (state.range(1) ? ", 0.05 s grid" : ", no grid"));
 }
 
@@ -137,6 +141,35 @@ void BM_FullSameCase(benchmark::State& state) {
   state.SetLabel(slow_case_name(static_cast<int>(state.range(0))));
 }
 }  // namespace
+namespace {
+// Issue 7: one right-hand-side evaluation of each model (ns), Sec 8 design, a state mid-swing.
+void BM_Rhs(benchmark::State& state) {
+  Scenario s = parse_scenario(default_scenario_json());
+  if (state.range(0) > 0) {
+    s.model = "exact";
+    s.modes = static_cast<int>(state.range(0));
+  }
+  const Model model = Model::build(s);
+  RightHandSide f(model, model.default_design());
+  std::vector<double> y(static_cast<std::size_t>(f.size()), 0.0), dy(y.size());
+  const int n = f.size() / 2;
+  y[0] = 0.02;                                // link coordinate(s) [m]
+  y[static_cast<std::size_t>(n - 1)] = 0.3;  // beta [rad]
+  y[static_cast<std::size_t>(n)] = 1.0;
+  y[static_cast<std::size_t>(2 * n - 1)] = 20.0;
+  std::string err;
+  double t = 12.0;
+  for (auto _ : state) {
+    f(t, y.data(), dy.data(), &err);
+    benchmark::DoNotOptimize(dy.data());
+    benchmark::ClobberMemory();
+    t += 1e-6;
+  }
+  state.SetLabel(state.range(0) == 0 ? "paper" : "exact N=" + std::to_string(state.range(0)));
+}
+}  // namespace
+BENCHMARK(BM_Rhs)->DenseRange(0, 2)->Unit(benchmark::kNanosecond);
+
 BENCHMARK(BM_SlowFlow)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->MinTime(0.3);
 BENCHMARK(BM_FullSameCase)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinTime(0.3);
 

@@ -1,5 +1,5 @@
 #pragma once
-// A small explicit Runge-Kutta driver (ARKODE ERKStep, 8th order) for the analysis models of
+// A small explicit Runge-Kutta driver (ARKODE ERKStep, Dormand-Prince 5(4)) for the analysis models of
 // slow_flow.cpp, whose states are small and whose right-hand sides are closures. The simulation
 // kernel keeps its own tuned driver (simulate.cpp); this one favours simplicity.
 #include <functional>

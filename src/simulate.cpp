@@ -308,6 +308,30 @@ Workspace::~Workspace() = default;
 Workspace::Workspace(Workspace&&) noexcept = default;
 Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
+struct RightHandSide::Impl {
+  Coefficients c;
+  std::unique_ptr<Dynamics> dyn;
+};
+
+RightHandSide::RightHandSide(const Model& model, const std::optional<AbsorberDesign>& design)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->c = compute_coefficients(model, design);
+  const Scenario& s = model.scenario();
+  if (s.model == "exact" && s.motion == MotionKind::Free)
+    impl_->dyn = std::make_unique<ExactFreeDynamics>(model, design);
+  else if (s.model == "exact")
+    impl_->dyn = std::make_unique<ExactDynamics>(model, design);
+  else
+    impl_->dyn = std::make_unique<PaperDynamics>(model, impl_->c);
+}
+RightHandSide::~RightHandSide() = default;
+int RightHandSide::size() const { return 2 * impl_->dyn->dofs(); }
+bool RightHandSide::operator()(double t, const double* y, double* dy, std::string* error) {
+  const int n = impl_->dyn->dofs();
+  for (int i = 0; i < n; ++i) dy[i] = y[n + i];
+  return impl_->dyn->accelerations(t, y, y + n, dy + n, error);
+}
+
 double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c) {
   if (model.scenario().motion == MotionKind::None) return 0.0;
   // Free joints under torque: no bound is known, so the settled stop is off (infinite bound).

@@ -168,7 +168,8 @@ TEST(CliOpt, BadBoundsFilesExitTwo) {
 TEST(CliOpt, SmallRunWritesEveryReport) {
   const fs::path d = temp_dir("optrun");
   const std::string file = write(d, "b.json", small_bounds());
-  const CliRun r = run_opt("--bounds " + file + " --threads 2 --seed 5 --out " + (d / "o").string());
+  // The report (figures, reproduction table) is tested by tests/check_report.py.
+  const CliRun r = run_opt("--bounds " + file + " --threads 2 --seed 5 --no-report --out " + (d / "o").string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"optimum.json", "optimum.md", "history.csv", "evaluations.csv", "pareto.csv", "pareto.json"})
     EXPECT_TRUE(fs::exists(d / "o" / f)) << f;

@@ -73,6 +73,23 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
 // The scenario's own design (or none).
 SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptions& options = {});
 
+// The right-hand side simulate() integrates, y' = f(t, y) with y = (eta, eta_dot), for one model
+// and design: for benchmarks (ns per evaluation) and tests. Not thread-safe; one per thread.
+class RightHandSide {
+ public:
+  RightHandSide(const Model& model, const std::optional<AbsorberDesign>& design);
+  ~RightHandSide();
+  RightHandSide(const RightHandSide&) = delete;
+  RightHandSide& operator=(const RightHandSide&) = delete;
+  int size() const;  // 2 x degrees of freedom
+  // False (and why in *error) where the model is singular.
+  bool operator()(double t_s, const double* y, double* dy, std::string* error);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // Bound on the endpoint deflection the prescribed joint motion drives quasi-statically
 // (3 x the static response to the largest joint accelerations and rates; 0 without motion).
 double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c);

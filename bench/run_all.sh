@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Every figure of bench/README.md in one run, on this machine:
+#   bench/run_all.sh [BUILD_DIR]           the full set (~15 min on 2 cores), printed and kept in
+#                                          bench-results.txt
+#   bench/run_all.sh [BUILD_DIR] --quick   each program once at a tiny size (CTest Bench.Smoke: they
+#                                          still build and run; the numbers mean nothing)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=${1:-build}
+QUICK=0
+[ "${2:-}" = "--quick" ] && QUICK=1
+
+if [ $QUICK = 1 ]; then
+  "$B/bench/bench_simulate" --benchmark_filter='BM_Rhs/0|BM_SlowFlow/0/0|BM_FullSameCase/0' --benchmark_min_time=0.01
+  "$B/bench/bench_optimize" --benchmark_filter='BM_PsoBatch20/1' --benchmark_min_time=0.01 >/dev/null
+  if [ -x "$B/bench/bench_pagmo" ]; then "$B/bench/bench_pagmo" --budget 80 --seeds 1 --t-end 12; fi
+  exit 0
+fi
+
+exec > >(tee bench-results.txt) 2>&1
+echo "date: $(date -u '+%Y-%m-%d %H:%M UTC'); nproc: $(nproc); cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-)"
+echo "== single simulation, slow flow, RHS per model"
+"$B/bench/bench_simulate" --benchmark_counters_tabular=true
+echo "== peer 1: scipy solve_ivp on the same equations"
+/usr/bin/python3 bench/scipy_peer.py --sim "$B/absorber-sim" --method both
+echo "== peer 2: pagmo2 pso_gen on the same objective"
+"$B/bench/bench_pagmo" --budget 400 --seeds 10
+echo "== the optimiser on 1 and 2 threads (whole runs: bounds/paper.json and bounds/paper-equations.json)"
+"$B/bench/bench_optimize" --benchmark_counters_tabular=true
+echo "== instruction counts (callgrind; do not move with the machine's load)"
+valgrind --tool=callgrind --callgrind-out-file=/tmp/absorber-callgrind.out "$B/absorber-sim" --quiet 2>&1 | grep 'refs'
+valgrind --tool=callgrind --callgrind-out-file=/tmp/absorber-callgrind-sf.out "$B/absorber-sim" --model slowflow --quiet 2>&1 | grep 'refs'

@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+"""Checks report.html as issue 6 asks, through the real programs.
+
+  check_report.py BUILD_DIR sim            absorber-sim --report: valid HTML, one embedded image per
+                                           figure, nothing outside the page
+  check_report.py BUILD_DIR no-gnuplot     the same run with gnuplot off PATH: it succeeds and says so
+  check_report.py BUILD_DIR opt            absorber-opt (report on by default, with the reproduction
+                                           table): the figures of an optimisation, the table's numbers
+                                           equal to reproduction.json's, and absorber-report DIR
+                                           rebuilding the same page without simulating
+
+References: the HTML syntax (a parser and a tag stack), the run's own JSON files.
+"""
+import html.parser
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "track", "wbr"}
+SIM_FIGURES = ["fig5", "fig7", "fig8", "fig9", "beta0"]
+OPT_FIGURES = SIM_FIGURES + ["pso", "pareto_m3", "pareto_residual", "swarm"]
+
+
+class Page(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack, self.errors, self.images, self.external = [], [], [], []
+        self.figure, self.figures_with_image = None, set()
+        self.figure_ids = []
+        self.cells = []  # (data-case, text) of the reproduction table, in order
+        self._cell = None
+        self.doctype = False
+
+    def handle_decl(self, decl):
+        self.doctype = self.doctype or decl.lower() == "doctype html"
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        for k in ("src", "href", "action", "data"):
+            v = a.get(k)
+            if v is not None and not (v.startswith("data:") or v.startswith("#")):
+                self.external.append(f"<{tag} {k}={v[:60]}>")
+        if tag in ("script", "link", "iframe", "object"):
+            self.external.append(f"<{tag}>")
+        if tag == "figure":
+            self.figure = a.get("id")
+            self.figure_ids.append(self.figure)
+        if tag == "img":
+            self.images.append(a.get("src", ""))
+            if self.figure:
+                self.figures_with_image.add(self.figure)
+        if tag == "td" and "data-case" in a:
+            self._cell = [a["data-case"], ""]
+        if tag not in VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag):
+        if tag in VOID:
+            return
+        if not self.stack or self.stack[-1] != tag:
+            self.errors.append(f"</{tag}> closes <{self.stack[-1] if self.stack else 'nothing'}>")
+            return
+        self.stack.pop()
+        if tag == "figure":
+            self.figure = None
+        if tag == "td" and self._cell is not None:
+            self.cells.append(tuple(self._cell))
+            self._cell = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell[1] += data
+
+
+def parse(path):
+    p = Page()
+    with open(path, encoding="utf-8") as f:
+        p.feed(f.read())
+    p.close()
+    return p
+
+
+def check_page(path, figures, expect_images):
+    p = parse(path)
+    problems = []
+    if not p.doctype:
+        problems.append("no <!DOCTYPE html>")
+    problems += p.errors
+    if p.stack:
+        problems.append("unclosed: " + ", ".join(p.stack))
+    if p.external:
+        problems.append("references outside the page: " + ", ".join(p.external))
+    if p.figure_ids != figures:
+        problems.append(f"figures {p.figure_ids}, expected {figures}")
+    if expect_images:
+        if len(p.images) != len(figures):
+            problems.append(f"{len(p.images)} images for {len(figures)} figures")
+        missing = [f for f in figures if f not in p.figures_with_image]
+        if missing:
+            problems.append("figures without an image: " + ", ".join(missing))
+        bad = [s[:40] for s in p.images if not s.startswith("data:image/png;base64,") or len(s) < 1000]
+        if bad:
+            problems.append("images that are not embedded PNG: " + ", ".join(bad))
+    elif p.images:
+        problems.append(f"{len(p.images)} images although gnuplot is absent")
+    return p, problems
+
+
+def cell(v):
+    """reproduction_cell() of src/reproduction.cpp, written again."""
+    if isinstance(v, dict) and "failed" in v:
+        return "simulation failed"
+    if isinstance(v, dict):
+        return ("> " if v["censored"] else "") + "%.4g" % v["value"]
+    return "%.4g" % v
+
+
+def check_reproduction(page, repro_path):
+    with open(repro_path) as f:
+        r = json.load(f)
+    ids = [c["id"] for c in r["cases"]]
+    expected = [(i, cell(row["values"][i])) for row in r["rows"] for i in ids]
+    got = [(c, t.strip()) for c, t in page.cells]
+    if got != expected:
+        diff = [f"{g} != {e}" for g, e in zip(got, expected) if g != e][:5]
+        return [f"reproduction table ({len(got)} cells) differs from reproduction.json ({len(expected)}): " + "; ".join(diff)]
+    if len(expected) < 30:
+        return [f"only {len(expected)} reproduction cells"]
+    return []
+
+
+def run(cmd, env=None):
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    return r.returncode, r.stdout + r.stderr
+
+
+def main():
+    build, case = sys.argv[1], sys.argv[2]
+    sim, opt, rep = (os.path.join(build, p) for p in ("absorber-sim", "absorber-opt", "absorber-report"))
+    work = tempfile.mkdtemp(prefix="absorber-report-test-")
+    problems = []
+    try:
+        scen = os.path.join(work, "s.json")
+        with open(scen, "w") as f:  # impact at 10 s, 25 s horizon, impact strong enough to engage
+            json.dump({"impact": {"speed_m_s": 60.0}, "simulation": {"t_end_s": 25.0}, "metrics": {"residual_window_s": 2.0}}, f)
+        out = os.path.join(work, "o")
+        if case in ("sim", "no-gnuplot"):
+            env = dict(os.environ)
+            if case == "no-gnuplot":
+                env["PATH"] = "/nonexistent"
+            rc, text = run([sim, "--scenario", scen, "--report", "--out", out, "--quiet"], env)
+            if rc != 0:
+                problems.append(f"absorber-sim exit {rc}: {text}")
+            else:
+                page, p = check_page(os.path.join(out, "report.html"), SIM_FIGURES, case == "sim")
+                problems += p
+                with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
+                    body = f.read()
+                if case == "no-gnuplot":
+                    if "gnuplot not found" not in text:
+                        problems.append("the run did not say gnuplot is missing: " + text)
+                    if "apt-get install gnuplot-nox" not in body:
+                        problems.append("the page does not say how to install gnuplot")
+                    for csv in ("response.csv", "response_uncontrolled.csv", "modal_amplitudes.csv", "beta0_sensitivity.csv"):
+                        if not os.path.exists(os.path.join(out, csv)):
+                            problems.append(f"no {csv} without gnuplot")
+        elif case == "opt":
+            bounds = os.path.join(work, "b.json")
+            with open(bounds, "w") as f:
+                json.dump({"scenario": {"impact": {"target_peak_m": 0.0881}, "simulation": {"t_end_s": 25.0},
+                                        "metrics": {"residual_window_s": 2.0}, "model": "paper"},
+                           "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+                                         "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
+                           "pso": {"swarm_size": 6, "iterations": 2}, "polish": {"max_evaluations": 4}}, f)
+            rc, text = run([opt, "--bounds", bounds, "--out", out, "--quiet", "--threads", "2"])
+            if rc != 0:
+                problems.append(f"absorber-opt exit {rc}: {text}")
+            else:
+                page, p = check_page(os.path.join(out, "report.html"), OPT_FIGURES, True)
+                problems += p + check_reproduction(page, os.path.join(out, "reproduction.json"))
+                with open(os.path.join(out, "report.html"), "rb") as f:
+                    first = f.read()
+                # Rebuilt from the files alone: the same page, and no simulation (seconds, not the run's time).
+                os.remove(os.path.join(out, "report.html"))
+                start = time.perf_counter()
+                rc, text = run([rep, out])
+                took = time.perf_counter() - start
+                with open(os.path.join(out, "report.html"), "rb") as f:
+                    again = f.read()
+                if rc != 0 or again != first:
+                    problems.append(f"absorber-report rebuilt a different page (exit {rc}): {text}")
+                rc, text = run([rep, work])
+                if rc != 2 or "not the output directory" not in text:
+                    problems.append(f"absorber-report on a directory without a run: exit {rc}: {text}")
+                print(f"absorber-report rebuilt the page in {took:.1f} s")
+        else:
+            problems.append("unknown case " + case)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    for p in problems:
+        print("FAIL:", p)
+    print("ok" if not problems else f"{len(problems)} problem(s)")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
