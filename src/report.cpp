@@ -162,6 +162,7 @@ std::string gp_file(const fs::path& p) { return gp(p.string()); }
 struct Figure {
   std::string id, caption, script;  // script: gnuplot commands after the terminal set-up
   std::vector<std::string> needs;   // files of the run it reads
+  bool tall = false;                // two panels
 };
 
 // ---------------------------------------------------------------- the run's facts
@@ -170,7 +171,7 @@ struct RunFacts {
   bool optimizer = false;
   std::string model, scenario_statement, subtitle;
   double impact_time_s = 10.0, threshold_m = 0.01;
-  std::optional<double> t_a_s;
+  std::optional<double> t_a_s, first_exchange_s;
   bool censored = false;
   json summary, optimum;
 };
@@ -185,6 +186,8 @@ RunFacts run_facts(const fs::path& d) {
     f.threshold_m = f.optimum.at("scenario").at("threshold_m").get<double>();
     const json& o = f.optimum.at("optimum");
     if (o.contains("attenuation_time_s")) f.t_a_s = o.at("attenuation_time_s").get<double>();
+    if (o.contains("first_exchange_time_s") && o.at("first_exchange_time_s").is_number())
+      f.first_exchange_s = o.at("first_exchange_time_s").get<double>();
     f.censored = o.value("censored", false);
   } else if (fs::exists(d / "summary.json")) {
     f.summary = read_json(d / "summary.json");
@@ -193,6 +196,8 @@ RunFacts run_facts(const fs::path& d) {
     f.threshold_m = f.summary.at("threshold_m").get<double>();
     if (f.summary.value("ever_above_threshold", false)) f.t_a_s = f.summary.at("attenuation_time_s").get<double>();
     f.censored = f.summary.value("censored", false);
+    if (f.summary.contains("first_exchange_time_s") && f.summary.at("first_exchange_time_s").is_number())
+      f.first_exchange_s = f.summary.at("first_exchange_time_s").get<double>();
     if (f.summary.contains("scenario_input")) f.impact_time_s = f.summary["scenario_input"]["impact"].value("time_s", 10.0);
   } else {
     throw InputError(d.string(), "no summary.json or optimum.json", "not the output directory of absorber-sim or absorber-opt");
@@ -218,31 +223,37 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   for (bool undamped : {true, false}) {
     const char* csv = undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv";
     const std::string what = undamped ? "undamped, zeta11 = zeta22 = 0 (paper Fig 7)" : "with the absorber's damping (paper Fig 8)";
+    // The undamped exchange repeats for ever: show the first few (4 predicted first-exchange times).
+    const std::string zoom =
+        undamped && f.first_exchange_s
+            ? "set xrange [" + num(f.impact_time_s - 1.0, "%.6g") + ":" + num(f.impact_time_s + std::max(5.0, 4.0 * *f.first_exchange_s), "%.6g") + "]\n"
+            : "";
     out.push_back(
         {undamped ? "fig7" : "fig8",
          std::string("Modal amplitudes of the slow flow, ") + what +
              ": a1 (link, as endpoint amplitude) and a2 (absorber angle), and E = a1^2 + v a2^2 of eq (66).",
          "set multiplot layout 2,1 title " + gp("Modal amplitudes, " + what + "\nslow flow of eqs (25)-(26); " + sub) +
-             "\nset lmargin 12\nset rmargin 12\nset ylabel 'a1 [m]' tc rgb '#1f77b4'\nset y2label 'a2 [rad]' tc rgb '#d62728'\n"
+             "\n" + zoom + "set lmargin 12\nset rmargin 12\nset ylabel 'a1 [m]' tc rgb '#1f77b4'\nset y2label 'a2 [rad]' tc rgb '#d62728'\n"
              "set ytics nomirror tc rgb '#1f77b4'\nset y2tics tc rgb '#d62728'\nset xlabel 'time t [s]'\nset yrange [0:*]\nset y2range [0:*]\n"
              "plot " + file(csv) + " every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a1 (link)', " + file(csv) +
              " every ::1 using 1:3 axes x1y2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a2 (absorber)'\n"
              "unset y2label\nunset y2tics\nset ytics mirror tc rgb '#444444'\nset ylabel 'E (eq 66)' tc rgb '#444444'\nset yrange [0:*]\n"
              "plot " + file(csv) + " every ::1 using 1:5 with lines lw 2 lc rgb '#2ca02c' title 'E = a1^2 + v a2^2'\nunset multiplot\n",
-         {csv}});
+         {csv},
+         true});
   }
   {
     std::string marks = "set arrow from graph 0, first " + num(f.threshold_m, "%.10g") + " to graph 1, first " +
-                        num(f.threshold_m, "%.10g") + " nohead dt 2 lw 1.5 lc rgb '#d62728'\nset arrow from graph 0, first " +
+                        num(f.threshold_m, "%.10g") + " nohead dt 2 lw 1.5 lc rgb '#d62728' front\nset arrow from graph 0, first " +
                         num(-f.threshold_m, "%.10g") + " to graph 1, first " + num(-f.threshold_m, "%.10g") +
-                        " nohead dt 2 lw 1.5 lc rgb '#d62728'\n";
+                        " nohead dt 2 lw 1.5 lc rgb '#d62728' front\n";
     std::string label = "threshold " + num(f.threshold_m) + " m";
     if (f.t_a_s && *f.t_a_s > 0.0) {
       const double t = f.impact_time_s + *f.t_a_s;
       marks += "set arrow from first " + num(t, "%.10g") + ", graph 0 to first " + num(t, "%.10g") +
-               ", graph 1 nohead lw 2 lc rgb '#2ca02c'\nset label " +
+               ", graph 1 nohead lw 2 lc rgb '#2ca02c' front\nset label " +
                gp(" t_a = " + num(*f.t_a_s) + " s" + (f.censored ? " (censored)" : "")) + " at first " + num(t, "%.10g") +
-               ", graph 0.92 left tc rgb '#2ca02c'\n";
+               ", graph 0.92 left front tc rgb '#1a7a1a' boxed\nset style textbox opaque noborder\n";
     } else {
       label += " (never reached after the impact: t_a = 0)";
     }
@@ -286,13 +297,14 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
     const std::string x_col = std::to_string(eval_col);
     return Figure{id,
                   std::string("Pareto front of t_a against ") + what +
-                      " (minimise both): every exactly evaluated design (grey), the front (blue), its knee (orange) and the optimum (red).",
+                      " (minimise both): every exactly evaluated design (grey), the front (blue), its knee (orange) and the "
+                      "optimum (red). A front of one point means that the optimum is also the best in the other quantity.",
                   "set title " + gp(std::string("Pareto front: t_a against ") + what + "\n" + sub) + "\nset xlabel " + gp(xlabel) +
                       "\nset ylabel 't_a objective [s]'\nset logscale y\n"
                       "plot " + ev + " every ::1 using " + x_col + ":(strcol(7) eq 'exact' ? $8 : NaN) with points pt 7 ps 0.5 lc rgb '#cccccc' title 'evaluated designs', " +
                       pc + " every ::1 using 8:(strcol(1) eq '" + front + "' ? $7 : NaN) with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'front', " +
                       pc + " every ::1 using 8:(strcol(1) eq '" + front + "' && $9 == 1 ? $7 : NaN) with points pt 5 ps 2.5 lc rgb '#ff7f0e' title 'knee', " +
-                      "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + num(opt_x, "%.10g") + " " +
+                      "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + num(opt_x, "%.10g") + "," +
                       num(opt_f, "%.10g") + "\ne\n",
                   {"evaluations.csv", "pareto.csv"}};
   };
@@ -309,34 +321,55 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
       const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
       return num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g");
     };
+    // Parallel coordinates as plain lines: swarm_lines.dat (written by draw() from final_swarm.csv)
+    // holds, per design, the points (axis, fraction of the range), designs apart by a blank line.
     out.push_back({"swarm",
                    "The final swarm in the four variables (parallel coordinates, each axis from its lower to its upper "
                    "bound), with the optimum in red.",
                    "set title " + gp("Final PSO swarm in the four variables (axes: lower to upper bound)\n" + sub) +
-                       "\nset style data parallelaxes\nset xtics (" + tic("m3_kg", "kg", 1) + ", " +
-                       tic("c2_N_m_s_per_rad", "N m s/rad", 2) + ", " + tic("rc3_m", "m", 3) + ", " + tic("r_m", "m", 4) +
-                       ")\nset xrange [0.8:4.2]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 5\n"
-                       "set for [i=1:4] paxis i range [-0.05:1.05]\nset for [i=1:4] paxis i tics format ''\n"
-                       "plot " + file("final_swarm.csv") + " every ::1 using 7:8:9:10 with parallel lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
-                       "'-' using 1:2:3:4 with parallel lw 4 lc rgb '#d62728' title 'optimum'\n" +
-                       frac("m3_kg") + " " + frac("c2_N_m_s_per_rad") + " " + frac("rc3_m") + " " + frac("r_m") + "\ne\n",
+                       "\nset xtics (" + tic("m3_kg", "kg", 1) + ", " + tic("c2_N_m_s_per_rad", "N m s/rad", 2) + ", " +
+                       tic("rc3_m", "m", 3) + ", " + tic("r_m", "m", 4) +
+                       ")\nset xrange [0.8:4.2]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 6\n"
+                       "set grid xtics lc rgb '#999999'\nset datafile separator whitespace\n"
+                       "plot SWARM_LINES using 1:2 with linespoints pt 7 ps 0.8 lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
+                       "'-' using 1:2 with linespoints pt 7 ps 1.5 lw 4 lc rgb '#d62728' title 'optimum'\n1 " +
+                       frac("m3_kg") + "\n2 " + frac("c2_N_m_s_per_rad") + "\n3 " + frac("rc3_m") + "\n4 " + frac("r_m") + "\ne\n",
                    {"final_swarm.csv"}});
   }
   return out;
 }
 
-std::string preamble(const fs::path& png) {
-  return "set terminal pngcairo size 1000,470 font 'DejaVu Sans,11' noenhanced\nset output " + gp_file(png) +
-         "\nset datafile separator ','\nset grid lc rgb '#e0e0e0'\nset key top right opaque box lc rgb '#bbbbbb'\n"
+std::string preamble(const fs::path& png, bool tall) {
+  return std::string("set terminal pngcairo size 1000,") + (tall ? "680" : "500") +
+         " font 'DejaVu Sans,11' noenhanced\nset output " + gp_file(png) +
+         "\nset datafile separator ','\nset grid lc rgb '#e0e0e0'\nset key outside bottom center horizontal\nset bmargin 5.5\n"
          "set border lc rgb '#555555'\nset title font ',12'\n";
 }
 
 // Draws one figure; the PNG's bytes, or "" and why.
-std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& tmp, std::string* why) {
+std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& run_dir, const fs::path& tmp,
+                 std::string* why) {
   const fs::path script = tmp / (fig.id + ".gp"), png = tmp / (fig.id + ".png"), log = tmp / (fig.id + ".log");
+  std::string body = fig.script;
+  if (const auto at = body.find("SWARM_LINES"); at != std::string::npos) {
+    const fs::path lines = tmp / "swarm_lines.dat";
+    std::ifstream in(run_dir / "final_swarm.csv");
+    std::ofstream o(lines);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      if (f.size() < 10) continue;
+      for (int k = 0; k < 4; ++k) o << k + 1 << " " << f[6 + static_cast<std::size_t>(k)] << "\n";
+      o << "\n";
+    }
+    body.replace(at, 11, gp_file(lines));
+  }
   {
     std::ofstream s(script);
-    s << preamble(png) << fig.script;
+    s << preamble(png, fig.tall) << body;
   }
   const std::string cmd = "'" + gnuplot + "' '" + script.string() + "' > '" + log.string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
@@ -481,7 +514,7 @@ ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
       figs << "<p class=\"warn\">Not drawn: gnuplot is not installed. The data are in " << escape(fig.needs.front()) << ".</p>\n";
     } else {
       std::string why;
-      const std::string png = draw(gp_path, fig, tmp, &why);
+      const std::string png = draw(gp_path, fig, d, tmp, &why);
       if (png.empty()) {
         figs << "<p class=\"warn\">Not drawn: " << escape(why) << "</p>\n";
         notes.push_back(fig.id + ": " + why);
