@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
     if (!no_report && !s.interrupted) {
       if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                             << (no_reproduction ? "" : ", the reproduction table") << "\n";
-      write_report_data(out_dir, model, s.optimum.design, {true, true, false});
+      for (const auto& f : write_report_data(out_dir, model, s.optimum.design, {true, true, false}))
+        std::cerr << "absorber-opt: report: " << f << "\n";
       if (!no_reproduction) cli::write_reproduction(out_dir, threads);
       cli::report(out_dir);
     }

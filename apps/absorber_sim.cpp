@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
         write_modal_amplitudes(sf);
         write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
         if (report) {
-          write_report_data(out_dir, model, design, {false, false, false});
+          for (const auto& f : write_report_data(out_dir, model, design, {false, false, false})) std::cerr << "report: " << f << "\n";
           cli::report(out_dir);
         }
       }
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, res.response); });
       write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
       if (report) {
-        write_report_data(out_dir, model, design, {false, false, true});
+        for (const auto& f : write_report_data(out_dir, model, design, {false, false, true})) std::cerr << "report: " << f << "\n";
         cli::report(out_dir);
       }
     }

@@ -31,21 +31,31 @@ void write_csv(const fs::path& p, const std::function<void(std::ostream&)>& body
 
 }  // namespace
 
-void write_report_data(const std::string& dir, const Model& model, const std::optional<AbsorberDesign>& design,
-                       const ReportData& what) {
+std::vector<std::string> write_report_data(const std::string& dir, const Model& model,
+                                           const std::optional<AbsorberDesign>& design, const ReportData& what) {
   ensure_directory(dir);
   const fs::path d(dir);
+  std::vector<std::string> failed;
+  // A failed simulation leaves its file out (and a stale one removed): the page then says why.
+  auto failure = [&](const char* file, const std::string& why) {
+    fs::remove(d / file);
+    failed.push_back(std::string(file) + ": " + why);
+  };
   Workspace ws(model);
   SimulateOptions rec;
   rec.record = true;
   const SimulationResult alone = simulate(model, ws, std::nullopt, rec);
-  if (!alone.ok) throw SimulationError("the arm alone: " + alone.failure);
-  write_csv(d / "response_uncontrolled.csv", [&](std::ostream& o) { write_response_csv(o, alone.response); });
-  if (!design) return;
+  if (alone.ok) write_csv(d / "response_uncontrolled.csv", [&](std::ostream& o) { write_response_csv(o, alone.response); });
+  else failure("response_uncontrolled.csv", "the arm alone: " + alone.failure);
+  auto notes = [&] {
+    write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
+    return failed;
+  };
+  if (!design) return notes();
   if (what.design_response) {
     const SimulationResult r = simulate(model, ws, design, rec);
-    if (!r.ok) throw SimulationError("the design: " + r.failure);
-    write_csv(d / "response.csv", [&](std::ostream& o) { write_response_csv(o, r.response); });
+    if (r.ok) write_csv(d / "response.csv", [&](std::ostream& o) { write_response_csv(o, r.response); });
+    else failure("response.csv", "the design: " + r.failure);
   }
   SlowFlowOptions so;
   so.sample_interval_s = 0.01;
@@ -54,9 +64,9 @@ void write_report_data(const std::string& dir, const Model& model, const std::op
     if (!undamped && !what.damped_modal) continue;
     so.undamped = undamped;
     const SlowFlowResult sf = run_slow_flow(model, design, so);
-    if (!sf.ok) throw SimulationError("slow flow: " + sf.failure);
-    write_csv(d / (undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv"),
-              [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
+    const char* file = undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv";
+    if (sf.ok) write_csv(d / file, [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
+    else failure(file, "slow flow: " + sf.failure);
   }
   if (what.beta0_sweep) {
     const double b0 = model.scenario().absorber.beta0_rad;
@@ -73,12 +83,16 @@ void write_report_data(const std::string& dir, const Model& model, const std::op
       o << "beta0_rad,attenuation_time_s,censored,status\n";
       char buf[160];
       for (const auto& [b, r] : rows) {
-        std::snprintf(buf, sizeof buf, "%.10g,%.10g,%d,%s\n", b, r.metrics.attenuation.time_s,
-                      r.metrics.attenuation.censored ? 1 : 0, r.ok ? "exact" : "failed");
+        if (r.ok)  // a failed run has no t_a: an empty field, which the plot skips
+          std::snprintf(buf, sizeof buf, "%.10g,%.10g,%d,exact\n", b, r.metrics.attenuation.time_s,
+                        r.metrics.attenuation.censored ? 1 : 0);
+        else
+          std::snprintf(buf, sizeof buf, "%.10g,,,failed\n", b);
         o << buf;
       }
     });
   }
+  return notes();
 }
 
 namespace {
@@ -502,6 +516,8 @@ ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
 
   std::ostringstream figs;
   std::vector<std::string> notes;
+  if (fs::exists(d / "report_notes.json"))
+    for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("simulation failed, not drawn: " + n.get<std::string>());
   for (const Figure& fig : figures(f, d)) {
     std::string missing;
     for (const auto& n : fig.needs)

@@ -5,6 +5,7 @@
 // page says so and how to install it, and the data stay in the run's CSV files.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
@@ -14,14 +15,15 @@ namespace absorber {
 // The files a report draws beyond the run's own: response_uncontrolled.csv (the arm alone) and,
 // with a design, as asked: response.csv, the slow flow damped and undamped
 // (modal_amplitudes.csv, modal_amplitudes_undamped.csv), beta0_sensitivity.csv (t_a at
-// beta0 / 10, beta0, 10 beta0, the same impact). Throws SimulationError if a simulation fails.
+// beta0 / 10, beta0, 10 beta0, the same impact). A simulation that fails leaves its file out; the
+// failures are returned and kept in DIR/report_notes.json, which the page lists.
 struct ReportData {
   bool design_response = true;  // false: the run wrote response.csv itself (or has none)
   bool damped_modal = true;     // false: the run wrote modal_amplitudes.csv itself
   bool beta0_sweep = false;
 };
-void write_report_data(const std::string& dir, const Model& model, const std::optional<AbsorberDesign>& design,
-                       const ReportData& what);
+std::vector<std::string> write_report_data(const std::string& dir, const Model& model,
+                                           const std::optional<AbsorberDesign>& design, const ReportData& what);
 
 struct ReportOutcome {
   int figures = 0;             // images in the page
