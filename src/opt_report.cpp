@@ -159,11 +159,15 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   }
   if (s.optimum.status != EvaluationStatus::Rejected) {
     const ActivationEstimate a = activation_at_impact(model, s.optimum.design);
-    os << "\nActivation (slow flow of eqs 25-26 about a2 = 0): the optimum engages above a link amplitude of "
-       << num(a.threshold_m) << " m; the impact gives " << num(a.link_amplitude_m) << " m, so it "
-       << (a.engages ? "engages" : "does NOT engage");
-    if (a.first_exchange_time_s) os << ", first exchange predicted " << num(*a.first_exchange_time_s) << " s after the impact";
-    os << ".\n";
+    if (!a.failure.empty()) {
+      os << "\nActivation estimate: the slow flow failed (" << a.failure << ").\n";
+    } else {
+      os << "\nActivation (slow flow of eqs 25-26 about a2 = 0): the optimum engages above a link amplitude of "
+         << num(a.threshold_m) << " m; the impact gives " << num(a.link_amplitude_m) << " m, so it "
+         << (a.engages ? "engages" : "does NOT engage");
+      if (a.first_exchange_time_s) os << ", first exchange predicted " << num(*a.first_exchange_time_s) << " s after the impact";
+      os << ".\n";
+    }
   }
   os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
@@ -200,7 +204,8 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   });
   write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
     o << "index,phase,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,status,objective_s,attenuation_time_s,censored,"
-         "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,max_abs_beta_rad,reason\n";
+         "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,max_abs_beta_rad,reason,"
+         "activation_threshold_m,engages\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
       o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << num(e.design.m3_kg) << ","
@@ -210,11 +215,19 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
         std::string why = e.reason;
         for (char& c : why)
           if (c == ',' || c == '"' || c == '\n') c = ';';
-        o << ",,,,,,\"" << why << "\"\n";
+        o << ",,,,,,\"" << why << "\"";
       } else {
         const Metrics& m = e.metrics;
         o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
-          << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",\n";
+          << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
+      }
+      // The slow flow's activation estimate of every design (issue 3): ~0.2 ms each.
+      if (e.status == EvaluationStatus::Rejected) {
+        o << ",,\n";
+      } else {
+        const ActivationEstimate a = activation_at_impact(model, e.design);
+        if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0) << "\n";
+        else o << ",,\n";  // the estimate failed (optimum.json says why for the optimum)
       }
     }
   });

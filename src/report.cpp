@@ -426,6 +426,7 @@ std::string time_text(const json& j, const char* key, const char* censored_key) 
 
 std::string activation_text(const json& j) {
   if (!j.contains("activation_threshold_m")) return "-";
+  if (j.at("activation_threshold_m").is_null()) return "the slow flow failed: " + j.at("activation").value("failed", std::string("?"));
   std::string s = "threshold " + num(j.at("activation_threshold_m").get<double>()) + " m against a link amplitude of " +
                   num(j.at("activation").at("link_amplitude_m").get<double>()) + " m after the impact: " +
                   (j.at("engages").get<bool>() ? "engages" : "does NOT engage");

@@ -393,7 +393,11 @@ ActivationEstimate activation_at_impact(const Model& model, const std::optional<
   SlowFlowOptions o;
   o.record = false;
   SlowRun r = run(model, design, o, true);
-  if (!r.result.ok) throw SimulationError(r.result.failure);
+  if (!r.result.ok) {
+    ActivationEstimate failed;
+    failed.failure = r.result.failure;
+    return failed;
+  }
   return r.result.activation;
 }
 

@@ -106,6 +106,7 @@ std::string scenario_statement(const Model& model) {
 namespace {
 // Whether the absorber will engage at all, for a person: the threshold beside the impact's amplitude.
 std::string activation_line(const ActivationEstimate& a) {
+  if (!a.failure.empty()) return "  activation estimate: the slow flow failed (" + a.failure + ")\n";
   char buf[320];
   if (a.engages)
     std::snprintf(buf, sizeof buf,
@@ -175,6 +176,13 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
 }
 
 void add_activation_json(json& j, const ActivationEstimate& a) {
+  if (!a.failure.empty()) {  // reported, never as NaN
+    j["activation_threshold_m"] = nullptr;
+    j["engages"] = nullptr;
+    j["first_exchange_time_s"] = nullptr;
+    j["activation"] = {{"failed", a.failure}};
+    return;
+  }
   j["activation_threshold_m"] = a.threshold_m;
   j["engages"] = a.engages;
   j["first_exchange_time_s"] = a.first_exchange_time_s ? json(*a.first_exchange_time_s) : json(nullptr);

@@ -94,6 +94,7 @@ struct ActivationEstimate {
   double growth_rate_per_s = 0.0;   // of a2 at that amplitude (negative: it decays)
   double absorber_amplitude_rad = 0.0;  // a2 at the impact, on the growing direction
   std::optional<double> first_exchange_time_s;  // predicted, after the impact (engaging only)
+  std::string failure;  // non-empty: the slow flow to the impact failed and nothing above holds
 };
 ActivationEstimate activation_estimate(const SlowFlowParameters& p, const SlowForcing& f, double t_s,
                                        const ModalAmplitudes& z, bool undamped = false);
@@ -121,6 +122,7 @@ SlowFlowResult run_slow_flow(const Model& model, const std::optional<AbsorberDes
                              const SlowFlowOptions& options = {});
 
 // Only up to the impact: the activation estimate of a design (cheap; every summary reports it).
+// Never throws for a failed integration: the estimate says so in `failure`.
 ActivationEstimate activation_at_impact(const Model& model, const std::optional<AbsorberDesign>& design);
 
 // Eqs (34)-(35) integrated directly (scaled variables phi, psi, time t*, the phi_ddot terms of
