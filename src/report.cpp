@@ -262,6 +262,13 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                         num(-f.threshold_m, "%.10g") + " to graph 1, first " + num(-f.threshold_m, "%.10g") +
                         " nohead dt 2 lw 1.5 lc rgb '#d62728' front\n";
     std::string label = "threshold " + num(f.threshold_m) + " m";
+    // The slow flow's envelope over the full response: the map back from (a1, a2, phases) to the
+    // endpoint, plotted against the equations it approximates (issue 3).
+    const std::string envelope =
+        fs::exists(d / "modal_amplitudes.csv")
+            ? file("modal_amplitudes.csv") + " every ::1 using 1:6 with lines lw 1.5 dt 3 lc rgb '#ff7f0e' title 'slow-flow envelope', " +
+                  file("modal_amplitudes.csv") + " every ::1 using 1:(-$6) with lines lw 1.5 dt 3 lc rgb '#ff7f0e' notitle, "
+            : "";
     if (f.t_a_s && *f.t_a_s > 0.0) {
       const double t = f.impact_time_s + *f.t_a_s;
       marks += "set arrow from first " + num(t, "%.10g") + ", graph 0 to first " + num(t, "%.10g") +
@@ -273,13 +280,14 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
     }
     out.push_back({"fig9",
                    "Endpoint deflection with the absorber (blue) against without it (grey), with the threshold of t_a "
-                   "(dashed) and t_a marked (the paper's Figs 9-11).",
+                   "(dashed red), t_a marked (green) and the envelope the slow flow of eqs (25)-(26) predicts (dotted "
+                   "orange) (the paper's Figs 9-11).",
                    "set title " + gp("Endpoint deflection with and without the absorber (paper Figs 9-11)\n" + sub) +
                        "\nset xlabel 'time t [s]'\nset ylabel 'endpoint deflection delta(l2, t) [m]'\n" + marks +
                        "plot " + file("response_uncontrolled.csv") +
                        " every ::1 using 1:2 with lines lw 1 lc rgb '#bbbbbb' title 'without absorber', " + file("response.csv") +
-                       " every ::1 using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'with absorber', NaN with lines dt 2 lw 1.5 lc rgb '#d62728' title " +
-                       gp(label) + "\n",
+                       " every ::1 using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'with absorber', " + envelope +
+                       "NaN with lines dt 2 lw 1.5 lc rgb '#d62728' title " + gp(label) + "\n",
                    {"response_uncontrolled.csv", "response.csv"}});
   }
   out.push_back({"beta0",

@@ -283,3 +283,19 @@ TEST(SlowFlow, FirstExchangeTimeMatchesTheEquationsOfMotion) {
     EXPECT_NEAR(*a.first_exchange_time_s, t_min, 0.05 * t_min) << "peak " << peak;
   }
 }
+
+// The map between the state of eqs (25)-(26) and the modal amplitudes is one-to-one: there and
+// back gives the state again (to roundoff), at any time and under joint motion. Reference: identity.
+TEST(SlowFlow, MapToAndFromTheStateIsTheIdentity) {
+  const Model m = sec8_model(0.005);
+  const SlowFlowParameters p = slow_flow_parameters(m, compute_coefficients(m, m.default_design()));
+  for (double t : {0.0, 10.0, 37.3}) {
+    const SlowForcing f = slow_forcing(p, t);
+    const FlexState x{0.003, -0.4, 0.02, 1.5};
+    const FlexState y = state_from_modal_amplitudes(p, f, t, modal_amplitudes_from_state(p, f, t, x));
+    EXPECT_NEAR(y.phi_m, x.phi_m, 1e-15);
+    EXPECT_NEAR(y.phi_rate_m_s, x.phi_rate_m_s, 1e-13);
+    EXPECT_NEAR(y.beta_rad, x.beta_rad, 1e-15);
+    EXPECT_NEAR(y.beta_rate_rad_s, x.beta_rate_rad_s, 1e-12);
+  }
+}
