@@ -17,6 +17,7 @@
 #include "absorber/reproduction.hpp"
 #include "absorber/slow_flow.hpp"
 #include "absorber/summary.hpp"
+#include "html.hpp"
 
 namespace absorber {
 
@@ -99,17 +100,7 @@ namespace {
 
 // ---------------------------------------------------------------- small helpers
 
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
+std::string escape(const std::string& s) { return detail::html_escape(s); }
 
 std::string num(double v, const char* fmt = "%.4g") {
   char b[64];

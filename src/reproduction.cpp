@@ -11,6 +11,7 @@
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
 #include "absorber/summary.hpp"
+#include "html.hpp"
 
 namespace absorber {
 
@@ -148,19 +149,7 @@ std::string reproduction_cell(const json& v) {
   return v.dump();
 }
 
-namespace {
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
-}  // namespace
+using detail::html_escape;
 
 std::string reproduction_markdown(const json& j) {
   std::ostringstream os;
