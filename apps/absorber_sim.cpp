@@ -96,10 +96,15 @@ int main(int argc, char** argv) {
     if (!out_dir.empty()) {
       ensure_directory(out_dir);
       // The slow flow of the same design beside the full response (cheap; Figs 7-8 for any run).
+      // A failed slow flow leaves the simulation's own results standing: said, and its file left out.
       if (design) {
         const SlowFlowResult sf = run_slow_flow(model, design, slow);
-        if (!sf.ok) throw SimulationError("slow flow: " + sf.failure);
-        write_modal_amplitudes(sf);
+        if (sf.ok) {
+          write_modal_amplitudes(sf);
+        } else {
+          std::filesystem::remove(dir / "modal_amplitudes.csv");
+          std::cerr << "absorber-sim: the slow flow failed, modal_amplitudes.csv not written: " << sf.failure << "\n";
+        }
       }
       nlohmann::json summary = summary_json(model, design, res);
       summary["coefficients"] = coeffs;

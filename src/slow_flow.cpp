@@ -230,7 +230,10 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
       res.activation = activation_estimate(p, slow_forcing(p, 0.0), 0.0, z, o.undamped);
     }
   }
-  if (dt > 0.0 && !stop_after_impact) sample(0.0, z), next_grid = 1;
+  if (dt > 0.0 && !stop_after_impact) {
+    sample(0.0, z);
+    next_grid = 1;
+  }
 
   Flow flow{SlowFlowForm::Cartesian, s};
   // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
