@@ -15,6 +15,19 @@ using namespace absorber;
 
 namespace {
 
+// The timed loop of every simulation benchmark here: the scenario's own design, the last result kept.
+SimulationResult timed_simulations(benchmark::State& state, const Model& model) {
+  Workspace ws(model);
+  SimulationResult r;
+  for (auto _ : state) {
+    r = simulate(model, ws);
+    // A pointer, not the double: GCC may bind a double to a general register in "+m,r" and lose it.
+    benchmark::DoNotOptimize(&r);
+    benchmark::ClobberMemory();
+  }
+  return r;
+}
+
 Scenario scenario_with(IntegratorKind kind, double rtol, bool calibrated) {
   Scenario s = parse_scenario(default_scenario_json());
   s.simulation.integrator = kind;
@@ -40,14 +53,7 @@ void BM_Simulate(benchmark::State& state) {
   const double rtol = std::pow(10.0, -static_cast<double>(state.range(1)));
   const bool calibrated = state.range(2) != 0;
   const Model model = Model::build(scenario_with(kind, rtol, calibrated));
-  Workspace ws(model);
-  SimulationResult r;
-  for (auto _ : state) {
-    r = simulate(model, ws);
-    // A pointer, not the double: GCC may bind a double to a general register in "+m,r" and lose it.
-    benchmark::DoNotOptimize(&r);
-    benchmark::ClobberMemory();
-  }
+  const SimulationResult r = timed_simulations(state, model);
   const Metrics& ref = reference(calibrated);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(r.steps);
@@ -80,13 +86,7 @@ void BM_SimulateModel(benchmark::State& state) {
     s.modes = static_cast<int>(state.range(0));
   }
   const Model model = Model::build(s);
-  Workspace ws(model);
-  SimulationResult r;
-  for (auto _ : state) {
-    r = simulate(model, ws);
-    benchmark::DoNotOptimize(&r);
-    benchmark::ClobberMemory();
-  }
+  const SimulationResult r = timed_simulations(state, model);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.counters["ta_s"] = r.metrics.attenuation.time_s;
   state.counters["max_beta"] = r.metrics.max_abs_beta_rad;
@@ -130,13 +130,7 @@ void BM_SlowFlow(benchmark::State& state) {
 
 void BM_FullSameCase(benchmark::State& state) {
   const Model model = Model::build(slow_case(static_cast<int>(state.range(0))));
-  Workspace ws(model);
-  SimulationResult r;
-  for (auto _ : state) {
-    r = simulate(model, ws);
-    benchmark::DoNotOptimize(&r);
-    benchmark::ClobberMemory();
-  }
+  const SimulationResult r = timed_simulations(state, model);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.SetLabel(slow_case_name(static_cast<int>(state.range(0))));
 }
