@@ -32,6 +32,7 @@ add_library(absorber
   src/exact_model.cpp
   src/simulate.cpp
   src/erk.cpp
+  src/butcher.cpp
   src/small_nvector.cpp
   src/slow_flow.cpp
   src/summary.cpp

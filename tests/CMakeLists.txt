@@ -12,6 +12,10 @@ function(absorber_test name)
 endfunction()
 
 absorber_test(test_quadrature)
+absorber_test(test_butcher)
+# Internal: the Runge-Kutta tables and SUNDIALS' own (test_butcher, test_integrator).
+target_include_directories(test_butcher PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_butcher PRIVATE SUNDIALS::arkode_shared)
 absorber_test(test_mode_shape)
 absorber_test(test_coefficients)
 absorber_test(test_impact)
