@@ -30,6 +30,7 @@ add_library(absorber
   src/motion.cpp
   src/metrics.cpp
   src/exact_model.cpp
+  src/floating_frame.cpp
   src/simulate.cpp
   src/erk.cpp
   src/butcher.cpp

@@ -1,6 +1,6 @@
 // One 100 s simulation of the default design (issue 2's figure): wall time, RHS evaluations,
 // ns per evaluation, for both SUNDIALS integrators across tolerances, with the error of the
-// peak and t_a against a tight reference run (arkode-erk at rtol 1e-12) as counters.
+// peak and t_a against a tight reference run (ARKStep Verner 9(8) at rtol 1e-12) as counters.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -40,7 +40,7 @@ const Metrics& reference(bool calibrated) {
   static Metrics ref[2];
   static bool done[2] = {false, false};
   if (!done[calibrated]) {
-    const Model m = Model::build(scenario_with(IntegratorKind::ArkodeErk, 1e-12, calibrated));
+    const Model m = Model::build(scenario_with(IntegratorKind::Verner98, 1e-12, calibrated));
     Workspace ws(m);
     ref[calibrated] = simulate(m, ws).metrics;
     done[calibrated] = true;
@@ -70,7 +70,7 @@ void BM_Simulate(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Simulate)
-    ->ArgsProduct({{0, 1}, {6, 7, 8, 9}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.2);
 

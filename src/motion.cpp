@@ -3,14 +3,17 @@
 #include <cmath>
 #include <numbers>
 
+#include "fast_trig.hpp"
+
 namespace absorber {
 
 JointState joint_motion(MotionKind kind, double t) {
   JointState j;
   if (kind != MotionKind::Sec8) return j;  // held, or free (then the joints are states)
   constexpr double w1 = std::numbers::pi / 7.0, w2 = std::numbers::sqrt2 / 5.0, a = 0.1;
-  const double s1 = std::sin(w1 * t), c1 = std::cos(w1 * t);
-  const double s2 = std::sin(w2 * t), c2 = std::cos(w2 * t);
+  double s1, c1, s2, c2;
+  detail::sincos_fast(w1 * t, &s1, &c1);  // evaluated in every right-hand side
+  detail::sincos_fast(w2 * t, &s2, &c2);
   j.q1 = a * s1;
   j.q1_rate = a * w1 * c1;
   j.q1_acc = -a * w1 * w1 * s1;

@@ -23,9 +23,13 @@ std::string to_string(ImpactMode mode) {
   return "?";
 }
 
-std::string to_string(IntegratorKind kind) {
-  return kind == IntegratorKind::CvodeAdams ? "cvode-adams" : "arkode-erk";
+const std::vector<std::string>& integrator_names() {
+  static const std::vector<std::string> names{"cvode-adams",        "erkstep-fehlberg-7-8", "fehlberg-7-8",
+                                              "prince-dormand-8-7", "verner-8-7",           "verner-9-8"};
+  return names;
 }
+
+std::string to_string(IntegratorKind kind) { return integrator_names().at(static_cast<std::size_t>(kind)); }
 
 namespace {
 
@@ -102,7 +106,7 @@ void read_impact(ObjectReader& r, ImpactSettings& im) {
 void read_simulation(ObjectReader& r, SimulationSettings& s) {
   r.number("t_end_s", s.t_end_s, positive, kPositive);
   r.number("rtol", s.rtol, [](double x) { return x >= 1e-13 && x <= 1e-3; }, "must be in [1e-13, 1e-3]");
-  const int k = r.choice("integrator", {"cvode-adams", "arkode-erk"});
+  const int k = r.choice("integrator", integrator_names());
   if (k >= 0) s.integrator = static_cast<IntegratorKind>(k);
   r.integer("samples_per_period", s.samples_per_period, 8, 1000);
   r.finish();

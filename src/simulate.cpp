@@ -1,5 +1,6 @@
 #include "absorber/simulate.hpp"
 
+#include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -14,6 +15,9 @@
 #include "absorber/error.hpp"
 #include "absorber/exact_model.hpp"
 #include "absorber/motion.hpp"
+#include "butcher.hpp"
+#include "fast_trig.hpp"
+#include "floating_frame.hpp"
 #include "small_nvector.hpp"
 
 namespace absorber {
@@ -55,7 +59,8 @@ class PaperDynamics final : public Dynamics {
     const Coefficients& c = c_;
     const double phi = eta[0], beta = eta[1], phid = eta_dot[0], betad = eta_dot[1];
     const JointState j = joint_motion(model_.scenario().motion, t);
-    const double cq = std::cos(j.q2), sq = std::sin(j.q2);
+    double sq, cq;
+    detail::sincos_fast(j.q2, &sq, &cq);
     const double qsum = j.q1_rate + j.q2_rate;
     double f1 = -c.c11_N_s_per_m * phid - (c.k11_N_per_m - c.b1.at(cq, sq) * j.q1_acc - c.b2 * j.q2_acc) * phi +
                 c.b3 * phid * phid + c.b5 * betad * betad - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc +
@@ -110,21 +115,22 @@ class PaperDynamics final : public Dynamics {
   double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
 };
 
-// The exact-kinematics model (exact_model.hpp).
+// The exact-kinematics model with prescribed joints: its equations from the inertia invariants
+// (floating_frame.hpp); the impact, once per run, from ExactArm itself, the invariants' oracle.
 class ExactDynamics final : public Dynamics {
  public:
-  ExactDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d) {
+  ExactDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d), fast_(arm_) {
     omega_phi = arm_.omega_phi_rad_s();
     omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
     k22 = arm_.k22_N_m_per_rad();
   }
   int dofs() const override { return arm_.dofs(); }
   bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
-    return arm_.accelerations(joint_motion(model_.scenario().motion, t), eta, eta_dot, pulse_force_, a, error);
+    return fast_.accelerations(joint_motion(model_.scenario().motion, t), eta, eta_dot, pulse_force_, a, error);
   }
   double tip(const double* eta) const override { return arm_.tip_deflection(eta); }
   double tip_rate(const double*, const double* eta_dot) const override { return arm_.tip_rate(eta_dot); }
-  double energy(const double* eta, const double* eta_dot) const override { return arm_.energy(eta, eta_dot); }
+  double energy(const double* eta, const double* eta_dot) const override { return fast_.energy(eta, eta_dot); }
   double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
   ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
     return arm_.apply_impact(j, eta, eta_dot);
@@ -134,6 +140,7 @@ class ExactDynamics final : public Dynamics {
  private:
   const Model& model_;
   ExactArm arm_;
+  detail::FloatingFrameArm fast_;
   double pulse_force_ = 0.0;
 };
 
@@ -216,7 +223,9 @@ struct Workspace::Impl {
   N_Vector y = nullptr, atol = nullptr, dense = nullptr;
   void* cvode = nullptr;
   SUNNonlinearSolver nls = nullptr;
-  void* arkode = nullptr;
+  void* erkstep = nullptr;
+  void* arkstep = nullptr;
+  IntegratorKind arkstep_kind = IntegratorKind::Verner87;  // the table arkstep was set up with
   RhsData data;
   int size = 0;
 
@@ -230,11 +239,12 @@ struct Workspace::Impl {
   void release() {
     if (cvode) CVodeFree(&cvode);
     if (nls) SUNNonlinSolFree(nls);
-    if (arkode) ERKStepFree(&arkode);
+    if (erkstep) ERKStepFree(&erkstep);
+    if (arkstep) ARKStepFree(&arkstep);
     if (y) N_VDestroy(y);
     if (atol) N_VDestroy(atol);
     if (dense) N_VDestroy(dense);
-    cvode = arkode = nullptr;
+    cvode = erkstep = arkstep = nullptr;
     nls = nullptr;
     y = atol = dense = nullptr;
     size = 0;
@@ -250,6 +260,43 @@ struct Workspace::Impl {
     N_VEnableFusedOps_Serial(y, SUNTRUE);
     detail::use_small_state_kernels(y);  // the integrators clone y, and with it these kernels
     size = n;
+  }
+
+  // ARKStep with only an explicit table: every stage, the first included, is evaluated in each
+  // step. (ERKStep 6.4.1 instead copies the last stage of a table with c_s = 1 into the next
+  // step's first: right only for first-same-as-last tables; tests/test_integrator.cpp.)
+  void start_arkstep(IntegratorKind kind, double t0) {
+    if (arkstep && arkstep_kind != kind) ARKStepFree(&arkstep);
+    if (arkstep) {
+      if (ARKStepReInit(arkstep, rhs, nullptr, t0, y) != ARK_SUCCESS) throw SimulationError("ARKStepReInit failed");
+      return;
+    }
+    arkstep = ARKStepCreate(rhs, nullptr, t0, y, ctx);
+    if (!arkstep) throw SimulationError("ARKStepCreate failed");
+    arkstep_kind = kind;
+    ARKodeButcherTable B = nullptr;
+    if (kind == IntegratorKind::Fehlberg78) {
+      B = ARKodeButcherTable_LoadERK(ARKODE_FEHLBERG_13_7_8);
+    } else {
+      const detail::ExplicitTable& T = kind == IntegratorKind::PrinceDormand87 ? detail::prince_dormand87()
+                                       : kind == IntegratorKind::Verner98     ? detail::verner98()
+                                                                              : detail::verner87();
+      const int st = T.stages;
+      std::vector<double> A(static_cast<std::size_t>(st * st), 0.0), c = T.c, b = T.b, d = T.d;
+      for (int i = 0; i < st; ++i)
+        for (int j = 0; j < i; ++j) A[static_cast<std::size_t>(i * st + j)] = T.A[i][j];
+      B = ARKodeButcherTable_Create(st, T.order, T.embedded_order, c.data(), A.data(), b.data(), d.data());
+    }
+    if (!B) throw SimulationError("Butcher table set-up failed");
+    const int flag = ARKStepSetTables(arkstep, B->q, B->p, nullptr, B);  // ARKODE keeps its own copy
+    ARKodeButcherTable_Free(B);
+    if (flag != ARK_SUCCESS) throw SimulationError("ARKStepSetTables failed");
+    ARKStepSetUserData(arkstep, &data);
+    ARKStepSetErrHandlerFn(arkstep, on_sundials_error, &data);
+    ARKStepSetMaxNumSteps(arkstep, 200000);
+    // Dense output stays ARKODE's Hermite interpolant: its end slope is the last stage's (c_s = 1,
+    // a 7th-order value of y(t + h)), harmless for interpolation, and the recorded energy holds to
+    // 1e-6 (test_energy); the Lagrange interpolant measured 10-50x worse there.
   }
 
   // Starts (or restarts after a discontinuity) the chosen integrator at (t0, y).
@@ -268,37 +315,48 @@ struct Workspace::Impl {
       }
       CVodeSVtolerances(cvode, rtol, atol);
       CVodeSetStopTime(cvode, t_stop);
-    } else {
-      if (!arkode) {
-        arkode = ERKStepCreate(rhs, t0, y, ctx);
-        if (!arkode) throw SimulationError("ERKStepCreate failed");
-        ERKStepSetUserData(arkode, &data);
-        ERKStepSetErrHandlerFn(arkode, on_sundials_error, &data);
-        ERKStepSetMaxNumSteps(arkode, 200000);
-        ERKStepSetOrder(arkode, 8);
-      } else if (ERKStepReInit(arkode, rhs, t0, y) != ARK_SUCCESS) {
+    } else if (kind == IntegratorKind::ErkStepFehlberg78) {
+      if (!erkstep) {
+        erkstep = ERKStepCreate(rhs, t0, y, ctx);
+        if (!erkstep) throw SimulationError("ERKStepCreate failed");
+        ERKStepSetUserData(erkstep, &data);
+        ERKStepSetErrHandlerFn(erkstep, on_sundials_error, &data);
+        ERKStepSetMaxNumSteps(erkstep, 200000);
+        ERKStepSetTableNum(erkstep, ARKODE_FEHLBERG_13_7_8);
+      } else if (ERKStepReInit(erkstep, rhs, t0, y) != ARK_SUCCESS) {
         throw SimulationError("ERKStepReInit failed");
       }
-      ERKStepSVtolerances(arkode, rtol, atol);
-      ERKStepSetStopTime(arkode, t_stop);
+      ERKStepSVtolerances(erkstep, rtol, atol);
+      ERKStepSetStopTime(erkstep, t_stop);
+    } else {
+      start_arkstep(kind, t0);
+      ARKStepSVtolerances(arkstep, rtol, atol);
+      ARKStepSetStopTime(arkstep, t_stop);
     }
   }
   // One internal step toward t_stop (never past it): the metrics read the step points.
   int step(IntegratorKind kind, double t_stop, double* t) {
-    return kind == IntegratorKind::CvodeAdams ? CVode(cvode, t_stop, y, t, CV_ONE_STEP)
-                                              : ERKStepEvolve(arkode, t_stop, y, t, ARK_ONE_STEP);
+    if (kind == IntegratorKind::CvodeAdams) return CVode(cvode, t_stop, y, t, CV_ONE_STEP);
+    if (kind == IntegratorKind::ErkStepFehlberg78) return ERKStepEvolve(erkstep, t_stop, y, t, ARK_ONE_STEP);
+    return ARKStepEvolve(arkstep, t_stop, y, t, ARK_ONE_STEP);
   }
   // The integrator's interpolant within the last step (for the recorded grid only).
   int interpolate(IntegratorKind kind, double t, N_Vector out) {
-    return kind == IntegratorKind::CvodeAdams ? CVodeGetDky(cvode, t, 0, out) : ERKStepGetDky(arkode, t, 0, out);
+    if (kind == IntegratorKind::CvodeAdams) return CVodeGetDky(cvode, t, 0, out);
+    if (kind == IntegratorKind::ErkStepFehlberg78) return ERKStepGetDky(erkstep, t, 0, out);
+    return ARKStepGetDky(arkstep, t, 0, out);
   }
   void counters(IntegratorKind kind, long* nfe, long* nst) {
     if (kind == IntegratorKind::CvodeAdams) {
       CVodeGetNumRhsEvals(cvode, nfe);
       CVodeGetNumSteps(cvode, nst);
+    } else if (kind == IntegratorKind::ErkStepFehlberg78) {
+      ERKStepGetNumRhsEvals(erkstep, nfe);
+      ERKStepGetNumSteps(erkstep, nst);
     } else {
-      ERKStepGetNumRhsEvals(arkode, nfe);
-      ERKStepGetNumSteps(arkode, nst);
+      long nfi = 0;
+      ARKStepGetNumRhsEvals(arkstep, nfe, &nfi);
+      ARKStepGetNumSteps(arkstep, nst);
     }
   }
 };

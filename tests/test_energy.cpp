@@ -40,4 +40,12 @@ double energy_drift(IntegratorKind kind) {
 }  // namespace
 
 TEST(Energy, ConservedUndampedWithoutJointMotionCvode) { EXPECT_LT(energy_drift(IntegratorKind::CvodeAdams), 1e-6); }
-TEST(Energy, ConservedUndampedWithoutJointMotionArkode) { EXPECT_LT(energy_drift(IntegratorKind::ArkodeErk), 1e-6); }
+TEST(Energy, ConservedUndampedWithoutJointMotionErkStep) {
+  EXPECT_LT(energy_drift(IntegratorKind::ErkStepFehlberg78), 1e-6);
+}
+// The recorded response comes from ARKStep's Lagrange interpolant here: it is checked too.
+TEST(Energy, ConservedUndampedWithoutJointMotionEveryArkStepTable) {
+  for (IntegratorKind k : {IntegratorKind::Fehlberg78, IntegratorKind::PrinceDormand87, IntegratorKind::Verner87,
+                           IntegratorKind::Verner98})
+    EXPECT_LT(energy_drift(k), 1e-6) << to_string(k);
+}

@@ -21,6 +21,10 @@
 
 namespace absorber {
 
+namespace detail {
+class FloatingFrameArm;
+}
+
 class ExactArm {
  public:
   static constexpr int kMaxModes = 5;
@@ -65,6 +69,7 @@ class ExactArm {
   void positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* z, bool with_link1, bool with_impact) const;
 
  private:
+  friend class detail::FloatingFrameArm;  // reads the nodes, shapes and matrices it sums once
   Eigen::Vector3d impulse_direction(double theta) const;
   const Model& model_;
   std::optional<AbsorberDesign> design_;

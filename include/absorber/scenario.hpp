@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absorber/mode_shape.hpp"
 
@@ -70,13 +71,19 @@ struct ImpactSettings {
 // constant torques joint_torques_N_m (exact model only).
 enum class MotionKind { Sec8, None, Free };
 
-enum class IntegratorKind { CvodeAdams, ArkodeErk };
+// The ODE integrator (all SUNDIALS). The explicit pairs run in ARKStep with the table given
+// explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel before issue 11, kept
+// for comparison: SUNDIALS 6.4.1's ERKStep takes every table whose last node is 1 as
+// first-same-as-last, which Fehlberg 7(8) is not (README, "The integrator").
+enum class IntegratorKind { CvodeAdams, ErkStepFehlberg78, Fehlberg78, PrinceDormand87, Verner87, Verner98 };
 std::string to_string(IntegratorKind kind);
+// Every kind by its scenario name, in enum order.
+const std::vector<std::string>& integrator_names();
 
 struct SimulationSettings {
   double t_end_s = 100.0;
   double rtol = 1e-7;
-  IntegratorKind integrator = IntegratorKind::ArkodeErk;  // chosen by measurement, see simulate.cpp
+  IntegratorKind integrator = IntegratorKind::Verner87;  // chosen by measurement, see simulate.cpp
   int samples_per_period = 32;  // samples per linear link period; peaks refined by a parabola
 };
 

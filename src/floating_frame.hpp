@@ -1,0 +1,54 @@
+#pragma once
+// The exact model's equations of motion with prescribed joints, from inertia invariants
+// (issue 11). The beam and tip mass enter the kinetic energy only through integrals of the mode
+// shapes, computed once: the floating-frame-of-reference "inertia shape integrals" (Shabana,
+// Dynamics of Multibody Systems, Ch. 5), here over the very nodes and weights of ExactArm:
+//   mu_a = sum m u_a,        mxu_a = sum m x u_a,      Muu_ab = sum m u_a u_b,
+//   Mc_ab = sum m C_ab,      Mxc_ab = sum m x C_ab,    P_abc = sum m C_ab u_c,
+//   Q_abcd = sum m C_ab C_cd,   C_ab(x) = int_0^x u_a' u_b'  (the foreshortening of eq 23).
+// A right-hand side is then O(N^4) products plus the rod's trigonometry, with no loop over nodes.
+// The rod is a rigid body (mass m3, first moment m3 rc3, second moment 4/3 m3 rc3^2 along its axis,
+// exactly what ExactArm's two Gauss points carry), turned by the beam's exact slope angle and beta.
+// ExactArm (automatic differentiation over every point) stays the oracle: test_floating_frame.cpp.
+#include <string>
+#include <vector>
+
+#include "absorber/exact_model.hpp"
+#include "absorber/motion.hpp"
+
+namespace absorber::detail {
+
+class FloatingFrameArm {
+ public:
+  explicit FloatingFrameArm(const ExactArm& arm);
+
+  int modes() const { return n_; }
+  int dofs() const { return n_ + 1; }
+  // M(eta), row-major dofs x dofs (joint motion does not enter the flexible block).
+  void mass_matrix(const double* eta, double* M) const;
+  // The same contract as ExactArm::accelerations.
+  bool accelerations(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
+                     double* eta_ddot, std::string* error) const;
+  // Joints at rest: T + V, as ExactArm::energy.
+  double energy(const double* eta, const double* eta_dot) const;
+
+ private:
+  // M and the generalised forces without stiffness, damping and pulse.
+  void assemble(const JointState& j, const double* eta, const double* eta_dot, double* M, double* f) const;
+  template <int N>
+  bool accelerations_n(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
+                       double* eta_ddot, std::string* error) const;
+  template <int N>
+  void assemble_n(const JointState& j, const double* eta, const double* eta_dot, double* M, double* f) const;
+  int n_ = 0;
+  bool absorber_ = false;
+  double l1_ = 0.0;
+  std::vector<double> mu_, mxu_, Muu_, Mc_, Mxc_, P_, Q_;
+  std::vector<double> imp_u_, imp_C_;        // the impact point (massless): pulse direction
+  std::vector<double> r_u_, r_du_, r_C_;     // the rod's joint on the beam
+  double r_ = 0.0, rod_m_ = 0.0, rod_h_ = 0.0, rod_I2_ = 0.0;
+  std::vector<double> K_, D_;                // row-major dofs x dofs
+  double dir_x_ = 0.0, dir_y_ = 1.0;
+};
+
+}  // namespace absorber::detail
