@@ -1,5 +1,10 @@
 #include "butcher.hpp"
 
+#include <cstdio>  // arkode_butcher.h uses FILE without including it
+#include <arkode/arkode_butcher_erk.h>
+
+#include <stdexcept>
+
 namespace absorber::detail {
 
 // Generated from the published coefficients (rounded to double); checked by tests/test_butcher.cpp.
@@ -98,6 +103,38 @@ const ExplicitTable& verner98() {
     return t;
   }();
   return t;
+}
+
+ExplicitTable explicit_table(const std::string& name) {
+  if (name == "verner-8-7") return verner87();
+  if (name == "verner-9-8") return verner98();
+  if (name == "prince-dormand-8-7") return prince_dormand87();
+  if (name != "fehlberg-7-8") throw std::invalid_argument("no explicit table named " + name);
+  ARKodeButcherTable B = ARKodeButcherTable_LoadERK(ARKODE_FEHLBERG_13_7_8);
+  if (!B) throw std::runtime_error("ARKodeButcherTable_LoadERK failed");
+  ExplicitTable t;
+  t.name = name;
+  t.stages = B->stages;
+  t.order = B->q;
+  t.embedded_order = B->p;
+  for (int i = 0; i < B->stages; ++i) {
+    t.c.push_back(B->c[i]);
+    t.A.emplace_back(B->A[i], B->A[i] + i);
+    t.b.push_back(B->b[i]);
+    t.d.push_back(B->d[i]);
+  }
+  ARKodeButcherTable_Free(B);
+  return t;
+}
+
+ExplicitTable with_end_slope_stage(const ExplicitTable& t) {
+  ExplicitTable e = t;
+  e.stages += 1;
+  e.c.push_back(1.0);
+  e.A.push_back(t.b);
+  e.b.push_back(0.0);
+  e.d.push_back(0.0);
+  return e;
 }
 
 }  // namespace absorber::detail

@@ -19,5 +19,10 @@ struct ExplicitTable {
 const ExplicitTable& verner87();
 const ExplicitTable& prince_dormand87();
 const ExplicitTable& verner98();
+// By the kernel's integrator name: "fehlberg-7-8" (SUNDIALS' own), "prince-dormand-8-7",
+// "verner-8-7", "verner-9-8". Throws std::invalid_argument for another name.
+ExplicitTable explicit_table(const std::string& name);
+// The table with one more stage, c = 1 and row b (the slope at the step's end), weight 0.
+ExplicitTable with_end_slope_stage(const ExplicitTable& t);
 
 }  // namespace absorber::detail

@@ -226,6 +226,7 @@ struct Workspace::Impl {
   void* erkstep = nullptr;
   void* arkstep = nullptr;
   IntegratorKind arkstep_kind = IntegratorKind::Verner87;  // the table arkstep was set up with
+  bool arkstep_dense = false;                              // ... and whether with the end-slope stage
   RhsData data;
   int size = 0;
 
@@ -265,8 +266,11 @@ struct Workspace::Impl {
   // ARKStep with only an explicit table: every stage, the first included, is evaluated in each
   // step. (ERKStep 6.4.1 instead copies the last stage of a table with c_s = 1 into the next
   // step's first: right only for first-same-as-last tables; tests/test_integrator.cpp.)
-  void start_arkstep(IntegratorKind kind, double t0) {
-    if (arkstep && arkstep_kind != kind) ARKStepFree(&arkstep);
+  // ARKStep makes the same copy for the slope at the step's end that its Hermite dense output
+  // uses, so a recorded run gets one more stage, c = 1 with the row b: f(y_n+1) itself, weight 0
+  // in both solutions. Steps and step points are bit for bit those of the run without it.
+  void start_arkstep(IntegratorKind kind, bool dense, double t0) {
+    if (arkstep && (arkstep_kind != kind || arkstep_dense != dense)) ARKStepFree(&arkstep);
     if (arkstep) {
       if (ARKStepReInit(arkstep, rhs, nullptr, t0, y) != ARK_SUCCESS) throw SimulationError("ARKStepReInit failed");
       return;
@@ -274,19 +278,14 @@ struct Workspace::Impl {
     arkstep = ARKStepCreate(rhs, nullptr, t0, y, ctx);
     if (!arkstep) throw SimulationError("ARKStepCreate failed");
     arkstep_kind = kind;
-    ARKodeButcherTable B = nullptr;
-    if (kind == IntegratorKind::Fehlberg78) {
-      B = ARKodeButcherTable_LoadERK(ARKODE_FEHLBERG_13_7_8);
-    } else {
-      const detail::ExplicitTable& T = kind == IntegratorKind::PrinceDormand87 ? detail::prince_dormand87()
-                                       : kind == IntegratorKind::Verner98     ? detail::verner98()
-                                                                              : detail::verner87();
-      const int st = T.stages;
-      std::vector<double> A(static_cast<std::size_t>(st * st), 0.0), c = T.c, b = T.b, d = T.d;
-      for (int i = 0; i < st; ++i)
-        for (int j = 0; j < i; ++j) A[static_cast<std::size_t>(i * st + j)] = T.A[i][j];
-      B = ARKodeButcherTable_Create(st, T.order, T.embedded_order, c.data(), A.data(), b.data(), d.data());
-    }
+    arkstep_dense = dense;
+    detail::ExplicitTable T = detail::explicit_table(to_string(kind));
+    if (dense) T = detail::with_end_slope_stage(T);
+    const int st = T.stages;
+    std::vector<double> A(static_cast<std::size_t>(st * st), 0.0);
+    for (int i = 0; i < st; ++i)
+      for (int j = 0; j < i; ++j) A[static_cast<std::size_t>(i * st + j)] = T.A[i][j];
+    ARKodeButcherTable B = ARKodeButcherTable_Create(st, T.order, T.embedded_order, T.c.data(), A.data(), T.b.data(), T.d.data());
     if (!B) throw SimulationError("Butcher table set-up failed");
     const int flag = ARKStepSetTables(arkstep, B->q, B->p, nullptr, B);  // ARKODE keeps its own copy
     ARKodeButcherTable_Free(B);
@@ -294,13 +293,10 @@ struct Workspace::Impl {
     ARKStepSetUserData(arkstep, &data);
     ARKStepSetErrHandlerFn(arkstep, on_sundials_error, &data);
     ARKStepSetMaxNumSteps(arkstep, 200000);
-    // Dense output stays ARKODE's Hermite interpolant: its end slope is the last stage's (c_s = 1,
-    // a 7th-order value of y(t + h)), harmless for interpolation, and the recorded energy holds to
-    // 1e-6 (test_energy); the Lagrange interpolant measured 10-50x worse there.
   }
 
   // Starts (or restarts after a discontinuity) the chosen integrator at (t0, y).
-  void start(IntegratorKind kind, double t0, double rtol, double t_stop) {
+  void start(IntegratorKind kind, bool dense, double t0, double rtol, double t_stop) {
     if (kind == IntegratorKind::CvodeAdams) {
       if (!cvode) {
         cvode = CVodeCreate(CV_ADAMS, ctx);
@@ -329,7 +325,7 @@ struct Workspace::Impl {
       ERKStepSVtolerances(erkstep, rtol, atol);
       ERKStepSetStopTime(erkstep, t_stop);
     } else {
-      start_arkstep(kind, t0);
+      start_arkstep(kind, dense, t0);
       ARKStepSVtolerances(arkstep, rtol, atol);
       ARKStepSetStopTime(arkstep, t_stop);
     }
@@ -521,7 +517,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     if (!ph.pulse) dyn->start_pulse(0.0);
     if (ph.b <= ph.a) continue;
     for (int i = 0; i < 2 * n; ++i) y[i] = x[i];
-    w.start(sim.integrator, ph.a, sim.rtol, ph.b);
+    w.start(sim.integrator, options.record, ph.a, sim.rtol, ph.b);
     double t = ph.a;
     long steps_here = 0;
     while (t < ph.b) {

@@ -2,8 +2,6 @@
 // with |t| <= p, b^T Phi(t) = 1 / gamma(t) (Hairer, Norsett, Wanner, Solving ODEs I, Sec II.2).
 // Trees are enumerated here (1, 1, 2, 4, 9, 20, 48, 115, 286, 719 of orders 1..10, OEIS A000081),
 // so a transcription error in any coefficient shows as a failed condition.
-#include <cstdio>  // arkode_butcher.h uses FILE without including it
-#include <arkode/arkode_butcher_erk.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -114,20 +112,18 @@ TEST(Butcher, Verner98SatisfiesItsOrderConditions) { expect_order(absorber::deta
 
 // SUNDIALS' own Fehlberg 7(8), through the same check (it propagates the 8th-order solution).
 TEST(Butcher, SundialsFehlberg78SatisfiesItsOrderConditions) {
-  ARKodeButcherTable B = ARKodeButcherTable_LoadERK(ARKODE_FEHLBERG_13_7_8);
-  ASSERT_NE(B, nullptr);
-  ExplicitTable T;
-  T.name = "fehlberg-7-8";
-  T.stages = B->stages;
-  T.order = B->q;
-  T.embedded_order = B->p;
-  for (int i = 0; i < B->stages; ++i) {
-    T.c.push_back(B->c[i]);
-    T.A.emplace_back(B->A[i], B->A[i] + i);
-    T.b.push_back(B->b[i]);
-    T.d.push_back(B->d[i]);
-  }
-  ARKodeButcherTable_Free(B);
+  const ExplicitTable T = absorber::detail::explicit_table("fehlberg-7-8");
   EXPECT_EQ(T.order, 8);
+  EXPECT_EQ(T.stages, 13);
   expect_order(T);
+}
+
+// The recorded runs' extra stage keeps every condition, and its stage value is the step's result.
+TEST(Butcher, EndSlopeStageChangesNoSolution) {
+  for (const char* name : {"fehlberg-7-8", "prince-dormand-8-7", "verner-8-7", "verner-9-8"}) {
+    const ExplicitTable T = absorber::detail::with_end_slope_stage(absorber::detail::explicit_table(name));
+    EXPECT_EQ(T.c.back(), 1.0);
+    EXPECT_EQ(T.A.back(), std::vector<double>(T.b.begin(), T.b.end() - 1));
+    expect_order(T);
+  }
 }

@@ -275,10 +275,19 @@ TEST(SlowFlow, FirstExchangeTimeMatchesTheEquationsOfMotion) {
     ASSERT_TRUE(a.first_exchange_time_s) << peak;
     const SimulationResult full = recorded(m);
     const Envelopes e = full_envelopes(full, slow_flow_parameters(m, full.coefficients));
-    double t_min = -1;
-    for (std::size_t i = 2; i < e.t.size() && t_min < 0; ++i)
-      if (e.t[i - 2] > 10.0 && e.a1[i - 1] < e.a1[i - 2] && e.a1[i - 1] <= e.a1[i] && e.a1[i - 1] < 0.9 * peak)
-        t_min = e.t[i - 1] - 10.0;
+    // The first minimum of a1 below 0.9 peak that a1 then climbs out of by 5 % of the peak: a plain
+    // first local minimum would catch the envelope's 1e-9 ripple (integration error, and hypot is
+    // not an exact invariant of the nonlinear equations) on its way down.
+    double t_min = -1, a_min = HUGE_VAL, t_at = -1;
+    for (std::size_t i = 0; i < e.t.size() && t_min < 0; ++i) {
+      if (e.t[i] <= 10.0 || e.a1[i] >= 0.9 * peak) continue;
+      if (e.a1[i] < a_min) {
+        a_min = e.a1[i];
+        t_at = e.t[i];
+      } else if (e.a1[i] > a_min + 0.05 * peak) {
+        t_min = t_at - 10.0;
+      }
+    }
     ASSERT_GT(t_min, 0.0) << peak;
     EXPECT_NEAR(*a.first_exchange_time_s, t_min, 0.05 * t_min) << "peak " << peak;
   }
