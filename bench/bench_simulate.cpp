@@ -28,33 +28,35 @@ SimulationResult timed_simulations(benchmark::State& state, const Model& model) 
   return r;
 }
 
-Scenario scenario_with(IntegratorKind kind, double rtol, bool calibrated) {
+Scenario scenario_with(IntegratorKind kind, double rtol, bool calibrated, bool exact) {
   Scenario s = parse_scenario(default_scenario_json());
   s.simulation.integrator = kind;
   s.simulation.rtol = rtol;
   if (calibrated) s.impact.target_peak_m = 0.0881;
+  if (exact) s.model = "exact";
   return s;
 }
 
-const Metrics& reference(bool calibrated) {
-  static Metrics ref[2];
-  static bool done[2] = {false, false};
-  if (!done[calibrated]) {
-    const Model m = Model::build(scenario_with(IntegratorKind::Verner98, 1e-12, calibrated));
+const Metrics& reference(bool calibrated, bool exact) {
+  static Metrics ref[2][2];
+  static bool done[2][2] = {};
+  if (!done[calibrated][exact]) {
+    const Model m = Model::build(scenario_with(IntegratorKind::Verner98, 1e-12, calibrated, exact));
     Workspace ws(m);
-    ref[calibrated] = simulate(m, ws).metrics;
-    done[calibrated] = true;
+    ref[calibrated][exact] = simulate(m, ws).metrics;
+    done[calibrated][exact] = true;
   }
-  return ref[calibrated];
+  return ref[calibrated][exact];
 }
 
+// The work-precision diagram of issue 11: args (integrator, -log10 rtol, calibrated, exact model).
 void BM_Simulate(benchmark::State& state) {
   const auto kind = static_cast<IntegratorKind>(state.range(0));
   const double rtol = std::pow(10.0, -static_cast<double>(state.range(1)));
-  const bool calibrated = state.range(2) != 0;
-  const Model model = Model::build(scenario_with(kind, rtol, calibrated));
+  const bool calibrated = state.range(2) != 0, exact = state.range(3) != 0;
+  const Model model = Model::build(scenario_with(kind, rtol, calibrated, exact));
   const SimulationResult r = timed_simulations(state, model);
-  const Metrics& ref = reference(calibrated);
+  const Metrics& ref = reference(calibrated, exact);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(r.steps);
   state.counters["ns_per_rhs"] =
@@ -64,13 +66,13 @@ void BM_Simulate(benchmark::State& state) {
       std::abs(r.metrics.peak_endpoint_deflection_m / ref.peak_endpoint_deflection_m - 1.0);
   state.counters["ta_abs_err_s"] = std::abs(r.metrics.attenuation.time_s - ref.attenuation.time_s);
   state.counters["ta_s"] = r.metrics.attenuation.time_s;
-  state.SetLabel(to_string(kind) + (calibrated ? " calibrated" : " table1"));
+  state.SetLabel(to_string(kind) + (exact ? " exact" : " paper") + (calibrated ? " calibrated" : " table1"));
 }
 
 }  // namespace
 
 BENCHMARK(BM_Simulate)
-    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.2);
 

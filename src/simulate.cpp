@@ -208,12 +208,12 @@ void on_sundials_error(int, const char* module, const char* function, char* msg,
 
 }  // namespace
 
-// Integrator choice, by measurement (bench/bench_simulate, default design, 100 s, this machine):
-// for the same error in t_a and peak against an rtol 1e-12 reference, ARKODE's explicit 8th-order
-// Runge-Kutta (Fehlberg 13-7-8) at rtol 1e-7 (t_a error ~4e-6 s, 300 ms) beats CVODE's Adams at
-// rtol 1e-9 (t_a error ~4e-5 s, 500 ms). Adams' global error on this lightly damped 36 Hz
-// oscillator over 3600 periods does not fall monotonically with rtol; the problem is not stiff,
-// so no implicit method is needed. Both stay selectable ("integrator" in the scenario).
+// Integrator choice, by measurement (bench/work_precision.py, 100 s, calibrated impact, both
+// models, against Verner 9(8) at rtol 1e-12): ARKStep with Verner's 9(8) pair at rtol 1e-6 gives the
+// peak to 3-4e-6 and t_a to 1-2e-5 s in ~410 k right-hand sides, the accuracy of the former
+// kernel (ERKStep, Fehlberg 7(8), rtol 1e-7, ~790 k) at about half the work. CVODE's Adams is
+// ~4 x slower per unit of accuracy (its global error is not monotone in rtol over 3600 periods);
+// the problem is not stiff. Every table stays selectable ("integrator" in the scenario).
 //
 // One SUNContext and one solver memory per workspace: SUNDIALS allows one live simulation per
 // context, so a thread owns a workspace. Vectors are rebuilt when the state size changes (the

@@ -82,8 +82,8 @@ const std::vector<std::string>& integrator_names();
 
 struct SimulationSettings {
   double t_end_s = 100.0;
-  double rtol = 1e-7;
-  IntegratorKind integrator = IntegratorKind::Verner87;  // chosen by measurement, see simulate.cpp
+  double rtol = 1e-6;  // with Verner 9(8): the old ERKStep default's accuracy at half its cost (bench/README)
+  IntegratorKind integrator = IntegratorKind::Verner98;  // chosen by a work-precision diagram (bench/README)
   int samples_per_period = 32;  // samples per linear link period; peaks refined by a parabola
 };
 
