@@ -129,7 +129,7 @@ def ours(sim, design, speed, t_end, rtol):
         with open(d + "/summary.json") as f:
             j = json.load(f)
     return dict(peak=j["peak_endpoint_deflection_m"], ta=j["attenuation_time_s"], residual=j["residual_deflection_m"],
-                wall_s=wall, sim_s=j["simulation_wall_time_s"], rhs=j["rhs_evaluations"])
+                wall_s=wall, sim_s=j["simulation_wall_time_s"], rhs=j["rhs_evaluations"], integrator=j.get("integrator", "?"))
 
 
 def main():
@@ -143,7 +143,7 @@ def main():
     args = ap.parse_args()
     design = (0.1, 0.001, 0.2, 0.5)  # the Sec 8 absorber
     cc = ours(args.sim, design, args.speed, args.t_end, args.rtol)
-    print(f"absorber-sim (ARKODE ERK 8, rtol {args.rtol}): one simulation {cc['sim_s']:.3f} s ({cc['rhs']} RHS); "
+    print(f"absorber-sim ({cc['integrator']}, rtol {args.rtol}): one simulation {cc['sim_s']:.3f} s ({cc['rhs']} RHS); "
           f"whole process (start-up, uncontrolled reference, slow flow) {cc['wall_s']:.3f} s")
     bad = []
     for method in (["DOP853", "LSODA"] if args.method == "both" else [args.method]):
