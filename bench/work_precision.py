@@ -40,7 +40,7 @@ with tempfile.TemporaryDirectory() as tmp:
                         f.write(f"{max(r['peak'], 1e-12)} {r['rhs']} {r['ms']}\n")
             plots.append((model, k, path))
     script = ["set terminal pngcairo size 1100,480 font ',10'", f"set output '{os.path.join(here, 'work-precision.png')}'",
-              "set multiplot layout 1,2", "set logscale xy", "set grid", "set key bottom left font ',8'",
+              "set multiplot layout 1,2", "set logscale xy", "set format x '1e%L'", "set grid", "set key bottom left font ',8'",
               "set xlabel 'relative error of the peak (against Verner 9(8) at rtol 1e-12)'",
               "set ylabel 'wall time of one 100 s simulation (ms)'"]
     for model in ("paper", "exact"):
