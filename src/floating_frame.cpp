@@ -224,10 +224,8 @@ void FloatingFrameArm::assemble_n(const JointState& j, const double* eta, const 
 }
 
 void FloatingFrameArm::mass_matrix(const double* eta, double* M) const {
-  const int W = dofs();
-  double f[kMax], zero[kMax] = {};
+  double f[kMax], zero[kMax] = {};  // M does not depend on the rates or the joints
   assemble(JointState{}, eta, zero, M, f);
-  (void)W;
 }
 
 bool FloatingFrameArm::accelerations(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
