@@ -1,10 +1,14 @@
 #include "absorber/report.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -149,18 +153,24 @@ std::string find_program(const std::string& name) {
   return "";
 }
 
-// A gnuplot string literal (double quotes: \n is a line break).
+// A gnuplot string literal that no text can break out of. gnuplot runs back-quoted text inside
+// double quotes as a shell command (and reads escapes there), so text from a path or a run's files
+// goes only into single-quoted pieces, where nothing is interpreted ('' is a quote); line breaks
+// are joined in as the constant "\n": 'line one'."\n".'line two'.
 std::string gp(const std::string& s) {
-  std::string o = "\"";
+  std::string o = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (c == '\n') {
-      o += "\\n";
-      continue;
+    if (c == '\'') {
+      o += "''";
+    } else if (c == '\n') {
+      o += "'.\"\\n\".'";
+    } else if (c == '\r' || c == '\0') {
+      o += ' ';
+    } else {
+      o += c;
     }
-    o += c;
   }
-  return o + "\"";
+  return o + "'";
 }
 std::string gp_file(const fs::path& p) { return gp(p.string()); }
 
@@ -359,6 +369,27 @@ std::string preamble(const fs::path& png, bool tall) {
          "set border lc rgb '#555555'\nset title font ',12'\n";
 }
 
+// Runs argv[0] with the arguments as they are (posix_spawn: no shell reads them), stdout and stderr
+// into `log`, stdin from /dev/null; its exit status, or -1 if it could not be started.
+int run_without_shell(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (err != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // Draws one figure; the PNG's bytes, or "" and why.
 std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& run_dir, const fs::path& tmp,
                  std::string* why) {
@@ -384,8 +415,7 @@ std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& 
     std::ofstream s(script);
     s << preamble(png, fig.tall) << body;
   }
-  const std::string cmd = "'" + gnuplot + "' '" + script.string() + "' > '" + log.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = run_without_shell({gnuplot, script.string()}, log);
   std::ifstream in(png, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (rc != 0 || bytes.size() < 8) {

@@ -50,7 +50,7 @@ set_tests_properties(Peer.ScipyAgreesOnTheSec8Design PROPERTIES TIMEOUT 300)
 # report.html (issue 6) through the real programs: valid HTML, one embedded image per figure,
 # nothing outside the page, the run without gnuplot, the reproduction table against its JSON,
 # and absorber-report rebuilding the same page from the files.
-foreach(case sim no-gnuplot opt)
+foreach(case sim no-gnuplot opt hostile)
   add_test(NAME Report.${case} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py ${PROJECT_BINARY_DIR} ${case})
   set_tests_properties(Report.${case} PROPERTIES TIMEOUT 300)
 endforeach()

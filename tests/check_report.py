@@ -4,6 +4,8 @@
   check_report.py BUILD_DIR sim            absorber-sim --report: valid HTML, one embedded image per
                                            figure, nothing outside the page
   check_report.py BUILD_DIR no-gnuplot     the same run with gnuplot off PATH: it succeeds and says so
+  check_report.py BUILD_DIR hostile        a hostile --out path and a crafted optimum.json field with
+                                           back-quoted commands: drawn as text, nothing runs (issue 12)
   check_report.py BUILD_DIR opt            absorber-opt (report on by default, with the reproduction
                                            table): the figures of an optimisation, the table's numbers
                                            equal to reproduction.json's, and absorber-report DIR
@@ -133,13 +135,13 @@ def check_reproduction(page, repro_path):
     return []
 
 
-def run(cmd, env=None):
-    r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+def run(cmd, env=None, cwd=None):
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=cwd)
     return r.returncode, r.stdout + r.stderr
 
 
 def main():
-    build, case = sys.argv[1], sys.argv[2]
+    build, case = os.path.abspath(sys.argv[1]), sys.argv[2]
     sim, opt, rep = (os.path.join(build, p) for p in ("absorber-sim", "absorber-opt", "absorber-report"))
     work = tempfile.mkdtemp(prefix="absorber-report-test-")
     problems = []
@@ -197,6 +199,41 @@ def main():
                 if rc != 2 or "not the output directory" not in text:
                     problems.append(f"absorber-report on a directory without a run: exit {rc}: {text}")
                 print(f"absorber-report rebuilt the page in {took:.1f} s")
+        elif case == "hostile":
+            # Issue 12: gnuplot runs back-quoted text inside double-quoted strings as a shell command.
+            # A path and a field of a run's own JSON carrying `touch ...` must draw as text, run nothing.
+            out = os.path.join(work, "o`touch PWNED_BY_PATH`'\"q $(touch PWNED_BY_SUBST)")
+            rc, text = run([sim, "--scenario", scen, "--report", "--out", out, "--quiet"], cwd=work)
+            if rc != 0:
+                problems.append(f"absorber-sim with a hostile --out exit {rc}: {text}")
+            else:
+                problems += check_page(os.path.join(out, "report.html"), SIM_FIGURES, True)[1]
+            bounds = os.path.join(work, "b.json")
+            with open(bounds, "w") as f:
+                json.dump({"scenario": {"impact": {"speed_m_s": 60.0}, "simulation": {"t_end_s": 25.0},
+                                        "metrics": {"residual_window_s": 2.0}, "model": "paper"},
+                           "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+                                         "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
+                           "pso": {"swarm_size": 4, "iterations": 1}, "polish": {"max_evaluations": 2}}, f)
+            run_dir = os.path.join(work, "run")
+            rc, text = run([opt, "--bounds", bounds, "--out", run_dir, "--quiet", "--no-reproduction"], cwd=work)
+            if rc != 0:
+                problems.append(f"absorber-opt exit {rc}: {text}")
+            else:
+                path = os.path.join(run_dir, "optimum.json")
+                with open(path) as f:
+                    o = json.load(f)
+                o["polish"]["algorithm"] = "`touch PWNED_BY_JSON`\" . system('touch PWNED_BY_SYSTEM') . \""
+                with open(path, "w") as f:
+                    json.dump(o, f)
+                rc, text = run([rep, run_dir], cwd=work)
+                if rc != 0:
+                    problems.append(f"absorber-report on the crafted optimum.json exit {rc}: {text}")
+                else:
+                    problems += check_page(os.path.join(run_dir, "report.html"), OPT_FIGURES, True)[1]
+            for name in ("PWNED_BY_PATH", "PWNED_BY_SUBST", "PWNED_BY_JSON", "PWNED_BY_SYSTEM"):
+                if os.path.exists(os.path.join(work, name)):
+                    problems.append(f"a command in the input ran: {name} exists")
         else:
             problems.append("unknown case " + case)
     finally:
