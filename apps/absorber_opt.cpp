@@ -125,6 +125,16 @@ int main(int argc, char** argv) {
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
     bar.finish();
     write_optimizer_reports(out_dir, model, s);
+    // Every design rejected or failed: there is no optimum, whatever the files' numbers say.
+    if (s.optimum.status == EvaluationStatus::Rejected || s.optimum.status == EvaluationStatus::Failed) {
+      std::string reason = s.optimum.reason;
+      for (const DesignEvaluation& e : s.evaluations)
+        if (reason.empty() && !e.reason.empty()) reason = e.reason;
+      std::cerr << "absorber-opt: no design could be evaluated: " << s.rejected << " of " << s.evaluations.size()
+                << " designs were rejected and " << s.failed << " failed (e.g. " << reason
+                << "); the files in " << out_dir << "/ list each design's reason (evaluations.csv). Widen or move the bounds.\n";
+      return 3;
+    }
     if (!no_report && !s.interrupted) {
       if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                             << (no_reproduction ? "" : ", the reproduction table") << "\n";

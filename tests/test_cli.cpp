@@ -276,3 +276,19 @@ TEST(Cli, SlowFlowWritesModalAmplitudes) {
   EXPECT_EQ(run_cli("--model slowflow --no-absorber").status, 2);
   fs::remove_all(d);
 }
+
+// Issue 12: a box in which every design is impossible (rods shorter than half the beam height) is
+// not a result: exit 3 with the reason, not exit 0 with t_a = 0.
+TEST(CliOpt, EveryDesignRejectedExitsThree) {
+  const fs::path d = temp_dir("rejected");
+  const std::string bounds = write(d, "b.json", R"({"scenario": {"model": "paper", "simulation": {"t_end_s": 15}},
+    "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+                  "rc3_m": {"lower": 0.001, "upper": 0.01}, "r_m": {"lower": 0.2, "upper": 0.8}},
+    "pso": {"swarm_size": 4, "iterations": 2}, "polish": {"max_evaluations": 2}})");
+  const CliRun r = run_program(ABSORBER_OPT, "--bounds " + bounds + " --out " + (d / "o").string() + " --quiet");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("no design could be evaluated"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("longer than half the beam height"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "report.html"));
+  fs::remove_all(d);
+}
