@@ -281,7 +281,7 @@ TEST(Cli, SlowFlowWritesModalAmplitudes) {
 // not a result: exit 3 with the reason, not exit 0 with t_a = 0.
 TEST(CliOpt, EveryDesignRejectedExitsThree) {
   const fs::path d = temp_dir("rejected");
-  const std::string bounds = write(d, "b.json", R"({"scenario": {"model": "paper", "simulation": {"t_end_s": 15}},
+  const std::string bounds = write(d, "b.json", R"({"scenario": {"model": "paper", "simulation": {"t_end_s": 15}, "impact": {"speed_m_s": 60}},
     "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                   "rc3_m": {"lower": 0.001, "upper": 0.01}, "r_m": {"lower": 0.2, "upper": 0.8}},
     "pso": {"swarm_size": 4, "iterations": 2}, "polish": {"max_evaluations": 2}})");
