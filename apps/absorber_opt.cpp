@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
     std::string why;
     if (!o.IsValid(&why)) throw InputError(why);
 
+    cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = Model::build(problem.scenario);
     std::signal(SIGINT, on_sigint);
     Progress bar(quiet);

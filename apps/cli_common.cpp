@@ -1,5 +1,9 @@
 #include "cli_common.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "absorber/error.hpp"
@@ -8,7 +12,6 @@
 #include "absorber/report.hpp"
 #include "absorber/reproduction.hpp"
 
-#include <filesystem>
 
 namespace absorber::cli {
 
@@ -81,6 +84,19 @@ int run_guarded(const std::string& program, const std::function<int()>& body) {
     std::cerr << program << ": error: " << e.what() << "\n";
     return kExitRunFailed;
   }
+}
+
+void check_output_directory(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("--out", dir, "cannot be created: " + ec.message());
+  const fs::path probe = fs::path(dir) / (".absorber-write-probe." + std::to_string(::getpid()));
+  {
+    std::ofstream f(probe);
+    if (!(f << "probe")) throw InputError("--out", dir, "is not writable");
+  }
+  fs::remove(probe, ec);
 }
 
 }  // namespace absorber::cli

@@ -39,6 +39,10 @@ void write_reproduction(const std::string& dir, int threads);
 // Writes DIR/report.html and says on stderr what it could not draw; returns 0.
 int report(const std::string& dir, const std::string& gnuplot = "gnuplot");
 
+// The output directory, checked before any work: created if missing, and a file can be written in
+// it. Throws InputError naming --out, so that a long run never ends unable to write its result.
+void check_output_directory(const std::string& dir);
+
 // Runs body(); InputError -> message on stderr and exit 2; other errors -> exit 1.
 int run_guarded(const std::string& program, const std::function<int()>& body);
 

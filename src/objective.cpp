@@ -58,6 +58,15 @@ std::optional<std::string> design_rejection(const Model& model, const AbsorberDe
   return std::nullopt;
 }
 
+DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason) {
+  DesignEvaluation e;
+  e.design = d;
+  e.status = EvaluationStatus::Failed;
+  e.reason = reason;
+  e.objective = failed_objective(model);
+  return e;
+}
+
 DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const AbsorberDesign& d, double cutoff,
                                  const EvaluationOptions& options) {
   DesignEvaluation e;
@@ -107,12 +116,18 @@ std::vector<DesignEvaluation> BatchDesignEvaluator::evaluate(const std::vector<A
   const long n = static_cast<long>(designs.size());
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
+    // One design's exception fails that design, not the batch (nor a search that ran for minutes).
+    // Nothing may leave the OpenMP region; only a lost allocation ends the batch.
     try {
       Workspace& ws = workspaces_[static_cast<std::size_t>(omp_get_thread_num())];
       out[i] = evaluate_design(model_, ws, designs[i], cutoffs.empty() ? HUGE_VAL : cutoffs[i], options_);
-    } catch (...) {
+    } catch (const std::bad_alloc&) {
 #pragma omp critical(absorber_batch_error)
       if (!first_error) first_error = std::current_exception();
+    } catch (const std::exception& e) {
+      out[i] = failed_evaluation(model_, designs[i], std::string("the evaluation threw: ") + e.what());
+    } catch (...) {
+      out[i] = failed_evaluation(model_, designs[i], "the evaluation threw an unknown exception");
     }
   }
   if (first_error) std::rethrow_exception(first_error);

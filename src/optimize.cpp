@@ -200,13 +200,21 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
     other.model = other.model == "exact" ? "paper" : "exact";
     other.impact.target_peak_m.reset();
     other.impact.speed_m_s = model.impact_speed_m_s();
-    const Model other_model = Model::build(other);
-    BatchDesignEvaluator ev(other_model, std::min(options.threads, 2), exact_run);
-    const auto r = ev.evaluate({s.optimum.design, paper_optimum_design()}, {});
     s.other_model = other.model;
-    s.optimum_other_model = r[0];
-    s.paper_optimum_other_model = r[1];
-    s.simulations += 3;
+    // A scenario the other model cannot take (free joints are the exact model's alone) leaves
+    // these two evaluations failed with the reason; the search's own result stands.
+    try {
+      const Model other_model = Model::build(other);
+      BatchDesignEvaluator ev(other_model, std::min(options.threads, 2), exact_run);
+      const auto r = ev.evaluate({s.optimum.design, paper_optimum_design()}, {});
+      s.optimum_other_model = r[0];
+      s.paper_optimum_other_model = r[1];
+      s.simulations += 3;
+    } catch (const InputError& e) {
+      const std::string why = std::string("not evaluated in the ") + other.model + " model: " + e.what();
+      s.optimum_other_model = failed_evaluation(model, s.optimum.design, why);
+      s.paper_optimum_other_model = failed_evaluation(model, paper_optimum_design(), why);
+    }
   }
 
   // The optimum at beta0 / 10 and beta0 * 10 (same impact speed).

@@ -292,3 +292,27 @@ TEST(CliOpt, EveryDesignRejectedExitsThree) {
   EXPECT_FALSE(fs::exists(d / "o" / "report.html"));
   fs::remove_all(d);
 }
+
+// Issue 12: what can be checked is checked before the search, and a finished search is never
+// thrown away. An output directory that cannot be made fails at once (exit 2, nothing run); a
+// valid free-joint bounds file, which the paper model cannot take for the cross-model check,
+// still writes its optimum, with that check reported as not done and why.
+TEST(CliOpt, ChecksBeforeTheSearchAndKeepsAFinishedOne) {
+  const fs::path d = temp_dir("before");
+  const std::string bounds = write(d, "b.json", R"({"scenario": {"model": "exact", "motion": "free",
+      "simulation": {"t_end_s": 12}, "impact": {"speed_m_s": 60, "mode": "full"}},
+    "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+                  "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
+    "pso": {"swarm_size": 2, "iterations": 1}, "polish": {"algorithm": "none"}})");
+  const std::string not_a_dir = write(d, "file", "x");
+  const CliRun bad = run_program(ABSORBER_OPT, "--bounds " + bounds + " --out " + not_a_dir + "/o --quiet");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--out = " + not_a_dir + "/o: cannot be created"), std::string::npos) << bad.output;
+  const CliRun r = run_program(ABSORBER_OPT, "--bounds " + bounds + " --out " + (d / "o").string() + " --quiet --no-report");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json o = nlohmann::json::parse(std::ifstream(d / "o" / "optimum.json"));
+  EXPECT_EQ(o.at("in_other_model").at("optimum").at("status"), "failed");
+  EXPECT_NE(o.at("in_other_model").at("optimum").at("reason").get<std::string>().find("free joints need"), std::string::npos);
+  EXPECT_GT(o.at("optimum").at("attenuation_time_s").get<double>(), 0.0);
+  fs::remove_all(d);
+}

@@ -38,6 +38,9 @@ inline constexpr double kFailedObjectiveFactor = 100.0;
 double objective_value(const Model& model, const Metrics& m);
 double failed_objective(const Model& model);
 
+// A design that could not be evaluated, with the reason (status Failed, the failed objective).
+DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason);
+
 // Why a design cannot be built for this scenario (nullopt if it can).
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d);
 
