@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     if (report && out_dir.empty()) throw InputError("--report", "set", "needs --out DIR");
     const Scenario scenario = cli::load_scenario(src);
     const Model model = Model::build(scenario);
+    if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
     const auto design = model.default_design();
     const auto dir = std::filesystem::path(out_dir);
     auto write_modal_amplitudes = [&](const SlowFlowResult& sf) {
