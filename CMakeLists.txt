@@ -11,6 +11,17 @@ endif()
 
 option(ABSORBER_BUILD_TESTS "Build the test suite" ON)
 option(ABSORBER_BUILD_BENCH "Build the benchmarks" ON)
+# Issue 12: ./setup.sh sanitize builds everything with AddressSanitizer + UndefinedBehaviorSanitizer
+# (any report ends the process: no recovery), ./setup.sh fuzz the libFuzzer targets (clang).
+option(ABSORBER_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(ABSORBER_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(ABSORBER_SANITIZE OR ABSORBER_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ABSORBER_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Every dependency is a Debian package (see setup.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -87,6 +98,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake ${CMAKE_CURRENT_B
 if(ABSORBER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ABSORBER_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(ABSORBER_BUILD_BENCH)
   add_subdirectory(bench)

@@ -2,6 +2,8 @@
 # The whole set-up on Debian 12, in one place:
 #   ./setup.sh run   installs what is missing, builds (Release) and runs the main job
 #   ./setup.sh test  installs what is missing, builds and runs the whole test suite
+#   ./setup.sh sanitize  the test suite built with AddressSanitizer + UBSan (build-asan/)
+#   ./setup.sh fuzz      the libFuzzer targets of tests/fuzz, FUZZ_RUNS inputs each (build-fuzz/)
 #   ./setup.sh screenshot PAGE.html OUT.png   looks at a report as a reader would (installs Chromium)
 # Every dependency is a Debian package listed here; nothing is installed by hand.
 set -euo pipefail
@@ -14,6 +16,7 @@ PACKAGES=(
   python3-scipy  # the independent SciPy implementation that a test compares against
   libpagmo-dev   # the peer optimiser of bench/bench_pagmo (pagmo2's pso_gen)
   gnuplot-nox    # the figures of report.html (without it the reports say how to get them)
+  clang libclang-rt-14-dev libomp-14-dev  # ./setup.sh fuzz: libFuzzer, its sanitizers, clang's OpenMP
 )
 
 install_missing() {
@@ -46,6 +49,29 @@ case "${1:-}" in
     build
     ctest --test-dir build --output-on-failure -j"$(nproc)"
     ;;
+  sanitize)
+    # The whole suite but the benchmark smoke run and the install test (neither exercises new code
+    # paths; the install test builds a second project). Any sanitizer report fails the test.
+    install_missing
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DABSORBER_SANITIZE=ON -DABSORBER_BUILD_BENCH=OFF
+    cmake --build build-asan -j"$(nproc)"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Install\.|Bench\.'
+    ;;
+  fuzz)
+    install_missing
+    CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DABSORBER_FUZZ=ON \
+      -DABSORBER_BUILD_TESTS=OFF -DABSORBER_BUILD_BENCH=OFF
+    cmake --build build-fuzz -j"$(nproc)" --target fuzz_scenario fuzz_bounds fuzz_report
+    for t in scenario bounds report; do
+      # A copy of the seeds: libFuzzer adds what it finds to its first corpus directory.
+      corpus=$(mktemp -d)
+      cp tests/fuzz/corpus/$t/* "$corpus"/
+      ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/tests/fuzz/fuzz_$t -runs="${FUZZ_RUNS:-100000}" -max_len=16384 \
+        -print_final_stats=1 "$corpus"
+      rm -rf "$corpus"
+    done
+    ;;
   screenshot)
     # Not needed to build or test: only to look at report.html the way a reader's browser shows it.
     [ $# -eq 3 ] || { echo "usage: ./setup.sh screenshot PAGE.html OUT.png" >&2; exit 2; }
@@ -55,7 +81,7 @@ case "${1:-}" in
       --screenshot="$3" "file://$(realpath "$2")"
     ;;
   *)
-    echo "usage: ./setup.sh run|test|screenshot" >&2
+    echo "usage: ./setup.sh run|test|sanitize|fuzz|screenshot" >&2
     exit 2
     ;;
 esac

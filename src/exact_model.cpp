@@ -102,7 +102,6 @@ Dual<T, N> operator/(double a, const Dual<T, N>& b) {
   return Dual<T, N>(a) / b;
 }
 
-inline double value(double x) { return x; }
 
 constexpr int kMaxCols = 2 + ExactArm::kMaxModes + 1;
 constexpr int kMaxPoints = 48;

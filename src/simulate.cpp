@@ -454,21 +454,28 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
   if (c.has_absorber) x[n - 1] = s.absorber.beta0_rad;
 
   // Absolute tolerances scaled by the expected size of each state, so rtol means the same
-  // whether the impact gives micrometres (Table 1) or centimetres (calibrated).
+  // whether the impact gives micrometres (Table 1) or centimetres (calibrated), and per phase:
+  // before the impact only the joint-driven response (micrometres) is there to resolve; the
+  // impact's amplitude would make the tolerance 1e5 times too loose for it (issue 12).
   const double xp = model.impact_position_m();
   const double impulse = im.enabled ? im.mass_kg * model.impact_speed_m_s() : 0.0;
   const double impact_amp = impulse * std::abs(model.mode().u(xp)) / (c.m11_kg * c.omega_phi_rad_s);
   const double forced_amp = (std::abs(c.b6.c0) + std::abs(c.b6.ccos) + std::abs(c.b7)) * 0.1 / c.k11_N_per_m;
-  const double s_phi = std::max({impact_amp, forced_amp, 1e-12});
   const double s_beta = std::max(std::abs(s.absorber.beta0_rad), 1e-9);
-  double* a = N_VGetArrayPointer(w.atol);
-  for (int i = 0; i < n; ++i) {
-    const bool beta = i == n - 1, joint = i < dyn->joints();
-    const double scale = joint ? 1e-2 : beta ? s_beta : s_phi;  // joint angles: ~0.01 rad
-    const double rate = joint ? 1.0 : beta ? std::max(dyn->omega_beta, 1.0) : dyn->omega_phi;
-    a[i] = sim.rtol * scale;
-    a[n + i] = sim.rtol * scale * rate;
-  }
+  auto set_tolerances = [&](bool before_impact) {
+    const double s_phi = before_impact ? std::max(forced_amp, 1e-12) : std::max({impact_amp, forced_amp, 1e-12});
+    double* a = N_VGetArrayPointer(w.atol);
+    for (int i = 0; i < n; ++i) {
+      const bool beta = i == n - 1, joint = i < dyn->joints();
+      const double scale = joint ? 1e-2 : beta ? s_beta : s_phi;  // joint angles: ~0.01 rad
+      const double rate = joint ? 1.0 : beta ? std::max(dyn->omega_beta, 1.0) : dyn->omega_phi;
+      a[i] = sim.rtol * scale;
+      a[n + i] = sim.rtol * scale * rate;
+    }
+  };
+  // Beyond ten link lengths no model here means anything (a runaway, e.g. at absurd speeds): the
+  // run fails with that reason instead of integrating to overflow.
+  const double runaway_m = 10.0 * s.arm.l2_m;
 
   // Metrics from the step points; the recorded response on a uniform grid from the interpolant,
   // so recording changes nothing that the metrics see.
@@ -517,6 +524,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
     if (!ph.pulse) dyn->start_pulse(0.0);
     if (ph.b <= ph.a) continue;
     for (int i = 0; i < 2 * n; ++i) y[i] = x[i];
+    set_tolerances(im.enabled && p == 0);
     w.start(sim.integrator, options.record, ph.a, sim.rtol, ph.b);
     double t = ph.a;
     long steps_here = 0;
@@ -540,6 +548,13 @@ SimulationResult simulate(const Model& model, Workspace& ws, const std::optional
           res.failure = os.str();
           return res;
         }
+      }
+      if (const double tip = std::abs(dyn->tip(y)); !(tip <= runaway_m)) {
+        std::ostringstream os;
+        os << "the endpoint deflection reached " << tip << " m at t = " << t << " s, more than ten link lengths ("
+           << runaway_m << " m): outside every model's range (a runaway)";
+        res.failure = os.str();
+        return res;
       }
       if (options.record) {
         for (; next_grid * dt <= t; ++next_grid) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "absorber/error.hpp"
 #include "absorber/simulate.hpp"
 #include "absorber/summary.hpp"
 #include "test_helpers.hpp"
@@ -109,4 +110,51 @@ TEST(Simulate, JointMotionAloneGivesMicrometres) {
   const double bound = (c.b6.at(0.0) + c.b7) * 0.1 * std::pow(std::numbers::pi / 7, 2) / c.k11_N_per_m;
   EXPECT_GT(r.metrics.peak_endpoint_deflection_m, 0.05 * bound);
   EXPECT_LT(r.metrics.peak_endpoint_deflection_m, 3.0 * bound);
+}
+
+// Issue 12: the phase before the impact has its own absolute tolerance. At the calibrated speed
+// the impact's amplitude is 1e5 times the joint-driven response before it; with one tolerance for
+// both, that response was 11 % off (former kernel) and 3.4e-3 off (this one). Reference: the same
+// run at rtol 1e-12.
+TEST(Simulate, PhaseBeforeTheImpactIsResolved) {
+  auto pre_impact = [](double rtol) {
+    Scenario s;
+    s.impact.speed_m_s = 523.251;
+    s.simulation.t_end_s = 10.5;
+    s.simulation.rtol = rtol;
+    const Model m = Model::build(s);
+    Workspace ws(m);
+    SimulateOptions o;
+    o.record = true;
+    const SimulationResult r = simulate(m, ws, m.default_design(), o);
+    EXPECT_TRUE(r.ok) << r.failure;
+    std::vector<double> d;
+    for (std::size_t i = 0; i < r.response.t_s.size() && r.response.t_s[i] < 9.99; ++i) d.push_back(r.response.endpoint_deflection_m[i]);
+    return d;
+  };
+  const std::vector<double> ref = pre_impact(1e-12), run = pre_impact(1e-6);
+  ASSERT_EQ(ref.size(), run.size());
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    worst = std::max(worst, std::abs(run[i] - ref[i]));
+    scale = std::max(scale, std::abs(ref[i]));
+  }
+  EXPECT_GT(scale, 1e-7);            // there is a joint-driven response to resolve (~2e-6 m)
+  EXPECT_LT(worst / scale, 2e-3);    // with one tolerance for both phases: 3.4e-3
+}
+
+// A runaway (an absurd impact speed) is a failed simulation with the reason, not 7e80 m or NaN.
+TEST(Simulate, RunawayIsAFailureWithItsReason) {
+  Scenario s;
+  s.impact.speed_m_s = 1e9;
+  s.simulation.t_end_s = 12.0;
+  try {
+    const Model m = Model::build(s);
+    Workspace ws(m);
+    const SimulationResult r = simulate(m, ws);
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.failure.find("ten link lengths"), std::string::npos) << r.failure;
+  } catch (const SimulationError& e) {  // the uncontrolled reference run of Model::build fails first
+    EXPECT_NE(std::string(e.what()).find("ten link lengths"), std::string::npos) << e.what();
+  }
 }
