@@ -10,6 +10,7 @@
 #include "absorber/model.hpp"
 #include "absorber/simulate.hpp"
 #include "absorber/slow_flow.hpp"
+#include "absorber/objective.hpp"
 #include "absorber/report.hpp"
 #include "absorber/summary.hpp"
 #include "cli_common.hpp"
@@ -60,8 +61,11 @@ int main(int argc, char** argv) {
     if (report && out_dir.empty()) throw InputError("--report", "set", "needs --out DIR");
     const Scenario scenario = cli::load_scenario(src);
     const Model model = Model::build(scenario);
-    if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
     const auto design = model.default_design();
+    // The optimiser's rules for a buildable design hold here too (one validation for both).
+    if (design)
+      if (const auto why = design_rejection(model, *design)) throw InputError("/absorber/design: " + *why);
+    if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
     const auto dir = std::filesystem::path(out_dir);
     auto write_modal_amplitudes = [&](const SlowFlowResult& sf) {
       write_file_atomically((dir / "modal_amplitudes.csv").string(), [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });

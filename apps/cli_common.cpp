@@ -40,7 +40,9 @@ void apply_model_flags(Scenario& s, const std::string& model, int modes) {
     s.model = model;
   }
   if (modes != 0) {
-    if (modes < 1 || modes > 5) throw InputError("--modes", std::to_string(modes), "must be in [1, 5]");
+    if (modes < 1 || modes > kMaxModesAccepted)
+      throw InputError("--modes", std::to_string(modes),
+                       "must be in [1, " + std::to_string(kMaxModesAccepted) + "] (" + kModesLimitWhy + ")");
     s.modes = modes;
   }
 }

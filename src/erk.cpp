@@ -21,6 +21,7 @@ struct ErkDriver::Impl {
   int degree = 3;
   double t_stop = 0.0;
   long nfe_done = 0, nst_done = 0;  // counters of earlier starts (ReInit resets them)
+  long steps_since_start = 0;
 
   static void on_error(int, const char* module, const char* function, char* msg, void* user) {
     auto& self = *static_cast<Impl*>(user);
@@ -91,10 +92,16 @@ void ErkDriver::start(double t0, const double* y0, double rtol, const std::vecto
   ERKStepSVtolerances(m.mem, rtol, m.atol);
   ERKStepSetStopTime(m.mem, t_stop);
   m.t_stop = t_stop;
+  m.steps_since_start = 0;
 }
 
 bool ErkDriver::step(double* t) {
   Impl& m = *impl_;
+  // MaxNumSteps does not bound one-step mode (each call is one step): the driver counts its own.
+  if (++m.steps_since_start > kMaxStepsPerStart) {
+    failure_ = "integration needed more than " + std::to_string(kMaxStepsPerStart) + " steps (a runaway or a stiff case)";
+    return false;
+  }
   const int flag = ERKStepEvolve(m.mem, m.t_stop, m.y, t, ARK_ONE_STEP);
   if (flag >= 0) return true;
   std::ostringstream os;

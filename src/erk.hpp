@@ -11,6 +11,7 @@ namespace absorber::detail {
 
 class ErkDriver {
  public:
+  static constexpr long kMaxStepsPerStart = 10'000'000;  // ~100 times a 100 s slow flow's
   // f(t, y, dy): returns false (and sets *error) when the state is outside the model's domain.
   using Rhs = std::function<bool(double t, const double* y, double* dy, std::string* error)>;
   // interpolant_degree: of the dense output (3: cubic Hermite from the step's end values, free;

@@ -64,13 +64,15 @@ class ObjectReader {
     number(key, x, ok, rule);
     out = x;
   }
-  void integer(const std::string& key, int& out, int lo, int hi) {
+  // `why`, when given, follows the range in the message (what the limit protects).
+  void integer(const std::string& key, int& out, int lo, int hi, const std::string& why = "") {
     const json* v = get(key);
     if (!v) return;
     if (!v->is_number_integer()) throw InputError(at(key), show(*v), "must be an integer");
     const auto x = v->get<long long>();
     if (x < lo || x > hi)
-      throw InputError(at(key), show(*v), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      throw InputError(at(key), show(*v),
+                       "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + (why.empty() ? "" : " (" + why + ")"));
     out = static_cast<int>(x);
   }
   void boolean(const std::string& key, bool& out) {

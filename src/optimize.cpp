@@ -30,6 +30,10 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     return false;
   }
   if (threads < 1) return bad("threads", std::to_string(threads), "must be >= 1");
+  // Every evaluation is kept for the reports (evaluations.csv, the fronts): bounded work and memory.
+  if (const double n = static_cast<double>(pso.swarm_size) * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
+    return bad("pso.swarm_size x (pso.iterations + 1)", detail::show(n),
+               "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
   const Box b = bounds.box();
   for (std::size_t j = 0; j < 4; ++j) {
     if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] < b.upper[j]))

@@ -104,7 +104,8 @@ void read_impact(ObjectReader& r, ImpactSettings& im) {
 }
 
 void read_simulation(ObjectReader& r, SimulationSettings& s) {
-  r.number("t_end_s", s.t_end_s, positive, kPositive);
+  r.number("t_end_s", s.t_end_s, [](double x) { return x > 0.0 && x <= kMaxHorizonS; },
+           "must be in (0, " + show(kMaxHorizonS) + "] s (100 times the paper's horizon; the cost grows with it)");
   r.number("rtol", s.rtol, [](double x) { return x >= 1e-13 && x <= 1e-3; }, "must be in [1e-13, 1e-3]");
   const int k = r.choice("integrator", integrator_names());
   if (k >= 0) s.integrator = static_cast<IntegratorKind>(k);
@@ -130,7 +131,7 @@ Scenario parse_scenario(const json& j, const std::string& prefix) {
   r.text("description", s.description);
   const int model = r.choice("model", {"paper", "exact"});
   if (model >= 0) s.model = model == 0 ? "paper" : "exact";
-  r.integer("modes", s.modes, 1, 5);
+  r.integer("modes", s.modes, 1, kMaxModesAccepted, kModesLimitWhy);
   if (const json* v = r.get("arm")) {
     ObjectReader sub(*v, r.at("arm"));
     read_arm(sub, s.arm);

@@ -316,3 +316,22 @@ TEST(CliOpt, ChecksBeforeTheSearchAndKeepsAFinishedOne) {
   EXPECT_GT(o.at("optimum").at("attenuation_time_s").get<double>(), 0.0);
   fs::remove_all(d);
 }
+
+// Issue 12: accepted inputs have bounded cost. Each limit is stated in the error, exit 2, and
+// nothing runs: 4+ exact-model modes, a horizon past 1e4 s, a rod the optimiser calls impossible
+// (absorber-sim and absorber-opt share the rule), a search of more than 1e6 evaluations.
+TEST(Cli, UnboundedWorkIsRefusedWithTheLimit) {
+  const fs::path d = temp_dir("limits");
+  expect_bad("--model exact --modes 5", "--modes = 5: must be in [1, 3]");
+  expect_bad("--scenario " + write(d, "m.json", R"({"model": "exact", "modes": 4})"), "/modes = 4: must be in [1, 3]");
+  expect_bad("--scenario " + write(d, "t.json", R"({"simulation": {"t_end_s": 1e9}})"), "/simulation/t_end_s = 1e+09: must be in (0, 10000] s");
+  expect_bad("--set rc3_m=1e-6", "must be longer than half the beam height");
+  const std::string bounds = write(d, "b.json", R"({"scenario": {"model": "paper"},
+    "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
+                  "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}}})");
+  const CliRun r = run_program(ABSORBER_OPT, "--bounds " + bounds + " --iterations 1000000000 --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("must be <= 1e+06 (every evaluation is kept"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "optimum.json"));
+  fs::remove_all(d);
+}

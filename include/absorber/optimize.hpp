@@ -58,6 +58,9 @@ struct OptimizeProgress {
   long evaluations = 0;
 };
 
+// At most this many PSO evaluations in one run (swarm x (iterations + 1)); each is kept in memory.
+inline constexpr double kMaxEvaluations = 1e6;
+
 // How many of the best designs get a full-horizon re-run for the (t_a, residual) front.
 inline constexpr int kParetoResidualReruns = 40;
 

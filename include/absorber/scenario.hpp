@@ -107,6 +107,13 @@ struct Scenario {
   MetricSettings metrics;
 };
 
+// Stated limits on what a scenario may ask for (issue 12: accepted inputs have bounded cost).
+// Each exact-model mode brings a frequency ~7 times the last for the explicit integrator: 3 modes
+// take ~5 s per 100 s simulation, 4 would take minutes.
+inline constexpr int kMaxModesAccepted = 3;
+inline constexpr const char* kModesLimitWhy = "each mode's frequency is ~7 times the last: 4 modes take minutes a run";
+inline constexpr double kMaxHorizonS = 10000.0;
+
 // The embedded default as JSON (also what `absorber-sim --print-default` shows).
 const nlohmann::json& default_scenario_json();
 
