@@ -30,7 +30,14 @@ Scenario load_scenario(const ScenarioSource& src) {
   }
   for (const auto& o : src.overrides) apply_override(s, o);
   apply_model_flags(s, src.model, src.modes);
-  if (src.no_absorber) s.absorber.enabled = false;
+  if (src.no_absorber) {
+    for (const auto& o : src.overrides) {
+      const std::string name = o.substr(0, o.find('='));
+      if (name != "speed_m_s" && name != "beta0_rad")
+        throw InputError("--no-absorber", "given", "conflicts with --set " + o + " (a design for an absorber that is not there)");
+    }
+    s.absorber.enabled = false;
+  }
   return s;
 }
 

@@ -297,12 +297,17 @@ void apply_override(Scenario& s, const std::string& assignment) {
   } else {
     throw InputError("--set", name, "unknown name (known: m3_kg, c2, c2_N_m_s_per_rad, rc3_m, r_m, beta0_rad, speed_m_s)");
   }
-  s.absorber.enabled = true;
-  if (name == "speed_m_s") return;
+  // A design value asks for the absorber; the impact speed and beta0 do not turn it on.
+  if (name != "speed_m_s" && name != "beta0_rad") s.absorber.enabled = true;
   try {
     validate(s);
   } catch (const InputError& e) {
-    throw InputError("--set " + name, value, e.rule());
+    // The rule broken by this value is said on its flag; one broken elsewhere keeps its own pointer.
+    const std::string field = name == "c2" ? "c2_N_m_s_per_rad" : name;
+    const std::string& w = e.where();
+    if (w.size() >= field.size() && w.compare(w.size() - field.size(), field.size(), field) == 0)
+      throw InputError("--set " + name, value, e.rule());
+    throw InputError(std::string(e.what()) + " (found after --set " + assignment + ")");
   }
 }
 

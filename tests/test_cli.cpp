@@ -335,3 +335,16 @@ TEST(Cli, UnboundedWorkIsRefusedWithTheLimit) {
   EXPECT_FALSE(fs::exists(d / "o" / "optimum.json"));
   fs::remove_all(d);
 }
+
+// Issue 12: --set changes what it names and nothing else. The impact speed leaves a disabled
+// absorber disabled; a design value beside --no-absorber is a conflict, not silently dropped.
+TEST(Cli, SetChangesOnlyWhatItNames) {
+  const fs::path d = temp_dir("set");
+  const std::string off = write(d, "off.json", R"({"absorber": {"enabled": false}, "simulation": {"t_end_s": 12}})");
+  const CliRun r = run_cli("--scenario " + off + " --set speed_m_s=60 --quiet --out " + (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "o" / "summary.json"));
+  EXPECT_TRUE(j.at("design").is_null()) << j.at("design").dump();
+  expect_bad("--no-absorber --set m3_kg=0.1", "--no-absorber = given: conflicts with --set m3_kg=0.1");
+  fs::remove_all(d);
+}
