@@ -267,9 +267,14 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   });
   write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
     o << "beta0_rad,attenuation_time_s,censored,status\n";
-    for (const auto& [b0, e] : s.beta0_sensitivity)
-      o << num(b0) << "," << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
-        << to_string(e.status) << "\n";
+    // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.
+    for (const auto& [b0, e] : s.beta0_sensitivity) {
+      const bool has_ta = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
+      o << num(b0) << ",";
+      if (has_ta) o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0);
+      else o << ",";
+      o << "," << to_string(e.status) << "\n";
+    }
   });
   write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
   // Last: optimum.json's presence means the set is complete.

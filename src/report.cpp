@@ -77,12 +77,25 @@ std::vector<std::string> write_report_data(const std::string& dir, const Model& 
     const double b0 = model.scenario().absorber.beta0_rad;
     std::vector<std::pair<double, SimulationResult>> rows;
     for (double f : {0.1, 1.0, 10.0}) {
+      // 10 beta0 can leave (-pi, pi), where beta0 means nothing: that point is left out and said so
+      // (issue 12: it used to end the run with exit 2, naming a beta0 the user never gave).
+      char b0_text[32];
+      std::snprintf(b0_text, sizeof b0_text, "%.4g", f * b0);
+      if (std::abs(f * b0) >= 3.14159) {
+        failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad (" + (f < 1 ? "0.1" : "10") +
+                                             " x the scenario's) is outside (-pi, pi): not simulated");
+        continue;
+      }
       Scenario s = model.scenario();
       s.absorber.beta0_rad = f * b0;
       s.impact.target_peak_m.reset();
       s.impact.speed_m_s = model.impact_speed_m_s();  // the same impact, not recalibrated
-      const Model m = Model::build(s);
-      rows.emplace_back(f * b0, simulate(m, ws, design));
+      try {
+        const Model m = Model::build(s);
+        rows.emplace_back(f * b0, simulate(m, ws, design));
+      } catch (const std::exception& e) {
+        failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad: " + e.what());
+      }
     }
     write_csv(d / "beta0_sensitivity.csv", [&](std::ostream& o) {
       o << "beta0_rad,attenuation_time_s,censored,status\n";
@@ -547,7 +560,7 @@ ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
   std::ostringstream figs;
   std::vector<std::string> notes;
   if (fs::exists(d / "report_notes.json"))
-    for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("simulation failed, not drawn: " + n.get<std::string>());
+    for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("left out of the data (failed or not simulated): " + n.get<std::string>());
   for (const Figure& fig : figures(f, d)) {
     std::string missing;
     for (const auto& n : fig.needs)

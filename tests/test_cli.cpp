@@ -348,3 +348,23 @@ TEST(Cli, SetChangesOnlyWhatItNames) {
   expect_bad("--no-absorber --set m3_kg=0.1", "--no-absorber = given: conflicts with --set m3_kg=0.1");
   fs::remove_all(d);
 }
+
+// Issue 12: --report with a large beta0 (10 beta0 outside (-pi, pi)) succeeds and says which
+// point it left out, instead of failing after writing half the files with a beta0 never given.
+TEST(Cli, ReportWithALargeBeta0LeavesThatPointOut) {
+  const fs::path d = temp_dir("beta0");
+  const std::string s = write(d, "s.json", R"({"simulation": {"t_end_s": 14}, "impact": {"speed_m_s": 60}})");
+  const CliRun r = run_cli("--scenario " + s + " --set beta0_rad=0.5 --report --quiet --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("beta0 = 5 rad (10 x the scenario's) is outside (-pi, pi): not simulated"), std::string::npos) << r.output;
+  std::ifstream csv(d / "o" / "beta0_sensitivity.csv");
+  std::string header, a, b, c;
+  std::getline(csv, header);
+  std::getline(csv, a);
+  std::getline(csv, b);
+  EXPECT_EQ(a.substr(0, 5), "0.05,");
+  EXPECT_EQ(b.substr(0, 4), "0.5,");
+  EXPECT_FALSE(std::getline(csv, c)) << c;
+  EXPECT_TRUE(fs::exists(d / "o" / "report.html"));
+  fs::remove_all(d);
+}
