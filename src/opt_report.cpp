@@ -138,7 +138,9 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
        << num(e.metrics.residual_deflection_m) << " | " << num(e.metrics.max_abs_beta_rad) << " | " << paper << " |\n";
   };
   os << "# Absorber optimum\n\n";
-  os << "Model `" << model.scenario().model << "` (eqs 25-26 as printed). " << scenario_statement(model) << ".\n\n";
+  os << "Model `" << model.scenario().model << "` ("
+     << (model.scenario().model == "exact" ? "exact kinematics, no small-angle truncation" : "eqs 25-26 as printed") << "). "
+     << scenario_statement(model) << ".\n\n";
   if (s.interrupted) os << "**The run was interrupted**: this is the best design found so far.\n\n";
   if (s.nothing_to_attenuate)
     os << "**Nothing to attenuate**: the uncontrolled endpoint peak (" << num(model.uncontrolled().peak_endpoint_deflection_m)

@@ -545,7 +545,22 @@ std::string inputs_and_results(const RunFacts& f) {
 
 }  // namespace
 
+namespace {
+ReportOutcome write_report_impl(const std::string& dir, const std::string& gnuplot);
+}
+
+// A run's file that parses but lacks a field or has one of the wrong type is bad input (exit 2)
+// named by its directory, not a library's raw message.
 ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
+  try {
+    return write_report_impl(dir, gnuplot);
+  } catch (const json::exception& e) {
+    throw InputError(dir + ": a file of the run does not have the expected form (" + e.what() + ")");
+  }
+}
+
+namespace {
+ReportOutcome write_report_impl(const std::string& dir, const std::string& gnuplot) {
   const fs::path d(dir);
   if (!fs::is_directory(d)) throw InputError(dir, "not a directory", "give the --out directory of a run");
   const RunFacts f = run_facts(d);
@@ -556,6 +571,14 @@ ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
   static std::atomic<int> counter{0};
   const fs::path tmp = fs::temp_directory_path() / ("absorber-report-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
   fs::create_directories(tmp);
+  // Removed on every way out, an exception from a malformed file of the run included.
+  struct RemoveOnExit {
+    fs::path p;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{tmp};
 
   std::ostringstream figs;
   std::vector<std::string> notes;
@@ -584,7 +607,6 @@ ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
     }
     figs << "<figcaption>" << escape(fig.caption) << " Model <code>" << escape(f.model) << "</code>.</figcaption>\n</figure>\n";
   }
-  fs::remove_all(tmp);
   if (!out.gnuplot_found)
     notes.insert(notes.begin(), "gnuplot not found on PATH: figures not drawn (install it with `sudo apt-get install gnuplot-nox`; "
                                 "./setup.sh does); the data are in the CSV files; rerun `absorber-report " + dir + "` afterwards");
@@ -629,5 +651,7 @@ ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
   for (const auto& n : notes) out.note += (out.note.empty() ? "" : "; ") + n;
   return out;
 }
+
+}  // namespace
 
 }  // namespace absorber

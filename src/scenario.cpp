@@ -262,6 +262,8 @@ json read_json_file(const std::string& path) {
     return json::parse(in);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  } catch (const json::out_of_range& e) {  // a number beyond double, e.g. 1e400
+    throw InputError(path + ": a number is out of range (" + std::string(e.what()) + ")");
   }
 }
 

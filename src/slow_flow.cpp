@@ -381,7 +381,9 @@ ActivationEstimate activation_estimate(const SlowFlowParameters& p, const SlowFo
     const double proj = (kappa * w0.real() + (nu + delta) * w0.imag()) / (2.0 * kappa * (nu + delta));
     a.absorber_amplitude_rad = std::abs(proj) * std::hypot(delta + nu, kappa);
   }
-  if (a.engages && a.absorber_amplitude_rad > 0.0 && p.nd.v > 0.0) {
+  // Above the threshold but exactly at rest (beta0 = 0, and beta = 0 is invariant): it never moves.
+  if (!(a.absorber_amplitude_rad > 0.0)) a.engages = false;
+  if (a.engages && p.nd.v > 0.0) {
     const double a2_max = a1 / std::sqrt(p.nd.v);
     a.first_exchange_time_s = std::max(0.0, std::log(2.0 * a2_max / a.absorber_amplitude_rad)) / a.growth_rate_per_s;
   }

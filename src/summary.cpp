@@ -108,11 +108,20 @@ namespace {
 std::string activation_line(const ActivationEstimate& a) {
   if (!a.failure.empty()) return "  activation estimate: the slow flow failed (" + a.failure + ")\n";
   char buf[320];
-  if (a.engages)
+  if (!a.engages && a.growth_rate_per_s > 0.0 && !(a.absorber_amplitude_rad > 0.0))
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m < link amplitude %.4g m after the impact, but the absorber is exactly at "
+                  "rest (beta0 = 0; beta = 0 is invariant): it does NOT engage\n",
+                  a.threshold_m, a.link_amplitude_m);
+  else if (a.engages && !a.first_exchange_time_s)
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m < link amplitude %.4g m after the impact: the absorber engages\n",
+                  a.threshold_m, a.link_amplitude_m);
+  else if (a.engages)
     std::snprintf(buf, sizeof buf,
                   "  activation threshold %.4g m < link amplitude %.4g m after the impact: the absorber engages; "
                   "first exchange predicted %.4g s after the impact\n",
-                  a.threshold_m, a.link_amplitude_m, a.first_exchange_time_s.value_or(0.0));
+                  a.threshold_m, a.link_amplitude_m, *a.first_exchange_time_s);
   else
     std::snprintf(buf, sizeof buf,
                   "  activation threshold %.4g m > link amplitude %.4g m after the impact: the absorber does NOT engage\n",

@@ -7,6 +7,7 @@ function(absorber_test name)
   target_compile_definitions(${name} PRIVATE
     ABSORBER_SIM="$<TARGET_FILE:absorber-sim>"
     ABSORBER_OPT="$<TARGET_FILE:absorber-opt>"
+    ABSORBER_REPORT="$<TARGET_FILE:absorber-report>"
     ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -33,7 +34,7 @@ absorber_test(test_slow_flow)
 absorber_test(test_pso)
 absorber_test(test_optimize)
 absorber_test(test_cli)
-add_dependencies(test_cli absorber-sim absorber-opt)
+add_dependencies(test_cli absorber-sim absorber-opt absorber-report)
 
 # find_package(absorber) from a separate project after cmake --install.
 add_test(NAME Install.ConsumerProjectBuildsAndRuns

@@ -368,3 +368,26 @@ TEST(Cli, ReportWithALargeBeta0LeavesThatPointOut) {
   EXPECT_TRUE(fs::exists(d / "o" / "report.html"));
   fs::remove_all(d);
 }
+
+// Issue 12: messages say what is wrong in the user's terms. A number beyond double is bad input
+// (exit 2), beta0 = 0 does not "engage", and a malformed optimum.json gives exit 2 naming the run
+// and leaves no temporary directory behind.
+TEST(Cli, MessagesForNumbersRestAndMalformedRuns) {
+  const fs::path d = temp_dir("messages");
+  expect_bad("--scenario " + write(d, "big.json", R"({"impact": {"speed_m_s": 1e400}})"), "a number is out of range");
+  const CliRun rest = run_cli("--set beta0_rad=0 --set speed_m_s=60");
+  EXPECT_EQ(rest.status, 0) << rest.output;
+  EXPECT_NE(rest.output.find("exactly at rest (beta0 = 0; beta = 0 is invariant): it does NOT engage"), std::string::npos) << rest.output;
+  EXPECT_EQ(rest.output.find("first exchange predicted 0 s"), std::string::npos) << rest.output;
+  const fs::path run = d / "run";
+  fs::create_directories(run);
+  write(run, "optimum.json", R"({"model": "exact", "optimum": {"design": "not a design"}})");
+  // A private TMPDIR: the report's temporary directory must be gone from it afterwards.
+  const fs::path tmp = d / "tmp";
+  fs::create_directories(tmp);
+  const CliRun r = run_program("TMPDIR=" + tmp.string() + " " + ABSORBER_REPORT, run.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(run.string() + ": a file of the run does not have the expected form"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(tmp));
+  fs::remove_all(d);
+}
