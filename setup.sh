@@ -53,14 +53,14 @@ case "${1:-}" in
     # The whole suite but the benchmark smoke run and the install test (neither exercises new code
     # paths; the install test builds a second project). Any sanitizer report fails the test.
     install_missing
-    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DABSORBER_SANITIZE=ON -DABSORBER_BUILD_BENCH=OFF
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DABSORBER_SANITIZE=ON -DABSORBER_BUILD_BENCH=OFF
     cmake --build build-asan -j"$(nproc)"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Install\.|Bench\.'
     ;;
   fuzz)
     install_missing
-    CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DABSORBER_FUZZ=ON \
+    CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DABSORBER_FUZZ=ON \
       -DABSORBER_BUILD_TESTS=OFF -DABSORBER_BUILD_BENCH=OFF
     cmake --build build-fuzz -j"$(nproc)" --target fuzz_scenario fuzz_bounds fuzz_report
     for t in scenario bounds report; do
