@@ -23,8 +23,16 @@ using namespace absorber;
 
 namespace {
 
+// Ctrl-C: the first asks the run to stop where it is and keep what it has; a second ends the
+// process at once (files already written are complete: each is written atomically).
 std::atomic<bool> g_stop{false};
-extern "C" void on_sigint(int) { g_stop.store(true); }
+extern "C" void on_sigint(int) {
+  if (g_stop.exchange(true)) {
+    const char msg[] = "\nabsorber-opt: second Ctrl-C: stopped at once\n";
+    (void)!::write(2, msg, sizeof msg - 1);
+    ::_exit(130);
+  }
+}
 
 // Progress on stderr: a bar redrawn in place on a terminal, one plain line per step otherwise.
 class Progress {
@@ -90,6 +98,7 @@ int main(int argc, char** argv) {
                "the report without the reproduction table (which simulates the paper's cases: ~20 s)");
   if (const int status = cli::parse_command_line(app, "absorber-opt", argc, argv); status >= 0) return status;
 
+  std::signal(SIGINT, on_sigint);  // before anything slow: the model's calibration simulates too
   return cli::run_guarded("absorber-opt", [&]() -> int {
     OptimizeProblem problem = read_bounds_file(bounds_file);
     cli::apply_model_flags(problem.scenario, model, modes);
@@ -121,7 +130,10 @@ int main(int argc, char** argv) {
 
     cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = Model::build(problem.scenario);
-    std::signal(SIGINT, on_sigint);
+    if (g_stop) {
+      std::cerr << "absorber-opt: interrupted before the search started; nothing written\n";
+      return 130;
+    }
     Progress bar(quiet);
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
     bar.finish();
@@ -136,12 +148,23 @@ int main(int argc, char** argv) {
                 << "); the files in " << out_dir << "/ list each design's reason (evaluations.csv). Widen or move the bounds.\n";
       return 3;
     }
+    // Ctrl-C after the search (its exact re-runs, or the report below): the results written above
+    // are complete; the report is left for `absorber-report DIR`.
+    auto stopped_in_report = [&] {
+      if (!g_stop || s.interrupted) return false;
+      std::cerr << "absorber-opt: interrupted after the search: the results in " << out_dir
+                << "/ are complete; the report was not finished (absorber-report " << out_dir << " makes it)\n";
+      return true;
+    };
+    if (stopped_in_report()) return 130;
     if (!no_report && !s.interrupted) {
       if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                             << (no_reproduction ? "" : ", the reproduction table") << "\n";
       for (const auto& f : write_report_data(out_dir, model, s.optimum.design, {true, true, false}))
         std::cerr << "absorber-opt: report: " << f << "\n";
+      if (stopped_in_report()) return 130;
       if (!no_reproduction) cli::write_reproduction(out_dir, threads);
+      if (stopped_in_report()) return 130;
       cli::report(out_dir);
     }
     if (!quiet) {

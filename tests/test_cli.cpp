@@ -2,7 +2,9 @@
 // no output file left behind; a good run writes summary.json (with the keys README.md lists)
 // and response.csv.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -197,19 +199,48 @@ TEST(CliOpt, SmallRunWritesEveryReport) {
   fs::remove_all(d);
 }
 
+// Ctrl-C, deterministically: SIGINT is sent when the first PSO iteration's progress line appears
+// (not after a fixed time, which could not tell a handled signal from a kill): exit 130, and
+// optimum.json has the best design so far, marked interrupted.
 TEST(CliOpt, InterruptStillWritesTheBestSoFar) {
   const fs::path d = temp_dir("sigint");
   const std::string file = write(d, "b.json", small_bounds().replace(small_bounds().find("\"iterations\": 2"), 15,
-                                                                      "\"iterations\": 100000"));
-  const std::string cmd = "timeout --preserve-status -s INT 4 " + std::string(ABSORBER_OPT) + " --quiet --bounds " + file +
-                          " --threads 1 --out " + (d / "o").string() + " > /dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
-  EXPECT_EQ(WEXITSTATUS(st), 130);
+                                                                      "\"iterations\": 1000"));
+  int err[2];
+  ASSERT_EQ(::pipe(err), 0);
+  const std::string out = (d / "o").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(err[1], 2);
+    ::close(err[0]);
+    ::execl(ABSORBER_OPT, ABSORBER_OPT, "--bounds", file.c_str(), "--threads", "1", "--out", out.c_str(), "--no-report",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  std::string text;
+  char buf[512];
+  bool signalled = false;
+  for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) > 0;) {
+    text.append(buf, static_cast<std::size_t>(n));
+    if (!signalled && text.find("pso 1/1000") != std::string::npos) {
+      ::kill(pid, SIGINT);
+      signalled = true;
+    }
+  }
+  ::close(err[0]);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ASSERT_TRUE(signalled) << text;
+  ASSERT_TRUE(WIFEXITED(st)) << "killed by the signal instead of handling it\n" << text;
+  EXPECT_EQ(WEXITSTATUS(st), 130) << text;
   std::ifstream in(d / "o" / "optimum.json");
   ASSERT_TRUE(in.good());
   const auto j = nlohmann::json::parse(in);
   EXPECT_TRUE(j["interrupted"].get<bool>());
   EXPECT_GT(j["optimum"]["objective_s"].get<double>(), 0.0);
+  EXPECT_LT(j["evaluations"]["simulations"].get<long>(), 4 * 1000);  // it did stop early
   fs::remove_all(d);
 }
 
