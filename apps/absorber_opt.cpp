@@ -11,6 +11,7 @@
 #include <iostream>
 #include <thread>
 
+#include "absorber/atomic_file.hpp"
 #include "absorber/error.hpp"
 #include "absorber/model.hpp"
 #include "absorber/opt_report.hpp"
@@ -137,7 +138,17 @@ int main(int argc, char** argv) {
     Progress bar(quiet);
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
     bar.finish();
+    start_run_directory(out_dir);  // this run owns the directory's run files
     write_optimizer_reports(out_dir, model, s);
+    struct Manifest {  // on every way out from here: the files this run left
+      const std::string& dir;
+      ~Manifest() {
+        try {
+          write_run_manifest(dir, "absorber-opt");
+        } catch (const std::exception&) {
+        }
+      }
+    } manifest{out_dir};
     // Every design rejected or failed: there is no optimum, whatever the files' numbers say.
     if (s.optimum.status == EvaluationStatus::Rejected || s.optimum.status == EvaluationStatus::Failed) {
       std::string reason = s.optimum.reason;

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   return cli::run_guarded("absorber-report", [&]() -> int {
     if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");
     if (reproduce) cli::write_reproduction(dir, threads);
-    return cli::report(dir, gnuplot);
+    const int status = cli::report(dir, gnuplot);
+    write_run_manifest(dir, "");  // the run's program stays named; report.html is listed
+    return status;
   });
 }

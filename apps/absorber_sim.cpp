@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       const SlowFlowResult sf = run_slow_flow(model, design, slow);
       if (!sf.ok) throw SimulationError(sf.failure);
       if (!out_dir.empty()) {
-        ensure_directory(out_dir);
+        start_run_directory(out_dir);  // this run owns the directory's run files
         nlohmann::json summary = slow_flow_summary_json(model, *design, sf);
         summary["scenario_input"] = to_json(scenario);
         write_modal_amplitudes(sf);
@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
           for (const auto& f : write_report_data(out_dir, model, design, {false, false, false})) std::cerr << "report: " << f << "\n";
           cli::report(out_dir);
         }
+        write_run_manifest(out_dir, "absorber-sim");
       }
       if (!quiet && !coefficients) std::cout << slow_flow_summary_text(model, *design, sf);
       return 0;
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
     const auto coeffs = coefficients_json(model, res.coefficients);
     if (coefficients) std::cout << coeffs.dump(2) << "\n";
     if (!out_dir.empty()) {
-      ensure_directory(out_dir);
+      start_run_directory(out_dir);  // this run owns the directory's run files
       // The slow flow of the same design beside the full response (cheap; Figs 7-8 for any run).
       // A failed slow flow leaves the simulation's own results standing: said, and its file left out.
       if (design) {
@@ -121,6 +122,7 @@ int main(int argc, char** argv) {
         for (const auto& f : write_report_data(out_dir, model, design, {false, false, true})) std::cerr << "report: " << f << "\n";
         cli::report(out_dir);
       }
+      write_run_manifest(out_dir, "absorber-sim");
     }
     if (!quiet && !coefficients) std::cout << summary_text(model, design, res);
     return 0;

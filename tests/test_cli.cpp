@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -420,5 +421,36 @@ TEST(Cli, MessagesForNumbersRestAndMalformedRuns) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find(run.string() + ": a file of the run does not have the expected form"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(tmp));
+  fs::remove_all(d);
+}
+
+// Issue 12: each run owns what it writes. A simulation into an optimiser's directory removes the
+// optimiser's files (its page would otherwise show the old optimum beside the new response); a run
+// without an absorber removes the modal and beta0 files of the run before; manifest.json lists
+// exactly the run files that are there.
+TEST(CliOpt, OutputsOfTwoRunsNeverMix) {
+  const fs::path d = temp_dir("mix");
+  const std::string out = (d / "o").string();
+  const CliRun opt = run_program(ABSORBER_OPT, "--bounds " + write(d, "b.json", small_bounds()) + " --quiet --no-report --out " + out);
+  ASSERT_EQ(opt.status, 0) << opt.output;
+  ASSERT_TRUE(fs::exists(d / "o" / "optimum.json"));
+  const std::string s = write(d, "s.json", R"({"simulation": {"t_end_s": 12}, "impact": {"speed_m_s": 60}})");
+  const CliRun sim = run_cli("--scenario " + s + " --quiet --out " + out);
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  for (const char* f : {"optimum.json", "optimum.md", "evaluations.csv", "history.csv", "pareto.json"})
+    EXPECT_FALSE(fs::exists(d / "o" / f)) << f;
+  EXPECT_TRUE(fs::exists(d / "o" / "modal_amplitudes.csv"));
+  const CliRun alone = run_cli("--scenario " + s + " --no-absorber --quiet --out " + out);
+  ASSERT_EQ(alone.status, 0) << alone.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "modal_amplitudes.csv"));
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(d / "o" / "manifest.json"));
+  EXPECT_EQ(m.at("program"), "absorber-sim");
+  std::vector<std::string> listed = m.at("files").get<std::vector<std::string>>(), present;
+  for (const auto& e : fs::directory_iterator(d / "o"))
+    if (e.path().filename() != "manifest.json") present.push_back(e.path().filename().string());
+  std::sort(listed.begin(), listed.end());
+  std::sort(present.begin(), present.end());
+  EXPECT_EQ(listed, present);
+  EXPECT_EQ(present, (std::vector<std::string>{"response.csv", "summary.json"}));
   fs::remove_all(d);
 }

@@ -4,6 +4,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace absorber {
 
@@ -13,5 +14,15 @@ void ensure_directory(const std::string& dir);
 // Calls write(stream) on a temporary file, then renames it to `path`. On any exception the
 // temporary file is removed and the exception propagates.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+// A run directory belongs to one run (issue 12: outputs of two runs never mix in one page).
+// The names of every file the programs write there.
+const std::vector<std::string>& run_file_names();
+// Before a run writes its first file: removes what an earlier run left (the run files above and
+// its manifest); no other file is touched.
+void start_run_directory(const std::string& dir);
+// After the run's last file: DIR/manifest.json names the program and the run files present.
+// `program` empty: keep the one already named there (absorber-report rebuilding a page).
+void write_run_manifest(const std::string& dir, const std::string& program);
 
 }  // namespace absorber
