@@ -18,6 +18,10 @@
 
 namespace absorber::detail {
 
+struct V3 {
+  double x = 0, y = 0, z = 0;
+};
+
 class FloatingFrameArm {
  public:
   explicit FloatingFrameArm(const ExactArm& arm);
@@ -31,6 +35,13 @@ class FloatingFrameArm {
                      double* eta_ddot, std::string* error) const;
   // Joints at rest: T + V, as ExactArm::energy.
   double energy(const double* eta, const double* eta_dot) const;
+  // Free joints, the same contracts as ExactArm's: chi = (q1, q2, eta); M row-major (dofs + 2)^2
+  // (link 1 included; it does not depend on q1); impulse partials over chi.
+  bool free_accelerations(const double* chi, const double* chi_dot, const double tau[2], double pulse_force_N,
+                          double* chi_ddot, std::string* error) const;
+  double free_energy(const double* chi, const double* chi_dot) const;
+  void arm_mass_matrix(double q2, const double* eta, double* M) const;
+  void impulse_partials(double q2, const double* eta, double* h) const;
 
  private:
   // M and the generalised forces without stiffness, damping and pulse.
@@ -38,6 +49,20 @@ class FloatingFrameArm {
   template <int N>
   bool accelerations_n(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
                        double* eta_ddot, std::string* error) const;
+  template <int N>
+  struct RodKinematics {
+    V3 P, P_d, e, e_d, JP_conv, Je_conv;
+    V3 JP[N + 1], Je[N + 1];
+  };
+  template <int N>
+  RodKinematics<N> rod_kinematics(const double* eta, const double* eta_dot) const;
+  template <int N>
+  void assemble_free_n(const double* chi, const double* chi_dot, double* M, double* f) const;
+  template <int N>
+  bool free_accelerations_n(const double* chi, const double* chi_dot, const double tau[2], double pulse_force_N,
+                            double* chi_ddot, std::string* error) const;
+  template <int N>
+  void impulse_partials_n(double q2, const double* eta, double* h) const;
   template <int N>
   void assemble_n(const JointState& j, const double* eta, const double* eta_dot, double* M, double* f) const;
   int n_ = 0;
@@ -47,6 +72,9 @@ class FloatingFrameArm {
   std::vector<double> imp_u_, imp_C_;        // the impact point (massless): pulse direction
   std::vector<double> r_u_, r_du_, r_C_;     // the rod's joint on the beam
   double r_ = 0.0, rod_m_ = 0.0, rod_h_ = 0.0, rod_I2_ = 0.0;
+  double beam_mass_ = 0.0, Sx_ = 0.0, Ixx_ = 0.0;  // sum m, sum m x, sum m x^2 (beam and tip)
+  double link1_inertia_ = 0.0;                     // of link 1 about the base joint
+  double imp_x_ = 0.0;                             // the impact point's x2
   std::vector<double> K_, D_;                // row-major dofs x dofs
   double dir_x_ = 0.0, dir_y_ = 1.0;
 };

@@ -145,10 +145,11 @@ class ExactDynamics final : public Dynamics {
 };
 
 // The exact model with free joints: chi = (q1, q2, phi_1..phi_N, beta) all integrated, the joints
-// driven by constant torques; the impact is the full eq (18).
+// driven by constant torques; the impact is the full eq (18). Equations from the invariants; the
+// impact, once per run, from ExactArm.
 class ExactFreeDynamics final : public Dynamics {
  public:
-  ExactFreeDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d) {
+  ExactFreeDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d), fast_(arm_) {
     omega_phi = arm_.omega_phi_rad_s();
     omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
     k22 = arm_.k22_N_m_per_rad();
@@ -156,11 +157,11 @@ class ExactFreeDynamics final : public Dynamics {
   int dofs() const override { return arm_.dofs() + 2; }
   int joints() const override { return 2; }
   bool accelerations(double, const double* chi, const double* chi_dot, double* a, std::string* error) override {
-    return arm_.free_accelerations(chi, chi_dot, model_.scenario().joint_torques_N_m, pulse_force_, a, error);
+    return fast_.free_accelerations(chi, chi_dot, model_.scenario().joint_torques_N_m, pulse_force_, a, error);
   }
   double tip(const double* chi) const override { return arm_.tip_deflection(chi + 2); }
   double tip_rate(const double*, const double* chi_dot) const override { return arm_.tip_rate(chi_dot + 2); }
-  double energy(const double* chi, const double* chi_dot) const override { return arm_.free_energy(chi, chi_dot); }
+  double energy(const double* chi, const double* chi_dot) const override { return fast_.free_energy(chi, chi_dot); }
   double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
   ImpactOutcome impact(const JointState&, const double* chi, double* chi_dot) override {
     const ImpactSettings& im = model_.scenario().impact;
@@ -183,6 +184,7 @@ class ExactFreeDynamics final : public Dynamics {
  private:
   const Model& model_;
   ExactArm arm_;
+  detail::FloatingFrameArm fast_;
   double pulse_force_ = 0.0;
 };
 

@@ -1,6 +1,8 @@
 // The fast exact model (inertia invariants, floating_frame.hpp) against its oracle, ExactArm's
 // automatic differentiation over every mass point: mass matrix, accelerations (which contain every
-// generalised force) and energy at random states agree to 1e-10 relative, for N = 1, 2, 3 modes,
+// generalised force) and energy at random states agree to 1e-10 relative, with prescribed joints and
+// with free joints (the whole arm's mass matrix of eq 18 and the impact's partial velocities, which
+// are all that the three impact modes use, too), for N = 1, 2, 3 modes,
 // with and without the absorber, with the pulse force on and off, and with the rod far out of
 // the small-angle range (beta up to 3 rad, slopes up to 0.3).
 #include <gtest/gtest.h>
@@ -81,6 +83,35 @@ void compare(const Case& c, unsigned seed) {
 
     const double Eo = oracle.energy(eta.data(), eta_d.data()), Ef = fast.energy(eta.data(), eta_d.data());
     EXPECT_LT(rel(Ef, Eo, std::abs(Eo)), 1e-10);
+
+    // Free joints: chi = (q1, q2, eta), the whole arm's mass matrix (that of eq 18), the impact's
+    // partial velocities, the accelerations under joint torques, the energy.
+    const int n = W + 2;
+    std::vector<double> chi(n), chi_d(n), af(n), ao(n), Mf_arm(n * n), hf(n);
+    chi[0] = j.q1;
+    chi[1] = j.q2;
+    chi_d[0] = j.q1_rate;
+    chi_d[1] = j.q2_rate;
+    for (int i = 0; i < W; ++i) {
+      chi[2 + i] = eta[i];
+      chi_d[2 + i] = eta_d[i];
+    }
+    const Eigen::MatrixXd Mo_arm = oracle.arm_mass_matrix(j.q1, j.q2, eta.data());
+    fast.arm_mass_matrix(j.q2, eta.data(), Mf_arm.data());
+    const double ms = Mo_arm.cwiseAbs().maxCoeff();
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) EXPECT_LT(rel(Mf_arm[a * n + b], Mo_arm(a, b), ms), 1e-10) << "arm M(" << a << "," << b << ")";
+    const Eigen::VectorXd ho = oracle.impulse_partials(j.q1, j.q2, eta.data());
+    fast.impulse_partials(j.q2, eta.data(), hf.data());
+    for (int a = 0; a < n; ++a) EXPECT_LT(rel(hf[a], ho(a), ho.cwiseAbs().maxCoeff()), 1e-10) << "impulse partial " << a;
+    const double tau[2] = {3.0 * U(rng), 3.0 * U(rng)};
+    ASSERT_TRUE(oracle.free_accelerations(chi.data(), chi_d.data(), tau, pulse, ao.data(), &e1)) << e1;
+    ASSERT_TRUE(fast.free_accelerations(chi.data(), chi_d.data(), tau, pulse, af.data(), &e2)) << e2;
+    double fscale = 0.0;
+    for (int a = 0; a < n; ++a) fscale = std::max(fscale, std::abs(ao[a]));
+    for (int a = 0; a < n; ++a) EXPECT_LT(rel(af[a], ao[a], fscale), 1e-10) << "free accel " << a << " trial " << trial;
+    const double Fo = oracle.free_energy(chi.data(), chi_d.data()), Ff = fast.free_energy(chi.data(), chi_d.data());
+    EXPECT_LT(rel(Ff, Fo, std::abs(Fo)), 1e-10);
   }
 }
 
