@@ -107,8 +107,12 @@ void read_simulation(ObjectReader& r, SimulationSettings& s) {
   r.number("t_end_s", s.t_end_s, [](double x) { return x > 0.0 && x <= kMaxHorizonS; },
            "must be in (0, " + show(kMaxHorizonS) + "] s (100 times the paper's horizon; the cost grows with it)");
   r.number("rtol", s.rtol, [](double x) { return x >= 1e-13 && x <= 1e-3; }, "must be in [1e-13, 1e-3]");
-  const int k = r.choice("integrator", integrator_names());
-  if (k >= 0) s.integrator = static_cast<IntegratorKind>(k);
+  // "arkode-erk", the name before issue 11, is still read: it was ERKStep with Fehlberg 7(8).
+  std::vector<std::string> names = integrator_names();
+  names.push_back("arkode-erk");
+  const int k = r.choice("integrator", names);
+  if (k >= 0)
+    s.integrator = k == static_cast<int>(names.size()) - 1 ? IntegratorKind::ErkStepFehlberg78 : static_cast<IntegratorKind>(k);
   r.integer("samples_per_period", s.samples_per_period, 8, 1000);
   r.finish();
 }

@@ -69,3 +69,15 @@ TEST(Scenario, OverridesAreChecked) {
   EXPECT_EQ(msg("mass=1").rfind("--set = mass: unknown name", 0), 0u);
   EXPECT_EQ(msg("m3_kg=abc"), "--set m3_kg = abc: must be a number");
 }
+
+// The integrator names of issue 11 round-trip, and the former "arkode-erk" still reads as what it
+// was (ERKStep, Fehlberg 7(8)).
+TEST(Scenario, IntegratorNames) {
+  for (const std::string& name : integrator_names()) {
+    const Scenario s = parse_scenario({{"simulation", {{"integrator", name}}}});
+    EXPECT_EQ(to_string(s.simulation.integrator), name);
+  }
+  EXPECT_EQ(parse_scenario({{"simulation", {{"integrator", "arkode-erk"}}}}).simulation.integrator,
+            IntegratorKind::ErkStepFehlberg78);
+  EXPECT_EQ(Scenario{}.simulation.integrator, IntegratorKind::Verner98);
+}
