@@ -125,6 +125,30 @@ void FloatingFrameArm::assemble(const JointState& j, const double* eta, const do
   }
 }
 
+// Row a of the beam's sums: the contractions of P and Q with phi and phi' that its forces need, and
+// its mass-matrix row sum_bd Q_abcd phi_b phi_d + Muu_ac added into M_row[c].
+template <int N>
+FloatingFrameArm::BeamRow FloatingFrameArm::beam_row(int a, const double* phi, const double* phid, double* M_row) const {
+  BeamRow r;
+  for (int b = 0; b < N; ++b) {
+    for (int c = 0; c < N; ++c) {
+      const double Pabc = P_[(a * N + b) * N + c], Pbca = P_[(b * N + c) * N + a];
+      r.p_pd += Pabc * phi[b] * phid[c];
+      r.p_pd_t += Pbca * phi[b] * phid[c];
+      r.p_pp += Pabc * phi[b] * phi[c];
+      r.p_pp_t += Pbca * phi[b] * phi[c];
+      for (int d = 0; d < N; ++d) {
+        const double Qabcd = Q_[((a * N + b) * N + c) * N + d];
+        r.q_pdd += Qabcd * phi[b] * phid[c] * phid[d];
+        r.q_ppp += Qabcd * phi[b] * phi[c] * phi[d];
+        M_row[c] += Qabcd * phi[b] * phi[d];
+      }
+    }
+    M_row[b] += Muu_[a * N + b];
+  }
+  return r;
+}
+
 template <int N>
 void FloatingFrameArm::assemble_n(const JointState& j, const double* eta, const double* eta_dot, double* M,
                                   double* f) const {
@@ -148,23 +172,8 @@ void FloatingFrameArm::assemble_n(const JointState& j, const double* eta, const 
       Muu_phi[a] += Muu_[a * N + b] * phi[b];
     }
   for (int a = 0; a < N; ++a) {
-    double q_pdd = 0.0, q_ppp = 0.0, p_pd = 0.0, p_pd_t = 0.0, p_pp = 0.0, p_pp_t = 0.0;
-    for (int b = 0; b < N; ++b) {
-      for (int c = 0; c < N; ++c) {
-        const double Pabc = P_[(a * N + b) * N + c], Pbca = P_[(b * N + c) * N + a];
-        p_pd += Pabc * phi[b] * phid[c];
-        p_pd_t += Pbca * phi[b] * phid[c];
-        p_pp += Pabc * phi[b] * phi[c];
-        p_pp_t += Pbca * phi[b] * phi[c];
-        for (int d = 0; d < N; ++d) {
-          const double Qabcd = Q_[((a * N + b) * N + c) * N + d];
-          q_pdd += Qabcd * phi[b] * phid[c] * phid[d];
-          q_ppp += Qabcd * phi[b] * phi[c] * phi[d];
-          M[a * W + c] += Q_[((a * N + b) * N + c) * N + d] * phi[b] * phi[d];
-        }
-      }
-      M[a * W + b] += Muu_[a * N + b];
-    }
+    const BeamRow r = beam_row<N>(a, phi, phid, &M[a * W]);
+    const double q_pdd = r.q_pdd, q_ppp = r.q_ppp, p_pd = r.p_pd, p_pd_t = r.p_pd_t, p_pp = r.p_pp, p_pp_t = r.p_pp_t;
     const double t_g = -g0.x * Mc_phi[a] + g0.y * mu_[a];
     const double t_cor = 2.0 * th_d * (p_pd - p_pd_t);
     const double t_eul = th_dd * (p_pp + mxu_[a] - 0.5 * p_pp_t);
@@ -308,23 +317,8 @@ void FloatingFrameArm::assemble_free_n(const double* chi, const double* chi_dot,
   f[1] -= Srho_conv;
   f[0] -= Srho_conv + dot(g1, conv_sum);
   for (int a = 0; a < N; ++a) {
-    double q_pdd = 0.0, q_ppp = 0.0, p_pd = 0.0, p_pd_t = 0.0, p_pp = 0.0, p_pp_t = 0.0;
-    for (int b = 0; b < N; ++b) {
-      for (int c = 0; c < N; ++c) {
-        const double Pabc = P_[(a * N + b) * N + c], Pbca = P_[(b * N + c) * N + a];
-        p_pd += Pabc * phi[b] * phid[c];
-        p_pd_t += Pbca * phi[b] * phid[c];
-        p_pp += Pabc * phi[b] * phi[c];
-        p_pp_t += Pbca * phi[b] * phi[c];
-        for (int d = 0; d < N; ++d) {
-          const double Qabcd = Q_[((a * N + b) * N + c) * N + d];
-          q_pdd += Qabcd * phi[b] * phid[c] * phid[d];
-          q_ppp += Qabcd * phi[b] * phi[c] * phi[d];
-          m_at(2 + a, 2 + c) += Qabcd * phi[b] * phi[d];
-        }
-      }
-      m_at(2 + a, 2 + b) += Muu_[a * N + b];
-    }
+    const BeamRow r = beam_row<N>(a, phi, phid, &m_at(2 + a, 2));
+    const double q_pdd = r.q_pdd, q_ppp = r.q_ppp, p_pd = r.p_pd, p_pd_t = r.p_pd_t, p_pp = r.p_pp, p_pp_t = r.p_pp_t;
     const double E = p_pp + mxu_[a] - 0.5 * p_pp_t;  // sum m S rho . J_a
     const V3 J_sum{-Mc_phi[a], mu_[a], 0.0};          // sum m J_a
     m_at(1, 2 + a) += E;

@@ -49,6 +49,11 @@ class FloatingFrameArm {
   template <int N>
   bool accelerations_n(const JointState& j, const double* eta, const double* eta_dot, double pulse_force_N,
                        double* eta_ddot, std::string* error) const;
+  struct BeamRow {
+    double q_pdd = 0, q_ppp = 0, p_pd = 0, p_pd_t = 0, p_pp = 0, p_pp_t = 0;
+  };
+  template <int N>
+  BeamRow beam_row(int a, const double* phi, const double* phid, double* M_row) const;
   template <int N>
   struct RodKinematics {
     V3 P, P_d, e, e_d, JP_conv, Je_conv;
