@@ -67,8 +67,11 @@ case "${1:-}" in
       # A copy of the seeds: libFuzzer adds what it finds to its first corpus directory.
       corpus=$(mktemp -d)
       cp tests/fuzz/corpus/$t/* "$corpus"/
+      # Its progress lines run to megabytes: the last 200 keep any crash report and the final stats
+      # (pipefail keeps the fuzzer's exit status).
+      echo "fuzz_$t: ${FUZZ_RUNS:-100000} inputs"
       ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/tests/fuzz/fuzz_$t -runs="${FUZZ_RUNS:-100000}" -max_len=16384 \
-        -print_final_stats=1 "$corpus"
+        -print_final_stats=1 "$corpus" 2>&1 | tail -n 200
       rm -rf "$corpus"
     done
     ;;
