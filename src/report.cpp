@@ -226,7 +226,7 @@ RunFacts run_facts(const fs::path& d) {
     f.censored = f.summary.value("censored", false);
     if (f.summary.contains("first_exchange_time_s") && f.summary.at("first_exchange_time_s").is_number())
       f.first_exchange_s = f.summary.at("first_exchange_time_s").get<double>();
-    if (f.summary.contains("scenario_input")) f.impact_time_s = f.summary["scenario_input"]["impact"].value("time_s", 10.0);
+    if (f.summary.contains("scenario_input")) f.impact_time_s = f.summary.at("scenario_input").at("impact").value("time_s", 10.0);
   } else {
     throw InputError(d.string(), "no summary.json or optimum.json", "not the output directory of absorber-sim or absorber-opt");
   }
@@ -514,8 +514,8 @@ std::string inputs_and_results(const RunFacts& f) {
                             std::to_string(o.at("evaluations").at("failed").get<long>()) + " failed), wall time " +
                             num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
     if (o.contains("in_other_model"))
-      res.push_back({"the optimum in model " + o["in_other_model"]["model"].get<std::string>(),
-                     time_text(o["in_other_model"]["optimum"], "attenuation_time_s", "censored")});
+      res.push_back({"the optimum in model " + o.at("in_other_model").at("model").get<std::string>(),
+                     time_text(o.at("in_other_model").at("optimum"), "attenuation_time_s", "censored")});
     os << "<h2>Results</h2>\n" << kv_table(res);
   } else {
     const json& s = f.summary;

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -94,8 +95,12 @@ void read_impact(ObjectReader& r, ImpactSettings& im) {
     const double x = (*d)[0].get<double>(), y = (*d)[1].get<double>();
     const double n = std::hypot(x, y);
     if (!std::isfinite(n) || n == 0.0) throw InputError(r.at("direction"), show(*d), "must be a non-zero finite vector");
-    im.direction_x2 = x / n;  // normalised: only the direction is meant, the size is M0 v0
-    im.direction_y2 = y / n;
+    // Normalised: only the direction is meant, the size is M0 v0. A vector already of unit length
+    // (within rounding) is kept as given, so that a scenario read back from to_json is the same
+    // to the bit (found by fuzzing: renormalising (0.7071.., 0.7071..) moves its last bit).
+    const bool unit = std::abs(n - 1.0) <= 4.0 * std::numeric_limits<double>::epsilon();
+    im.direction_x2 = unit ? x : x / n;
+    im.direction_y2 = unit ? y : y / n;
   }
   const int mode = r.choice("mode", {"joints-locked", "full", "pulse"});
   if (mode >= 0) im.mode = static_cast<ImpactMode>(mode);
