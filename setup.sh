@@ -70,7 +70,8 @@ case "${1:-}" in
       # Its progress lines run to megabytes: the last 200 keep any crash report and the final stats
       # (pipefail keeps the fuzzer's exit status).
       echo "fuzz_$t: ${FUZZ_RUNS:-100000} inputs"
-      ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/tests/fuzz/fuzz_$t -runs="${FUZZ_RUNS:-100000}" -max_len=16384 \
+      # A fixed seed (FUZZ_SEED, default 1): CI replays the same inputs, so its verdict is reproducible.
+      ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/tests/fuzz/fuzz_$t -runs="${FUZZ_RUNS:-100000}" -seed="${FUZZ_SEED:-1}" -max_len=16384 \
         -print_final_stats=1 "$corpus" 2>&1 | tail -n 200
       rm -rf "$corpus"
     done
