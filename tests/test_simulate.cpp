@@ -122,11 +122,7 @@ TEST(Simulate, PhaseBeforeTheImpactIsResolved) {
     s.impact.speed_m_s = 523.251;
     s.simulation.t_end_s = 10.5;
     s.simulation.rtol = rtol;
-    const Model m = Model::build(s);
-    Workspace ws(m);
-    SimulateOptions o;
-    o.record = true;
-    const SimulationResult r = simulate(m, ws, m.default_design(), o);
+    const SimulationResult r = test_support::recorded_run(Model::build(s));
     EXPECT_TRUE(r.ok) << r.failure;
     std::vector<double> d;
     for (std::size_t i = 0; i < r.response.t_s.size() && r.response.t_s[i] < 9.99; ++i) d.push_back(r.response.endpoint_deflection_m[i]);
