@@ -33,35 +33,47 @@ find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_library(absorber
-  src/quadrature.cpp
-  src/mode_shape.cpp
-  src/scenario.cpp
-  src/model.cpp
-  src/coefficients.cpp
-  src/impact.cpp
-  src/motion.cpp
-  src/metrics.cpp
-  src/exact_model.cpp
-  src/floating_frame.cpp
-  src/simulate.cpp
-  src/erk.cpp
-  src/butcher.cpp
-  src/small_nvector.cpp
-  src/slow_flow.cpp
-  src/summary.cpp
-  src/atomic_file.cpp
-  src/pso.cpp
-  src/objective.cpp
-  src/polish.cpp
-  src/optimize.cpp
-  src/opt_report.cpp
-  src/reproduction.cpp
-  src/report.cpp
+  # core: errors, JSON reading, small numeric helpers (no physics)
+  # model: the scenario and what is derived from it once (data only)
+  src/model/quadrature.cpp
+  src/model/mode_shape.cpp
+  src/model/scenario.cpp
+  src/model/model.cpp
+  src/model/coefficients.cpp
+  src/model/motion.cpp
+  # dynamics: equations of motion, the impact, the integrator driver, the streamed metrics
+  src/dynamics/impact.cpp
+  src/dynamics/metrics.cpp
+  src/dynamics/exact_model.cpp
+  src/dynamics/floating_frame.cpp
+  src/dynamics/simulate.cpp
+  src/dynamics/erk.cpp
+  src/dynamics/butcher.cpp
+  src/dynamics/small_nvector.cpp
+  # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)
+  src/analysis/slow_flow.cpp
+  src/analysis/reproduction.cpp
+  # search: PSO, polish, the objective, batch evaluators, fronts
+  src/search/pso.cpp
+  src/search/objective.cpp
+  src/search/polish.cpp
+  src/search/optimize.cpp
+  # report: writers only (JSON, Markdown, CSV, HTML, figures)
+  src/report/summary.cpp
+  src/report/atomic_file.cpp
+  src/report/opt_report.cpp
+  src/report/report.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
 target_include_directories(absorber PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# The internal headers (src/<layer>/*.hpp): for the library itself and the project's own programs,
+# tests and benchmarks (target absorber_internal), never installed.
+target_include_directories(absorber PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(absorber_internal INTERFACE)
+target_include_directories(absorber_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(absorber_internal INTERFACE absorber)
 target_compile_options(absorber PRIVATE -Wall -Wextra -Wpedantic)
 # SUNDIALS stays private: no SUNDIALS type appears in a public header.
 target_link_libraries(absorber
@@ -72,7 +84,7 @@ target_link_libraries(absorber
 foreach(app absorber-sim absorber-opt absorber-report)
   string(REPLACE "-" "_" src ${app})
   add_executable(${app} apps/${src}.cpp apps/cli_common.cpp)
-  target_link_libraries(${app} PRIVATE absorber CLI11::CLI11)
+  target_link_libraries(${app} PRIVATE absorber_internal CLI11::CLI11)
   target_compile_options(${app} PRIVATE -Wall -Wextra)
 endforeach()
 
@@ -88,7 +100,7 @@ install(TARGETS absorber EXPORT absorberTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS absorber-sim absorber-opt absorber-report absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the public headers only
 install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
 configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)

@@ -11,13 +11,13 @@
 #include <iostream>
 #include <thread>
 
-#include "absorber/atomic_file.hpp"
-#include "absorber/error.hpp"
-#include "absorber/model.hpp"
-#include "absorber/opt_report.hpp"
-#include "absorber/optimize.hpp"
-#include "absorber/summary.hpp"
-#include "absorber/report.hpp"
+#include "report/atomic_file.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/model/model.hpp"
+#include "report/opt_report.hpp"
+#include "absorber/search/optimize.hpp"
+#include "absorber/report/summary.hpp"
+#include "report/report.hpp"
 #include "cli_common.hpp"
 
 using namespace absorber;

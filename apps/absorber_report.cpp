@@ -5,10 +5,10 @@
 #include <iostream>
 #include <thread>
 
-#include "absorber/atomic_file.hpp"
-#include "absorber/error.hpp"
-#include "absorber/report.hpp"
-#include "absorber/reproduction.hpp"
+#include "report/atomic_file.hpp"
+#include "absorber/core/error.hpp"
+#include "report/report.hpp"
+#include "analysis/reproduction.hpp"
 #include "cli_common.hpp"
 
 using namespace absorber;

@@ -5,14 +5,14 @@
 #include <filesystem>
 #include <iostream>
 
-#include "absorber/atomic_file.hpp"
-#include "absorber/error.hpp"
-#include "absorber/model.hpp"
-#include "absorber/simulate.hpp"
-#include "absorber/slow_flow.hpp"
-#include "absorber/objective.hpp"
-#include "absorber/report.hpp"
-#include "absorber/summary.hpp"
+#include "report/atomic_file.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/model/model.hpp"
+#include "absorber/dynamics/simulate.hpp"
+#include "absorber/analysis/slow_flow.hpp"
+#include "absorber/search/objective.hpp"
+#include "report/report.hpp"
+#include "absorber/report/summary.hpp"
 #include "cli_common.hpp"
 
 using namespace absorber;

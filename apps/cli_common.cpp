@@ -6,11 +6,11 @@
 #include <fstream>
 #include <iostream>
 
-#include "absorber/error.hpp"
-#include "absorber/optimize.hpp"
-#include "absorber/atomic_file.hpp"
-#include "absorber/report.hpp"
-#include "absorber/reproduction.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/search/optimize.hpp"
+#include "report/atomic_file.hpp"
+#include "report/report.hpp"
+#include "analysis/reproduction.hpp"
 
 
 namespace absorber::cli {

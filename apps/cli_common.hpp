@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "absorber/scenario.hpp"
+#include "absorber/model/scenario.hpp"
 
 namespace absorber::cli {
 

@@ -4,8 +4,7 @@
 //   absorber-sweep bounds/paper.json 0.06 0.1 0.2 0.3
 //
 // It uses only the installed library (find_package(absorber), see tests/consumer/).
-#include <absorber/model.hpp>
-#include <absorber/optimize.hpp>
+#include <absorber/absorber.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>

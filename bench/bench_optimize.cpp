@@ -3,8 +3,8 @@
 // batch is the same work each time). Speedup = time(1 thread) / time(2 threads).
 #include <benchmark/benchmark.h>
 
-#include "absorber/model.hpp"
-#include "absorber/optimize.hpp"
+#include "absorber/model/model.hpp"
+#include "absorber/search/optimize.hpp"
 
 using namespace absorber;
 

@@ -28,10 +28,10 @@
 #include <string>
 #include <vector>
 
-#include "absorber/objective.hpp"
-#include "absorber/optimize.hpp"
-#include "absorber/polish.hpp"
-#include "absorber/pso.hpp"
+#include "absorber/search/objective.hpp"
+#include "absorber/search/optimize.hpp"
+#include "absorber/search/polish.hpp"
+#include "absorber/search/pso.hpp"
 
 using namespace absorber;
 

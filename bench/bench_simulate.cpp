@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "absorber/model.hpp"
-#include "absorber/simulate.hpp"
-#include "absorber/slow_flow.hpp"
+#include "absorber/model/model.hpp"
+#include "absorber/dynamics/simulate.hpp"
+#include "absorber/analysis/slow_flow.hpp"
 
 using namespace absorber;
 

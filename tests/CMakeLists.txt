@@ -1,9 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Tests see the internal headers too (absorber_internal: src/ on the include path).
 function(absorber_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE absorber GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE absorber_internal GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     ABSORBER_SIM="$<TARGET_FILE:absorber-sim>"
     ABSORBER_OPT="$<TARGET_FILE:absorber-opt>"
@@ -15,9 +16,6 @@ endfunction()
 absorber_test(test_quadrature)
 absorber_test(test_butcher)
 absorber_test(test_fast_trig)
-target_include_directories(test_fast_trig PRIVATE ${PROJECT_SOURCE_DIR}/src)
-# Internal: the Runge-Kutta tables and SUNDIALS' own (test_butcher, test_integrator).
-target_include_directories(test_butcher PRIVATE ${PROJECT_SOURCE_DIR}/src)
 absorber_test(test_integrator)
 target_link_libraries(test_integrator PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
 absorber_test(test_mode_shape)
@@ -29,7 +27,6 @@ absorber_test(test_simulate)
 absorber_test(test_scenario)
 absorber_test(test_exact_model)
 absorber_test(test_floating_frame)
-target_include_directories(test_floating_frame PRIVATE ${PROJECT_SOURCE_DIR}/src)
 absorber_test(test_slow_flow)
 absorber_test(test_pso)
 absorber_test(test_optimize)

@@ -8,7 +8,7 @@
 #include <functional>
 #include <vector>
 
-#include "butcher.hpp"
+#include "dynamics/butcher.hpp"
 
 using absorber::detail::ExplicitTable;
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "absorber/coefficients.hpp"
+#include "absorber/model/coefficients.hpp"
 #include "test_helpers.hpp"
 
 using namespace absorber;

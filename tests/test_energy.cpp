@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "absorber/impact.hpp"
-#include "absorber/simulate.hpp"
+#include "absorber/dynamics/impact.hpp"
+#include "absorber/dynamics/simulate.hpp"
 #include "test_helpers.hpp"
 
 using namespace absorber;

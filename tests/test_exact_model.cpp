@@ -11,10 +11,10 @@
 
 #include <cmath>
 
-#include "absorber/coefficients.hpp"
-#include "absorber/error.hpp"
-#include "absorber/exact_model.hpp"
-#include "absorber/simulate.hpp"
+#include "absorber/model/coefficients.hpp"
+#include "absorber/core/error.hpp"
+#include "dynamics/exact_model.hpp"
+#include "absorber/dynamics/simulate.hpp"
 #include "test_helpers.hpp"
 
 using namespace absorber;

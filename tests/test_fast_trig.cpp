@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "fast_trig.hpp"
+#include "core/fast_trig.hpp"
 
 namespace {
 double ulps(double a, double b) {

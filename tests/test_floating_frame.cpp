@@ -10,9 +10,9 @@
 #include <cmath>
 #include <random>
 
-#include "absorber/exact_model.hpp"
-#include "absorber/model.hpp"
-#include "floating_frame.hpp"
+#include "dynamics/exact_model.hpp"
+#include "absorber/model/model.hpp"
+#include "dynamics/floating_frame.hpp"
 #include "test_helpers.hpp"
 
 using namespace absorber;

@@ -1,8 +1,8 @@
 #pragma once
 // Small scenario builders shared by the tests (short horizons keep the suite fast).
-#include "absorber/model.hpp"
-#include "absorber/simulate.hpp"
-#include "absorber/scenario.hpp"
+#include "absorber/model/model.hpp"
+#include "absorber/dynamics/simulate.hpp"
+#include "absorber/model/scenario.hpp"
 
 namespace absorber::test_support {
 

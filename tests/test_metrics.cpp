@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "absorber/metrics.hpp"
+#include "absorber/dynamics/metrics.hpp"
 
 using namespace absorber;
 

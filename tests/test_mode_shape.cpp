@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "absorber/model.hpp"
-#include "absorber/mode_shape.hpp"
+#include "absorber/model/model.hpp"
+#include "absorber/model/mode_shape.hpp"
 
 using namespace absorber;
 

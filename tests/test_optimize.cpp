@@ -4,8 +4,8 @@
 // point and only exact values; and a synthetic front with a known knee.
 #include <gtest/gtest.h>
 
-#include "absorber/error.hpp"
-#include "absorber/optimize.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/search/optimize.hpp"
 
 using namespace absorber;
 

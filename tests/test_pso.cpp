@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "absorber/polish.hpp"
-#include "absorber/pso.hpp"
+#include "absorber/search/polish.hpp"
+#include "absorber/search/pso.hpp"
 
 using namespace absorber;
 

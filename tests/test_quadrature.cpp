@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "absorber/quadrature.hpp"
+#include "absorber/model/quadrature.hpp"
 
 using namespace absorber;
 

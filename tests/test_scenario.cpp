@@ -2,8 +2,8 @@
 // pointer (or flag), the value and the rule. Reference: the rules of README.md's schema.
 #include <gtest/gtest.h>
 
-#include "absorber/error.hpp"
-#include "absorber/scenario.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/model/scenario.hpp"
 
 using namespace absorber;
 using nlohmann::json;

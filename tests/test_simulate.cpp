@@ -7,9 +7,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "absorber/error.hpp"
-#include "absorber/simulate.hpp"
-#include "absorber/summary.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/dynamics/simulate.hpp"
+#include "absorber/report/summary.hpp"
 #include "test_helpers.hpp"
 
 using namespace absorber;

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "absorber/simulate.hpp"
-#include "absorber/slow_flow.hpp"
-#include "absorber/summary.hpp"
+#include "absorber/dynamics/simulate.hpp"
+#include "absorber/analysis/slow_flow.hpp"
+#include "absorber/report/summary.hpp"
 
 using namespace absorber;
 

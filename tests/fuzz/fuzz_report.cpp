@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "absorber/report.hpp"
+#include "report/report.hpp"
 
 namespace fs = std::filesystem;
 

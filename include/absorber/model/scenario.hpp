@@ -1,0 +1,138 @@
+#pragma once
+// A scenario: every input of one simulation, in SI units, with units in the names.
+// Parsed from JSON (schema in README.md) over the embedded default, which is Table 1 of the
+// paper + the Sec 8 motion and impact + the default absorber of MODEL-NOTES.md.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absorber/model/mode_shape.hpp"
+
+namespace absorber {
+
+struct ArmParameters {
+  double l1_m = 1.0;              // rigid link 1 (steel)
+  double s1_m = 0.05;             // square side of link 1 (only its joint inertia, full eq 18)
+  double rho1_kg_m3 = 7850.0;     // steel; Table 1 names the material, not the density
+  double l2_m = 1.0;              // flexible link 2 (aluminium)
+  double h2_m = 0.05;             // side along y2, the bending direction: I = b h^3 / 12
+  double b2_m = 0.03;
+  double E2_Pa = 71e9;
+  double rho2_kg_m3 = 2710.0;
+  double tip_mass_kg = 0.3;
+  double link_damping_ratio = 0.0;  // modal damping of link 2; the paper gives none
+
+  double mass_per_length_kg_m() const { return rho2_kg_m3 * h2_m * b2_m; }
+  double flexural_rigidity_N_m2() const { return E2_Pa * b2_m * h2_m * h2_m * h2_m / 12.0; }
+  double link1_mass_kg() const { return rho1_kg_m3 * s1_m * s1_m * l1_m; }
+};
+
+// The four design variables of Sec 8.
+struct AbsorberDesign {
+  double m3_kg = 0.1;
+  double c2_N_m_s_per_rad = 0.001;  // c22 of eq (26); the paper's "c2"
+  double rc3_m = 0.2;               // centroid from the absorber joint; the rod is 2 rc3 long
+  double r_m = 0.5;                 // mounting point along link 2
+};
+
+enum class TuningKind { FrequencyRatio, ExplicitStiffness };
+
+struct AbsorberSettings {
+  bool enabled = true;
+  AbsorberDesign design;
+  double beta0_rad = 1e-3;  // beta = 0 is invariant: the absorber needs a start (MODEL-NOTES.md)
+  TuningKind tuning = TuningKind::FrequencyRatio;
+  double frequency_ratio = 2.0;       // omega_phi / omega_beta; 2 is the 2:1 internal resonance
+  double k22_N_m_per_rad = 0.0;       // used with ExplicitStiffness
+};
+
+enum class ImpactMode {
+  JointsLocked,  // eq (18) reduced to M dphi = h_II (default)
+  Full,          // full eq (18); reports dq_dot, then the joints go on with the prescribed motion
+  Pulse,         // a rectangular force pulse of given duration carrying the same impulse
+};
+std::string to_string(ImpactMode mode);
+
+struct ImpactSettings {
+  bool enabled = true;
+  double time_s = 10.0;
+  double mass_kg = 0.05;
+  double speed_m_s = 0.3;          // relative speed; resolved by calibration when target given
+  std::optional<double> target_peak_m;  // calibrate speed so the uncontrolled peak equals this
+  std::optional<double> position_m;  // along link 2 (x2); default (empty) the endpoint l2
+  double direction_x2 = 0.0;       // unit direction of the impulse in the link-2 frame;
+  double direction_y2 = 1.0;       // default perpendicular to x2, in plane
+  ImpactMode mode = ImpactMode::JointsLocked;
+  double pulse_duration_s = 0.05;  // Sec 8: "impact time period is 0.05 s"
+};
+
+// Sec8: prescribed (perfect tracking); None: joints held at 0; Free: joints free under the
+// constant torques joint_torques_N_m (exact model only).
+enum class MotionKind { Sec8, None, Free };
+
+// The ODE integrator (all SUNDIALS). The explicit pairs run in ARKStep with the table given
+// explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel before issue 11, kept
+// for comparison: SUNDIALS 6.4.1's ERKStep takes every table whose last node is 1 as
+// first-same-as-last, which Fehlberg 7(8) is not (README, "The integrator").
+enum class IntegratorKind { CvodeAdams, ErkStepFehlberg78, Fehlberg78, PrinceDormand87, Verner87, Verner98 };
+std::string to_string(IntegratorKind kind);
+// Every kind by its scenario name, in enum order.
+const std::vector<std::string>& integrator_names();
+
+struct SimulationSettings {
+  double t_end_s = 100.0;
+  double rtol = 1e-6;  // with Verner 9(8): the old ERKStep default's accuracy at half its cost (bench/README)
+  IntegratorKind integrator = IntegratorKind::Verner98;  // chosen by a work-precision diagram (bench/README)
+  int samples_per_period = 32;  // samples per linear link period; peaks refined by a parabola
+};
+
+struct MetricSettings {
+  double threshold_m = 0.01;                 // absolute threshold for t_a
+  std::optional<double> threshold_relative;  // or: fraction of the uncontrolled peak
+  double residual_window_s = 5.0;
+};
+
+struct Scenario {
+  std::string model = "paper";  // which equations: "paper" = eqs (25)-(26); "exact" (exact_model.hpp)
+  int modes = 1;                // assumed modes of the exact model (the paper model has one)
+  std::string description;
+  ArmParameters arm;
+  ModeShapeKind mode_shape = ModeShapeKind::TipMass;
+  AbsorberSettings absorber;
+  ImpactSettings impact;
+  MotionKind motion = MotionKind::Sec8;
+  double joint_torques_N_m[2] = {0.0, 0.0};  // with motion "free"
+  SimulationSettings simulation;
+  MetricSettings metrics;
+};
+
+// Stated limits on what a scenario may ask for (issue 12: accepted inputs have bounded cost).
+// Each exact-model mode brings a frequency ~7 times the last for the explicit integrator: 3 modes
+// take ~5 s per 100 s simulation, 4 would take minutes.
+inline constexpr int kMaxModesAccepted = 3;
+inline constexpr const char* kModesLimitWhy = "each mode's frequency is ~7 times the last: 4 modes take minutes a run";
+inline constexpr double kMaxHorizonS = 10000.0;
+
+// The embedded default as JSON (also what `absorber-sim --print-default` shows).
+const nlohmann::json& default_scenario_json();
+
+// Parses `j` over the default; every key is checked (unknown keys, types, ranges).
+// `pointer_prefix` is prepended to JSON pointers in errors (e.g. "/scenario" in a bounds file).
+// Throws InputError.
+Scenario parse_scenario(const nlohmann::json& j, const std::string& pointer_prefix = "");
+
+// The scenario as JSON, in the schema parse_scenario reads (round-trips).
+nlohmann::json to_json(const Scenario& s);
+
+// Reads a JSON file; a parse error becomes InputError naming the file and position.
+nlohmann::json read_json_file(const std::string& path);
+
+// The checks that do not depend on how the scenario was written (also run after --set).
+void validate(const Scenario& s, const std::string& pointer_prefix = "");
+
+// Design overrides from the command line: name=value with name one of m3_kg, c2 (or
+// c2_N_m_s_per_rad), rc3_m, r_m, beta0_rad. Throws InputError naming the flag.
+void apply_override(Scenario& s, const std::string& assignment);
+
+}  // namespace absorber

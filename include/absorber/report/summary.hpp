@@ -1,0 +1,49 @@
+#pragma once
+// What a run reports: summary.json, the human-readable summary, response.csv, coefficients.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "absorber/dynamics/simulate.hpp"
+#include "absorber/analysis/slow_flow.hpp"
+
+namespace absorber {
+
+// What Sec 8 of the paper states, for the reports to print beside our numbers.
+struct PaperStatements {
+  static constexpr double uncontrolled_peak_m = 0.0881;
+  static constexpr double sec8_reduction_times_s[3] = {7.0, 10.0, 15.0};  // 50, 75, 90 % reduction
+  static constexpr double sec8_attenuation_time_s = 15.0;                 // absorber of Sec 8, before optimisation
+  static constexpr double optimum_attenuation_time_s = 2.3;
+  static constexpr double optimum_residual_m = 0.005;
+};
+AbsorberDesign paper_sec8_design();     // m3 = 0.1, c2 = 0.001, rc3 = 0.2, r = 0.5
+AbsorberDesign paper_optimum_design();  // m3 = 0.0507, c2 = 0.0009, rc3 = 0.1031, r = 0.6013
+
+nlohmann::json coefficients_json(const Model& model, const Coefficients& c);
+nlohmann::json metrics_json(const Metrics& m);
+
+// summary.json: the keys listed in README.md.
+nlohmann::json summary_json(const Model& model, const std::optional<AbsorberDesign>& design,
+                            const SimulationResult& result);
+
+// The slow-flow run (absorber-sim --model slowflow): summary.json's keys with the envelope's
+// metrics, plus "slow_flow" (parameters, epsilon, the invariant, the equilibria of eqs 70-71).
+nlohmann::json slow_flow_summary_json(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf);
+std::string slow_flow_summary_text(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf);
+
+// The activation estimate as summary.json reports it (activation_threshold_m, engages,
+// first_exchange_time_s, and the details under "activation").
+void add_activation_json(nlohmann::json& j, const ActivationEstimate& a);
+
+// A short report for a person.
+std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design,
+                         const SimulationResult& result);
+
+void write_response_csv(std::ostream& out, const Response& r);
+
+// What the scenario is: a sentence every report carries (calibrated or as printed).
+std::string scenario_statement(const Model& model);
+
+}  // namespace absorber

@@ -1,0 +1,71 @@
+#pragma once
+// The optimiser's objective for one design, and a batch evaluator that runs designs serially
+// or on OpenMP threads with one Workspace per thread.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absorber/dynamics/simulate.hpp"
+
+namespace absorber {
+
+enum class EvaluationStatus {
+  Exact,       // full information for the objective (t_a exact; residual exact unless settled early)
+  LowerBound,  // stopped once its t_a exceeded the cutoff: objective is a lower bound > cutoff
+  Rejected,    // geometrically impossible or singular at the start: not simulated
+  Failed,      // the simulation failed
+};
+std::string to_string(EvaluationStatus s);
+
+struct DesignEvaluation {
+  AbsorberDesign design;
+  EvaluationStatus status = EvaluationStatus::Exact;
+  std::string reason;           // Rejected / Failed
+  double objective = 0.0;       // always finite
+  Metrics metrics;
+  bool residual_exact = true;   // false when the run was stopped early
+  long rhs_evaluations = 0;
+};
+
+// Objective (seconds), documented in README "Objective":
+//   t_a                                   when the response falls below the threshold for good;
+//   T (1 + residual / threshold)          when censored (T = horizon - impact time), so that a
+//                                         censored design is always worse than any attenuated one
+//                                         and censored designs are still ranked by their final
+//                                         envelope (no flat plateau for the swarm);
+//   kFailedObjectiveFactor * T            for a failed or rejected design (finite, worst).
+inline constexpr double kFailedObjectiveFactor = 100.0;
+double objective_value(const Model& model, const Metrics& m);
+double failed_objective(const Model& model);
+
+// A design that could not be evaluated, with the reason (status Failed, the failed objective).
+DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason);
+
+// Why a design cannot be built for this scenario (nullopt if it can).
+std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d);
+
+struct EvaluationOptions {
+  bool early_stopping = true;  // cutoff stop and settled stop (both leave the optimum unchanged)
+};
+
+// Evaluates one design. cutoff: values above it may be returned as lower bounds (+inf: exact).
+DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const AbsorberDesign& d, double cutoff,
+                                 const EvaluationOptions& options);
+
+// Runs batches of designs on `threads` threads (1: serial), one workspace each. Results do
+// not depend on the thread count. No exception leaves the parallel region: the first one is
+// kept and rethrown after the loop.
+class BatchDesignEvaluator {
+ public:
+  BatchDesignEvaluator(const Model& model, int threads, EvaluationOptions options);
+  std::vector<DesignEvaluation> evaluate(const std::vector<AbsorberDesign>& designs, const std::vector<double>& cutoffs);
+  int threads() const { return threads_; }
+
+ private:
+  const Model& model_;
+  int threads_;
+  EvaluationOptions options_;
+  std::vector<Workspace> workspaces_;
+};
+
+}  // namespace absorber

@@ -1,0 +1,125 @@
+#pragma once
+// The design optimiser: PSO over (m3, c2, rc3, r), then an NLopt polish, on a thread-parallel
+// batch of simulations; one entry point, options validated Ceres style, a summary the report
+// writers read. Usable from a design script:
+//
+//   const absorber::OptimizeProblem p = absorber::read_bounds_file("bounds/paper.json");
+//   const absorber::Model model = absorber::Model::build(p.scenario);
+//   const absorber::OptimizeSummary s = absorber::optimize(model, p.options);
+//   std::cout << s.BriefReport();
+#include <atomic>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "absorber/search/objective.hpp"
+#include "absorber/search/polish.hpp"
+#include "absorber/search/pso.hpp"
+
+namespace absorber {
+
+struct VariableRange {
+  double lower = 0.0, upper = 0.0;
+};
+
+// Order of the design vector everywhere: m3_kg, c2_N_m_s_per_rad, rc3_m, r_m.
+struct DesignBounds {
+  VariableRange m3_kg{0.05, 0.3};
+  VariableRange c2_N_m_s_per_rad{0.0001, 0.001};
+  VariableRange rc3_m{0.1, 0.5};
+  VariableRange r_m{0.2, 0.8};
+  Box box() const;
+};
+AbsorberDesign to_design(const std::vector<double>& x);
+std::vector<double> to_vector(const AbsorberDesign& d);
+inline const char* kVariableNames[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
+
+struct OptimizeOptions {
+  DesignBounds bounds;
+  PsoOptions pso;
+  PolishOptions polish;
+  int threads = 1;
+  bool early_stopping = true;
+  bool IsValid(std::string* error) const;
+};
+
+struct ParetoPoint {
+  std::size_t evaluation = 0;  // index into OptimizeSummary::evaluations
+  double objective_s = 0.0;    // the t_a objective
+  double other = 0.0;          // m3_kg or residual_deflection_m
+  bool knee = false;
+};
+
+struct OptimizeProgress {
+  std::string phase;  // "pso" or "polish"
+  int iteration = 0, iterations = 0;
+  double best_objective_s = 0.0;
+  long evaluations = 0;
+};
+
+// At most this many PSO evaluations in one run (swarm x (iterations + 1)); each is kept in memory.
+inline constexpr double kMaxEvaluations = 1e6;
+
+// How many of the best designs get a full-horizon re-run for the (t_a, residual) front.
+inline constexpr int kParetoResidualReruns = 40;
+
+struct OptimizeSummary {
+  OptimizeOptions options;
+  bool interrupted = false;
+  std::string stop_reason;
+  bool nothing_to_attenuate = false;  // the uncontrolled peak is already below the threshold
+
+  DesignEvaluation optimum;        // exact re-run of the best design, no early stopping
+  DesignEvaluation pso_best;       // exact re-run of PSO's best, before the polish
+  double polish_gain_s = 0.0;      // pso_best.objective - optimum.objective (>= 0)
+  int polish_evaluations = 0;
+  std::string polish_result;       // NLopt's result code, or "skipped"
+  DesignEvaluation paper_optimum;  // m3 = 0.0507, c2 = 0.0009, rc3 = 0.1031, r = 0.6013, same model
+  DesignEvaluation scenario_design;  // the scenario's own absorber (Sec 8: 0.1, 0.001, 0.2, 0.5)
+  // The optimum and the paper's optimum in the other model ("exact" when the search ran on
+  // "paper" and the reverse), at the same impact speed: does the other model agree?
+  std::string other_model;
+  DesignEvaluation optimum_other_model, paper_optimum_other_model;
+  // The optimum at other initial absorber angles (MODEL-NOTES.md: t_a depends on beta0 roughly
+  // like log(1 / beta0), and the reports show it): beta0 / 10, the scenario's, beta0 * 10.
+  std::vector<std::pair<double, DesignEvaluation>> beta0_sensitivity;
+
+  PsoResult pso;
+  std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
+  std::vector<ParetoPoint> pareto_mass;       // (t_a, m3), exact values, knee marked
+  std::vector<ParetoPoint> pareto_residual;   // (t_a, residual), exact values, knee marked
+  long simulations = 0, failed = 0, rejected = 0, stopped_early = 0;
+  int pareto_reruns = 0;  // rounds of exact re-runs the Pareto fronts needed
+  double wall_time_s = 0.0;
+
+  bool absorber_engages(double beta0_rad) const;  // max |beta| at the optimum grew tenfold
+  std::string BriefReport() const;
+  double beta0_rad_ = 0.0;  // the scenario's, for the report
+};
+
+// Runs the search. `progress` is called after each PSO iteration and polish step; `stop`, when
+// set, ends the run at the next iteration with what was found (summary.interrupted).
+// Throws InputError for invalid options.
+OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
+                         const std::function<void(const OptimizeProgress&)>& progress = {},
+                         const std::atomic<bool>* stop = nullptr);
+
+// Non-dominated points (minimise both), on values given; knee = largest distance from the line
+// through the two ends, in coordinates normalised to the front's span.
+std::vector<ParetoPoint> pareto_front(const std::vector<std::pair<double, double>>& points);
+
+// A bounds file: the scenario, the variables' bounds and the search settings.
+struct OptimizeProblem {
+  std::string description;
+  Scenario scenario;
+  OptimizeOptions options;
+};
+OptimizeProblem parse_bounds(const nlohmann::json& j);  // throws InputError with JSON pointers
+// The scenario of a bounds file. The optimiser's default model is "exact" (validated against the
+// paper's equations, tests/test_exact_model.cpp): a bounds file whose scenario names no model
+// gets it; "model": "paper" selects eqs (25)-(26) as printed.
+Scenario bounds_scenario(const nlohmann::json& bounds);
+OptimizeProblem read_bounds_file(const std::string& path);
+
+}  // namespace absorber

@@ -1,0 +1,555 @@
+#include "absorber/analysis/slow_flow.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <ostream>
+#include <sstream>
+
+#include "absorber/core/error.hpp"
+#include "absorber/model/motion.hpp"
+#include "dynamics/erk.hpp"
+
+namespace absorber {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr cd kJ{0.0, 1.0};
+
+double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+
+// Damping of the flow in scaled slow time: zeta = eta / epsilon (eq 33).
+struct Scaled {
+  const SlowFlowParameters& p;
+  double eps, zeta11, zeta22, sigma;
+  Scaled(const SlowFlowParameters& par, double e, bool undamped)
+      : p(par), eps(e), zeta11(undamped ? 0.0 : par.nd.eta11 / e), zeta22(undamped ? 0.0 : par.nd.eta22 / e),
+        sigma(par.detuning / e) {}
+  double time_s(double T1) const { return T1 / (eps * p.omega_beta_rad_s); }
+  double slow_time(double t_s) const { return eps * p.omega_beta_rad_s * t_s; }
+};
+
+// The phase rate of the link's own (joint-motion) terms, Gamma1 = (G2 - d4 w^2 x_s) / (2 w), unscaled.
+// Our solvability condition of eq (47) gives -d4 w^2 x_s = 2 d4 w^2 g1 where eq (52) prints
+// d4 g1 w^2: x0 x0'' carries the quasi-static part -2 g1 (eq 45 with its "+ cc") times -w^2 A1.
+// The factor only moves the phase under joint acceleration (|d4 x_s| ~ 1e-8 here).
+double gamma1(const SlowFlowParameters& p, const SlowForcing& f) {
+  const double w = p.omega;
+  return (f.G2 - p.nd.d4 * w * w * f.x_static_g1) / (2.0 * w);
+}
+
+// Cartesian slow flow, eqs (52)-(53) divided through, with Z = z / epsilon and T1 = epsilon t*:
+//   Z1' = (-zeta11/2 - j Gamma1/eps) Z1 + j d5/(2w) Z2^2 exp(j sigma T1)
+//   Z2' = (-zeta22/2 - j G3/(2 eps)) Z2 + j d12 w^2/4 Z1 conj(Z2) exp(-j sigma T1)
+void cartesian_rhs(const Scaled& s, double T1, const double* y, double* dy) {
+  const SlowFlowParameters& p = s.p;
+  const SlowForcing f = slow_forcing(p, s.time_s(T1));
+  const double w = p.omega;
+  const cd Z1{y[0], y[1]}, Z2{y[2], y[3]};
+  const cd e = std::polar(1.0, s.sigma * T1);
+  const cd dZ1 = (-0.5 * s.zeta11 - kJ * gamma1(p, f) / s.eps) * Z1 + kJ * (p.nd.d5 / (2.0 * w)) * Z2 * Z2 * e;
+  const cd dZ2 = (-0.5 * s.zeta22 - kJ * (0.5 * f.G3 / s.eps)) * Z2 + kJ * (p.nd.d12 * w * w / 4.0) * Z1 * std::conj(Z2) * std::conj(e);
+  dy[0] = dZ1.real();
+  dy[1] = dZ1.imag();
+  dy[2] = dZ2.real();
+  dy[3] = dZ2.imag();
+}
+
+// Polar slow flow (a1, a2, gamma, theta2), eqs (56)-(57), (59), (61), scaled amplitudes.
+bool polar_rhs(const Scaled& s, double T1, const double* y, double* dy, std::string* error) {
+  const SlowFlowParameters& p = s.p;
+  const double a1 = y[0], a2 = y[1], g = y[2];
+  if (!(a1 > 0.0)) {
+    *error = "the polar slow flow is singular at a1 = 0 (use the Cartesian form)";
+    return false;
+  }
+  const SlowForcing f = slow_forcing(p, s.time_s(T1));
+  const double w = p.omega, d5 = p.nd.d5, d12 = p.nd.d12, sg = std::sin(g), cg = std::cos(g);
+  dy[0] = -0.5 * s.zeta11 * a1 + d5 / (2.0 * w) * a2 * a2 * sg;                      // (56)
+  dy[1] = -0.5 * s.zeta22 * a2 - d12 * w * w / 4.0 * a1 * a2 * sg;                    // (57)
+  const double theta1_rate = -gamma1(p, f) / s.eps + d5 / (2.0 * w * a1) * a2 * a2 * cg;  // (58)
+  dy[3] = -0.5 * f.G3 / s.eps + d12 * w * w / 4.0 * a1 * cg;                          // (59)
+  dy[2] = theta1_rate - 2.0 * dy[3] - s.sigma;                                        // (60)-(61)
+  return true;
+}
+
+struct Flow {
+  SlowFlowForm form;
+  const Scaled& s;
+  // Scaled complex amplitudes <-> integrator state.
+  void to_state(double T1, const ModalAmplitudes& z, double* y) const {
+    const cd Z1 = z.z1 / s.eps, Z2 = z.z2 / s.eps;
+    if (form == SlowFlowForm::Cartesian) {
+      y[0] = Z1.real();
+      y[1] = Z1.imag();
+      y[2] = Z2.real();
+      y[3] = Z2.imag();
+    } else {
+      y[0] = std::abs(Z1);
+      y[1] = std::abs(Z2);
+      y[3] = std::arg(Z2);
+      y[2] = std::arg(Z1) - 2.0 * y[3] - s.sigma * T1;
+    }
+  }
+  ModalAmplitudes from_state(double T1, const double* y) const {
+    if (form == SlowFlowForm::Cartesian) return {cd{y[0], y[1]} * s.eps, cd{y[2], y[3]} * s.eps};
+    const double theta1 = y[2] + 2.0 * y[3] + s.sigma * T1;
+    return {std::polar(y[0], theta1) * s.eps, std::polar(y[1], y[3]) * s.eps};
+  }
+};
+
+struct SlowRun {
+  SlowFlowResult result;
+  ModalAmplitudes at_impact;
+};
+
+// Crossing bookkeeping of the envelope for t_a and the reduction times (last time at or above a
+// level, linear between the grid samples).
+struct EnvelopeLevels {
+  std::vector<double> levels, last_above;
+  double t_prev = 0, e_prev = 0;
+  bool have_prev = false;
+  void add(double t, double e) {
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const double L = levels[k];
+      if (!(L > 0.0)) continue;
+      if (e >= L) {
+        last_above[k] = t;
+      } else if (have_prev && e_prev >= L) {
+        last_above[k] = t_prev + (e_prev - L) / (e_prev - e) * (t - t_prev);
+      }
+    }
+    t_prev = t;
+    e_prev = e;
+    have_prev = true;
+  }
+};
+
+SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, const SlowFlowOptions& o,
+            bool stop_after_impact) {
+  if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon))
+    throw InputError("epsilon", std::to_string(o.epsilon), "must be a finite number > 0");
+  if (!(o.rtol > 0.0) || o.rtol >= 1.0) throw InputError("rtol", std::to_string(o.rtol), "must be in (0, 1)");
+  const Scenario& sc = model.scenario();
+  SlowRun out;
+  SlowFlowResult& res = out.result;
+  res.coefficients = compute_coefficients(model, design);
+  const Coefficients& c = res.coefficients;
+  res.epsilon = o.epsilon;
+  res.parameters = slow_flow_parameters(model, c);
+  const SlowFlowParameters& p = res.parameters;
+  const Scaled s(p, o.epsilon, o.undamped);
+
+  const bool impact = sc.impact.enabled;
+  const double t_imp = impact ? sc.impact.time_s : 0.0, t_end = sc.simulation.t_end_s;
+  const double dt = o.sample_interval_s;
+
+  // Before the impact the link amplitude may be zero: always Cartesian there.
+  ModalAmplitudes z = modal_amplitudes_from_state(p, slow_forcing(p, 0.0), 0.0, {0.0, 0.0, sc.absorber.beta0_rad, 0.0});
+  const double a1_impact_scale = [&] {
+    const double impulse = impact ? sc.impact.mass_kg * model.impact_speed_m_s() : 0.0;
+    return impulse * std::abs(model.mode().u(model.impact_position_m())) / (c.m11_kg * c.omega_phi_rad_s) / p.metres_per_x;
+  }();
+
+  MetricsConfig mc;
+  mc.t_end_s = t_end;
+  mc.threshold_m = model.threshold_m();
+  const double censor_window = 2.0 * 2.0 * std::numbers::pi / c.omega_phi_rad_s;
+  EnvelopeLevels lv;
+  lv.levels.push_back(mc.threshold_m);
+  for (double fr : kReductionFractions) lv.levels.push_back(fr * model.uncontrolled().peak_endpoint_deflection_m);
+  lv.last_above.assign(lv.levels.size(), -std::numeric_limits<double>::infinity());
+  Metrics& m = res.metrics;
+  double e_step_ref = 0.0, a1_at_impact = 0.0, a1_prev = 0.0, a1_prev2 = 0.0;
+  int post_samples = 0;
+
+  auto sample = [&](double t, const ModalAmplitudes& zz) {
+    const SlowForcing f = slow_forcing(p, t);
+    ModalSample ms;
+    ms.t_s = t;
+    ms.z = zz;
+    const double a1 = std::abs(zz.z1), a2 = std::abs(zz.z2);
+    ms.a1_m = a1 * p.metres_per_x;
+    ms.a2_rad = a2;
+    ms.gamma_rad = wrap_angle(std::arg(zz.z1) - 2.0 * std::arg(zz.z2) - p.detuning * p.omega_beta_rad_s * t);
+    ms.energy = a1 * a1 + p.nd.v * a2 * a2;
+    ms.envelope_m = (std::abs(f.x_static) + a1) * p.metres_per_x;
+    m.max_abs_beta_rad = std::max(m.max_abs_beta_rad, a2);
+    if (t >= t_imp && (!impact || t > t_imp)) {
+      if (ms.envelope_m > m.peak_endpoint_deflection_m) {
+        m.peak_endpoint_deflection_m = ms.envelope_m;
+        m.peak_time_s = t;
+      }
+      if (t >= t_end - sc.metrics.residual_window_s) m.residual_deflection_m = std::max(m.residual_deflection_m, ms.envelope_m);
+      lv.add(t, ms.envelope_m);
+      if (post_samples == 0) a1_at_impact = a1;
+      // First exchange: the first local minimum of a1 well below its value at the impact.
+      if (post_samples >= 2 && !res.first_exchange_time_s && a1_prev < a1_prev2 && a1_prev <= a1 &&
+          a1_prev < 0.9 * a1_at_impact) {
+        // The parabola through the three samples places the minimum between grid points.
+        const double curv = a1_prev2 - 2.0 * a1_prev + a1;
+        const double shift = curv > 0.0 ? 0.5 * (a1_prev2 - a1) / curv : 0.0;
+        res.first_exchange_time_s = t - dt * (1.0 - shift) - t_imp;
+      }
+      a1_prev2 = a1_prev;
+      a1_prev = a1;
+      ++post_samples;
+    }
+    if (o.record) res.samples.push_back(ms);
+  };
+
+  struct Phase {
+    double a, b;
+    SlowFlowForm form;
+  };
+  std::vector<Phase> phases;
+  if (impact && t_imp > 0.0) phases.push_back({0.0, t_imp, SlowFlowForm::Cartesian});
+  if (!stop_after_impact) phases.push_back({t_imp, t_end, o.form});
+
+  long next_grid = 0;
+  auto fail = [&](const std::string& why) {
+    res.failure = why;
+    return out;
+  };
+  auto do_impact = [&]() {
+    FlexState x = state_from_modal_amplitudes(p, slow_forcing(p, t_imp), t_imp, z);
+    res.impact = apply_impact(model, c, joint_motion(sc.motion, t_imp), x);
+    z = modal_amplitudes_from_state(p, slow_forcing(p, t_imp), t_imp, x);
+    out.at_impact = z;
+    res.energy_after_impact = std::norm(z.z1) + p.nd.v * std::norm(z.z2);
+    res.activation = activation_estimate(p, slow_forcing(p, t_imp), t_imp, z, o.undamped);
+  };
+  if (!impact || t_imp <= 0.0) {
+    if (impact) do_impact();
+    else {
+      out.at_impact = z;
+      res.activation = activation_estimate(p, slow_forcing(p, 0.0), 0.0, z, o.undamped);
+    }
+  }
+  if (dt > 0.0 && !stop_after_impact) {
+    sample(0.0, z);
+    next_grid = 1;
+  }
+
+  Flow flow{SlowFlowForm::Cartesian, s};
+  // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
+  detail::ErkDriver erk(4, o.sample_interpolant_degree, [&](double T1, const double* y, double* dy, std::string* err) {
+    if (flow.form == SlowFlowForm::Cartesian) {
+      cartesian_rhs(s, T1, y, dy);
+      return true;
+    }
+    return polar_rhs(s, T1, y, dy, err);
+  });
+  for (std::size_t k = 0; k < phases.size(); ++k) {
+    const Phase& ph = phases[k];
+    if (k > 0 && impact) do_impact();
+    if (ph.b <= ph.a) continue;
+    flow.form = ph.form;
+    // Absolute tolerances from the energy scale of the phase, so small amplitudes keep relative accuracy.
+    const double sqv = std::sqrt(std::max(p.nd.v, 1e-300));
+    const double s1 = std::max({std::abs(z.z1) + sqv * std::abs(z.z2), a1_impact_scale, 1e-200}) / o.epsilon;
+    const double s2 = std::max(s1 / sqv, std::abs(z.z2) / o.epsilon);
+    std::vector<double> atol;
+    if (ph.form == SlowFlowForm::Cartesian)
+      atol = {1e-3 * o.rtol * s1, 1e-3 * o.rtol * s1, 1e-3 * o.rtol * s2, 1e-3 * o.rtol * s2};
+    else
+      atol = {1e-3 * o.rtol * s1, 1e-3 * o.rtol * s2, o.rtol, o.rtol};
+    double y0[4];
+    if (ph.a >= t_imp) e_step_ref = std::norm(z.z1) + p.nd.v * std::norm(z.z2);
+    const double T_a = s.slow_time(ph.a), T_b = s.slow_time(ph.b);
+    flow.to_state(T_a, z, y0);
+    erk.start(T_a, y0, o.rtol, atol, T_b);
+    double T = T_a;
+    double yi[4];
+    while (T < T_b) {
+      if (!erk.step(&T)) return fail("slow flow: " + erk.failure());
+      const double t_now = s.time_s(T);
+      if (ph.a >= t_imp && e_step_ref > 0.0) {  // the invariant at the step points themselves
+        const ModalAmplitudes zs = flow.from_state(T, erk.state());
+        const double E = std::norm(zs.z1) + p.nd.v * std::norm(zs.z2);
+        res.max_relative_energy_change = std::max(res.max_relative_energy_change, std::abs(E / e_step_ref - 1.0));
+      }
+      if (dt > 0.0 && !stop_after_impact) {
+        for (; next_grid * dt <= t_now + 1e-12 * dt && next_grid * dt <= t_end + 1e-12 * dt; ++next_grid) {
+          const double tg = std::min(next_grid * dt, ph.b);
+          if (!erk.interpolate(std::min(s.slow_time(tg), T), yi)) return fail("slow flow: interpolation failed");
+          sample(tg, flow.from_state(s.slow_time(tg), yi));
+        }
+      }
+    }
+    z = flow.from_state(T_b, erk.state());
+  }
+  res.rhs_evaluations = erk.rhs_evaluations();
+  res.steps = erk.steps();
+  if (stop_after_impact && impact && t_imp > 0.0) do_impact();
+
+  auto crossing = [&](std::size_t k) {
+    LevelCrossing cr;
+    cr.level_m = lv.levels[k];
+    if (!(cr.level_m > 0.0) || !std::isfinite(lv.last_above[k])) return cr;
+    cr.ever_reached = true;
+    cr.censored = lv.last_above[k] >= t_end - censor_window;
+    cr.time_s = (cr.censored ? t_end : lv.last_above[k]) - t_imp;
+    return cr;
+  };
+  m.attenuation = crossing(0);
+  for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
+  res.ok = true;
+  return out;
+}
+
+}  // namespace
+
+SlowFlowParameters slow_flow_parameters(const Model& model, const Coefficients& c) {
+  if (!c.has_absorber) throw InputError("/absorber/enabled", "false", "the slow flow needs an absorber (a2 is its mode)");
+  SlowFlowParameters p;
+  p.l2_m = model.scenario().arm.l2_m;
+  p.nd = nondimensional(c, p.l2_m);
+  p.omega = p.nd.omega_phi_beta;
+  p.detuning = 2.0 - p.omega;
+  p.omega_beta_rad_s = c.omega_beta_rad_s;
+  p.metres_per_x = p.l2_m * c.u1_tip;
+  p.motion = model.scenario().motion;
+  return p;
+}
+
+SlowForcing slow_forcing(const SlowFlowParameters& p, double t_s) {
+  SlowForcing f;
+  const JointState j = joint_motion(p.motion, t_s);
+  const double wb = p.omega_beta_rad_s, w2 = p.omega * p.omega;
+  // Joint rates and accelerations in t* = omega_beta t (eq 27).
+  const double q1dd = j.q1_acc / (wb * wb), q2dd = j.q2_acc / (wb * wb), q1d = j.q1_rate / wb;
+  const double qsum = (j.q1_rate + j.q2_rate) / wb;
+  const double cq = std::cos(j.q2), sq = std::sin(j.q2);
+  const NondimensionalCoefficients& d = p.nd;
+  f.G2 = d.d1.at(cq, sq) * q1dd + d.d2 * q2dd;
+  f.G3 = d.d10.at(cq, sq) * q1dd + d.d11 * q2dd;
+  // Eq (34)'s forcing -d6 q1'' - d7 q2'' (eq 28 prints +d6: a typo against eq 25's -b6).
+  const double F = -d.d6.at(cq, sq) * q1dd - d.d7 * q2dd;
+  f.x_static_g1 = F / w2;
+  f.x_static = (F + d.d8 * qsum * qsum - d.d9.at(cq, sq) * q1d * q1d) / w2;
+  return f;
+}
+
+ModalAmplitudes modal_amplitudes_from_state(const SlowFlowParameters& p, const SlowForcing& f, double t_s,
+                                            const FlexState& s) {
+  const double tau = p.omega_beta_rad_s * t_s, w = p.omega;
+  const double x = s.phi_m / p.l2_m, xd = s.phi_rate_m_s / (p.l2_m * p.omega_beta_rad_s);
+  const double y = s.beta_rad, yd = s.beta_rate_rad_s / p.omega_beta_rad_s;
+  ModalAmplitudes z;
+  z.z1 = cd{x - f.x_static, -xd / w} * std::polar(1.0, -w * tau);
+  z.z2 = cd{y, -yd} * std::polar(1.0, -tau);
+  return z;
+}
+
+FlexState state_from_modal_amplitudes(const SlowFlowParameters& p, const SlowForcing& f, double t_s,
+                                      const ModalAmplitudes& z) {
+  const double tau = p.omega_beta_rad_s * t_s, w = p.omega;
+  const cd w1 = z.z1 * std::polar(1.0, w * tau), w2 = z.z2 * std::polar(1.0, tau);
+  FlexState s;
+  s.phi_m = p.l2_m * (f.x_static + w1.real());
+  s.phi_rate_m_s = -p.l2_m * p.omega_beta_rad_s * w * w1.imag();
+  s.beta_rad = w2.real();
+  s.beta_rate_rad_s = -p.omega_beta_rad_s * w2.imag();
+  return s;
+}
+
+ActivationEstimate activation_estimate(const SlowFlowParameters& p, const SlowForcing& f, double t_s,
+                                       const ModalAmplitudes& z, bool undamped) {
+  ActivationEstimate a;
+  const double w = p.omega, eta22 = undamped ? 0.0 : p.nd.eta22;
+  const double a1 = std::abs(z.z1);
+  // Effective detuning of the absorber against half the link's phase (motion terms at t).
+  const double delta = 0.5 * (f.G3 - gamma1(p, f) - p.detuning);
+  const double k = p.nd.d12 * w * w / 4.0, nu = k * a1;
+  a.threshold_m = std::sqrt(delta * delta + 0.25 * eta22 * eta22) / k * p.metres_per_x;
+  a.link_amplitude_m = a1 * p.metres_per_x;
+  const double kappa2 = nu * nu - delta * delta;
+  const double kappa = kappa2 > 0.0 ? std::sqrt(kappa2) : 0.0;
+  const double lambda = -0.5 * eta22 + kappa;  // per t*
+  a.growth_rate_per_s = lambda * p.omega_beta_rad_s;
+  a.engages = lambda > 0.0;
+  if (kappa > 0.0) {
+    // Rotate z2 into the frame of half the link phase, Theta = theta1 - (eps sigma) t*, and project
+    // on the growing eigenvector (delta + nu, kappa) with the left one (kappa, nu + delta).
+    const double Theta = std::arg(z.z1) - p.detuning * p.omega_beta_rad_s * t_s;
+    const cd w0 = z.z2 * std::polar(1.0, -0.5 * Theta);
+    const double proj = (kappa * w0.real() + (nu + delta) * w0.imag()) / (2.0 * kappa * (nu + delta));
+    a.absorber_amplitude_rad = std::abs(proj) * std::hypot(delta + nu, kappa);
+  }
+  // Above the threshold but exactly at rest (beta0 = 0, and beta = 0 is invariant): it never moves.
+  if (!(a.absorber_amplitude_rad > 0.0)) a.engages = false;
+  if (a.engages && p.nd.v > 0.0) {
+    const double a2_max = a1 / std::sqrt(p.nd.v);
+    a.first_exchange_time_s = std::max(0.0, std::log(2.0 * a2_max / a.absorber_amplitude_rad)) / a.growth_rate_per_s;
+  }
+  return a;
+}
+
+SlowFlowResult run_slow_flow(const Model& model, const std::optional<AbsorberDesign>& design, const SlowFlowOptions& o) {
+  return run(model, design, o, false).result;
+}
+
+ActivationEstimate activation_at_impact(const Model& model, const std::optional<AbsorberDesign>& design) {
+  SlowFlowOptions o;
+  o.record = false;
+  SlowRun r = run(model, design, o, true);
+  if (!r.result.ok) {
+    ActivationEstimate failed;
+    failed.failure = r.result.failure;
+    return failed;
+  }
+  return r.result.activation;
+}
+
+ScaledRun integrate_scaled_equations(const Model& model, const AbsorberDesign& design, double eps, double dt,
+                                     double rtol) {
+  const Scenario& sc = model.scenario();
+  const Coefficients c = compute_coefficients(model, design);
+  const SlowFlowParameters p = slow_flow_parameters(model, c);
+  const NondimensionalCoefficients& d = p.nd;
+  const double wb = p.omega_beta_rad_s, w = p.omega, l2 = p.l2_m;
+  const double zeta11 = d.eta11 / eps, zeta22 = d.eta22 / eps;
+  ScaledRun out;
+  // State (phi, phi', psi, psi') of eq (30) against t*.
+  detail::ErkDriver erk(4, 5, [&](double tau, const double* y, double* dy, std::string* err) {
+    const JointState j = joint_motion(sc.motion, tau / wb);
+    const double cq = std::cos(j.q2), sq = std::sin(j.q2);
+    // Omega of eq (30): q*' = eps Omega'.
+    const double O1dd = j.q1_acc / (wb * wb) / eps, O2dd = j.q2_acc / (wb * wb) / eps;
+    const double O1d = j.q1_rate / wb / eps, Osum = (j.q1_rate + j.q2_rate) / wb / eps;
+    const double phi = y[0], phid = y[1], psi = y[2], psid = y[3];
+    // Eq (34): phi'' (1 - eps d4 phi) - eps d5 psi psi'' = r1; eq (35): psi'' - eps d12 psi phi'' = r2.
+    const double r1 = -w * w * phi - d.d6.at(cq, sq) * O1dd - d.d7 * O2dd +
+                      eps * (-zeta11 * phid + (d.d1.at(cq, sq) * O1dd + d.d2 * O2dd) * phi + d.d3 * phid * phid +
+                             d.d5 * psid * psid + d.d8 * Osum * Osum - d.d9.at(cq, sq) * O1d * O1d);
+    const double r2 = -psi + eps * (-zeta22 * psid + (d.d10.at(cq, sq) * O1dd + d.d11 * O2dd) * psi);
+    const double m11 = 1.0 - eps * d.d4 * phi, m12 = -eps * d.d5 * psi, m21 = -eps * d.d12 * psi;
+    const double det = m11 - m12 * m21;
+    if (!(std::abs(det) > 1e-12)) {
+      *err = "eqs (34)-(35): singular inertia";
+      return false;
+    }
+    dy[0] = phid;
+    dy[2] = psid;
+    dy[1] = (r1 - m12 * r2) / det;
+    dy[3] = (m11 * r2 - m21 * r1) / det;
+    return true;
+  });
+  auto to_physical = [&](const double* y) {
+    return FlexState{eps * y[0] * l2, eps * y[1] * l2 * wb, eps * y[2], eps * y[3] * wb};
+  };
+  auto from_physical = [&](const FlexState& x, double* y) {
+    y[0] = x.phi_m / (eps * l2);
+    y[1] = x.phi_rate_m_s / (eps * l2 * wb);
+    y[2] = x.beta_rad / eps;
+    y[3] = x.beta_rate_rad_s / (eps * wb);
+  };
+  const bool impact = sc.impact.enabled;
+  const double t_imp = impact ? sc.impact.time_s : 0.0, t_end = sc.simulation.t_end_s;
+  const double impulse = impact ? sc.impact.mass_kg * model.impact_speed_m_s() : 0.0;
+  const double x_scale = std::max(impulse * std::abs(model.mode().u(model.impact_position_m())) /
+                                      (c.m11_kg * c.omega_phi_rad_s * l2),
+                                  1e-12) / eps;
+  const double y_scale = std::max(x_scale / std::sqrt(std::max(d.v, 1e-300)), std::abs(sc.absorber.beta0_rad) / eps);
+  const std::vector<double> atol{1e-3 * rtol * x_scale, 2e-3 * rtol * x_scale, 1e-3 * rtol * y_scale, 1e-3 * rtol * y_scale};
+  double y[4] = {0.0, 0.0, sc.absorber.beta0_rad / eps, 0.0};
+  auto record = [&](double t, const double* v) {
+    const FlexState x = to_physical(v);
+    out.t_s.push_back(t);
+    out.phi1_m.push_back(x.phi_m);
+    out.phi1_rate_m_s.push_back(x.phi_rate_m_s);
+    out.beta_rad.push_back(x.beta_rad);
+    out.beta_rate_rad_s.push_back(x.beta_rate_rad_s);
+  };
+  record(0.0, y);
+  long next = 1;
+  const double bounds[3] = {0.0, impact ? t_imp : 0.0, t_end};
+  for (int ph = 0; ph < 2; ++ph) {
+    const double a = bounds[ph], b = bounds[ph + 1];
+    if (ph == 1 && impact) {
+      FlexState x = to_physical(y);
+      apply_impact(model, c, joint_motion(sc.motion, t_imp), x);
+      from_physical(x, y);
+    }
+    if (b <= a) continue;
+    erk.start(a * wb, y, rtol, atol, b * wb);
+    double tau = a * wb, yi[4];
+    while (tau < b * wb) {
+      if (!erk.step(&tau)) {
+        out.failure = erk.failure();
+        return out;
+      }
+      for (; next * dt <= std::min(tau / wb, b) * (1.0 + 1e-15); ++next) {
+        if (!erk.interpolate(std::min(next * dt * wb, tau), yi)) {
+          out.failure = "interpolation failed";
+          return out;
+        }
+        record(next * dt, yi);
+      }
+    }
+    for (int i = 0; i < 4; ++i) y[i] = erk.state()[i];
+  }
+  out.ok = true;
+  return out;
+}
+
+EquilibriumAnalysis equilibrium_analysis(const SlowFlowParameters& p, double eps, double gamma, double t_s) {
+  const Scaled s(p, eps, false);
+  const double T1 = s.slow_time(t_s);
+  EquilibriumAnalysis e;
+  e.mu1 = -0.5 * s.zeta11 + 0.0;  // + 0.0: no "-0" in the reports
+  e.mu2 = -0.5 * s.zeta22 + 0.0;
+  // Central differences: exact for the linear part, and the quadratic terms cancel at 0.
+  const double h = 1e-6;
+  // Polar (a1, a2, gamma) at a1 = a2 = 0. gamma' divides by a1; on the equilibria a2 = 0 that
+  // term vanishes, so its row is taken along a2 = 0 (the a2 column of that row is then 0).
+  const SlowForcing fo = slow_forcing(p, t_s);
+  auto polar = [&](double a1, double a2, double g, double* f) {
+    const double w = p.omega, d5 = p.nd.d5, d12 = p.nd.d12;
+    f[0] = -0.5 * s.zeta11 * a1 + d5 / (2.0 * w) * a2 * a2 * std::sin(g);
+    f[1] = -0.5 * s.zeta22 * a2 - d12 * w * w / 4.0 * a1 * a2 * std::sin(g);
+    const double slow_term = (a1 == 0.0 || a2 == 0.0) ? 0.0 : d5 / (2.0 * w * a1) * a2 * a2 * std::cos(g);
+    f[2] = -gamma1(p, fo) / eps + slow_term - 2.0 * (-0.5 * fo.G3 / eps + d12 * w * w / 4.0 * a1 * std::cos(g)) - s.sigma;
+  };
+  const double base[3] = {0.0, 0.0, gamma};
+  for (int k = 0; k < 3; ++k) {
+    double xp[3] = {base[0], base[1], base[2]}, xm[3] = {base[0], base[1], base[2]};
+    xp[k] += h;
+    xm[k] -= h;
+    double fp[3], fm[3];
+    if (k == 1) {  // along a2 at a1 = 0 only (56)-(57) are defined; gamma' is not
+      polar(0.0, h, gamma, fp);
+      polar(0.0, -h, gamma, fm);
+      fp[2] = fm[2] = 0.0;
+    } else {
+      polar(xp[0], xp[1], xp[2], fp);
+      polar(xm[0], xm[1], xm[2], fm);
+    }
+    for (int i = 0; i < 3; ++i) e.polar_jacobian(i, k) = (fp[i] - fm[i]) / (2.0 * h);
+  }
+  e.polar_eigenvalues = e.polar_jacobian.eigenvalues();
+  for (int k = 0; k < 4; ++k) {
+    double yp[4] = {0, 0, 0, 0}, ym[4] = {0, 0, 0, 0}, fp[4], fm[4];
+    yp[k] = h;
+    ym[k] = -h;
+    cartesian_rhs(s, T1, yp, fp);
+    cartesian_rhs(s, T1, ym, fm);
+    for (int i = 0; i < 4; ++i) e.cartesian_jacobian(i, k) = (fp[i] - fm[i]) / (2.0 * h);
+  }
+  e.cartesian_eigenvalues = e.cartesian_jacobian.eigenvalues();
+  return e;
+}
+
+void write_modal_amplitudes_csv(std::ostream& out, const SlowFlowResult& r) {
+  out << "t_s,a1_m,a2_rad,gamma_rad,E,envelope_m\n";
+  out.precision(10);
+  for (const ModalSample& s : r.samples)
+    out << s.t_s << ',' << s.a1_m << ',' << s.a2_rad << ',' << s.gamma_rad << ',' << s.energy << ',' << s.envelope_m << '\n';
+}
+
+}  // namespace absorber

@@ -1,0 +1,100 @@
+#include "absorber/dynamics/impact.hpp"
+
+#include <cmath>
+
+namespace absorber {
+
+Eigen::Matrix2d flexible_mass_matrix(const Coefficients& c, const FlexState& x) {
+  Eigen::Matrix2d m;
+  m(0, 0) = c.m11_kg - c.b4 * x.phi_m;
+  m(0, 1) = m(1, 0) = -c.b5 * x.beta_rad;
+  m(1, 1) = c.has_absorber ? c.m22_kg_m2 : 1.0;  // no absorber: beta is a dummy coordinate
+  return m;
+}
+
+Eigen::Vector2d flexible_momentum(const Coefficients& c, const FlexState& x) {
+  return flexible_mass_matrix(c, x) * Eigen::Vector2d(x.phi_rate_m_s, x.beta_rate_rad_s);
+}
+
+double flexible_energy(const Coefficients& c, const FlexState& x) {
+  const Eigen::Vector2d v(x.phi_rate_m_s, c.has_absorber ? x.beta_rate_rad_s : 0.0);
+  return 0.5 * v.dot(flexible_mass_matrix(c, x) * v) + 0.5 * c.k11_N_per_m * x.phi_m * x.phi_m +
+         0.5 * c.k22_N_m_per_rad * x.beta_rad * x.beta_rad;
+}
+
+Eigen::Matrix4d arm_mass_matrix(const Model& model, const Coefficients& c, double q2, const FlexState& x) {
+  const ArmParameters& a = model.scenario().arm;
+  const double cq = std::cos(q2), sq = std::sin(q2), l1 = a.l1_m, l2 = a.l2_m;
+  const double m1 = a.link1_mass_kg(), rho2 = a.mass_per_length_kg_m(), mB = a.tip_mass_kg;
+  // Rigid arm about joint 2 in the link-2 frame: beam, tip mass, absorber rod (along y2 at beta = 0).
+  double mass2 = rho2 * l2 + mB;
+  double Sx = rho2 * l2 * l2 / 2.0 + mB * l2, Sy = 0.0;
+  double J2 = rho2 * l2 * l2 * l2 / 3.0 + mB * l2 * l2;
+  if (c.has_absorber) {
+    const AbsorberDesign& d = c.design;
+    mass2 += d.m3_kg;
+    Sx += d.m3_kg * d.r_m;
+    Sy += d.m3_kg * d.rc3_m;
+    J2 += d.m3_kg * (d.r_m * d.r_m + d.rc3_m * d.rc3_m) + c.Izz3_kg_m2;
+  }
+  const double J1 = m1 * l1 * l1 / 3.0 + m1 * a.s1_m * a.s1_m / 12.0;
+  const double cross = l1 * (Sx * cq - Sy * sq);
+
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  M(0, 0) = J1 + J2 + mass2 * l1 * l1 + 2.0 * cross;
+  M(0, 1) = M(1, 0) = J2 + cross;
+  M(1, 1) = J2;
+  // Rows of eqs (25)-(26): coefficients of q1_ddot, q2_ddot once moved to the left-hand side.
+  M(2, 0) = M(0, 2) = c.b6.at(cq, sq) - c.b1.at(cq, sq) * x.phi_m;
+  M(2, 1) = M(1, 2) = c.b7 - c.b2 * x.phi_m;
+  M.block<2, 2>(2, 2) = flexible_mass_matrix(c, x);
+  if (c.has_absorber) {
+    M(3, 0) = M(0, 3) = -c.b10.at(cq, sq) * x.beta_rad;
+    M(3, 1) = M(1, 3) = -c.b11 * x.beta_rad;
+  }
+  return M;
+}
+
+Eigen::Vector4d impulse_partials(const Model& model, double q2, const FlexState& x) {
+  const ImpactSettings& im = model.scenario().impact;
+  const double l1 = model.scenario().arm.l1_m;
+  const double xp = model.impact_position_m();
+  const double delta = model.mode().u(xp) * x.phi_m;          // eq (20)
+  const double axial = -0.5 * model.B1(xp) * x.phi_m * x.phi_m;  // eq (23)
+  const double dx = im.direction_x2, dy = im.direction_y2;
+  Eigen::Vector4d h;
+  // Partial velocities of P in the link-2 frame, dotted with the impulse direction.
+  h(0) = dx * (l1 * std::sin(q2) - delta) + dy * (l1 * std::cos(q2) + xp + axial);
+  h(1) = dx * (-delta) + dy * (xp + axial);
+  h(2) = dx * (-model.B1(xp) * x.phi_m) + dy * model.mode().u(xp);
+  h(3) = 0.0;  // P is on the beam, not on the absorber
+  return h;
+}
+
+ImpactOutcome apply_impact(const Model& model, const Coefficients& c, const JointState& joints, FlexState& x) {
+  const ImpactSettings& im = model.scenario().impact;
+  ImpactOutcome out;
+  out.mode = im.mode;
+  out.impulse_N_s = im.mass_kg * model.impact_speed_m_s();  // eqs (14)-(15)
+  out.h = out.impulse_N_s * impulse_partials(model, joints.q2, x);
+  if (im.mode == ImpactMode::Pulse) return out;
+
+  Eigen::Vector2d dflex;
+  if (im.mode == ImpactMode::JointsLocked) {
+    // Joints held: eq (18) reduces to M dphi_dot = h_II (the flexible rows only).
+    dflex = flexible_mass_matrix(c, x).ldlt().solve(out.h.tail<2>());
+  } else {
+    const Eigen::Vector4d dchi = arm_mass_matrix(model, c, joints.q2, x).ldlt().solve(out.h);
+    out.dq1_rate_rad_s = dchi(0);
+    out.dq2_rate_rad_s = dchi(1);
+    dflex = dchi.tail<2>();
+  }
+  if (!c.has_absorber) dflex(1) = 0.0;
+  out.dphi_rate_m_s = dflex(0);
+  out.dbeta_rate_rad_s = dflex(1);
+  x.phi_rate_m_s += dflex(0);
+  x.beta_rate_rad_s += dflex(1);
+  return out;
+}
+
+}  // namespace absorber

@@ -1,0 +1,115 @@
+#include "absorber/dynamics/metrics.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace absorber {
+
+namespace {
+constexpr double kNever = -std::numeric_limits<double>::infinity();
+}
+
+MetricsAccumulator::MetricsAccumulator(const MetricsConfig& config) : cfg_(config) {
+  levels_.push_back(cfg_.threshold_m);
+  for (double f : kReductionFractions) levels_.push_back(f * cfg_.reference_peak_m);
+  last_above_.assign(levels_.size(), kNever);
+  above_now_.assign(levels_.size(), false);
+}
+
+void MetricsAccumulator::crest(double t, double d, double rate) {
+  // Fold the sign so that u > 0 near the crest: u(s) = A cos(w s - psi).
+  const double w = cfg_.omega_rad_s;
+  const double u = std::abs(d), v = (d < 0 ? -rate : rate) / w;
+  const double A = std::hypot(u, v);
+  const double t_crest = t + std::atan2(v, u) / w;
+  if (A > peak_) {
+    peak_ = A;
+    peak_time_ = t_crest;
+  }
+  if (t_crest >= cfg_.t_end_s - cfg_.residual_window_s && t_crest <= cfg_.t_end_s) residual_ = std::max(residual_, A);
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    const double level = levels_[k];
+    if (!(level > 0.0) || A < level) continue;
+    const double t_down = std::min(t_crest + std::acos(level / A) / w, cfg_.t_end_s);
+    if (t_down > last_above_[k]) last_above_[k] = t_down;
+  }
+}
+
+void MetricsAccumulator::add(double t, double d, double rate, double beta, double beta_rate) {
+  max_beta_ = std::max(max_beta_, std::abs(beta));
+  const double a = std::abs(d);
+  if (t >= cfg_.impact_time_s) {
+    if (a > peak_) {
+      peak_ = a;
+      peak_time_ = t;
+    }
+    if (t >= cfg_.t_end_s - cfg_.residual_window_s) residual_ = std::max(residual_, a);
+    for (std::size_t k = 0; k < levels_.size(); ++k) {
+      const double level = levels_[k];
+      if (!(level > 0.0)) continue;
+      if (a >= level) {
+        last_above_[k] = std::max(last_above_[k], t);
+        above_now_[k] = true;
+      } else if (above_now_[k] && count_ > 0) {
+        // Linear down-crossing between the samples (a lower bound; the crest model refines it).
+        const double ap = std::abs(d_prev_[1]);
+        const double f = (ap - level) / (ap - a);
+        last_above_[k] = std::max(last_above_[k], t_prev_[1] + f * (t - t_prev_[1]));
+        above_now_[k] = false;
+      }
+    }
+  }
+  // The middle of the last three samples is a crest sample of |delta|: reconstruct the crest.
+  // Only triples wholly after the impact: the velocity jumps there.
+  if (count_ >= 2 && t_prev_[0] >= cfg_.impact_time_s) {
+    const double d0 = d_prev_[0], d1 = d_prev_[1];
+    const bool crest_sample = std::abs(d1) >= std::abs(d0) && std::abs(d1) >= a && d1 * d0 > 0.0 && d1 * d >= 0.0;
+    if (crest_sample) crest(t_prev_[1], d1, r_prev_[1]);
+  }
+  // The same crest model for the absorber angle, at omega_beta.
+  if (count_ >= 2) {
+    const double b0 = b_prev_[0], b1 = b_prev_[1];
+    if (std::abs(b1) >= std::abs(b0) && std::abs(b1) >= std::abs(beta) && b1 * b0 > 0.0 && b1 * beta >= 0.0)
+      max_beta_ = std::max(max_beta_, std::hypot(b1, br_prev_[1] / cfg_.omega_beta_rad_s));
+  }
+  t_prev_[0] = t_prev_[1];
+  d_prev_[0] = d_prev_[1];
+  r_prev_[0] = r_prev_[1];
+  b_prev_[0] = b_prev_[1];
+  br_prev_[0] = br_prev_[1];
+  t_prev_[1] = t;
+  d_prev_[1] = d;
+  r_prev_[1] = rate;
+  b_prev_[1] = beta;
+  br_prev_[1] = beta_rate;
+  ++count_;
+}
+
+Metrics MetricsAccumulator::finish() const {
+  Metrics m;
+  m.peak_endpoint_deflection_m = peak_;
+  m.peak_time_s = peak_time_;
+  m.residual_deflection_m = residual_;
+  m.max_abs_beta_rad = max_beta_;
+  auto crossing = [&](std::size_t k) {
+    LevelCrossing c;
+    c.level_m = levels_[k];
+    if (!(levels_[k] > 0.0) || last_above_[k] == kNever) return c;
+    c.ever_reached = true;
+    c.censored = last_above_[k] >= cfg_.t_end_s - cfg_.censor_window_s;
+    c.time_s = (c.censored ? cfg_.t_end_s : last_above_[k]) - cfg_.impact_time_s;
+    return c;
+  };
+  m.attenuation = crossing(0);
+  for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
+  return m;
+}
+
+Metrics compute_metrics(const MetricsConfig& config, const std::vector<double>& t, const std::vector<double>& d,
+                        const std::vector<double>& rate, const std::vector<double>& beta) {
+  MetricsAccumulator acc(config);
+  for (std::size_t i = 0; i < t.size(); ++i) acc.add(t[i], d[i], rate[i], beta.empty() ? 0.0 : beta[i]);
+  return acc.finish();
+}
+
+}  // namespace absorber

@@ -1,0 +1,286 @@
+#include "report/opt_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "report/atomic_file.hpp"
+#include "absorber/report/summary.hpp"
+
+namespace absorber {
+
+using nlohmann::json;
+
+namespace {
+
+const char* kObjectiveFormula =
+    "t_a when the response falls below the threshold for good; T (1 + residual / threshold) when censored "
+    "(T = horizon - impact time); 100 T for a failed or rejected design";
+
+json design_json(const AbsorberDesign& d) {
+  return {{"m3_kg", d.m3_kg}, {"c2_N_m_s_per_rad", d.c2_N_m_s_per_rad}, {"rc3_m", d.rc3_m}, {"r_m", d.r_m}};
+}
+
+json evaluation_json(const DesignEvaluation& e) {
+  json j = {{"design", design_json(e.design)}, {"status", to_string(e.status)}, {"objective_s", e.objective}};
+  if (e.status == EvaluationStatus::Rejected || e.status == EvaluationStatus::Failed) {
+    j["reason"] = e.reason;
+    return j;
+  }
+  const Metrics& m = e.metrics;
+  j["attenuation_time_s"] = m.attenuation.time_s;
+  j["censored"] = m.attenuation.censored;
+  j["residual_deflection_m"] = m.residual_deflection_m;
+  j["residual_exact"] = e.residual_exact;
+  j["peak_endpoint_deflection_m"] = m.peak_endpoint_deflection_m;
+  j["max_abs_beta_rad"] = m.max_abs_beta_rad;
+  j["reduction_times_s"] = metrics_json(m)["reduction_times_s"];
+  return j;
+}
+
+std::string num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const char* other) {
+  json a = json::array();
+  for (const auto& p : f) {
+    json j = evaluation_json(s.evaluations[p.evaluation]);
+    j["evaluation"] = p.evaluation;
+    j[other] = p.other;
+    j["knee"] = p.knee;
+    a.push_back(j);
+  }
+  return a;
+}
+
+}  // namespace
+
+json optimum_json(const Model& model, const OptimizeSummary& s) {
+  const Scenario& sc = model.scenario();
+  json j;
+  j["model"] = sc.model;
+  j["scenario"] = {{"calibrated", model.calibrated()},
+                   {"statement", scenario_statement(model)},
+                   {"impact_speed_m_s", model.impact_speed_m_s()},
+                   {"description", sc.description},
+                   {"beta0_rad", sc.absorber.beta0_rad},
+                   {"threshold_m", model.threshold_m()}};
+  j["interrupted"] = s.interrupted;
+  j["stop_reason"] = s.stop_reason;
+  j["nothing_to_attenuate"] = s.nothing_to_attenuate;
+  j["absorber_engages"] = s.absorber_engages(sc.absorber.beta0_rad);
+  j["optimum"] = evaluation_json(s.optimum);
+  // Whether the optimum engages by the slow flow's estimate, beside what the run showed.
+  if (s.optimum.status != EvaluationStatus::Rejected) add_activation_json(j["optimum"], activation_at_impact(model, s.optimum.design));
+  j["uncontrolled"] = {{"attenuation_time_s", model.uncontrolled().attenuation_time_s},
+                       {"censored", model.uncontrolled().censored},
+                       {"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m}};
+  j["paper_optimum"] = evaluation_json(s.paper_optimum);
+  j["paper_optimum"]["paper_says"] = {{"attenuation_time_s", PaperStatements::optimum_attenuation_time_s},
+                                      {"residual_deflection_m", PaperStatements::optimum_residual_m}};
+  j["scenario_design"] = evaluation_json(s.scenario_design);
+  if (!s.other_model.empty()) {
+    j["in_other_model"] = {{"model", s.other_model},
+                           {"optimum", evaluation_json(s.optimum_other_model)},
+                           {"paper_optimum", evaluation_json(s.paper_optimum_other_model)}};
+  }
+  j["beta0_sensitivity"] = json::array();
+  for (const auto& [b0, e] : s.beta0_sensitivity) {
+    json row = evaluation_json(e);
+    row["beta0_rad"] = b0;
+    j["beta0_sensitivity"].push_back(row);
+  }
+  const PsoOptions& p = s.options.pso;
+  j["pso"] = {{"swarm_size", p.swarm_size},
+              {"iterations", p.iterations},
+              {"iterations_done", s.pso.iterations_done},
+              {"cognitive", p.cognitive},
+              {"social", p.social},
+              {"inertia_start", p.inertia_start},
+              {"inertia_end", p.inertia_end},
+              {"velocity_clamp_fraction", p.velocity_clamp_fraction},
+              {"stall_iterations", p.stall_iterations},
+              {"best_objective_s", s.pso.best_f},
+              {"stop_reason", s.pso.stop_reason}};
+  j["polish"] = {{"algorithm", to_string(s.options.polish.algorithm)},
+                 {"result", s.polish_result},
+                 {"evaluations", s.polish_evaluations},
+                 {"pso_best", evaluation_json(s.pso_best)},
+                 {"gain_s", s.polish_gain_s}};
+  j["seed"] = p.seed;
+  j["threads"] = s.options.threads;
+  j["early_stopping"] = s.options.early_stopping;
+  j["evaluations"] = {{"simulations", s.simulations},
+                      {"stopped_early", s.stopped_early},
+                      {"failed", s.failed},
+                      {"rejected", s.rejected}};
+  const Box b = s.options.bounds.box();
+  for (int k = 0; k < 4; ++k) j["bounds"][kVariableNames[k]] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
+  j["objective_formula"] = kObjectiveFormula;
+  j["wall_time_s"] = s.wall_time_s;
+  return j;
+}
+
+std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
+  std::ostringstream os;
+  const auto row = [&](const char* name, const DesignEvaluation& e, const char* paper) {
+    os << "| " << name << " | " << num(e.design.m3_kg) << " | " << num(e.design.c2_N_m_s_per_rad) << " | "
+       << num(e.design.rc3_m) << " | " << num(e.design.r_m) << " | ";
+    if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
+      os << to_string(e.status) << ": " << e.reason << " | | | |\n";
+      return;
+    }
+    os << num(e.metrics.attenuation.time_s) << (e.metrics.attenuation.censored ? " (censored)" : "") << " | "
+       << num(e.metrics.residual_deflection_m) << " | " << num(e.metrics.max_abs_beta_rad) << " | " << paper << " |\n";
+  };
+  os << "# Absorber optimum\n\n";
+  os << "Model `" << model.scenario().model << "` ("
+     << (model.scenario().model == "exact" ? "exact kinematics, no small-angle truncation" : "eqs 25-26 as printed") << "). "
+     << scenario_statement(model) << ".\n\n";
+  if (s.interrupted) os << "**The run was interrupted**: this is the best design found so far.\n\n";
+  if (s.nothing_to_attenuate)
+    os << "**Nothing to attenuate**: the uncontrolled endpoint peak (" << num(model.uncontrolled().peak_endpoint_deflection_m)
+       << " m) is already below the threshold (" << num(model.threshold_m()) << " m), so every design has t_a = 0 and no "
+       << "search was run. The absorber " << (s.absorber_engages(model.scenario().absorber.beta0_rad) ? "does" : "does not")
+       << " engage at this amplitude (max |beta| " << num(s.optimum.metrics.max_abs_beta_rad) << " rad from beta0 = "
+       << num(model.scenario().absorber.beta0_rad) << " rad).\n\n";
+  os << "| design | m3 [kg] | c2 [N m s/rad] | rc3 [m] | r [m] | t_a [s] | residual [m] | max abs(beta) [rad] | paper |\n";
+  os << "|---|---|---|---|---|---|---|---|---|\n";
+  row("optimum (this run)", s.optimum, "");
+  row("PSO best before polish", s.pso_best, "");
+  row("paper's optimum, same model", s.paper_optimum, "t_a 2.3 s, residual 0.005 m");
+  row("scenario's design", s.scenario_design, "");
+  if (!s.other_model.empty()) {
+    const std::string a = "optimum, in model `" + s.other_model + "`", b = "paper's optimum, in model `" + s.other_model + "`";
+    row(a.c_str(), s.optimum_other_model, "");
+    row(b.c_str(), s.paper_optimum_other_model, "");
+  }
+  if (s.optimum.status != EvaluationStatus::Rejected) {
+    const ActivationEstimate a = activation_at_impact(model, s.optimum.design);
+    if (!a.failure.empty()) {
+      os << "\nActivation estimate: the slow flow failed (" << a.failure << ").\n";
+    } else {
+      os << "\nActivation (slow flow of eqs 25-26 about a2 = 0): the optimum engages above a link amplitude of "
+         << num(a.threshold_m) << " m; the impact gives " << num(a.link_amplitude_m) << " m, so it "
+         << (a.engages ? "engages" : "does NOT engage");
+      if (a.first_exchange_time_s) os << ", first exchange predicted " << num(*a.first_exchange_time_s) << " s after the impact";
+      os << ".\n";
+    }
+  }
+  os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
+     << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
+     << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
+  if (!s.beta0_sensitivity.empty()) {
+    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; MODEL-NOTES.md):";
+    for (const auto& [b0, e] : s.beta0_sensitivity) {
+      os << " beta0 = " << num(b0) << " rad: ";
+      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected)
+        os << to_string(e.status) << ";";
+      else
+        os << num(e.metrics.attenuation.time_s) << " s" << (e.metrics.attenuation.censored ? " (censored)" : "") << ";";
+    }
+    os << "\n\n";
+  }
+  os << "Search: PSO swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
+     << s.options.pso.iterations << " iterations (stop: " << s.pso.stop_reason << "), seed " << s.options.pso.seed
+     << "; polish " << to_string(s.options.polish.algorithm) << " (" << s.polish_result << ", " << s.polish_evaluations
+     << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
+     << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
+     << s.options.threads << " thread(s).\n\n";
+  os << "Objective: " << kObjectiveFormula << ".\n\n";
+  os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
+     << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
+  return os.str();
+}
+
+void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
+  ensure_directory(dir);
+  const std::filesystem::path d(dir);
+  write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
+    o << "iteration,best_objective_s,mean_objective_s,inertia_weight\n";
+    for (const auto& h : s.pso.history) o << h.iteration << "," << num(h.best) << "," << num(h.mean) << "," << num(h.inertia) << "\n";
+  });
+  write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
+    o << "index,phase,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,status,objective_s,attenuation_time_s,censored,"
+         "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,max_abs_beta_rad,reason,"
+         "activation_threshold_m,engages\n";
+    for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
+      const auto& e = s.evaluations[i];
+      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << num(e.design.m3_kg) << ","
+        << num(e.design.c2_N_m_s_per_rad) << "," << num(e.design.rc3_m) << "," << num(e.design.r_m) << ","
+        << to_string(e.status) << "," << num(e.objective) << ",";
+      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
+        std::string why = e.reason;
+        for (char& c : why)
+          if (c == ',' || c == '"' || c == '\n') c = ';';
+        o << ",,,,,,\"" << why << "\"";
+      } else {
+        const Metrics& m = e.metrics;
+        o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
+          << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
+      }
+      // The slow flow's activation estimate of every design (issue 3): ~0.2 ms each.
+      if (e.status == EvaluationStatus::Rejected) {
+        o << ",,\n";
+      } else {
+        const ActivationEstimate a = activation_at_impact(model, e.design);
+        if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0) << "\n";
+        else o << ",,\n";  // the estimate failed (optimum.json says why for the optimum)
+      }
+    }
+  });
+  write_file_atomically((d / "pareto.csv").string(), [&](std::ostream& o) {
+    o << "front,evaluation,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,m3_or_residual,knee\n";
+    auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
+      for (const auto& p : f) {
+        const auto& e = s.evaluations[p.evaluation];
+        o << name << "," << p.evaluation << "," << num(e.design.m3_kg) << "," << num(e.design.c2_N_m_s_per_rad) << ","
+          << num(e.design.rc3_m) << "," << num(e.design.r_m) << "," << num(p.objective_s) << "," << num(p.other) << ","
+          << (p.knee ? 1 : 0) << "\n";
+      }
+    };
+    rows("ta_vs_m3", s.pareto_mass);
+    rows("ta_vs_residual", s.pareto_residual);
+  });
+  write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
+    o << json{{"ta_vs_m3", front_json(s, s.pareto_mass, "m3_kg")},
+              {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}}
+             .dump(2)
+      << "\n";
+  });
+  // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
+  // variable also as its fraction of the box.
+  write_file_atomically((d / "final_swarm.csv").string(), [&](std::ostream& o) {
+    o << "m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,status,m3_frac,c2_frac,rc3_frac,r_frac\n";
+    const Box b = s.options.bounds.box();
+    const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
+    for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
+      const auto& e = s.evaluations[static_cast<std::size_t>(i)];
+      const double x[4] = {e.design.m3_kg, e.design.c2_N_m_s_per_rad, e.design.rc3_m, e.design.r_m};
+      for (int k = 0; k < 4; ++k) o << num(x[k]) << ",";
+      o << num(e.objective) << "," << to_string(e.status);
+      for (int k = 0; k < 4; ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));
+      o << "\n";
+    }
+  });
+  write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
+    o << "beta0_rad,attenuation_time_s,censored,status\n";
+    // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.
+    for (const auto& [b0, e] : s.beta0_sensitivity) {
+      const bool has_ta = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
+      o << num(b0) << ",";
+      if (has_ta) o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0);
+      else o << ",";
+      o << "," << to_string(e.status) << "\n";
+    }
+  });
+  write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
+  // Last: optimum.json's presence means the set is complete.
+  write_file_atomically((d / "optimum.json").string(), [&](std::ostream& o) { o << optimum_json(model, s).dump(2) << "\n"; });
+}
+
+}  // namespace absorber

@@ -1,0 +1,657 @@
+#include "report/report.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <vector>
+
+#include "report/atomic_file.hpp"
+#include "absorber/core/error.hpp"
+#include "analysis/reproduction.hpp"
+#include "absorber/analysis/slow_flow.hpp"
+#include "absorber/report/summary.hpp"
+#include "report/html.hpp"
+
+namespace absorber {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+// ---------------------------------------------------------------- data files
+
+void write_csv(const fs::path& p, const std::function<void(std::ostream&)>& body) { write_file_atomically(p.string(), body); }
+
+}  // namespace
+
+std::vector<std::string> write_report_data(const std::string& dir, const Model& model,
+                                           const std::optional<AbsorberDesign>& design, const ReportData& what) {
+  ensure_directory(dir);
+  const fs::path d(dir);
+  std::vector<std::string> failed;
+  // A failed simulation leaves its file out (and a stale one removed): the page then says why.
+  auto failure = [&](const char* file, const std::string& why) {
+    fs::remove(d / file);
+    failed.push_back(std::string(file) + ": " + why);
+  };
+  Workspace ws(model);
+  SimulateOptions rec;
+  rec.record = true;
+  const SimulationResult alone = simulate(model, ws, std::nullopt, rec);
+  if (alone.ok) write_csv(d / "response_uncontrolled.csv", [&](std::ostream& o) { write_response_csv(o, alone.response); });
+  else failure("response_uncontrolled.csv", "the arm alone: " + alone.failure);
+  auto notes = [&] {
+    write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
+    return failed;
+  };
+  if (!design) return notes();
+  if (what.design_response) {
+    const SimulationResult r = simulate(model, ws, design, rec);
+    if (r.ok) write_csv(d / "response.csv", [&](std::ostream& o) { write_response_csv(o, r.response); });
+    else failure("response.csv", "the design: " + r.failure);
+  }
+  SlowFlowOptions so;
+  so.sample_interval_s = 0.01;
+  so.sample_interpolant_degree = 5;
+  for (bool undamped : {false, true}) {
+    if (!undamped && !what.damped_modal) continue;
+    so.undamped = undamped;
+    const SlowFlowResult sf = run_slow_flow(model, design, so);
+    const char* file = undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv";
+    if (sf.ok) write_csv(d / file, [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
+    else failure(file, "slow flow: " + sf.failure);
+  }
+  if (what.beta0_sweep) {
+    const double b0 = model.scenario().absorber.beta0_rad;
+    std::vector<std::pair<double, SimulationResult>> rows;
+    for (double f : {0.1, 1.0, 10.0}) {
+      // 10 beta0 can leave (-pi, pi), where beta0 means nothing: that point is left out and said so
+      // (issue 12: it used to end the run with exit 2, naming a beta0 the user never gave).
+      char b0_text[32];
+      std::snprintf(b0_text, sizeof b0_text, "%.4g", f * b0);
+      if (std::abs(f * b0) >= 3.14159) {
+        failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad (" + (f < 1 ? "0.1" : "10") +
+                                             " x the scenario's) is outside (-pi, pi): not simulated");
+        continue;
+      }
+      Scenario s = model.scenario();
+      s.absorber.beta0_rad = f * b0;
+      s.impact.target_peak_m.reset();
+      s.impact.speed_m_s = model.impact_speed_m_s();  // the same impact, not recalibrated
+      try {
+        const Model m = Model::build(s);
+        rows.emplace_back(f * b0, simulate(m, ws, design));
+      } catch (const std::exception& e) {
+        failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad: " + e.what());
+      }
+    }
+    write_csv(d / "beta0_sensitivity.csv", [&](std::ostream& o) {
+      o << "beta0_rad,attenuation_time_s,censored,status\n";
+      char buf[160];
+      for (const auto& [b, r] : rows) {
+        if (r.ok)  // a failed run has no t_a: an empty field, which the plot skips
+          std::snprintf(buf, sizeof buf, "%.10g,%.10g,%d,exact\n", b, r.metrics.attenuation.time_s,
+                        r.metrics.attenuation.censored ? 1 : 0);
+        else
+          std::snprintf(buf, sizeof buf, "%.10g,,,failed\n", b);
+        o << buf;
+      }
+    });
+  }
+  return notes();
+}
+
+namespace {
+
+// ---------------------------------------------------------------- small helpers
+
+std::string escape(const std::string& s) { return detail::html_escape(s); }
+
+std::string num(double v, const char* fmt = "%.4g") {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw InputError(p.string(), "missing", "the report needs this file of the run");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(p.string(), "unreadable", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned n = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    out += {t[(n >> 18) & 63], t[(n >> 12) & 63], t[(n >> 6) & 63], t[n & 63]};
+  }
+  if (i + 1 == in.size()) {
+    const unsigned n = static_cast<unsigned char>(in[i]) << 16;
+    out += {t[(n >> 18) & 63], t[(n >> 12) & 63], '=', '='};
+  } else if (i + 2 == in.size()) {
+    const unsigned n = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
+    out += {t[(n >> 18) & 63], t[(n >> 12) & 63], t[(n >> 6) & 63], '='};
+  }
+  return out;
+}
+
+// The program as the shell would find it, or "" if it is not there.
+std::string find_program(const std::string& name) {
+  auto executable = [](const fs::path& p) { return ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); };
+  if (name.find('/') != std::string::npos) return executable(name) ? name : "";
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "");
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && executable(fs::path(dir) / name)) return (fs::path(dir) / name).string();
+  return "";
+}
+
+// A gnuplot string literal that no text can break out of. gnuplot runs back-quoted text inside
+// double quotes as a shell command (and reads escapes there), so text from a path or a run's files
+// goes only into single-quoted pieces, where nothing is interpreted ('' is a quote); line breaks
+// are joined in as the constant "\n": 'line one'."\n".'line two'.
+std::string gp(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      o += "''";
+    } else if (c == '\n') {
+      o += "'.\"\\n\".'";
+    } else if (c == '\r' || c == '\0') {
+      o += ' ';
+    } else {
+      o += c;
+    }
+  }
+  return o + "'";
+}
+std::string gp_file(const fs::path& p) { return gp(p.string()); }
+
+struct Figure {
+  std::string id, caption, script;  // script: gnuplot commands after the terminal set-up
+  std::vector<std::string> needs;   // files of the run it reads
+  bool tall = false;                // two panels
+};
+
+// ---------------------------------------------------------------- the run's facts
+
+struct RunFacts {
+  bool optimizer = false;
+  std::string model, scenario_statement, subtitle;
+  double impact_time_s = 10.0, threshold_m = 0.01;
+  std::optional<double> t_a_s, first_exchange_s;
+  bool censored = false;
+  json summary, optimum;
+};
+
+RunFacts run_facts(const fs::path& d) {
+  RunFacts f;
+  if (fs::exists(d / "optimum.json")) {
+    f.optimizer = true;
+    f.optimum = read_json(d / "optimum.json");
+    f.model = f.optimum.at("model").get<std::string>();
+    f.scenario_statement = f.optimum.at("scenario").at("statement").get<std::string>();
+    f.threshold_m = f.optimum.at("scenario").at("threshold_m").get<double>();
+    const json& o = f.optimum.at("optimum");
+    if (o.contains("attenuation_time_s")) f.t_a_s = o.at("attenuation_time_s").get<double>();
+    if (o.contains("first_exchange_time_s") && o.at("first_exchange_time_s").is_number())
+      f.first_exchange_s = o.at("first_exchange_time_s").get<double>();
+    f.censored = o.value("censored", false);
+  } else if (fs::exists(d / "summary.json")) {
+    f.summary = read_json(d / "summary.json");
+    f.model = f.summary.at("model").get<std::string>();
+    f.scenario_statement = f.summary.at("scenario").at("statement").get<std::string>();
+    f.threshold_m = f.summary.at("threshold_m").get<double>();
+    if (f.summary.value("ever_above_threshold", false)) f.t_a_s = f.summary.at("attenuation_time_s").get<double>();
+    f.censored = f.summary.value("censored", false);
+    if (f.summary.contains("first_exchange_time_s") && f.summary.at("first_exchange_time_s").is_number())
+      f.first_exchange_s = f.summary.at("first_exchange_time_s").get<double>();
+    if (f.summary.contains("scenario_input")) f.impact_time_s = f.summary.at("scenario_input").at("impact").value("time_s", 10.0);
+  } else {
+    throw InputError(d.string(), "no summary.json or optimum.json", "not the output directory of absorber-sim or absorber-opt");
+  }
+  // Short enough for a plot title: model and what the impact is.
+  const bool calibrated = f.scenario_statement.rfind("CALIBRATED", 0) == 0;
+  f.subtitle = "model " + f.model + "; " + (calibrated ? "impact calibrated to an uncontrolled peak (see the page)" : f.scenario_statement);
+  return f;
+}
+
+// ---------------------------------------------------------------- figures
+
+std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
+  std::vector<Figure> out;
+  const std::string sub = f.subtitle;
+  auto file = [&](const char* n) { return gp_file(d / n); };
+  out.push_back({"fig5",
+                 "Endpoint deflection after the impact, arm alone (the paper's Fig 5).",
+                 "set title " + gp("Endpoint deflection, arm alone (paper Fig 5)\n" + sub) +
+                     "\nset xlabel 'time t [s]'\nset ylabel 'endpoint deflection delta(l2, t) [m]'\n"
+                     "plot " + file("response_uncontrolled.csv") + " every ::1 using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'no absorber'\n",
+                 {"response_uncontrolled.csv"}});
+  for (bool undamped : {true, false}) {
+    const char* csv = undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv";
+    const std::string what = undamped ? "undamped, zeta11 = zeta22 = 0 (paper Fig 7)" : "with the absorber's damping (paper Fig 8)";
+    // The undamped exchange repeats for ever: show the first few (4 predicted first-exchange times).
+    const std::string zoom =
+        undamped && f.first_exchange_s
+            ? "set xrange [" + num(f.impact_time_s - 1.0, "%.6g") + ":" + num(f.impact_time_s + std::max(5.0, 4.0 * *f.first_exchange_s), "%.6g") + "]\n"
+            : "";
+    out.push_back(
+        {undamped ? "fig7" : "fig8",
+         std::string("Modal amplitudes of the slow flow, ") + what +
+             ": a1 (link, as endpoint amplitude) and a2 (absorber angle), and E = a1^2 + v a2^2 of eq (66).",
+         "set multiplot layout 2,1 title " + gp("Modal amplitudes, " + what + "\nslow flow of eqs (25)-(26); " + sub) +
+             "\n" + zoom + "set lmargin 12\nset rmargin 12\nset ylabel 'a1 [m]' tc rgb '#1f77b4'\nset y2label 'a2 [rad]' tc rgb '#d62728'\n"
+             "set ytics nomirror tc rgb '#1f77b4'\nset y2tics tc rgb '#d62728'\nset xlabel 'time t [s]'\nset yrange [0:*]\nset y2range [0:*]\n"
+             "plot " + file(csv) + " every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a1 (link)', " + file(csv) +
+             " every ::1 using 1:3 axes x1y2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a2 (absorber)'\n"
+             "unset y2label\nunset y2tics\nset ytics mirror tc rgb '#444444'\nset ylabel 'E (eq 66)' tc rgb '#444444'\nset yrange [0:*]\n"
+             "plot " + file(csv) + " every ::1 using 1:5 with lines lw 2 lc rgb '#2ca02c' title 'E = a1^2 + v a2^2'\nunset multiplot\n",
+         {csv},
+         true});
+  }
+  {
+    std::string marks = "set arrow from graph 0, first " + num(f.threshold_m, "%.10g") + " to graph 1, first " +
+                        num(f.threshold_m, "%.10g") + " nohead dt 2 lw 1.5 lc rgb '#d62728' front\nset arrow from graph 0, first " +
+                        num(-f.threshold_m, "%.10g") + " to graph 1, first " + num(-f.threshold_m, "%.10g") +
+                        " nohead dt 2 lw 1.5 lc rgb '#d62728' front\n";
+    std::string label = "threshold " + num(f.threshold_m) + " m";
+    // The slow flow's envelope over the full response: the map back from (a1, a2, phases) to the
+    // endpoint, plotted against the equations it approximates (issue 3).
+    const std::string envelope =
+        fs::exists(d / "modal_amplitudes.csv")
+            ? file("modal_amplitudes.csv") + " every ::1 using 1:6 with lines lw 1.5 dt 3 lc rgb '#ff7f0e' title 'slow-flow envelope', " +
+                  file("modal_amplitudes.csv") + " every ::1 using 1:(-$6) with lines lw 1.5 dt 3 lc rgb '#ff7f0e' notitle, "
+            : "";
+    if (f.t_a_s && *f.t_a_s > 0.0) {
+      const double t = f.impact_time_s + *f.t_a_s;
+      marks += "set arrow from first " + num(t, "%.10g") + ", graph 0 to first " + num(t, "%.10g") +
+               ", graph 1 nohead lw 2 lc rgb '#2ca02c' front\nset label " +
+               gp(" t_a = " + num(*f.t_a_s) + " s" + (f.censored ? " (censored)" : "")) + " at first " + num(t, "%.10g") +
+               ", graph 0.92 left front tc rgb '#1a7a1a' boxed\nset style textbox opaque noborder\n";
+    } else {
+      label += " (never reached after the impact: t_a = 0)";
+    }
+    out.push_back({"fig9",
+                   "Endpoint deflection with the absorber (blue) against without it (grey), with the threshold of t_a "
+                   "(dashed red), t_a marked (green) and the envelope the slow flow of eqs (25)-(26) predicts (dotted "
+                   "orange) (the paper's Figs 9-11).",
+                   "set title " + gp("Endpoint deflection with and without the absorber (paper Figs 9-11)\n" + sub) +
+                       "\nset xlabel 'time t [s]'\nset ylabel 'endpoint deflection delta(l2, t) [m]'\n" + marks +
+                       "plot " + file("response_uncontrolled.csv") +
+                       " every ::1 using 1:2 with lines lw 1 lc rgb '#bbbbbb' title 'without absorber', " + file("response.csv") +
+                       " every ::1 using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'with absorber', " + envelope +
+                       "NaN with lines dt 2 lw 1.5 lc rgb '#d62728' title " + gp(label) + "\n",
+                   {"response_uncontrolled.csv", "response.csv"}});
+  }
+  out.push_back({"beta0",
+                 "t_a against the initial absorber angle beta0 (beta = 0 is invariant, so t_a depends on beta0; "
+                 "MODEL-NOTES.md). The impact is the same for every point.",
+                 "set title " + gp("t_a against the initial absorber angle beta0\n" + sub) +
+                     "\nset logscale x\nset xlabel 'beta0 [rad]'\nset ylabel 't_a to the threshold [s]'\nset yrange [0:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, 0\n"
+                     "plot " + file("beta0_sensitivity.csv") + " every ::1 using 1:2 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#1f77b4' title 't_a', " +
+                     file("beta0_sensitivity.csv") + " every ::1 using 1:($3 > 0 ? $2 : NaN) with points pt 6 ps 3 lc rgb '#d62728' title 'censored (still above at the end)'\n",
+                 {"beta0_sensitivity.csv"}});
+  if (!f.optimizer) return out;
+
+  const json& o = f.optimum;
+  const json& opt = o.at("optimum");
+  const double opt_m3 = opt.at("design").at("m3_kg").get<double>(), opt_f = opt.at("objective_s").get<double>();
+  const double opt_res = opt.value("residual_deflection_m", std::nan(""));
+  const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
+  out.push_back({"pso",
+                 "PSO convergence: the best objective so far and the mean of each iteration's batch (log scale); the "
+                 "polish's gain is in the title.",
+                 "set title " + gp("PSO convergence; polish (" + o.at("polish").at("algorithm").get<std::string>() + "): " +
+                                   num(pso_best) + " s -> " + num(opt_f) + " s (gain " + num(gain) + " s)\n" + sub) +
+                     "\nset logscale y\nset xlabel 'PSO iteration (0: the initial swarm)'\nset ylabel 'objective [s]'\n"
+                     "plot " + file("history.csv") + " every ::1 using 1:2 with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'best so far', " +
+                     file("history.csv") + " every ::1 using 1:3 with linespoints pt 6 lw 1 lc rgb '#ff7f0e' title 'mean of the iteration'\n",
+                 {"history.csv"}});
+  auto pareto = [&](const char* id, const char* front, int eval_col, const std::string& xlabel, double opt_x, const char* what) {
+    const std::string ev = file("evaluations.csv"), pc = file("pareto.csv");
+    const std::string x_col = std::to_string(eval_col);
+    return Figure{id,
+                  std::string("Pareto front of t_a against ") + what +
+                      " (minimise both): every exactly evaluated design (grey), the front (blue), its knee (orange) and the "
+                      "optimum (red). A front of one point means that the optimum is also the best in the other quantity.",
+                  "set title " + gp(std::string("Pareto front: t_a against ") + what + "\n" + sub) + "\nset xlabel " + gp(xlabel) +
+                      "\nset ylabel 't_a objective [s]'\nset logscale y\n"
+                      "plot " + ev + " every ::1 using " + x_col + ":(strcol(7) eq 'exact' ? $8 : NaN) with points pt 7 ps 0.5 lc rgb '#cccccc' title 'evaluated designs', " +
+                      pc + " every ::1 using 8:(strcol(1) eq '" + front + "' ? $7 : NaN) with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'front', " +
+                      pc + " every ::1 using 8:(strcol(1) eq '" + front + "' && $9 == 1 ? $7 : NaN) with points pt 5 ps 2.5 lc rgb '#ff7f0e' title 'knee', " +
+                      "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + num(opt_x, "%.10g") + "," +
+                      num(opt_f, "%.10g") + "\ne\n",
+                  {"evaluations.csv", "pareto.csv"}};
+  };
+  out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, "absorber mass m3 [kg]", opt_m3, "m3"));
+  out.push_back(pareto("pareto_residual", "ta_vs_residual", 11, "residual deflection (last 5 s) [m]", opt_res, "the residual"));
+  {
+    const json& b = o.at("bounds");
+    auto tic = [&](const char* name, const char* unit, int k) {
+      return gp(std::string(name) + " [" + unit + "]\n" + num(b.at(name).at("lower").get<double>()) + " .. " +
+                num(b.at(name).at("upper").get<double>())) + " " + std::to_string(k);
+    };
+    const json& od = opt.at("design");
+    auto frac = [&](const char* name) {
+      const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
+      return num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g");
+    };
+    // Parallel coordinates as plain lines: swarm_lines.dat (written by draw() from final_swarm.csv)
+    // holds, per design, the points (axis, fraction of the range), designs apart by a blank line.
+    out.push_back({"swarm",
+                   "The final swarm in the four variables (parallel coordinates, each axis from its lower to its upper "
+                   "bound), with the optimum in red.",
+                   "set title " + gp("Final PSO swarm in the four variables (axes: lower to upper bound)\n" + sub) +
+                       "\nset xtics (" + tic("m3_kg", "kg", 1) + ", " + tic("c2_N_m_s_per_rad", "N m s/rad", 2) + ", " +
+                       tic("rc3_m", "m", 3) + ", " + tic("r_m", "m", 4) +
+                       ")\nset xrange [0.8:4.2]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 6\n"
+                       "set grid xtics lc rgb '#999999'\nset datafile separator whitespace\n"
+                       "plot SWARM_LINES using 1:2 with linespoints pt 7 ps 0.8 lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
+                       "'-' using 1:2 with linespoints pt 7 ps 1.5 lw 4 lc rgb '#d62728' title 'optimum'\n1 " +
+                       frac("m3_kg") + "\n2 " + frac("c2_N_m_s_per_rad") + "\n3 " + frac("rc3_m") + "\n4 " + frac("r_m") + "\ne\n",
+                   {"final_swarm.csv"}});
+  }
+  return out;
+}
+
+std::string preamble(const fs::path& png, bool tall) {
+  return std::string("set terminal pngcairo size 1000,") + (tall ? "680" : "500") +
+         " font 'DejaVu Sans,11' noenhanced\nset output " + gp_file(png) +
+         "\nset datafile separator ','\nset grid lc rgb '#e0e0e0'\nset key outside bottom center horizontal\nset bmargin 5.5\n"
+         "set border lc rgb '#555555'\nset title font ',12'\n";
+}
+
+// Runs argv[0] with the arguments as they are (posix_spawn: no shell reads them), stdout and stderr
+// into `log`, stdin from /dev/null; its exit status, or -1 if it could not be started.
+int run_without_shell(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (err != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Draws one figure; the PNG's bytes, or "" and why.
+std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& run_dir, const fs::path& tmp,
+                 std::string* why) {
+  const fs::path script = tmp / (fig.id + ".gp"), png = tmp / (fig.id + ".png"), log = tmp / (fig.id + ".log");
+  std::string body = fig.script;
+  if (const auto at = body.find("SWARM_LINES"); at != std::string::npos) {
+    const fs::path lines = tmp / "swarm_lines.dat";
+    std::ifstream in(run_dir / "final_swarm.csv");
+    std::ofstream o(lines);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      if (f.size() < 10) continue;
+      for (int k = 0; k < 4; ++k) o << k + 1 << " " << f[6 + static_cast<std::size_t>(k)] << "\n";
+      o << "\n";
+    }
+    body.replace(at, 11, gp_file(lines));
+  }
+  {
+    std::ofstream s(script);
+    s << preamble(png, fig.tall) << body;
+  }
+  const int rc = run_without_shell({gnuplot, script.string()}, log);
+  std::ifstream in(png, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (rc != 0 || bytes.size() < 8) {
+    std::ifstream l(log);
+    std::string text((std::istreambuf_iterator<char>(l)), std::istreambuf_iterator<char>());
+    *why = "gnuplot failed (status " + std::to_string(rc) + "): " + text.substr(0, 600);
+    return "";
+  }
+  return bytes;
+}
+
+const char* kStyle = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1080px;margin:24px auto;padding:0 16px;color:#222;line-height:1.45}
+h1{font-size:1.6em;margin-bottom:0.2em}h2{font-size:1.25em;border-bottom:1px solid #ddd;padding-bottom:4px;margin-top:1.8em}
+.lead{color:#555}.warn{background:#fff4e5;border-left:4px solid #f0a030;padding:8px 12px}
+table{border-collapse:collapse;margin:8px 0;font-size:0.92em}th,td{border:1px solid #ddd;padding:4px 8px;vertical-align:top}
+th{background:#f4f6f8;text-align:left}td.num{text-align:right;white-space:nowrap;font-variant-numeric:tabular-nums}
+td.why{color:#555;font-size:0.9em}figure{margin:18px 0}figure img{max-width:100%;border:1px solid #eee}
+figcaption{color:#444;font-size:0.92em;margin-top:4px}.note{color:#555;font-size:0.9em}code{background:#f4f4f4;padding:0 3px})";
+
+std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows) {
+  std::ostringstream os;
+  os << "<table>\n";
+  for (const auto& [k, v] : rows) os << "<tr><th>" << escape(k) << "</th><td>" << escape(v) << "</td></tr>\n";
+  os << "</table>\n";
+  return os.str();
+}
+
+std::string design_text(const json& d) {
+  return "m3 = " + num(d.at("m3_kg").get<double>()) + " kg, c2 = " + num(d.at("c2_N_m_s_per_rad").get<double>()) +
+         " N m s/rad, rc3 = " + num(d.at("rc3_m").get<double>()) + " m, r = " + num(d.at("r_m").get<double>()) + " m";
+}
+
+std::string time_text(const json& j, const char* key, const char* censored_key) {
+  if (!j.contains(key) || j.at(key).is_null()) return "-";
+  return num(j.at(key).get<double>()) + " s" + (j.value(censored_key, false) ? " (censored: still above at the end)" : "");
+}
+
+std::string activation_text(const json& j) {
+  if (!j.contains("activation_threshold_m")) return "-";
+  if (j.at("activation_threshold_m").is_null()) return "the slow flow failed: " + j.at("activation").value("failed", std::string("?"));
+  std::string s = "threshold " + num(j.at("activation_threshold_m").get<double>()) + " m against a link amplitude of " +
+                  num(j.at("activation").at("link_amplitude_m").get<double>()) + " m after the impact: " +
+                  (j.at("engages").get<bool>() ? "engages" : "does NOT engage");
+  if (!j.at("first_exchange_time_s").is_null())
+    s += ", first exchange predicted " + num(j.at("first_exchange_time_s").get<double>()) + " s after the impact";
+  return s;
+}
+
+std::string inputs_and_results(const RunFacts& f) {
+  std::ostringstream os;
+  if (f.optimizer) {
+    const json& o = f.optimum;
+    const json& opt = o.at("optimum");
+    std::vector<std::pair<std::string, std::string>> in{
+        {"program", "absorber-opt"},
+        {"model", f.model},
+        {"scenario", f.scenario_statement},
+        {"threshold of t_a", num(f.threshold_m) + " m"},
+        {"beta0", num(o.at("scenario").at("beta0_rad").get<double>()) + " rad"}};
+    for (const char* k : {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"})
+      in.push_back({std::string("bounds ") + k, num(o.at("bounds").at(k).at("lower").get<double>()) + " .. " +
+                                                    num(o.at("bounds").at(k).at("upper").get<double>())});
+    const json& p = o.at("pso");
+    in.push_back({"PSO", "swarm " + std::to_string(p.at("swarm_size").get<int>()) + ", " +
+                             std::to_string(p.at("iterations_done").get<int>()) + " iterations, c1 " + num(p.at("cognitive").get<double>()) +
+                             ", c2 " + num(p.at("social").get<double>()) + ", inertia " + num(p.at("inertia_start").get<double>()) +
+                             " -> " + num(p.at("inertia_end").get<double>()) + ", seed " + std::to_string(o.at("seed").get<long>())});
+    in.push_back({"polish", o.at("polish").at("algorithm").get<std::string>() + ", " +
+                                std::to_string(o.at("polish").at("evaluations").get<int>()) + " evaluations (" +
+                                o.at("polish").at("result").get<std::string>() + ")"});
+    os << "<h2>Inputs</h2>\n" << kv_table(in);
+    std::vector<std::pair<std::string, std::string>> res{
+        {"optimum", design_text(opt.at("design"))},
+        {"t_a of the optimum", time_text(opt, "attenuation_time_s", "censored")},
+        {"residual (last 5 s)", opt.contains("residual_deflection_m") ? num(opt.at("residual_deflection_m").get<double>()) + " m" : "-"},
+        {"max |beta|", opt.contains("max_abs_beta_rad") ? num(opt.at("max_abs_beta_rad").get<double>()) + " rad" : "-"},
+        {"activation (slow flow)", activation_text(opt)},
+        {"the paper's optimum, this model", time_text(o.at("paper_optimum"), "attenuation_time_s", "censored") +
+                                                " (the paper: 2.3 s, residual 0.005 m)"},
+        {"uncontrolled", "peak " + num(o.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m, t_a " +
+                             time_text(o.at("uncontrolled"), "attenuation_time_s", "censored")},
+        {"simulations", std::to_string(o.at("evaluations").at("simulations").get<long>()) + " (" +
+                            std::to_string(o.at("evaluations").at("failed").get<long>()) + " failed), wall time " +
+                            num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
+    if (o.contains("in_other_model"))
+      res.push_back({"the optimum in model " + o.at("in_other_model").at("model").get<std::string>(),
+                     time_text(o.at("in_other_model").at("optimum"), "attenuation_time_s", "censored")});
+    os << "<h2>Results</h2>\n" << kv_table(res);
+  } else {
+    const json& s = f.summary;
+    std::vector<std::pair<std::string, std::string>> in{{"program", "absorber-sim"},
+                                                        {"model", f.model},
+                                                        {"scenario", f.scenario_statement},
+                                                        {"threshold of t_a", num(f.threshold_m) + " m"}};
+    if (!s.at("design").is_null()) {
+      in.push_back({"design", design_text(s.at("design"))});
+      in.push_back({"beta0", num(s.at("design").at("beta0_rad").get<double>()) + " rad"});
+    } else {
+      in.push_back({"design", "no absorber"});
+    }
+    os << "<h2>Inputs</h2>\n" << kv_table(in);
+    std::vector<std::pair<std::string, std::string>> res{
+        {"peak endpoint deflection", num(s.at("peak_endpoint_deflection_m").get<double>()) + " m (uncontrolled " +
+                                         num(s.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m; the paper: 0.0881 m)"},
+        {"t_a", s.value("ever_above_threshold", false) ? time_text(s, "attenuation_time_s", "censored")
+                                                       : "0 s: the deflection never reaches the threshold after the impact"},
+        {"residual (last 5 s)", num(s.at("residual_deflection_m").get<double>()) + " m"},
+        {"max |beta|", num(s.at("max_abs_beta_rad").get<double>()) + " rad"},
+        {"activation (slow flow)", activation_text(s)}};
+    os << "<h2>Results</h2>\n" << kv_table(res);
+  }
+  return os.str();
+}
+
+}  // namespace
+
+namespace {
+ReportOutcome write_report_impl(const std::string& dir, const std::string& gnuplot);
+}
+
+// A run's file that parses but lacks a field or has one of the wrong type is bad input (exit 2)
+// named by its directory, not a library's raw message.
+ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
+  try {
+    return write_report_impl(dir, gnuplot);
+  } catch (const json::exception& e) {
+    throw InputError(dir + ": a file of the run does not have the expected form (" + e.what() + ")");
+  }
+}
+
+namespace {
+ReportOutcome write_report_impl(const std::string& dir, const std::string& gnuplot) {
+  const fs::path d(dir);
+  if (!fs::is_directory(d)) throw InputError(dir, "not a directory", "give the --out directory of a run");
+  const RunFacts f = run_facts(d);
+  ReportOutcome out;
+  const std::string gp_path = find_program(gnuplot);
+  out.gnuplot_found = !gp_path.empty();
+
+  static std::atomic<int> counter{0};
+  const fs::path tmp = fs::temp_directory_path() / ("absorber-report-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  fs::create_directories(tmp);
+  // Removed on every way out, an exception from a malformed file of the run included.
+  struct RemoveOnExit {
+    fs::path p;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{tmp};
+
+  std::ostringstream figs;
+  std::vector<std::string> notes;
+  if (fs::exists(d / "report_notes.json"))
+    for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("left out of the data (failed or not simulated): " + n.get<std::string>());
+  for (const Figure& fig : figures(f, d)) {
+    std::string missing;
+    for (const auto& n : fig.needs)
+      if (!fs::exists(d / n)) missing += (missing.empty() ? "" : ", ") + n;
+    figs << "<figure id=\"" << fig.id << "\">\n";
+    if (!missing.empty()) {
+      figs << "<p class=\"warn\">Not drawn: the run left no " << escape(missing) << ".</p>\n";
+      notes.push_back(fig.id + ": missing " + missing);
+    } else if (!out.gnuplot_found) {
+      figs << "<p class=\"warn\">Not drawn: gnuplot is not installed. The data are in " << escape(fig.needs.front()) << ".</p>\n";
+    } else {
+      std::string why;
+      const std::string png = draw(gp_path, fig, d, tmp, &why);
+      if (png.empty()) {
+        figs << "<p class=\"warn\">Not drawn: " << escape(why) << "</p>\n";
+        notes.push_back(fig.id + ": " + why);
+      } else {
+        figs << "<img alt=\"" << escape(fig.caption) << "\" src=\"data:image/png;base64," << base64(png) << "\">\n";
+        ++out.figures;
+      }
+    }
+    figs << "<figcaption>" << escape(fig.caption) << " Model <code>" << escape(f.model) << "</code>.</figcaption>\n</figure>\n";
+  }
+  if (!out.gnuplot_found)
+    notes.insert(notes.begin(), "gnuplot not found on PATH: figures not drawn (install it with `sudo apt-get install gnuplot-nox`; "
+                                "./setup.sh does); the data are in the CSV files; rerun `absorber-report " + dir + "` afterwards");
+
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>absorber-opt report: "
+       << escape(f.optimizer ? "optimisation" : "simulation") << ", model " << escape(f.model) << "</title>\n<style>\n"
+       << kStyle << "\n</style>\n</head>\n<body>\n";
+  html << "<h1>" << (f.optimizer ? "Absorber optimisation" : "Absorber simulation") << ": model <code>" << escape(f.model)
+       << "</code></h1>\n<p class=\"lead\">" << escape(f.scenario_statement) << ". Model <code>paper</code>: eqs (25)-(26) "
+       << "as printed; <code>exact</code>: exact absorber kinematics (README); <code>slowflow</code>: the modulation "
+       << "equations (56)-(61).</p>\n";
+  if (!notes.empty()) {
+    html << "<div class=\"warn\"><ul>\n";
+    for (const auto& n : notes) html << "<li>" << escape(n) << "</li>\n";
+    html << "</ul></div>\n";
+  }
+  html << inputs_and_results(f);
+  html << "<h2>Figures</h2>\n" << figs.str();
+  html << "<h2>The paper's Sec 8 numbers beside ours</h2>\n";
+  if (fs::exists(d / "reproduction.json")) {
+    const json r = read_json(d / "reproduction.json");
+    html << "<p>" << escape(r.at("statement").get<std::string>()) << "</p>\n" << reproduction_html(r);
+    if (f.optimizer) {
+      const json& od = f.optimum.at("optimum").at("design");
+      html << "<table>\n<tr><th>the optimum</th><th>paper</th><th>this run (model " << escape(f.model) << ")</th></tr>\n";
+      const char* names[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
+      const double paper[4] = {0.0507, 0.0009, 0.1031, 0.6013};
+      for (int k = 0; k < 4; ++k)
+        html << "<tr><td>" << names[k] << "</td><td class=\"num\">" << num(paper[k]) << "</td><td class=\"num\">"
+             << num(od.at(names[k]).get<double>()) << "</td></tr>\n";
+      html << "</table>\n<p class=\"note\">The search agrees on the light, short, well-damped absorber (at or next to "
+              "the bounds) and places it further out along the link (README).</p>\n";
+    }
+  } else {
+    html << "<p class=\"note\">Not in this run's directory: <code>absorber-report --reproduce " << escape(dir)
+         << "</code> computes the table (about 20 s) and rebuilds this page.</p>\n";
+  }
+  html << "<p class=\"note\">Written by absorber-report from the files in this directory; every number above is read "
+          "from them. Figures: gnuplot (pngcairo), embedded.</p>\n</body>\n</html>\n";
+  write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << html.str(); });
+  for (const auto& n : notes) out.note += (out.note.empty() ? "" : "; ") + n;
+  return out;
+}
+
+}  // namespace
+
+}  // namespace absorber

@@ -1,0 +1,337 @@
+#include "absorber/report/summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace absorber {
+
+using nlohmann::json;
+
+AbsorberDesign paper_sec8_design() { return {0.1, 0.001, 0.2, 0.5}; }
+AbsorberDesign paper_optimum_design() { return {0.0507, 0.0009, 0.1031, 0.6013}; }
+
+namespace {
+
+json trig(const TrigCoefficient& t) { return {{"const", t.c0}, {"cos_q2", t.ccos}, {"sin_q2", t.csin}}; }
+
+bool same_design(const AbsorberDesign& a, const AbsorberDesign& b) {
+  auto eq = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y)); };
+  return eq(a.m3_kg, b.m3_kg) && eq(a.c2_N_m_s_per_rad, b.c2_N_m_s_per_rad) && eq(a.rc3_m, b.rc3_m) && eq(a.r_m, b.r_m);
+}
+
+json crossing_time(const LevelCrossing& c) { return c.time_s; }
+
+}  // namespace
+
+json coefficients_json(const Model& model, const Coefficients& c) {
+  const ModeIntegrals& I = model.integrals();
+  const NondimensionalCoefficients n = nondimensional(c, model.scenario().arm.l2_m);
+  json j;
+  j["mode_shape"] = {{"kind", to_string(model.mode().kind())},
+                     {"lambda", model.mode().lambda()},
+                     {"u1_tip", I.u1_tip},
+                     {"B2_kg", I.B2_kg},
+                     {"B3_kg_m", I.B3_kg_m},
+                     {"B4_kg", I.B4_kg},
+                     {"k11_strain_energy_N_per_m", I.k11_N_per_m},
+                     {"k11_paper_form_N_per_m", I.k11_paper_form_N_per_m}};
+  j["note"] = "b1, b6, b9, b10 and d1, d6, d9, d10 depend on q2 as const + cos_q2*cos(q2) + sin_q2*sin(q2)";
+  j["equations"] = "eqs (25)-(29) and (64) as printed (the paper model), whichever model ran";
+  j["physical"] = {{"u1r", c.u1r},
+                   {"beta_r_per_m", c.beta_r_per_m},
+                   {"B1r_per_m", c.B1r_per_m},
+                   {"m11_kg", c.m11_kg},
+                   {"c11_N_s_per_m", c.c11_N_s_per_m},
+                   {"k11_N_per_m", c.k11_N_per_m},
+                   {"m22_kg_m2", c.m22_kg_m2},
+                   {"c22_N_m_s_per_rad", c.c22_N_m_s_per_rad},
+                   {"k22_N_m_per_rad", c.k22_N_m_per_rad},
+                   {"Izz3_kg_m2", c.Izz3_kg_m2},
+                   {"b1_kg", trig(c.b1)},
+                   {"b2_kg", c.b2},
+                   {"b3_kg_per_m", c.b3},
+                   {"b4_kg_per_m", c.b4},
+                   {"b5_kg_m", c.b5},
+                   {"b6_kg_m", trig(c.b6)},
+                   {"b7_kg_m", c.b7},
+                   {"b8_kg_m", c.b8},
+                   {"b9_kg_m", trig(c.b9)},
+                   {"b10_kg_m2", trig(c.b10)},
+                   {"b11_kg_m2", c.b11},
+                   {"omega_phi_rad_s", c.omega_phi_rad_s},
+                   {"omega_beta_rad_s", c.omega_beta_rad_s}};
+  j["nondimensional"] = {{"d1", trig(n.d1)},  {"d2", n.d2},   {"d3", n.d3},       {"d4", n.d4},
+                         {"d5", n.d5},        {"d6", trig(n.d6)}, {"d7", n.d7},   {"d8", n.d8},
+                         {"d9", trig(n.d9)},  {"d10", trig(n.d10)}, {"d11", n.d11}, {"d12", n.d12},
+                         {"eta11", n.eta11},  {"eta22", n.eta22}, {"omega_phi_beta", n.omega_phi_beta},
+                         {"v", n.v}};
+  return j;
+}
+
+json metrics_json(const Metrics& m) {
+  json r = json::object(), rc = json::object();
+  const char* keys[3] = {"50", "25", "10"};
+  for (int k = 0; k < 3; ++k) {
+    r[keys[k]] = crossing_time(m.reductions[k]);
+    rc[keys[k]] = m.reductions[k].censored;
+  }
+  return {{"peak_endpoint_deflection_m", m.peak_endpoint_deflection_m},
+          {"peak_time_s", m.peak_time_s},
+          {"threshold_m", m.attenuation.level_m},
+          {"attenuation_time_s", m.attenuation.time_s},
+          {"censored", m.attenuation.censored},
+          {"ever_above_threshold", m.attenuation.ever_reached},
+          {"residual_deflection_m", m.residual_deflection_m},
+          {"reduction_times_s", r},
+          {"reduction_censored", rc},
+          {"max_abs_beta_rad", m.max_abs_beta_rad}};
+}
+
+std::string scenario_statement(const Model& model) {
+  std::ostringstream os;
+  const auto& im = model.scenario().impact;
+  if (!im.enabled) return "no impact";
+  os.precision(6);
+  if (model.calibrated()) {
+    os << "CALIBRATED scenario: the impact speed " << model.impact_speed_m_s() << " m/s was solved for so that the "
+       << "uncontrolled endpoint peak is " << *im.target_peak_m << " m (the paper prints 0.3 m/s, which gives "
+       << "orders of magnitude less with Table 1; see MODEL-NOTES.md)";
+  } else {
+    os << "impact as given: " << im.mass_kg << " kg at " << model.impact_speed_m_s() << " m/s";
+  }
+  return os.str();
+}
+
+namespace {
+// Whether the absorber will engage at all, for a person: the threshold beside the impact's amplitude.
+std::string activation_line(const ActivationEstimate& a) {
+  if (!a.failure.empty()) return "  activation estimate: the slow flow failed (" + a.failure + ")\n";
+  char buf[320];
+  if (!a.engages && a.growth_rate_per_s > 0.0 && !(a.absorber_amplitude_rad > 0.0))
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m < link amplitude %.4g m after the impact, but the absorber is exactly at "
+                  "rest (beta0 = 0; beta = 0 is invariant): it does NOT engage\n",
+                  a.threshold_m, a.link_amplitude_m);
+  else if (a.engages && !a.first_exchange_time_s)
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m < link amplitude %.4g m after the impact: the absorber engages\n",
+                  a.threshold_m, a.link_amplitude_m);
+  else if (a.engages)
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m < link amplitude %.4g m after the impact: the absorber engages; "
+                  "first exchange predicted %.4g s after the impact\n",
+                  a.threshold_m, a.link_amplitude_m, *a.first_exchange_time_s);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "  activation threshold %.4g m > link amplitude %.4g m after the impact: the absorber does NOT engage\n",
+                  a.threshold_m, a.link_amplitude_m);
+  return buf;
+}
+}  // namespace
+
+json summary_json(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
+  const Coefficients& c = res.coefficients;
+  const Scenario& s = model.scenario();
+  json j;
+  j["model"] = s.model;
+  j["integrator"] = to_string(s.simulation.integrator);
+  j["rtol"] = s.simulation.rtol;
+  j["scenario"] = {{"calibrated", model.calibrated()},
+                   {"statement", scenario_statement(model)},
+                   {"calibration_iterations", model.calibration_iterations()},
+                   {"description", s.description}};
+  if (design)
+    j["design"] = {{"m3_kg", design->m3_kg},
+                   {"c2_N_m_s_per_rad", design->c2_N_m_s_per_rad},
+                   {"rc3_m", design->rc3_m},
+                   {"r_m", design->r_m},
+                   {"beta0_rad", s.absorber.beta0_rad}};
+  else
+    j["design"] = nullptr;
+  j["omega_phi_rad_s"] = res.omega_phi_rad_s;
+  j["omega_beta_rad_s"] = c.has_absorber ? json(res.omega_beta_rad_s) : json(nullptr);
+  j["k22_N_m_per_rad"] = c.has_absorber ? json(res.k22_N_m_per_rad) : json(nullptr);
+  if (s.model == "exact") j["modes"] = s.modes;
+  j["impact_speed_m_s"] = model.impact_speed_m_s();
+  j["impact"] = {{"mode", to_string(res.impact.mode)},
+                 {"impulse_N_s", res.impact.impulse_N_s},
+                 {"h", std::vector<double>(res.impact.h.data(), res.impact.h.data() + res.impact.h.size())},
+                 {"delta_phi1_rate_m_s", res.impact.dphi_rate_m_s},
+                 {"delta_beta_rate_rad_s", res.impact.dbeta_rate_rad_s},
+                 {"delta_q1_rate_rad_s", res.impact.dq1_rate_rad_s},
+                 {"delta_q2_rate_rad_s", res.impact.dq2_rate_rad_s}};
+  const json m = metrics_json(res.metrics);
+  for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
+  j["uncontrolled"] = {{"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m},
+                       {"attenuation_time_s", model.uncontrolled().attenuation_time_s},
+                       {"censored", model.uncontrolled().censored}};
+  json paper = {{"uncontrolled_peak_m", PaperStatements::uncontrolled_peak_m}};
+  if (design && same_design(*design, paper_sec8_design())) {
+    const auto& t = PaperStatements::sec8_reduction_times_s;
+    paper["reduction_times_s"] = {{"50", t[0]}, {"25", t[1]}, {"10", t[2]}};
+    paper["attenuation_time_s"] = PaperStatements::sec8_attenuation_time_s;
+  }
+  if (design && same_design(*design, paper_optimum_design())) {
+    paper["attenuation_time_s"] = PaperStatements::optimum_attenuation_time_s;
+    paper["residual_deflection_m"] = PaperStatements::optimum_residual_m;
+  }
+  j["paper_says"] = paper;
+  j["rhs_evaluations"] = res.rhs_evaluations;
+  j["steps"] = res.steps;
+  j["sample_interval_s"] = res.sample_interval_s;
+  if (design) add_activation_json(j, activation_at_impact(model, design));
+  return j;
+}
+
+void add_activation_json(json& j, const ActivationEstimate& a) {
+  if (!a.failure.empty()) {  // reported, never as NaN
+    j["activation_threshold_m"] = nullptr;
+    j["engages"] = nullptr;
+    j["first_exchange_time_s"] = nullptr;
+    j["activation"] = {{"failed", a.failure}};
+    return;
+  }
+  j["activation_threshold_m"] = a.threshold_m;
+  j["engages"] = a.engages;
+  j["first_exchange_time_s"] = a.first_exchange_time_s ? json(*a.first_exchange_time_s) : json(nullptr);
+  j["activation"] = {{"basis", "slow flow of eqs (25)-(26) linearised about a2 = 0 at the impact (README)"},
+                     {"threshold_m", a.threshold_m},
+                     {"link_amplitude_m", a.link_amplitude_m},
+                     {"growth_rate_per_s", a.growth_rate_per_s},
+                     {"absorber_amplitude_rad", a.absorber_amplitude_rad},
+                     {"engages", a.engages},
+                     {"first_exchange_time_s", j["first_exchange_time_s"]}};
+}
+
+namespace {
+json complex_list(const Eigen::VectorXcd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back({v(i).real(), v(i).imag()});
+  return out;
+}
+}  // namespace
+
+json slow_flow_summary_json(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf) {
+  SimulationResult r;
+  r.ok = true;
+  r.coefficients = sf.coefficients;
+  r.omega_phi_rad_s = sf.coefficients.omega_phi_rad_s;
+  r.omega_beta_rad_s = sf.coefficients.omega_beta_rad_s;
+  r.k22_N_m_per_rad = sf.coefficients.k22_N_m_per_rad;
+  r.metrics = sf.metrics;
+  r.impact = sf.impact;
+  r.rhs_evaluations = sf.rhs_evaluations;
+  r.steps = sf.steps;
+  json j = summary_json(model, design, r);
+  j["model"] = "slowflow";
+  j["sample_interval_s"] = sf.samples.size() > 1 ? json(sf.samples[1].t_s - sf.samples[0].t_s) : json(nullptr);
+  j["metrics_basis"] = "envelope |x_static| + a1 of the slow flow (crest of |delta|), not the full response";
+  add_activation_json(j, sf.activation);  // of this flow (the same numbers unless undamped)
+  const SlowFlowParameters& p = sf.parameters;
+  const EquilibriumAnalysis e = equilibrium_analysis(p, sf.epsilon, 0.0, model.scenario().impact.time_s);
+  j["slow_flow"] = {
+      {"epsilon", sf.epsilon},
+      {"omega_phi_beta", p.omega},
+      {"detuning", p.detuning},
+      {"eta11", p.nd.eta11},
+      {"eta22", p.nd.eta22},
+      {"d4", p.nd.d4},
+      {"d5", p.nd.d5},
+      {"d12", p.nd.d12},
+      {"v", p.nd.v},
+      {"energy_after_impact", sf.energy_after_impact},
+      {"max_relative_energy_change", sf.max_relative_energy_change},
+      {"first_exchange_time_s", sf.first_exchange_time_s ? json(*sf.first_exchange_time_s) : json(nullptr)},
+      {"equilibrium",
+       {{"statement", "a1 = a2 = 0, any gamma (eq 70); eigenvalues in the scaled slow time T1 = epsilon omega_beta t"},
+        {"mu1", e.mu1},
+        {"mu2", e.mu2},
+        {"polar_eigenvalues", complex_list(e.polar_eigenvalues)},
+        {"cartesian_eigenvalues", complex_list(e.cartesian_eigenvalues)},
+        {"decay_rates_per_s", {-e.mu1 * sf.epsilon * p.omega_beta_rad_s, -e.mu2 * sf.epsilon * p.omega_beta_rad_s}}}}};
+  return j;
+}
+
+std::string slow_flow_summary_text(const Model& model, const AbsorberDesign& design, const SlowFlowResult& sf) {
+  const Metrics& m = sf.metrics;
+  const ActivationEstimate& a = sf.activation;
+  char buf[512];
+  std::ostringstream os;
+  os << "absorber-sim: slow flow of eqs (56)-(61) (2:1 internal resonance), epsilon " << sf.epsilon << "\n";
+  os << "  " << scenario_statement(model) << "\n";
+  std::snprintf(buf, sizeof buf, "  design: m3 = %.6g kg, c2 = %.6g N m s/rad, rc3 = %.6g m, r = %.6g m, beta0 = %.3g rad\n",
+                design.m3_kg, design.c2_N_m_s_per_rad, design.rc3_m, design.r_m, model.scenario().absorber.beta0_rad);
+  os << buf;
+  std::snprintf(buf, sizeof buf, "  omega_phi/omega_beta = %.9g, v = %.6g (eq 64)\n", sf.parameters.omega, sf.parameters.nd.v);
+  os << buf;
+  os << activation_line(a);
+  std::snprintf(buf, sizeof buf, "  envelope: peak %.6g m, t_a to %.6g m %.6g s%s, residual %.6g m, max a2 %.6g rad\n",
+                m.peak_endpoint_deflection_m, m.attenuation.level_m, m.attenuation.time_s,
+                m.attenuation.censored ? " (CENSORED)" : "", m.residual_deflection_m, m.max_abs_beta_rad);
+  os << buf;
+  if (sf.first_exchange_time_s) {
+    std::snprintf(buf, sizeof buf, "  first exchange (a1 minimum) %.4g s after the impact\n", *sf.first_exchange_time_s);
+    os << buf;
+  }
+  std::snprintf(buf, sizeof buf, "  E = a1^2 + v a2^2 after the impact %.6g, max relative change %.3g; %ld RHS, %ld steps\n",
+                sf.energy_after_impact, sf.max_relative_energy_change, sf.rhs_evaluations, sf.steps);
+  os << buf;
+  return os.str();
+}
+
+std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
+  const Metrics& m = res.metrics;
+  char buf[512];
+  std::ostringstream os;
+  os << "absorber-sim: model " << model.scenario().model << ", " << to_string(model.scenario().simulation.integrator)
+     << ", rtol " << model.scenario().simulation.rtol << "\n";
+  os << "  " << scenario_statement(model) << "\n";
+  if (design) {
+    std::snprintf(buf, sizeof buf, "  design: m3 = %.6g kg, c2 = %.6g N m s/rad, rc3 = %.6g m, r = %.6g m, beta0 = %.3g rad\n",
+                  design->m3_kg, design->c2_N_m_s_per_rad, design->rc3_m, design->r_m, model.scenario().absorber.beta0_rad);
+    os << buf;
+    std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s, omega_beta = %.6g rad/s, k22 = %.6g N m/rad\n",
+                  res.omega_phi_rad_s, res.omega_beta_rad_s, res.k22_N_m_per_rad);
+  } else {
+    os << "  no absorber\n";
+    std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s\n", res.omega_phi_rad_s);
+  }
+  os << buf;
+  std::snprintf(buf, sizeof buf, "  impact: %.6g N s, delta phi1_rate = %.6g m/s\n", res.impact.impulse_N_s,
+                res.impact.dphi_rate_m_s);
+  os << buf;
+  std::snprintf(buf, sizeof buf, "  peak endpoint deflection %.6g m (uncontrolled %.6g m; paper: 0.0881 m)\n",
+                m.peak_endpoint_deflection_m, model.uncontrolled().peak_endpoint_deflection_m);
+  os << buf;
+  if (!m.attenuation.ever_reached)
+    std::snprintf(buf, sizeof buf, "  t_a: 0 s: |delta| never reaches the threshold %.6g m after the impact\n",
+                  m.attenuation.level_m);
+  else
+    std::snprintf(buf, sizeof buf, "  t_a to %.6g m: %.6g s%s\n", m.attenuation.level_m, m.attenuation.time_s,
+                  m.attenuation.censored ? " (CENSORED: still above at the end of the horizon)" : "");
+  os << buf;
+  std::snprintf(buf, sizeof buf, "  residual (last %.3g s): %.6g m; max |beta| %.6g rad\n",
+                model.scenario().metrics.residual_window_s, m.residual_deflection_m, m.max_abs_beta_rad);
+  os << buf;
+  std::snprintf(buf, sizeof buf, "  reduction to 50/25/10 %% of the uncontrolled peak: %.4g%s / %.4g%s / %.4g%s s\n",
+                m.reductions[0].time_s, m.reductions[0].censored ? "+" : "", m.reductions[1].time_s,
+                m.reductions[1].censored ? "+" : "", m.reductions[2].time_s, m.reductions[2].censored ? "+" : "");
+  os << buf;
+  if (design) os << activation_line(activation_at_impact(model, design));
+  std::snprintf(buf, sizeof buf, "  %ld RHS evaluations, %ld steps\n", res.rhs_evaluations, res.steps);
+  os << buf;
+  return os.str();
+}
+
+void write_response_csv(std::ostream& out, const Response& r) {
+  out << "t_s,endpoint_deflection_m,phi1_m,beta_rad,phi1_rate_m_s,beta_rate_rad_s\n";
+  char buf[256];
+  for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s[i], r.endpoint_deflection_m[i], r.phi1_m[i],
+                  r.beta_rad[i], r.phi1_rate_m_s[i], r.beta_rate_rad_s[i]);
+    out << buf;
+  }
+}
+
+}  // namespace absorber

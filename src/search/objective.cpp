@@ -1,0 +1,137 @@
+#include "absorber/search/objective.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <exception>
+
+#include "absorber/dynamics/impact.hpp"
+
+namespace absorber {
+
+std::string to_string(EvaluationStatus s) {
+  switch (s) {
+    case EvaluationStatus::Exact: return "exact";
+    case EvaluationStatus::LowerBound: return "lower-bound";
+    case EvaluationStatus::Rejected: return "rejected";
+    case EvaluationStatus::Failed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+double horizon_after_impact(const Model& model) {
+  const Scenario& s = model.scenario();
+  return s.simulation.t_end_s - (s.impact.enabled ? s.impact.time_s : 0.0);
+}
+}  // namespace
+
+double failed_objective(const Model& model) { return kFailedObjectiveFactor * horizon_after_impact(model); }
+
+double objective_value(const Model& model, const Metrics& m) {
+  const LevelCrossing& a = m.attenuation;
+  if (!a.censored) return a.time_s;
+  return horizon_after_impact(model) * (1.0 + m.residual_deflection_m / a.level_m);
+}
+
+std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d) {
+  const ArmParameters& arm = model.scenario().arm;
+  auto num = [](double v) { return std::to_string(v); };
+  if (!(d.m3_kg > 0.0) || !std::isfinite(d.m3_kg)) return "m3_kg = " + num(d.m3_kg) + ": must be > 0";
+  if (!(d.rc3_m > 0.0) || !std::isfinite(d.rc3_m)) return "rc3_m = " + num(d.rc3_m) + ": must be > 0";
+  if (!(d.c2_N_m_s_per_rad >= 0.0) || !std::isfinite(d.c2_N_m_s_per_rad))
+    return "c2_N_m_s_per_rad = " + num(d.c2_N_m_s_per_rad) + ": must be >= 0";
+  if (!(d.r_m > 0.0 && d.r_m < arm.l2_m)) return "r_m = " + num(d.r_m) + ": the joint must be on link 2, in (0, l2_m)";
+  // The rod (length 2 rc3) stands on the beam's face: it must reach beyond half the beam's height.
+  if (!(2.0 * d.rc3_m > 0.5 * arm.h2_m))
+    return "rc3_m = " + num(d.rc3_m) + ": the rod (2 rc3 long) must be longer than half the beam height";
+  // The rod must not pass through the impact point at the tip.
+  const double xp = model.impact_position_m();
+  if (model.scenario().impact.enabled && std::abs(d.r_m - xp) < 0.5 * arm.b2_m)
+    return "r_m = " + num(d.r_m) + ": the absorber joint would sit where the object hits";
+  // Eqs (25)-(26) must be solvable at the start (mass matrix positive definite at beta0).
+  const Coefficients c = compute_coefficients(model, d);
+  FlexState x;
+  x.beta_rad = model.scenario().absorber.beta0_rad;
+  if (!(flexible_mass_matrix(c, x).determinant() > 0.0))
+    return "the mass matrix of eqs (25)-(26) is singular at beta0 for this design";
+  return std::nullopt;
+}
+
+DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason) {
+  DesignEvaluation e;
+  e.design = d;
+  e.status = EvaluationStatus::Failed;
+  e.reason = reason;
+  e.objective = failed_objective(model);
+  return e;
+}
+
+DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const AbsorberDesign& d, double cutoff,
+                                 const EvaluationOptions& options) {
+  DesignEvaluation e;
+  e.design = d;
+  if (auto why = design_rejection(model, d)) {
+    e.status = EvaluationStatus::Rejected;
+    e.reason = *why;
+    e.objective = failed_objective(model);
+    return e;
+  }
+  SimulateOptions so;
+  const double t_imp = model.scenario().impact.enabled ? model.scenario().impact.time_s : 0.0;
+  if (options.early_stopping) {
+    if (std::isfinite(cutoff)) so.stop_if_above_after_s = t_imp + cutoff;
+    so.stop_when_settled = true;
+  }
+  const SimulationResult r = simulate(model, ws, d, so);
+  e.rhs_evaluations = r.rhs_evaluations;
+  if (!r.ok) {
+    e.status = EvaluationStatus::Failed;
+    e.reason = r.failure;
+    e.objective = failed_objective(model);
+    return e;
+  }
+  e.metrics = r.metrics;
+  e.residual_exact = !r.stopped_early && !r.settled_early;
+  if (r.stopped_early) {
+    // t_a already exceeds the cutoff: its last time above the threshold so far is a lower bound.
+    e.status = EvaluationStatus::LowerBound;
+    e.objective = r.metrics.attenuation.time_s;
+  } else {
+    e.objective = objective_value(model, r.metrics);
+  }
+  return e;
+}
+
+BatchDesignEvaluator::BatchDesignEvaluator(const Model& model, int threads, EvaluationOptions options)
+    : model_(model), threads_(std::max(1, threads)), options_(options) {
+  workspaces_.reserve(threads_);
+  for (int i = 0; i < threads_; ++i) workspaces_.emplace_back(model);
+}
+
+std::vector<DesignEvaluation> BatchDesignEvaluator::evaluate(const std::vector<AbsorberDesign>& designs,
+                                                             const std::vector<double>& cutoffs) {
+  std::vector<DesignEvaluation> out(designs.size());
+  std::exception_ptr first_error;
+  const long n = static_cast<long>(designs.size());
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    // One design's exception fails that design, not the batch (nor a search that ran for minutes).
+    // Nothing may leave the OpenMP region; only a lost allocation ends the batch.
+    try {
+      Workspace& ws = workspaces_[static_cast<std::size_t>(omp_get_thread_num())];
+      out[i] = evaluate_design(model_, ws, designs[i], cutoffs.empty() ? HUGE_VAL : cutoffs[i], options_);
+    } catch (const std::bad_alloc&) {
+#pragma omp critical(absorber_batch_error)
+      if (!first_error) first_error = std::current_exception();
+    } catch (const std::exception& e) {
+      out[i] = failed_evaluation(model_, designs[i], std::string("the evaluation threw: ") + e.what());
+    } catch (...) {
+      out[i] = failed_evaluation(model_, designs[i], "the evaluation threw an unknown exception");
+    }
+  }
+  if (first_error) std::rethrow_exception(first_error);
+  return out;
+}
+
+}  // namespace absorber

@@ -1,0 +1,416 @@
+#include "absorber/search/optimize.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "absorber/core/error.hpp"
+#include "absorber/report/summary.hpp"
+#include "core/json_reader.hpp"
+
+namespace absorber {
+
+Box DesignBounds::box() const {
+  return {{m3_kg.lower, c2_N_m_s_per_rad.lower, rc3_m.lower, r_m.lower},
+          {m3_kg.upper, c2_N_m_s_per_rad.upper, rc3_m.upper, r_m.upper}};
+}
+AbsorberDesign to_design(const std::vector<double>& x) { return {x[0], x[1], x[2], x[3]}; }
+std::vector<double> to_vector(const AbsorberDesign& d) { return {d.m3_kg, d.c2_N_m_s_per_rad, d.rc3_m, d.r_m}; }
+
+bool OptimizeOptions::IsValid(std::string* error) const {
+  auto bad = [&](const std::string& field, const std::string& value, const std::string& rule) {
+    if (error) *error = "OptimizeOptions::" + field + " = " + value + ": " + rule;
+    return false;
+  };
+  std::string pso_error;
+  if (!pso.IsValid(&pso_error)) {
+    if (error) *error = pso_error;
+    return false;
+  }
+  if (threads < 1) return bad("threads", std::to_string(threads), "must be >= 1");
+  // Every evaluation is kept for the reports (evaluations.csv, the fronts): bounded work and memory.
+  if (const double n = static_cast<double>(pso.swarm_size) * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
+    return bad("pso.swarm_size x (pso.iterations + 1)", detail::show(n),
+               "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
+  const Box b = bounds.box();
+  for (std::size_t j = 0; j < 4; ++j) {
+    if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] < b.upper[j]))
+      return bad(std::string("bounds.") + kVariableNames[j], detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
+                 "must be finite with lower < upper");
+  }
+  if (polish.max_evaluations < 0) return bad("polish.max_evaluations", std::to_string(polish.max_evaluations), "must be >= 0");
+  if (!(polish.initial_step_fraction > 0.0 && polish.initial_step_fraction <= 0.5))
+    return bad("polish.initial_step_fraction", detail::show(polish.initial_step_fraction), "must be in (0, 0.5]");
+  if (!(polish.xtol_rel > 0.0)) return bad("polish.xtol_rel", detail::show(polish.xtol_rel), "must be > 0");
+  return true;
+}
+
+bool OptimizeSummary::absorber_engages(double beta0_rad) const {
+  return optimum.metrics.max_abs_beta_rad > 10.0 * std::abs(beta0_rad);
+}
+
+std::vector<ParetoPoint> pareto_front(const std::vector<std::pair<double, double>>& pts) {
+  std::vector<std::size_t> order(pts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return pts[a].first < pts[b].first || (pts[a].first == pts[b].first && pts[a].second < pts[b].second);
+  });
+  std::vector<ParetoPoint> front;
+  double best_second = std::numeric_limits<double>::infinity();
+  for (std::size_t i : order) {
+    if (pts[i].second < best_second) {  // strictly better in the second: not dominated, no duplicate
+      front.push_back({i, pts[i].first, pts[i].second, false});
+      best_second = pts[i].second;
+    }
+  }
+  if (front.empty()) return front;
+  // Knee: farthest from the chord between the two ends, in coordinates scaled to the span.
+  const double x0 = front.front().objective_s, x1 = front.back().objective_s;
+  const double y0 = front.front().other, y1 = front.back().other;
+  const double sx = x1 > x0 ? x1 - x0 : 1.0, sy = y0 > y1 ? y0 - y1 : 1.0;
+  std::size_t knee = 0;
+  double best = -1.0;
+  for (std::size_t k = 0; k < front.size(); ++k) {
+    const double u = (front[k].objective_s - x0) / sx, v = (front[k].other - y1) / sy;
+    const double dist = 1.0 - u - v;  // distance (times 1/sqrt 2) below the chord u + v = 1
+    if (dist > best) {
+      best = dist;
+      knee = k;
+    }
+  }
+  front[knee].knee = true;
+  return front;
+}
+
+namespace {
+
+class Clock {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
+                         const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  const Clock clock;
+  OptimizeSummary s;
+  s.options = options;
+  s.beta0_rad_ = model.scenario().absorber.beta0_rad;
+  BatchDesignEvaluator evaluator(model, options.threads, {options.early_stopping});
+  const EvaluationOptions exact_run{false};
+
+  auto count = [&](const DesignEvaluation& e) {
+    ++s.simulations;
+    if (e.status == EvaluationStatus::Failed) ++s.failed;
+    if (e.status == EvaluationStatus::Rejected) ++s.rejected;
+    if (e.status == EvaluationStatus::LowerBound || !e.residual_exact) ++s.stopped_early;
+  };
+  // Exact, full-length runs (reference designs, the optimum, Pareto points).
+  auto exact = [&](const std::vector<AbsorberDesign>& ds) {
+    BatchDesignEvaluator full(model, std::min<int>(options.threads, static_cast<int>(ds.size())), exact_run);
+    return full.evaluate(ds, {});
+  };
+
+  {
+    const auto refs = exact({paper_optimum_design(), model.scenario().absorber.design});
+    s.paper_optimum = refs[0];
+    s.scenario_design = refs[1];
+    s.simulations += 2;
+  }
+  s.nothing_to_attenuate = model.uncontrolled().peak_endpoint_deflection_m < model.threshold_m();
+  if (s.nothing_to_attenuate) {
+    // Every design has t_a = 0: there is nothing to search. Report the scenario's own design.
+    s.stop_reason = "nothing to attenuate: the uncontrolled peak is below the threshold";
+    s.optimum = s.scenario_design;
+    s.pso_best = s.scenario_design;
+    s.polish_result = "skipped";
+    s.pso.stop_reason = "not run";
+    s.wall_time_s = clock.seconds();
+    return s;
+  }
+
+  // PSO over the box; the evaluator is all it sees.
+  const Box box = options.bounds.box();
+  const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff,
+                                   std::vector<double>& f) {
+    std::vector<AbsorberDesign> ds;
+    for (const auto& x : xs) ds.push_back(to_design(x));
+    const auto results = evaluator.evaluate(ds, cutoff);
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      f[i] = results[i].objective;
+      count(results[i]);
+      s.evaluations.push_back(results[i]);
+    }
+  };
+  const PsoObserver observer = [&](const PsoIteration& it, long evaluations) {
+    if (progress) progress({"pso", it.iteration, options.pso.iterations, it.best, evaluations});
+    return !(stop && stop->load());
+  };
+  s.pso = pso_minimize(options.pso, box, batch, observer, stop);
+  s.interrupted = s.pso.stop_reason == "interrupted";
+  s.stop_reason = s.pso.stop_reason;
+
+  std::vector<double> best_x = s.pso.best_x;
+  double best_f = s.pso.best_f;
+
+  // NLopt polish from the PSO best. No cutoff here: the simplex compares exact values. The
+  // settled stop stays on (it leaves t_a exact).
+  if (!s.interrupted) {
+    Workspace ws(model);  // NLopt is sequential: its callback runs on this thread
+    const auto f = [&](const std::vector<double>& x) {
+      const DesignEvaluation e = evaluate_design(model, ws, to_design(x), HUGE_VAL, EvaluationOptions{options.early_stopping});
+      count(e);
+      s.evaluations.push_back(e);
+      if (progress)
+        progress({"polish", static_cast<int>(s.evaluations.size() - s.pso.evaluations), options.polish.max_evaluations,
+                  std::min(best_f, e.objective), s.simulations});
+      return e.objective;
+    };
+    const PolishResult p = polish_minimize(options.polish, box, f, best_x, best_f, stop);
+    s.polish_result = p.result;
+    s.polish_evaluations = p.evaluations;
+    best_x = p.x;
+    best_f = p.f;
+    if (p.interrupted) {
+      s.interrupted = true;
+      s.stop_reason = "interrupted";
+    }
+  } else {
+    s.polish_result = "skipped";
+  }
+
+  // Exact full-length runs of the two bests (the residual needs the whole horizon).
+  {
+    const auto r = exact({to_design(s.pso.best_x), to_design(best_x)});
+    s.pso_best = r[0];
+    s.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
+    s.polish_gain_s = s.pso_best.objective - s.optimum.objective;
+    s.simulations += 2;
+  }
+
+  // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
+  {
+    Scenario other = model.scenario();
+    other.model = other.model == "exact" ? "paper" : "exact";
+    other.impact.target_peak_m.reset();
+    other.impact.speed_m_s = model.impact_speed_m_s();
+    s.other_model = other.model;
+    // A scenario the other model cannot take (free joints are the exact model's alone) leaves
+    // these two evaluations failed with the reason; the search's own result stands.
+    try {
+      const Model other_model = Model::build(other);
+      BatchDesignEvaluator ev(other_model, std::min(options.threads, 2), exact_run);
+      const auto r = ev.evaluate({s.optimum.design, paper_optimum_design()}, {});
+      s.optimum_other_model = r[0];
+      s.paper_optimum_other_model = r[1];
+      s.simulations += 3;
+    } catch (const InputError& e) {
+      const std::string why = std::string("not evaluated in the ") + other.model + " model: " + e.what();
+      s.optimum_other_model = failed_evaluation(model, s.optimum.design, why);
+      s.paper_optimum_other_model = failed_evaluation(model, paper_optimum_design(), why);
+    }
+  }
+
+  // The optimum at beta0 / 10 and beta0 * 10 (same impact speed).
+  {
+    const double b0 = model.scenario().absorber.beta0_rad;
+    for (double f : {0.1, 1.0, 10.0}) {
+      if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
+        if (f == 1.0) s.beta0_sensitivity.emplace_back(b0, s.optimum);
+        continue;
+      }
+      Scenario sc = model.scenario();
+      sc.absorber.beta0_rad = b0 * f;
+      sc.impact.target_peak_m.reset();
+      sc.impact.speed_m_s = model.impact_speed_m_s();
+      const Model mb = Model::build(sc);
+      Workspace ws(mb);
+      s.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s.optimum.design, HUGE_VAL, exact_run));
+      s.simulations += 2;
+    }
+  }
+
+  // Pareto fronts, on exact values only.
+  // (t_a, m3): a point whose t_a is a lower bound is dominated for good if it is dominated on
+  // it; the others are re-run in full until the front is all exact (each round turns at least one
+  // point exact, so this ends; in practice one or two rounds).
+  auto usable = [](const DesignEvaluation& e) {
+    return e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
+  };
+  auto front_of = [&](bool residual) {
+    for (;;) {
+      std::vector<std::pair<double, double>> pts;
+      std::vector<std::size_t> idx;
+      for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
+        const auto& e = s.evaluations[i];
+        if (!usable(e) || (residual && !e.residual_exact)) continue;
+        pts.emplace_back(e.objective, residual ? e.metrics.residual_deflection_m : e.design.m3_kg);
+        idx.push_back(i);
+      }
+      std::vector<ParetoPoint> front = pareto_front(pts);
+      std::vector<std::size_t> stale;
+      for (auto& p : front) {
+        p.evaluation = idx[p.evaluation];
+        if (s.evaluations[p.evaluation].status != EvaluationStatus::Exact) stale.push_back(p.evaluation);
+      }
+      if (stale.empty()) return front;
+      std::vector<AbsorberDesign> ds;
+      for (std::size_t i : stale) ds.push_back(s.evaluations[i].design);
+      const auto redo = exact(ds);
+      for (std::size_t k = 0; k < stale.size(); ++k) s.evaluations[stale[k]] = redo[k];
+      s.simulations += static_cast<long>(stale.size());
+      ++s.pareto_reruns;
+    }
+  };
+  s.pareto_mass = front_of(false);
+  // (t_a, residual): the residual needs the whole horizon, which early stopping skips for designs
+  // that settle. A settled design's residual has no lower bound but 0, so the front of every
+  // evaluation would need them all re-run. Instead the best kParetoResidualReruns distinct
+  // designs by t_a are re-run in full (one parallel batch), and the front is taken over the
+  // designs whose residual is known: exact values, over that stated subset.
+  {
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < s.evaluations.size(); ++i)
+      if (usable(s.evaluations[i]) && s.evaluations[i].status == EvaluationStatus::Exact) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return s.evaluations[a].objective < s.evaluations[b].objective; });
+    std::vector<std::size_t> redo_idx;
+    std::vector<AbsorberDesign> ds;
+    auto same = [](const AbsorberDesign& a, const AbsorberDesign& b) {
+      return a.m3_kg == b.m3_kg && a.c2_N_m_s_per_rad == b.c2_N_m_s_per_rad && a.rc3_m == b.rc3_m && a.r_m == b.r_m;
+    };
+    std::size_t distinct = 0;
+    for (std::size_t i : order) {
+      if (distinct >= static_cast<std::size_t>(kParetoResidualReruns)) break;
+      bool seen = false;
+      for (std::size_t j : order) {
+        if (j == i) break;
+        if (same(s.evaluations[j].design, s.evaluations[i].design)) seen = true;
+      }
+      if (seen) continue;
+      ++distinct;
+      if (!s.evaluations[i].residual_exact) {
+        redo_idx.push_back(i);
+        ds.push_back(s.evaluations[i].design);
+      }
+    }
+    const auto redo = exact(ds);
+    for (std::size_t k = 0; k < redo_idx.size(); ++k) s.evaluations[redo_idx[k]] = redo[k];
+    s.simulations += static_cast<long>(redo_idx.size());
+  }
+  s.pareto_residual = front_of(true);
+  s.wall_time_s = clock.seconds();
+  return s;
+}
+
+std::string OptimizeSummary::BriefReport() const {
+  std::ostringstream os;
+  os.precision(6);
+  if (nothing_to_attenuate) {
+    os << "Nothing to attenuate: the uncontrolled endpoint peak is already below the threshold, so no search was run.\n";
+    os << "The absorber " << (optimum.metrics.max_abs_beta_rad > 10.0 * std::abs(beta0_rad_) ? "engages" : "does not engage")
+       << " at this amplitude (max |beta| " << optimum.metrics.max_abs_beta_rad << " rad from beta0 " << beta0_rad_
+       << " rad).\n";
+  }
+  const auto& d = optimum.design;
+  os << "optimum: m3 = " << d.m3_kg << " kg, c2 = " << d.c2_N_m_s_per_rad << " N m s/rad, rc3 = " << d.rc3_m
+     << " m, r = " << d.r_m << " m\n";
+  os << "  t_a = " << optimum.metrics.attenuation.time_s << " s" << (optimum.metrics.attenuation.censored ? " (censored)" : "")
+     << ", residual = " << optimum.metrics.residual_deflection_m << " m, peak = "
+     << optimum.metrics.peak_endpoint_deflection_m << " m, max |beta| = " << optimum.metrics.max_abs_beta_rad << " rad\n";
+  os << "  PSO best " << pso_best.objective << " s, polish (" << to_string(options.polish.algorithm) << ", "
+     << polish_result << ") gained " << polish_gain_s << " s\n";
+  os << "  paper's optimum in this model: t_a = " << paper_optimum.metrics.attenuation.time_s
+     << " s, residual = " << paper_optimum.metrics.residual_deflection_m << " m (paper: 2.3 s, 0.005 m)\n";
+  os << "  " << simulations << " simulations (" << stopped_early << " stopped early, " << failed << " failed, " << rejected
+     << " rejected), " << wall_time_s << " s on " << options.threads << " thread(s), stop: " << stop_reason << "\n";
+  return os.str();
+}
+
+// ---- bounds files ----
+
+OptimizeProblem parse_bounds(const nlohmann::json& j) {
+  using detail::ObjectReader;
+  OptimizeProblem p;
+  ObjectReader r(j, "");
+  r.text("description", p.description);
+  r.get("scenario");
+  p.scenario = bounds_scenario(j);
+  const auto* vars = r.get("variables");
+  if (!vars) throw InputError("/variables", "missing", "the bounds of m3_kg, c2_N_m_s_per_rad, rc3_m and r_m are required");
+  ObjectReader vr(*vars, "/variables");
+  VariableRange* ranges[4] = {&p.options.bounds.m3_kg, &p.options.bounds.c2_N_m_s_per_rad, &p.options.bounds.rc3_m,
+                              &p.options.bounds.r_m};
+  for (int k = 0; k < 4; ++k) {
+    const std::string name = kVariableNames[k];
+    const auto* v = vr.get(name);
+    if (!v) throw InputError("/variables/" + name, "missing", "a range {\"lower\": ..., \"upper\": ...} is required");
+    ObjectReader rr(*v, "/variables/" + name);
+    const bool can_be_zero = name == "c2_N_m_s_per_rad";
+    auto ok = [&](double x) { return can_be_zero ? x >= 0.0 : x > 0.0; };
+    const std::string rule = can_be_zero ? "must be >= 0" : "must be > 0";
+    if (!rr.has("lower")) throw InputError("/variables/" + name + "/lower", "missing", "a value is required");
+    if (!rr.has("upper")) throw InputError("/variables/" + name + "/upper", "missing", "a value is required");
+    rr.number("lower", ranges[k]->lower, ok, rule);
+    rr.number("upper", ranges[k]->upper, ok, rule);
+    rr.finish();
+    if (!(ranges[k]->lower < ranges[k]->upper))
+      throw InputError("/variables/" + name, v->dump(), "lower must be < upper");
+  }
+  vr.finish();
+  if (!(p.options.bounds.r_m.upper < p.scenario.arm.l2_m))
+    throw InputError("/variables/r_m/upper", detail::show(p.options.bounds.r_m.upper),
+                     "must be < l2_m = " + detail::show(p.scenario.arm.l2_m) + " (the joint must be on link 2)");
+  if (const auto* pso = r.get("pso")) {
+    ObjectReader pr(*pso, "/pso");
+    PsoOptions& o = p.options.pso;
+    pr.integer("swarm_size", o.swarm_size, 2, 100000);
+    pr.integer("iterations", o.iterations, 1, 1000000);
+    auto nonneg = [](double x) { return x >= 0.0; };
+    pr.number("cognitive", o.cognitive, nonneg, "must be >= 0");
+    pr.number("social", o.social, nonneg, "must be >= 0");
+    auto unit = [](double x) { return x >= 0.0 && x <= 1.0; };
+    pr.number("inertia_start", o.inertia_start, unit, "must be in [0, 1]");
+    pr.number("inertia_end", o.inertia_end, unit, "must be in [0, 1]");
+    pr.number("velocity_clamp_fraction", o.velocity_clamp_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
+              "must be in (0, 1]");
+    pr.integer("stall_iterations", o.stall_iterations, 0, 1000000);
+    int seed = static_cast<int>(o.seed);
+    pr.integer("seed", seed, 0, 2147483647);
+    o.seed = static_cast<std::uint64_t>(seed);
+    pr.finish();
+  }
+  if (const auto* pol = r.get("polish")) {
+    ObjectReader pr(*pol, "/polish");
+    const int a = pr.choice("algorithm", {"none", "LN_SBPLX", "LN_BOBYQA", "LN_NELDERMEAD"});
+    if (a >= 0) p.options.polish.algorithm = static_cast<PolishAlgorithm>(a);
+    pr.integer("max_evaluations", p.options.polish.max_evaluations, 0, 100000);
+    pr.number("initial_step_fraction", p.options.polish.initial_step_fraction, [](double x) { return x > 0.0 && x <= 0.5; },
+              "must be in (0, 0.5]");
+    pr.number("xtol_rel", p.options.polish.xtol_rel, [](double x) { return x > 0.0; }, "must be > 0");
+    pr.finish();
+  }
+  r.boolean("early_stopping", p.options.early_stopping);
+  r.finish();
+  return p;
+}
+
+Scenario bounds_scenario(const nlohmann::json& b) {
+  nlohmann::json sc = b.contains("scenario") ? b.at("scenario") : nlohmann::json::object();
+  if (sc.is_object() && !sc.contains("model")) sc["model"] = "exact";
+  return parse_scenario(sc, "/scenario");
+}
+
+OptimizeProblem read_bounds_file(const std::string& path) { return parse_bounds(read_json_file(path)); }
+
+}  // namespace absorber

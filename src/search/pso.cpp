@@ -1,0 +1,149 @@
+#include "absorber/search/pso.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace absorber {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Uniform [0, 1) from the top 53 bits: the same numbers on every platform (the standard
+// distributions are not specified bit for bit).
+class Uniform {
+ public:
+  explicit Uniform(std::uint64_t seed) : engine_(seed) {}
+  double operator()() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+}  // namespace
+
+bool PsoOptions::IsValid(std::string* error) const {
+  auto bad = [&](const std::string& field, const std::string& value, const std::string& rule) {
+    if (error) *error = "PsoOptions::" + field + " = " + value + ": " + rule;
+    return false;
+  };
+  if (swarm_size < 2) return bad("swarm_size", std::to_string(swarm_size), "must be >= 2");
+  if (iterations < 1) return bad("iterations", std::to_string(iterations), "must be >= 1");
+  if (!(cognitive >= 0.0) || !std::isfinite(cognitive)) return bad("cognitive", fmt(cognitive), "must be finite and >= 0");
+  if (!(social >= 0.0) || !std::isfinite(social)) return bad("social", fmt(social), "must be finite and >= 0");
+  if (!(inertia_start >= 0.0 && inertia_start <= 1.0)) return bad("inertia_start", fmt(inertia_start), "must be in [0, 1]");
+  if (!(inertia_end >= 0.0 && inertia_end <= 1.0)) return bad("inertia_end", fmt(inertia_end), "must be in [0, 1]");
+  if (!(velocity_clamp_fraction > 0.0 && velocity_clamp_fraction <= 1.0))
+    return bad("velocity_clamp_fraction", fmt(velocity_clamp_fraction), "must be in (0, 1]");
+  if (stall_iterations < 0) return bad("stall_iterations", std::to_string(stall_iterations), "must be >= 0");
+  return true;
+}
+
+double inertia_weight(const PsoOptions& o, int k, int n) {
+  if (n <= 1) return o.inertia_start;
+  return o.inertia_start + (o.inertia_end - o.inertia_start) * static_cast<double>(k - 1) / (n - 1);
+}
+
+PsoResult pso_minimize(const PsoOptions& o, const Box& box, const BatchEvaluator& evaluate, const PsoObserver& observer,
+                       const std::atomic<bool>* stop) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument(error);
+  const std::size_t n = static_cast<std::size_t>(o.swarm_size), d = box.dim();
+  if (d == 0 || box.upper.size() != d) throw std::invalid_argument("pso_minimize: box dimensions differ or are zero");
+  for (std::size_t j = 0; j < d; ++j)
+    if (!(box.lower[j] < box.upper[j]) || !std::isfinite(box.lower[j]) || !std::isfinite(box.upper[j]))
+      throw std::invalid_argument("pso_minimize: box dimension " + std::to_string(j) + " must have finite lower < upper");
+
+  Uniform rnd(o.seed);
+  std::vector<double> vmax(d);
+  for (std::size_t j = 0; j < d; ++j) vmax[j] = o.velocity_clamp_fraction * (box.upper[j] - box.lower[j]);
+
+  std::vector<std::vector<double>> x(n, std::vector<double>(d)), v = x;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < d; ++j) {
+      x[i][j] = box.lower[j] + rnd() * (box.upper[j] - box.lower[j]);
+      v[i][j] = (2.0 * rnd() - 1.0) * vmax[j];
+    }
+
+  PsoResult res;
+  std::vector<double> f(n), cutoff(n, HUGE_VAL);
+  evaluate(x, cutoff, f);
+  res.evaluations += static_cast<long>(n);
+  std::vector<std::vector<double>> pbest = x;
+  std::vector<double> pbest_f = f;
+  std::size_t g = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (f[i] < f[g]) g = i;
+  std::vector<double> gbest = x[g];
+  double gbest_f = f[g];
+
+  auto mean_of = [&] {
+    double s = 0;
+    for (double fi : f) s += fi;
+    return s / static_cast<double>(n);
+  };
+  res.history.push_back({0, gbest_f, mean_of(), 0.0});
+  res.stop_reason = "iterations";
+  if (observer && !observer(res.history.back(), res.evaluations)) {
+    res.stop_reason = "interrupted";
+  }
+
+  int stalled = 0;
+  for (int k = 1; k <= o.iterations && res.stop_reason == "iterations"; ++k) {
+    if (stop && stop->load()) {
+      res.stop_reason = "interrupted";
+      break;
+    }
+    const double w = inertia_weight(o, k, o.iterations);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < d; ++j) {
+        const double r1 = rnd(), r2 = rnd();
+        double vj = w * v[i][j] + o.cognitive * r1 * (pbest[i][j] - x[i][j]) + o.social * r2 * (gbest[j] - x[i][j]);
+        vj = std::clamp(vj, -vmax[j], vmax[j]);
+        double xj = x[i][j] + vj;
+        // Leaving the box: stop at the bound and lose that velocity component.
+        if (xj < box.lower[j]) {
+          xj = box.lower[j];
+          vj = 0.0;
+        } else if (xj > box.upper[j]) {
+          xj = box.upper[j];
+          vj = 0.0;
+        }
+        x[i][j] = xj;
+        v[i][j] = vj;
+      }
+      cutoff[i] = pbest_f[i];
+    }
+    evaluate(x, cutoff, f);
+    res.evaluations += static_cast<long>(n);
+    const double before = gbest_f;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (f[i] < pbest_f[i]) {
+        pbest_f[i] = f[i];
+        pbest[i] = x[i];
+      }
+      if (f[i] < gbest_f) {
+        gbest_f = f[i];
+        gbest = x[i];
+      }
+    }
+    res.iterations_done = k;
+    res.history.push_back({k, gbest_f, mean_of(), w});
+    stalled = gbest_f < before ? 0 : stalled + 1;
+    if (observer && !observer(res.history.back(), res.evaluations)) res.stop_reason = "interrupted";
+    if (o.stall_iterations > 0 && stalled >= o.stall_iterations && res.stop_reason == "iterations") res.stop_reason = "stall";
+  }
+  res.best_x = gbest;
+  res.best_f = gbest_f;
+  res.final_positions = x;
+  return res;
+}
+
+}  // namespace absorber
