@@ -51,6 +51,7 @@ add_library(absorber
   src/dynamics/butcher.cpp
   src/dynamics/small_nvector.cpp
   # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)
+  src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
   src/analysis/reproduction.cpp
   # search: PSO, polish, the objective, batch evaluators, fronts
@@ -63,6 +64,7 @@ add_library(absorber
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
   src/report/report.cpp
+  src/report/reproduction_tables.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
 target_include_directories(absorber PUBLIC

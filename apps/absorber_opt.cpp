@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "report/atomic_file.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"
 #include "report/opt_report.hpp"
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
     if (!o.IsValid(&why)) throw InputError(why);
 
     cli::check_output_directory(out_dir);  // before the search, not after it
-    const Model model = Model::build(problem.scenario);
+    const Model model = build_model(problem.scenario);
     if (g_stop) {
       std::cerr << "absorber-opt: interrupted before the search started; nothing written\n";
       return 130;

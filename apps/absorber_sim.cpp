@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "report/atomic_file.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"
 #include "absorber/dynamics/simulate.hpp"
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
     if (polar) slow.form = SlowFlowForm::Polar;
     if (report && out_dir.empty()) throw InputError("--report", "set", "needs --out DIR");
     const Scenario scenario = cli::load_scenario(src);
-    const Model model = Model::build(scenario);
+    const Model model = build_model(scenario);
     const auto design = model.default_design();
     // The optimiser's rules for a buildable design hold here too (one validation for both).
     if (design)

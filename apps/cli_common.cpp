@@ -11,6 +11,7 @@
 #include "report/atomic_file.hpp"
 #include "report/report.hpp"
 #include "analysis/reproduction.hpp"
+#include "report/reproduction_tables.hpp"
 
 
 namespace absorber::cli {

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   }
   try {
     absorber::OptimizeProblem problem = absorber::read_bounds_file(argv[1]);
-    const absorber::Model model = absorber::Model::build(problem.scenario);  // built once, shared
+    const absorber::Model model = absorber::build_model(problem.scenario);  // built once, shared
     std::printf("m3_upper_kg,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,attenuation_time_s,censored,residual_deflection_m\n");
     for (int i = 2; i < argc; ++i) {
       absorber::OptimizeOptions options = problem.options;

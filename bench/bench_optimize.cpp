@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "absorber/model/model.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/search/optimize.hpp"
 
 using namespace absorber;
@@ -17,7 +18,7 @@ const OptimizeProblem& problem(int which = 0) {
   return p[which];
 }
 const Model& model(int which = 0) {
-  static const Model m[2] = {Model::build(problem(0).scenario), Model::build(problem(1).scenario)};
+  static const Model m[2] = {build_model(problem(0).scenario), build_model(problem(1).scenario)};
   return m[which];
 }
 

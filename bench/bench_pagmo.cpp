@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "absorber/search/objective.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/polish.hpp"
 #include "absorber/search/pso.hpp"
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
     problem.scenario.simulation.t_end_s = t_end;
     problem.scenario.metrics.residual_window_s = std::min(problem.scenario.metrics.residual_window_s, 0.5 * (t_end - 10.0));
   }
-  const Model model = Model::build(problem.scenario);
+  const Model model = build_model(problem.scenario);
   g_model = &model;
   const Box box = problem.options.bounds.box();
   std::printf("bench_pagmo: %s (model %s), budget %d evaluations, %d seeds, %d threads\n", bounds.c_str(),

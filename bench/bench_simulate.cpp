@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absorber/model/model.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 
@@ -41,7 +42,7 @@ const Metrics& reference(bool calibrated, bool exact) {
   static Metrics ref[2][2];
   static bool done[2][2] = {};
   if (!done[calibrated][exact]) {
-    const Model m = Model::build(scenario_with(IntegratorKind::Verner98, 1e-12, calibrated, exact));
+    const Model m = build_model(scenario_with(IntegratorKind::Verner98, 1e-12, calibrated, exact));
     Workspace ws(m);
     ref[calibrated][exact] = simulate(m, ws).metrics;
     done[calibrated][exact] = true;
@@ -54,7 +55,7 @@ void BM_Simulate(benchmark::State& state) {
   const auto kind = static_cast<IntegratorKind>(state.range(0));
   const double rtol = std::pow(10.0, -static_cast<double>(state.range(1)));
   const bool calibrated = state.range(2) != 0, exact = state.range(3) != 0;
-  const Model model = Model::build(scenario_with(kind, rtol, calibrated, exact));
+  const Model model = build_model(scenario_with(kind, rtol, calibrated, exact));
   const SimulationResult r = timed_simulations(state, model);
   const Metrics& ref = reference(calibrated, exact);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
@@ -87,7 +88,7 @@ void BM_SimulateModel(benchmark::State& state) {
     s.model = "exact";
     s.modes = static_cast<int>(state.range(0));
   }
-  const Model model = Model::build(s);
+  const Model model = build_model(s);
   const SimulationResult r = timed_simulations(state, model);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.counters["ta_s"] = r.metrics.attenuation.time_s;
@@ -113,7 +114,7 @@ Scenario slow_case(int k) {
 const char* slow_case_name(int k) { return k == 0 ? "table1" : k == 1 ? "5 mm" : "0.0881 m"; }
 
 void BM_SlowFlow(benchmark::State& state) {
-  const Model model = Model::build(slow_case(static_cast<int>(state.range(0))));
+  const Model model = build_model(slow_case(static_cast<int>(state.range(0))));
   SlowFlowOptions o;
   o.record = false;
   if (state.range(1) == 0) o.sample_interval_s = 0.0;
@@ -131,7 +132,7 @@ void BM_SlowFlow(benchmark::State& state) {
 }
 
 void BM_FullSameCase(benchmark::State& state) {
-  const Model model = Model::build(slow_case(static_cast<int>(state.range(0))));
+  const Model model = build_model(slow_case(static_cast<int>(state.range(0))));
   const SimulationResult r = timed_simulations(state, model);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
   state.SetLabel(slow_case_name(static_cast<int>(state.range(0))));
@@ -145,7 +146,7 @@ void BM_Rhs(benchmark::State& state) {
     s.model = "exact";
     s.modes = static_cast<int>(state.range(0));
   }
-  const Model model = Model::build(s);
+  const Model model = build_model(s);
   RightHandSide f(model, model.default_design());
   std::vector<double> y(static_cast<std::size_t>(f.size()), 0.0), dy(y.size());
   const int n = f.size() / 2;

@@ -52,3 +52,17 @@ foreach(case sim no-gnuplot opt hostile)
   add_test(NAME Report.${case} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py ${PROJECT_BINARY_DIR} ${case})
   set_tests_properties(Report.${case} PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The layer rule (cmake/check_layers.cmake): no include runs from a lower layer to a higher one, and
+# no public header includes an internal one. The two fixtures under tests/layers/ break one rule
+# each; the check must find exactly that violation (so it cannot pass by checking nothing).
+add_test(NAME Architecture.LayersIncludeOnlyDownwards
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME Architecture.CheckFindsAnUpwardInclude
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/upward -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(Architecture.CheckFindsAnUpwardInclude PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 violation\\(s\\).*src/model/bad.hpp \\(layer model\\): includes \"absorber/analysis/slow_flow.hpp\" of the higher layer analysis")
+add_test(NAME Architecture.CheckFindsAPublicHeaderIncludingAnInternalOne
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/private -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(Architecture.CheckFindsAPublicHeaderIncludingAnInternalOne PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 violation\\(s\\).*include/absorber/model/leaky.hpp \\(public\\): includes the internal header \"model/internal.hpp\"")

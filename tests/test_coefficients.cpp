@@ -7,13 +7,14 @@
 #include <cmath>
 
 #include "absorber/model/coefficients.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "test_helpers.hpp"
 
 using namespace absorber;
 
 namespace {
 const Model& default_model() {
-  static const Model m = Model::build(test_support::quiet_scenario(1.0));
+  static const Model m = build_model(test_support::quiet_scenario(1.0));
   return m;
 }
 }  // namespace
@@ -53,7 +54,7 @@ TEST(Coefficients, ExplicitStiffnessDetunes) {
   Scenario s = test_support::quiet_scenario(1.0);
   s.absorber.tuning = TuningKind::ExplicitStiffness;
   s.absorber.k22_N_m_per_rad = 50.0;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   const Coefficients c = compute_coefficients(m, s.absorber.design);
   EXPECT_DOUBLE_EQ(c.k22_N_m_per_rad, 50.0);
   EXPECT_NEAR(c.omega_beta_rad_s, std::sqrt(50.0 / c.m22_kg_m2), 1e-12);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "absorber/dynamics/impact.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "test_helpers.hpp"
 
@@ -19,7 +20,7 @@ double energy_drift(IntegratorKind kind) {
   s.impact.speed_m_s = 300.0;  // peak ~5 cm: the couplings are far from negligible
   s.simulation.integrator = kind;
   s.simulation.rtol = 1e-10;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   Workspace ws(m);
   SimulateOptions o;
   o.record = true;

@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "absorber/model/coefficients.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "dynamics/exact_model.hpp"
 #include "absorber/dynamics/simulate.hpp"
@@ -61,7 +62,7 @@ struct Taylor {
 }  // namespace
 
 TEST(ExactModel, TaylorCoefficientsAgainstThePaper) {
-  const Model m = Model::build(exact_scenario());
+  const Model m = build_model(exact_scenario());
   const AbsorberDesign d{0.1, 0.001, 0.2, 0.5};
   const ExactArm arm(m, d);
   const Coefficients c = compute_coefficients(m, d);
@@ -111,7 +112,7 @@ TEST(ExactModel, FrequenciesWithExactShapesAreTheEulerBernoulliOnes) {
     Scenario s = exact_scenario();
     s.modes = N;
     s.absorber.enabled = false;
-    const Model m = Model::build(s);
+    const Model m = build_model(s);
     const ExactArm arm(m, std::nullopt);
     const auto& a = s.arm;
     const double mu = a.tip_mass_kg / (a.mass_per_length_kg_m() * a.l2_m);
@@ -133,7 +134,7 @@ TEST(ExactModel, CantileverShapesConvergeFromAbove) {
     s.modes = N;
     s.mode_shape = ModeShapeKind::Cantilever;
     s.absorber.enabled = false;
-    const Model m = Model::build(s);
+    const Model m = build_model(s);
     const double w1 = ExactArm(m, std::nullopt).linear_frequencies_rad_s()(0);
     const auto& a = s.arm;
     const double mu = a.tip_mass_kg / (a.mass_per_length_kg_m() * a.l2_m);
@@ -152,7 +153,7 @@ TEST(ExactModel, EnergyConservedUndampedWithoutJointMotion) {
   // 1e-12: ARKStep's error control takes the 1e-10 literally (4100 steps, drift 3e-7); ERKStep's
   // wrong first stage made it take 10 000 steps here (issue 11, test_integrator.cpp).
   s.simulation.rtol = 1e-12;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   const ExactArm arm(m, s.absorber.design);
   const SimulationResult r = test_support::recorded_run(m);
   ASSERT_TRUE(r.ok) << r.failure;
@@ -173,7 +174,7 @@ TEST(ExactModel, ImpactMomentumBalance) {
   for (ImpactMode mode : {ImpactMode::JointsLocked, ImpactMode::Full}) {
     Scenario s = exact_scenario();
     s.impact.mode = mode;
-    const Model m = Model::build(s);
+    const Model m = build_model(s);
     const ExactArm arm(m, s.absorber.design);
     JointState j;
     j.q1 = 0.05;
@@ -212,7 +213,7 @@ TEST(ExactModel, SmallAmplitudeEnvelopesMatchThePaperModel) {
     s.impact.speed_m_s = 3.0;
     s.simulation.t_end_s = 20.0;
     s.metrics.residual_window_s = 1.0;
-    const SimulationResult r = test_support::recorded_run(Model::build(s));
+    const SimulationResult r = test_support::recorded_run(build_model(s));
     ASSERT_TRUE(r.ok) << r.failure;
     EXPECT_LT(r.metrics.max_abs_beta_rad, 0.05);
     env[k].assign(40, 0.0);
@@ -236,7 +237,7 @@ TEST(ExactModel, FreeJointsConserveEnergyAndAngularMomentum) {
   s.impact.speed_m_s = 300.0;
   s.absorber.beta0_rad = 0.3;
   s.simulation.rtol = 1e-10;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   const SimulationResult r = test_support::recorded_run(m);
   ASSERT_TRUE(r.ok) << r.failure;
   EXPECT_NE(r.impact.dq1_rate_rad_s, 0.0);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "dynamics/exact_model.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/model/model.hpp"
 #include "dynamics/floating_frame.hpp"
 #include "test_helpers.hpp"
@@ -41,7 +42,7 @@ Scenario scenario_for(const Case& c) {
 double rel(double a, double b, double scale) { return std::abs(a - b) / scale; }
 
 void compare(const Case& c, unsigned seed) {
-  const Model model = Model::build(scenario_for(c));
+  const Model model = build_model(scenario_for(c));
   const std::optional<AbsorberDesign> design =
       c.absorber ? std::optional<AbsorberDesign>(model.default_design().value()) : std::nullopt;
   const ExactArm oracle(model, design);

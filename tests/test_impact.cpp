@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "absorber/dynamics/impact.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "test_helpers.hpp"
 
@@ -18,7 +19,7 @@ Model model_with(ImpactMode mode, double pulse_s = 0.05, bool absorber = true) {
   s.impact.mode = mode;
   s.impact.pulse_duration_s = pulse_s;
   s.absorber.enabled = absorber;
-  return Model::build(s);
+  return build_model(s);
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "absorber/model/model.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/model/mode_shape.hpp"
 
 using namespace absorber;
@@ -42,7 +43,7 @@ TEST(ModeShape, CantileverShapeIsTheMuZeroMode) {
 
 TEST(ModeShape, RayleighQuotientOfExactModeIsItsFrequency) {
   // With the strain-energy k11, k11 / (B2 + m_B u(L)^2) = lambda^4 EI / (rho2 L^4) exactly.
-  const Model model = Model::build([] {
+  const Model model = build_model([] {
     Scenario s;
     s.impact.enabled = false;
     s.absorber.enabled = false;

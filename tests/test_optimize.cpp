@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "absorber/core/error.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/search/optimize.hpp"
 
 using namespace absorber;
@@ -16,7 +17,7 @@ const Model& calibrated_model() {
     Scenario s;
     s.impact.target_peak_m = 0.0881;
     s.simulation.t_end_s = 30.0;
-    return Model::build(s);
+    return build_model(s);
   }();
   return m;
 }
@@ -132,7 +133,7 @@ TEST(Optimize, SyntheticParetoFrontAndKnee) {
 TEST(Optimize, NothingToAttenuateWithThePrintedImpact) {
   Scenario sc;
   sc.simulation.t_end_s = 30.0;
-  const Model m = Model::build(sc);
+  const Model m = build_model(sc);
   const OptimizeSummary s = optimize(m, small_options(2, true));
   EXPECT_TRUE(s.nothing_to_attenuate);
   EXPECT_TRUE(s.evaluations.empty());

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "absorber/core/error.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/report/summary.hpp"
 #include "test_helpers.hpp"
@@ -15,7 +16,7 @@
 using namespace absorber;
 
 TEST(Simulate, LinearArmPeriodAndAmplitude) {
-  const Model m = Model::build(test_support::quiet_scenario(2.5));
+  const Model m = build_model(test_support::quiet_scenario(2.5));
   Workspace ws(m);
   SimulateOptions o;
   o.record = true;
@@ -44,7 +45,7 @@ TEST(Simulate, IntegratorsAgreeOnTheCalibratedScenario) {
     s.simulation.t_end_s = 40.0;
     s.simulation.integrator = static_cast<IntegratorKind>(k);
     s.simulation.rtol = k == 0 ? 1e-10 : 1e-8;
-    const Model m = Model::build(s);
+    const Model m = build_model(s);
     Workspace ws(m);
     const SimulationResult r = simulate(m, ws);
     ASSERT_TRUE(r.ok) << r.failure;
@@ -60,7 +61,7 @@ TEST(Simulate, CalibrationHitsItsTarget) {
   Scenario s;
   s.impact.target_peak_m = 0.0881;
   s.simulation.t_end_s = 30.0;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   EXPECT_TRUE(m.calibrated());
   EXPECT_NEAR(m.uncontrolled().peak_endpoint_deflection_m / 0.0881, 1.0, 1e-3);
   Workspace ws(m);
@@ -74,7 +75,7 @@ TEST(Simulate, CalibrationHitsItsTarget) {
 TEST(Simulate, DeterministicAcrossWorkspaceReuse) {
   Scenario s = test_support::quiet_scenario(3.0);
   s.motion = MotionKind::Sec8;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   Workspace ws(m);
   const SimulationResult a = simulate(m, ws), b = simulate(m, ws);
   Workspace other(m);
@@ -89,7 +90,7 @@ TEST(Simulate, SingularMassMatrixIsReportedNotNaN) {
   Scenario s = test_support::quiet_scenario(1.0);
   s.absorber.design = {100.0, 0.0, 0.1, 0.95};
   s.absorber.beta0_rad = 3.0;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   Workspace ws(m);
   const SimulationResult r = simulate(m, ws);
   EXPECT_FALSE(r.ok);
@@ -102,7 +103,7 @@ TEST(Simulate, JointMotionAloneGivesMicrometres) {
   s.impact.enabled = false;
   s.absorber.enabled = false;
   s.simulation.t_end_s = 20.0;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   Workspace ws(m);
   const SimulationResult r = simulate(m, ws);
   ASSERT_TRUE(r.ok);
@@ -122,7 +123,7 @@ TEST(Simulate, PhaseBeforeTheImpactIsResolved) {
     s.impact.speed_m_s = 523.251;
     s.simulation.t_end_s = 10.5;
     s.simulation.rtol = rtol;
-    const SimulationResult r = test_support::recorded_run(Model::build(s));
+    const SimulationResult r = test_support::recorded_run(build_model(s));
     EXPECT_TRUE(r.ok) << r.failure;
     std::vector<double> d;
     for (std::size_t i = 0; i < r.response.t_s.size() && r.response.t_s[i] < 9.99; ++i) d.push_back(r.response.endpoint_deflection_m[i]);
@@ -145,7 +146,7 @@ TEST(Simulate, RunawayIsAFailureWithItsReason) {
   s.impact.speed_m_s = 1e9;
   s.simulation.t_end_s = 12.0;
   try {
-    const Model m = Model::build(s);
+    const Model m = build_model(s);
     Workspace ws(m);
     const SimulationResult r = simulate(m, ws);
     EXPECT_FALSE(r.ok);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "absorber/dynamics/simulate.hpp"
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/report/summary.hpp"
 
@@ -22,7 +23,7 @@ Model sec8_model(double target_peak_m, MotionKind motion = MotionKind::Sec8, dou
   s.absorber.design = paper_sec8_design();
   s.simulation.t_end_s = t_end_s;
   s.simulation.rtol = 1e-9;
-  return Model::build(s);
+  return build_model(s);
 }
 
 // Envelopes of a full run on the slow flow's sample grid: a1 = hypot(phi1 - static, phi1' / w_phi)
@@ -141,7 +142,7 @@ TEST(SlowFlow, PolarFormRefusesToStartAtZeroAmplitude) {
   s.impact.enabled = false;
   s.simulation.t_end_s = 1.0;
   s.metrics.residual_window_s = 0.5;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   SlowFlowOptions o;
   o.form = SlowFlowForm::Polar;
   const SlowFlowResult r = run_slow_flow(m, m.default_design(), o);
@@ -213,7 +214,7 @@ TEST(SlowFlow, EquilibriumEigenvaluesAreHalfTheDampings) {
   Scenario s;
   s.model = "paper";
   s.arm.link_damping_ratio = 0.002;
-  const Model m = Model::build(s);
+  const Model m = build_model(s);
   const Coefficients c = compute_coefficients(m, m.default_design());
   const SlowFlowParameters p = slow_flow_parameters(m, c);
   for (double gamma : {0.0, 1.0, -2.5}) {

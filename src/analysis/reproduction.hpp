@@ -2,8 +2,8 @@
 // The reproduction table: each number the paper states in Sec 8 beside what this project
 // computes for the same inputs, in each model (eqs 25-26 as printed, exact kinematics), for the
 // printed impact and for the calibrated one, with one line on why they differ. Computed by
-// simulation (absorber-report --reproduce, and absorber-opt's report); report.html and README
-// render it from reproduction.json, never from numbers typed in.
+// simulation (absorber-report --reproduce, and absorber-opt's report); report/reproduction_tables.hpp
+// renders it from reproduction.json, never from numbers typed in.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,13 +13,5 @@ namespace absorber {
 // Sec 8 absorber, the paper's optimum, and the paper's optimum hit at twice the speed, the
 // "0.6 m/s" case) on `threads` threads. Several seconds: the exact model's calibration dominates.
 nlohmann::json run_reproduction(int threads);
-
-// The same table as Markdown (README) and as an HTML <table> (report.html). A value is shown with
-// 4 significant digits; censored times as "> T" (still above the level at the end).
-std::string reproduction_markdown(const nlohmann::json& reproduction);
-std::string reproduction_html(const nlohmann::json& reproduction);
-
-// The number as the tables print it ("5.164e-05", "71.78", "> 90"); what the tests compare.
-std::string reproduction_cell(const nlohmann::json& value);
 
 }  // namespace absorber

@@ -1,10 +1,8 @@
 #include "absorber/model/model.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "absorber/core/error.hpp"
-#include "absorber/dynamics/simulate.hpp"
 
 namespace absorber {
 
@@ -46,62 +44,17 @@ std::optional<AbsorberDesign> Model::default_design() const {
   return scenario_.absorber.design;
 }
 
-Model Model::build(const Scenario& scenario) {
+Model Model::uncalibrated(const Scenario& scenario) {
   validate(scenario);
-  Model m(scenario);
-  Workspace ws(m);
-  auto uncontrolled_peak = [&](SimulationResult* keep) {
-    SimulateOptions o;
-    // Reductions are relative to this run's own peak: none yet.
-    o.reference_peak_m = 0.0;
-    SimulationResult r = simulate(m, ws, std::nullopt, o);
-    if (!r.ok) throw SimulationError("uncontrolled simulation failed: " + r.failure);
-    const double peak = r.metrics.peak_endpoint_deflection_m;
-    if (keep) *keep = std::move(r);
-    return peak;
-  };
+  return Model(scenario);
+}
 
-  if (scenario.impact.target_peak_m) {
-    // The uncontrolled arm (m3 = 0) is linear in phi1, so the peak is affine in the impact
-    // speed (impact response plus a small forced response): a secant iteration converges in a
-    // few steps. Start from the printed speed.
-    const double target = *scenario.impact.target_peak_m;
-    const double tolerance = std::min(1e-4, std::max(1e-6, 10.0 * scenario.simulation.rtol));
-    double v0 = 0.3, p0 = 0.0;
-    m.impact_speed_m_s_ = v0;
-    p0 = uncontrolled_peak(nullptr);
-    double v1 = v0 * target / p0;
-    double best_v = v0, best_err = std::abs(p0 / target - 1.0);
-    for (int it = 1; it <= 12; ++it) {
-      m.impact_speed_m_s_ = v1;
-      m.calibration_iterations_ = it;
-      const double p1 = uncontrolled_peak(nullptr);
-      const double err = std::abs(p1 / target - 1.0);
-      if (err < best_err) {
-        best_err = err;
-        best_v = v1;
-      }
-      // Above the integration noise of the peak (~rtol), far inside the 0.1 % asked.
-      if (err < tolerance) break;
-      const double v2 = (p1 != p0) ? v1 + (target - p1) * (v1 - v0) / (p1 - p0) : v1 * target / p1;
-      v0 = v1;
-      p0 = p1;
-      v1 = v2;
-      if (!(v1 > 0.0) || !std::isfinite(v1)) throw SimulationError("impact calibration diverged");
-    }
-    // The peak estimate carries a little noise (more with several modes, whose sum is not one
-    // sinusoid): the best iterate is kept if it is within the 0.1 % promised.
-    if (best_err > 1e-3) throw SimulationError("impact calibration did not reach the target peak within 0.1 %");
-    m.impact_speed_m_s_ = best_v;
-  }
-
-  // The uncontrolled reference at the resolved speed. A relative threshold is a fraction of this
-  // very peak, so its t_a needs a second run once the peak is known.
-  SimulationResult unc;
-  m.uncontrolled_.peak_endpoint_deflection_m = uncontrolled_peak(&unc);
-  if (scenario.metrics.threshold_relative) uncontrolled_peak(&unc);
-  m.uncontrolled_.attenuation_time_s = unc.metrics.attenuation.time_s;
-  m.uncontrolled_.censored = unc.metrics.attenuation.censored;
+Model Model::with_calibration(double impact_speed_m_s, int calibration_iterations,
+                              const UncontrolledReference& uncontrolled) const {
+  Model m = *this;
+  m.impact_speed_m_s_ = impact_speed_m_s;
+  m.calibration_iterations_ = calibration_iterations;
+  m.uncontrolled_ = uncontrolled;
   return m;
 }
 

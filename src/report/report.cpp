@@ -16,9 +16,10 @@
 #include <sstream>
 #include <vector>
 
+#include "absorber/analysis/calibration.hpp"
 #include "report/atomic_file.hpp"
 #include "absorber/core/error.hpp"
-#include "analysis/reproduction.hpp"
+#include "report/reproduction_tables.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/report/summary.hpp"
 #include "report/html.hpp"
@@ -91,7 +92,7 @@ std::vector<std::string> write_report_data(const std::string& dir, const Model& 
       s.impact.target_peak_m.reset();
       s.impact.speed_m_s = model.impact_speed_m_s();  // the same impact, not recalibrated
       try {
-        const Model m = Model::build(s);
+        const Model m = build_model(s);
         rows.emplace_back(f * b0, simulate(m, ws, design));
       } catch (const std::exception& e) {
         failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad: " + e.what());

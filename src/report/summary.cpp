@@ -8,9 +8,6 @@ namespace absorber {
 
 using nlohmann::json;
 
-AbsorberDesign paper_sec8_design() { return {0.1, 0.001, 0.2, 0.5}; }
-AbsorberDesign paper_optimum_design() { return {0.0507, 0.0009, 0.1031, 0.6013}; }
-
 namespace {
 
 json trig(const TrigCoefficient& t) { return {{"const", t.c0}, {"cos_q2", t.ccos}, {"sin_q2", t.csin}}; }

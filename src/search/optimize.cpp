@@ -6,8 +6,9 @@
 #include <limits>
 #include <sstream>
 
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
-#include "absorber/report/summary.hpp"
+#include "absorber/model/paper.hpp"
 #include "core/json_reader.hpp"
 
 namespace absorber {
@@ -208,7 +209,7 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
     // A scenario the other model cannot take (free joints are the exact model's alone) leaves
     // these two evaluations failed with the reason; the search's own result stands.
     try {
-      const Model other_model = Model::build(other);
+      const Model other_model = build_model(other);
       BatchDesignEvaluator ev(other_model, std::min(options.threads, 2), exact_run);
       const auto r = ev.evaluate({s.optimum.design, paper_optimum_design()}, {});
       s.optimum_other_model = r[0];
@@ -233,7 +234,7 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
       sc.absorber.beta0_rad = b0 * f;
       sc.impact.target_peak_m.reset();
       sc.impact.speed_m_s = model.impact_speed_m_s();
-      const Model mb = Model::build(sc);
+      const Model mb = build_model(sc);
       Workspace ws(mb);
       s.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s.optimum.design, HUGE_VAL, exact_run));
       s.simulations += 2;

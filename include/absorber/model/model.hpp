@@ -2,6 +2,10 @@
 // The immutable model: a validated scenario plus everything derived from it once (mode shape,
 // design-independent integrals, the resolved impact speed, the uncontrolled reference).
 // Algorithms take it by const reference; per-run memory lives in a Workspace (simulate.hpp).
+//
+// Data only: the two numbers that need simulations (the calibrated impact speed and the
+// uncontrolled reference) are computed by build_model() (analysis/calibration.hpp), the call
+// every user makes, and handed in through with_calibration().
 #include <memory>
 #include <optional>
 
@@ -31,9 +35,15 @@ struct UncontrolledReference {
 
 class Model {
  public:
-  // Validates, builds the mode shape, calibrates the impact speed when the scenario asks for a
-  // target peak, and computes the uncontrolled reference. Throws InputError or SimulationError.
-  static Model build(const Scenario& scenario);
+  // Validates and derives (mode shape, integrals); the impact speed as the scenario gives it and
+  // no uncontrolled reference yet (a relative threshold is then 0). Throws InputError.
+  // Most callers want build_model() (analysis/calibration.hpp) instead.
+  static Model uncalibrated(const Scenario& scenario);
+
+  // This model with the impact speed resolved (after `iterations` secant steps, 0: as given) and
+  // the uncontrolled reference known.
+  Model with_calibration(double impact_speed_m_s, int calibration_iterations,
+                         const UncontrolledReference& uncontrolled) const;
 
   const Scenario& scenario() const { return scenario_; }
   const ModeShape& mode() const { return mode_; }

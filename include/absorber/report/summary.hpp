@@ -7,19 +7,9 @@
 
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/analysis/slow_flow.hpp"
+#include "absorber/model/paper.hpp"
 
 namespace absorber {
-
-// What Sec 8 of the paper states, for the reports to print beside our numbers.
-struct PaperStatements {
-  static constexpr double uncontrolled_peak_m = 0.0881;
-  static constexpr double sec8_reduction_times_s[3] = {7.0, 10.0, 15.0};  // 50, 75, 90 % reduction
-  static constexpr double sec8_attenuation_time_s = 15.0;                 // absorber of Sec 8, before optimisation
-  static constexpr double optimum_attenuation_time_s = 2.3;
-  static constexpr double optimum_residual_m = 0.005;
-};
-AbsorberDesign paper_sec8_design();     // m3 = 0.1, c2 = 0.001, rc3 = 0.2, r = 0.5
-AbsorberDesign paper_optimum_design();  // m3 = 0.0507, c2 = 0.0009, rc3 = 0.1031, r = 0.6013
 
 nlohmann::json coefficients_json(const Model& model, const Coefficients& c);
 nlohmann::json metrics_json(const Metrics& m);

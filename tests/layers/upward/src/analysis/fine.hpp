@@ -1,0 +1,3 @@
+#pragma once
+// Allowed: analysis includes a lower layer.
+#include "model/good.hpp"
