@@ -54,6 +54,7 @@ add_library(absorber
   src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
   src/analysis/reproduction.cpp
+  src/analysis/report_runs.cpp
   # search: PSO, polish, the objective, batch evaluators, fronts
   src/search/pso.cpp
   src/search/objective.cpp

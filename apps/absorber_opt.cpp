@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
     if (!no_report && !s.interrupted) {
       if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                             << (no_reproduction ? "" : ", the reproduction table") << "\n";
-      for (const auto& f : write_report_data(out_dir, model, s.optimum.design, {true, true, false}))
+      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, {true, true, false})))
         std::cerr << "absorber-opt: report: " << f << "\n";
       if (stopped_in_report()) return 130;
       if (!no_reproduction) cli::write_reproduction(out_dir, threads);

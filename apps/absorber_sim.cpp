@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
         write_modal_amplitudes(sf);
         write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
         if (report) {
-          for (const auto& f : write_report_data(out_dir, model, design, {false, false, false})) std::cerr << "report: " << f << "\n";
+          for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, false}))) std::cerr << "report: " << f << "\n";
           cli::report(out_dir);
         }
         write_run_manifest(out_dir, "absorber-sim");
@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
     const SimulationResult res = simulate(model, ws, design, opts);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!res.ok) throw SimulationError(res.failure);
+    // The slow flow's activation estimate of the design, for the summaries (~0.2 ms).
+    const std::optional<ActivationEstimate> activation =
+        design ? std::optional<ActivationEstimate>(activation_at_impact(model, design)) : std::nullopt;
     const auto coeffs = coefficients_json(model, res.coefficients);
     if (coefficients) std::cout << coeffs.dump(2) << "\n";
     if (!out_dir.empty()) {
@@ -113,19 +116,19 @@ int main(int argc, char** argv) {
           std::cerr << "absorber-sim: the slow flow failed, modal_amplitudes.csv not written: " << sf.failure << "\n";
         }
       }
-      nlohmann::json summary = summary_json(model, design, res);
+      nlohmann::json summary = summary_json(model, design, res, activation);
       summary["coefficients"] = coeffs;
       summary["simulation_wall_time_s"] = wall_s;  // this one simulation (bench/scipy_peer.py reads it)
       summary["scenario_input"] = to_json(scenario);
       write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, res.response); });
       write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
       if (report) {
-        for (const auto& f : write_report_data(out_dir, model, design, {false, false, true})) std::cerr << "report: " << f << "\n";
+        for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, true}))) std::cerr << "report: " << f << "\n";
         cli::report(out_dir);
       }
       write_run_manifest(out_dir, "absorber-sim");
     }
-    if (!quiet && !coefficients) std::cout << summary_text(model, design, res);
+    if (!quiet && !coefficients) std::cout << summary_text(model, design, res, activation);
     return 0;
   });
 }

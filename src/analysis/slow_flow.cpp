@@ -391,7 +391,9 @@ ActivationEstimate activation_estimate(const SlowFlowParameters& p, const SlowFo
 }
 
 SlowFlowResult run_slow_flow(const Model& model, const std::optional<AbsorberDesign>& design, const SlowFlowOptions& o) {
-  return run(model, design, o, false).result;
+  SlowFlowResult r = run(model, design, o, false).result;
+  r.equilibria = equilibrium_analysis(r.parameters, r.epsilon, 0.0, model.scenario().impact.time_s);
+  return r;
 }
 
 ActivationEstimate activation_at_impact(const Model& model, const std::optional<AbsorberDesign>& design) {
@@ -545,11 +547,5 @@ EquilibriumAnalysis equilibrium_analysis(const SlowFlowParameters& p, double eps
   return e;
 }
 
-void write_modal_amplitudes_csv(std::ostream& out, const SlowFlowResult& r) {
-  out << "t_s,a1_m,a2_rad,gamma_rad,E,envelope_m\n";
-  out.precision(10);
-  for (const ModalSample& s : r.samples)
-    out << s.t_s << ',' << s.a1_m << ',' << s.a2_rad << ',' << s.gamma_rad << ',' << s.energy << ',' << s.envelope_m << '\n';
-}
 
 }  // namespace absorber

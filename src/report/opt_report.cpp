@@ -75,7 +75,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["absorber_engages"] = s.absorber_engages(sc.absorber.beta0_rad);
   j["optimum"] = evaluation_json(s.optimum);
   // Whether the optimum engages by the slow flow's estimate, beside what the run showed.
-  if (s.optimum.status != EvaluationStatus::Rejected) add_activation_json(j["optimum"], activation_at_impact(model, s.optimum.design));
+  if (s.optimum.activation) add_activation_json(j["optimum"], *s.optimum.activation);
   j["uncontrolled"] = {{"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored},
                        {"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m}};
@@ -159,8 +159,8 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     row(a.c_str(), s.optimum_other_model, "");
     row(b.c_str(), s.paper_optimum_other_model, "");
   }
-  if (s.optimum.status != EvaluationStatus::Rejected) {
-    const ActivationEstimate a = activation_at_impact(model, s.optimum.design);
+  if (s.optimum.activation) {
+    const ActivationEstimate& a = *s.optimum.activation;
     if (!a.failure.empty()) {
       os << "\nActivation estimate: the slow flow failed (" << a.failure << ").\n";
     } else {
@@ -223,11 +223,11 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
         o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
           << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
       }
-      // The slow flow's activation estimate of every design (issue 3): ~0.2 ms each.
-      if (e.status == EvaluationStatus::Rejected) {
+      // The slow flow's activation estimate of every design (issue 3), none for a rejected one.
+      if (!e.activation) {
         o << ",,\n";
       } else {
-        const ActivationEstimate a = activation_at_impact(model, e.design);
+        const ActivationEstimate& a = *e.activation;
         if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0) << "\n";
         else o << ",,\n";  // the estimate failed (optimum.json says why for the optimum)
       }

@@ -16,11 +16,9 @@
 #include <sstream>
 #include <vector>
 
-#include "absorber/analysis/calibration.hpp"
 #include "report/atomic_file.hpp"
 #include "absorber/core/error.hpp"
 #include "report/reproduction_tables.hpp"
-#include "absorber/analysis/slow_flow.hpp"
 #include "absorber/report/summary.hpp"
 #include "report/html.hpp"
 
@@ -37,8 +35,7 @@ void write_csv(const fs::path& p, const std::function<void(std::ostream&)>& body
 
 }  // namespace
 
-std::vector<std::string> write_report_data(const std::string& dir, const Model& model,
-                                           const std::optional<AbsorberDesign>& design, const ReportData& what) {
+std::vector<std::string> write_report_data(const std::string& dir, const ReportRuns& runs) {
   ensure_directory(dir);
   const fs::path d(dir);
   std::vector<std::string> failed;
@@ -47,61 +44,24 @@ std::vector<std::string> write_report_data(const std::string& dir, const Model& 
     fs::remove(d / file);
     failed.push_back(std::string(file) + ": " + why);
   };
-  Workspace ws(model);
-  SimulateOptions rec;
-  rec.record = true;
-  const SimulationResult alone = simulate(model, ws, std::nullopt, rec);
-  if (alone.ok) write_csv(d / "response_uncontrolled.csv", [&](std::ostream& o) { write_response_csv(o, alone.response); });
-  else failure("response_uncontrolled.csv", "the arm alone: " + alone.failure);
-  auto notes = [&] {
-    write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
-    return failed;
+  auto response = [&](const char* file, const char* what, const SimulationResult& r) {
+    if (r.ok) write_csv(d / file, [&](std::ostream& o) { write_response_csv(o, r.response); });
+    else failure(file, std::string(what) + ": " + r.failure);
   };
-  if (!design) return notes();
-  if (what.design_response) {
-    const SimulationResult r = simulate(model, ws, design, rec);
-    if (r.ok) write_csv(d / "response.csv", [&](std::ostream& o) { write_response_csv(o, r.response); });
-    else failure("response.csv", "the design: " + r.failure);
-  }
-  SlowFlowOptions so;
-  so.sample_interval_s = 0.01;
-  so.sample_interpolant_degree = 5;
-  for (bool undamped : {false, true}) {
-    if (!undamped && !what.damped_modal) continue;
-    so.undamped = undamped;
-    const SlowFlowResult sf = run_slow_flow(model, design, so);
-    const char* file = undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv";
+  auto modal = [&](const char* file, const SlowFlowResult& sf) {
     if (sf.ok) write_csv(d / file, [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
     else failure(file, "slow flow: " + sf.failure);
-  }
-  if (what.beta0_sweep) {
-    const double b0 = model.scenario().absorber.beta0_rad;
-    std::vector<std::pair<double, SimulationResult>> rows;
-    for (double f : {0.1, 1.0, 10.0}) {
-      // 10 beta0 can leave (-pi, pi), where beta0 means nothing: that point is left out and said so
-      // (issue 12: it used to end the run with exit 2, naming a beta0 the user never gave).
-      char b0_text[32];
-      std::snprintf(b0_text, sizeof b0_text, "%.4g", f * b0);
-      if (std::abs(f * b0) >= 3.14159) {
-        failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad (" + (f < 1 ? "0.1" : "10") +
-                                             " x the scenario's) is outside (-pi, pi): not simulated");
-        continue;
-      }
-      Scenario s = model.scenario();
-      s.absorber.beta0_rad = f * b0;
-      s.impact.target_peak_m.reset();
-      s.impact.speed_m_s = model.impact_speed_m_s();  // the same impact, not recalibrated
-      try {
-        const Model m = build_model(s);
-        rows.emplace_back(f * b0, simulate(m, ws, design));
-      } catch (const std::exception& e) {
-        failure("beta0_sensitivity.csv", std::string("beta0 = ") + b0_text + " rad: " + e.what());
-      }
-    }
+  };
+  response("response_uncontrolled.csv", "the arm alone", runs.uncontrolled);
+  if (runs.design_response) response("response.csv", "the design", *runs.design_response);
+  if (runs.modal_damped) modal("modal_amplitudes.csv", *runs.modal_damped);
+  if (runs.modal_undamped) modal("modal_amplitudes_undamped.csv", *runs.modal_undamped);
+  if (runs.beta0_sweep) {
+    for (const std::string& why : runs.beta0_notes) failure("beta0_sensitivity.csv", why);
     write_csv(d / "beta0_sensitivity.csv", [&](std::ostream& o) {
       o << "beta0_rad,attenuation_time_s,censored,status\n";
       char buf[160];
-      for (const auto& [b, r] : rows) {
+      for (const auto& [b, r] : runs.beta0_rows) {
         if (r.ok)  // a failed run has no t_a: an empty field, which the plot skips
           std::snprintf(buf, sizeof buf, "%.10g,%.10g,%d,exact\n", b, r.metrics.attenuation.time_s,
                         r.metrics.attenuation.censored ? 1 : 0);
@@ -111,7 +71,8 @@ std::vector<std::string> write_report_data(const std::string& dir, const Model& 
       }
     });
   }
-  return notes();
+  write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
+  return failed;
 }
 
 namespace {

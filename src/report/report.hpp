@@ -7,23 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "absorber/model/model.hpp"
-#include "absorber/dynamics/simulate.hpp"
+#include "analysis/report_runs.hpp"
 
 namespace absorber {
 
-// The files a report draws beyond the run's own: response_uncontrolled.csv (the arm alone) and,
-// with a design, as asked: response.csv, the slow flow damped and undamped
-// (modal_amplitudes.csv, modal_amplitudes_undamped.csv), beta0_sensitivity.csv (t_a at
-// beta0 / 10, beta0, 10 beta0, the same impact). A simulation that fails leaves its file out; the
-// failures are returned and kept in DIR/report_notes.json, which the page lists.
-struct ReportData {
-  bool design_response = true;  // false: the run wrote response.csv itself (or has none)
-  bool damped_modal = true;     // false: the run wrote modal_amplitudes.csv itself
-  bool beta0_sweep = false;
-};
-std::vector<std::string> write_report_data(const std::string& dir, const Model& model,
-                                           const std::optional<AbsorberDesign>& design, const ReportData& what);
+// Writes the files a report draws beyond the run's own (analysis/report_runs.hpp computes them):
+// response_uncontrolled.csv, response.csv, modal_amplitudes.csv, modal_amplitudes_undamped.csv,
+// beta0_sensitivity.csv. A failed run leaves its file out; the failures are returned and kept in
+// DIR/report_notes.json, which the page lists.
+std::vector<std::string> write_report_data(const std::string& dir, const ReportRuns& runs);
 
 struct ReportOutcome {
   int figures = 0;             // images in the page

@@ -127,7 +127,8 @@ std::string activation_line(const ActivationEstimate& a) {
 }
 }  // namespace
 
-json summary_json(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
+json summary_json(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res,
+                  const std::optional<ActivationEstimate>& activation) {
   const Coefficients& c = res.coefficients;
   const Scenario& s = model.scenario();
   json j;
@@ -177,7 +178,7 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
   j["rhs_evaluations"] = res.rhs_evaluations;
   j["steps"] = res.steps;
   j["sample_interval_s"] = res.sample_interval_s;
-  if (design) add_activation_json(j, activation_at_impact(model, design));
+  if (activation) add_activation_json(j, *activation);
   return j;
 }
 
@@ -220,13 +221,12 @@ json slow_flow_summary_json(const Model& model, const AbsorberDesign& design, co
   r.impact = sf.impact;
   r.rhs_evaluations = sf.rhs_evaluations;
   r.steps = sf.steps;
-  json j = summary_json(model, design, r);
+  json j = summary_json(model, design, r, sf.activation);  // of this flow (the same numbers unless undamped)
   j["model"] = "slowflow";
   j["sample_interval_s"] = sf.samples.size() > 1 ? json(sf.samples[1].t_s - sf.samples[0].t_s) : json(nullptr);
   j["metrics_basis"] = "envelope |x_static| + a1 of the slow flow (crest of |delta|), not the full response";
-  add_activation_json(j, sf.activation);  // of this flow (the same numbers unless undamped)
   const SlowFlowParameters& p = sf.parameters;
-  const EquilibriumAnalysis e = equilibrium_analysis(p, sf.epsilon, 0.0, model.scenario().impact.time_s);
+  const EquilibriumAnalysis& e = sf.equilibria;
   j["slow_flow"] = {
       {"epsilon", sf.epsilon},
       {"omega_phi_beta", p.omega},
@@ -277,7 +277,8 @@ std::string slow_flow_summary_text(const Model& model, const AbsorberDesign& des
   return os.str();
 }
 
-std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res) {
+std::string summary_text(const Model& model, const std::optional<AbsorberDesign>& design, const SimulationResult& res,
+                         const std::optional<ActivationEstimate>& activation) {
   const Metrics& m = res.metrics;
   char buf[512];
   std::ostringstream os;
@@ -315,7 +316,7 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
                 m.reductions[0].time_s, m.reductions[0].censored ? "+" : "", m.reductions[1].time_s,
                 m.reductions[1].censored ? "+" : "", m.reductions[2].time_s, m.reductions[2].censored ? "+" : "");
   os << buf;
-  if (design) os << activation_line(activation_at_impact(model, design));
+  if (activation) os << activation_line(*activation);
   std::snprintf(buf, sizeof buf, "  %ld RHS evaluations, %ld steps\n", res.rhs_evaluations, res.steps);
   os << buf;
   return os.str();
@@ -329,6 +330,13 @@ void write_response_csv(std::ostream& out, const Response& r) {
                   r.beta_rad[i], r.phi1_rate_m_s[i], r.beta_rate_rad_s[i]);
     out << buf;
   }
+}
+
+void write_modal_amplitudes_csv(std::ostream& out, const SlowFlowResult& r) {
+  out << "t_s,a1_m,a2_rad,gamma_rad,E,envelope_m\n";
+  out.precision(10);
+  for (const ModalSample& s : r.samples)
+    out << s.t_s << ',' << s.a1_m << ',' << s.a2_rad << ',' << s.gamma_rad << ',' << s.energy << ',' << s.envelope_m << '\n';
 }
 
 }  // namespace absorber

@@ -99,161 +99,179 @@ class Clock {
 
 }  // namespace
 
-OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
-                         const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
-  std::string error;
-  if (!options.IsValid(&error)) throw InputError(error);
-  const Clock clock;
-  OptimizeSummary s;
-  s.options = options;
-  s.beta0_rad_ = model.scenario().absorber.beta0_rad;
-  BatchDesignEvaluator evaluator(model, options.threads, {options.early_stopping});
-  const EvaluationOptions exact_run{false};
+namespace {
 
-  auto count = [&](const DesignEvaluation& e) {
-    ++s.simulations;
-    if (e.status == EvaluationStatus::Failed) ++s.failed;
-    if (e.status == EvaluationStatus::Rejected) ++s.rejected;
-    if (e.status == EvaluationStatus::LowerBound || !e.residual_exact) ++s.stopped_early;
-  };
-  // Exact, full-length runs (reference designs, the optimum, Pareto points).
-  auto exact = [&](const std::vector<AbsorberDesign>& ds) {
-    BatchDesignEvaluator full(model, std::min<int>(options.threads, static_cast<int>(ds.size())), exact_run);
-    return full.evaluate(ds, {});
-  };
-
-  {
-    const auto refs = exact({paper_optimum_design(), model.scenario().absorber.design});
-    s.paper_optimum = refs[0];
-    s.scenario_design = refs[1];
-    s.simulations += 2;
-  }
-  s.nothing_to_attenuate = model.uncontrolled().peak_endpoint_deflection_m < model.threshold_m();
-  if (s.nothing_to_attenuate) {
-    // Every design has t_a = 0: there is nothing to search. Report the scenario's own design.
-    s.stop_reason = "nothing to attenuate: the uncontrolled peak is below the threshold";
-    s.optimum = s.scenario_design;
-    s.pso_best = s.scenario_design;
-    s.polish_result = "skipped";
-    s.pso.stop_reason = "not run";
-    s.wall_time_s = clock.seconds();
-    return s;
+// One run of optimize(), in named phases that share the summary, the evaluators and the counters.
+class Optimization {
+ public:
+  Optimization(const Model& model, const OptimizeOptions& options,
+               const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop)
+      : model_(model), options_(options), progress_(progress), stop_(stop),
+        evaluator_(model, options.threads, {options.early_stopping}) {
+    s_.options = options;
+    s_.beta0_rad_ = model.scenario().absorber.beta0_rad;
   }
 
-  // PSO over the box; the evaluator is all it sees.
-  const Box box = options.bounds.box();
-  const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff,
-                                   std::vector<double>& f) {
-    std::vector<AbsorberDesign> ds;
-    for (const auto& x : xs) ds.push_back(to_design(x));
-    const auto results = evaluator.evaluate(ds, cutoff);
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      f[i] = results[i].objective;
-      count(results[i]);
-      s.evaluations.push_back(results[i]);
+  OptimizeSummary run() {
+    evaluate_reference_designs();
+    s_.nothing_to_attenuate = model_.uncontrolled().peak_endpoint_deflection_m < model_.threshold_m();
+    if (s_.nothing_to_attenuate) {
+      // Every design has t_a = 0: there is nothing to search. Report the scenario's own design.
+      s_.stop_reason = "nothing to attenuate: the uncontrolled peak is below the threshold";
+      s_.optimum = s_.scenario_design;
+      s_.pso_best = s_.scenario_design;
+      s_.polish_result = "skipped";
+      s_.pso.stop_reason = "not run";
+      return finish();
     }
-  };
-  const PsoObserver observer = [&](const PsoIteration& it, long evaluations) {
-    if (progress) progress({"pso", it.iteration, options.pso.iterations, it.best, evaluations});
-    return !(stop && stop->load());
-  };
-  s.pso = pso_minimize(options.pso, box, batch, observer, stop);
-  s.interrupted = s.pso.stop_reason == "interrupted";
-  s.stop_reason = s.pso.stop_reason;
+    search();
+    polish();
+    rerun_bests();
+    evaluate_in_other_model();
+    evaluate_beta0_sensitivity();
+    pareto_fronts();
+    return finish();
+  }
 
-  std::vector<double> best_x = s.pso.best_x;
-  double best_f = s.pso.best_f;
+ private:
+  void count(const DesignEvaluation& e) {
+    ++s_.simulations;
+    if (e.status == EvaluationStatus::Failed) ++s_.failed;
+    if (e.status == EvaluationStatus::Rejected) ++s_.rejected;
+    if (e.status == EvaluationStatus::LowerBound || !e.residual_exact) ++s_.stopped_early;
+  }
+
+  // Exact, full-length runs (reference designs, the optimum, Pareto points).
+  std::vector<DesignEvaluation> exact(const std::vector<AbsorberDesign>& ds) const {
+    BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), kExactRun);
+    return full.evaluate(ds, {});
+  }
+
+  void evaluate_reference_designs() {
+    const auto refs = exact({paper_optimum_design(), model_.scenario().absorber.design});
+    s_.paper_optimum = refs[0];
+    s_.scenario_design = refs[1];
+    s_.simulations += 2;
+  }
+
+  // PSO over the box; the batch evaluator is all it sees.
+  void search() {
+    const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff,
+                                     std::vector<double>& f) {
+      std::vector<AbsorberDesign> ds;
+      for (const auto& x : xs) ds.push_back(to_design(x));
+      const auto results = evaluator_.evaluate(ds, cutoff);
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        f[i] = results[i].objective;
+        count(results[i]);
+        s_.evaluations.push_back(results[i]);
+      }
+    };
+    const PsoObserver observer = [&](const PsoIteration& it, long evaluations) {
+      if (progress_) progress_({"pso", it.iteration, options_.pso.iterations, it.best, evaluations});
+      return !(stop_ && stop_->load());
+    };
+    s_.pso = pso_minimize(options_.pso, options_.bounds.box(), batch, observer, stop_);
+    s_.interrupted = s_.pso.stop_reason == "interrupted";
+    s_.stop_reason = s_.pso.stop_reason;
+    best_x_ = s_.pso.best_x;
+    best_f_ = s_.pso.best_f;
+  }
 
   // NLopt polish from the PSO best. No cutoff here: the simplex compares exact values. The
   // settled stop stays on (it leaves t_a exact).
-  if (!s.interrupted) {
-    Workspace ws(model);  // NLopt is sequential: its callback runs on this thread
+  void polish() {
+    if (s_.interrupted) {
+      s_.polish_result = "skipped";
+      return;
+    }
+    Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
     const auto f = [&](const std::vector<double>& x) {
-      const DesignEvaluation e = evaluate_design(model, ws, to_design(x), HUGE_VAL, EvaluationOptions{options.early_stopping});
+      const DesignEvaluation e =
+          evaluate_design(model_, ws, to_design(x), HUGE_VAL, EvaluationOptions{options_.early_stopping});
       count(e);
-      s.evaluations.push_back(e);
-      if (progress)
-        progress({"polish", static_cast<int>(s.evaluations.size() - s.pso.evaluations), options.polish.max_evaluations,
-                  std::min(best_f, e.objective), s.simulations});
+      s_.evaluations.push_back(e);
+      if (progress_)
+        progress_({"polish", static_cast<int>(s_.evaluations.size() - s_.pso.evaluations), options_.polish.max_evaluations,
+                   std::min(best_f_, e.objective), s_.simulations});
       return e.objective;
     };
-    const PolishResult p = polish_minimize(options.polish, box, f, best_x, best_f, stop);
-    s.polish_result = p.result;
-    s.polish_evaluations = p.evaluations;
-    best_x = p.x;
-    best_f = p.f;
+    const PolishResult p = polish_minimize(options_.polish, options_.bounds.box(), f, best_x_, best_f_, stop_);
+    s_.polish_result = p.result;
+    s_.polish_evaluations = p.evaluations;
+    best_x_ = p.x;
+    best_f_ = p.f;
     if (p.interrupted) {
-      s.interrupted = true;
-      s.stop_reason = "interrupted";
+      s_.interrupted = true;
+      s_.stop_reason = "interrupted";
     }
-  } else {
-    s.polish_result = "skipped";
   }
 
   // Exact full-length runs of the two bests (the residual needs the whole horizon).
-  {
-    const auto r = exact({to_design(s.pso.best_x), to_design(best_x)});
-    s.pso_best = r[0];
-    s.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
-    s.polish_gain_s = s.pso_best.objective - s.optimum.objective;
-    s.simulations += 2;
+  void rerun_bests() {
+    const auto r = exact({to_design(s_.pso.best_x), to_design(best_x_)});
+    s_.pso_best = r[0];
+    s_.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
+    s_.polish_gain_s = s_.pso_best.objective - s_.optimum.objective;
+    s_.simulations += 2;
   }
 
   // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
-  {
-    Scenario other = model.scenario();
+  void evaluate_in_other_model() {
+    Scenario other = model_.scenario();
     other.model = other.model == "exact" ? "paper" : "exact";
     other.impact.target_peak_m.reset();
-    other.impact.speed_m_s = model.impact_speed_m_s();
-    s.other_model = other.model;
+    other.impact.speed_m_s = model_.impact_speed_m_s();
+    s_.other_model = other.model;
     // A scenario the other model cannot take (free joints are the exact model's alone) leaves
     // these two evaluations failed with the reason; the search's own result stands.
     try {
       const Model other_model = build_model(other);
-      BatchDesignEvaluator ev(other_model, std::min(options.threads, 2), exact_run);
-      const auto r = ev.evaluate({s.optimum.design, paper_optimum_design()}, {});
-      s.optimum_other_model = r[0];
-      s.paper_optimum_other_model = r[1];
-      s.simulations += 3;
+      BatchDesignEvaluator ev(other_model, std::min(options_.threads, 2), kExactRun);
+      const auto r = ev.evaluate({s_.optimum.design, paper_optimum_design()}, {});
+      s_.optimum_other_model = r[0];
+      s_.paper_optimum_other_model = r[1];
+      s_.simulations += 3;
     } catch (const InputError& e) {
       const std::string why = std::string("not evaluated in the ") + other.model + " model: " + e.what();
-      s.optimum_other_model = failed_evaluation(model, s.optimum.design, why);
-      s.paper_optimum_other_model = failed_evaluation(model, paper_optimum_design(), why);
+      s_.optimum_other_model = failed_evaluation(model_, s_.optimum.design, why);
+      s_.paper_optimum_other_model = failed_evaluation(model_, paper_optimum_design(), why);
     }
   }
 
   // The optimum at beta0 / 10 and beta0 * 10 (same impact speed).
-  {
-    const double b0 = model.scenario().absorber.beta0_rad;
+  void evaluate_beta0_sensitivity() {
+    const double b0 = model_.scenario().absorber.beta0_rad;
     for (double f : {0.1, 1.0, 10.0}) {
       if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
-        if (f == 1.0) s.beta0_sensitivity.emplace_back(b0, s.optimum);
+        if (f == 1.0) s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
         continue;
       }
-      Scenario sc = model.scenario();
+      Scenario sc = model_.scenario();
       sc.absorber.beta0_rad = b0 * f;
       sc.impact.target_peak_m.reset();
-      sc.impact.speed_m_s = model.impact_speed_m_s();
+      sc.impact.speed_m_s = model_.impact_speed_m_s();
       const Model mb = build_model(sc);
       Workspace ws(mb);
-      s.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s.optimum.design, HUGE_VAL, exact_run));
-      s.simulations += 2;
+      s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, kExactRun));
+      s_.simulations += 2;
     }
   }
 
-  // Pareto fronts, on exact values only.
-  // (t_a, m3): a point whose t_a is a lower bound is dominated for good if it is dominated on
-  // it; the others are re-run in full until the front is all exact (each round turns at least one
-  // point exact, so this ends; in practice one or two rounds).
-  auto usable = [](const DesignEvaluation& e) {
+  static bool usable(const DesignEvaluation& e) {
     return e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
-  };
-  auto front_of = [&](bool residual) {
+  }
+
+  // The front of (t_a, m3) or (t_a, residual) over the evaluations, on exact values only: a point
+  // whose t_a is a lower bound is dominated for good if it is dominated on it; the others are
+  // re-run in full until the front is all exact (each round turns at least one point exact, so
+  // this ends; in practice one or two rounds).
+  std::vector<ParetoPoint> front_of(bool residual) {
     for (;;) {
       std::vector<std::pair<double, double>> pts;
       std::vector<std::size_t> idx;
-      for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
-        const auto& e = s.evaluations[i];
+      for (std::size_t i = 0; i < s_.evaluations.size(); ++i) {
+        const auto& e = s_.evaluations[i];
         if (!usable(e) || (residual && !e.residual_exact)) continue;
         pts.emplace_back(e.objective, residual ? e.metrics.residual_deflection_m : e.design.m3_kg);
         idx.push_back(i);
@@ -262,29 +280,29 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
       std::vector<std::size_t> stale;
       for (auto& p : front) {
         p.evaluation = idx[p.evaluation];
-        if (s.evaluations[p.evaluation].status != EvaluationStatus::Exact) stale.push_back(p.evaluation);
+        if (s_.evaluations[p.evaluation].status != EvaluationStatus::Exact) stale.push_back(p.evaluation);
       }
       if (stale.empty()) return front;
       std::vector<AbsorberDesign> ds;
-      for (std::size_t i : stale) ds.push_back(s.evaluations[i].design);
+      for (std::size_t i : stale) ds.push_back(s_.evaluations[i].design);
       const auto redo = exact(ds);
-      for (std::size_t k = 0; k < stale.size(); ++k) s.evaluations[stale[k]] = redo[k];
-      s.simulations += static_cast<long>(stale.size());
-      ++s.pareto_reruns;
+      for (std::size_t k = 0; k < stale.size(); ++k) s_.evaluations[stale[k]] = redo[k];
+      s_.simulations += static_cast<long>(stale.size());
+      ++s_.pareto_reruns;
     }
-  };
-  s.pareto_mass = front_of(false);
+  }
+
   // (t_a, residual): the residual needs the whole horizon, which early stopping skips for designs
   // that settle. A settled design's residual has no lower bound but 0, so the front of every
   // evaluation would need them all re-run. Instead the best kParetoResidualReruns distinct
   // designs by t_a are re-run in full (one parallel batch), and the front is taken over the
   // designs whose residual is known: exact values, over that stated subset.
-  {
+  void rerun_best_for_residual() {
     std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < s.evaluations.size(); ++i)
-      if (usable(s.evaluations[i]) && s.evaluations[i].status == EvaluationStatus::Exact) order.push_back(i);
+    for (std::size_t i = 0; i < s_.evaluations.size(); ++i)
+      if (usable(s_.evaluations[i]) && s_.evaluations[i].status == EvaluationStatus::Exact) order.push_back(i);
     std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return s.evaluations[a].objective < s.evaluations[b].objective; });
+                     [&](std::size_t a, std::size_t b) { return s_.evaluations[a].objective < s_.evaluations[b].objective; });
     std::vector<std::size_t> redo_idx;
     std::vector<AbsorberDesign> ds;
     auto same = [](const AbsorberDesign& a, const AbsorberDesign& b) {
@@ -296,22 +314,70 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
       bool seen = false;
       for (std::size_t j : order) {
         if (j == i) break;
-        if (same(s.evaluations[j].design, s.evaluations[i].design)) seen = true;
+        if (same(s_.evaluations[j].design, s_.evaluations[i].design)) seen = true;
       }
       if (seen) continue;
       ++distinct;
-      if (!s.evaluations[i].residual_exact) {
+      if (!s_.evaluations[i].residual_exact) {
         redo_idx.push_back(i);
-        ds.push_back(s.evaluations[i].design);
+        ds.push_back(s_.evaluations[i].design);
       }
     }
     const auto redo = exact(ds);
-    for (std::size_t k = 0; k < redo_idx.size(); ++k) s.evaluations[redo_idx[k]] = redo[k];
-    s.simulations += static_cast<long>(redo_idx.size());
+    for (std::size_t k = 0; k < redo_idx.size(); ++k) s_.evaluations[redo_idx[k]] = redo[k];
+    s_.simulations += static_cast<long>(redo_idx.size());
   }
-  s.pareto_residual = front_of(true);
-  s.wall_time_s = clock.seconds();
-  return s;
+
+  void pareto_fronts() {
+    s_.pareto_mass = front_of(false);
+    rerun_best_for_residual();
+    s_.pareto_residual = front_of(true);
+  }
+
+  // The slow flow's activation estimate of every evaluated design and of the optimum, for the
+  // reports (which compute nothing themselves).
+  void add_activation_estimates() {
+    auto estimate = [&](DesignEvaluation& e) {
+      if (e.status == EvaluationStatus::Rejected) return;
+      try {  // no exception may leave the parallel loop: one becomes the estimate's failure
+        e.activation = activation_at_impact(model_, e.design);
+      } catch (const std::exception& ex) {
+        e.activation = ActivationEstimate{};
+        e.activation->failure = ex.what();
+      }
+    };
+    const long n = static_cast<long>(s_.evaluations.size());
+    // Independent estimates, each into its own slot: the same result on any thread count.
+#pragma omp parallel for num_threads(options_.threads) schedule(dynamic, 16)
+    for (long i = 0; i < n; ++i) estimate(s_.evaluations[static_cast<std::size_t>(i)]);
+    estimate(s_.optimum);
+  }
+
+  OptimizeSummary finish() {
+    add_activation_estimates();
+    s_.wall_time_s = clock_.seconds();
+    return std::move(s_);
+  }
+
+  static constexpr EvaluationOptions kExactRun{false};
+  const Model& model_;
+  const OptimizeOptions& options_;
+  const std::function<void(const OptimizeProgress&)>& progress_;
+  const std::atomic<bool>* stop_;
+  const Clock clock_;
+  OptimizeSummary s_;
+  BatchDesignEvaluator evaluator_;
+  std::vector<double> best_x_;
+  double best_f_ = 0.0;
+};
+
+}  // namespace
+
+OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
+                         const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  return Optimization(model, options, progress, stop).run();
 }
 
 std::string OptimizeSummary::BriefReport() const {

@@ -99,6 +99,17 @@ struct ActivationEstimate {
 ActivationEstimate activation_estimate(const SlowFlowParameters& p, const SlowForcing& f, double t_s,
                                        const ModalAmplitudes& z, bool undamped = false);
 
+// Eqs (67)-(71): the Jacobian of the polar flow (a1, a2, gamma) at a1 = a2 = 0, by central
+// differences (exact here: the flow is linear and quadratic in the amplitudes), and of the
+// Cartesian flow (p1, q1, p2, q2); in the scaled slow time T1 = epsilon t*.
+struct EquilibriumAnalysis {
+  Eigen::Matrix3d polar_jacobian;
+  Eigen::Vector3cd polar_eigenvalues;
+  Eigen::Matrix4d cartesian_jacobian;
+  Eigen::Vector4cd cartesian_eigenvalues;
+  double mu1 = 0.0, mu2 = 0.0;  // -zeta11 / 2, -zeta22 / 2 (eq 71)
+};
+
 struct SlowFlowResult {
   bool ok = false;
   std::string failure;
@@ -112,6 +123,7 @@ struct SlowFlowResult {
   std::optional<double> first_exchange_time_s;  // first a1 minimum after the impact, in this flow
   double energy_after_impact = 0.0;
   double max_relative_energy_change = 0.0;  // of E at the step points after the impact (undamped: ~0)
+  EquilibriumAnalysis equilibria;  // about gamma = 0 at the impact time (eqs 70-71), for the summary
   long rhs_evaluations = 0, steps = 0;
 };
 
@@ -135,19 +147,7 @@ struct ScaledRun {
 ScaledRun integrate_scaled_equations(const Model& model, const AbsorberDesign& design, double epsilon,
                                      double sample_interval_s, double rtol = 1e-10);
 
-// Eqs (67)-(71): the Jacobian of the polar flow (a1, a2, gamma) at a1 = a2 = 0, by central
-// differences (exact here: the flow is linear and quadratic in the amplitudes), and of the
-// Cartesian flow (p1, q1, p2, q2); in the scaled slow time T1 = epsilon t*.
-struct EquilibriumAnalysis {
-  Eigen::Matrix3d polar_jacobian;
-  Eigen::Vector3cd polar_eigenvalues;
-  Eigen::Matrix4d cartesian_jacobian;
-  Eigen::Vector4cd cartesian_eigenvalues;
-  double mu1 = 0.0, mu2 = 0.0;  // -zeta11 / 2, -zeta22 / 2 (eq 71)
-};
 EquilibriumAnalysis equilibrium_analysis(const SlowFlowParameters& p, double epsilon, double gamma_rad,
                                          double t_s = 0.0);
-
-void write_modal_amplitudes_csv(std::ostream& out, const SlowFlowResult& r);
 
 }  // namespace absorber

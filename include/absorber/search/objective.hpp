@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "absorber/analysis/slow_flow.hpp"
 #include "absorber/dynamics/simulate.hpp"
 
 namespace absorber {
@@ -25,6 +26,9 @@ struct DesignEvaluation {
   Metrics metrics;
   bool residual_exact = true;   // false when the run was stopped early
   long rhs_evaluations = 0;
+  // The slow flow's activation estimate (every design but a rejected one), filled by optimize()
+  // after the search for the reports (~0.2 ms each); evaluate_design() leaves it empty.
+  std::optional<ActivationEstimate> activation;
 };
 
 // Objective (seconds), documented in README "Objective":

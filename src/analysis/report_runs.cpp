@@ -1,0 +1,56 @@
+#include "analysis/report_runs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+
+#include "absorber/analysis/calibration.hpp"
+
+namespace absorber {
+
+ReportRuns run_report_simulations(const Model& model, const std::optional<AbsorberDesign>& design,
+                                  const ReportRunsRequest& what) {
+  ReportRuns out;
+  Workspace ws(model);
+  SimulateOptions rec;
+  rec.record = true;
+  out.uncontrolled = simulate(model, ws, std::nullopt, rec);
+  if (!design) return out;
+  out.has_design = true;
+  if (what.design_response) out.design_response = simulate(model, ws, design, rec);
+  SlowFlowOptions so;
+  so.sample_interval_s = 0.01;
+  so.sample_interpolant_degree = 5;
+  for (bool undamped : {false, true}) {
+    if (!undamped && !what.damped_modal) continue;
+    so.undamped = undamped;
+    (undamped ? out.modal_undamped : out.modal_damped) = run_slow_flow(model, design, so);
+  }
+  out.beta0_sweep = what.beta0_sweep;
+  if (!what.beta0_sweep) return out;
+  const double b0 = model.scenario().absorber.beta0_rad;
+  for (double f : {0.1, 1.0, 10.0}) {
+    // 10 beta0 can leave (-pi, pi), where beta0 means nothing: that point is left out and said so
+    // (issue 12: it used to end the run with exit 2, naming a beta0 the user never gave).
+    char b0_text[32];
+    std::snprintf(b0_text, sizeof b0_text, "%.4g", f * b0);
+    if (std::abs(f * b0) >= 3.14159) {
+      out.beta0_notes.push_back(std::string("beta0 = ") + b0_text + " rad (" + (f < 1 ? "0.1" : "10") +
+                                " x the scenario's) is outside (-pi, pi): not simulated");
+      continue;
+    }
+    Scenario s = model.scenario();
+    s.absorber.beta0_rad = f * b0;
+    s.impact.target_peak_m.reset();
+    s.impact.speed_m_s = model.impact_speed_m_s();  // the same impact, not recalibrated
+    try {
+      const Model m = build_model(s);
+      out.beta0_rows.emplace_back(f * b0, simulate(m, ws, design));
+    } catch (const std::exception& e) {
+      out.beta0_notes.push_back(std::string("beta0 = ") + b0_text + " rad: " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace absorber
