@@ -47,7 +47,7 @@ add_library(absorber
   src/dynamics/exact_model.cpp
   src/dynamics/floating_frame.cpp
   src/dynamics/simulate.cpp
-  src/dynamics/erk.cpp
+  src/dynamics/integrator.cpp
   src/dynamics/butcher.cpp
   src/dynamics/small_nvector.cpp
   # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)

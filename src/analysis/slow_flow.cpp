@@ -8,7 +8,8 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/model/motion.hpp"
-#include "dynamics/erk.hpp"
+#include "dynamics/integrator.hpp"
+#include "dynamics/phases.hpp"
 
 namespace absorber {
 
@@ -156,9 +157,10 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
   }();
 
   MetricsConfig mc;
+  mc.impact_time_s = t_imp;
   mc.t_end_s = t_end;
   mc.threshold_m = model.threshold_m();
-  const double censor_window = 2.0 * 2.0 * std::numbers::pi / c.omega_phi_rad_s;
+  mc.censor_window_s = 2.0 * (2.0 * std::numbers::pi / c.omega_phi_rad_s);  // as the kernel's: two link periods
   EnvelopeLevels lv;
   lv.levels.push_back(mc.threshold_m);
   for (double fr : kReductionFractions) lv.levels.push_back(fr * model.uncontrolled().peak_endpoint_deflection_m);
@@ -202,13 +204,9 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
     if (o.record) res.samples.push_back(ms);
   };
 
-  struct Phase {
-    double a, b;
-    SlowFlowForm form;
-  };
-  std::vector<Phase> phases;
-  if (impact && t_imp > 0.0) phases.push_back({0.0, t_imp, SlowFlowForm::Cartesian});
-  if (!stop_after_impact) phases.push_back({t_imp, t_end, o.form});
+  // The kernel's phases with the impact impulsive; up to the impact only for the activation estimate.
+  std::vector<detail::RunPhase> phases = detail::run_phases(impact, t_imp, 0.0, t_end);
+  if (stop_after_impact) phases.resize(impact ? 1 : 0);
 
   long next_grid = 0;
   auto fail = [&](const std::string& why) {
@@ -223,9 +221,12 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
     res.energy_after_impact = std::norm(z.z1) + p.nd.v * std::norm(z.z2);
     res.activation = activation_estimate(p, slow_forcing(p, t_imp), t_imp, z, o.undamped);
   };
+  bool impacted = false;
   if (!impact || t_imp <= 0.0) {
-    if (impact) do_impact();
-    else {
+    if (impact) {
+      do_impact();
+      impacted = true;
+    } else {
       out.at_impact = z;
       res.activation = activation_estimate(p, slow_forcing(p, 0.0), 0.0, z, o.undamped);
     }
@@ -236,18 +237,29 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
   }
 
   Flow flow{SlowFlowForm::Cartesian, s};
-  // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
-  detail::ErkDriver erk(4, o.sample_interpolant_degree, [&](double T1, const double* y, double* dy, std::string* err) {
+  auto f = [&](double T1, const double* y, double* dy, std::string* err) {
     if (flow.form == SlowFlowForm::Cartesian) {
       cartesian_rhs(s, T1, y, dy);
       return true;
     }
     return polar_rhs(s, T1, y, dy, err);
-  });
-  for (std::size_t k = 0; k < phases.size(); ++k) {
-    const Phase& ph = phases[k];
-    if (k > 0 && impact) do_impact();
-    if (ph.b <= ph.a) continue;
+  };
+  // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
+  detail::Integrator erk;
+  erk.resize(4);
+  erk.begin_run(f);
+  const detail::IntegratorMethod method = detail::dormand_prince_54(o.sample_interpolant_degree);
+  for (const detail::RunPhase& rp : phases) {
+    if (rp.starts_with_impact && !impacted) {
+      do_impact();
+      impacted = true;
+    }
+    if (rp.end_s <= rp.begin_s) continue;
+    // Before the impact the link amplitude may be zero: always Cartesian there.
+    struct {
+      double a, b;
+      SlowFlowForm form;
+    } ph{rp.begin_s, rp.end_s, rp.before_impact ? SlowFlowForm::Cartesian : o.form};
     flow.form = ph.form;
     // Absolute tolerances from the energy scale of the phase, so small amplitudes keep relative accuracy.
     const double sqv = std::sqrt(std::max(p.nd.v, 1e-300));
@@ -262,7 +274,11 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
     if (ph.a >= t_imp) e_step_ref = std::norm(z.z1) + p.nd.v * std::norm(z.z2);
     const double T_a = s.slow_time(ph.a), T_b = s.slow_time(ph.b);
     flow.to_state(T_a, z, y0);
-    erk.start(T_a, y0, o.rtol, atol, T_b);
+    for (int i = 0; i < 4; ++i) {
+      erk.state()[i] = y0[i];
+      erk.abs_tolerances()[i] = atol[static_cast<std::size_t>(i)];
+    }
+    erk.start(method, T_a, o.rtol, T_b);
     double T = T_a;
     double yi[4];
     while (T < T_b) {
@@ -287,15 +303,7 @@ SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, con
   res.steps = erk.steps();
   if (stop_after_impact && impact && t_imp > 0.0) do_impact();
 
-  auto crossing = [&](std::size_t k) {
-    LevelCrossing cr;
-    cr.level_m = lv.levels[k];
-    if (!(cr.level_m > 0.0) || !std::isfinite(lv.last_above[k])) return cr;
-    cr.ever_reached = true;
-    cr.censored = lv.last_above[k] >= t_end - censor_window;
-    cr.time_s = (cr.censored ? t_end : lv.last_above[k]) - t_imp;
-    return cr;
-  };
+  auto crossing = [&](std::size_t k) { return level_crossing(lv.levels[k], lv.last_above[k], mc); };
   m.attenuation = crossing(0);
   for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
   res.ok = true;
@@ -418,7 +426,7 @@ ScaledRun integrate_scaled_equations(const Model& model, const AbsorberDesign& d
   const double zeta11 = d.eta11 / eps, zeta22 = d.eta22 / eps;
   ScaledRun out;
   // State (phi, phi', psi, psi') of eq (30) against t*.
-  detail::ErkDriver erk(4, 5, [&](double tau, const double* y, double* dy, std::string* err) {
+  auto f = [&](double tau, const double* y, double* dy, std::string* err) {
     const JointState j = joint_motion(sc.motion, tau / wb);
     const double cq = std::cos(j.q2), sq = std::sin(j.q2);
     // Omega of eq (30): q*' = eps Omega'.
@@ -441,7 +449,10 @@ ScaledRun integrate_scaled_equations(const Model& model, const AbsorberDesign& d
     dy[1] = (r1 - m12 * r2) / det;
     dy[3] = (m11 * r2 - m21 * r1) / det;
     return true;
-  });
+  };
+  detail::Integrator erk;
+  erk.resize(4);
+  erk.begin_run(f);
   auto to_physical = [&](const double* y) {
     return FlexState{eps * y[0] * l2, eps * y[1] * l2 * wb, eps * y[2], eps * y[3] * wb};
   };
@@ -470,16 +481,19 @@ ScaledRun integrate_scaled_equations(const Model& model, const AbsorberDesign& d
   };
   record(0.0, y);
   long next = 1;
-  const double bounds[3] = {0.0, impact ? t_imp : 0.0, t_end};
-  for (int ph = 0; ph < 2; ++ph) {
-    const double a = bounds[ph], b = bounds[ph + 1];
-    if (ph == 1 && impact) {
+  for (const detail::RunPhase& ph : detail::run_phases(impact, t_imp, 0.0, t_end)) {
+    const double a = ph.begin_s, b = ph.end_s;
+    if (ph.starts_with_impact) {
       FlexState x = to_physical(y);
       apply_impact(model, c, joint_motion(sc.motion, t_imp), x);
       from_physical(x, y);
     }
     if (b <= a) continue;
-    erk.start(a * wb, y, rtol, atol, b * wb);
+    for (int i = 0; i < 4; ++i) {
+      erk.state()[i] = y[i];
+      erk.abs_tolerances()[i] = atol[static_cast<std::size_t>(i)];
+    }
+    erk.start(detail::dormand_prince_54(5), a * wb, rtol, b * wb);
     double tau = a * wb, yi[4];
     while (tau < b * wb) {
       if (!erk.step(&tau)) {

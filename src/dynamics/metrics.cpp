@@ -85,21 +85,23 @@ void MetricsAccumulator::add(double t, double d, double rate, double beta, doubl
   ++count_;
 }
 
+LevelCrossing level_crossing(double level_m, double last_above_s, const MetricsConfig& cfg) {
+  LevelCrossing c;
+  c.level_m = level_m;
+  if (!(level_m > 0.0) || !std::isfinite(last_above_s)) return c;
+  c.ever_reached = true;
+  c.censored = last_above_s >= cfg.t_end_s - cfg.censor_window_s;
+  c.time_s = (c.censored ? cfg.t_end_s : last_above_s) - cfg.impact_time_s;
+  return c;
+}
+
 Metrics MetricsAccumulator::finish() const {
   Metrics m;
   m.peak_endpoint_deflection_m = peak_;
   m.peak_time_s = peak_time_;
   m.residual_deflection_m = residual_;
   m.max_abs_beta_rad = max_beta_;
-  auto crossing = [&](std::size_t k) {
-    LevelCrossing c;
-    c.level_m = levels_[k];
-    if (!(levels_[k] > 0.0) || last_above_[k] == kNever) return c;
-    c.ever_reached = true;
-    c.censored = last_above_[k] >= cfg_.t_end_s - cfg_.censor_window_s;
-    c.time_s = (c.censored ? cfg_.t_end_s : last_above_[k]) - cfg_.impact_time_s;
-    return c;
-  };
+  auto crossing = [&](std::size_t k) { return level_crossing(levels_[k], last_above_[k], cfg_); };
   m.attenuation = crossing(0);
   for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
   return m;

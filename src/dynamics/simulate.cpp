@@ -1,12 +1,5 @@
 #include "absorber/dynamics/simulate.hpp"
 
-#include <arkode/arkode_arkstep.h>
-#include <arkode/arkode_erkstep.h>
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -15,17 +8,16 @@
 #include "absorber/core/error.hpp"
 #include "dynamics/exact_model.hpp"
 #include "absorber/model/motion.hpp"
-#include "dynamics/butcher.hpp"
 #include "core/fast_trig.hpp"
 #include "dynamics/floating_frame.hpp"
+#include "dynamics/integrator.hpp"
+#include "dynamics/phases.hpp"
 #include "dynamics/small_nvector.hpp"
 
 namespace absorber {
 
 namespace {
 
-// ~100 times what the default design needs over 100 s: a run past it is a runaway, not work.
-constexpr long kMaxStepsPerPhase = 10'000'000;
 constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 3);
 static_assert(kMaxState <= detail::kMaxSmallState);
 
@@ -188,24 +180,12 @@ class ExactFreeDynamics final : public Dynamics {
   double pulse_force_ = 0.0;
 };
 
-// What the right-hand side needs; lives in the workspace, pointed to by SUNDIALS' user data.
-struct RhsData {
-  Dynamics* dynamics = nullptr;
-  std::string error;
-};
-
-int rhs(double t, N_Vector yv, N_Vector ydot, void* user) {
-  auto& d = *static_cast<RhsData*>(user);
-  const int n = d.dynamics->dofs();
-  const double* y = N_VGetArrayPointer(yv);
-  double* f = N_VGetArrayPointer(ydot);
+// y' = f(t, y) with y = (eta, eta_dot), for the integrator driver.
+bool rhs(void* dynamics, double t, const double* y, double* f, std::string* error) {
+  auto& d = *static_cast<Dynamics*>(dynamics);
+  const int n = d.dofs();
   for (int i = 0; i < n; ++i) f[i] = y[n + i];
-  return d.dynamics->accelerations(t, y, y + n, f + n, &d.error) ? 0 : -1;
-}
-
-void on_sundials_error(int, const char* module, const char* function, char* msg, void* user) {
-  auto& d = *static_cast<RhsData*>(user);
-  if (d.error.empty()) d.error = std::string(module) + "/" + function + ": " + msg;
+  return d.accelerations(t, y, y + n, f + n, error);
 }
 
 }  // namespace
@@ -217,152 +197,29 @@ void on_sundials_error(int, const char* module, const char* function, char* msg,
 // ~4 x slower per unit of accuracy (its global error is not monotone in rtol over 3600 periods);
 // the problem is not stiff. Every table stays selectable ("integrator" in the scenario).
 //
-// One SUNContext and one solver memory per workspace: SUNDIALS allows one live simulation per
-// context, so a thread owns a workspace. Vectors are rebuilt when the state size changes (the
-// exact model with N modes has 2 (N + 1) states, the paper's 4).
+// A workspace is one integrator driver (dynamics/integrator.hpp: one SUNContext, its vectors and
+// solver memories, kept across runs): a thread owns a workspace.
 struct Workspace::Impl {
-  SUNContext ctx = nullptr;
-  N_Vector y = nullptr, atol = nullptr, dense = nullptr;
-  void* cvode = nullptr;
-  SUNNonlinearSolver nls = nullptr;
-  void* erkstep = nullptr;
-  void* arkstep = nullptr;
-  IntegratorKind arkstep_kind = IntegratorKind::Verner87;  // the table arkstep was set up with
-  bool arkstep_dense = false;                              // ... and whether with the end-slope stage
-  RhsData data;
-  int size = 0;
-
-  Impl() {
-    if (SUNContext_Create(nullptr, &ctx) != 0) throw SimulationError("SUNContext_Create failed");
-  }
-  ~Impl() {
-    release();
-    if (ctx) SUNContext_Free(&ctx);
-  }
-  void release() {
-    if (cvode) CVodeFree(&cvode);
-    if (nls) SUNNonlinSolFree(nls);
-    if (erkstep) ERKStepFree(&erkstep);
-    if (arkstep) ARKStepFree(&arkstep);
-    if (y) N_VDestroy(y);
-    if (atol) N_VDestroy(atol);
-    if (dense) N_VDestroy(dense);
-    cvode = erkstep = arkstep = nullptr;
-    nls = nullptr;
-    y = atol = dense = nullptr;
-    size = 0;
-  }
-  void ensure_size(int n) {
-    if (n == size) return;
-    release();
-    y = N_VNew_Serial(n, ctx);
-    atol = N_VNew_Serial(n, ctx);
-    dense = N_VNew_Serial(n, ctx);
-    if (!y || !atol || !dense) throw SimulationError("N_VNew_Serial failed");
-    // Fused vector kernels: fewer calls per step, which is what a small problem pays for.
-    N_VEnableFusedOps_Serial(y, SUNTRUE);
-    detail::use_small_state_kernels(y);  // the integrators clone y, and with it these kernels
-    size = n;
-  }
-
-  // ARKStep with only an explicit table: every stage, the first included, is evaluated in each
-  // step. (ERKStep 6.4.1 instead copies the last stage of a table with c_s = 1 into the next
-  // step's first: right only for first-same-as-last tables; tests/test_integrator.cpp.)
-  // ARKStep makes the same copy for the slope at the step's end that its Hermite dense output
-  // uses, so a recorded run gets one more stage, c = 1 with the row b: f(y_n+1) itself, weight 0
-  // in both solutions. Steps and step points are bit for bit those of the run without it.
-  void start_arkstep(IntegratorKind kind, bool dense, double t0) {
-    if (arkstep && (arkstep_kind != kind || arkstep_dense != dense)) ARKStepFree(&arkstep);
-    if (arkstep) {
-      if (ARKStepReInit(arkstep, rhs, nullptr, t0, y) != ARK_SUCCESS) throw SimulationError("ARKStepReInit failed");
-      return;
-    }
-    arkstep = ARKStepCreate(rhs, nullptr, t0, y, ctx);
-    if (!arkstep) throw SimulationError("ARKStepCreate failed");
-    arkstep_kind = kind;
-    arkstep_dense = dense;
-    detail::ExplicitTable T = detail::explicit_table(to_string(kind));
-    if (dense) T = detail::with_end_slope_stage(T);
-    const int st = T.stages;
-    std::vector<double> A(static_cast<std::size_t>(st * st), 0.0);
-    for (int i = 0; i < st; ++i)
-      for (int j = 0; j < i; ++j) A[static_cast<std::size_t>(i * st + j)] = T.A[i][j];
-    ARKodeButcherTable B = ARKodeButcherTable_Create(st, T.order, T.embedded_order, T.c.data(), A.data(), T.b.data(), T.d.data());
-    if (!B) throw SimulationError("Butcher table set-up failed");
-    const int flag = ARKStepSetTables(arkstep, B->q, B->p, nullptr, B);  // ARKODE keeps its own copy
-    ARKodeButcherTable_Free(B);
-    if (flag != ARK_SUCCESS) throw SimulationError("ARKStepSetTables failed");
-    ARKStepSetUserData(arkstep, &data);
-    ARKStepSetErrHandlerFn(arkstep, on_sundials_error, &data);
-    ARKStepSetMaxNumSteps(arkstep, 200000);
-  }
-
-  // Starts (or restarts after a discontinuity) the chosen integrator at (t0, y).
-  void start(IntegratorKind kind, bool dense, double t0, double rtol, double t_stop) {
-    if (kind == IntegratorKind::CvodeAdams) {
-      if (!cvode) {
-        cvode = CVodeCreate(CV_ADAMS, ctx);
-        if (!cvode || CVodeInit(cvode, rhs, t0, y) != CV_SUCCESS) throw SimulationError("CVodeInit failed");
-        nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
-        if (!nls || CVodeSetNonlinearSolver(cvode, nls) != CV_SUCCESS) throw SimulationError("CVODE fixed-point setup failed");
-        CVodeSetUserData(cvode, &data);
-        CVodeSetErrHandlerFn(cvode, on_sundials_error, &data);
-        CVodeSetMaxNumSteps(cvode, 200000);
-      } else if (CVodeReInit(cvode, t0, y) != CV_SUCCESS) {
-        throw SimulationError("CVodeReInit failed");
-      }
-      CVodeSVtolerances(cvode, rtol, atol);
-      CVodeSetStopTime(cvode, t_stop);
-    } else if (kind == IntegratorKind::ErkStepFehlberg78) {
-      if (!erkstep) {
-        erkstep = ERKStepCreate(rhs, t0, y, ctx);
-        if (!erkstep) throw SimulationError("ERKStepCreate failed");
-        ERKStepSetUserData(erkstep, &data);
-        ERKStepSetErrHandlerFn(erkstep, on_sundials_error, &data);
-        ERKStepSetMaxNumSteps(erkstep, 200000);
-        ERKStepSetTableNum(erkstep, ARKODE_FEHLBERG_13_7_8);
-      } else if (ERKStepReInit(erkstep, rhs, t0, y) != ARK_SUCCESS) {
-        throw SimulationError("ERKStepReInit failed");
-      }
-      ERKStepSVtolerances(erkstep, rtol, atol);
-      ERKStepSetStopTime(erkstep, t_stop);
-    } else {
-      start_arkstep(kind, dense, t0);
-      ARKStepSVtolerances(arkstep, rtol, atol);
-      ARKStepSetStopTime(arkstep, t_stop);
-    }
-  }
-  // One internal step toward t_stop (never past it): the metrics read the step points.
-  int step(IntegratorKind kind, double t_stop, double* t) {
-    if (kind == IntegratorKind::CvodeAdams) return CVode(cvode, t_stop, y, t, CV_ONE_STEP);
-    if (kind == IntegratorKind::ErkStepFehlberg78) return ERKStepEvolve(erkstep, t_stop, y, t, ARK_ONE_STEP);
-    return ARKStepEvolve(arkstep, t_stop, y, t, ARK_ONE_STEP);
-  }
-  // The integrator's interpolant within the last step (for the recorded grid only).
-  int interpolate(IntegratorKind kind, double t, N_Vector out) {
-    if (kind == IntegratorKind::CvodeAdams) return CVodeGetDky(cvode, t, 0, out);
-    if (kind == IntegratorKind::ErkStepFehlberg78) return ERKStepGetDky(erkstep, t, 0, out);
-    return ARKStepGetDky(arkstep, t, 0, out);
-  }
-  void counters(IntegratorKind kind, long* nfe, long* nst) {
-    if (kind == IntegratorKind::CvodeAdams) {
-      CVodeGetNumRhsEvals(cvode, nfe);
-      CVodeGetNumSteps(cvode, nst);
-    } else if (kind == IntegratorKind::ErkStepFehlberg78) {
-      ERKStepGetNumRhsEvals(erkstep, nfe);
-      ERKStepGetNumSteps(erkstep, nst);
-    } else {
-      long nfi = 0;
-      ARKStepGetNumRhsEvals(arkstep, nfe, &nfi);
-      ARKStepGetNumSteps(arkstep, nst);
-    }
-  }
+  detail::Integrator integrator;
 };
 
 Workspace::Workspace(const Model&) : impl_(std::make_unique<Impl>()) {}
 Workspace::~Workspace() = default;
 Workspace::Workspace(Workspace&&) noexcept = default;
 Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+
+namespace {
+
+// The equations of the scenario's model for one design (simulate() and RightHandSide alike).
+std::unique_ptr<Dynamics> make_dynamics(const Model& model, const std::optional<AbsorberDesign>& design,
+                                        const Coefficients& c) {
+  const Scenario& s = model.scenario();
+  if (s.model == "exact" && s.motion == MotionKind::Free) return std::make_unique<ExactFreeDynamics>(model, design);
+  if (s.model == "exact") return std::make_unique<ExactDynamics>(model, design);
+  return std::make_unique<PaperDynamics>(model, c);
+}
+
+}  // namespace
 
 struct RightHandSide::Impl {
   Coefficients c;
@@ -372,20 +229,12 @@ struct RightHandSide::Impl {
 RightHandSide::RightHandSide(const Model& model, const std::optional<AbsorberDesign>& design)
     : impl_(std::make_unique<Impl>()) {
   impl_->c = compute_coefficients(model, design);
-  const Scenario& s = model.scenario();
-  if (s.model == "exact" && s.motion == MotionKind::Free)
-    impl_->dyn = std::make_unique<ExactFreeDynamics>(model, design);
-  else if (s.model == "exact")
-    impl_->dyn = std::make_unique<ExactDynamics>(model, design);
-  else
-    impl_->dyn = std::make_unique<PaperDynamics>(model, impl_->c);
+  impl_->dyn = make_dynamics(model, design, impl_->c);
 }
 RightHandSide::~RightHandSide() = default;
 int RightHandSide::size() const { return 2 * impl_->dyn->dofs(); }
 bool RightHandSide::operator()(double t, const double* y, double* dy, std::string* error) {
-  const int n = impl_->dyn->dofs();
-  for (int i = 0; i < n; ++i) dy[i] = y[n + i];
-  return impl_->dyn->accelerations(t, y, y + n, dy + n, error);
+  return rhs(impl_->dyn.get(), t, y, dy, error);
 }
 
 double joint_driven_deflection_bound_m(const Model& model, const Coefficients& c) {
@@ -405,188 +254,202 @@ double sample_interval_s(const Model& model, double omega_phi_rad_s) {
   return 2.0 * std::numbers::pi / omega_phi_rad_s / model.scenario().simulation.samples_per_period;
 }
 
+namespace {
+
+MetricsConfig metrics_config(const Model& model, const Dynamics& dyn, const SimulateOptions& options) {
+  const Scenario& s = model.scenario();
+  MetricsConfig mc;
+  mc.impact_time_s = s.impact.enabled ? s.impact.time_s : 0.0;
+  mc.t_end_s = s.simulation.t_end_s;
+  mc.threshold_m = model.threshold_m();
+  mc.reference_peak_m = options.reference_peak_m.value_or(model.uncontrolled().peak_endpoint_deflection_m);
+  mc.residual_window_s = s.metrics.residual_window_s;
+  mc.censor_window_s = 2.0 * (2.0 * std::numbers::pi / dyn.omega_phi);  // two linear link periods
+  mc.omega_rad_s = dyn.omega_phi;
+  mc.omega_beta_rad_s = dyn.omega_beta;
+  return mc;
+}
+
+// One simulate() call: the model's equations on the workspace's integrator, phase by phase
+// (run_phases), observed at every step point (metrics, early stops) and, when recorded, on the
+// uniform sample grid from the interpolant (so recording changes nothing the metrics see).
+class KernelRun {
+ public:
+  KernelRun(const Model& model, detail::Integrator& integrator, const std::optional<AbsorberDesign>& design,
+            const SimulateOptions& options)
+      : model_(model), s_(model.scenario()), options_(options), integ_(integrator) {
+    res_.coefficients = compute_coefficients(model, design);
+    dyn_ = make_dynamics(model, design, res_.coefficients);
+    n_ = dyn_->dofs();
+    res_.omega_phi_rad_s = dyn_->omega_phi;
+    res_.omega_beta_rad_s = dyn_->omega_beta;
+    res_.k22_N_m_per_rad = dyn_->k22;
+    dt_ = sample_interval_s(model, dyn_->omega_phi);
+    res_.sample_interval_s = dt_;
+    acc_.emplace(metrics_config(model, *dyn_, options));
+    integ_.resize(2 * n_);
+    integ_.begin_run(&rhs, dyn_.get());
+    // The absorber starts at beta0 (MODEL-NOTES.md).
+    if (res_.coefficients.has_absorber) x_[n_ - 1] = s_.absorber.beta0_rad;
+    scale_tolerances();
+    settle_level_ = 0.5 * model.threshold_m() - joint_driven_deflection_bound_m(model, res_.coefficients);
+  }
+
+  SimulationResult run() {
+    const ImpactSettings& im = s_.impact;
+    const double t_imp = im.enabled ? im.time_s : 0.0;
+    observe(0.0);
+    if (options_.record) {
+      res_.response.t_s.reserve(static_cast<std::size_t>(s_.simulation.t_end_s / dt_) + 8);
+      record(0.0, x_);
+    }
+    for (const detail::RunPhase& ph :
+         detail::run_phases(im.enabled, t_imp, im.mode == ImpactMode::Pulse ? im.pulse_duration_s : 0.0, s_.simulation.t_end_s)) {
+      if (res_.stopped_early || res_.settled_early) break;
+      if (ph.starts_with_impact) {
+        // Velocities jump (impulsive modes) or the pulse force switches on; positions are unchanged.
+        res_.impact = dyn_->impact(joint_motion(s_.motion, t_imp), x_, x_ + n_);
+        if (im.mode == ImpactMode::Pulse) dyn_->start_pulse(res_.impact.impulse_N_s / im.pulse_duration_s);
+      }
+      if (!ph.pulse) dyn_->start_pulse(0.0);
+      if (ph.end_s <= ph.begin_s) continue;
+      if (!integrate(ph)) return std::move(res_);
+    }
+    res_.metrics = acc_->finish();
+    res_.ok = true;
+    return std::move(res_);
+  }
+
+ private:
+  // Absolute tolerances scaled by the expected size of each state, so rtol means the same
+  // whether the impact gives micrometres (Table 1) or centimetres (calibrated), and per phase:
+  // before the impact only the joint-driven response (micrometres) is there to resolve; the
+  // impact's amplitude would make the tolerance 1e5 times too loose for it (issue 12).
+  void scale_tolerances() {
+    const ImpactSettings& im = s_.impact;
+    const Coefficients& c = res_.coefficients;
+    const double xp = model_.impact_position_m();
+    const double impulse = im.enabled ? im.mass_kg * model_.impact_speed_m_s() : 0.0;
+    impact_amp_ = impulse * std::abs(model_.mode().u(xp)) / (c.m11_kg * c.omega_phi_rad_s);
+    forced_amp_ = (std::abs(c.b6.c0) + std::abs(c.b6.ccos) + std::abs(c.b7)) * 0.1 / c.k11_N_per_m;
+    s_beta_ = std::max(std::abs(s_.absorber.beta0_rad), 1e-9);
+  }
+  void set_tolerances(bool before_impact) {
+    const double rtol = s_.simulation.rtol;
+    const double s_phi = before_impact ? std::max(forced_amp_, 1e-12) : std::max({impact_amp_, forced_amp_, 1e-12});
+    double* a = integ_.abs_tolerances();
+    for (int i = 0; i < n_; ++i) {
+      const bool beta = i == n_ - 1, joint = i < dyn_->joints();
+      const double scale = joint ? 1e-2 : beta ? s_beta_ : s_phi;  // joint angles: ~0.01 rad
+      const double rate = joint ? 1.0 : beta ? std::max(dyn_->omega_beta, 1.0) : dyn_->omega_phi;
+      a[i] = rtol * scale;
+      a[n_ + i] = rtol * scale * rate;
+    }
+  }
+
+  void observe(double t) { acc_->add(t, dyn_->tip(x_), dyn_->tip_rate(x_, x_ + n_), x_[n_ - 1], x_[2 * n_ - 1]); }
+  void record(double t, const double* v) {
+    Response& r = res_.response;
+    r.t_s.push_back(t);
+    r.endpoint_deflection_m.push_back(dyn_->tip(v));  // eq (20) at x2 = l2
+    r.phi1_m.push_back(v[dyn_->joints()]);
+    r.phi1_rate_m_s.push_back(v[n_ + dyn_->joints()]);
+    r.beta_rad.push_back(v[n_ - 1]);
+    r.beta_rate_rad_s.push_back(v[2 * n_ - 1]);
+  }
+  // Early stop once the remaining energy cannot bring the endpoint back to the threshold.
+  bool settled(double t) const {
+    const ImpactSettings& im = s_.impact;
+    const double forced_until = im.time_s + (im.mode == ImpactMode::Pulse ? im.pulse_duration_s : 0.0);
+    if (!options_.stop_when_settled || !im.enabled || t <= forced_until || !(settle_level_ > 0.0)) return false;
+    return dyn_->tip_amplitude_for_energy(dyn_->energy(x_, x_ + n_)) < settle_level_;
+  }
+  // The state after a step: finite, and within ten link lengths, beyond which no model here means
+  // anything (a runaway, e.g. at absurd speeds): the run fails with that reason instead of
+  // integrating to overflow.
+  bool state_is_sane(const double* y, double t) {
+    for (int i = 0; i < 2 * n_; ++i) {
+      if (!std::isfinite(y[i])) {
+        std::ostringstream os;
+        os << "non-finite state at t = " << t << " s";
+        res_.failure = os.str();
+        return false;
+      }
+    }
+    const double runaway_m = 10.0 * s_.arm.l2_m;
+    if (const double tip = std::abs(dyn_->tip(y)); !(tip <= runaway_m)) {
+      std::ostringstream os;
+      os << "the endpoint deflection reached " << tip << " m at t = " << t << " s, more than ten link lengths ("
+         << runaway_m << " m): outside every model's range (a runaway)";
+      res_.failure = os.str();
+      return false;
+    }
+    return true;
+  }
+
+  // One phase from a restart of the integrator; false when the run failed (res_.failure says why).
+  bool integrate(const detail::RunPhase& ph) {
+    double* y = integ_.state();
+    for (int i = 0; i < 2 * n_; ++i) y[i] = x_[i];
+    set_tolerances(s_.impact.enabled && ph.before_impact);
+    integ_.start(detail::kernel_method(s_.simulation.integrator, options_.record), ph.begin_s, s_.simulation.rtol, ph.end_s);
+    double t = ph.begin_s;
+    double v[kMaxState];
+    while (t < ph.end_s) {
+      if (!integ_.step(&t)) {
+        res_.failure = integ_.failure();
+        return false;
+      }
+      if (!state_is_sane(y, t)) return false;
+      if (options_.record) {
+        for (; next_grid_ * dt_ <= t; ++next_grid_) {
+          if (!integ_.interpolate(next_grid_ * dt_, v)) {
+            res_.failure = "interpolation of the recorded response failed";
+            return false;
+          }
+          record(next_grid_ * dt_, v);
+        }
+      }
+      for (int i = 0; i < 2 * n_; ++i) x_[i] = y[i];
+      observe(t);
+      if (options_.stop_if_above_after_s && acc_->last_above_threshold_s() > *options_.stop_if_above_after_s) {
+        res_.stopped_early = true;
+        break;
+      }
+      if (settled(t)) {
+        res_.settled_early = true;
+        break;
+      }
+    }
+    res_.rhs_evaluations = integ_.rhs_evaluations();
+    res_.steps = integ_.steps();
+    res_.end_time_s = t;
+    return true;
+  }
+
+  const Model& model_;
+  const Scenario& s_;
+  const SimulateOptions& options_;
+  detail::Integrator& integ_;
+  SimulationResult res_;
+  std::unique_ptr<Dynamics> dyn_;
+  std::optional<MetricsAccumulator> acc_;
+  int n_ = 0;
+  double dt_ = 0.0;
+  double x_[kMaxState] = {};  // (eta, eta_dot) at the last step point
+  long next_grid_ = 1;        // index of the next recorded grid time k * dt
+  double impact_amp_ = 0.0, forced_amp_ = 0.0, s_beta_ = 0.0, settle_level_ = 0.0;
+};
+
+}  // namespace
+
 SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptions& options) {
   return simulate(model, ws, model.default_design(), options);
 }
 
 SimulationResult simulate(const Model& model, Workspace& ws, const std::optional<AbsorberDesign>& design,
                           const SimulateOptions& options) {
-  const Scenario& s = model.scenario();
-  const SimulationSettings& sim = s.simulation;
-  const ImpactSettings& im = s.impact;
-  Workspace::Impl& w = ws.impl();
-
-  SimulationResult res;
-  res.coefficients = compute_coefficients(model, design);
-  const Coefficients& c = res.coefficients;
-  std::unique_ptr<Dynamics> dyn;
-  if (s.model == "exact" && s.motion == MotionKind::Free)
-    dyn = std::make_unique<ExactFreeDynamics>(model, design);
-  else if (s.model == "exact")
-    dyn = std::make_unique<ExactDynamics>(model, design);
-  else
-    dyn = std::make_unique<PaperDynamics>(model, c);
-  const int n = dyn->dofs();
-  res.omega_phi_rad_s = dyn->omega_phi;
-  res.omega_beta_rad_s = dyn->omega_beta;
-  res.k22_N_m_per_rad = dyn->k22;
-  w.ensure_size(2 * n);
-  w.data = RhsData{};
-  w.data.dynamics = dyn.get();
-
-  const double dt = sample_interval_s(model, dyn->omega_phi);
-  res.sample_interval_s = dt;
-  const double t_end = sim.t_end_s;
-  const double t_imp = im.enabled ? im.time_s : 0.0;
-  const double period = 2.0 * std::numbers::pi / dyn->omega_phi;
-
-  MetricsConfig mc;
-  mc.impact_time_s = t_imp;
-  mc.t_end_s = t_end;
-  mc.threshold_m = model.threshold_m();
-  mc.reference_peak_m = options.reference_peak_m.value_or(model.uncontrolled().peak_endpoint_deflection_m);
-  mc.residual_window_s = s.metrics.residual_window_s;
-  mc.censor_window_s = 2.0 * period;
-  mc.omega_rad_s = dyn->omega_phi;
-  mc.omega_beta_rad_s = dyn->omega_beta;
-  MetricsAccumulator acc(mc);
-
-  // State (eta, eta_dot); the absorber starts at beta0 (MODEL-NOTES.md).
-  double x[kMaxState] = {};
-  if (c.has_absorber) x[n - 1] = s.absorber.beta0_rad;
-
-  // Absolute tolerances scaled by the expected size of each state, so rtol means the same
-  // whether the impact gives micrometres (Table 1) or centimetres (calibrated), and per phase:
-  // before the impact only the joint-driven response (micrometres) is there to resolve; the
-  // impact's amplitude would make the tolerance 1e5 times too loose for it (issue 12).
-  const double xp = model.impact_position_m();
-  const double impulse = im.enabled ? im.mass_kg * model.impact_speed_m_s() : 0.0;
-  const double impact_amp = impulse * std::abs(model.mode().u(xp)) / (c.m11_kg * c.omega_phi_rad_s);
-  const double forced_amp = (std::abs(c.b6.c0) + std::abs(c.b6.ccos) + std::abs(c.b7)) * 0.1 / c.k11_N_per_m;
-  const double s_beta = std::max(std::abs(s.absorber.beta0_rad), 1e-9);
-  auto set_tolerances = [&](bool before_impact) {
-    const double s_phi = before_impact ? std::max(forced_amp, 1e-12) : std::max({impact_amp, forced_amp, 1e-12});
-    double* a = N_VGetArrayPointer(w.atol);
-    for (int i = 0; i < n; ++i) {
-      const bool beta = i == n - 1, joint = i < dyn->joints();
-      const double scale = joint ? 1e-2 : beta ? s_beta : s_phi;  // joint angles: ~0.01 rad
-      const double rate = joint ? 1.0 : beta ? std::max(dyn->omega_beta, 1.0) : dyn->omega_phi;
-      a[i] = sim.rtol * scale;
-      a[n + i] = sim.rtol * scale * rate;
-    }
-  };
-  // Beyond ten link lengths no model here means anything (a runaway, e.g. at absurd speeds): the
-  // run fails with that reason instead of integrating to overflow.
-  const double runaway_m = 10.0 * s.arm.l2_m;
-
-  // Metrics from the step points; the recorded response on a uniform grid from the interpolant,
-  // so recording changes nothing that the metrics see.
-  auto observe = [&](double t) { acc.add(t, dyn->tip(x), dyn->tip_rate(x, x + n), x[n - 1], x[2 * n - 1]); };
-  auto record = [&](double t, const double* v) {
-    Response& r = res.response;
-    r.t_s.push_back(t);
-    r.endpoint_deflection_m.push_back(dyn->tip(v));  // eq (20) at x2 = l2
-    r.phi1_m.push_back(v[dyn->joints()]);
-    r.phi1_rate_m_s.push_back(v[n + dyn->joints()]);
-    r.beta_rad.push_back(v[n - 1]);
-    r.beta_rate_rad_s.push_back(v[2 * n - 1]);
-  };
-  if (options.record) res.response.t_s.reserve(static_cast<std::size_t>(t_end / dt) + 8);
-  const double settle_level = 0.5 * mc.threshold_m - joint_driven_deflection_bound_m(model, c);
-  const double forced_until = t_imp + (im.mode == ImpactMode::Pulse ? im.pulse_duration_s : 0.0);
-  auto settled = [&](double t) {
-    if (!options.stop_when_settled || !im.enabled || t <= forced_until || !(settle_level > 0.0)) return false;
-    return dyn->tip_amplitude_for_energy(dyn->energy(x, x + n)) < settle_level;
-  };
-
-  struct Phase {
-    double a, b;
-    bool pulse;
-  };
-  std::vector<Phase> phases;
-  if (!im.enabled) {
-    phases.push_back({0.0, t_end, false});
-  } else if (im.mode == ImpactMode::Pulse) {
-    phases = {{0.0, t_imp, false}, {t_imp, t_imp + im.pulse_duration_s, true}, {t_imp + im.pulse_duration_s, t_end, false}};
-  } else {
-    phases = {{0.0, t_imp, false}, {t_imp, t_end, false}};
-  }
-
-  observe(0.0);
-  double* y = N_VGetArrayPointer(w.y);
-  if (options.record) record(0.0, x);
-  long next_grid = 1;  // index of the next recorded grid time k * dt
-  for (std::size_t p = 0; p < phases.size() && !res.stopped_early && !res.settled_early; ++p) {
-    const Phase& ph = phases[p];
-    if (p == 1 && im.enabled) {
-      // Velocities jump (impulsive modes) or the pulse force switches on; positions are unchanged.
-      res.impact = dyn->impact(joint_motion(s.motion, t_imp), x, x + n);
-      if (im.mode == ImpactMode::Pulse) dyn->start_pulse(res.impact.impulse_N_s / im.pulse_duration_s);
-    }
-    if (!ph.pulse) dyn->start_pulse(0.0);
-    if (ph.b <= ph.a) continue;
-    for (int i = 0; i < 2 * n; ++i) y[i] = x[i];
-    set_tolerances(im.enabled && p == 0);
-    w.start(sim.integrator, options.record, ph.a, sim.rtol, ph.b);
-    double t = ph.a;
-    long steps_here = 0;
-    while (t < ph.b) {
-      if (++steps_here > kMaxStepsPerPhase) {
-        res.failure = "integration needed more than " + std::to_string(kMaxStepsPerPhase) + " steps in one phase";
-        return res;
-      }
-      const int flag = w.step(sim.integrator, ph.b, &t);
-      if (flag < 0) {
-        std::ostringstream os;
-        os << "integration failed near t = " << t << " s (" << to_string(sim.integrator) << " flag " << flag << ")";
-        if (!w.data.error.empty()) os << ": " << w.data.error;
-        res.failure = os.str();
-        return res;
-      }
-      for (int i = 0; i < 2 * n; ++i) {
-        if (!std::isfinite(y[i])) {
-          std::ostringstream os;
-          os << "non-finite state at t = " << t << " s";
-          res.failure = os.str();
-          return res;
-        }
-      }
-      if (const double tip = std::abs(dyn->tip(y)); !(tip <= runaway_m)) {
-        std::ostringstream os;
-        os << "the endpoint deflection reached " << tip << " m at t = " << t << " s, more than ten link lengths ("
-           << runaway_m << " m): outside every model's range (a runaway)";
-        res.failure = os.str();
-        return res;
-      }
-      if (options.record) {
-        for (; next_grid * dt <= t; ++next_grid) {
-          if (w.interpolate(sim.integrator, next_grid * dt, w.dense) < 0) {
-            res.failure = "interpolation of the recorded response failed";
-            return res;
-          }
-          record(next_grid * dt, N_VGetArrayPointer(w.dense));
-        }
-      }
-      for (int i = 0; i < 2 * n; ++i) x[i] = y[i];
-      observe(t);
-      if (options.stop_if_above_after_s && acc.last_above_threshold_s() > *options.stop_if_above_after_s) {
-        res.stopped_early = true;
-        break;
-      }
-      if (settled(t)) {
-        res.settled_early = true;
-        break;
-      }
-    }
-    long nfe = 0, nst = 0;
-    w.counters(sim.integrator, &nfe, &nst);
-    res.rhs_evaluations += nfe;
-    res.steps += nst;
-    res.end_time_s = t;
-  }
-  res.metrics = acc.finish();
-  res.ok = true;
-  return res;
+  return KernelRun(model, ws.impl().integrator, design, options).run();
 }
 
 }  // namespace absorber

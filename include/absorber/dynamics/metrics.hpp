@@ -38,6 +38,12 @@ struct MetricsConfig {
   double omega_beta_rad_s = 1.0;
 };
 
+// The crossing of a level from the last (absolute) time the response was at or above it, -inf if
+// never: the one censoring rule of every metric here (the full response's crests, the slow flow's
+// envelope). A level still reached within censor_window_s of t_end is not attenuated (censored)
+// and its time is the horizon, t_end - impact time.
+LevelCrossing level_crossing(double level_m, double last_above_s, const MetricsConfig& config);
+
 // Streaming accumulator, fed the integrator's own step points (irregular, ~18 a period).
 // Samples must come in increasing time. At each sample that is a local maximum of |delta| the
 // crest is reconstructed from delta and its rate with the local sinusoid model
