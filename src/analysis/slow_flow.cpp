@@ -130,184 +130,222 @@ struct EnvelopeLevels {
   }
 };
 
-SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, const SlowFlowOptions& o,
-            bool stop_after_impact) {
-  if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon))
-    throw InputError("epsilon", std::to_string(o.epsilon), "must be a finite number > 0");
-  if (!(o.rtol > 0.0) || o.rtol >= 1.0) throw InputError("rtol", std::to_string(o.rtol), "must be in (0, 1)");
-  const Scenario& sc = model.scenario();
-  SlowRun out;
-  SlowFlowResult& res = out.result;
-  res.coefficients = compute_coefficients(model, design);
-  const Coefficients& c = res.coefficients;
-  res.epsilon = o.epsilon;
-  res.parameters = slow_flow_parameters(model, c);
-  const SlowFlowParameters& p = res.parameters;
-  const Scaled s(p, o.epsilon, o.undamped);
+// One slow-flow run from t = 0 through the impact to t_end (or only to the impact): the flow of
+// the modal amplitudes, sampled on the grid (envelope metrics, first exchange), phase by phase
+// (run_phases, the impact impulsive) on the integrator driver.
+class SlowFlowRun {
+ public:
+  SlowFlowRun(const Model& model, const std::optional<AbsorberDesign>& design, const SlowFlowOptions& o,
+              bool stop_after_impact)
+      : model_(model), sc_(model.scenario()), o_(o), stop_after_impact_(stop_after_impact),
+        res_(out_.result), p_(init_parameters(model, design, o)), s_(p_, o.epsilon, o.undamped),
+        impact_(sc_.impact.enabled), t_imp_(impact_ ? sc_.impact.time_s : 0.0), t_end_(sc_.simulation.t_end_s),
+        dt_(o.sample_interval_s), flow_{SlowFlowForm::Cartesian, s_} {
+    const Coefficients& c = res_.coefficients;
+    // Before the impact the link amplitude may be zero: always Cartesian there.
+    z_ = modal_amplitudes_from_state(p_, slow_forcing(p_, 0.0), 0.0, {0.0, 0.0, sc_.absorber.beta0_rad, 0.0});
+    const double impulse = impact_ ? sc_.impact.mass_kg * model.impact_speed_m_s() : 0.0;
+    a1_impact_scale_ =
+        impulse * std::abs(model.mode().u(model.impact_position_m())) / (c.m11_kg * c.omega_phi_rad_s) / p_.metres_per_x;
+    mc_.impact_time_s = t_imp_;
+    mc_.t_end_s = t_end_;
+    mc_.threshold_m = model.threshold_m();
+    mc_.censor_window_s = 2.0 * (2.0 * std::numbers::pi / c.omega_phi_rad_s);  // as the kernel's: two link periods
+    lv_.levels.push_back(mc_.threshold_m);
+    for (double fr : kReductionFractions) lv_.levels.push_back(fr * model.uncontrolled().peak_endpoint_deflection_m);
+    lv_.last_above.assign(lv_.levels.size(), -std::numeric_limits<double>::infinity());
+  }
 
-  const bool impact = sc.impact.enabled;
-  const double t_imp = impact ? sc.impact.time_s : 0.0, t_end = sc.simulation.t_end_s;
-  const double dt = o.sample_interval_s;
+  // Members refer to one another (the flow to the scaling, the scaling to the parameters): not copied.
+  SlowFlowRun(const SlowFlowRun&) = delete;
+  SlowFlowRun& operator=(const SlowFlowRun&) = delete;
 
-  // Before the impact the link amplitude may be zero: always Cartesian there.
-  ModalAmplitudes z = modal_amplitudes_from_state(p, slow_forcing(p, 0.0), 0.0, {0.0, 0.0, sc.absorber.beta0_rad, 0.0});
-  const double a1_impact_scale = [&] {
-    const double impulse = impact ? sc.impact.mass_kg * model.impact_speed_m_s() : 0.0;
-    return impulse * std::abs(model.mode().u(model.impact_position_m())) / (c.m11_kg * c.omega_phi_rad_s) / p.metres_per_x;
-  }();
+  SlowRun run() {
+    // The kernel's phases with the impact impulsive; up to the impact only for the activation estimate.
+    std::vector<detail::RunPhase> phases = detail::run_phases(impact_, t_imp_, 0.0, t_end_);
+    if (stop_after_impact_) phases.resize(impact_ ? 1 : 0);
+    bool impacted = false;
+    if (!impact_ || t_imp_ <= 0.0) {
+      if (impact_) {
+        apply_the_impact();
+        impacted = true;
+      } else {
+        out_.at_impact = z_;
+        res_.activation = activation_estimate(p_, slow_forcing(p_, 0.0), 0.0, z_, o_.undamped);
+      }
+    }
+    if (sampling()) {
+      sample(0.0, z_);
+      next_grid_ = 1;
+    }
+    // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
+    auto f = [this](double T1, const double* y, double* dy, std::string* err) {
+      if (flow_.form == SlowFlowForm::Cartesian) {
+        cartesian_rhs(s_, T1, y, dy);
+        return true;
+      }
+      return polar_rhs(s_, T1, y, dy, err);
+    };
+    integ_.resize(4);
+    integ_.begin_run(f);
+    for (const detail::RunPhase& ph : phases) {
+      if (ph.starts_with_impact && !impacted) {
+        apply_the_impact();
+        impacted = true;
+      }
+      if (ph.end_s <= ph.begin_s) continue;
+      if (!integrate(ph)) return std::move(out_);
+    }
+    res_.rhs_evaluations = integ_.rhs_evaluations();
+    res_.steps = integ_.steps();
+    if (stop_after_impact_ && impact_ && t_imp_ > 0.0) apply_the_impact();
+    Metrics& m = res_.metrics;
+    auto crossing = [&](std::size_t k) { return level_crossing(lv_.levels[k], lv_.last_above[k], mc_); };
+    m.attenuation = crossing(0);
+    for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
+    res_.ok = true;
+    return std::move(out_);
+  }
 
-  MetricsConfig mc;
-  mc.impact_time_s = t_imp;
-  mc.t_end_s = t_end;
-  mc.threshold_m = model.threshold_m();
-  mc.censor_window_s = 2.0 * (2.0 * std::numbers::pi / c.omega_phi_rad_s);  // as the kernel's: two link periods
-  EnvelopeLevels lv;
-  lv.levels.push_back(mc.threshold_m);
-  for (double fr : kReductionFractions) lv.levels.push_back(fr * model.uncontrolled().peak_endpoint_deflection_m);
-  lv.last_above.assign(lv.levels.size(), -std::numeric_limits<double>::infinity());
-  Metrics& m = res.metrics;
-  double e_step_ref = 0.0, a1_at_impact = 0.0, a1_prev = 0.0, a1_prev2 = 0.0;
-  int post_samples = 0;
+ private:
+  // Validates the options, and fills the result's coefficients and parameters (before s_ needs them).
+  const SlowFlowParameters& init_parameters(const Model& model, const std::optional<AbsorberDesign>& design,
+                                            const SlowFlowOptions& o) {
+    if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon))
+      throw InputError("epsilon", std::to_string(o.epsilon), "must be a finite number > 0");
+    if (!(o.rtol > 0.0) || o.rtol >= 1.0) throw InputError("rtol", std::to_string(o.rtol), "must be in (0, 1)");
+    res_.coefficients = compute_coefficients(model, design);
+    res_.epsilon = o.epsilon;
+    res_.parameters = slow_flow_parameters(model, res_.coefficients);
+    return res_.parameters;
+  }
 
-  auto sample = [&](double t, const ModalAmplitudes& zz) {
-    const SlowForcing f = slow_forcing(p, t);
+  bool sampling() const { return dt_ > 0.0 && !stop_after_impact_; }
+
+  // Eq (18) on the state the amplitudes reconstruct, and the activation estimate right after it.
+  void apply_the_impact() {
+    FlexState x = state_from_modal_amplitudes(p_, slow_forcing(p_, t_imp_), t_imp_, z_);
+    res_.impact = apply_impact(model_, res_.coefficients, joint_motion(sc_.motion, t_imp_), x);
+    z_ = modal_amplitudes_from_state(p_, slow_forcing(p_, t_imp_), t_imp_, x);
+    out_.at_impact = z_;
+    res_.energy_after_impact = std::norm(z_.z1) + p_.nd.v * std::norm(z_.z2);
+    res_.activation = activation_estimate(p_, slow_forcing(p_, t_imp_), t_imp_, z_, o_.undamped);
+  }
+
+  // One grid sample: the envelope metrics, the first exchange, the recorded sample.
+  void sample(double t, const ModalAmplitudes& zz) {
+    Metrics& m = res_.metrics;
+    const SlowForcing f = slow_forcing(p_, t);
     ModalSample ms;
     ms.t_s = t;
     ms.z = zz;
     const double a1 = std::abs(zz.z1), a2 = std::abs(zz.z2);
-    ms.a1_m = a1 * p.metres_per_x;
+    ms.a1_m = a1 * p_.metres_per_x;
     ms.a2_rad = a2;
-    ms.gamma_rad = wrap_angle(std::arg(zz.z1) - 2.0 * std::arg(zz.z2) - p.detuning * p.omega_beta_rad_s * t);
-    ms.energy = a1 * a1 + p.nd.v * a2 * a2;
-    ms.envelope_m = (std::abs(f.x_static) + a1) * p.metres_per_x;
+    ms.gamma_rad = wrap_angle(std::arg(zz.z1) - 2.0 * std::arg(zz.z2) - p_.detuning * p_.omega_beta_rad_s * t);
+    ms.energy = a1 * a1 + p_.nd.v * a2 * a2;
+    ms.envelope_m = (std::abs(f.x_static) + a1) * p_.metres_per_x;
     m.max_abs_beta_rad = std::max(m.max_abs_beta_rad, a2);
-    if (t >= t_imp && (!impact || t > t_imp)) {
+    if (t >= t_imp_ && (!impact_ || t > t_imp_)) {
       if (ms.envelope_m > m.peak_endpoint_deflection_m) {
         m.peak_endpoint_deflection_m = ms.envelope_m;
         m.peak_time_s = t;
       }
-      if (t >= t_end - sc.metrics.residual_window_s) m.residual_deflection_m = std::max(m.residual_deflection_m, ms.envelope_m);
-      lv.add(t, ms.envelope_m);
-      if (post_samples == 0) a1_at_impact = a1;
+      if (t >= t_end_ - sc_.metrics.residual_window_s) m.residual_deflection_m = std::max(m.residual_deflection_m, ms.envelope_m);
+      lv_.add(t, ms.envelope_m);
+      if (post_samples_ == 0) a1_at_impact_ = a1;
       // First exchange: the first local minimum of a1 well below its value at the impact.
-      if (post_samples >= 2 && !res.first_exchange_time_s && a1_prev < a1_prev2 && a1_prev <= a1 &&
-          a1_prev < 0.9 * a1_at_impact) {
+      if (post_samples_ >= 2 && !res_.first_exchange_time_s && a1_prev_ < a1_prev2_ && a1_prev_ <= a1 &&
+          a1_prev_ < 0.9 * a1_at_impact_) {
         // The parabola through the three samples places the minimum between grid points.
-        const double curv = a1_prev2 - 2.0 * a1_prev + a1;
-        const double shift = curv > 0.0 ? 0.5 * (a1_prev2 - a1) / curv : 0.0;
-        res.first_exchange_time_s = t - dt * (1.0 - shift) - t_imp;
+        const double curv = a1_prev2_ - 2.0 * a1_prev_ + a1;
+        const double shift = curv > 0.0 ? 0.5 * (a1_prev2_ - a1) / curv : 0.0;
+        res_.first_exchange_time_s = t - dt_ * (1.0 - shift) - t_imp_;
       }
-      a1_prev2 = a1_prev;
-      a1_prev = a1;
-      ++post_samples;
+      a1_prev2_ = a1_prev_;
+      a1_prev_ = a1;
+      ++post_samples_;
     }
-    if (o.record) res.samples.push_back(ms);
-  };
+    if (o_.record) res_.samples.push_back(ms);
+  }
 
-  // The kernel's phases with the impact impulsive; up to the impact only for the activation estimate.
-  std::vector<detail::RunPhase> phases = detail::run_phases(impact, t_imp, 0.0, t_end);
-  if (stop_after_impact) phases.resize(impact ? 1 : 0);
-
-  long next_grid = 0;
-  auto fail = [&](const std::string& why) {
-    res.failure = why;
-    return out;
-  };
-  auto do_impact = [&]() {
-    FlexState x = state_from_modal_amplitudes(p, slow_forcing(p, t_imp), t_imp, z);
-    res.impact = apply_impact(model, c, joint_motion(sc.motion, t_imp), x);
-    z = modal_amplitudes_from_state(p, slow_forcing(p, t_imp), t_imp, x);
-    out.at_impact = z;
-    res.energy_after_impact = std::norm(z.z1) + p.nd.v * std::norm(z.z2);
-    res.activation = activation_estimate(p, slow_forcing(p, t_imp), t_imp, z, o.undamped);
-  };
-  bool impacted = false;
-  if (!impact || t_imp <= 0.0) {
-    if (impact) {
-      do_impact();
-      impacted = true;
+  // Absolute tolerances from the energy scale of the phase, so small amplitudes keep relative accuracy.
+  void set_tolerances(SlowFlowForm form) {
+    const double sqv = std::sqrt(std::max(p_.nd.v, 1e-300));
+    const double s1 = std::max({std::abs(z_.z1) + sqv * std::abs(z_.z2), a1_impact_scale_, 1e-200}) / o_.epsilon;
+    const double s2 = std::max(s1 / sqv, std::abs(z_.z2) / o_.epsilon);
+    const double rtol = o_.rtol;
+    double* a = integ_.abs_tolerances();
+    if (form == SlowFlowForm::Cartesian) {
+      a[0] = a[1] = 1e-3 * rtol * s1;
+      a[2] = a[3] = 1e-3 * rtol * s2;
     } else {
-      out.at_impact = z;
-      res.activation = activation_estimate(p, slow_forcing(p, 0.0), 0.0, z, o.undamped);
+      a[0] = 1e-3 * rtol * s1;
+      a[1] = 1e-3 * rtol * s2;
+      a[2] = a[3] = rtol;
     }
-  }
-  if (dt > 0.0 && !stop_after_impact) {
-    sample(0.0, z);
-    next_grid = 1;
   }
 
-  Flow flow{SlowFlowForm::Cartesian, s};
-  auto f = [&](double T1, const double* y, double* dy, std::string* err) {
-    if (flow.form == SlowFlowForm::Cartesian) {
-      cartesian_rhs(s, T1, y, dy);
-      return true;
-    }
-    return polar_rhs(s, T1, y, dy, err);
-  };
-  // One driver for both phases (its SUNDIALS context is most of a short run's fixed cost).
-  detail::Integrator erk;
-  erk.resize(4);
-  erk.begin_run(f);
-  const detail::IntegratorMethod method = detail::dormand_prince_54(o.sample_interpolant_degree);
-  for (const detail::RunPhase& rp : phases) {
-    if (rp.starts_with_impact && !impacted) {
-      do_impact();
-      impacted = true;
-    }
-    if (rp.end_s <= rp.begin_s) continue;
+  // One phase from a restart; false when the run failed (the result says why).
+  bool integrate(const detail::RunPhase& ph) {
     // Before the impact the link amplitude may be zero: always Cartesian there.
-    struct {
-      double a, b;
-      SlowFlowForm form;
-    } ph{rp.begin_s, rp.end_s, rp.before_impact ? SlowFlowForm::Cartesian : o.form};
-    flow.form = ph.form;
-    // Absolute tolerances from the energy scale of the phase, so small amplitudes keep relative accuracy.
-    const double sqv = std::sqrt(std::max(p.nd.v, 1e-300));
-    const double s1 = std::max({std::abs(z.z1) + sqv * std::abs(z.z2), a1_impact_scale, 1e-200}) / o.epsilon;
-    const double s2 = std::max(s1 / sqv, std::abs(z.z2) / o.epsilon);
-    std::vector<double> atol;
-    if (ph.form == SlowFlowForm::Cartesian)
-      atol = {1e-3 * o.rtol * s1, 1e-3 * o.rtol * s1, 1e-3 * o.rtol * s2, 1e-3 * o.rtol * s2};
-    else
-      atol = {1e-3 * o.rtol * s1, 1e-3 * o.rtol * s2, o.rtol, o.rtol};
-    double y0[4];
-    if (ph.a >= t_imp) e_step_ref = std::norm(z.z1) + p.nd.v * std::norm(z.z2);
-    const double T_a = s.slow_time(ph.a), T_b = s.slow_time(ph.b);
-    flow.to_state(T_a, z, y0);
-    for (int i = 0; i < 4; ++i) {
-      erk.state()[i] = y0[i];
-      erk.abs_tolerances()[i] = atol[static_cast<std::size_t>(i)];
-    }
-    erk.start(method, T_a, o.rtol, T_b);
+    flow_.form = ph.before_impact ? SlowFlowForm::Cartesian : o_.form;
+    set_tolerances(flow_.form);
+    if (ph.begin_s >= t_imp_) e_step_ref_ = std::norm(z_.z1) + p_.nd.v * std::norm(z_.z2);
+    const double T_a = s_.slow_time(ph.begin_s), T_b = s_.slow_time(ph.end_s);
+    flow_.to_state(T_a, z_, integ_.state());
+    integ_.start(detail::dormand_prince_54(o_.sample_interpolant_degree), T_a, o_.rtol, T_b);
     double T = T_a;
     double yi[4];
     while (T < T_b) {
-      if (!erk.step(&T)) return fail("slow flow: " + erk.failure());
-      const double t_now = s.time_s(T);
-      if (ph.a >= t_imp && e_step_ref > 0.0) {  // the invariant at the step points themselves
-        const ModalAmplitudes zs = flow.from_state(T, erk.state());
-        const double E = std::norm(zs.z1) + p.nd.v * std::norm(zs.z2);
-        res.max_relative_energy_change = std::max(res.max_relative_energy_change, std::abs(E / e_step_ref - 1.0));
+      if (!integ_.step(&T)) return fail("slow flow: " + integ_.failure());
+      const double t_now = s_.time_s(T);
+      if (ph.begin_s >= t_imp_ && e_step_ref_ > 0.0) {  // the invariant at the step points themselves
+        const ModalAmplitudes zs = flow_.from_state(T, integ_.state());
+        const double E = std::norm(zs.z1) + p_.nd.v * std::norm(zs.z2);
+        res_.max_relative_energy_change = std::max(res_.max_relative_energy_change, std::abs(E / e_step_ref_ - 1.0));
       }
-      if (dt > 0.0 && !stop_after_impact) {
-        for (; next_grid * dt <= t_now + 1e-12 * dt && next_grid * dt <= t_end + 1e-12 * dt; ++next_grid) {
-          const double tg = std::min(next_grid * dt, ph.b);
-          if (!erk.interpolate(std::min(s.slow_time(tg), T), yi)) return fail("slow flow: interpolation failed");
-          sample(tg, flow.from_state(s.slow_time(tg), yi));
+      if (sampling()) {
+        for (; next_grid_ * dt_ <= t_now + 1e-12 * dt_ && next_grid_ * dt_ <= t_end_ + 1e-12 * dt_; ++next_grid_) {
+          const double tg = std::min(next_grid_ * dt_, ph.end_s);
+          if (!integ_.interpolate(std::min(s_.slow_time(tg), T), yi)) return fail("slow flow: interpolation failed");
+          sample(tg, flow_.from_state(s_.slow_time(tg), yi));
         }
       }
     }
-    z = flow.from_state(T_b, erk.state());
+    z_ = flow_.from_state(T_b, integ_.state());
+    return true;
   }
-  res.rhs_evaluations = erk.rhs_evaluations();
-  res.steps = erk.steps();
-  if (stop_after_impact && impact && t_imp > 0.0) do_impact();
 
-  auto crossing = [&](std::size_t k) { return level_crossing(lv.levels[k], lv.last_above[k], mc); };
-  m.attenuation = crossing(0);
-  for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
-  res.ok = true;
-  return out;
+  bool fail(const std::string& why) {
+    res_.failure = why;
+    return false;
+  }
+
+  const Model& model_;
+  const Scenario& sc_;
+  const SlowFlowOptions& o_;
+  const bool stop_after_impact_;
+  SlowRun out_;
+  SlowFlowResult& res_;
+  const SlowFlowParameters& p_;
+  const Scaled s_;
+  const bool impact_;
+  const double t_imp_, t_end_, dt_;
+  Flow flow_;
+  detail::Integrator integ_;
+  ModalAmplitudes z_;
+  double a1_impact_scale_ = 0.0;
+  MetricsConfig mc_;
+  EnvelopeLevels lv_;
+  double e_step_ref_ = 0.0, a1_at_impact_ = 0.0, a1_prev_ = 0.0, a1_prev2_ = 0.0;
+  int post_samples_ = 0;
+  long next_grid_ = 0;
+};
+
+SlowRun run(const Model& model, const std::optional<AbsorberDesign>& design, const SlowFlowOptions& o,
+            bool stop_after_impact) {
+  return SlowFlowRun(model, design, o, stop_after_impact).run();
 }
 
 }  // namespace
