@@ -73,26 +73,72 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// The command line's overrides of the bounds file's search settings.
+struct SearchFlags {
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::int64_t seed = -1;
+  int iterations = -1;
+  std::string polish;
+  bool no_early = false;
+};
+
+void apply_search_flags(const SearchFlags& f, OptimizeOptions& o) {
+  o.threads = f.threads;
+  if (f.threads < 1) throw InputError("--threads", std::to_string(f.threads), "must be >= 1");
+  if (f.seed >= 0) o.pso.seed = static_cast<std::uint64_t>(f.seed);
+  if (f.seed < -1) throw InputError("--seed", std::to_string(f.seed), "must be >= 0");
+  if (f.iterations != -1) {
+    if (f.iterations < 1) throw InputError("--iterations", std::to_string(f.iterations), "must be >= 1");
+    o.pso.iterations = f.iterations;
+  }
+  if (!f.polish.empty()) {
+    const std::vector<std::pair<std::string, PolishAlgorithm>> names = {{"none", PolishAlgorithm::None},
+                                                                        {"LN_SBPLX", PolishAlgorithm::Sbplx},
+                                                                        {"LN_BOBYQA", PolishAlgorithm::Bobyqa},
+                                                                        {"LN_NELDERMEAD", PolishAlgorithm::NelderMead}};
+    bool found = false;
+    for (const auto& [n, a] : names)
+      if (f.polish == n) {
+        o.polish.algorithm = a;
+        found = true;
+      }
+    if (!found) throw InputError("--polish", f.polish, "must be one of LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, none");
+  }
+  if (f.no_early) o.early_stopping = false;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(why);
+}
+
+// Every design rejected or failed: there is no optimum, whatever the files' numbers say.
+bool no_design_evaluated(const OptimizeSummary& s, const std::string& out_dir) {
+  if (s.optimum.status != EvaluationStatus::Rejected && s.optimum.status != EvaluationStatus::Failed) return false;
+  std::string reason = s.optimum.reason;
+  for (const DesignEvaluation& e : s.evaluations)
+    if (reason.empty() && !e.reason.empty()) reason = e.reason;
+  std::cerr << "absorber-opt: no design could be evaluated: " << s.rejected << " of " << s.evaluations.size()
+            << " designs were rejected and " << s.failed << " failed (e.g. " << reason
+            << "); the files in " << out_dir << "/ list each design's reason (evaluations.csv). Widen or move the bounds.\n";
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"absorber-opt: PSO + NLopt polish of the absorber's m3, c2, rc3, r to minimise t_a"};
-  std::string bounds_file, out_dir = "out", polish;
-  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::int64_t seed = -1;
-  int iterations = -1;
-  bool quiet = false, no_early = false;
+  std::string bounds_file, out_dir = "out";
+  SearchFlags flags;
+  bool quiet = false;
   std::string model;
   int modes = 0;
   app.add_option("--model", model, "paper or exact (default: the file's, else exact)");
   app.add_option("--modes", modes, "assumed modes of the exact model (1-5)");
   app.add_option("--bounds", bounds_file, "bounds JSON file (scenario, variables, pso, polish)")->required();
   app.add_option("--out", out_dir, "output directory (default out/)");
-  app.add_option("--threads", threads, "simulation threads (default: all cores)");
-  app.add_option("--seed", seed, "PSO seed (default: the file's, else 1)");
-  app.add_option("--iterations", iterations, "PSO iterations (default: the file's)");
-  app.add_option("--polish", polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
-  app.add_flag("--no-early-stopping", no_early, "simulate every candidate to the horizon");
+  app.add_option("--threads", flags.threads, "simulation threads (default: all cores)");
+  app.add_option("--seed", flags.seed, "PSO seed (default: the file's, else 1)");
+  app.add_option("--iterations", flags.iterations, "PSO iterations (default: the file's)");
+  app.add_option("--polish", flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
+  app.add_flag("--no-early-stopping", flags.no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");
   bool no_report = false, no_reproduction = false;
   app.add_flag("--no-report", no_report, "no report.html (by default written, with its figures and their data)");
@@ -105,30 +151,7 @@ int main(int argc, char** argv) {
     OptimizeProblem problem = read_bounds_file(bounds_file);
     cli::apply_model_flags(problem.scenario, model, modes);
     OptimizeOptions& o = problem.options;
-    o.threads = threads;
-    if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");
-    if (seed >= 0) o.pso.seed = static_cast<std::uint64_t>(seed);
-    if (seed < -1) throw InputError("--seed", std::to_string(seed), "must be >= 0");
-    if (iterations != -1) {
-      if (iterations < 1) throw InputError("--iterations", std::to_string(iterations), "must be >= 1");
-      o.pso.iterations = iterations;
-    }
-    if (!polish.empty()) {
-      const std::vector<std::pair<std::string, PolishAlgorithm>> names = {{"none", PolishAlgorithm::None},
-                                                                          {"LN_SBPLX", PolishAlgorithm::Sbplx},
-                                                                          {"LN_BOBYQA", PolishAlgorithm::Bobyqa},
-                                                                          {"LN_NELDERMEAD", PolishAlgorithm::NelderMead}};
-      bool found = false;
-      for (const auto& [n, a] : names)
-        if (polish == n) {
-          o.polish.algorithm = a;
-          found = true;
-        }
-      if (!found) throw InputError("--polish", polish, "must be one of LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, none");
-    }
-    if (no_early) o.early_stopping = false;
-    std::string why;
-    if (!o.IsValid(&why)) throw InputError(why);
+    apply_search_flags(flags, o);
 
     cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = build_model(problem.scenario);
@@ -150,16 +173,7 @@ int main(int argc, char** argv) {
         }
       }
     } manifest{out_dir};
-    // Every design rejected or failed: there is no optimum, whatever the files' numbers say.
-    if (s.optimum.status == EvaluationStatus::Rejected || s.optimum.status == EvaluationStatus::Failed) {
-      std::string reason = s.optimum.reason;
-      for (const DesignEvaluation& e : s.evaluations)
-        if (reason.empty() && !e.reason.empty()) reason = e.reason;
-      std::cerr << "absorber-opt: no design could be evaluated: " << s.rejected << " of " << s.evaluations.size()
-                << " designs were rejected and " << s.failed << " failed (e.g. " << reason
-                << "); the files in " << out_dir << "/ list each design's reason (evaluations.csv). Widen or move the bounds.\n";
-      return 3;
-    }
+    if (no_design_evaluated(s, out_dir)) return 3;
     // Ctrl-C after the search (its exact re-runs, or the report below): the results written above
     // are complete; the report is left for `absorber-report DIR`.
     auto stopped_in_report = [&] {
@@ -175,7 +189,7 @@ int main(int argc, char** argv) {
       for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, {true, true, false})))
         std::cerr << "absorber-opt: report: " << f << "\n";
       if (stopped_in_report()) return 130;
-      if (!no_reproduction) cli::write_reproduction(out_dir, threads);
+      if (!no_reproduction) cli::write_reproduction(out_dir, flags.threads);
       if (stopped_in_report()) return 130;
       cli::report(out_dir);
     }

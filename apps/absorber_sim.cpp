@@ -18,6 +18,98 @@
 
 using namespace absorber;
 
+namespace {
+
+// What both commands need: the run's inputs and the command line's choices.
+struct SimCommand {
+  const Scenario& scenario;
+  const Model& model;
+  const std::optional<AbsorberDesign>& design;
+  const SlowFlowOptions& slow;
+  const std::string& out_dir;
+  bool coefficients, quiet, report;
+};
+
+void write_modal_amplitudes(const std::filesystem::path& dir, const SlowFlowResult& sf) {
+  write_file_atomically((dir / "modal_amplitudes.csv").string(), [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
+}
+
+// --model slowflow: the modulation equations instead of the full response.
+int run_slow_flow_command(const SimCommand& c) {
+  const Model& model = c.model;
+  const auto& design = c.design;
+  const auto& slow = c.slow;
+  const std::string& out_dir = c.out_dir;
+  const auto dir = std::filesystem::path(out_dir);
+  if (c.coefficients) std::cout << coefficients_json(model, compute_coefficients(model, design)).dump(2) << "\n";
+  const SlowFlowResult sf = run_slow_flow(model, design, slow);
+  if (!sf.ok) throw SimulationError(sf.failure);
+  if (!out_dir.empty()) {
+    start_run_directory(out_dir);  // this run owns the directory's run files
+    nlohmann::json summary = slow_flow_summary_json(model, *design, sf);
+    summary["scenario_input"] = to_json(c.scenario);
+    write_modal_amplitudes(dir, sf);
+    write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+    if (c.report) {
+      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, false}))) std::cerr << "report: " << f << "\n";
+      cli::report(out_dir);
+    }
+    write_run_manifest(out_dir, "absorber-sim");
+  }
+  if (!c.quiet && !c.coefficients) std::cout << slow_flow_summary_text(model, *design, sf);
+  return 0;
+}
+
+// The full response of the paper or the exact model.
+int run_simulation_command(const SimCommand& c) {
+  const Model& model = c.model;
+  const auto& design = c.design;
+  const auto& slow = c.slow;
+  const std::string& out_dir = c.out_dir;
+  const auto dir = std::filesystem::path(out_dir);
+  Workspace ws(model);
+  SimulateOptions opts;
+  opts.record = !out_dir.empty();
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulationResult res = simulate(model, ws, design, opts);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!res.ok) throw SimulationError(res.failure);
+  // The slow flow's activation estimate of the design, for the summaries (~0.2 ms).
+  const std::optional<ActivationEstimate> activation =
+      design ? std::optional<ActivationEstimate>(activation_at_impact(model, design)) : std::nullopt;
+  const auto coeffs = coefficients_json(model, res.coefficients);
+  if (c.coefficients) std::cout << coeffs.dump(2) << "\n";
+  if (!out_dir.empty()) {
+    start_run_directory(out_dir);  // this run owns the directory's run files
+    // The slow flow of the same design beside the full response (cheap; Figs 7-8 for any run).
+    // A failed slow flow leaves the simulation's own results standing: said, and its file left out.
+    if (design) {
+      const SlowFlowResult sf = run_slow_flow(model, design, slow);
+      if (sf.ok) {
+        write_modal_amplitudes(dir, sf);
+      } else {
+        std::filesystem::remove(dir / "modal_amplitudes.csv");
+        std::cerr << "absorber-sim: the slow flow failed, modal_amplitudes.csv not written: " << sf.failure << "\n";
+      }
+    }
+    nlohmann::json summary = summary_json(model, design, res, activation);
+    summary["coefficients"] = coeffs;
+    summary["simulation_wall_time_s"] = wall_s;  // this one simulation (bench/scipy_peer.py reads it)
+    summary["scenario_input"] = to_json(c.scenario);
+    write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, res.response); });
+    write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+    if (c.report) {
+      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, true}))) std::cerr << "report: " << f << "\n";
+      cli::report(out_dir);
+    }
+    write_run_manifest(out_dir, "absorber-sim");
+  }
+  if (!c.quiet && !c.coefficients) std::cout << summary_text(model, design, res, activation);
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"absorber-sim: the flexible two-link arm with a 2:1 internal-resonance absorber, hit at t = 10 s"};
   cli::ScenarioSource src;
@@ -68,67 +160,11 @@ int main(int argc, char** argv) {
       if (const auto why = design_rejection(model, *design)) throw InputError("/absorber/design: " + *why);
     if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
     const auto dir = std::filesystem::path(out_dir);
-    auto write_modal_amplitudes = [&](const SlowFlowResult& sf) {
-      write_file_atomically((dir / "modal_amplitudes.csv").string(), [&](std::ostream& o) { write_modal_amplitudes_csv(o, sf); });
-    };
+    const SimCommand command{scenario, model, design, slow, out_dir, coefficients, quiet, report};
     if (slow_flow) {
       if (!design) throw InputError("--no-absorber", "set", "the slow flow needs an absorber (a2 is its mode)");
-      if (coefficients) std::cout << coefficients_json(model, compute_coefficients(model, design)).dump(2) << "\n";
-      const SlowFlowResult sf = run_slow_flow(model, design, slow);
-      if (!sf.ok) throw SimulationError(sf.failure);
-      if (!out_dir.empty()) {
-        start_run_directory(out_dir);  // this run owns the directory's run files
-        nlohmann::json summary = slow_flow_summary_json(model, *design, sf);
-        summary["scenario_input"] = to_json(scenario);
-        write_modal_amplitudes(sf);
-        write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
-        if (report) {
-          for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, false}))) std::cerr << "report: " << f << "\n";
-          cli::report(out_dir);
-        }
-        write_run_manifest(out_dir, "absorber-sim");
-      }
-      if (!quiet && !coefficients) std::cout << slow_flow_summary_text(model, *design, sf);
-      return 0;
+      return run_slow_flow_command(command);
     }
-    Workspace ws(model);
-    SimulateOptions opts;
-    opts.record = !out_dir.empty();
-    const auto t0 = std::chrono::steady_clock::now();
-    const SimulationResult res = simulate(model, ws, design, opts);
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!res.ok) throw SimulationError(res.failure);
-    // The slow flow's activation estimate of the design, for the summaries (~0.2 ms).
-    const std::optional<ActivationEstimate> activation =
-        design ? std::optional<ActivationEstimate>(activation_at_impact(model, design)) : std::nullopt;
-    const auto coeffs = coefficients_json(model, res.coefficients);
-    if (coefficients) std::cout << coeffs.dump(2) << "\n";
-    if (!out_dir.empty()) {
-      start_run_directory(out_dir);  // this run owns the directory's run files
-      // The slow flow of the same design beside the full response (cheap; Figs 7-8 for any run).
-      // A failed slow flow leaves the simulation's own results standing: said, and its file left out.
-      if (design) {
-        const SlowFlowResult sf = run_slow_flow(model, design, slow);
-        if (sf.ok) {
-          write_modal_amplitudes(sf);
-        } else {
-          std::filesystem::remove(dir / "modal_amplitudes.csv");
-          std::cerr << "absorber-sim: the slow flow failed, modal_amplitudes.csv not written: " << sf.failure << "\n";
-        }
-      }
-      nlohmann::json summary = summary_json(model, design, res, activation);
-      summary["coefficients"] = coeffs;
-      summary["simulation_wall_time_s"] = wall_s;  // this one simulation (bench/scipy_peer.py reads it)
-      summary["scenario_input"] = to_json(scenario);
-      write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, res.response); });
-      write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
-      if (report) {
-        for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, true}))) std::cerr << "report: " << f << "\n";
-        cli::report(out_dir);
-      }
-      write_run_manifest(out_dir, "absorber-sim");
-    }
-    if (!quiet && !coefficients) std::cout << summary_text(model, design, res, activation);
-    return 0;
+    return run_simulation_command(command);
   });
 }
