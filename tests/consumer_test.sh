@@ -21,3 +21,11 @@ out=$("$work/build/sweep" "$work/b.json" 0.1 0.2)
 echo "$out"
 rows=$(echo "$out" | grep -c -E '^0\.(1|2),')
 [ "$rows" -eq 2 ] || { echo "expected 2 rows, got $rows"; exit 1; }
+# The public surface (tests/consumer/public_api.cpp): every check prints its reference; any failure exits 1.
+"$work/build/public_api"
+# Only the public headers are installed: no internal one (src/<layer>/*.hpp) leaks into the prefix.
+leaked=$(find "$work/prefix/include" -name '*.hpp' | grep -v -E '/absorber/(absorber\.hpp|(core|model|dynamics|analysis|search|report)/[a-z_]+\.hpp)$' || true)
+[ -z "$leaked" ] || { echo "installed headers outside the public API: $leaked"; exit 1; }
+for internal in exact_model floating_frame integrator butcher opt_report report_runs html atomic_file json_reader; do
+  if find "$work/prefix/include" -name "$internal.hpp" | grep -q .; then echo "internal header installed: $internal.hpp"; exit 1; fi
+done

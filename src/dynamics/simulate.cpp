@@ -449,7 +449,7 @@ SimulationResult simulate(const Model& model, Workspace& ws, const SimulateOptio
 
 SimulationResult simulate(const Model& model, Workspace& ws, const std::optional<AbsorberDesign>& design,
                           const SimulateOptions& options) {
-  return KernelRun(model, ws.impl().integrator, design, options).run();
+  return KernelRun(model, ws.impl_->integrator, design, options).run();
 }
 
 }  // namespace absorber

@@ -58,11 +58,11 @@ class Workspace {
   Workspace& operator=(Workspace&&) noexcept;
   Workspace(const Workspace&) = delete;
   Workspace& operator=(const Workspace&) = delete;
-  struct Impl;
-  Impl& impl() { return *impl_; }
 
  private:
+  struct Impl;  // the integrator driver (src/dynamics/integrator.hpp): nothing of SUNDIALS shows here
   std::unique_ptr<Impl> impl_;
+  friend SimulationResult simulate(const Model&, Workspace&, const std::optional<AbsorberDesign>&, const SimulateOptions&);
 };
 
 // nullopt design: the arm without absorber. Never throws for a failed integration: the result
