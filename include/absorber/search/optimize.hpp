@@ -4,7 +4,7 @@
 // writers read. Usable from a design script:
 //
 //   const absorber::OptimizeProblem p = absorber::read_bounds_file("bounds/paper.json");
-//   const absorber::Model model = absorber::build_model(p.scenario);
+//   const absorber::Model model = absorber::build_model(p.scenario);  // analysis/calibration.hpp
 //   const absorber::OptimizeSummary s = absorber::optimize(model, p.options);
 //   std::cout << s.BriefReport();
 #include <atomic>
