@@ -41,6 +41,7 @@ add_library(absorber
   src/model/model.cpp
   src/model/coefficients.cpp
   src/model/motion.cpp
+  src/model/absorber_family.cpp
   # dynamics: equations of motion, the impact, the integrator driver, the streamed metrics
   src/dynamics/impact.cpp
   src/dynamics/metrics.cpp

@@ -8,6 +8,7 @@
 // Layers, lowest first (README.md, "Architecture"): core, model, dynamics, analysis, search,
 // report. Everything else is internal (src/), not installed.
 #include "absorber/core/error.hpp"
+#include "absorber/model/absorber_family.hpp"
 #include "absorber/model/coefficients.hpp"
 #include "absorber/model/mode_shape.hpp"
 #include "absorber/model/model.hpp"

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "absorber/core/error.hpp"
+#include "absorber/model/absorber_family.hpp"
 #include "dynamics/exact_model.hpp"
 #include "absorber/model/motion.hpp"
 #include "core/fast_trig.hpp"
@@ -20,6 +21,7 @@ namespace {
 
 constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 3);
 static_assert(kMaxState <= detail::kMaxSmallState);
+constexpr int kMaxStateWithEnergy = kMaxState + 1;
 
 // The equations of one model. The state is (eta, eta_dot) with eta = (phi_1..phi_N, beta).
 class Dynamics {
@@ -33,6 +35,9 @@ class Dynamics {
   virtual double tip_amplitude_for_energy(double e) const = 0;
   virtual ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) = 0;
   virtual void start_pulse(double force_N) = 0;  // 0 switches it off
+  // Power dissipated by the dampers, >= 0 (SimulateOptions::track_energy); false: not available.
+  virtual bool supports_energy_tracking() const { return false; }
+  virtual double dissipated_power(const double* /*eta*/, const double* /*eta_dot*/) const { return 0.0; }
   virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
@@ -100,10 +105,97 @@ class PaperDynamics final : public Dynamics {
     dir_x_ = im.direction_x2;
     dir_y_ = im.direction_y2;
   }
+  bool supports_energy_tracking() const override { return true; }
+  double dissipated_power(const double*, const double* eta_dot) const override {
+    return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + c_.c22_N_m_s_per_rad * eta_dot[1] * eta_dot[1];
+  }
 
  private:
   const Model& model_;
   const Coefficients& c_;
+  double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
+};
+
+// A point absorber (tmd, nes) on the link's mode, the modal model of issue 14. The state is
+// (phi, z): w = u1(r) phi + z is the mass's displacement along y2 in link 2's frame, z its stroke
+// on the spring. The mass's transverse acceleration there, to first order in w, is
+//   a_w = w'' + g,  g = (r + l1 cos q2) q1'' + r q2'' + l1 sin q2 q1'^2 - (q1' + q2')^2 w
+// (the frame's own acceleration, the same kinematics that give the rod's u1(r) terms of eqs 25-26).
+// Lagrange: m a_w = s, the spring and damper force s = -(k z + k3 z^3 + c z'), and
+// m11 phi'' = f1 - u1(r) s, with f1 the link's own terms of eq (25) (no rod). No matrix to invert.
+class PointAbsorberDynamics final : public Dynamics {
+ public:
+  PointAbsorberDynamics(const Model& m, const Coefficients& link, const PointAbsorberConstants& k)
+      : model_(m), c_(link), k_(k), l1_(m.scenario().arm.l1_m) {
+    omega_phi = link.omega_phi_rad_s;
+    omega_beta = k.omega_absorber_rad_s > 0.0 ? k.omega_absorber_rad_s : link.omega_phi_rad_s;
+    k22 = 0.0;
+  }
+  int dofs() const override { return 2; }
+  bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string*) override {
+    const Coefficients& c = c_;
+    const double phi = eta[0], z = eta[1], phid = eta_dot[0], zd = eta_dot[1];
+    const JointState j = joint_motion(model_.scenario().motion, t);
+    double sq, cq;
+    detail::sincos_fast(j.q2, &sq, &cq);
+    const double qsum = j.q1_rate + j.q2_rate;
+    double f1 = -c.c11_N_s_per_m * phid - c.k11_N_per_m * phi - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc -
+                c.b9.at(cq, sq) * j.q1_rate * j.q1_rate;
+    if (pulse_force_ != 0.0) f1 += pulse_force_ * (dir_y_ * pulse_u_ - dir_x_ * pulse_B1_ * phi);
+    const double w = k_.u1r * phi + z;
+    const double g = (k_.r_m + l1_ * cq) * j.q1_acc + k_.r_m * j.q2_acc + l1_ * sq * j.q1_rate * j.q1_rate - qsum * qsum * w;
+    const double s = -(k_.k_N_per_m * z + k_.k3_N_per_m3 * z * z * z + k_.c_N_s_per_m * zd);
+    a[0] = (f1 - k_.u1r * s) / c.m11_kg;
+    a[1] = s / k_.m_kg - g - k_.u1r * a[0];
+    return true;
+  }
+  double tip(const double* eta) const override { return c_.u1_tip * eta[0]; }
+  double tip_rate(const double*, const double* eta_dot) const override { return c_.u1_tip * eta_dot[0]; }
+  double energy(const double* eta, const double* eta_dot) const override {
+    const double phi = eta[0], z = eta[1], phid = eta_dot[0], wd = k_.u1r * eta_dot[0] + eta_dot[1];
+    return 0.5 * c_.m11_kg * phid * phid + 0.5 * k_.m_kg * wd * wd + 0.5 * c_.k11_N_per_m * phi * phi +
+           0.5 * k_.k_N_per_m * z * z + 0.25 * k_.k3_N_per_m3 * z * z * z * z;
+  }
+  // V >= 1/2 k11 phi^2: the endpoint amplitude energy e can give.
+  double tip_amplitude_for_energy(double e) const override {
+    return c_.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c_.k11_N_per_m);
+  }
+  // Joints held (eq 18's flexible rows): the impulse acts on the beam, so with M = [[m11 + m u1r^2,
+  // m u1r], [m u1r, m]] and h = (h_phi, 0): dphi' = h_phi / m11, dz' = -u1r h_phi / m11, and the
+  // mass's own velocity w' does not jump.
+  ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
+    const ImpactSettings& im = model_.scenario().impact;
+    ImpactOutcome out;
+    out.mode = im.mode;
+    out.impulse_N_s = im.mass_kg * model_.impact_speed_m_s();
+    const FlexState x{eta[0], eta_dot[0], 0.0, 0.0};
+    out.h = out.impulse_N_s * impulse_partials(model_, j.q2, x);
+    out.h(3) = 0.0;
+    if (im.mode == ImpactMode::Pulse) return out;
+    out.dphi_rate_m_s = out.h(2) / c_.m11_kg;
+    out.dbeta_rate_rad_s = -k_.u1r * out.dphi_rate_m_s;  // the stroke's rate, m/s
+    eta_dot[0] += out.dphi_rate_m_s;
+    eta_dot[1] += out.dbeta_rate_rad_s;
+    return out;
+  }
+  void start_pulse(double force_N) override {
+    const ImpactSettings& im = model_.scenario().impact;
+    pulse_force_ = force_N;
+    pulse_u_ = model_.mode().u(model_.impact_position_m());
+    pulse_B1_ = model_.B1(model_.impact_position_m());
+    dir_x_ = im.direction_x2;
+    dir_y_ = im.direction_y2;
+  }
+  bool supports_energy_tracking() const override { return true; }
+  double dissipated_power(const double*, const double* eta_dot) const override {
+    return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
+  }
+
+ private:
+  const Model& model_;
+  const Coefficients& c_;
+  PointAbsorberConstants k_;
+  double l1_;
   double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
 };
 
@@ -188,6 +280,14 @@ bool rhs(void* dynamics, double t, const double* y, double* f, std::string* erro
   return d.accelerations(t, y, y + n, f + n, error);
 }
 
+// The same with one more state, the energy the dampers dissipate (SimulateOptions::track_energy).
+bool rhs_with_energy(void* dynamics, double t, const double* y, double* f, std::string* error) {
+  auto& d = *static_cast<Dynamics*>(dynamics);
+  const int n = d.dofs();
+  f[2 * n] = d.dissipated_power(y, y + n);
+  return rhs(dynamics, t, y, f, error);
+}
+
 }  // namespace
 
 // Integrator choice, by measurement (bench/work_precision.py, 100 s, calibrated impact, both
@@ -211,9 +311,15 @@ Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 namespace {
 
 // The equations of the scenario's model for one design (simulate() and RightHandSide alike).
+// A point design (tmd, nes) gets the link's coefficients in c (no rod).
 std::unique_ptr<Dynamics> make_dynamics(const Model& model, const std::optional<AbsorberDesign>& design,
                                         const Coefficients& c) {
   const Scenario& s = model.scenario();
+  if (design && !design->is_rod()) {
+    // validate() keeps point absorbers to the modal model; a design handed in directly is checked here.
+    if (s.model == "exact") throw InputError("/model", "\"exact\"", "the tmd and nes families are in the modal model only");
+    return std::make_unique<PointAbsorberDynamics>(model, c, point_absorber_constants(model, *design));
+  }
   if (s.model == "exact" && s.motion == MotionKind::Free) return std::make_unique<ExactFreeDynamics>(model, design);
   if (s.model == "exact") return std::make_unique<ExactDynamics>(model, design);
   return std::make_unique<PaperDynamics>(model, c);
@@ -279,6 +385,7 @@ class KernelRun {
             const SimulateOptions& options)
       : model_(model), s_(model.scenario()), options_(options), integ_(integrator) {
     res_.coefficients = compute_coefficients(model, design);
+    if (design && !design->is_rod()) res_.point_absorber = point_absorber_constants(model, *design);
     dyn_ = make_dynamics(model, design, res_.coefficients);
     n_ = dyn_->dofs();
     res_.omega_phi_rad_s = dyn_->omega_phi;
@@ -287,8 +394,11 @@ class KernelRun {
     dt_ = sample_interval_s(model, dyn_->omega_phi);
     res_.sample_interval_s = dt_;
     acc_.emplace(metrics_config(model, *dyn_, options));
-    integ_.resize(2 * n_);
-    integ_.begin_run(&rhs, dyn_.get());
+    track_ = options.track_energy && dyn_->supports_energy_tracking();
+    m_ = 2 * n_ + (track_ ? 1 : 0);
+    integ_.resize(m_);
+    integ_.begin_run(track_ ? &rhs_with_energy : &rhs, dyn_.get());
+    res_.energy.tracked = track_;
     // The absorber starts at beta0 (MODEL-NOTES.md).
     if (res_.coefficients.has_absorber) x_[n_ - 1] = s_.absorber.beta0_rad;
     scale_tolerances();
@@ -298,6 +408,10 @@ class KernelRun {
   SimulationResult run() {
     const ImpactSettings& im = s_.impact;
     const double t_imp = im.enabled ? im.time_s : 0.0;
+    if (options_.track_energy && !track_) {
+      res_.failure = "energy tracking (track_energy) is not available for the exact model";
+      return std::move(res_);
+    }
     observe(0.0);
     if (options_.record) {
       res_.response.t_s.reserve(static_cast<std::size_t>(s_.simulation.t_end_s / dt_) + 8);
@@ -308,7 +422,9 @@ class KernelRun {
       if (res_.stopped_early || res_.settled_early) break;
       if (ph.starts_with_impact) {
         // Velocities jump (impulsive modes) or the pulse force switches on; positions are unchanged.
+        if (track_) res_.energy.before_impact_J = dyn_->energy(x_, x_ + n_);
         res_.impact = dyn_->impact(joint_motion(s_.motion, t_imp), x_, x_ + n_);
+        if (track_) res_.energy.after_impact_J = dyn_->energy(x_, x_ + n_);
         if (im.mode == ImpactMode::Pulse) dyn_->start_pulse(res_.impact.impulse_N_s / im.pulse_duration_s);
       }
       if (!ph.pulse) dyn_->start_pulse(0.0);
@@ -316,6 +432,10 @@ class KernelRun {
       if (!integrate(ph)) return std::move(res_);
     }
     res_.metrics = acc_->finish();
+    if (track_) {
+      res_.energy.final_J = dyn_->energy(x_, x_ + n_);
+      res_.energy.dissipated_J = x_[2 * n_];
+    }
     res_.ok = true;
     return std::move(res_);
   }
@@ -345,6 +465,8 @@ class KernelRun {
       a[i] = rtol * scale;
       a[n_ + i] = rtol * scale * rate;
     }
+    // The dissipated energy: on the scale of the strain energy at the expected amplitude.
+    if (track_) a[2 * n_] = rtol * 0.5 * res_.coefficients.k11_N_per_m * s_phi * s_phi;
   }
 
   void observe(double t) { acc_->add(t, dyn_->tip(x_), dyn_->tip_rate(x_, x_ + n_), x_[n_ - 1], x_[2 * n_ - 1]); }
@@ -356,6 +478,7 @@ class KernelRun {
     r.phi1_rate_m_s.push_back(v[n_ + dyn_->joints()]);
     r.beta_rad.push_back(v[n_ - 1]);
     r.beta_rate_rad_s.push_back(v[2 * n_ - 1]);
+    if (track_) r.dissipated_energy_J.push_back(v[2 * n_]);
   }
   // Early stop once the remaining energy cannot bring the endpoint back to the threshold.
   bool settled(double t) const {
@@ -390,11 +513,11 @@ class KernelRun {
   // One phase from a restart of the integrator; false when the run failed (res_.failure says why).
   bool integrate(const detail::RunPhase& ph) {
     double* y = integ_.state();
-    for (int i = 0; i < 2 * n_; ++i) y[i] = x_[i];
+    for (int i = 0; i < m_; ++i) y[i] = x_[i];
     set_tolerances(s_.impact.enabled && ph.before_impact);
     integ_.start(detail::kernel_method(s_.simulation.integrator, options_.record), ph.begin_s, s_.simulation.rtol, ph.end_s);
     double t = ph.begin_s;
-    double v[kMaxState];
+    double v[kMaxStateWithEnergy];
     while (t < ph.end_s) {
       if (!integ_.step(&t)) {
         res_.failure = integ_.failure();
@@ -410,7 +533,7 @@ class KernelRun {
           record(next_grid_ * dt_, v);
         }
       }
-      for (int i = 0; i < 2 * n_; ++i) x_[i] = y[i];
+      for (int i = 0; i < m_; ++i) x_[i] = y[i];
       observe(t);
       if (options_.stop_if_above_after_s && acc_->last_above_threshold_s() > *options_.stop_if_above_after_s) {
         res_.stopped_early = true;
@@ -436,7 +559,9 @@ class KernelRun {
   std::optional<MetricsAccumulator> acc_;
   int n_ = 0;
   double dt_ = 0.0;
-  double x_[kMaxState] = {};  // (eta, eta_dot) at the last step point
+  bool track_ = false;        // SimulateOptions::track_energy, where the dynamics can
+  int m_ = 0;                 // state size: 2 n_, plus the dissipated energy when tracked
+  double x_[kMaxStateWithEnergy] = {};  // (eta, eta_dot[, dissipated]) at the last step point
   long next_grid_ = 1;        // index of the next recorded grid time k * dt
   double impact_amp_ = 0.0, forced_amp_ = 0.0, s_beta_ = 0.0, settle_level_ = 0.0;
 };

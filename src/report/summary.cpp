@@ -139,7 +139,28 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                    {"statement", scenario_statement(model)},
                    {"calibration_iterations", model.calibration_iterations()},
                    {"description", s.description}};
-  if (design)
+  j["family"] = design ? json(to_string(design->family)) : json(nullptr);
+  if (res.point_absorber) {
+    const PointAbsorberConstants& k = *res.point_absorber;
+    j["design"] = {{"m_kg", k.m_kg}, {"r_m", k.r_m}};
+    j["absorber_constants"] = {{"tuning", k.tuning},
+                               {"u1_r", k.u1r},
+                               {"primary_mass_kg", k.primary_mass_kg},
+                               {"primary_omega_rad_s", k.primary_omega_rad_s},
+                               {"mu", k.mu},
+                               {"c_N_s_per_m", k.c_N_s_per_m}};
+    if (k.family == AbsorberFamily::Tmd) {
+      json& a = j["absorber_constants"];
+      a["frequency_ratio"] = k.frequency_ratio;
+      a["damping_ratio"] = k.damping_ratio;
+      a["k_N_per_m"] = k.k_N_per_m;
+      a["omega_absorber_rad_s"] = k.omega_absorber_rad_s;
+      a["warburton"] = {{"frequency_ratio", k.warburton.frequency_ratio}, {"damping_ratio", k.warburton.damping_ratio}};
+      a["den_hartog"] = {{"frequency_ratio", k.den_hartog.frequency_ratio}, {"damping_ratio", k.den_hartog.damping_ratio}};
+    } else {
+      j["absorber_constants"]["k3_N_per_m3"] = k.k3_N_per_m3;
+    }
+  } else if (design)
     j["design"] = {{"m3_kg", design->m3_kg},
                    {"c2_N_m_s_per_rad", design->c2_N_m_s_per_rad},
                    {"rc3_m", design->rc3_m},
@@ -161,6 +182,17 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                  {"delta_q2_rate_rad_s", res.impact.dq2_rate_rad_s}};
   const json m = metrics_json(res.metrics);
   for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
+  if (res.point_absorber) {  // the absorber's coordinate is its stroke, in metres
+    j.erase("max_abs_beta_rad");
+    j["max_abs_stroke_m"] = res.metrics.max_abs_beta_rad;
+    j["impact"].erase("delta_beta_rate_rad_s");
+    j["impact"]["delta_stroke_rate_m_s"] = res.impact.dbeta_rate_rad_s;
+  }
+  if (res.energy.tracked)
+    j["energy"] = {{"before_impact_J", res.energy.before_impact_J},
+                   {"after_impact_J", res.energy.after_impact_J},
+                   {"final_J", res.energy.final_J},
+                   {"dissipated_J", res.energy.dissipated_J}};
   j["uncontrolled"] = {{"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m},
                        {"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored}};
@@ -285,7 +317,18 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
   os << "absorber-sim: model " << model.scenario().model << ", " << to_string(model.scenario().simulation.integrator)
      << ", rtol " << model.scenario().simulation.rtol << "\n";
   os << "  " << scenario_statement(model) << "\n";
-  if (design) {
+  if (res.point_absorber) {
+    const PointAbsorberConstants& k = *res.point_absorber;
+    if (k.family == AbsorberFamily::Tmd)
+      std::snprintf(buf, sizeof buf,
+                    "  design: tmd, m = %.6g kg at r = %.6g m (mu = %.4g); f = %.4g, zeta = %.4g (%s); k = %.6g N/m, c = %.6g N s/m\n",
+                    k.m_kg, k.r_m, k.mu, k.frequency_ratio, k.damping_ratio, k.tuning.c_str(), k.k_N_per_m, k.c_N_s_per_m);
+    else
+      std::snprintf(buf, sizeof buf, "  design: nes, m = %.6g kg at r = %.6g m (mu = %.4g); k3 = %.6g N/m^3, c = %.6g N s/m\n", k.m_kg,
+                    k.r_m, k.mu, k.k3_N_per_m3, k.c_N_s_per_m);
+    os << buf;
+    std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s (arm alone: %.6g rad/s)\n", res.omega_phi_rad_s, k.primary_omega_rad_s);
+  } else if (design) {
     std::snprintf(buf, sizeof buf, "  design: m3 = %.6g kg, c2 = %.6g N m s/rad, rc3 = %.6g m, r = %.6g m, beta0 = %.3g rad\n",
                   design->m3_kg, design->c2_N_m_s_per_rad, design->rc3_m, design->r_m, model.scenario().absorber.beta0_rad);
     os << buf;
@@ -309,7 +352,8 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
     std::snprintf(buf, sizeof buf, "  t_a to %.6g m: %.6g s%s\n", m.attenuation.level_m, m.attenuation.time_s,
                   m.attenuation.censored ? " (CENSORED: still above at the end of the horizon)" : "");
   os << buf;
-  std::snprintf(buf, sizeof buf, "  residual (last %.3g s): %.6g m; max |beta| %.6g rad\n",
+  std::snprintf(buf, sizeof buf, res.point_absorber ? "  residual (last %.3g s): %.6g m; max |stroke| %.6g m\n"
+                                                    : "  residual (last %.3g s): %.6g m; max |beta| %.6g rad\n",
                 model.scenario().metrics.residual_window_s, m.residual_deflection_m, m.max_abs_beta_rad);
   os << buf;
   std::snprintf(buf, sizeof buf, "  reduction to 50/25/10 %% of the uncontrolled peak: %.4g%s / %.4g%s / %.4g%s s\n",

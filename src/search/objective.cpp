@@ -37,6 +37,18 @@ double objective_value(const Model& model, const Metrics& m) {
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d) {
   const ArmParameters& arm = model.scenario().arm;
   auto num = [](double v) { return std::to_string(v); };
+  if (!d.is_rod()) {
+    // A point mass on a spring, on the face of the beam opposite the impact: it may sit anywhere
+    // on the link, the tip included (the object hits the beam, not the mass).
+    const PointAbsorberDesign& p = d.point;
+    if (!(p.m_kg > 0.0) || !std::isfinite(p.m_kg)) return "m_kg = " + num(p.m_kg) + ": must be > 0";
+    const double r = p.r_m.value_or(arm.l2_m);
+    if (!(r > 0.0 && r <= arm.l2_m)) return "r_m = " + num(r) + ": the mass must be on link 2, in (0, l2_m]";
+    if (d.family == AbsorberFamily::Nes && !(p.k3_N_per_m3 > 0.0 && std::isfinite(p.k3_N_per_m3)))
+      return "k3_N_per_m3 = " + num(p.k3_N_per_m3) + ": must be > 0";
+    if (model.scenario().model == "exact") return "the tmd and nes families are in the modal model only";
+    return std::nullopt;
+  }
   if (!(d.m3_kg > 0.0) || !std::isfinite(d.m3_kg)) return "m3_kg = " + num(d.m3_kg) + ": must be > 0";
   if (!(d.rc3_m > 0.0) || !std::isfinite(d.rc3_m)) return "rc3_m = " + num(d.rc3_m) + ": must be > 0";
   if (!(d.c2_N_m_s_per_rad >= 0.0) || !std::isfinite(d.c2_N_m_s_per_rad))

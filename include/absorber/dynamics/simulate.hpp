@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "absorber/model/absorber_family.hpp"
 #include "absorber/model/coefficients.hpp"
 #include "absorber/dynamics/impact.hpp"
 #include "absorber/dynamics/metrics.hpp"
@@ -14,8 +15,11 @@
 namespace absorber {
 
 // The response on the sample grid (only when SimulateOptions::record is set).
+// beta_rad and beta_rate_rad_s hold the absorber's own coordinate: the rod's angle, or for a point
+// absorber (tmd, nes) its stroke z [m] and rate [m/s] relative to the beam.
 struct Response {
   std::vector<double> t_s, endpoint_deflection_m, phi1_m, beta_rad, phi1_rate_m_s, beta_rate_rad_s;
+  std::vector<double> dissipated_energy_J;  // with SimulateOptions::track_energy
 };
 
 struct SimulateOptions {
@@ -30,6 +34,19 @@ struct SimulateOptions {
   // joint-driven (quasi-static) deflection, is below half the threshold. t_a and the peak are
   // then final; the residual is not (the run did not reach the last window).
   bool stop_when_settled = false;
+  // Integrates the energy the dampers dissipate as one more state (the paper model and the point
+  // absorbers; the exact model says it cannot): SimulationResult::energy then holds the balance.
+  bool track_energy = false;
+};
+
+// The energy balance of a run with SimulateOptions::track_energy, joints at rest or not (with the
+// prescribed joint motion the joints also do work, which the balance then leaves out).
+struct EnergyBalance {
+  bool tracked = false;
+  double before_impact_J = 0.0;  // T + V just before the impact
+  double after_impact_J = 0.0;   // just after (an impulsive impact): the input is the difference
+  double final_J = 0.0;          // at the end of the run
+  double dissipated_J = 0.0;     // by the dampers from t = 0 to the end
 };
 
 struct SimulationResult {
@@ -38,11 +55,13 @@ struct SimulationResult {
   bool stopped_early = false;   // by SimulateOptions::stop_if_above_after_s: metrics are lower bounds
   bool settled_early = false;   // by SimulateOptions::stop_when_settled: residual not computed
   double end_time_s = 0.0;      // where the run ended
-  Coefficients coefficients;        // of eqs (25)-(26) for this design (whatever the model)
+  Coefficients coefficients;        // of eqs (25)-(26) for this design (whatever the model); a point absorber's: the link's
+  std::optional<PointAbsorberConstants> point_absorber;  // a tmd or nes design, resolved on this arm
   double omega_phi_rad_s = 0.0;     // the model's own linear link frequency
   double omega_beta_rad_s = 0.0;    // and absorber frequency (2:1 tuned to the former)
   double k22_N_m_per_rad = 0.0;
-  Metrics metrics;
+  Metrics metrics;  // max_abs_beta_rad: the absorber's coordinate (a point absorber's stroke, in m)
+  EnergyBalance energy;
   ImpactOutcome impact;
   long rhs_evaluations = 0;
   long steps = 0;

@@ -27,7 +27,8 @@ struct Coefficients {
   double omega_beta_rad_s = 0.0;  // sqrt(k22 / m22)
 };
 
-// nullopt design = arm without absorber (m3 = 0: every b with an m3 factor vanishes).
+// nullopt design = arm without absorber (m3 = 0: every b with an m3 factor vanishes); so is a
+// point design (tmd, nes), whose own constants are point_absorber_constants (absorber_family.hpp).
 Coefficients compute_coefficients(const Model& model, const std::optional<AbsorberDesign>& design);
 
 // Eqs (28)-(29): d1..d12 (d1, d6, d9, d10 depend on q2), eta11, eta22, omega_phi_beta; v of eq (64).

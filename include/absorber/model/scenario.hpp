@@ -28,12 +28,38 @@ struct ArmParameters {
   double link1_mass_kg() const { return rho1_kg_m3 * s1_m * s1_m * l1_m; }
 };
 
-// The four design variables of Sec 8.
+// The absorber families (issue 14): the paper's rod tuned 2:1 (default), a linear tuned mass
+// damper and a nonlinear energy sink, both a point mass at x2 = r moving along y2 relative to the
+// beam, on a linear spring and damper (TMD) or a purely cubic spring and a damper (NES).
+enum class AbsorberFamily { Rod2to1, Tmd, Nes };
+std::string to_string(AbsorberFamily family);
+const std::vector<std::string>& absorber_family_names();  // "rod-2to1", "tmd", "nes" in enum order
+
+// The design of a point absorber (tmd, nes).
+struct PointAbsorberDesign {
+  double m_kg = 0.05;
+  std::optional<double> r_m;  // mounting point along link 2; default the tip, l2
+  // TMD: its frequency over omega_phi of the arm without absorber and its damping ratio (of its
+  // own frequency), or its spring and damper; neither: Warburton's optimum for an impulse.
+  std::optional<double> frequency_ratio, damping_ratio;
+  std::optional<double> k_N_per_m;
+  std::optional<double> c_N_s_per_m;  // TMD (with k_N_per_m) and NES
+  double k3_N_per_m3 = 1e6;           // NES: force k3 z^3
+};
+inline constexpr double kNesDefaultDamping_N_s_per_m = 1.0;
+
+// The design variables: the four of Sec 8 for the rod, or a point absorber's.
 struct AbsorberDesign {
+  AbsorberDesign() = default;
+  // The rod's four (the order of Sec 8).
+  AbsorberDesign(double m3, double c2, double rc3, double r) : m3_kg(m3), c2_N_m_s_per_rad(c2), rc3_m(rc3), r_m(r) {}
   double m3_kg = 0.1;
   double c2_N_m_s_per_rad = 0.001;  // c22 of eq (26); the paper's "c2"
   double rc3_m = 0.2;               // centroid from the absorber joint; the rod is 2 rc3 long
   double r_m = 0.5;                 // mounting point along link 2
+  AbsorberFamily family = AbsorberFamily::Rod2to1;
+  PointAbsorberDesign point;        // family tmd or nes
+  bool is_rod() const { return family == AbsorberFamily::Rod2to1; }
 };
 
 enum class TuningKind { FrequencyRatio, ExplicitStiffness };
@@ -132,7 +158,8 @@ nlohmann::json read_json_file(const std::string& path);
 void validate(const Scenario& s, const std::string& pointer_prefix = "");
 
 // Design overrides from the command line: name=value with name one of m3_kg, c2 (or
-// c2_N_m_s_per_rad), rc3_m, r_m, beta0_rad. Throws InputError naming the flag.
+// c2_N_m_s_per_rad), rc3_m, r_m, beta0_rad (the rod); m_kg, r_m, frequency_ratio, damping_ratio,
+// k_N_per_m, c_N_s_per_m, k3_N_per_m3 (tmd, nes); speed_m_s. Throws InputError naming the flag.
 void apply_override(Scenario& s, const std::string& assignment);
 
 }  // namespace absorber
