@@ -30,6 +30,7 @@ absorber_test(test_floating_frame)
 absorber_test(test_slow_flow)
 absorber_test(test_pso)
 absorber_test(test_optimize)
+absorber_test(test_families)
 absorber_test(test_cli)
 add_dependencies(test_cli absorber-sim absorber-opt absorber-report)
 

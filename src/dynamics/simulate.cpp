@@ -412,6 +412,7 @@ class KernelRun {
       res_.failure = "energy tracking (track_energy) is not available for the exact model";
       return std::move(res_);
     }
+    if (track_) res_.energy.initial_J = dyn_->energy(x_, x_ + n_);
     observe(0.0);
     if (options_.record) {
       res_.response.t_s.reserve(static_cast<std::size_t>(s_.simulation.t_end_s / dt_) + 8);

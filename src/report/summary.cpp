@@ -189,7 +189,8 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
     j["impact"]["delta_stroke_rate_m_s"] = res.impact.dbeta_rate_rad_s;
   }
   if (res.energy.tracked)
-    j["energy"] = {{"before_impact_J", res.energy.before_impact_J},
+    j["energy"] = {{"initial_J", res.energy.initial_J},
+                   {"before_impact_J", res.energy.before_impact_J},
                    {"after_impact_J", res.energy.after_impact_J},
                    {"final_J", res.energy.final_J},
                    {"dissipated_J", res.energy.dissipated_J}};

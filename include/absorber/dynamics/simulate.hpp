@@ -43,6 +43,7 @@ struct SimulateOptions {
 // prescribed joint motion the joints also do work, which the balance then leaves out).
 struct EnergyBalance {
   bool tracked = false;
+  double initial_J = 0.0;        // T + V at t = 0 (the rod's beta0 stores some)
   double before_impact_J = 0.0;  // T + V just before the impact
   double after_impact_J = 0.0;   // just after (an impulsive impact): the input is the difference
   double final_J = 0.0;          // at the end of the run

@@ -44,9 +44,9 @@ struct PointAbsorberDesign {
   std::optional<double> frequency_ratio, damping_ratio;
   std::optional<double> k_N_per_m;
   std::optional<double> c_N_s_per_m;  // TMD (with k_N_per_m) and NES
-  double k3_N_per_m3 = 1e6;           // NES: force k3 z^3
+  double k3_N_per_m3 = 1e5;           // NES: force k3 z^3 (default: a good sink for the calibrated impact, README)
 };
-inline constexpr double kNesDefaultDamping_N_s_per_m = 1.0;
+inline constexpr double kNesDefaultDamping_N_s_per_m = 0.05;
 
 // The design variables: the four of Sec 8 for the rod, or a point absorber's.
 struct AbsorberDesign {
