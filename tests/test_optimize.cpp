@@ -153,3 +153,62 @@ TEST(Optimize, InvalidOptionsAreRejected) {
   EXPECT_FALSE(o.IsValid(&e));
   EXPECT_EQ(e, "OptimizeOptions::bounds.r_m = 0.8..0.2: must be finite with lower < upper");
 }
+
+// Issue 14: the optimiser on each point family, from the shipped bounds files.
+TEST(OptimizeFamilies, TmdSearchIsNoWorseThanWarburtonsDesigns) {
+  // Reference: Warburton's tuning is the textbook design for an impulse. The search over
+  // bounds/tmd.json (the full file: 100 s, swarm 20, 30 iterations, ~2 s) must find a t_a no worse
+  // than the Warburton design at the optimum's own mass and position, and than the scenario's
+  // default (Warburton, 50 g at the tip), both evaluated exactly in the same run.
+  OptimizeProblem p = read_bounds_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/tmd.json");
+  p.options.threads = 2;
+  const Model model = build_model(p.scenario);
+  const OptimizeSummary s = optimize(model, p.options);
+  ASSERT_EQ(s.optimum.status, EvaluationStatus::Exact);
+  EXPECT_EQ(s.optimum.design.family, AbsorberFamily::Tmd);
+  ASSERT_EQ(s.classical_tunings.size(), 2u);
+  EXPECT_EQ(s.classical_tunings[0].first, "warburton");
+  EXPECT_LE(s.optimum.objective, s.classical_tunings[0].second.objective);
+  EXPECT_LE(s.optimum.objective, s.scenario_design.objective);
+  // The design lies in the box of the file.
+  const Box b = p.options.bounds.box();
+  const std::vector<double> x = p.options.bounds.to_vector(s.optimum.design);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_GE(x[k], b.lower[k]);
+    EXPECT_LE(x[k], b.upper[k]);
+  }
+}
+
+TEST(OptimizeFamilies, NesSearchRunsAndBeatsItsDefault) {
+  // Invariant of the method: the optimum is never worse than a design the search evaluated
+  // exactly, here the scenario's own NES (k3 = 1e5, c = 0.05, 50 g at the tip). Short run.
+  OptimizeProblem p = read_bounds_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/nes.json");
+  p.options.threads = 2;
+  p.options.pso.iterations = 5;
+  p.options.polish.max_evaluations = 10;
+  const Model model = build_model(p.scenario);
+  const OptimizeSummary s = optimize(model, p.options);
+  ASSERT_EQ(s.optimum.status, EvaluationStatus::Exact);
+  EXPECT_EQ(s.optimum.design.family, AbsorberFamily::Nes);
+  EXPECT_LE(s.optimum.objective, s.scenario_design.objective);
+  EXPECT_TRUE(s.classical_tunings.empty());
+}
+
+TEST(OptimizeFamilies, BoundsFileNamesTheFamilyAndItsVariables) {
+  nlohmann::json j = {{"family", "tmd"},
+                      {"variables", {{"m3_kg", {{"lower", 0.05}, {"upper", 0.3}}}}}};
+  try {
+    parse_bounds(j);
+    FAIL() << "rod variables were accepted for a tmd search";
+  } catch (const InputError& e) {
+    // The first missing variable of the family, by its pointer.
+    EXPECT_EQ(e.where(), "/variables/m_kg");
+  }
+  j = {{"family", "nes"}, {"scenario", {{"absorber", {{"family", "tmd"}}}}}};
+  try {
+    parse_bounds(j);
+    FAIL() << "two different families were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "/family");
+  }
+}

@@ -19,7 +19,12 @@ const char* kObjectiveFormula =
     "(T = horizon - impact time); 100 T for a failed or rejected design";
 
 json design_json(const AbsorberDesign& d) {
-  return {{"m3_kg", d.m3_kg}, {"c2_N_m_s_per_rad", d.c2_N_m_s_per_rad}, {"rc3_m", d.rc3_m}, {"r_m", d.r_m}};
+  if (d.is_rod()) return {{"m3_kg", d.m3_kg}, {"c2_N_m_s_per_rad", d.c2_N_m_s_per_rad}, {"rc3_m", d.rc3_m}, {"r_m", d.r_m}};
+  const auto& names = variable_names(d.family);
+  const std::vector<double> x = design_vector(d);
+  json j = {{"family", to_string(d.family)}};
+  for (int k = 0; k < 4; ++k) j[names[k]] = x[static_cast<std::size_t>(k)];
+  return j;
 }
 
 json evaluation_json(const DesignEvaluation& e) {
@@ -34,7 +39,7 @@ json evaluation_json(const DesignEvaluation& e) {
   j["residual_deflection_m"] = m.residual_deflection_m;
   j["residual_exact"] = e.residual_exact;
   j["peak_endpoint_deflection_m"] = m.peak_endpoint_deflection_m;
-  j["max_abs_beta_rad"] = m.max_abs_beta_rad;
+  j[e.design.is_rod() ? "max_abs_beta_rad" : "max_abs_stroke_m"] = m.max_abs_beta_rad;
   j["reduction_times_s"] = metrics_json(m)["reduction_times_s"];
   return j;
 }
@@ -72,7 +77,13 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["interrupted"] = s.interrupted;
   j["stop_reason"] = s.stop_reason;
   j["nothing_to_attenuate"] = s.nothing_to_attenuate;
-  j["absorber_engages"] = s.absorber_engages(sc.absorber.beta0_rad);
+  const bool rod = s.options.bounds.family == AbsorberFamily::Rod2to1;
+  if (!rod) {
+    j["family"] = to_string(s.options.bounds.family);
+    j["variables"] = variable_names(s.options.bounds.family);
+  }
+  // Whether the rod swung out of beta0 (a point absorber has no beta0).
+  j["absorber_engages"] = rod ? json(s.absorber_engages(sc.absorber.beta0_rad)) : json(nullptr);
   j["optimum"] = evaluation_json(s.optimum);
   // Whether the optimum engages by the slow flow's estimate, beside what the run showed.
   if (s.optimum.activation) add_activation_json(j["optimum"], *s.optimum.activation);
@@ -83,6 +94,10 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["paper_optimum"]["paper_says"] = {{"attenuation_time_s", PaperStatements::optimum_attenuation_time_s},
                                       {"residual_deflection_m", PaperStatements::optimum_residual_m}};
   j["scenario_design"] = evaluation_json(s.scenario_design);
+  if (!s.classical_tunings.empty()) {
+    j["classical_tunings"] = json::object();
+    for (const auto& [name, e] : s.classical_tunings) j["classical_tunings"][name] = evaluation_json(e);
+  }
   if (!s.other_model.empty()) {
     j["in_other_model"] = {{"model", s.other_model},
                            {"optimum", evaluation_json(s.optimum_other_model)},
@@ -119,7 +134,8 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
                       {"failed", s.failed},
                       {"rejected", s.rejected}};
   const Box b = s.options.bounds.box();
-  for (int k = 0; k < 4; ++k) j["bounds"][kVariableNames[k]] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
+  const auto& names = variable_names(s.options.bounds.family);
+  for (int k = 0; k < 4; ++k) j["bounds"][names[k]] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
   j["objective_formula"] = kObjectiveFormula;
   j["wall_time_s"] = s.wall_time_s;
   return j;
@@ -127,11 +143,20 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
 
 std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   std::ostringstream os;
+  const bool rod = s.options.bounds.family == AbsorberFamily::Rod2to1;
   const auto row = [&](const char* name, const DesignEvaluation& e, const char* paper) {
-    os << "| " << name << " | " << num(e.design.m3_kg) << " | " << num(e.design.c2_N_m_s_per_rad) << " | "
-       << num(e.design.rc3_m) << " | " << num(e.design.r_m) << " | ";
+    if (rod) {
+      os << "| " << name << " | " << num(e.design.m3_kg) << " | " << num(e.design.c2_N_m_s_per_rad) << " | "
+         << num(e.design.rc3_m) << " | " << num(e.design.r_m) << " | ";
+    } else {  // mixed families in one table (the paper's rod beside a point absorber): name = value
+      const auto& names = variable_names(e.design.family);
+      const std::vector<double> x = design_vector(e.design);
+      os << "| " << name << " | " << to_string(e.design.family) << ":";
+      for (int k = 0; k < 4; ++k) os << (k ? ", " : " ") << names[k] << " = " << num(x[static_cast<std::size_t>(k)]);
+      os << " | ";
+    }
     if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-      os << to_string(e.status) << ": " << e.reason << " | | | |\n";
+      os << to_string(e.status) << ": " << e.reason << (rod ? " | | | |\n" : " | | | |\n");
       return;
     }
     os << num(e.metrics.attenuation.time_s) << (e.metrics.attenuation.censored ? " (censored)" : "") << " | "
@@ -148,12 +173,21 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
        << "search was run. The absorber " << (s.absorber_engages(model.scenario().absorber.beta0_rad) ? "does" : "does not")
        << " engage at this amplitude (max |beta| " << num(s.optimum.metrics.max_abs_beta_rad) << " rad from beta0 = "
        << num(model.scenario().absorber.beta0_rad) << " rad).\n\n";
-  os << "| design | m3 [kg] | c2 [N m s/rad] | rc3 [m] | r [m] | t_a [s] | residual [m] | max abs(beta) [rad] | paper |\n";
-  os << "|---|---|---|---|---|---|---|---|---|\n";
+  if (rod) {
+    os << "| design | m3 [kg] | c2 [N m s/rad] | rc3 [m] | r [m] | t_a [s] | residual [m] | max abs(beta) [rad] | paper |\n";
+    os << "|---|---|---|---|---|---|---|---|---|\n";
+  } else {
+    os << "| design | variables | t_a [s] | residual [m] | max abs(beta) [rad] or stroke [m] | paper |\n";
+    os << "|---|---|---|---|---|---|\n";
+  }
   row("optimum (this run)", s.optimum, "");
   row("PSO best before polish", s.pso_best, "");
   row("paper's optimum, same model", s.paper_optimum, "t_a 2.3 s, residual 0.005 m");
   row("scenario's design", s.scenario_design, "");
+  for (const auto& [tname, e] : s.classical_tunings) {
+    const std::string label = tname == "warburton" ? "Warburton's tuning (impulse), same m and r" : "Den Hartog's tuning (harmonic), same m and r";
+    row(label.c_str(), e, "");
+  }
   if (!s.other_model.empty()) {
     const std::string a = "optimum, in model `" + s.other_model + "`", b = "paper's optimum, in model `" + s.other_model + "`";
     row(a.c_str(), s.optimum_other_model, "");
@@ -174,7 +208,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
-  if (!s.beta0_sensitivity.empty()) {
+  if (!s.beta0_sensitivity.empty() && rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; MODEL-NOTES.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {
       os << " beta0 = " << num(b0) << " rad: ";
@@ -200,18 +234,26 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
 void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
   ensure_directory(dir);
   const std::filesystem::path d(dir);
+  // The family's four variables, as CSV columns and as values.
+  const AbsorberFamily family = s.options.bounds.family;
+  const bool rod = family == AbsorberFamily::Rod2to1;
+  const auto& names = variable_names(family);
+  const std::string columns = std::string(names[0]) + "," + names[1] + "," + names[2] + "," + names[3];
+  auto values = [&](const AbsorberDesign& design) {
+    const std::vector<double> x = s.options.bounds.to_vector(design);
+    return num(x[0]) + "," + num(x[1]) + "," + num(x[2]) + "," + num(x[3]);
+  };
   write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
     o << "iteration,best_objective_s,mean_objective_s,inertia_weight\n";
     for (const auto& h : s.pso.history) o << h.iteration << "," << num(h.best) << "," << num(h.mean) << "," << num(h.inertia) << "\n";
   });
   write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
-    o << "index,phase,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,status,objective_s,attenuation_time_s,censored,"
-         "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,max_abs_beta_rad,reason,"
-         "activation_threshold_m,engages\n";
+    o << "index,phase," << columns << ",status,objective_s,attenuation_time_s,censored,"
+         "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
+      << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m") << ",reason,activation_threshold_m,engages\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
-      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << num(e.design.m3_kg) << ","
-        << num(e.design.c2_N_m_s_per_rad) << "," << num(e.design.rc3_m) << "," << num(e.design.r_m) << ","
+      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << values(e.design) << ","
         << to_string(e.status) << "," << num(e.objective) << ",";
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
         std::string why = e.reason;
@@ -234,12 +276,11 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     }
   });
   write_file_atomically((d / "pareto.csv").string(), [&](std::ostream& o) {
-    o << "front,evaluation,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,m3_or_residual,knee\n";
+    o << "front,evaluation," << columns << ",objective_s," << (rod ? "m3_or_residual" : "m_or_residual") << ",knee\n";
     auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
       for (const auto& p : f) {
         const auto& e = s.evaluations[p.evaluation];
-        o << name << "," << p.evaluation << "," << num(e.design.m3_kg) << "," << num(e.design.c2_N_m_s_per_rad) << ","
-          << num(e.design.rc3_m) << "," << num(e.design.r_m) << "," << num(p.objective_s) << "," << num(p.other) << ","
+        o << name << "," << p.evaluation << "," << values(e.design) << "," << num(p.objective_s) << "," << num(p.other) << ","
           << (p.knee ? 1 : 0) << "\n";
       }
     };
@@ -247,7 +288,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     rows("ta_vs_residual", s.pareto_residual);
   });
   write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
-    o << json{{"ta_vs_m3", front_json(s, s.pareto_mass, "m3_kg")},
+    o << json{{"ta_vs_m3", front_json(s, s.pareto_mass, rod ? "m3_kg" : "m_kg")},
               {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}}
              .dump(2)
       << "\n";
@@ -255,12 +296,16 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
   // variable also as its fraction of the box.
   write_file_atomically((d / "final_swarm.csv").string(), [&](std::ostream& o) {
-    o << "m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,status,m3_frac,c2_frac,rc3_frac,r_frac\n";
+    if (rod)
+      o << "m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,status,m3_frac,c2_frac,rc3_frac,r_frac\n";
+    else
+      o << columns << ",objective_s,status," << names[0] << "_frac," << names[1] << "_frac," << names[2] << "_frac," << names[3]
+        << "_frac\n";
     const Box b = s.options.bounds.box();
     const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
     for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
       const auto& e = s.evaluations[static_cast<std::size_t>(i)];
-      const double x[4] = {e.design.m3_kg, e.design.c2_N_m_s_per_rad, e.design.rc3_m, e.design.r_m};
+      const std::vector<double> x = s.options.bounds.to_vector(e.design);
       for (int k = 0; k < 4; ++k) o << num(x[k]) << ",";
       o << num(e.objective) << "," << to_string(e.status);
       for (int k = 0; k < 4; ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));

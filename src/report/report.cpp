@@ -18,6 +18,7 @@
 
 #include "report/atomic_file.hpp"
 #include "absorber/core/error.hpp"
+#include "absorber/search/optimize.hpp"
 #include "report/reproduction_tables.hpp"
 #include "absorber/report/summary.hpp"
 #include "report/html.hpp"
@@ -157,12 +158,19 @@ struct Figure {
 
 // ---------------------------------------------------------------- the run's facts
 
+// The design variables of an optimum.json, in order (older runs and the rod: the Sec 8 four).
+std::vector<std::string> design_variables(const json& optimum) {
+  if (optimum.contains("variables")) return optimum.at("variables").get<std::vector<std::string>>();
+  return {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
+}
+
 struct RunFacts {
   bool optimizer = false;
   std::string model, scenario_statement, subtitle;
   double impact_time_s = 10.0, threshold_m = 0.01;
   std::optional<double> t_a_s, first_exchange_s;
   bool censored = false;
+  bool point_absorber = false;  // a tmd or nes run: no slow flow, no beta0 (their figures left out)
   json summary, optimum;
 };
 
@@ -179,8 +187,11 @@ RunFacts run_facts(const fs::path& d) {
     if (o.contains("first_exchange_time_s") && o.at("first_exchange_time_s").is_number())
       f.first_exchange_s = o.at("first_exchange_time_s").get<double>();
     f.censored = o.value("censored", false);
+    f.point_absorber = f.optimum.contains("family");
   } else if (fs::exists(d / "summary.json")) {
     f.summary = read_json(d / "summary.json");
+    f.point_absorber = f.summary.contains("family") && f.summary.at("family").is_string() &&
+                       f.summary.at("family").get<std::string>() != "rod-2to1";
     f.model = f.summary.at("model").get<std::string>();
     f.scenario_statement = f.summary.at("scenario").at("statement").get<std::string>();
     f.threshold_m = f.summary.at("threshold_m").get<double>();
@@ -211,6 +222,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                      "plot " + file("response_uncontrolled.csv") + " every ::1 using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'no absorber'\n",
                  {"response_uncontrolled.csv"}});
   for (bool undamped : {true, false}) {
+    if (f.point_absorber) break;  // the slow flow is the rod's
     const char* csv = undamped ? "modal_amplitudes_undamped.csv" : "modal_amplitudes.csv";
     const std::string what = undamped ? "undamped, zeta11 = zeta22 = 0 (paper Fig 7)" : "with the absorber's damping (paper Fig 8)";
     // The undamped exchange repeats for ever: show the first few (4 predicted first-exchange times).
@@ -266,6 +278,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                        "NaN with lines dt 2 lw 1.5 lc rgb '#d62728' title " + gp(label) + "\n",
                    {"response_uncontrolled.csv", "response.csv"}});
   }
+  if (!f.point_absorber)
   out.push_back({"beta0",
                  "t_a against the initial absorber angle beta0 (beta = 0 is invariant, so t_a depends on beta0; "
                  "MODEL-NOTES.md). The impact is the same for every point.",
@@ -278,7 +291,9 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
 
   const json& o = f.optimum;
   const json& opt = o.at("optimum");
-  const double opt_m3 = opt.at("design").at("m3_kg").get<double>(), opt_f = opt.at("objective_s").get<double>();
+  const std::vector<std::string> vars = design_variables(o);
+  const bool rod = vars.front() == "m3_kg";
+  const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
   const double opt_res = opt.value("residual_deflection_m", std::nan(""));
   const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
   out.push_back({"pso",
@@ -306,16 +321,16 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                       num(opt_f, "%.10g") + "\ne\n",
                   {"evaluations.csv", "pareto.csv"}};
   };
-  out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, "absorber mass m3 [kg]", opt_m3, "m3"));
+  out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, rod ? "absorber mass m3 [kg]" : "absorber mass m [kg]", opt_m3, rod ? "m3" : "m"));
   out.push_back(pareto("pareto_residual", "ta_vs_residual", 11, "residual deflection (last 5 s) [m]", opt_res, "the residual"));
   {
     const json& b = o.at("bounds");
-    auto tic = [&](const char* name, const char* unit, int k) {
-      return gp(std::string(name) + " [" + unit + "]\n" + num(b.at(name).at("lower").get<double>()) + " .. " +
+    auto tic = [&](const std::string& name, int k) {
+      return gp(name + " [" + variable_unit(name) + "]\n" + num(b.at(name).at("lower").get<double>()) + " .. " +
                 num(b.at(name).at("upper").get<double>())) + " " + std::to_string(k);
     };
     const json& od = opt.at("design");
-    auto frac = [&](const char* name) {
+    auto frac = [&](const std::string& name) {
       const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
       return num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g");
     };
@@ -325,13 +340,12 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                    "The final swarm in the four variables (parallel coordinates, each axis from its lower to its upper "
                    "bound), with the optimum in red.",
                    "set title " + gp("Final PSO swarm in the four variables (axes: lower to upper bound)\n" + sub) +
-                       "\nset xtics (" + tic("m3_kg", "kg", 1) + ", " + tic("c2_N_m_s_per_rad", "N m s/rad", 2) + ", " +
-                       tic("rc3_m", "m", 3) + ", " + tic("r_m", "m", 4) +
+                       "\nset xtics (" + tic(vars[0], 1) + ", " + tic(vars[1], 2) + ", " + tic(vars[2], 3) + ", " + tic(vars[3], 4) +
                        ")\nset xrange [0.8:4.2]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 6\n"
                        "set grid xtics lc rgb '#999999'\nset datafile separator whitespace\n"
                        "plot SWARM_LINES using 1:2 with linespoints pt 7 ps 0.8 lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
                        "'-' using 1:2 with linespoints pt 7 ps 1.5 lw 4 lc rgb '#d62728' title 'optimum'\n1 " +
-                       frac("m3_kg") + "\n2 " + frac("c2_N_m_s_per_rad") + "\n3 " + frac("rc3_m") + "\n4 " + frac("r_m") + "\ne\n",
+                       frac(vars[0]) + "\n2 " + frac(vars[1]) + "\n3 " + frac(vars[2]) + "\n4 " + frac(vars[3]) + "\ne\n",
                    {"final_swarm.csv"}});
   }
   return out;
@@ -419,6 +433,16 @@ std::string kv_table(const std::vector<std::pair<std::string, std::string>>& row
 }
 
 std::string design_text(const json& d) {
+  if (!d.contains("m3_kg")) {  // a point absorber: its family and its own variables
+    std::string s = d.value("family", std::string("?")) + ":";
+    bool first = true;
+    for (auto it = d.begin(); it != d.end(); ++it) {
+      if (it.key() == "family" || !it.value().is_number()) continue;
+      s += (first ? " " : ", ") + it.key() + " = " + num(it.value().get<double>());
+      first = false;
+    }
+    return s;
+  }
   return "m3 = " + num(d.at("m3_kg").get<double>()) + " kg, c2 = " + num(d.at("c2_N_m_s_per_rad").get<double>()) +
          " N m s/rad, rc3 = " + num(d.at("rc3_m").get<double>()) + " m, r = " + num(d.at("r_m").get<double>()) + " m";
 }
@@ -450,7 +474,7 @@ std::string inputs_and_results(const RunFacts& f) {
         {"scenario", f.scenario_statement},
         {"threshold of t_a", num(f.threshold_m) + " m"},
         {"beta0", num(o.at("scenario").at("beta0_rad").get<double>()) + " rad"}};
-    for (const char* k : {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"})
+    for (const std::string& k : design_variables(o))
       in.push_back({std::string("bounds ") + k, num(o.at("bounds").at(k).at("lower").get<double>()) + " .. " +
                                                     num(o.at("bounds").at(k).at("upper").get<double>())});
     const json& p = o.at("pso");
@@ -466,7 +490,9 @@ std::string inputs_and_results(const RunFacts& f) {
         {"optimum", design_text(opt.at("design"))},
         {"t_a of the optimum", time_text(opt, "attenuation_time_s", "censored")},
         {"residual (last 5 s)", opt.contains("residual_deflection_m") ? num(opt.at("residual_deflection_m").get<double>()) + " m" : "-"},
-        {"max |beta|", opt.contains("max_abs_beta_rad") ? num(opt.at("max_abs_beta_rad").get<double>()) + " rad" : "-"},
+        opt.contains("max_abs_stroke_m")
+            ? std::pair<std::string, std::string>{"max |stroke|", num(opt.at("max_abs_stroke_m").get<double>()) + " m"}
+            : std::pair<std::string, std::string>{"max |beta|", opt.contains("max_abs_beta_rad") ? num(opt.at("max_abs_beta_rad").get<double>()) + " rad" : "-"},
         {"activation (slow flow)", activation_text(opt)},
         {"the paper's optimum, this model", time_text(o.at("paper_optimum"), "attenuation_time_s", "censored") +
                                                 " (the paper: 2.3 s, residual 0.005 m)"},
@@ -487,7 +513,7 @@ std::string inputs_and_results(const RunFacts& f) {
                                                         {"threshold of t_a", num(f.threshold_m) + " m"}};
     if (!s.at("design").is_null()) {
       in.push_back({"design", design_text(s.at("design"))});
-      in.push_back({"beta0", num(s.at("design").at("beta0_rad").get<double>()) + " rad"});
+      if (s.at("design").contains("beta0_rad")) in.push_back({"beta0", num(s.at("design").at("beta0_rad").get<double>()) + " rad"});
     } else {
       in.push_back({"design", "no absorber"});
     }
@@ -498,7 +524,8 @@ std::string inputs_and_results(const RunFacts& f) {
         {"t_a", s.value("ever_above_threshold", false) ? time_text(s, "attenuation_time_s", "censored")
                                                        : "0 s: the deflection never reaches the threshold after the impact"},
         {"residual (last 5 s)", num(s.at("residual_deflection_m").get<double>()) + " m"},
-        {"max |beta|", num(s.at("max_abs_beta_rad").get<double>()) + " rad"},
+        s.contains("max_abs_stroke_m") ? std::pair<std::string, std::string>{"max |stroke|", num(s.at("max_abs_stroke_m").get<double>()) + " m"}
+                                       : std::pair<std::string, std::string>{"max |beta|", num(s.at("max_abs_beta_rad").get<double>()) + " rad"},
         {"activation (slow flow)", activation_text(s)}};
     os << "<h2>Results</h2>\n" << kv_table(res);
   }
@@ -592,7 +619,7 @@ ReportOutcome write_report_impl(const std::string& dir, const std::string& gnupl
   if (fs::exists(d / "reproduction.json")) {
     const json r = read_json(d / "reproduction.json");
     html << "<p>" << escape(r.at("statement").get<std::string>()) << "</p>\n" << reproduction_html(r);
-    if (f.optimizer) {
+    if (f.optimizer && f.optimum.at("optimum").at("design").contains("m3_kg")) {  // the rod's optimum beside the paper's
       const json& od = f.optimum.at("optimum").at("design");
       html << "<table>\n<tr><th>the optimum</th><th>paper</th><th>this run (model " << escape(f.model) << ")</th></tr>\n";
       const char* names[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};

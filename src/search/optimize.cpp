@@ -13,12 +13,83 @@
 
 namespace absorber {
 
+const std::array<const char*, 4>& variable_names(AbsorberFamily family) {
+  static const std::array<const char*, 4> rod{"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
+  static const std::array<const char*, 4> tmd{"m_kg", "r_m", "frequency_ratio", "damping_ratio"};
+  static const std::array<const char*, 4> nes{"m_kg", "r_m", "k3_N_per_m3", "c_N_s_per_m"};
+  switch (family) {
+    case AbsorberFamily::Tmd: return tmd;
+    case AbsorberFamily::Nes: return nes;
+    case AbsorberFamily::Rod2to1: break;
+  }
+  return rod;
+}
+
+const char* variable_unit(const std::string& name) {
+  if (name == "m3_kg" || name == "m_kg") return "kg";
+  if (name == "c2_N_m_s_per_rad") return "N m s/rad";
+  if (name == "rc3_m" || name == "r_m") return "m";
+  if (name == "k3_N_per_m3") return "N/m^3";
+  if (name == "c_N_s_per_m") return "N s/m";
+  return "1";
+}
+
 Box DesignBounds::box() const {
+  if (family != AbsorberFamily::Rod2to1)
+    return {{point[0].lower, point[1].lower, point[2].lower, point[3].lower},
+            {point[0].upper, point[1].upper, point[2].upper, point[3].upper}};
   return {{m3_kg.lower, c2_N_m_s_per_rad.lower, rc3_m.lower, r_m.lower},
           {m3_kg.upper, c2_N_m_s_per_rad.upper, rc3_m.upper, r_m.upper}};
 }
+
+AbsorberDesign DesignBounds::to_design(const std::vector<double>& x, const AbsorberDesign& base) const {
+  if (family == AbsorberFamily::Rod2to1) return absorber::to_design(x);
+  AbsorberDesign d = base;
+  d.family = family;
+  PointAbsorberDesign& p = d.point;
+  p.m_kg = x[0];
+  p.r_m = x[1];
+  if (family == AbsorberFamily::Tmd) {
+    p.frequency_ratio = x[2];
+    p.damping_ratio = x[3];
+    p.k_N_per_m.reset();
+    p.c_N_s_per_m.reset();
+  } else {
+    p.k3_N_per_m3 = x[2];
+    p.c_N_s_per_m = x[3];
+  }
+  return d;
+}
+
+std::vector<double> DesignBounds::to_vector(const AbsorberDesign& d) const {
+  if (family == AbsorberFamily::Rod2to1) return absorber::to_vector(d);
+  return design_vector(d);
+}
+
+std::vector<double> design_vector(const AbsorberDesign& d) {
+  if (d.is_rod()) return to_vector(d);
+  const PointAbsorberDesign& p = d.point;
+  const double r = p.r_m.value_or(0.0);
+  if (d.family == AbsorberFamily::Tmd) return {p.m_kg, r, p.frequency_ratio.value_or(0.0), p.damping_ratio.value_or(0.0)};
+  return {p.m_kg, r, p.k3_N_per_m3, p.c_N_s_per_m.value_or(kNesDefaultDamping_N_s_per_m)};
+}
+
+AbsorberDesign resolve_design(const Model& model, const AbsorberDesign& d) {
+  if (d.is_rod()) return d;
+  AbsorberDesign out = d;
+  const PointAbsorberConstants k = point_absorber_constants(model, d);
+  out.point.r_m = k.r_m;
+  if (d.family == AbsorberFamily::Tmd && !d.point.k_N_per_m) {
+    out.point.frequency_ratio = k.frequency_ratio;
+    out.point.damping_ratio = k.damping_ratio;
+  }
+  if (d.family == AbsorberFamily::Nes) out.point.c_N_s_per_m = k.c_N_s_per_m;
+  return out;
+}
+
 AbsorberDesign to_design(const std::vector<double>& x) { return {x[0], x[1], x[2], x[3]}; }
 std::vector<double> to_vector(const AbsorberDesign& d) { return {d.m3_kg, d.c2_N_m_s_per_rad, d.rc3_m, d.r_m}; }
+double added_mass_kg(const AbsorberDesign& d) { return d.is_rod() ? d.m3_kg : d.point.m_kg; }
 
 bool OptimizeOptions::IsValid(std::string* error) const {
   auto bad = [&](const std::string& field, const std::string& value, const std::string& rule) {
@@ -38,7 +109,7 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   const Box b = bounds.box();
   for (std::size_t j = 0; j < 4; ++j) {
     if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] < b.upper[j]))
-      return bad(std::string("bounds.") + kVariableNames[j], detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
+      return bad(std::string("bounds.") + variable_names(bounds.family)[j], detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
                  "must be finite with lower < upper");
   }
   if (polish.max_evaluations < 0) return bad("polish.max_evaluations", std::to_string(polish.max_evaluations), "must be >= 0");
@@ -128,12 +199,17 @@ class Optimization {
     polish();
     rerun_bests();
     evaluate_in_other_model();
+    evaluate_classical_tunings();
     evaluate_beta0_sensitivity();
     pareto_fronts();
     return finish();
   }
 
  private:
+  AbsorberDesign design_at(const std::vector<double>& x) const {
+    return options_.bounds.to_design(x, model_.scenario().absorber.design);
+  }
+
   void count(const DesignEvaluation& e) {
     ++s_.simulations;
     if (e.status == EvaluationStatus::Failed) ++s_.failed;
@@ -148,7 +224,7 @@ class Optimization {
   }
 
   void evaluate_reference_designs() {
-    const auto refs = exact({paper_optimum_design(), model_.scenario().absorber.design});
+    const auto refs = exact({paper_optimum_design(), resolve_design(model_, model_.scenario().absorber.design)});
     s_.paper_optimum = refs[0];
     s_.scenario_design = refs[1];
     s_.simulations += 2;
@@ -159,7 +235,7 @@ class Optimization {
     const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff,
                                      std::vector<double>& f) {
       std::vector<AbsorberDesign> ds;
-      for (const auto& x : xs) ds.push_back(to_design(x));
+      for (const auto& x : xs) ds.push_back(design_at(x));
       const auto results = evaluator_.evaluate(ds, cutoff);
       for (std::size_t i = 0; i < results.size(); ++i) {
         f[i] = results[i].objective;
@@ -188,7 +264,7 @@ class Optimization {
     Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
     const auto f = [&](const std::vector<double>& x) {
       const DesignEvaluation e =
-          evaluate_design(model_, ws, to_design(x), HUGE_VAL, EvaluationOptions{options_.early_stopping});
+          evaluate_design(model_, ws, design_at(x), HUGE_VAL, EvaluationOptions{options_.early_stopping});
       count(e);
       s_.evaluations.push_back(e);
       if (progress_)
@@ -209,7 +285,7 @@ class Optimization {
 
   // Exact full-length runs of the two bests (the residual needs the whole horizon).
   void rerun_bests() {
-    const auto r = exact({to_design(s_.pso.best_x), to_design(best_x_)});
+    const auto r = exact({design_at(s_.pso.best_x), design_at(best_x_)});
     s_.pso_best = r[0];
     s_.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
     s_.polish_gain_s = s_.pso_best.objective - s_.optimum.objective;
@@ -218,6 +294,7 @@ class Optimization {
 
   // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
   void evaluate_in_other_model() {
+    if (options_.bounds.family != AbsorberFamily::Rod2to1) return;  // the point absorbers are in the modal model only
     Scenario other = model_.scenario();
     other.model = other.model == "exact" ? "paper" : "exact";
     other.impact.target_peak_m.reset();
@@ -239,10 +316,28 @@ class Optimization {
     }
   }
 
-  // The optimum at beta0 / 10 and beta0 * 10 (same impact speed).
+  // A TMD optimum beside the classical tunings at its own mass and position.
+  void evaluate_classical_tunings() {
+    if (options_.bounds.family != AbsorberFamily::Tmd || !s_.optimum.design.point.r_m) return;
+    const PointAbsorberConstants k = point_absorber_constants(model_, s_.optimum.design);
+    std::vector<AbsorberDesign> ds;
+    for (const TmdTuning& t : {k.warburton, k.den_hartog}) {
+      AbsorberDesign d = s_.optimum.design;
+      d.point.frequency_ratio = t.frequency_ratio;
+      d.point.damping_ratio = t.damping_ratio;
+      ds.push_back(d);
+    }
+    const auto r = exact(ds);
+    s_.classical_tunings = {{"warburton", r[0]}, {"den-hartog", r[1]}};
+    s_.simulations += 2;
+  }
+
+  // The optimum at beta0 / 10 and beta0 * 10 (same impact speed); the rod's alone (a point
+  // absorber starts at rest on its spring).
   void evaluate_beta0_sensitivity() {
     const double b0 = model_.scenario().absorber.beta0_rad;
     for (double f : {0.1, 1.0, 10.0}) {
+      if (!s_.optimum.design.is_rod() && f != 1.0) continue;
       if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
         if (f == 1.0) s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
         continue;
@@ -273,7 +368,7 @@ class Optimization {
       for (std::size_t i = 0; i < s_.evaluations.size(); ++i) {
         const auto& e = s_.evaluations[i];
         if (!usable(e) || (residual && !e.residual_exact)) continue;
-        pts.emplace_back(e.objective, residual ? e.metrics.residual_deflection_m : e.design.m3_kg);
+        pts.emplace_back(e.objective, residual ? e.metrics.residual_deflection_m : added_mass_kg(e.design));
         idx.push_back(i);
       }
       std::vector<ParetoPoint> front = pareto_front(pts);
@@ -305,8 +400,8 @@ class Optimization {
                      [&](std::size_t a, std::size_t b) { return s_.evaluations[a].objective < s_.evaluations[b].objective; });
     std::vector<std::size_t> redo_idx;
     std::vector<AbsorberDesign> ds;
-    auto same = [](const AbsorberDesign& a, const AbsorberDesign& b) {
-      return a.m3_kg == b.m3_kg && a.c2_N_m_s_per_rad == b.c2_N_m_s_per_rad && a.rc3_m == b.rc3_m && a.r_m == b.r_m;
+    auto same = [&](const AbsorberDesign& a, const AbsorberDesign& b) {
+      return options_.bounds.to_vector(a) == options_.bounds.to_vector(b);
     };
     std::size_t distinct = 0;
     for (std::size_t i : order) {
@@ -338,7 +433,7 @@ class Optimization {
   // reports (which compute nothing themselves).
   void add_activation_estimates() {
     auto estimate = [&](DesignEvaluation& e) {
-      if (e.status == EvaluationStatus::Rejected) return;
+      if (e.status == EvaluationStatus::Rejected || !e.design.is_rod()) return;  // the slow flow is the rod's
       try {  // no exception may leave the parallel loop: one becomes the estimate's failure
         e.activation = activation_at_impact(model_, e.design);
       } catch (const std::exception& ex) {
@@ -390,11 +485,21 @@ std::string OptimizeSummary::BriefReport() const {
        << " rad).\n";
   }
   const auto& d = optimum.design;
-  os << "optimum: m3 = " << d.m3_kg << " kg, c2 = " << d.c2_N_m_s_per_rad << " N m s/rad, rc3 = " << d.rc3_m
-     << " m, r = " << d.r_m << " m\n";
+  if (d.is_rod()) {
+    os << "optimum: m3 = " << d.m3_kg << " kg, c2 = " << d.c2_N_m_s_per_rad << " N m s/rad, rc3 = " << d.rc3_m
+       << " m, r = " << d.r_m << " m\n";
+  } else {
+    const auto& names = variable_names(d.family);
+    const std::vector<double> x = options.bounds.to_vector(d);
+    os << "optimum (" << to_string(d.family) << "):";
+    for (int k = 0; k < 4; ++k) os << (k ? ", " : " ") << names[k] << " = " << x[k];
+    os << "\n";
+  }
   os << "  t_a = " << optimum.metrics.attenuation.time_s << " s" << (optimum.metrics.attenuation.censored ? " (censored)" : "")
      << ", residual = " << optimum.metrics.residual_deflection_m << " m, peak = "
-     << optimum.metrics.peak_endpoint_deflection_m << " m, max |beta| = " << optimum.metrics.max_abs_beta_rad << " rad\n";
+     << optimum.metrics.peak_endpoint_deflection_m << " m, "
+     << (optimum.design.is_rod() ? "max |beta| = " : "max |stroke| = ") << optimum.metrics.max_abs_beta_rad
+     << (optimum.design.is_rod() ? " rad\n" : " m\n");
   os << "  PSO best " << pso_best.objective << " s, polish (" << to_string(options.polish.algorithm) << ", "
      << polish_result << ") gained " << polish_gain_s << " s\n";
   os << "  paper's optimum in this model: t_a = " << paper_optimum.metrics.attenuation.time_s
@@ -412,18 +517,27 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
   ObjectReader r(j, "");
   r.text("description", p.description);
   r.get("scenario");
+  r.get("family");
   p.scenario = bounds_scenario(j);
+  const AbsorberFamily family = p.scenario.absorber.design.family;
+  DesignBounds& bounds = p.options.bounds;
+  bounds.family = family;
+  const auto& names = variable_names(family);
   const auto* vars = r.get("variables");
-  if (!vars) throw InputError("/variables", "missing", "the bounds of m3_kg, c2_N_m_s_per_rad, rc3_m and r_m are required");
+  if (!vars)
+    throw InputError("/variables", "missing",
+                     std::string("the bounds of ") + names[0] + ", " + names[1] + ", " + names[2] + " and " + names[3] +
+                         " are required (family " + to_string(family) + ")");
   ObjectReader vr(*vars, "/variables");
-  VariableRange* ranges[4] = {&p.options.bounds.m3_kg, &p.options.bounds.c2_N_m_s_per_rad, &p.options.bounds.rc3_m,
-                              &p.options.bounds.r_m};
+  VariableRange* ranges[4] = {&bounds.m3_kg, &bounds.c2_N_m_s_per_rad, &bounds.rc3_m, &bounds.r_m};
+  if (family != AbsorberFamily::Rod2to1)
+    for (int k = 0; k < 4; ++k) ranges[k] = &bounds.point[static_cast<std::size_t>(k)];
   for (int k = 0; k < 4; ++k) {
-    const std::string name = kVariableNames[k];
+    const std::string name = names[k];
     const auto* v = vr.get(name);
     if (!v) throw InputError("/variables/" + name, "missing", "a range {\"lower\": ..., \"upper\": ...} is required");
     ObjectReader rr(*v, "/variables/" + name);
-    const bool can_be_zero = name == "c2_N_m_s_per_rad";
+    const bool can_be_zero = name == "c2_N_m_s_per_rad" || name == "damping_ratio" || name == "c_N_s_per_m";
     auto ok = [&](double x) { return can_be_zero ? x >= 0.0 : x > 0.0; };
     const std::string rule = can_be_zero ? "must be >= 0" : "must be > 0";
     if (!rr.has("lower")) throw InputError("/variables/" + name + "/lower", "missing", "a value is required");
@@ -435,9 +549,12 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
       throw InputError("/variables/" + name, v->dump(), "lower must be < upper");
   }
   vr.finish();
-  if (!(p.options.bounds.r_m.upper < p.scenario.arm.l2_m))
-    throw InputError("/variables/r_m/upper", detail::show(p.options.bounds.r_m.upper),
+  if (family == AbsorberFamily::Rod2to1 && !(bounds.r_m.upper < p.scenario.arm.l2_m))
+    throw InputError("/variables/r_m/upper", detail::show(bounds.r_m.upper),
                      "must be < l2_m = " + detail::show(p.scenario.arm.l2_m) + " (the joint must be on link 2)");
+  if (family != AbsorberFamily::Rod2to1 && !(bounds.point[1].upper <= p.scenario.arm.l2_m))
+    throw InputError("/variables/r_m/upper", detail::show(bounds.point[1].upper),
+                     "must be <= l2_m = " + detail::show(p.scenario.arm.l2_m) + " (the mass must be on link 2)");
   if (const auto* pso = r.get("pso")) {
     ObjectReader pr(*pso, "/pso");
     PsoOptions& o = p.options.pso;
@@ -474,8 +591,27 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
 
 Scenario bounds_scenario(const nlohmann::json& b) {
   nlohmann::json sc = b.contains("scenario") ? b.at("scenario") : nlohmann::json::object();
-  if (sc.is_object() && !sc.contains("model")) sc["model"] = "exact";
-  return parse_scenario(sc, "/scenario");
+  // The top-level "family" names the absorber family of the search (as "/scenario/absorber/family" would).
+  if (b.is_object() && b.contains("family") && sc.is_object()) {
+    const nlohmann::json& f = b.at("family");
+    if (sc.contains("absorber") && sc.at("absorber").is_object() && sc.at("absorber").contains("family") &&
+        sc.at("absorber").at("family") != f)
+      throw InputError("/family", f.dump(), "differs from /scenario/absorber/family = " + sc.at("absorber").at("family").dump());
+    if (!sc.contains("absorber")) sc["absorber"] = nlohmann::json::object();
+    if (sc.at("absorber").is_object()) sc["absorber"]["family"] = f;
+  }
+  // The rod's default model is the exact one; the point absorbers are built in the modal model only.
+  const bool point = sc.is_object() && sc.contains("absorber") && sc.at("absorber").is_object() &&
+                     sc.at("absorber").contains("family") && sc.at("absorber").at("family") != "rod-2to1";
+  if (sc.is_object() && !sc.contains("model")) sc["model"] = point ? "paper" : "exact";
+  try {
+    return parse_scenario(sc, "/scenario");
+  } catch (const InputError& e) {
+    // A bad top-level family is reported at its own pointer.
+    if (b.is_object() && b.contains("family") && e.where() == "/scenario/absorber/family")
+      throw InputError("/family", b.at("family").dump(), e.rule());
+    throw;
+  }
 }
 
 OptimizeProblem read_bounds_file(const std::string& path) { return parse_bounds(read_json_file(path)); }

@@ -7,6 +7,7 @@
 //   const absorber::Model model = absorber::build_model(p.scenario);  // analysis/calibration.hpp
 //   const absorber::OptimizeSummary s = absorber::optimize(model, p.options);
 //   std::cout << s.BriefReport();
+#include <array>
 #include <atomic>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -23,17 +24,40 @@ struct VariableRange {
   double lower = 0.0, upper = 0.0;
 };
 
-// Order of the design vector everywhere: m3_kg, c2_N_m_s_per_rad, rc3_m, r_m.
+// Each family's four design variables, in the order of the design vector:
+//   rod-2to1: m3_kg, c2_N_m_s_per_rad, rc3_m, r_m (Sec 8)
+//   tmd:      m_kg, r_m, frequency_ratio, damping_ratio
+//   nes:      m_kg, r_m, k3_N_per_m3, c_N_s_per_m
+// The first is always the added mass.
+inline const char* kVariableNames[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
+const std::array<const char*, 4>& variable_names(AbsorberFamily family);
+const char* variable_unit(const std::string& name);  // "kg", "N m s/rad", "m", "1", ...
+
 struct DesignBounds {
+  AbsorberFamily family = AbsorberFamily::Rod2to1;
+  // The rod's ranges (family rod-2to1).
   VariableRange m3_kg{0.05, 0.3};
   VariableRange c2_N_m_s_per_rad{0.0001, 0.001};
   VariableRange rc3_m{0.1, 0.5};
   VariableRange r_m{0.2, 0.8};
+  // A point family's ranges, in variable_names(family) order.
+  std::array<VariableRange, 4> point{};
   Box box() const;
+  // The design at x: the family's variables set on `base` (the scenario's design, whose other
+  // settings it keeps), and back.
+  AbsorberDesign to_design(const std::vector<double>& x, const AbsorberDesign& base) const;
+  std::vector<double> to_vector(const AbsorberDesign& d) const;
 };
+// The rod's design vector (family rod-2to1).
 AbsorberDesign to_design(const std::vector<double>& x);
 std::vector<double> to_vector(const AbsorberDesign& d);
-inline const char* kVariableNames[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
+double added_mass_kg(const AbsorberDesign& d);  // m3 of the rod, m of a point absorber
+// Any design's four variables, in variable_names(d.family) order (a point design's unset r_m or
+// tuning reads 0: resolve_design() sets them).
+std::vector<double> design_vector(const AbsorberDesign& d);
+// A point design with its defaults made explicit on this model (r_m = l2 when unset; a TMD's
+// frequency and damping ratios from its tuning); a rod design unchanged.
+AbsorberDesign resolve_design(const Model& model, const AbsorberDesign& d);
 
 struct OptimizeOptions {
   DesignBounds bounds;
@@ -77,6 +101,9 @@ struct OptimizeSummary {
   std::string polish_result;       // NLopt's result code, or "skipped"
   DesignEvaluation paper_optimum;  // m3 = 0.0507, c2 = 0.0009, rc3 = 0.1031, r = 0.6013, same model
   DesignEvaluation scenario_design;  // the scenario's own absorber (Sec 8: 0.1, 0.001, 0.2, 0.5)
+  // A TMD search's classical tunings at the optimum's mass and position: ("warburton", ...),
+  // ("den-hartog", ...); exact runs like the optimum's.
+  std::vector<std::pair<std::string, DesignEvaluation>> classical_tunings;
   // The optimum and the paper's optimum in the other model ("exact" when the search ran on
   // "paper" and the reverse), at the same impact speed: does the other model agree?
   std::string other_model;
