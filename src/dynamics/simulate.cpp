@@ -42,16 +42,49 @@ class Dynamics {
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
 
+// What the modal models share (the paper's rod and the point absorbers on the link's one mode):
+// the endpoint u1(l2) phi, the energy bound, and the pulse's generalised force on phi.
+class ModalLinkDynamics : public Dynamics {
+ public:
+  ModalLinkDynamics(const Model& m, const Coefficients& c) : model_(m), c_(c) {}
+  int dofs() const override { return 2; }
+  double tip(const double* eta) const override { return c_.u1_tip * eta[0]; }
+  double tip_rate(const double*, const double* eta_dot) const override { return c_.u1_tip * eta_dot[0]; }
+  // V >= 1/2 k11 phi^2: the endpoint amplitude energy e can give.
+  double tip_amplitude_for_energy(double e) const override {
+    return c_.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c_.k11_N_per_m);
+  }
+  void start_pulse(double force_N) override {
+    const ImpactSettings& im = model_.scenario().impact;
+    pulse_force_ = force_N;
+    pulse_u_ = model_.mode().u(model_.impact_position_m());
+    pulse_B1_ = model_.B1(model_.impact_position_m());
+    dir_x_ = im.direction_x2;
+    dir_y_ = im.direction_y2;
+  }
+  bool supports_energy_tracking() const override { return true; }
+
+ protected:
+  // The pulse force's work on phi (y2 through u1(xp), x2 through the foreshortening B1(xp) phi).
+  void add_pulse(double phi, double* f1) const {
+    if (pulse_force_ != 0.0) *f1 += pulse_force_ * (dir_y_ * pulse_u_ - dir_x_ * pulse_B1_ * phi);
+  }
+  const Model& model_;
+  const Coefficients& c_;
+
+ private:
+  double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
+};
+
 // Eqs (25)-(26), f1 = f2 = 0, solved for (phi_ddot, beta_ddot) through the 2x2 mass matrix of
 // the printed equations (the phi phi_ddot and beta beta_ddot terms are inertia, not forcing).
-class PaperDynamics final : public Dynamics {
+class PaperDynamics final : public ModalLinkDynamics {
  public:
-  PaperDynamics(const Model& m, const Coefficients& c) : model_(m), c_(c) {
+  PaperDynamics(const Model& m, const Coefficients& c) : ModalLinkDynamics(m, c) {
     omega_phi = c.omega_phi_rad_s;
     omega_beta = c.has_absorber ? c.omega_beta_rad_s : 1.0;
     k22 = c.k22_N_m_per_rad;
   }
-  int dofs() const override { return 2; }
   bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
     const Coefficients& c = c_;
     const double phi = eta[0], beta = eta[1], phid = eta_dot[0], betad = eta_dot[1];
@@ -62,7 +95,7 @@ class PaperDynamics final : public Dynamics {
     double f1 = -c.c11_N_s_per_m * phid - (c.k11_N_per_m - c.b1.at(cq, sq) * j.q1_acc - c.b2 * j.q2_acc) * phi +
                 c.b3 * phid * phid + c.b5 * betad * betad - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc +
                 c.b8 * qsum * qsum - c.b9.at(cq, sq) * j.q1_rate * j.q1_rate;
-    if (pulse_force_ != 0.0) f1 += pulse_force_ * (dir_y_ * pulse_u_ - dir_x_ * pulse_B1_ * phi);
+    add_pulse(phi, &f1);
     if (!c.has_absorber) {
       a[0] = f1 / c.m11_kg;
       a[1] = 0.0;
@@ -82,13 +115,8 @@ class PaperDynamics final : public Dynamics {
     a[1] = (m11 * f2 - m12 * f1) / det;
     return true;
   }
-  double tip(const double* eta) const override { return c_.u1_tip * eta[0]; }
-  double tip_rate(const double*, const double* eta_dot) const override { return c_.u1_tip * eta_dot[0]; }
   double energy(const double* eta, const double* eta_dot) const override {
     return flexible_energy(c_, {eta[0], eta_dot[0], eta[1], eta_dot[1]});
-  }
-  double tip_amplitude_for_energy(double e) const override {
-    return c_.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c_.k11_N_per_m);
   }
   ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
     FlexState x{eta[0], eta_dot[0], eta[1], eta_dot[1]};
@@ -97,23 +125,9 @@ class PaperDynamics final : public Dynamics {
     eta_dot[1] = x.beta_rate_rad_s;
     return out;
   }
-  void start_pulse(double force_N) override {
-    const ImpactSettings& im = model_.scenario().impact;
-    pulse_force_ = force_N;
-    pulse_u_ = model_.mode().u(model_.impact_position_m());
-    pulse_B1_ = model_.B1(model_.impact_position_m());
-    dir_x_ = im.direction_x2;
-    dir_y_ = im.direction_y2;
-  }
-  bool supports_energy_tracking() const override { return true; }
   double dissipated_power(const double*, const double* eta_dot) const override {
     return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + c_.c22_N_m_s_per_rad * eta_dot[1] * eta_dot[1];
   }
-
- private:
-  const Model& model_;
-  const Coefficients& c_;
-  double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
 };
 
 // A point absorber (tmd, nes) on the link's mode, the modal model of issue 14. The state is
@@ -123,15 +137,14 @@ class PaperDynamics final : public Dynamics {
 // (the frame's own acceleration, the same kinematics that give the rod's u1(r) terms of eqs 25-26).
 // Lagrange: m a_w = s, the spring and damper force s = -(k z + k3 z^3 + c z'), and
 // m11 phi'' = f1 - u1(r) s, with f1 the link's own terms of eq (25) (no rod). No matrix to invert.
-class PointAbsorberDynamics final : public Dynamics {
+class PointAbsorberDynamics final : public ModalLinkDynamics {
  public:
   PointAbsorberDynamics(const Model& m, const Coefficients& link, const PointAbsorberConstants& k)
-      : model_(m), c_(link), k_(k), l1_(m.scenario().arm.l1_m) {
+      : ModalLinkDynamics(m, link), k_(k), l1_(m.scenario().arm.l1_m) {
     omega_phi = link.omega_phi_rad_s;
     omega_beta = k.omega_absorber_rad_s > 0.0 ? k.omega_absorber_rad_s : link.omega_phi_rad_s;
     k22 = 0.0;
   }
-  int dofs() const override { return 2; }
   bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string*) override {
     const Coefficients& c = c_;
     const double phi = eta[0], z = eta[1], phid = eta_dot[0], zd = eta_dot[1];
@@ -141,7 +154,7 @@ class PointAbsorberDynamics final : public Dynamics {
     const double qsum = j.q1_rate + j.q2_rate;
     double f1 = -c.c11_N_s_per_m * phid - c.k11_N_per_m * phi - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc -
                 c.b9.at(cq, sq) * j.q1_rate * j.q1_rate;
-    if (pulse_force_ != 0.0) f1 += pulse_force_ * (dir_y_ * pulse_u_ - dir_x_ * pulse_B1_ * phi);
+    add_pulse(phi, &f1);
     const double w = k_.u1r * phi + z;
     const double g = (k_.r_m + l1_ * cq) * j.q1_acc + k_.r_m * j.q2_acc + l1_ * sq * j.q1_rate * j.q1_rate - qsum * qsum * w;
     const double s = -(k_.k_N_per_m * z + k_.k3_N_per_m3 * z * z * z + k_.c_N_s_per_m * zd);
@@ -149,16 +162,10 @@ class PointAbsorberDynamics final : public Dynamics {
     a[1] = s / k_.m_kg - g - k_.u1r * a[0];
     return true;
   }
-  double tip(const double* eta) const override { return c_.u1_tip * eta[0]; }
-  double tip_rate(const double*, const double* eta_dot) const override { return c_.u1_tip * eta_dot[0]; }
   double energy(const double* eta, const double* eta_dot) const override {
     const double phi = eta[0], z = eta[1], phid = eta_dot[0], wd = k_.u1r * eta_dot[0] + eta_dot[1];
     return 0.5 * c_.m11_kg * phid * phid + 0.5 * k_.m_kg * wd * wd + 0.5 * c_.k11_N_per_m * phi * phi +
            0.5 * k_.k_N_per_m * z * z + 0.25 * k_.k3_N_per_m3 * z * z * z * z;
-  }
-  // V >= 1/2 k11 phi^2: the endpoint amplitude energy e can give.
-  double tip_amplitude_for_energy(double e) const override {
-    return c_.u1_tip * std::sqrt(2.0 * std::max(e, 0.0) / c_.k11_N_per_m);
   }
   // Joints held (eq 18's flexible rows): the impulse acts on the beam, so with M = [[m11 + m u1r^2,
   // m u1r], [m u1r, m]] and h = (h_phi, 0): dphi' = h_phi / m11, dz' = -u1r h_phi / m11, and the
@@ -178,25 +185,13 @@ class PointAbsorberDynamics final : public Dynamics {
     eta_dot[1] += out.dbeta_rate_rad_s;
     return out;
   }
-  void start_pulse(double force_N) override {
-    const ImpactSettings& im = model_.scenario().impact;
-    pulse_force_ = force_N;
-    pulse_u_ = model_.mode().u(model_.impact_position_m());
-    pulse_B1_ = model_.B1(model_.impact_position_m());
-    dir_x_ = im.direction_x2;
-    dir_y_ = im.direction_y2;
-  }
-  bool supports_energy_tracking() const override { return true; }
   double dissipated_power(const double*, const double* eta_dot) const override {
     return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
   }
 
  private:
-  const Model& model_;
-  const Coefficients& c_;
   PointAbsorberConstants k_;
   double l1_;
-  double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
 };
 
 // The exact-kinematics model with prescribed joints: its equations from the inertia invariants
