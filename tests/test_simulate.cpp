@@ -151,7 +151,7 @@ TEST(Simulate, RunawayIsAFailureWithItsReason) {
     const SimulationResult r = simulate(m, ws);
     EXPECT_FALSE(r.ok);
     EXPECT_NE(r.failure.find("ten link lengths"), std::string::npos) << r.failure;
-  } catch (const SimulationError& e) {  // the uncontrolled reference run of Model::build fails first
+  } catch (const SimulationError& e) {  // the uncontrolled reference run of build_model fails first
     EXPECT_NE(std::string(e.what()).find("ten link lengths"), std::string::npos) << e.what();
   }
 }
