@@ -172,7 +172,7 @@ TEST(OptimizeFamilies, TmdSearchIsNoWorseThanWarburtonsDesigns) {
   EXPECT_LE(s.optimum.objective, s.scenario_design.objective);
   // The design lies in the box of the file.
   const Box b = p.options.bounds.box();
-  const std::vector<double> x = p.options.bounds.to_vector(s.optimum.design);
+  const std::vector<double> x = design_vector(s.optimum.design);
   for (int k = 0; k < 4; ++k) {
     EXPECT_GE(x[k], b.lower[k]);
     EXPECT_LE(x[k], b.upper[k]);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "absorber/core/error.hpp"
+#include "absorber/model/absorber_family.hpp"
+#include "absorber/model/model.hpp"
 #include "absorber/model/scenario.hpp"
 
 using namespace absorber;
@@ -80,4 +82,24 @@ TEST(Scenario, IntegratorNames) {
   EXPECT_EQ(parse_scenario({{"simulation", {{"integrator", "arkode-erk"}}}}).simulation.integrator,
             IntegratorKind::ErkStepFehlberg78);
   EXPECT_EQ(Scenario{}.simulation.integrator, IntegratorKind::Verner98);
+}
+
+// Issue 14: --set on a TMD's tuning. Reference: Warburton's closed form (absorber_family.hpp) for
+// the ratio not given, and the pair read back from to_json as given.
+TEST(Scenario, TmdTuningOverrides) {
+  Scenario s = parse_scenario(nlohmann::json{{"absorber", {{"family", "tmd"}, {"m_kg", 0.05}}}});
+  apply_override(s, "frequency_ratio=0.9");
+  apply_override(s, "damping_ratio=0.1");
+  ASSERT_TRUE(s.absorber.design.point.frequency_ratio && s.absorber.design.point.damping_ratio);
+  EXPECT_EQ(*s.absorber.design.point.frequency_ratio, 0.9);
+  EXPECT_EQ(*s.absorber.design.point.damping_ratio, 0.1);
+  // One alone: the other is Warburton's at this design's mu.
+  Scenario w = parse_scenario(nlohmann::json{{"absorber", {{"family", "tmd"}, {"m_kg", 0.05}}}});
+  apply_override(w, "damping_ratio=0.12");
+  const PointAbsorberConstants k = point_absorber_constants(Model::uncalibrated(w), w.absorber.design);
+  EXPECT_EQ(*w.absorber.design.point.damping_ratio, 0.12);
+  EXPECT_NEAR(*w.absorber.design.point.frequency_ratio, warburton_tuning(k.mu).frequency_ratio, 1e-15);
+  // The scenario reads back (the pair is complete) and names the family.
+  EXPECT_EQ(to_json(parse_scenario(to_json(w))), to_json(w));
+  EXPECT_THROW(apply_override(w, "m3_kg=0.1"), InputError);  // a rod variable on a tmd
 }

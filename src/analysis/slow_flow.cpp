@@ -150,7 +150,7 @@ class SlowFlowRun {
     mc_.impact_time_s = t_imp_;
     mc_.t_end_s = t_end_;
     mc_.threshold_m = model.threshold_m();
-    mc_.censor_window_s = 2.0 * (2.0 * std::numbers::pi / c.omega_phi_rad_s);  // as the kernel's: two link periods
+    mc_.censor_window_s = censor_window_s(c.omega_phi_rad_s);  // the kernel's
     lv_.levels.push_back(mc_.threshold_m);
     for (double fr : kReductionFractions) lv_.levels.push_back(fr * model.uncontrolled().peak_endpoint_deflection_m);
     lv_.last_above.assign(lv_.levels.size(), -std::numeric_limits<double>::infinity());

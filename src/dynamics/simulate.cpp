@@ -194,15 +194,30 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
   double l1_;
 };
 
-// The exact-kinematics model with prescribed joints: its equations from the inertia invariants
-// (floating_frame.hpp); the impact, once per run, from ExactArm itself, the invariants' oracle.
-class ExactDynamics final : public Dynamics {
+// What both exact-kinematics models share: ExactArm (the impact and the oracle) and its fast
+// invariants (FloatingFrameArm, the equations), the frequencies, the energy bound, the pulse.
+class ExactArmDynamics : public Dynamics {
  public:
-  ExactDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d), fast_(arm_) {
+  ExactArmDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d), fast_(arm_) {
     omega_phi = arm_.omega_phi_rad_s();
     omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
     k22 = arm_.k22_N_m_per_rad();
   }
+  double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
+  void start_pulse(double force_N) override { pulse_force_ = force_N; }
+
+ protected:
+  const Model& model_;
+  ExactArm arm_;
+  detail::FloatingFrameArm fast_;
+  double pulse_force_ = 0.0;
+};
+
+// The exact-kinematics model with prescribed joints: its equations from the inertia invariants
+// (floating_frame.hpp); the impact, once per run, from ExactArm itself, the invariants' oracle.
+class ExactDynamics final : public ExactArmDynamics {
+ public:
+  using ExactArmDynamics::ExactArmDynamics;
   int dofs() const override { return arm_.dofs(); }
   bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
     return fast_.accelerations(joint_motion(model_.scenario().motion, t), eta, eta_dot, pulse_force_, a, error);
@@ -210,29 +225,17 @@ class ExactDynamics final : public Dynamics {
   double tip(const double* eta) const override { return arm_.tip_deflection(eta); }
   double tip_rate(const double*, const double* eta_dot) const override { return arm_.tip_rate(eta_dot); }
   double energy(const double* eta, const double* eta_dot) const override { return fast_.energy(eta, eta_dot); }
-  double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
   ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
     return arm_.apply_impact(j, eta, eta_dot);
   }
-  void start_pulse(double force_N) override { pulse_force_ = force_N; }
-
- private:
-  const Model& model_;
-  ExactArm arm_;
-  detail::FloatingFrameArm fast_;
-  double pulse_force_ = 0.0;
 };
 
 // The exact model with free joints: chi = (q1, q2, phi_1..phi_N, beta) all integrated, the joints
 // driven by constant torques; the impact is the full eq (18). Equations from the invariants; the
 // impact, once per run, from ExactArm.
-class ExactFreeDynamics final : public Dynamics {
+class ExactFreeDynamics final : public ExactArmDynamics {
  public:
-  ExactFreeDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d), fast_(arm_) {
-    omega_phi = arm_.omega_phi_rad_s();
-    omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
-    k22 = arm_.k22_N_m_per_rad();
-  }
+  using ExactArmDynamics::ExactArmDynamics;
   int dofs() const override { return arm_.dofs() + 2; }
   int joints() const override { return 2; }
   bool accelerations(double, const double* chi, const double* chi_dot, double* a, std::string* error) override {
@@ -241,7 +244,6 @@ class ExactFreeDynamics final : public Dynamics {
   double tip(const double* chi) const override { return arm_.tip_deflection(chi + 2); }
   double tip_rate(const double*, const double* chi_dot) const override { return arm_.tip_rate(chi_dot + 2); }
   double energy(const double* chi, const double* chi_dot) const override { return fast_.free_energy(chi, chi_dot); }
-  double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
   ImpactOutcome impact(const JointState&, const double* chi, double* chi_dot) override {
     const ImpactSettings& im = model_.scenario().impact;
     ImpactOutcome out;
@@ -258,13 +260,6 @@ class ExactFreeDynamics final : public Dynamics {
     out.dbeta_rate_rad_s = d(d.size() - 1);
     return out;
   }
-  void start_pulse(double force_N) override { pulse_force_ = force_N; }
-
- private:
-  const Model& model_;
-  ExactArm arm_;
-  detail::FloatingFrameArm fast_;
-  double pulse_force_ = 0.0;
 };
 
 // y' = f(t, y) with y = (eta, eta_dot), for the integrator driver.
@@ -306,14 +301,14 @@ Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 namespace {
 
 // The equations of the scenario's model for one design (simulate() and RightHandSide alike).
-// A point design (tmd, nes) gets the link's coefficients in c (no rod).
+// A point design (tmd, nes) comes with the link's coefficients in c (no rod) and its constants.
 std::unique_ptr<Dynamics> make_dynamics(const Model& model, const std::optional<AbsorberDesign>& design,
-                                        const Coefficients& c) {
+                                        const Coefficients& c, const std::optional<PointAbsorberConstants>& point) {
   const Scenario& s = model.scenario();
-  if (design && !design->is_rod()) {
+  if (point) {
     // validate() keeps point absorbers to the modal model; a design handed in directly is checked here.
     if (s.model == "exact") throw InputError("/model", "\"exact\"", "the tmd and nes families are in the modal model only");
-    return std::make_unique<PointAbsorberDynamics>(model, c, point_absorber_constants(model, *design));
+    return std::make_unique<PointAbsorberDynamics>(model, c, *point);
   }
   if (s.model == "exact" && s.motion == MotionKind::Free) return std::make_unique<ExactFreeDynamics>(model, design);
   if (s.model == "exact") return std::make_unique<ExactDynamics>(model, design);
@@ -330,7 +325,9 @@ struct RightHandSide::Impl {
 RightHandSide::RightHandSide(const Model& model, const std::optional<AbsorberDesign>& design)
     : impl_(std::make_unique<Impl>()) {
   impl_->c = compute_coefficients(model, design);
-  impl_->dyn = make_dynamics(model, design, impl_->c);
+  std::optional<PointAbsorberConstants> point;
+  if (design && !design->is_rod()) point = point_absorber_constants(model, *design);
+  impl_->dyn = make_dynamics(model, design, impl_->c, point);
 }
 RightHandSide::~RightHandSide() = default;
 int RightHandSide::size() const { return 2 * impl_->dyn->dofs(); }
@@ -365,7 +362,7 @@ MetricsConfig metrics_config(const Model& model, const Dynamics& dyn, const Simu
   mc.threshold_m = model.threshold_m();
   mc.reference_peak_m = options.reference_peak_m.value_or(model.uncontrolled().peak_endpoint_deflection_m);
   mc.residual_window_s = s.metrics.residual_window_s;
-  mc.censor_window_s = 2.0 * (2.0 * std::numbers::pi / dyn.omega_phi);  // two linear link periods
+  mc.censor_window_s = censor_window_s(dyn.omega_phi);
   mc.omega_rad_s = dyn.omega_phi;
   mc.omega_beta_rad_s = dyn.omega_beta;
   return mc;
@@ -380,8 +377,8 @@ class KernelRun {
             const SimulateOptions& options)
       : model_(model), s_(model.scenario()), options_(options), integ_(integrator) {
     res_.coefficients = compute_coefficients(model, design);
-    if (design && !design->is_rod()) res_.point_absorber = point_absorber_constants(model, *design);
-    dyn_ = make_dynamics(model, design, res_.coefficients);
+    if (design && !design->is_rod()) res_.point_absorber = point_absorber_constants(model, *design, res_.coefficients);
+    dyn_ = make_dynamics(model, design, res_.coefficients, res_.point_absorber);
     n_ = dyn_->dofs();
     res_.omega_phi_rad_s = dyn_->omega_phi;
     res_.omega_beta_rad_s = dyn_->omega_beta;

@@ -16,8 +16,11 @@ TmdTuning warburton_tuning(double mu) {
 }
 
 PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design) {
+  return point_absorber_constants(model, design, compute_coefficients(model, std::nullopt));
+}
+
+PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design, const Coefficients& arm) {
   const PointAbsorberDesign& p = design.point;
-  const Coefficients arm = compute_coefficients(model, std::nullopt);
   PointAbsorberConstants k;
   k.family = design.family;
   k.m_kg = p.m_kg;
@@ -43,10 +46,11 @@ PointAbsorberConstants point_absorber_constants(const Model& model, const Absorb
     k.damping_ratio = k.c_N_s_per_m / (2.0 * k.m_kg * k.omega_absorber_rad_s);
     return k;
   }
-  TmdTuning t = warburton_tuning(k.mu);
+  // Warburton's tuning where the design gives none (one of the pair alone: the other is his).
+  TmdTuning t = k.warburton;
   k.tuning = "warburton";
-  if (p.frequency_ratio && p.damping_ratio) {
-    t = {*p.frequency_ratio, *p.damping_ratio};
+  if (p.frequency_ratio || p.damping_ratio) {
+    t = {p.frequency_ratio.value_or(t.frequency_ratio), p.damping_ratio.value_or(t.damping_ratio)};
     k.tuning = "frequency_ratio";
   }
   k.frequency_ratio = t.frequency_ratio;

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "absorber/core/error.hpp"
+#include "absorber/model/absorber_family.hpp"
+#include "absorber/model/model.hpp"
 #include "core/json_reader.hpp"
 
 namespace absorber {
@@ -390,14 +392,9 @@ void apply_override(Scenario& s, const std::string& assignment) {
   } else if (point && name == "r_m") {
     p.r_m = x;
   } else if (point && d.family == AbsorberFamily::Tmd && (name == "frequency_ratio" || name == "damping_ratio")) {
-    // One of the pair given: the other is taken from the tuning in force (Warburton's if none).
-    if (!p.frequency_ratio || !p.damping_ratio) {
-      if (p.k_N_per_m) throw InputError("--set " + name, value, "the scenario's TMD is tuned by k_N_per_m and c_N_s_per_m; set those");
-      p.frequency_ratio = name == "frequency_ratio" ? x : std::numeric_limits<double>::quiet_NaN();
-      p.damping_ratio = name == "damping_ratio" ? x : std::numeric_limits<double>::quiet_NaN();
-      if (!std::isfinite(*p.frequency_ratio) || !std::isfinite(*p.damping_ratio))
-        throw InputError("--set " + name, value, "give frequency_ratio and damping_ratio together (--set both)");
-    }
+    // One of the pair alone: the other stays as the tuning in force gives it (Warburton's if the
+    // scenario gives none), made explicit below so that the scenario reads back as a pair.
+    if (p.k_N_per_m) throw InputError("--set " + name, value, "the scenario's TMD is tuned by k_N_per_m and c_N_s_per_m; set those");
     (name == "frequency_ratio" ? p.frequency_ratio : p.damping_ratio) = x;
   } else if (point && d.family == AbsorberFamily::Tmd && (name == "k_N_per_m" || name == "c_N_s_per_m")) {
     if (!p.k_N_per_m) throw InputError("--set " + name, value, "give k_N_per_m and c_N_s_per_m in the scenario file (a pair)");
@@ -438,6 +435,11 @@ void apply_override(Scenario& s, const std::string& assignment) {
     if (w.size() >= field.size() && w.compare(w.size() - field.size(), field.size(), field) == 0)
       throw InputError("--set " + name, value, e.rule());
     throw InputError(std::string(e.what()) + " (found after --set " + assignment + ")");
+  }
+  if (point && d.family == AbsorberFamily::Tmd && !p.k_N_per_m && (p.frequency_ratio || p.damping_ratio)) {
+    const PointAbsorberConstants k = point_absorber_constants(Model::uncalibrated(s), d);  // data only: no simulation
+    p.frequency_ratio = k.frequency_ratio;
+    p.damping_ratio = k.damping_ratio;
   }
 }
 

@@ -240,7 +240,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   const auto& names = variable_names(family);
   const std::string columns = std::string(names[0]) + "," + names[1] + "," + names[2] + "," + names[3];
   auto values = [&](const AbsorberDesign& design) {
-    const std::vector<double> x = s.options.bounds.to_vector(design);
+    const std::vector<double> x = design_vector(design);
     return num(x[0]) + "," + num(x[1]) + "," + num(x[2]) + "," + num(x[3]);
   };
   write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
@@ -305,7 +305,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
     for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
       const auto& e = s.evaluations[static_cast<std::size_t>(i)];
-      const std::vector<double> x = s.options.bounds.to_vector(e.design);
+      const std::vector<double> x = design_vector(e.design);
       for (int k = 0; k < 4; ++k) o << num(x[k]) << ",";
       o << num(e.objective) << "," << to_string(e.status);
       for (int k = 0; k < 4; ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));

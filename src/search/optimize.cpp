@@ -61,11 +61,6 @@ AbsorberDesign DesignBounds::to_design(const std::vector<double>& x, const Absor
   return d;
 }
 
-std::vector<double> DesignBounds::to_vector(const AbsorberDesign& d) const {
-  if (family == AbsorberFamily::Rod2to1) return absorber::to_vector(d);
-  return design_vector(d);
-}
-
 std::vector<double> design_vector(const AbsorberDesign& d) {
   if (d.is_rod()) return to_vector(d);
   const PointAbsorberDesign& p = d.point;
@@ -401,7 +396,7 @@ class Optimization {
     std::vector<std::size_t> redo_idx;
     std::vector<AbsorberDesign> ds;
     auto same = [&](const AbsorberDesign& a, const AbsorberDesign& b) {
-      return options_.bounds.to_vector(a) == options_.bounds.to_vector(b);
+      return design_vector(a) == design_vector(b);
     };
     std::size_t distinct = 0;
     for (std::size_t i : order) {
@@ -490,7 +485,7 @@ std::string OptimizeSummary::BriefReport() const {
        << " m, r = " << d.r_m << " m\n";
   } else {
     const auto& names = variable_names(d.family);
-    const std::vector<double> x = options.bounds.to_vector(d);
+    const std::vector<double> x = design_vector(d);
     os << "optimum (" << to_string(d.family) << "):";
     for (int k = 0; k < 4; ++k) os << (k ? ", " : " ") << names[k] << " = " << x[k];
     os << "\n";

@@ -2,6 +2,7 @@
 // Attenuation metrics of Sec 8 as MODEL-NOTES.md defines them, computed while the samples
 // stream in (no stored response needed), so the optimiser pays nothing for them.
 #include <array>
+#include <numbers>
 #include <vector>
 
 namespace absorber {
@@ -43,6 +44,9 @@ struct MetricsConfig {
 // envelope). A level still reached within censor_window_s of t_end is not attenuated (censored)
 // and its time is the horizon, t_end - impact time.
 LevelCrossing level_crossing(double level_m, double last_above_s, const MetricsConfig& config);
+
+// The censor window of every model here: two linear link periods, 2 (2 pi / omega_phi).
+inline double censor_window_s(double omega_phi_rad_s) { return 2.0 * (2.0 * std::numbers::pi / omega_phi_rad_s); }
 
 // Streaming accumulator, fed the integrator's own step points (irregular, ~18 a period).
 // Samples must come in increasing time. At each sample that is a local maximum of |delta| the

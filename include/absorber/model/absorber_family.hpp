@@ -3,6 +3,7 @@
 // resolves to on a given arm. The rod's constants are in coefficients.hpp.
 #include <string>
 
+#include "absorber/model/coefficients.hpp"
 #include "absorber/model/model.hpp"
 
 namespace absorber {
@@ -35,5 +36,7 @@ struct PointAbsorberConstants {
   TmdTuning warburton, den_hartog;                    // the classical tunings at this mu, for reference
 };
 PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design);
+// The same from the arm's own coefficients (compute_coefficients(model, std::nullopt)), at hand in the kernel.
+PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design, const Coefficients& arm);
 
 }  // namespace absorber

@@ -44,9 +44,8 @@ struct DesignBounds {
   std::array<VariableRange, 4> point{};
   Box box() const;
   // The design at x: the family's variables set on `base` (the scenario's design, whose other
-  // settings it keeps), and back.
+  // settings it keeps); design_vector() is the way back.
   AbsorberDesign to_design(const std::vector<double>& x, const AbsorberDesign& base) const;
-  std::vector<double> to_vector(const AbsorberDesign& d) const;
 };
 // The rod's design vector (family rod-2to1).
 AbsorberDesign to_design(const std::vector<double>& x);
