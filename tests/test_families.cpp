@@ -1,4 +1,4 @@
-// Issue 14: the point absorbers (tmd, nes) in the modal model. References: the closed-form modal
+// Issue 14: the point absorbers (tmd, nes) in the modal and the exact model. References: the closed-form modal
 // solution of the linear two-degree-of-freedom system, Warburton's (1982) optimum, the energy
 // balance (an invariant), and the nonlinear energy sink's threshold (Vakakis, Gendelman).
 #include <gtest/gtest.h>
@@ -171,33 +171,72 @@ TEST(Tmd, WarburtonsTuningMinimisesTheIntegralOfDeltaSquared) {
             J({k0.warburton.frequency_ratio, k0.warburton.damping_ratio}));
 }
 
-TEST(Families, EnergyBalanceHoldsForEachFamily) {
-  // Invariant: with the joints at rest, E(0) + (E after - E before the impact) = E(end) +
-  // dissipated, to 1e-6 of the impact's input; link damping on, so both dampers dissipate.
-  for (AbsorberFamily f : {AbsorberFamily::Rod2to1, AbsorberFamily::Tmd, AbsorberFamily::Nes}) {
-    Scenario s = point_scenario(f, 4.0);
-    s.arm.link_damping_ratio = 0.002;
-    if (f == AbsorberFamily::Rod2to1) s.absorber.design.c2_N_m_s_per_rad = 0.001;
-    s.simulation.rtol = 1e-9;
-    const Model model = build_model(s);
-    const SimulationResult r = run(model, false, true);
-    ASSERT_TRUE(r.ok) << r.failure;
-    ASSERT_TRUE(r.energy.tracked);
-    const EnergyBalance& e = r.energy;
-    const double input = e.after_impact_J - e.before_impact_J;
-    EXPECT_GT(input, 0.0);
-    EXPECT_GT(e.dissipated_J, 0.1 * input) << to_string(f);
-    EXPECT_NEAR(e.initial_J + input, e.final_J + e.dissipated_J, 1e-6 * input) << to_string(f);
-  }
+TEST(Families, EnergyBalanceHoldsForEachFamilyAndModel) {
+  // Invariant: with the joints at rest (or free without torques), E(0) + (E after - E before the
+  // impact) = E(end) + dissipated, to 1e-6 of the impact's input; link damping on, so both
+  // dampers dissipate. The exact model with free joints takes the full impact of eq (18).
+  struct Run {
+    const char* model;
+    MotionKind motion;
+  };
+  for (const Run& m : {Run{"paper", MotionKind::None}, Run{"exact", MotionKind::None}, Run{"exact", MotionKind::Free}})
+    for (AbsorberFamily f : {AbsorberFamily::Rod2to1, AbsorberFamily::Tmd, AbsorberFamily::Nes}) {
+      SCOPED_TRACE(std::string(m.model) + (m.motion == MotionKind::Free ? " free joints " : " ") + to_string(f));
+      Scenario s = point_scenario(f, 4.0);
+      s.model = m.model;
+      s.motion = m.motion;
+      if (m.motion == MotionKind::Free) {  // a stated impact speed: the calibration holds the joints
+        s.impact.mode = ImpactMode::Full;
+        s.impact.target_peak_m.reset();
+        s.impact.speed_m_s = 0.5;
+      }
+      s.arm.link_damping_ratio = 0.002;
+      if (f == AbsorberFamily::Rod2to1) s.absorber.design.c2_N_m_s_per_rad = 0.001;
+      s.simulation.rtol = 1e-9;
+      const Model model = build_model(s);
+      const SimulationResult r = run(model, false, true);
+      ASSERT_TRUE(r.ok) << r.failure;
+      ASSERT_TRUE(r.energy.tracked);
+      const EnergyBalance& e = r.energy;
+      const double input = e.after_impact_J - e.before_impact_J;
+      EXPECT_GT(input, 0.0);
+      EXPECT_GT(e.dissipated_J, 0.1 * input);
+      EXPECT_NEAR(e.initial_J + input, e.final_J + e.dissipated_J, 1e-6 * input);
+    }
 }
 
-TEST(Families, ExactModelRefusesEnergyTracking) {
-  Scenario s = test_support::quiet_scenario(1.0);
-  s.model = "exact";
-  const Model model = build_model(s);
-  const SimulationResult r = run(model, false, true);
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.failure.find("energy tracking"), std::string::npos);
+TEST(Families, ExactModelAgreesWithTheModalModelAtSmallAmplitude) {
+  // Independent implementations: the exact model's point absorber (a mass on the beam's normal,
+  // exact kinematics, automatic-differentiation oracle) linearises to the modal model's 2-DOF
+  // equations (one mode, joints at rest). At a 1 mm impact the neglected terms are O(slope^2)
+  // ~ 1e-5 of the response, so the endpoint histories agree to 1e-4 of the peak: the TMD's over
+  // 1.5 s after the impact, the NES's over its first 0.3 s only (its strongly nonlinear exchange
+  // amplifies any difference, ~10x per 0.2 s here: measured, the histories part after ~1 s).
+  for (AbsorberFamily f : {AbsorberFamily::Tmd, AbsorberFamily::Nes}) {
+    SCOPED_TRACE(to_string(f));
+    Scenario s = point_scenario(f, f == AbsorberFamily::Tmd ? 2.0 : 0.8);
+    s.impact.target_peak_m = 0.001;
+    s.simulation.rtol = 1e-10;
+    if (f == AbsorberFamily::Nes) s.absorber.design.point.k3_N_per_m3 = 1e9;  // so that the cubic spring acts at 1 mm
+    const Model paper = build_model(s);
+    s.model = "exact";
+    s.impact.target_peak_m.reset();
+    s.impact.speed_m_s = paper.impact_speed_m_s();
+    const Model exact = build_model(s);
+    const SimulationResult a = run(paper, true), b = run(exact, true);
+    ASSERT_TRUE(a.ok && b.ok) << a.failure << b.failure;
+    ASSERT_EQ(a.response.t_s.size(), b.response.t_s.size());
+    double worst = 0.0, worst_stroke = 0.0, stroke = 0.0;
+    for (std::size_t i = 0; i < a.response.t_s.size(); ++i) {
+      worst = std::max(worst, std::abs(a.response.endpoint_deflection_m[i] - b.response.endpoint_deflection_m[i]));
+      worst_stroke = std::max(worst_stroke, std::abs(a.response.beta_rad[i] - b.response.beta_rad[i]));
+      stroke = std::max(stroke, std::abs(a.response.beta_rad[i]));
+    }
+    EXPECT_LT(worst, 1e-4 * 0.001);
+    EXPECT_GT(stroke, 1e-4);
+    EXPECT_LT(worst_stroke, 1e-4 * stroke);
+    EXPECT_NEAR(a.point_absorber->k_N_per_m, b.point_absorber->k_N_per_m, 0.0);  // one physical spring in both
+  }
 }
 
 // The share of the impact's energy the NES damper has taken by `by_s` after the impact.
@@ -228,11 +267,15 @@ TEST(Nes, TransfersLittleBelowItsThresholdAndMostAboveIt) {
 
 TEST(Families, PointAbsorbersRejectWhatIsNotBuilt) {
   Scenario s = point_scenario(AbsorberFamily::Tmd);
+  s.impact.mode = ImpactMode::Full;  // the modal model has no joint rows for the point mass
+  try {
+    validate(s);
+    FAIL() << "a full impact on the modal tmd was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "/impact/mode");
+  }
   s.model = "exact";
-  EXPECT_THROW(validate(s), InputError);
-  s.model = "paper";
-  s.impact.mode = ImpactMode::Full;
-  EXPECT_THROW(validate(s), InputError);
+  EXPECT_NO_THROW(validate(s));
   nlohmann::json j = {{"absorber", {{"family", "nes"}, {"k3_N_per_m3", -1.0}}}};
   try {
     parse_scenario(j);

@@ -4,7 +4,8 @@
 // with free joints (the whole arm's mass matrix of eq 18 and the impact's partial velocities, which
 // are all that the three impact modes use, too), for N = 1, 2, 3 modes,
 // with and without the absorber, with the pulse force on and off, and with the rod far out of
-// the small-angle range (beta up to 3 rad, slopes up to 0.3).
+// the small-angle range (beta up to 3 rad, slopes up to 0.3), and for the point absorbers (tmd,
+// nes: one mass on the beam's normal, strokes up to 0.3 m).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +25,7 @@ struct Case {
   int modes;
   bool absorber;
   ModeShapeKind shape;
+  AbsorberFamily family = AbsorberFamily::Rod2to1;
 };
 
 Scenario scenario_for(const Case& c) {
@@ -36,6 +38,11 @@ Scenario scenario_for(const Case& c) {
   s.impact.direction_x2 = 0.6;  // an oblique pulse: both components of its direction
   s.impact.direction_y2 = 0.8;
   s.impact.position_m = 0.83;
+  s.absorber.design.family = c.family;
+  s.absorber.design.point.m_kg = 0.07;
+  s.absorber.design.point.r_m = 0.77;
+  s.absorber.design.point.c_N_s_per_m = 0.3;
+  s.absorber.design.point.k3_N_per_m3 = 2e5;
   return s;
 }
 
@@ -57,8 +64,9 @@ void compare(const Case& c, unsigned seed) {
       eta[i] = 0.15 * U(rng) / (i + 1);  // tip deflections up to 0.15 m: slopes up to ~0.3
       eta_d[i] = 30.0 * U(rng) / (i + 1);
     }
-    eta[W - 1] = 3.0 * U(rng);
-    eta_d[W - 1] = 50.0 * U(rng);
+    const bool point = c.family != AbsorberFamily::Rod2to1;
+    eta[W - 1] = (point ? 0.3 : 3.0) * U(rng);  // a stroke [m] or beta [rad]
+    eta_d[W - 1] = (point ? 5.0 : 50.0) * U(rng);
     JointState j;
     j.q1 = U(rng);
     j.q2 = U(rng);
@@ -126,4 +134,9 @@ TEST(FloatingFrame, AgreesWithTheAutomaticDifferentiationOracle) {
         SCOPED_TRACE("modes " + std::to_string(modes) + (absorber ? " with" : " without") + " absorber");
         compare({modes, absorber, shape}, seed++);
       }
+  for (AbsorberFamily f : {AbsorberFamily::Tmd, AbsorberFamily::Nes})
+    for (int modes : {1, 3}) {
+      SCOPED_TRACE(to_string(f) + ", modes " + std::to_string(modes));
+      compare({modes, true, ModeShapeKind::TipMass, f}, seed++);
+    }
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "absorber/model/absorber_family.hpp"
+
 namespace absorber {
 
 namespace {
@@ -163,8 +165,19 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   mass_[i_link1_] = mass_[i_link1_ + 1] = 0.5 * m1;
   link1_extra_inertia_ = m1 * a.s1_m * a.s1_m / 12.0;
 
+  std::optional<PointAbsorberConstants> point;
+  if (design_ && !design_->is_rod()) point = point_absorber_constants(model, *design_);
+  if (point) {
+    point_ = true;
+    r_m_ = point->r_m;
+    mass_[i_rod_] = point->m_kg;  // one point; the second rod point stays massless
+    c22_ = point->c_N_s_per_m;
+    k3_ = point->k3_N_per_m3;
+  } else if (design_) {
+    r_m_ = design_->r_m;
+  }
   if (design_) {
-    const double r = design_->r_m, rc = design_->rc3_m;
+    const double r = r_m_;
     r_u_.resize(N);
     r_du_.resize(N);
     r_C_.resize(N * N);
@@ -173,6 +186,9 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
       r_du_[i] = shapes_[i].du(r);
       for (int j = 0; j < N; ++j) r_C_[i * N + j] = C(r, i, j);
     }
+  }
+  if (design_ && !point_) {
+    const double rc = design_->rc3_m;
     s_rod_[0] = rc * (1.0 - 1.0 / std::sqrt(3.0));
     s_rod_[1] = rc * (1.0 + 1.0 / std::sqrt(3.0));
     mass_[i_rod_] = mass_[i_rod_ + 1] = 0.5 * design_->m3_kg;
@@ -191,9 +207,16 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   // Linear frequencies at rest; 2:1 tuning to this model's own first link frequency.
   std::vector<double> zero(dofs(), 0.0);
   const Eigen::MatrixXd M0 = flexible_mass_matrix(zero.data());
-  const Eigen::MatrixXd Kp = K_.topLeftCorner(N, N), Mp = M0.topLeftCorner(N, N);
+  const Eigen::MatrixXd Kp = K_.topLeftCorner(N, N);
+  Eigen::MatrixXd Mp = M0.topLeftCorner(N, N);
+  // A point absorber is tuned to the arm without it (absorber_family.hpp): at rest its mass moves
+  // with the beam point, u_a(r) per mode, which is what it adds to the link's block.
+  if (point) Mp -= point->m_kg * Eigen::Map<const Eigen::VectorXd>(r_u_.data(), N) * Eigen::Map<const Eigen::VectorXd>(r_u_.data(), N).transpose();
   omega_phi_ = std::sqrt(Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(Kp, Mp).eigenvalues()(0));
-  if (design_) {
+  if (point) {
+    K_(N, N) = point->k_N_per_m;  // 0 for the nes: its spring is cubic_force()
+    omega_beta_ = point->omega_absorber_rad_s > 0.0 ? point->omega_absorber_rad_s : omega_phi_;
+  } else if (design_) {
     const double m22 = M0(N, N);
     if (s.absorber.tuning == TuningKind::FrequencyRatio)
       k22_ = m22 * std::pow(omega_phi_ / s.absorber.frequency_ratio, 2);
@@ -246,17 +269,22 @@ void ExactArm::positions(const S& q1, const S& q2, const S* eta, S* x, S* y, S* 
   if (beam_points == n_beam_ + 1) x[i_impact_] = y[i_impact_] = z[i_impact_] = S(0.0);
   if (design_) {
     S X, Y, slope(0.0);
-    beam_point(r_u_.data(), r_C_.data(), design_->r_m, X, Y);
+    beam_point(r_u_.data(), r_C_.data(), r_m_, X, Y);
     for (int i = 0; i < N; ++i) slope = slope + r_du_[i] * eta[i];
     // Exact tangent of the inextensible beam: (1 + v', delta') with v' = -delta'^2 / 2.
     const S one = 1.0 + (-0.5) * (slope * slope);
     const S norm = sqrt(one * one + slope * slope);
     const S ca = one / norm, sa = slope / norm;
-    const S cb = cos(eta[N]), sb = sin(eta[N]);
-    for (int j = 0; j < 2; ++j) {
-      // Rod along the beam's normal at beta = 0, turned by beta about the beam's tangent.
-      const S along = s_rod_[j] * cb;
-      place(i_rod_ + j, X + along * (-sa), Y + along * ca, s_rod_[j] * sb);
+    if (point_) {  // the mass at its stroke w along the beam's normal (-sin alpha, cos alpha)
+      place(i_rod_, X + eta[N] * (-sa), Y + eta[N] * ca, S(0.0));
+      x[i_rod_ + 1] = y[i_rod_ + 1] = z[i_rod_ + 1] = S(0.0);
+    } else {
+      const S cb = cos(eta[N]), sb = sin(eta[N]);
+      for (int j = 0; j < 2; ++j) {
+        // Rod along the beam's normal at beta = 0, turned by beta about the beam's tangent.
+        const S along = s_rod_[j] * cb;
+        place(i_rod_ + j, X + along * (-sa), Y + along * ca, s_rod_[j] * sb);
+      }
     }
   } else {
     for (int j = 0; j < 2; ++j) x[i_rod_ + j] = y[i_rod_ + j] = z[i_rod_ + j] = S(0.0);
@@ -430,6 +458,7 @@ bool ExactArm::accelerations(const JointState& j, const double* eta, const doubl
   }
   Eigen::Map<const Eigen::VectorXd> e(eta, n), ed(eta_dot, n);
   f -= K_ * e + D_ * ed;
+  f(n - 1) -= cubic_force(eta);
   if (pulse) {
     const Eigen::Vector3d d = impulse_direction(j.q1 + j.q2);
     for (int a = 0; a < n; ++a) f(a) += pulse_force_N * impact_cols[a].dot(d);
@@ -465,6 +494,7 @@ bool ExactArm::free_accelerations(const double* chi, const double* chi_dot, cons
   M(0, 0) += link1_extra_inertia_;
   Eigen::Map<const Eigen::VectorXd> e(eta, n), ed(chi_dot + 2, n);
   f.tail(n) -= K_ * e + D_ * ed;
+  f(m - 1) -= cubic_force(eta);
   f(0) += tau[0];
   f(1) += tau[1];
   if (pulse_force_N != 0.0) f.noalias() += pulse_force_N * J[i_impact_].transpose() * impulse_direction(chi[0] + chi[1]);
@@ -486,7 +516,7 @@ double ExactArm::free_energy(const double* chi, const double* chi_dot) const {
     w(m - 1) = 0.0;
     Kn(n - 1, n - 1) = 0.0;
   }
-  return 0.5 * w.dot(arm_mass_matrix(chi[0], chi[1], chi + 2) * w) + 0.5 * e.dot(Kn * e);
+  return 0.5 * w.dot(arm_mass_matrix(chi[0], chi[1], chi + 2) * w) + 0.5 * e.dot(Kn * e) + cubic_energy(chi + 2);
 }
 
 Eigen::VectorXd ExactArm::residual(const JointState& j, const double* eta, const double* eta_dot,
@@ -508,7 +538,9 @@ Eigen::VectorXd ExactArm::residual(const JointState& j, const double* eta, const
   }
   Eigen::MatrixXd Kn = K_;
   if (!design_) Kn(n - 1, n - 1) = 0.0;
-  return r + Kn * e;
+  r += Kn * e;
+  r(n - 1) += cubic_force(eta);
+  return r;
 }
 
 Eigen::VectorXd ExactArm::impulse_partials(double q1, double q2, const double* eta) const {
@@ -553,7 +585,7 @@ double ExactArm::energy(const double* eta, const double* eta_dot) const {
   if (!design_) Kn(n - 1, n - 1) = 0.0;
   Eigen::VectorXd v = ed;
   if (!design_) v(n - 1) = 0.0;
-  return 0.5 * v.dot(flexible_mass_matrix(eta) * v) + 0.5 * e.dot(Kn * e);
+  return 0.5 * v.dot(flexible_mass_matrix(eta) * v) + 0.5 * e.dot(Kn * e) + cubic_energy(eta);
 }
 
 double ExactArm::tip_amplitude_for_energy(double e) const { return std::sqrt(2.0 * std::max(e, 0.0) * energy_gain_); }

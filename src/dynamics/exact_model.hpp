@@ -7,6 +7,9 @@
 // a point: the beam by Gauss-Legendre nodes (weights rho2 w_k), the tip, and the uniform rod by
 // its two Gauss points (m3/2 each at rc3 (1 +- 1/sqrt 3)), which carry its kinetic energy exactly
 // (the rod's speed is linear along it), rotary inertia m3 (2 rc3)^2 / 12 included.
+// A point absorber (tmd, nes; issue 14) is one point of mass m at the beam point x2 = r displaced
+// by its stroke w along the beam's exact normal there: its coordinate is w in place of beta, its
+// spring k w^2 / 2 + k3 w^4 / 4 and damper c (the constants of absorber_family.hpp).
 // Equations of motion: Lagrange's equations of T = 1/2 sum m |p_dot|^2 and V = 1/2 EI int delta''^2
 // + 1/2 k22 beta^2, written as sum m J^T (J eta_ddot + a0) + dV/deta = Q, where the Jacobians J and
 // the convective accelerations a0 (including the prescribed joint accelerations) come from
@@ -33,6 +36,7 @@ class ExactArm {
   int modes() const { return static_cast<int>(shapes_.size()); }
   int dofs() const { return modes() + 1; }  // phi_1..phi_N, beta
   bool has_absorber() const { return design_.has_value(); }
+  bool point_absorber() const { return point_; }  // the last coordinate is a stroke w [m], not beta
 
   // Flexible block: M_ff(eta) eta_ddot = rhs(...). Joint motion is prescribed.
   Eigen::MatrixXd flexible_mass_matrix(const double* eta) const;
@@ -62,6 +66,8 @@ class ExactArm {
   double omega_beta_rad_s() const { return omega_beta_; }
   double k22_N_m_per_rad() const { return k22_; }
   const Eigen::MatrixXd& stiffness() const { return K_; }
+  const Eigen::MatrixXd& damping() const { return D_; }
+  double k3_N_per_m3() const { return k3_; }  // the point absorber's cubic spring (nes), else 0
   // Linear natural frequencies of the flexible block at rest (joints at rest), ascending.
   Eigen::VectorXd linear_frequencies_rad_s() const;
 
@@ -71,6 +77,8 @@ class ExactArm {
  private:
   friend class detail::FloatingFrameArm;  // reads the nodes, shapes and matrices it sums once
   Eigen::Vector3d impulse_direction(double theta) const;
+  double cubic_force(const double* eta) const { return point_ ? k3_ * eta[modes()] * eta[modes()] * eta[modes()] : 0.0; }
+  double cubic_energy(const double* eta) const { return 0.25 * eta[modes()] * cubic_force(eta); }
   const Model& model_;
   std::optional<AbsorberDesign> design_;
   std::vector<ModeShape> shapes_;
@@ -84,6 +92,8 @@ class ExactArm {
   Eigen::MatrixXd K_, D_;
   Eigen::VectorXd u_tip_;
   double omega_phi_ = 0, omega_beta_ = 0, k22_ = 0, c22_ = 0, energy_gain_ = 0, link1_extra_inertia_ = 0;
+  bool point_ = false;
+  double r_m_ = 0, k3_ = 0;  // the absorber's joint (rod) or mass (point) on the beam; the nes spring
 };
 
 }  // namespace absorber

@@ -51,6 +51,8 @@ FloatingFrameArm::FloatingFrameArm(const ExactArm& A) {
   const int N = A.modes();
   n_ = N;
   absorber_ = A.has_absorber();
+  point_ = A.point_absorber();
+  k3_ = A.k3_;
   l1_ = A.model_.scenario().arm.l1_m;
   mu_.assign(N, 0.0);
   mxu_.assign(N, 0.0);
@@ -93,7 +95,7 @@ FloatingFrameArm::FloatingFrameArm(const ExactArm& A) {
     r_u_ = A.r_u_;
     r_du_ = A.r_du_;
     r_C_ = A.r_C_;
-    r_ = A.design_->r_m;
+    r_ = A.r_m_;
     for (int j = 0; j < 2; ++j) {
       const double m = A.mass_[A.i_rod_ + j], s = A.s_rod_[j];
       rod_m_ += m;
@@ -189,7 +191,7 @@ void FloatingFrameArm::assemble_n(const JointState& j, const double* eta, const 
   // Accelerations without the eta_ddot part, in link 2's frame (p = O + R (P + s e)).
   const V3 AP = g0 + k.JP_conv + (2.0 * th_d) * S(k.P_d) + th_dd * S(k.P) + (-th_d * th_d) * planar(k.P);
   const V3 Ae = k.Je_conv + (2.0 * th_d) * S(k.e_d) + th_dd * S(k.e) + (-th_d * th_d) * planar(k.e);
-  const double m = rod_m_, h = rod_h_, I2 = rod_I2_;
+  const double m = k.m, h = k.h, I2 = k.I2;
   for (int a = 0; a < W; ++a) {
     const V3 &JPa = k.JP[a], &Jea = k.Je[a];
     f[a] -= m * dot(JPa, AP) + h * (dot(JPa, Ae) + dot(Jea, AP)) + I2 * dot(Jea, Ae);
@@ -228,7 +230,7 @@ FloatingFrameArm::RodKinematics<N> FloatingFrameArm::rod_kinematics(const double
   const double ca = (1.0 - 0.5 * sg2) / nD, sa = sigma / nD;
   const double al_1 = (1.0 + 0.5 * sg2) / Dn;                              // d alpha / d sigma
   const double al_2 = sigma * (1.0 - sg2 - 0.25 * sg2 * sg2) / (Dn * Dn);  // d2 alpha / d sigma2
-  const double beta = eta[N], beta_d = eta_dot[N];
+  const double beta = point_ ? 0.0 : eta[N], beta_d = point_ ? 0.0 : eta_dot[N];
   double sb, cb;
   sincos_fast(beta, &sb, &cb);
   const double al_d = al_1 * sigma_d;
@@ -246,6 +248,20 @@ FloatingFrameArm::RodKinematics<N> FloatingFrameArm::rod_kinematics(const double
   }
   k.JP[N] = {};
   k.Je[N] = e_b;
+  k.m = rod_m_;
+  k.h = rod_h_;
+  k.I2 = rod_I2_;
+  if (point_) {
+    // One point at P + w e, e the normal (beta = 0 above): its column over w is e itself, and its
+    // velocity P' + w' e + w e' adds w' e to P' and the relative Coriolis 2 w' e' to P''.
+    const double w = eta[N], w_d = eta_dot[N];
+    k.JP[N] = k.e;
+    k.Je[N] = {};
+    k.P_d = k.P_d + w_d * k.e;
+    k.JP_conv = k.JP_conv + (2.0 * w_d) * k.e_d;
+    k.h = rod_m_ * w;
+    k.I2 = rod_m_ * w * w;
+  }
   return k;
 }
 
@@ -332,7 +348,7 @@ void FloatingFrameArm::assemble_free_n(const double* chi, const double* chi_dot,
     const RodKinematics<N> k = rod_kinematics<N>(eta, eta_dot);
     const V3 AP = g0c + k.JP_conv + (2.0 * th_d) * S(k.P_d) + (-th_d * th_d) * planar(k.P);
     const V3 Ae = k.Je_conv + (2.0 * th_d) * S(k.e_d) + (-th_d * th_d) * planar(k.e);
-    const double m = rod_m_, h = rod_h_, I2 = rod_I2_;
+    const double m = k.m, h = k.h, I2 = k.I2;
     const V3 SP = S(k.P), Se = S(k.e);
     // Sums over the rod's points P + s e: sum m_j (A + s_j B) . (C + s_j D) = m A.C + h (A.D + B.C) + I2 B.D.
     auto rod_sum2 = [&](const V3& A, const V3& B, const V3& C, const V3& D) { return m * dot(A, C) + h * (dot(A, D) + dot(B, C)) + I2 * dot(B, D); };
@@ -382,6 +398,7 @@ bool FloatingFrameArm::free_accelerations_n(const double* chi, const double* chi
   assemble_free_n<N>(chi, chi_dot, M, f);
   for (int a = 0; a < W; ++a)
     for (int b = 0; b < W; ++b) f[2 + a] -= K_[a * W + b] * chi[2 + b] + D_[a * W + b] * chi_dot[2 + b];
+  if (point_) f[n - 1] -= k3_ * chi[n - 1] * chi[n - 1] * chi[n - 1];
   f[0] += tau[0];
   f[1] += tau[1];
   if (pulse_force_N != 0.0) {
@@ -455,6 +472,7 @@ double FloatingFrameArm::free_energy(const double* chi, const double* chi_dot) c
   for (int a = 0; a < W; ++a)
     for (int b = 0; b < W; ++b)
       if (absorber_ || (a < W - 1 && b < W - 1)) e += 0.5 * chi[2 + a] * K_[a * W + b] * chi[2 + b];
+  if (point_) e += 0.25 * k3_ * std::pow(chi[n - 1], 4);
   return e;
 }
 
@@ -482,6 +500,7 @@ bool FloatingFrameArm::accelerations_n(const JointState& j, const double* eta, c
   assemble_n<N>(j, eta, eta_dot, M, f);
   for (int a = 0; a < W; ++a)
     for (int b = 0; b < W; ++b) f[a] -= K_[a * W + b] * eta[b] + D_[a * W + b] * eta_dot[b];
+  if (point_) f[N] -= k3_ * eta[N] * eta[N] * eta[N];
   if (pulse_force_N != 0.0) {
     for (int a = 0; a < N; ++a) {
       double Cphi = 0.0;
@@ -510,6 +529,7 @@ double FloatingFrameArm::energy(const double* eta, const double* eta_dot) const 
       e += 0.5 * v[a] * M[a * W + b] * v[b];
       if (absorber_ || (a < W - 1 && b < W - 1)) e += 0.5 * eta[a] * K_[a * W + b] * eta[b];
     }
+  if (point_) e += 0.25 * k3_ * std::pow(eta[W - 1], 4);
   return e;
 }
 

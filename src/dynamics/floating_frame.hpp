@@ -9,6 +9,7 @@
 // A right-hand side is then O(N^4) products plus the rod's trigonometry, with no loop over nodes.
 // The rod is a rigid body (mass m3, first moment m3 rc3, second moment 4/3 m3 rc3^2 along its axis,
 // exactly what ExactArm's two Gauss points carry), turned by the beam's exact slope angle and beta.
+// A point absorber is the same body with one point at s = w, its stroke along the beam's normal.
 // ExactArm (automatic differentiation over every point) stays the oracle: test_floating_frame.cpp.
 #include <string>
 #include <vector>
@@ -58,6 +59,7 @@ class FloatingFrameArm {
   struct RodKinematics {
     V3 P, P_d, e, e_d, JP_conv, Je_conv;
     V3 JP[N + 1], Je[N + 1];
+    double m = 0, h = 0, I2 = 0;  // sum m_j, sum m_j s_j, sum m_j s_j^2 over the body's points P + s_j e
   };
   template <int N>
   RodKinematics<N> rod_kinematics(const double* eta, const double* eta_dot) const;
@@ -71,7 +73,8 @@ class FloatingFrameArm {
   template <int N>
   void assemble_n(const JointState& j, const double* eta, const double* eta_dot, double* M, double* f) const;
   int n_ = 0;
-  bool absorber_ = false;
+  bool absorber_ = false, point_ = false;
+  double k3_ = 0.0;  // the nes's cubic spring
   double l1_ = 0.0;
   std::vector<double> mu_, mxu_, Muu_, Mc_, Mxc_, P_, Q_;
   std::vector<double> imp_u_, imp_C_;        // the impact point (massless): pulse direction

@@ -35,9 +35,8 @@ class Dynamics {
   virtual double tip_amplitude_for_energy(double e) const = 0;
   virtual ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) = 0;
   virtual void start_pulse(double force_N) = 0;  // 0 switches it off
-  // Power dissipated by the dampers, >= 0 (SimulateOptions::track_energy); false: not available.
-  virtual bool supports_energy_tracking() const { return false; }
-  virtual double dissipated_power(const double* /*eta*/, const double* /*eta_dot*/) const { return 0.0; }
+  // Power dissipated by the dampers, >= 0 (SimulateOptions::track_energy).
+  virtual double dissipated_power(const double* eta, const double* eta_dot) const = 0;
   virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
@@ -62,7 +61,6 @@ class ModalLinkDynamics : public Dynamics {
     dir_x_ = im.direction_x2;
     dir_y_ = im.direction_y2;
   }
-  bool supports_energy_tracking() const override { return true; }
 
  protected:
   // The pulse force's work on phi (y2 through u1(xp), x2 through the foreshortening B1(xp) phi).
@@ -205,6 +203,12 @@ class ExactArmDynamics : public Dynamics {
   }
   double tip_amplitude_for_energy(double e) const override { return arm_.tip_amplitude_for_energy(e); }
   void start_pulse(double force_N) override { pulse_force_ = force_N; }
+  // The balance closes with the joints at rest or free without torques; a prescribed motion's
+  // work on the arm is not in it.
+  double dissipated_power(const double*, const double* y_dot) const override {
+    Eigen::Map<const Eigen::VectorXd> v(y_dot + joints(), arm_.dofs());
+    return v.dot(arm_.damping() * v);
+  }
 
  protected:
   const Model& model_;
@@ -305,11 +309,7 @@ namespace {
 std::unique_ptr<Dynamics> make_dynamics(const Model& model, const std::optional<AbsorberDesign>& design,
                                         const Coefficients& c, const std::optional<PointAbsorberConstants>& point) {
   const Scenario& s = model.scenario();
-  if (point) {
-    // validate() keeps point absorbers to the modal model; a design handed in directly is checked here.
-    if (s.model == "exact") throw InputError("/model", "\"exact\"", "the tmd and nes families are in the modal model only");
-    return std::make_unique<PointAbsorberDynamics>(model, c, *point);
-  }
+  if (point && s.model != "exact") return std::make_unique<PointAbsorberDynamics>(model, c, *point);
   if (s.model == "exact" && s.motion == MotionKind::Free) return std::make_unique<ExactFreeDynamics>(model, design);
   if (s.model == "exact") return std::make_unique<ExactDynamics>(model, design);
   return std::make_unique<PaperDynamics>(model, c);
@@ -386,7 +386,7 @@ class KernelRun {
     dt_ = sample_interval_s(model, dyn_->omega_phi);
     res_.sample_interval_s = dt_;
     acc_.emplace(metrics_config(model, *dyn_, options));
-    track_ = options.track_energy && dyn_->supports_energy_tracking();
+    track_ = options.track_energy;
     m_ = 2 * n_ + (track_ ? 1 : 0);
     integ_.resize(m_);
     integ_.begin_run(track_ ? &rhs_with_energy : &rhs, dyn_.get());
@@ -400,10 +400,6 @@ class KernelRun {
   SimulationResult run() {
     const ImpactSettings& im = s_.impact;
     const double t_imp = im.enabled ? im.time_s : 0.0;
-    if (options_.track_energy && !track_) {
-      res_.failure = "energy tracking (track_energy) is not available for the exact model";
-      return std::move(res_);
-    }
     if (track_) res_.energy.initial_J = dyn_->energy(x_, x_ + n_);
     observe(0.0);
     if (options_.record) {

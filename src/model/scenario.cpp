@@ -241,13 +241,10 @@ void validate_point_absorber(const Scenario& s, const std::string& prefix) {
   if (s.absorber.design.family == AbsorberFamily::Nes && (!(p.k3_N_per_m3 > 0.0) || !std::isfinite(p.k3_N_per_m3)))
     throw InputError(at + "k3_N_per_m3", show(p.k3_N_per_m3), kPositive);
   const std::string fam = "\"" + to_string(s.absorber.design.family) + "\"";
-  if (s.model == "exact")
-    throw InputError(prefix + "/model", "\"exact\"",
-                     "the " + fam + " family is in the modal model (\"paper\") only in this version; the exact-kinematics "
-                     "point absorber is not built yet (issue 14)");
-  if (s.impact.enabled && s.impact.mode == ImpactMode::Full)
+  if (s.model != "exact" && s.impact.enabled && s.impact.mode == ImpactMode::Full)
     throw InputError(prefix + "/impact/mode", "\"full\"",
-                     "the " + fam + " family takes \"joints-locked\" or \"pulse\" impacts (the joint rows of eq 18 are the rod's)");
+                     "the " + fam + " family in the modal model takes \"joints-locked\" or \"pulse\" impacts (the joint rows "
+                     "of eq 18 are the rod's); the exact model (\"model\": \"exact\") takes \"full\" too");
 }
 
 }  // namespace

@@ -46,7 +46,6 @@ std::optional<std::string> design_rejection(const Model& model, const AbsorberDe
     if (!(r > 0.0 && r <= arm.l2_m)) return "r_m = " + num(r) + ": the mass must be on link 2, in (0, l2_m]";
     if (d.family == AbsorberFamily::Nes && !(p.k3_N_per_m3 > 0.0 && std::isfinite(p.k3_N_per_m3)))
       return "k3_N_per_m3 = " + num(p.k3_N_per_m3) + ": must be > 0";
-    if (model.scenario().model == "exact") return "the tmd and nes families are in the modal model only";
     return std::nullopt;
   }
   if (!(d.m3_kg > 0.0) || !std::isfinite(d.m3_kg)) return "m3_kg = " + num(d.m3_kg) + ": must be > 0";

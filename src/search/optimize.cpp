@@ -289,7 +289,6 @@ class Optimization {
 
   // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
   void evaluate_in_other_model() {
-    if (options_.bounds.family != AbsorberFamily::Rod2to1) return;  // the point absorbers are in the modal model only
     Scenario other = model_.scenario();
     other.model = other.model == "exact" ? "paper" : "exact";
     other.impact.target_peak_m.reset();
@@ -595,10 +594,8 @@ Scenario bounds_scenario(const nlohmann::json& b) {
     if (!sc.contains("absorber")) sc["absorber"] = nlohmann::json::object();
     if (sc.at("absorber").is_object()) sc["absorber"]["family"] = f;
   }
-  // The rod's default model is the exact one; the point absorbers are built in the modal model only.
-  const bool point = sc.is_object() && sc.contains("absorber") && sc.at("absorber").is_object() &&
-                     sc.at("absorber").contains("family") && sc.at("absorber").at("family") != "rod-2to1";
-  if (sc.is_object() && !sc.contains("model")) sc["model"] = point ? "paper" : "exact";
+  // Every family's default model is the exact one (the main job's).
+  if (sc.is_object() && !sc.contains("model")) sc["model"] = "exact";
   try {
     return parse_scenario(sc, "/scenario");
   } catch (const InputError& e) {

@@ -34,8 +34,8 @@ struct SimulateOptions {
   // joint-driven (quasi-static) deflection, is below half the threshold. t_a and the peak are
   // then final; the residual is not (the run did not reach the last window).
   bool stop_when_settled = false;
-  // Integrates the energy the dampers dissipate as one more state (the paper model and the point
-  // absorbers; the exact model says it cannot): SimulationResult::energy then holds the balance.
+  // Integrates the energy the dampers dissipate as one more state (every model and family):
+  // SimulationResult::energy then holds the balance.
   bool track_energy = false;
 };
 
