@@ -61,11 +61,14 @@ add_library(absorber
   src/search/objective.cpp
   src/search/polish.cpp
   src/search/optimize.cpp
+  src/search/compare.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)
   src/report/summary.cpp
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
   src/report/report.cpp
+  src/report/figures.cpp
+  src/report/comparison_report.cpp
   src/report/reproduction_tables.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
@@ -85,7 +88,7 @@ target_link_libraries(absorber
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-foreach(app absorber-sim absorber-opt absorber-report)
+foreach(app absorber-sim absorber-opt absorber-report absorber-compare)
   string(REPLACE "-" "_" src ${app})
   add_executable(${app} apps/${src}.cpp apps/cli_common.cpp)
   target_link_libraries(${app} PRIVATE absorber_internal CLI11::CLI11)
@@ -103,7 +106,7 @@ install(TARGETS absorber EXPORT absorberTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS absorber-sim absorber-opt absorber-report absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS absorber-sim absorber-opt absorber-report absorber-compare absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the public headers only
 install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
 configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake

@@ -454,3 +454,19 @@ TEST(CliOpt, OutputsOfTwoRunsNeverMix) {
   EXPECT_EQ(present, (std::vector<std::string>{"response.csv", "summary.json"}));
   fs::remove_all(d);
 }
+
+// ---- absorber-compare ----
+
+TEST(CompareCli, BadInputExitsTwoWithTheFlagAndNothingWritten) {
+  const fs::path d = temp_dir("compare");
+  const std::string src = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
+  const std::string files = " --rod " + src + "paper.json --tmd " + src + "tmd.json --nes " + src + "nes.json";
+  CliRun r = run_program(ABSORBER_COMPARE, "--rod " + (d / "missing.json").string() + " --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--rod"), std::string::npos) << r.output;
+  r = run_program(ABSORBER_COMPARE, files + " --mass -1 --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("added_mass_kg must be > 0"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "comparison.json"));
+  fs::remove_all(d);
+}

@@ -201,6 +201,8 @@ TEST(Families, EnergyBalanceHoldsForEachFamilyAndModel) {
       const double input = e.after_impact_J - e.before_impact_J;
       EXPECT_GT(input, 0.0);
       EXPECT_GT(e.dissipated_J, 0.1 * input);
+      EXPECT_GT(e.absorber_dissipated_J, 0.0);  // the absorber's damper's part of it, the link's the rest
+      EXPECT_LT(e.absorber_dissipated_J, e.dissipated_J);
       EXPECT_NEAR(e.initial_J + input, e.final_J + e.dissipated_J, 1e-6 * input);
     }
 }
@@ -249,6 +251,8 @@ double nes_share(double target_peak_m, double by_s) {
   const Model model = build_model(s);
   const SimulationResult r = run(model, false, true);
   EXPECT_TRUE(r.ok) << r.failure;
+  // No link damping here: the absorber's damper is the only one.
+  EXPECT_NEAR(r.energy.absorber_dissipated_J, r.energy.dissipated_J, 1e-9 * r.energy.dissipated_J);
   return r.energy.dissipated_J / (r.energy.after_impact_J - r.energy.before_impact_J);
 }
 

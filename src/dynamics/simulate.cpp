@@ -21,7 +21,7 @@ namespace {
 
 constexpr int kMaxState = 2 * (ExactArm::kMaxModes + 3);
 static_assert(kMaxState <= detail::kMaxSmallState);
-constexpr int kMaxStateWithEnergy = kMaxState + 1;
+constexpr int kMaxStateWithEnergy = kMaxState + 2;  // + dissipated by all dampers, by the absorber's
 
 // The equations of one model. The state is (eta, eta_dot) with eta = (phi_1..phi_N, beta).
 class Dynamics {
@@ -37,6 +37,8 @@ class Dynamics {
   virtual void start_pulse(double force_N) = 0;  // 0 switches it off
   // Power dissipated by the dampers, >= 0 (SimulateOptions::track_energy).
   virtual double dissipated_power(const double* eta, const double* eta_dot) const = 0;
+  // The absorber's own damper (on the last coordinate, whose rate leads the rates' end).
+  virtual double absorber_damping() const = 0;
   virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
@@ -126,6 +128,7 @@ class PaperDynamics final : public ModalLinkDynamics {
   double dissipated_power(const double*, const double* eta_dot) const override {
     return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + c_.c22_N_m_s_per_rad * eta_dot[1] * eta_dot[1];
   }
+  double absorber_damping() const override { return c_.has_absorber ? c_.c22_N_m_s_per_rad : 0.0; }
 };
 
 // A point absorber (tmd, nes) on the link's mode, the modal model of issue 14. The state is
@@ -186,6 +189,7 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
   double dissipated_power(const double*, const double* eta_dot) const override {
     return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
   }
+  double absorber_damping() const override { return k_.c_N_s_per_m; }
 
  private:
   PointAbsorberConstants k_;
@@ -209,6 +213,7 @@ class ExactArmDynamics : public Dynamics {
     Eigen::Map<const Eigen::VectorXd> v(y_dot + joints(), arm_.dofs());
     return v.dot(arm_.damping() * v);
   }
+  double absorber_damping() const override { return arm_.has_absorber() ? arm_.damping()(arm_.dofs() - 1, arm_.dofs() - 1) : 0.0; }
 
  protected:
   const Model& model_;
@@ -274,11 +279,13 @@ bool rhs(void* dynamics, double t, const double* y, double* f, std::string* erro
   return d.accelerations(t, y, y + n, f + n, error);
 }
 
-// The same with one more state, the energy the dampers dissipate (SimulateOptions::track_energy).
+// The same with two more states, the energy all dampers and the absorber's alone dissipate
+// (SimulateOptions::track_energy).
 bool rhs_with_energy(void* dynamics, double t, const double* y, double* f, std::string* error) {
   auto& d = *static_cast<Dynamics*>(dynamics);
   const int n = d.dofs();
   f[2 * n] = d.dissipated_power(y, y + n);
+  f[2 * n + 1] = d.absorber_damping() * y[2 * n - 1] * y[2 * n - 1];
   return rhs(dynamics, t, y, f, error);
 }
 
@@ -387,7 +394,7 @@ class KernelRun {
     res_.sample_interval_s = dt_;
     acc_.emplace(metrics_config(model, *dyn_, options));
     track_ = options.track_energy;
-    m_ = 2 * n_ + (track_ ? 1 : 0);
+    m_ = 2 * n_ + (track_ ? 2 : 0);
     integ_.resize(m_);
     integ_.begin_run(track_ ? &rhs_with_energy : &rhs, dyn_.get());
     res_.energy.tracked = track_;
@@ -424,6 +431,7 @@ class KernelRun {
     if (track_) {
       res_.energy.final_J = dyn_->energy(x_, x_ + n_);
       res_.energy.dissipated_J = x_[2 * n_];
+      res_.energy.absorber_dissipated_J = x_[2 * n_ + 1];
     }
     res_.ok = true;
     return std::move(res_);
@@ -455,7 +463,7 @@ class KernelRun {
       a[n_ + i] = rtol * scale * rate;
     }
     // The dissipated energy: on the scale of the strain energy at the expected amplitude.
-    if (track_) a[2 * n_] = rtol * 0.5 * res_.coefficients.k11_N_per_m * s_phi * s_phi;
+    if (track_) a[2 * n_] = a[2 * n_ + 1] = rtol * 0.5 * res_.coefficients.k11_N_per_m * s_phi * s_phi;
   }
 
   void observe(double t) { acc_->add(t, dyn_->tip(x_), dyn_->tip_rate(x_, x_ + n_), x_[n_ - 1], x_[2 * n_ - 1]); }
@@ -467,7 +475,10 @@ class KernelRun {
     r.phi1_rate_m_s.push_back(v[n_ + dyn_->joints()]);
     r.beta_rad.push_back(v[n_ - 1]);
     r.beta_rate_rad_s.push_back(v[2 * n_ - 1]);
-    if (track_) r.dissipated_energy_J.push_back(v[2 * n_]);
+    if (track_) {
+      r.dissipated_energy_J.push_back(v[2 * n_]);
+      r.absorber_dissipated_energy_J.push_back(v[2 * n_ + 1]);
+    }
   }
   // Early stop once the remaining energy cannot bring the endpoint back to the threshold.
   bool settled(double t) const {
@@ -549,7 +560,7 @@ class KernelRun {
   int n_ = 0;
   double dt_ = 0.0;
   bool track_ = false;        // SimulateOptions::track_energy, where the dynamics can
-  int m_ = 0;                 // state size: 2 n_, plus the dissipated energy when tracked
+  int m_ = 0;                 // state size: 2 n_, plus the two dissipated energies when tracked
   double x_[kMaxStateWithEnergy] = {};  // (eta, eta_dot[, dissipated]) at the last step point
   long next_grid_ = 1;        // index of the next recorded grid time k * dt
   double impact_amp_ = 0.0, forced_amp_ = 0.0, s_beta_ = 0.0, settle_level_ = 0.0;

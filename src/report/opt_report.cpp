@@ -18,6 +18,27 @@ const char* kObjectiveFormula =
     "t_a when the response falls below the threshold for good; T (1 + residual / threshold) when censored "
     "(T = horizon - impact time); 100 T for a failed or rejected design";
 
+
+std::string num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const char* other) {
+  json a = json::array();
+  for (const auto& p : f) {
+    json j = evaluation_json(s.evaluations[p.evaluation]);
+    j["evaluation"] = p.evaluation;
+    j[other] = p.other;
+    j["knee"] = p.knee;
+    a.push_back(j);
+  }
+  return a;
+}
+
+}  // namespace
+
 json design_json(const AbsorberDesign& d) {
   if (d.is_rod()) return {{"m3_kg", d.m3_kg}, {"c2_N_m_s_per_rad", d.c2_N_m_s_per_rad}, {"rc3_m", d.rc3_m}, {"r_m", d.r_m}};
   const auto& names = variable_names(d.family);
@@ -43,26 +64,6 @@ json evaluation_json(const DesignEvaluation& e) {
   j["reduction_times_s"] = metrics_json(m)["reduction_times_s"];
   return j;
 }
-
-std::string num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
-
-json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const char* other) {
-  json a = json::array();
-  for (const auto& p : f) {
-    json j = evaluation_json(s.evaluations[p.evaluation]);
-    j["evaluation"] = p.evaluation;
-    j[other] = p.other;
-    j["knee"] = p.knee;
-    a.push_back(j);
-  }
-  return a;
-}
-
-}  // namespace
 
 json optimum_json(const Model& model, const OptimizeSummary& s) {
   const Scenario& sc = model.scenario();

@@ -8,6 +8,9 @@
 
 namespace absorber {
 
+// A design's variables (by its family's names) and one evaluation, as optimum.json writes them.
+nlohmann::json design_json(const AbsorberDesign& d);
+nlohmann::json evaluation_json(const DesignEvaluation& e);
 nlohmann::json optimum_json(const Model& model, const OptimizeSummary& s);
 std::string optimum_markdown(const Model& model, const OptimizeSummary& s);
 void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s);

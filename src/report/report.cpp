@@ -21,12 +21,16 @@
 #include "absorber/search/optimize.hpp"
 #include "report/reproduction_tables.hpp"
 #include "absorber/report/summary.hpp"
+#include "report/figures.hpp"
 #include "report/html.hpp"
 
 namespace absorber {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+using detail::Figure;
+using detail::gp;
+using detail::gp_file;
 
 namespace {
 
@@ -97,64 +101,6 @@ json read_json(const fs::path& p) {
     throw InputError(p.string(), "unreadable", std::string("not valid JSON: ") + e.what());
   }
 }
-
-std::string base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned n = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
-                       static_cast<unsigned char>(in[i + 2]);
-    out += {t[(n >> 18) & 63], t[(n >> 12) & 63], t[(n >> 6) & 63], t[n & 63]};
-  }
-  if (i + 1 == in.size()) {
-    const unsigned n = static_cast<unsigned char>(in[i]) << 16;
-    out += {t[(n >> 18) & 63], t[(n >> 12) & 63], '=', '='};
-  } else if (i + 2 == in.size()) {
-    const unsigned n = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
-    out += {t[(n >> 18) & 63], t[(n >> 12) & 63], t[(n >> 6) & 63], '='};
-  }
-  return out;
-}
-
-// The program as the shell would find it, or "" if it is not there.
-std::string find_program(const std::string& name) {
-  auto executable = [](const fs::path& p) { return ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); };
-  if (name.find('/') != std::string::npos) return executable(name) ? name : "";
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "");
-  std::string dir;
-  while (std::getline(ss, dir, ':'))
-    if (!dir.empty() && executable(fs::path(dir) / name)) return (fs::path(dir) / name).string();
-  return "";
-}
-
-// A gnuplot string literal that no text can break out of. gnuplot runs back-quoted text inside
-// double quotes as a shell command (and reads escapes there), so text from a path or a run's files
-// goes only into single-quoted pieces, where nothing is interpreted ('' is a quote); line breaks
-// are joined in as the constant "\n": 'line one'."\n".'line two'.
-std::string gp(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      o += "''";
-    } else if (c == '\n') {
-      o += "'.\"\\n\".'";
-    } else if (c == '\r' || c == '\0') {
-      o += ' ';
-    } else {
-      o += c;
-    }
-  }
-  return o + "'";
-}
-std::string gp_file(const fs::path& p) { return gp(p.string()); }
-
-struct Figure {
-  std::string id, caption, script;  // script: gnuplot commands after the terminal set-up
-  std::vector<std::string> needs;   // files of the run it reads
-  bool tall = false;                // two panels
-};
 
 // ---------------------------------------------------------------- the run's facts
 
@@ -334,7 +280,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
       const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
       return num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g");
     };
-    // Parallel coordinates as plain lines: swarm_lines.dat (written by draw() from final_swarm.csv)
+    // Parallel coordinates as plain lines: swarm_lines.dat (written by prepare from final_swarm.csv)
     // holds, per design, the points (axis, fraction of the range), designs apart by a blank line.
     out.push_back({"swarm",
                    "The final swarm in the four variables (parallel coordinates, each axis from its lower to its upper "
@@ -347,73 +293,26 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                        "'-' using 1:2 with linespoints pt 7 ps 1.5 lw 4 lc rgb '#d62728' title 'optimum'\n1 " +
                        frac(vars[0]) + "\n2 " + frac(vars[1]) + "\n3 " + frac(vars[2]) + "\n4 " + frac(vars[3]) + "\ne\n",
                    {"final_swarm.csv"}});
+    out.back().prepare = [](const fs::path& run_dir, const fs::path& tmp, std::string* body) {
+      if (const auto at = body->find("SWARM_LINES"); at != std::string::npos) {
+        const fs::path lines = tmp / "swarm_lines.dat";
+        std::ifstream in(run_dir / "final_swarm.csv");
+        std::ofstream o(lines);
+        std::string line;
+        std::getline(in, line);  // header
+        while (std::getline(in, line)) {
+          std::vector<std::string> f;
+          std::stringstream ss(line);
+          for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+          if (f.size() < 10) continue;
+          for (int k = 0; k < 4; ++k) o << k + 1 << " " << f[6 + static_cast<std::size_t>(k)] << "\n";
+          o << "\n";
+        }
+        body->replace(at, 11, gp_file(lines));
+      }
+    };
   }
   return out;
-}
-
-std::string preamble(const fs::path& png, bool tall) {
-  return std::string("set terminal pngcairo size 1000,") + (tall ? "680" : "500") +
-         " font 'DejaVu Sans,11' noenhanced\nset output " + gp_file(png) +
-         "\nset datafile separator ','\nset grid lc rgb '#e0e0e0'\nset key outside bottom center horizontal\nset bmargin 5.5\n"
-         "set border lc rgb '#555555'\nset title font ',12'\n";
-}
-
-// Runs argv[0] with the arguments as they are (posix_spawn: no shell reads them), stdout and stderr
-// into `log`, stdin from /dev/null; its exit status, or -1 if it could not be started.
-int run_without_shell(const std::vector<std::string>& argv, const fs::path& log) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// Draws one figure; the PNG's bytes, or "" and why.
-std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& run_dir, const fs::path& tmp,
-                 std::string* why) {
-  const fs::path script = tmp / (fig.id + ".gp"), png = tmp / (fig.id + ".png"), log = tmp / (fig.id + ".log");
-  std::string body = fig.script;
-  if (const auto at = body.find("SWARM_LINES"); at != std::string::npos) {
-    const fs::path lines = tmp / "swarm_lines.dat";
-    std::ifstream in(run_dir / "final_swarm.csv");
-    std::ofstream o(lines);
-    std::string line;
-    std::getline(in, line);  // header
-    while (std::getline(in, line)) {
-      std::vector<std::string> f;
-      std::stringstream ss(line);
-      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-      if (f.size() < 10) continue;
-      for (int k = 0; k < 4; ++k) o << k + 1 << " " << f[6 + static_cast<std::size_t>(k)] << "\n";
-      o << "\n";
-    }
-    body.replace(at, 11, gp_file(lines));
-  }
-  {
-    std::ofstream s(script);
-    s << preamble(png, fig.tall) << body;
-  }
-  const int rc = run_without_shell({gnuplot, script.string()}, log);
-  std::ifstream in(png, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (rc != 0 || bytes.size() < 8) {
-    std::ifstream l(log);
-    std::string text((std::istreambuf_iterator<char>(l)), std::istreambuf_iterator<char>());
-    *why = "gnuplot failed (status " + std::to_string(rc) + "): " + text.substr(0, 600);
-    return "";
-  }
-  return bytes;
 }
 
 const char* kStyle = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1080px;margin:24px auto;padding:0 16px;color:#222;line-height:1.45}
@@ -554,48 +453,14 @@ ReportOutcome write_report_impl(const std::string& dir, const std::string& gnupl
   if (!fs::is_directory(d)) throw InputError(dir, "not a directory", "give the --out directory of a run");
   const RunFacts f = run_facts(d);
   ReportOutcome out;
-  const std::string gp_path = find_program(gnuplot);
-  out.gnuplot_found = !gp_path.empty();
-
-  static std::atomic<int> counter{0};
-  const fs::path tmp = fs::temp_directory_path() / ("absorber-report-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  fs::create_directories(tmp);
-  // Removed on every way out, an exception from a malformed file of the run included.
-  struct RemoveOnExit {
-    fs::path p;
-    ~RemoveOnExit() {
-      std::error_code ec;
-      fs::remove_all(p, ec);
-    }
-  } cleanup{tmp};
-
-  std::ostringstream figs;
   std::vector<std::string> notes;
   if (fs::exists(d / "report_notes.json"))
     for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("left out of the data (failed or not simulated): " + n.get<std::string>());
-  for (const Figure& fig : figures(f, d)) {
-    std::string missing;
-    for (const auto& n : fig.needs)
-      if (!fs::exists(d / n)) missing += (missing.empty() ? "" : ", ") + n;
-    figs << "<figure id=\"" << fig.id << "\">\n";
-    if (!missing.empty()) {
-      figs << "<p class=\"warn\">Not drawn: the run left no " << escape(missing) << ".</p>\n";
-      notes.push_back(fig.id + ": missing " + missing);
-    } else if (!out.gnuplot_found) {
-      figs << "<p class=\"warn\">Not drawn: gnuplot is not installed. The data are in " << escape(fig.needs.front()) << ".</p>\n";
-    } else {
-      std::string why;
-      const std::string png = draw(gp_path, fig, d, tmp, &why);
-      if (png.empty()) {
-        figs << "<p class=\"warn\">Not drawn: " << escape(why) << "</p>\n";
-        notes.push_back(fig.id + ": " + why);
-      } else {
-        figs << "<img alt=\"" << escape(fig.caption) << "\" src=\"data:image/png;base64," << base64(png) << "\">\n";
-        ++out.figures;
-      }
-    }
-    figs << "<figcaption>" << escape(fig.caption) << " Model <code>" << escape(f.model) << "</code>.</figcaption>\n</figure>\n";
-  }
+  const detail::DrawnFigures drawn =
+      detail::draw_figures(figures(f, d), d, gnuplot, " Model <code>" + escape(f.model) + "</code>.");
+  out.gnuplot_found = drawn.gnuplot_found;
+  out.figures = drawn.drawn;
+  notes.insert(notes.end(), drawn.notes.begin(), drawn.notes.end());
   if (!out.gnuplot_found)
     notes.insert(notes.begin(), "gnuplot not found on PATH: figures not drawn (install it with `sudo apt-get install gnuplot-nox`; "
                                 "./setup.sh does); the data are in the CSV files; rerun `absorber-report " + dir + "` afterwards");
@@ -614,7 +479,7 @@ ReportOutcome write_report_impl(const std::string& dir, const std::string& gnupl
     html << "</ul></div>\n";
   }
   html << inputs_and_results(f);
-  html << "<h2>Figures</h2>\n" << figs.str();
+  html << "<h2>Figures</h2>\n" << drawn.html;
   html << "<h2>The paper's Sec 8 numbers beside ours</h2>\n";
   if (fs::exists(d / "reproduction.json")) {
     const json r = read_json(d / "reproduction.json");

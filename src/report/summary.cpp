@@ -193,7 +193,8 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                    {"before_impact_J", res.energy.before_impact_J},
                    {"after_impact_J", res.energy.after_impact_J},
                    {"final_J", res.energy.final_J},
-                   {"dissipated_J", res.energy.dissipated_J}};
+                   {"dissipated_J", res.energy.dissipated_J},
+                   {"absorber_dissipated_J", res.energy.absorber_dissipated_J}};
   j["uncontrolled"] = {{"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m},
                        {"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored}};

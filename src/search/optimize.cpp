@@ -193,10 +193,12 @@ class Optimization {
     search();
     polish();
     rerun_bests();
-    evaluate_in_other_model();
     evaluate_classical_tunings();
-    evaluate_beta0_sensitivity();
-    pareto_fronts();
+    if (options_.companion_runs) {
+      evaluate_in_other_model();
+      evaluate_beta0_sensitivity();
+      pareto_fronts();
+    }
     return finish();
   }
 
@@ -443,7 +445,7 @@ class Optimization {
   }
 
   OptimizeSummary finish() {
-    add_activation_estimates();
+    if (options_.companion_runs) add_activation_estimates();
     s_.wall_time_s = clock_.seconds();
     return std::move(s_);
   }

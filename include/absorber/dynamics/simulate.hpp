@@ -19,7 +19,8 @@ namespace absorber {
 // absorber (tmd, nes) its stroke z [m] and rate [m/s] relative to the beam.
 struct Response {
   std::vector<double> t_s, endpoint_deflection_m, phi1_m, beta_rad, phi1_rate_m_s, beta_rate_rad_s;
-  std::vector<double> dissipated_energy_J;  // with SimulateOptions::track_energy
+  std::vector<double> dissipated_energy_J;           // with SimulateOptions::track_energy: all dampers
+  std::vector<double> absorber_dissipated_energy_J;  // and the absorber's own damper
 };
 
 struct SimulateOptions {
@@ -48,6 +49,7 @@ struct EnergyBalance {
   double after_impact_J = 0.0;   // just after (an impulsive impact): the input is the difference
   double final_J = 0.0;          // at the end of the run
   double dissipated_J = 0.0;     // by the dampers from t = 0 to the end
+  double absorber_dissipated_J = 0.0;  // of which by the absorber's own damper (c2, or c)
 };
 
 struct SimulationResult {

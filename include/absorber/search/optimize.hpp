@@ -64,6 +64,10 @@ struct OptimizeOptions {
   PolishOptions polish;
   int threads = 1;
   bool early_stopping = true;
+  // The runs the reports read beside the optimum: the other model, the beta0 sensitivity, the
+  // Pareto fronts' re-runs and every evaluation's activation estimate. Off for studies that need
+  // only the optimum (absorber-compare runs many searches).
+  bool companion_runs = true;
   bool IsValid(std::string* error) const;
 };
 

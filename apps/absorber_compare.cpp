@@ -1,0 +1,68 @@
+// absorber-compare (issue 14): the 2:1 rod, a tuned mass damper and a nonlinear energy sink at
+// equal added mass, each at its own optimum for the design impact, then swept over the impact
+// level, the payload and the added mass with their springs as built. Writes comparison.json,
+// comparison.md, the sweeps' CSV files and report.html into --out.
+#include <omp.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "absorber/core/error.hpp"
+#include "absorber/search/compare.hpp"
+#include "cli_common.hpp"
+#include "report/comparison_report.hpp"
+
+using namespace absorber;
+
+int main(int argc, char** argv) {
+  CLI::App app{"absorber-compare: rod-2to1, tmd and nes at equal added mass, each optimised, then swept"};
+  std::string out_dir = "comparison", rod = "bounds/paper.json", tmd = "bounds/tmd.json", nes = "bounds/nes.json", model;
+  ComparisonOptions o;
+  o.threads = std::max(1, omp_get_max_threads());
+  int iterations = 0;
+  bool quick = false, quiet = false;
+  app.add_option("--out", out_dir, "output directory (default comparison/)");
+  app.add_option("--rod", rod, "the rod's bounds file; its scenario is every family's (default bounds/paper.json)");
+  app.add_option("--tmd", tmd, "the TMD's bounds file (default bounds/tmd.json)");
+  app.add_option("--nes", nes, "the NES's bounds file (default bounds/nes.json)");
+  app.add_option("--model", model, "paper or exact (default: the files', exact)");
+  app.add_option("--mass", o.added_mass_kg, "the equal added mass [kg] (default 0.05)");
+  app.add_option("--masses", o.added_masses_kg, "added masses of the mass sweep [kg] (default 0.05 0.1 0.2 0.3)");
+  app.add_option("--peaks", o.impact_peaks_m, "impact levels, uncontrolled endpoint peaks [m] (default 9 from 1 mm to 0.2 m)");
+  app.add_option("--payloads", o.payload_factors, "tip-mass factors (default 0.5 0.75 1 1.25 1.5 2)");
+  app.add_option("--iterations", iterations, "PSO iterations of every search (default: the files')");
+  app.add_option("--threads", o.threads, "simulation threads (default: all cores)");
+  app.add_flag("--quick", quick, "a first look: 5 PSO iterations, 4 impact levels, 3 payloads, 2 masses");
+  app.add_flag("--quiet", quiet, "no summary on stdout");
+  if (const int status = cli::parse_command_line(app, "absorber-compare", argc, argv); status >= 0) return status;
+
+  return cli::run_guarded("absorber-compare", [&]() -> int {
+    namespace fs = std::filesystem;
+    for (const auto& [flag, file] : {std::pair{"--rod", rod}, std::pair{"--tmd", tmd}, std::pair{"--nes", nes}})
+      if (!fs::is_regular_file(file))
+        throw InputError(flag, file, "no such file (run from the project's root, or name the bounds file)");
+    if (o.threads < 1) throw InputError("--threads", std::to_string(o.threads), "must be >= 1");
+    if (iterations < 0) throw InputError("--iterations", std::to_string(iterations), "must be >= 1");
+    if (quick) {
+      o.pso_iterations = 5;
+      if (o.impact_peaks_m.empty()) o.impact_peaks_m = {0.001, 0.01, 0.0881, 0.2};
+      o.payload_factors = {0.5, 1.0, 2.0};
+      o.added_masses_kg = {o.added_mass_kg, 0.3};
+    }
+    if (iterations > 0) o.pso_iterations = iterations;
+    std::string error;
+    if (!o.IsValid(&error)) throw InputError("the command line", "", error);
+    ComparisonProblem p = read_comparison_problem(rod, tmd, nes);
+    for (Scenario* s : {&p.rod.scenario, &p.tmd.scenario, &p.nes.scenario}) cli::apply_model_flags(*s, model, 0);
+    cli::check_output_directory(out_dir);
+    const ComparisonResult r = compare_families(p, o);
+    const ReportOutcome rep = write_comparison(out_dir, r);
+    if (!rep.note.empty()) std::cerr << "absorber-compare: report: " << rep.note << "\n";
+    if (!quiet) {
+      std::cout << comparison_markdown(r);
+      std::cout << "files in " << out_dir << "/: comparison.json, comparison.md, impact_sweep.csv, payload_sweep.csv, "
+                   "mass_sweep.csv, energy_share.csv, report.html\n";
+    }
+    return 0;
+  });
+}

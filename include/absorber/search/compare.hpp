@@ -1,0 +1,89 @@
+#pragma once
+// Issue 14: is the 2:1 rod worth it? The three absorber families (rod-2to1, tmd, nes) at equal
+// added mass, each at its own optimum for the design impact (optimize() on its bounds file with
+// the mass pinned), then with their springs and dampers fixed (a built absorber does not retune):
+//   - t_a against the impact level (the uncontrolled peak from 1 mm to 0.2 m, the impact speed
+//     calibrated to each level); with the rod's activation threshold (slow flow) beside it;
+//   - t_a against the payload (tip mass 0.5x to 2x; the design impact's speed);
+//   - t_a against the added mass (each family re-optimised at each mass);
+//   - the share of the impact's energy each absorber's own damper has dissipated by a given time.
+// Every simulation that fails is kept with its reason; nothing is written as NaN.
+//
+//   const absorber::ComparisonProblem p = absorber::read_comparison_problem("bounds/paper.json",
+//       "bounds/tmd.json", "bounds/nes.json");
+//   const absorber::ComparisonResult r = absorber::compare_families(p, {});
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absorber/analysis/slow_flow.hpp"
+#include "absorber/search/optimize.hpp"
+
+namespace absorber {
+
+struct ComparisonOptions {
+  double added_mass_kg = 0.05;                 // the equal mass of the headline comparison
+  std::vector<double> impact_peaks_m;          // empty: 9 levels, log-spaced from 1 mm to 0.2 m
+  std::vector<double> payload_factors{0.5, 0.75, 1.0, 1.25, 1.5, 2.0};  // times the scenario's tip mass
+  std::vector<double> added_masses_kg{0.05, 0.1, 0.2, 0.3};            // added_mass_kg is added if missing
+  double energy_horizon_s = 30.0;              // the energy-share curve: this long after the impact
+  int threads = 1;
+  std::optional<int> pso_iterations;           // overrides the bounds files' (a quick look)
+  bool IsValid(std::string* error) const;
+};
+
+// The three searches' bounds; the rod's file gives the scenario every comparison runs on.
+struct ComparisonProblem {
+  OptimizeProblem rod, tmd, nes;
+};
+ComparisonProblem read_comparison_problem(const std::string& rod_file, const std::string& tmd_file,
+                                          const std::string& nes_file);
+
+// One simulation of a sweep: x is the impact level [m], the payload factor or the added mass [kg].
+struct ComparisonPoint {
+  double x = 0.0;
+  bool ok = false;
+  std::string failure;                 // when !ok
+  double attenuation_time_s = 0.0;     // t_a to the scenario's threshold
+  bool censored = false;
+  double reduction_10_s = 0.0;         // to 10 % of this level's uncontrolled peak
+  bool reduction_10_censored = false;
+  double peak_m = 0.0;                 // after the impact
+  double max_abs_coordinate = 0.0;     // rod: |beta| [rad]; tmd, nes: the stroke [m]
+  double uncontrolled_peak_m = 0.0;    // of this scenario
+  std::optional<AbsorberDesign> design;  // the mass sweep: that mass's optimum
+};
+
+struct EnergySharePoint {
+  double time_after_impact_s = 0.0;
+  double absorber_share = 0.0;  // of the impact's input energy, by the absorber's own damper
+  double all_dampers_share = 0.0;  // link damping included
+};
+
+struct FamilyComparison {
+  AbsorberFamily family = AbsorberFamily::Rod2to1;
+  DesignEvaluation optimum;  // at ComparisonOptions::added_mass_kg, the design impact
+  // The built absorber of the sweeps: the rod's k22, the TMD's k and c made explicit.
+  AbsorberDesign fixed_design;
+  double k22_N_m_per_rad = 0.0;  // rod
+  std::optional<PointAbsorberConstants> point_constants;  // tmd, nes
+  std::vector<ComparisonPoint> impact, payload, mass;
+  std::vector<EnergySharePoint> energy;
+  bool energy_ok = false;
+  std::string energy_failure;
+  double absorber_share_at_end = 0.0;  // of the run's input energy, by the horizon's end
+};
+
+struct ComparisonResult {
+  ComparisonOptions options;
+  Scenario scenario;  // the design scenario (the rod's bounds file), calibrated speed made explicit
+  double design_speed_m_s = 0.0, design_uncontrolled_peak_m = 0.0, threshold_m = 0.0;
+  std::vector<FamilyComparison> families;  // rod-2to1, tmd, nes
+  std::optional<ActivationEstimate> rod_activation;  // at the design impact
+  long simulations = 0, failed = 0;
+  double wall_time_s = 0.0;
+};
+
+ComparisonResult compare_families(const ComparisonProblem& problem, const ComparisonOptions& options);
+
+}  // namespace absorber

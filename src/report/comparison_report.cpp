@@ -1,0 +1,443 @@
+#include "report/comparison_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "report/atomic_file.hpp"
+#include "report/figures.hpp"
+#include "report/html.hpp"
+#include "report/opt_report.hpp"
+
+namespace absorber {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+std::string num(double v, const char* fmt = "%.3g") {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+std::string exact(double v) { return num(v, "%.10g"); }
+
+const char* kNames[3] = {"rod-2to1", "tmd", "nes"};
+
+double horizon_s(const ComparisonResult& r) { return r.scenario.simulation.t_end_s - r.scenario.impact.time_s; }
+
+// What a sweep's figure and sentence rank by.
+enum class Measure { Attenuation, Reduction10 };
+double value_of(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.attenuation_time_s : p.reduction_10_s; }
+bool censored_of(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.censored : p.reduction_10_censored; }
+// Smaller is better: an attenuated run by its time, then censored runs (at the horizon, a lower
+// bound), then failed runs.
+double rank_key(const ComparisonPoint& p, Measure m, double horizon) {
+  if (!p.ok) return std::numeric_limits<double>::infinity();
+  return censored_of(p, m) ? 10.0 * horizon : value_of(p, m);
+}
+std::string show(const ComparisonPoint& p, Measure m) {
+  if (!p.ok) return "failed";
+  return censored_of(p, m) ? "> " + num(value_of(p, m)) + " (censored)" : num(value_of(p, m));
+}
+
+json point_json(const ComparisonPoint& p) {
+  json j = {{"x", p.x}, {"ok", p.ok}, {"uncontrolled_peak_m", p.uncontrolled_peak_m}};
+  if (!p.ok) {
+    j["failure"] = p.failure;
+    return j;
+  }
+  j["attenuation_time_s"] = p.attenuation_time_s;
+  j["censored"] = p.censored;
+  j["reduction_10_s"] = p.reduction_10_s;
+  j["reduction_10_censored"] = p.reduction_10_censored;
+  j["peak_endpoint_deflection_m"] = p.peak_m;
+  j["max_abs_coordinate"] = p.max_abs_coordinate;
+  if (p.design) j["design"] = design_json(*p.design);
+  return j;
+}
+
+json sweep_json(const std::vector<ComparisonPoint>& ps) {
+  json a = json::array();
+  for (const auto& p : ps) a.push_back(point_json(p));
+  return a;
+}
+
+// "tmd from 1 mm to 0.2 m; nes at 0.5": the winner of each x, runs of the same winner joined.
+std::string winners(const ComparisonResult& r, std::vector<ComparisonPoint> FamilyComparison::*sweep, Measure m,
+                    const std::function<std::string(double)>& label, int* wins) {
+  const double T = horizon_s(r);
+  const std::size_t n = (r.families[0].*sweep).size();
+  std::vector<int> best(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    double key = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < 3; ++f) {
+      const double k = rank_key((r.families[static_cast<std::size_t>(f)].*sweep)[i], m, T);
+      if (k < key) {
+        key = k;
+        best[i] = f;
+      }
+    }
+    if (best[i] >= 0 && wins) ++wins[best[i]];
+  }
+  std::ostringstream os;
+  std::size_t i = 0;
+  bool first = true;
+  while (i < n) {
+    std::size_t j = i;
+    while (j + 1 < n && best[j + 1] == best[i]) ++j;
+    os << (first ? "" : "; ") << (best[i] < 0 ? "none (all failed)" : kNames[best[i]]) << " ";
+    const double x0 = (r.families[0].*sweep)[i].x, x1 = (r.families[0].*sweep)[j].x;
+    os << (i == j ? "at " + label(x0) : "from " + label(x0) + " to " + label(x1));
+    first = false;
+    i = j + 1;
+  }
+  return os.str();
+}
+
+std::string wins_text(const int* wins, std::size_t n) {
+  std::ostringstream os;
+  for (int f = 0; f < 3; ++f) os << (f ? ", " : "") << kNames[f] << " " << wins[f] << " of " << n;
+  return os.str();
+}
+
+std::string impact_finding(const ComparisonResult& r) {
+  int wins[3] = {0, 0, 0};
+  const std::string w = winners(r, &FamilyComparison::impact, Measure::Reduction10, [](double x) { return num(x) + " m"; }, wins);
+  std::ostringstream os;
+  os << "Impact level (time to 10 % of each level's uncontrolled peak, the absorbers as built): fastest is " << w
+     << " (" << wins_text(wins, r.families[0].impact.size()) << " levels).";
+  if (r.rod_activation && r.rod_activation->failure.empty()) {
+    const double a = r.rod_activation->threshold_m;
+    int below = 0, below_slow = 0;
+    for (const auto& p : r.families[0].impact)
+      if (p.x < a) {
+        ++below;
+        if (!p.ok || p.reduction_10_censored) ++below_slow;
+      }
+    os << " The rod's activation threshold (slow flow, at the design impact) is " << num(a) << " m of link amplitude; "
+       << below << " level(s) lie below it, where the rod's 10 % time is censored or failed at " << below_slow << ".";
+  }
+  return os.str();
+}
+
+std::string payload_finding(const ComparisonResult& r) {
+  int wins[3] = {0, 0, 0};
+  const std::string w = winners(r, &FamilyComparison::payload, Measure::Attenuation, [](double x) { return num(x) + "x"; }, wins);
+  std::ostringstream os;
+  os << "Payload (tip mass from " << num(r.options.payload_factors.front()) << "x to " << num(r.options.payload_factors.back())
+     << "x, the design impact's speed, springs as built): smallest t_a is " << w << " (" << wins_text(wins, r.families[0].payload.size())
+     << " payloads). Worst t_a over the range:";
+  for (int f = 0; f < 3; ++f) {
+    const auto& ps = r.families[static_cast<std::size_t>(f)].payload;
+    const auto worst = std::max_element(ps.begin(), ps.end(), [&](const ComparisonPoint& a, const ComparisonPoint& b) {
+      return rank_key(a, Measure::Attenuation, horizon_s(r)) < rank_key(b, Measure::Attenuation, horizon_s(r));
+    });
+    os << (f ? ", " : " ") << kNames[f] << " " << (worst == ps.end() ? "-" : show(*worst, Measure::Attenuation) + " s");
+  }
+  os << ".";
+  return os.str();
+}
+
+std::string mass_finding(const ComparisonResult& r) {
+  int wins[3] = {0, 0, 0};
+  const std::string w = winners(r, &FamilyComparison::mass, Measure::Attenuation, [](double x) { return num(x) + " kg"; }, wins);
+  std::ostringstream os;
+  os << "Added mass (each family re-optimised at each mass, the design impact): smallest t_a is " << w << " ("
+     << wins_text(wins, r.families[0].mass.size()) << " masses).";
+  return os.str();
+}
+
+std::string energy_finding(const ComparisonResult& r) {
+  std::ostringstream os;
+  os << "Energy (share of the impact's input energy the absorber's own damper has dissipated):";
+  const double marks[3] = {0.5, 5.0, r.options.energy_horizon_s};
+  for (double t : marks) {
+    os << " by " << num(t) << " s";
+    int best = -1;
+    double best_share = -1.0;
+    for (int f = 0; f < 3; ++f) {
+      const FamilyComparison& fc = r.families[static_cast<std::size_t>(f)];
+      if (!fc.energy_ok) {
+        os << (f ? ", " : " ") << kNames[f] << " failed";
+        continue;
+      }
+      double share = 0.0;
+      for (const auto& e : fc.energy)
+        if (e.time_after_impact_s <= t * (1.0 + 1e-12)) share = e.absorber_share;
+      os << (f ? ", " : " ") << kNames[f] << " " << num(100.0 * share, "%.1f") << " %";
+      if (share > best_share) {
+        best_share = share;
+        best = f;
+      }
+    }
+    os << " (most: " << (best < 0 ? "none" : kNames[best]) << ");";
+  }
+  std::string s = os.str();
+  s.back() = '.';
+  return s;
+}
+
+std::string design_text(const AbsorberDesign& d) {
+  std::ostringstream os;
+  const json j = design_json(d);
+  bool first = true;
+  for (const auto& [k, v] : j.items()) {
+    if (k == "family") continue;
+    os << (first ? "" : ", ") << k << " = " << num(v.get<double>(), "%.4g");
+    first = false;
+  }
+  return os.str();
+}
+
+std::string built_text(const FamilyComparison& fc) {
+  if (fc.family == AbsorberFamily::Rod2to1) return "k22 = " + num(fc.k22_N_m_per_rad, "%.4g") + " N m/rad";
+  if (!fc.point_constants) return "-";
+  const PointAbsorberConstants& k = *fc.point_constants;
+  if (fc.family == AbsorberFamily::Tmd)
+    return "k = " + num(k.k_N_per_m, "%.4g") + " N/m, c = " + num(k.c_N_s_per_m, "%.4g") + " N s/m (mu = " + num(k.mu, "%.3g") + ")";
+  return "k3 = " + num(k.k3_N_per_m3, "%.4g") + " N/m^3, c = " + num(k.c_N_s_per_m, "%.4g") + " N s/m (mu = " + num(k.mu, "%.3g") + ")";
+}
+
+// One CSV per sweep: x, then per family its value, its status (attenuated, censored, failed)
+// and the absorber's largest coordinate; a failed run leaves its value empty (never NaN).
+void write_sweep_csv(const fs::path& p, const ComparisonResult& r, std::vector<ComparisonPoint> FamilyComparison::*sweep,
+                     const char* x_name) {
+  write_file_atomically(p.string(), [&](std::ostream& o) {
+    o << x_name;
+    for (const char* n : kNames) {
+      std::string c(n);
+      std::replace(c.begin(), c.end(), '-', '_');
+      o << "," << c << "_attenuation_time_s," << c << "_censored," << c << "_reduction_10_s," << c << "_reduction_10_censored," << c
+        << "_max_abs_coordinate," << c << "_status";
+    }
+    o << "\n";
+    const std::size_t n = (r.families[0].*sweep).size();
+    for (std::size_t i = 0; i < n; ++i) {
+      o << exact((r.families[0].*sweep)[i].x);
+      for (const FamilyComparison& fc : r.families) {
+        const ComparisonPoint& q = (fc.*sweep)[i];
+        if (!q.ok) {
+          o << ",,,,,,failed";
+          continue;
+        }
+        o << "," << exact(q.attenuation_time_s) << "," << (q.censored ? 1 : 0) << "," << exact(q.reduction_10_s) << ","
+          << (q.reduction_10_censored ? 1 : 0) << "," << exact(q.max_abs_coordinate) << "," << (q.censored ? "censored" : "attenuated");
+      }
+      o << "\n";
+    }
+  });
+}
+
+void write_energy_csv(const fs::path& p, const ComparisonResult& r) {
+  write_file_atomically(p.string(), [&](std::ostream& o) {
+    o << "time_after_impact_s,rod_2to1_absorber_share,tmd_absorber_share,nes_absorber_share,rod_2to1_all_dampers_share,"
+         "tmd_all_dampers_share,nes_all_dampers_share\n";
+    std::size_t n = 0;
+    for (const auto& fc : r.families) n = std::max(n, fc.energy.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      double t = 0.0;
+      for (const auto& fc : r.families)
+        if (i < fc.energy.size()) t = fc.energy[i].time_after_impact_s;
+      o << exact(t);
+      for (int pass = 0; pass < 2; ++pass)
+        for (const auto& fc : r.families) {
+          o << ",";
+          if (fc.energy_ok && i < fc.energy.size()) o << exact(pass == 0 ? fc.energy[i].absorber_share : fc.energy[i].all_dampers_share);
+        }
+      o << "\n";
+    }
+  });
+}
+
+std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector<std::string>& findings, const fs::path& dir) {
+  using detail::gp;
+  const std::string style =
+      "set datafile missing ''\nset autoscale xfix\nset offsets graph 0.03, graph 0.03, 0, 0\nset style line 1 lw 2 pt 7 lc rgb '#d62728'\nset style line 2 lw 2 pt 5 lc rgb '#1f77b4'\n"
+      "set style line 3 lw 2 pt 9 lc rgb '#2ca02c'\n";
+  // Censored runs are drawn at their lower bound; every column's status is in the CSV.
+  auto three = [&dir](const std::string& file, int first_col) {
+    std::ostringstream os;
+    os << "plot ";
+    for (int f = 0; f < 3; ++f)
+      os << (f ? ", " : "") << (f ? "''" : detail::gp_file(dir / file)) << " using 1:" << first_col + 6 * f << " with linespoints ls " << f + 1
+         << " title '" << kNames[f] << "'";
+    return os.str() + "\n";
+  };
+  std::vector<detail::Figure> out;
+  std::string act;
+  if (r.rod_activation && r.rod_activation->failure.empty())
+    act = "set arrow from " + exact(r.rod_activation->threshold_m) + ", graph 0 to " + exact(r.rod_activation->threshold_m) +
+          ", graph 1 nohead dt 2 lw 1.5 lc rgb '#555555'\nset label " + gp("rod activation threshold") + " at " +
+          exact(r.rod_activation->threshold_m) + ", graph 0.95 left offset 0.5,0 tc rgb '#555555'\n";
+  out.push_back({"impact",
+                 "Time to 10 % of each level's uncontrolled peak against the impact level, each family's absorber as built "
+                 "for the design impact. " + findings[0],
+                 style + "set title " + gp("Attenuation against the impact level") +
+                     "\nset logscale xy\nset xlabel 'uncontrolled endpoint peak [m]'\nset ylabel 'time to 10 % of the peak [s]'\n" + act +
+                     three("impact_sweep.csv", 4),
+                 {"impact_sweep.csv"}});
+  out.push_back({"payload",
+                 "t_a against the payload (tip mass over Table 1's), the design impact's speed, springs as built. " + findings[1],
+                 style + "set title " + gp("Attenuation against a payload change") +
+                     "\nset logscale y\nset xlabel 'tip mass / 0.3 kg'\nset ylabel 't_a [s]'\n" + three("payload_sweep.csv", 2),
+                 {"payload_sweep.csv"}});
+  out.push_back({"mass",
+                 "t_a against the added mass, each family re-optimised at each mass. " + findings[2],
+                 style + "set title " + gp("Attenuation against the added mass") +
+                     "\nset logscale y\nset xlabel 'added mass [kg]'\nset ylabel 't_a [s]'\n" + three("mass_sweep.csv", 2),
+                 {"mass_sweep.csv"}});
+  std::ostringstream e;
+  e << style << "set title " << gp("Share of the impact's energy dissipated by the absorber's damper")
+    << "\nset logscale x\nset yrange [0:1.05]\nset xlabel 'time after the impact [s]'\nset ylabel 'share of the input energy'\nplot ";
+  for (int f = 0; f < 3; ++f)
+    e << (f ? ", " : "") << (f ? "''" : detail::gp_file(dir / "energy_share.csv")) << " using 1:" << 2 + f << " with lines ls " << f + 1 << " title '"
+      << kNames[f] << "'";
+  e << "\n";
+  out.push_back({"energy", "The absorber's own damper's share of the impact's input energy over time (link damping excluded). " + findings[3],
+                 e.str(), {"energy_share.csv"}});
+  return out;
+}
+
+}  // namespace
+
+json comparison_json(const ComparisonResult& r) {
+  json j;
+  j["scenario"] = to_json(r.scenario);
+  j["design_impact"] = {{"speed_m_s", r.design_speed_m_s}, {"uncontrolled_peak_m", r.design_uncontrolled_peak_m}, {"threshold_m", r.threshold_m}};
+  j["added_mass_kg"] = r.options.added_mass_kg;
+  j["options"] = {{"impact_peaks_m", r.options.impact_peaks_m},
+                  {"payload_factors", r.options.payload_factors},
+                  {"added_masses_kg", r.options.added_masses_kg},
+                  {"energy_horizon_s", r.options.energy_horizon_s},
+                  {"threads", r.options.threads}};
+  if (r.options.pso_iterations) j["options"]["pso_iterations"] = *r.options.pso_iterations;
+  j["families"] = json::array();
+  for (const FamilyComparison& fc : r.families) {
+    json f = {{"family", to_string(fc.family)}, {"optimum", evaluation_json(fc.optimum)}, {"built", design_json(fc.fixed_design)}};
+    if (fc.family == AbsorberFamily::Rod2to1) f["k22_N_m_per_rad"] = fc.k22_N_m_per_rad;
+    if (fc.point_constants)
+      f["absorber_constants"] = {{"mu", fc.point_constants->mu},
+                                 {"k_N_per_m", fc.point_constants->k_N_per_m},
+                                 {"c_N_s_per_m", fc.point_constants->c_N_s_per_m},
+                                 {"k3_N_per_m3", fc.point_constants->k3_N_per_m3}};
+    f["impact_sweep"] = sweep_json(fc.impact);
+    f["payload_sweep"] = sweep_json(fc.payload);
+    f["mass_sweep"] = sweep_json(fc.mass);
+    if (fc.energy_ok) {
+      json e = json::array();
+      for (const auto& p : fc.energy)
+        e.push_back({{"time_after_impact_s", p.time_after_impact_s}, {"absorber_share", p.absorber_share}, {"all_dampers_share", p.all_dampers_share}});
+      f["energy_share"] = e;
+      f["absorber_share_at_end"] = fc.absorber_share_at_end;
+    } else {
+      f["energy_failure"] = fc.energy_failure;
+    }
+    j["families"].push_back(f);
+  }
+  if (r.rod_activation) {
+    const ActivationEstimate& a = *r.rod_activation;
+    j["rod_activation"] = a.failure.empty() ? json{{"threshold_m", a.threshold_m}, {"link_amplitude_m", a.link_amplitude_m}, {"engages", a.engages}}
+                                            : json{{"failure", a.failure}};
+  }
+  j["findings"] = comparison_findings(r);
+  j["simulations"] = r.simulations;
+  j["failed"] = r.failed;
+  j["wall_time_s"] = r.wall_time_s;
+  return j;
+}
+
+std::vector<std::string> comparison_findings(const ComparisonResult& r) {
+  return {impact_finding(r), payload_finding(r), mass_finding(r), energy_finding(r)};
+}
+
+std::string comparison_markdown(const ComparisonResult& r) {
+  std::ostringstream os;
+  const double t_imp = r.scenario.impact.time_s;
+  os << "# Absorber families at equal added mass (absorber-compare)\n\n"
+     << "Model `" << r.scenario.model << "`, impact at t = " << num(t_imp) << " s with speed " << num(r.design_speed_m_s, "%.6g")
+     << " m/s (uncontrolled endpoint peak " << num(r.design_uncontrolled_peak_m, "%.4g") << " m), t_a to " << num(r.threshold_m)
+     << " m, horizon " << num(horizon_s(r)) << " s after the impact. Each family at its own optimum for the design impact with "
+     << num(r.options.added_mass_kg) << " kg added; in the sweeps its spring and damper stay as built.\n\n";
+  os << "| family | optimum design | as built | t_a [s] | peak [m] | max absorber coordinate | absorber's share of the energy by the end |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const FamilyComparison& fc : r.families) {
+    const DesignEvaluation& e = fc.optimum;
+    const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
+    os << "| " << to_string(fc.family) << " | " << design_text(e.design) << " | " << built_text(fc) << " | "
+       << (ok ? (e.metrics.attenuation.censored ? "> " : "") + num(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason) << " | "
+       << (ok ? num(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-") << " | "
+       << (ok ? num(e.metrics.max_abs_beta_rad, "%.3g") + (fc.family == AbsorberFamily::Rod2to1 ? " rad" : " m stroke") : "-") << " | "
+       << (fc.energy_ok ? num(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure) << " |\n";
+  }
+  const std::vector<std::string> findings = comparison_findings(r);
+  struct Table {
+    const char* title;
+    std::vector<ComparisonPoint> FamilyComparison::*sweep;
+    Measure m;
+    const char* x;
+  };
+  const Table tables[3] = {{"Impact level: time to 10 % of the level's uncontrolled peak [s]", &FamilyComparison::impact, Measure::Reduction10, "uncontrolled peak [m]"},
+                           {"Payload: t_a [s]", &FamilyComparison::payload, Measure::Attenuation, "tip mass / Table 1's"},
+                           {"Added mass (re-optimised at each): t_a [s]", &FamilyComparison::mass, Measure::Attenuation, "added mass [kg]"}};
+  for (int k = 0; k < 3; ++k) {
+    const Table& t = tables[k];
+    os << "\n## " << t.title << "\n\n" << findings[static_cast<std::size_t>(k)] << "\n\n| " << t.x << " | rod-2to1 | tmd | nes |\n|---|---|---|---|\n";
+    for (std::size_t i = 0; i < (r.families[0].*t.sweep).size(); ++i) {
+      os << "| " << num((r.families[0].*t.sweep)[i].x, "%.4g");
+      for (const auto& fc : r.families) os << " | " << show((fc.*t.sweep)[i], t.m);
+      os << " |\n";
+    }
+  }
+  os << "\n## Energy\n\n" << findings[3] << "\n\n";
+  std::vector<std::string> failures;
+  for (const auto& fc : r.families)
+    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass})
+      for (const auto& p : *sweep)
+        if (!p.ok) failures.push_back(to_string(fc.family) + " at x = " + num(p.x, "%.4g") + ": " + p.failure);
+  if (!failures.empty()) {
+    os << "## Failed simulations\n\n";
+    for (const auto& f : failures) os << "- " << f << "\n";
+    os << "\n";
+  }
+  os << r.simulations << " simulations (" << r.failed << " failed), " << num(r.wall_time_s, "%.1f") << " s wall time.\n";
+  return os.str();
+}
+
+ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r, const std::string& gnuplot) {
+  const fs::path d(dir);
+  fs::create_directories(d);
+  write_file_atomically((d / "comparison.json").string(), [&](std::ostream& o) { o << comparison_json(r).dump(2) << "\n"; });
+  const std::string md = comparison_markdown(r);
+  write_file_atomically((d / "comparison.md").string(), [&](std::ostream& o) { o << md; });
+  write_sweep_csv(d / "impact_sweep.csv", r, &FamilyComparison::impact, "uncontrolled_peak_m");
+  write_sweep_csv(d / "payload_sweep.csv", r, &FamilyComparison::payload, "tip_mass_factor");
+  write_sweep_csv(d / "mass_sweep.csv", r, &FamilyComparison::mass, "added_mass_kg");
+  write_energy_csv(d / "energy_share.csv", r);
+
+  const std::vector<std::string> findings = comparison_findings(r);
+  const detail::DrawnFigures drawn = detail::draw_figures(figures(r, findings, d), d, gnuplot, "");
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>absorber-compare: rod-2to1, tmd, nes</title>\n"
+       << "<style>body{font-family:\"DejaVu Sans\",Helvetica,Arial,sans-serif;max-width:1080px;margin:24px auto;padding:0 16px;color:#222}"
+          "table{border-collapse:collapse}th,td{border:1px solid #ddd;padding:4px 8px}.warn{background:#fff4e5;padding:8px 12px}"
+          "figure img{max-width:100%}figcaption{color:#444;font-size:0.92em}</style>\n</head>\n<body>\n"
+       << "<h1>Is the 2:1 rod worth it? Three absorber families at " << detail::html_escape(num(r.options.added_mass_kg)) << " kg</h1>\n";
+  if (!drawn.gnuplot_found) html << "<p class=\"warn\">gnuplot not found on PATH: figures not drawn; the data are in the CSV files.</p>\n";
+  for (const auto& n : drawn.notes) html << "<p class=\"warn\">" << detail::html_escape(n) << "</p>\n";
+  html << "<h2>Findings</h2>\n<ul>\n";
+  for (const auto& f : findings) html << "<li>" << detail::html_escape(f) << "</li>\n";
+  html << "</ul>\n<h2>Figures</h2>\n" << drawn.html << "<h2>Tables</h2>\n<pre>" << detail::html_escape(md) << "</pre>\n</body>\n</html>\n";
+  write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << html.str(); });
+  ReportOutcome out;
+  out.figures = drawn.drawn;
+  out.gnuplot_found = drawn.gnuplot_found;
+  for (const auto& n : drawn.notes) out.note += (out.note.empty() ? "" : "; ") + n;
+  return out;
+}
+
+}  // namespace absorber

@@ -1,0 +1,113 @@
+// absorber-compare's study (issue 14) on a small problem: the three bounds files with a 30 s
+// horizon, swarm 4, 2 iterations, 5 polish steps. References: invariants of the study itself
+// (a sweep point that is the design case reproduces the optimum; the built absorber is the tuned
+// one), the TMD's linearity (its relative decay does not depend on the impact level), and the
+// energy balance (a damper cannot take more than the input).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "absorber/core/error.hpp"
+#include "absorber/search/compare.hpp"
+#include "report/comparison_report.hpp"
+
+namespace absorber {
+namespace {
+
+ComparisonProblem small_problem() {
+  const std::string dir = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
+  ComparisonProblem p = read_comparison_problem(dir + "paper.json", dir + "tmd.json", dir + "nes.json");
+  for (OptimizeProblem* q : {&p.rod, &p.tmd, &p.nes}) {
+    q->scenario.simulation.t_end_s = 30.0;
+    q->options.pso.swarm_size = 4;
+    q->options.pso.iterations = 2;
+    q->options.polish.max_evaluations = 5;
+  }
+  return p;
+}
+
+TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
+  ComparisonOptions o;
+  o.impact_peaks_m = {0.002, 0.0881};
+  o.payload_factors = {1.0, 2.0};
+  o.added_masses_kg = {0.05};
+  o.energy_horizon_s = 10.0;
+  o.threads = 2;
+  const ComparisonResult r = compare_families(small_problem(), o);
+  ASSERT_EQ(r.families.size(), 3u);
+  for (const FamilyComparison& fc : r.families) {
+    SCOPED_TRACE(to_string(fc.family));
+    ASSERT_EQ(fc.optimum.status, EvaluationStatus::Exact) << fc.optimum.reason;
+    ASSERT_TRUE(fc.energy_ok) << fc.energy_failure;
+    ASSERT_EQ(fc.payload.size(), 2u);
+    ASSERT_EQ(fc.impact.size(), 2u);
+    ASSERT_EQ(fc.mass.size(), 1u);
+    // Payload 1x is the design case with the absorber as built (the rod's k22 and the TMD's k, c
+    // made explicit): the optimum's t_a, to rounding.
+    ASSERT_TRUE(fc.payload[0].ok) << fc.payload[0].failure;
+    EXPECT_NEAR(fc.payload[0].attenuation_time_s, fc.optimum.metrics.attenuation.time_s, 1e-9);
+    EXPECT_NEAR(fc.mass[0].attenuation_time_s, fc.optimum.metrics.attenuation.time_s, 0.0);
+    // The absorber's damper's share: non-decreasing, in [0, 1] (the joints' work on the arm is
+    // ~1e-9 of the impact's here), and no more than all dampers'.
+    double last = 0.0;
+    for (const EnergySharePoint& e : fc.energy) {
+      EXPECT_GE(e.absorber_share, last - 1e-9);
+      EXPECT_LE(e.absorber_share, e.all_dampers_share + 1e-9);
+      EXPECT_LE(e.all_dampers_share, 1.0 + 1e-6);
+      last = e.absorber_share;
+    }
+    EXPECT_GT(fc.absorber_share_at_end, 0.5);
+  }
+  // The impact level equal to the design's peak recalibrates to the same speed (0.1 %): the TMD's
+  // time to 10 % of the peak is its optimum's. And a linear absorber's relative decay does not
+  // depend on the level: 2 mm and 8.81 cm agree to 2 % (the exact model's geometric terms).
+  const FamilyComparison& tmd = r.families[1];
+  ASSERT_TRUE(tmd.impact[0].ok && tmd.impact[1].ok);
+  EXPECT_NEAR(tmd.impact[1].reduction_10_s, tmd.optimum.metrics.reductions[2].time_s, 0.01 * tmd.impact[1].reduction_10_s);
+  EXPECT_NEAR(tmd.impact[0].reduction_10_s, tmd.impact[1].reduction_10_s, 0.02 * tmd.impact[1].reduction_10_s);
+  // The rod's activation threshold is known (slow flow) and the page's sentences name a winner.
+  ASSERT_TRUE(r.rod_activation.has_value());
+  EXPECT_TRUE(r.rod_activation->failure.empty()) << r.rod_activation->failure;
+  EXPECT_GT(r.rod_activation->threshold_m, 0.0);
+  const std::vector<std::string> f = comparison_findings(r);
+  ASSERT_EQ(f.size(), 4u);
+  EXPECT_NE(f[0].find("fastest is"), std::string::npos);
+
+  // The files: every number written, nothing as NaN.
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("absorber-compare-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  write_comparison(d.string(), r);
+  for (const char* name : {"comparison.json", "comparison.md", "impact_sweep.csv", "payload_sweep.csv", "mass_sweep.csv",
+                           "energy_share.csv", "report.html"}) {
+    std::ifstream in(d / name);
+    ASSERT_TRUE(in) << name;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (std::string(name) != "report.html")  // its base64 images may spell anything
+      EXPECT_EQ(ss.str().find("nan"), std::string::npos) << name;
+  }
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "comparison.json"));
+  EXPECT_EQ(j.at("families").size(), 3u);
+  EXPECT_EQ(j.at("families")[1].at("payload_sweep")[0].at("attenuation_time_s").get<double>(), tmd.payload[0].attenuation_time_s);
+  std::filesystem::remove_all(d);
+}
+
+TEST(Compare, RefusesFilesThatDescribeDifferentScenarios) {
+  ComparisonProblem p = small_problem();
+  p.nes.scenario.arm.tip_mass_kg = 0.5;
+  ComparisonOptions o;
+  try {
+    compare_families(p, o);
+    FAIL() << "different scenarios were compared";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("one scenario"), std::string::npos) << e.what();
+  }
+  o.added_mass_kg = -1.0;
+  EXPECT_THROW(compare_families(small_problem(), o), InputError);
+}
+
+}  // namespace
+}  // namespace absorber
