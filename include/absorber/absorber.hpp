@@ -21,6 +21,7 @@
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/analysis/slow_flow.hpp"
+#include "absorber/search/compare.hpp"
 #include "absorber/search/objective.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/polish.hpp"

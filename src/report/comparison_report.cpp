@@ -113,14 +113,15 @@ std::string impact_finding(const ComparisonResult& r) {
      << " (" << wins_text(wins, r.families[0].impact.size()) << " levels).";
   if (r.rod_activation && r.rod_activation->failure.empty()) {
     const double a = r.rod_activation->threshold_m;
-    int below = 0, below_slow = 0;
-    for (const auto& p : r.families[0].impact)
-      if (p.x < a) {
-        ++below;
-        if (!p.ok || p.reduction_10_censored) ++below_slow;
-      }
-    os << " The rod's activation threshold (slow flow, at the design impact) is " << num(a) << " m of link amplitude; "
-       << below << " level(s) lie below it, where the rod's 10 % time is censored or failed at " << below_slow << ".";
+    int below = 0, below_slow = 0, above = 0, above_slow = 0;
+    for (const auto& p : r.families[0].impact) {
+      const bool slow = !p.ok || p.reduction_10_censored;
+      (p.x < a ? below : above) += 1;
+      (p.x < a ? below_slow : above_slow) += slow ? 1 : 0;
+    }
+    os << " The rod's activation threshold (slow flow of eqs 25-26, at the design impact) is " << num(a)
+       << " m of link amplitude: of the " << below << " level(s) below it the rod's 10 % time is censored or failed at "
+       << below_slow << ", of the " << above << " above it at " << above_slow << ".";
   }
   return os.str();
 }

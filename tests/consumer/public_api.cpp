@@ -140,6 +140,14 @@ int main() {
   std::getline(brief, first_line);
   check(!first_line.empty(), "optimize: BriefReport", static_cast<double>(first_line.size()), 1);
 
+  // search/compare: its options are validated before any search (the study itself is tested in
+  // the project's tests; here only that the header and symbols are installed).
+  ComparisonOptions co;
+  std::string co_error;
+  check(co.IsValid(&co_error), "compare: default options valid", 1, 1);
+  co.added_mass_kg = -1.0;
+  check(!co.IsValid(&co_error) && co_error.find("added_mass_kg") != std::string::npos, "compare: negative mass refused", 0, 0);
+
   std::printf("%d failure(s)\n", failures);
   return failures == 0 ? 0 : 1;
 }
