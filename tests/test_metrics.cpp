@@ -118,3 +118,26 @@ TEST(Metrics, CrestBetweenSamplesIsRecoveredForTheThreshold) {
   const double last = (72 * std::numbers::pi - offset + std::acos(0.01 / 0.010003)) / kW;
   EXPECT_NEAR(m.attenuation.time_s, last, 1e-9);
 }
+
+TEST(Metrics, EnvelopeAndDecayIntegralOfAKnownEnvelope) {
+  // delta = A e^{-s/tau} sin(w s): hypot(delta, delta'/w) = A e^{-s/tau} (1 + O(1/(w tau))), here
+  // 1/(w tau) = 1.5e-3. Its crossing of L is at tau ln(A/L) (no quarter-period quantisation, unlike
+  // t_a), and the integral of its square over [0, T] is A^2 tau / 2 (1 - e^{-2T/tau}).
+  const double A = 0.08, tau = 3.0, T = 30.0;
+  const MetricsConfig c = config(10.0 + T);
+  const Metrics m = run(c, [&](double s) { return A * std::exp(-s / tau) * std::sin(kW * s); });
+  const double t_star = tau * std::log(A / 0.01);
+  EXPECT_FALSE(m.envelope_attenuation.censored);
+  EXPECT_NEAR(m.envelope_attenuation.time_s, t_star, 3e-3 * t_star);
+  const double integral = 0.5 * A * A * tau * (1.0 - std::exp(-2.0 * T / tau));
+  EXPECT_NEAR(m.decay_integral_m2_s, integral, 3e-3 * integral);
+  // The envelope is at or above |delta|: its time is never less than t_a.
+  EXPECT_GE(m.envelope_attenuation.time_s, m.attenuation.time_s);
+}
+
+TEST(Metrics, EnvelopeOfAConstantAmplitudeIsCensored) {
+  const MetricsConfig c = config(30.0);
+  const Metrics m = run(c, [](double s) { return 0.03 * std::sin(kW * s); });
+  EXPECT_TRUE(m.envelope_attenuation.censored);
+  EXPECT_NEAR(m.decay_integral_m2_s, 0.03 * 0.03 * 20.0, 1e-3 * 0.03 * 0.03 * 20.0);  // A^2 T
+}

@@ -212,3 +212,55 @@ TEST(OptimizeFamilies, BoundsFileNamesTheFamilyAndItsVariables) {
     EXPECT_EQ(e.where(), "/family");
   }
 }
+
+TEST(Objective, TheCliffOfTheMainJobIsAnExchangeBeatsOnlyTheIntegralIsContinuous) {
+  // Issue 18's case, exact model, calibrated, m3 = 0.05, c2 = 0.001, rc3 = 0.1: between
+  // r = 0.7417 and 0.742 m t_a jumps by 0.26 s (measured 2026-12-14: 5.9185 -> 6.1776 s). The
+  // envelope's time jumps too (5.922 -> 6.178 s): a beat of the energy exchange, not a crest, moves
+  // across the threshold there, and every "last time above" measure jumps with it. The decay
+  // integral changes by 1.5e-4 of itself.
+  Scenario s;
+  s.model = "exact";
+  s.impact.target_peak_m = 0.0881;
+  const Model model = build_model(s);
+  Workspace ws(model);
+  auto at = [&](double r) { return simulate(model, ws, AbsorberDesign{0.05, 0.001, 0.1, r}).metrics; };
+  const Metrics a = at(0.7417), b = at(0.742);
+  EXPECT_GT(b.attenuation.time_s - a.attenuation.time_s, 0.2);
+  EXPECT_GT(b.envelope_attenuation.time_s - a.envelope_attenuation.time_s, 0.2);
+  EXPECT_LT(std::abs(b.decay_integral_m2_s - a.decay_integral_m2_s), 1e-3 * a.decay_integral_m2_s);
+}
+
+TEST(Objective, EachKindIsMinimisedAndNamedInTheBoundsFile) {
+  for (ObjectiveKind k : {ObjectiveKind::EnvelopeAttenuationTime, ObjectiveKind::DecayIntegral}) {
+    SCOPED_TRACE(to_string(k));
+    OptimizeOptions o = small_options(2, true);
+    o.objective = k;
+    const OptimizeSummary s = optimize(calibrated_model(), o);
+    const double thr = calibrated_model().threshold_m();
+    // The optimum's objective is its measure (exact re-run) and no exact evaluation beats it.
+    const Metrics& m = s.optimum.metrics;
+    EXPECT_DOUBLE_EQ(s.optimum.objective, k == ObjectiveKind::DecayIntegral ? m.decay_integral_m2_s / (thr * thr)
+                                                                            : m.envelope_attenuation.time_s);
+    for (const DesignEvaluation& e : s.evaluations)
+      if (e.status == EvaluationStatus::Exact) EXPECT_LE(s.optimum.objective, e.objective + 1e-9);
+    // Early stopping changes nothing here either.
+    o.early_stopping = false;
+    const OptimizeSummary off = optimize(calibrated_model(), o);
+    EXPECT_EQ(off.optimum.objective, s.optimum.objective);
+  }
+  nlohmann::json b = {{"variables",
+                       {{"m3_kg", {{"lower", 0.05}, {"upper", 0.3}}},
+                        {"c2_N_m_s_per_rad", {{"lower", 0.0001}, {"upper", 0.001}}},
+                        {"rc3_m", {{"lower", 0.1}, {"upper", 0.5}}},
+                        {"r_m", {{"lower", 0.2}, {"upper", 0.8}}}}},
+                      {"objective", "decay_integral_s"}};
+  EXPECT_EQ(parse_bounds(b).options.objective, ObjectiveKind::DecayIntegral);
+  b["objective"] = "t_a";
+  try {
+    parse_bounds(b);
+    FAIL() << "an unknown objective was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "/objective");
+  }
+}

@@ -35,10 +35,28 @@ void MetricsAccumulator::crest(double t, double d, double rate) {
   }
 }
 
+// A(t) at a step point after the impact: its last time at or above the threshold (linear between
+// step points, where A varies slowly) and the trapezoid rule for the integral of A^2.
+void MetricsAccumulator::envelope(double t, double A) {
+  const double level = cfg_.threshold_m;
+  if (A >= level) {
+    env_last_above_ = t;
+    env_above_ = true;
+  } else if (env_above_ && env_have_prev_) {
+    env_last_above_ = std::max(env_last_above_, env_t_prev_ + (env_prev_ - level) / (env_prev_ - A) * (t - env_t_prev_));
+    env_above_ = false;
+  }
+  if (env_have_prev_) integral_ += 0.5 * (env_prev_ * env_prev_ + A * A) * (t - env_t_prev_);
+  env_t_prev_ = t;
+  env_prev_ = A;
+  env_have_prev_ = true;
+}
+
 void MetricsAccumulator::add(double t, double d, double rate, double beta, double beta_rate) {
   max_beta_ = std::max(max_beta_, std::abs(beta));
   const double a = std::abs(d);
   if (t >= cfg_.impact_time_s) {
+    envelope(t, std::hypot(d, rate / cfg_.omega_rad_s));
     if (a > peak_) {
       peak_ = a;
       peak_time_ = t;
@@ -103,6 +121,8 @@ Metrics MetricsAccumulator::finish() const {
   m.max_abs_beta_rad = max_beta_;
   auto crossing = [&](std::size_t k) { return level_crossing(levels_[k], last_above_[k], cfg_); };
   m.attenuation = crossing(0);
+  m.envelope_attenuation = level_crossing(cfg_.threshold_m, env_last_above_, cfg_);
+  m.decay_integral_m2_s = integral_;
   for (std::size_t k = 0; k < 3; ++k) m.reductions[k] = crossing(k + 1);
   return m;
 }

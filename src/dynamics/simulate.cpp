@@ -535,7 +535,8 @@ class KernelRun {
       }
       for (int i = 0; i < m_; ++i) x_[i] = y[i];
       observe(t);
-      if (options_.stop_if_above_after_s && acc_->last_above_threshold_s() > *options_.stop_if_above_after_s) {
+      if ((options_.stop_if_above_after_s && acc_->last_above_threshold_s() > *options_.stop_if_above_after_s) ||
+          (options_.stop_if_integral_above_m2_s && acc_->decay_integral_so_far_m2_s() > *options_.stop_if_integral_above_m2_s)) {
         res_.stopped_early = true;
         break;
       }

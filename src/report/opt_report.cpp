@@ -14,9 +14,20 @@ using nlohmann::json;
 
 namespace {
 
-const char* kObjectiveFormula =
-    "t_a when the response falls below the threshold for good; T (1 + residual / threshold) when censored "
-    "(T = horizon - impact time); 100 T for a failed or rejected design";
+std::string objective_formula(ObjectiveKind k) {
+  switch (k) {
+    case ObjectiveKind::EnvelopeAttenuationTime:
+      return "envelope_attenuation_time_s: the last time the link mode's energy envelope hypot(delta, delta'/omega_phi) "
+             "is at or above the threshold when it falls below it for good; T (1 + residual / threshold) when censored "
+             "(T = horizon - impact time); 100 T for a failed or rejected design";
+    case ObjectiveKind::DecayIntegral:
+      return "decay_integral_s: the integral of the envelope's square after the impact over threshold^2 (seconds at the "
+             "threshold's amplitude); 100 T max(1, (uncontrolled peak / threshold)^2) for a failed or rejected design";
+    default:
+      return "attenuation_time_s: t_a when the response falls below the threshold for good; T (1 + residual / threshold) "
+             "when censored (T = horizon - impact time); 100 T for a failed or rejected design";
+  }
+}
 
 
 std::string num(double v) {
@@ -62,6 +73,9 @@ json evaluation_json(const DesignEvaluation& e) {
   j["peak_endpoint_deflection_m"] = m.peak_endpoint_deflection_m;
   j[e.design.is_rod() ? "max_abs_beta_rad" : "max_abs_stroke_m"] = m.max_abs_beta_rad;
   j["reduction_times_s"] = metrics_json(m)["reduction_times_s"];
+  j["envelope_attenuation_time_s"] = m.envelope_attenuation.time_s;
+  j["envelope_censored"] = m.envelope_attenuation.censored;
+  j["decay_integral_m2_s"] = m.decay_integral_m2_s;
   return j;
 }
 
@@ -137,7 +151,8 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   const Box b = s.options.bounds.box();
   const auto& names = variable_names(s.options.bounds.family);
   for (int k = 0; k < 4; ++k) j["bounds"][names[k]] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
-  j["objective_formula"] = kObjectiveFormula;
+  j["objective"] = to_string(s.options.objective);
+  j["objective_formula"] = objective_formula(s.options.objective);
   j["wall_time_s"] = s.wall_time_s;
   return j;
 }
@@ -226,7 +241,9 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
      << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
      << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
      << s.options.threads << " thread(s).\n\n";
-  os << "Objective: " << kObjectiveFormula << ".\n\n";
+  os << "Objective: " << objective_formula(s.options.objective) << ". The optimum's three measures: t_a "
+     << num(s.optimum.metrics.attenuation.time_s) << " s, envelope t_a " << num(s.optimum.metrics.envelope_attenuation.time_s)
+     << " s, decay integral " << num(s.optimum.metrics.decay_integral_m2_s) << " m^2 s.\n\n";
   os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
      << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
   return os.str();
@@ -251,7 +268,8 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
     o << "index,phase," << columns << ",status,objective_s,attenuation_time_s,censored,"
          "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
-      << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m") << ",reason,activation_threshold_m,engages\n";
+      << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m")
+      << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
       o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << values(e.design) << ","
@@ -268,11 +286,19 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       }
       // The slow flow's activation estimate of every design (issue 3), none for a rejected one.
       if (!e.activation) {
-        o << ",,\n";
+        o << ",,";
       } else {
         const ActivationEstimate& a = *e.activation;
-        if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0) << "\n";
-        else o << ",,\n";  // the estimate failed (optimum.json says why for the optimum)
+        if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0);
+        else o << ",,";  // the estimate failed (optimum.json says why for the optimum)
+      }
+      // The smooth measures (issue 18), none for a failed or rejected design.
+      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
+        o << ",,,\n";
+      } else {
+        const Metrics& m = e.metrics;
+        o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
+          << num(m.decay_integral_m2_s) << "\n";
       }
     }
   });

@@ -82,7 +82,10 @@ json metrics_json(const Metrics& m) {
           {"residual_deflection_m", m.residual_deflection_m},
           {"reduction_times_s", r},
           {"reduction_censored", rc},
-          {"max_abs_beta_rad", m.max_abs_beta_rad}};
+          {"max_abs_beta_rad", m.max_abs_beta_rad},
+          {"envelope_attenuation_time_s", m.envelope_attenuation.time_s},
+          {"envelope_censored", m.envelope_attenuation.censored},
+          {"decay_integral_m2_s", m.decay_integral_m2_s}};
 }
 
 std::string scenario_statement(const Model& model) {

@@ -26,12 +26,32 @@ double horizon_after_impact(const Model& model) {
 }
 }  // namespace
 
-double failed_objective(const Model& model) { return kFailedObjectiveFactor * horizon_after_impact(model); }
+std::string to_string(ObjectiveKind k) { return objective_kind_names()[static_cast<std::size_t>(k)]; }
 
-double objective_value(const Model& model, const Metrics& m) {
-  const LevelCrossing& a = m.attenuation;
+const std::vector<std::string>& objective_kind_names() {
+  static const std::vector<std::string> names{"attenuation_time_s", "envelope_attenuation_time_s", "decay_integral_s"};
+  return names;
+}
+
+std::optional<ObjectiveKind> objective_kind(const std::string& name) {
+  const auto& n = objective_kind_names();
+  for (std::size_t k = 0; k < n.size(); ++k)
+    if (n[k] == name) return static_cast<ObjectiveKind>(k);
+  return std::nullopt;
+}
+
+double failed_objective(const Model& model, ObjectiveKind kind) {
+  const double base = kFailedObjectiveFactor * horizon_after_impact(model);
+  if (kind != ObjectiveKind::DecayIntegral) return base;
+  const double ratio = model.uncontrolled().peak_endpoint_deflection_m / model.threshold_m();
+  return base * std::max(1.0, ratio * ratio);
+}
+
+double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind) {
+  if (kind == ObjectiveKind::DecayIntegral) return m.decay_integral_m2_s / (model.threshold_m() * model.threshold_m());
+  const LevelCrossing& a = kind == ObjectiveKind::EnvelopeAttenuationTime ? m.envelope_attenuation : m.attenuation;
   if (!a.censored) return a.time_s;
-  return horizon_after_impact(model) * (1.0 + m.residual_deflection_m / a.level_m);
+  return horizon_after_impact(model) * (1.0 + m.residual_deflection_m / model.threshold_m());
 }
 
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d) {
@@ -69,12 +89,12 @@ std::optional<std::string> design_rejection(const Model& model, const AbsorberDe
   return std::nullopt;
 }
 
-DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason) {
+DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason, ObjectiveKind kind) {
   DesignEvaluation e;
   e.design = d;
   e.status = EvaluationStatus::Failed;
   e.reason = reason;
-  e.objective = failed_objective(model);
+  e.objective = failed_objective(model, kind);
   return e;
 }
 
@@ -85,31 +105,43 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
   if (auto why = design_rejection(model, d)) {
     e.status = EvaluationStatus::Rejected;
     e.reason = *why;
-    e.objective = failed_objective(model);
+    e.objective = failed_objective(model, options.objective);
     return e;
   }
   SimulateOptions so;
   const double t_imp = model.scenario().impact.enabled ? model.scenario().impact.time_s : 0.0;
+  const double thr = model.threshold_m();
+  const bool integral = options.objective == ObjectiveKind::DecayIntegral;
   if (options.early_stopping) {
-    if (std::isfinite(cutoff)) so.stop_if_above_after_s = t_imp + cutoff;
-    so.stop_when_settled = true;
+    // Both stops are safe: the envelope is at or above |delta| (its last time above the threshold
+    // is at least t_a's), and the integral only grows. After the settled stop the integral still
+    // grows a little, so it is off for that objective.
+    if (std::isfinite(cutoff)) {
+      if (integral) so.stop_if_integral_above_m2_s = cutoff * thr * thr;
+      else so.stop_if_above_after_s = t_imp + cutoff;
+    }
+    so.stop_when_settled = !integral;
   }
   const SimulationResult r = simulate(model, ws, d, so);
   e.rhs_evaluations = r.rhs_evaluations;
   if (!r.ok) {
     e.status = EvaluationStatus::Failed;
     e.reason = r.failure;
-    e.objective = failed_objective(model);
+    e.objective = failed_objective(model, options.objective);
     return e;
   }
   e.metrics = r.metrics;
   e.residual_exact = !r.stopped_early && !r.settled_early;
   if (r.stopped_early) {
-    // t_a already exceeds the cutoff: its last time above the threshold so far is a lower bound.
+    // The objective already exceeds the cutoff: its value so far is a lower bound.
     e.status = EvaluationStatus::LowerBound;
-    e.objective = r.metrics.attenuation.time_s;
+    const Metrics& m = r.metrics;
+    e.objective = integral ? m.decay_integral_m2_s / (thr * thr)
+                  : options.objective == ObjectiveKind::EnvelopeAttenuationTime
+                      ? std::max(m.envelope_attenuation.time_s, m.attenuation.time_s)
+                      : m.attenuation.time_s;
   } else {
-    e.objective = objective_value(model, r.metrics);
+    e.objective = objective_value(model, r.metrics, options.objective);
   }
   return e;
 }
@@ -136,9 +168,9 @@ std::vector<DesignEvaluation> BatchDesignEvaluator::evaluate(const std::vector<A
 #pragma omp critical(absorber_batch_error)
       if (!first_error) first_error = std::current_exception();
     } catch (const std::exception& e) {
-      out[i] = failed_evaluation(model_, designs[i], std::string("the evaluation threw: ") + e.what());
+      out[i] = failed_evaluation(model_, designs[i], std::string("the evaluation threw: ") + e.what(), options_.objective);
     } catch (...) {
-      out[i] = failed_evaluation(model_, designs[i], "the evaluation threw an unknown exception");
+      out[i] = failed_evaluation(model_, designs[i], "the evaluation threw an unknown exception", options_.objective);
     }
   }
   if (first_error) std::rethrow_exception(first_error);

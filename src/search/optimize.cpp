@@ -173,7 +173,7 @@ class Optimization {
   Optimization(const Model& model, const OptimizeOptions& options,
                const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop)
       : model_(model), options_(options), progress_(progress), stop_(stop),
-        evaluator_(model, options.threads, {options.early_stopping}) {
+        evaluator_(model, options.threads, {options.early_stopping, options.objective}) {
     s_.options = options;
     s_.beta0_rad_ = model.scenario().absorber.beta0_rad;
   }
@@ -216,7 +216,7 @@ class Optimization {
 
   // Exact, full-length runs (reference designs, the optimum, Pareto points).
   std::vector<DesignEvaluation> exact(const std::vector<AbsorberDesign>& ds) const {
-    BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), kExactRun);
+    BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), exact_run());
     return full.evaluate(ds, {});
   }
 
@@ -261,7 +261,7 @@ class Optimization {
     Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
     const auto f = [&](const std::vector<double>& x) {
       const DesignEvaluation e =
-          evaluate_design(model_, ws, design_at(x), HUGE_VAL, EvaluationOptions{options_.early_stopping});
+          evaluate_design(model_, ws, design_at(x), HUGE_VAL, EvaluationOptions{options_.early_stopping, options_.objective});
       count(e);
       s_.evaluations.push_back(e);
       if (progress_)
@@ -300,15 +300,15 @@ class Optimization {
     // these two evaluations failed with the reason; the search's own result stands.
     try {
       const Model other_model = build_model(other);
-      BatchDesignEvaluator ev(other_model, std::min(options_.threads, 2), kExactRun);
+      BatchDesignEvaluator ev(other_model, std::min(options_.threads, 2), exact_run());
       const auto r = ev.evaluate({s_.optimum.design, paper_optimum_design()}, {});
       s_.optimum_other_model = r[0];
       s_.paper_optimum_other_model = r[1];
       s_.simulations += 3;
     } catch (const InputError& e) {
       const std::string why = std::string("not evaluated in the ") + other.model + " model: " + e.what();
-      s_.optimum_other_model = failed_evaluation(model_, s_.optimum.design, why);
-      s_.paper_optimum_other_model = failed_evaluation(model_, paper_optimum_design(), why);
+      s_.optimum_other_model = failed_evaluation(model_, s_.optimum.design, why, options_.objective);
+      s_.paper_optimum_other_model = failed_evaluation(model_, paper_optimum_design(), why, options_.objective);
     }
   }
 
@@ -344,7 +344,7 @@ class Optimization {
       sc.impact.speed_m_s = model_.impact_speed_m_s();
       const Model mb = build_model(sc);
       Workspace ws(mb);
-      s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, kExactRun));
+      s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, exact_run()));
       s_.simulations += 2;
     }
   }
@@ -450,7 +450,7 @@ class Optimization {
     return std::move(s_);
   }
 
-  static constexpr EvaluationOptions kExactRun{false};
+  EvaluationOptions exact_run() const { return {false, options_.objective}; }
   const Model& model_;
   const OptimizeOptions& options_;
   const std::function<void(const OptimizeProgress&)>& progress_;
@@ -581,6 +581,7 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
     pr.finish();
   }
   r.boolean("early_stopping", p.options.early_stopping);
+  if (const int k = r.choice("objective", objective_kind_names()); k >= 0) p.options.objective = static_cast<ObjectiveKind>(k);
   r.finish();
   return p;
 }

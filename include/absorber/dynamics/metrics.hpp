@@ -2,6 +2,7 @@
 // Attenuation metrics of Sec 8 as MODEL-NOTES.md defines them, computed while the samples
 // stream in (no stored response needed), so the optimiser pays nothing for them.
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <vector>
 
@@ -22,6 +23,16 @@ struct Metrics {
   // 50 %, 25 %, 10 % of the uncontrolled peak; empty level (0) when no reference is known.
   std::array<LevelCrossing, 3> reductions{};
   double max_abs_beta_rad = 0.0;
+  // Issue 18, the smooth measures beside t_a. The link mode's amplitude from its energy,
+  // A(t) = u1(l2) sqrt(2 E_link / k11) = hypot(delta, delta' / omega_phi) with
+  // E_link = 1/2 m11 phi'^2 + 1/2 k11 phi^2 (one mode; with more, the same formula on the
+  // endpoint's signal at the first mode's frequency): unlike |delta| it has no crests, so its last
+  // crossing of the threshold moves continuously with the design where t_a jumps by a crest.
+  LevelCrossing envelope_attenuation;  // the last time A(t) is at or above the threshold
+  // The integral of A(t)^2 after the impact [m^2 s]: (2 u1(l2)^2 / k11) times the integral of
+  // E_link, twice the integral of delta^2 for a slowly decaying oscillation. A run stopped early
+  // holds the integral so far (a lower bound).
+  double decay_integral_m2_s = 0.0;
 };
 
 inline constexpr std::array<double, 3> kReductionFractions{0.5, 0.25, 0.1};
@@ -61,6 +72,7 @@ class MetricsAccumulator {
   Metrics finish() const;
   // The last time |delta| was at or above the threshold so far (absolute time; -inf if never).
   double last_above_threshold_s() const { return last_above_[0]; }
+  double decay_integral_so_far_m2_s() const { return integral_; }
 
  private:
   void crest(double t, double delta, double rate);
@@ -71,6 +83,9 @@ class MetricsAccumulator {
   double t_prev_[2]{}, d_prev_[2]{}, r_prev_[2]{}, b_prev_[2]{}, br_prev_[2]{};
   int count_ = 0;
   double peak_ = 0.0, peak_time_ = 0.0, residual_ = 0.0, max_beta_ = 0.0;
+  void envelope(double t, double A);
+  double env_last_above_ = -HUGE_VAL, env_t_prev_ = 0.0, env_prev_ = 0.0, integral_ = 0.0;
+  bool env_have_prev_ = false, env_above_ = false;
 };
 
 // Convenience for tests and post-processing: metrics of a stored signal.

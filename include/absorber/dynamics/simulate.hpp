@@ -28,6 +28,8 @@ struct SimulateOptions {
   // Early stop: once |delta| is at or above the threshold later than this absolute time, the run's
   // t_a is already worse than a known best; it stops and says so (metrics then partial).
   std::optional<double> stop_if_above_after_s;
+  // The same for the decay integral (Metrics::decay_integral_m2_s), which only grows.
+  std::optional<double> stop_if_integral_above_m2_s;
   // Overrides the reference peak used for reduction times (default: the model's uncontrolled peak).
   std::optional<double> reference_peak_m;
   // Early stop once the response is settled for good: after the impact, when the endpoint
@@ -55,7 +57,7 @@ struct EnergyBalance {
 struct SimulationResult {
   bool ok = false;
   std::string failure;          // why it failed (ok == false)
-  bool stopped_early = false;   // by SimulateOptions::stop_if_above_after_s: metrics are lower bounds
+  bool stopped_early = false;   // by stop_if_above_after_s or stop_if_integral_above_m2_s: metrics are lower bounds
   bool settled_early = false;   // by SimulateOptions::stop_when_settled: residual not computed
   double end_time_s = 0.0;      // where the run ended
   Coefficients coefficients;        // of eqs (25)-(26) for this design (whatever the model); a point absorber's: the link's

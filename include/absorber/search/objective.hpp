@@ -39,17 +39,32 @@ struct DesignEvaluation {
 //                                         envelope (no flat plateau for the swarm);
 //   kFailedObjectiveFactor * T            for a failed or rejected design (finite, worst).
 inline constexpr double kFailedObjectiveFactor = 100.0;
-double objective_value(const Model& model, const Metrics& m);
-double failed_objective(const Model& model);
+
+// What the search minimises (issue 18; a bounds file's "objective"):
+//   attenuation_time_s (default): t_a as above;
+//   envelope_attenuation_time_s: the same rule on the link mode's energy envelope
+//     (Metrics::envelope_attenuation), censored designs ranked by T (1 + residual / threshold);
+//   decay_integral_s: Metrics::decay_integral_m2_s / threshold^2, the integral of the envelope's
+//     square in seconds at the threshold's amplitude (continuous in the design: no crossing);
+//     a failed design gets kFailedObjectiveFactor T max(1, (uncontrolled peak / threshold)^2),
+//     above any run's integral.
+enum class ObjectiveKind { AttenuationTime, EnvelopeAttenuationTime, DecayIntegral };
+std::string to_string(ObjectiveKind k);
+std::optional<ObjectiveKind> objective_kind(const std::string& name);
+const std::vector<std::string>& objective_kind_names();
+double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind = ObjectiveKind::AttenuationTime);
+double failed_objective(const Model& model, ObjectiveKind kind = ObjectiveKind::AttenuationTime);
 
 // A design that could not be evaluated, with the reason (status Failed, the failed objective).
-DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason);
+DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason,
+                                   ObjectiveKind kind = ObjectiveKind::AttenuationTime);
 
 // Why a design cannot be built for this scenario (nullopt if it can).
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d);
 
 struct EvaluationOptions {
   bool early_stopping = true;  // cutoff stop and settled stop (both leave the optimum unchanged)
+  ObjectiveKind objective = ObjectiveKind::AttenuationTime;
 };
 
 // Evaluates one design. cutoff: values above it may be returned as lower bounds (+inf: exact).
