@@ -62,6 +62,7 @@ add_library(absorber
   src/search/polish.cpp
   src/search/optimize.cpp
   src/search/compare.cpp
+  src/search/landscape.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)
   src/report/summary.cpp
   src/report/atomic_file.cpp

@@ -24,7 +24,7 @@ import time
 
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "track", "wbr"}
 SIM_FIGURES = ["fig5", "fig7", "fig8", "fig9", "beta0"]
-OPT_FIGURES = SIM_FIGURES + ["pso", "pareto_m3", "pareto_residual", "swarm"]
+OPT_FIGURES = SIM_FIGURES + ["scans", "pso", "pareto_m3", "pareto_residual", "swarm"]
 
 
 class Page(html.parser.HTMLParser):

@@ -6,6 +6,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/analysis/calibration.hpp"
+#include "absorber/search/landscape.hpp"
 #include "absorber/search/optimize.hpp"
 
 using namespace absorber;
@@ -236,6 +237,7 @@ TEST(Objective, EachKindIsMinimisedAndNamedInTheBoundsFile) {
     SCOPED_TRACE(to_string(k));
     OptimizeOptions o = small_options(2, true);
     o.objective = k;
+    o.companion_runs = false;  // the objective alone is under test
     const OptimizeSummary s = optimize(calibrated_model(), o);
     const double thr = calibrated_model().threshold_m();
     // The optimum's objective is its measure (exact re-run) and no exact evaluation beats it.
@@ -263,4 +265,58 @@ TEST(Objective, EachKindIsMinimisedAndNamedInTheBoundsFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "/objective");
   }
+}
+
+TEST(Landscape, NearestJumpOfASyntheticScan) {
+  // A smooth ramp with one step of 0.3 s between x = 0.52 and 0.53: found there, signed, at its
+  // distance from the centre; the ramp's own steps (0.01 s) are not jumps.
+  Scan1D s;
+  s.center = 0.5;
+  s.fine = true;
+  for (int i = 0; i <= 10; ++i) {
+    s.x.push_back(0.45 + 0.01 * i);
+    DesignEvaluation e;
+    e.metrics.attenuation.time_s = 6.0 + 0.01 * i + (s.x.back() > 0.525 ? 0.3 : 0.0);
+    s.points.push_back(e);
+  }
+  const auto j = nearest_jump(s);
+  ASSERT_TRUE(j.has_value());
+  EXPECT_NEAR(j->at, 0.525, 1e-12);
+  EXPECT_NEAR(j->distance, 0.025, 1e-12);
+  EXPECT_NEAR(j->size_s, 0.31, 1e-12);
+  for (auto& e : s.points) e.metrics.attenuation.time_s = 6.0;
+  EXPECT_FALSE(nearest_jump(s).has_value());
+}
+
+TEST(Landscape, TheMainJobsOptimumIsOnACliffAndTheGridHasItsShape) {
+  // The cliff of issue 18 (Objective.TheCliff... above): 1 mm in r crosses it, so the worst of the
+  // 24 neighbours is > 2 % above the design (measured 2026-12-14: 6.32 s against 5.918 s).
+  Scenario sc;
+  sc.model = "exact";
+  sc.impact.target_peak_m = 0.0881;
+  const Model model = build_model(sc);
+  DesignBounds b;
+  LandscapeOptions lo;
+  lo.threads = 2;
+  const AbsorberDesign d{0.05, 0.001, 0.1, 0.741};
+  const LocalRobustness r = local_robustness(model, b, d, lo);
+  ASSERT_EQ(r.neighbours.size(), 24u);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_TRUE(r.on_cliff);
+  EXPECT_GT(r.worst_attenuation_time_s, 1.02 * r.center_attenuation_time_s);
+  EXPECT_GE(r.worst_attenuation_time_s, r.mean_attenuation_time_s);
+  // A 3 x 3 grid over (m3, r) on a shorter horizon: the points in row-major order at the axes.
+  Scenario s30 = sc;
+  s30.simulation.t_end_s = 30.0;
+  const Model m30 = build_model(s30);
+  lo.objective = ObjectiveKind::DecayIntegral;
+  const Landscape2D g = landscape_grid(m30, b, d, 0, 3, 3, lo);
+  ASSERT_EQ(g.points.size(), 9u);
+  EXPECT_EQ(g.xa.front(), b.m3_kg.lower);
+  EXPECT_EQ(g.xb.back(), b.r_m.upper);
+  EXPECT_EQ(g.points[1 * 3 + 2].design.m3_kg, g.xa[1]);
+  EXPECT_EQ(g.points[1 * 3 + 2].design.r_m, g.xb[2]);
+  EXPECT_EQ(g.points[4].design.c2_N_m_s_per_rad, d.c2_N_m_s_per_rad);
+  const double thr = m30.threshold_m();
+  EXPECT_DOUBLE_EQ(g.points[4].objective, g.points[4].metrics.decay_integral_m2_s / (thr * thr));
 }

@@ -22,6 +22,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/search/compare.hpp"
+#include "absorber/search/landscape.hpp"
 #include "absorber/search/objective.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/polish.hpp"

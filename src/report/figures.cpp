@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
@@ -123,6 +124,32 @@ std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& 
 }
 
 }  // namespace
+
+Figure scans_figure(const fs::path& dir, const std::vector<std::pair<std::string, double>>& variables, const std::string& scan,
+                    const std::string& id, const std::string& caption, const std::string& title) {
+  std::ostringstream os;
+  os << "set datafile missing ''\nset multiplot layout 2,2 title " << gp(title) << "\nset key top left font ',9'\n"
+     << "set format x '%.4g'\nset xtics font ',8'\nset ytics nomirror\nset y2tics\nset ylabel 'time after the impact [s]'\nset y2label 'decay integral [s]'\n";
+  const std::string file = gp_file(dir / "scans.csv");
+  for (const auto& [name, center] : variables) {
+    char c[64];
+    std::snprintf(c, sizeof c, "%.12g", center);
+    const std::string pick = "(strcol(1) eq " + gp(name) + " && strcol(2) eq " + gp(scan) + " ? $3 : NaN)";
+    os << "set xlabel " << gp(name) << "\nset arrow 1 from " << c << ", graph 0 to " << c
+       << ", graph 1 nohead dt 2 lc rgb '#555555'\nplot " << file << " every ::1 using " << pick
+       << ":5 with linespoints pt 7 ps 0.5 lc rgb '#d62728' title 't_a', '' every ::1 using " << pick
+       << ":7 with linespoints pt 5 ps 0.4 lc rgb '#1f77b4' title 'envelope t_a', '' every ::1 using " << pick
+       << ":8 axes x1y2 with lines lw 2 lc rgb '#2ca02c' title 'decay integral'\n";
+  }
+  os << "unset multiplot\n";
+  Figure f;
+  f.id = id;
+  f.caption = caption;
+  f.script = os.str();
+  f.needs = {"scans.csv"};
+  f.tall = true;
+  return f;
+}
 
 DrawnFigures draw_figures(const std::vector<Figure>& figures, const fs::path& d, const std::string& gnuplot,
                           const std::string& caption_suffix) {

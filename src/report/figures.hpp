@@ -24,6 +24,12 @@ std::string base64(const std::string& in);
 // The program as the shell would find it, or "" if it is not there.
 std::string find_program(const std::string& name);
 
+// The 1-D scans of scans.csv (opt_report.hpp: write_scans_csv) as a 2 x 2 panel: for each
+// variable t_a, the envelope's time and the decay integral (right axis) against it, the design
+// marked. `scan` is "fine" (around the design) or "coarse" (the whole box).
+Figure scans_figure(const std::filesystem::path& dir, const std::vector<std::pair<std::string, double>>& variables,
+                    const std::string& scan, const std::string& id, const std::string& caption, const std::string& title);
+
 struct DrawnFigures {
   std::string html;                // one <figure> per figure, a warning in place of a figure not drawn
   int drawn = 0;

@@ -59,6 +59,70 @@ json design_json(const AbsorberDesign& d) {
   return j;
 }
 
+json local_robustness_json(const LocalRobustness& r, AbsorberFamily family) {
+  json steps = json::array();
+  for (int k = 0; k < 4; ++k) steps.push_back(local_step_text(family, k));
+  return {{"neighbourhood", steps},
+          {"points", "the 8 one-at-a-time +-steps and the 16 corners of the box of steps, exact runs"},
+          {"neighbours", static_cast<long>(r.neighbours.size())},
+          {"center_attenuation_time_s", r.center_attenuation_time_s},
+          {"worst_attenuation_time_s", r.worst_attenuation_time_s},
+          {"mean_attenuation_time_s", r.mean_attenuation_time_s},
+          {"worst_objective", r.worst_objective},
+          {"mean_objective", r.mean_objective},
+          {"failed", r.failed},
+          {"on_cliff", r.on_cliff},
+          {"cliff_rule", "the worst neighbour's t_a exceeds the design's by more than 2 %, or a neighbour fails"}};
+}
+
+std::string local_robustness_sentence(const LocalRobustness& r, AbsorberFamily family) {
+  std::ostringstream os;
+  os.precision(4);
+  os << "Within ";
+  for (int k = 0; k < 4; ++k) os << (k ? ", " : "") << local_step_text(family, k);
+  os << " (24 neighbours) t_a is at worst " << r.worst_attenuation_time_s << " s and on average " << r.mean_attenuation_time_s
+     << " s against the design's " << r.center_attenuation_time_s << " s";
+  if (r.failed) os << "; " << r.failed << " neighbour(s) failed or were rejected";
+  if (r.on_cliff)
+    os << ": the design sits on a cliff (a small manufacturing error costs " << (r.worst_attenuation_time_s - r.center_attenuation_time_s)
+       << " s); the envelope or integral objective, or a robust statistic, chooses a design that does not.";
+  else
+    os << ": no cliff within the tolerances.";
+  return os.str();
+}
+
+json scans_json(const std::vector<Scan1D>& scans) {
+  json a = json::array();
+  for (const Scan1D& sc : scans) {
+    if (!sc.fine) continue;
+    json j = {{"variable", sc.name}, {"center", sc.center}, {"window", {sc.x.front(), sc.x.back()}}, {"points", sc.x.size()}};
+    if (const auto jump = nearest_jump(sc))
+      j["nearest_jump"] = {{"at", jump->at}, {"distance", jump->distance}, {"t_a_change_s", jump->size_s}};
+    else
+      j["nearest_jump"] = nullptr;
+    a.push_back(j);
+  }
+  return a;
+}
+
+void write_scans_csv(const std::string& path, const std::vector<Scan1D>& scans, const Model& model) {
+  const double thr = model.threshold_m();
+  write_file_atomically(path, [&](std::ostream& o) {
+    o << "variable,scan,x,status,attenuation_time_s,censored,envelope_attenuation_time_s,decay_integral_s,objective\n";
+    for (const Scan1D& sc : scans)
+      for (std::size_t i = 0; i < sc.x.size(); ++i) {
+        const DesignEvaluation& e = sc.points[i];
+        o << sc.name << "," << (sc.fine ? "fine" : "coarse") << "," << num(sc.x[i]) << "," << to_string(e.status) << ",";
+        if (e.status == EvaluationStatus::Exact)
+          o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
+            << num(e.metrics.envelope_attenuation.time_s) << "," << num(e.metrics.decay_integral_m2_s / (thr * thr)) << ","
+            << num(e.objective) << "\n";
+        else
+          o << ",,,,\n";
+      }
+  });
+}
+
 json evaluation_json(const DesignEvaluation& e) {
   json j = {{"design", design_json(e.design)}, {"status", to_string(e.status)}, {"objective_s", e.objective}};
   if (e.status == EvaluationStatus::Rejected || e.status == EvaluationStatus::Failed) {
@@ -118,6 +182,8 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
                            {"optimum", evaluation_json(s.optimum_other_model)},
                            {"paper_optimum", evaluation_json(s.paper_optimum_other_model)}};
   }
+  if (s.local_robustness) j["local_robustness"] = local_robustness_json(*s.local_robustness, s.options.bounds.family);
+  if (!s.scans.empty()) j["scans"] = scans_json(s.scans);
   j["beta0_sensitivity"] = json::array();
   for (const auto& [b0, e] : s.beta0_sensitivity) {
     json row = evaluation_json(e);
@@ -241,6 +307,16 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
      << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
      << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
      << s.options.threads << " thread(s).\n\n";
+  if (s.local_robustness) os << "Local robustness: " << local_robustness_sentence(*s.local_robustness, s.options.bounds.family) << "\n\n";
+  for (const Scan1D& sc : s.scans) {
+    if (!sc.fine) continue;
+    const auto jump = nearest_jump(sc);
+    os << "Scan of " << sc.name << " over [" << num(sc.x.front()) << ", " << num(sc.x.back()) << "]: "
+       << (jump ? "the nearest jump of t_a (" + num(jump->size_s) + " s) is " + num(jump->distance) + " from the optimum, at " + num(jump->at)
+                : std::string("no jump of t_a"))
+       << ".\n";
+  }
+  if (!s.scans.empty()) os << "\n";
   os << "Objective: " << objective_formula(s.options.objective) << ". The optimum's three measures: t_a "
      << num(s.optimum.metrics.attenuation.time_s) << " s, envelope t_a " << num(s.optimum.metrics.envelope_attenuation.time_s)
      << " s, decay integral " << num(s.optimum.metrics.decay_integral_m2_s) << " m^2 s.\n\n";
@@ -339,6 +415,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       o << "\n";
     }
   });
+  if (!s.scans.empty()) write_scans_csv((d / "scans.csv").string(), s.scans, model);
   write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
     o << "beta0_rad,attenuation_time_s,censored,status\n";
     // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.

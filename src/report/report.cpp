@@ -238,6 +238,30 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   const json& o = f.optimum;
   const json& opt = o.at("optimum");
   const std::vector<std::string> vars = design_variables(o);
+  if (o.contains("scans")) {  // the 1-D scans through the optimum (issue 18)
+    std::vector<std::pair<std::string, double>> centres;
+    std::string jumps;
+    for (const json& sc : o.at("scans")) {
+      centres.emplace_back(sc.at("variable").get<std::string>(), sc.at("center").get<double>());
+      if (sc.at("nearest_jump").is_object())
+        jumps += (jumps.empty() ? "" : "; ") + sc.at("variable").get<std::string>() + ": " +
+                 num(sc.at("nearest_jump").at("t_a_change_s").get<double>()) + " s at " +
+                 num(sc.at("nearest_jump").at("distance").get<double>()) + " from the optimum";
+    }
+    std::string robust;
+    if (o.contains("local_robustness")) {
+      const json& lr = o.at("local_robustness");
+      robust = std::string(lr.at("on_cliff").get<bool>() ? " The optimum sits on a cliff: " : " No cliff within the tolerances: ") +
+               "worst t_a of its 24 neighbours " + num(lr.at("worst_attenuation_time_s").get<double>()) + " s against " +
+               num(lr.at("center_attenuation_time_s").get<double>()) + " s.";
+    }
+    out.push_back(detail::scans_figure(
+        d, centres, "fine", "scans",
+        "The objective's landscape through the optimum: each variable over +-5 local steps (1 mm for lengths, 1 % "
+        "otherwise), the others at the optimum; t_a, the energy envelope's time and the decay integral (right axis). "
+        "Nearest jumps of t_a: " + (jumps.empty() ? std::string("none in the windows") : jumps) + "." + robust,
+        "Landscape through the optimum (exact runs)\n" + sub));
+  }
   const bool rod = vars.front() == "m3_kg";
   const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
   const double opt_res = opt.value("residual_deflection_m", std::nan(""));

@@ -197,6 +197,7 @@ class Optimization {
     if (options_.companion_runs) {
       evaluate_in_other_model();
       evaluate_beta0_sensitivity();
+      local_landscape();
       pareto_fronts();
     }
     return finish();
@@ -417,6 +418,18 @@ class Optimization {
     const auto redo = exact(ds);
     for (std::size_t k = 0; k < redo_idx.size(); ++k) s_.evaluations[redo_idx[k]] = redo[k];
     s_.simulations += static_cast<long>(redo_idx.size());
+  }
+
+  // The optimum's neighbourhood and the 1-D scans through it (issue 18): exact runs.
+  void local_landscape() {
+    LandscapeOptions lo;
+    lo.threads = options_.threads;
+    lo.objective = options_.objective;
+    lo.coarse_points = 0;  // the fine scans only: the report draws them; absorber-landscape has the whole box
+    s_.local_robustness = local_robustness(model_, options_.bounds, s_.optimum.design, lo);
+    s_.scans = scans_through(model_, options_.bounds, s_.optimum.design, lo);
+    s_.simulations += static_cast<long>(s_.local_robustness->neighbours.size()) + 1;
+    for (const Scan1D& sc : s_.scans) s_.simulations += static_cast<long>(sc.points.size());
   }
 
   void pareto_fronts() {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "absorber/search/landscape.hpp"
 #include "absorber/search/objective.hpp"
 #include "absorber/search/polish.hpp"
 #include "absorber/search/pso.hpp"
@@ -115,6 +116,10 @@ struct OptimizeSummary {
   // The optimum at other initial absorber angles (MODEL-NOTES.md: t_a depends on beta0 roughly
   // like log(1 / beta0), and the reports show it): beta0 / 10, the scenario's, beta0 * 10.
   std::vector<std::pair<double, DesignEvaluation>> beta0_sensitivity;
+  // The landscape through the optimum (issue 18): its neighbours within manufacturing tolerances
+  // and the 1-D scans along each variable (exact runs, companion runs).
+  std::optional<LocalRobustness> local_robustness;
+  std::vector<Scan1D> scans;
 
   PsoResult pso;
   std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
