@@ -70,6 +70,7 @@ add_library(absorber
   src/report/report.cpp
   src/report/figures.cpp
   src/report/comparison_report.cpp
+  src/report/landscape_report.cpp
   src/report/reproduction_tables.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
@@ -89,7 +90,7 @@ target_link_libraries(absorber
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-foreach(app absorber-sim absorber-opt absorber-report absorber-compare)
+foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
   string(REPLACE "-" "_" src ${app})
   add_executable(${app} apps/${src}.cpp apps/cli_common.cpp)
   target_link_libraries(${app} PRIVATE absorber_internal CLI11::CLI11)
@@ -107,7 +108,7 @@ install(TARGETS absorber EXPORT absorberTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS absorber-sim absorber-opt absorber-report absorber-compare absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the public headers only
 install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
 configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake

@@ -10,6 +10,7 @@ function(absorber_test name)
     ABSORBER_OPT="$<TARGET_FILE:absorber-opt>"
     ABSORBER_REPORT="$<TARGET_FILE:absorber-report>"
     ABSORBER_COMPARE="$<TARGET_FILE:absorber-compare>"
+    ABSORBER_LANDSCAPE="$<TARGET_FILE:absorber-landscape>"
     ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -34,7 +35,7 @@ absorber_test(test_optimize)
 absorber_test(test_families)
 absorber_test(test_compare)
 absorber_test(test_cli)
-add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-compare)
+add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
 
 # find_package(absorber) from a separate project after cmake --install.
 add_test(NAME Install.ConsumerProjectBuildsAndRuns

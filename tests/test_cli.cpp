@@ -470,3 +470,43 @@ TEST(CompareCli, BadInputExitsTwoWithTheFlagAndNothingWritten) {
   EXPECT_FALSE(fs::exists(d / "o" / "comparison.json"));
   fs::remove_all(d);
 }
+
+// ---- absorber-landscape ----
+
+TEST(LandscapeCli, BadFlagsExitTwoAndASmallGridWritesItsFiles) {
+  const fs::path d = temp_dir("landscape");
+  const std::string b = write(d, "b.json", small_bounds());
+  const std::string out = " --out " + (d / "o").string();
+  CliRun r = run_program(ABSORBER_LANDSCAPE, "--bounds " + b + " --vars m3_kg,k3_N_per_m3" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--vars"), std::string::npos) << r.output;
+  r = run_program(ABSORBER_LANDSCAPE, "--bounds " + b + " --vars m3_kg,r_m --grid 1" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = run_program(ABSORBER_LANDSCAPE, "--bounds " + b + " --vars m3_kg,r_m --center " + b + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/optimum/design"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "landscape.csv"));
+  r = run_program(ABSORBER_LANDSCAPE, "--bounds " + b + " --vars r_m,m3_kg --grid 2 --threads 2" + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  // 2 x 2 grid: a header, two rows of two, a blank line between them; every cell ran.
+  std::ifstream in(d / "o" / "landscape.csv");
+  std::string line;
+  int rows = 0, blank = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("m3_kg,r_m,status,attenuation_time_s", 0), 0u) << line;
+  while (std::getline(in, line)) {
+    if (line.empty()) ++blank;
+    else {
+      ++rows;
+      EXPECT_NE(line.find(",exact,"), std::string::npos) << line;
+      EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_EQ(blank, 1);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "o" / "landscape.json"));
+  EXPECT_EQ(j.at("grid").at("failed_or_rejected"), 0);
+  EXPECT_EQ(j.at("local_robustness").at("neighbours"), 24);
+  EXPECT_TRUE(fs::exists(d / "o" / "report.html"));
+  fs::remove_all(d);
+}

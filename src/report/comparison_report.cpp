@@ -423,17 +423,13 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   const std::vector<std::string> findings = comparison_findings(r);
   const detail::DrawnFigures drawn = detail::draw_figures(figures(r, findings, d), d, gnuplot, "");
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>absorber-compare: rod-2to1, tmd, nes</title>\n"
-       << "<style>body{font-family:\"DejaVu Sans\",Helvetica,Arial,sans-serif;max-width:1080px;margin:24px auto;padding:0 16px;color:#222}"
-          "table{border-collapse:collapse}th,td{border:1px solid #ddd;padding:4px 8px}.warn{background:#fff4e5;padding:8px 12px}"
-          "figure img{max-width:100%}figcaption{color:#444;font-size:0.92em}</style>\n</head>\n<body>\n"
-       << "<h1>Is the 2:1 rod worth it? Three absorber families at " << detail::html_escape(num(r.options.added_mass_kg)) << " kg</h1>\n";
   if (!drawn.gnuplot_found) html << "<p class=\"warn\">gnuplot not found on PATH: figures not drawn; the data are in the CSV files.</p>\n";
   for (const auto& n : drawn.notes) html << "<p class=\"warn\">" << detail::html_escape(n) << "</p>\n";
   html << "<h2>Findings</h2>\n<ul>\n";
   for (const auto& f : findings) html << "<li>" << detail::html_escape(f) << "</li>\n";
-  html << "</ul>\n<h2>Figures</h2>\n" << drawn.html << "<h2>Tables</h2>\n<pre>" << detail::html_escape(md) << "</pre>\n</body>\n</html>\n";
-  write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << html.str(); });
+  html << "</ul>\n<h2>Figures</h2>\n" << drawn.html << "<h2>Tables</h2>\n<pre>" << detail::html_escape(md) << "</pre>\n";
+  const std::string page = detail::page_html("Is the 2:1 rod worth it? Three absorber families at " + num(r.options.added_mass_kg) + " kg", html.str());
+  write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
   ReportOutcome out;
   out.figures = drawn.drawn;
   out.gnuplot_found = drawn.gnuplot_found;

@@ -195,4 +195,12 @@ DrawnFigures draw_figures(const std::vector<Figure>& figures, const fs::path& d,
   return out;
 }
 
+std::string page_html(const std::string& title, const std::string& body) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) +
+         "</title>\n<style>body{font-family:\"DejaVu Sans\",Helvetica,Arial,sans-serif;max-width:1080px;margin:24px auto;"
+         "padding:0 16px;color:#222}table{border-collapse:collapse}th,td{border:1px solid #ddd;padding:4px 8px}"
+         ".warn{background:#fff4e5;padding:8px 12px}figure img{max-width:100%}figcaption{color:#444;font-size:0.92em}"
+         "</style>\n</head>\n<body>\n<h1>" + html_escape(title) + "</h1>\n" + body + "</body>\n</html>\n";
+}
+
 }  // namespace absorber::detail

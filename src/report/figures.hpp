@@ -40,4 +40,7 @@ struct DrawnFigures {
 DrawnFigures draw_figures(const std::vector<Figure>& figures, const std::filesystem::path& run_dir,
                           const std::string& gnuplot, const std::string& caption_suffix);
 
+// A self-contained page: the shared style, a title and the body's HTML.
+std::string page_html(const std::string& title, const std::string& body);
+
 }  // namespace absorber::detail
