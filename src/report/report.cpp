@@ -408,6 +408,7 @@ std::string inputs_and_results(const RunFacts& f) {
     in.push_back({"polish", o.at("polish").at("algorithm").get<std::string>() + ", " +
                                 std::to_string(o.at("polish").at("evaluations").get<int>()) + " evaluations (" +
                                 o.at("polish").at("result").get<std::string>() + ")"});
+    if (o.contains("objective")) in.push_back({"objective", o.at("objective").get<std::string>()});
     os << "<h2>Inputs</h2>\n" << kv_table(in);
     std::vector<std::pair<std::string, std::string>> res{
         {"optimum", design_text(opt.at("design"))},
@@ -424,6 +425,16 @@ std::string inputs_and_results(const RunFacts& f) {
         {"simulations", std::to_string(o.at("evaluations").at("simulations").get<long>()) + " (" +
                             std::to_string(o.at("evaluations").at("failed").get<long>()) + " failed), wall time " +
                             num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
+    if (opt.contains("envelope_attenuation_time_s"))  // the three measures whatever was minimised (issue 18)
+      res.push_back({"the optimum's smooth measures", "envelope t_a " + num(opt.at("envelope_attenuation_time_s").get<double>()) +
+                                                          " s, decay integral " + num(opt.at("decay_integral_m2_s").get<double>()) + " m^2 s"});
+    if (o.contains("local_robustness")) {
+      const json& lr = o.at("local_robustness");
+      res.push_back({"local robustness (24 neighbours, 1 mm / 1 %)",
+                     std::string(lr.at("on_cliff").get<bool>() ? "ON A CLIFF: " : "no cliff: ") + "t_a mean " +
+                         num(lr.at("mean_attenuation_time_s").get<double>()) + " s, worst " +
+                         num(lr.at("worst_attenuation_time_s").get<double>()) + " s"});
+    }
     if (o.contains("in_other_model"))
       res.push_back({"the optimum in model " + o.at("in_other_model").at("model").get<std::string>(),
                      time_text(o.at("in_other_model").at("optimum"), "attenuation_time_s", "censored")});
