@@ -320,3 +320,31 @@ TEST(Landscape, TheMainJobsOptimumIsOnACliffAndTheGridHasItsShape) {
   const double thr = m30.threshold_m();
   EXPECT_DOUBLE_EQ(g.points[4].objective, g.points[4].metrics.decay_integral_m2_s / (thr * thr));
 }
+
+TEST(Optimize, ActiveBoundsListExactlyTheVariablesOnABoundWithAnExactStepInward) {
+  // Invariant of the definition: a variable is listed iff it lies within 1e-3 of its range from
+  // a bound, and its inward run differs from the optimum in that variable alone, by 1 % of the range.
+  const OptimizeSummary& s = run(2, true);
+  const Box box = s.options.bounds.box();
+  const std::vector<double> x = design_vector(s.optimum.design);
+  std::size_t expected = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double range = box.upper[k] - box.lower[k];
+    expected += (std::abs(x[k] - box.lower[k]) <= kActiveBoundTolerance * range) + (std::abs(x[k] - box.upper[k]) <= kActiveBoundTolerance * range);
+  }
+  ASSERT_EQ(s.active_bounds.size(), expected);
+  EXPECT_GT(expected, 0u);  // this small problem ends on bounds too, so the checks below run
+  for (const ActiveBound& a : s.active_bounds) {
+    SCOPED_TRACE(a.variable);
+    std::size_t k = 0;
+    while (variable_names(s.options.bounds.family)[k] != a.variable) ++k;
+    const std::vector<double> xi = design_vector(a.inward.design);
+    const double range = box.upper[k] - box.lower[k];
+    EXPECT_NEAR(a.step, 0.01 * range, 1e-15);
+    EXPECT_NEAR(xi[k], a.bound + (a.upper ? -a.step : a.step), 1e-12 * range);
+    for (std::size_t m = 0; m < 4; ++m)
+      if (m != k) EXPECT_EQ(xi[m], x[m]);
+    ASSERT_EQ(a.inward.status, EvaluationStatus::Exact);
+    EXPECT_DOUBLE_EQ(a.objective_change, a.inward.objective - s.optimum.objective);
+  }
+}

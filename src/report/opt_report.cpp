@@ -184,6 +184,17 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   }
   if (s.local_robustness) j["local_robustness"] = local_robustness_json(*s.local_robustness, s.options.bounds.family);
   if (!s.scans.empty()) j["scans"] = scans_json(s.scans);
+  j["active_bounds"] = json::array();
+  for (const ActiveBound& a : s.active_bounds) {
+    json b = {{"variable", a.variable}, {"bound", a.upper ? "upper" : "lower"}, {"value", a.bound}, {"inward_step", a.step},
+              {"inward", evaluation_json(a.inward)}};
+    if (a.inward.status == EvaluationStatus::Exact) {
+      b["attenuation_time_change_s"] = a.attenuation_time_change_s;
+      b["objective_change"] = a.objective_change;
+      b["objective_slope_per_unit"] = a.slope_per_unit;
+    }
+    j["active_bounds"].push_back(b);
+  }
   j["beta0_sensitivity"] = json::array();
   for (const auto& [b0, e] : s.beta0_sensitivity) {
     json row = evaluation_json(e);
@@ -307,6 +318,22 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
      << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
      << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
      << s.options.threads << " thread(s).\n\n";
+  if (!s.active_bounds.empty()) {
+    os << "Active bounds: ";
+    for (std::size_t i = 0; i < s.active_bounds.size(); ++i) {
+      const ActiveBound& a = s.active_bounds[i];
+      os << (i ? "; " : "") << a.variable << " at its " << (a.upper ? "upper" : "lower") << " bound " << num(a.bound);
+      if (a.inward.status == EvaluationStatus::Exact)
+        os << " (one step of " << num(a.step) << " inward changes t_a by " << num(a.attenuation_time_change_s) << " s)";
+      else
+        os << " (the step inward " << to_string(a.inward.status) << ": " << a.inward.reason << ")";
+    }
+    int held = 0;
+    for (const ActiveBound& a : s.active_bounds) held += a.objective_change > 0.0 ? 1 : 0;
+    os << ". " << held << " of " << s.active_bounds.size()
+       << " would improve beyond the box (moving inward makes the objective worse): for those the box, not the physics, "
+          "fixes the optimum; widen it to learn where the physics would put them.\n\n";
+  }
   if (s.local_robustness) os << "Local robustness: " << local_robustness_sentence(*s.local_robustness, s.options.bounds.family) << "\n\n";
   for (const Scan1D& sc : s.scans) {
     if (!sc.fine) continue;

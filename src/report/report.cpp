@@ -428,6 +428,15 @@ std::string inputs_and_results(const RunFacts& f) {
     if (opt.contains("envelope_attenuation_time_s"))  // the three measures whatever was minimised (issue 18)
       res.push_back({"the optimum's smooth measures", "envelope t_a " + num(opt.at("envelope_attenuation_time_s").get<double>()) +
                                                           " s, decay integral " + num(opt.at("decay_integral_m2_s").get<double>()) + " m^2 s"});
+    if (o.contains("active_bounds") && !o.at("active_bounds").empty()) {
+      std::string t;
+      for (const json& a : o.at("active_bounds")) {
+        t += (t.empty() ? "" : "; ") + a.at("variable").get<std::string>() + " at its " + a.at("bound").get<std::string>() + " bound";
+        if (a.contains("attenuation_time_change_s"))
+          t += " (a step inward: t_a " + num(a.at("attenuation_time_change_s").get<double>()) + " s)";
+      }
+      res.push_back({"active bounds", t + ". Where a step inward makes t_a worse, the box, not the physics, fixes the variable."});
+    }
     if (o.contains("local_robustness")) {
       const json& lr = o.at("local_robustness");
       res.push_back({"local robustness (24 neighbours, 1 mm / 1 %)",

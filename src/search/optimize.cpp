@@ -198,6 +198,7 @@ class Optimization {
       evaluate_in_other_model();
       evaluate_beta0_sensitivity();
       local_landscape();
+      find_active_bounds();
       pareto_fronts();
     }
     return finish();
@@ -421,6 +422,42 @@ class Optimization {
   }
 
   // The optimum's neighbourhood and the 1-D scans through it (issue 18): exact runs.
+  // The optimum's variables on a bound, each with one exact run a step inside (issue 15).
+  void find_active_bounds() {
+    const Box box = options_.bounds.box();
+    const auto& names = variable_names(options_.bounds.family);
+    const std::vector<double> x = design_vector(s_.optimum.design);
+    std::vector<AbsorberDesign> inside;
+    for (int k = 0; k < 4; ++k) {
+      const auto K = static_cast<std::size_t>(k);
+      const double lo = box.lower[K], hi = box.upper[K], range = hi - lo;
+      for (bool upper : {false, true}) {
+        const double b = upper ? hi : lo;
+        if (!(std::abs(x[K] - b) <= kActiveBoundTolerance * range)) continue;
+        ActiveBound a;
+        a.variable = names[K];
+        a.upper = upper;
+        a.bound = b;
+        a.step = 0.01 * range;
+        std::vector<double> xi = x;
+        xi[K] = b + (upper ? -a.step : a.step);
+        inside.push_back(design_at(xi));
+        s_.active_bounds.push_back(a);
+      }
+    }
+    if (inside.empty()) return;
+    BatchDesignEvaluator ev(model_, std::min<int>(options_.threads, static_cast<int>(inside.size())), exact_run());
+    const std::vector<DesignEvaluation> r = ev.evaluate(inside, {});
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      ActiveBound& a = s_.active_bounds[i];
+      count(r[i]);
+      a.inward = r[i];
+      a.attenuation_time_change_s = r[i].metrics.attenuation.time_s - s_.optimum.metrics.attenuation.time_s;
+      a.objective_change = r[i].objective - s_.optimum.objective;
+      a.slope_per_unit = a.objective_change / a.step;
+    }
+  }
+
   void local_landscape() {
     LandscapeOptions lo;
     lo.threads = options_.threads;

@@ -93,6 +93,21 @@ inline constexpr double kMaxEvaluations = 1e6;
 // How many of the best designs get a full-horizon re-run for the (t_a, residual) front.
 inline constexpr int kParetoResidualReruns = 40;
 
+// A variable of the optimum on a bound of the box (issue 15): within kActiveBoundTolerance of its
+// range from it. The change of t_a and of the objective for one step inward (1 % of the range,
+// an exact re-run): positive, the optimum would go beyond the box: the box, not the physics, fixes it.
+struct ActiveBound {
+  std::string variable;
+  bool upper = false;
+  double bound = 0.0, step = 0.0;  // the bound's value; the inward step, in the variable's unit
+  DesignEvaluation inward;         // the optimum with that variable one step inside
+  double attenuation_time_change_s = 0.0, objective_change = 0.0;  // inward minus at the bound
+  double slope_per_unit = 0.0;     // objective change / step (per unit of the variable)
+};
+// Of the variable's range. Issue 15 says 1e-6; the polish stops up to ~5e-5 of the range inside
+// a bound the PSO put the design on (the main job's c2 = 0.000999955 of an upper 0.001), so 1e-3.
+inline constexpr double kActiveBoundTolerance = 1e-3;
+
 struct OptimizeSummary {
   OptimizeOptions options;
   bool interrupted = false;
@@ -119,6 +134,7 @@ struct OptimizeSummary {
   // The landscape through the optimum (issue 18): its neighbours within manufacturing tolerances
   // and the 1-D scans along each variable (exact runs, companion runs).
   std::optional<LocalRobustness> local_robustness;
+  std::vector<ActiveBound> active_bounds;
   std::vector<Scan1D> scans;
 
   PsoResult pso;
