@@ -174,6 +174,12 @@ int main(int argc, char** argv) {
       }
     } manifest{out_dir};
     if (no_design_evaluated(s, out_dir)) return 3;
+    if (o.constraints.any() && !s.optimum.feasible) {
+      std::cerr << "absorber-opt: nothing feasible was found: the best design violates the constraints by "
+                << s.optimum.violations.total() << " (normalised; optimum.json /constraints says which); the files in "
+                << out_dir << "/ list each design's violations (evaluations.csv). Relax the constraints or move the bounds.\n";
+      return 3;
+    }
     // Ctrl-C after the search (its exact re-runs, or the report below): the results written above
     // are complete; the report is left for `absorber-report DIR`.
     auto stopped_in_report = [&] {

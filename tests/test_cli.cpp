@@ -510,3 +510,22 @@ TEST(LandscapeCli, BadFlagsExitTwoAndASmallGridWritesItsFiles) {
   EXPECT_TRUE(fs::exists(d / "o" / "report.html"));
   fs::remove_all(d);
 }
+
+TEST(CliOpt, NothingFeasibleExitsThreeWithTheReason) {
+  // Issue 15: constraints no design in the box can meet (an added-mass limit below m3's lower
+  // bound) end with status 3 and the message, the files written for inspection.
+  const fs::path d = temp_dir("infeasible");
+  std::string b = small_bounds();
+  b.insert(b.rfind('}'), R"(, "constraints": {"max_added_mass_kg": 0.01})");
+  const CliRun r = run_opt("--bounds " + write(d, "b.json", b) + " --quiet --no-report --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("nothing feasible was found"), std::string::npos) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "o" / "optimum.json"));
+  EXPECT_FALSE(j.at("constraints").at("optimum_feasible").get<bool>());
+  EXPECT_GT(j.at("constraints").at("optimum_violations").at("max_added_mass_kg").get<double>(), 0.0);
+  const CliRun bad = run_opt("--bounds " + write(d, "c.json", small_bounds().insert(small_bounds().rfind('}'), R"(, "constraints": {"max_abs_beta_rad": -1})")) +
+                             " --quiet --out " + (d / "p").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("/constraints/max_abs_beta_rad"), std::string::npos) << bad.output;
+  fs::remove_all(d);
+}

@@ -348,3 +348,32 @@ TEST(Optimize, ActiveBoundsListExactlyTheVariablesOnABoundWithAnExactStepInward)
     EXPECT_DOUBLE_EQ(a.objective_change, a.inward.objective - s.optimum.objective);
   }
 }
+
+TEST(Optimize, AConstrainedOptimumSatisfiesEveryConstraint) {
+  // The small problem's unconstrained optimum turns the rod by ~4.7 rad; limit it to 3 rad, its
+  // spring torque to 500 N m (the box's heavy rods reach ~400 N m at 1-3 rad), and require the rod
+  // to fit on the link: the optimum found is feasible
+  // (each violation 0, checked from its own metrics), and it is no better than the unconstrained.
+  OptimizeOptions o = small_options(2, true);
+  o.constraints.max_abs_beta_rad = 3.0;
+  o.constraints.max_spring_torque_N_m = 500.0;
+  o.constraints.rod_fits_on_link = true;
+  o.companion_runs = false;
+  const OptimizeSummary s = optimize(calibrated_model(), o);
+  ASSERT_TRUE(s.optimum.feasible) << s.optimum.violations.total();
+  EXPECT_LE(s.optimum.metrics.max_abs_beta_rad, 3.0);
+  EXPECT_LE(s.optimum.k22_N_m_per_rad * s.optimum.metrics.max_abs_beta_rad, 500.0);
+  const AbsorberDesign& d = s.optimum.design;
+  EXPECT_GE(d.r_m - 2.0 * d.rc3_m, 0.0);
+  EXPECT_LE(d.r_m + 2.0 * d.rc3_m, calibrated_model().scenario().arm.l2_m);
+  EXPECT_GE(s.optimum.objective, run(2, true).optimum.objective);
+  long infeasible = 0;
+  for (const DesignEvaluation& e : s.evaluations) infeasible += e.feasible ? 0 : 1;
+  EXPECT_GT(infeasible, 0);  // the constraints bit: some candidates were infeasible
+  // A mass limit below the box's lower bound: nothing is feasible, and the summary says so.
+  o.constraints = {};
+  o.constraints.max_added_mass_kg = 0.01;
+  const OptimizeSummary none = optimize(calibrated_model(), o);
+  EXPECT_FALSE(none.optimum.feasible);
+  EXPECT_GT(none.optimum.violations.mass, 0.0);
+}

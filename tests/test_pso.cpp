@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "absorber/search/polish.hpp"
+#include "absorber/search/objective.hpp"
 #include "absorber/search/pso.hpp"
 
 using namespace absorber;
@@ -165,4 +166,51 @@ TEST(Pso, InvalidOptionsNameTheField) {
   EXPECT_EQ(e, "PsoOptions::inertia_start = 1.5: must be in [0, 1]");
   EXPECT_THROW(pso_minimize(o, box(-1, 1), batch(sphere)), std::invalid_argument);
   EXPECT_THROW(pso_minimize(PsoOptions{}, Box{{1, 0, 0, 0}, {0, 1, 1, 1}}, batch(sphere)), std::invalid_argument);
+}
+
+TEST(Pso, FeasibilityRulesOnCec2006G06) {
+  // CEC 2006 g06 (Liang et al. 2006): min (x1 - 10)^3 + (x2 - 20)^3 subject to
+  // -(x1 - 5)^2 - (x2 - 5)^2 + 100 <= 0 and (x1 - 6)^2 + (x2 - 5)^2 - 82.81 <= 0, 13 <= x1 <= 100,
+  // 0 <= x2 <= 100; optimum f* = -6961.81387558 at (14.09500000, 0.84296079), both constraints
+  // active. Deb's rules through feasibility_ranked (F = 2e6 exceeds every f in the box, 1.24e6);
+  // the PSO itself unchanged (swarm 100, 1000 iterations). The best feasible of 5 seeds is within
+  // 0.5 % of f*.
+  auto g = [](const std::vector<double>& x, double* v) {
+    const double g1 = -(x[0] - 5) * (x[0] - 5) - (x[1] - 5) * (x[1] - 5) + 100.0;
+    const double g2 = (x[0] - 6) * (x[0] - 6) + (x[1] - 5) * (x[1] - 5) - 82.81;
+    *v = std::max(0.0, g1) / 100.0 + std::max(0.0, g2) / 82.81;
+    return std::pow(x[0] - 10, 3) + std::pow(x[1] - 20, 3);
+  };
+  const Box box{{13.0, 0.0}, {100.0, 100.0}};
+  double best = HUGE_VAL;
+  int feasible = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    PsoOptions o;
+    o.swarm_size = 100;
+    o.iterations = 1000;
+    o.seed = seed;
+    const PsoResult r = pso_minimize(o, box, [&](const auto& xs, const auto&, std::vector<double>& f) {
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        double v = 0.0;
+        const double fx = g(xs[i], &v);
+        f[i] = feasibility_ranked(fx, v, 2e6);
+      }
+    });
+    double v = 0.0;
+    const double f = g(r.best_x, &v);
+    feasible += v == 0.0 ? 1 : 0;
+    if (v == 0.0) best = std::min(best, f);
+  }
+  // A seed may stall just outside the thin feasible crescent (seed 5 does, at a total violation of
+  // 0.0098, where the bounds zero the swarm's velocities); most end feasible.
+  EXPECT_GE(feasible, 3);
+  EXPECT_NEAR(best, -6961.81387558, 0.005 * 6961.81387558);
+}
+
+TEST(Pso, FeasibilityRankingIsDebsOrder) {
+  const double F = 100.0;
+  EXPECT_LT(feasibility_ranked(99.0, 0.0, F), feasibility_ranked(1.0, 1e-9, F));  // feasible beats infeasible
+  EXPECT_LT(feasibility_ranked(F, 0.0, F), feasibility_ranked(1.0, 1e-9, F));     // even a failed one
+  EXPECT_LT(feasibility_ranked(1e6, 0.1, F), feasibility_ranked(1.0, 0.2, F));    // infeasible: by violation
+  EXPECT_EQ(feasibility_ranked(3.5, 0.0, F), 3.5);                                // feasible: its objective
 }

@@ -184,6 +184,21 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   }
   if (s.local_robustness) j["local_robustness"] = local_robustness_json(*s.local_robustness, s.options.bounds.family);
   if (!s.scans.empty()) j["scans"] = scans_json(s.scans);
+  if (s.options.constraints.any()) {
+    const DesignConstraints& c = s.options.constraints;
+    json cj = json::object();
+    if (c.max_abs_beta_rad) cj["max_abs_beta_rad"] = *c.max_abs_beta_rad;
+    if (c.max_spring_torque_N_m) cj["max_spring_torque_N_m"] = *c.max_spring_torque_N_m;
+    if (c.max_added_mass_kg) cj["max_added_mass_kg"] = *c.max_added_mass_kg;
+    cj["rod_fits_on_link"] = c.rod_fits_on_link;
+    cj["rule"] = "Deb (2000): a feasible design beats an infeasible one; infeasible ones rank by total normalised violation";
+    const ConstraintViolations& v = s.optimum.violations;
+    cj["optimum_feasible"] = s.optimum.feasible;
+    cj["optimum_violations"] = {{"max_abs_beta_rad", v.beta}, {"max_spring_torque_N_m", v.torque}, {"max_added_mass_kg", v.mass},
+                                {"rod_fits_on_link", v.fit}, {"total", v.total()}};
+    cj["optimum_spring_torque_N_m"] = s.optimum.k22_N_m_per_rad * s.optimum.metrics.max_abs_beta_rad;
+    j["constraints"] = cj;
+  }
   j["active_bounds"] = json::array();
   for (const ActiveBound& a : s.active_bounds) {
     json b = {{"variable", a.variable}, {"bound", a.upper ? "upper" : "lower"}, {"value", a.bound}, {"inward_step", a.step},
@@ -372,7 +387,8 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     o << "index,phase," << columns << ",status,objective_s,attenuation_time_s,censored,"
          "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
       << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m")
-      << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s\n";
+      << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s,"
+         "feasible,violation_beta,violation_torque,violation_mass,violation_fit\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
       o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << values(e.design) << ","
@@ -397,11 +413,13 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       }
       // The smooth measures (issue 18), none for a failed or rejected design.
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-        o << ",,,\n";
+        o << ",,,,,,,\n";
       } else {
         const Metrics& m = e.metrics;
+        const ConstraintViolations& v = e.violations;
         o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
-          << num(m.decay_integral_m2_s) << "\n";
+          << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
+          << num(v.mass) << "," << num(v.fit) << "\n";
       }
     }
   });

@@ -20,7 +20,7 @@ std::vector<DesignEvaluation> evaluate_all(const Model& model, const DesignBound
   std::vector<AbsorberDesign> designs;
   designs.reserve(xs.size());
   for (const auto& x : xs) designs.push_back(bounds.to_design(x, base));
-  BatchDesignEvaluator ev(model, std::max(1, std::min<int>(o.threads, static_cast<int>(designs.size()))), {false, o.objective});
+  BatchDesignEvaluator ev(model, std::max(1, std::min<int>(o.threads, static_cast<int>(designs.size()))), {false, o.objective, {}});
   return ev.evaluate(designs, {});
 }
 

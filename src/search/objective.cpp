@@ -89,12 +89,29 @@ std::optional<std::string> design_rejection(const Model& model, const AbsorberDe
   return std::nullopt;
 }
 
+double feasibility_ranked(double objective, double v, double failed) { return v > 0.0 ? failed * (2.0 + v) : objective; }
+
+ConstraintViolations constraint_violations(const Model& model, const DesignConstraints& c, const AbsorberDesign& d,
+                                           const Metrics& m, double k22) {
+  ConstraintViolations v;
+  auto over = [](double value, double limit) { return std::max(0.0, value - limit) / limit; };
+  if (c.max_abs_beta_rad) v.beta = over(m.max_abs_beta_rad, *c.max_abs_beta_rad);
+  if (c.max_spring_torque_N_m) v.torque = over(k22 * m.max_abs_beta_rad, *c.max_spring_torque_N_m);
+  if (c.max_added_mass_kg) v.mass = over(d.is_rod() ? d.m3_kg : d.point.m_kg, *c.max_added_mass_kg);
+  if (c.rod_fits_on_link && d.is_rod()) {
+    const double l2 = model.scenario().arm.l2_m;
+    v.fit = std::max({0.0, 2.0 * d.rc3_m - d.r_m, d.r_m + 2.0 * d.rc3_m - l2}) / l2;
+  }
+  return v;
+}
+
 DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason, ObjectiveKind kind) {
   DesignEvaluation e;
   e.design = d;
   e.status = EvaluationStatus::Failed;
   e.reason = reason;
   e.objective = failed_objective(model, kind);
+  e.feasible = false;
   return e;
 }
 
@@ -106,6 +123,7 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
     e.status = EvaluationStatus::Rejected;
     e.reason = *why;
     e.objective = failed_objective(model, options.objective);
+    e.feasible = false;
     return e;
   }
   SimulateOptions so;
@@ -128,8 +146,10 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
     e.status = EvaluationStatus::Failed;
     e.reason = r.failure;
     e.objective = failed_objective(model, options.objective);
+    e.feasible = false;
     return e;
   }
+  e.k22_N_m_per_rad = r.k22_N_m_per_rad;
   e.metrics = r.metrics;
   e.residual_exact = !r.stopped_early && !r.settled_early;
   if (r.stopped_early) {
@@ -142,6 +162,13 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
                       : m.attenuation.time_s;
   } else {
     e.objective = objective_value(model, r.metrics, options.objective);
+  }
+  if (options.constraints.any()) {
+    // A stopped run's maxima are lower bounds, so its violations are too: still a valid ranking,
+    // since it already ranks behind its cutoff whether feasible or not.
+    e.violations = constraint_violations(model, options.constraints, d, r.metrics, r.k22_N_m_per_rad);
+    e.feasible = !(e.violations.total() > 0.0);
+    e.objective = feasibility_ranked(e.objective, e.violations.total(), failed_objective(model, options.objective));
   }
   return e;
 }

@@ -173,7 +173,7 @@ class Optimization {
   Optimization(const Model& model, const OptimizeOptions& options,
                const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop)
       : model_(model), options_(options), progress_(progress), stop_(stop),
-        evaluator_(model, options.threads, {options.early_stopping, options.objective}) {
+        evaluator_(model, options.threads, {options.early_stopping, options.objective, options.constraints}) {
     s_.options = options;
     s_.beta0_rad_ = model.scenario().absorber.beta0_rad;
   }
@@ -263,7 +263,7 @@ class Optimization {
     Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
     const auto f = [&](const std::vector<double>& x) {
       const DesignEvaluation e =
-          evaluate_design(model_, ws, design_at(x), HUGE_VAL, EvaluationOptions{options_.early_stopping, options_.objective});
+          evaluate_design(model_, ws, design_at(x), HUGE_VAL, EvaluationOptions{options_.early_stopping, options_.objective, options_.constraints});
       count(e);
       s_.evaluations.push_back(e);
       if (progress_)
@@ -500,7 +500,7 @@ class Optimization {
     return std::move(s_);
   }
 
-  EvaluationOptions exact_run() const { return {false, options_.objective}; }
+  EvaluationOptions exact_run() const { return {false, options_.objective, options_.constraints}; }
   const Model& model_;
   const OptimizeOptions& options_;
   const std::function<void(const OptimizeProgress&)>& progress_;
@@ -632,6 +632,24 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
   }
   r.boolean("early_stopping", p.options.early_stopping);
   if (const int k = r.choice("objective", objective_kind_names()); k >= 0) p.options.objective = static_cast<ObjectiveKind>(k);
+  if (const auto* c = r.get("constraints")) {
+    ObjectReader cr(*c, "/constraints");
+    DesignConstraints& dc = p.options.constraints;
+    auto limit = [&](const char* key, std::optional<double>& out) {
+      if (!cr.has(key)) return;
+      double v = 0.0;
+      cr.number(key, v, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be > 0");
+      out = v;
+    };
+    limit("max_abs_beta_rad", dc.max_abs_beta_rad);
+    limit("max_spring_torque_N_m", dc.max_spring_torque_N_m);
+    limit("max_added_mass_kg", dc.max_added_mass_kg);
+    cr.boolean("rod_fits_on_link", dc.rod_fits_on_link);
+    if (cr.has("min_activation_margin"))
+      throw InputError("/constraints/min_activation_margin", cr.get("min_activation_margin")->dump(),
+                       "not built yet: the activation estimate is computed after the search, not for each candidate");
+    cr.finish();
+  }
   r.finish();
   return p;
 }

@@ -18,6 +18,22 @@ enum class EvaluationStatus {
 };
 std::string to_string(EvaluationStatus s);
 
+// A bounds file's "constraints" (issue 15), each optional. Violations are normalised by their
+// limit (l2 for the fit), 0 when met.
+struct DesignConstraints {
+  std::optional<double> max_abs_beta_rad;       // the spring's stroke (the rod's angle)
+  std::optional<double> max_spring_torque_N_m;  // k22 times the largest |beta|
+  std::optional<double> max_added_mass_kg;
+  // The rod (2 rc3 long) swings about its joint at r: the circle it sweeps must stay on the link,
+  // r - 2 rc3 >= 0 and r + 2 rc3 <= l2. A point absorber always fits.
+  bool rod_fits_on_link = false;
+  bool any() const { return max_abs_beta_rad || max_spring_torque_N_m || max_added_mass_kg || rod_fits_on_link; }
+};
+struct ConstraintViolations {
+  double beta = 0.0, torque = 0.0, mass = 0.0, fit = 0.0;
+  double total() const { return beta + torque + mass + fit; }
+};
+
 struct DesignEvaluation {
   AbsorberDesign design;
   EvaluationStatus status = EvaluationStatus::Exact;
@@ -26,6 +42,9 @@ struct DesignEvaluation {
   Metrics metrics;
   bool residual_exact = true;   // false when the run was stopped early
   long rhs_evaluations = 0;
+  double k22_N_m_per_rad = 0.0;  // the rod's spring as simulated
+  ConstraintViolations violations;  // with constraints; a stopped run's are lower bounds
+  bool feasible = true;             // no violation (a failed or rejected design is not feasible)
   // The slow flow's activation estimate (every design but a rejected one), filled by optimize()
   // after the search for the reports (~0.2 ms each); evaluate_design() leaves it empty.
   std::optional<ActivationEstimate> activation;
@@ -65,7 +84,17 @@ std::optional<std::string> design_rejection(const Model& model, const AbsorberDe
 struct EvaluationOptions {
   bool early_stopping = true;  // cutoff stop and settled stop (both leave the optimum unchanged)
   ObjectiveKind objective = ObjectiveKind::AttenuationTime;
+  DesignConstraints constraints;
 };
+
+ConstraintViolations constraint_violations(const Model& model, const DesignConstraints& c, const AbsorberDesign& d,
+                                           const Metrics& m, double k22_N_m_per_rad);
+// Deb's (2000) feasibility rules as one number, so that the PSO and the polish compare designs by
+// it unchanged: a feasible design keeps its objective; an infeasible one gets F (2 + v), with F the
+// failed objective (above every feasible value, failed ones included) and v its total normalised
+// violation. A feasible design beats an infeasible one and two infeasible ones rank by v: no
+// penalty weight, the order is Deb's.
+double feasibility_ranked(double objective, double total_violation, double failed_objective);
 
 // Evaluates one design. cutoff: values above it may be returned as lower bounds (+inf: exact).
 DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const AbsorberDesign& d, double cutoff,

@@ -66,6 +66,7 @@ struct OptimizeOptions {
   int threads = 1;
   bool early_stopping = true;
   ObjectiveKind objective = ObjectiveKind::AttenuationTime;  // a bounds file's "objective" (issue 18)
+  DesignConstraints constraints;  // a bounds file's "constraints" (issue 15): Deb's feasibility rules
   // The runs the reports read beside the optimum: the other model, the beta0 sensitivity, the
   // Pareto fronts' re-runs and every evaluation's activation estimate. Off for studies that need
   // only the optimum (absorber-compare runs many searches).
