@@ -111,3 +111,30 @@ TEST(Compare, RefusesFilesThatDescribeDifferentScenarios) {
 
 }  // namespace
 }  // namespace absorber
+
+namespace absorber {
+namespace {
+
+TEST(Compare, OneAndTwoThreadsGiveTheSameStudy) {
+  // Every sweep point is written to its own slot and each search is deterministic: the study is
+  // the same bit for bit with 1 and 2 threads.
+  ComparisonOptions o;
+  o.impact_peaks_m = {0.0881};
+  o.payload_factors = {1.5};
+  o.added_masses_kg = {0.05};
+  o.energy_horizon_s = 5.0;
+  o.threads = 1;
+  const ComparisonResult a = compare_families(small_problem(), o);
+  o.threads = 2;
+  const ComparisonResult b = compare_families(small_problem(), o);
+  for (std::size_t f = 0; f < 3; ++f) {
+    EXPECT_EQ(a.families[f].optimum.objective, b.families[f].optimum.objective);
+    EXPECT_EQ(a.families[f].impact[0].reduction_10_s, b.families[f].impact[0].reduction_10_s);
+    EXPECT_EQ(a.families[f].payload[0].attenuation_time_s, b.families[f].payload[0].attenuation_time_s);
+    EXPECT_EQ(a.families[f].absorber_share_at_end, b.families[f].absorber_share_at_end);
+  }
+  EXPECT_EQ(comparison_findings(a), comparison_findings(b));
+}
+
+}  // namespace
+}  // namespace absorber

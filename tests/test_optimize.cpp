@@ -377,3 +377,22 @@ TEST(Optimize, AConstrainedOptimumSatisfiesEveryConstraint) {
   EXPECT_FALSE(none.optimum.feasible);
   EXPECT_GT(none.optimum.violations.mass, 0.0);
 }
+
+TEST(Optimize, AConstrainedSearchIsTheSameWithOneAndTwoThreads) {
+  // The feasibility ranking is computed per design inside the batch, so the batch contract (the
+  // result does not depend on how the batch is evaluated) carries over: bit for bit.
+  OptimizeOptions o = small_options(1, true);
+  o.constraints.max_abs_beta_rad = 3.0;
+  o.constraints.rod_fits_on_link = true;
+  o.companion_runs = false;
+  const OptimizeSummary a = optimize(calibrated_model(), o);
+  o.threads = 2;
+  const OptimizeSummary b = optimize(calibrated_model(), o);
+  expect_same_design(a.optimum.design, b.optimum.design);
+  EXPECT_EQ(a.optimum.objective, b.optimum.objective);
+  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
+  for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
+    EXPECT_EQ(a.evaluations[i].objective, b.evaluations[i].objective);
+    EXPECT_EQ(a.evaluations[i].violations.total(), b.evaluations[i].violations.total());
+  }
+}
