@@ -49,7 +49,9 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
     // made explicit): the optimum's t_a, to rounding.
     ASSERT_TRUE(fc.payload[0].ok) << fc.payload[0].failure;
     EXPECT_NEAR(fc.payload[0].attenuation_time_s, fc.optimum.metrics.attenuation.time_s, 1e-9);
-    EXPECT_NEAR(fc.mass[0].attenuation_time_s, fc.optimum.metrics.attenuation.time_s, 0.0);
+    // The mass sweep's search ran with the mass pinned: its optimum has that mass.
+    ASSERT_TRUE(fc.mass[0].design.has_value());
+    EXPECT_NEAR(added_mass_kg(*fc.mass[0].design), 0.05, 1e-9 * 0.05);
     // The absorber's damper's share: non-decreasing, in [0, 1] (the joints' work on the arm is
     // ~1e-9 of the impact's here), and no more than all dampers'.
     double last = 0.0;

@@ -19,11 +19,7 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string num(double v, const char* fmt = "%.3g") {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
+std::string num(double v, const char* fmt = "%.3g") { return detail::format_number(v, fmt); }
 std::string exact(double v) { return num(v, "%.10g"); }
 
 const char* kNames[3] = {"rod-2to1", "tmd", "nes"};

@@ -1,5 +1,6 @@
 #pragma once
 // Text into HTML (report.cpp, reproduction.cpp).
+#include <cstdio>
 #include <string>
 
 namespace absorber::detail {
@@ -15,6 +16,13 @@ inline std::string html_escape(const std::string& s) {
     else o += c;
   }
   return o;
+}
+
+// A number as printf's format gives it (the pages' and their files' one formatting).
+inline std::string format_number(double v, const char* fmt) {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
 }
 
 }  // namespace absorber::detail

@@ -16,11 +16,7 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string num(double v, const char* fmt = "%.10g") {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
+std::string num(double v, const char* fmt = "%.10g") { return detail::format_number(v, fmt); }
 
 bool usable(const DesignEvaluation& e) { return e.status == EvaluationStatus::Exact; }
 

@@ -43,14 +43,14 @@ OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const Compariso
   return opt;
 }
 
-ComparisonPoint point_from(double x, const Model& model, const SimulationResult& r) {
+// One point from a run's outcome: ok (with its metrics) or the reason it failed.
+ComparisonPoint point_from(double x, const Model& model, bool ok, const std::string& failure, const Metrics& m) {
   ComparisonPoint p;
   p.x = x;
   p.uncontrolled_peak_m = model.uncontrolled().peak_endpoint_deflection_m;
-  p.ok = r.ok;
-  p.failure = r.failure;
-  if (!r.ok) return p;
-  const Metrics& m = r.metrics;
+  p.ok = ok;
+  p.failure = failure;
+  if (!ok) return p;
   p.attenuation_time_s = m.attenuation.time_s;
   p.censored = m.attenuation.censored;
   p.reduction_10_s = m.reductions[2].time_s;
@@ -59,22 +59,13 @@ ComparisonPoint point_from(double x, const Model& model, const SimulationResult&
   p.max_abs_coordinate = m.max_abs_beta_rad;
   return p;
 }
-
+ComparisonPoint point_from(double x, const Model& model, const SimulationResult& r) {
+  return point_from(x, model, r.ok, r.failure, r.metrics);
+}
 ComparisonPoint point_from(double x, const Model& model, const DesignEvaluation& e) {
-  ComparisonPoint p;
-  p.x = x;
-  p.uncontrolled_peak_m = model.uncontrolled().peak_endpoint_deflection_m;
-  p.ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
-  p.failure = e.reason;
+  ComparisonPoint p = point_from(x, model, e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected,
+                                 e.reason, e.metrics);
   p.design = e.design;
-  if (!p.ok) return p;
-  const Metrics& m = e.metrics;
-  p.attenuation_time_s = m.attenuation.time_s;
-  p.censored = m.attenuation.censored;
-  p.reduction_10_s = m.reductions[2].time_s;
-  p.reduction_10_censored = m.reductions[2].censored;
-  p.peak_m = m.peak_endpoint_deflection_m;
-  p.max_abs_coordinate = m.max_abs_beta_rad;
   return p;
 }
 
@@ -114,13 +105,13 @@ class Comparison {
         throw InputError("the " + to_string(kFamilies[f]) + " bounds file's /scenario", "differs from the rod's",
                          "the three families are compared on one scenario: only /scenario/absorber may differ");
     }
-    design_ = build_model(p.rod.scenario);
+    const Model design = build_model(p.rod.scenario);  // the design impact, calibrated once
     r_.scenario = p.rod.scenario;
     r_.scenario.impact.target_peak_m.reset();
-    r_.scenario.impact.speed_m_s = design_->impact_speed_m_s();
-    r_.design_speed_m_s = design_->impact_speed_m_s();
-    r_.design_uncontrolled_peak_m = design_->uncontrolled().peak_endpoint_deflection_m;
-    r_.threshold_m = design_->threshold_m();
+    r_.scenario.impact.speed_m_s = design.impact_speed_m_s();
+    r_.design_speed_m_s = design.impact_speed_m_s();
+    r_.design_uncontrolled_peak_m = design.uncontrolled().peak_endpoint_deflection_m;
+    r_.threshold_m = design.threshold_m();
     for (int f = 0; f < 3; ++f) {
       Scenario s = r_.scenario;
       s.absorber = problems[f]->scenario.absorber;
@@ -262,7 +253,6 @@ class Comparison {
   const ComparisonProblem& p_;
   const ComparisonOptions& o_;
   ComparisonResult r_;
-  std::optional<Model> design_;
   std::vector<Model> family_models_;
 };
 
