@@ -58,6 +58,7 @@ add_library(absorber
   src/analysis/report_runs.cpp
   # search: PSO, polish, the objective, batch evaluators, fronts
   src/search/pso.cpp
+  src/search/mopso.cpp
   src/search/objective.cpp
   src/search/polish.cpp
   src/search/optimize.cpp

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "search/swarm.hpp"
 
 namespace absorber {
 
@@ -15,17 +16,6 @@ std::string fmt(double v) {
   os << v;
   return os.str();
 }
-
-// Uniform [0, 1) from the top 53 bits: the same numbers on every platform (the standard
-// distributions are not specified bit for bit).
-class Uniform {
- public:
-  explicit Uniform(std::uint64_t seed) : engine_(seed) {}
-  double operator()() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 }  // namespace
 
@@ -55,22 +45,11 @@ PsoResult pso_minimize(const PsoOptions& o, const Box& box, const BatchEvaluator
                        const std::atomic<bool>* stop) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument(error);
-  const std::size_t n = static_cast<std::size_t>(o.swarm_size), d = box.dim();
-  if (d == 0 || box.upper.size() != d) throw std::invalid_argument("pso_minimize: box dimensions differ or are zero");
-  for (std::size_t j = 0; j < d; ++j)
-    if (!(box.lower[j] < box.upper[j]) || !std::isfinite(box.lower[j]) || !std::isfinite(box.upper[j]))
-      throw std::invalid_argument("pso_minimize: box dimension " + std::to_string(j) + " must have finite lower < upper");
-
-  Uniform rnd(o.seed);
-  std::vector<double> vmax(d);
-  for (std::size_t j = 0; j < d; ++j) vmax[j] = o.velocity_clamp_fraction * (box.upper[j] - box.lower[j]);
-
-  std::vector<std::vector<double>> x(n, std::vector<double>(d)), v = x;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < d; ++j) {
-      x[i][j] = box.lower[j] + rnd() * (box.upper[j] - box.lower[j]);
-      v[i][j] = (2.0 * rnd() - 1.0) * vmax[j];
-    }
+  const std::size_t n = static_cast<std::size_t>(o.swarm_size);
+  detail::check_box(box, "pso_minimize");
+  detail::Uniform rnd(o.seed);
+  detail::Swarm sw = detail::initial_swarm(o, box, rnd);
+  std::vector<std::vector<double>>& x = sw.x;
 
   PsoResult res;
   std::vector<double> f(n), cutoff(n, HUGE_VAL);
@@ -103,22 +82,7 @@ PsoResult pso_minimize(const PsoOptions& o, const Box& box, const BatchEvaluator
     }
     const double w = inertia_weight(o, k, o.iterations);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < d; ++j) {
-        const double r1 = rnd(), r2 = rnd();
-        double vj = w * v[i][j] + o.cognitive * r1 * (pbest[i][j] - x[i][j]) + o.social * r2 * (gbest[j] - x[i][j]);
-        vj = std::clamp(vj, -vmax[j], vmax[j]);
-        double xj = x[i][j] + vj;
-        // Leaving the box: stop at the bound and lose that velocity component.
-        if (xj < box.lower[j]) {
-          xj = box.lower[j];
-          vj = 0.0;
-        } else if (xj > box.upper[j]) {
-          xj = box.upper[j];
-          vj = 0.0;
-        }
-        x[i][j] = xj;
-        v[i][j] = vj;
-      }
+      detail::move_particle(o, box, w, pbest[i], gbest, sw.vmax, x[i], sw.v[i], rnd);
       cutoff[i] = pbest_f[i];
     }
     evaluate(x, cutoff, f);

@@ -1,0 +1,91 @@
+#pragma once
+// Multi-objective particle swarm optimisation, written here (issue 15): Coello Coello, Pulido and
+// Lechuga (2004) with the leader chosen by crowding distance (Raquel and Naval 2005, MOPSO-CD).
+//   - An external archive holds the non-dominated designs seen so far, at most archive_size; when
+//     it is full the most crowded member leaves (smallest crowding distance, extremes never).
+//   - Each particle follows a leader drawn uniformly from the least crowded tenth of the archive
+//     (the swarm spreads along the front) and its own best, which moves to each new position
+//     that it does not dominate.
+//   - Same velocity rule, inertia schedule, clamp and bound handling as pso_minimize.
+//   - Coello's mutation over the first mutation_fraction of the iterations: one variable of a
+//     particle redrawn within a range that shrinks to zero (keeps the swarm off false fronts).
+//   - Constraints by Deb's constrained domination: feasible beats infeasible, two infeasible ones
+//     by their total violation, two feasible ones by Pareto dominance. No weight.
+// As in pso_minimize, every random number of an iteration is drawn in a fixed order that does not
+// depend on the evaluation: the archive is the same on any number of threads.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absorber/search/pso.hpp"
+
+namespace absorber {
+
+struct MopsoOptions {
+  PsoOptions pso;                  // swarm, iterations, c1, c2, inertia schedule, clamp, seed (stall unused)
+  int archive_size = 100;          // at most this many non-dominated designs kept
+  double mutation_fraction = 0.5;  // mutate over the first half of the iterations (0: never)
+  bool IsValid(std::string* error) const;
+};
+
+// One design's objective vector (all minimised, finite) and its total normalised constraint
+// violation (0: feasible).
+struct ObjectiveVector {
+  std::vector<double> f;
+  double violation = 0.0;
+  bool feasible() const { return violation <= 0.0; }
+};
+
+// a dominates b: Deb's constrained domination (see above).
+bool constrained_dominates(const ObjectiveVector& a, const ObjectiveVector& b);
+// Plain Pareto dominance (every objective <=, one <).
+bool dominates(const std::vector<double>& a, const std::vector<double>& b);
+
+// Fills out[i] for the points xs[i] (out has xs.size() entries).
+using MultiBatchEvaluator = std::function<void(const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out)>;
+
+struct ArchiveMember {
+  std::vector<double> x;
+  ObjectiveVector value;
+  long evaluation = 0;  // its index in evaluation order (0 = the first point of the initial swarm)
+};
+
+struct MopsoIteration {
+  int iteration = 0;             // 0: the initial swarm
+  std::size_t archive_size = 0;  // members after this iteration
+  std::size_t feasible = 0;      // feasible members
+  double hypervolume = 0.0;      // of the feasible members, against the reference point
+  double inertia = 0.0;
+};
+
+struct MopsoResult {
+  std::vector<ArchiveMember> archive;  // in order of objective 1
+  std::vector<MopsoIteration> history;
+  long evaluations = 0;
+  int iterations_done = 0;
+  std::string stop_reason;  // "iterations", "interrupted"
+};
+
+using MopsoObserver = std::function<bool(const MopsoIteration&, long evaluations)>;
+
+// Minimises `objectives` objectives (2 or 3) over the box; `reference` is the hypervolume's
+// reference point (one value per objective). Throws std::invalid_argument for invalid input.
+MopsoResult mopso_minimize(const MopsoOptions& options, const Box& box, std::size_t objectives,
+                           const std::vector<double>& reference, const MultiBatchEvaluator& evaluate,
+                           const MopsoObserver& observer = {}, const std::atomic<bool>* stop = nullptr);
+
+// Crowding distance of each point of a set of objective vectors (Deb et al. 2002): the sum over
+// objectives of the normalised gap between its two neighbours; the extremes of each objective +inf.
+std::vector<double> crowding_distances(const std::vector<std::vector<double>>& f);
+
+// The volume dominated by the points and bounded by the reference point (2 or 3 objectives,
+// exact; points not strictly below the reference in every objective add nothing).
+double hypervolume(const std::vector<std::vector<double>>& points, const std::vector<double>& reference);
+
+// The knee of a front: the point with the smallest sum of objectives normalised to the front's
+// span (for 2 objectives, the farthest below the chord between the two ends, as pareto_front()).
+std::size_t knee_index(const std::vector<std::vector<double>>& f);
+
+}  // namespace absorber
