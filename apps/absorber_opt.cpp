@@ -47,18 +47,22 @@ class Progress {
     const double done = p.iterations > 0 ? static_cast<double>(p.iteration) / p.iterations : 1.0;
     const double eta = done > 0 ? t * (1.0 - done) / done : 0.0;
     char line[256];
+    // The multi-objective search reports the archive's hypervolume, the others the best objective.
+    const bool multi = p.phase == "mopso";
+    const char* measure = multi ? "hypervolume" : "best t_a";
+    const char* unit = multi ? "" : " s";
     if (tty_) {
       const int width = 24, filled = static_cast<int>(done * width + 0.5);
       std::string bar(static_cast<std::size_t>(filled), '#');
       bar.resize(width, '.');
       char eta_text[32] = "?";
       if (done > 0) std::snprintf(eta_text, sizeof eta_text, "%.0f s", eta);
-      std::snprintf(line, sizeof line, "\r%-6s [%s] %d/%d  best t_a %.4g s  %.1f eval/s  ETA %s   ", p.phase.c_str(),
-                    bar.c_str(), p.iteration, p.iterations, p.best_objective_s, rate, eta_text);
+      std::snprintf(line, sizeof line, "\r%-6s [%s] %d/%d  %s %.4g%s  %.1f eval/s  ETA %s   ", p.phase.c_str(),
+                    bar.c_str(), p.iteration, p.iterations, measure, p.best_objective_s, unit, rate, eta_text);
       std::cerr << line << std::flush;
     } else {
-      std::snprintf(line, sizeof line, "%s %d/%d: best t_a %.6g s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
-                    p.iterations, p.best_objective_s, p.evaluations, rate);
+      std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
+                    p.iterations, measure, p.best_objective_s, unit, p.evaluations, rate);
       std::cerr << line;
     }
     last_phase_ = p.phase;

@@ -396,3 +396,134 @@ TEST(Optimize, AConstrainedSearchIsTheSameWithOneAndTwoThreads) {
     EXPECT_EQ(a.evaluations[i].violations.total(), b.evaluations[i].violations.total());
   }
 }
+
+namespace {
+OptimizeOptions small_multi_options(int threads) {
+  OptimizeOptions o = small_options(threads, true);
+  // On this small problem (t_a, m3) has a front of one point (the lightest rod is also the
+  // fastest); t_a against the residual trades (3 designs).
+  o.multi.objectives = {"attenuation_time_s", "residual_deflection_m"};
+  o.bounds.m3_kg = {0.01, 0.3};
+  o.bounds.c2_N_m_s_per_rad = {0.0001, 0.01};
+  o.pso.iterations = 6;
+  o.companion_runs = false;
+  return o;
+}
+}  // namespace
+
+TEST(MultiObjective, OneAndTwoThreadsGiveIdenticalArchives) {
+  // The engine draws its random numbers before each batch and the batch's results do not depend
+  // on the thread count: the archives are the same bit for bit.
+  const OptimizeSummary a = optimize(calibrated_model(), small_multi_options(1));
+  const OptimizeSummary b = optimize(calibrated_model(), small_multi_options(2));
+  ASSERT_TRUE(a.multi && b.multi);
+  ASSERT_EQ(a.multi->archive, b.multi->archive);
+  ASSERT_EQ(a.multi->values, b.multi->values);
+  EXPECT_EQ(a.multi->hypervolume, b.multi->hypervolume);
+  EXPECT_EQ(a.multi->knee, b.multi->knee);
+  expect_same_design(a.optimum.design, b.optimum.design);
+  ASSERT_GE(a.multi->archive.size(), 2u);  // a real front: the small box trades mass for t_a
+}
+
+TEST(MultiObjective, TheArchiveIsTheExactNonDominatedSetOfEveryEvaluation) {
+  // Independent check by brute force over evaluations.csv's designs: every archive value is the
+  // design's own (recomputed from its metrics), no evaluation dominates an archive member, and
+  // every evaluation not in the archive is dominated by or equal to a member (capacity 100 is
+  // not reached here). The settled stop is off (the residual needs the whole horizon).
+  const Model& model = calibrated_model();
+  const OptimizeSummary s = optimize(model, small_multi_options(2));
+  ASSERT_TRUE(s.multi);
+  const MultiObjectiveSummary& m = *s.multi;
+  EXPECT_FALSE(m.early_stopping);
+  auto vals = [&](const DesignEvaluation& e) {
+    return std::vector<double>{objective_value(model, e.metrics), e.metrics.residual_deflection_m};
+  };
+  for (std::size_t a = 0; a < m.archive.size(); ++a) {
+    const DesignEvaluation& e = s.evaluations[m.archive[a]];
+    EXPECT_EQ(vals(e), m.values[a]);
+    EXPECT_EQ(e.status, EvaluationStatus::Exact);
+    for (const DesignEvaluation& other : s.evaluations) EXPECT_FALSE(dominates(vals(other), m.values[a]));
+  }
+  ASSERT_LT(m.archive.size(), 100u);
+  for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
+    const std::vector<double> v = vals(s.evaluations[i]);
+    bool covered = false;
+    for (const auto& mv : m.values) covered = covered || dominates(mv, v) || mv == v;
+    EXPECT_TRUE(covered) << "evaluation " << i;
+  }
+  // The hypervolume is the archive's against the default reference (horizon after the impact,
+  // the uncontrolled peak), recomputed here; the knee is the optimum, re-run in full.
+  EXPECT_EQ(m.reference, (std::vector<double>{horizon_after_impact_s(model), model.uncontrolled().peak_endpoint_deflection_m}));
+  EXPECT_DOUBLE_EQ(m.hypervolume, hypervolume(m.values, m.reference));
+  ASSERT_TRUE(m.knee);
+  expect_same_design(s.optimum.design, s.evaluations[m.archive[*m.knee]].design);
+  EXPECT_EQ(s.optimum.metrics.attenuation.time_s, s.evaluations[m.archive[*m.knee]].metrics.attenuation.time_s);
+  // The history's hypervolume never falls: with 2 objectives, an archive below capacity only
+  // gains dominated area.
+  for (std::size_t k = 1; k < m.history.size(); ++k) EXPECT_GE(m.history[k].hypervolume, m.history[k - 1].hypervolume);
+}
+
+TEST(MultiObjective, ConstrainedObjectivesKeepExactValuesAndFeasibleMembers) {
+  // Three objectives with a stroke limit: the settled stop is off (the stroke must be exact), and
+  // every feasible member meets the limit; the residual objective is the full-horizon value.
+  OptimizeOptions o = small_multi_options(2);
+  o.multi.objectives = {"attenuation_time_s", "m3_kg", "max_abs_beta_rad"};
+  o.constraints.max_abs_beta_rad = 4.0;
+  o.pso.iterations = 3;
+  const OptimizeSummary s = optimize(calibrated_model(), o);
+  ASSERT_TRUE(s.multi);
+  EXPECT_FALSE(s.multi->early_stopping);
+  for (std::size_t a = 0; a < s.multi->archive.size(); ++a) {
+    const DesignEvaluation& e = s.evaluations[s.multi->archive[a]];
+    EXPECT_TRUE(e.residual_exact);
+    if (s.multi->feasible[a]) EXPECT_LE(s.multi->values[a][2], 4.0);
+    EXPECT_EQ(s.multi->values[a][2], e.metrics.max_abs_beta_rad);
+  }
+  EXPECT_EQ(s.multi->reference[2], 4.0);  // the constraint's limit is the default reference
+}
+
+TEST(MultiObjective, BoundsFileObjectivesAreParsedAndBadOnesNamed) {
+  nlohmann::json b = read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/wide.json");
+  const OptimizeProblem p = parse_bounds(b);
+  EXPECT_EQ(p.options.multi.objectives, (std::vector<std::string>{"attenuation_time_s", "m3_kg"}));
+  EXPECT_EQ(p.options.multi.archive_size, 100);
+  EXPECT_FALSE(multi_objective_early_stopping(p.options));  // its stroke limit needs every run in full
+  OptimizeOptions t_and_mass = p.options;
+  t_and_mass.constraints.max_abs_beta_rad.reset();
+  EXPECT_TRUE(multi_objective_early_stopping(t_and_mass));  // t_a and mass stay exact under the settled stop
+  auto error_at = [&](nlohmann::json j) {
+    try {
+      parse_bounds(j);
+    } catch (const InputError& e) {
+      return e.where();
+    }
+    return std::string("no error");
+  };
+  nlohmann::json bad = b;
+  bad["objectives"] = {"attenuation_time_s", "m_kg"};  // the point families' name
+  EXPECT_EQ(error_at(bad), "/objectives/1");
+  bad["objectives"] = {"attenuation_time_s", "attenuation_time_s"};
+  EXPECT_EQ(error_at(bad), "/objectives/1");
+  bad["objectives"] = {"attenuation_time_s", "m3_kg", "residual_deflection_m", "max_abs_beta_rad"};
+  EXPECT_EQ(error_at(bad), "/objectives");
+  bad = b;
+  bad["objectives"] = {"attenuation_time_s", "max_spring_torque_N_m"};  // no torque limit: no default reference
+  EXPECT_EQ(error_at(bad), "/hypervolume_reference/max_spring_torque_N_m");
+  bad["hypervolume_reference"] = {{"max_spring_torque_N_m", -1.0}};
+  EXPECT_EQ(error_at(bad), "/hypervolume_reference/max_spring_torque_N_m");
+  bad["hypervolume_reference"] = {{"max_spring_torque_N_m", 500.0}};
+  EXPECT_EQ(error_at(bad), "no error");
+  bad = b;
+  bad["mopso"]["archive_size"] = 1;
+  EXPECT_EQ(error_at(bad), "/mopso/archive_size");
+  bad = b;
+  bad["objective"] = "decay_integral_s";
+  EXPECT_EQ(error_at(bad), "/objective");
+  // One objective: the single-objective search with it.
+  bad = b;
+  bad.erase("mopso");
+  bad["objectives"] = {"decay_integral_s"};
+  const OptimizeProblem one = parse_bounds(bad);
+  EXPECT_FALSE(one.options.multi.active());
+  EXPECT_EQ(one.options.objective, ObjectiveKind::DecayIntegral);
+}

@@ -143,6 +143,39 @@ json evaluation_json(const DesignEvaluation& e) {
   return j;
 }
 
+// The multi-objective search (issue 15): objectives, reference point, hypervolume, knee, and
+// (pareto.json) the archive with exact values.
+json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
+  const MultiObjectiveSummary& m = *s.multi;
+  json j;
+  j["objectives"] = m.objectives;
+  j["algorithm"] = "MOPSO (Coello Coello et al. 2004) with crowding-distance leaders (Raquel and Naval 2005), Deb's constrained domination";
+  j["archive_capacity"] = s.options.multi.archive_size;
+  j["mutation_fraction"] = s.options.multi.mutation_fraction;
+  j["settled_stop"] = m.early_stopping;
+  j["reference_point"] = json::object();
+  for (std::size_t k = 0; k < m.objectives.size(); ++k) j["reference_point"][m.objectives[k]] = m.reference[k];
+  j["hypervolume"] = m.hypervolume;
+  j["archive_size"] = m.archive.size();
+  j["feasible_in_archive"] = std::count(m.feasible.begin(), m.feasible.end(), true);
+  auto member = [&](std::size_t a) {
+    const DesignEvaluation& e = s.evaluations[m.archive[a]];
+    json r = evaluation_json(e);
+    r["evaluation"] = m.archive[a];
+    r["objectives"] = json::object();
+    for (std::size_t k = 0; k < m.objectives.size(); ++k) r["objectives"][m.objectives[k]] = m.values[a][k];
+    r["feasible"] = static_cast<bool>(m.feasible[a]);
+    r["knee"] = m.knee && *m.knee == a;
+    return r;
+  };
+  j["knee"] = m.knee ? member(*m.knee) : json(nullptr);
+  if (with_archive) {
+    j["archive"] = json::array();
+    for (std::size_t a = 0; a < m.archive.size(); ++a) j["archive"].push_back(member(a));
+  }
+  return j;
+}
+
 json optimum_json(const Model& model, const OptimizeSummary& s) {
   const Scenario& sc = model.scenario();
   json j;
@@ -245,6 +278,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   for (int k = 0; k < 4; ++k) j["bounds"][names[k]] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
   j["objective"] = to_string(s.options.objective);
   j["objective_formula"] = objective_formula(s.options.objective);
+  if (s.multi) j["multi_objective"] = multi_objective_json(s, /*with_archive=*/false);
   j["wall_time_s"] = s.wall_time_s;
   return j;
 }
@@ -327,12 +361,34 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     }
     os << "\n\n";
   }
+  if (s.multi) {
+    const MultiObjectiveSummary& m = *s.multi;
+    os << "Multi-objective search (MOPSO, swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
+       << s.options.pso.iterations << " iterations, stop: " << s.pso.stop_reason << ", seed " << s.options.pso.seed
+       << ") over";
+    for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : " ") << m.objectives[k];
+    os << ": " << m.archive.size() << " non-dominated designs in the archive ("
+       << std::count(m.feasible.begin(), m.feasible.end(), true) << " feasible), hypervolume " << num(m.hypervolume)
+       << " against the reference point (";
+    for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : "") << num(m.reference[k]);
+    os << "). The optimum above is the front's knee (smallest sum of the objectives normalised to the front's span)";
+    if (m.knee) {
+      os << ":";
+      for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? "," : "") << " " << m.objectives[k] << " = " << num(m.values[*m.knee][k]);
+    } else {
+      os << "; no archive member is feasible, so it is the least violating one";
+    }
+    os << "; no polish (the archive is the result). The whole front with exact values is in pareto.csv and pareto.json. "
+       << s.simulations << " simulations (" << s.stopped_early << " stopped early, " << s.failed << " failed, " << s.rejected
+       << " rejected) in " << num(s.wall_time_s) << " s on " << s.options.threads << " thread(s).\n\n";
+  } else {
   os << "Search: PSO swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
      << s.options.pso.iterations << " iterations (stop: " << s.pso.stop_reason << "), seed " << s.options.pso.seed
      << "; polish " << to_string(s.options.polish.algorithm) << " (" << s.polish_result << ", " << s.polish_evaluations
      << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
      << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
      << s.options.threads << " thread(s).\n\n";
+  }
   if (!s.active_bounds.empty()) {
     os << "Active bounds: ";
     for (std::size_t i = 0; i < s.active_bounds.size(); ++i) {
@@ -362,7 +418,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   os << "Objective: " << objective_formula(s.options.objective) << ". The optimum's three measures: t_a "
      << num(s.optimum.metrics.attenuation.time_s) << " s, envelope t_a " << num(s.optimum.metrics.envelope_attenuation.time_s)
      << " s, decay integral " << num(s.optimum.metrics.decay_integral_m2_s) << " m^2 s.\n\n";
-  os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
+  if (!s.multi) os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
      << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
   return os.str();
 }
@@ -380,6 +436,12 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     return num(x[0]) + "," + num(x[1]) + "," + num(x[2]) + "," + num(x[3]);
   };
   write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
+    if (s.multi) {  // the multi-objective search: the archive's hypervolume per iteration
+      o << "iteration,archive_size,feasible_in_archive,hypervolume,inertia_weight\n";
+      for (const auto& h : s.multi->history)
+        o << h.iteration << "," << h.archive_size << "," << h.feasible << "," << num(h.hypervolume) << "," << num(h.inertia) << "\n";
+      return;
+    }
     o << "iteration,best_objective_s,mean_objective_s,inertia_weight\n";
     for (const auto& h : s.pso.history) o << h.iteration << "," << num(h.best) << "," << num(h.mean) << "," << num(h.inertia) << "\n";
   });
@@ -391,7 +453,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
          "feasible,violation_beta,violation_torque,violation_mass,violation_fit\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
-      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? "pso" : "polish") << "," << values(e.design) << ","
+      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? (s.multi ? "mopso" : "pso") : "polish") << "," << values(e.design) << ","
         << to_string(e.status) << "," << num(e.objective) << ",";
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
         std::string why = e.reason;
@@ -424,6 +486,20 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     }
   });
   write_file_atomically((d / "pareto.csv").string(), [&](std::ostream& o) {
+    if (s.multi) {  // the archive: its objectives, then the measures every front shows
+      const MultiObjectiveSummary& m = *s.multi;
+      o << "evaluation," << columns;
+      for (const auto& n : m.objectives) o << ",objective_" << n;
+      o << ",attenuation_time_s,residual_deflection_m," << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m") << ",feasible,knee\n";
+      for (std::size_t a = 0; a < m.archive.size(); ++a) {
+        const DesignEvaluation& e = s.evaluations[m.archive[a]];
+        o << m.archive[a] << "," << values(e.design);
+        for (double v : m.values[a]) o << "," << num(v);
+        o << "," << num(e.metrics.attenuation.time_s) << "," << num(e.metrics.residual_deflection_m) << ","
+          << num(e.metrics.max_abs_beta_rad) << "," << (m.feasible[a] ? 1 : 0) << "," << (m.knee && *m.knee == a ? 1 : 0) << "\n";
+      }
+      return;
+    }
     o << "front,evaluation," << columns << ",objective_s," << (rod ? "m3_or_residual" : "m_or_residual") << ",knee\n";
     auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
       for (const auto& p : f) {
@@ -436,10 +512,10 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     rows("ta_vs_residual", s.pareto_residual);
   });
   write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
-    o << json{{"ta_vs_m3", front_json(s, s.pareto_mass, rod ? "m3_kg" : "m_kg")},
-              {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}}
-             .dump(2)
-      << "\n";
+    json pj{{"ta_vs_m3", front_json(s, s.pareto_mass, rod ? "m3_kg" : "m_kg")},
+            {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}};
+    if (s.multi) pj["multi_objective"] = multi_objective_json(s, /*with_archive=*/true);
+    o << pj.dump(2) << "\n";
   });
   // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
   // variable also as its fraction of the box.

@@ -34,6 +34,53 @@ using detail::gp_file;
 
 namespace {
 
+// The multi-objective search (issue 15): the archive's hypervolume per iteration.
+Figure hypervolume_figure(const json& mo, const std::string& history, const std::string& sub) {
+  return {"hypervolume",
+          "Multi-objective search: the hypervolume of the archive's feasible designs against the reference point, "
+          "per iteration, and the archive's size (right axis).",
+          "set title " + gp("Multi-objective PSO: hypervolume of the archive (final " + detail::format_number(mo.at("hypervolume").get<double>(), "%.6g") +
+                            ")\n" + sub) +
+              "\nset xlabel 'iteration (0: the initial swarm)'\nset ylabel 'hypervolume'\nset y2label 'designs in the archive'\n"
+              "set y2tics\nset ytics nomirror\n"
+              "plot " + history + " every ::1 using 1:4 with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'hypervolume', " +
+              history + " every ::1 using 1:2 axes x1y2 with steps lw 1 lc rgb '#ff7f0e' title 'archive size'\n",
+          {"history.csv"}};
+}
+
+// The archive's front: the plane for two objectives, the three pairwise projections for three.
+Figure front_figure(const json& mo, const std::string& pareto, const std::string& sub) {
+  const std::vector<std::string> names = mo.at("objectives").get<std::vector<std::string>>();
+  const std::size_t m = names.size();
+  const std::string feasible = std::to_string(9 + m), knee = std::to_string(10 + m);
+  auto panel = [&](std::size_t a, std::size_t b) {
+    const std::string x = std::to_string(6 + a), y = std::to_string(6 + b);
+    auto is_time = [](const std::string& n) { return n.size() > 2 && n.substr(n.size() - 2) == "_s"; };
+    return std::string(is_time(names[a]) ? "set logscale x\n" : "unset logscale x\n") +
+           (is_time(names[b]) ? "set logscale y\n" : "unset logscale y\n") + "set xlabel " + gp(names[a]) + "\nset ylabel " +
+           gp(names[b]) + "\nplot " + pareto + " every ::1 using " + x + ":($" + feasible + " == 1 ? $" + y +
+           " : NaN) with points pt 7 ps 1 lc rgb '#1f77b4' title 'archive (feasible)', " + pareto + " every ::1 using " + x +
+           ":($" + feasible + " == 0 ? $" + y + " : NaN) with points pt 6 ps 1 lc rgb '#999999' title 'infeasible', " + pareto +
+           " every ::1 using " + x + ":($" + knee + " == 1 ? $" + y +
+           " : NaN) with points pt 5 ps 2.5 lc rgb '#ff7f0e' title 'knee (the optimum)'\n";
+  };
+  std::string title = "Pareto front of the multi-objective search (" + std::to_string(mo.at("archive_size").get<std::size_t>()) +
+                      " designs, exact values)\n" + sub;
+  std::string script;
+  if (m == 2) {
+    script = "set title " + gp(title) + "\n" + panel(0, 1);
+  } else {
+    script = "set multiplot layout 1,3 title " + gp(title) + "\nset key off\n" + panel(0, 1) + panel(0, 2) + panel(1, 2) +
+             "unset multiplot\n";
+  }
+  std::string caption = "The archive of non-dominated designs (minimise every objective: ";
+  for (std::size_t k = 0; k < m; ++k) caption += (k ? ", " : "") + names[k];
+  caption += std::string(m == 3 ? "; the three pairwise projections" : "") +
+             "), its infeasible members in grey (only when nothing feasible was found) and the knee, which the "
+             "other figures and tables call the optimum.";
+  return {"front", caption, script, {"pareto.csv"}};
+}
+
 // ---------------------------------------------------------------- data files
 
 void write_csv(const fs::path& p, const std::function<void(std::ostream&)>& body) { write_file_atomically(p.string(), body); }
@@ -266,33 +313,38 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
   const double opt_res = opt.value("residual_deflection_m", std::nan(""));
   const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
-  out.push_back({"pso",
-                 "PSO convergence: the best objective so far and the mean of each iteration's batch (log scale); the "
-                 "polish's gain is in the title.",
-                 "set title " + gp("PSO convergence; polish (" + o.at("polish").at("algorithm").get<std::string>() + "): " +
-                                   num(pso_best) + " s -> " + num(opt_f) + " s (gain " + num(gain) + " s)\n" + sub) +
-                     "\nset logscale y\nset xlabel 'PSO iteration (0: the initial swarm)'\nset ylabel 'objective [s]'\n"
-                     "plot " + file("history.csv") + " every ::1 using 1:2 with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'best so far', " +
-                     file("history.csv") + " every ::1 using 1:3 with linespoints pt 6 lw 1 lc rgb '#ff7f0e' title 'mean of the iteration'\n",
-                 {"history.csv"}});
-  auto pareto = [&](const char* id, const char* front, int eval_col, const std::string& xlabel, double opt_x, const char* what) {
-    const std::string ev = file("evaluations.csv"), pc = file("pareto.csv");
-    const std::string x_col = std::to_string(eval_col);
-    return Figure{id,
-                  std::string("Pareto front of t_a against ") + what +
-                      " (minimise both): every exactly evaluated design (grey), the front (blue), its knee (orange) and the "
-                      "optimum (red). A front of one point means that the optimum is also the best in the other quantity.",
-                  "set title " + gp(std::string("Pareto front: t_a against ") + what + "\n" + sub) + "\nset xlabel " + gp(xlabel) +
-                      "\nset ylabel 't_a objective [s]'\nset logscale y\n"
-                      "plot " + ev + " every ::1 using " + x_col + ":(strcol(7) eq 'exact' ? $8 : NaN) with points pt 7 ps 0.5 lc rgb '#cccccc' title 'evaluated designs', " +
-                      pc + " every ::1 using 8:(strcol(1) eq '" + front + "' ? $7 : NaN) with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'front', " +
-                      pc + " every ::1 using 8:(strcol(1) eq '" + front + "' && $9 == 1 ? $7 : NaN) with points pt 5 ps 2.5 lc rgb '#ff7f0e' title 'knee', " +
-                      "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + num(opt_x, "%.10g") + "," +
-                      num(opt_f, "%.10g") + "\ne\n",
-                  {"evaluations.csv", "pareto.csv"}};
-  };
-  out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, rod ? "absorber mass m3 [kg]" : "absorber mass m [kg]", opt_m3, rod ? "m3" : "m"));
-  out.push_back(pareto("pareto_residual", "ta_vs_residual", 11, "residual deflection (last 5 s) [m]", opt_res, "the residual"));
+  if (o.contains("multi_objective")) {
+    out.push_back(hypervolume_figure(o.at("multi_objective"), file("history.csv"), sub));
+    out.push_back(front_figure(o.at("multi_objective"), file("pareto.csv"), sub));
+  } else {
+    out.push_back({"pso",
+                   "PSO convergence: the best objective so far and the mean of each iteration's batch (log scale); the "
+                   "polish's gain is in the title.",
+                   "set title " + gp("PSO convergence; polish (" + o.at("polish").at("algorithm").get<std::string>() + "): " +
+                                     num(pso_best) + " s -> " + num(opt_f) + " s (gain " + num(gain) + " s)\n" + sub) +
+                       "\nset logscale y\nset xlabel 'PSO iteration (0: the initial swarm)'\nset ylabel 'objective [s]'\n"
+                       "plot " + file("history.csv") + " every ::1 using 1:2 with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'best so far', " +
+                       file("history.csv") + " every ::1 using 1:3 with linespoints pt 6 lw 1 lc rgb '#ff7f0e' title 'mean of the iteration'\n",
+                   {"history.csv"}});
+    auto pareto = [&](const char* id, const char* front, int eval_col, const std::string& xlabel, double opt_x, const char* what) {
+      const std::string ev = file("evaluations.csv"), pc = file("pareto.csv");
+      const std::string x_col = std::to_string(eval_col);
+      return Figure{id,
+                    std::string("Pareto front of t_a against ") + what +
+                        " (minimise both): every exactly evaluated design (grey), the front (blue), its knee (orange) and the "
+                        "optimum (red). A front of one point means that the optimum is also the best in the other quantity.",
+                    "set title " + gp(std::string("Pareto front: t_a against ") + what + "\n" + sub) + "\nset xlabel " + gp(xlabel) +
+                        "\nset ylabel 't_a objective [s]'\nset logscale y\n"
+                        "plot " + ev + " every ::1 using " + x_col + ":(strcol(7) eq 'exact' ? $8 : NaN) with points pt 7 ps 0.5 lc rgb '#cccccc' title 'evaluated designs', " +
+                        pc + " every ::1 using 8:(strcol(1) eq '" + front + "' ? $7 : NaN) with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'front', " +
+                        pc + " every ::1 using 8:(strcol(1) eq '" + front + "' && $9 == 1 ? $7 : NaN) with points pt 5 ps 2.5 lc rgb '#ff7f0e' title 'knee', " +
+                        "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + num(opt_x, "%.10g") + "," +
+                        num(opt_f, "%.10g") + "\ne\n",
+                    {"evaluations.csv", "pareto.csv"}};
+    };
+    out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, rod ? "absorber mass m3 [kg]" : "absorber mass m [kg]", opt_m3, rod ? "m3" : "m"));
+    out.push_back(pareto("pareto_residual", "ta_vs_residual", 11, "residual deflection (last 5 s) [m]", opt_res, "the residual"));
+  }
   {
     const json& b = o.at("bounds");
     auto tic = [&](const std::string& name, int k) {

@@ -19,12 +19,10 @@ std::string to_string(EvaluationStatus s) {
   return "?";
 }
 
-namespace {
-double horizon_after_impact(const Model& model) {
+double horizon_after_impact_s(const Model& model) {
   const Scenario& s = model.scenario();
   return s.simulation.t_end_s - (s.impact.enabled ? s.impact.time_s : 0.0);
 }
-}  // namespace
 
 std::string to_string(ObjectiveKind k) { return objective_kind_names()[static_cast<std::size_t>(k)]; }
 
@@ -41,7 +39,7 @@ std::optional<ObjectiveKind> objective_kind(const std::string& name) {
 }
 
 double failed_objective(const Model& model, ObjectiveKind kind) {
-  const double base = kFailedObjectiveFactor * horizon_after_impact(model);
+  const double base = kFailedObjectiveFactor * horizon_after_impact_s(model);
   if (kind != ObjectiveKind::DecayIntegral) return base;
   const double ratio = model.uncontrolled().peak_endpoint_deflection_m / model.threshold_m();
   return base * std::max(1.0, ratio * ratio);
@@ -51,7 +49,7 @@ double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind)
   if (kind == ObjectiveKind::DecayIntegral) return m.decay_integral_m2_s / (model.threshold_m() * model.threshold_m());
   const LevelCrossing& a = kind == ObjectiveKind::EnvelopeAttenuationTime ? m.envelope_attenuation : m.attenuation;
   if (!a.censored) return a.time_s;
-  return horizon_after_impact(model) * (1.0 + m.residual_deflection_m / model.threshold_m());
+  return horizon_after_impact_s(model) * (1.0 + m.residual_deflection_m / model.threshold_m());
 }
 
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d) {

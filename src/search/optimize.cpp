@@ -111,6 +111,23 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (!(polish.initial_step_fraction > 0.0 && polish.initial_step_fraction <= 0.5))
     return bad("polish.initial_step_fraction", detail::show(polish.initial_step_fraction), "must be in (0, 0.5]");
   if (!(polish.xtol_rel > 0.0)) return bad("polish.xtol_rel", detail::show(polish.xtol_rel), "must be > 0");
+  if (!multi.objectives.empty()) {
+    if (multi.objectives.size() > 3)
+      return bad("multi.objectives", std::to_string(multi.objectives.size()) + " names", "one, two or three objectives");
+    const std::vector<std::string> allowed = design_objective_names(bounds.family);
+    for (std::size_t k = 0; k < multi.objectives.size(); ++k) {
+      const std::string& n = multi.objectives[k];
+      if (std::find(allowed.begin(), allowed.end(), n) == allowed.end())
+        return bad("multi.objectives[" + std::to_string(k) + "]", n, "not an objective of family " + to_string(bounds.family));
+      for (std::size_t j = 0; j < k; ++j)
+        if (multi.objectives[j] == n) return bad("multi.objectives[" + std::to_string(k) + "]", n, "named twice");
+    }
+    if (!multi.reference.empty() && multi.reference.size() != multi.objectives.size())
+      return bad("multi.reference", std::to_string(multi.reference.size()) + " values", "one per objective or none");
+    if (multi.archive_size < 2) return bad("multi.archive_size", std::to_string(multi.archive_size), "must be >= 2");
+    if (!(multi.mutation_fraction >= 0.0 && multi.mutation_fraction <= 1.0))
+      return bad("multi.mutation_fraction", detail::show(multi.mutation_fraction), "must be in [0, 1]");
+  }
   return true;
 }
 
@@ -190,9 +207,13 @@ class Optimization {
       s_.pso.stop_reason = "not run";
       return finish();
     }
-    search();
-    polish();
-    rerun_bests();
+    if (options_.multi.active()) {
+      search_multi();
+    } else {
+      search();
+      polish();
+      rerun_bests();
+    }
     evaluate_classical_tunings();
     if (options_.companion_runs) {
       evaluate_in_other_model();
@@ -251,6 +272,82 @@ class Optimization {
     s_.stop_reason = s_.pso.stop_reason;
     best_x_ = s_.pso.best_x;
     best_f_ = s_.pso.best_f;
+  }
+
+  // The multi-objective PSO over the box (issue 15): exact values (no cutoff; the settled stop
+  // only where it leaves every objective exact), the archive's knee re-run in full as the optimum.
+  void search_multi() {
+    const MultiObjectiveOptions& mo = options_.multi;
+    MultiObjectiveSummary m;
+    m.objectives = mo.objectives;
+    for (std::size_t k = 0; k < mo.objectives.size(); ++k) {
+      const std::optional<double> r = k < mo.reference.size() && mo.reference[k] ? mo.reference[k]
+                                                                                  : default_hypervolume_reference(model_, options_, mo.objectives[k]);
+      if (!r) throw InputError("/hypervolume_reference/" + mo.objectives[k], "missing", "no default without its constraint: give a value");
+      m.reference.push_back(*r);
+    }
+    m.early_stopping = multi_objective_early_stopping(options_);
+    BatchDesignEvaluator ev(model_, options_.threads, {m.early_stopping, ObjectiveKind::AttenuationTime, options_.constraints});
+    const std::size_t first = s_.evaluations.size();
+    const MultiBatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out) {
+      std::vector<AbsorberDesign> ds;
+      for (const auto& x : xs) ds.push_back(design_at(x));
+      const auto results = ev.evaluate(ds, {});
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        const DesignEvaluation& e = results[i];
+        out[i].f.clear();
+        for (const std::string& name : mo.objectives) out[i].f.push_back(design_objective_value(model_, e, name));
+        out[i].violation = usable(e) ? e.violations.total() : kFailedViolation;
+        count(e);
+        s_.evaluations.push_back(e);
+      }
+    };
+    const MopsoObserver observer = [&](const MopsoIteration& it, long evaluations) {
+      if (progress_) progress_({"mopso", it.iteration, options_.pso.iterations, it.hypervolume, evaluations});
+      return !(stop_ && stop_->load());
+    };
+    MopsoOptions o;
+    o.pso = options_.pso;
+    o.archive_size = mo.archive_size;
+    o.mutation_fraction = mo.mutation_fraction;
+    const MopsoResult r = mopso_minimize(o, options_.bounds.box(), mo.objectives.size(), m.reference, batch, observer, stop_);
+    s_.pso.evaluations = r.evaluations;
+    s_.pso.iterations_done = r.iterations_done;
+    s_.pso.stop_reason = r.stop_reason;
+    s_.interrupted = r.stop_reason == "interrupted";
+    s_.stop_reason = r.stop_reason;
+    // The knee among the members the hypervolume counts (feasible, inside the reference box: a
+    // censored design beyond the horizon would stretch the normalisation), else among the feasible.
+    std::vector<std::vector<double>> counted, feasible;
+    std::vector<std::size_t> counted_at, feasible_at;
+    for (const ArchiveMember& a : r.archive) {
+      m.archive.push_back(first + static_cast<std::size_t>(a.evaluation));
+      m.values.push_back(a.value.f);
+      m.feasible.push_back(a.value.feasible());
+      if (!a.value.feasible()) continue;
+      feasible.push_back(a.value.f);
+      feasible_at.push_back(m.archive.size() - 1);
+      bool inside = true;
+      for (std::size_t k = 0; k < m.reference.size(); ++k) inside = inside && a.value.f[k] < m.reference[k];
+      if (!inside) continue;
+      counted.push_back(a.value.f);
+      counted_at.push_back(m.archive.size() - 1);
+    }
+    if (!counted.empty()) m.knee = counted_at[knee_index(counted)];
+    else if (!feasible.empty()) m.knee = feasible_at[knee_index(feasible)];
+    m.history = r.history;
+    m.hypervolume = r.history.empty() ? 0.0 : r.history.back().hypervolume;
+    // The optimum the other reports describe: the knee (or, with nothing feasible, the archive's
+    // least violating member), re-run in full.
+    const std::size_t pick = m.archive[m.knee.value_or(0)];
+    const auto full = exact({s_.evaluations[pick].design});
+    s_.simulations += 1;
+    s_.optimum = full[0];
+    s_.pso_best = full[0];
+    s_.polish_result = "skipped";
+    best_x_ = design_vector(s_.optimum.design);
+    best_f_ = s_.optimum.objective;
+    s_.multi = std::move(m);
   }
 
   // NLopt polish from the PSO best. No cutoff here: the simplex compares exact values. The
@@ -546,8 +643,15 @@ std::string OptimizeSummary::BriefReport() const {
      << optimum.metrics.peak_endpoint_deflection_m << " m, "
      << (optimum.design.is_rod() ? "max |beta| = " : "max |stroke| = ") << optimum.metrics.max_abs_beta_rad
      << (optimum.design.is_rod() ? " rad\n" : " m\n");
-  os << "  PSO best " << pso_best.objective << " s, polish (" << to_string(options.polish.algorithm) << ", "
-     << polish_result << ") gained " << polish_gain_s << " s\n";
+  if (multi) {
+    os << "  multi-objective (";
+    for (std::size_t k = 0; k < multi->objectives.size(); ++k) os << (k ? ", " : "") << multi->objectives[k];
+    os << "): " << multi->archive.size() << " designs on the front, hypervolume " << multi->hypervolume
+       << "; the optimum above is its knee (pareto.csv has them all)\n";
+  } else {
+    os << "  PSO best " << pso_best.objective << " s, polish (" << to_string(options.polish.algorithm) << ", "
+       << polish_result << ") gained " << polish_gain_s << " s\n";
+  }
   os << "  paper's optimum in this model: t_a = " << paper_optimum.metrics.attenuation.time_s
      << " s, residual = " << paper_optimum.metrics.residual_deflection_m << " m (paper: 2.3 s, 0.005 m)\n";
   os << "  " << simulations << " simulations (" << stopped_early << " stopped early, " << failed << " failed, " << rejected
@@ -556,6 +660,72 @@ std::string OptimizeSummary::BriefReport() const {
 }
 
 // ---- bounds files ----
+
+namespace {
+
+// "objectives": one to three names (one: the single-objective search with that objective, as
+// "objective" would); "hypervolume_reference": {name: value}; "mopso": {archive_size, mutation_fraction}.
+void parse_objectives(detail::ObjectReader& r, OptimizeOptions& o) {
+  using detail::ObjectReader;
+  MultiObjectiveOptions& mo = o.multi;
+  const auto* list = r.get("objectives");
+  if (list) {
+    if (!list->is_array() || list->empty() || list->size() > 3)
+      throw InputError("/objectives", list->dump(), "an array of one, two or three objective names");
+    const std::vector<std::string> allowed = design_objective_names(o.bounds.family);
+    std::string names;
+    for (const auto& a : allowed) names += (names.empty() ? "" : ", ") + a;
+    for (std::size_t k = 0; k < list->size(); ++k) {
+      const std::string at = "/objectives/" + std::to_string(k);
+      const nlohmann::json& v = (*list)[k];
+      if (!v.is_string() || std::find(allowed.begin(), allowed.end(), v.get<std::string>()) == allowed.end())
+        throw InputError(at, v.dump(), "one of " + names + " (family " + to_string(o.bounds.family) + ")");
+      if (std::find(mo.objectives.begin(), mo.objectives.end(), v.get<std::string>()) != mo.objectives.end())
+        throw InputError(at, v.dump(), "named twice");
+      mo.objectives.push_back(v.get<std::string>());
+    }
+    if (mo.objectives.size() == 1) {  // one objective: the single-objective search
+      const auto kind = objective_kind(mo.objectives[0]);
+      if (!kind) throw InputError("/objectives/0", list->at(0).dump(), "a single objective must be a time: one of attenuation_time_s, envelope_attenuation_time_s, decay_integral_s");
+      if (r.has("objective") && static_cast<int>(*kind) != static_cast<int>(o.objective))
+        throw InputError("/objectives/0", list->at(0).dump(), "differs from /objective");
+      o.objective = *kind;
+      mo.objectives.clear();
+    }
+  }
+  if (const auto* ref = r.get("hypervolume_reference")) {
+    if (mo.objectives.empty()) throw InputError("/hypervolume_reference", ref->dump(), "needs two or three /objectives");
+    ObjectReader rr(*ref, "/hypervolume_reference");
+    mo.reference.assign(mo.objectives.size(), std::nullopt);
+    for (std::size_t k = 0; k < mo.objectives.size(); ++k) {
+      if (!rr.has(mo.objectives[k])) continue;
+      double v = 0.0;
+      rr.number(mo.objectives[k], v, [](double x) { return std::isfinite(x) && x > 0.0; }, "must be > 0");
+      mo.reference[k] = v;
+    }
+    rr.finish();
+  }
+  if (const auto* m = r.get("mopso")) {
+    if (mo.objectives.empty()) throw InputError("/mopso", m->dump(), "needs two or three /objectives");
+    ObjectReader mr(*m, "/mopso");
+    mr.integer("archive_size", mo.archive_size, 2, 100000);
+    mr.number("mutation_fraction", mo.mutation_fraction, [](double x) { return x >= 0.0 && x <= 1.0; }, "must be in [0, 1]");
+    mr.finish();
+  }
+  if (mo.active()) {
+    if (r.has("objective")) throw InputError("/objective", r.get("objective")->dump(), "give the times in /objectives with two or more objectives");
+    for (std::size_t k = 0; k < mo.objectives.size(); ++k) {
+      const std::string& n = mo.objectives[k];
+      if ((n == "max_abs_beta_rad" || n == "max_abs_stroke_m") && !o.constraints.max_abs_beta_rad &&
+          !(k < mo.reference.size() && mo.reference[k]))
+        throw InputError("/hypervolume_reference/" + n, "missing", "needed without /constraints/max_abs_beta_rad (the default reference)");
+      if (n == "max_spring_torque_N_m" && !o.constraints.max_spring_torque_N_m && !(k < mo.reference.size() && mo.reference[k]))
+        throw InputError("/hypervolume_reference/" + n, "missing", "needed without /constraints/max_spring_torque_N_m (the default reference)");
+    }
+  }
+}
+
+}  // namespace
 
 OptimizeProblem parse_bounds(const nlohmann::json& j) {
   using detail::ObjectReader;
@@ -650,6 +820,7 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
                        "not built yet: the activation estimate is computed after the search, not for each candidate");
     cr.finish();
   }
+  parse_objectives(r, p.options);
   r.finish();
   return p;
 }

@@ -73,6 +73,7 @@ std::optional<ObjectiveKind> objective_kind(const std::string& name);
 const std::vector<std::string>& objective_kind_names();
 double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind = ObjectiveKind::AttenuationTime);
 double failed_objective(const Model& model, ObjectiveKind kind = ObjectiveKind::AttenuationTime);
+double horizon_after_impact_s(const Model& model);  // the simulated time after the impact (T)
 
 // A design that could not be evaluated, with the reason (status Failed, the failed objective).
 DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason,

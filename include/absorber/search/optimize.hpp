@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "absorber/search/landscape.hpp"
+#include "absorber/search/mopso.hpp"
 #include "absorber/search/objective.hpp"
 #include "absorber/search/polish.hpp"
 #include "absorber/search/pso.hpp"
@@ -59,6 +60,27 @@ std::vector<double> design_vector(const AbsorberDesign& d);
 // frequency and damping ratios from its tuning); a rod design unchanged.
 AbsorberDesign resolve_design(const Model& model, const AbsorberDesign& d);
 
+// A bounds file's "objectives" (issue 15): with two or three, the multi-objective PSO (mopso.hpp)
+// searches instead of PSO + polish, on the same batch evaluator and swarm settings.
+//   attenuation_time_s, envelope_attenuation_time_s, decay_integral_s: objective_value() of that
+//     kind (a censored design ranked as in the single-objective search);
+//   m3_kg (rod) or m_kg (point families): the added mass;
+//   residual_deflection_m; max_abs_beta_rad (rod) or max_abs_stroke_m (point families);
+//   max_spring_torque_N_m (rod): k22 times the largest |beta|.
+// Constraints act through Deb's constrained domination; a failed or rejected design counts as
+// infeasible with violation kFailedViolation.
+struct MultiObjectiveOptions {
+  std::vector<std::string> objectives;  // none or one: the single-objective search
+  // The hypervolume's reference point, per objective (nullopt: default_hypervolume_reference()).
+  std::vector<std::optional<double>> reference;
+  int archive_size = 100;
+  double mutation_fraction = 0.5;
+  bool active() const { return objectives.size() >= 2; }
+};
+inline constexpr double kFailedViolation = 1e6;
+// The objective names a family's search may use.
+std::vector<std::string> design_objective_names(AbsorberFamily family);
+
 struct OptimizeOptions {
   DesignBounds bounds;
   PsoOptions pso;
@@ -71,7 +93,36 @@ struct OptimizeOptions {
   // Pareto fronts' re-runs and every evaluation's activation estimate. Off for studies that need
   // only the optimum (absorber-compare runs many searches).
   bool companion_runs = true;
+  MultiObjectiveOptions multi;  // a bounds file's "objectives" (issue 15)
   bool IsValid(std::string* error) const;
+};
+
+// One design's value of a multi-objective name (see MultiObjectiveOptions); a failed or rejected
+// design gets its failed objective for the times and its mass, else the largest double.
+double design_objective_value(const Model& model, const DesignEvaluation& e, const std::string& name);
+// The default reference point of the hypervolume: the horizon after the impact for the times
+// (a censored design's t_a objective is beyond it), T (peak / threshold)^2 for the decay
+// integral (the uncontrolled peak held for the whole horizon), the mass's upper bound, the
+// uncontrolled peak for the residual, the constraint's limit for the stroke and the torque
+// (nullopt without one: the bounds file must give it).
+std::optional<double> default_hypervolume_reference(const Model& model, const OptimizeOptions& options, const std::string& name);
+// Whether the settled stop leaves every objective exact (t_a and mass only, no stroke or torque
+// constraint): the multi-objective search then keeps it; it never uses cutoffs.
+bool multi_objective_early_stopping(const OptimizeOptions& options);
+
+// The multi-objective search's result: the archive, exact values, the knee.
+struct MultiObjectiveSummary {
+  std::vector<std::string> objectives;
+  std::vector<double> reference;                 // the hypervolume's reference point
+  std::vector<std::size_t> archive;              // indices into OptimizeSummary::evaluations, by objective 1
+  std::vector<std::vector<double>> values;       // each archive member's objectives
+  std::vector<bool> feasible;                    // each archive member's
+  // Position in archive of the knee (knee_index) of the feasible members inside the reference
+  // box (those the hypervolume counts), else of the feasible ones; none when nothing is feasible.
+  std::optional<std::size_t> knee;
+  std::vector<MopsoIteration> history;           // the hypervolume per iteration
+  double hypervolume = 0.0;                      // of the final archive's feasible members
+  bool early_stopping = false;                   // the settled stop was on (multi_objective_early_stopping)
 };
 
 struct ParetoPoint {
@@ -82,9 +133,9 @@ struct ParetoPoint {
 };
 
 struct OptimizeProgress {
-  std::string phase;  // "pso" or "polish"
+  std::string phase;  // "pso", "polish" or "mopso" (the multi-objective search)
   int iteration = 0, iterations = 0;
-  double best_objective_s = 0.0;
+  double best_objective_s = 0.0;  // phase "mopso": the archive's hypervolume
   long evaluations = 0;
 };
 
@@ -138,7 +189,8 @@ struct OptimizeSummary {
   std::vector<ActiveBound> active_bounds;
   std::vector<Scan1D> scans;
 
-  PsoResult pso;
+  PsoResult pso;  // the multi-objective search fills its counters and stop reason, no history
+  std::optional<MultiObjectiveSummary> multi;  // a multi-objective search's archive; then optimum = its knee
   std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
   std::vector<ParetoPoint> pareto_mass;       // (t_a, m3), exact values, knee marked
   std::vector<ParetoPoint> pareto_residual;   // (t_a, residual), exact values, knee marked

@@ -1,0 +1,52 @@
+// The design objectives of the multi-objective search (issue 15): names, values, the hypervolume's
+// reference point. The search itself is in optimize.cpp (Optimization::search_multi) on mopso.hpp.
+#include <cmath>
+#include <limits>
+
+#include "absorber/search/optimize.hpp"
+
+namespace absorber {
+
+std::vector<std::string> design_objective_names(AbsorberFamily family) {
+  std::vector<std::string> n = objective_kind_names();
+  if (family == AbsorberFamily::Rod2to1) {
+    for (const char* x : {"m3_kg", "residual_deflection_m", "max_abs_beta_rad", "max_spring_torque_N_m"}) n.emplace_back(x);
+  } else {
+    for (const char* x : {"m_kg", "residual_deflection_m", "max_abs_stroke_m"}) n.emplace_back(x);
+  }
+  return n;
+}
+
+double design_objective_value(const Model& model, const DesignEvaluation& e, const std::string& name) {
+  const bool ran = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
+  if (const auto kind = objective_kind(name)) return ran ? objective_value(model, e.metrics, *kind) : failed_objective(model, *kind);
+  if (name == "m3_kg" || name == "m_kg") return added_mass_kg(e.design);
+  if (!ran) return std::numeric_limits<double>::max();
+  if (name == "residual_deflection_m") return e.metrics.residual_deflection_m;
+  if (name == "max_abs_beta_rad" || name == "max_abs_stroke_m") return e.metrics.max_abs_beta_rad;
+  if (name == "max_spring_torque_N_m") return e.k22_N_m_per_rad * e.metrics.max_abs_beta_rad;
+  throw std::invalid_argument("design_objective_value: unknown objective " + name);
+}
+
+std::optional<double> default_hypervolume_reference(const Model& model, const OptimizeOptions& o, const std::string& name) {
+  const double T = horizon_after_impact_s(model);
+  if (name == "decay_integral_s") {
+    const double ratio = model.uncontrolled().peak_endpoint_deflection_m / model.threshold_m();
+    return T * ratio * ratio;
+  }
+  if (objective_kind(name)) return T;
+  if (name == "m3_kg" || name == "m_kg") return o.bounds.box().upper[0];
+  if (name == "residual_deflection_m") return model.uncontrolled().peak_endpoint_deflection_m;
+  if (name == "max_abs_beta_rad" || name == "max_abs_stroke_m") return o.constraints.max_abs_beta_rad;
+  if (name == "max_spring_torque_N_m") return o.constraints.max_spring_torque_N_m;
+  return std::nullopt;
+}
+
+bool multi_objective_early_stopping(const OptimizeOptions& o) {
+  if (!o.early_stopping || o.constraints.max_abs_beta_rad || o.constraints.max_spring_torque_N_m) return false;
+  for (const std::string& n : o.multi.objectives)
+    if (n != "attenuation_time_s" && n != "m3_kg" && n != "m_kg") return false;
+  return true;
+}
+
+}  // namespace absorber
