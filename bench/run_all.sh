@@ -14,6 +14,7 @@ if [ $QUICK = 1 ]; then
   "$B/bench/bench_simulate" --benchmark_filter='BM_Rhs/0|BM_SlowFlow/0/0|BM_FullSameCase/0' --benchmark_min_time=0.01
   "$B/bench/bench_optimize" --benchmark_filter='BM_PsoBatch20/1' --benchmark_min_time=0.01 >/dev/null
   if [ -x "$B/bench/bench_pagmo" ]; then "$B/bench/bench_pagmo" --budget 80 --seeds 1 --t-end 12; fi
+  if [ -x "$B/bench/bench_mopso_pagmo" ]; then "$B/bench/bench_mopso_pagmo" --iterations 2 --seeds 1 --t-end 12; fi
   exit 0
 fi
 
@@ -25,6 +26,8 @@ echo "== peer 1: scipy solve_ivp on the same equations"
 /usr/bin/python3 bench/scipy_peer.py --sim "$B/absorber-sim" --method both
 echo "== peer 2: pagmo2 pso_gen on the same objective"
 "$B/bench/bench_pagmo" --budget 400 --seeds 10
+echo "== peer 3: pagmo2 nsga2 and nspso on the two-objective problem of bounds/wide.json (~16 min)"
+"$B/bench/bench_mopso_pagmo" --iterations 31 --seeds 10
 echo "== the optimiser on 1 and 2 threads (whole runs: bounds/paper.json and bounds/paper-equations.json)"
 "$B/bench/bench_optimize" --benchmark_counters_tabular=true
 echo "== instruction counts (callgrind; do not move with the machine's load)"
