@@ -60,6 +60,7 @@ add_library(absorber
   src/search/pso.cpp
   src/search/mopso.cpp
   src/search/multi_objective.cpp
+  src/search/robust.cpp
   src/search/objective.cpp
   src/search/polish.cpp
   src/search/optimize.cpp

@@ -176,6 +176,13 @@ json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
   return j;
 }
 
+json robust_stats_json(const DesignEvaluation& e) {
+  if (!e.robust) return nullptr;
+  const RobustStats& r = *e.robust;
+  return {{"statistic_s", r.statistic}, {"mean_s", r.mean}, {"worst_s", r.worst}, {"best_s", r.best}, {"spread_s", r.spread},
+          {"censored", r.censored}, {"failed", r.failed}, {"scenarios", r.values.size()}};
+}
+
 json optimum_json(const Model& model, const OptimizeSummary& s) {
   const Scenario& sc = model.scenario();
   json j;
@@ -279,6 +286,28 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["objective"] = to_string(s.options.objective);
   j["objective_formula"] = objective_formula(s.options.objective);
   if (s.multi) j["multi_objective"] = multi_objective_json(s, /*with_archive=*/false);
+  if (s.robust) {
+    const OptimizeSummary::Robust& rb = *s.robust;
+    const UncertaintyOptions& u = s.options.uncertainty;
+    json rj;
+    rj["statistic"] = to_string(s.options.robust.statistic);
+    rj["alpha"] = s.options.robust.alpha;
+    rj["samples"] = rb.scenarios.size();
+    rj["sampling"] = u.scenarios.empty() ? to_string(u.sampling) : "explicit list";
+    rj["seed"] = u.seed;
+    rj["ranges"] = json::object();
+    for (std::size_t k = 0; k < kUncertainNames.size(); ++k)
+      if (u.ranges[k]) rj["ranges"][kUncertainNames[k]] = {{"lower", u.ranges[k]->lower}, {"upper", u.ranges[k]->upper}};
+    rj["optimum"] = robust_stats_json(s.optimum);
+    rj["nominal_optimum"] = evaluation_json(rb.nominal_optimum);
+    rj["nominal_optimum"]["on_search_scenarios"] = robust_stats_json(rb.nominal_optimum_on_sample);
+    if (!rb.validation.empty())
+      rj["validation"] = {{"samples", rb.validation.size()},
+                          {"seed", u.validation_seed},
+                          {"robust_optimum", robust_stats_json(rb.robust_on_validation)},
+                          {"nominal_optimum", robust_stats_json(rb.nominal_on_validation)}};
+    j["robust"] = rj;
+  }
   j["wall_time_s"] = s.wall_time_s;
   return j;
 }
@@ -405,6 +434,31 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
        << " would improve beyond the box (moving inward makes the objective worse): for those the box, not the physics, "
           "fixes the optimum; widen it to learn where the physics would put them.\n\n";
   }
+  if (s.robust) {
+    const OptimizeSummary::Robust& rb = *s.robust;
+    const std::string stat = to_string(s.options.robust.statistic) +
+                             (s.options.robust.statistic == RobustStatistic::Cvar ? " " + num(s.options.robust.alpha) : std::string());
+    os << "Robust design: the search minimised the " << stat << " of the objective over " << rb.scenarios.size()
+       << " scenarios (scenarios.csv; the same for every design). The table compares the robust optimum with the nominal "
+          "search's optimum (same settings, the nominal scenario only)";
+    os << (rb.validation.empty() ? ".\n\n" : ", on the search's scenarios and on a fresh validation sample of " +
+                                                  std::to_string(rb.validation.size()) + " (validation.csv, not used in the search).\n\n");
+    os << "| design | sample | " << stat << " [s] | mean [s] | worst [s] | spread [s] | censored | failed |\n|---|---|---|---|---|---|---|---|\n";
+    auto line = [&](const char* name, const char* sample, const DesignEvaluation& e) {
+      if (!e.robust) return;
+      const RobustStats& r = *e.robust;
+      os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
+         << num(r.spread) << " | " << r.censored << " | " << r.failed << " |\n";
+    };
+    line("robust optimum", "search", s.optimum);
+    line("nominal optimum", "search", rb.nominal_optimum_on_sample);
+    if (!rb.validation.empty()) {
+      line("robust optimum", "validation", rb.robust_on_validation);
+      line("nominal optimum", "validation", rb.nominal_on_validation);
+    }
+    os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
+       << " s. The metrics of the robust optimum in the tables above are those of its worst scenario.\n\n";
+  }
   if (s.local_robustness) os << "Local robustness: " << local_robustness_sentence(*s.local_robustness, s.options.bounds.family) << "\n\n";
   for (const Scan1D& sc : s.scans) {
     if (!sc.fine) continue;
@@ -421,6 +475,35 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   if (!s.multi) os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
      << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
   return os.str();
+}
+
+// scenarios.csv (the K search scenarios, with the robust optimum's and the nominal optimum's
+// objective in each) and validation.csv (the fresh sample, the same two columns).
+void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s) {
+  const OptimizeSummary::Robust& rb = *s.robust;
+  auto table = [&](const std::string& file, const std::vector<ScenarioSample>& samples, const DesignEvaluation* robust_opt,
+                   const DesignEvaluation* nominal_opt) {
+    write_file_atomically((d / file).string(), [&](std::ostream& o) {
+      o << "scenario";
+      for (const char* n : kUncertainNames) o << "," << n;
+      o << ",robust_optimum_objective_s,nominal_optimum_objective_s\n";
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        const ScenarioSample& x = samples[i];
+        o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
+          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << ",";
+        auto value = [&](const DesignEvaluation* e) {
+          if (e && e->robust && i < e->robust->values.size()) o << num(e->robust->values[i]);
+        };
+        value(robust_opt);
+        o << ",";
+        value(nominal_opt);
+        o << "\n";
+      }
+    });
+  };
+  // The optimum's own robust statistics are over the search scenarios (s.optimum.robust).
+  table("scenarios.csv", rb.scenarios, &s.optimum, rb.nominal_optimum_on_sample.robust ? &rb.nominal_optimum_on_sample : nullptr);
+  if (!rb.validation.empty()) table("validation.csv", rb.validation, &rb.robust_on_validation, &rb.nominal_on_validation);
 }
 
 void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
@@ -450,7 +533,8 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
          "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
       << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m")
       << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s,"
-         "feasible,violation_beta,violation_torque,violation_mass,violation_fit\n";
+         "feasible,violation_beta,violation_torque,violation_mass,violation_fit"
+      << (s.robust ? ",robust_statistic_s,robust_mean_s,robust_worst_s,robust_spread_s,robust_censored,robust_failed" : "") << "\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
       o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? (s.multi ? "mopso" : "pso") : "polish") << "," << values(e.design) << ","
@@ -475,14 +559,24 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       }
       // The smooth measures (issue 18), none for a failed or rejected design.
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-        o << ",,,,,,,\n";
+        o << ",,,,,,,";
       } else {
         const Metrics& m = e.metrics;
         const ConstraintViolations& v = e.violations;
         o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
           << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
-          << num(v.mass) << "," << num(v.fit) << "\n";
+          << num(v.mass) << "," << num(v.fit);
       }
+      // A robust search's statistics over the K scenarios (issue 16); a failed run is in them as
+      // its failed objective, and counted.
+      if (s.robust) {
+        if (e.robust)
+          o << "," << num(e.robust->statistic) << "," << num(e.robust->mean) << "," << num(e.robust->worst) << ","
+            << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed;
+        else
+          o << ",,,,,,";
+      }
+      o << "\n";
     }
   });
   write_file_atomically((d / "pareto.csv").string(), [&](std::ostream& o) {
@@ -548,6 +642,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       o << "," << to_string(e.status) << "\n";
     }
   });
+  if (s.robust) write_robust_files(d, s);
   write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
   // Last: optimum.json's presence means the set is complete.
   write_file_atomically((d / "optimum.json").string(), [&](std::ostream& o) { o << optimum_json(model, s).dump(2) << "\n"; });

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "absorber/analysis/calibration.hpp"
@@ -111,6 +112,12 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (!(polish.initial_step_fraction > 0.0 && polish.initial_step_fraction <= 0.5))
     return bad("polish.initial_step_fraction", detail::show(polish.initial_step_fraction), "must be in (0, 0.5]");
   if (!(polish.xtol_rel > 0.0)) return bad("polish.xtol_rel", detail::show(polish.xtol_rel), "must be > 0");
+  if (uncertainty.active()) {
+    if (multi.active()) return bad("uncertainty", "with objectives", "a robust multi-objective search is not built: one objective");
+    if (uncertainty.samples > 4096) return bad("uncertainty.samples", std::to_string(uncertainty.samples), "must be <= 4096");
+    if (!(robust.alpha >= 0.0 && robust.alpha < 1.0)) return bad("robust.alpha", detail::show(robust.alpha), "must be in [0, 1)");
+    if (uncertainty.validation_samples < 0) return bad("uncertainty.validation_samples", std::to_string(uncertainty.validation_samples), "must be >= 0");
+  }
   if (!multi.objectives.empty()) {
     if (multi.objectives.size() > 3)
       return bad("multi.objectives", std::to_string(multi.objectives.size()) + " names", "one, two or three objectives");
@@ -193,6 +200,12 @@ class Optimization {
         evaluator_(model, options.threads, {options.early_stopping, options.objective, options.constraints}) {
     s_.options = options;
     s_.beta0_rad_ = model.scenario().absorber.beta0_rad;
+    if (options.uncertainty.active()) {  // the K scenarios, drawn once for every design (common random numbers)
+      s_.robust.emplace();
+      s_.robust->scenarios = draw_scenarios(options.uncertainty, model.scenario(), options.uncertainty.samples, options.uncertainty.seed);
+      scenario_models_ = build_scenario_models(model, s_.robust->scenarios);
+      robust_ = std::make_unique<RobustBatchEvaluator>(scenario_models_, options.threads, search_run(), options.robust);
+    }
   }
 
   OptimizeSummary run() {
@@ -218,9 +231,19 @@ class Optimization {
     if (options_.companion_runs) {
       evaluate_in_other_model();
       evaluate_beta0_sensitivity();
-      local_landscape();
-      find_active_bounds();
-      pareto_fronts();
+      if (robust_) {
+        // The nominal landscape and residual front would describe another objective than the
+        // robust statistic: a robust search reports its validation instead.
+        validate_robust();
+        find_active_bounds();
+        s_.pareto_mass = front_of(false);
+      } else {
+        local_landscape();
+        find_active_bounds();
+        pareto_fronts();
+      }
+    } else if (robust_) {
+      s_.robust->optimum_runs = RobustBatchEvaluator(scenario_models_, options_.threads, exact_run(), options_.robust).runs(s_.optimum.design);
     }
     return finish();
   }
@@ -231,7 +254,7 @@ class Optimization {
   }
 
   void count(const DesignEvaluation& e) {
-    ++s_.simulations;
+    ++s_.simulations;  // a robust design's other K - 1 runs are added where it is evaluated
     if (e.status == EvaluationStatus::Failed) ++s_.failed;
     if (e.status == EvaluationStatus::Rejected) ++s_.rejected;
     if (e.status == EvaluationStatus::LowerBound || !e.residual_exact) ++s_.stopped_early;
@@ -256,7 +279,9 @@ class Optimization {
                                      std::vector<double>& f) {
       std::vector<AbsorberDesign> ds;
       for (const auto& x : xs) ds.push_back(design_at(x));
-      const auto results = evaluator_.evaluate(ds, cutoff);
+      // A robust search compares exact statistics (no cutoff: a statistic has no per-run bound).
+      const auto results = robust_ ? robust_->evaluate(ds) : evaluator_.evaluate(ds, cutoff);
+      if (robust_) s_.simulations += static_cast<long>(ds.size() * (scenario_models_.size() - 1));
       for (std::size_t i = 0; i < results.size(); ++i) {
         f[i] = results[i].objective;
         count(results[i]);
@@ -359,8 +384,9 @@ class Optimization {
     }
     Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
     const auto f = [&](const std::vector<double>& x) {
-      const DesignEvaluation e =
-          evaluate_design(model_, ws, design_at(x), HUGE_VAL, EvaluationOptions{options_.early_stopping, options_.objective, options_.constraints});
+      const DesignEvaluation e = robust_ ? robust_->evaluate({design_at(x)}).front()
+                                         : evaluate_design(model_, ws, design_at(x), HUGE_VAL, search_run());
+      if (robust_) s_.simulations += static_cast<long>(scenario_models_.size() - 1);
       count(e);
       s_.evaluations.push_back(e);
       if (progress_)
@@ -381,11 +407,43 @@ class Optimization {
 
   // Exact full-length runs of the two bests (the residual needs the whole horizon).
   void rerun_bests() {
-    const auto r = exact({design_at(s_.pso.best_x), design_at(best_x_)});
+    const auto r = robust_ ? robust_exact({design_at(s_.pso.best_x), design_at(best_x_)}) : exact({design_at(s_.pso.best_x), design_at(best_x_)});
     s_.pso_best = r[0];
     s_.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
     s_.polish_gain_s = s_.pso_best.objective - s_.optimum.objective;
     s_.simulations += 2;
+  }
+
+  // Robust evaluations in full (no settled stop): the optimum's statistic as reported.
+  std::vector<DesignEvaluation> robust_exact(const std::vector<AbsorberDesign>& ds) {
+    RobustBatchEvaluator full(scenario_models_, options_.threads, exact_run(), options_.robust);
+    auto r = full.evaluate(ds);
+    s_.simulations += static_cast<long>(ds.size() * (scenario_models_.size() - 1));  // the callers count one per design
+    return r;
+  }
+
+  // The robust optimum beside the nominal one (issue 16): the nominal search with the same
+  // settings, both optima's runs in the search's scenarios, and both on a fresh validation sample.
+  void validate_robust() {
+    OptimizeSummary::Robust& rb = *s_.robust;
+    RobustBatchEvaluator full(scenario_models_, options_.threads, exact_run(), options_.robust);
+    rb.optimum_runs = full.runs(s_.optimum.design);
+    OptimizeOptions nominal = options_;
+    nominal.uncertainty = {};
+    nominal.companion_runs = false;
+    const OptimizeSummary ns = optimize(model_, nominal);
+    s_.simulations += ns.simulations + 2 * static_cast<long>(scenario_models_.size());
+    rb.nominal_optimum = ns.optimum;
+    rb.nominal_optimum_on_sample = full.evaluate({ns.optimum.design}).front();
+    if (options_.uncertainty.validation_samples == 0 || !options_.uncertainty.scenarios.empty()) return;
+    rb.validation = draw_scenarios(options_.uncertainty, model_.scenario(), options_.uncertainty.validation_samples,
+                                   options_.uncertainty.validation_seed);
+    const std::vector<Model> vm = build_scenario_models(model_, rb.validation);
+    RobustBatchEvaluator ve(vm, options_.threads, exact_run(), options_.robust);
+    const auto r = ve.evaluate({s_.optimum.design, ns.optimum.design});
+    rb.robust_on_validation = r[0];
+    rb.nominal_on_validation = r[1];
+    s_.simulations += ve.simulations();
   }
 
   // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
@@ -544,7 +602,7 @@ class Optimization {
     }
     if (inside.empty()) return;
     BatchDesignEvaluator ev(model_, std::min<int>(options_.threads, static_cast<int>(inside.size())), exact_run());
-    const std::vector<DesignEvaluation> r = ev.evaluate(inside, {});
+    const std::vector<DesignEvaluation> r = robust_ ? robust_exact(inside) : ev.evaluate(inside, {});
     for (std::size_t i = 0; i < r.size(); ++i) {
       ActiveBound& a = s_.active_bounds[i];
       count(r[i]);
@@ -598,6 +656,7 @@ class Optimization {
   }
 
   EvaluationOptions exact_run() const { return {false, options_.objective, options_.constraints}; }
+  EvaluationOptions search_run() const { return {options_.early_stopping, options_.objective, options_.constraints}; }
   const Model& model_;
   const OptimizeOptions& options_;
   const std::function<void(const OptimizeProgress&)>& progress_;
@@ -605,6 +664,8 @@ class Optimization {
   const Clock clock_;
   OptimizeSummary s_;
   BatchDesignEvaluator evaluator_;
+  std::vector<Model> scenario_models_;             // a robust search's K scenarios
+  std::unique_ptr<RobustBatchEvaluator> robust_;   // and their evaluator
   std::vector<double> best_x_;
   double best_f_ = 0.0;
 };
@@ -725,6 +786,84 @@ void parse_objectives(detail::ObjectReader& r, OptimizeOptions& o) {
   }
 }
 
+// "uncertainty": {samples, seed, sampling, validation_samples, validation_seed, and a
+// {"lower", "upper"} range for any of kUncertainNames, or "scenarios": [{name: value, ...}]};
+// "robust": {statistic, alpha}.
+void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, OptimizeOptions& o) {
+  using detail::ObjectReader;
+  const auto* robust = r.get("robust");
+  const auto* u = r.get("uncertainty");
+  if (robust && !u) throw InputError("/robust", robust->dump(), "needs /uncertainty (the scenarios the statistic is over)");
+  if (!u) return;
+  UncertaintyOptions& uo = o.uncertainty;
+  ObjectReader ur(*u, "/uncertainty");
+  int seed = 1, vseed = 1000003;
+  ur.integer("seed", seed, 0, 2147483647);
+  ur.integer("validation_seed", vseed, 0, 2147483647);
+  uo.seed = static_cast<std::uint64_t>(seed);
+  uo.validation_seed = static_cast<std::uint64_t>(vseed);
+  ur.integer("validation_samples", uo.validation_samples, 0, 4096);
+  const int sampling = ur.choice("sampling", {"sobol", "latin-hypercube", "random"});
+  if (sampling >= 0) uo.sampling = static_cast<Sampling>(sampling);
+  const double l2 = nominal.arm.l2_m;
+  for (std::size_t k = 0; k < kUncertainNames.size(); ++k) {
+    const std::string name = kUncertainNames[k];
+    const auto* v = ur.get(name);
+    if (!v) continue;
+    const std::string at = "/uncertainty/" + name;
+    ObjectReader rr(*v, at);
+    UncertainRange range;
+    if (!rr.has("lower") || !rr.has("upper")) throw InputError(at, v->dump(), "a range {\"lower\": ..., \"upper\": ...} is required");
+    auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+    rr.number("lower", range.lower, positive, "must be > 0");
+    rr.number("upper", range.upper, positive, "must be > 0");
+    rr.finish();
+    if (!(range.lower <= range.upper)) throw InputError(at, v->dump(), "lower must be <= upper");
+    if (name == "impact_position_m" && range.upper > l2) throw InputError(at + "/upper", detail::show(range.upper), "must be <= l2_m = " + detail::show(l2));
+    if (name == "impact_time_s" && range.upper >= nominal.simulation.t_end_s)
+      throw InputError(at + "/upper", detail::show(range.upper), "must be < the horizon t_end_s = " + detail::show(nominal.simulation.t_end_s));
+    if (name == "beta0_rad" && range.upper >= 3.14159) throw InputError(at + "/upper", detail::show(range.upper), "must be < pi");
+    uo.ranges[k] = range;
+  }
+  if (const auto* list = ur.get("scenarios")) {
+    if (!list->is_array() || list->empty()) throw InputError("/uncertainty/scenarios", list->dump(), "a non-empty array of scenarios");
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string at = "/uncertainty/scenarios/" + std::to_string(i);
+      ObjectReader sr((*list)[i], at);
+      ScenarioSample smp = nominal_sample(nominal);
+      auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+      sr.number("impact_speed_scale", smp.impact_speed_scale, positive, "must be > 0");
+      sr.number("impact_position_m", smp.impact_position_m, [&](double x) { return x > 0.0 && x <= l2; }, "must be in (0, l2_m]");
+      sr.number("impact_time_s", smp.impact_time_s, [&](double x) { return x >= 0.0 && x < nominal.simulation.t_end_s; },
+                "must be in [0, t_end_s)");
+      sr.number("beta0_rad", smp.beta0_rad, [](double x) { return std::abs(x) < 3.14159; }, "must be in (-pi, pi)");
+      sr.number("tip_mass_kg", smp.tip_mass_kg, [](double x) { return x >= 0.0 && std::isfinite(x); }, "must be >= 0");
+      sr.finish();
+      uo.scenarios.push_back(smp);
+    }
+  }
+  const bool ranged = std::any_of(uo.ranges.begin(), uo.ranges.end(), [](const auto& x) { return x.has_value(); });
+  if (!uo.scenarios.empty() && ranged) throw InputError("/uncertainty/scenarios", "with ranges", "give ranges or an explicit list, not both");
+  if (uo.scenarios.empty()) {
+    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, or scenarios");
+    if (!ur.has("samples")) throw InputError("/uncertainty/samples", "missing", "the number of scenarios K is required with ranges");
+    ur.integer("samples", uo.samples, 1, 4096);
+  } else {
+    if (ur.has("samples")) ur.integer("samples", uo.samples, static_cast<int>(uo.scenarios.size()), static_cast<int>(uo.scenarios.size()),
+                                      "the explicit list's size");
+    uo.samples = static_cast<int>(uo.scenarios.size());
+  }
+  ur.finish();
+  if (robust) {
+    ObjectReader rr(*robust, "/robust");
+    const int st = rr.choice("statistic", {"mean", "worst", "cvar"});
+    if (st >= 0) o.robust.statistic = static_cast<RobustStatistic>(st);
+    rr.number("alpha", o.robust.alpha, [](double x) { return x >= 0.0 && x < 1.0; }, "must be in [0, 1)");
+    rr.finish();
+  }
+  if (o.multi.active()) throw InputError("/uncertainty", "with /objectives", "a robust multi-objective search is not built: give one objective");
+}
+
 }  // namespace
 
 OptimizeProblem parse_bounds(const nlohmann::json& j) {
@@ -821,6 +960,7 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
     cr.finish();
   }
   parse_objectives(r, p.options);
+  parse_uncertainty(r, p.scenario, p.options);
   r.finish();
   return p;
 }

@@ -34,6 +34,15 @@ struct ConstraintViolations {
   double total() const { return beta + torque + mass + fit; }
 };
 
+// A design over a scenario set (issue 16, robust.hpp): the objective in each scenario and its
+// statistics (seconds, as the objective).
+struct RobustStats {
+  double statistic = 0.0, mean = 0.0, worst = 0.0, best = 0.0;
+  double spread = 0.0;  // standard deviation over the scenarios
+  int censored = 0, failed = 0;
+  std::vector<double> values;  // the objective in each scenario, in scenario order
+};
+
 struct DesignEvaluation {
   AbsorberDesign design;
   EvaluationStatus status = EvaluationStatus::Exact;
@@ -48,6 +57,7 @@ struct DesignEvaluation {
   // The slow flow's activation estimate (every design but a rejected one), filled by optimize()
   // after the search for the reports (~0.2 ms each); evaluate_design() leaves it empty.
   std::optional<ActivationEstimate> activation;
+  std::optional<RobustStats> robust;  // a robust search's design: then metrics are its worst scenario's
 };
 
 // Objective (seconds), documented in README "Objective":

@@ -16,6 +16,7 @@
 
 #include "absorber/search/landscape.hpp"
 #include "absorber/search/mopso.hpp"
+#include "absorber/search/robust.hpp"
 #include "absorber/search/objective.hpp"
 #include "absorber/search/polish.hpp"
 #include "absorber/search/pso.hpp"
@@ -94,6 +95,10 @@ struct OptimizeOptions {
   // only the optimum (absorber-compare runs many searches).
   bool companion_runs = true;
   MultiObjectiveOptions multi;  // a bounds file's "objectives" (issue 15)
+  // A bounds file's "uncertainty" and "robust" (issue 16): with samples, every design is run in
+  // the K scenarios and the search minimises the statistic of its objective over them.
+  UncertaintyOptions uncertainty;
+  RobustOptions robust;
   bool IsValid(std::string* error) const;
 };
 
@@ -188,6 +193,18 @@ struct OptimizeSummary {
   std::optional<LocalRobustness> local_robustness;
   std::vector<ActiveBound> active_bounds;
   std::vector<Scan1D> scans;
+
+  // A robust search (issue 16): its K scenarios, the optimum's runs in each, the nominal search's
+  // optimum beside it, and both on a fresh validation sample (exact runs, not used in the search).
+  struct Robust {
+    std::vector<ScenarioSample> scenarios;
+    std::vector<DesignEvaluation> optimum_runs;        // the optimum in each search scenario
+    DesignEvaluation nominal_optimum;                  // the nominal search's optimum, in the nominal scenario
+    DesignEvaluation nominal_optimum_on_sample;        // ... reduced over the search's scenarios
+    std::vector<ScenarioSample> validation;
+    DesignEvaluation robust_on_validation, nominal_on_validation;  // reduced over the validation sample
+  };
+  std::optional<Robust> robust;
 
   PsoResult pso;  // the multi-objective search fills its counters and stop reason, no history
   std::optional<MultiObjectiveSummary> multi;  // a multi-objective search's archive; then optimum = its knee

@@ -1,0 +1,102 @@
+#pragma once
+// Robust design over uncertain impacts and payloads (issue 16). A bounds file's "uncertainty"
+// draws K scenarios once (common random numbers: every design meets the same K), each a copy of
+// the nominal scenario with some of the impact speed, position, time, beta0 and tip mass changed;
+// its "robust" names the statistic of the objective over them that the search minimises.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absorber/search/objective.hpp"
+
+namespace absorber {
+
+enum class Sampling { Sobol, LatinHypercube, Random };
+std::string to_string(Sampling s);
+
+struct UncertainRange {
+  double lower = 0.0, upper = 0.0;
+};
+
+// One scenario of the set: every uncertain quantity's value (the nominal one where not uncertain).
+struct ScenarioSample {
+  double impact_speed_scale = 1.0;  // times the nominal (calibrated) impact speed
+  double impact_position_m = 0.0;   // along link 2
+  double impact_time_s = 0.0;
+  double beta0_rad = 0.0;
+  double tip_mass_kg = 0.0;
+};
+inline constexpr std::array<const char*, 5> kUncertainNames = {"impact_speed_scale", "impact_position_m", "impact_time_s",
+                                                               "beta0_rad", "tip_mass_kg"};
+
+struct UncertaintyOptions {
+  int samples = 0;  // K (0: no uncertainty)
+  std::uint64_t seed = 1;
+  Sampling sampling = Sampling::Sobol;
+  // Ranges, in kUncertainNames order; beta0 is drawn log-uniformly (t_a goes roughly like
+  // log(1 / beta0), MODEL-NOTES.md), the others uniformly.
+  std::array<std::optional<UncertainRange>, 5> ranges{};
+  std::vector<ScenarioSample> scenarios;  // an explicit list instead (then samples = its size)
+  // The fresh sample the report validates the robust and the nominal optima on (not used in the search).
+  int validation_samples = 64;
+  std::uint64_t validation_seed = 1000003;
+  bool active() const { return samples > 0; }
+};
+
+enum class RobustStatistic { Mean, Worst, Cvar };
+std::string to_string(RobustStatistic s);
+struct RobustOptions {
+  RobustStatistic statistic = RobustStatistic::Cvar;
+  double alpha = 0.9;  // CVaR: the mean of the worst (1 - alpha) fraction
+};
+
+// The statistic of equally weighted values. CVaR_alpha (Rockafellar and Uryasev 2000) of K values:
+// the mean of the upper (1 - alpha) K of them, the boundary one counted by its fraction.
+double robust_statistic(const std::vector<double>& values, const RobustOptions& options);
+
+// Sobol points (Joe and Kuo 2008 direction numbers, dimensions 1-5), the first n including the
+// origin, each dimension XOR-shifted by a seed-derived 32-bit word (seed 0: unshifted). In [0, 1).
+std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, std::uint64_t seed);
+// Latin hypercube: each dimension's n strata each hold one point, uniform within.
+std::vector<std::vector<double>> latin_hypercube_points(std::size_t n, std::size_t dims, std::uint64_t seed);
+
+// The K scenarios of the options (drawn, or the explicit list) around the nominal scenario.
+std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Scenario& nominal, int count, std::uint64_t seed);
+ScenarioSample nominal_sample(const Scenario& nominal);
+// The nominal scenario with a sample's values, the impact speed fixed to scale x nominal_speed.
+Scenario apply_sample(const Scenario& nominal, double nominal_speed_m_s, const ScenarioSample& s);
+
+// The models of a scenario set, built once (each its own uncontrolled reference). Throws InputError
+// naming the sample for one that cannot be built.
+std::vector<Model> build_scenario_models(const Model& nominal, const std::vector<ScenarioSample>& samples);
+
+// Evaluates each design in every scenario ((design x scenario) runs spread over the threads, one
+// workspace per thread and scenario) and reduces them per design: objective = the statistic of
+// the per-scenario objectives (censored and failed runs ranked as in a nominal search), metrics =
+// the worst scenario's, violations = the largest in any scenario. The result does not depend on
+// the thread count.
+class RobustBatchEvaluator {
+ public:
+  RobustBatchEvaluator(const std::vector<Model>& models, int threads, EvaluationOptions options, RobustOptions robust);
+  std::vector<DesignEvaluation> evaluate(const std::vector<AbsorberDesign>& designs);
+  // One design's runs in every scenario, unreduced.
+  std::vector<DesignEvaluation> runs(const AbsorberDesign& design);
+  long simulations() const { return simulations_; }
+
+ private:
+  std::vector<std::vector<DesignEvaluation>> all_runs(const std::vector<AbsorberDesign>& designs);
+  const std::vector<Model>& models_;
+  int threads_;
+  EvaluationOptions options_;
+  RobustOptions robust_;
+  std::vector<std::vector<Workspace>> workspaces_;  // [thread][scenario]
+  long simulations_ = 0;
+};
+
+// The reduction the evaluator applies, for a design's runs in each scenario.
+DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector<DesignEvaluation>& runs,
+                             const EvaluationOptions& options, const RobustOptions& robust);
+
+}  // namespace absorber

@@ -1,0 +1,266 @@
+#include "absorber/search/robust.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <numeric>
+#include <stdexcept>
+
+#include "absorber/analysis/calibration.hpp"
+#include "absorber/core/error.hpp"
+#include "search/swarm.hpp"
+
+namespace absorber {
+
+std::string to_string(Sampling s) {
+  switch (s) {
+    case Sampling::Sobol: return "sobol";
+    case Sampling::LatinHypercube: return "latin-hypercube";
+    case Sampling::Random: return "random";
+  }
+  return "?";
+}
+
+std::string to_string(RobustStatistic s) {
+  switch (s) {
+    case RobustStatistic::Mean: return "mean";
+    case RobustStatistic::Worst: return "worst";
+    case RobustStatistic::Cvar: return "cvar";
+  }
+  return "?";
+}
+
+double robust_statistic(const std::vector<double>& values, const RobustOptions& o) {
+  if (values.empty()) throw std::invalid_argument("robust_statistic: no values");
+  if (o.statistic == RobustStatistic::Mean) return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+  std::vector<double> v = values;
+  std::sort(v.begin(), v.end(), std::greater<>());
+  if (o.statistic == RobustStatistic::Worst) return v.front();
+  // CVaR: tail mass m = (1 - alpha) K values from the top, the last one by its fraction.
+  const double m = (1.0 - o.alpha) * static_cast<double>(v.size());
+  if (!(m > 0.0)) return v.front();  // alpha = 1: the worst
+  const auto whole = static_cast<std::size_t>(std::floor(m));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < whole && i < v.size(); ++i) sum += v[i];
+  if (whole < v.size()) sum += (m - static_cast<double>(whole)) * v[whole];
+  return sum / m;
+}
+
+namespace {
+
+// Joe and Kuo (2008), new-joe-kuo-6.21201, dimensions 2-5: degree s, coefficients a, initial m.
+struct Direction {
+  unsigned s, a;
+  std::array<unsigned, 4> m;
+};
+constexpr Direction kDirections[4] = {{1, 0, {1, 0, 0, 0}}, {2, 1, {1, 3, 0, 0}}, {3, 1, {1, 3, 1, 0}}, {3, 2, {1, 1, 1, 0}}};
+
+std::array<std::uint32_t, 32> direction_numbers(std::size_t dim) {
+  std::array<std::uint32_t, 32> v{};
+  if (dim == 0) {
+    for (unsigned k = 0; k < 32; ++k) v[k] = 1u << (31 - k);
+    return v;
+  }
+  const Direction& d = kDirections[dim - 1];
+  for (unsigned k = 0; k < d.s; ++k) v[k] = d.m[k] << (31 - k);
+  for (unsigned k = d.s; k < 32; ++k) {
+    std::uint32_t x = v[k - d.s] ^ (v[k - d.s] >> d.s);
+    for (unsigned j = 1; j < d.s; ++j)
+      if ((d.a >> (d.s - 1 - j)) & 1u) x ^= v[k - j];
+    v[k] = x;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, std::uint64_t seed) {
+  if (dims < 1 || dims > 5) throw std::invalid_argument("sobol_points: 1 to 5 dimensions");
+  std::vector<std::array<std::uint32_t, 32>> v(dims);
+  std::vector<std::uint32_t> shift(dims, 0u), x(dims, 0u);
+  detail::Uniform rnd(seed);
+  for (std::size_t d = 0; d < dims; ++d) {
+    v[d] = direction_numbers(d);
+    if (seed != 0) shift[d] = static_cast<std::uint32_t>(rnd() * 4294967296.0);
+  }
+  std::vector<std::vector<double>> out(n, std::vector<double>(dims));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) {  // Gray code: flip the direction of the lowest zero bit of i - 1
+      unsigned c = 0;
+      for (std::size_t b = i - 1; b & 1u; b >>= 1) ++c;
+      for (std::size_t d = 0; d < dims; ++d) x[d] ^= v[d][c];
+    }
+    for (std::size_t d = 0; d < dims; ++d) out[i][d] = static_cast<double>(x[d] ^ shift[d]) * 0x1.0p-32;
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> latin_hypercube_points(std::size_t n, std::size_t dims, std::uint64_t seed) {
+  detail::Uniform rnd(seed);
+  std::vector<std::vector<double>> out(n, std::vector<double>(dims));
+  std::vector<std::size_t> strata(n);
+  for (std::size_t d = 0; d < dims; ++d) {
+    std::iota(strata.begin(), strata.end(), std::size_t{0});
+    for (std::size_t i = n; i > 1; --i) std::swap(strata[i - 1], strata[rnd.index(i)]);  // Fisher-Yates
+    for (std::size_t i = 0; i < n; ++i) out[i][d] = (static_cast<double>(strata[i]) + rnd()) / static_cast<double>(n);
+  }
+  return out;
+}
+
+ScenarioSample nominal_sample(const Scenario& s) {
+  return {1.0, s.impact.position_m.value_or(s.arm.l2_m), s.impact.time_s, s.absorber.beta0_rad, s.arm.tip_mass_kg};
+}
+
+std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Scenario& nominal, int count, std::uint64_t seed) {
+  if (!u.scenarios.empty() && seed == u.seed) return u.scenarios;
+  std::vector<std::size_t> uncertain;
+  for (std::size_t k = 0; k < 5; ++k)
+    if (u.ranges[k]) uncertain.push_back(k);
+  const auto n = static_cast<std::size_t>(count);
+  std::vector<std::vector<double>> p;
+  if (uncertain.empty()) p.assign(n, {});
+  else if (u.sampling == Sampling::Sobol) p = sobol_points(n, uncertain.size(), seed);
+  else if (u.sampling == Sampling::LatinHypercube) p = latin_hypercube_points(n, uncertain.size(), seed);
+  else {
+    detail::Uniform rnd(seed);
+    p.assign(n, std::vector<double>(uncertain.size()));
+    for (auto& q : p)
+      for (double& x : q) x = rnd();
+  }
+  std::vector<ScenarioSample> out(n, nominal_sample(nominal));
+  for (std::size_t i = 0; i < n; ++i) {
+    double* fields[5] = {&out[i].impact_speed_scale, &out[i].impact_position_m, &out[i].impact_time_s, &out[i].beta0_rad,
+                         &out[i].tip_mass_kg};
+    for (std::size_t j = 0; j < uncertain.size(); ++j) {
+      const std::size_t k = uncertain[j];
+      const UncertainRange& r = *u.ranges[k];
+      const double t = p[i][j];
+      *fields[k] = k == 3 ? std::exp(std::log(r.lower) + t * (std::log(r.upper) - std::log(r.lower))) : r.lower + t * (r.upper - r.lower);
+    }
+  }
+  return out;
+}
+
+Scenario apply_sample(const Scenario& nominal, double nominal_speed_m_s, const ScenarioSample& s) {
+  Scenario sc = nominal;
+  sc.impact.target_peak_m.reset();  // the speed is the sample's, not recalibrated
+  sc.impact.speed_m_s = s.impact_speed_scale * nominal_speed_m_s;
+  sc.impact.position_m = s.impact_position_m;
+  sc.impact.time_s = s.impact_time_s;
+  sc.absorber.beta0_rad = s.beta0_rad;
+  sc.arm.tip_mass_kg = s.tip_mass_kg;
+  return sc;
+}
+
+std::vector<Model> build_scenario_models(const Model& nominal, const std::vector<ScenarioSample>& samples) {
+  std::vector<Model> models;
+  models.reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    try {
+      Scenario sc = apply_sample(nominal.scenario(), nominal.impact_speed_m_s(), samples[i]);
+      // A relative threshold stays the nominal's absolute one: every scenario is judged by the same level.
+      sc.metrics.threshold_relative.reset();
+      sc.metrics.threshold_m = nominal.threshold_m();
+      models.push_back(build_model(sc));
+    } catch (const InputError& e) {
+      throw InputError("/uncertainty (scenario " + std::to_string(i) + ")", e.where() + " = " + e.value(), e.rule());
+    }
+  }
+  return models;
+}
+
+DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector<DesignEvaluation>& runs,
+                             const EvaluationOptions& options, const RobustOptions& robust) {
+  RobustStats st;
+  double worst_violation = 0.0;
+  std::size_t worst = 0;
+  bool all_exact = true;
+  DesignEvaluation out = runs.front();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const DesignEvaluation& e = runs[k];
+    const bool ran = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
+    // The unranked objective in this scenario: what a nominal search compares before Deb's rule.
+    const double v = ran ? objective_value(models[k], e.metrics, options.objective) : failed_objective(models[k], options.objective);
+    st.values.push_back(v);
+    if (!ran) ++st.failed;
+    else if (e.metrics.attenuation.censored) ++st.censored;
+    if (v > st.values[worst]) worst = k;
+    all_exact = all_exact && e.residual_exact;
+    if (e.violations.total() > worst_violation) {
+      worst_violation = e.violations.total();
+      out.violations = e.violations;
+    }
+    if (!ran && out.status != EvaluationStatus::Failed) {  // a failed run outranks a rejected one
+      out.status = e.status;
+      out.reason = "scenario " + std::to_string(k) + ": " + e.reason;
+    }
+  }
+  st.statistic = robust_statistic(st.values, robust);
+  st.mean = std::accumulate(st.values.begin(), st.values.end(), 0.0) / static_cast<double>(st.values.size());
+  st.worst = *std::max_element(st.values.begin(), st.values.end());
+  st.best = *std::min_element(st.values.begin(), st.values.end());
+  double ss = 0.0;
+  for (double v : st.values) ss += (v - st.mean) * (v - st.mean);
+  st.spread = std::sqrt(ss / static_cast<double>(st.values.size()));
+  if (st.failed == 0) {
+    const DesignEvaluation& w = runs[worst];
+    out.status = EvaluationStatus::Exact;
+    out.reason.clear();
+    out.metrics = w.metrics;
+    out.k22_N_m_per_rad = w.k22_N_m_per_rad;
+  }
+  out.residual_exact = all_exact;
+  out.feasible = st.failed == 0 && worst_violation <= 0.0;
+  out.objective = st.failed > 0 ? st.statistic
+                                : (options.constraints.any() ? feasibility_ranked(st.statistic, worst_violation, failed_objective(models.front(), options.objective))
+                                                             : st.statistic);
+  out.rhs_evaluations = 0;
+  for (const auto& e : runs) out.rhs_evaluations += e.rhs_evaluations;
+  out.robust = std::move(st);
+  return out;
+}
+
+RobustBatchEvaluator::RobustBatchEvaluator(const std::vector<Model>& models, int threads, EvaluationOptions options,
+                                           RobustOptions robust)
+    : models_(models), threads_(std::max(1, threads)), options_(options), robust_(robust) {
+  if (models.empty()) throw std::invalid_argument("RobustBatchEvaluator: no scenarios");
+  workspaces_.resize(static_cast<std::size_t>(threads_));
+  for (auto& per_thread : workspaces_)
+    for (const Model& m : models_) per_thread.emplace_back(m);
+}
+
+std::vector<std::vector<DesignEvaluation>> RobustBatchEvaluator::all_runs(const std::vector<AbsorberDesign>& designs) {
+  const std::size_t k = models_.size();
+  const long n = static_cast<long>(designs.size() * k);
+  std::vector<std::vector<DesignEvaluation>> out(designs.size(), std::vector<DesignEvaluation>(k));
+  std::exception_ptr error;
+  // Each (design, scenario) run into its own slot: the result does not depend on the schedule.
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    const auto d = static_cast<std::size_t>(i) / k, s = static_cast<std::size_t>(i) % k;
+    try {
+      Workspace& ws = workspaces_[static_cast<std::size_t>(omp_get_thread_num())][s];
+      out[d][s] = evaluate_design(models_[s], ws, designs[d], HUGE_VAL, options_);
+    } catch (...) {
+#pragma omp critical(absorber_robust_error)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+  simulations_ += n;
+  return out;
+}
+
+std::vector<DesignEvaluation> RobustBatchEvaluator::evaluate(const std::vector<AbsorberDesign>& designs) {
+  const auto runs = all_runs(designs);
+  std::vector<DesignEvaluation> out;
+  out.reserve(designs.size());
+  for (const auto& r : runs) out.push_back(reduce_runs(models_, r, options_, robust_));
+  return out;
+}
+
+std::vector<DesignEvaluation> RobustBatchEvaluator::runs(const AbsorberDesign& design) { return all_runs({design}).front(); }
+
+}  // namespace absorber
