@@ -313,6 +313,24 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
   const double opt_res = opt.value("residual_deflection_m", std::nan(""));
   const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
+  if (o.contains("robust") && o.at("robust").contains("validation")) {  // issue 16: the two optima over fresh impacts
+    const json& v = o.at("robust").at("validation");
+    const std::string vc = file("validation.csv");
+    auto stat = [&](const char* who) { return num(v.at(who).at("statistic_s").get<double>()); };
+    out.push_back({"robust_validation",
+                   "The robust optimum and the nominal optimum on a fresh validation sample of " +
+                       std::to_string(v.at("samples").get<int>()) +
+                       " impacts (validation.csv, not used in the search): the distribution of each one's objective "
+                       "(empirical CDF). Further right is slower; the robust design should trade a little at the "
+                       "median for a shorter tail.",
+                   "set title " + gp("Validation on fresh impacts: " + o.at("robust").at("statistic").get<std::string>() + " robust " +
+                                     stat("robust_optimum") + " s, nominal " + stat("nominal_optimum") + " s\n" + sub) +
+                       "\nset logscale x\nset xlabel 't_a objective in each impact [s]'\nset ylabel 'fraction of the impacts'\n"
+                       "set yrange [0:1.02]\nset key bottom right\n"
+                       "plot " + vc + " every ::1 using 7:(1) smooth cnormal with steps lw 2 lc rgb '#1f77b4' title 'robust optimum', " +
+                       vc + " every ::1 using 8:(1) smooth cnormal with steps lw 2 lc rgb '#d62728' title 'nominal optimum'\n",
+                   {"validation.csv"}});
+  }
   if (o.contains("multi_objective")) {
     out.push_back(hypervolume_figure(o.at("multi_objective"), file("history.csv"), sub));
     out.push_back(front_figure(o.at("multi_objective"), file("pareto.csv"), sub));
