@@ -61,6 +61,7 @@ add_library(absorber
   src/search/mopso.cpp
   src/search/multi_objective.cpp
   src/search/robust.cpp
+  src/search/executor.cpp
   src/search/objective.cpp
   src/search/polish.cpp
   src/search/optimize.cpp
@@ -99,6 +100,18 @@ foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-
   target_link_libraries(${app} PRIVATE absorber_internal CLI11::CLI11)
   target_compile_options(${app} PRIVATE -Wall -Wextra)
 endforeach()
+
+# The MPI batch executor of absorber-opt (issue 16): built when MPI is there (Debian
+# libopenmpi-dev); without it absorber-opt runs on its threads only.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_sources(absorber-opt PRIVATE apps/mpi_executor.cpp)
+  target_link_libraries(absorber-opt PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(absorber-opt PRIVATE ABSORBER_WITH_MPI)
+  message(STATUS "MPI found: absorber-opt runs under mpirun")
+else()
+  message(STATUS "MPI not found: absorber-opt without the MPI executor (apt-get install libopenmpi-dev)")
+endif()
 
 # A design script: sweeps one bound and calls the optimiser (also the find_package example).
 add_executable(absorber-sweep apps/sweep_mass_bound.cpp)

@@ -20,6 +20,11 @@
 #include "absorber/report/summary.hpp"
 #include "report/report.hpp"
 #include "cli_common.hpp"
+#ifdef ABSORBER_WITH_MPI
+#include <optional>
+
+#include "mpi_executor.hpp"
+#endif
 
 using namespace absorber;
 
@@ -128,6 +133,17 @@ bool no_design_evaluated(const OptimizeSummary& s, const std::string& out_dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef ABSORBER_WITH_MPI
+  // Under mpirun (issue 16): every rank parses the same command line and bounds file and builds
+  // the same models; rank 0 searches and writes, the others run their share of each batch.
+  std::optional<mpi::Session> session;
+  if (mpi::launched_by_mpirun()) session.emplace(&argc, &argv);
+  const int rank = session ? session->rank() : 0, ranks = session ? session->size() : 1;
+  if (rank != 0) {  // one voice: rank 0 reports (a worker's own failure goes to stderr through MPI_Abort)
+    std::cout.setstate(std::ios::failbit);
+    std::cerr.setstate(std::ios::failbit);
+  }
+#endif
   CLI::App app{"absorber-opt: PSO + NLopt polish of the absorber's m3, c2, rc3, r to minimise t_a"};
   std::string bounds_file, out_dir = "out";
   SearchFlags flags;
@@ -163,9 +179,32 @@ int main(int argc, char** argv) {
       std::cerr << "absorber-opt: interrupted before the search started; nothing written\n";
       return 130;
     }
+#ifdef ABSORBER_WITH_MPI
+    std::optional<SearchModels> shared_models;
+    std::shared_ptr<mpi::Executor> executor;
+    if (ranks > 1) {
+      shared_models = search_models(model, o);
+      if (rank != 0) {
+        mpi::serve(*shared_models, o, rank, ranks);
+        return 0;
+      }
+      executor = std::make_shared<mpi::Executor>(*shared_models, o, ranks);
+      o.executor = executor;
+    }
+    // Whatever ends rank 0's search (an error too), the workers are released before the reports.
+    struct Release {
+      std::shared_ptr<mpi::Executor>& e;
+      ~Release() {
+        if (e) e->stop();
+      }
+    } release{executor};
+#endif
     Progress bar(quiet);
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
     bar.finish();
+#ifdef ABSORBER_WITH_MPI
+    if (executor) executor->stop();
+#endif
     start_run_directory(out_dir);  // this run owns the directory's run files
     write_optimizer_reports(out_dir, model, s);
     struct Manifest {  // on every way out from here: the files this run left

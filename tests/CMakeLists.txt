@@ -39,6 +39,13 @@ absorber_test(test_compare)
 absorber_test(test_cli)
 add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
 
+# absorber-opt under mpirun -np 2 against its threaded run (issue 16), when MPI was found.
+find_program(MPIRUN mpirun)
+if(MPI_CXX_FOUND AND MPIRUN)
+  add_test(NAME Mpi.SameOptimumAsThreads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Mpi.SameOptimumAsThreads PROPERTIES TIMEOUT 300)
+endif()
+
 # find_package(absorber) from a separate project after cmake --install.
 add_test(NAME Install.ConsumerProjectBuildsAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,7 @@
 #include "absorber/search/optimize.hpp"
 
+#include "absorber/search/executor.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -280,7 +282,7 @@ class Optimization {
       std::vector<AbsorberDesign> ds;
       for (const auto& x : xs) ds.push_back(design_at(x));
       // A robust search compares exact statistics (no cutoff: a statistic has no per-run bound).
-      const auto results = robust_ ? robust_->evaluate(ds) : evaluator_.evaluate(ds, cutoff);
+      const auto results = options_.executor ? execute(xs, cutoff) : robust_ ? robust_->evaluate(ds) : evaluator_.evaluate(ds, cutoff);
       if (robust_) s_.simulations += static_cast<long>(ds.size() * (scenario_models_.size() - 1));
       for (std::size_t i = 0; i < results.size(); ++i) {
         f[i] = results[i].objective;
@@ -384,8 +386,9 @@ class Optimization {
     }
     Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
     const auto f = [&](const std::vector<double>& x) {
-      const DesignEvaluation e = robust_ ? robust_->evaluate({design_at(x)}).front()
-                                         : evaluate_design(model_, ws, design_at(x), HUGE_VAL, search_run());
+      const DesignEvaluation e = options_.executor ? execute({x}, {}).front()
+                                 : robust_         ? robust_->evaluate({design_at(x)}).front()
+                                                   : evaluate_design(model_, ws, design_at(x), HUGE_VAL, search_run());
       if (robust_) s_.simulations += static_cast<long>(scenario_models_.size() - 1);
       count(e);
       s_.evaluations.push_back(e);
@@ -412,6 +415,25 @@ class Optimization {
     s_.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
     s_.polish_gain_s = s_.pso_best.objective - s_.optimum.objective;
     s_.simulations += 2;
+  }
+
+  // A batch through the executor (executor.hpp): one run per design, or K for a robust search
+  // (models 1..K, reduced here as RobustBatchEvaluator does).
+  std::vector<DesignEvaluation> execute(const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff) {
+    std::vector<RunRequest> req;
+    const std::size_t k = scenario_models_.size();
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      if (!robust_) req.push_back({0, xs[i], cutoff.empty() ? HUGE_VAL : cutoff[i]});
+      for (std::size_t s = 0; robust_ && s < k; ++s) req.push_back({static_cast<std::uint32_t>(1 + s), xs[i], HUGE_VAL});
+    }
+    std::vector<DesignEvaluation> runs = options_.executor->run(req);
+    if (!robust_) return runs;
+    std::vector<DesignEvaluation> out;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const std::vector<DesignEvaluation> mine(runs.begin() + static_cast<long>(i * k), runs.begin() + static_cast<long>((i + 1) * k));
+      out.push_back(reduce_runs(scenario_models_, mine, search_run(), options_.robust));
+    }
+    return out;
   }
 
   // Robust evaluations in full (no settled stop): the optimum's statistic as reported.

@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -82,6 +83,8 @@ inline constexpr double kFailedViolation = 1e6;
 // The objective names a family's search may use.
 std::vector<std::string> design_objective_names(AbsorberFamily family);
 
+class RunExecutor;  // executor.hpp
+
 struct OptimizeOptions {
   DesignBounds bounds;
   PsoOptions pso;
@@ -99,6 +102,8 @@ struct OptimizeOptions {
   // the K scenarios and the search minimises the statistic of its objective over them.
   UncertaintyOptions uncertainty;
   RobustOptions robust;
+  // Where the search's and the polish's runs happen (executor.hpp); empty: this process's threads.
+  std::shared_ptr<RunExecutor> executor;
   bool IsValid(std::string* error) const;
 };
 

@@ -1,0 +1,48 @@
+#pragma once
+// The MPI batch executor of absorber-opt (issue 16), built when CMake finds MPI. Under mpirun,
+// rank 0 runs the search and writes every file; each batch's runs are broadcast, every rank
+// (rank 0 too) runs the requests i with i % size == rank on its OpenMP threads (LocalRunner), and
+// the results are gathered back to rank 0 in request order: the same numbers as a threaded run.
+// A failed simulation comes back as a failed evaluation (counted as ever); a rank that dies ends
+// the job through Open MPI's fatal error handler (mpirun names the rank), never a hang.
+#include <memory>
+
+#include "absorber/search/executor.hpp"
+
+namespace absorber::mpi {
+
+// Whether this process was started by mpirun (Open MPI or a PMI launcher): only then is MPI initialised.
+bool launched_by_mpirun();
+
+// MPI_Init_thread on construction, MPI_Finalize on destruction.
+class Session {
+ public:
+  Session(int* argc, char*** argv);
+  ~Session();
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+// Rank 0's executor; stop() (also on destruction) releases the workers.
+class Executor : public RunExecutor {
+ public:
+  Executor(const SearchModels& models, const OptimizeOptions& options, int size);
+  ~Executor() override;
+  std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override;
+  void stop();
+
+ private:
+  LocalRunner local_;
+  const OptimizeOptions& options_;
+  const SearchModels& models_;
+  int size_;
+  bool stopped_ = false;
+};
+
+// A worker rank's loop: runs its share of each batch until rank 0 stops.
+void serve(const SearchModels& models, const OptimizeOptions& options, int rank, int size);
+
+}  // namespace absorber::mpi

@@ -1,0 +1,58 @@
+#pragma once
+// Where the search's runs happen (issue 16). By default on this process's OpenMP threads; an
+// executor set in OptimizeOptions::executor takes every batch of the search and the polish
+// instead (the MPI executor of apps/ spreads them over the ranks). The searches see only results.
+//
+// A run names its model by index: 0 the nominal model, 1..K the robust search's scenarios in
+// order; every process builds the same models from the same bounds file (search_models()).
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absorber/search/optimize.hpp"
+
+namespace absorber {
+
+struct RunRequest {
+  std::uint32_t model = 0;
+  std::vector<double> x;  // the family's four variables (DesignBounds::to_design)
+  double cutoff = HUGE_VAL;
+};
+
+class RunExecutor {
+ public:
+  virtual ~RunExecutor() = default;
+  // out[i] is the run of requests[i] with the search's evaluation options: the same numbers as
+  // evaluate_design() on this process, wherever it ran.
+  virtual std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) = 0;
+};
+
+// The models a search's runs refer to: the nominal one, then the robust search's scenarios.
+// Built the same way on every process (the scenarios drawn from the bounds file's seed).
+struct SearchModels {
+  const Model* nominal = nullptr;
+  std::vector<Model> scenarios;
+  const Model& at(std::uint32_t index) const { return index == 0 ? *nominal : scenarios[index - 1]; }
+  std::size_t size() const { return 1 + scenarios.size(); }
+};
+SearchModels search_models(const Model& nominal, const OptimizeOptions& options);
+// The evaluation options of the search's runs (early stopping as the options say).
+EvaluationOptions search_evaluation_options(const OptimizeOptions& options);
+
+// Runs requests on this process's threads, one workspace per thread and model. Both the default
+// path and each MPI rank use it.
+class LocalRunner {
+ public:
+  LocalRunner(const SearchModels& models, const OptimizeOptions& options);
+  // Fills out[i] for the requests with i % stride == offset.
+  void run(const std::vector<RunRequest>& requests, std::size_t offset, std::size_t stride, std::vector<DesignEvaluation>& out);
+
+ private:
+  const SearchModels& models_;
+  const OptimizeOptions& options_;
+  EvaluationOptions evaluation_;
+  std::vector<std::vector<Workspace>> workspaces_;  // [thread][model], made on first use
+};
+
+}  // namespace absorber
