@@ -179,8 +179,8 @@ json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
 json robust_stats_json(const DesignEvaluation& e) {
   if (!e.robust) return nullptr;
   const RobustStats& r = *e.robust;
-  return {{"statistic_s", r.statistic}, {"mean_s", r.mean}, {"worst_s", r.worst}, {"best_s", r.best}, {"spread_s", r.spread},
-          {"censored", r.censored}, {"failed", r.failed}, {"scenarios", r.values.size()}};
+  return {{"statistic_s", r.statistic}, {"mean_s", r.mean}, {"median_s", r.median}, {"worst_s", r.worst}, {"best_s", r.best},
+          {"spread_s", r.spread}, {"censored", r.censored}, {"failed_or_rejected", r.failed}, {"scenarios", r.values.size()}};
 }
 
 json optimum_json(const Model& model, const OptimizeSummary& s) {
@@ -443,11 +443,12 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
           "search's optimum (same settings, the nominal scenario only)";
     os << (rb.validation.empty() ? ".\n\n" : ", on the search's scenarios and on a fresh validation sample of " +
                                                   std::to_string(rb.validation.size()) + " (validation.csv, not used in the search).\n\n");
-    os << "| design | sample | " << stat << " [s] | mean [s] | worst [s] | spread [s] | censored | failed |\n|---|---|---|---|---|---|---|---|\n";
+    os << "| design | sample | " << stat << " [s] | median [s] | mean [s] | worst [s] | spread [s] | censored | failed or rejected |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
     auto line = [&](const char* name, const char* sample, const DesignEvaluation& e) {
       if (!e.robust) return;
       const RobustStats& r = *e.robust;
-      os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
+      os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.median) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
          << num(r.spread) << " | " << r.censored << " | " << r.failed << " |\n";
     };
     line("robust optimum", "search", s.optimum);
@@ -457,7 +458,9 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
       line("nominal optimum", "validation", rb.nominal_on_validation);
     }
     os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
-       << " s. The metrics of the robust optimum in the tables above are those of its worst scenario.\n\n";
+       << " s. A failed or rejected run (most often the impact point falling on the rod, which the "
+          "rejection rules refuse) enters the statistics as 100 T, as in a nominal search; the median is "
+          "the measure a few of them do not move. The optimum's metrics above are those of its worst scenario.\n\n";
   }
   if (s.local_robustness) os << "Local robustness: " << local_robustness_sentence(*s.local_robustness, s.options.bounds.family) << "\n\n";
   for (const Scan1D& sc : s.scans) {

@@ -200,6 +200,12 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
   st.statistic = robust_statistic(st.values, robust);
   st.mean = std::accumulate(st.values.begin(), st.values.end(), 0.0) / static_cast<double>(st.values.size());
   st.worst = *std::max_element(st.values.begin(), st.values.end());
+  {
+    std::vector<double> sorted = st.values;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t h = sorted.size() / 2;
+    st.median = sorted.size() % 2 ? sorted[h] : 0.5 * (sorted[h - 1] + sorted[h]);
+  }
   st.best = *std::min_element(st.values.begin(), st.values.end());
   double ss = 0.0;
   for (double v : st.values) ss += (v - st.mean) * (v - st.mean);

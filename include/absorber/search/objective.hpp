@@ -37,9 +37,10 @@ struct ConstraintViolations {
 // A design over a scenario set (issue 16, robust.hpp): the objective in each scenario and its
 // statistics (seconds, as the objective).
 struct RobustStats {
-  double statistic = 0.0, mean = 0.0, worst = 0.0, best = 0.0;
+  double statistic = 0.0, mean = 0.0, median = 0.0, worst = 0.0, best = 0.0;
   double spread = 0.0;  // standard deviation over the scenarios
-  int censored = 0, failed = 0;
+  int censored = 0;
+  int failed = 0;  // failed or rejected runs (e.g. the impact point on the rod): in the statistics as 100 T
   std::vector<double> values;  // the objective in each scenario, in scenario order
 };
 
