@@ -160,6 +160,9 @@ int main(int argc, char** argv) {
   app.add_option("--polish", flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
   app.add_flag("--no-early-stopping", flags.no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");
+  std::string checkpoint_file, resume_file;
+  app.add_option("--checkpoint", checkpoint_file, "write the search state to this file after every PSO iteration (atomic)");
+  app.add_option("--resume", resume_file, "continue the search from a --checkpoint file (same bounds file and flags)");
   bool no_report = false, no_reproduction = false;
   app.add_flag("--no-report", no_report, "no report.html (by default written, with its figures and their data)");
   app.add_flag("--no-reproduction", no_reproduction,
@@ -172,6 +175,23 @@ int main(int argc, char** argv) {
     cli::apply_model_flags(problem.scenario, model, modes);
     OptimizeOptions& o = problem.options;
     apply_search_flags(flags, o);
+    if (!checkpoint_file.empty()) {
+      // The state after each iteration replaces the last one atomically: a Ctrl-C (or a crash)
+      // leaves the last complete iteration's state to --resume from.
+      o.checkpoint = [&](const nlohmann::json& state) {
+        write_file_atomically(checkpoint_file, [&](std::ostream& out) { out << state.dump() << "\n"; });
+      };
+    }
+    if (!resume_file.empty()) {
+      try {
+        o.resume = read_json_file(resume_file);
+      } catch (const InputError& e) {
+        throw InputError("--resume", resume_file, e.what());
+      }
+    }
+    if (o.multi.active() && (o.checkpoint || !o.resume.is_null()))
+      throw InputError(checkpoint_file.empty() ? "--resume" : "--checkpoint", checkpoint_file.empty() ? resume_file : checkpoint_file,
+                       "checkpoint and resume are built for the single-objective search only");
 
     cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = build_model(problem.scenario);

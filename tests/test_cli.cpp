@@ -203,36 +203,52 @@ TEST(CliOpt, SmallRunWritesEveryReport) {
 // Ctrl-C, deterministically: SIGINT is sent when the first PSO iteration's progress line appears
 // (not after a fixed time, which could not tell a handled signal from a kill): exit 130, and
 // optimum.json has the best design so far, marked interrupted.
+namespace {
+// Runs absorber-opt with the arguments, sends SIGINT once `trigger` appears on its stderr;
+// returns its wait status and what it wrote.
+struct Interrupted {
+  int status = 0;
+  bool signalled = false;
+  std::string text;
+};
+Interrupted run_and_interrupt(std::vector<std::string> args, const std::string& trigger) {
+  Interrupted r;
+  int err[2];
+  if (::pipe(err) != 0) return r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err[1], 2);
+    ::close(err[0]);
+    std::vector<char*> argv{const_cast<char*>(ABSORBER_OPT)};
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(ABSORBER_OPT, argv.data());
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  char buf[512];
+  for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) > 0;) {
+    r.text.append(buf, static_cast<std::size_t>(n));
+    if (!r.signalled && r.text.find(trigger) != std::string::npos) {
+      ::kill(pid, SIGINT);
+      r.signalled = true;
+    }
+  }
+  ::close(err[0]);
+  ::waitpid(pid, &r.status, 0);
+  return r;
+}
+}  // namespace
+
 TEST(CliOpt, InterruptStillWritesTheBestSoFar) {
   const fs::path d = temp_dir("sigint");
   const std::string file = write(d, "b.json", small_bounds().replace(small_bounds().find("\"iterations\": 2"), 15,
                                                                       "\"iterations\": 1000"));
-  int err[2];
-  ASSERT_EQ(::pipe(err), 0);
   const std::string out = (d / "o").string();
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::dup2(err[1], 2);
-    ::close(err[0]);
-    ::execl(ABSORBER_OPT, ABSORBER_OPT, "--bounds", file.c_str(), "--threads", "1", "--out", out.c_str(), "--no-report",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(err[1]);
-  std::string text;
-  char buf[512];
-  bool signalled = false;
-  for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) > 0;) {
-    text.append(buf, static_cast<std::size_t>(n));
-    if (!signalled && text.find("pso 1/1000") != std::string::npos) {
-      ::kill(pid, SIGINT);
-      signalled = true;
-    }
-  }
-  ::close(err[0]);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
+  const Interrupted run = run_and_interrupt({"--bounds", file, "--threads", "1", "--out", out, "--no-report"}, "pso 1/1000");
+  const bool signalled = run.signalled;
+  const int st = run.status;
+  const std::string& text = run.text;
   ASSERT_TRUE(signalled) << text;
   ASSERT_TRUE(WIFEXITED(st)) << "killed by the signal instead of handling it\n" << text;
   EXPECT_EQ(WEXITSTATUS(st), 130) << text;
@@ -527,5 +543,58 @@ TEST(CliOpt, NothingFeasibleExitsThreeWithTheReason) {
                              " --quiet --out " + (d / "p").string());
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("/constraints/max_abs_beta_rad"), std::string::npos) << bad.output;
+  fs::remove_all(d);
+}
+
+TEST(CliOpt, CheckpointThenResumeGivesTheSameOptimum) {
+  // Issue 16: --checkpoint writes the state after every iteration; --resume from the file the
+  // run left gives the uninterrupted run's optimum.json (timings aside). Bad uses exit 2.
+  const fs::path d = temp_dir("checkpoint");
+  const std::string b = write(d, "b.json", small_bounds());
+  const std::string cp = (d / "state.json").string();
+  const CliRun a = run_opt("--bounds " + b + " --quiet --no-report --checkpoint " + cp + " --out " + (d / "a").string());
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_TRUE(fs::exists(cp));
+  const CliRun r = run_opt("--bounds " + b + " --quiet --no-report --resume " + cp + " --out " + (d / "r").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto optimum = [&](const char* dir) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(d / dir / "optimum.json"));
+    j.erase("wall_time_s");
+    return j;
+  };
+  EXPECT_EQ(optimum("a"), optimum("r"));
+  const CliRun other = run_opt("--bounds " + b + " --quiet --no-report --seed 9 --resume " + cp + " --out " + (d / "s").string());
+  EXPECT_EQ(other.status, 2) << other.output;
+  EXPECT_NE(other.output.find("--resume"), std::string::npos) << other.output;
+  const CliRun missing = run_opt("--bounds " + b + " --quiet --resume " + (d / "none.json").string() + " --out " + (d / "t").string());
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  fs::remove_all(d);
+}
+
+TEST(CliOpt, CtrlCLeavesACheckpointThatResumesToTheUninterruptedResult) {
+  // Issue 16: interrupted after iteration 2 of 5, the checkpoint holds the last complete
+  // iteration; --resume from it ends with the uninterrupted run's optimum.json (timings aside).
+  const fs::path d = temp_dir("sigint-resume");
+  const std::string file = write(d, "b.json", small_bounds().replace(small_bounds().find("\"iterations\": 2"), 15,
+                                                                      "\"iterations\": 5"));
+  const std::string cp = (d / "state.json").string();
+  const Interrupted run = run_and_interrupt(
+      {"--bounds", file, "--threads", "1", "--out", (d / "i").string(), "--no-report", "--checkpoint", cp}, "pso 2/5");
+  ASSERT_TRUE(run.signalled) << run.text;
+  ASSERT_TRUE(WIFEXITED(run.status)) << run.text;
+  ASSERT_EQ(WEXITSTATUS(run.status), 130) << run.text;
+  const nlohmann::json state = nlohmann::json::parse(std::ifstream(cp));
+  EXPECT_GE(state.at("pso").at("iteration").get<int>(), 2);
+  EXPECT_LT(state.at("pso").at("iteration").get<int>(), 5);
+  const CliRun resumed = run_opt("--bounds " + file + " --threads 1 --quiet --no-report --resume " + cp + " --out " + (d / "r").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  const CliRun whole = run_opt("--bounds " + file + " --threads 1 --quiet --no-report --out " + (d / "w").string());
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  auto optimum = [&](const char* dir) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(d / dir / "optimum.json"));
+    j.erase("wall_time_s");
+    return j;
+  };
+  EXPECT_EQ(optimum("r"), optimum("w"));
   fs::remove_all(d);
 }

@@ -527,3 +527,51 @@ TEST(MultiObjective, BoundsFileObjectivesAreParsedAndBadOnesNamed) {
   EXPECT_FALSE(one.options.multi.active());
   EXPECT_EQ(one.options.objective, ObjectiveKind::DecayIntegral);
 }
+
+namespace {
+void expect_same_summary(const OptimizeSummary& a, const OptimizeSummary& b) {
+  expect_same_design(a.optimum.design, b.optimum.design);
+  EXPECT_EQ(a.optimum.objective, b.optimum.objective);
+  EXPECT_EQ(a.simulations, b.simulations);
+  EXPECT_EQ(a.stopped_early, b.stopped_early);
+  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
+  for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
+    EXPECT_EQ(a.evaluations[i].objective, b.evaluations[i].objective) << i;
+    EXPECT_EQ(a.evaluations[i].metrics.residual_deflection_m, b.evaluations[i].metrics.residual_deflection_m) << i;
+    EXPECT_EQ(design_vector(a.evaluations[i].design), design_vector(b.evaluations[i].design)) << i;
+  }
+  ASSERT_EQ(a.pso.history.size(), b.pso.history.size());
+  for (std::size_t k = 0; k < a.pso.history.size(); ++k) EXPECT_EQ(a.pso.history[k].best, b.pso.history[k].best);
+  EXPECT_EQ(a.polish_result, b.polish_result);
+}
+}  // namespace
+
+TEST(Checkpoint, ResumingFromAnyIterationGivesTheUninterruptedResult) {
+  // Reference: the uninterrupted run (an invariant: the state after iteration k holds everything
+  // the rest depends on). Every iteration's state is kept; resuming from the initial swarm's,
+  // a middle one and the last gives the same summary bit for bit, through a JSON text round trip.
+  OptimizeOptions o = small_options(2, true);
+  o.companion_runs = false;
+  std::vector<std::string> states;
+  o.checkpoint = [&](const nlohmann::json& j) { states.push_back(j.dump()); };
+  const OptimizeSummary full = optimize(calibrated_model(), o);
+  ASSERT_EQ(states.size(), static_cast<std::size_t>(o.pso.iterations + 1));
+  for (std::size_t k : {std::size_t{0}, std::size_t{2}, states.size() - 1}) {
+    OptimizeOptions r = small_options(2, true);
+    r.companion_runs = false;
+    r.resume = nlohmann::json::parse(states[k]);
+    expect_same_summary(full, optimize(calibrated_model(), r));
+  }
+  // A checkpoint of another problem is refused, naming what differs.
+  OptimizeOptions other = small_options(2, true);
+  other.companion_runs = false;
+  other.pso.seed = 4;
+  other.resume = nlohmann::json::parse(states[2]);
+  try {
+    optimize(calibrated_model(), other);
+    ADD_FAILURE() << "a checkpoint of another seed was resumed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "--resume");
+    EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
+  }
+}

@@ -198,3 +198,23 @@ TEST(Robust, BoundsFileUncertaintyIsParsedAndBadOnesNamed) {
   bad["uncertainty"]["scenarios"][0]["impact_speed_scale"] = -1;
   EXPECT_EQ(error_at(bad), "/uncertainty/scenarios/0/impact_speed_scale");
 }
+
+TEST(Robust, ResumeFromACheckpointEqualsTheUninterruptedRun) {
+  // The robust evaluations (their per-scenario values) travel in the checkpoint too.
+  OptimizeOptions o = small_robust_options(2);
+  std::vector<nlohmann::json> states;
+  o.checkpoint = [&](const nlohmann::json& j) { states.push_back(j); };
+  const OptimizeSummary full = optimize(small_model(), o);
+  ASSERT_EQ(states.size(), 3u);
+  OptimizeOptions r = small_robust_options(2);
+  r.resume = states[1];
+  const OptimizeSummary resumed = optimize(small_model(), r);
+  EXPECT_EQ(resumed.optimum.objective, full.optimum.objective);
+  EXPECT_EQ(resumed.optimum.robust->values, full.optimum.robust->values);
+  ASSERT_EQ(resumed.evaluations.size(), full.evaluations.size());
+  for (std::size_t i = 0; i < full.evaluations.size(); ++i) {
+    ASSERT_TRUE(resumed.evaluations[i].robust);
+    EXPECT_EQ(resumed.evaluations[i].robust->values, full.evaluations[i].robust->values) << i;
+  }
+  EXPECT_EQ(resumed.simulations, full.simulations);
+}

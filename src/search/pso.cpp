@@ -42,7 +42,7 @@ double inertia_weight(const PsoOptions& o, int k, int n) {
 }
 
 PsoResult pso_minimize(const PsoOptions& o, const Box& box, const BatchEvaluator& evaluate, const PsoObserver& observer,
-                       const std::atomic<bool>* stop) {
+                       const std::atomic<bool>* stop, const PsoCheckpoint& checkpoint, const PsoState* resume) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument(error);
   const std::size_t n = static_cast<std::size_t>(o.swarm_size);
@@ -53,29 +53,58 @@ PsoResult pso_minimize(const PsoOptions& o, const Box& box, const BatchEvaluator
 
   PsoResult res;
   std::vector<double> f(n), cutoff(n, HUGE_VAL);
-  evaluate(x, cutoff, f);
-  res.evaluations += static_cast<long>(n);
-  std::vector<std::vector<double>> pbest = x;
-  std::vector<double> pbest_f = f;
-  std::size_t g = 0;
-  for (std::size_t i = 1; i < n; ++i)
-    if (f[i] < f[g]) g = i;
-  std::vector<double> gbest = x[g];
-  double gbest_f = f[g];
-
+  std::vector<std::vector<double>> pbest;
+  std::vector<double> pbest_f, gbest;
+  double gbest_f = 0.0;
+  int stalled = 0, first = 1;
   auto mean_of = [&] {
     double s = 0;
     for (double fi : f) s += fi;
     return s / static_cast<double>(n);
   };
-  res.history.push_back({0, gbest_f, mean_of(), 0.0});
+  auto state = [&](int k) {
+    return PsoState{k, x, sw.v, pbest, pbest_f, gbest, gbest_f, stalled, rnd.state(), res.history, res.evaluations};
+  };
   res.stop_reason = "iterations";
-  if (observer && !observer(res.history.back(), res.evaluations)) {
-    res.stop_reason = "interrupted";
+  if (resume) {
+    const PsoState& r = *resume;
+    const std::size_t d = box.dim();
+    auto fits = [&](const std::vector<std::vector<double>>& m) {
+      return m.size() == n && std::all_of(m.begin(), m.end(), [&](const auto& row) { return row.size() == d; });
+    };
+    if (!fits(r.x) || !fits(r.v) || !fits(r.pbest) || r.pbest_f.size() != n || r.gbest.size() != d || r.iteration < 0 ||
+        r.iteration > o.iterations)
+      throw std::invalid_argument("pso_minimize: the state to resume does not match the swarm and box");
+    x = r.x;
+    sw.v = r.v;
+    pbest = r.pbest;
+    pbest_f = r.pbest_f;
+    gbest = r.gbest;
+    gbest_f = r.gbest_f;
+    stalled = r.stalled;
+    rnd.set_state(r.rng);
+    res.history = r.history;
+    res.evaluations = r.evaluations;
+    res.iterations_done = r.iteration;
+    first = r.iteration + 1;
+    // The uninterrupted run would have stopped here for a stall: so does the resumed one.
+    if (o.stall_iterations > 0 && stalled >= o.stall_iterations && r.iteration > 0) res.stop_reason = "stall";
+  } else {
+    evaluate(x, cutoff, f);
+    res.evaluations += static_cast<long>(n);
+    pbest = x;
+    pbest_f = f;
+    std::size_t g = 0;
+    for (std::size_t i = 1; i < n; ++i)
+      if (f[i] < f[g]) g = i;
+    gbest = x[g];
+    gbest_f = f[g];
+    res.history.push_back({0, gbest_f, mean_of(), 0.0});
+    if (checkpoint) checkpoint(state(0));
+    if (observer && !observer(res.history.back(), res.evaluations)) res.stop_reason = "interrupted";
   }
 
-  int stalled = 0;
-  for (int k = 1; k <= o.iterations && res.stop_reason == "iterations"; ++k) {
+  for (int k = first; k <= o.iterations && res.stop_reason == "iterations"; ++k) {
     if (stop && stop->load()) {
       res.stop_reason = "interrupted";
       break;
@@ -101,6 +130,7 @@ PsoResult pso_minimize(const PsoOptions& o, const Box& box, const BatchEvaluator
     res.iterations_done = k;
     res.history.push_back({k, gbest_f, mean_of(), w});
     stalled = gbest_f < before ? 0 : stalled + 1;
+    if (checkpoint) checkpoint(state(k));
     if (observer && !observer(res.history.back(), res.evaluations)) res.stop_reason = "interrupted";
     if (o.stall_iterations > 0 && stalled >= o.stall_iterations && res.stop_reason == "iterations") res.stop_reason = "stall";
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +20,17 @@ class Uniform {
  public:
   explicit Uniform(std::uint64_t seed) : engine_(seed) {}
   double operator()() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  // The engine's whole state as text (the standard's stream format), and back: a checkpoint.
+  std::string state() const {
+    std::ostringstream os;
+    os << engine_;
+    return os.str();
+  }
+  void set_state(const std::string& text) {
+    std::istringstream is(text);
+    is >> engine_;
+    if (!is) throw std::invalid_argument("Uniform::set_state: not an mt19937_64 state");
+  }
   // An index in [0, n): the floor of a uniform draw.
   std::size_t index(std::size_t n) {
     const auto i = static_cast<std::size_t>((*this)() * static_cast<double>(n));

@@ -104,6 +104,14 @@ struct OptimizeOptions {
   RobustOptions robust;
   // Where the search's and the polish's runs happen (executor.hpp); empty: this process's threads.
   std::shared_ptr<RunExecutor> executor;
+  // Checkpoint and resume (issue 16): `checkpoint` receives, after every PSO iteration, the
+  // search's whole state as JSON (swarm, bests, the random engine's state, every evaluation so
+  // far, the counters, and a fingerprint of the problem); a non-null `resume` continues from such
+  // a state, and the finished summary is bit for bit that of the uninterrupted run (timings
+  // aside). A state is read back by the same build (metrics travel as bytes). Single-objective
+  // searches (PSO + polish, nominal or robust) only.
+  std::function<void(const nlohmann::json&)> checkpoint;
+  nlohmann::json resume;
   bool IsValid(std::string* error) const;
 };
 

@@ -60,9 +60,26 @@ struct PsoResult {
 // Called after each iteration (progress display); return false to stop.
 using PsoObserver = std::function<bool(const PsoIteration&, long evaluations)>;
 
+// The swarm's whole state after an iteration (issue 16): continuing from it gives, bit for bit,
+// what the uninterrupted run gives.
+struct PsoState {
+  int iteration = 0;  // iterations done (0: the initial swarm evaluated)
+  std::vector<std::vector<double>> x, v, pbest;
+  std::vector<double> pbest_f, gbest;
+  double gbest_f = 0.0;
+  int stalled = 0;
+  std::string rng;  // the random engine's state (text)
+  std::vector<PsoIteration> history;
+  long evaluations = 0;
+};
+using PsoCheckpoint = std::function<void(const PsoState&)>;
+
 // Minimises over the box. Out-of-bounds positions are set to the bound they crossed and that
-// velocity component is zeroed. Throws std::invalid_argument for invalid options or box.
+// velocity component is zeroed. `checkpoint` receives the state after each iteration; `resume`
+// continues from one (same options and box). Throws std::invalid_argument for invalid options,
+// box or state.
 PsoResult pso_minimize(const PsoOptions& options, const Box& box, const BatchEvaluator& evaluate,
-                       const PsoObserver& observer = {}, const std::atomic<bool>* stop = nullptr);
+                       const PsoObserver& observer = {}, const std::atomic<bool>* stop = nullptr,
+                       const PsoCheckpoint& checkpoint = {}, const PsoState* resume = nullptr);
 
 }  // namespace absorber
