@@ -113,6 +113,29 @@ else()
   message(STATUS "MPI not found: absorber-opt without the MPI executor (apt-get install libopenmpi-dev)")
 endif()
 
+# The Python module `absorber` (issue 17; Debian pybind11-dev, python3-numpy): build/python/,
+# installed beside Python's site packages by cmake --install.
+# Debian's interpreter, for which python3-numpy and python3-pytest are installed (not one a
+# version manager put first on PATH).
+if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  set_target_properties(absorber PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into a shared module
+  pybind11_add_module(absorber_python MODULE python/absorber_module.cpp)
+  target_link_libraries(absorber_python PRIVATE absorber_internal)
+  set_target_properties(absorber_python PROPERTIES OUTPUT_NAME absorber LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  configure_file(python/absorber.pyi ${CMAKE_BINARY_DIR}/python/absorber.pyi COPYONLY)
+  execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '.', 'base': '.'}))"
+                  OUTPUT_VARIABLE ABSORBER_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+  install(TARGETS absorber_python LIBRARY DESTINATION ${ABSORBER_PYTHON_DIR})
+  install(FILES python/absorber.pyi DESTINATION ${ABSORBER_PYTHON_DIR})
+  message(STATUS "pybind11 found: the Python module absorber is built into build/python")
+else()
+  message(STATUS "pybind11 not found: no Python module (apt-get install pybind11-dev python3-dev)")
+endif()
+
 # A design script: sweeps one bound and calls the optimiser (also the find_package example).
 add_executable(absorber-sweep apps/sweep_mass_bound.cpp)
 target_link_libraries(absorber-sweep PRIVATE absorber)

@@ -46,6 +46,16 @@ if(MPI_CXX_FOUND AND MPIRUN)
   set_tests_properties(Mpi.SameOptimumAsThreads PROPERTIES TIMEOUT 300)
 endif()
 
+# The Python module (issue 17) against the programs, and the example design script, when built.
+if(TARGET absorber_python)
+  add_test(NAME Python.Module COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME Python.ExampleSweepR COMMAND ${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/sweep_r.py --points 3 --t-end 30
+           --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_r.png)
+  set_tests_properties(Python.Module Python.ExampleSweepR PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ABSORBER_SIM=$<TARGET_FILE:absorber-sim>;ABSORBER_OPT=$<TARGET_FILE:absorber-opt>;ABSORBER_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  set_tests_properties(Python.ExampleSweepR PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*sweep_r.png")
+endif()
+
 # find_package(absorber) from a separate project after cmake --install.
 add_test(NAME Install.ConsumerProjectBuildsAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
