@@ -134,3 +134,29 @@ def test_reprs_read_well():
     assert repr(m).startswith("Model(model='exact', calibrated=False")
     assert repr(absorber.simulate(m, record=False)).startswith("Simulation(attenuation_time_s=")
     assert absorber.default_scenario()["arm"]["l2_m"] == 1.0
+
+
+def test_ctrl_c_stops_a_search_like_the_cli():
+    # A search of 1000 iterations; SIGINT after the first progress line: the search stops at the
+    # next iteration and KeyboardInterrupt reaches the script (which says how far it got).
+    import signal
+    import sys
+    script = (
+        "import absorber, json, sys\n"
+        f"b = json.loads({json.dumps(json.dumps(SMALL_BOUNDS))})\n"
+        "b['pso']['iterations'] = 1000\n"
+        "seen = []\n"
+        "def cb(p):\n"
+        "    seen.append(p['iteration']); print('progress', p['iteration'], flush=True)\n"
+        "try:\n"
+        "    absorber.optimize(b, threads=1, callback=cb)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted after', max(seen), flush=True); sys.exit(3)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=dict(os.environ))
+    first = p.stdout.readline()
+    assert first.startswith("progress"), first
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 3, out
+    assert int(out.strip().split()[-1]) < 1000
