@@ -121,14 +121,17 @@ if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3)
 endif()
 find_package(pybind11 CONFIG QUIET)
-if(pybind11_FOUND)
+if(pybind11_FOUND AND NOT ABSORBER_SANITIZE)  # an instrumented module cannot load into an uninstrumented python3
   set_target_properties(absorber PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into a shared module
   pybind11_add_module(absorber_python MODULE python/absorber_module.cpp)
   target_link_libraries(absorber_python PRIVATE absorber_internal)
   set_target_properties(absorber_python PROPERTIES OUTPUT_NAME absorber LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
   configure_file(python/absorber.pyi ${CMAKE_BINARY_DIR}/python/absorber.pyi COPYONLY)
-  execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '.', 'base': '.'}))"
-                  OUTPUT_VARIABLE ABSORBER_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # Where Debian's python3 looks under a prefix (/usr/local/lib/python3.X/dist-packages for the
+  # default prefix); -DABSORBER_PYTHON_DIR=... for another layout.
+  execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import sys; print(f'lib/python{sys.version_info.major}.{sys.version_info.minor}/dist-packages')"
+                  OUTPUT_VARIABLE ABSORBER_PYTHON_DEFAULT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(ABSORBER_PYTHON_DIR ${ABSORBER_PYTHON_DEFAULT_DIR} CACHE STRING "install directory of the Python module, under the prefix")
   install(TARGETS absorber_python LIBRARY DESTINATION ${ABSORBER_PYTHON_DIR})
   install(FILES python/absorber.pyi DESTINATION ${ABSORBER_PYTHON_DIR})
   message(STATUS "pybind11 found: the Python module absorber is built into build/python")
