@@ -50,4 +50,4 @@ def activation(model: Model, design: Optional[dict[str, Any]] = None) -> dict[st
 def optimize(bounds: Union[dict[str, Any], str], threads: Optional[int] = None,
              callback: Optional[Callable[[dict[str, Any]], Optional[bool]]] = None) -> dict[str, Any]:
     """absorber-opt's search on a bounds dict or file: optimum.json's dict plus history, all_evaluations and
-    pareto_mass. The callback gets each iteration's progress; returning False stops the search."""
+    pareto_mass (a multi-objective search: multi_objective with the whole archive). The callback gets each iteration's progress; returning False stops the search."""

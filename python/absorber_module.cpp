@@ -235,12 +235,13 @@ PYBIND11_MODULE(absorber, m) {
           out["history"].push_back({{"iteration", h.iteration}, {"best_objective_s", h.best}, {"mean_objective_s", h.mean}, {"inertia", h.inertia}});
         out["all_evaluations"] = json::array();
         for (const DesignEvaluation& e : s.evaluations) out["all_evaluations"].push_back(evaluation_json(e));
+        if (s.multi) out["multi_objective"] = multi_objective_json(s, /*with_archive=*/true);  // the whole front
         out["pareto_mass"] = json::array();
         for (const ParetoPoint& pt : s.pareto_mass) out["pareto_mass"].push_back({{"evaluation", pt.evaluation}, {"objective_s", pt.objective_s}, {"m_kg", pt.other}, {"knee", pt.knee}});
         return to_python(out);
       },
       py::arg("bounds"), py::arg("threads") = py::none(), py::arg("callback") = py::none(),
       "Runs absorber-opt's search on a bounds dict or file: returns optimum.json's dict plus history, "
-      "all_evaluations and pareto_mass. callback(progress: dict) after each iteration; returning False stops "
+      "all_evaluations and pareto_mass (a multi-objective search: multi_objective with the whole archive). callback(progress: dict) after each iteration; returning False stops "
       "the search (the best so far is returned, 'interrupted': True). Ctrl-C stops it too, then raises KeyboardInterrupt.");
 }

@@ -18,6 +18,10 @@ std::string local_robustness_sentence(const LocalRobustness& r, AbsorberFamily f
 nlohmann::json scans_json(const std::vector<Scan1D>& scans);
 void write_scans_csv(const std::string& path, const std::vector<Scan1D>& scans, const Model& model);
 nlohmann::json optimum_json(const Model& model, const OptimizeSummary& s);
+// A multi-objective search's part of optimum.json (with_archive: pareto.json's, every member).
+nlohmann::json multi_objective_json(const OptimizeSummary& s, bool with_archive);
+// A robust design's statistics over its scenarios (null without).
+nlohmann::json robust_stats_json(const DesignEvaluation& e);
 std::string optimum_markdown(const Model& model, const OptimizeSummary& s);
 void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s);
 

@@ -160,3 +160,18 @@ def test_ctrl_c_stops_a_search_like_the_cli():
     out, _ = p.communicate(timeout=120)
     assert p.returncode == 3, out
     assert int(out.strip().split()[-1]) < 1000
+
+
+def test_a_multi_objective_search_returns_its_archive():
+    # The same front as pareto.json's: every member non-dominated, the knee among them.
+    b = json.loads(json.dumps(SMALL_BOUNDS))
+    b["variables"]["m3_kg"]["lower"] = 0.01
+    b["variables"]["c2_N_m_s_per_rad"]["upper"] = 0.01
+    b["objectives"] = ["attenuation_time_s", "residual_deflection_m"]
+    mo = absorber.optimize(b, threads=2)["multi_objective"]
+    names = mo["objectives"]
+    pts = [[m["objectives"][n] for n in names] for m in mo["archive"]]
+    assert len(pts) == mo["archive_size"] >= 2
+    for p in pts:
+        assert not any(all(q[k] <= p[k] for k in range(2)) and q != p for q in pts)
+    assert sum(m["knee"] for m in mo["archive"]) == 1
