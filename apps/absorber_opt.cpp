@@ -189,9 +189,6 @@ int main(int argc, char** argv) {
         throw InputError("--resume", resume_file, e.what());
       }
     }
-    if (o.multi.active() && (o.checkpoint || !o.resume.is_null()))
-      throw InputError(checkpoint_file.empty() ? "--resume" : "--checkpoint", checkpoint_file.empty() ? resume_file : checkpoint_file,
-                       "checkpoint and resume are built for the single-objective search only");
 
     cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = build_model(problem.scenario);

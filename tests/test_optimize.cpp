@@ -575,3 +575,32 @@ TEST(Checkpoint, ResumingFromAnyIterationGivesTheUninterruptedResult) {
     EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
   }
 }
+
+TEST(Checkpoint, AMultiObjectiveSearchResumesWithItsArchive) {
+  // The archive, the own bests' objective vectors and the engine's state travel in the checkpoint:
+  // resuming after iteration 2 of 6 gives the uninterrupted archive bit for bit.
+  OptimizeOptions o = small_multi_options(2);
+  std::vector<std::string> states;
+  o.checkpoint = [&](const nlohmann::json& j) { states.push_back(j.dump()); };
+  const OptimizeSummary full = optimize(calibrated_model(), o);
+  ASSERT_EQ(states.size(), 7u);
+  OptimizeOptions r = small_multi_options(2);
+  r.resume = nlohmann::json::parse(states[2]);
+  const OptimizeSummary resumed = optimize(calibrated_model(), r);
+  ASSERT_TRUE(full.multi && resumed.multi);
+  EXPECT_EQ(resumed.multi->archive, full.multi->archive);
+  EXPECT_EQ(resumed.multi->values, full.multi->values);
+  EXPECT_EQ(resumed.multi->hypervolume, full.multi->hypervolume);
+  ASSERT_EQ(resumed.multi->history.size(), full.multi->history.size());
+  for (std::size_t k = 0; k < full.multi->history.size(); ++k)
+    EXPECT_EQ(resumed.multi->history[k].hypervolume, full.multi->history[k].hypervolume);
+  expect_same_summary(full, resumed);
+  // A single-objective checkpoint is not a multi-objective one.
+  OptimizeOptions single = small_options(2, true);
+  single.companion_runs = false;
+  std::vector<std::string> pso_states;
+  single.checkpoint = [&](const nlohmann::json& j) { pso_states.push_back(j.dump()); };
+  optimize(calibrated_model(), single);
+  r.resume = nlohmann::json::parse(pso_states[1]);
+  EXPECT_THROW(optimize(calibrated_model(), r), InputError);
+}

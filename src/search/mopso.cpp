@@ -128,6 +128,7 @@ namespace {
 class Archive {
  public:
   explicit Archive(std::size_t capacity) : capacity_(capacity) {}
+  void restore(std::vector<ArchiveMember> members) { members_ = std::move(members); }
 
   // Adds p unless a member dominates it or has its objective vector; drops the members it
   // dominates; then, over capacity, the most crowded member.
@@ -179,7 +180,8 @@ class Archive {
 }  // namespace
 
 MopsoResult mopso_minimize(const MopsoOptions& o, const Box& box, std::size_t objectives, const std::vector<double>& reference,
-                           const MultiBatchEvaluator& evaluate, const MopsoObserver& observer, const std::atomic<bool>* stop) {
+                           const MultiBatchEvaluator& evaluate, const MopsoObserver& observer, const std::atomic<bool>* stop,
+                           const MopsoCheckpoint& checkpoint, const MopsoState* resume) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument(error);
   detail::check_box(box, "mopso_minimize");
@@ -205,13 +207,39 @@ MopsoResult mopso_minimize(const MopsoOptions& o, const Box& box, std::size_t ob
     return !observer || observer(res.history.back(), res.evaluations);
   };
 
-  run_batch();
-  std::vector<std::vector<double>> pbest = sw.x;
-  std::vector<ObjectiveVector> pbest_f = f;
-  res.stop_reason = record(0, 0.0) ? "iterations" : "interrupted";
+  std::vector<std::vector<double>> pbest;
+  std::vector<ObjectiveVector> pbest_f;
+  auto state = [&](int k) { return MopsoState{k, sw.x, sw.v, pbest, pbest_f, archive.members(), rnd.state(), res.history, res.evaluations}; };
+  int first = 1;
+  res.stop_reason = "iterations";
+  if (resume) {
+    const MopsoState& r = *resume;
+    auto fits = [&](const std::vector<std::vector<double>>& m) {
+      return m.size() == n && std::all_of(m.begin(), m.end(), [&](const auto& row) { return row.size() == d; });
+    };
+    if (!fits(r.x) || !fits(r.v) || !fits(r.pbest) || r.pbest_f.size() != n || r.iteration < 0 || r.iteration > o.pso.iterations)
+      throw std::invalid_argument("mopso_minimize: the state to resume does not match the swarm and box");
+    sw.x = r.x;
+    sw.v = r.v;
+    pbest = r.pbest;
+    pbest_f = r.pbest_f;
+    archive.restore(r.archive);
+    rnd.set_state(r.rng);
+    res.history = r.history;
+    res.evaluations = r.evaluations;
+    res.iterations_done = r.iteration;
+    first = r.iteration + 1;
+  } else {
+    run_batch();
+    pbest = sw.x;
+    pbest_f = f;
+    const bool go_on = record(0, 0.0);
+    if (checkpoint) checkpoint(state(0));
+    if (!go_on) res.stop_reason = "interrupted";
+  }
 
   const double mutation_iterations = o.mutation_fraction * o.pso.iterations;
-  for (int k = 1; k <= o.pso.iterations && res.stop_reason == "iterations"; ++k) {
+  for (int k = first; k <= o.pso.iterations && res.stop_reason == "iterations"; ++k) {
     if (stop && stop->load()) {
       res.stop_reason = "interrupted";
       break;
@@ -242,7 +270,9 @@ MopsoResult mopso_minimize(const MopsoOptions& o, const Box& box, std::size_t ob
       }
     }
     res.iterations_done = k;
-    if (!record(k, w)) res.stop_reason = "interrupted";
+    const bool go_on = record(k, w);
+    if (checkpoint) checkpoint(state(k));
+    if (!go_on) res.stop_reason = "interrupted";
   }
   res.archive = archive.members();
   std::stable_sort(res.archive.begin(), res.archive.end(), [](const auto& a, const auto& b) { return a.value.f[0] < b.value.f[0]; });

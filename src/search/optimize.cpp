@@ -121,8 +121,6 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     if (!(robust.alpha >= 0.0 && robust.alpha < 1.0)) return bad("robust.alpha", detail::show(robust.alpha), "must be in [0, 1)");
     if (uncertainty.validation_samples < 0) return bad("uncertainty.validation_samples", std::to_string(uncertainty.validation_samples), "must be >= 0");
   }
-  if (multi.active() && (checkpoint || !resume.is_null()))
-    return bad("checkpoint", "with objectives", "checkpoint and resume are built for the single-objective search only");
   if (!multi.objectives.empty()) {
     if (multi.objectives.size() > 3)
       return bad("multi.objectives", std::to_string(multi.objectives.size()) + " names", "one, two or three objectives");
@@ -344,7 +342,12 @@ class Optimization {
     o.pso = options_.pso;
     o.archive_size = mo.archive_size;
     o.mutation_fraction = mo.mutation_fraction;
-    const MopsoResult r = mopso_minimize(o, options_.bounds.box(), mo.objectives.size(), m.reference, batch, observer, stop_);
+    std::optional<MopsoState> resumed;
+    if (!options_.resume.is_null()) resumed = restore_mopso_checkpoint(options_.resume);
+    MopsoCheckpoint checkpoint;
+    if (options_.checkpoint) checkpoint = [&](const MopsoState& st) { options_.checkpoint(mopso_checkpoint_json(st)); };
+    const MopsoResult r = mopso_minimize(o, options_.bounds.box(), mo.objectives.size(), m.reference, batch, observer, stop_, checkpoint,
+                                         resumed ? &*resumed : nullptr);
     s_.pso.evaluations = r.evaluations;
     s_.pso.iterations_done = r.iterations_done;
     s_.pso.stop_reason = r.stop_reason;
@@ -443,21 +446,23 @@ class Optimization {
                              c.rod_fits_on_link}},
             {"uncertainty", {u.samples, u.seed, to_string(u.sampling), ranges, u.scenarios.size()}},
             {"robust", {to_string(options_.robust.statistic), options_.robust.alpha}},
+            {"objectives", options_.multi.objectives},
+            {"mopso", {options_.multi.archive_size, options_.multi.mutation_fraction}},
+            {"hypervolume_reference", [&] {
+               nlohmann::json r = nlohmann::json::array();
+               for (const auto& v : options_.multi.reference) r.push_back(v ? nlohmann::json(*v) : nlohmann::json(nullptr));
+               return r;
+             }()},
             {"sizeof_metrics", sizeof(Metrics)}};
   }
 
   nlohmann::json checkpoint_json(const PsoState& st) const {
-    nlohmann::json j;
-    j["format"] = "absorber-opt checkpoint 1";
-    j["fingerprint"] = fingerprint();
+    nlohmann::json j = common_checkpoint_json();
     j["pso"] = {{"iteration", st.iteration}, {"x", st.x}, {"v", st.v}, {"pbest", st.pbest}, {"pbest_f", st.pbest_f},
                 {"gbest", st.gbest}, {"gbest_f", st.gbest_f}, {"stalled", st.stalled}, {"rng", st.rng},
                 {"evaluations", st.evaluations}};
     j["pso"]["history"] = nlohmann::json::array();
     for (const PsoIteration& h : st.history) j["pso"]["history"].push_back({h.iteration, h.best, h.mean, h.inertia});
-    j["counters"] = {s_.simulations, s_.failed, s_.rejected, s_.stopped_early};
-    j["evaluations"] = nlohmann::json::array();
-    for (const DesignEvaluation& e : s_.evaluations) j["evaluations"].push_back(checkpoint_evaluation(e));
     return j;
   }
 
@@ -493,14 +498,76 @@ class Optimization {
 
   // Restores the evaluations and counters of a checkpoint; returns its swarm. Throws InputError
   // for a state of another problem or build.
+  // The checkpoint's fingerprint against this run's, then its evaluations and counters into the summary.
+  void restore_common(const nlohmann::json& j, const char* search) {
+    if (j.value("format", "") != "absorber-opt checkpoint 1") throw InputError("--resume", j.value("format", "?"), "not an absorber-opt checkpoint");
+    if (!j.contains(search)) throw InputError("--resume", "the checkpoint", std::string("holds no ") + search + " state (another kind of search)");
+    const nlohmann::json mine = fingerprint(), theirs = j.at("fingerprint");
+    for (auto it = mine.begin(); it != mine.end(); ++it)
+      if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value())
+        throw InputError("--resume", it.key() + " = " + (theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "missing"),
+                         "differs from this run's " + it.value().dump() + ": the checkpoint is of another problem, flags or build");
+    const auto& c = j.at("counters");
+    s_.simulations = c[0].get<long>();
+    s_.failed = c[1].get<long>();
+    s_.rejected = c[2].get<long>();
+    s_.stopped_early = c[3].get<long>();
+    s_.evaluations.clear();
+    for (const auto& ej : j.at("evaluations")) s_.evaluations.push_back(restored_evaluation(ej));
+  }
+
+  nlohmann::json common_checkpoint_json() const {
+    nlohmann::json j;
+    j["format"] = "absorber-opt checkpoint 1";
+    j["fingerprint"] = fingerprint();
+    j["counters"] = {s_.simulations, s_.failed, s_.rejected, s_.stopped_early};
+    j["evaluations"] = nlohmann::json::array();
+    for (const DesignEvaluation& e : s_.evaluations) j["evaluations"].push_back(checkpoint_evaluation(e));
+    return j;
+  }
+
+  static nlohmann::json objective_vector_json(const ObjectiveVector& v) { return {{"f", v.f}, {"violation", v.violation}}; }
+  static ObjectiveVector objective_vector(const nlohmann::json& j) { return {j.at("f").get<std::vector<double>>(), j.at("violation").get<double>()}; }
+
+  nlohmann::json mopso_checkpoint_json(const MopsoState& st) const {
+    nlohmann::json j = common_checkpoint_json();
+    nlohmann::json m = {{"iteration", st.iteration}, {"x", st.x}, {"v", st.v}, {"pbest", st.pbest}, {"rng", st.rng},
+                        {"evaluations", st.evaluations}};
+    m["pbest_f"] = nlohmann::json::array();
+    for (const auto& v : st.pbest_f) m["pbest_f"].push_back(objective_vector_json(v));
+    m["archive"] = nlohmann::json::array();
+    for (const auto& a : st.archive) m["archive"].push_back({{"x", a.x}, {"value", objective_vector_json(a.value)}, {"evaluation", a.evaluation}});
+    m["history"] = nlohmann::json::array();
+    for (const auto& h : st.history) m["history"].push_back({h.iteration, h.archive_size, h.feasible, h.hypervolume, h.inertia});
+    j["mopso"] = m;
+    return j;
+  }
+
+  MopsoState restore_mopso_checkpoint(const nlohmann::json& j) {
+    try {
+      restore_common(j, "mopso");
+      const nlohmann::json& m = j.at("mopso");
+      MopsoState st;
+      st.iteration = m.at("iteration").get<int>();
+      st.x = m.at("x").get<std::vector<std::vector<double>>>();
+      st.v = m.at("v").get<std::vector<std::vector<double>>>();
+      st.pbest = m.at("pbest").get<std::vector<std::vector<double>>>();
+      st.rng = m.at("rng").get<std::string>();
+      st.evaluations = m.at("evaluations").get<long>();
+      for (const auto& v : m.at("pbest_f")) st.pbest_f.push_back(objective_vector(v));
+      for (const auto& a : m.at("archive"))
+        st.archive.push_back({a.at("x").get<std::vector<double>>(), objective_vector(a.at("value")), a.at("evaluation").get<long>()});
+      for (const auto& h : m.at("history"))
+        st.history.push_back({h[0].get<int>(), h[1].get<std::size_t>(), h[2].get<std::size_t>(), h[3].get<double>(), h[4].get<double>()});
+      return st;
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
+    }
+  }
+
   PsoState restore_checkpoint(const nlohmann::json& j) {
     try {
-      if (j.value("format", "") != "absorber-opt checkpoint 1") throw InputError("--resume", j.value("format", "?"), "not an absorber-opt checkpoint");
-      const nlohmann::json mine = fingerprint(), theirs = j.at("fingerprint");
-      for (auto it = mine.begin(); it != mine.end(); ++it)
-        if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value())
-          throw InputError("--resume", it.key() + " = " + (theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "missing"),
-                           "differs from this run's " + it.value().dump() + ": the checkpoint is of another problem, flags or build");
+      restore_common(j, "pso");
       const nlohmann::json& p = j.at("pso");
       PsoState st;
       st.iteration = p.at("iteration").get<int>();
@@ -514,36 +581,31 @@ class Optimization {
       st.rng = p.at("rng").get<std::string>();
       st.evaluations = p.at("evaluations").get<long>();
       for (const auto& h : p.at("history")) st.history.push_back({h[0].get<int>(), h[1].get<double>(), h[2].get<double>(), h[3].get<double>()});
-      const auto& c = j.at("counters");
-      s_.simulations = c[0].get<long>();
-      s_.failed = c[1].get<long>();
-      s_.rejected = c[2].get<long>();
-      s_.stopped_early = c[3].get<long>();
-      s_.evaluations.clear();
-      for (const auto& ej : j.at("evaluations")) {
-        DesignEvaluation e;
-        e.design = design_at(ej.at("x").get<std::vector<double>>());
-        e.status = static_cast<EvaluationStatus>(ej.at("status").get<int>());
-        e.reason = ej.at("reason").get<std::string>();
-        e.objective = ej.at("objective").get<double>();
-        from_hex(ej.at("metrics").get<std::string>(), &e.metrics, sizeof(Metrics));
-        e.residual_exact = ej.at("residual_exact").get<bool>();
-        e.rhs_evaluations = ej.at("rhs").get<long>();
-        e.k22_N_m_per_rad = ej.at("k22").get<double>();
-        const auto& v = ej.at("violations");
-        e.violations = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>()};
-        e.feasible = ej.at("feasible").get<bool>();
-        if (ej.contains("robust")) {
-          const auto& r = ej.at("robust");
-          e.robust = RobustStats{r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>(), r[4].get<double>(),
-                                 r[5].get<double>(), r[6].get<int>(),    r[7].get<int>(),    r[8].get<std::vector<double>>()};
-        }
-        s_.evaluations.push_back(std::move(e));
-      }
       return st;
     } catch (const nlohmann::json::exception& e) {
       throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
     }
+  }
+
+  DesignEvaluation restored_evaluation(const nlohmann::json& ej) const {
+    DesignEvaluation e;
+    e.design = design_at(ej.at("x").get<std::vector<double>>());
+    e.status = static_cast<EvaluationStatus>(ej.at("status").get<int>());
+    e.reason = ej.at("reason").get<std::string>();
+    e.objective = ej.at("objective").get<double>();
+    from_hex(ej.at("metrics").get<std::string>(), &e.metrics, sizeof(Metrics));
+    e.residual_exact = ej.at("residual_exact").get<bool>();
+    e.rhs_evaluations = ej.at("rhs").get<long>();
+    e.k22_N_m_per_rad = ej.at("k22").get<double>();
+    const auto& v = ej.at("violations");
+    e.violations = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>()};
+    e.feasible = ej.at("feasible").get<bool>();
+    if (ej.contains("robust")) {
+      const auto& r = ej.at("robust");
+      e.robust = RobustStats{r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>(), r[4].get<double>(),
+                             r[5].get<double>(), r[6].get<int>(),    r[7].get<int>(),    r[8].get<std::vector<double>>()};
+    }
+    return e;
   }
 
   // A batch through the executor (executor.hpp): one run per design, or K for a robust search

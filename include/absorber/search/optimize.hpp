@@ -108,8 +108,8 @@ struct OptimizeOptions {
   // search's whole state as JSON (swarm, bests, the random engine's state, every evaluation so
   // far, the counters, and a fingerprint of the problem); a non-null `resume` continues from such
   // a state, and the finished summary is bit for bit that of the uninterrupted run (timings
-  // aside). A state is read back by the same build (metrics travel as bytes). Single-objective
-  // searches (PSO + polish, nominal or robust) only.
+  // aside). A state is read back by the same build (metrics travel as bytes). Every search: PSO +
+  // polish (nominal or robust) and the multi-objective one (its archive too).
   std::function<void(const nlohmann::json&)> checkpoint;
   nlohmann::json resume;
   bool IsValid(std::string* error) const;
