@@ -31,8 +31,11 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/search/mopso.hpp"
 #include "absorber/search/optimize.hpp"
+#include "peer_common.hpp"
 
 using namespace absorber;
+using bench::median;
+using bench::seconds_since;
 
 namespace {
 
@@ -68,9 +71,6 @@ struct Outcome {
   long evaluations = 0;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 template <class Algo>
 Outcome run_pagmo(Algo algo, const std::vector<double>& ref, unsigned seed) {
@@ -114,11 +114,6 @@ Outcome run_ours(int iterations, unsigned seed, int threads) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 

@@ -31,10 +31,13 @@
 #include "absorber/search/objective.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/search/optimize.hpp"
+#include "peer_common.hpp"
 #include "absorber/search/polish.hpp"
 #include "absorber/search/pso.hpp"
 
 using namespace absorber;
+using bench::median;
+using bench::seconds_since;
 
 namespace {
 
@@ -59,9 +62,6 @@ struct Outcome {
   long evaluations = 0;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 Outcome run_pagmo(const Box& box, int budget, unsigned seed, bool our_settings) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -103,11 +103,6 @@ Outcome run_ours(const Model& model, const Box& box, int budget, unsigned seed, 
   return {best, seconds_since(t0), evals};
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 

@@ -3,6 +3,8 @@
 #include "absorber/model/model.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/model/scenario.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/search/optimize.hpp"
 
 namespace absorber::test_support {
 
@@ -23,6 +25,16 @@ inline SimulationResult recorded_run(const Model& m) {
   SimulateOptions o;
   o.record = true;
   return simulate(m, ws, m.default_design(), o);
+}
+
+// Where parse_bounds() reports a bounds file's error (its JSON pointer), or "no error".
+inline std::string bounds_error_at(const nlohmann::json& j) {
+  try {
+    parse_bounds(j);
+  } catch (const InputError& e) {
+    return e.where();
+  }
+  return "no error";
 }
 
 }  // namespace absorber::test_support

@@ -9,6 +9,8 @@
 #include "absorber/search/landscape.hpp"
 #include "absorber/search/optimize.hpp"
 
+#include "test_helpers.hpp"
+
 using namespace absorber;
 
 namespace {
@@ -491,14 +493,7 @@ TEST(MultiObjective, BoundsFileObjectivesAreParsedAndBadOnesNamed) {
   OptimizeOptions t_and_mass = p.options;
   t_and_mass.constraints.max_abs_beta_rad.reset();
   EXPECT_TRUE(multi_objective_early_stopping(t_and_mass));  // t_a and mass stay exact under the settled stop
-  auto error_at = [&](nlohmann::json j) {
-    try {
-      parse_bounds(j);
-    } catch (const InputError& e) {
-      return e.where();
-    }
-    return std::string("no error");
-  };
+  const auto error_at = test_support::bounds_error_at;
   nlohmann::json bad = b;
   bad["objectives"] = {"attenuation_time_s", "m_kg"};  // the point families' name
   EXPECT_EQ(error_at(bad), "/objectives/1");

@@ -13,6 +13,8 @@
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/robust.hpp"
 
+#include "test_helpers.hpp"
+
 using namespace absorber;
 
 namespace {
@@ -161,14 +163,7 @@ TEST(Robust, BoundsFileUncertaintyIsParsedAndBadOnesNamed) {
   EXPECT_EQ(p.options.robust.alpha, 0.9);
   ASSERT_TRUE(p.options.uncertainty.ranges[1]);
   EXPECT_EQ(p.options.uncertainty.ranges[1]->upper, 1.0);
-  auto error_at = [&](nlohmann::json j) {
-    try {
-      parse_bounds(j);
-    } catch (const InputError& e) {
-      return e.where();
-    }
-    return std::string("no error");
-  };
+  const auto error_at = test_support::bounds_error_at;
   nlohmann::json bad = b;
   bad["uncertainty"].erase("samples");
   EXPECT_EQ(error_at(bad), "/uncertainty/samples");

@@ -814,8 +814,7 @@ class Optimization {
       }
     }
     if (inside.empty()) return;
-    BatchDesignEvaluator ev(model_, std::min<int>(options_.threads, static_cast<int>(inside.size())), exact_run());
-    const std::vector<DesignEvaluation> r = robust_ ? robust_exact(inside) : ev.evaluate(inside, {});
+    const std::vector<DesignEvaluation> r = robust_ ? robust_exact(inside) : exact(inside);
     for (std::size_t i = 0; i < r.size(); ++i) {
       ActiveBound& a = s_.active_bounds[i];
       count(r[i]);
