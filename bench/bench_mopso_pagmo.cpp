@@ -3,7 +3,9 @@
 // link) with the same budget, over several seeds, compared by hypervolume against the same
 // reference point (the search's default: the horizon after the impact, the box's upper mass).
 //
-//   bench_mopso_pagmo [--bounds FILE] [--iterations N] [--seeds K] [--threads T] [--t-end S]
+//   bench_mopso_pagmo [--bounds FILE] [--iterations N] [--seeds K] [--threads T] [--t-end S] [--ours-only]
+//
+// --ours-only skips pagmo (its figures do not change with our engine: each seed is deterministic).
 //
 // Budget: 20 designs x (N + 1) for each algorithm (swarm 20; nsga2 and nspso population 20 for
 // N generations). Every evaluation is a full exact simulation (the stroke limit needs the whole
@@ -121,8 +123,15 @@ int main(int argc, char** argv) {
   std::string bounds = std::string(ABSORBER_SOURCE_DIR) + "/bounds/wide.json";
   int iterations = 31, seeds = 10, threads = 2;
   double t_end = 0.0;  // 0: the bounds file's horizon
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--bounds")) bounds = argv[i + 1];
+  bool ours_only = false;
+  for (int i = 1; i < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--ours-only")) {
+      ours_only = true;
+      --i;
+    } else if (i + 1 >= argc) {
+      std::fprintf(stderr, "bench_mopso_pagmo: %s needs a value\n", argv[i]);
+      return 2;
+    } else if (!std::strcmp(argv[i], "--bounds")) bounds = argv[i + 1];
     else if (!std::strcmp(argv[i], "--iterations")) iterations = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
@@ -162,9 +171,12 @@ int main(int argc, char** argv) {
   for (int s = 0; s < seeds; ++s) {
     const unsigned seed = 1000u + static_cast<unsigned>(s);
     const auto gens = static_cast<unsigned>(iterations);
-    const Outcome o[3] = {run_ours(iterations, seed, threads), run_pagmo(pagmo::nsga2(gens, 0.95, 10., 0.01, 50., seed), ref, seed),
-                          run_pagmo(pagmo::nspso(gens, 0.6, 2.0, 2.0, 1.0, 0.5, 2u, "crowding distance", false, seed), ref, seed)};
-    for (int v = 0; v < 3; ++v) {
+    Outcome o[3] = {run_ours(iterations, seed, threads), {}, {}};
+    if (!ours_only) {
+      o[1] = run_pagmo(pagmo::nsga2(gens, 0.95, 10., 0.01, 50., seed), ref, seed);
+      o[2] = run_pagmo(pagmo::nspso(gens, 0.6, 2.0, 2.0, 1.0, 0.5, 2u, "crowding distance", false, seed), ref, seed);
+    }
+    for (int v = 0; v < (ours_only ? 1 : 3); ++v) {
       all[v].push_back(o[v].all_hv);
       last[v].push_back(o[v].final_hv);
       secs[v].push_back(o[v].seconds);
@@ -175,9 +187,10 @@ int main(int argc, char** argv) {
   }
   std::printf("\n| algorithm | median HV (all evaluations) | min | max | median HV (final archive / population) | median wall time [s] |\n"
               "|---|---|---|---|---|---|\n");
-  for (int v = 0; v < 3; ++v)
+  for (int v = 0; v < (ours_only ? 1 : 3); ++v)
     std::printf("| %s | %.4f | %.4f | %.4f | %.4f | %.1f |\n", names[v], median(all[v]), *std::min_element(all[v].begin(), all[v].end()),
                 *std::max_element(all[v].begin(), all[v].end()), median(last[v]), median(secs[v]));
+  if (ours_only) return 0;
   const double best_peer = std::max(*std::max_element(all[1].begin(), all[1].end()), *std::max_element(all[2].begin(), all[2].end()));
   std::printf("\ntarget (issue 15): our median %.4f %s pagmo's best %.4f\n", median(all[0]), median(all[0]) >= best_peer ? ">=" : "<",
               best_peer);

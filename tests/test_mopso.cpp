@@ -97,6 +97,22 @@ TEST(Mopso, CrowdingDistanceAndKneeOnAKnownFront) {
   EXPECT_EQ(knee_index({{0.0, 1.0}, {0.5, 0.3}, {0.2, 0.2}, {1.0, 0.0}}), 2u);
 }
 
+TEST(Mopso, LeadersComeFromTheLeastCrowdedMembersInsideTheReferenceBox) {
+  // By hand. Inside the box (10, 10): A, B, C; D lies beyond it (a censored t_a, say), E is
+  // infeasible. Among A, B, C the extremes A and C are at +inf: the tenth is one member, and its
+  // tie C comes with it. Neither D nor E can lead.
+  const std::vector<ObjectiveVector> m = {{{1.0, 5.0}, 0.0}, {{2.0, 3.0}, 0.0}, {{4.0, 1.0}, 0.0}, {{0.5, 20.0}, 0.0}, {{0.0, 0.0}, 1.0}};
+  EXPECT_EQ(leader_pool(m, {10.0, 10.0}), (std::vector<std::size_t>{0, 2}));
+  // Nobody inside (0.1, 0.1): the whole archive's crowding; its +inf members are C and E (objective
+  // 1's ends) and D (objective 2's top; E is its bottom), all tied.
+  EXPECT_EQ(leader_pool(m, {0.1, 0.1}), (std::vector<std::size_t>{2, 3, 4}));
+  // 30 members on f1 = t^2, f2 = 1 - t (t = i / 29): the tenth is 3 members, the two extremes and
+  // the interior one with the widest gap in f1, i = 28.
+  std::vector<ObjectiveVector> line;
+  for (int i = 0; i < 30; ++i) line.push_back({{std::pow(i / 29.0, 2), 1.0 - i / 29.0}, 0.0});
+  EXPECT_EQ(leader_pool(line, {2.0, 2.0}), (std::vector<std::size_t>{0, 29, 28}));
+}
+
 TEST(Mopso, ConstrainedDominationFollowsDebsRules) {
   const ObjectiveVector good{{1.0, 1.0}, 0.0}, better{{0.5, 1.0}, 0.0}, bad_small{{0.0, 0.0}, 0.1}, bad_large{{0.0, 0.0}, 0.2};
   EXPECT_TRUE(constrained_dominates(better, good));

@@ -123,6 +123,30 @@ std::size_t knee_index(const std::vector<std::vector<double>>& f) {
   return best;
 }
 
+std::vector<std::size_t> leader_pool(const std::vector<ObjectiveVector>& members, const std::vector<double>& reference) {
+  std::vector<std::size_t> cand;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    bool inside = members[i].feasible() && members[i].f.size() == reference.size();
+    for (std::size_t k = 0; inside && k < reference.size(); ++k) inside = members[i].f[k] < reference[k];
+    if (inside) cand.push_back(i);
+  }
+  if (cand.empty()) {
+    cand.resize(members.size());
+    std::iota(cand.begin(), cand.end(), std::size_t{0});
+  }
+  std::vector<std::vector<double>> f;
+  for (std::size_t i : cand) f.push_back(members[i].f);
+  const std::vector<double> crowd = crowding_distances(f);
+  std::vector<std::size_t> order(cand.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return crowd[a] > crowd[b]; });
+  std::size_t top = std::min(order.size(), std::max<std::size_t>(1, cand.size() / 10));
+  while (top < order.size() && crowd[order[top]] == crowd[order[top - 1]]) ++top;
+  std::vector<std::size_t> pool;
+  for (std::size_t j = 0; j < top; ++j) pool.push_back(cand[order[j]]);
+  return pool;
+}
+
 namespace {
 
 class Archive {
@@ -151,14 +175,13 @@ class Archive {
     return crowding_distances(f);
   }
 
-  // MOPSO-CD's leader: one member drawn uniformly from the least crowded tenth of the archive
-  // (at least one; extremes first): the swarm is pulled towards the front's sparse parts.
-  const std::vector<double>& leader(const std::vector<double>& crowd, detail::Uniform& rnd) const {
-    std::vector<std::size_t> order(members_.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return crowd[a] > crowd[b]; });
-    const std::size_t top = std::max<std::size_t>(1, members_.size() / 10);
-    return members_[order[rnd.index(top)]].x;
+  std::vector<std::size_t> leader_pool(const std::vector<double>& reference) const {
+    std::vector<ObjectiveVector> v;
+    for (const auto& a : members_) v.push_back(a.value);
+    return absorber::leader_pool(v, reference);
+  }
+  const std::vector<double>& leader(const std::vector<std::size_t>& pool, detail::Uniform& rnd) const {
+    return members_[pool[rnd.index(pool.size())]].x;
   }
 
   double hypervolume_of_feasible(const std::vector<double>& ref) const {
@@ -245,12 +268,12 @@ MopsoResult mopso_minimize(const MopsoOptions& o, const Box& box, std::size_t ob
       break;
     }
     const double w = inertia_weight(o.pso, k, o.pso.iterations);
-    const std::vector<double> crowd = archive.crowding();
+    const std::vector<std::size_t> pool = archive.leader_pool(reference);
     // Coello's mutation: probability and range (1 - progress)^1.5, to zero at mutation_iterations.
     const double progress = mutation_iterations > 0.0 ? (k - 1) / mutation_iterations : 1.0;
     const double strength = progress < 1.0 ? std::pow(1.0 - progress, 1.5) : 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      const std::vector<double> leader = archive.leader(crowd, rnd);
+      const std::vector<double> leader = archive.leader(pool, rnd);
       detail::move_particle(o.pso, box, w, pbest[i], leader, sw.vmax, sw.x[i], sw.v[i], rnd);
       if (strength > 0.0 && rnd() < strength) {
         const std::size_t j = rnd.index(d);

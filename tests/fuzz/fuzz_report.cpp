@@ -8,14 +8,28 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 #include "report/report.hpp"
 
 namespace fs = std::filesystem;
 
+namespace {
+// The run directory, removed when the fuzzer exits (libFuzzer ends with exit(), which runs static
+// destructors): a fuzz run leaves nothing behind in the temporary directory.
+struct RunDirectory {
+  fs::path path = fs::temp_directory_path() / ("absorber-fuzz-report-" + std::to_string(::getpid()));
+  ~RunDirectory() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static const fs::path dir = fs::temp_directory_path() / ("absorber-fuzz-report-" + std::to_string(::getpid()));
+  static const RunDirectory run;
+  const fs::path& dir = run.path;
   fs::remove_all(dir);
   fs::create_directories(dir);
   const char which = static_cast<char>(data[0]);

@@ -95,6 +95,16 @@ MopsoResult mopso_minimize(const MopsoOptions& options, const Box& box, std::siz
 // objectives of the normalised gap between its two neighbours; the extremes of each objective +inf.
 std::vector<double> crowding_distances(const std::vector<std::vector<double>>& f);
 
+// MOPSO-CD's leader pool (Raquel and Naval 2005): indices of the least crowded tenth (at least
+// one) of the archive's members that are feasible and strictly inside the reference box, crowding
+// measured among those alone; every member tied with the last one taken is taken too (the
+// order among equals is arbitrary). Only when no member is inside, the whole archive's. Why the
+// box: members beyond the reference (a censored t_a, say) are outside the region the user asked
+// for and add nothing to the hypervolume; as crowding extremes they would pull the swarm there.
+// Why the ties: a small archive's tenth is one member, and with both extremes at +inf the
+// insertion order alone would pick which one every particle follows.
+std::vector<std::size_t> leader_pool(const std::vector<ObjectiveVector>& members, const std::vector<double>& reference);
+
 // The volume dominated by the points and bounded by the reference point (2 or 3 objectives,
 // exact; points not strictly below the reference in every objective add nothing).
 double hypervolume(const std::vector<std::vector<double>>& points, const std::vector<double>& reference);
