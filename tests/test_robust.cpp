@@ -5,13 +5,19 @@
 // robust optimum evaluated again on its own sample reproduces its reported statistic exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <new>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/search/optimize.hpp"
+#include "absorber/search/executor.hpp"
 #include "absorber/search/robust.hpp"
+#include "search/parallel_runs.hpp"
 
 #include "test_helpers.hpp"
 
@@ -212,4 +218,63 @@ TEST(Robust, ResumeFromACheckpointEqualsTheUninterruptedRun) {
     EXPECT_EQ(resumed.evaluations[i].robust->values, full.evaluations[i].robust->values) << i;
   }
   EXPECT_EQ(resumed.simulations, full.simulations);
+}
+
+// The one parallel loop of every batch (search/parallel_runs.hpp). Invariant: a run's exception is
+// that run's failure, every other run still happens, and only std::bad_alloc ends the batch.
+TEST(ParallelRuns, AnExceptionFailsItsRunAndOnlyALostAllocationEndsTheBatch) {
+  const long n = 40;
+  std::vector<double> out(n, 0.0);
+  std::vector<std::string> why(n);
+  auto run = [&](long i, int) {
+    if (i % 7 == 3) throw InputError("boom " + std::to_string(i));
+    out[static_cast<std::size_t>(i)] = static_cast<double>(i * i);
+  };
+  auto fail = [&](long i, const std::string& reason) {
+    out[static_cast<std::size_t>(i)] = -1.0;
+    why[static_cast<std::size_t>(i)] = reason;
+  };
+  detail::parallel_runs(n, 2, run, fail);
+  for (long i = 0; i < n; ++i) {
+    if (i % 7 == 3) {
+      EXPECT_EQ(out[static_cast<std::size_t>(i)], -1.0);
+      EXPECT_EQ(why[static_cast<std::size_t>(i)], "the evaluation threw: boom " + std::to_string(i));
+    } else {
+      EXPECT_EQ(out[static_cast<std::size_t>(i)], static_cast<double>(i * i));
+    }
+  }
+  std::vector<int> done(n, 0);
+  EXPECT_THROW(detail::parallel_runs(
+                   n, 2,
+                   [&](long i, int) {
+                     done[static_cast<std::size_t>(i)] = 1;
+                     if (i == 5) throw std::bad_alloc();
+                   },
+                   fail),
+               std::bad_alloc);
+  EXPECT_EQ(std::count(done.begin(), done.end(), 1), n);  // the other runs were not abandoned
+}
+
+// The executor's local runner (every MPI rank's) gives evaluate_design's numbers, on its share of
+// the requests only; a request for a model that does not exist is the caller's bug (it throws).
+TEST(ParallelRuns, LocalRunnerRunsItsShareAsEvaluateDesignDoes) {
+  OptimizeOptions o = small_robust_options(2);
+  const SearchModels models = search_models(small_model(), o);
+  ASSERT_EQ(models.size(), 4u);  // the nominal model and 3 scenarios
+  LocalRunner runner(models, o);
+  const std::vector<double> x{0.05, 0.001, 0.1, 0.6};
+  const std::vector<RunRequest> req{{0, x, HUGE_VAL}, {1, x, HUGE_VAL}, {2, x, HUGE_VAL}, {3, x, HUGE_VAL}};
+  std::vector<DesignEvaluation> out;
+  runner.run(req, 1, 2, out);  // requests 1 and 3
+  ASSERT_EQ(out.size(), 4u);
+  const AbsorberDesign d = o.bounds.to_design(x, small_model().scenario().absorber.design);
+  for (std::uint32_t m : {1u, 3u}) {
+    Workspace ws(models.at(m));
+    const DesignEvaluation e = evaluate_design(models.at(m), ws, d, HUGE_VAL, search_evaluation_options(o));
+    EXPECT_EQ(out[m].objective, e.objective) << "model " << m;
+    EXPECT_EQ(out[m].metrics.max_abs_beta_rad, e.metrics.max_abs_beta_rad);
+    EXPECT_EQ(out[m].rhs_evaluations, e.rhs_evaluations);
+  }
+  EXPECT_EQ(out[0].rhs_evaluations, 0L);  // not this share's
+  EXPECT_THROW(runner.run({{7, x, HUGE_VAL}}, 0, 1, out), std::out_of_range);
 }

@@ -1,9 +1,9 @@
 #include "absorber/search/executor.hpp"
 
-#include <omp.h>
-
-#include <exception>
 #include <stdexcept>
+#include <string>
+
+#include "search/parallel_runs.hpp"
 
 namespace absorber {
 
@@ -29,23 +29,22 @@ void LocalRunner::run(const std::vector<RunRequest>& requests, std::size_t offse
   for (std::size_t i = offset; i < requests.size(); i += stride) mine.push_back(i);
   for (auto& per_thread : workspaces_)  // workspaces are made here, outside the parallel loop
     while (per_thread.size() < models_.size()) per_thread.emplace_back(models_.at(static_cast<std::uint32_t>(per_thread.size())));
-  std::exception_ptr error;
-  const long n = static_cast<long>(mine.size());
+  for (std::size_t i : mine)  // a wrong index is the caller's bug, not a design's failure
+    if (requests[i].model >= models_.size()) throw std::out_of_range("RunRequest::model " + std::to_string(requests[i].model));
   const AbsorberDesign& base = models_.nominal->scenario().absorber.design;
-#pragma omp parallel for num_threads(static_cast<int>(workspaces_.size())) schedule(dynamic, 1)
-  for (long k = 0; k < n; ++k) {
-    const std::size_t i = mine[static_cast<std::size_t>(k)];
-    const RunRequest& r = requests[i];
-    try {
-      if (r.model >= models_.size()) throw std::out_of_range("RunRequest::model " + std::to_string(r.model));
-      Workspace& ws = workspaces_[static_cast<std::size_t>(omp_get_thread_num())][r.model];
-      out[i] = evaluate_design(models_.at(r.model), ws, options_.bounds.to_design(r.x, base), r.cutoff, evaluation_);
-    } catch (...) {
-#pragma omp critical(absorber_runner_error)
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
+  std::vector<AbsorberDesign> designs;  // outside the loop: a malformed request is the caller's bug too
+  for (std::size_t i : mine) designs.push_back(options_.bounds.to_design(requests[i].x, base));
+  detail::parallel_runs(
+      static_cast<long>(mine.size()), static_cast<int>(workspaces_.size()),
+      [&](long k, int thread) {
+        const RunRequest& r = requests[mine[static_cast<std::size_t>(k)]];
+        out[mine[static_cast<std::size_t>(k)]] =
+            evaluate_design(models_.at(r.model), workspaces_[static_cast<std::size_t>(thread)][r.model], designs[static_cast<std::size_t>(k)], r.cutoff, evaluation_);
+      },
+      [&](long k, const std::string& why) {
+        const std::size_t i = mine[static_cast<std::size_t>(k)];
+        out[i] = failed_evaluation(models_.at(requests[i].model), designs[static_cast<std::size_t>(k)], why, evaluation_.objective);
+      });
 }
 
 }  // namespace absorber

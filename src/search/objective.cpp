@@ -1,11 +1,10 @@
 #include "absorber/search/objective.hpp"
 
-#include <omp.h>
-
 #include <cmath>
 #include <exception>
 
 #include "absorber/dynamics/impact.hpp"
+#include "search/parallel_runs.hpp"
 
 namespace absorber {
 
@@ -180,25 +179,13 @@ BatchDesignEvaluator::BatchDesignEvaluator(const Model& model, int threads, Eval
 std::vector<DesignEvaluation> BatchDesignEvaluator::evaluate(const std::vector<AbsorberDesign>& designs,
                                                              const std::vector<double>& cutoffs) {
   std::vector<DesignEvaluation> out(designs.size());
-  std::exception_ptr first_error;
-  const long n = static_cast<long>(designs.size());
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-  for (long i = 0; i < n; ++i) {
-    // One design's exception fails that design, not the batch (nor a search that ran for minutes).
-    // Nothing may leave the OpenMP region; only a lost allocation ends the batch.
-    try {
-      Workspace& ws = workspaces_[static_cast<std::size_t>(omp_get_thread_num())];
-      out[i] = evaluate_design(model_, ws, designs[i], cutoffs.empty() ? HUGE_VAL : cutoffs[i], options_);
-    } catch (const std::bad_alloc&) {
-#pragma omp critical(absorber_batch_error)
-      if (!first_error) first_error = std::current_exception();
-    } catch (const std::exception& e) {
-      out[i] = failed_evaluation(model_, designs[i], std::string("the evaluation threw: ") + e.what(), options_.objective);
-    } catch (...) {
-      out[i] = failed_evaluation(model_, designs[i], "the evaluation threw an unknown exception", options_.objective);
-    }
-  }
-  if (first_error) std::rethrow_exception(first_error);
+  detail::parallel_runs(
+      static_cast<long>(designs.size()), threads_,
+      [&](long i, int thread) {
+        out[i] = evaluate_design(model_, workspaces_[static_cast<std::size_t>(thread)], designs[i],
+                                 cutoffs.empty() ? HUGE_VAL : cutoffs[i], options_);
+      },
+      [&](long i, const std::string& why) { out[i] = failed_evaluation(model_, designs[i], why, options_.objective); });
   return out;
 }
 

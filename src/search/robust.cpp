@@ -1,7 +1,5 @@
 #include "absorber/search/robust.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -10,6 +8,7 @@
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
+#include "search/parallel_runs.hpp"
 #include "search/swarm.hpp"
 
 namespace absorber {
@@ -241,20 +240,16 @@ std::vector<std::vector<DesignEvaluation>> RobustBatchEvaluator::all_runs(const 
   const std::size_t k = models_.size();
   const long n = static_cast<long>(designs.size() * k);
   std::vector<std::vector<DesignEvaluation>> out(designs.size(), std::vector<DesignEvaluation>(k));
-  std::exception_ptr error;
-  // Each (design, scenario) run into its own slot: the result does not depend on the schedule.
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-  for (long i = 0; i < n; ++i) {
-    const auto d = static_cast<std::size_t>(i) / k, s = static_cast<std::size_t>(i) % k;
-    try {
-      Workspace& ws = workspaces_[static_cast<std::size_t>(omp_get_thread_num())][s];
-      out[d][s] = evaluate_design(models_[s], ws, designs[d], HUGE_VAL, options_);
-    } catch (...) {
-#pragma omp critical(absorber_robust_error)
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
+  auto slot = [&](long i) -> DesignEvaluation& { return out[static_cast<std::size_t>(i) / k][static_cast<std::size_t>(i) % k]; };
+  detail::parallel_runs(
+      n, threads_,
+      [&](long i, int thread) {
+        const auto d = static_cast<std::size_t>(i) / k, s = static_cast<std::size_t>(i) % k;
+        slot(i) = evaluate_design(models_[s], workspaces_[static_cast<std::size_t>(thread)][s], designs[d], HUGE_VAL, options_);
+      },
+      [&](long i, const std::string& why) {
+        slot(i) = failed_evaluation(models_[static_cast<std::size_t>(i) % k], designs[static_cast<std::size_t>(i) / k], why, options_.objective);
+      });
   simulations_ += n;
   return out;
 }
