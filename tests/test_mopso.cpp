@@ -3,6 +3,9 @@
 //   ZDT1 and ZDT2 (Zitzler, Deb and Thiele 2000, 30 variables in [0, 1]): the true front is
 //   f2 = 1 - sqrt(f1) (ZDT1) and f2 = 1 - f1^2 (ZDT2) for f1 in [0, 1], so against the reference
 //   point (1, 1) its hypervolume is the integral of sqrt(f1), 2/3, and of f1^2, 1/3 (closed forms).
+//   DTLZ2 with 3 objectives (Deb, Thiele, Laumanns and Zitzler 2002; 12 variables in [0, 1]): the
+//   true front is the unit sphere's positive octant, so against (1, 1, 1) its hypervolume is the
+//   unit cube less the octant of the unit ball, 1 - pi/6 (closed form).
 //   The hypervolume code against inclusion-exclusion over every subset (an independent formula).
 #include <gtest/gtest.h>
 
@@ -25,6 +28,21 @@ std::vector<double> zdt(const std::vector<double>& x, bool convex) {
 MultiBatchEvaluator zdt_batch(bool convex) {
   return [convex](const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out) {
     for (std::size_t i = 0; i < xs.size(); ++i) out[i] = {zdt(xs[i], convex), 0.0};
+  };
+}
+
+// DTLZ2, M = 3: g = sum over x_3..x_n of (x_i - 0.5)^2, the front at g = 0.
+MultiBatchEvaluator dtlz2_batch() {
+  return [](const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out) {
+    const double h = std::acos(-1.0) / 2.0;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const auto& x = xs[i];
+      double g = 0.0;
+      for (std::size_t j = 2; j < x.size(); ++j) g += (x[j] - 0.5) * (x[j] - 0.5);
+      out[i] = {{(1 + g) * std::cos(h * x[0]) * std::cos(h * x[1]), (1 + g) * std::cos(h * x[0]) * std::sin(h * x[1]),
+                 (1 + g) * std::sin(h * x[0])},
+                0.0};
+    }
   };
 }
 
@@ -138,6 +156,21 @@ TEST(Mopso, Zdt1And2ReachNinetyEightPercentOfTheTrueHypervolume) {
       // The history is the archive's: it starts lower than it ends.
       EXPECT_GT(r.history.back().hypervolume, r.history.front().hypervolume);
     }
+  }
+}
+
+// A regression guard and a stated weakness, not a target met: at ZDT's budget (swarm 100 x 250
+// iterations, archive 100) the archive reaches 0.59 / 0.56 of the true hypervolume (seeds 1, 2;
+// its members lie ~0.1 outside the sphere on average: slow convergence in the 10 distance
+// variables), where pagmo's nsga2 with the same population and generations reaches 0.81 / 0.79
+// (its final population; measured 2026-12-15). The bound, 0.5, guards against a further loss.
+TEST(Mopso, Dtlz2WithThreeObjectivesReachesHalfTheTrueHypervolume) {
+  const double exact = 1.0 - std::acos(-1.0) / 6.0;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const MopsoResult r = mopso_minimize(zdt_options(seed), unit_box(12), 3, {1.0, 1.0, 1.0}, dtlz2_batch());
+    const double hv = r.history.back().hypervolume;
+    EXPECT_GE(hv, 0.5 * exact) << "DTLZ2 seed " << seed << " hv " << hv;
+    EXPECT_LE(hv, exact + 1e-12);
   }
 }
 
