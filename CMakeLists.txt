@@ -59,6 +59,7 @@ add_library(absorber
   # search: PSO, polish, the objective, batch evaluators, fronts
   src/search/pso.cpp
   src/search/mopso.cpp
+  src/search/test_problems.cpp
   src/search/multi_objective.cpp
   src/search/robust.cpp
   src/search/executor.cpp

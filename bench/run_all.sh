@@ -15,6 +15,7 @@ if [ $QUICK = 1 ]; then
   "$B/bench/bench_optimize" --benchmark_filter='BM_PsoBatch20/1' --benchmark_min_time=0.01 >/dev/null
   if [ -x "$B/bench/bench_pagmo" ]; then "$B/bench/bench_pagmo" --budget 80 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_pagmo" ]; then "$B/bench/bench_mopso_pagmo" --iterations 2 --seeds 1 --t-end 12; fi
+  if [ -x "$B/bench/bench_mopso_suite" ]; then "$B/bench/bench_mopso_suite" --iterations 3 --swarm 10 --seeds 1; fi
   exit 0
 fi
 
@@ -28,6 +29,8 @@ echo "== peer 2: pagmo2 pso_gen on the same objective"
 "$B/bench/bench_pagmo" --budget 400 --seeds 10
 echo "== peer 3: pagmo2 nsga2 and nspso on the two-objective problem of bounds/wide.json (~16 min)"
 "$B/bench/bench_mopso_pagmo" --iterations 31 --seeds 10
+echo "== the multi-objective engine's problem suite (ZDT1-4, 6, DTLZ2) beside nsga2 and nspso (~2 min)"
+"$B/bench/bench_mopso_suite" --seeds 10
 echo "== the optimiser on 1 and 2 threads (whole runs: bounds/paper.json and bounds/paper-equations.json)"
 "$B/bench/bench_optimize" --benchmark_counters_tabular=true
 echo "== instruction counts (callgrind; do not move with the machine's load)"

@@ -13,38 +13,17 @@
 #include <limits>
 
 #include "absorber/search/mopso.hpp"
+#include "absorber/search/test_problems.hpp"
 
 using namespace absorber;
 
 namespace {
 
-std::vector<double> zdt(const std::vector<double>& x, bool convex) {
-  double s = 0.0;
-  for (std::size_t i = 1; i < x.size(); ++i) s += x[i];
-  const double g = 1.0 + 9.0 * s / static_cast<double>(x.size() - 1), f1 = x[0];
-  return {f1, g * (1.0 - (convex ? std::sqrt(f1 / g) : (f1 / g) * (f1 / g)))};
-}
-
-MultiBatchEvaluator zdt_batch(bool convex) {
-  return [convex](const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out) {
-    for (std::size_t i = 0; i < xs.size(); ++i) out[i] = {zdt(xs[i], convex), 0.0};
-  };
-}
-
-// DTLZ2, M = 3: g = sum over x_3..x_n of (x_i - 0.5)^2, the front at g = 0.
-MultiBatchEvaluator dtlz2_batch() {
-  return [](const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out) {
-    const double h = std::acos(-1.0) / 2.0;
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      const auto& x = xs[i];
-      double g = 0.0;
-      for (std::size_t j = 2; j < x.size(); ++j) g += (x[j] - 0.5) * (x[j] - 0.5);
-      out[i] = {{(1 + g) * std::cos(h * x[0]) * std::cos(h * x[1]), (1 + g) * std::cos(h * x[0]) * std::sin(h * x[1]),
-                 (1 + g) * std::sin(h * x[0])},
-                0.0};
-    }
-  };
-}
+// The problems (ZDT1, ZDT2, DTLZ2) are the library's (test_problems.hpp, checked below and against
+// pagmo's own definitions in bench_mopso_suite); the true hypervolumes here are the closed forms.
+MultiBatchEvaluator zdt_batch(bool convex) { return batch_evaluator(zdt_problem(convex ? 1 : 2)); }
+std::vector<double> zdt(const std::vector<double>& x, bool convex) { return zdt_problem(convex ? 1 : 2).f(x); }
+MultiBatchEvaluator dtlz2_batch() { return batch_evaluator(dtlz2_problem(12)); }
 
 Box unit_box(std::size_t d) { return {std::vector<double>(d, 0.0), std::vector<double>(d, 1.0)}; }
 
@@ -210,4 +189,50 @@ TEST(Mopso, InvalidOptionsAreRejected) {
   EXPECT_THROW(mopso_minimize(o, unit_box(2), 2, {1, 1}, zdt_batch(true)), std::invalid_argument);
   EXPECT_THROW(mopso_minimize(MopsoOptions{}, unit_box(2), 4, {1, 1, 1, 1}, zdt_batch(true)), std::invalid_argument);
   EXPECT_THROW(mopso_minimize(MopsoOptions{}, unit_box(2), 2, {1}, zdt_batch(true)), std::invalid_argument);
+}
+
+TEST(TestProblems, FrontsAndTrueHypervolumesMatchTheirClosedForms) {
+  // On the front (g = 1: x2.. = 0; ZDT4's Rastrigin terms vanish there too) f2 is the closed form.
+  for (int id : {1, 2, 4}) {
+    const TestProblem p = zdt_problem(id);
+    for (double f1 : {0.0, 0.25, 0.81, 1.0}) {
+      std::vector<double> x(p.box.dim(), 0.0);
+      x[0] = f1;
+      EXPECT_NEAR(p.f(x)[1], id == 2 ? 1.0 - f1 * f1 : 1.0 - std::sqrt(f1), 1e-14) << p.name << " f1 " << f1;
+    }
+    EXPECT_NEAR(p.true_hypervolume, id == 2 ? 1.0 / 3.0 : 2.0 / 3.0, 1e-15);
+  }
+  // ZDT6: the front's smallest f1 is the minimum of 1 - exp(-4 x) sin^6(6 pi x) on [0, 1]
+  // (a grid of 10^6 points), and the hypervolume the integral of f1^2 above it.
+  const TestProblem z6 = zdt_problem(6);
+  double a = 1.0;
+  for (int i = 0; i <= 1000000; ++i) {
+    std::vector<double> x(10, 0.0);
+    x[0] = i / 1e6;
+    a = std::min(a, z6.f(x)[0]);
+  }
+  EXPECT_NEAR(a, 0.2807753191, 1e-8);
+  EXPECT_NEAR(z6.true_hypervolume, (1.0 - a * a * a) / 3.0, 1e-8);
+  // ZDT3: the integral against an independent computation, the hypervolume (sweep) of 200 001
+  // points on its g = 1 curve; the staircase's shortfall is O(1 / n).
+  const TestProblem z3 = zdt_problem(3);
+  std::vector<std::vector<double>> curve;
+  for (int i = 0; i <= 200000; ++i) {
+    std::vector<double> x(30, 0.0);
+    x[0] = i / 200000.0;
+    curve.push_back(z3.f(x));
+  }
+  EXPECT_NEAR(z3.true_hypervolume, hypervolume(curve, {1.0, 1.0}), 2e-5);
+  // DTLZ2: with x3.. = 0.5 (g = 0) every point is on the unit sphere.
+  const TestProblem d2 = dtlz2_problem(12);
+  for (double u : {0.0, 0.3, 1.0}) {
+    std::vector<double> x(12, 0.5);
+    x[0] = u;
+    x[1] = 1.0 - u;
+    const std::vector<double> f = d2.f(x);
+    EXPECT_NEAR(f[0] * f[0] + f[1] * f[1] + f[2] * f[2], 1.0, 1e-14);
+  }
+  EXPECT_NEAR(d2.true_hypervolume, 1.0 - std::acos(-1.0) / 6.0, 1e-15);
+  EXPECT_THROW(zdt_problem(5), std::invalid_argument);
+  EXPECT_THROW(dtlz2_problem(2), std::invalid_argument);
 }

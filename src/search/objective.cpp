@@ -1,7 +1,6 @@
 #include "absorber/search/objective.hpp"
 
 #include <cmath>
-#include <exception>
 
 #include "absorber/dynamics/impact.hpp"
 #include "search/parallel_runs.hpp"
