@@ -103,6 +103,7 @@ Outcome run_ours(int iterations, unsigned seed, int threads) {
   o.pso.seed = seed;
   o.threads = threads;
   o.companion_runs = false;
+  o.polish.algorithm = PolishAlgorithm::None;  // the same budget as pagmo's: no polish of the front's ends
   const OptimizeSummary s = optimize(*g.model, o);
   std::vector<std::vector<double>> all;
   for (const DesignEvaluation& e : s.evaluations)

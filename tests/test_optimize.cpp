@@ -447,6 +447,10 @@ TEST(MultiObjective, TheArchiveIsTheExactNonDominatedSetOfEveryEvaluation) {
     for (const DesignEvaluation& other : s.evaluations) EXPECT_FALSE(dominates(vals(other), m.values[a]));
   }
   ASSERT_LT(m.archive.size(), 100u);
+  // The evaluations include the polish of the front's ends (offered to the archive like the swarm's).
+  ASSERT_EQ(m.polished_ends.size(), 2u);
+  EXPECT_EQ(static_cast<long>(s.evaluations.size()), s.pso.evaluations + s.polish_evaluations);
+  EXPECT_GT(s.polish_evaluations, 0);
   for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
     const std::vector<double> v = vals(s.evaluations[i]);
     bool covered = false;
@@ -463,6 +467,38 @@ TEST(MultiObjective, TheArchiveIsTheExactNonDominatedSetOfEveryEvaluation) {
   // The history's hypervolume never falls: with 2 objectives, an archive below capacity only
   // gains dominated area.
   for (std::size_t k = 1; k < m.history.size(); ++k) EXPECT_GE(m.history[k].hypervolume, m.history[k - 1].hypervolume);
+}
+
+TEST(MultiObjective, PolishedEndsAreNoWorseThanTheSwarmsAndOffTheyAreSkipped) {
+  // Invariants of the polish (an epsilon-constraint local search from each end): each end's best
+  // is no worse than its start, and the front's best value in each objective is no worse than
+  // that of the same search without the polish (same seed: the swarm's part is identical, the
+  // polish only adds evaluations). Without a polish algorithm the archive is the swarm's alone.
+  OptimizeOptions with = small_multi_options(2), without = with;
+  without.polish.algorithm = PolishAlgorithm::None;
+  const OptimizeSummary a = optimize(calibrated_model(), with), b = optimize(calibrated_model(), without);
+  ASSERT_TRUE(a.multi && b.multi);
+  EXPECT_EQ(a.pso.evaluations, b.pso.evaluations);
+  EXPECT_TRUE(b.multi->polished_ends.empty());
+  EXPECT_EQ(b.polish_evaluations, 0);
+  EXPECT_EQ(b.polish_result, "skipped");
+  EXPECT_EQ(b.evaluations.size(), static_cast<std::size_t>(b.pso.evaluations));
+  ASSERT_EQ(a.multi->polished_ends.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const FrontEndPolish& p = a.multi->polished_ends[k];
+    EXPECT_EQ(p.objective, a.multi->objectives[k]);
+    EXPECT_LE(p.end, p.start);
+    EXPECT_LE(p.evaluations, with.polish.max_evaluations);
+    auto best = [&](const MultiObjectiveSummary& m) {
+      double v = HUGE_VAL;
+      for (std::size_t i = 0; i < m.values.size(); ++i)
+        if (m.feasible[i]) v = std::min(v, m.values[i][k]);
+      return v;
+    };
+    EXPECT_LE(best(*a.multi), best(*b.multi));
+    EXPECT_LE(best(*a.multi), p.end);  // the end found (another end's polish may have gone further)
+  }
+  EXPECT_GE(a.multi->hypervolume, b.multi->hypervolume);
 }
 
 TEST(MultiObjective, ConstrainedObjectivesKeepExactValuesAndFeasibleMembers) {

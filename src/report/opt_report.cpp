@@ -156,6 +156,9 @@ json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
   j["reference_point"] = json::object();
   for (std::size_t k = 0; k < m.objectives.size(); ++k) j["reference_point"][m.objectives[k]] = m.reference[k];
   j["hypervolume"] = m.hypervolume;
+  j["polished_ends"] = json::array();
+  for (const FrontEndPolish& p : m.polished_ends)
+    j["polished_ends"].push_back({{"objective", p.objective}, {"start", p.start}, {"end", p.end}, {"evaluations", p.evaluations}, {"result", p.result}});
   j["archive_size"] = m.archive.size();
   j["feasible_in_archive"] = std::count(m.feasible.begin(), m.feasible.end(), true);
   auto member = [&](std::size_t a) {
@@ -407,7 +410,16 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     } else {
       os << "; no archive member is feasible, so it is the least violating one";
     }
-    os << "; no polish (the archive is the result). The whole front with exact values is in pareto.csv and pareto.json. "
+    if (m.polished_ends.empty()) os << "; no polish (the archive is the result)";
+    for (std::size_t k = 0; k < m.polished_ends.size(); ++k) {
+      const FrontEndPolish& p = m.polished_ends[k];
+      os << (k ? "; " : ". The front's ends were polished (") << p.objective << " from " << num(p.start) << " to " << num(p.end) << " in "
+         << p.evaluations << " evaluations, " << p.result << (k + 1 == m.polished_ends.size() ? "; " : "");
+    }
+    if (!m.polished_ends.empty())
+      os << "each with " << to_string(s.options.polish.algorithm)
+         << " on that objective alone, the others held no worse; every polish evaluation was offered to the archive)";
+    os << ". The whole front with exact values is in pareto.csv and pareto.json. "
        << s.simulations << " simulations (" << s.stopped_early << " stopped early, " << s.failed << " failed, " << s.rejected
        << " rejected) in " << num(s.wall_time_s) << " s on " << s.options.threads << " thread(s).\n\n";
   } else {

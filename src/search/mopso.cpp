@@ -147,6 +147,19 @@ std::vector<std::size_t> leader_pool(const std::vector<ObjectiveVector>& members
   return pool;
 }
 
+void offer_to_archive(std::vector<ArchiveMember>& members, const ArchiveMember& p, std::size_t capacity) {
+  for (const auto& a : members)
+    if (constrained_dominates(a.value, p.value) || (a.value.f == p.value.f && a.value.violation == p.value.violation)) return;
+  std::erase_if(members, [&](const ArchiveMember& a) { return constrained_dominates(p.value, a.value); });
+  members.push_back(p);
+  if (members.size() > capacity) {
+    std::vector<std::vector<double>> f;
+    for (const auto& a : members) f.push_back(a.value.f);
+    const std::vector<double> d = crowding_distances(f);
+    members.erase(members.begin() + (std::min_element(d.begin(), d.end()) - d.begin()));
+  }
+}
+
 namespace {
 
 class Archive {
@@ -154,26 +167,8 @@ class Archive {
   explicit Archive(std::size_t capacity) : capacity_(capacity) {}
   void restore(std::vector<ArchiveMember> members) { members_ = std::move(members); }
 
-  // Adds p unless a member dominates it or has its objective vector; drops the members it
-  // dominates; then, over capacity, the most crowded member.
-  void offer(const ArchiveMember& p) {
-    for (const auto& a : members_)
-      if (constrained_dominates(a.value, p.value) || (a.value.f == p.value.f && a.value.violation == p.value.violation)) return;
-    std::erase_if(members_, [&](const ArchiveMember& a) { return constrained_dominates(p.value, a.value); });
-    members_.push_back(p);
-    if (members_.size() > capacity_) {
-      const std::vector<double> d = crowding();
-      // The first smallest: ties go to the older member (members_ keeps insertion order).
-      const auto it = std::min_element(d.begin(), d.end());
-      members_.erase(members_.begin() + (it - d.begin()));
-    }
-  }
-
-  std::vector<double> crowding() const {
-    std::vector<std::vector<double>> f;
-    for (const auto& a : members_) f.push_back(a.value.f);
-    return crowding_distances(f);
-  }
+  // members_ keeps insertion order: among equally crowded members the older one leaves.
+  void offer(const ArchiveMember& p) { offer_to_archive(members_, p, capacity_); }
 
   std::vector<std::size_t> leader_pool(const std::vector<double>& reference) const {
     std::vector<ObjectiveVector> v;

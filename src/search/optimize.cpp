@@ -353,11 +353,15 @@ class Optimization {
     s_.pso.stop_reason = r.stop_reason;
     s_.interrupted = r.stop_reason == "interrupted";
     s_.stop_reason = r.stop_reason;
+    std::vector<ArchiveMember> front = r.archive;
+    s_.polish_result = "skipped";
+    if (!s_.interrupted) polish_front_ends(m, front, batch, first);
+    std::stable_sort(front.begin(), front.end(), [](const auto& a, const auto& b) { return a.value.f[0] < b.value.f[0]; });
     // The knee among the members the hypervolume counts (feasible, inside the reference box: a
     // censored design beyond the horizon would stretch the normalisation), else among the feasible.
     std::vector<std::vector<double>> counted, feasible;
     std::vector<std::size_t> counted_at, feasible_at;
-    for (const ArchiveMember& a : r.archive) {
+    for (const ArchiveMember& a : front) {
       m.archive.push_back(first + static_cast<std::size_t>(a.evaluation));
       m.values.push_back(a.value.f);
       m.feasible.push_back(a.value.feasible());
@@ -373,7 +377,7 @@ class Optimization {
     if (!counted.empty()) m.knee = counted_at[knee_index(counted)];
     else if (!feasible.empty()) m.knee = feasible_at[knee_index(feasible)];
     m.history = r.history;
-    m.hypervolume = r.history.empty() ? 0.0 : r.history.back().hypervolume;
+    m.hypervolume = hypervolume(feasible, m.reference);
     // The optimum the other reports describe: the knee (or, with nothing feasible, the archive's
     // least violating member), re-run in full.
     const std::size_t pick = m.archive[m.knee.value_or(0)];
@@ -381,10 +385,55 @@ class Optimization {
     s_.simulations += 1;
     s_.optimum = full[0];
     s_.pso_best = full[0];
-    s_.polish_result = "skipped";
     best_x_ = design_vector(s_.optimum.design);
     best_f_ = s_.optimum.objective;
     s_.multi = std::move(m);
+  }
+
+  // Each objective's end of the front polished with NLopt on that objective alone, the others held
+  // no worse than the start member's (a local epsilon-constraint search): the swarm leaves the
+  // front's ends coarse (bounds/wide.json: its fastest member 3.95 s where the single-objective
+  // search reaches 3.78 s). Every polish evaluation is offered to the archive, which so stays the
+  // non-dominated set of all evaluations. A design out of bounds (infeasible, or worse in another
+  // objective) scores above the start, so the polish never returns one.
+  void polish_front_ends(MultiObjectiveSummary& m, std::vector<ArchiveMember>& front, const MultiBatchEvaluator& batch,
+                         std::size_t first) {
+    const std::size_t capacity = static_cast<std::size_t>(options_.multi.archive_size);
+    for (std::size_t k = 0; k < m.objectives.size() && !s_.interrupted; ++k) {
+      const ArchiveMember* start = nullptr;  // the feasible member inside the reference box best in k
+      for (const ArchiveMember& a : front) {
+        bool inside = a.value.feasible();
+        for (std::size_t j = 0; inside && j < m.reference.size(); ++j) inside = a.value.f[j] < m.reference[j];
+        if (inside && (!start || a.value.f[k] < start->value.f[k])) start = &a;
+      }
+      if (!start) continue;
+      const ObjectiveVector s0 = start->value;  // copies: the front changes below
+      const std::vector<double> x0 = start->x;
+      int done = 0;
+      double best = s0.f[k];
+      const auto scalar = [&](const std::vector<double>& x) {
+        std::vector<ObjectiveVector> out(1);
+        batch({x}, out);
+        const ObjectiveVector& v = out[0];
+        offer_to_archive(front, {x, v, static_cast<long>(s_.evaluations.size() - 1 - first)}, capacity);
+        double excess = v.violation;
+        for (std::size_t j = 0; j < v.f.size(); ++j)
+          if (j != k) excess += std::max(0.0, v.f[j] - s0.f[j]) / m.reference[j];
+        const double value = excess > 0.0 ? s0.f[k] + 1.0 + excess : v.f[k];
+        best = std::min(best, value);
+        if (progress_) progress_({"polish", ++done, options_.polish.max_evaluations, best, s_.simulations});
+        return value;
+      };
+      const PolishResult p = polish_minimize(options_.polish, options_.bounds.box(), scalar, x0, s0.f[k], stop_);
+      if (p.result == "skipped") return;  // no polish configured
+      m.polished_ends.push_back({m.objectives[k], s0.f[k], p.f, p.evaluations, p.result});
+      s_.polish_evaluations += p.evaluations;
+      s_.polish_result = "front ends polished";
+      if (p.interrupted) {
+        s_.interrupted = true;
+        s_.stop_reason = "interrupted";
+      }
+    }
   }
 
   // NLopt polish from the PSO best. No cutoff here: the simplex compares exact values. The

@@ -95,6 +95,12 @@ MopsoResult mopso_minimize(const MopsoOptions& options, const Box& box, std::siz
 // objectives of the normalised gap between its two neighbours; the extremes of each objective +inf.
 std::vector<double> crowding_distances(const std::vector<std::vector<double>>& f);
 
+// The archive's rule, for designs found outside the swarm (the front's polish, optimize.cpp): adds p
+// unless a member dominates it (constrained domination) or has its objective vector and violation;
+// drops the members it dominates; then, over capacity, the most crowded member (the first of the
+// smallest crowding distances: among ties, the earliest in `members`).
+void offer_to_archive(std::vector<ArchiveMember>& members, const ArchiveMember& p, std::size_t capacity);
+
 // MOPSO-CD's leader pool (Raquel and Naval 2005): indices of the least crowded tenth (at least
 // one) of the archive's members that are feasible and strictly inside the reference box, crowding
 // measured among those alone; every member tied with the last one taken is taken too (the

@@ -129,6 +129,15 @@ std::optional<double> default_hypervolume_reference(const Model& model, const Op
 bool multi_objective_early_stopping(const OptimizeOptions& options);
 
 // The multi-objective search's result: the archive, exact values, the knee.
+// One end of the front polished (search_multi): NLopt on one objective from the feasible member
+// best in it, the other objectives held no worse than that member's.
+struct FrontEndPolish {
+  std::string objective;
+  double start = 0.0, end = 0.0;  // the objective at the start member, and the best found within bounds
+  int evaluations = 0;
+  std::string result;             // NLopt's outcome
+};
+
 struct MultiObjectiveSummary {
   std::vector<std::string> objectives;
   std::vector<double> reference;                 // the hypervolume's reference point
@@ -139,7 +148,8 @@ struct MultiObjectiveSummary {
   // box (those the hypervolume counts), else of the feasible ones; none when nothing is feasible.
   std::optional<std::size_t> knee;
   std::vector<MopsoIteration> history;           // the hypervolume per iteration
-  double hypervolume = 0.0;                      // of the final archive's feasible members
+  double hypervolume = 0.0;                      // of the final archive's feasible members (after the polish)
+  std::vector<FrontEndPolish> polished_ends;     // one per objective with a start inside the reference box
   bool early_stopping = false;                   // the settled stop was on (multi_objective_early_stopping)
 };
 
