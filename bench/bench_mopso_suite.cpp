@@ -3,7 +3,8 @@
 // population and generations: the suite on which changes to the engine are chosen (issue 15),
 // rather than on the absorber problem alone.
 //
-//   bench_mopso_suite [--seeds K] [--iterations N] [--swarm S] [--mutation-fraction X] [--ours-only]
+//   bench_mopso_suite [--seeds K] [--iterations N] [--swarm S] [--mutation-fraction X]
+//                     [--inertia-start W0] [--inertia-end W1] [--ours-only]
 //
 // Budget per run: S x (N + 1) evaluations (default 100 x 251, the tests' budget). Measure: the
 // hypervolume of the final set (our archive, pagmo's final population) over the true front's,
@@ -61,6 +62,7 @@ double check_against_pagmo(const TestProblem& p, const pagmo::problem& theirs) {
 int main(int argc, char** argv) {
   int seeds = 10, iterations = 250, swarm = 100;
   double mutation_fraction = MopsoOptions{}.mutation_fraction;
+  double inertia_start = PsoOptions{}.inertia_start, inertia_end = PsoOptions{}.inertia_end;
   bool ours_only = false;
   for (int i = 1; i < argc; i += 2) {
     if (!std::strcmp(argv[i], "--ours-only")) {
@@ -73,13 +75,29 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--iterations")) iterations = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--swarm")) swarm = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--mutation-fraction")) mutation_fraction = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--inertia-start")) inertia_start = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--inertia-end")) inertia_end = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_mopso_suite: unknown flag %s\n", argv[i]);
       return 2;
     }
   }
-  if (seeds < 1 || iterations < 1 || swarm < 2 || !(mutation_fraction >= 0.0 && mutation_fraction <= 1.0)) {
-    std::fprintf(stderr, "bench_mopso_suite: --seeds, --iterations >= 1, --swarm >= 2, --mutation-fraction in [0, 1]\n");
+  if (seeds < 1) {
+    std::fprintf(stderr, "bench_mopso_suite: --seeds must be >= 1\n");
+    return 2;
+  }
+  if (!ours_only && (swarm < 8 || swarm % 4 != 0)) {  // pagmo's nsga2 needs it (and throws inside the parallel loop)
+    std::fprintf(stderr, "bench_mopso_suite: --swarm %d: pagmo's nsga2 needs a multiple of 4, at least 8 (or --ours-only)\n", swarm);
+    return 2;
+  }
+  MopsoOptions base;
+  base.pso.swarm_size = swarm;
+  base.pso.iterations = iterations;
+  base.mutation_fraction = mutation_fraction;
+  base.pso.inertia_start = inertia_start;
+  base.pso.inertia_end = inertia_end;
+  if (std::string why; !base.IsValid(&why)) {
+    std::fprintf(stderr, "bench_mopso_suite: %s\n", why.c_str());
     return 2;
   }
   std::vector<TestProblem> problems;
@@ -97,9 +115,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::printf("bench_mopso_suite: swarm/population %d x %d iterations/generations (+1), %d seeds, mutation_fraction %g; "
-              "definitions equal pagmo's zdt/dtlz to 1e-12\n",
-              swarm, iterations, seeds, mutation_fraction);
+  std::printf("bench_mopso_suite: swarm/population %d x %d iterations/generations (+1), %d seeds, mutation_fraction %g, "
+              "inertia %g to %g; definitions equal pagmo's zdt/dtlz to 1e-12\n",
+              swarm, iterations, seeds, mutation_fraction, inertia_start, inertia_end);
 
   const int algos = ours_only ? 1 : 3;
   const char* names[3] = {"ours, MOPSO", "pagmo nsga2", "pagmo nspso"};
@@ -113,11 +131,8 @@ int main(int argc, char** argv) {
     const TestProblem& p = problems[q];
     std::vector<std::vector<double>> f;
     if (a == 0) {
-      MopsoOptions o;
-      o.pso.swarm_size = swarm;
-      o.pso.iterations = iterations;
+      MopsoOptions o = base;
       o.pso.seed = static_cast<std::uint64_t>(s);
-      o.mutation_fraction = mutation_fraction;
       for (const ArchiveMember& m : mopso_minimize(o, p.box, p.objectives, p.reference, batch_evaluator(p)).archive) f.push_back(m.value.f);
     } else {
       pagmo::population pop(pagmo::problem{Udp{p}}, static_cast<pagmo::population::size_type>(swarm), static_cast<unsigned>(s));
