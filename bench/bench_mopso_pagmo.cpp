@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <mutex>
 #include <pagmo/algorithms/nsga2.hpp>
@@ -121,27 +120,12 @@ Outcome run_ours(int iterations, unsigned seed, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bounds = std::string(ABSORBER_SOURCE_DIR) + "/bounds/wide.json";
-  int iterations = 31, seeds = 10, threads = 2;
-  double t_end = 0.0;  // 0: the bounds file's horizon
-  bool ours_only = false;
-  for (int i = 1; i < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--ours-only")) {
-      ours_only = true;
-      --i;
-    } else if (i + 1 >= argc) {
-      std::fprintf(stderr, "bench_mopso_pagmo: %s needs a value\n", argv[i]);
-      return 2;
-    } else if (!std::strcmp(argv[i], "--bounds")) bounds = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--iterations")) iterations = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--t-end")) t_end = std::atof(argv[i + 1]);  // tiny runs (CTest smoke)
-    else {
-      std::fprintf(stderr, "bench_mopso_pagmo: unknown flag %s\n", argv[i]);
-      return 2;
-    }
-  }
+  const bench::Flags flags(argc, argv, "bench_mopso_pagmo", {"--bounds", "--iterations", "--seeds", "--threads", "--t-end"}, {"--ours-only"});
+  if (!flags.ok()) return 2;
+  const std::string bounds = flags.text("--bounds", std::string(ABSORBER_SOURCE_DIR) + "/bounds/wide.json");
+  const int iterations = flags.integer("--iterations", 31), seeds = flags.integer("--seeds", 10), threads = flags.integer("--threads", 2);
+  const double t_end = flags.number("--t-end", 0.0);  // 0: the bounds file's horizon; tiny runs (CTest smoke)
+  const bool ours_only = flags.has("--ours-only");
   if (iterations < 1 || seeds < 1 || threads < 1) {
     std::fprintf(stderr, "bench_mopso_pagmo: --iterations, --seeds, --threads must be >= 1\n");
     return 2;

@@ -15,8 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/algorithms/nspso.hpp>
 #include <pagmo/population.hpp>
@@ -60,28 +58,14 @@ double check_against_pagmo(const TestProblem& p, const pagmo::problem& theirs) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int seeds = 10, iterations = 250, swarm = 100;
-  double mutation_fraction = MopsoOptions{}.mutation_fraction;
-  double inertia_start = PsoOptions{}.inertia_start, inertia_end = PsoOptions{}.inertia_end;
-  bool ours_only = false;
-  for (int i = 1; i < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--ours-only")) {
-      ours_only = true;
-      --i;
-    } else if (i + 1 >= argc) {
-      std::fprintf(stderr, "bench_mopso_suite: %s needs a value\n", argv[i]);
-      return 2;
-    } else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--iterations")) iterations = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--swarm")) swarm = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--mutation-fraction")) mutation_fraction = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--inertia-start")) inertia_start = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--inertia-end")) inertia_end = std::atof(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "bench_mopso_suite: unknown flag %s\n", argv[i]);
-      return 2;
-    }
-  }
+  const bench::Flags flags(argc, argv, "bench_mopso_suite", {"--seeds", "--iterations", "--swarm", "--mutation-fraction", "--inertia-start", "--inertia-end"},
+                           {"--ours-only"});
+  if (!flags.ok()) return 2;
+  const int seeds = flags.integer("--seeds", 10), iterations = flags.integer("--iterations", 250), swarm = flags.integer("--swarm", 100);
+  const double mutation_fraction = flags.number("--mutation-fraction", MopsoOptions{}.mutation_fraction);
+  const double inertia_start = flags.number("--inertia-start", PsoOptions{}.inertia_start);
+  const double inertia_end = flags.number("--inertia-end", PsoOptions{}.inertia_end);
+  const bool ours_only = flags.has("--ours-only");
   if (seeds < 1) {
     std::fprintf(stderr, "bench_mopso_suite: --seeds must be >= 1\n");
     return 2;

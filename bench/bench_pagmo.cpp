@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/batch_evaluators/thread_bfe.hpp>
@@ -107,20 +106,11 @@ Outcome run_ours(const Model& model, const Box& box, int budget, unsigned seed, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bounds = std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper-equations.json";
-  int budget = 400, seeds = 10, threads = 2;
-  double t_end = 0.0;  // 0: the bounds file's horizon
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--bounds")) bounds = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--budget")) budget = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--t-end")) t_end = std::atof(argv[i + 1]);  // tiny runs (CTest smoke)
-    else {
-      std::fprintf(stderr, "bench_pagmo: unknown flag %s\n", argv[i]);
-      return 2;
-    }
-  }
+  const bench::Flags flags(argc, argv, "bench_pagmo", {"--bounds", "--budget", "--seeds", "--threads", "--t-end"}, {});
+  if (!flags.ok()) return 2;
+  const std::string bounds = flags.text("--bounds", std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper-equations.json");
+  const int budget = flags.integer("--budget", 400), seeds = flags.integer("--seeds", 10), threads = flags.integer("--threads", 2);
+  const double t_end = flags.number("--t-end", 0.0);  // 0: the bounds file's horizon; tiny runs (CTest smoke)
   if (budget < 80 || budget % 20 != 0 || seeds < 1 || threads < 1) {
     std::fprintf(stderr, "bench_pagmo: --budget must be a multiple of 20, >= 80; --seeds, --threads >= 1\n");
     return 2;
