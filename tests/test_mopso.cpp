@@ -94,20 +94,42 @@ TEST(Mopso, CrowdingDistanceAndKneeOnAKnownFront) {
   EXPECT_EQ(knee_index({{0.0, 1.0}, {0.5, 0.3}, {0.2, 0.2}, {1.0, 0.0}}), 2u);
 }
 
-TEST(Mopso, LeadersComeFromTheLeastCrowdedMembersInsideTheReferenceBox) {
-  // By hand. Inside the box (10, 10): A, B, C; D lies beyond it (a censored t_a, say), E is
-  // infeasible. Among A, B, C the extremes A and C are at +inf: the tenth is one member, and its
-  // tie C comes with it. Neither D nor E can lead.
+TEST(Hypervolume, ContributionsMatchHandWorkedCases) {
+  // 3-D, against (1, 1, 1), by inclusion-exclusion by hand: P = (0.5, 0.5, 0.5) alone 0.125,
+  // Q = (0, 0.8, 0.8) and R = (0.8, 0, 0.8) 0.04 each; P^Q = P^R = 0.02, Q^R = P^Q^R = 0.008; all
+  // three 0.165, without P 0.072, without Q (or R) 0.145: contributions 0.093, 0.02, 0.02.
+  const std::vector<double> c = hypervolume_contributions({{0.5, 0.5, 0.5}, {0.0, 0.8, 0.8}, {0.8, 0.0, 0.8}}, {1.0, 1.0, 1.0});
+  EXPECT_NEAR(c[0], 0.093, 1e-15);
+  EXPECT_NEAR(c[1], 0.02, 1e-15);
+  EXPECT_NEAR(c[2], 0.02, 1e-15);
+  // 2-D: a non-dominated point's contribution is the rectangle between its neighbours (closed
+  // form); a dominated point and one beyond the reference contribute nothing ((4.5, 5.5) lies in
+  // the region A, B and C all dominate, so it changes no rectangle either).
+  const std::vector<double> d = hypervolume_contributions({{1.0, 5.0}, {2.0, 3.0}, {4.0, 1.0}, {4.5, 5.5}, {11.0, 0.5}}, {10.0, 10.0});
+  EXPECT_NEAR(d[0], (2.0 - 1.0) * (10.0 - 5.0), 1e-12);
+  EXPECT_NEAR(d[1], (4.0 - 2.0) * (5.0 - 3.0), 1e-12);
+  EXPECT_NEAR(d[2], (10.0 - 4.0) * (3.0 - 1.0), 1e-12);
+  EXPECT_EQ(d[3], 0.0);
+  EXPECT_EQ(d[4], 0.0);
+}
+
+TEST(Mopso, LeadersAreTheMembersInsideTheReferenceBoxThatAddMostHypervolume) {
+  // By hand. Inside the box (10, 10): A, B, C, with contributions 5, 4 and 12 (the rectangles
+  // above); D lies beyond it (a censored t_a, say), E is infeasible. The tenth is one member: C.
   const std::vector<ObjectiveVector> m = {{{1.0, 5.0}, 0.0}, {{2.0, 3.0}, 0.0}, {{4.0, 1.0}, 0.0}, {{0.5, 20.0}, 0.0}, {{0.0, 0.0}, 1.0}};
-  EXPECT_EQ(leader_pool(m, {10.0, 10.0}), (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(leader_pool(m, {10.0, 10.0}), (std::vector<std::size_t>{2}));
   // Nobody inside (0.1, 0.1): the whole archive's crowding; its +inf members are C and E (objective
-  // 1's ends) and D (objective 2's top; E is its bottom), all tied.
+  // 1's ends) and D (objective 2's top; E is its bottom), all tied, all taken.
   EXPECT_EQ(leader_pool(m, {0.1, 0.1}), (std::vector<std::size_t>{2, 3, 4}));
-  // 30 members on f1 = t^2, f2 = 1 - t (t = i / 29): the tenth is 3 members, the two extremes and
-  // the interior one with the widest gap in f1, i = 28.
+  // 30 members on f1 = t^2, f2 = 1 - t (t = i / 29) against (2, 2): member i's rectangle is
+  // (2i + 1) / 29^3 for 0 < i < 29, i = 0's (1 / 29^2) (2 - 1), i = 29's (2 - 1) / 29. The tenth
+  // is 3 members: 29 (0.0345), 28 (57 / 29^3) and 27 (55 / 29^3), above i = 0 (29 / 29^3).
   std::vector<ObjectiveVector> line;
   for (int i = 0; i < 30; ++i) line.push_back({{std::pow(i / 29.0, 2), 1.0 - i / 29.0}, 0.0});
-  EXPECT_EQ(leader_pool(line, {2.0, 2.0}), (std::vector<std::size_t>{0, 29, 28}));
+  EXPECT_EQ(leader_pool(line, {2.0, 2.0}), (std::vector<std::size_t>{29, 28, 27}));
+  // Ties at the cutoff are taken: two members with equal rectangles against (3, 3).
+  const std::vector<ObjectiveVector> twins = {{{1.0, 2.0}, 0.0}, {{2.0, 1.0}, 0.0}};
+  EXPECT_EQ(leader_pool(twins, {3.0, 3.0}), (std::vector<std::size_t>{0, 1}));
 }
 
 TEST(Mopso, ConstrainedDominationFollowsDebsRules) {
@@ -139,10 +161,11 @@ TEST(Mopso, Zdt1And2ReachNinetyEightPercentOfTheTrueHypervolume) {
 }
 
 // A regression guard and a stated weakness, not a target met: at ZDT's budget (swarm 100 x 250
-// iterations, archive 100) the archive reaches 0.59 / 0.56 of the true hypervolume (seeds 1, 2;
-// its members lie ~0.1 outside the sphere on average: slow convergence in the 10 distance
+// iterations, archive 100) the archive reaches 0.62 / 0.63 of the true hypervolume (seeds 1, 2;
+// its members lie ~0.07 outside the sphere on average: slow convergence in the 10 distance
 // variables), where pagmo's nsga2 with the same population and generations reaches 0.81 / 0.79
-// (its final population; measured 2026-12-15). The bound, 0.5, guards against a further loss.
+// (its final population; measured 2026-12-15; 0.59 / 0.56 with crowding-distance leaders). The
+// bound, 0.5, guards against a further loss.
 TEST(Mopso, Dtlz2WithThreeObjectivesReachesHalfTheTrueHypervolume) {
   const double exact = 1.0 - std::acos(-1.0) / 6.0;
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {

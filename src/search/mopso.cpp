@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -123,6 +124,18 @@ std::size_t knee_index(const std::vector<std::vector<double>>& f) {
   return best;
 }
 
+std::vector<double> hypervolume_contributions(const std::vector<std::vector<double>>& points, const std::vector<double>& reference) {
+  const double all = hypervolume(points, reference);
+  std::vector<double> c(points.size());
+  std::vector<std::vector<double>> rest;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    rest.assign(points.begin(), points.end());
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+    c[i] = std::max(0.0, all - hypervolume(rest, reference));
+  }
+  return c;
+}
+
 std::vector<std::size_t> leader_pool(const std::vector<ObjectiveVector>& members, const std::vector<double>& reference) {
   std::vector<std::size_t> cand;
   for (std::size_t i = 0; i < members.size(); ++i) {
@@ -130,18 +143,20 @@ std::vector<std::size_t> leader_pool(const std::vector<ObjectiveVector>& members
     for (std::size_t k = 0; inside && k < reference.size(); ++k) inside = members[i].f[k] < reference[k];
     if (inside) cand.push_back(i);
   }
-  if (cand.empty()) {
+  const bool any_inside = !cand.empty();
+  if (!any_inside) {
     cand.resize(members.size());
     std::iota(cand.begin(), cand.end(), std::size_t{0});
   }
   std::vector<std::vector<double>> f;
   for (std::size_t i : cand) f.push_back(members[i].f);
-  const std::vector<double> crowd = crowding_distances(f);
+  // Larger first: the hypervolume contribution inside the box, else the crowding distance.
+  const std::vector<double> score = any_inside ? hypervolume_contributions(f, reference) : crowding_distances(f);
   std::vector<std::size_t> order(cand.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return crowd[a] > crowd[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
   std::size_t top = std::min(order.size(), std::max<std::size_t>(1, cand.size() / 10));
-  while (top < order.size() && crowd[order[top]] == crowd[order[top - 1]]) ++top;
+  while (top < order.size() && score[order[top]] == score[order[top - 1]]) ++top;
   std::vector<std::size_t> pool;
   for (std::size_t j = 0; j < top; ++j) pool.push_back(cand[order[j]]);
   return pool;

@@ -1,11 +1,11 @@
 #pragma once
 // Multi-objective particle swarm optimisation, written here (issue 15): Coello Coello, Pulido and
-// Lechuga (2004) with the leader chosen by crowding distance (Raquel and Naval 2005, MOPSO-CD).
+// Lechuga (2004), with the leaders chosen by their hypervolume contribution (see leader_pool).
 //   - An external archive holds the non-dominated designs seen so far, at most archive_size; when
 //     it is full the most crowded member leaves (smallest crowding distance, extremes never).
-//   - Each particle follows a leader drawn uniformly from the least crowded tenth of the archive
-//     (the swarm spreads along the front) and its own best, which moves to each new position
-//     that it does not dominate.
+//   - Each particle follows a leader drawn uniformly from the tenth of the archive that adds most
+//     to the hypervolume (leader_pool) and its own best, which moves to each new position that it
+//     does not dominate.
 //   - Same velocity rule, inertia schedule, clamp and bound handling as pso_minimize.
 //   - Coello's mutation over the first mutation_fraction of the iterations: one variable of a
 //     particle redrawn within a range that shrinks to zero (keeps the swarm off false fronts).
@@ -101,15 +101,21 @@ std::vector<double> crowding_distances(const std::vector<std::vector<double>>& f
 // smallest crowding distances: among ties, the earliest in `members`).
 void offer_to_archive(std::vector<ArchiveMember>& members, const ArchiveMember& p, std::size_t capacity);
 
-// MOPSO-CD's leader pool (Raquel and Naval 2005): indices of the least crowded tenth (at least
-// one) of the archive's members that are feasible and strictly inside the reference box, crowding
-// measured among those alone; every member tied with the last one taken is taken too (the
-// order among equals is arbitrary). Only when no member is inside, the whole archive's. Why the
-// box: members beyond the reference (a censored t_a, say) are outside the region the user asked
-// for and add nothing to the hypervolume; as crowding extremes they would pull the swarm there.
-// Why the ties: a small archive's tenth is one member, and with both extremes at +inf the
-// insertion order alone would pick which one every particle follows.
+// The leader pool: indices of the tenth (at least one) of the archive's members that are feasible
+// and strictly inside the reference box and contribute most to their hypervolume (each member's
+// exclusive contribution, hypervolume_contributions), every member tied with the last one taken
+// too (the order among equals is arbitrary). Only while no member is inside, the least crowded
+// tenth of the whole archive (MOPSO-CD, Raquel and Naval 2005), ties included likewise.
+// Why contributions: the hypervolume is what the search reports and what a designer compares
+// fronts by; chosen over MOPSO-CD's crowding on bench_mopso_suite (ZDT1-4, 6 and DTLZ2 at 640,
+// 2020 and 25 100 evaluations, 50 seeds: no worse median on any problem at any budget, up to
+// +0.15 on ZDT3 and +0.13 on DTLZ2 at 2020; bench/README). Why the box: members beyond the reference (a
+// censored t_a, say) are outside the region the user asked for and add nothing to the hypervolume.
 std::vector<std::size_t> leader_pool(const std::vector<ObjectiveVector>& members, const std::vector<double>& reference);
+
+// Each point's exclusive contribution to the hypervolume: the hypervolume of all the points less
+// that of all but this one (0 for a point dominated by another or beyond the reference).
+std::vector<double> hypervolume_contributions(const std::vector<std::vector<double>>& points, const std::vector<double>& reference);
 
 // The volume dominated by the points and bounded by the reference point (2 or 3 objectives,
 // exact; points not strictly below the reference in every objective add nothing).
