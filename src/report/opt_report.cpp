@@ -149,7 +149,10 @@ json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
   const MultiObjectiveSummary& m = *s.multi;
   json j;
   j["objectives"] = m.objectives;
-  j["algorithm"] = "MOPSO (Coello Coello et al. 2004) with crowding-distance leaders (Raquel and Naval 2005), Deb's constrained domination";
+  j["algorithm"] =
+      "MOPSO (Coello Coello et al. 2004) with leaders by hypervolume contribution (crowding distance, Raquel and Naval 2005, while no "
+      "member is inside the reference box), Deb's constrained domination" +
+      std::string(m.polished_ends.empty() ? "" : "; the front's ends polished with NLopt");
   j["archive_capacity"] = s.options.multi.archive_size;
   j["mutation_fraction"] = s.options.multi.mutation_fraction;
   j["settled_stop"] = m.early_stopping;
