@@ -392,8 +392,8 @@ class Optimization {
 
   // Each objective's end of the front polished with NLopt on that objective alone, the others held
   // no worse than the start member's (a local epsilon-constraint search): the swarm leaves the
-  // front's ends coarse (bounds/wide.json: its fastest member 3.95 s where the single-objective
-  // search reaches 3.78 s). Every polish evaluation is offered to the archive, which so stays the
+  // front's ends coarse (bounds/wide.json: the fast end's polish goes from 3.74 s to 3.57 s, past
+  // the single-objective search's 3.78 s). Every polish evaluation is offered to the archive, which so stays the
   // non-dominated set of all evaluations. A design out of bounds (infeasible, or worse in another
   // objective) scores above the start, so the polish never returns one.
   void polish_front_ends(MultiObjectiveSummary& m, std::vector<ArchiveMember>& front, const MultiBatchEvaluator& batch,
