@@ -64,6 +64,7 @@ add_library(absorber
   src/search/robust.cpp
   src/search/executor.cpp
   src/search/objective.cpp
+  src/search/hardware_checks.cpp
   src/search/polish.cpp
   src/search/optimize.cpp
   src/search/compare.cpp
@@ -72,6 +73,7 @@ add_library(absorber
   src/report/summary.cpp
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
+  src/report/hardware_report.cpp
   src/report/report.cpp
   src/report/figures.cpp
   src/report/comparison_report.cpp

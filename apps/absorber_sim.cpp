@@ -1,9 +1,11 @@
 // absorber-sim: one simulation of the flexible arm with (or without) the absorber.
 // Entry point of the kernel: scenario -> Model -> simulate -> summary (README.md).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <omp.h>
 
 #include "report/atomic_file.hpp"
 #include "absorber/analysis/calibration.hpp"
@@ -12,6 +14,7 @@
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/search/objective.hpp"
+#include "report/hardware_report.hpp"
 #include "report/report.hpp"
 #include "absorber/report/summary.hpp"
 #include "cli_common.hpp"
@@ -28,6 +31,7 @@ struct SimCommand {
   const SlowFlowOptions& slow;
   const std::string& out_dir;
   bool coefficients, quiet, report;
+  int modal_check_extra_modes;  // 0: no modal check
 };
 
 void write_modal_amplitudes(const std::filesystem::path& dir, const SlowFlowResult& sf) {
@@ -77,6 +81,10 @@ int run_simulation_command(const SimCommand& c) {
   // The slow flow's activation estimate of the design, for the summaries (~0.2 ms).
   const std::optional<ActivationEstimate> activation =
       design && design->is_rod() ? std::optional<ActivationEstimate>(activation_at_impact(model, design)) : std::nullopt;
+  // The same design with more beam modes, each calibrated like this run (the runs in parallel).
+  std::optional<ModalConvergence> modal;
+  if (c.modal_check_extra_modes > 0)
+    modal = modal_convergence(model, *design, c.modal_check_extra_modes, std::max(1, omp_get_num_procs()));
   const auto coeffs = coefficients_json(model, res.coefficients);
   if (c.coefficients) std::cout << coeffs.dump(2) << "\n";
   if (!out_dir.empty()) {
@@ -93,6 +101,7 @@ int run_simulation_command(const SimCommand& c) {
       }
     }
     nlohmann::json summary = summary_json(model, design, res, activation);
+    if (modal) summary["modal_convergence"] = modal_convergence_json(*modal);
     summary["coefficients"] = coeffs;
     summary["simulation_wall_time_s"] = wall_s;  // this one simulation (bench/scipy_peer.py reads it)
     summary["scenario_input"] = to_json(c.scenario);
@@ -104,7 +113,10 @@ int run_simulation_command(const SimCommand& c) {
     }
     write_run_manifest(out_dir, "absorber-sim");
   }
-  if (!c.quiet && !c.coefficients) std::cout << summary_text(model, design, res, activation);
+  if (!c.quiet && !c.coefficients) {
+    std::cout << summary_text(model, design, res, activation);
+    if (modal) std::cout << "  " << modal->message << "\n";
+  }
   return 0;
 }
 
@@ -117,7 +129,9 @@ int main(int argc, char** argv) {
   bool coefficients = false, print_default = false, quiet = false;
   app.add_option("--scenario", src.scenario_file, "scenario JSON file (default: the embedded default)");
   app.add_option("--bounds", src.bounds_file, "bounds JSON file: its \"scenario\" member is used");
-  app.add_option("--set", src.overrides, "design override NAME=VALUE (m3_kg, c2, rc3_m, r_m, beta0_rad, speed_m_s)");
+  app.add_option("--set", src.overrides,
+                 "override NAME=VALUE: a design value (m3_kg, c2, rc3_m, r_m, beta0_rad, speed_m_s) or any scenario key by its "
+                 "dotted path (arm.link_damping_ratio=0.005)");
   app.add_flag("--no-absorber", src.no_absorber, "the arm without absorber");
   app.add_option("--model", src.model,
                  "paper (eqs 25-26, the default here), exact, or slowflow (the modulation equations 56-61 of eqs 25-26)");
@@ -137,6 +151,10 @@ int main(int argc, char** argv) {
   bool report = false;
   app.add_flag("--report", report,
                "also write DIR/report.html (figures by gnuplot; 3 more simulations: the arm alone, beta0 / 10, 10 beta0)");
+  int modal_check = 0;
+  app.add_flag("--modal-check{2}", modal_check,
+               "also run the design with more beam modes (default 2 more; --modal-check=1 for one), each calibrated "
+               "like this run, and say whether t_a has converged (summary.json modal_convergence)");
   if (const int status = cli::parse_command_line(app, "absorber-sim", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-sim", [&]() -> int {
@@ -160,7 +178,10 @@ int main(int argc, char** argv) {
       if (const auto why = design_rejection(model, *design)) throw InputError("/absorber/design: " + *why);
     if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
     const auto dir = std::filesystem::path(out_dir);
-    const SimCommand command{scenario, model, design, slow, out_dir, coefficients, quiet, report};
+    if (modal_check < 0 || modal_check > kMaxModesAccepted - 1)
+      throw InputError("--modal-check", std::to_string(modal_check), "must be in [1, " + std::to_string(kMaxModesAccepted - 1) + "]");
+    if (modal_check > 0 && !design) throw InputError("--modal-check", "set", "checks a design: not with --no-absorber");
+    const SimCommand command{scenario, model, design, slow, out_dir, coefficients, quiet, report, modal_check};
     if (slow_flow) {
       if (!design) throw InputError("--no-absorber", "set", "the slow flow needs an absorber (a2 is its mode)");
       if (!design->is_rod())

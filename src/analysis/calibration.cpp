@@ -75,6 +75,7 @@ Model build_model(const Scenario& scenario) {
   if (scenario.metrics.threshold_relative) unc = uncontrolled_run(raw.with_calibration(speed, iterations, ref), ws);
   ref.attenuation_time_s = unc.metrics.attenuation.time_s;
   ref.censored = unc.metrics.attenuation.censored;
+  ref.residual_deflection_m = unc.metrics.residual_deflection_m;
   return raw.with_calibration(speed, iterations, ref);
 }
 

@@ -228,7 +228,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
     K_(N, N) = 1.0;  // beta is a dummy coordinate without the absorber
   }
   D_ = Eigen::MatrixXd::Zero(dofs(), dofs());
-  for (int i = 0; i < N; ++i) D_(i, i) = 2.0 * a.link_damping_ratio * std::sqrt(K_(i, i) * M0(i, i));
+  for (int i = 0; i < N; ++i) D_(i, i) = 2.0 * a.damping_ratio(i) * std::sqrt(K_(i, i) * M0(i, i));
   D_(N, N) = c22_;
   energy_gain_ = u_tip_.dot(Kp.ldlt().solve(u_tip_));
 }

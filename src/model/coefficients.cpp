@@ -51,7 +51,7 @@ Coefficients compute_coefficients(const Model& model, const std::optional<Absorb
     c.c22_N_m_s_per_rad = d.c2_N_m_s_per_rad;
   }
   c.omega_phi_rad_s = std::sqrt(c.k11_N_per_m / c.m11_kg);
-  c.c11_N_s_per_m = 2.0 * arm.link_damping_ratio * std::sqrt(c.k11_N_per_m * c.m11_kg);
+  c.c11_N_s_per_m = 2.0 * arm.damping_ratio(0) * std::sqrt(c.k11_N_per_m * c.m11_kg);
   if (c.has_absorber) {
     // 2:1 tuning to this model's own linear omega_phi (m11 includes the absorber).
     if (s.absorber.tuning == TuningKind::FrequencyRatio) {

@@ -65,8 +65,23 @@ void read_arm(ObjectReader& r, ArmParameters& a) {
   r.number("E2_Pa", a.E2_Pa, positive, kPositive);
   r.number("rho2_kg_m3", a.rho2_kg_m3, positive, kPositive);
   r.number("tip_mass_kg", a.tip_mass_kg, non_negative, kNonNegative);
-  r.number("link_damping_ratio", a.link_damping_ratio, [](double x) { return x >= 0.0 && x < 1.0; },
-           "must be in [0, 1)");
+  auto damping_ok = [](double x) { return x >= 0.0 && x < 1.0; };
+  r.number("link_damping_ratio", a.link_damping_ratio, damping_ok, "must be in [0, 1)");
+  if (const json* v = r.get("modal_damping_ratios")) {
+    const std::string at = r.at("modal_damping_ratios");
+    if (!v->is_array()) throw InputError(at, show(*v), "must be an array of damping ratios, one per mode");
+    if (v->size() > static_cast<std::size_t>(kMaxModalDampingRatios))
+      throw InputError(at, show(*v), "at most " + std::to_string(kMaxModalDampingRatios) + " ratios");
+    a.modal_damping_ratios.clear();
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const json& x = (*v)[i];
+      const std::string ai = at + "/" + std::to_string(i);
+      if (!x.is_number()) throw InputError(ai, show(x), "must be a number");
+      const double z = x.get<double>();
+      if (!std::isfinite(z) || !damping_ok(z)) throw InputError(ai, show(z), "must be in [0, 1)");
+      a.modal_damping_ratios.push_back(z);
+    }
+  }
   r.finish();
 }
 
@@ -293,6 +308,7 @@ json to_json(const Scenario& s) {
               {"l2_m", a.l2_m},       {"h2_m", a.h2_m},         {"b2_m", a.b2_m},
               {"E2_Pa", a.E2_Pa},     {"rho2_kg_m3", a.rho2_kg_m3}, {"tip_mass_kg", a.tip_mass_kg},
               {"link_damping_ratio", a.link_damping_ratio}};
+  if (!a.modal_damping_ratios.empty()) j["arm"]["modal_damping_ratios"] = a.modal_damping_ratios;
   j["mode_shape"] = to_string(s.mode_shape);
   const auto& ab = s.absorber;
   if (ab.design.is_rod()) {
@@ -367,11 +383,44 @@ json read_json_file(const std::string& path) {
   }
 }
 
+namespace {
+
+// `--set arm.tip_mass_kg=0.5`: any scenario key by its dotted path. The value is read as JSON
+// (a number, true, "exact", [0.002, 0.01]) or else as a string; the scenario is then read again
+// from its JSON, so every rule of the file applies, and an error names the flag.
+void apply_dotted_override(Scenario& s, const std::string& name, const std::string& value) {
+  json j = to_json(s);
+  json::json_pointer ptr;
+  std::size_t start = 0;
+  while (start <= name.size()) {
+    const std::size_t dot = name.find('.', start);
+    const std::string part = name.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) throw InputError("--set " + name, value, "a dotted name needs a key between its dots");
+    ptr /= part;
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (j.contains(ptr.parent_pointer()) && !j.at(ptr.parent_pointer()).is_object())
+    throw InputError("--set " + name, value, ptr.parent_pointer().to_string() + " is not an object in the scenario");
+  json v = json::parse(value, nullptr, false);
+  if (v.is_discarded()) v = value;
+  j[ptr] = v;
+  try {
+    s = parse_scenario(j);
+  } catch (const InputError& e) {
+    if (e.where() == ptr.to_string()) throw InputError("--set " + name, value, e.rule());
+    throw InputError(std::string(e.what()) + " (found after --set " + name + "=" + value + ")");
+  }
+}
+
+}  // namespace
+
 void apply_override(Scenario& s, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) throw InputError("--set", assignment, "must be name=value");
   const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   if (value.empty()) throw InputError("--set " + name, "\"\"", "a value is required");
+  if (name.find('.') != std::string::npos) return apply_dotted_override(s, name, value);
   double x = 0.0;
   std::size_t used = 0;
   try {
@@ -419,7 +468,8 @@ void apply_override(Scenario& s, const std::string& assignment) {
   } else {
     throw InputError("--set", name,
                      "unknown name (known: m3_kg, c2, c2_N_m_s_per_rad, rc3_m, r_m, beta0_rad, speed_m_s; for tmd and nes: "
-                     "m_kg, r_m, frequency_ratio, damping_ratio, k_N_per_m, c_N_s_per_m, k3_N_per_m3)");
+                     "m_kg, r_m, frequency_ratio, damping_ratio, k_N_per_m, c_N_s_per_m, k3_N_per_m3; any scenario key by its "
+                     "dotted path, e.g. arm.link_damping_ratio=0.005)");
   }
   // A design value asks for the absorber; the impact speed and beta0 do not turn it on.
   if (name != "speed_m_s" && name != "beta0_rad") s.absorber.enabled = true;

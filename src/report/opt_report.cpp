@@ -1,4 +1,5 @@
 #include "report/opt_report.hpp"
+#include "report/hardware_report.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -23,6 +24,9 @@ std::string objective_formula(ObjectiveKind k) {
     case ObjectiveKind::DecayIntegral:
       return "decay_integral_s: the integral of the envelope's square after the impact over threshold^2 (seconds at the "
              "threshold's amplitude); 100 T max(1, (uncontrolled peak / threshold)^2) for a failed or rejected design";
+    case ObjectiveKind::RatioToBareArm:
+      return "ratio_to_bare_arm: the attenuation_time_s objective over the bare arm's in the same scenario (below 1 the "
+             "absorber helps); 100 T / (the bare arm's) for a failed or rejected design";
     default:
       return "attenuation_time_s: t_a when the response falls below the threshold for good; T (1 + residual / threshold) "
              "when censored (T = horizon - impact time); 100 T for a failed or rejected design";
@@ -215,6 +219,10 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["uncontrolled"] = {{"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored},
                        {"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m}};
+  j["bare_arm"] = bare_arm_json(model);
+  if (s.benefit) j["benefit"] = benefit_json(*s.benefit);
+  if (s.modal_convergence) j["modal_convergence"] = modal_convergence_json(*s.modal_convergence);
+  if (!s.damping_sensitivity.empty()) j["damping_sensitivity"] = damping_sensitivity_json(s.damping_sensitivity);
   j["paper_optimum"] = evaluation_json(s.paper_optimum);
   j["paper_optimum"]["paper_says"] = {{"attenuation_time_s", PaperStatements::optimum_attenuation_time_s},
                                       {"residual_deflection_m", PaperStatements::optimum_residual_m}};
@@ -382,9 +390,10 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
       os << ".\n";
     }
   }
-  os << "\nUncontrolled: peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
+  os << "\nBare arm (no absorber, same scenario): peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
+  if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
   if (!s.beta0_sensitivity.empty() && rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; MODEL-NOTES.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {

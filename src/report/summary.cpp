@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "report/hardware_report.hpp"
+
 namespace absorber {
 
 using nlohmann::json;
@@ -201,6 +203,8 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
   j["uncontrolled"] = {{"peak_endpoint_deflection_m", model.uncontrolled().peak_endpoint_deflection_m},
                        {"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored}};
+  j["bare_arm"] = bare_arm_json(model);
+  if (design) j["benefit"] = benefit_json(benefit_over_bare_arm(model, res.metrics));
   json paper = {{"uncontrolled_peak_m", PaperStatements::uncontrolled_peak_m}};
   if (design && same_design(*design, paper_sec8_design())) {
     const auto& t = PaperStatements::sec8_reduction_times_s;
@@ -366,6 +370,10 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
                 m.reductions[1].censored ? "+" : "", m.reductions[2].time_s, m.reductions[2].censored ? "+" : "");
   os << buf;
   if (activation) os << activation_line(*activation);
+  if (design) os << "  " << benefit_over_bare_arm(model, m).message << "\n";
+  else
+    os << "  the bare arm: t_a " << model.uncontrolled().attenuation_time_s << " s" << (model.uncontrolled().censored ? " (censored)" : "")
+       << ", residual " << model.uncontrolled().residual_deflection_m << " m\n";
   std::snprintf(buf, sizeof buf, "  %ld RHS evaluations, %ld steps\n", res.rhs_evaluations, res.steps);
   os << buf;
   return os.str();

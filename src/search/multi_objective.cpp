@@ -34,7 +34,7 @@ std::optional<double> default_hypervolume_reference(const Model& model, const Op
     const double ratio = model.uncontrolled().peak_endpoint_deflection_m / model.threshold_m();
     return T * ratio * ratio;
   }
-  if (objective_kind(name)) return T;
+  if (const auto kind = objective_kind(name)) return T / objective_scale_s(model, *kind);
   if (name == "m3_kg" || name == "m_kg") return o.bounds.box().upper[0];
   if (name == "residual_deflection_m") return model.uncontrolled().peak_endpoint_deflection_m;
   if (name == "max_abs_beta_rad" || name == "max_abs_stroke_m") return o.constraints.max_abs_beta_rad;

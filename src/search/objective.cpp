@@ -1,5 +1,6 @@
 #include "absorber/search/objective.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absorber/dynamics/impact.hpp"
@@ -25,7 +26,8 @@ double horizon_after_impact_s(const Model& model) {
 std::string to_string(ObjectiveKind k) { return objective_kind_names()[static_cast<std::size_t>(k)]; }
 
 const std::vector<std::string>& objective_kind_names() {
-  static const std::vector<std::string> names{"attenuation_time_s", "envelope_attenuation_time_s", "decay_integral_s"};
+  static const std::vector<std::string> names{"attenuation_time_s", "envelope_attenuation_time_s", "decay_integral_s",
+                                              "ratio_to_bare_arm"};
   return names;
 }
 
@@ -36,8 +38,21 @@ std::optional<ObjectiveKind> objective_kind(const std::string& name) {
   return std::nullopt;
 }
 
+double bare_arm_objective_s(const Model& model) {
+  const UncontrolledReference& b = model.uncontrolled();
+  if (!b.censored) return b.attenuation_time_s;
+  return horizon_after_impact_s(model) * (1.0 + b.residual_deflection_m / model.threshold_m());
+}
+
+double objective_scale_s(const Model& model, ObjectiveKind kind) {
+  if (kind != ObjectiveKind::RatioToBareArm) return 1.0;
+  // A bare arm that never reaches the threshold has t_a 0: one sample interval keeps the ratio finite.
+  const double T = horizon_after_impact_s(model);
+  return std::max(bare_arm_objective_s(model), 1e-3 * std::min(1.0, T));
+}
+
 double failed_objective(const Model& model, ObjectiveKind kind) {
-  const double base = kFailedObjectiveFactor * horizon_after_impact_s(model);
+  const double base = kFailedObjectiveFactor * horizon_after_impact_s(model) / objective_scale_s(model, kind);
   if (kind != ObjectiveKind::DecayIntegral) return base;
   const double ratio = model.uncontrolled().peak_endpoint_deflection_m / model.threshold_m();
   return base * std::max(1.0, ratio * ratio);
@@ -46,8 +61,9 @@ double failed_objective(const Model& model, ObjectiveKind kind) {
 double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind) {
   if (kind == ObjectiveKind::DecayIntegral) return m.decay_integral_m2_s / (model.threshold_m() * model.threshold_m());
   const LevelCrossing& a = kind == ObjectiveKind::EnvelopeAttenuationTime ? m.envelope_attenuation : m.attenuation;
-  if (!a.censored) return a.time_s;
-  return horizon_after_impact_s(model) * (1.0 + m.residual_deflection_m / model.threshold_m());
+  const double scale = objective_scale_s(model, kind);
+  if (!a.censored) return a.time_s / scale;
+  return horizon_after_impact_s(model) * (1.0 + m.residual_deflection_m / model.threshold_m()) / scale;
 }
 
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d) {
@@ -132,7 +148,7 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
     // grows a little, so it is off for that objective.
     if (std::isfinite(cutoff)) {
       if (integral) so.stop_if_integral_above_m2_s = cutoff * thr * thr;
-      else so.stop_if_above_after_s = t_imp + cutoff;
+      else so.stop_if_above_after_s = t_imp + cutoff * objective_scale_s(model, options.objective);
     }
     so.stop_when_settled = !integral;
   }
@@ -155,7 +171,7 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
     e.objective = integral ? m.decay_integral_m2_s / (thr * thr)
                   : options.objective == ObjectiveKind::EnvelopeAttenuationTime
                       ? std::max(m.envelope_attenuation.time_s, m.attenuation.time_s)
-                      : m.attenuation.time_s;
+                      : m.attenuation.time_s / objective_scale_s(model, options.objective);
   } else {
     e.objective = objective_value(model, r.metrics, options.objective);
   }

@@ -234,6 +234,7 @@ class Optimization {
     if (options_.companion_runs) {
       evaluate_in_other_model();
       evaluate_beta0_sensitivity();
+      check_hardware();
       if (robust_) {
         // The nominal landscape and residual front would describe another objective than the
         // robust statistic: a robust search reports its validation instead.
@@ -768,6 +769,18 @@ class Optimization {
     }
   }
 
+  // The optimum with more beam modes and over link damping ratios (hardware_checks.hpp).
+  void check_hardware() {
+    if (options_.modal_check_extra_modes > 0) {
+      s_.modal_convergence = modal_convergence(model_, s_.optimum.design, options_.modal_check_extra_modes, options_.threads, options_.objective);
+      s_.simulations += static_cast<long>(s_.modal_convergence->runs.size());
+    }
+    if (options_.damping_table) {
+      s_.damping_sensitivity = damping_sensitivity(model_, s_.optimum.design, damping_table_ratios(), options_.threads, options_.objective);
+      s_.simulations += static_cast<long>(s_.damping_sensitivity.size());
+    }
+  }
+
   static bool usable(const DesignEvaluation& e) {
     return e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
   }
@@ -912,6 +925,7 @@ class Optimization {
 
   OptimizeSummary finish() {
     if (options_.companion_runs) add_activation_estimates();
+    if (!s_.nothing_to_attenuate) s_.benefit = benefit_over_bare_arm(model_, s_.optimum.metrics);
     s_.wall_time_s = clock_.seconds();
     return std::move(s_);
   }
@@ -974,6 +988,8 @@ std::string OptimizeSummary::BriefReport() const {
     os << "  PSO best " << pso_best.objective << " s, polish (" << to_string(options.polish.algorithm) << ", "
        << polish_result << ") gained " << polish_gain_s << " s\n";
   }
+  if (benefit) os << "  " << benefit->message << "\n";
+  if (modal_convergence) os << "  " << modal_convergence->message << "\n";
   os << "  paper's optimum in this model: t_a = " << paper_optimum.metrics.attenuation.time_s
      << " s, residual = " << paper_optimum.metrics.residual_deflection_m << " m (paper: 2.3 s, 0.005 m)\n";
   os << "  " << simulations << " simulations (" << stopped_early << " stopped early, " << failed << " failed, " << rejected
@@ -1008,7 +1024,7 @@ void parse_objectives(detail::ObjectReader& r, OptimizeOptions& o) {
     }
     if (mo.objectives.size() == 1) {  // one objective: the single-objective search
       const auto kind = objective_kind(mo.objectives[0]);
-      if (!kind) throw InputError("/objectives/0", list->at(0).dump(), "a single objective must be a time: one of attenuation_time_s, envelope_attenuation_time_s, decay_integral_s");
+      if (!kind) throw InputError("/objectives/0", list->at(0).dump(), "a single objective must be a time or the ratio to the bare arm: one of attenuation_time_s, envelope_attenuation_time_s, decay_integral_s, ratio_to_bare_arm");
       if (r.has("objective") && static_cast<int>(*kind) != static_cast<int>(o.objective))
         throw InputError("/objectives/0", list->at(0).dump(), "differs from /objective");
       o.objective = *kind;
@@ -1218,6 +1234,13 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
     if (cr.has("min_activation_margin"))
       throw InputError("/constraints/min_activation_margin", cr.get("min_activation_margin")->dump(),
                        "not built yet: the activation estimate is computed after the search, not for each candidate");
+    cr.finish();
+  }
+  if (const auto* c = r.get("checks")) {
+    // The hardware checks of the optimum (hardware_checks.hpp): more modes, link damping.
+    ObjectReader cr(*c, "/checks");
+    cr.integer("modal_extra_modes", p.options.modal_check_extra_modes, 0, kMaxModesAccepted - 1);
+    cr.boolean("damping_table", p.options.damping_table);
     cr.finish();
   }
   parse_objectives(r, p.options);

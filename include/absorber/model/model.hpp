@@ -25,12 +25,13 @@ struct ModeIntegrals {
   double u1_tip = 1.0;          // u1(l2)
 };
 
-// The uncontrolled response (no absorber) of the scenario: the reference of reduction times
-// and of relative thresholds.
+// The bare arm: the response without absorber in the same scenario (model, modes, damping,
+// impact). The reference of reduction times, relative thresholds and of every result's benefit.
 struct UncontrolledReference {
   double peak_endpoint_deflection_m = 0.0;
   double attenuation_time_s = 0.0;
   bool censored = false;
+  double residual_deflection_m = 0.0;
 };
 
 class Model {

@@ -21,7 +21,15 @@ struct ArmParameters {
   double E2_Pa = 71e9;
   double rho2_kg_m3 = 2710.0;
   double tip_mass_kg = 0.3;
-  double link_damping_ratio = 0.0;  // modal damping of link 2; the paper gives none
+  // Structural damping of link 2 as modal damping ratios (docs/model.md, "Structural damping").
+  // The paper gives none (0, its idealisation); real links have 0.1-2 %. Mode i (from 0) takes
+  // modal_damping_ratios[i] where the list has it and link_damping_ratio otherwise.
+  double link_damping_ratio = 0.0;
+  std::vector<double> modal_damping_ratios;
+  double damping_ratio(int mode) const {
+    return mode >= 0 && mode < static_cast<int>(modal_damping_ratios.size()) ? modal_damping_ratios[static_cast<std::size_t>(mode)]
+                                                                           : link_damping_ratio;
+  }
 
   double mass_per_length_kg_m() const { return rho2_kg_m3 * h2_m * b2_m; }
   double flexural_rigidity_N_m2() const { return E2_Pa * b2_m * h2_m * h2_m * h2_m / 12.0; }
@@ -139,6 +147,7 @@ struct Scenario {
 inline constexpr int kMaxModesAccepted = 3;
 inline constexpr const char* kModesLimitWhy = "each mode's frequency is ~7 times the last: 4 modes take minutes a run";
 inline constexpr double kMaxHorizonS = 10000.0;
+inline constexpr int kMaxModalDampingRatios = 8;
 
 // The embedded default as JSON (also what `absorber-sim --print-default` shows).
 const nlohmann::json& default_scenario_json();

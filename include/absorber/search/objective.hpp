@@ -78,13 +78,23 @@ inline constexpr double kFailedObjectiveFactor = 100.0;
 //     square in seconds at the threshold's amplitude (continuous in the design: no crossing);
 //     a failed design gets kFailedObjectiveFactor T max(1, (uncontrolled peak / threshold)^2),
 //     above any run's integral.
-enum class ObjectiveKind { AttenuationTime, EnvelopeAttenuationTime, DecayIntegral };
+//   ratio_to_bare_arm: the t_a objective over the bare arm's in the same scenario
+//     (bare_arm_objective_s): below 1 the absorber helps. In one scenario it has t_a's minimiser;
+//     over a scenario set whose link damping or modes vary it weighs each scenario by its bare
+//     arm. (The time saved, t_a of the bare arm - t_a, has t_a's minimiser in one scenario and
+//     the mean's over a set, so it is reported, not offered as an objective.)
+enum class ObjectiveKind { AttenuationTime, EnvelopeAttenuationTime, DecayIntegral, RatioToBareArm };
 std::string to_string(ObjectiveKind k);
 std::optional<ObjectiveKind> objective_kind(const std::string& name);
 const std::vector<std::string>& objective_kind_names();
 double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind = ObjectiveKind::AttenuationTime);
 double failed_objective(const Model& model, ObjectiveKind kind = ObjectiveKind::AttenuationTime);
 double horizon_after_impact_s(const Model& model);  // the simulated time after the impact (T)
+// The bare arm's t_a objective: its t_a, or T (1 + residual / threshold) when censored.
+double bare_arm_objective_s(const Model& model);
+// What a kind's value is measured in, in seconds of t_a: the bare arm's objective for
+// ratio_to_bare_arm, else 1 (the early stop's cutoff is a t_a: value * scale).
+double objective_scale_s(const Model& model, ObjectiveKind kind);
 
 // A design that could not be evaluated, with the reason (status Failed, the failed objective).
 DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, const std::string& reason,

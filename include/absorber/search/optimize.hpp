@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/landscape.hpp"
 #include "absorber/search/mopso.hpp"
 #include "absorber/search/robust.hpp"
@@ -97,6 +98,11 @@ struct OptimizeOptions {
   // Pareto fronts' re-runs and every evaluation's activation estimate. Off for studies that need
   // only the optimum (absorber-compare runs many searches).
   bool companion_runs = true;
+  // With the companion runs, the hardware checks of the optimum (hardware_checks.hpp): the
+  // optimum re-run with this many more beam modes (0: not checked), and over the link damping
+  // ratios of damping_table_ratios() (damping_table).
+  int modal_check_extra_modes = 2;
+  bool damping_table = true;
   MultiObjectiveOptions multi;  // a bounds file's "objectives" (issue 15)
   // A bounds file's "uncertainty" and "robust" (issue 16): with samples, every design is run in
   // the K scenarios and the search minimises the statistic of its objective over them.
@@ -216,6 +222,10 @@ struct OptimizeSummary {
   std::optional<LocalRobustness> local_robustness;
   std::vector<ActiveBound> active_bounds;
   std::vector<Scan1D> scans;
+  // Does the optimum hold for real hardware (companion runs): with more modes, and with link damping.
+  std::optional<Benefit> benefit;  // the optimum against the bare arm (none with nothing to attenuate)
+  std::optional<ModalConvergence> modal_convergence;
+  std::vector<DampingRow> damping_sensitivity;
 
   // A robust search (issue 16): its K scenarios, the optimum's runs in each, the nominal search's
   // optimum beside it, and both on a fresh validation sample (exact runs, not used in the search).

@@ -1,0 +1,118 @@
+#include "report/hardware_report.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace absorber {
+
+using nlohmann::json;
+
+namespace {
+
+std::string num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+json bare_json(const UncontrolledReference& b) {
+  return {{"attenuation_time_s", b.attenuation_time_s},
+          {"censored", b.censored},
+          {"peak_endpoint_deflection_m", b.peak_endpoint_deflection_m},
+          {"residual_deflection_m", b.residual_deflection_m}};
+}
+
+json run_json(const DesignEvaluation& e) {
+  const Metrics& m = e.metrics;
+  return {{"attenuation_time_s", m.attenuation.time_s},
+          {"censored", m.attenuation.censored},
+          {"peak_endpoint_deflection_m", m.peak_endpoint_deflection_m},
+          {"residual_deflection_m", m.residual_deflection_m}};
+}
+
+std::string time_cell(double t, bool censored) { return num(t) + (censored ? " (censored)" : ""); }
+
+}  // namespace
+
+json bare_arm_json(const Model& model) {
+  const Scenario& s = model.scenario();
+  const int modes = s.model == "exact" ? s.modes : 1;
+  json j = bare_json(model.uncontrolled());
+  json z = json::array();
+  for (int i = 0; i < modes; ++i) z.push_back(s.arm.damping_ratio(i));
+  j["model"] = s.model;
+  j["modes"] = modes;
+  j["modal_damping_ratios"] = z;
+  j["impact_speed_m_s"] = model.impact_speed_m_s();
+  return j;
+}
+
+json benefit_json(const Benefit& b) {
+  return {{"ratio_to_bare_arm", b.ratio_to_bare_arm},
+          {"time_saved_s", b.time_saved_s},
+          {"bound", b.bound},
+          {"worse_than_bare_arm", b.worse_than_bare_arm},
+          {"message", b.message}};
+}
+
+json modal_convergence_json(const ModalConvergence& c) {
+  json runs = json::array();
+  for (const ModalRun& r : c.runs) {
+    json j = {{"modes", r.modes}, {"model", r.model}, {"ok", r.ok}, {"impact_speed_m_s", r.impact_speed_m_s}};
+    if (r.ok) {
+      j.update(run_json(r.design));
+      j["bare_arm"] = bare_json(r.bare_arm);
+    } else {
+      j["failure"] = r.failure;
+    }
+    runs.push_back(j);
+  }
+  return {{"converged", c.converged},
+          {"tolerance_relative", c.tolerance_relative},
+          {"runs", runs},
+          {"skipped_modes", c.skipped_modes},
+          {"message", c.message}};
+}
+
+json damping_sensitivity_json(const std::vector<DampingRow>& rows) {
+  json a = json::array();
+  for (const DampingRow& r : rows) {
+    json j = {{"link_damping_ratio", r.link_damping_ratio}, {"ok", r.ok}};
+    if (r.ok) {
+      j["design"] = run_json(r.design);
+      j["bare_arm"] = bare_json(r.bare_arm);
+      j["benefit"] = benefit_json(r.benefit);
+    } else {
+      j["failure"] = r.failure;
+    }
+    a.push_back(j);
+  }
+  return a;
+}
+
+std::string hardware_markdown(const Benefit& b, const ModalConvergence* modal, const std::vector<DampingRow>& damping) {
+  std::ostringstream os;
+  os << "## Does it hold for real hardware?\n\n";
+  os << "**Against the bare arm** (the same scenario without absorber): " << b.message << " Ratio t_a / t_a(bare arm) = "
+     << num(b.ratio_to_bare_arm) << " (" << b.bound << ").\n\n";
+  if (modal) os << "**Beam modes**: " << modal->message << "\n\n";
+  if (!damping.empty()) {
+    os << "**Structural damping of the link** (every mode's damping ratio; the search ran at the scenario's own, "
+          "the paper's idealisation is 0):\n\n";
+    os << "| link damping ratio | t_a with the absorber [s] | t_a of the bare arm [s] | ratio | verdict |\n|---|---|---|---|---|\n";
+    for (const DampingRow& r : damping) {
+      os << "| " << num(100.0 * r.link_damping_ratio) << " % | ";
+      if (!r.ok) {
+        os << "failed: " << r.failure << " | | | |\n";
+        continue;
+      }
+      os << time_cell(r.design.metrics.attenuation.time_s, r.design.metrics.attenuation.censored) << " | "
+         << time_cell(r.bare_arm.attenuation_time_s, r.bare_arm.censored) << " | " << num(r.benefit.ratio_to_bare_arm) << " | "
+         << (r.benefit.worse_than_bare_arm ? "**worse than the bare arm**" : "better") << " |\n";
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace absorber
