@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--payloads", o.payload_factors, "tip-mass factors (default 0.5 0.75 1 1.25 1.5 2)");
   app.add_option("--iterations", iterations, "PSO iterations of every search (default: the files')");
   app.add_option("--threads", o.threads, "simulation threads (default: all cores)");
+  std::optional<double> link_damping;
+  app.add_option("--link-damping-ratio", link_damping, "every family's link damping ratio, all modes (default: the files', 0)");
   app.add_flag("--quick", quick, "a first look: 5 PSO iterations, 4 impact levels, 3 payloads, 2 masses");
   app.add_flag("--quiet", quiet, "no summary on stdout");
   if (const int status = cli::parse_command_line(app, "absorber-compare", argc, argv); status >= 0) return status;
@@ -53,7 +55,15 @@ int main(int argc, char** argv) {
     std::string error;
     if (!o.IsValid(&error)) throw InputError("the command line", "", error);
     ComparisonProblem p = read_comparison_problem(rod, tmd, nes);
-    for (Scenario* s : {&p.rod.scenario, &p.tmd.scenario, &p.nes.scenario}) cli::apply_model_flags(*s, model, 0);
+    if (link_damping && !(*link_damping >= 0.0 && *link_damping < 1.0))
+      throw InputError("--link-damping-ratio", std::to_string(*link_damping), "must be in [0, 1)");
+    for (Scenario* s : {&p.rod.scenario, &p.tmd.scenario, &p.nes.scenario}) {
+      cli::apply_model_flags(*s, model, 0);
+      if (link_damping) {
+        s->arm.link_damping_ratio = *link_damping;
+        s->arm.modal_damping_ratios.clear();
+      }
+    }
     cli::check_output_directory(out_dir);
     const ComparisonResult r = compare_families(p, o);
     const ReportOutcome rep = write_comparison(out_dir, r);

@@ -160,6 +160,10 @@ int main(int argc, char** argv) {
   app.add_option("--polish", flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
   app.add_flag("--no-early-stopping", flags.no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");
+  std::vector<std::string> scenario_sets;
+  app.add_option("--set", scenario_sets,
+                 "scenario key by its dotted path, KEY=VALUE (e.g. arm.link_damping_ratio=0.005, modes=2 is --modes): "
+                 "changes the bounds file's scenario; the design variables are the search's");
   std::string checkpoint_file, resume_file;
   app.add_option("--checkpoint", checkpoint_file, "write the search state to this file after every PSO iteration (atomic)");
   app.add_option("--resume", resume_file, "continue the search from a --checkpoint file (same bounds file and flags)");
@@ -172,6 +176,12 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_sigint);  // before anything slow: the model's calibration simulates too
   return cli::run_guarded("absorber-opt", [&]() -> int {
     OptimizeProblem problem = read_bounds_file(bounds_file);
+    for (const std::string& a : scenario_sets) {
+      if (a.substr(0, a.find('=')).find('.') == std::string::npos)
+        throw InputError("--set " + a.substr(0, a.find('=')), a.substr(a.find('=') == std::string::npos ? a.size() : a.find('=') + 1),
+                         "absorber-opt sets scenario keys by their dotted path (arm.tip_mass_kg=0.5); the design is searched");
+      apply_override(problem.scenario, a);
+    }
     cli::apply_model_flags(problem.scenario, model, modes);
     OptimizeOptions& o = problem.options;
     apply_search_flags(flags, o);

@@ -34,7 +34,8 @@ Scenario load_scenario(const ScenarioSource& src) {
   if (src.no_absorber) {
     for (const auto& o : src.overrides) {
       const std::string name = o.substr(0, o.find('='));
-      if (name != "speed_m_s" && name != "beta0_rad")
+      const bool scenario_key = name.find('.') != std::string::npos && name.rfind("absorber.", 0) != 0;
+      if (name != "speed_m_s" && name != "beta0_rad" && !scenario_key)
         throw InputError("--no-absorber", "given", "conflicts with --set " + o + " (a design for an absorber that is not there)");
     }
     s.absorber.enabled = false;

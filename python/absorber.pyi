@@ -19,6 +19,8 @@ class Model:
     def calibrated(self) -> bool: ...
     @property
     def uncontrolled_peak_m(self) -> float: ...
+    @property
+    def bare_arm(self) -> dict[str, Any]: ...  # the arm without absorber in this scenario
 
 class Simulation:
     """One simulation: metrics as attributes, summary.json's dict by to_dict(), arrays when recorded."""
@@ -36,6 +38,8 @@ class Simulation:
     beta: np.ndarray       # absorber angle [rad] (a point absorber's stroke [m])
     phi1_rate: np.ndarray  # [m/s]
     beta_rate: np.ndarray  # [rad/s]
+    benefit: dict[str, Any] | None  # against the bare arm; None without an absorber
+    def modal_check(self, extra_modes: int = 2) -> dict[str, Any]: ...
     def to_dict(self) -> dict[str, Any]: ...
 
 def simulate(model: Model, design: Optional[dict[str, Any]] = None, record: bool = True, absorber: bool = True) -> Simulation:

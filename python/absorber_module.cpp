@@ -18,6 +18,7 @@
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/report/summary.hpp"
 #include "absorber/search/optimize.hpp"
+#include "report/hardware_report.hpp"
 #include "report/opt_report.hpp"
 
 namespace py = pybind11;
@@ -95,6 +96,8 @@ PYBIND11_MODULE(absorber, m) {
       .def_property_readonly("threshold_m", [](const PyModel& p) { return p.model->threshold_m(); })
       .def_property_readonly("calibrated", [](const PyModel& p) { return p.model->calibrated(); })
       .def_property_readonly("uncontrolled_peak_m", [](const PyModel& p) { return p.model->uncontrolled().peak_endpoint_deflection_m; })
+      .def_property_readonly("bare_arm", [](const PyModel& p) { return to_python(bare_arm_json(*p.model)); },
+                             "the arm without absorber in this scenario: summary.json's bare_arm")
       .def("__repr__", [](const PyModel& p) {
         std::ostringstream os;
         os.precision(6);
@@ -121,6 +124,21 @@ PYBIND11_MODULE(absorber, m) {
                              "absorber angle [rad] (a point absorber's stroke [m])")
       .def_property_readonly("phi1_rate", [](const PySimulation& s) { return array(s.result.response.phi1_rate_m_s); }, "[m/s]")
       .def_property_readonly("beta_rate", [](const PySimulation& s) { return array(s.result.response.beta_rate_rad_s); }, "[rad/s]")
+      .def_property_readonly("benefit", [](const PySimulation& s) -> py::object {
+        if (!s.design) return py::none();
+        return to_python(benefit_json(benefit_over_bare_arm(*s.model, s.result.metrics)));
+      }, "the run against the bare arm (summary.json's benefit); None without an absorber")
+      .def("modal_check", [](const PySimulation& s, int extra_modes) {
+        if (!s.design) throw InputError("modal_check", "no absorber", "checks a design");
+        if (extra_modes < 1 || extra_modes > kMaxModesAccepted - 1)
+          throw InputError("extra_modes", std::to_string(extra_modes), "must be in [1, " + std::to_string(kMaxModesAccepted - 1) + "]");
+        ModalConvergence c;
+        {
+          py::gil_scoped_release release;
+          c = modal_convergence(*s.model, *s.design, extra_modes, 2);
+        }
+        return to_python(modal_convergence_json(c));
+      }, py::arg("extra_modes") = 2, "the design with more beam modes, each calibrated like this run (absorber-sim --modal-check)")
       .def("to_dict", [](const PySimulation& s) { return to_python(s.summary()); }, "summary.json's keys and numbers")
       .def("__repr__", [](const PySimulation& s) {
         std::ostringstream os;

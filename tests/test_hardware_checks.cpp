@@ -10,10 +10,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/optimize.hpp"
+#include "absorber/search/robust.hpp"
 #include "dynamics/exact_model.hpp"
 #include "test_helpers.hpp"
 
@@ -261,6 +263,26 @@ TEST(HardwareChecks, DottedSetReachesAnyScenarioKey) {
   EXPECT_EQ(error("arm.link_damping_ratio=2"), "--set arm.link_damping_ratio = 2: must be in [0, 1)");
   EXPECT_NE(error("arm.nope=1").find("nope"), std::string::npos);
   EXPECT_NE(error("arm..x=1").find("--set arm..x"), std::string::npos);
+}
+
+TEST(HardwareChecks, UncertaintyAcceptsALinkDampingRange) {
+  nlohmann::json b = read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json");
+  b["uncertainty"] = {{"samples", 4}, {"link_damping_ratio", {{"lower", 0.0}, {"upper", 0.01}}}};
+  const OptimizeProblem p = parse_bounds(b);
+  ASSERT_TRUE(p.options.uncertainty.ranges[5]);
+  const auto samples = draw_scenarios(p.options.uncertainty, p.scenario, 4, p.options.uncertainty.seed);
+  ASSERT_EQ(samples.size(), 4u);
+  std::set<double> seen;
+  for (const ScenarioSample& x : samples) {
+    EXPECT_GE(x.link_damping_ratio, 0.0);
+    EXPECT_LT(x.link_damping_ratio, 0.01);
+    seen.insert(x.link_damping_ratio);
+    const Scenario sc = apply_sample(p.scenario, 500.0, x);
+    EXPECT_EQ(sc.arm.link_damping_ratio, x.link_damping_ratio);
+  }
+  EXPECT_EQ(seen.size(), 4u);  // stratified: four different ratios
+  b["uncertainty"]["link_damping_ratio"]["upper"] = 1.5;
+  EXPECT_EQ(test_support::bounds_error_at(b), "/uncertainty/link_damping_ratio/upper");
 }
 
 int run_status(const std::string& cmd) {

@@ -96,6 +96,14 @@ TEST(Sampling, SobolFirstPointsAndNetProperty) {
   }
 }
 
+TEST(Sampling, SobolSixthDimensionIsJoeKuos) {
+  // Reference: scipy.stats.qmc.Sobol(d=6, scramble=False), the first 16 points of dimension 6
+  // (new-joe-kuo-6.21201: s = 4, a = 1, m = 1 1 3 3), used for a link damping range.
+  const auto p = sobol_points(16, 6, 0);
+  const double d6[16] = {0.0, 0.5, 0.75, 0.25, 0.125, 0.625, 0.875, 0.375, 0.3125, 0.8125, 0.5625, 0.0625, 0.4375, 0.9375, 0.6875, 0.1875};
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(p[static_cast<std::size_t>(i)][5], d6[i]) << i;
+}
+
 TEST(Sampling, LatinHypercubeStratifiesEveryDimension) {
   const auto p = latin_hypercube_points(20, 3, 42);
   for (std::size_t d = 0; d < 3; ++d) {

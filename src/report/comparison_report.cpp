@@ -306,6 +306,11 @@ json comparison_json(const ComparisonResult& r) {
   json j;
   j["scenario"] = to_json(r.scenario);
   j["design_impact"] = {{"speed_m_s", r.design_speed_m_s}, {"uncontrolled_peak_m", r.design_uncontrolled_peak_m}, {"threshold_m", r.threshold_m}};
+  j["bare_arm"] = {{"attenuation_time_s", r.bare_arm.attenuation_time_s},
+                   {"censored", r.bare_arm.censored},
+                   {"peak_endpoint_deflection_m", r.bare_arm.peak_endpoint_deflection_m},
+                   {"residual_deflection_m", r.bare_arm.residual_deflection_m},
+                   {"link_damping_ratio", r.scenario.arm.link_damping_ratio}};
   j["added_mass_kg"] = r.options.added_mass_kg;
   j["options"] = {{"impact_peaks_m", r.options.impact_peaks_m},
                   {"payload_factors", r.options.payload_factors},
@@ -371,6 +376,11 @@ std::string comparison_markdown(const ComparisonResult& r) {
        << (ok ? num(e.metrics.max_abs_beta_rad, "%.3g") + (fc.family == AbsorberFamily::Rod2to1 ? " rad" : " m stroke") : "-") << " | "
        << (fc.energy_ok ? num(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure) << " |\n";
   }
+  os << "| bare arm (no absorber, the same scenario) | - | - | " << (r.bare_arm.censored ? "> " : "")
+     << num(r.bare_arm.attenuation_time_s, "%.4g") << " | " << num(r.bare_arm.peak_endpoint_deflection_m, "%.4g") << " | - | - |\n";
+  os << "\nLink damping ratio " << num(100.0 * r.scenario.arm.link_damping_ratio, "%.3g")
+     << " % (the paper's idealisation is 0; absorber-compare --link-damping-ratio sets it). A family slower than the bare arm "
+        "makes the arm settle later than no absorber at all.\n\n";
   const std::vector<std::string> findings = comparison_findings(r);
   struct Table {
     const char* title;

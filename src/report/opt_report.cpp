@@ -517,7 +517,7 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
       for (std::size_t i = 0; i < samples.size(); ++i) {
         const ScenarioSample& x = samples[i];
         o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
-          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << ",";
+          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << "," << num(x.link_damping_ratio) << ",";
         auto value = [&](const DesignEvaluation* e) {
           if (e && e->robust && i < e->robust->values.size()) o << num(e->robust->values[i]);
         };

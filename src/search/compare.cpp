@@ -111,6 +111,7 @@ class Comparison {
     r_.scenario.impact.speed_m_s = design.impact_speed_m_s();
     r_.design_speed_m_s = design.impact_speed_m_s();
     r_.design_uncontrolled_peak_m = design.uncontrolled().peak_endpoint_deflection_m;
+    r_.bare_arm = design.uncontrolled();
     r_.threshold_m = design.threshold_m();
     for (int f = 0; f < 3; ++f) {
       Scenario s = r_.scenario;

@@ -1091,9 +1091,15 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
     ObjectReader rr(*v, at);
     UncertainRange range;
     if (!rr.has("lower") || !rr.has("upper")) throw InputError(at, v->dump(), "a range {\"lower\": ..., \"upper\": ...} is required");
-    auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
-    rr.number("lower", range.lower, positive, "must be > 0");
-    rr.number("upper", range.upper, positive, "must be > 0");
+    if (name == "link_damping_ratio") {  // a ratio: 0 (the paper's idealisation) allowed
+      auto ratio = [](double x) { return x >= 0.0 && x < 1.0; };
+      rr.number("lower", range.lower, ratio, "must be in [0, 1)");
+      rr.number("upper", range.upper, ratio, "must be in [0, 1)");
+    } else {
+      auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+      rr.number("lower", range.lower, positive, "must be > 0");
+      rr.number("upper", range.upper, positive, "must be > 0");
+    }
     rr.finish();
     if (!(range.lower <= range.upper)) throw InputError(at, v->dump(), "lower must be <= upper");
     if (name == "impact_position_m" && range.upper > l2) throw InputError(at + "/upper", detail::show(range.upper), "must be <= l2_m = " + detail::show(l2));
@@ -1115,6 +1121,7 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
                 "must be in [0, t_end_s)");
       sr.number("beta0_rad", smp.beta0_rad, [](double x) { return std::abs(x) < 3.14159; }, "must be in (-pi, pi)");
       sr.number("tip_mass_kg", smp.tip_mass_kg, [](double x) { return x >= 0.0 && std::isfinite(x); }, "must be >= 0");
+      sr.number("link_damping_ratio", smp.link_damping_ratio, [](double x) { return x >= 0.0 && x < 1.0; }, "must be in [0, 1)");
       sr.finish();
       uo.scenarios.push_back(smp);
     }
@@ -1122,7 +1129,7 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
   const bool ranged = std::any_of(uo.ranges.begin(), uo.ranges.end(), [](const auto& x) { return x.has_value(); });
   if (!uo.scenarios.empty() && ranged) throw InputError("/uncertainty/scenarios", "with ranges", "give ranges or an explicit list, not both");
   if (uo.scenarios.empty()) {
-    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, or scenarios");
+    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, link_damping_ratio, or scenarios");
     if (!ur.has("samples")) throw InputError("/uncertainty/samples", "missing", "the number of scenarios K is required with ranges");
     ur.integer("samples", uo.samples, 1, 4096);
   } else {

@@ -48,12 +48,13 @@ double robust_statistic(const std::vector<double>& values, const RobustOptions& 
 
 namespace {
 
-// Joe and Kuo (2008), new-joe-kuo-6.21201, dimensions 2-5: degree s, coefficients a, initial m.
+// Joe and Kuo (2008), new-joe-kuo-6.21201, dimensions 2-6: degree s, coefficients a, initial m.
 struct Direction {
   unsigned s, a;
   std::array<unsigned, 4> m;
 };
-constexpr Direction kDirections[4] = {{1, 0, {1, 0, 0, 0}}, {2, 1, {1, 3, 0, 0}}, {3, 1, {1, 3, 1, 0}}, {3, 2, {1, 1, 1, 0}}};
+constexpr Direction kDirections[5] = {{1, 0, {1, 0, 0, 0}}, {2, 1, {1, 3, 0, 0}}, {3, 1, {1, 3, 1, 0}}, {3, 2, {1, 1, 1, 0}},
+                                      {4, 1, {1, 1, 3, 3}}};
 
 std::array<std::uint32_t, 32> direction_numbers(std::size_t dim) {
   std::array<std::uint32_t, 32> v{};
@@ -75,7 +76,7 @@ std::array<std::uint32_t, 32> direction_numbers(std::size_t dim) {
 }  // namespace
 
 std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, std::uint64_t seed) {
-  if (dims < 1 || dims > 5) throw std::invalid_argument("sobol_points: 1 to 5 dimensions");
+  if (dims < 1 || dims > 6) throw std::invalid_argument("sobol_points: 1 to 6 dimensions");
   std::vector<std::array<std::uint32_t, 32>> v(dims);
   std::vector<std::uint32_t> shift(dims, 0u), x(dims, 0u);
   detail::Uniform rnd(seed);
@@ -108,13 +109,13 @@ std::vector<std::vector<double>> latin_hypercube_points(std::size_t n, std::size
 }
 
 ScenarioSample nominal_sample(const Scenario& s) {
-  return {1.0, s.impact.position_m.value_or(s.arm.l2_m), s.impact.time_s, s.absorber.beta0_rad, s.arm.tip_mass_kg};
+  return {1.0, s.impact.position_m.value_or(s.arm.l2_m), s.impact.time_s, s.absorber.beta0_rad, s.arm.tip_mass_kg, s.arm.link_damping_ratio};
 }
 
 std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Scenario& nominal, int count, std::uint64_t seed) {
   if (!u.scenarios.empty() && seed == u.seed) return u.scenarios;
   std::vector<std::size_t> uncertain;
-  for (std::size_t k = 0; k < 5; ++k)
+  for (std::size_t k = 0; k < kUncertainNames.size(); ++k)
     if (u.ranges[k]) uncertain.push_back(k);
   const auto n = static_cast<std::size_t>(count);
   std::vector<std::vector<double>> p;
@@ -129,8 +130,8 @@ std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Sc
   }
   std::vector<ScenarioSample> out(n, nominal_sample(nominal));
   for (std::size_t i = 0; i < n; ++i) {
-    double* fields[5] = {&out[i].impact_speed_scale, &out[i].impact_position_m, &out[i].impact_time_s, &out[i].beta0_rad,
-                         &out[i].tip_mass_kg};
+    double* fields[kUncertainNames.size()] = {&out[i].impact_speed_scale, &out[i].impact_position_m, &out[i].impact_time_s,
+                                              &out[i].beta0_rad,          &out[i].tip_mass_kg,       &out[i].link_damping_ratio};
     for (std::size_t j = 0; j < uncertain.size(); ++j) {
       const std::size_t k = uncertain[j];
       const UncertainRange& r = *u.ranges[k];
@@ -149,6 +150,11 @@ Scenario apply_sample(const Scenario& nominal, double nominal_speed_m_s, const S
   sc.impact.time_s = s.impact_time_s;
   sc.absorber.beta0_rad = s.beta0_rad;
   sc.arm.tip_mass_kg = s.tip_mass_kg;
+  if (s.link_damping_ratio != nominal.arm.link_damping_ratio || !nominal.arm.modal_damping_ratios.empty()) {
+    // A sampled damping ratio is every mode's; the nominal sample keeps the scenario's own.
+    if (s.link_damping_ratio != nominal.arm.link_damping_ratio) sc.arm.modal_damping_ratios.clear();
+    sc.arm.link_damping_ratio = s.link_damping_ratio;
+  }
   return sc;
 }
 

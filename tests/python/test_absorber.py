@@ -175,3 +175,21 @@ def test_a_multi_objective_search_returns_its_archive():
     for p in pts:
         assert not any(all(q[k] <= p[k] for k in range(2)) and q != p for q in pts)
     assert sum(m["knee"] for m in mo["archive"]) == 1
+
+
+def test_every_result_carries_the_bare_arm_and_flags_a_worse_design():
+    # Reference: the closed-form definitions (ratio = t_a / t_a of the bare arm) and the C++
+    # verdict for the main job's optimum at 1 % link damping, where the bare arm settles first
+    # (tests/test_hardware_checks.cpp shows the same numbers from the library).
+    sc = {"model": "exact", "simulation": {"t_end_s": 20.0}, "metrics": {"residual_window_s": 2.0},
+          "impact": {"target_peak_m": 0.0881}, "arm": {"link_damping_ratio": 0.01}}
+    model = absorber.Model(sc)
+    bare = model.bare_arm
+    assert bare["modes"] == 1 and bare["modal_damping_ratios"] == [0.01]
+    s = absorber.simulate(model, {"m3_kg": 0.05, "c2_N_m_s_per_rad": 0.000999955, "rc3_m": 0.1, "r_m": 0.7409722})
+    d = s.to_dict()
+    assert d["bare_arm"] == bare
+    assert s.benefit == d["benefit"]
+    assert s.benefit["worse_than_bare_arm"] is True
+    assert s.benefit["ratio_to_bare_arm"] == pytest.approx(s.attenuation_time_s / bare["attenuation_time_s"], rel=1e-12)
+    assert absorber.simulate(model, absorber=False).benefit is None

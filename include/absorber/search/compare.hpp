@@ -78,6 +78,7 @@ struct ComparisonResult {
   ComparisonOptions options;
   Scenario scenario;  // the design scenario (the rod's bounds file), calibrated speed made explicit
   double design_speed_m_s = 0.0, design_uncontrolled_peak_m = 0.0, threshold_m = 0.0;
+  UncontrolledReference bare_arm;  // the arm without absorber at the design impact (same scenario)
   std::vector<FamilyComparison> families;  // rod-2to1, tmd, nes
   std::optional<ActivationEstimate> rod_activation;  // at the design impact
   long simulations = 0, failed = 0;

@@ -27,9 +27,10 @@ struct ScenarioSample {
   double impact_time_s = 0.0;
   double beta0_rad = 0.0;
   double tip_mass_kg = 0.0;
+  double link_damping_ratio = 0.0;  // every mode's (the scenario's per-mode list is replaced)
 };
-inline constexpr std::array<const char*, 5> kUncertainNames = {"impact_speed_scale", "impact_position_m", "impact_time_s",
-                                                               "beta0_rad", "tip_mass_kg"};
+inline constexpr std::array<const char*, 6> kUncertainNames = {"impact_speed_scale", "impact_position_m", "impact_time_s",
+                                                               "beta0_rad",          "tip_mass_kg",       "link_damping_ratio"};
 
 struct UncertaintyOptions {
   int samples = 0;  // K (0: no uncertainty)
@@ -37,7 +38,7 @@ struct UncertaintyOptions {
   Sampling sampling = Sampling::Sobol;
   // Ranges, in kUncertainNames order; beta0 is drawn log-uniformly (t_a goes roughly like
   // log(1 / beta0), MODEL-NOTES.md), the others uniformly.
-  std::array<std::optional<UncertainRange>, 5> ranges{};
+  std::array<std::optional<UncertainRange>, kUncertainNames.size()> ranges{};
   std::vector<ScenarioSample> scenarios;  // an explicit list instead (then samples = its size)
   // The fresh sample the report validates the robust and the nominal optima on (not used in the search).
   int validation_samples = 64;
@@ -56,7 +57,7 @@ struct RobustOptions {
 // the mean of the upper (1 - alpha) K of them, the boundary one counted by its fraction.
 double robust_statistic(const std::vector<double>& values, const RobustOptions& options);
 
-// Sobol points (Joe and Kuo 2008 direction numbers, dimensions 1-5), the first n including the
+// Sobol points (Joe and Kuo 2008 direction numbers, dimensions 1-6), the first n including the
 // origin, each dimension XOR-shifted by a seed-derived 32-bit word (seed 0: unshifted). In [0, 1).
 std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, std::uint64_t seed);
 // Latin hypercube: each dimension's n strata each hold one point, uniform within.
