@@ -127,7 +127,7 @@ std::string small_bounds(const std::string& pso_extra = "") {
     "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                   "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
     "pso": {"swarm_size": 4, "iterations": 2)" +
-         pso_extra + R"(}, "polish": {"max_evaluations": 5}})";
+         pso_extra + R"(}, "polish": {"max_evaluations": 5}, "checks": {"modal_extra_modes": 1}})";
 }
 
 void expect_bad_bounds(const std::string& text, const std::string& message) {

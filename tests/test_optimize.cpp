@@ -27,6 +27,7 @@ const Model& calibrated_model() {
 
 OptimizeOptions small_options(int threads, bool early) {
   OptimizeOptions o;
+  o.modal_check_extra_modes = 1;  // 2 modes: the check runs, at a small cost
   o.pso.swarm_size = 8;
   o.pso.iterations = 5;
   o.pso.seed = 3;
@@ -165,6 +166,7 @@ TEST(OptimizeFamilies, TmdSearchIsNoWorseThanWarburtonsDesigns) {
   // default (Warburton, 50 g at the tip), both evaluated exactly in the same run.
   OptimizeProblem p = read_bounds_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/tmd.json");
   p.options.threads = 2;
+  p.options.modal_check_extra_modes = 0;  // the hardware checks have their own tests (test_hardware_checks)
   const Model model = build_model(p.scenario);
   const OptimizeSummary s = optimize(model, p.options);
   ASSERT_EQ(s.optimum.status, EvaluationStatus::Exact);
@@ -187,6 +189,7 @@ TEST(OptimizeFamilies, NesSearchRunsAndBeatsItsDefault) {
   // exactly, here the scenario's own NES (k3 = 1e5, c = 0.05, 50 g at the tip). Short run.
   OptimizeProblem p = read_bounds_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/nes.json");
   p.options.threads = 2;
+  p.options.modal_check_extra_modes = 0;
   p.options.pso.iterations = 5;
   p.options.polish.max_evaluations = 10;
   const Model model = build_model(p.scenario);

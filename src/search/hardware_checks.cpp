@@ -146,10 +146,12 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
   } else if (c.converged) {
     c.message = "Converged in the modes: t_a " + list + " (each within " + fmt(100.0 * c.tolerance_relative) + " %).";
   } else {
+    const bool undamped = s.arm.damping_ratio(base) == 0.0;  // the first added mode's
     c.message = "NOT CONVERGED IN THE MODES: t_a " + list + "; the answer depends on how many beam modes are modelled (tolerance " +
                 fmt(100.0 * c.tolerance_relative) + " %). The higher modes take part of the impact" +
-                (s.arm.damping_ratio(1) == 0.0 ? " and, with no structural damping, nothing damps them" : "") +
-                ": give the link its damping (arm.link_damping_ratio) and search with more modes.";
+                (undamped ? " and, with no structural damping, nothing damps them: give the link its damping "
+                            "(arm.link_damping_ratio) and search with more modes (--modes)."
+                          : ": search with more modes (--modes) to design for them.");
     if (!worst.empty()) c.message += " " + worst + ".";
   }
   if (!c.skipped_modes.empty())

@@ -25,6 +25,7 @@ SMALL_BOUNDS = {
                   "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
     "pso": {"swarm_size": 6, "iterations": 3, "seed": 2},
     "polish": {"max_evaluations": 4},
+    "checks": {"modal_extra_modes": 1},  # the hardware checks run, with 2 modes only (cheap)
 }
 
 SCENARIO = {"model": "exact", "simulation": {"t_end_s": 30.0}, "impact": {"speed_m_s": 200.0}}
