@@ -13,6 +13,7 @@
 #include <set>
 
 #include "absorber/analysis/calibration.hpp"
+#include "absorber/model/coefficients.hpp"
 #include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/robust.hpp"
@@ -198,7 +199,9 @@ TEST(HardwareChecks, ModalConvergenceReRunsEachModeCountAsItsOwnCalibratedModel)
   EXPECT_NEAR(c.runs[1].bare_arm.peak_endpoint_deflection_m, 0.0881, 0.0881e-3);  // calibrated: within 0.1 %
   // The verdict is the stated rule on those numbers.
   const double t1 = c.runs[0].design.metrics.attenuation.time_s, t2 = c.runs[1].design.metrics.attenuation.time_s;
-  const bool agree = !c.runs[1].design.metrics.attenuation.censored && std::abs(t2 - t1) <= kModalConvergenceTolerance * t1;
+  const double w = compute_coefficients(m, kMainOptimum).omega_phi_rad_s;
+  EXPECT_DOUBLE_EQ(c.tolerance_s, std::max(kModalConvergenceTolerance * t1, M_PI / w));
+  const bool agree = !c.runs[1].design.metrics.attenuation.censored && std::abs(t2 - t1) <= c.tolerance_s;
   EXPECT_EQ(c.converged, agree);
   // Beyond the accepted modes nothing runs, and the message says so.
   Scenario s3 = main_job_scenario(0.002);

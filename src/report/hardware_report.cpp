@@ -69,6 +69,7 @@ json modal_convergence_json(const ModalConvergence& c) {
   }
   return {{"converged", c.converged},
           {"tolerance_relative", c.tolerance_relative},
+          {"tolerance_s", c.tolerance_s},
           {"runs", runs},
           {"skipped_modes", c.skipped_modes},
           {"message", c.message}};

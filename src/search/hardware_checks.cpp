@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "absorber/analysis/calibration.hpp"
+#include "absorber/model/coefficients.hpp"
 #include "search/parallel_runs.hpp"
 
 namespace absorber {
@@ -124,16 +125,15 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
 
   const ModalRun& first = c.runs.front();
   const double t0 = first.design.metrics.attenuation.time_s;
+  const double half_period_s = M_PI / compute_coefficients(model, design).omega_phi_rad_s;
+  c.tolerance_s = std::max(c.tolerance_relative * t0, half_period_s);
   bool all = true;
   std::string worst;
-  double worst_change = 0.0;
   for (const ModalRun& r : c.runs) {
     const Metrics& m = r.design.metrics;
-    const double change = std::abs(m.attenuation.time_s - t0) / std::max(t0, 1e-9);
-    const bool agrees = r.ok && !m.attenuation.censored && change <= c.tolerance_relative;
+    const bool agrees = r.ok && !m.attenuation.censored && std::abs(m.attenuation.time_s - t0) <= c.tolerance_s;
     all = all && agrees;
-    if (!r.ok) worst = worst.empty() ? std::to_string(r.modes) + " modes: the run failed (" + r.failure + ")" : worst;
-    if (r.ok && change > worst_change) worst_change = change;
+    if (!r.ok && worst.empty()) worst = std::to_string(r.modes) + " modes: the run failed (" + r.failure + ")";
   }
   c.converged = all && c.runs.size() > 1;
   std::string list;
@@ -144,11 +144,12 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
     c.message = "Not checked: no more modes than the scenario's " + std::to_string(base) + " can be run (at most " +
                 std::to_string(kMaxModesAccepted) + ").";
   } else if (c.converged) {
-    c.message = "Converged in the modes: t_a " + list + " (each within " + fmt(100.0 * c.tolerance_relative) + " %).";
+    c.message = "Converged in the modes: t_a " + list + " (each within " + fmt(c.tolerance_s) + " s: " + fmt(100.0 * c.tolerance_relative) +
+                " % of t_a or half a link period, whichever is larger).";
   } else {
     const bool undamped = s.arm.damping_ratio(base) == 0.0;  // the first added mode's
     c.message = "NOT CONVERGED IN THE MODES: t_a " + list + "; the answer depends on how many beam modes are modelled (tolerance " +
-                fmt(100.0 * c.tolerance_relative) + " %). The higher modes take part of the impact" +
+                fmt(c.tolerance_s) + " s: " + fmt(100.0 * c.tolerance_relative) + " % of t_a or half a link period). The higher modes take part of the impact" +
                 (undamped ? " and, with no structural damping, nothing damps them: give the link its damping "
                             "(arm.link_damping_ratio) and search with more modes (--modes)."
                           : ": search with more modes (--modes) to design for them.");

@@ -36,12 +36,16 @@ struct ModalRun {
   UncontrolledReference bare_arm;  // the bare arm with these modes
 };
 
-// t_a changes by less than this fraction between the scenario's modes and each added mode.
+// t_a changes by less than this fraction between the scenario's modes and each added mode, or
+// by less than half a period of the link's first mode: t_a is the last time an oscillation reaches
+// the threshold, so a small change of amplitude moves it by up to half a period at once, and
+// changes below that are the metric's resolution, not the physics.
 inline constexpr double kModalConvergenceTolerance = 0.02;
 
 struct ModalConvergence {
   std::vector<ModalRun> runs;  // the scenario's own modes first, then each added one
   double tolerance_relative = kModalConvergenceTolerance;
+  double tolerance_s = 0.0;    // max(tolerance_relative t_a, half a link period) of the first run
   bool converged = false;      // every run settles and its t_a is within the tolerance of the first
   std::vector<int> skipped_modes;  // over kMaxModesAccepted: not run (said in the message)
   std::string message;
