@@ -16,7 +16,7 @@ PACKAGES=(
   python3-scipy  # the independent SciPy implementation that a test compares against
   libpagmo-dev   # the peer optimiser of bench/bench_pagmo (pagmo2's pso_gen)
   gnuplot-nox    # the figures of report.html (without it the reports say how to get them)
-  libopenmpi-dev openmpi-bin  # absorber-opt under mpirun (issue 16); without them it runs on threads
+  libopenmpi-dev openmpi-bin  # absorber-opt under mpirun; without them it runs on threads
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # the Python module, its tests, examples/sweep_r.py
   clang libclang-rt-14-dev libomp-14-dev  # ./setup.sh fuzz: libFuzzer, its sanitizers, clang's OpenMP
 )

@@ -1,6 +1,6 @@
 // absorber-opt: the user's main job. Reads a bounds file (scenario + variable bounds + search
 // settings), runs PSO + NLopt polish on a thread-parallel simulation kernel, and writes the
-// optimum and Pareto reports (README.md, "absorber-opt").
+// optimum and Pareto reports (docs/outputs.md, docs/search.md).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>

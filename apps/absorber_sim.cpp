@@ -1,5 +1,5 @@
 // absorber-sim: one simulation of the flexible arm with (or without) the absorber.
-// Entry point of the kernel: scenario -> Model -> simulate -> summary (README.md).
+// Entry point of the kernel: scenario -> Model -> simulate -> summary (docs/outputs.md).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """An independent implementation of the paper model in Python/SciPy (issue 7, peer 1).
 
-Everything is written again here from the paper and MODEL-NOTES.md, not read from the C++ code:
+Everything is written again here from the paper and docs/model.md, not read from the C++ code:
 the tip-mass mode shape (brentq on the frequency equation), the integrals (scipy quad), the
 coefficients of eqs (25)-(26), the Sec 8 motion, the joints-locked impact of eq (18), the
 integration (solve_ivp, DOP853 or LSODA) and the metrics (t_a, peak, residual from a fine grid of
@@ -26,7 +26,7 @@ import numpy as np
 from scipy.integrate import quad, solve_ivp
 from scipy.optimize import brentq
 
-# Table 1, Sec 8, MODEL-NOTES.md
+# Table 1, Sec 8, docs/model.md
 L1, L2, E, RHO, H, B, MB = 1.0, 1.0, 71e9, 2710.0, 0.05, 0.03, 0.3
 RHO2 = RHO * H * B
 EI = E * B * H**3 / 12.0

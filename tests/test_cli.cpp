@@ -1,5 +1,5 @@
 // absorber-sim as a user runs it: exit status 2 and one message for each class of bad input,
-// no output file left behind; a good run writes summary.json (with the keys README.md lists)
+// no output file left behind; a good run writes summary.json (with the keys docs/outputs.md lists)
 // and response.csv.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -183,7 +183,7 @@ TEST(CliOpt, SmallRunWritesEveryReport) {
   EXPECT_TRUE(j["scenario"]["calibrated"].get<bool>());
   EXPECT_FALSE(j["interrupted"].get<bool>());
   EXPECT_NEAR(j["paper_optimum"]["design"]["m3_kg"].get<double>(), 0.0507, 1e-12);
-  // t_a against beta0 (MODEL-NOTES.md asks every report to show it): beta0 / 10, beta0, beta0 * 10.
+  // t_a against beta0 (docs/model.md: every report shows it): beta0 / 10, beta0, beta0 * 10.
   ASSERT_EQ(j["beta0_sensitivity"].size(), 3u);
   EXPECT_NEAR(j["beta0_sensitivity"][0]["beta0_rad"].get<double>(), 1e-4, 1e-18);
   EXPECT_EQ(j["beta0_sensitivity"][1]["attenuation_time_s"], j["optimum"]["attenuation_time_s"]);

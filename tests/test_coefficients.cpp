@@ -1,6 +1,6 @@
 // Coefficients of eqs (25)-(29), (64).
 // References: identities of the printed formulas (b4 = 2 b3, eq 64's two forms of v), the rod
-// inertia of MODEL-NOTES.md (I_zz3 = m3 (2 rc3)^2 / 12), the 2:1 tuning rule, and B1 against an
+// inertia of docs/model.md (I_zz3 = m3 (2 rc3)^2 / 12), the 2:1 tuning rule, and B1 against an
 // independent trapezoid integration of a finite-difference slope.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Metric definitions (MODEL-NOTES.md) on synthetic signals with known answers:
+// Metric definitions (docs/model.md, Metrics) on synthetic signals with known answers:
 // a decaying sine A e^{-t/tau} sin(w t) falls below L for good at tau ln(A/L) (to within the
 // quarter period where the last peak above L sits); a beating signal that rises again must give
 // the *last* time at or above L; a constant-amplitude signal is censored.

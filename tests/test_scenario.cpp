@@ -1,5 +1,5 @@
 // Scenario parsing and validation: each class of bad input gets one message naming the JSON
-// pointer (or flag), the value and the rule. Reference: the rules of README.md's schema.
+// pointer (or flag), the value and the rule. Reference: the rules of docs/scenario.md.
 #include <gtest/gtest.h>
 
 #include "absorber/core/error.hpp"

@@ -5,7 +5,7 @@
 //   simulate / run_slow_flow / activation_at_impact   and   read_bounds_file -> optimize
 //   -> summary_json / OptimizeSummary
 //
-// Layers, lowest first (README.md, "Architecture"): core, model, dynamics, analysis, search,
+// Layers, lowest first (docs/architecture.md): core, model, dynamics, analysis, search,
 // report. Everything else is internal (src/), not installed.
 #include "absorber/core/error.hpp"
 #include "absorber/model/absorber_family.hpp"

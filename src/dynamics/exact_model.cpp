@@ -195,7 +195,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
     c22_ = design_->c2_N_m_s_per_rad;
   }
 
-  // Stiffness: strain energy of the beam (MODEL-NOTES.md), and the absorber spring.
+  // Stiffness: strain energy of the beam (docs/model.md), and the absorber spring.
   const double EI = a.flexural_rigidity_N_m2();
   K_ = Eigen::MatrixXd::Zero(dofs(), dofs());
   for (int i = 0; i < N; ++i)

@@ -30,7 +30,7 @@ Coefficients compute_coefficients(const Model& model, const std::optional<Absorb
     c.beta_r_per_m = model.mode().du(r);  // eq (22)
     c.B1r_per_m = model.B1(r);
     const double ur = c.u1r, br = c.beta_r_per_m, B1r = c.B1r_per_m;
-    // Eqs (25)-(26) as printed; rod of length 2 rc3 (MODEL-NOTES.md).
+    // Eqs (25)-(26) as printed; rod of length 2 rc3 (docs/model.md).
     c.m11_kg += m3 * (ur * ur + br * br * rc * rc);
     c.b1 = {m3 * rc * (br * br * r - B1r), m3 * l1 * br * br * rc, m3 * l1 * B1r};
     c.b2 = m3 * rc * (br * br * r - B1r);

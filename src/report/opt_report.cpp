@@ -386,7 +386,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
   if (!s.beta0_sensitivity.empty() && rod) {
-    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; MODEL-NOTES.md):";
+    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {
       os << " beta0 = " << num(b0) << " rad: ";
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected)

@@ -274,7 +274,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   if (!f.point_absorber)
   out.push_back({"beta0",
                  "t_a against the initial absorber angle beta0 (beta = 0 is invariant, so t_a depends on beta0; "
-                 "MODEL-NOTES.md). The impact is the same for every point.",
+                 "docs/model.md). The impact is the same for every point.",
                  "set title " + gp("t_a against the initial absorber angle beta0\n" + sub) +
                      "\nset logscale x\nset xlabel 'beta0 [rad]'\nset ylabel 't_a to the threshold [s]'\nset yrange [0:*]\nset offsets graph 0.1, graph 0.1, graph 0.1, 0\n"
                      "plot " + file("beta0_sensitivity.csv") + " every ::1 using 1:2 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#1f77b4' title 't_a', " +
@@ -585,7 +585,7 @@ ReportOutcome write_report_impl(const std::string& dir, const std::string& gnupl
        << kStyle << "\n</style>\n</head>\n<body>\n";
   html << "<h1>" << (f.optimizer ? "Absorber optimisation" : "Absorber simulation") << ": model <code>" << escape(f.model)
        << "</code></h1>\n<p class=\"lead\">" << escape(f.scenario_statement) << ". Model <code>paper</code>: eqs (25)-(26) "
-       << "as printed; <code>exact</code>: exact absorber kinematics (README); <code>slowflow</code>: the modulation "
+       << "as printed; <code>exact</code>: exact absorber kinematics (docs/model.md); <code>slowflow</code>: the modulation "
        << "equations (56)-(61).</p>\n";
   if (!notes.empty()) {
     html << "<div class=\"warn\"><ul>\n";
@@ -607,7 +607,7 @@ ReportOutcome write_report_impl(const std::string& dir, const std::string& gnupl
         html << "<tr><td>" << names[k] << "</td><td class=\"num\">" << num(paper[k]) << "</td><td class=\"num\">"
              << num(od.at(names[k]).get<double>()) << "</td></tr>\n";
       html << "</table>\n<p class=\"note\">The search agrees on the light, short, well-damped absorber (at or next to "
-              "the bounds) and places it further out along the link (README).</p>\n";
+              "the bounds) and places it further out along the link (docs/findings.md).</p>\n";
     }
   } else {
     html << "<p class=\"note\">Not in this run's directory: <code>absorber-report --reproduce " << escape(dir)

@@ -96,7 +96,7 @@ std::string scenario_statement(const Model& model) {
   if (model.calibrated()) {
     os << "CALIBRATED scenario: the impact speed " << model.impact_speed_m_s() << " m/s was solved for so that the "
        << "uncontrolled endpoint peak is " << *im.target_peak_m << " m (the paper prints 0.3 m/s, which gives "
-       << "orders of magnitude less with Table 1; see MODEL-NOTES.md)";
+       << "orders of magnitude less with Table 1; see docs/model.md, Impact and calibration)";
   } else {
     os << "impact as given: " << im.mass_kg << " kg at " << model.impact_speed_m_s() << " m/s";
   }
@@ -230,7 +230,7 @@ void add_activation_json(json& j, const ActivationEstimate& a) {
   j["activation_threshold_m"] = a.threshold_m;
   j["engages"] = a.engages;
   j["first_exchange_time_s"] = a.first_exchange_time_s ? json(*a.first_exchange_time_s) : json(nullptr);
-  j["activation"] = {{"basis", "slow flow of eqs (25)-(26) linearised about a2 = 0 at the impact (README)"},
+  j["activation"] = {{"basis", "slow flow of eqs (25)-(26) linearised about a2 = 0 at the impact (docs/model.md)"},
                      {"threshold_m", a.threshold_m},
                      {"link_amplitude_m", a.link_amplitude_m},
                      {"growth_rate_per_s", a.growth_rate_per_s},

@@ -1,5 +1,5 @@
 #pragma once
-// Attenuation metrics of Sec 8 as MODEL-NOTES.md defines them, computed while the samples
+// Attenuation metrics of Sec 8 as docs/model.md defines them, computed while the samples
 // stream in (no stored response needed), so the optimiser pays nothing for them.
 #include <array>
 #include <cmath>

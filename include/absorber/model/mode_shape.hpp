@@ -1,6 +1,6 @@
 #pragma once
 // First bending mode of link 2 (clamped at joint 2, free end with a point tip mass),
-// normalised so that u1(l2) = 1: then phi1 is the tip deflection in metres (MODEL-NOTES.md).
+// normalised so that u1(l2) = 1: then phi1 is the tip deflection in metres (docs/model.md).
 #include <string>
 
 namespace absorber {

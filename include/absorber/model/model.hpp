@@ -20,7 +20,7 @@ struct ModeIntegrals {
   double B2_kg = 0.0;           // rho2 * int u1^2
   double B3_kg_m = 0.0;         // rho2 * int u1 x
   double B4_kg = 0.0;           // rho2 * int u1
-  double k11_N_per_m = 0.0;     // E2 I2 * int u1''^2 (strain energy form, MODEL-NOTES.md)
+  double k11_N_per_m = 0.0;     // E2 I2 * int u1''^2 (strain energy form, docs/model.md)
   double k11_paper_form_N_per_m = 0.0;  // E2 I2 * int u1'''' u1 as printed (differs with a tip mass)
   double u1_tip = 1.0;          // u1(l2)
 };

@@ -1,7 +1,7 @@
 #pragma once
 // A scenario: every input of one simulation, in SI units, with units in the names.
-// Parsed from JSON (schema in README.md) over the embedded default, which is Table 1 of the
-// paper + the Sec 8 motion and impact + the default absorber of MODEL-NOTES.md.
+// Parsed from JSON (schema in docs/scenario.md) over the embedded default, which is Table 1 of the
+// paper + the Sec 8 motion and impact + the default absorber (docs/model.md).
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -44,7 +44,7 @@ struct PointAbsorberDesign {
   std::optional<double> frequency_ratio, damping_ratio;
   std::optional<double> k_N_per_m;
   std::optional<double> c_N_s_per_m;  // TMD (with k_N_per_m) and NES
-  double k3_N_per_m3 = 1e5;           // NES: force k3 z^3 (default: a good sink for the calibrated impact, README)
+  double k3_N_per_m3 = 1e5;           // NES: force k3 z^3 (default: a good sink for the calibrated impact, docs/findings.md)
 };
 inline constexpr double kNesDefaultDamping_N_s_per_m = 0.05;
 
@@ -67,7 +67,7 @@ enum class TuningKind { FrequencyRatio, ExplicitStiffness };
 struct AbsorberSettings {
   bool enabled = true;
   AbsorberDesign design;
-  double beta0_rad = 1e-3;  // beta = 0 is invariant: the absorber needs a start (MODEL-NOTES.md)
+  double beta0_rad = 1e-3;  // beta = 0 is invariant: the absorber needs a start (docs/model.md)
   TuningKind tuning = TuningKind::FrequencyRatio;
   double frequency_ratio = 2.0;       // omega_phi / omega_beta; 2 is the 2:1 internal resonance
   double k22_N_m_per_rad = 0.0;       // used with ExplicitStiffness
@@ -100,7 +100,7 @@ enum class MotionKind { Sec8, None, Free };
 // The ODE integrator (all SUNDIALS). The explicit pairs run in ARKStep with the table given
 // explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel before issue 11, kept
 // for comparison: SUNDIALS 6.4.1's ERKStep takes every table whose last node is 1 as
-// first-same-as-last, which Fehlberg 7(8) is not (README, "The integrator").
+// first-same-as-last, which Fehlberg 7(8) is not (docs/model.md, "The integrator").
 enum class IntegratorKind { CvodeAdams, ErkStepFehlberg78, Fehlberg78, PrinceDormand87, Verner87, Verner98 };
 std::string to_string(IntegratorKind kind);
 // Every kind by its scenario name, in enum order.

@@ -14,7 +14,7 @@ namespace absorber {
 nlohmann::json coefficients_json(const Model& model, const Coefficients& c);
 nlohmann::json metrics_json(const Metrics& m);
 
-// summary.json: the keys listed in README.md. `activation`: the design's activation estimate
+// summary.json: the keys listed in docs/outputs.md. `activation`: the design's activation estimate
 // (activation_at_impact, analysis/slow_flow.hpp), given with a design; the writers compute nothing.
 nlohmann::json summary_json(const Model& model, const std::optional<AbsorberDesign>& design,
                             const SimulationResult& result, const std::optional<ActivationEstimate>& activation);

@@ -61,7 +61,7 @@ struct DesignEvaluation {
   std::optional<RobustStats> robust;  // a robust search's design: then metrics are its worst scenario's
 };
 
-// Objective (seconds), documented in README "Objective":
+// Objective (seconds), documented in docs/model.md, "Metrics":
 //   t_a                                   when the response falls below the threshold for good;
 //   T (1 + residual / threshold)          when censored (T = horizon - impact time), so that a
 //                                         censored design is always worse than any attenuated one

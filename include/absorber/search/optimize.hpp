@@ -208,7 +208,7 @@ struct OptimizeSummary {
   // "paper" and the reverse), at the same impact speed: does the other model agree?
   std::string other_model;
   DesignEvaluation optimum_other_model, paper_optimum_other_model;
-  // The optimum at other initial absorber angles (MODEL-NOTES.md: t_a depends on beta0 roughly
+  // The optimum at other initial absorber angles (docs/model.md: t_a depends on beta0 roughly
   // like log(1 / beta0), and the reports show it): beta0 / 10, the scenario's, beta0 * 10.
   std::vector<std::pair<double, DesignEvaluation>> beta0_sensitivity;
   // The landscape through the optimum (issue 18): its neighbours within manufacturing tolerances

@@ -36,7 +36,7 @@ struct UncertaintyOptions {
   std::uint64_t seed = 1;
   Sampling sampling = Sampling::Sobol;
   // Ranges, in kUncertainNames order; beta0 is drawn log-uniformly (t_a goes roughly like
-  // log(1 / beta0), MODEL-NOTES.md), the others uniformly.
+  // log(1 / beta0), docs/model.md), the others uniformly.
   std::array<std::optional<UncertainRange>, 5> ranges{};
   std::vector<ScenarioSample> scenarios;  // an explicit list instead (then samples = its size)
   // The fresh sample the report validates the robust and the nominal optima on (not used in the search).
