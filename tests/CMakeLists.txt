@@ -89,3 +89,13 @@ add_test(NAME Architecture.CheckFindsAPublicHeaderIncludingAnInternalOne
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/private -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(Architecture.CheckFindsAPublicHeaderIncludingAnInternalOne PROPERTIES
   PASS_REGULAR_EXPRESSION "1 violation\\(s\\).*include/absorber/model/leaky.hpp \\(public\\): includes the internal header \"model/internal.hpp\"")
+
+# The repository stands on its own (tests/check_docs.sh): no tracked file but .ci/ refers to a file
+# outside it; every relative link (and #anchor) in README.md and docs/*.md resolves and every docs
+# page is linked from README.md; the user-facing pages carry no issue or session numbers. Each
+# check first finds exactly the faults planted in a fixture, so it cannot pass by checking nothing.
+add_test(NAME Docs.NoReferenceOutsideRepository COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR} outside)
+add_test(NAME Docs.RelativeLinksResolve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR} links)
+add_test(NAME Docs.NoIssueOrSessionNumbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR} numbers)
+set_tests_properties(Docs.NoReferenceOutsideRepository PROPERTIES PASS_REGULAR_EXPRESSION "checked [0-9]+ files .*: 0 found")
+set_tests_properties(Docs.RelativeLinksResolve PROPERTIES PASS_REGULAR_EXPRESSION "checked [1-9][0-9]* relative links .*: 0 broken")
