@@ -27,19 +27,17 @@ list_files() {
   fi
 }
 
-# Prints "file:line: text" for every reference outside the repository; the count on fd 3.
+# Prints "file:line: text" for every reference outside the repository; the counts "files hits" on fd 3.
 scan_outside() {
-  local dir=$1 files=0 hits=0 f
+  local dir=$1 files=() f out
   while IFS= read -r f; do
     case "$f" in .ci/*) continue ;; esac
-    [ -f "$dir/$f" ] || continue
-    files=$((files + 1))
-    # -I: binary files (figures) are skipped.
-    if out=$(grep -I -n -E "$outside_pattern" "$dir/$f"); then
-      while IFS= read -r line; do echo "$f:$line"; hits=$((hits + 1)); done <<<"$out"
-    fi
+    [ -f "$dir/$f" ] && files+=("$f")
   done < <(list_files "$dir")
-  echo "$files $hits" >&3
+  # -I: binary files (figures) are skipped; grep exits 1 when nothing matches.
+  out=$(cd "$dir" && printf '%s\0' "${files[@]}" | xargs -0 grep -I -n -E "$outside_pattern" -- || true)
+  [ -n "$out" ] && echo "$out"
+  echo "${#files[@]} $(grep -c . <<<"$out" || true)" >&3
 }
 
 # GitHub's heading anchor: lower case, punctuation dropped (hyphens and underscores kept), spaces to hyphens.
@@ -84,7 +82,10 @@ scan_links() {
         fi
         if [ -n "$anchor" ]; then
           anchored=$((anchored + 1))
-          if ! anchors_of "$dir/$path" | grep -qxF "$anchor"; then
+          # Each file's anchors once, in a cache beside the fixture.
+          local cache="$fixture/anchors.$(tr '/.' '__' <<<"$dir/$path")"
+          [ -f "$cache" ] || anchors_of "$dir/$path" >"$cache"
+          if ! grep -qxF "$anchor" "$cache"; then
             echo "$md: link to $target: no heading with anchor #$anchor in $path"
             broken=$((broken + 1))
           fi
