@@ -126,7 +126,8 @@ case "$mode" in
     fi
     report=$(scan_outside "$root" 3>"$fixture.count")
     read -r files hits <"$fixture.count"
-    echo "checked $files files (all tracked files but .ci/) for references outside the repository: $hits found"
+    what="tracked files"; git -C "$root" rev-parse --is-inside-work-tree >/dev/null 2>&1 || what="files"
+    echo "checked $files files (all $what but .ci/) for references outside the repository: $hits found"
     if [ "$hits" -ne 0 ]; then echo "$report"; exit 1; fi
     ;;
   links)
