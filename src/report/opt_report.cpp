@@ -214,6 +214,9 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   // Whether the rod swung out of beta0 (a point absorber has no beta0).
   j["absorber_engages"] = rod ? json(s.absorber_engages(sc.absorber.beta0_rad)) : json(nullptr);
   j["optimum"] = evaluation_json(s.optimum);
+  if (s.optimum.status == EvaluationStatus::Exact)
+    j["optimum"]["build_sheet"] = build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
+                                                   s.options.constraints.max_spring_torque_N_m);
   // Whether the optimum engages by the slow flow's estimate, beside what the run showed.
   if (s.optimum.activation) add_activation_json(j["optimum"], *s.optimum.activation);
   j["uncontrolled"] = {{"attenuation_time_s", model.uncontrolled().attenuation_time_s},
@@ -393,6 +396,9 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   os << "\nBare arm (no absorber, same scenario): peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
      << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
+  if (s.optimum.status == EvaluationStatus::Exact)
+    os << build_sheet_markdown(build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
+                                                s.options.constraints.max_spring_torque_N_m));
   if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
   if (!s.beta0_sensitivity.empty() && rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";

@@ -204,7 +204,10 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                        {"attenuation_time_s", model.uncontrolled().attenuation_time_s},
                        {"censored", model.uncontrolled().censored}};
   j["bare_arm"] = bare_arm_json(model);
-  if (design) j["benefit"] = benefit_json(benefit_over_bare_arm(model, res.metrics));
+  if (design) {
+    j["benefit"] = benefit_json(benefit_over_bare_arm(model, res.metrics));
+    j["build_sheet"] = build_sheet_json(model, *design, res.metrics, res.k22_N_m_per_rad);
+  }
   json paper = {{"uncontrolled_peak_m", PaperStatements::uncontrolled_peak_m}};
   if (design && same_design(*design, paper_sec8_design())) {
     const auto& t = PaperStatements::sec8_reduction_times_s;
