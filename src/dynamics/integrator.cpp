@@ -26,7 +26,8 @@ IntegratorMethod kernel_method(IntegratorKind kind, bool dense) {
     m.erkstep_table = ARKODE_FEHLBERG_13_7_8;
   } else {
     m.stepper = IntegratorMethod::Stepper::ArkStepExplicit;
-    m.arkstep_table = kind;
+    // The ensemble integrator's pair, when SUNDIALS is asked for it (the tests' oracle).
+    m.arkstep_table = kind == IntegratorKind::EnsembleVerner98 ? IntegratorKind::Verner98 : kind;
     m.end_slope_stage = dense;
   }
   return m;

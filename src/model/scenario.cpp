@@ -28,7 +28,8 @@ std::string to_string(ImpactMode mode) {
 
 const std::vector<std::string>& integrator_names() {
   static const std::vector<std::string> names{"cvode-adams",        "erkstep-fehlberg-7-8", "fehlberg-7-8",
-                                              "prince-dormand-8-7", "verner-8-7",           "verner-9-8"};
+                                              "prince-dormand-8-7", "verner-8-7",           "verner-9-8",
+                                              "ensemble-verner98"};
   return names;
 }
 

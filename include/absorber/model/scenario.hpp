@@ -101,7 +101,9 @@ enum class MotionKind { Sec8, None, Free };
 // explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel before issue 11, kept
 // for comparison: SUNDIALS 6.4.1's ERKStep takes every table whose last node is 1 as
 // first-same-as-last, which Fehlberg 7(8) is not (README, "The integrator").
-enum class IntegratorKind { CvodeAdams, ErkStepFehlberg78, Fehlberg78, PrinceDormand87, Verner87, Verner98 };
+// EnsembleVerner98 is the same pair (with its own controller, not SUNDIALS') on the ensemble
+// integrator, W designs per SIMD register, each with its own step (src/dynamics/ensemble/).
+enum class IntegratorKind { CvodeAdams, ErkStepFehlberg78, Fehlberg78, PrinceDormand87, Verner87, Verner98, EnsembleVerner98 };
 std::string to_string(IntegratorKind kind);
 // Every kind by its scenario name, in enum order.
 const std::vector<std::string>& integrator_names();

@@ -1,0 +1,18 @@
+// The lane kernels for W = 8 (see lane_kernels.hpp; this file's compile flags are in CMakeLists.txt).
+#include "dynamics/ensemble/lane_kernels.hpp"
+
+namespace absorber::detail::ensemble {
+
+namespace {
+void stage_state_w(int m, int s, const double* a, const double* y, const double* K, const double* h, double* Y) {
+  stage_state<8>(m, s, a, y, K, h, Y);
+}
+void step_end_w(int m, int stages, const double* b, const double* e, const double* y, const double* K, const double* h,
+                double rtol, const double* atol, double* y_new, double* norm) {
+  step_end<8>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+}
+}  // namespace
+
+LaneKernels lane_kernels_w8() { return {8, &stage_state_w, &step_end_w}; }
+
+}  // namespace absorber::detail::ensemble

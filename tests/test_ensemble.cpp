@@ -1,0 +1,192 @@
+// The ensemble integrator (src/dynamics/ensemble/): a lane's run is the run of that design alone,
+// bit for bit, whatever its lane-mates, the batch's order and the register width (the invariant
+// the search's determinism rests on); and its numbers agree with ARKStep's with the same Verner
+// 9(8) pair at the same rtol (an independent implementation of the integration: SUNDIALS).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+
+#include "absorber/analysis/calibration.hpp"
+#include "absorber/model/model.hpp"
+#include "dynamics/ensemble/ensemble.hpp"
+#include "dynamics/ensemble/lane_kernels.hpp"
+
+namespace absorber {
+namespace {
+
+Scenario calibrated(const std::string& model, double t_end_s, IntegratorKind kind) {
+  Scenario s;
+  s.model = model;
+  s.impact.target_peak_m = 0.0881;
+  s.simulation.t_end_s = t_end_s;
+  s.simulation.integrator = kind;
+  return s;
+}
+
+// Designs across the main search's box (bounds/paper.json), the default one first.
+std::vector<std::optional<AbsorberDesign>> designs(const Model& m, int n) {
+  std::vector<std::optional<AbsorberDesign>> d;
+  const AbsorberDesign base = m.scenario().absorber.design;
+  d.push_back(base);
+  for (int k = 1; k < n; ++k) {
+    AbsorberDesign x = base;
+    const double u = (k * 0.618034) - static_cast<int>(k * 0.618034), v = (k * 0.414214) - static_cast<int>(k * 0.414214);
+    x.m3_kg = 0.05 + 0.25 * u;
+    x.c2_N_m_s_per_rad = 1e-4 + 9e-4 * v;
+    x.rc3_m = 0.1 + 0.4 * (1.0 - u);
+    x.r_m = 0.2 + 0.6 * v;
+    d.push_back(x);
+  }
+  return d;
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+void expect_same_bits(const SimulationResult& a, const SimulationResult& b, int i) {
+  ASSERT_EQ(a.ok, b.ok) << "design " << i << ": " << a.failure << " / " << b.failure;
+  EXPECT_EQ(bits(a.metrics.attenuation.time_s), bits(b.metrics.attenuation.time_s)) << "design " << i;
+  EXPECT_EQ(bits(a.metrics.peak_endpoint_deflection_m), bits(b.metrics.peak_endpoint_deflection_m)) << "design " << i;
+  EXPECT_EQ(bits(a.metrics.residual_deflection_m), bits(b.metrics.residual_deflection_m)) << "design " << i;
+  EXPECT_EQ(bits(a.metrics.max_abs_beta_rad), bits(b.metrics.max_abs_beta_rad)) << "design " << i;
+  EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations) << "design " << i;
+  EXPECT_EQ(a.steps, b.steps) << "design " << i;
+  EXPECT_EQ(bits(a.end_time_s), bits(b.end_time_s)) << "design " << i;
+}
+
+class EnsembleLanes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EnsembleLanes, ALaneIsTheRunAloneBitForBit) {
+  const Model m = build_model(calibrated(GetParam(), 12.0, IntegratorKind::EnsembleVerner98));
+  const auto d = designs(m, 11);
+  // Alone: simulate() with the ensemble integrator is one lane (W = 1).
+  std::vector<SimulationResult> alone;
+  Workspace ws(m);
+  for (const auto& x : d) alone.push_back(simulate(m, ws, x, {}));
+  // Mixed stops: half the runs with the search's early stops, so lanes end at different times.
+  std::vector<SimulateOptions> opts(d.size());
+  for (std::size_t i = 0; i < d.size(); i += 2) {
+    opts[i].stop_when_settled = true;
+    opts[i].stop_if_above_after_s = m.scenario().impact.time_s + 3.0;
+  }
+  std::vector<SimulationResult> alone_stopped(d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) alone_stopped[i] = simulate(m, ws, d[i], opts[i]);
+  for (int width : {1, 4, 8}) {
+    if (width > detail::ensemble_width()) continue;  // this CPU has no such registers
+    const auto forward = detail::simulate_batch(m, d, {SimulateOptions{}}, width);
+    auto rd = d;
+    std::reverse(rd.begin(), rd.end());
+    rd.push_back(d[3]);  // other lane-mates: a duplicate and another order
+    const auto backward = detail::simulate_batch(m, rd, {SimulateOptions{}}, width);
+    const auto stopped = detail::simulate_batch(m, d, opts, width);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      expect_same_bits(forward[i], alone[i], static_cast<int>(i));
+      expect_same_bits(backward[d.size() - 1 - i], alone[i], static_cast<int>(i));
+      expect_same_bits(stopped[i], alone_stopped[i], static_cast<int>(i));
+    }
+    expect_same_bits(backward.back(), alone[3], 3);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, EnsembleLanes, ::testing::Values("exact", "paper"));
+
+// The lane kernels of every width against the scalar one on the same numbers (the arithmetic the
+// bit-for-bit invariant rests on, checked apart from any model).
+TEST(EnsembleKernels, EveryWidthComputesTheScalarNumbers) {
+  constexpr int m = 6, S = 16;
+  std::vector<double> a(S), b(S), e(S), atol(m * 8, 1e-7), h(8), y(m * 8), K(S * m * 8);
+  for (int j = 0; j < S; ++j) {
+    a[j] = j % 3 ? 0.1 * (j + 1) / 7.0 : 0.0;
+    b[j] = 1.0 / (j + 3.0);
+    e[j] = j % 2 ? 1e-3 / (j + 1.0) : 0.0;
+  }
+  for (int l = 0; l < 8; ++l) h[l] = 1e-3 * (l + 1) / 3.0;
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = std::sin(0.37 * i) * 1e-2;
+  for (std::size_t i = 0; i < K.size(); ++i) K[i] = std::cos(1.3 * i) * 5.0;
+  const auto w1 = detail::ensemble::lane_kernels_w1();
+  for (auto kw : {detail::ensemble::lane_kernels_w4(), detail::ensemble::lane_kernels_w8()}) {
+    if (kw.width > detail::ensemble_width()) continue;
+    const int W = kw.width;
+    // Lane l of width W against the scalar kernel on lane l's numbers alone.
+    std::vector<double> yw(m * W), Kw(S * m * W), Yw(m * W), yn(m * W), nw(W), aw(m * W);
+    for (int l = 0; l < W; ++l)
+      for (int i = 0; i < m; ++i) {
+        yw[i * W + l] = y[i * 8 + l];
+        aw[i * W + l] = atol[i * 8 + l];
+        for (int j = 0; j < S; ++j) Kw[(j * m + i) * W + l] = K[(j * m + i) * 8 + l];
+      }
+    for (int s = 1; s < S; ++s) {
+      kw.stage_state(m, s, a.data(), yw.data(), Kw.data(), h.data(), Yw.data());
+      for (int l = 0; l < W; ++l) {
+        double y1[m], K1[S * m], Y1[m];
+        for (int i = 0; i < m; ++i) {
+          y1[i] = yw[i * W + l];
+          for (int j = 0; j < S; ++j) K1[j * m + i] = Kw[(j * m + i) * W + l];
+        }
+        w1.stage_state(m, s, a.data(), y1, K1, &h[l], Y1);
+        for (int i = 0; i < m; ++i) EXPECT_EQ(bits(Yw[i * W + l]), bits(Y1[i])) << "W " << W << " stage " << s;
+      }
+    }
+    kw.step_end(m, S, b.data(), e.data(), yw.data(), Kw.data(), h.data(), 1e-6, aw.data(), yn.data(), nw.data());
+    for (int l = 0; l < W; ++l) {
+      double y1[m], K1[S * m], a1[m], yn1[m], n1;
+      for (int i = 0; i < m; ++i) {
+        y1[i] = yw[i * W + l];
+        a1[i] = aw[i * W + l];
+        for (int j = 0; j < S; ++j) K1[j * m + i] = Kw[(j * m + i) * W + l];
+      }
+      w1.step_end(m, S, b.data(), e.data(), y1, K1, &h[l], 1e-6, a1, yn1, &n1);
+      EXPECT_EQ(bits(nw[l]), bits(n1)) << "W " << W;
+      for (int i = 0; i < m; ++i) EXPECT_EQ(bits(yn[i * W + l]), bits(yn1[i])) << "W " << W;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace absorber
+
+namespace absorber {
+namespace {
+
+// Against ARKStep with the same pair at the same rtol (SUNDIALS' controller: an independent
+// implementation) and both against the converged run (ARKStep at rtol 1e-10). The metrics come
+// from the step points (the crest model), so at rtol 1e-6 they carry the step placement's error:
+// ARKStep's own is up to 1.1e-4 on the peak and 2.2e-5 s on t_a on these designs (the default and
+// ten across the main search's box, full 100 s runs). The ensemble must be in the same class:
+// within twice ARKStep's worst on each design, and its worst within twice ARKStep's worst.
+class EnsembleVsArkStep : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EnsembleVsArkStep, SameNumbersWithinTheIntegrationTolerance) {
+  const Model me = build_model(calibrated(GetParam(), 100.0, IntegratorKind::EnsembleVerner98));
+  const Model ma = build_model(calibrated(GetParam(), 100.0, IntegratorKind::Verner98));
+  Scenario st = calibrated(GetParam(), 100.0, IntegratorKind::Verner98);
+  st.simulation.rtol = 1e-10;
+  const Model mt = build_model(st);
+  const auto d = designs(me, 11);
+  const auto ens = detail::simulate_batch(me, d, {SimulateOptions{}});
+  Workspace ws(ma), wt(mt);
+  constexpr double kPeakRel = 1.1e-4, kTaS = 2.2e-5;  // ARKStep's worst here (see above)
+  double worst_peak[2] = {0, 0}, worst_ta[2] = {0, 0};  // ensemble, ARKStep
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const SimulationResult a = simulate(ma, ws, d[i], {});
+    const SimulationResult tr = simulate(mt, wt, d[i], {});
+    ASSERT_TRUE(a.ok && ens[i].ok && tr.ok) << a.failure << ens[i].failure << tr.failure;
+    const Metrics &x = ens[i].metrics, &y = a.metrics, &z = tr.metrics;
+    EXPECT_EQ(x.attenuation.censored, z.attenuation.censored) << "design " << i;
+    EXPECT_NEAR(x.attenuation.time_s, z.attenuation.time_s, 2 * kTaS) << "design " << i;
+    EXPECT_NEAR(x.peak_endpoint_deflection_m / z.peak_endpoint_deflection_m, 1.0, 2 * kPeakRel) << "design " << i;
+    EXPECT_NEAR(x.attenuation.time_s, y.attenuation.time_s, 3 * kTaS) << "design " << i;
+    EXPECT_NEAR(x.peak_endpoint_deflection_m / y.peak_endpoint_deflection_m, 1.0, 3 * kPeakRel) << "design " << i;
+    worst_peak[0] = std::max(worst_peak[0], std::abs(x.peak_endpoint_deflection_m / z.peak_endpoint_deflection_m - 1));
+    worst_peak[1] = std::max(worst_peak[1], std::abs(y.peak_endpoint_deflection_m / z.peak_endpoint_deflection_m - 1));
+    worst_ta[0] = std::max(worst_ta[0], std::abs(x.attenuation.time_s - z.attenuation.time_s));
+    worst_ta[1] = std::max(worst_ta[1], std::abs(y.attenuation.time_s - z.attenuation.time_s));
+  }
+  EXPECT_LE(worst_peak[0], 2 * worst_peak[1]);
+  EXPECT_LE(worst_ta[0], 2 * std::max(worst_ta[1], 1e-6));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, EnsembleVsArkStep, ::testing::Values("exact", "paper"));
+
+}  // namespace
+}  // namespace absorber
