@@ -254,22 +254,44 @@ class Ensemble {
     a.e1 = e0;
     a.eta_max = kGrowth;
     a.failures = 0;
-    const double t_new = a.last ? a.t_end : a.t + a.h;
+    const double t_old = a.t, h_old = a.h, t_new = a.last ? a.t_end : a.t + a.h;
     a.h *= eta;
     a.t = t_new;
     ++a.steps;
-    double x[kMaxM];
-    for (int i = 0; i < m_; ++i) x[i] = y_[i * W + l] = y_new_[i * W + l];
+    double x[kMaxM], x0[kMaxM];
+    for (int i = 0; i < m_; ++i) {
+      x0[i] = y_[i * W + l];
+      x[i] = y_[i * W + l] = y_new_[i * W + l];
+    }
     if (++a.steps_phase > kMaxStepsPerPhase) {
       r.fail("integration needed more than " + std::to_string(kMaxStepsPerPhase) + " steps in one phase (a runaway or a stiff case)");
       return true;
     }
     if (!r.state_is_sane(x, a.t)) return true;
+    if (r.wants_grid(a.t) && !record_grid(l, t_old, h_old, x0, x)) return true;
     const bool stop = r.accept(a.t, x) == KernelRun::Verdict::Stop;
     if (!stop && !a.last) return false;
     r.end_phase(a.rhs, a.steps, a.t);
     if (stop || !r.next_phase()) return true;
     return !start_phase(l);
+  }
+
+  // A recorded run's grid within the step just accepted: the cubic Hermite interpolant of the
+  // step's ends and slopes (the start's is stage 1; the end's one more right-hand side, as the
+  // end-slope stage of ARKStep's recorded runs). Plotting only: the metrics use the step points.
+  bool record_grid(int l, double t0, double h, const double* y0, const double* y1) {
+    Lane& a = lanes_[l];
+    double f0[kMaxM], f1[kMaxM], v[kMaxM];
+    for (int i = 0; i < m_; ++i) f0[i] = K_[static_cast<std::size_t>(i * W + l)];
+    std::string why;
+    if (!eval(a, a.t, y1, f1, &why)) return fail_rhs(l, a.t, why);
+    while (a.run->wants_grid(a.t)) {
+      const double s = (a.run->next_grid_time() - t0) / h, s2 = s * s, s3 = s2 * s;
+      const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+      for (int i = 0; i < m_; ++i) v[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+      a.run->record_grid(v);
+    }
+    return true;
   }
 
   ensemble::LaneKernels k_;
