@@ -68,6 +68,7 @@ add_library(absorber
   src/search/multi_objective.cpp
   src/search/robust.cpp
   src/search/executor.cpp
+  src/search/ensemble_batch.cpp
   src/search/objective.cpp
   src/search/polish.cpp
   src/search/optimize.cpp

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "search/ensemble_batch.hpp"
 #include "search/parallel_runs.hpp"
 
 namespace absorber {
@@ -34,6 +35,15 @@ void LocalRunner::run(const std::vector<RunRequest>& requests, std::size_t offse
   const AbsorberDesign& base = models_.nominal->scenario().absorber.design;
   std::vector<AbsorberDesign> designs;  // outside the loop: a malformed request is the caller's bug too
   for (std::size_t i : mine) designs.push_back(options_.bounds.to_design(requests[i].x, base));
+  if (detail::is_ensemble(models_.nominal->scenario().simulation.integrator)) {
+    std::vector<detail::EnsembleRequest> req;
+    for (std::size_t k = 0; k < mine.size(); ++k)
+      req.push_back({&models_.at(requests[mine[k]].model), &designs[k], requests[mine[k]].cutoff});
+    std::vector<DesignEvaluation> got;
+    detail::evaluate_on_ensemble(req, evaluation_, static_cast<int>(workspaces_.size()), got);
+    for (std::size_t k = 0; k < mine.size(); ++k) out[mine[k]] = std::move(got[k]);
+    return;
+  }
   detail::parallel_runs(
       static_cast<long>(mine.size()), static_cast<int>(workspaces_.size()),
       [&](long k, int thread) {

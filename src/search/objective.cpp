@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absorber/dynamics/impact.hpp"
+#include "search/ensemble_batch.hpp"
 #include "search/parallel_runs.hpp"
 
 namespace absorber {
@@ -111,17 +112,21 @@ DesignEvaluation failed_evaluation(const Model& model, const AbsorberDesign& d, 
   return e;
 }
 
-DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const AbsorberDesign& d, double cutoff,
-                                 const EvaluationOptions& options) {
+namespace detail {
+
+std::optional<DesignEvaluation> rejected_evaluation(const Model& model, const AbsorberDesign& d, const EvaluationOptions& options) {
+  auto why = design_rejection(model, d);
+  if (!why) return std::nullopt;
   DesignEvaluation e;
   e.design = d;
-  if (auto why = design_rejection(model, d)) {
-    e.status = EvaluationStatus::Rejected;
-    e.reason = *why;
-    e.objective = failed_objective(model, options.objective);
-    e.feasible = false;
-    return e;
-  }
+  e.status = EvaluationStatus::Rejected;
+  e.reason = *why;
+  e.objective = failed_objective(model, options.objective);
+  e.feasible = false;
+  return e;
+}
+
+SimulateOptions evaluation_simulate_options(const Model& model, double cutoff, const EvaluationOptions& options) {
   SimulateOptions so;
   const double t_imp = model.scenario().impact.enabled ? model.scenario().impact.time_s : 0.0;
   const double thr = model.threshold_m();
@@ -136,7 +141,15 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
     }
     so.stop_when_settled = !integral;
   }
-  const SimulationResult r = simulate(model, ws, d, so);
+  return so;
+}
+
+DesignEvaluation evaluation_from_result(const Model& model, const AbsorberDesign& d, const SimulationResult& r,
+                                        const EvaluationOptions& options) {
+  DesignEvaluation e;
+  e.design = d;
+  const double thr = model.threshold_m();
+  const bool integral = options.objective == ObjectiveKind::DecayIntegral;
   e.rhs_evaluations = r.rhs_evaluations;
   if (!r.ok) {
     e.status = EvaluationStatus::Failed;
@@ -169,6 +182,15 @@ DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const Absorb
   return e;
 }
 
+}  // namespace detail
+
+DesignEvaluation evaluate_design(const Model& model, Workspace& ws, const AbsorberDesign& d, double cutoff,
+                                 const EvaluationOptions& options) {
+  if (auto rejected = detail::rejected_evaluation(model, d, options)) return *rejected;
+  const SimulationResult r = simulate(model, ws, d, detail::evaluation_simulate_options(model, cutoff, options));
+  return detail::evaluation_from_result(model, d, r, options);
+}
+
 BatchDesignEvaluator::BatchDesignEvaluator(const Model& model, int threads, EvaluationOptions options)
     : model_(model), threads_(std::max(1, threads)), options_(options) {
   workspaces_.reserve(threads_);
@@ -178,6 +200,12 @@ BatchDesignEvaluator::BatchDesignEvaluator(const Model& model, int threads, Eval
 std::vector<DesignEvaluation> BatchDesignEvaluator::evaluate(const std::vector<AbsorberDesign>& designs,
                                                              const std::vector<double>& cutoffs) {
   std::vector<DesignEvaluation> out(designs.size());
+  if (detail::is_ensemble(model_.scenario().simulation.integrator)) {
+    std::vector<detail::EnsembleRequest> req;
+    for (std::size_t i = 0; i < designs.size(); ++i) req.push_back({&model_, &designs[i], cutoffs.empty() ? HUGE_VAL : cutoffs[i]});
+    detail::evaluate_on_ensemble(req, options_, threads_, out);
+    return out;
+  }
   detail::parallel_runs(
       static_cast<long>(designs.size()), threads_,
       [&](long i, int thread) {

@@ -1,0 +1,73 @@
+#include "search/ensemble_batch.hpp"
+
+#include <omp.h>
+
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <new>
+#include <string>
+
+namespace absorber::detail {
+
+void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, int threads,
+                          std::vector<DesignEvaluation>& out, EnsembleStats* stats) {
+  out.resize(req.size());
+  std::atomic<long> next_index{0};
+  const long n = static_cast<long>(req.size());
+  std::exception_ptr fatal;
+  std::vector<EnsembleStats> per_thread(static_cast<std::size_t>(std::max(1, threads)));
+  auto fail = [&](long i, const std::string& why) {
+    out[static_cast<std::size_t>(i)] = failed_evaluation(*req[i].model, *req[i].design, why, options.objective);
+  };
+  // Nothing may leave the OpenMP region: as in parallel_runs(), a std::exception is that design's
+  // failure, only a lost allocation ends the batch.
+#pragma omp parallel num_threads(std::max(1, threads))
+  {
+    EnsembleStats& st = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
+    try {
+      simulate_ensemble(
+          0,
+          [&](long* index, std::unique_ptr<KernelRun>* run) {
+            for (long i; (i = next_index.fetch_add(1)) < n;) {
+              const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
+              try {
+                if (auto rejected = rejected_evaluation(*r.model, *r.design, options)) {
+                  out[static_cast<std::size_t>(i)] = std::move(*rejected);
+                  continue;
+                }
+                *run = std::make_unique<KernelRun>(*r.model, *r.design, evaluation_simulate_options(*r.model, r.cutoff, options));
+              } catch (const std::bad_alloc&) {
+                throw;
+              } catch (const std::exception& e) {
+                fail(i, std::string("the evaluation threw: ") + e.what());
+                continue;
+              }
+              *index = i;
+              return true;
+            }
+            return false;
+          },
+          [&](long i, SimulationResult&& res) {
+            const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
+            out[static_cast<std::size_t>(i)] = evaluation_from_result(*r.model, *r.design, res, options);
+          },
+          &st);
+    } catch (...) {
+#pragma omp critical(absorber_ensemble_batch)
+      if (!fatal) fatal = std::current_exception();
+    }
+  }
+  if (fatal) std::rethrow_exception(fatal);
+  if (stats) {
+    *stats = EnsembleStats{};
+    for (const EnsembleStats& s : per_thread) {
+      stats->iterations += s.iterations;
+      stats->lane_attempts += s.lane_attempts;
+      stats->rhs_evaluations += s.rhs_evaluations;
+      stats->width = s.width;
+    }
+  }
+}
+
+}  // namespace absorber::detail

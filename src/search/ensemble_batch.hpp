@@ -1,0 +1,30 @@
+#pragma once
+// The batch evaluator on the ensemble integrator (dynamics/ensemble/): a batch's designs on W
+// lanes per thread, each thread refilling its lanes from the one queue, so every core keeps its
+// registers full. A design's evaluation does not depend on its lane-mates, the thread count or
+// the order (the ensemble's invariant), so the search stays the same with 1 and 2 threads.
+#include <optional>
+#include <vector>
+
+#include "absorber/search/objective.hpp"
+#include "dynamics/ensemble/ensemble.hpp"
+
+namespace absorber::detail {
+
+// evaluate_design() in its three parts, for the batch drivers.
+std::optional<DesignEvaluation> rejected_evaluation(const Model& model, const AbsorberDesign& d, const EvaluationOptions& options);
+SimulateOptions evaluation_simulate_options(const Model& model, double cutoff, const EvaluationOptions& options);
+DesignEvaluation evaluation_from_result(const Model& model, const AbsorberDesign& d, const SimulationResult& r,
+                                        const EvaluationOptions& options);
+
+struct EnsembleRequest {
+  const Model* model = nullptr;
+  const AbsorberDesign* design = nullptr;
+  double cutoff = HUGE_VAL;
+};
+
+// out[k] (out sized like req) for every request, on `threads` threads. stats: summed over threads.
+void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, int threads,
+                          std::vector<DesignEvaluation>& out, EnsembleStats* stats = nullptr);
+
+}  // namespace absorber::detail
