@@ -56,6 +56,9 @@ add_library(absorber
   src/dynamics/ensemble/lane_kernels_w1.cpp
   src/dynamics/ensemble/lane_kernels_w4.cpp
   src/dynamics/ensemble/lane_kernels_w8.cpp
+  src/dynamics/ensemble/exact_lanes.cpp
+  src/dynamics/ensemble/exact_lanes_w4.cpp
+  src/dynamics/ensemble/exact_lanes_w8.cpp
   # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)
   src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
@@ -88,8 +91,10 @@ add_library(absorber::absorber ALIAS absorber)
 # The ensemble integrator's lanes: one file per register width, chosen at run time
 # (ensemble_width()); no contraction to FMA anywhere on the kernel's path, so every width and the
 # scalar path do the same operations and a lane's numbers are those of a run alone.
-set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-set_source_files_properties(src/dynamics/ensemble/lane_kernels_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx512f")
 target_compile_options(absorber PRIVATE -ffp-contract=off)
 target_include_directories(absorber PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-foreach(b bench_simulate bench_optimize)
+foreach(b bench_simulate bench_optimize bench_ensemble)
   add_executable(${b} ${b}.cpp)
   target_link_libraries(${b} PRIVATE absorber_internal benchmark::benchmark)
   target_compile_definitions(${b} PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

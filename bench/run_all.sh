@@ -13,6 +13,7 @@ QUICK=0
 if [ $QUICK = 1 ]; then
   "$B/bench/bench_simulate" --benchmark_filter='BM_Rhs/0|BM_SlowFlow/0/0|BM_FullSameCase/0' --benchmark_min_time=0.01
   "$B/bench/bench_optimize" --benchmark_filter='BM_PsoBatch20/1' --benchmark_min_time=0.01 >/dev/null
+  "$B/bench/bench_ensemble" 2 1 paper >/dev/null
   if [ -x "$B/bench/bench_pagmo" ]; then "$B/bench/bench_pagmo" --budget 80 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_pagmo" ]; then "$B/bench/bench_mopso_pagmo" --iterations 2 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_suite" ]; then "$B/bench/bench_mopso_suite" --iterations 3 --swarm 12 --seeds 1; fi
@@ -23,6 +24,8 @@ exec > >(tee bench-results.txt) 2>&1
 echo "date: $(date -u '+%Y-%m-%d %H:%M UTC'); nproc: $(nproc); cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-)"
 echo "== single simulation, slow flow, RHS per model"
 "$B/bench/bench_simulate" --benchmark_counters_tabular=true
+echo "== the ensemble integrator against ARKStep (per width, 1 and 2 threads)"
+"$B/bench/bench_ensemble" 16 3
 echo "== peer 1: scipy solve_ivp on the same equations"
 /usr/bin/python3 bench/scipy_peer.py --sim "$B/absorber-sim" --method both
 echo "== peer 2: pagmo2 pso_gen on the same objective"

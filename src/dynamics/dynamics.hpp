@@ -39,6 +39,10 @@ class Dynamics {
   // The absorber's own damper (on the last coordinate, whose rate leads the rates' end).
   virtual double absorber_damping() const = 0;
   virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
+  // The exact model with prescribed joints: its arm's numbers, for the ensemble's SIMD lanes
+  // (nullptr for the other models, whose lanes call accelerations() one by one).
+  virtual const FloatingFrameArm* prescribed_arm() const { return nullptr; }
+  virtual double pulse_force_N() const { return 0.0; }
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
 
@@ -236,6 +240,8 @@ class ExactDynamics final : public ExactArmDynamics {
   ImpactOutcome impact(const JointState& j, const double* eta, double* eta_dot) override {
     return arm_.apply_impact(j, eta, eta_dot);
   }
+  const FloatingFrameArm* prescribed_arm() const override { return &fast_; }
+  double pulse_force_N() const override { return pulse_force_; }
 };
 
 // The exact model with free joints: chi = (q1, q2, phi_1..phi_N, beta) all integrated, the joints

@@ -492,28 +492,45 @@ bool FloatingFrameArm::accelerations(const JointState& j, const double* eta, con
   }
 }
 
+ff::FFData FloatingFrameArm::data() const {
+  ff::FFData d;
+  d.absorber = absorber_;
+  d.point = point_;
+  d.mu = mu_.data();
+  d.mxu = mxu_.data();
+  d.Muu = Muu_.data();
+  d.Mc = Mc_.data();
+  d.Mxc = Mxc_.data();
+  d.P = P_.data();
+  d.Q = Q_.data();
+  d.imp_u = imp_u_.data();
+  d.imp_C = imp_C_.data();
+  d.r_u = r_u_.data();
+  d.r_du = r_du_.data();
+  d.r_C = r_C_.data();
+  d.K = K_.data();
+  d.D = D_.data();
+  d.l1 = &l1_;
+  d.r = &r_;
+  d.rod_m = &rod_m_;
+  d.rod_h = &rod_h_;
+  d.rod_I2 = &rod_I2_;
+  d.k3 = &k3_;
+  d.dir_x = &dir_x_;
+  d.dir_y = &dir_y_;
+  return d;
+}
+
+// The scalar instance of the one templated right-hand side (floating_frame_kernel.hpp), which the
+// ensemble's lanes run too.
 template <int N>
 bool FloatingFrameArm::accelerations_n(const JointState& j, const double* eta, const double* eta_dot,
                                        double pulse_force_N, double* eta_ddot, std::string* error) const {
-  constexpr int W = N + 1;
-  double M[W * W], f[W];
-  assemble_n<N>(j, eta, eta_dot, M, f);
-  for (int a = 0; a < W; ++a)
-    for (int b = 0; b < W; ++b) f[a] -= K_[a * W + b] * eta[b] + D_[a * W + b] * eta_dot[b];
-  if (point_) f[N] -= k3_ * eta[N] * eta[N] * eta[N];
-  if (pulse_force_N != 0.0) {
-    for (int a = 0; a < N; ++a) {
-      double Cphi = 0.0;
-      for (int b = 0; b < N; ++b) Cphi += imp_C_[a * N + b] * eta[b];
-      f[a] += pulse_force_N * (dir_x_ * -Cphi + dir_y_ * imp_u_[a]);
-    }
-  }
-  if (!absorber_) f[N] = 0.0;
-  if (!solve_spd<W>(M, f)) {
+  const ff::JointsT<double> jt{j.q1, j.q2, j.q1_rate, j.q2_rate, j.q1_acc, j.q2_acc};
+  if (!ff::accelerations<double, N>(data(), jt, eta, eta_dot, pulse_force_N, eta_ddot)) {
     if (error) *error = "the exact model's mass matrix is not positive definite";
     return false;
   }
-  for (int a = 0; a < W; ++a) eta_ddot[a] = f[a];
   return true;
 }
 

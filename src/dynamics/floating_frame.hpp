@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dynamics/exact_model.hpp"
+#include "dynamics/floating_frame_kernel.hpp"
 #include "absorber/model/motion.hpp"
 
 namespace absorber::detail {
@@ -41,6 +42,9 @@ class FloatingFrameArm {
   bool free_accelerations(const double* chi, const double* chi_dot, const double tau[2], double pulse_force_N,
                           double* chi_ddot, std::string* error) const;
   double free_energy(const double* chi, const double* chi_dot) const;
+  // The numbers the right-hand side reads (floating_frame_kernel.hpp), with one lane; point_ and
+  // absorber_ as flags. The ensemble packs these per lane.
+  ff::FFData data() const;
   void arm_mass_matrix(double q2, const double* eta, double* M) const;
   void impulse_partials(double q2, const double* eta, double* h) const;
 

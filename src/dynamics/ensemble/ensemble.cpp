@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "dynamics/butcher.hpp"
+#include "dynamics/ensemble/exact_lanes.hpp"
 #include "dynamics/ensemble/lane_kernels.hpp"
 
 namespace absorber::detail {
@@ -66,12 +68,19 @@ struct Lane {
   int failures = 0;
   long steps_phase = 0, steps = 0, rhs = 0;
   bool last = false;  // this attempt ends at the phase's end
+  bool simd = false;  // its slopes come from the SIMD right-hand side (else one by one)
 };
+
+ensemble::ExactLanesFn exact_lanes_for(int width) {
+  if (width >= 8) return ensemble::exact_lanes_w8();
+  if (width >= 4) return ensemble::exact_lanes_w4();
+  return nullptr;  // one lane: the scalar instance of the same source, through accelerations()
+}
 
 template <int W>
 class Ensemble {
  public:
-  Ensemble(ensemble::LaneKernels k, EnsembleStats* stats) : k_(k), stats_(stats), T_(table()) {
+  Ensemble(ensemble::LaneKernels k, EnsembleStats* stats) : k_(k), stats_(stats), T_(table()), exact_(exact_lanes_for(W)) {
     std::fill(std::begin(y_), std::end(y_), 0.0);
     std::fill(std::begin(Y_), std::end(Y_), 0.0);
     std::fill(std::begin(y_new_), std::end(y_new_), 0.0);
@@ -136,6 +145,15 @@ class Ensemble {
     }
     a.t = ph.begin_s;
     a.t_end = ph.end_s;
+    a.simd = false;
+    if (exact_ && !r.tracks_energy() && r.scenario().motion != MotionKind::Free) {
+      if (const FloatingFrameArm* arm = r.dynamics().prescribed_arm()) {
+        if (!pack_) pack_.emplace(W, arm->modes());
+        const bool sec8 = r.scenario().motion == MotionKind::Sec8;
+        if (!sec8_) sec8_ = sec8;
+        a.simd = pack_->modes() == arm->modes() && *sec8_ == sec8 && pack_->pack(l, arm->data(), r.dynamics().pulse_force_N());
+      }
+    }
     a.e1 = a.e2 = 1.0;
     a.eta_max = kFirstGrowth;
     a.failures = 0;
@@ -169,6 +187,7 @@ class Ensemble {
 
   bool eval(Lane& a, double t, const double* y, double* f, std::string* why) {
     ++a.rhs;
+    if (stats_) ++stats_->rhs_evaluations;
     return a.f(&a.run->dynamics(), t, y, f, why);
   }
 
@@ -195,12 +214,31 @@ class Ensemble {
       ++stats_->iterations;
       for (int l = 0; l < W; ++l) stats_->lane_attempts += lanes_[l].run != nullptr;
     }
+    bool any_simd = false;
+    for (int l = 0; l < W; ++l) any_simd = any_simd || (lanes_[l].run && lanes_[l].simd);
     for (int s = 0; s < S; ++s) {
       k_.stage_state(m_, s, T_.A[s].data(), y_, K_.data(), h_, Y_);
       double* Ks = K_.data() + static_cast<std::size_t>(s * m_ * W);
+      if (any_simd) {
+        // Every lane at once; the lanes without a run compute on stale numbers, unread.
+        double ts[W];
+        unsigned char bad[W];
+        for (int l = 0; l < W; ++l) ts[l] = lanes_[l].run ? lanes_[l].t + T_.c[s] * lanes_[l].h : 0.0;
+        exact_(*pack_, *sec8_, ts, Y_, Ks, bad);
+        for (int l = 0; l < W; ++l) {
+          Lane& a = lanes_[l];
+          if (!a.run || !a.simd || rhs_failed_[l]) continue;
+          ++a.rhs;
+          if (stats_) ++stats_->rhs_evaluations;
+          if (bad[l]) {
+            rhs_failed_[l] = true;
+            fail_rhs(l, ts[l], "the exact model's mass matrix is not positive definite");
+          }
+        }
+      }
       for (int l = 0; l < W; ++l) {
         Lane& a = lanes_[l];
-        if (!a.run || rhs_failed_[l]) continue;
+        if (!a.run || a.simd || rhs_failed_[l]) continue;
         double ys[kMaxM], fs[kMaxM];
         for (int i = 0; i < m_; ++i) ys[i] = Y_[i * W + l];
         std::string why;
@@ -297,6 +335,9 @@ class Ensemble {
   ensemble::LaneKernels k_;
   EnsembleStats* stats_;
   const Table& T_;
+  ensemble::ExactLanesFn exact_;                 // the SIMD right-hand side (nullptr for W = 1)
+  std::optional<ensemble::ExactLanePack> pack_;  // its lanes' arms, made with the first
+  std::optional<bool> sec8_;                     // the joints' motion of the packed lanes
   int m_ = 0;
   Lane lanes_[W];
   bool rhs_failed_[W] = {};

@@ -1,0 +1,38 @@
+#pragma once
+// The exact model's right-hand side (prescribed joints) over a register of lanes: each lane's
+// arm numbers packed side by side (ExactLanePack), then the one templated source of
+// floating_frame_kernel.hpp instantiated for std::experimental::simd of width W in a file
+// compiled for that width (exact_lanes_w4.cpp: AVX2, exact_lanes_w8.cpp: AVX-512).
+#include <vector>
+
+#include "dynamics/floating_frame_kernel.hpp"
+
+namespace absorber::detail::ensemble {
+
+class ExactLanePack {
+ public:
+  ExactLanePack(int width, int modes);
+  int width() const { return W_; }
+  int modes() const { return N_; }
+  // Lane l takes an arm's numbers (FloatingFrameArm::data()) and its pulse force. false when the
+  // arm's kind (absorber, point) differs from the pack's (set by the first lane packed).
+  bool pack(int l, const ff::FFData& arm, double pulse_force_N);
+  const ff::FFData& data() const { return d_; }
+  const double* pulse() const { return pulse_.data(); }
+
+ private:
+  int W_, N_;
+  bool kind_set_ = false;
+  std::vector<double> mu_, mxu_, Muu_, Mc_, Mxc_, P_, Q_, imp_u_, imp_C_, r_u_, r_du_, r_C_, K_, D_;
+  std::vector<double> l1_, r_, rod_m_, rod_h_, rod_I2_, k3_, dir_x_, dir_y_, pulse_;
+  ff::FFData d_;
+};
+
+// F = (y_dot, eta_ddot) of every lane for Y in the lane layout [i * W + l] (state (eta, eta_dot),
+// 2 (modes + 1) components); bad[l] = 1 where the mass matrix is not positive definite.
+using ExactLanesFn = void (*)(const ExactLanePack& pack, bool sec8, const double* t, const double* Y, double* F,
+                              unsigned char* bad);
+ExactLanesFn exact_lanes_w4();
+ExactLanesFn exact_lanes_w8();
+
+}  // namespace absorber::detail::ensemble
