@@ -190,3 +190,50 @@ INSTANTIATE_TEST_SUITE_P(Models, EnsembleVsArkStep, ::testing::Values("exact", "
 
 }  // namespace
 }  // namespace absorber
+
+#include <experimental/simd>
+
+#include "core/fast_trig.hpp"
+#include "dynamics/lane_math.hpp"
+
+namespace absorber {
+namespace {
+
+// Distance in units in the last place between two doubles of one sign.
+long ulps(double a, double b) {
+  if (a == b) return 0;
+  const auto ia = std::bit_cast<std::int64_t>(a), ib = std::bit_cast<std::int64_t>(b);
+  return std::abs(ia - ib);
+}
+
+// The lanes' sin and cos (lane_math.hpp): the scalar instance is core/fast_trig.hpp's sincos_fast
+// bit for bit, a register of 8 gives each lane the scalar value, and both are within 2 ulp of the
+// library's std::sin and std::cos (the scalar path's rule) over the arguments the right-hand sides
+// see and beyond (|x| up to 1e3 rad, the library's range above 2^19 included).
+TEST(EnsembleTrig, VectorSinCosIsTheScalarOneWithin2UlpOfTheLibrary) {
+  using V = std::experimental::fixed_size_simd<double, 8>;
+  long worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    double x[8];
+    for (int l = 0; l < 8; ++l) {
+      const int i = 8 * k + l;
+      x[l] = (i % 3 == 0 ? 1e3 : i % 3 == 1 ? 10.0 : 0.5) * std::sin(0.7 * i + 0.1) + (i % 97 == 0 ? 1e6 : 0.0);
+    }
+    V s, c;
+    detail::lanes::sincos(V(x, std::experimental::element_aligned), &s, &c);
+    for (int l = 0; l < 8; ++l) {
+      double s1, c1, s0, c0;
+      detail::lanes::sincos(x[l], &s1, &c1);
+      detail::sincos_fast(x[l], &s0, &c0);
+      ASSERT_EQ(bits(s1), bits(s0)) << x[l];
+      ASSERT_EQ(bits(c1), bits(c0)) << x[l];
+      ASSERT_EQ(bits(s[l]), bits(s0)) << x[l];
+      ASSERT_EQ(bits(c[l]), bits(c0)) << x[l];
+      worst = std::max({worst, ulps(s[l], std::sin(x[l])), ulps(c[l], std::cos(x[l]))});
+    }
+  }
+  EXPECT_LE(worst, 2);
+}
+
+}  // namespace
+}  // namespace absorber
