@@ -35,7 +35,7 @@ KernelRun::KernelRun(const Model& model, const std::optional<AbsorberDesign>& de
   track_ = options_.track_energy;
   m_ = 2 * n_ + (track_ ? 2 : 0);
   res_.energy.tracked = track_;
-  // The absorber starts at beta0 (MODEL-NOTES.md).
+  // The absorber starts at beta0 (beta = 0 never moves; docs/model.md).
   if (res_.coefficients.has_absorber) x_[n_ - 1] = s_.absorber.beta0_rad;
   scale_tolerances();
   settle_level_ = 0.5 * model.threshold_m() - joint_driven_deflection_bound_m(model, res_.coefficients);
