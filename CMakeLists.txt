@@ -77,8 +77,30 @@ add_library(absorber
   src/report/comparison_report.cpp
   src/report/landscape_report.cpp
   src/report/reproduction_tables.cpp
+  src/report/web_page.cpp
+  src/report/run_facts.cpp
+  src/report/run_page.cpp
+  src/report/summary_card.cpp
+  src/report/comparison_page.cpp
+  src/report/landscape_page.cpp
+  src/report/web_assets.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
+# The report pages' script and style (src/report/web/) and the chart library that npm ci installed
+# from package-lock.json, embedded into the library (web_assets.cpp). Without node_modules the
+# pages fall back to gnuplot images and say so; run npm ci (./setup.sh does) and re-run cmake.
+set(ABSORBER_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/report/web)
+set(ABSORBER_CHART_JS ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/echarts/dist/echarts.min.js)
+set(web_defs "ABSORBER_WEB_DIR=\"${ABSORBER_WEB_DIR}\"")
+set(web_deps ${ABSORBER_WEB_DIR}/report.js ${ABSORBER_WEB_DIR}/report.css)
+if(EXISTS ${ABSORBER_CHART_JS})
+  list(APPEND web_defs "ABSORBER_CHART_JS=\"${ABSORBER_CHART_JS}\"")
+  list(APPEND web_deps ${ABSORBER_CHART_JS})
+  message(STATUS "report pages: interactive figures (ECharts from node_modules)")
+else()
+  message(STATUS "report pages: no chart library (node_modules/echarts missing: run npm ci); gnuplot images instead")
+endif()
+set_source_files_properties(src/report/web_assets.cpp PROPERTIES COMPILE_DEFINITIONS "${web_defs}" OBJECT_DEPENDS "${web_deps}")
 target_include_directories(absorber PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "simulation threads (default: all cores)");
   app.add_flag("--quick", quick, "a first look: 5 PSO iterations, 4 impact levels, 3 payloads, 2 masses");
   app.add_flag("--quiet", quiet, "no summary on stdout");
+  std::string export_format;
+  app.add_option("--export-figures", export_format, "also the figures at print quality (svg, pdf or png, by gnuplot) in OUT/figures/");
   if (const int status = cli::parse_command_line(app, "absorber-compare", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-compare", [&]() -> int {
@@ -41,6 +43,7 @@ int main(int argc, char** argv) {
     for (const auto& [flag, file] : {std::pair{"--rod", rod}, std::pair{"--tmd", tmd}, std::pair{"--nes", nes}})
       if (!fs::is_regular_file(file))
         throw InputError(flag, file, "no such file (run from the project's root, or name the bounds file)");
+    cli::check_export_format(export_format);
     if (o.threads < 1) throw InputError("--threads", std::to_string(o.threads), "must be >= 1");
     if (iterations < 0) throw InputError("--iterations", std::to_string(iterations), "must be >= 1");
     if (quick) {
@@ -56,7 +59,7 @@ int main(int argc, char** argv) {
     for (Scenario* s : {&p.rod.scenario, &p.tmd.scenario, &p.nes.scenario}) cli::apply_model_flags(*s, model, 0);
     cli::check_output_directory(out_dir);
     const ComparisonResult r = compare_families(p, o);
-    const ReportOutcome rep = write_comparison(out_dir, r);
+    const ReportOutcome rep = write_comparison(out_dir, r, "gnuplot", export_format, quick);
     if (!rep.note.empty()) std::cerr << "absorber-compare: report: " << rep.note << "\n";
     if (!quiet) {
       std::cout << comparison_markdown(r);

@@ -66,9 +66,12 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory (default landscape/)");
   app.add_option("--model", model, "paper or exact (default: the file's, else exact)");
   app.add_option("--threads", threads, "simulation threads (default: all cores)");
+  std::string export_format;
+  app.add_option("--export-figures", export_format, "also the figures at print quality (svg, pdf or png, by gnuplot) in OUT/figures/");
   if (const int status = cli::parse_command_line(app, "absorber-landscape", argc, argv); status >= 0) return status;
 
   return cli::run_guarded("absorber-landscape", [&]() -> int {
+    cli::check_export_format(export_format);
     const auto t0 = std::chrono::steady_clock::now();
     if (grid < 2 || grid > 101) throw InputError("--grid", std::to_string(grid), "must be in [2, 101]");
     if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");
@@ -102,7 +105,7 @@ int main(int argc, char** argv) {
     run.scans = scans_through(m, b, run.center, lo);
     run.robustness = local_robustness(m, b, run.center, lo);
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const ReportOutcome rep = write_landscape(out_dir, m, run);
+    const ReportOutcome rep = write_landscape(out_dir, m, run, "gnuplot", export_format);
     if (!rep.note.empty()) std::cerr << "absorber-landscape: report: " << rep.note << "\n";
     std::cout << "absorber-landscape: " << run.grid.points.size() << " grid points, " << run.scans.size() << " scans, 24 neighbours in "
               << run.wall_time_s << " s; files in " << out_dir << "/ (landscape.csv, scans.csv, landscape.json, report.html)\n";

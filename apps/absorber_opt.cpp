@@ -252,7 +252,26 @@ int main(int argc, char** argv) {
     if (!no_report && !s.interrupted) {
       if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                             << (no_reproduction ? "" : ", the reproduction table") << "\n";
-      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, {true, true, false})))
+      ReportRunsRequest request{true, true, false, {}};
+      // The page's linked views: every front member's response (evaluation index as its id), at
+      // most 40 evenly along each front so that the page stays small.
+      auto link = [&](std::vector<std::size_t> members) {
+        const std::size_t n = members.size(), keep = std::min<std::size_t>(n, 40);
+        for (std::size_t k = 0; k < keep; ++k) {
+          const std::size_t e = members[keep < 2 ? 0 : k * (n - 1) / (keep - 1)];
+          const std::string id = "e" + std::to_string(e);
+          bool seen = false;
+          for (const auto& l : request.linked) seen = seen || l.first == id;
+          if (!seen && e < s.evaluations.size()) request.linked.emplace_back(id, s.evaluations[e].design);
+        }
+      };
+      if (s.multi) link(s.multi->archive);
+      for (const auto* front : {&s.pareto_mass, &s.pareto_residual}) {
+        std::vector<std::size_t> members;
+        for (const ParetoPoint& p : *front) members.push_back(p.evaluation);
+        link(members);
+      }
+      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, request)))
         std::cerr << "absorber-opt: report: " << f << "\n";
       if (stopped_in_report()) return 130;
       if (!no_reproduction) cli::write_reproduction(out_dir, flags.threads);

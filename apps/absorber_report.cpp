@@ -22,11 +22,15 @@ int main(int argc, char** argv) {
   app.add_flag("--reproduce", reproduce, "compute DIR/reproduction.json (simulates; ~20 s) before the report");
   app.add_option("--threads", threads, "threads of --reproduce");
   app.add_option("--gnuplot", gnuplot, "the gnuplot program (default: gnuplot on PATH)");
+  std::string export_format;
+  app.add_option("--export-figures", export_format,
+                 "also the page's figures at print quality (svg, pdf or png, drawn by gnuplot) in DIR/figures/");
   if (const int status = cli::parse_command_line(app, "absorber-report", argc, argv); status >= 0) return status;
   return cli::run_guarded("absorber-report", [&]() -> int {
     if (threads < 1) throw InputError("--threads", std::to_string(threads), "must be >= 1");
+    cli::check_export_format(export_format);
     if (reproduce) cli::write_reproduction(dir, threads);
-    const int status = cli::report(dir, gnuplot);
+    const int status = cli::report(dir, gnuplot, export_format);
     write_run_manifest(dir, "");  // the run's program stays named; report.html is listed
     return status;
   });

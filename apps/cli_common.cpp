@@ -75,10 +75,18 @@ void write_reproduction(const std::string& dir, int threads) {
   write_file_atomically((d / "reproduction.json").string(), [&](std::ostream& o) { o << r.dump(2) << "\n"; });
 }
 
-int report(const std::string& dir, const std::string& gnuplot) {
-  const ReportOutcome r = write_report(dir, gnuplot);
+int report(const std::string& dir, const std::string& gnuplot, const std::string& export_format) {
+  ReportOptions options;
+  options.gnuplot = gnuplot;
+  options.export_format = export_format;
+  const ReportOutcome r = write_report(dir, options);
   if (!r.note.empty()) std::cerr << "report: " << r.note << "\n";
   return 0;
+}
+
+void check_export_format(const std::string& format) {
+  if (!format.empty() && format != "svg" && format != "pdf" && format != "png")
+    throw InputError("--export-figures", format, "must be svg, pdf or png");
 }
 
 int run_guarded(const std::string& program, const std::function<int()>& body) {

@@ -37,7 +37,9 @@ int parse_command_line(CLI::App& app, const std::string& program, int argc, char
 void write_reproduction(const std::string& dir, int threads);
 
 // Writes DIR/report.html and says on stderr what it could not draw; returns 0.
-int report(const std::string& dir, const std::string& gnuplot = "gnuplot");
+int report(const std::string& dir, const std::string& gnuplot = "gnuplot", const std::string& export_format = "");
+// --export-figures: svg, pdf or png (print-quality gnuplot figures in DIR/figures/), or "".
+void check_export_format(const std::string& format);
 
 // The output directory, checked before any work: created if missing, and a file can be written in
 // it. Throws InputError naming --out, so that a long run never ends unable to write its result.

@@ -15,6 +15,8 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   SimulateOptions rec;
   rec.record = true;
   out.uncontrolled = simulate(model, ws, std::nullopt, rec);
+  out.impact_time_s = model.scenario().impact.time_s;
+  for (const auto& [id, d] : what.linked) out.linked.emplace_back(id, simulate(model, ws, d, rec));
   if (!design) return out;
   out.has_design = true;
   if (what.design_response) out.design_response = simulate(model, ws, design, rec);

@@ -18,9 +18,13 @@ struct ReportRunsRequest {
   bool design_response = true;  // false: the run wrote response.csv itself (or has none)
   bool damped_modal = true;     // false: the run wrote modal_amplitudes.csv itself
   bool beta0_sweep = false;
+  // Designs the page links to (a front's members, the optimum's neighbours), by the page's id:
+  // each one's recorded response, so that selecting it shows how it decays.
+  std::vector<std::pair<std::string, AbsorberDesign>> linked;
 };
 
 struct ReportRuns {
+  double impact_time_s = 0.0;
   SimulationResult uncontrolled;               // recorded
   bool has_design = false;
   std::optional<SimulationResult> design_response;  // recorded, when asked
@@ -29,6 +33,7 @@ struct ReportRuns {
   bool beta0_sweep = false;
   std::vector<std::pair<double, SimulationResult>> beta0_rows;  // (beta0_rad, run), in order
   std::vector<std::string> beta0_notes;  // the points left out, and why
+  std::vector<std::pair<std::string, SimulationResult>> linked;  // recorded, in the request's order
 };
 
 ReportRuns run_report_simulations(const Model& model, const std::optional<AbsorberDesign>& design,

@@ -9,7 +9,9 @@
 
 #include "report/atomic_file.hpp"
 #include "report/figures.hpp"
+#include "report/comparison_page.hpp"
 #include "report/html.hpp"
+#include "report/web_page.hpp"
 #include "report/opt_report.hpp"
 
 namespace absorber {
@@ -405,7 +407,8 @@ std::string comparison_markdown(const ComparisonResult& r) {
   return os.str();
 }
 
-ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r, const std::string& gnuplot) {
+ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r, const std::string& gnuplot,
+                               const std::string& export_format, bool quick) {
   const fs::path d(dir);
   fs::create_directories(d);
   write_file_atomically((d / "comparison.json").string(), [&](std::ostream& o) { o << comparison_json(r).dump(2) << "\n"; });
@@ -417,6 +420,16 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   write_energy_csv(d / "energy_share.csv", r);
 
   const std::vector<std::string> findings = comparison_findings(r);
+  ReportOutcome out;
+  if (detail::chart_library_available()) {  // the interactive page; gnuplot only for print export
+    const std::string page = detail::comparison_page(r, findings, quick);
+    write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
+    out.figures = 4;
+    out.gnuplot_found = true;
+    if (!export_format.empty())
+      for (const auto& n : detail::export_figures(figures(r, findings, d), d, gnuplot, export_format, d / "figures")) out.note += (out.note.empty() ? "" : "; ") + n;
+    return out;
+  }
   const detail::DrawnFigures drawn = detail::draw_figures(figures(r, findings, d), d, gnuplot, "");
   std::ostringstream html;
   if (!drawn.gnuplot_found) html << "<p class=\"warn\">gnuplot not found on PATH: figures not drawn; the data are in the CSV files.</p>\n";
@@ -426,7 +439,6 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   html << "</ul>\n<h2>Figures</h2>\n" << drawn.html << "<h2>Tables</h2>\n<pre>" << detail::html_escape(md) << "</pre>\n";
   const std::string page = detail::page_html("Is the 2:1 rod worth it? Three absorber families at " + num(r.options.added_mass_kg) + " kg", html.str());
   write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
-  ReportOutcome out;
   out.figures = drawn.drawn;
   out.gnuplot_found = drawn.gnuplot_found;
   for (const auto& n : drawn.notes) out.note += (out.note.empty() ? "" : "; ") + n;

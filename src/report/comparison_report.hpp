@@ -2,7 +2,7 @@
 // absorber-compare's files (issue 14): comparison.json (every number, failures with their
 // reasons), comparison.md (tables and one sentence per figure, derived from the numbers),
 // impact_sweep.csv, payload_sweep.csv, mass_sweep.csv, energy_share.csv, and report.html with the
-// four figures. The writers compute nothing; compare_families() did.
+// four figures (interactive: comparison_page.hpp). The writers compute nothing; compare_families() did.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -16,6 +16,8 @@ nlohmann::json comparison_json(const ComparisonResult& r);
 // One sentence per figure (impact, payload, added mass, energy), which family wins where.
 std::vector<std::string> comparison_findings(const ComparisonResult& r);
 std::string comparison_markdown(const ComparisonResult& r);
-ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r, const std::string& gnuplot = "gnuplot");
+// export_format ("svg", "pdf", "png"): also the figures at print quality by gnuplot, in DIR/figures/.
+ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r, const std::string& gnuplot = "gnuplot",
+                               const std::string& export_format = "", bool quick = false);
 
 }  // namespace absorber

@@ -73,9 +73,12 @@ std::string gp_file(const fs::path& p) { return gp(p.string()); }
 
 namespace {
 
-std::string preamble(const fs::path& png, bool tall) {
-  return std::string("set terminal pngcairo size 1000,") + (tall ? "680" : "500") +
-         " font 'DejaVu Sans,11' noenhanced\nset output " + gp_file(png) +
+// format: png (the fallback page's images), or svg / pdf (print export).
+std::string preamble(const fs::path& out, bool tall, const std::string& format = "png") {
+  const std::string term = format == "svg"   ? std::string("svg size 1000,") + (tall ? "680" : "500") + " dynamic"
+                           : format == "pdf" ? std::string("pdfcairo size 10in,") + (tall ? "6.8in" : "5in")
+                                             : std::string("pngcairo size 1000,") + (tall ? "680" : "500");
+  return "set terminal " + term + " font 'DejaVu Sans,11' noenhanced\nset output " + gp_file(out) +
          "\nset datafile separator ','\nset grid lc rgb '#e0e0e0'\nset key outside bottom center horizontal\nset bmargin 5.5\n"
          "set border lc rgb '#555555'\nset title font ',12'\n";
 }
@@ -103,13 +106,13 @@ int run_without_shell(const std::vector<std::string>& argv, const fs::path& log)
 
 // Draws one figure; the PNG's bytes, or "" and why.
 std::string draw(const std::string& gnuplot, const Figure& fig, const fs::path& run_dir, const fs::path& tmp,
-                 std::string* why) {
-  const fs::path script = tmp / (fig.id + ".gp"), png = tmp / (fig.id + ".png"), log = tmp / (fig.id + ".log");
+                 std::string* why, const std::string& format = "png") {
+  const fs::path script = tmp / (fig.id + ".gp"), png = tmp / (fig.id + "." + format), log = tmp / (fig.id + ".log");
   std::string body = fig.script;
   if (fig.prepare) fig.prepare(run_dir, tmp, &body);
   {
     std::ofstream s(script);
-    s << preamble(png, fig.tall) << body;
+    s << preamble(png, fig.tall, format) << body;
   }
   const int rc = run_without_shell({gnuplot, script.string()}, log);
   std::ifstream in(png, std::ios::binary);
@@ -151,22 +154,54 @@ Figure scans_figure(const fs::path& dir, const std::vector<std::pair<std::string
   return f;
 }
 
+namespace {
+// A scratch directory, removed on every way out (an exception from a malformed file included).
+struct Scratch {
+  fs::path p;
+  Scratch() {
+    static std::atomic<int> counter{0};
+    p = fs::temp_directory_path() / ("absorber-report-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::create_directories(p);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(p, ec);
+  }
+};
+}  // namespace
+
+std::vector<std::string> export_figures(const std::vector<Figure>& figures, const fs::path& d, const std::string& gnuplot,
+                                        const std::string& format, const fs::path& out_dir) {
+  std::vector<std::string> notes;
+  const std::string gp_path = find_program(gnuplot);
+  if (gp_path.empty()) return {"gnuplot not found on PATH: no " + format + " figures (sudo apt-get install gnuplot-nox)"};
+  const Scratch scratch;
+  fs::create_directories(out_dir);
+  for (const Figure& fig : figures) {
+    bool ready = true;
+    for (const auto& n : fig.needs) ready = ready && fs::exists(d / n);
+    if (!ready) {
+      notes.push_back(fig.id + ": the run left no " + fig.needs.front());
+      continue;
+    }
+    std::string why;
+    const std::string bytes = draw(gp_path, fig, d, scratch.p, &why, format);
+    if (bytes.empty()) {
+      notes.push_back(fig.id + ": " + why);
+      continue;
+    }
+    std::ofstream(out_dir / (fig.id + "." + format), std::ios::binary) << bytes;
+  }
+  return notes;
+}
+
 DrawnFigures draw_figures(const std::vector<Figure>& figures, const fs::path& d, const std::string& gnuplot,
                           const std::string& caption_suffix) {
   DrawnFigures out;
   const std::string gp_path = find_program(gnuplot);
   out.gnuplot_found = !gp_path.empty();
-  static std::atomic<int> counter{0};
-  const fs::path tmp = fs::temp_directory_path() / ("absorber-report-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  fs::create_directories(tmp);
-  // Removed on every way out, an exception from a malformed file of the run included.
-  struct RemoveOnExit {
-    fs::path p;
-    ~RemoveOnExit() {
-      std::error_code ec;
-      fs::remove_all(p, ec);
-    }
-  } cleanup{tmp};
+  const Scratch scratch;
+  const fs::path& tmp = scratch.p;
   std::ostringstream figs;
   for (const Figure& fig : figures) {
     std::string missing;

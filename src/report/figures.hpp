@@ -40,6 +40,11 @@ struct DrawnFigures {
 DrawnFigures draw_figures(const std::vector<Figure>& figures, const std::filesystem::path& run_dir,
                           const std::string& gnuplot, const std::string& caption_suffix);
 
+// Print export: each figure as DIR/ID.FORMAT (svg, pdf or png) for papers; what failed, and why.
+std::vector<std::string> export_figures(const std::vector<Figure>& figures, const std::filesystem::path& run_dir,
+                                        const std::string& gnuplot, const std::string& format,
+                                        const std::filesystem::path& out_dir);
+
 // A self-contained page: the shared style, a title and the body's HTML.
 std::string page_html(const std::string& title, const std::string& body);
 

@@ -7,6 +7,8 @@
 #include "report/atomic_file.hpp"
 #include "report/figures.hpp"
 #include "report/html.hpp"
+#include "report/landscape_page.hpp"
+#include "report/web_page.hpp"
 #include "report/opt_report.hpp"
 
 namespace absorber {
@@ -31,7 +33,8 @@ json best_of(const Landscape2D& g, const char* name, const std::function<double(
 
 }  // namespace
 
-ReportOutcome write_landscape(const std::string& dir, const Model& model, const LandscapeRun& run, const std::string& gnuplot) {
+ReportOutcome write_landscape(const std::string& dir, const Model& model, const LandscapeRun& run, const std::string& gnuplot,
+                              const std::string& export_format) {
   const fs::path d(dir);
   fs::create_directories(d);
   const auto& names = variable_names(run.family);
@@ -91,12 +94,24 @@ ReportOutcome write_landscape(const std::string& dir, const Model& model, const 
   heat.needs = {"landscape.csv"};
   std::vector<std::pair<std::string, double>> centres;
   for (int k = 0; k < 4; ++k) centres.emplace_back(names[static_cast<std::size_t>(k)], c[static_cast<std::size_t>(k)]);
+  ReportOutcome out;
+  if (detail::chart_library_available()) {  // the interactive page; gnuplot only for print export
+    const std::string page = detail::landscape_page(model, run, j, detail::read_csv((d / "scans.csv").string()));
+    write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
+    out.figures = 2 + 8;
+    out.gnuplot_found = true;
+  }
   std::vector<detail::Figure> figs{heat,
                                    detail::scans_figure(d, centres, "coarse", "scans_box", "Each variable over its whole range through the centre.",
                                                         "Scans through the centre over the box"),
                                    detail::scans_figure(d, centres, "fine", "scans_local",
                                                         "Each variable over +-5 local steps (1 mm for lengths, 1 % otherwise) around the centre.",
                                                         "Scans around the centre")};
+  if (detail::chart_library_available()) {
+    if (!export_format.empty())
+      for (const auto& n : detail::export_figures(figs, d, gnuplot, export_format, d / "figures")) out.note += (out.note.empty() ? "" : "; ") + n;
+    return out;
+  }
   const detail::DrawnFigures drawn = detail::draw_figures(figs, d, gnuplot, "");
   std::ostringstream body;
   if (!drawn.gnuplot_found) body << "<p class=\"warn\">gnuplot not found on PATH: figures not drawn; the data are in the CSV files.</p>\n";
@@ -107,7 +122,6 @@ ReportOutcome write_landscape(const std::string& dir, const Model& model, const 
        << "</p>\n" << drawn.html << "<pre>" << detail::html_escape(j.dump(2)) << "</pre>\n";
   const std::string page = detail::page_html("Objective landscape: " + na + " x " + nb, body.str());
   write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
-  ReportOutcome out;
   out.figures = drawn.drawn;
   out.gnuplot_found = drawn.gnuplot_found;
   for (const auto& n : drawn.notes) out.note += (out.note.empty() ? "" : "; ") + n;

@@ -25,7 +25,8 @@ struct LandscapeRun {
   double wall_time_s = 0.0;
 };
 
+// export_format ("svg", "pdf", "png"): also the figures at print quality by gnuplot, in DIR/figures/.
 ReportOutcome write_landscape(const std::string& dir, const Model& model, const LandscapeRun& run,
-                              const std::string& gnuplot = "gnuplot");
+                              const std::string& gnuplot = "gnuplot", const std::string& export_format = "");
 
 }  // namespace absorber

@@ -23,6 +23,10 @@
 #include "absorber/report/summary.hpp"
 #include "report/figures.hpp"
 #include "report/html.hpp"
+#include "report/run_facts.hpp"
+#include "report/web_page.hpp"
+#include "report/run_page.hpp"
+#include "report/summary_card.hpp"
 
 namespace absorber {
 
@@ -123,86 +127,34 @@ std::vector<std::string> write_report_data(const std::string& dir, const ReportR
       }
     });
   }
+  if (!runs.linked.empty()) {
+    // The linked designs' responses, thinned as the page draws them (report.html reads this file).
+    json linked = json::object();
+    for (const auto& [id, r] : runs.linked) {
+      if (!r.ok) {
+        failed.push_back("linked_responses.json: design " + id + ": " + r.failure);
+        continue;
+      }
+      linked[id] = detail::decimate(r.response.t_s, r.response.endpoint_deflection_m, 0.0, runs.impact_time_s - 1.0,
+                                    runs.impact_time_s + 20.0, 1200, 400);
+    }
+    write_csv(d / "linked_responses.json", [&](std::ostream& o) { o << json{{"impact_time_s", runs.impact_time_s}, {"responses", linked}}.dump() << "\n"; });
+  } else {
+    fs::remove(d / "linked_responses.json");
+  }
   write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
   return failed;
 }
 
 namespace {
 
-// ---------------------------------------------------------------- small helpers
-
+using detail::RunFacts;
+using detail::run_facts;
+using detail::num;
+using detail::read_json;
+using detail::design_variables;
 std::string escape(const std::string& s) { return detail::html_escape(s); }
 
-std::string num(double v, const char* fmt = "%.4g") {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw InputError(p.string(), "missing", "the report needs this file of the run");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(p.string(), "unreadable", std::string("not valid JSON: ") + e.what());
-  }
-}
-
-// ---------------------------------------------------------------- the run's facts
-
-// The design variables of an optimum.json, in order (older runs and the rod: the Sec 8 four).
-std::vector<std::string> design_variables(const json& optimum) {
-  if (optimum.contains("variables")) return optimum.at("variables").get<std::vector<std::string>>();
-  return {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
-}
-
-struct RunFacts {
-  bool optimizer = false;
-  std::string model, scenario_statement, subtitle;
-  double impact_time_s = 10.0, threshold_m = 0.01;
-  std::optional<double> t_a_s, first_exchange_s;
-  bool censored = false;
-  bool point_absorber = false;  // a tmd or nes run: no slow flow, no beta0 (their figures left out)
-  json summary, optimum;
-};
-
-RunFacts run_facts(const fs::path& d) {
-  RunFacts f;
-  if (fs::exists(d / "optimum.json")) {
-    f.optimizer = true;
-    f.optimum = read_json(d / "optimum.json");
-    f.model = f.optimum.at("model").get<std::string>();
-    f.scenario_statement = f.optimum.at("scenario").at("statement").get<std::string>();
-    f.threshold_m = f.optimum.at("scenario").at("threshold_m").get<double>();
-    const json& o = f.optimum.at("optimum");
-    if (o.contains("attenuation_time_s")) f.t_a_s = o.at("attenuation_time_s").get<double>();
-    if (o.contains("first_exchange_time_s") && o.at("first_exchange_time_s").is_number())
-      f.first_exchange_s = o.at("first_exchange_time_s").get<double>();
-    f.censored = o.value("censored", false);
-    f.point_absorber = f.optimum.contains("family");
-  } else if (fs::exists(d / "summary.json")) {
-    f.summary = read_json(d / "summary.json");
-    f.point_absorber = f.summary.contains("family") && f.summary.at("family").is_string() &&
-                       f.summary.at("family").get<std::string>() != "rod-2to1";
-    f.model = f.summary.at("model").get<std::string>();
-    f.scenario_statement = f.summary.at("scenario").at("statement").get<std::string>();
-    f.threshold_m = f.summary.at("threshold_m").get<double>();
-    if (f.summary.value("ever_above_threshold", false)) f.t_a_s = f.summary.at("attenuation_time_s").get<double>();
-    f.censored = f.summary.value("censored", false);
-    if (f.summary.contains("first_exchange_time_s") && f.summary.at("first_exchange_time_s").is_number())
-      f.first_exchange_s = f.summary.at("first_exchange_time_s").get<double>();
-    if (f.summary.contains("scenario_input")) f.impact_time_s = f.summary.at("scenario_input").at("impact").value("time_s", 10.0);
-  } else {
-    throw InputError(d.string(), "no summary.json or optimum.json", "not the output directory of absorber-sim or absorber-opt");
-  }
-  // Short enough for a plot title: model and what the impact is.
-  const bool calibrated = f.scenario_statement.rfind("CALIBRATED", 0) == 0;
-  f.subtitle = "model " + f.model + "; " + (calibrated ? "impact calibrated to an uncontrolled peak (see the page)" : f.scenario_statement);
-  return f;
-}
-
-// ---------------------------------------------------------------- figures
 
 std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   std::vector<Figure> out;
@@ -409,191 +361,60 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   return out;
 }
 
-const char* kStyle = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1080px;margin:24px auto;padding:0 16px;color:#222;line-height:1.45}
-h1{font-size:1.6em;margin-bottom:0.2em}h2{font-size:1.25em;border-bottom:1px solid #ddd;padding-bottom:4px;margin-top:1.8em}
-.lead{color:#555}.warn{background:#fff4e5;border-left:4px solid #f0a030;padding:8px 12px}
-table{border-collapse:collapse;margin:8px 0;font-size:0.92em}th,td{border:1px solid #ddd;padding:4px 8px;vertical-align:top}
-th{background:#f4f6f8;text-align:left}td.num{text-align:right;white-space:nowrap;font-variant-numeric:tabular-nums}
-td.why{color:#555;font-size:0.9em}figure{margin:18px 0}figure img{max-width:100%;border:1px solid #eee}
-figcaption{color:#444;font-size:0.92em;margin-top:4px}.note{color:#555;font-size:0.9em}code{background:#f4f4f4;padding:0 3px})";
-
-std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows) {
-  std::ostringstream os;
-  os << "<table>\n";
-  for (const auto& [k, v] : rows) os << "<tr><th>" << escape(k) << "</th><td>" << escape(v) << "</td></tr>\n";
-  os << "</table>\n";
-  return os.str();
-}
-
-std::string design_text(const json& d) {
-  if (!d.contains("m3_kg")) {  // a point absorber: its family and its own variables
-    std::string s = d.value("family", std::string("?")) + ":";
-    bool first = true;
-    for (auto it = d.begin(); it != d.end(); ++it) {
-      if (it.key() == "family" || !it.value().is_number()) continue;
-      s += (first ? " " : ", ") + it.key() + " = " + num(it.value().get<double>());
-      first = false;
-    }
-    return s;
-  }
-  return "m3 = " + num(d.at("m3_kg").get<double>()) + " kg, c2 = " + num(d.at("c2_N_m_s_per_rad").get<double>()) +
-         " N m s/rad, rc3 = " + num(d.at("rc3_m").get<double>()) + " m, r = " + num(d.at("r_m").get<double>()) + " m";
-}
-
-std::string time_text(const json& j, const char* key, const char* censored_key) {
-  if (!j.contains(key) || j.at(key).is_null()) return "-";
-  return num(j.at(key).get<double>()) + " s" + (j.value(censored_key, false) ? " (censored: still above at the end)" : "");
-}
-
-std::string activation_text(const json& j) {
-  if (!j.contains("activation_threshold_m")) return "-";
-  if (j.at("activation_threshold_m").is_null()) return "the slow flow failed: " + j.at("activation").value("failed", std::string("?"));
-  std::string s = "threshold " + num(j.at("activation_threshold_m").get<double>()) + " m against a link amplitude of " +
-                  num(j.at("activation").at("link_amplitude_m").get<double>()) + " m after the impact: " +
-                  (j.at("engages").get<bool>() ? "engages" : "does NOT engage");
-  if (!j.at("first_exchange_time_s").is_null())
-    s += ", first exchange predicted " + num(j.at("first_exchange_time_s").get<double>()) + " s after the impact";
-  return s;
-}
-
-std::string inputs_and_results(const RunFacts& f) {
-  std::ostringstream os;
-  if (f.optimizer) {
-    const json& o = f.optimum;
-    const json& opt = o.at("optimum");
-    std::vector<std::pair<std::string, std::string>> in{
-        {"program", "absorber-opt"},
-        {"model", f.model},
-        {"scenario", f.scenario_statement},
-        {"threshold of t_a", num(f.threshold_m) + " m"},
-        {"beta0", num(o.at("scenario").at("beta0_rad").get<double>()) + " rad"}};
-    for (const std::string& k : design_variables(o))
-      in.push_back({std::string("bounds ") + k, num(o.at("bounds").at(k).at("lower").get<double>()) + " .. " +
-                                                    num(o.at("bounds").at(k).at("upper").get<double>())});
-    const json& p = o.at("pso");
-    in.push_back({"PSO", "swarm " + std::to_string(p.at("swarm_size").get<int>()) + ", " +
-                             std::to_string(p.at("iterations_done").get<int>()) + " iterations, c1 " + num(p.at("cognitive").get<double>()) +
-                             ", c2 " + num(p.at("social").get<double>()) + ", inertia " + num(p.at("inertia_start").get<double>()) +
-                             " -> " + num(p.at("inertia_end").get<double>()) + ", seed " + std::to_string(o.at("seed").get<long>())});
-    in.push_back({"polish", o.at("polish").at("algorithm").get<std::string>() + ", " +
-                                std::to_string(o.at("polish").at("evaluations").get<int>()) + " evaluations (" +
-                                o.at("polish").at("result").get<std::string>() + ")"});
-    if (o.contains("objective")) in.push_back({"objective", o.at("objective").get<std::string>()});
-    os << "<h2>Inputs</h2>\n" << kv_table(in);
-    std::vector<std::pair<std::string, std::string>> res{
-        {"optimum", design_text(opt.at("design"))},
-        {"t_a of the optimum", time_text(opt, "attenuation_time_s", "censored")},
-        {"residual (last 5 s)", opt.contains("residual_deflection_m") ? num(opt.at("residual_deflection_m").get<double>()) + " m" : "-"},
-        opt.contains("max_abs_stroke_m")
-            ? std::pair<std::string, std::string>{"max |stroke|", num(opt.at("max_abs_stroke_m").get<double>()) + " m"}
-            : std::pair<std::string, std::string>{"max |beta|", opt.contains("max_abs_beta_rad") ? num(opt.at("max_abs_beta_rad").get<double>()) + " rad" : "-"},
-        {"activation (slow flow)", activation_text(opt)},
-        {"the paper's optimum, this model", time_text(o.at("paper_optimum"), "attenuation_time_s", "censored") +
-                                                " (the paper: 2.3 s, residual 0.005 m)"},
-        {"uncontrolled", "peak " + num(o.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m, t_a " +
-                             time_text(o.at("uncontrolled"), "attenuation_time_s", "censored")},
-        {"simulations", std::to_string(o.at("evaluations").at("simulations").get<long>()) + " (" +
-                            std::to_string(o.at("evaluations").at("failed").get<long>()) + " failed), wall time " +
-                            num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
-    if (opt.contains("envelope_attenuation_time_s"))  // the three measures whatever was minimised (issue 18)
-      res.push_back({"the optimum's smooth measures", "envelope t_a " + num(opt.at("envelope_attenuation_time_s").get<double>()) +
-                                                          " s, decay integral " + num(opt.at("decay_integral_m2_s").get<double>()) + " m^2 s"});
-    if (o.contains("active_bounds") && !o.at("active_bounds").empty()) {
-      std::string t;
-      for (const json& a : o.at("active_bounds")) {
-        t += (t.empty() ? "" : "; ") + a.at("variable").get<std::string>() + " at its " + a.at("bound").get<std::string>() + " bound";
-        if (a.contains("attenuation_time_change_s"))
-          t += " (a step inward: t_a " + num(a.at("attenuation_time_change_s").get<double>()) + " s)";
-      }
-      res.push_back({"active bounds", t + ". Where a step inward makes t_a worse, the box, not the physics, fixes the variable."});
-    }
-    if (o.contains("local_robustness")) {
-      const json& lr = o.at("local_robustness");
-      res.push_back({"local robustness (24 neighbours, 1 mm / 1 %)",
-                     std::string(lr.at("on_cliff").get<bool>() ? "ON A CLIFF: " : "no cliff: ") + "t_a mean " +
-                         num(lr.at("mean_attenuation_time_s").get<double>()) + " s, worst " +
-                         num(lr.at("worst_attenuation_time_s").get<double>()) + " s"});
-    }
-    if (o.contains("in_other_model"))
-      res.push_back({"the optimum in model " + o.at("in_other_model").at("model").get<std::string>(),
-                     time_text(o.at("in_other_model").at("optimum"), "attenuation_time_s", "censored")});
-    os << "<h2>Results</h2>\n" << kv_table(res);
-  } else {
-    const json& s = f.summary;
-    std::vector<std::pair<std::string, std::string>> in{{"program", "absorber-sim"},
-                                                        {"model", f.model},
-                                                        {"scenario", f.scenario_statement},
-                                                        {"threshold of t_a", num(f.threshold_m) + " m"}};
-    if (!s.at("design").is_null()) {
-      in.push_back({"design", design_text(s.at("design"))});
-      if (s.at("design").contains("beta0_rad")) in.push_back({"beta0", num(s.at("design").at("beta0_rad").get<double>()) + " rad"});
-    } else {
-      in.push_back({"design", "no absorber"});
-    }
-    os << "<h2>Inputs</h2>\n" << kv_table(in);
-    std::vector<std::pair<std::string, std::string>> res{
-        {"peak endpoint deflection", num(s.at("peak_endpoint_deflection_m").get<double>()) + " m (uncontrolled " +
-                                         num(s.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m; the paper: 0.0881 m)"},
-        {"t_a", s.value("ever_above_threshold", false) ? time_text(s, "attenuation_time_s", "censored")
-                                                       : "0 s: the deflection never reaches the threshold after the impact"},
-        {"residual (last 5 s)", num(s.at("residual_deflection_m").get<double>()) + " m"},
-        s.contains("max_abs_stroke_m") ? std::pair<std::string, std::string>{"max |stroke|", num(s.at("max_abs_stroke_m").get<double>()) + " m"}
-                                       : std::pair<std::string, std::string>{"max |beta|", num(s.at("max_abs_beta_rad").get<double>()) + " rad"},
-        {"activation (slow flow)", activation_text(s)}};
-    os << "<h2>Results</h2>\n" << kv_table(res);
-  }
-  return os.str();
-}
-
 }  // namespace
 
 namespace {
-ReportOutcome write_report_impl(const std::string& dir, const std::string& gnuplot);
+ReportOutcome write_report_impl(const std::string& dir, const ReportOptions& options);
 }
 
 // A run's file that parses but lacks a field or has one of the wrong type is bad input (exit 2)
 // named by its directory, not a library's raw message.
-ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
+ReportOutcome write_report(const std::string& dir, const ReportOptions& options) {
   try {
-    return write_report_impl(dir, gnuplot);
+    return write_report_impl(dir, options);
   } catch (const json::exception& e) {
     throw InputError(dir + ": a file of the run does not have the expected form (" + e.what() + ")");
   }
 }
 
-namespace {
-ReportOutcome write_report_impl(const std::string& dir, const std::string& gnuplot) {
-  const fs::path d(dir);
-  if (!fs::is_directory(d)) throw InputError(dir, "not a directory", "give the --out directory of a run");
-  const RunFacts f = run_facts(d);
-  ReportOutcome out;
-  std::vector<std::string> notes;
-  if (fs::exists(d / "report_notes.json"))
-    for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("left out of the data (failed or not simulated): " + n.get<std::string>());
-  const detail::DrawnFigures drawn =
-      detail::draw_figures(figures(f, d), d, gnuplot, " Model <code>" + escape(f.model) + "</code>.");
-  out.gnuplot_found = drawn.gnuplot_found;
-  out.figures = drawn.drawn;
-  notes.insert(notes.end(), drawn.notes.begin(), drawn.notes.end());
-  if (!out.gnuplot_found)
-    notes.insert(notes.begin(), "gnuplot not found on PATH: figures not drawn (install it with `sudo apt-get install gnuplot-nox`; "
-                                "./setup.sh does); the data are in the CSV files; rerun `absorber-report " + dir + "` afterwards");
+ReportOutcome write_report(const std::string& dir, const std::string& gnuplot) {
+  ReportOptions o;
+  o.gnuplot = gnuplot;
+  return write_report(dir, o);
+}
 
+namespace {
+
+// The tables after the figures: inputs and results, the fronts' members and every evaluation
+// (rows select their design), the reproduction table.
+std::string tables(const RunFacts& f, const fs::path& d, const std::string& dir) {
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>absorber-opt report: "
-       << escape(f.optimizer ? "optimisation" : "simulation") << ", model " << escape(f.model) << "</title>\n<style>\n"
-       << kStyle << "\n</style>\n</head>\n<body>\n";
-  html << "<h1>" << (f.optimizer ? "Absorber optimisation" : "Absorber simulation") << ": model <code>" << escape(f.model)
-       << "</code></h1>\n<p class=\"lead\">" << escape(f.scenario_statement) << ". Model <code>paper</code>: eqs (25)-(26) "
-       << "as printed; <code>exact</code>: exact absorber kinematics (README); <code>slowflow</code>: the modulation "
-       << "equations (56)-(61).</p>\n";
-  if (!notes.empty()) {
-    html << "<div class=\"warn\"><ul>\n";
-    for (const auto& n : notes) html << "<li>" << escape(n) << "</li>\n";
-    html << "</ul></div>\n";
+  html << detail::inputs_and_results(f);
+  if (f.optimizer && fs::exists(d / "evaluations.csv")) {
+    const detail::CsvTable ev = detail::read_csv((d / "evaluations.csv").string());
+    std::vector<std::string> header{"evaluation", "phase"};
+    const std::vector<std::string> vars = design_variables(f.optimum);
+    header.insert(header.end(), vars.begin(), vars.end());
+    for (const char* c : {"status", "objective_s", "attenuation_time_s", "censored", "residual_deflection_m", "peak_endpoint_deflection_m"})
+      header.push_back(c);
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> ids;
+    std::vector<bool> numeric(header.size(), true);
+    numeric[1] = false;
+    numeric[2 + vars.size()] = false;
+    for (const auto& r : ev.rows) {
+      std::vector<std::string> row;
+      for (const auto& h : header) {
+        const int c = ev.column(h == "evaluation" ? "index" : h);
+        row.push_back(c >= 0 && static_cast<std::size_t>(c) < r.size() ? r[static_cast<std::size_t>(c)] : "");
+      }
+      rows.push_back(row);
+      ids.push_back("e" + r[0]);
+    }
+    html << "<h2>Every evaluation</h2>\n<p class=\"note\">" << rows.size()
+         << " simulations of the search, in order (evaluations.csv has every column). Click a row to see its numbers (and its "
+            "response, for a front's member).</p>\n<div class=\"scroll\">" << detail::html_table(header, rows, ids, numeric) << "</div>\n";
   }
-  html << inputs_and_results(f);
-  html << "<h2>Figures</h2>\n" << drawn.html;
   html << "<h2>The paper's Sec 8 numbers beside ours</h2>\n";
   if (fs::exists(d / "reproduction.json")) {
     const json r = read_json(d / "reproduction.json");
@@ -613,9 +434,50 @@ ReportOutcome write_report_impl(const std::string& dir, const std::string& gnupl
     html << "<p class=\"note\">Not in this run's directory: <code>absorber-report --reproduce " << escape(dir)
          << "</code> computes the table (about 20 s) and rebuilds this page.</p>\n";
   }
-  html << "<p class=\"note\">Written by absorber-report from the files in this directory; every number above is read "
-          "from them. Figures: gnuplot (pngcairo), embedded.</p>\n</body>\n</html>\n";
-  write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << html.str(); });
+  html << "<p class=\"note\">Model <code>paper</code>: eqs (25)-(26) as printed; <code>exact</code>: exact absorber kinematics "
+          "(README); <code>slowflow</code>: the modulation equations (56)-(61). Written by absorber-report from the files in "
+          "this directory; every number above is read from them.</p>\n";
+  return html.str();
+}
+
+ReportOutcome write_report_impl(const std::string& dir, const ReportOptions& options) {
+  const fs::path d(dir);
+  if (!fs::is_directory(d)) throw InputError(dir, "not a directory", "give the --out directory of a run");
+  const RunFacts f = run_facts(d);
+  ReportOutcome out;
+  std::vector<std::string> notes;
+  if (fs::exists(d / "report_notes.json"))
+    for (const auto& n : read_json(d / "report_notes.json")) notes.push_back("left out of the data (failed or not simulated): " + n.get<std::string>());
+  if (!options.export_format.empty()) {  // print quality, for papers: the same figures by gnuplot
+    const fs::path to = d / "figures";
+    for (const auto& n : detail::export_figures(figures(f, d), d, options.gnuplot, options.export_format, to))
+      notes.push_back("print figure not drawn: " + n);
+  }
+  std::string page;
+  if (detail::chart_library_available()) {
+    page = detail::run_page(f, d, notes, tables(f, d, dir));
+    out.gnuplot_found = true;  // not needed
+    for (std::size_t at = page.find("<figure id="); at != std::string::npos; at = page.find("<figure id=", at + 1)) ++out.figures;
+  } else {
+    // Built without the chart library: the gnuplot images, as before the interactive pages.
+    const detail::DrawnFigures drawn = detail::draw_figures(figures(f, d), d, options.gnuplot, " Model <code>" + escape(f.model) + "</code>.");
+    out.gnuplot_found = drawn.gnuplot_found;
+    out.figures = drawn.drawn;
+    notes.insert(notes.begin(), "this program was built without the chart library (npm ci, then cmake again; ./setup.sh does): "
+                                "static figures instead of interactive ones");
+    notes.insert(notes.end(), drawn.notes.begin(), drawn.notes.end());
+    if (!out.gnuplot_found)
+      notes.insert(notes.begin(), "gnuplot not found on PATH: figures not drawn (install it with `sudo apt-get install gnuplot-nox`; "
+                                  "./setup.sh does); the data are in the CSV files; rerun `absorber-report " + dir + "` afterwards");
+    std::ostringstream body;
+    body << "<h1>" << (f.optimizer ? "Absorber optimisation" : "Absorber simulation") << ": model <code>" << escape(f.model)
+         << "</code></h1>\n<p class=\"lead\">" << escape(f.scenario_statement) << ".</p>\n"
+         << (f.optimizer ? detail::optimum_card(f.optimum, notes) : detail::simulation_card(f.summary, notes)) << "<h2>Figures</h2>\n"
+         << drawn.html << tables(f, d, dir);
+    page = detail::web_page(std::string("absorber-opt report: ") + (f.optimizer ? "optimisation" : "simulation") + ", model " + f.model,
+                            body.str(), json::object());
+  }
+  write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
   for (const auto& n : notes) out.note += (out.note.empty() ? "" : "; ") + n;
   return out;
 }

@@ -1,8 +1,10 @@
 #pragma once
-// report.html: one self-contained page per run (figures embedded as PNG data, no network) with
-// the inputs, the results, the figures of the paper's Sec 8 and the reproduction table.
-// Figures are drawn by gnuplot (Debian gnuplot-nox), called as a program; where it is missing the
-// page says so and how to install it, and the data stay in the run's CSV files.
+// report.html: one self-contained page per run (no network; docs/report.md): the answer first
+// (a summary card), the response with and without the absorber, the fronts linked to their
+// designs' responses, the search, the tables. Its interactive figures are drawn in the browser by
+// the inlined chart library; gnuplot (Debian gnuplot-nox, called as a program) draws the print
+// versions of the figures on request, and the page's images when the program was built without
+// the chart library (where gnuplot is missing too the page says so; the data stay in the CSVs).
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,5 +30,12 @@ struct ReportOutcome {
 // DIR/reproduction.json when present. `gnuplot` names the program (found on PATH). Throws
 // InputError when DIR holds no run.
 ReportOutcome write_report(const std::string& dir, const std::string& gnuplot = "gnuplot");
+
+struct ReportOptions {
+  std::string gnuplot = "gnuplot";
+  // "svg", "pdf" or "png": also the page's figures at print quality, by gnuplot, in DIR/figures/.
+  std::string export_format;
+};
+ReportOutcome write_report(const std::string& dir, const ReportOptions& options);
 
 }  // namespace absorber

@@ -1,0 +1,166 @@
+#include "report/comparison_page.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "report/html.hpp"
+#include "report/opt_report.hpp"
+#include "report/summary_card.hpp"
+#include "report/web_page.hpp"
+
+namespace absorber::detail {
+
+using json = nlohmann::json;
+
+namespace {
+
+const char* kFamilyNames[3] = {"rod-2to1", "tmd", "nes"};
+const char* kColours[3] = {"#d62728", "#1f77b4", "#2ca02c"};
+std::string n3(double v) { return format_number(v, "%.3g"); }
+double r6(double v) { return std::stod(format_number(v, "%.6g")); }
+
+enum class Measure { Attenuation, Reduction10 };
+double value(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.attenuation_time_s : p.reduction_10_s; }
+bool censored(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.censored : p.reduction_10_censored; }
+std::string cell(const ComparisonPoint& p, Measure m) {
+  if (!p.ok) return "failed";
+  return censored(p, m) ? "> " + n3(value(p, m)) + " (censored)" : n3(value(p, m));
+}
+
+// One family's sweep: a line through the attenuated runs, censored runs as hollow triangles at
+// their lower bound (never joined to the line), failed runs as dashed vertical lines.
+void sweep_series(const ComparisonResult& r, std::vector<ComparisonPoint> FamilyComparison::*sweep, Measure m, json* series, json* vlines) {
+  for (std::size_t f = 0; f < r.families.size() && f < 3; ++f) {
+    json line = json::array(), cens = json::array();
+    for (const ComparisonPoint& p : r.families[f].*sweep) {
+      if (!p.ok) {
+        vlines->push_back({{"x", p.x}, {"label", std::string(kFamilyNames[f]) + " failed"}, {"color", kColours[f]}, {"dash", true}});
+        continue;
+      }
+      (censored(p, m) ? cens : line).push_back({r6(p.x), r6(value(p, m))});
+    }
+    series->push_back({{"name", kFamilyNames[f]}, {"kind", "linepoints"}, {"data", line}, {"color", kColours[f]}});
+    series->push_back({{"name", std::string(kFamilyNames[f]) + " censored (lower bound)"}, {"kind", "points"}, {"data", cens},
+                       {"color", kColours[f]}, {"hollow", true}, {"symbol", "triangle"}, {"size", 10}});
+  }
+}
+
+std::string design_cell(const AbsorberDesign& d) {
+  std::string s;
+  const json j = design_json(d);
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.value().is_number()) s += (s.empty() ? "" : ", ") + it.key() + " " + format_number(it.value().get<double>(), "%.4g");
+  return s;
+}
+
+}  // namespace
+
+std::string comparison_page(const ComparisonResult& r, const std::vector<std::string>& findings, bool quick) {
+  json figures = json::array();
+  std::ostringstream body;
+  std::vector<std::string> warnings;
+  if (quick)
+    warnings.push_back("A QUICK STUDY (--quick): " + (r.options.pso_iterations ? std::to_string(*r.options.pso_iterations) : std::string("few")) +
+                       " PSO iterations per optimum and a few sweep points: a first look, not a result to build from.");
+  else if (r.options.pso_iterations)
+    warnings.push_back("Every search ran " + std::to_string(*r.options.pso_iterations) + " PSO iterations (--iterations), not the bounds files' number.");
+  if (r.failed > 0) warnings.push_back(std::to_string(r.failed) + " of " + std::to_string(r.simulations) + " simulations failed (listed below).");
+  for (const FamilyComparison& fc : r.families)
+    if (fc.optimum.status == EvaluationStatus::Failed || fc.optimum.status == EvaluationStatus::Rejected)
+      warnings.push_back(to_string(fc.family) + ": its optimum failed: " + fc.optimum.reason);
+  // The answer: each family's t_a at the design impact, best first in the card's order.
+  std::vector<std::pair<std::string, std::string>> numbers;
+  for (const FamilyComparison& fc : r.families) {
+    const DesignEvaluation& e = fc.optimum;
+    const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
+    numbers.push_back({ok ? (e.metrics.attenuation.censored ? "> " : "") + n3(e.metrics.attenuation.time_s) + " s" : "failed",
+                       "t_a of the " + to_string(fc.family) + " optimum at " + n3(r.options.added_mass_kg) + " kg"});
+  }
+  std::ostringstream card_body;
+  card_body << "<ul>\n";
+  for (const auto& f : findings) card_body << "<li>" << html_escape(f) << "</li>\n";
+  card_body << "</ul>\n";
+  body << "<h1>Is the 2:1 rod worth it? Three absorber families at " << html_escape(n3(r.options.added_mass_kg)) << " kg"
+       << (quick ? " (quick study)" : "") << "</h1>\n<p class=\"lead\">Model <code>" << html_escape(r.scenario.model)
+       << "</code>, impact at t = " << html_escape(n3(r.scenario.impact.time_s)) << " s with speed " << html_escape(format_number(r.design_speed_m_s, "%.6g"))
+       << " m/s (bare-arm endpoint peak " << html_escape(format_number(r.design_uncontrolled_peak_m, "%.4g")) << " m), t_a to "
+       << html_escape(n3(r.threshold_m)) << " m.</p>\n"
+       << plain_card("The answer", numbers, card_body.str(), warnings);
+
+  struct Sweep {
+    const char* id;
+    const char* title;
+    std::vector<ComparisonPoint> FamilyComparison::*sweep;
+    Measure m;
+    const char* x;
+    bool xlog;
+    const char* y;
+    std::string caption;
+  };
+  const Sweep sweeps[3] = {
+      {"impact", "Attenuation against the impact level", &FamilyComparison::impact, Measure::Reduction10, "bare-arm endpoint peak [m]", true,
+       "time to 10 % of the peak [s]", "Each family's absorber as built for the design impact, hit harder and softer. " + findings[0]},
+      {"payload", "Attenuation against a payload change", &FamilyComparison::payload, Measure::Attenuation, "tip mass / Table 1's", false, "t_a [s]",
+       "The design impact's speed, springs as built. " + findings[1]},
+      {"mass", "Attenuation against the added mass", &FamilyComparison::mass, Measure::Attenuation, "added mass [kg]", false, "t_a [s]",
+       "Each family re-optimised at each mass. " + findings[2]}};
+  body << "<h2>The families across impacts, payloads and masses</h2>\n";
+  for (const Sweep& s : sweeps) {
+    json series = json::array(), vlines = json::array();
+    sweep_series(r, s.sweep, s.m, &series, &vlines);
+    if (std::string(s.id) == "impact" && r.rod_activation && r.rod_activation->failure.empty())
+      vlines.push_back({{"x", r.rod_activation->threshold_m}, {"label", "rod activation threshold"}, {"color", "#555555"}, {"dash", true}});
+    figures.push_back({{"id", s.id}, {"kind", "xy"}, {"title", s.title}, {"x", {{"name", s.x}, {"log", s.xlog}}}, {"y", {{"name", s.y}, {"log", true}}},
+                       {"series", series}, {"marks", {{"vlines", vlines}}}});
+    body << figure_html(s.id, html_escape(s.caption) + " Hollow triangles: censored runs (still above at the end; the value is a lower bound); dashed lines: failed runs.");
+  }
+  json energy = json::array();
+  for (std::size_t f = 0; f < r.families.size() && f < 3; ++f) {
+    json pts = json::array();
+    if (r.families[f].energy_ok)
+      for (const auto& e : r.families[f].energy)
+        if (e.time_after_impact_s > 0) pts.push_back({r6(e.time_after_impact_s), r6(e.absorber_share)});
+    energy.push_back({{"name", kFamilyNames[f]}, {"kind", "line"}, {"data", pts}, {"color", kColours[f]}});
+  }
+  figures.push_back({{"id", "energy"}, {"kind", "xy"}, {"title", "Share of the impact's energy dissipated by the absorber's damper"},
+                     {"x", {{"name", "time after the impact [s]"}, {"log", true}}}, {"y", {{"name", "share of the input energy"}, {"min", 0}, {"max", 1}}},
+                     {"series", energy}});
+  body << figure_html("energy", "The absorber's own damper's share of the impact's input energy over time (link damping excluded). " + html_escape(findings[3]));
+
+  // Tables, as HTML.
+  body << "<h2>Tables</h2>\n<h3>The optima at the design impact</h3>\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const FamilyComparison& fc : r.families) {
+    const DesignEvaluation& e = fc.optimum;
+    const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
+    rows.push_back({to_string(fc.family), design_cell(e.design), design_cell(fc.fixed_design),
+                    ok ? (e.metrics.attenuation.censored ? "> " : "") + format_number(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason,
+                    ok ? format_number(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-",
+                    ok ? n3(e.metrics.max_abs_beta_rad) + (fc.family == AbsorberFamily::Rod2to1 ? " rad" : " m stroke") : "-",
+                    fc.energy_ok ? format_number(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure});
+  }
+  body << html_table({"family", "optimum design", "as built", "t_a [s]", "peak [m]", "max absorber coordinate", "absorber's share of the energy by the end"},
+                     rows, {}, {false, false, false, true, true, true, true});
+  for (const Sweep& s : sweeps) {
+    body << "<h3>" << html_escape(s.title) << ": " << html_escape(s.y) << "</h3>\n";
+    std::vector<std::vector<std::string>> t;
+    for (std::size_t i = 0; i < (r.families[0].*s.sweep).size(); ++i) {
+      std::vector<std::string> row{format_number((r.families[0].*s.sweep)[i].x, "%.4g")};
+      for (const auto& fc : r.families) row.push_back(cell((fc.*s.sweep)[i], s.m));
+      t.push_back(row);
+    }
+    body << html_table({s.x, "rod-2to1", "tmd", "nes"}, t, {}, {true, true, true, true});
+  }
+  std::vector<std::vector<std::string>> failures;
+  for (const auto& fc : r.families)
+    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass})
+      for (const auto& p : *sweep)
+        if (!p.ok) failures.push_back({to_string(fc.family), format_number(p.x, "%.4g"), p.failure});
+  if (!failures.empty()) body << "<h3>Failed simulations</h3>\n" << html_table({"family", "x", "why"}, failures);
+  body << "<p class=\"note\">" << r.simulations << " simulations (" << r.failed << " failed), " << format_number(r.wall_time_s, "%.1f")
+       << " s wall time. Every number is in comparison.json; comparison.md has the same tables as text.</p>\n";
+  return web_page(std::string("Three absorber families at ") + n3(r.options.added_mass_kg) + " kg" + (quick ? " (quick study)" : ""), body.str(),
+                  {{"figures", figures}, {"designs", json::object()}});
+}
+
+}  // namespace absorber::detail

@@ -1,0 +1,164 @@
+// The report pages' figures: drawn by ECharts (inlined above this script) from the page's own data
+// (<script type="application/json" id="report-data">), written by the C++ writers. One renderer
+// for every page; the figure specs say what to draw, this script only says how.
+// Linked views: a point, cell or table row that carries a design id selects that design; the
+// response figure then shows its precomputed response and the build-sheet panel its numbers.
+(function () {
+  'use strict';
+  const data = JSON.parse(document.getElementById('report-data').textContent);
+  const designs = data.designs || {};
+  const charts = {};
+  const state = { selected: null, drawn: {}, errors: [] };
+  const fmt = (v) => (v === null || v === undefined || !isFinite(v) ? '-' : Math.abs(v) >= 1e4 || (v !== 0 && Math.abs(v) < 1e-3) ? v.toExponential(3) : (+v.toPrecision(4)).toString());
+
+  function axis(a, kind) {
+    const ax = { type: a && a.log ? 'log' : 'value', name: a ? a.name : '', nameLocation: 'middle', nameGap: kind === 'y' ? 52 : 28,
+      scale: true, axisLabel: { formatter: fmt }, splitLine: { lineStyle: { color: '#eee' } } };
+    if (a && a.min !== undefined) ax.min = a.min;
+    if (a && a.max !== undefined) ax.max = a.max;
+    return ax;
+  }
+
+  // An xy figure: lines, points, steps; reference lines; an initial zoom window on x.
+  function xyOption(f) {
+    const series = f.series.map((s) => {
+      const o = { name: s.name, type: s.kind === 'points' ? 'scatter' : 'line', data: s.data, yAxisIndex: s.y2 ? 1 : 0,
+        showSymbol: s.kind !== 'line', symbol: s.symbol || 'circle', symbolSize: s.size || 7, step: s.kind === 'step' ? 'end' : false,
+        lineStyle: { width: s.width || 1.5, type: s.dash ? 'dashed' : 'solid', color: s.color }, itemStyle: { color: s.color },
+        sampling: s.kind === 'line' ? 'lttb' : undefined, animation: false, z: s.z || 2, emphasis: { disabled: s.kind === 'line' } };
+      if (s.hollow) o.itemStyle = { color: 'rgba(255,255,255,0)', borderColor: s.color, borderWidth: 2 };
+      if (s.kind === 'linepoints') { o.type = 'line'; o.showSymbol = true; }
+      return o;
+    });
+    const marks = f.marks || {};
+    const markLine = [];
+    (marks.hlines || []).forEach((m) => markLine.push({ yAxis: m.y, name: m.label, lineStyle: { color: m.color || '#d62728', type: 'dashed' }, label: { formatter: m.label, position: 'insideEndTop' } }));
+    (marks.vlines || []).forEach((m) => markLine.push({ xAxis: m.x, name: m.label, lineStyle: { color: m.color || '#2ca02c', type: m.dash ? 'dashed' : 'solid', width: 2 }, label: { formatter: m.label, position: 'insideEndTop' } }));
+    if (markLine.length) {
+      series.push({ name: 'marks', type: 'line', data: [], markLine: { symbol: 'none', silent: true, data: markLine, animation: false } });
+    }
+    const points = f.series.some((s) => s.kind === 'points');
+    const o = {
+      animation: false,
+      title: { text: f.title, left: 'center', textStyle: { fontSize: 14 } },
+      legend: { top: 24, type: 'scroll', data: f.series.map((s) => s.name) },
+      grid: { left: 78, right: f.y2 ? 78 : 30, top: 64, bottom: 78 },
+      toolbox: { right: 10, feature: { dataZoom: {}, restore: {}, saveAsImage: { pixelRatio: 2 } } },
+      tooltip: points ? { trigger: 'item', formatter: (p) => tip(f, p) } : { trigger: 'axis', axisPointer: { type: 'cross' }, valueFormatter: fmt },
+      xAxis: axis(f.x, 'x'),
+      yAxis: [axis(f.y, 'y')].concat(f.y2 ? [Object.assign(axis(f.y2, 'y'), { splitLine: { show: false } })] : []),
+      dataZoom: [{ type: 'inside', xAxisIndex: 0, filterMode: 'none' }, { type: 'slider', xAxisIndex: 0, filterMode: 'none', bottom: 8, height: 18 },
+        { type: 'inside', yAxisIndex: 0, filterMode: 'none', zoomOnMouseWheel: 'shift', moveOnMouseMove: false }],
+      series: series,
+    };
+    if (f.zoom) { o.dataZoom[0].startValue = o.dataZoom[1].startValue = f.zoom[0]; o.dataZoom[0].endValue = o.dataZoom[1].endValue = f.zoom[1]; }
+    return o;
+  }
+
+  function tip(f, p) {
+    const v = p.value || p.data;
+    if (!Array.isArray(v)) return p.seriesName;
+    const d = v[2] !== undefined && designs[v[2]];
+    let s = '<b>' + p.seriesName + '</b><br>' + (f.x.name || 'x') + ': ' + fmt(v[0]) + '<br>' + (f.y.name || 'y') + ': ' + fmt(v[1]);
+    if (d) s += '<br>' + d.label + (d.response ? '<br><i>click: its response</i>' : '<br><i>click: its numbers</i>');
+    return s;
+  }
+
+  // A heat map over a grid (category axes = the grid's own values, so the axes span exactly the
+  // box), a perceptual colour map (viridis) in labelled steps, log-spaced when asked.
+  function heatOption(f) {
+    const vals = f.cells.map((c) => c[2]).filter((v) => isFinite(v) && (!f.value.log || v > 0));
+    let lo = Math.min.apply(null, vals), hi = Math.max.apply(null, vals);
+    if (!(hi > lo)) hi = lo + (lo === 0 ? 1 : Math.abs(lo) * 0.01);
+    const viridis = ['#440154', '#46327e', '#365c8d', '#277f8e', '#1fa187', '#4ac16d', '#a0da39', '#fde725'];
+    const pieces = [];
+    for (let k = 0; k < viridis.length; ++k) {
+      const a = f.value.log ? lo * Math.pow(hi / lo, k / viridis.length) : lo + (hi - lo) * k / viridis.length;
+      const b = f.value.log ? lo * Math.pow(hi / lo, (k + 1) / viridis.length) : lo + (hi - lo) * (k + 1) / viridis.length;
+      pieces.push({ gte: a, lt: k === viridis.length - 1 ? Infinity : b, color: viridis[k], label: fmt(a) + ' - ' + fmt(b) + (f.value.unit ? ' ' + f.value.unit : '') });
+    }
+    const cat = (a) => ({ type: 'category', data: a.values.map(fmt), name: a.name, nameLocation: 'middle', nameGap: 30, splitArea: { show: false } });
+    const series = [{ name: f.value.name, type: 'heatmap', data: f.cells.filter((c) => isFinite(c[2])), emphasis: { itemStyle: { borderColor: '#000', borderWidth: 1 } } }];
+    if (f.censored && f.censored.length)
+      series.push({ name: 'censored (lower bound)', type: 'scatter', data: f.censored, symbol: 'triangle', symbolSize: 7, itemStyle: { color: '#fff', borderColor: '#000' } });
+    if (f.failed && f.failed.length)
+      series.push({ name: 'failed or rejected', type: 'scatter', data: f.failed, symbol: 'rect', symbolSize: 9, itemStyle: { color: '#bbb' } });
+    if (f.marker) series.push({ name: f.marker.name, type: 'scatter', data: [f.marker.at], symbol: 'path://M0,5H10M5,0V10', symbolSize: 18, itemStyle: { color: '#000', borderColor: '#fff', borderWidth: 3 } });
+    return {
+      animation: false,
+      title: { text: f.title, left: 'center', textStyle: { fontSize: 14 } },
+      legend: { top: 24, data: series.slice(1).map((s) => s.name) },
+      grid: { left: 70, right: 190, top: 60, bottom: 50 },
+      tooltip: { formatter: (p) => { const c = p.data; const v = Array.isArray(c) ? c : c.value; return '<b>' + p.seriesName + '</b><br>' + f.x.name + ': ' + fmt(f.x.values[v[0]]) + '<br>' + f.y.name + ': ' + fmt(f.y.values[v[1]]) + (v[2] !== undefined && p.seriesType === 'heatmap' ? '<br>' + f.value.name + ': ' + fmt(v[2]) + ' ' + (f.value.unit || '') : ''); } },
+      xAxis: cat(f.x), yAxis: cat(f.y),
+      visualMap: { type: 'piecewise', seriesIndex: 0, dimension: 2, pieces: pieces, right: 0, top: 'middle', text: [f.value.name + (f.value.unit ? ' [' + f.value.unit + ']' : ''), ''], textStyle: { fontSize: 11 } },
+      series: series,
+    };
+  }
+
+  function parallelOption(f) {
+    return {
+      animation: false,
+      title: { text: f.title, left: 'center', textStyle: { fontSize: 14 } },
+      legend: { top: 24, data: f.groups.map((g) => g.name) },
+      parallelAxis: f.axes.map((a, i) => ({ dim: i, name: a.name, min: a.min, max: a.max, nameLocation: 'end', axisLabel: { formatter: fmt } })),
+      parallel: { left: 80, right: 80, top: 80, bottom: 40 },
+      tooltip: { trigger: 'item', formatter: (p) => '<b>' + p.seriesName + '</b><br>' + f.axes.map((a, i) => a.name + ': ' + fmt(p.value[i])).join('<br>') },
+      series: f.groups.map((g) => ({ name: g.name, type: 'parallel', data: g.lines, lineStyle: { color: g.color, width: g.width || 1, opacity: g.opacity || 0.6 } })),
+    };
+  }
+
+  // The build-sheet panel and every figure that shows the selected design.
+  function select(id) {
+    const d = designs[id];
+    if (!d) return;
+    state.selected = id;
+    const panel = document.getElementById('selected-design');
+    if (panel) {
+      let h = '<h3>' + esc(d.label) + '</h3><table>';
+      d.rows.forEach((r) => { h += '<tr><th>' + esc(r[0]) + '</th><td class="num">' + esc(r[1]) + '</td></tr>'; });
+      h += '</table>' + (d.response ? '' : '<p class="note">Its response was not precomputed for this page.</p>');
+      panel.innerHTML = h;
+    }
+    data.figures.forEach((f) => {
+      const c = charts[f.id];
+      if (!c || f.kind !== 'xy') return;
+      f.series.forEach((s, k) => {
+        if (s.role === 'selected-response') c.setOption({ series: seriesUpdate(f, k, d.response || [], d.label) });
+        if (s.role === 'selected-point') c.setOption({ series: seriesUpdate(f, k, d.points && d.points[f.id] ? [d.points[f.id]] : [], null) });
+      });
+    });
+    document.querySelectorAll('tr.pick').forEach((tr) => tr.classList.toggle('selected', tr.dataset.design === id));
+  }
+  function seriesUpdate(f, k, points, label) {
+    const out = f.series.map(() => ({}));
+    out[k] = { data: points };
+    if (label) out[k].name = f.series[k].name;
+    return out;
+  }
+  function esc(s) { return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c])); }
+
+  data.figures.forEach((f) => {
+    const el = document.getElementById('chart-' + f.id);
+    if (!el) return;
+    try {
+      const c = echarts.init(el, null, { renderer: 'canvas' });
+      charts[f.id] = c;
+      c.on('finished', () => { state.drawn[f.id] = true; });
+      c.setOption(f.kind === 'heatmap' ? heatOption(f) : f.kind === 'parallel' ? parallelOption(f) : xyOption(f));
+      c.on('click', (p) => {
+        const v = p.data && (Array.isArray(p.data) ? p.data : p.data.value);
+        const id = v && (f.kind === 'heatmap' ? v[3] : v[2]);
+        if (id !== undefined && designs[id]) select(id);
+      });
+    } catch (e) {
+      state.errors.push(f.id + ': ' + e.message);
+      el.textContent = 'This figure could not be drawn: ' + e.message;
+      throw e;
+    }
+  });
+  document.querySelectorAll('tr.pick').forEach((tr) => tr.addEventListener('click', () => select(tr.dataset.design)));
+  window.addEventListener('resize', () => Object.values(charts).forEach((c) => c.resize()));
+  if (data.initial && designs[data.initial]) select(data.initial);
+  window.absorberReport = { charts, select, state, data };
+})();

@@ -1,0 +1,178 @@
+#!/usr/bin/env node
+// The report pages in a real browser (headless Debian Chromium through puppeteer-core):
+//   node check_pages.js SHOTS_DIR KIND:RUN_DIR ...      KIND: opt, sim, compare, landscape
+// For each page: it opens from file:// with every other request refused (no network), no console
+// error and no uncaught exception, every figure drawn (its canvas has non-background pixels);
+// the summary card shows the run's own numbers (read here from its JSON, the reference); on an
+// absorber-opt page a real mouse click on a front member selects that design and changes the
+// response figure's pixels and its purple series to the member's precomputed response; on the
+// landscape page a click on a cell fills the design panel. A 1280 px screenshot of each page is
+// kept in SHOTS_DIR. Exit status 1 on any problem, each one printed.
+'use strict';
+const fs = require('fs');
+const path = require('path');
+const { launch } = require('./browser.js');
+
+const problems = [];
+const fail = (page, what) => problems.push(`${page}: ${what}`);
+// printf's %.4g, as the pages print (C's rule: fixed below 1e4 and at or above 1e-4).
+const g4 = (v) => { const e = Math.floor(Math.log10(Math.abs(v))); return e < -4 || e >= 4 ? v.toExponential(3).replace(/\.?0+e/, 'e').replace(/e([+-])(\d)$/, 'e$10$2') : String(Number(v.toPrecision(4))); };
+
+async function figureInk(page, id) {
+  // The share of the chart's canvas pixels that differ from white (0: nothing drawn).
+  return page.evaluate((id) => {
+    const c = document.querySelector('#chart-' + id + ' canvas');
+    if (!c || !c.width || !c.height) return 0;
+    const ctx = c.getContext('2d');
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let ink = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245)) ++ink;
+    return ink / (d.length / 4);
+  }, id);
+}
+
+async function canvasHash(page, id) {
+  return page.evaluate((id) => {
+    const c = document.querySelector('#chart-' + id + ' canvas');
+    const s = c.toDataURL();
+    let h = 0;
+    for (let i = 0; i < s.length; ++i) h = (h * 31 + s.charCodeAt(i)) | 0;
+    return h;
+  }, id);
+}
+
+async function clickPoint(page, figure, seriesName, value) {
+  const xy = await page.evaluate((figure, seriesName, value) => {
+    const r = window.absorberReport;
+    const spec = r.data.figures.find((f) => f.id === figure);
+    const k = spec.series.findIndex((s) => s.name === seriesName);
+    const px = r.charts[figure].convertToPixel({ seriesIndex: k }, value);
+    const box = document.getElementById('chart-' + figure).getBoundingClientRect();
+    return [box.left + px[0], box.top + px[1]];
+  }, figure, seriesName, value);
+  await page.mouse.move(xy[0], xy[1]);
+  await page.mouse.click(xy[0], xy[1]);
+  await new Promise((ok) => setTimeout(ok, 300));
+}
+
+async function checkOptimisation(page, name, dir) {
+  const o = JSON.parse(fs.readFileSync(path.join(dir, 'optimum.json'), 'utf8'));
+  const card = await page.$eval('#card-ta b', (e) => e.textContent);
+  const ta = o.optimum.attenuation_time_s;
+  const expect = (o.optimum.censored ? '> ' : '') + g4(ta) + ' s';
+  if (card !== expect) fail(name, `the summary card shows t_a "${card}", optimum.json says "${expect}"`);
+  const vars = o.variables || ['m3_kg', 'c2_N_m_s_per_rad', 'rc3_m', 'r_m'];
+  const cardText = await page.$eval('#summary', (e) => e.textContent);
+  for (const v of vars) {
+    const want = String(Number(o.optimum.design[v].toPrecision(5)));
+    if (!cardText.includes(v) || !cardText.includes(want)) fail(name, `the summary card lacks ${v} = ${want}`);
+  }
+  // A front member other than the one selected, with a precomputed response.
+  const target = await page.evaluate(() => {
+    const r = window.absorberReport;
+    for (const f of r.data.figures) {
+      const s = f.series && f.series.find((x) => x.name === 'front');
+      if (!s) continue;
+      const m = s.data.find((p) => p[2] !== r.state.selected && r.data.designs[p[2]] && r.data.designs[p[2]].response);
+      if (m) return { figure: f.id, point: m };
+    }
+    return null;
+  });
+  if (!target) return fail(name, 'no front member other than the selected one has a precomputed response');
+  const before = await canvasHash(page, 'response');
+  await clickPoint(page, target.figure, 'front', target.point.slice(0, 2));
+  const after = await page.evaluate(() => {
+    const r = window.absorberReport;
+    const spec = r.data.figures.find((f) => f.id === 'response');
+    const k = spec.series.findIndex((s) => s.role === 'selected-response');
+    return { selected: r.state.selected, shown: r.charts.response.getOption().series[k].data.length,
+      want: r.data.designs[r.state.selected] && r.data.designs[r.state.selected].response ? r.data.designs[r.state.selected].response.length : -1,
+      panel: document.getElementById('selected-design').textContent };
+  });
+  if (after.selected !== target.point[2]) fail(name, `a click on front member ${target.point[2]} selected ${after.selected}`);
+  if (after.shown === 0 || after.shown !== after.want) fail(name, `the response figure shows ${after.shown} points of the selected design, its response has ${after.want}`);
+  if ((await canvasHash(page, 'response')) === before) fail(name, 'the response figure did not change after the click');
+  if (!after.panel.includes('evaluation ' + target.point[2].slice(1))) fail(name, 'the design panel does not name the clicked evaluation');
+}
+
+async function checkSimulation(page, name, dir) {
+  const s = JSON.parse(fs.readFileSync(path.join(dir, 'summary.json'), 'utf8'));
+  const card = await page.$eval('#card-ta b', (e) => e.textContent);
+  const expect = s.ever_above_threshold === false ? '0 s' : (s.censored ? '> ' : '') + g4(s.attenuation_time_s) + ' s';
+  if (card !== expect) fail(name, `the summary card shows t_a "${card}", summary.json says "${expect}"`);
+}
+
+async function checkComparison(page, name, dir) {
+  const c = JSON.parse(fs.readFileSync(path.join(dir, 'comparison.json'), 'utf8'));
+  const text = await page.$eval('#summary', (e) => e.textContent);
+  for (const f of c.families) {
+    if (f.optimum.attenuation_time_s === undefined) continue;
+    const want = Number(f.optimum.attenuation_time_s.toPrecision(3)).toString();
+    if (!text.includes(want)) fail(name, `the summary card lacks ${f.family}'s t_a ${want}`);
+  }
+  if (c.options.pso_iterations !== undefined && !text.includes('QUICK STUDY') && !text.includes('PSO iterations'))
+    fail(name, 'a study with fewer PSO iterations is not labelled');
+  const tables = await page.$$eval('table', (t) => t.length);
+  if (tables < 4) fail(name, `${tables} HTML tables, expected the optima and the three sweeps`);
+  if ((await page.$$('pre')).length) fail(name, 'a <pre> block where a table belongs');
+}
+
+async function checkLandscape(page, name, dir) {
+  const l = JSON.parse(fs.readFileSync(path.join(dir, 'landscape.json'), 'utf8'));
+  const text = await page.$eval('#summary', (e) => e.textContent);
+  const want = g4(l.local_robustness.center_attenuation_time_s) + ' s';
+  if (!text.includes(want)) fail(name, `the summary card lacks the centre's t_a ${want}`);
+  const cell = await page.evaluate(() => window.absorberReport.data.figures.find((f) => f.id === 'heat_ta').cells[0]);
+  await clickPoint(page, 'heat_ta', 't_a', cell.slice(0, 2));
+  const panel = await page.$eval('#selected-design', (e) => e.textContent);
+  if (!panel.includes('attenuation_time_s')) fail(name, 'a click on a heat-map cell did not show its numbers');
+  if ((await page.$$('pre')).length) fail(name, 'raw JSON in a <pre> block');
+}
+
+(async () => {
+  const [shots, ...pages] = process.argv.slice(2);
+  fs.mkdirSync(shots, { recursive: true });
+  const browser = await launch();
+  for (const arg of pages) {
+    const [kind, dir] = [arg.slice(0, arg.indexOf(':')), arg.slice(arg.indexOf(':') + 1)];
+    const name = `${kind} (${dir})`;
+    const page = await browser.newPage();
+    await page.setViewport({ width: 1280, height: 900 });
+    const errors = [];
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.setRequestInterception(true);
+    page.on('request', (r) => {
+      if (r.url().startsWith('file://')) return r.continue();
+      errors.push('a request left the page: ' + r.url());
+      return r.abort();
+    });
+    const file = 'file://' + path.resolve(dir, 'report.html');
+    await page.goto(file, { waitUntil: 'load' });
+    const ids = await page.evaluate(() => (window.absorberReport ? window.absorberReport.data.figures.map((f) => f.id) : null));
+    if (!ids) { fail(name, 'the page script did not run'); await page.close(); continue; }
+    const domIds = await page.$$eval('figure', (fs) => fs.map((f) => f.id));
+    if (JSON.stringify(domIds.slice().sort()) !== JSON.stringify(ids.slice().sort())) fail(name, `figures in the page ${domIds} and in its data ${ids} differ`);
+    try {
+      await page.waitForFunction((n) => Object.keys(window.absorberReport.state.drawn).length >= n, { timeout: 20000 }, ids.length);
+    } catch (e) {
+      fail(name, 'not every figure finished drawing: ' + ids.filter((i) => !Object.keys(page).includes(i)).join(', '));
+    }
+    for (const id of ids) {
+      const ink = await figureInk(page, id);
+      if (!(ink > 0.002)) fail(name, `figure ${id} is empty (${(100 * ink).toFixed(2)} % of its pixels drawn)`);
+    }
+    if (kind === 'opt') await checkOptimisation(page, name, dir);
+    else if (kind === 'sim') await checkSimulation(page, name, dir);
+    else if (kind === 'compare') await checkComparison(page, name, dir);
+    else if (kind === 'landscape') await checkLandscape(page, name, dir);
+    else fail(name, 'unknown kind ' + kind);
+    for (const e of errors) fail(name, 'console: ' + e);
+    await page.screenshot({ path: path.join(shots, `${kind}.png`), fullPage: true });
+    console.log(`${name}: ${ids.length} figures drawn; screenshot ${path.join(shots, kind + '.png')}`);
+    await page.close();
+  }
+  await browser.close();
+  for (const p of problems) console.log('PROBLEM: ' + p);
+  process.exit(problems.length ? 1 : 0);
+})().catch((e) => { console.error(e); process.exit(1); });
