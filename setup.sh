@@ -5,7 +5,8 @@
 #   ./setup.sh sanitize  the test suite built with AddressSanitizer + UBSan (build-asan/)
 #   ./setup.sh fuzz      the libFuzzer targets of tests/fuzz, FUZZ_RUNS inputs each (build-fuzz/)
 #   ./setup.sh screenshot PAGE.html OUT.png   looks at a report as a reader would (installs Chromium)
-# Every dependency is a Debian package listed here; nothing is installed by hand.
+# Every dependency is a Debian package listed here, or an npm package pinned by package-lock.json
+# (installed by `npm ci`); nothing is installed by hand.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -35,6 +36,28 @@ install_missing() {
   fi
 }
 
+# The report pages' chart library and their browser test: Debian's nodejs, npm and chromium, then
+# `npm ci` from package-lock.json (echarts, inlined into every page at build time; puppeteer-core,
+# which drives the system Chromium). Optional: where any of it cannot be installed (no network, a
+# nodejs from elsewhere that conflicts with Debian's npm) the build still works, the pages fall back
+# to gnuplot images and the browser test reports itself skipped.
+install_web() {
+  local missing=()
+  command -v node >/dev/null || missing+=(nodejs)
+  command -v npm >/dev/null || missing+=(npm)
+  [ -x /usr/bin/chromium ] || missing+=(chromium)
+  if ((${#missing[@]})); then
+    (PACKAGES=(); install_missing "${missing[@]}") ||
+      echo "setup: could not install ${missing[*]}: the report pages fall back to gnuplot images" >&2
+  fi
+  if command -v npm >/dev/null; then
+    # npm ci starts from scratch each time: only when the lockfile changed since the last install.
+    if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+      npm ci --no-audit --no-fund || echo "setup: npm ci failed: the report pages fall back to gnuplot images" >&2
+    fi
+  fi
+}
+
 build() {
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
   cmake --build build -j"$(nproc)"
@@ -43,11 +66,13 @@ build() {
 case "${1:-}" in
   run)
     install_missing
+    install_web
     build
     ./build/absorber-opt --bounds bounds/paper.json --out out
     ;;
   test)
     install_missing
+    install_web
     build
     ctest --test-dir build --output-on-failure -j"$(nproc)"
     ;;

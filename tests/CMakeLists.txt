@@ -76,6 +76,13 @@ foreach(case sim no-gnuplot opt hostile)
   set_tests_properties(Report.${case} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# The report pages in a real browser: headless Debian Chromium driven by puppeteer-core (npm,
+# package-lock.json); no network, no console error, every figure drawn, a click on a front member
+# changes the response figure, the summary card shows the run's numbers. Screenshots at 1280 px in
+# browser-screenshots/. Skipped (exit 77) without Chromium, node or the npm packages.
+add_test(NAME Browser.ReportPages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Browser.ReportPages PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # The layer rule (cmake/check_layers.cmake): no include runs from a lower layer to a higher one, and
 # no public header includes an internal one. The two fixtures under tests/layers/ break one rule
 # each; the check must find exactly that violation (so it cannot pass by checking nothing).

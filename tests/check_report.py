@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
-"""Checks report.html as issue 6 asks, through the real programs.
+"""Checks report.html through the real programs (the browser test, tests/browser/, draws it).
 
-  check_report.py BUILD_DIR sim            absorber-sim --report: valid HTML, one embedded image per
-                                           figure, nothing outside the page
-  check_report.py BUILD_DIR no-gnuplot     the same run with gnuplot off PATH: it succeeds and says so
+  check_report.py BUILD_DIR sim            absorber-sim --report: valid HTML, one interactive figure
+                                           (a chart container and its data) per figure, nothing
+                                           outside the page
+  check_report.py BUILD_DIR no-gnuplot     the same run with gnuplot off PATH: the same page (the
+                                           browser draws it), and the print export says gnuplot is
+                                           missing
   check_report.py BUILD_DIR hostile        a hostile --out path and a crafted optimum.json field with
                                            back-quoted commands: drawn as text, nothing runs (issue 12)
   check_report.py BUILD_DIR opt            absorber-opt (report on by default, with the reproduction
                                            table): the figures of an optimisation, the table's numbers
-                                           equal to reproduction.json's, and absorber-report DIR
-                                           rebuilding the same page without simulating
+                                           equal to reproduction.json's, absorber-report DIR
+                                           rebuilding the same page without simulating, and
+                                           --export-figures svg writing one SVG per print figure
 
 References: the HTML syntax (a parser and a tag stack), the run's own JSON files.
 """
@@ -23,8 +27,11 @@ import tempfile
 import time
 
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "track", "wbr"}
-SIM_FIGURES = ["fig5", "fig7", "fig8", "fig9", "beta0"]
-OPT_FIGURES = SIM_FIGURES + ["scans", "pso", "pareto_m3", "pareto_residual", "swarm"]
+SIM_FIGURES = ["response", "modal", "modal_undamped", "beta0"]
+OPT_FIGURES = (["response", "pareto_m3", "pareto_residual", "pso", "swarm"] +
+               ["scan_fine_" + v for v in ("m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m")] + ["modal", "modal_undamped", "beta0"])
+# The print export's figures (gnuplot, absorber-report --export-figures).
+PRINT_FIGURES = ["fig5", "fig7", "fig8", "fig9", "beta0", "scans", "pso", "pareto_m3", "pareto_residual", "swarm"]
 
 
 class Page(html.parser.HTMLParser):
@@ -36,6 +43,9 @@ class Page(html.parser.HTMLParser):
         self.cells = []  # (data-case, text) of the reproduction table, in order
         self._cell = None
         self.doctype = False
+        self.charts = set()  # ids of the figures' chart containers
+        self.data = None     # the page's JSON data
+        self._data = None
 
     def handle_decl(self, decl):
         self.doctype = self.doctype or decl.lower() == "doctype html"
@@ -46,8 +56,12 @@ class Page(html.parser.HTMLParser):
             v = a.get(k)
             if v is not None and not (v.startswith("data:") or v.startswith("#")):
                 self.external.append(f"<{tag} {k}={v[:60]}>")
-        if tag in ("script", "link", "iframe", "object"):
+        if tag in ("link", "iframe", "object") or (tag == "script" and "src" in a):
             self.external.append(f"<{tag}>")
+        if tag == "script" and a.get("id") == "report-data":
+            self._data = ""
+        if tag == "div" and "chart" in (a.get("class") or "").split() and self.figure:
+            self.charts.add(self.figure)
         if tag == "figure":
             self.figure = a.get("id")
             self.figure_ids.append(self.figure)
@@ -67,6 +81,9 @@ class Page(html.parser.HTMLParser):
             self.errors.append(f"</{tag}> closes <{self.stack[-1] if self.stack else 'nothing'}>")
             return
         self.stack.pop()
+        if tag == "script" and self._data is not None:
+            self.data = json.loads(self._data)
+            self._data = None
         if tag == "figure":
             self.figure = None
         if tag == "td" and self._cell is not None:
@@ -74,6 +91,8 @@ class Page(html.parser.HTMLParser):
             self._cell = None
 
     def handle_data(self, data):
+        if self._data is not None:
+            self._data += data
         if self._cell is not None:
             self._cell[1] += data
 
@@ -86,7 +105,7 @@ def parse(path):
     return p
 
 
-def check_page(path, figures, expect_images):
+def check_page(path, figures, _gnuplot_present=True):
     p = parse(path)
     problems = []
     if not p.doctype:
@@ -98,17 +117,20 @@ def check_page(path, figures, expect_images):
         problems.append("references outside the page: " + ", ".join(p.external))
     if p.figure_ids != figures:
         problems.append(f"figures {p.figure_ids}, expected {figures}")
-    if expect_images:
-        if len(p.images) != len(figures):
-            problems.append(f"{len(p.images)} images for {len(figures)} figures")
-        missing = [f for f in figures if f not in p.figures_with_image]
-        if missing:
-            problems.append("figures without an image: " + ", ".join(missing))
-        bad = [s[:40] for s in p.images if not s.startswith("data:image/png;base64,") or len(s) < 1000]
-        if bad:
-            problems.append("images that are not embedded PNG: " + ", ".join(bad))
-    elif p.images:
-        problems.append(f"{len(p.images)} images although gnuplot is absent")
+    if p.images:
+        problems.append(f"{len(p.images)} images in an interactive page")
+    if p.data is None:
+        problems.append("no report-data JSON")
+    else:
+        specs = {f["id"]: f for f in p.data["figures"]}
+        for fig in figures:
+            spec = specs.get(fig)
+            if fig not in p.charts:
+                problems.append(f"figure {fig} has no chart container")
+            if spec is None:
+                problems.append(f"figure {fig} has no data")
+            elif spec["kind"] == "xy" and not any(len(x["data"]) for x in spec["series"]):
+                problems.append(f"figure {fig}: every series is empty")
     return p, problems
 
 
@@ -163,10 +185,9 @@ def main():
                 with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
                     body = f.read()
                 if case == "no-gnuplot":
-                    if "gnuplot not found" not in text:
-                        problems.append("the run did not say gnuplot is missing: " + text)
-                    if "apt-get install gnuplot-nox" not in body:
-                        problems.append("the page does not say how to install gnuplot")
+                    rc, text = run([os.path.join(build, "absorber-report"), out, "--export-figures", "svg"], env)
+                    if rc != 0 or "gnuplot not found" not in text or "apt-get install gnuplot-nox" not in text:
+                        problems.append(f"the print export without gnuplot (exit {rc}) did not say so and how to install it: {text}")
                     for csv in ("response.csv", "response_uncontrolled.csv", "modal_amplitudes.csv", "beta0_sensitivity.csv"):
                         if not os.path.exists(os.path.join(out, csv)):
                             problems.append(f"no {csv} without gnuplot")
@@ -199,6 +220,18 @@ def main():
                 if rc != 2 or "not the output directory" not in text:
                     problems.append(f"absorber-report on a directory without a run: exit {rc}: {text}")
                 print(f"absorber-report rebuilt the page in {took:.1f} s")
+                # Print quality for papers: one SVG per figure, by gnuplot; a bad format is refused.
+                rc, text = run([rep, out, "--export-figures", "svg"])
+                svgs = sorted(f[:-4] for f in os.listdir(os.path.join(out, "figures"))) if rc == 0 else []
+                if rc != 0 or svgs != sorted(PRINT_FIGURES):
+                    problems.append(f"--export-figures svg (exit {rc}) wrote {svgs}, expected {sorted(PRINT_FIGURES)}: {text}")
+                for name in svgs:
+                    with open(os.path.join(out, "figures", name + ".svg"), encoding="utf-8") as f:
+                        if "<svg" not in f.read(4000):
+                            problems.append(f"figures/{name}.svg is not SVG")
+                rc, text = run([rep, out, "--export-figures", "bmp"])
+                if rc != 2 or "--export-figures" not in text or "bmp" not in text:
+                    problems.append(f"--export-figures bmp: exit {rc}, expected 2 naming the flag and the value: {text}")
         elif case == "hostile":
             # Issue 12: gnuplot runs back-quoted text inside double-quoted strings as a shell command.
             # A path and a field of a run's own JSON carrying `touch ...` must draw as text, run nothing.

@@ -39,7 +39,8 @@ const std::vector<std::string>& run_file_names() {
       "modal_amplitudes_undamped.csv",         "beta0_sensitivity.csv",     "report.html",
       "report_notes.json", "optimum.json",    "optimum.md",                "history.csv",
       "evaluations.csv",   "pareto.csv",      "pareto.json",               "final_swarm.csv",
-      "reproduction.json", "reproduction.md", "manifest.json",             "scans.csv"};
+      "reproduction.json", "reproduction.md", "manifest.json",             "scans.csv",
+      "linked_responses.json"};
   return names;
 }
 

@@ -75,7 +75,7 @@ std::string landscape_page(const Model& model, const LandscapeRun& run, const js
       }
     figures.push_back({{"id", m.id}, {"kind", "heatmap"}, {"title", m.title}, {"x", {{"name", na}, {"values", xa}}}, {"y", {{"name", nb}, {"values", xb}}},
                        {"value", {{"name", m.name}, {"unit", m.unit}, {"log", true}}}, {"cells", cells}, {"censored", censored},
-                       {"failed", failed}, {"marker", marker}});
+                       {"failed", failed}, {"marker", marker}, {"cell_id", "g{i}_{j}"}});
   }
   std::ostringstream body;
   body << "<h1>Objective landscape: " << html_escape(na) << " x " << html_escape(nb) << "</h1>\n<p class=\"lead\">Bounds "

@@ -127,8 +127,9 @@ std::vector<std::string> write_report_data(const std::string& dir, const ReportR
       }
     });
   }
-  if (!runs.linked.empty()) {
-    // The linked designs' responses, thinned as the page draws them (report.html reads this file).
+  {
+    // The impact's time (the page draws time after it) and the linked designs' responses, thinned
+    // as the page draws them (report.html reads this file).
     json linked = json::object();
     for (const auto& [id, r] : runs.linked) {
       if (!r.ok) {
@@ -139,8 +140,6 @@ std::vector<std::string> write_report_data(const std::string& dir, const ReportR
                                     runs.impact_time_s + 20.0, 1200, 400);
     }
     write_csv(d / "linked_responses.json", [&](std::ostream& o) { o << json{{"impact_time_s", runs.impact_time_s}, {"responses", linked}}.dump() << "\n"; });
-  } else {
-    fs::remove(d / "linked_responses.json");
   }
   write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
   return failed;

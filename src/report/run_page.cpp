@@ -29,16 +29,9 @@ json axis(const std::string& name, bool log = false) { return {{"name", name}, {
 bool finite(double v) { return std::isfinite(v); }
 double round6(double v) { return std::stod(format_number(v, "%.6g")); }
 
-// The first sample where the bare arm moves: the impact (the arm rests before it).
-double impact_time(const CsvTable& bare, double fallback) {
-  const auto t = bare.numbers("t_s"), y = bare.numbers("endpoint_deflection_m");
-  for (std::size_t i = 1; i < t.size() && i < y.size(); ++i)
-    if (finite(y[i]) && y[i] != 0.0) return t[i - 1];
-  return fallback;
-}
 
 json thinned(const CsvTable& c, double t_imp, const char* col = "endpoint_deflection_m") {
-  return decimate(c.numbers("t_s"), c.numbers(col), t_imp, t_imp - 1.0, t_imp + 20.0, 1500, 600);
+  return decimate(c.numbers("t_s"), c.numbers(col), t_imp, t_imp - 1.0, t_imp + 20.0, 3000, 800);
 }
 
 // The design id of evaluation i of evaluations.csv ("e" + index), as absorber-opt links them.
@@ -321,9 +314,14 @@ std::string scans_section(const CsvTable& sc, const std::string& which, const js
 std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std::string>& notes, const std::string& tables_html) {
   Page p;
   const CsvTable bare = read_csv((d / "response_uncontrolled.csv").string());
-  const double t_imp = impact_time(bare, f.impact_time_s);
+  // The impact's time as the report's runs recorded it (summary.json's scenario for older runs).
+  double t_imp = f.impact_time_s;
   json linked = json::object();
-  if (fs::exists(d / "linked_responses.json")) linked = read_json(d / "linked_responses.json").value("responses", json::object());
+  if (fs::exists(d / "linked_responses.json")) {
+    const json l = read_json(d / "linked_responses.json");
+    linked = l.value("responses", json::object());
+    if (l.contains("impact_time_s") && l.at("impact_time_s").is_number()) t_imp = l.at("impact_time_s").get<double>();
+  }
   // Linked responses are stored on absolute time: shift them to time after the impact.
   for (auto& [id, pts] : linked.items())
     for (auto& q : pts) q[0] = round6(q[0].get<double>() - t_imp);

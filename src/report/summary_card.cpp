@@ -133,8 +133,10 @@ std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
   if (o.contains("constraints") && o.at("constraints").is_object() && o.at("constraints").contains("optimum_feasible") &&
       !flag(o.at("constraints"), "optimum_feasible"))
     warnings.push_back("Mechanical demands: the optimum violates a design constraint (see the constraints in optimum.json).");
-  if (opt.contains("max_abs_beta_rad") && opt.at("max_abs_beta_rad").is_number() && opt.at("max_abs_beta_rad").get<double>() > 1.0)
-    warnings.push_back("Mechanical demands: the rod swings to " + num(opt.at("max_abs_beta_rad").get<double>()) + " rad.");
+  // Past pi the rod goes over the top: it spins, which its bearing and stops must allow.
+  if (opt.contains("max_abs_beta_rad") && opt.at("max_abs_beta_rad").is_number() && opt.at("max_abs_beta_rad").get<double>() > 3.14159265358979)
+    warnings.push_back("Mechanical demands: the rod turns over (max |beta| " + num(opt.at("max_abs_beta_rad").get<double>()) +
+                       " rad, beyond pi): its bearing must allow full turns.");
   if (flag(o, "interrupted")) warnings.push_back("The search was interrupted: " + text_at(o, "stop_reason"));
   if (flag(o, "nothing_to_attenuate")) warnings.push_back("Nothing to attenuate: the bare arm never reaches the threshold.");
   warnings.insert(warnings.end(), notes.begin(), notes.end());

@@ -45,9 +45,11 @@ async function clickPoint(page, figure, seriesName, value) {
   const xy = await page.evaluate((figure, seriesName, value) => {
     const r = window.absorberReport;
     const spec = r.data.figures.find((f) => f.id === figure);
-    const k = spec.series.findIndex((s) => s.name === seriesName);
+    const k = spec.series ? spec.series.findIndex((s) => s.name === seriesName) : 0;  // a heat map: its one grid series
     const px = r.charts[figure].convertToPixel({ seriesIndex: k }, value);
-    const box = document.getElementById('chart-' + figure).getBoundingClientRect();
+    const el = document.getElementById('chart-' + figure);
+    el.scrollIntoView({ block: 'center' });  // a click lands only inside the viewport
+    const box = el.getBoundingClientRect();
     return [box.left + px[0], box.top + px[1]];
   }, figure, seriesName, value);
   await page.mouse.move(xy[0], xy[1]);

@@ -25,7 +25,7 @@
       const o = { name: s.name, type: s.kind === 'points' ? 'scatter' : 'line', data: s.data, yAxisIndex: s.y2 ? 1 : 0,
         showSymbol: s.kind !== 'line', symbol: s.symbol || 'circle', symbolSize: s.size || 7, step: s.kind === 'step' ? 'end' : false,
         lineStyle: { width: s.width || 1.5, type: s.dash ? 'dashed' : 'solid', color: s.color }, itemStyle: { color: s.color },
-        sampling: s.kind === 'line' ? 'lttb' : undefined, animation: false, z: s.z || 2, emphasis: { disabled: s.kind === 'line' } };
+        animation: false, z: s.z || 2, emphasis: { disabled: s.kind === 'line' } };
       if (s.hollow) o.itemStyle = { color: 'rgba(255,255,255,0)', borderColor: s.color, borderWidth: 2 };
       if (s.kind === 'linepoints') { o.type = 'line'; o.showSymbol = true; }
       return o;
@@ -88,10 +88,10 @@
       animation: false,
       title: { text: f.title, left: 'center', textStyle: { fontSize: 14 } },
       legend: { top: 24, data: series.slice(1).map((s) => s.name) },
-      grid: { left: 70, right: 190, top: 60, bottom: 50 },
+      grid: { left: 70, right: 200, top: 60, bottom: 50 },
       tooltip: { formatter: (p) => { const c = p.data; const v = Array.isArray(c) ? c : c.value; return '<b>' + p.seriesName + '</b><br>' + f.x.name + ': ' + fmt(f.x.values[v[0]]) + '<br>' + f.y.name + ': ' + fmt(f.y.values[v[1]]) + (v[2] !== undefined && p.seriesType === 'heatmap' ? '<br>' + f.value.name + ': ' + fmt(v[2]) + ' ' + (f.value.unit || '') : ''); } },
       xAxis: cat(f.x), yAxis: cat(f.y),
-      visualMap: { type: 'piecewise', seriesIndex: 0, dimension: 2, pieces: pieces, right: 0, top: 'middle', text: [f.value.name + (f.value.unit ? ' [' + f.value.unit + ']' : ''), ''], textStyle: { fontSize: 11 } },
+      visualMap: { type: 'piecewise', seriesIndex: 0, dimension: 2, pieces: pieces, showLabel: true, right: 6, top: 'middle', align: 'left', itemWidth: 16, itemHeight: 12, text: [f.value.name + (f.value.unit ? ' [' + f.value.unit + ']' : ''), ''], textStyle: { fontSize: 11 } },
       series: series,
     };
   }
@@ -124,7 +124,8 @@
       const c = charts[f.id];
       if (!c || f.kind !== 'xy') return;
       f.series.forEach((s, k) => {
-        if (s.role === 'selected-response') c.setOption({ series: seriesUpdate(f, k, d.response || [], d.label) });
+        // The design the page opens on is the optimum, drawn already: only another one is overlaid.
+        if (s.role === 'selected-response') c.setOption({ series: seriesUpdate(f, k, id !== data.initial && d.response ? d.response : [], d.label) });
         if (s.role === 'selected-point') c.setOption({ series: seriesUpdate(f, k, d.points && d.points[f.id] ? [d.points[f.id]] : [], null) });
       });
     });
@@ -144,11 +145,16 @@
     try {
       const c = echarts.init(el, null, { renderer: 'canvas' });
       charts[f.id] = c;
-      c.on('finished', () => { state.drawn[f.id] = true; });
+      c.on('finished', () => {
+        state.drawn[f.id] = true;
+        // The time from navigation to the last figure drawn (bench/web/report_pages.js reads it).
+        if (state.drawn_ms === undefined && Object.keys(state.drawn).length === data.figures.length) state.drawn_ms = performance.now();
+      });
       c.setOption(f.kind === 'heatmap' ? heatOption(f) : f.kind === 'parallel' ? parallelOption(f) : xyOption(f));
       c.on('click', (p) => {
         const v = p.data && (Array.isArray(p.data) ? p.data : p.data.value);
-        const id = v && (f.kind === 'heatmap' ? v[3] : v[2]);
+        // A heat map's cell under a marker (censored, failed, the centre): its id by its indices.
+        const id = v && (f.kind === 'heatmap' ? (f.cell_id || '').replace('{i}', v[0]).replace('{j}', v[1]) : v[2]);
         if (id !== undefined && designs[id]) select(id);
       });
     } catch (e) {
