@@ -189,6 +189,19 @@ void front_figures(const RunFacts& f, const fs::path& d, const CsvTable& ev, Pag
       if (p->designs.contains(id)) p->designs[id]["points"][fr.id] = {round6(x), round6(y), id};
     }
     std::sort(members.begin(), members.end(), [](const json& a, const json& b) { return a[0].get<double>() < b[0].get<double>(); });
+    // The figure opens on the front (its members are often close together against the cloud):
+    // the box of its members, 15 % wider on each side.
+    json zoom = nullptr, yzoom = nullptr;
+    if (!members.empty()) {
+      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+      for (const auto& m : members) {
+        x0 = std::min(x0, m[0].get<double>()), x1 = std::max(x1, m[0].get<double>());
+        y0 = std::min(y0, m[1].get<double>()), y1 = std::max(y1, m[1].get<double>());
+      }
+      const double px = x1 > x0 ? 0.15 * (x1 - x0) : 0.05 * std::abs(x0) + 1e-12, py = y1 > y0 ? 0.15 * (y1 - y0) : 0.05 * std::abs(y0) + 1e-12;
+      zoom = {round6(x0 - px), round6(x1 + px)};
+      yzoom = {round6(y0 - py), round6(y1 + py)};
+    }
     if (!fr.filter.empty()) {  // every exact evaluation behind the front (grey)
       const auto ex = ev.numbers(fr.xname), ey = ev.numbers("objective_s");
       const int sc = ev.column("status");
@@ -202,7 +215,9 @@ void front_figures(const RunFacts& f, const fs::path& d, const CsvTable& ev, Pag
       s.back()["size"] = 5;
     }
     s.push_back(series("front", "linepoints", members, kBlue));
+    s.back()["z"] = 3;  // over the grey cloud: a click on a member selects the member
     s.push_back(series("knee (the optimum)", "points", knee, kOrange));
+    s.back()["z"] = 3;
     s.back()["size"] = 14;
     s.back()["symbol"] = "rect";
     s.push_back(series("selected design", "points", json::array(), "#8c2d9c"));
@@ -210,9 +225,12 @@ void front_figures(const RunFacts& f, const fs::path& d, const CsvTable& ev, Pag
     s.back()["size"] = 18;
     s.back()["symbol"] = "diamond";
     s.back()["z"] = 4;
-    p->figures.push_back({{"id", fr.id}, {"kind", "xy"}, {"title", fr.title}, {"x", axis(fr.xname, fr.xlog)}, {"y", axis(fr.ycol, fr.ylog)}, {"series", s}});
+    p->figures.push_back({{"id", fr.id}, {"kind", "xy"}, {"title", fr.title}, {"x", axis(fr.xname, fr.xlog)},
+                          // A linear y axis: ECharts zooms a log axis only by its whole decades.
+                          {"y", axis(fr.ycol, false)}, {"series", s}, {"zoom", zoom}, {"yzoom", yzoom}});
     p->body << figure_html(fr.id, "The front of non-dominated designs (minimise both; blue), its knee (orange, the optimum) and every "
-                                  "exactly evaluated design (grey). Click a point: its response and numbers appear above.");
+                                  "exactly evaluated design (grey). It opens on the front; the toolbar's restore button shows every "
+                                  "evaluation. Click a point: its response and numbers appear above.");
   }
   (void)opt_id;
 }

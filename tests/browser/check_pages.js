@@ -69,18 +69,28 @@ async function checkOptimisation(page, name, dir) {
     const want = String(Number(o.optimum.design[v].toPrecision(5)));
     if (!cardText.includes(v) || !cardText.includes(want)) fail(name, `the summary card lacks ${v} = ${want}`);
   }
-  // A front member other than the one selected, with a precomputed response.
+  // A front member other than the one selected, with a precomputed response, the one farthest
+  // (on screen) from every other point drawn over the grey cloud, so that the click cannot land
+  // on a neighbour (at least 10 px: the largest marker's half-width is 9).
   const target = await page.evaluate(() => {
     const r = window.absorberReport;
+    let best = null;
     for (const f of r.data.figures) {
-      const s = f.series && f.series.find((x) => x.name === 'front');
-      if (!s) continue;
-      const m = s.data.find((p) => p[2] !== r.state.selected && r.data.designs[p[2]] && r.data.designs[p[2]].response);
-      if (m) return { figure: f.id, point: m };
+      const k = f.series ? f.series.findIndex((x) => x.name === 'front') : -1;
+      if (k < 0) continue;
+      const px = (p, i) => r.charts[f.id].convertToPixel({ seriesIndex: i }, p.slice(0, 2));
+      const others = [];
+      f.series.forEach((s, i) => { if (s.name !== 'evaluated designs') s.data.forEach((p) => others.push({ id: p[2], at: px(p, i) })); });
+      for (const m of f.series[k].data) {
+        if (m[2] === r.state.selected || !r.data.designs[m[2]] || !r.data.designs[m[2]].response) continue;
+        const at = px(m, k);
+        const gap = Math.min(...others.filter((o) => o.id !== m[2]).map((o) => Math.hypot(o.at[0] - at[0], o.at[1] - at[1])));
+        if (gap > 10 && (!best || gap > best.gap)) best = { figure: f.id, point: m, gap };
+      }
     }
-    return null;
+    return best;
   });
-  if (!target) return fail(name, 'no front member other than the selected one has a precomputed response');
+  if (!target) return fail(name, 'no front member apart from the selected one (10 px) has a precomputed response');
   const before = await canvasHash(page, 'response');
   await clickPoint(page, target.figure, 'front', target.point.slice(0, 2));
   const after = await page.evaluate(() => {

@@ -52,6 +52,7 @@
       series: series,
     };
     if (f.zoom) { o.dataZoom[0].startValue = o.dataZoom[1].startValue = f.zoom[0]; o.dataZoom[0].endValue = o.dataZoom[1].endValue = f.zoom[1]; }
+    if (f.yzoom) { o.dataZoom[2].startValue = f.yzoom[0]; o.dataZoom[2].endValue = f.yzoom[1]; }
     return o;
   }
 
