@@ -36,6 +36,7 @@ absorber_test(test_robust)
 absorber_test(test_optimize)
 absorber_test(test_families)
 absorber_test(test_compare)
+absorber_test(test_web_page)
 absorber_test(test_cli)
 add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
 

@@ -31,7 +31,7 @@ double round6(double v) { return std::stod(format_number(v, "%.6g")); }
 
 
 json thinned(const CsvTable& c, double t_imp, const char* col = "endpoint_deflection_m") {
-  return decimate(c.numbers("t_s"), c.numbers(col), t_imp, t_imp - 1.0, t_imp + 20.0, 3000, 800);
+  return decimate(c.numbers("t_s"), c.numbers(col), t_imp, t_imp - 1.0, t_imp + 20.0, 2000, 600);
 }
 
 // The design id of evaluation i of evaluations.csv ("e" + index), as absorber-opt links them.
@@ -123,7 +123,8 @@ void modal_figures(const fs::path& d, double t_imp, Page* p) {
     if (!fs::exists(d / file)) continue;
     const CsvTable m = read_csv((d / file).string());
     const auto t = m.numbers("t_s");
-    auto col = [&](const char* c) { return decimate(t, m.numbers(c), t_imp, t_imp, t_imp, 0, 1500); };
+    // Smooth amplitudes: 500 slices draw them as finely as a screen shows.
+    auto col = [&](const char* c) { return decimate(t, m.numbers(c), t_imp, t_imp, t_imp, 0, 500); };
     json s = json::array({series("a1: link amplitude [m]", "line", col("a1_m"), kBlue), series("a2: absorber amplitude [rad]", "line", col("a2_rad"), kRed)});
     s[1]["y2"] = true;
     const std::string id = undamped ? "modal_undamped" : "modal";

@@ -8,7 +8,7 @@
   const data = JSON.parse(document.getElementById('report-data').textContent);
   const designs = data.designs || {};
   const charts = {};
-  const state = { selected: null, drawn: {}, errors: [] };
+  const state = { selected: null, drawn: {}, errors: [], start_ms: performance.now() };  // start: the library parsed
   const fmt = (v) => (v === null || v === undefined || !isFinite(v) ? '-' : Math.abs(v) >= 1e4 || (v !== 0 && Math.abs(v) < 1e-3) ? v.toExponential(3) : (+v.toPrecision(4)).toString());
 
   function axis(a, kind) {
@@ -26,6 +26,7 @@
         showSymbol: s.kind !== 'line', symbol: s.symbol || 'circle', symbolSize: s.size || 7, step: s.kind === 'step' ? 'end' : false,
         lineStyle: { width: s.width || 1.5, type: s.dash ? 'dashed' : 'solid', color: s.color }, itemStyle: { color: s.color },
         animation: false, z: s.z || 2, emphasis: { disabled: s.kind === 'line' } };
+      if (s.kind === 'points' && s.data.length > 2000) o.large = true;  // the evaluations' cloud: drawn in one pass
       if (s.hollow) o.itemStyle = { color: 'rgba(255,255,255,0)', borderColor: s.color, borderWidth: 2 };
       if (s.kind === 'linepoints') { o.type = 'line'; o.showSymbol = true; }
       return o;
