@@ -63,6 +63,13 @@ async function checkOptimisation(page, name, dir) {
   const ta = o.optimum.attenuation_time_s;
   const expect = (o.optimum.censored ? '> ' : '') + g4(ta) + ' s';
   if (card !== expect) fail(name, `the summary card shows t_a "${card}", optimum.json says "${expect}"`);
+  // The bare arm's t_a: optimum.json's /bare_arm, or /uncontrolled in older files.
+  const bare = o.bare_arm || o.uncontrolled;
+  const bareCard = await page.$eval('#card-bare b', (e) => e.textContent);
+  const bareWant = (bare.censored ? '> ' : '') + g4(bare.attenuation_time_s) + ' s';
+  if (bareCard !== bareWant) fail(name, `the summary card shows the bare arm's t_a "${bareCard}", optimum.json says "${bareWant}"`);
+  if (o.benefit && o.benefit.message && !(await page.$eval('#summary', (e) => e.textContent)).includes(o.benefit.message))
+    fail(name, 'the summary card lacks /benefit/message');
   const vars = o.variables || ['m3_kg', 'c2_N_m_s_per_rad', 'rc3_m', 'r_m'];
   const cardText = await page.$eval('#summary', (e) => e.textContent);
   for (const v of vars) {
