@@ -263,7 +263,7 @@ void history_figure(const RunFacts& f, const fs::path& d, Page* p) {
   p->body << figure_html("pso", "The search's progress per iteration; the polish after it is in the tables below.");
 }
 
-void swarm_figure(const RunFacts& f, const fs::path& d, Page* p) {
+void swarm_figure(const RunFacts& f, const fs::path& d, const CsvTable& ev, Page* p) {
   if (!fs::exists(d / "final_swarm.csv")) return;
   const CsvTable sw = read_csv((d / "final_swarm.csv").string());
   const std::vector<std::string> vars = design_variables(f.optimum);
@@ -276,15 +276,24 @@ void swarm_figure(const RunFacts& f, const fs::path& d, Page* p) {
   }
   std::vector<std::vector<double>> cols;
   for (const auto& v : vars) cols.push_back(sw.numbers(v));
+  // The final swarm is the search phase's last batch (opt_report: final_swarm.csv): its members'
+  // evaluation indices, so that a click on a line selects that design.
+  std::vector<std::string> ids;
+  const int phase = ev.column("phase");
+  for (const auto& r : ev.rows)
+    if (phase >= 0 && (r[static_cast<std::size_t>(phase)] == "pso" || r[static_cast<std::size_t>(phase)] == "mopso")) ids.push_back(eval_id(r[0]));
+  const std::size_t first = ids.size() >= sw.rows.size() ? ids.size() - sw.rows.size() : 0;
   for (std::size_t i = 0; i < sw.rows.size(); ++i) {
     json l = json::array();
     for (const auto& c : cols) l.push_back(round6(c[i]));
-    lines.push_back(l);
+    if (first + i < ids.size()) lines.push_back({{"value", l}, {"name", ids[first + i]}});
+    else lines.push_back(l);
   }
   opt.push_back(od);
   p->figures.push_back({{"id", "swarm"}, {"kind", "parallel"}, {"title", "The final swarm in the design variables (axes: the bounds)"},
                         {"axes", axes}, {"groups", {{{"name", "final swarm"}, {"lines", lines}, {"color", kBlue}}, {{"name", "optimum"}, {"lines", opt}, {"color", kRed}, {"width", 4}, {"opacity", 1}}}}});
-  p->body << figure_html("swarm", "The last iteration's swarm in the four variables, each axis from its lower to its upper bound; the optimum in red. Drag along an axis to brush.");
+  p->body << figure_html("swarm", "The last iteration's swarm in the four variables, each axis from its lower to its upper bound; the optimum in red. "
+                                  "Drag along an axis to brush; click a line to see that design's numbers.");
 }
 
 void scan_figures(const RunFacts& f, const fs::path& d, Page* p) {
@@ -360,7 +369,7 @@ std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std
     front_figures(f, d, ev, &p);
     p.body << "<h2>The search</h2>\n";
     history_figure(f, d, &p);
-    swarm_figure(f, d, &p);
+    swarm_figure(f, d, ev, &p);
     if (f.optimum.contains("scans")) p.body << "<h2>The landscape through the optimum</h2>\n";
     scan_figures(f, d, &p);
   }

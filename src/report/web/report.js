@@ -105,7 +105,7 @@
       legend: { top: 24, data: f.groups.map((g) => g.name) },
       parallelAxis: f.axes.map((a, i) => ({ dim: i, name: a.name, min: a.min, max: a.max, nameLocation: 'end', axisLabel: { formatter: fmt } })),
       parallel: { left: 80, right: 80, top: 80, bottom: 40 },
-      tooltip: { trigger: 'item', formatter: (p) => '<b>' + p.seriesName + '</b><br>' + f.axes.map((a, i) => a.name + ': ' + fmt(p.value[i])).join('<br>') },
+      tooltip: { trigger: 'item', formatter: (p) => '<b>' + p.seriesName + (p.name && designs[p.name] ? ' (' + esc(designs[p.name].label) + ')' : '') + '</b><br>' + f.axes.map((a, i) => a.name + ': ' + fmt(p.value[i])).join('<br>') },
       series: f.groups.map((g) => ({ name: g.name, type: 'parallel', data: g.lines, lineStyle: { color: g.color, width: g.width || 1, opacity: g.opacity || 0.6 } })),
     };
   }
@@ -154,6 +154,7 @@
       });
       c.setOption(f.kind === 'heatmap' ? heatOption(f) : f.kind === 'parallel' ? parallelOption(f) : xyOption(f));
       c.on('click', (p) => {
+        if (f.kind === 'parallel') { if (p.data && designs[p.data.name]) select(p.data.name); return; }  // a swarm member
         const v = p.data && (Array.isArray(p.data) ? p.data : p.data.value);
         // A heat map's cell under a marker (censored, failed, the centre): its id by its indices.
         const id = v && (f.kind === 'heatmap' ? (f.cell_id || '').replace('{i}', v[0]).replace('{j}', v[1]) : v[2]);
