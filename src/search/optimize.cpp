@@ -234,6 +234,7 @@ class Optimization {
     if (options_.companion_runs) {
       evaluate_in_other_model();
       evaluate_beta0_sensitivity();
+      check_hardware();
       if (robust_) {
         // The nominal landscape and residual front would describe another objective than the
         // robust statistic: a robust search reports its validation instead.
@@ -768,6 +769,18 @@ class Optimization {
     }
   }
 
+  // The optimum with more beam modes and over link damping ratios (hardware_checks.hpp).
+  void check_hardware() {
+    if (options_.modal_check_extra_modes > 0) {
+      s_.modal_convergence = modal_convergence(model_, s_.optimum.design, options_.modal_check_extra_modes, options_.threads, options_.objective);
+      s_.simulations += static_cast<long>(s_.modal_convergence->runs.size());
+    }
+    if (options_.damping_table) {
+      s_.damping_sensitivity = damping_sensitivity(model_, s_.optimum.design, damping_table_ratios(), options_.threads, options_.objective);
+      s_.simulations += static_cast<long>(s_.damping_sensitivity.size());
+    }
+  }
+
   static bool usable(const DesignEvaluation& e) {
     return e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
   }
@@ -912,6 +925,7 @@ class Optimization {
 
   OptimizeSummary finish() {
     if (options_.companion_runs) add_activation_estimates();
+    if (!s_.nothing_to_attenuate) s_.benefit = benefit_over_bare_arm(model_, s_.optimum.metrics);
     s_.wall_time_s = clock_.seconds();
     return std::move(s_);
   }
@@ -974,6 +988,8 @@ std::string OptimizeSummary::BriefReport() const {
     os << "  PSO best " << pso_best.objective << " s, polish (" << to_string(options.polish.algorithm) << ", "
        << polish_result << ") gained " << polish_gain_s << " s\n";
   }
+  if (benefit) os << "  " << benefit->message << "\n";
+  if (modal_convergence) os << "  " << modal_convergence->message << "\n";
   os << "  paper's optimum in this model: t_a = " << paper_optimum.metrics.attenuation.time_s
      << " s, residual = " << paper_optimum.metrics.residual_deflection_m << " m (paper: 2.3 s, 0.005 m)\n";
   os << "  " << simulations << " simulations (" << stopped_early << " stopped early, " << failed << " failed, " << rejected
@@ -1008,7 +1024,7 @@ void parse_objectives(detail::ObjectReader& r, OptimizeOptions& o) {
     }
     if (mo.objectives.size() == 1) {  // one objective: the single-objective search
       const auto kind = objective_kind(mo.objectives[0]);
-      if (!kind) throw InputError("/objectives/0", list->at(0).dump(), "a single objective must be a time: one of attenuation_time_s, envelope_attenuation_time_s, decay_integral_s");
+      if (!kind) throw InputError("/objectives/0", list->at(0).dump(), "a single objective must be a time or the ratio to the bare arm: one of attenuation_time_s, envelope_attenuation_time_s, decay_integral_s, ratio_to_bare_arm");
       if (r.has("objective") && static_cast<int>(*kind) != static_cast<int>(o.objective))
         throw InputError("/objectives/0", list->at(0).dump(), "differs from /objective");
       o.objective = *kind;
@@ -1075,9 +1091,15 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
     ObjectReader rr(*v, at);
     UncertainRange range;
     if (!rr.has("lower") || !rr.has("upper")) throw InputError(at, v->dump(), "a range {\"lower\": ..., \"upper\": ...} is required");
-    auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
-    rr.number("lower", range.lower, positive, "must be > 0");
-    rr.number("upper", range.upper, positive, "must be > 0");
+    if (name == "link_damping_ratio") {  // a ratio: 0 (the paper's idealisation) allowed
+      auto ratio = [](double x) { return x >= 0.0 && x < 1.0; };
+      rr.number("lower", range.lower, ratio, "must be in [0, 1)");
+      rr.number("upper", range.upper, ratio, "must be in [0, 1)");
+    } else {
+      auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+      rr.number("lower", range.lower, positive, "must be > 0");
+      rr.number("upper", range.upper, positive, "must be > 0");
+    }
     rr.finish();
     if (!(range.lower <= range.upper)) throw InputError(at, v->dump(), "lower must be <= upper");
     if (name == "impact_position_m" && range.upper > l2) throw InputError(at + "/upper", detail::show(range.upper), "must be <= l2_m = " + detail::show(l2));
@@ -1099,6 +1121,7 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
                 "must be in [0, t_end_s)");
       sr.number("beta0_rad", smp.beta0_rad, [](double x) { return std::abs(x) < 3.14159; }, "must be in (-pi, pi)");
       sr.number("tip_mass_kg", smp.tip_mass_kg, [](double x) { return x >= 0.0 && std::isfinite(x); }, "must be >= 0");
+      sr.number("link_damping_ratio", smp.link_damping_ratio, [](double x) { return x >= 0.0 && x < 1.0; }, "must be in [0, 1)");
       sr.finish();
       uo.scenarios.push_back(smp);
     }
@@ -1106,7 +1129,7 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
   const bool ranged = std::any_of(uo.ranges.begin(), uo.ranges.end(), [](const auto& x) { return x.has_value(); });
   if (!uo.scenarios.empty() && ranged) throw InputError("/uncertainty/scenarios", "with ranges", "give ranges or an explicit list, not both");
   if (uo.scenarios.empty()) {
-    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, or scenarios");
+    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, link_damping_ratio, or scenarios");
     if (!ur.has("samples")) throw InputError("/uncertainty/samples", "missing", "the number of scenarios K is required with ranges");
     ur.integer("samples", uo.samples, 1, 4096);
   } else {
@@ -1218,6 +1241,13 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
     if (cr.has("min_activation_margin"))
       throw InputError("/constraints/min_activation_margin", cr.get("min_activation_margin")->dump(),
                        "not built yet: the activation estimate is computed after the search, not for each candidate");
+    cr.finish();
+  }
+  if (const auto* c = r.get("checks")) {
+    // The hardware checks of the optimum (hardware_checks.hpp): more modes, link damping.
+    ObjectReader cr(*c, "/checks");
+    cr.integer("modal_extra_modes", p.options.modal_check_extra_modes, 0, kMaxModesAccepted - 1);
+    cr.boolean("damping_table", p.options.damping_table);
     cr.finish();
   }
   parse_objectives(r, p.options);
