@@ -68,14 +68,18 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
   for (const FamilyComparison& fc : r.families)
     if (fc.optimum.status == EvaluationStatus::Failed || fc.optimum.status == EvaluationStatus::Rejected)
       warnings.push_back(to_string(fc.family) + ": its optimum failed: " + fc.optimum.reason);
-  // The answer: each family's t_a at the design impact, best first in the card's order.
+  // The answer: each family's t_a at the design impact beside the bare arm's.
   std::vector<std::pair<std::string, std::string>> numbers;
+  const std::string bare_ta = (r.bare_arm.censored ? "> " : "") + n3(r.bare_arm.attenuation_time_s) + " s";
   for (const FamilyComparison& fc : r.families) {
     const DesignEvaluation& e = fc.optimum;
     const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
     numbers.push_back({ok ? (e.metrics.attenuation.censored ? "> " : "") + n3(e.metrics.attenuation.time_s) + " s" : "failed",
                        "t_a of the " + to_string(fc.family) + " optimum at " + n3(r.options.added_mass_kg) + " kg"});
+    if (ok && !e.metrics.attenuation.censored && !r.bare_arm.censored && e.metrics.attenuation.time_s > r.bare_arm.attenuation_time_s)
+      warnings.push_back(to_string(fc.family) + " is slower than the bare arm: the arm settles later with it than with no absorber.");
   }
+  numbers.push_back({bare_ta, "t_a of the bare arm (no absorber; link damping ratio " + n3(r.scenario.arm.link_damping_ratio) + ")"});
   std::ostringstream card_body;
   card_body << "<ul>\n";
   for (const auto& f : findings) card_body << "<li>" << html_escape(f) << "</li>\n";
@@ -139,6 +143,8 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
                     ok ? n3(e.metrics.max_abs_beta_rad) + (fc.family == AbsorberFamily::Rod2to1 ? " rad" : " m stroke") : "-",
                     fc.energy_ok ? format_number(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure});
   }
+  rows.push_back({"bare arm (no absorber, the same scenario)", "-", "-", (r.bare_arm.censored ? "> " : "") + format_number(r.bare_arm.attenuation_time_s, "%.4g"),
+                  format_number(r.bare_arm.peak_endpoint_deflection_m, "%.4g"), "-", "-"});
   body << html_table({"family", "optimum design", "as built", "t_a [s]", "peak [m]", "max absorber coordinate", "absorber's share of the energy by the end"},
                      rows, {}, {false, false, false, true, true, true, true});
   for (const Sweep& s : sweeps) {

@@ -129,6 +129,8 @@ async function checkComparison(page, name, dir) {
     const want = Number(f.optimum.attenuation_time_s.toPrecision(3)).toString();
     if (!text.includes(want)) fail(name, `the summary card lacks ${f.family}'s t_a ${want}`);
   }
+  if (c.bare_arm && !text.includes(Number(c.bare_arm.attenuation_time_s.toPrecision(3)).toString()))
+    fail(name, `the summary card lacks the bare arm's t_a ${c.bare_arm.attenuation_time_s}`);
   if (c.options.pso_iterations !== undefined && !text.includes('QUICK STUDY') && !text.includes('PSO iterations'))
     fail(name, 'a study with fewer PSO iterations is not labelled');
   const tables = await page.$$eval('table', (t) => t.length);
