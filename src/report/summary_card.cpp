@@ -69,8 +69,12 @@ std::string extra_blocks(const json& o, std::vector<std::string>* warnings) {
   }
   if (o.contains("modal_convergence") && o.at("modal_convergence").is_object()) {
     const json& m = o.at("modal_convergence");
-    os << "<h3>Modal convergence</h3>\n<p>" << (flag(m, "converged") ? "Converged" : "NOT converged") << " (tolerance "
-       << esc(number_at(m, "tolerance_s", "s")) << "). " << esc(text_at(m, "message")) << "</p>\n";
+    // The tolerance as a fraction of t_a (tolerance_relative) or in seconds (tolerance_s).
+    const std::string tol = m.contains("tolerance_relative") && m.at("tolerance_relative").is_number()
+                                ? num(100.0 * m.at("tolerance_relative").get<double>(), "%.3g") + " %"
+                                : number_at(m, "tolerance_s", "s");
+    os << "<h3>Modal convergence</h3>\n<p>" << (flag(m, "converged") ? "Converged" : "NOT converged") << " (tolerance " << esc(tol)
+       << "). " << esc(text_at(m, "message")) << "</p>\n";
     if (m.contains("runs") && m.at("runs").is_array()) {
       os << "<table>\n<tr><th>modes</th><th>t_a [s]</th><th>peak endpoint deflection [m]</th><th>residual deflection [m]</th></tr>\n";
       for (const json& r : m.at("runs"))
@@ -82,12 +86,21 @@ std::string extra_blocks(const json& o, std::vector<std::string>* warnings) {
     if (!flag(m, "converged")) warnings->push_back("Modal convergence: " + (text_at(m, "message").empty() ? std::string("t_a changes with the number of modes") : text_at(m, "message")));
   }
   if (o.contains("damping_sensitivity") && o.at("damping_sensitivity").is_array() && !o.at("damping_sensitivity").empty()) {
-    os << "<h3>Structural damping of the link</h3>\n<table>\n<tr><th>link damping ratio</th><th>t_a with the absorber</th><th>t_a of the bare arm</th></tr>\n";
-    for (const json& r : o.at("damping_sensitivity"))
-      os << "<tr><td class=\"num\">" << esc(number_at(r, "link_damping_ratio", "")) << "</td><td class=\"num\">"
-         << esc(seconds(r.value("optimum", json::object()))) << "</td><td class=\"num\">" << esc(seconds(r.value("bare_arm", json::object())))
-         << "</td></tr>\n";
+    os << "<h3>Structural damping of the link</h3>\n<table>\n<tr><th>link damping ratio</th><th>t_a with the absorber</th><th>t_a of the "
+          "bare arm</th><th>ratio to the bare arm</th></tr>\n";
+    for (const json& r : o.at("damping_sensitivity")) {
+      // The design's run under "design" (or "optimum"), the bare arm's under "bare_arm".
+      const json with = r.contains("design") ? r.at("design") : r.value("optimum", json::object());
+      os << "<tr><td class=\"num\">" << esc(number_at(r, "link_damping_ratio", "")) << "</td><td class=\"num\">" << esc(seconds(with))
+         << "</td><td class=\"num\">" << esc(seconds(r.value("bare_arm", json::object()))) << "</td><td class=\"num\">"
+         << esc(number_at(r.value("benefit", json::object()), "ratio_to_bare_arm", "", "%.3g")) << "</td></tr>\n";
+    }
     os << "</table>\n";
+    std::string worse;
+    for (const json& r : o.at("damping_sensitivity"))
+      if (flag(r.value("benefit", json::object()), "worse_than_bare_arm")) worse += (worse.empty() ? "" : ", ") + number_at(r, "link_damping_ratio", "");
+    if (!worse.empty())
+      warnings->push_back("With the link's own damping ratio at " + worse + " the optimum is slower than the bare arm: the absorber only pays off on a lightly damped link.");
   }
   return os.str();
 }
