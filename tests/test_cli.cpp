@@ -1,5 +1,5 @@
 // absorber-sim as a user runs it: exit status 2 and one message for each class of bad input,
-// no output file left behind; a good run writes summary.json (with the keys README.md lists)
+// no output file left behind; a good run writes summary.json (with the keys docs/outputs.md lists)
 // and response.csv.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -127,7 +127,7 @@ std::string small_bounds(const std::string& pso_extra = "") {
     "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                   "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
     "pso": {"swarm_size": 4, "iterations": 2)" +
-         pso_extra + R"(}, "polish": {"max_evaluations": 5}})";
+         pso_extra + R"(}, "polish": {"max_evaluations": 5}, "checks": {"modal_extra_modes": 1}})";
 }
 
 void expect_bad_bounds(const std::string& text, const std::string& message) {
@@ -183,7 +183,7 @@ TEST(CliOpt, SmallRunWritesEveryReport) {
   EXPECT_TRUE(j["scenario"]["calibrated"].get<bool>());
   EXPECT_FALSE(j["interrupted"].get<bool>());
   EXPECT_NEAR(j["paper_optimum"]["design"]["m3_kg"].get<double>(), 0.0507, 1e-12);
-  // t_a against beta0 (MODEL-NOTES.md asks every report to show it): beta0 / 10, beta0, beta0 * 10.
+  // t_a against beta0 (docs/model.md: every report shows it): beta0 / 10, beta0, beta0 * 10.
   ASSERT_EQ(j["beta0_sensitivity"].size(), 3u);
   EXPECT_NEAR(j["beta0_sensitivity"][0]["beta0_rad"].get<double>(), 1e-4, 1e-18);
   EXPECT_EQ(j["beta0_sensitivity"][1]["attenuation_time_s"], j["optimum"]["attenuation_time_s"]);

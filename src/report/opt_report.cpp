@@ -395,7 +395,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
      << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
   if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
   if (!s.beta0_sensitivity.empty() && rod) {
-    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; MODEL-NOTES.md):";
+    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {
       os << " beta0 = " << num(b0) << " rad: ";
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected)
