@@ -42,6 +42,11 @@ add_library(absorber
   src/model/coefficients.cpp
   src/model/motion.cpp
   src/model/absorber_family.cpp
+  # model/families: one file per absorber family and their registry (docs/architecture.md)
+  src/model/families/family.cpp
+  src/model/families/rod_2to1.cpp
+  src/model/families/tmd.cpp
+  src/model/families/nes.cpp
   # dynamics: equations of motion, the impact, the integrator driver, the streamed metrics
   src/dynamics/impact.cpp
   src/dynamics/metrics.cpp

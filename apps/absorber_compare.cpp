@@ -1,5 +1,5 @@
-// absorber-compare (issue 14): the 2:1 rod, a tuned mass damper and a nonlinear energy sink at
-// equal added mass, each at its own optimum for the design impact, then swept over the impact
+// absorber-compare: every registered absorber family (the 2:1 rod, a tuned mass damper and a
+// nonlinear energy sink) at equal added mass, each at its own optimum for the design impact, then swept over the impact
 // level, the payload and the added mass with their springs as built. Writes comparison.json,
 // comparison.md, the sweeps' CSV files and report.html into --out.
 #include <omp.h>
@@ -10,21 +10,30 @@
 #include "absorber/core/error.hpp"
 #include "absorber/search/compare.hpp"
 #include "cli_common.hpp"
+#include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
 
 using namespace absorber;
 
 int main(int argc, char** argv) {
-  CLI::App app{"absorber-compare: rod-2to1, tmd and nes at equal added mass, each optimised, then swept"};
-  std::string out_dir = "comparison", rod = "bounds/paper.json", tmd = "bounds/tmd.json", nes = "bounds/nes.json", model;
+  CLI::App app{"absorber-compare: every absorber family at equal added mass, each optimised, then swept"};
+  std::string out_dir = "comparison", model;
+  // One bounds file per registered family, flag --<noun> (--rod, --tmd, --nes), in the registry's order.
+  const auto& registered = families::all();
+  std::vector<std::string> files, flags;
+  for (const families::Family* f : registered) {
+    files.push_back(f->bounds_file());
+    flags.push_back("--" + f->noun());
+  }
   ComparisonOptions o;
   o.threads = std::max(1, omp_get_max_threads());
   int iterations = 0;
   bool quick = false, quiet = false;
   app.add_option("--out", out_dir, "output directory (default comparison/)");
-  app.add_option("--rod", rod, "the rod's bounds file; its scenario is every family's (default bounds/paper.json)");
-  app.add_option("--tmd", tmd, "the TMD's bounds file (default bounds/tmd.json)");
-  app.add_option("--nes", nes, "the NES's bounds file (default bounds/nes.json)");
+  for (std::size_t f = 0; f < registered.size(); ++f)
+    app.add_option(flags[f], files[f],
+                   "the " + registered[f]->name() + " family's bounds file" + (f == 0 ? "; its scenario is every family's" : "") +
+                       " (default " + registered[f]->bounds_file() + ")");
   app.add_option("--model", model, "paper or exact (default: the files', exact)");
   app.add_option("--mass", o.added_mass_kg, "the equal added mass [kg] (default 0.05)");
   app.add_option("--masses", o.added_masses_kg, "added masses of the mass sweep [kg] (default 0.05 0.1 0.2 0.3)");
@@ -42,9 +51,9 @@ int main(int argc, char** argv) {
 
   return cli::run_guarded("absorber-compare", [&]() -> int {
     namespace fs = std::filesystem;
-    for (const auto& [flag, file] : {std::pair{"--rod", rod}, std::pair{"--tmd", tmd}, std::pair{"--nes", nes}})
-      if (!fs::is_regular_file(file))
-        throw InputError(flag, file, "no such file (run from the project's root, or name the bounds file)");
+    for (std::size_t f = 0; f < files.size(); ++f)
+      if (!fs::is_regular_file(files[f]))
+        throw InputError(flags[f], files[f], "no such file (run from the project's root, or name the bounds file)");
     cli::check_export_format(export_format);
     if (o.threads < 1) throw InputError("--threads", std::to_string(o.threads), "must be >= 1");
     if (iterations < 0) throw InputError("--iterations", std::to_string(iterations), "must be >= 1");
@@ -57,10 +66,11 @@ int main(int argc, char** argv) {
     if (iterations > 0) o.pso_iterations = iterations;
     std::string error;
     if (!o.IsValid(&error)) throw InputError("the command line", "", error);
-    ComparisonProblem p = read_comparison_problem(rod, tmd, nes);
+    ComparisonProblem p = read_comparison_problem(files);
     if (link_damping && !(*link_damping >= 0.0 && *link_damping < 1.0))
       throw InputError("--link-damping-ratio", std::to_string(*link_damping), "must be in [0, 1)");
-    for (Scenario* s : {&p.rod.scenario, &p.tmd.scenario, &p.nes.scenario}) {
+    for (OptimizeProblem& q : p.families) {
+      Scenario* s = &q.scenario;
       cli::apply_model_flags(*s, model, 0);
       if (link_damping) {
         s->arm.link_damping_ratio = *link_damping;

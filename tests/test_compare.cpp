@@ -20,11 +20,11 @@ namespace {
 ComparisonProblem small_problem() {
   const std::string dir = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
   ComparisonProblem p = read_comparison_problem(dir + "paper.json", dir + "tmd.json", dir + "nes.json");
-  for (OptimizeProblem* q : {&p.rod, &p.tmd, &p.nes}) {
-    q->scenario.simulation.t_end_s = 30.0;
-    q->options.pso.swarm_size = 4;
-    q->options.pso.iterations = 2;
-    q->options.polish.max_evaluations = 5;
+  for (OptimizeProblem& q : p.families) {
+    q.scenario.simulation.t_end_s = 30.0;
+    q.options.pso.swarm_size = 4;
+    q.options.pso.iterations = 2;
+    q.options.polish.max_evaluations = 5;
   }
   return p;
 }
@@ -99,7 +99,7 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
 
 TEST(Compare, RefusesFilesThatDescribeDifferentScenarios) {
   ComparisonProblem p = small_problem();
-  p.nes.scenario.arm.tip_mass_kg = 0.5;
+  p.families[2].scenario.arm.tip_mass_kg = 0.5;  // the nes's
   ComparisonOptions o;
   try {
     compare_families(p, o);

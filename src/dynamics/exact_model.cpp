@@ -166,7 +166,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   link1_extra_inertia_ = m1 * a.s1_m * a.s1_m / 12.0;
 
   std::optional<PointAbsorberConstants> point;
-  if (design_ && !design_->is_rod()) point = point_absorber_constants(model, *design_);
+  if (design_) point = point_constants_of(model, *design_);
   if (point) {
     point_ = true;
     r_m_ = point->r_m;

@@ -1,4 +1,5 @@
 #include "dynamics/kernel_run.hpp"
+#include "absorber/model/absorber_family.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,7 +24,7 @@ MetricsConfig metrics_config(const Model& model, const Dynamics& dyn, const Simu
 KernelRun::KernelRun(const Model& model, const std::optional<AbsorberDesign>& design, const SimulateOptions& options)
     : model_(model), s_(model.scenario()), options_(options) {
   res_.coefficients = compute_coefficients(model, design);
-  if (design && !design->is_rod()) res_.point_absorber = point_absorber_constants(model, *design, res_.coefficients);
+  if (design) res_.point_absorber = point_constants_of(model, *design, res_.coefficients);
   dyn_ = make_dynamics(model, design, res_.coefficients, res_.point_absorber);
   n_ = dyn_->dofs();
   res_.omega_phi_rad_s = dyn_->omega_phi;

@@ -1,4 +1,5 @@
 #include "absorber/dynamics/simulate.hpp"
+#include "absorber/model/absorber_family.hpp"
 
 #include <cmath>
 #include <memory>
@@ -52,7 +53,7 @@ RightHandSide::RightHandSide(const Model& model, const std::optional<AbsorberDes
     : impl_(std::make_unique<Impl>()) {
   impl_->c = compute_coefficients(model, design);
   std::optional<PointAbsorberConstants> point;
-  if (design && !design->is_rod()) point = point_absorber_constants(model, *design);
+  if (design) point = point_constants_of(model, *design);
   impl_->dyn = detail::make_dynamics(model, design, impl_->c, point);
 }
 RightHandSide::~RightHandSide() = default;

@@ -1,4 +1,5 @@
 #include "absorber/model/coefficients.hpp"
+#include "absorber/model/absorber_family.hpp"
 
 #include <cmath>
 
@@ -21,7 +22,7 @@ Coefficients compute_coefficients(const Model& model, const std::optional<Absorb
   c.b7 = I.B3_kg_m + mB * uL * l2;
   c.b9 = {0.0, 0.0, l1 * I.B4_kg};
 
-  if (design && design->is_rod()) {  // a point absorber (tmd, nes): the link's own coefficients
+  if (design && has_rod_kernel(*design)) {  // a point absorber (tmd, nes): the link's own coefficients
     const AbsorberDesign& d = *design;
     const double m3 = d.m3_kg, rc = d.rc3_m, r = d.r_m;
     c.has_absorber = true;

@@ -1,5 +1,6 @@
 #include "absorber/model/scenario.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "absorber/model/absorber_family.hpp"
 #include "absorber/model/model.hpp"
 #include "core/json_reader.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -35,12 +37,7 @@ const std::vector<std::string>& integrator_names() {
 
 std::string to_string(IntegratorKind kind) { return integrator_names().at(static_cast<std::size_t>(kind)); }
 
-const std::vector<std::string>& absorber_family_names() {
-  static const std::vector<std::string> names{"rod-2to1", "tmd", "nes"};
-  return names;
-}
-
-std::string to_string(AbsorberFamily family) { return absorber_family_names().at(static_cast<std::size_t>(family)); }
+// absorber_family_names() and to_string(AbsorberFamily) are the family registry's (src/model/families/).
 
 namespace {
 
@@ -86,58 +83,11 @@ void read_arm(ObjectReader& r, ArmParameters& a) {
   r.finish();
 }
 
-// Both keys of a pair or neither.
-void both_or_neither(const ObjectReader& r, const std::string& a, const std::string& b) {
-  if (r.has(a) != r.has(b)) {
-    const std::string& given = r.has(a) ? a : b;
-    const std::string& missing = r.has(a) ? b : a;
-    throw InputError(r.at(given), "given", "needs " + missing + " too (give both or neither)");
-  }
-}
-
-// A point absorber's keys (family tmd or nes); the rod's keys are unknown here.
-void read_point_absorber(ObjectReader& r, AbsorberSettings& a) {
-  PointAbsorberDesign& p = a.design.point;
-  r.number("m_kg", p.m_kg, positive, kPositive);
-  r.number("r_m", p.r_m, positive, kPositive);  // upper bound l2 checked in validate()
-  if (a.design.family == AbsorberFamily::Tmd) {
-    both_or_neither(r, "frequency_ratio", "damping_ratio");
-    both_or_neither(r, "k_N_per_m", "c_N_s_per_m");
-    one_of_two(r, "frequency_ratio", "k_N_per_m");
-    if (r.has("frequency_ratio")) p.k_N_per_m.reset(), p.c_N_s_per_m.reset();
-    if (r.has("k_N_per_m")) p.frequency_ratio.reset(), p.damping_ratio.reset();
-    r.number("frequency_ratio", p.frequency_ratio, positive, kPositive);
-    r.number("damping_ratio", p.damping_ratio, non_negative, kNonNegative);
-    r.number("k_N_per_m", p.k_N_per_m, positive, kPositive);
-    r.number("c_N_s_per_m", p.c_N_s_per_m, non_negative, kNonNegative);
-  } else {
-    r.number("k3_N_per_m3", p.k3_N_per_m3, positive, kPositive);
-    r.number("c_N_s_per_m", p.c_N_s_per_m, non_negative, kNonNegative);
-  }
-}
-
+// The block's family first (default rod-2to1), then that family's own keys (src/model/families/).
 void read_absorber(ObjectReader& r, AbsorberSettings& a) {
   r.boolean("enabled", a.enabled);
   if (const int f = r.choice("family", absorber_family_names()); f >= 0) a.design.family = static_cast<AbsorberFamily>(f);
-  if (!a.design.is_rod()) {
-    read_point_absorber(r, a);
-    r.finish();
-    return;
-  }
-  r.number("m3_kg", a.design.m3_kg, positive, kPositive);
-  r.number("c2_N_m_s_per_rad", a.design.c2_N_m_s_per_rad, non_negative, kNonNegative);
-  r.number("rc3_m", a.design.rc3_m, positive, kPositive);
-  r.number("r_m", a.design.r_m, positive, kPositive);  // upper bound l2 checked in validate()
-  r.number("beta0_rad", a.beta0_rad, [](double x) { return std::abs(x) < 3.14159; }, "must be in (-pi, pi)");
-  if (const json* t = r.get("tuning")) {
-    ObjectReader tr(*t, r.at("tuning"));
-    one_of_two(tr, "frequency_ratio", "k22_N_m_per_rad");
-    if (tr.has("k22_N_m_per_rad")) a.tuning = TuningKind::ExplicitStiffness;
-    if (tr.has("frequency_ratio")) a.tuning = TuningKind::FrequencyRatio;
-    tr.number("frequency_ratio", a.frequency_ratio, positive, kPositive);
-    tr.number("k22_N_m_per_rad", a.k22_N_m_per_rad, positive, kPositive);
-    tr.finish();
-  }
+  families::of(a.design).read(r, a);
   r.finish();
 }
 
@@ -237,47 +187,8 @@ Scenario parse_scenario(const json& j, const std::string& prefix) {
   return s;
 }
 
-namespace {
-
-// A point absorber's rules: the ranges of its values, and what this version can simulate it in.
-void validate_point_absorber(const Scenario& s, const std::string& prefix) {
-  const PointAbsorberDesign& p = s.absorber.design.point;
-  const std::string at = prefix + "/absorber/";
-  if (!(p.m_kg > 0.0) || !std::isfinite(p.m_kg)) throw InputError(at + "m_kg", show(p.m_kg), kPositive);
-  if (p.r_m && !(*p.r_m > 0.0 && *p.r_m <= s.arm.l2_m))
-    throw InputError(at + "r_m", show(*p.r_m), "must be in (0, l2_m] = (0, " + show(s.arm.l2_m) + "]");
-  auto finite_at_least = [&](const std::optional<double>& v, const char* key, double lo, bool strict) {
-    if (v && (!std::isfinite(*v) || (strict ? !(*v > lo) : !(*v >= lo))))
-      throw InputError(at + key, show(*v), strict ? kPositive : kNonNegative);
-  };
-  finite_at_least(p.frequency_ratio, "frequency_ratio", 0.0, true);
-  finite_at_least(p.damping_ratio, "damping_ratio", 0.0, false);
-  finite_at_least(p.k_N_per_m, "k_N_per_m", 0.0, true);
-  finite_at_least(p.c_N_s_per_m, "c_N_s_per_m", 0.0, false);
-  if (s.absorber.design.family == AbsorberFamily::Nes && (!(p.k3_N_per_m3 > 0.0) || !std::isfinite(p.k3_N_per_m3)))
-    throw InputError(at + "k3_N_per_m3", show(p.k3_N_per_m3), kPositive);
-  const std::string fam = "\"" + to_string(s.absorber.design.family) + "\"";
-  if (s.model != "exact" && s.impact.enabled && s.impact.mode == ImpactMode::Full)
-    throw InputError(prefix + "/impact/mode", "\"full\"",
-                     "the " + fam + " family in the modal model takes \"joints-locked\" or \"pulse\" impacts (the joint rows "
-                     "of eq 18 are the rod's); the exact model (\"model\": \"exact\") takes \"full\" too");
-}
-
-}  // namespace
-
 void validate(const Scenario& s, const std::string& prefix) {
-  const auto& a = s.absorber.design;
-  if (s.absorber.enabled && a.is_rod()) {
-    if (!(a.m3_kg > 0.0) || !std::isfinite(a.m3_kg)) throw InputError(prefix + "/absorber/m3_kg", show(a.m3_kg), kPositive);
-    if (!(a.rc3_m > 0.0) || !std::isfinite(a.rc3_m)) throw InputError(prefix + "/absorber/rc3_m", show(a.rc3_m), kPositive);
-    if (!(a.c2_N_m_s_per_rad >= 0.0) || !std::isfinite(a.c2_N_m_s_per_rad))
-      throw InputError(prefix + "/absorber/c2_N_m_s_per_rad", show(a.c2_N_m_s_per_rad), kNonNegative);
-    if (!(a.r_m > 0.0 && a.r_m < s.arm.l2_m))
-      throw InputError(prefix + "/absorber/r_m", show(a.r_m), "must be in (0, l2_m) = (0, " + show(s.arm.l2_m) + ")");
-    if (!std::isfinite(s.absorber.beta0_rad) || std::abs(s.absorber.beta0_rad) >= 3.14159)
-      throw InputError(prefix + "/absorber/beta0_rad", show(s.absorber.beta0_rad), "must be in (-pi, pi)");
-  }
-  if (s.absorber.enabled && !s.absorber.design.is_rod()) validate_point_absorber(s, prefix);
+  if (s.absorber.enabled) families::of(s.absorber.design).validate(s, prefix);
   if (s.motion == MotionKind::Free && s.model != "exact")
     throw InputError(prefix + "/motion", "\"free\"", "free joints need \"model\": \"exact\" (eqs 25-26 have no joint rows)");
   const auto& im = s.impact;
@@ -311,34 +222,7 @@ json to_json(const Scenario& s) {
               {"link_damping_ratio", a.link_damping_ratio}};
   if (!a.modal_damping_ratios.empty()) j["arm"]["modal_damping_ratios"] = a.modal_damping_ratios;
   j["mode_shape"] = to_string(s.mode_shape);
-  const auto& ab = s.absorber;
-  if (ab.design.is_rod()) {
-    j["absorber"] = {{"enabled", ab.enabled},
-                     {"family", to_string(ab.design.family)},
-                     {"m3_kg", ab.design.m3_kg},
-                     {"c2_N_m_s_per_rad", ab.design.c2_N_m_s_per_rad},
-                     {"rc3_m", ab.design.rc3_m},
-                     {"r_m", ab.design.r_m},
-                     {"beta0_rad", ab.beta0_rad}};
-    if (ab.tuning == TuningKind::FrequencyRatio)
-      j["absorber"]["tuning"] = {{"frequency_ratio", ab.frequency_ratio}};
-    else
-      j["absorber"]["tuning"] = {{"k22_N_m_per_rad", ab.k22_N_m_per_rad}};
-  } else {
-    const PointAbsorberDesign& p = ab.design.point;
-    json& a = j["absorber"];
-    a = {{"enabled", ab.enabled}, {"family", to_string(ab.design.family)}, {"m_kg", p.m_kg}};
-    if (p.r_m) a["r_m"] = *p.r_m;
-    if (ab.design.family == AbsorberFamily::Tmd) {
-      if (p.frequency_ratio) a["frequency_ratio"] = *p.frequency_ratio;
-      if (p.damping_ratio) a["damping_ratio"] = *p.damping_ratio;
-      if (p.k_N_per_m) a["k_N_per_m"] = *p.k_N_per_m;
-      if (p.c_N_s_per_m) a["c_N_s_per_m"] = *p.c_N_s_per_m;
-    } else {
-      a["k3_N_per_m3"] = p.k3_N_per_m3;
-      if (p.c_N_s_per_m) a["c_N_s_per_m"] = *p.c_N_s_per_m;
-    }
-  }
+  j["absorber"] = families::of(s.absorber.design).to_json(s.absorber);
   const auto& im = s.impact;
   j["impact"] = {{"enabled", im.enabled}, {"time_s", im.time_s}, {"mass_kg", im.mass_kg}};
   if (im.target_peak_m)
@@ -431,46 +315,30 @@ void apply_override(Scenario& s, const std::string& assignment) {
   }
   if (used != value.size()) throw InputError("--set " + name, value, "must be a number");
   if (!std::isfinite(x)) throw InputError("--set " + name, value, "must be a finite number");
-  auto& d = s.absorber.design;
-  PointAbsorberDesign& p = d.point;
-  const bool point = !d.is_rod();
-  if (point && name == "m_kg") {
-    p.m_kg = x;
-  } else if (point && name == "r_m") {
-    p.r_m = x;
-  } else if (point && d.family == AbsorberFamily::Tmd && (name == "frequency_ratio" || name == "damping_ratio")) {
-    // One of the pair alone: the other stays as the tuning in force gives it (Warburton's if the
-    // scenario gives none), made explicit below so that the scenario reads back as a pair.
-    if (p.k_N_per_m) throw InputError("--set " + name, value, "the scenario's TMD is tuned by k_N_per_m and c_N_s_per_m; set those");
-    (name == "frequency_ratio" ? p.frequency_ratio : p.damping_ratio) = x;
-  } else if (point && d.family == AbsorberFamily::Tmd && (name == "k_N_per_m" || name == "c_N_s_per_m")) {
-    if (!p.k_N_per_m) throw InputError("--set " + name, value, "give k_N_per_m and c_N_s_per_m in the scenario file (a pair)");
-    (name == "k_N_per_m" ? p.k_N_per_m : p.c_N_s_per_m) = x;
-  } else if (point && d.family == AbsorberFamily::Nes && name == "k3_N_per_m3") {
-    p.k3_N_per_m3 = x;
-  } else if (point && d.family == AbsorberFamily::Nes && name == "c_N_s_per_m") {
-    p.c_N_s_per_m = x;
-  } else if (point && (name == "m3_kg" || name == "c2" || name == "c2_N_m_s_per_rad" || name == "rc3_m" || name == "beta0_rad")) {
-    throw InputError("--set " + name, value, "a rod variable, but the scenario's absorber family is " + to_string(d.family));
-  } else if (name == "m3_kg") {
-    d.m3_kg = x;
-  } else if (name == "c2" || name == "c2_N_m_s_per_rad") {
-    d.c2_N_m_s_per_rad = x;
-  } else if (name == "rc3_m") {
-    d.rc3_m = x;
-  } else if (name == "r_m") {
-    d.r_m = x;
-  } else if (name == "beta0_rad") {
-    s.absorber.beta0_rad = x;
+  // The family's own names first; a name of another family is an error that says so.
+  const families::Family& family = families::of(s.absorber.design);
+  const auto knows = [&](const families::Family& f) {
+    const auto n = f.override_names();
+    return std::find(n.begin(), n.end(), name) != n.end();
+  };
+  const families::Family* other = nullptr;
+  for (const families::Family* f : families::all())
+    if (!other && f != &family && knows(*f)) other = f;
+  if (family.apply_override(s, name, x, value)) {
+  } else if (other && name != "speed_m_s") {
+    throw InputError("--set " + name, value, "a " + other->noun() + " variable, but the scenario's absorber family is " + family.name());
   } else if (name == "speed_m_s") {
     s.impact.speed_m_s = x;
     s.impact.target_peak_m.reset();
     if (x < 0) throw InputError("--set " + name, value, kNonNegative);
   } else {
+    std::string known = "speed_m_s";
+    for (const families::Family* f : families::all()) {
+      known += "; for " + f->name() + ":";
+      for (const std::string& n : f->override_names()) known += (known.back() == ':' ? " " : ", ") + n;
+    }
     throw InputError("--set", name,
-                     "unknown name (known: m3_kg, c2, c2_N_m_s_per_rad, rc3_m, r_m, beta0_rad, speed_m_s; for tmd and nes: "
-                     "m_kg, r_m, frequency_ratio, damping_ratio, k_N_per_m, c_N_s_per_m, k3_N_per_m3; any scenario key by its "
-                     "dotted path, e.g. arm.link_damping_ratio=0.005)");
+                     "unknown name (known: " + known + "; any scenario key by its dotted path, e.g. arm.link_damping_ratio=0.005)");
   }
   // A design value asks for the absorber; the impact speed and beta0 do not turn it on.
   if (name != "speed_m_s" && name != "beta0_rad") s.absorber.enabled = true;
@@ -484,11 +352,7 @@ void apply_override(Scenario& s, const std::string& assignment) {
       throw InputError("--set " + name, value, e.rule());
     throw InputError(std::string(e.what()) + " (found after --set " + assignment + ")");
   }
-  if (point && d.family == AbsorberFamily::Tmd && !p.k_N_per_m && (p.frequency_ratio || p.damping_ratio)) {
-    const PointAbsorberConstants k = point_absorber_constants(Model::uncalibrated(s), d);  // data only: no simulation
-    p.frequency_ratio = k.frequency_ratio;
-    p.damping_ratio = k.damping_ratio;
-  }
+  family.after_override(s);
 }
 
 }  // namespace absorber

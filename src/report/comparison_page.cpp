@@ -7,6 +7,7 @@
 #include "report/opt_report.hpp"
 #include "report/summary_card.hpp"
 #include "report/web_page.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber::detail {
 
@@ -14,8 +15,10 @@ using json = nlohmann::json;
 
 namespace {
 
-const char* kFamilyNames[3] = {"rod-2to1", "tmd", "nes"};
-const char* kColours[3] = {"#d62728", "#1f77b4", "#2ca02c"};
+// A colour per family in the registry's order (compare_families() runs them so); cycled beyond eight.
+const char* kPalette[8] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+const char* colour(std::size_t f) { return kPalette[f % 8]; }
+std::string family_name(const ComparisonResult& r, std::size_t f) { return to_string(r.families[f].family); }
 std::string n3(double v) { return format_number(v, "%.3g"); }
 double r6(double v) { return std::stod(format_number(v, "%.6g")); }
 
@@ -30,18 +33,18 @@ std::string cell(const ComparisonPoint& p, Measure m) {
 // One family's sweep: a line through the attenuated runs, censored runs as hollow triangles at
 // their lower bound (never joined to the line), failed runs as dashed vertical lines.
 void sweep_series(const ComparisonResult& r, std::vector<ComparisonPoint> FamilyComparison::*sweep, Measure m, json* series, json* vlines) {
-  for (std::size_t f = 0; f < r.families.size() && f < 3; ++f) {
+  for (std::size_t f = 0; f < r.families.size(); ++f) {
     json line = json::array(), cens = json::array();
     for (const ComparisonPoint& p : r.families[f].*sweep) {
       if (!p.ok) {
-        vlines->push_back({{"x", p.x}, {"label", std::string(kFamilyNames[f]) + " failed"}, {"color", kColours[f]}, {"dash", true}});
+        vlines->push_back({{"x", p.x}, {"label", family_name(r, f) + " failed"}, {"color", colour(f)}, {"dash", true}});
         continue;
       }
       (censored(p, m) ? cens : line).push_back({r6(p.x), r6(value(p, m))});
     }
-    series->push_back({{"name", kFamilyNames[f]}, {"kind", "linepoints"}, {"data", line}, {"color", kColours[f]}});
-    series->push_back({{"name", std::string(kFamilyNames[f]) + " censored (lower bound)"}, {"kind", "points"}, {"data", cens},
-                       {"color", kColours[f]}, {"hollow", true}, {"symbol", "triangle"}, {"size", 10}});
+    series->push_back({{"name", family_name(r, f)}, {"kind", "linepoints"}, {"data", line}, {"color", colour(f)}});
+    series->push_back({{"name", family_name(r, f) + " censored (lower bound)"}, {"kind", "points"}, {"data", cens},
+                       {"color", colour(f)}, {"hollow", true}, {"symbol", "triangle"}, {"size", 10}});
   }
 }
 
@@ -119,12 +122,12 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     body << figure_html(s.id, html_escape(s.caption) + " Hollow triangles: censored runs (still above at the end; the value is a lower bound); dashed lines: failed runs.");
   }
   json energy = json::array();
-  for (std::size_t f = 0; f < r.families.size() && f < 3; ++f) {
+  for (std::size_t f = 0; f < r.families.size(); ++f) {
     json pts = json::array();
     if (r.families[f].energy_ok)
       for (const auto& e : r.families[f].energy)
         if (e.time_after_impact_s > 0) pts.push_back({r6(e.time_after_impact_s), r6(e.absorber_share)});
-    energy.push_back({{"name", kFamilyNames[f]}, {"kind", "line"}, {"data", pts}, {"color", kColours[f]}});
+    energy.push_back({{"name", family_name(r, f)}, {"kind", "line"}, {"data", pts}, {"color", colour(f)}});
   }
   figures.push_back({{"id", "energy"}, {"kind", "xy"}, {"title", "Share of the impact's energy dissipated by the absorber's damper"},
                      {"x", {{"name", "time after the impact [s]"}, {"log", true}}}, {"y", {{"name", "share of the input energy"}, {"min", 0}, {"max", 1}}},
@@ -140,7 +143,7 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     rows.push_back({to_string(fc.family), design_cell(e.design), design_cell(fc.fixed_design),
                     ok ? (e.metrics.attenuation.censored ? "> " : "") + format_number(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason,
                     ok ? format_number(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-",
-                    ok ? n3(e.metrics.max_abs_beta_rad) + (fc.family == AbsorberFamily::Rod2to1 ? " rad" : " m stroke") : "-",
+                    ok ? n3(e.metrics.max_abs_beta_rad) + families::get(fc.family).coordinate_unit_text() : "-",
                     fc.energy_ok ? format_number(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure});
   }
   rows.push_back({"bare arm (no absorber, the same scenario)", "-", "-", (r.bare_arm.censored ? "> " : "") + format_number(r.bare_arm.attenuation_time_s, "%.4g"),

@@ -13,6 +13,7 @@
 #include "report/html.hpp"
 #include "report/web_page.hpp"
 #include "report/opt_report.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -24,7 +25,9 @@ namespace {
 std::string num(double v, const char* fmt = "%.3g") { return detail::format_number(v, fmt); }
 std::string exact(double v) { return num(v, "%.10g"); }
 
-const char* kNames[3] = {"rod-2to1", "tmd", "nes"};
+// The families compared, in the registry's order (compare_families() runs them so).
+int count(const ComparisonResult& r) { return static_cast<int>(r.families.size()); }
+std::string name(const ComparisonResult& r, int f) { return to_string(r.families[static_cast<std::size_t>(f)].family); }
 
 double horizon_s(const ComparisonResult& r) { return r.scenario.simulation.t_end_s - r.scenario.impact.time_s; }
 
@@ -73,7 +76,7 @@ std::string winners(const ComparisonResult& r, std::vector<ComparisonPoint> Fami
   std::vector<int> best(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     double key = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < 3; ++f) {
+    for (int f = 0; f < count(r); ++f) {
       const double k = rank_key((r.families[static_cast<std::size_t>(f)].*sweep)[i], m, T);
       if (k < key) {
         key = k;
@@ -88,7 +91,7 @@ std::string winners(const ComparisonResult& r, std::vector<ComparisonPoint> Fami
   while (i < n) {
     std::size_t j = i;
     while (j + 1 < n && best[j + 1] == best[i]) ++j;
-    os << (first ? "" : "; ") << (best[i] < 0 ? "none (all failed)" : kNames[best[i]]) << " ";
+    os << (first ? "" : "; ") << (best[i] < 0 ? "none (all failed)" : name(r, best[i])) << " ";
     const double x0 = (r.families[0].*sweep)[i].x, x1 = (r.families[0].*sweep)[j].x;
     os << (i == j ? "at " + label(x0) : "from " + label(x0) + " to " + label(x1));
     first = false;
@@ -97,18 +100,18 @@ std::string winners(const ComparisonResult& r, std::vector<ComparisonPoint> Fami
   return os.str();
 }
 
-std::string wins_text(const int* wins, std::size_t n) {
+std::string wins_text(const ComparisonResult& r, const std::vector<int>& wins, std::size_t n) {
   std::ostringstream os;
-  for (int f = 0; f < 3; ++f) os << (f ? ", " : "") << kNames[f] << " " << wins[f] << " of " << n;
+  for (int f = 0; f < count(r); ++f) os << (f ? ", " : "") << name(r, f) << " " << wins[f] << " of " << n;
   return os.str();
 }
 
 std::string impact_finding(const ComparisonResult& r) {
-  int wins[3] = {0, 0, 0};
-  const std::string w = winners(r, &FamilyComparison::impact, Measure::Reduction10, [](double x) { return num(x) + " m"; }, wins);
+  std::vector<int> wins(r.families.size(), 0);
+  const std::string w = winners(r, &FamilyComparison::impact, Measure::Reduction10, [](double x) { return num(x) + " m"; }, wins.data());
   std::ostringstream os;
   os << "Impact level (time to 10 % of each level's uncontrolled peak, the absorbers as built): fastest is " << w
-     << " (" << wins_text(wins, r.families[0].impact.size()) << " levels).";
+     << " (" << wins_text(r, wins, r.families[0].impact.size()) << " levels).";
   if (r.rod_activation && r.rod_activation->failure.empty()) {
     const double a = r.rod_activation->threshold_m;
     int below = 0, below_slow = 0, above = 0, above_slow = 0;
@@ -125,29 +128,29 @@ std::string impact_finding(const ComparisonResult& r) {
 }
 
 std::string payload_finding(const ComparisonResult& r) {
-  int wins[3] = {0, 0, 0};
-  const std::string w = winners(r, &FamilyComparison::payload, Measure::Attenuation, [](double x) { return num(x) + "x"; }, wins);
+  std::vector<int> wins(r.families.size(), 0);
+  const std::string w = winners(r, &FamilyComparison::payload, Measure::Attenuation, [](double x) { return num(x) + "x"; }, wins.data());
   std::ostringstream os;
   os << "Payload (tip mass from " << num(r.options.payload_factors.front()) << "x to " << num(r.options.payload_factors.back())
-     << "x, the design impact's speed, springs as built): smallest t_a is " << w << " (" << wins_text(wins, r.families[0].payload.size())
+     << "x, the design impact's speed, springs as built): smallest t_a is " << w << " (" << wins_text(r, wins, r.families[0].payload.size())
      << " payloads). Worst t_a over the range:";
-  for (int f = 0; f < 3; ++f) {
+  for (int f = 0; f < count(r); ++f) {
     const auto& ps = r.families[static_cast<std::size_t>(f)].payload;
     const auto worst = std::max_element(ps.begin(), ps.end(), [&](const ComparisonPoint& a, const ComparisonPoint& b) {
       return rank_key(a, Measure::Attenuation, horizon_s(r)) < rank_key(b, Measure::Attenuation, horizon_s(r));
     });
-    os << (f ? ", " : " ") << kNames[f] << " " << (worst == ps.end() ? "-" : show(*worst, Measure::Attenuation) + " s");
+    os << (f ? ", " : " ") << name(r, f) << " " << (worst == ps.end() ? "-" : show(*worst, Measure::Attenuation) + " s");
   }
   os << ".";
   return os.str();
 }
 
 std::string mass_finding(const ComparisonResult& r) {
-  int wins[3] = {0, 0, 0};
-  const std::string w = winners(r, &FamilyComparison::mass, Measure::Attenuation, [](double x) { return num(x) + " kg"; }, wins);
+  std::vector<int> wins(r.families.size(), 0);
+  const std::string w = winners(r, &FamilyComparison::mass, Measure::Attenuation, [](double x) { return num(x) + " kg"; }, wins.data());
   std::ostringstream os;
   os << "Added mass (each family re-optimised at each mass, the design impact): smallest t_a is " << w << " ("
-     << wins_text(wins, r.families[0].mass.size()) << " masses).";
+     << wins_text(r, wins, r.families[0].mass.size()) << " masses).";
   return os.str();
 }
 
@@ -159,22 +162,22 @@ std::string energy_finding(const ComparisonResult& r) {
     os << " by " << num(t) << " s";
     int best = -1;
     double best_share = -1.0;
-    for (int f = 0; f < 3; ++f) {
+    for (int f = 0; f < count(r); ++f) {
       const FamilyComparison& fc = r.families[static_cast<std::size_t>(f)];
       if (!fc.energy_ok) {
-        os << (f ? ", " : " ") << kNames[f] << " failed";
+        os << (f ? ", " : " ") << name(r, f) << " failed";
         continue;
       }
       double share = 0.0;
       for (const auto& e : fc.energy)
         if (e.time_after_impact_s <= t * (1.0 + 1e-12)) share = e.absorber_share;
-      os << (f ? ", " : " ") << kNames[f] << " " << num(100.0 * share, "%.1f") << " %";
+      os << (f ? ", " : " ") << name(r, f) << " " << num(100.0 * share, "%.1f") << " %";
       if (share > best_share) {
         best_share = share;
         best = f;
       }
     }
-    os << " (most: " << (best < 0 ? "none" : kNames[best]) << ");";
+    os << " (most: " << (best < 0 ? "none" : name(r, best)) << ");";
   }
   std::string s = os.str();
   s.back() = '.';
@@ -194,12 +197,7 @@ std::string design_text(const AbsorberDesign& d) {
 }
 
 std::string built_text(const FamilyComparison& fc) {
-  if (fc.family == AbsorberFamily::Rod2to1) return "k22 = " + num(fc.k22_N_m_per_rad, "%.4g") + " N m/rad";
-  if (!fc.point_constants) return "-";
-  const PointAbsorberConstants& k = *fc.point_constants;
-  if (fc.family == AbsorberFamily::Tmd)
-    return "k = " + num(k.k_N_per_m, "%.4g") + " N/m, c = " + num(k.c_N_s_per_m, "%.4g") + " N s/m (mu = " + num(k.mu, "%.3g") + ")";
-  return "k3 = " + num(k.k3_N_per_m3, "%.4g") + " N/m^3, c = " + num(k.c_N_s_per_m, "%.4g") + " N s/m (mu = " + num(k.mu, "%.3g") + ")";
+  return families::get(fc.family).built_text(fc.k22_N_m_per_rad, fc.point_constants);
 }
 
 // One CSV per sweep: x, then per family its value, its status (attenuated, censored, failed)
@@ -208,8 +206,8 @@ void write_sweep_csv(const fs::path& p, const ComparisonResult& r, std::vector<C
                      const char* x_name) {
   write_file_atomically(p.string(), [&](std::ostream& o) {
     o << x_name;
-    for (const char* n : kNames) {
-      std::string c(n);
+    for (int f = 0; f < count(r); ++f) {
+      std::string c = name(r, f);
       std::replace(c.begin(), c.end(), '-', '_');
       o << "," << c << "_attenuation_time_s," << c << "_censored," << c << "_reduction_10_s," << c << "_reduction_10_censored," << c
         << "_max_abs_coordinate," << c << "_status";
@@ -259,12 +257,12 @@ std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector
       "set datafile missing ''\nset autoscale xfix\nset offsets graph 0.03, graph 0.03, 0, 0\nset style line 1 lw 2 pt 7 lc rgb '#d62728'\nset style line 2 lw 2 pt 5 lc rgb '#1f77b4'\n"
       "set style line 3 lw 2 pt 9 lc rgb '#2ca02c'\n";
   // Censored runs are drawn at their lower bound; every column's status is in the CSV.
-  auto three = [&dir](const std::string& file, int first_col) {
+  auto three = [&dir, &r](const std::string& file, int first_col) {
     std::ostringstream os;
     os << "plot ";
-    for (int f = 0; f < 3; ++f)
+    for (int f = 0; f < count(r); ++f)
       os << (f ? ", " : "") << (f ? "''" : detail::gp_file(dir / file)) << " using 1:" << first_col + 6 * f << " with linespoints ls " << f + 1
-         << " title '" << kNames[f] << "'";
+         << " title '" << name(r, f) << "'";
     return os.str() + "\n";
   };
   std::vector<detail::Figure> out;
@@ -293,9 +291,9 @@ std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector
   std::ostringstream e;
   e << style << "set title " << gp("Share of the impact's energy dissipated by the absorber's damper")
     << "\nset logscale x\nset yrange [0:1.05]\nset xlabel 'time after the impact [s]'\nset ylabel 'share of the input energy'\nplot ";
-  for (int f = 0; f < 3; ++f)
+  for (int f = 0; f < count(r); ++f)
     e << (f ? ", " : "") << (f ? "''" : detail::gp_file(dir / "energy_share.csv")) << " using 1:" << 2 + f << " with lines ls " << f + 1 << " title '"
-      << kNames[f] << "'";
+      << name(r, f) << "'";
   e << "\n";
   out.push_back({"energy", "The absorber's own damper's share of the impact's input energy over time (link damping excluded). " + findings[3],
                  e.str(), {"energy_share.csv"}});
@@ -323,7 +321,7 @@ json comparison_json(const ComparisonResult& r) {
   j["families"] = json::array();
   for (const FamilyComparison& fc : r.families) {
     json f = {{"family", to_string(fc.family)}, {"optimum", evaluation_json(fc.optimum)}, {"built", design_json(fc.fixed_design)}};
-    if (fc.family == AbsorberFamily::Rod2to1) f["k22_N_m_per_rad"] = fc.k22_N_m_per_rad;
+    if (families::get(fc.family).kernel() == families::Kernel::Rod) f["k22_N_m_per_rad"] = fc.k22_N_m_per_rad;
     if (fc.point_constants)
       f["absorber_constants"] = {{"mu", fc.point_constants->mu},
                                  {"k_N_per_m", fc.point_constants->k_N_per_m},
@@ -375,7 +373,7 @@ std::string comparison_markdown(const ComparisonResult& r) {
     os << "| " << to_string(fc.family) << " | " << design_text(e.design) << " | " << built_text(fc) << " | "
        << (ok ? (e.metrics.attenuation.censored ? "> " : "") + num(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason) << " | "
        << (ok ? num(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-") << " | "
-       << (ok ? num(e.metrics.max_abs_beta_rad, "%.3g") + (fc.family == AbsorberFamily::Rod2to1 ? " rad" : " m stroke") : "-") << " | "
+       << (ok ? num(e.metrics.max_abs_beta_rad, "%.3g") + families::get(fc.family).coordinate_unit_text() : "-") << " | "
        << (fc.energy_ok ? num(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure) << " |\n";
   }
   os << "| bare arm (no absorber, the same scenario) | - | - | " << (r.bare_arm.censored ? "> " : "")

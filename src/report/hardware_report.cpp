@@ -1,10 +1,10 @@
 #include "report/hardware_report.hpp"
 
-#include "absorber/model/absorber_family.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -124,42 +124,10 @@ std::string hardware_markdown(const Benefit& b, const ModalConvergence* modal, c
 namespace absorber {
 
 nlohmann::json build_sheet_json(const Model& model, const AbsorberDesign& d, const Metrics& m, double k22, const std::optional<double>& torque_limit) {
-  json j;
-  json warnings = json::array();
-  const double l2 = model.scenario().arm.l2_m;
-  if (d.is_rod()) {
-    const double torque = k22 * m.max_abs_beta_rad;
-    j = {{"family", to_string(d.family)},
-         {"rod_mass_kg", d.m3_kg},
-         {"rod_length_m", 2.0 * d.rc3_m},
-         {"centroid_from_joint_m", d.rc3_m},
-         {"mounting_point_m", d.r_m},
-         {"k22_N_m_per_rad", k22},
-         {"c2_N_m_s_per_rad", d.c2_N_m_s_per_rad},
-         {"swept_radius_m", 2.0 * d.rc3_m},
-         {"largest_swing_rad", m.max_abs_beta_rad},
-         {"peak_spring_torque_N_m", torque}};
-    if (m.max_abs_beta_rad > M_PI)
-      warnings.push_back("the rod swings through " + num(m.max_abs_beta_rad) +
-                         " rad, more than half a turn: the spring and its stops must allow it");
-    if (torque_limit && torque > *torque_limit)
-      warnings.push_back("peak spring torque " + num(torque) + " N m is over the limit " + num(*torque_limit) + " N m");
-  } else {
-    const PointAbsorberConstants k = point_absorber_constants(model, d);
-    j = {{"family", to_string(d.family)}, {"mass_kg", k.m_kg}, {"mounting_point_m", k.r_m}, {"c_N_s_per_m", k.c_N_s_per_m},
-         {"largest_travel_m", m.max_abs_beta_rad}};
-    if (d.family == AbsorberFamily::Tmd) {
-      j["k_N_per_m"] = k.k_N_per_m;
-      j["frequency_ratio"] = k.frequency_ratio;
-      j["damping_ratio"] = k.damping_ratio;
-    } else {
-      j["k3_N_per_m3"] = k.k3_N_per_m3;
-    }
-    if (m.max_abs_beta_rad > 0.1 * l2)
-      warnings.push_back("the mass travels " + num(m.max_abs_beta_rad) + " m, more than 10 % of the " + num(l2) +
-                         " m link: the housing must allow it");
-  }
-  j["warnings"] = warnings;
+  // The family lists its parts and its mechanical demands (src/model/families/).
+  const families::BuildSheet b = families::of(d).build_sheet(model, d, m.max_abs_beta_rad, k22, torque_limit);
+  json j = b.values;
+  j["warnings"] = b.warnings;
   return j;
 }
 

@@ -1,5 +1,6 @@
 #include "report/opt_report.hpp"
 #include "report/hardware_report.hpp"
+#include "model/families/family.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -40,7 +41,7 @@ std::string num(double v) {
   return b;
 }
 
-json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const char* other) {
+json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const std::string& other) {
   json a = json::array();
   for (const auto& p : f) {
     json j = evaluation_json(s.evaluations[p.evaluation]);
@@ -54,14 +55,7 @@ json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, con
 
 }  // namespace
 
-json design_json(const AbsorberDesign& d) {
-  if (d.is_rod()) return {{"m3_kg", d.m3_kg}, {"c2_N_m_s_per_rad", d.c2_N_m_s_per_rad}, {"rc3_m", d.rc3_m}, {"r_m", d.r_m}};
-  const auto& names = variable_names(d.family);
-  const std::vector<double> x = design_vector(d);
-  json j = {{"family", to_string(d.family)}};
-  for (int k = 0; k < 4; ++k) j[names[k]] = x[static_cast<std::size_t>(k)];
-  return j;
-}
+json design_json(const AbsorberDesign& d) { return families::of(d).design_json(d); }
 
 json local_robustness_json(const LocalRobustness& r, AbsorberFamily family) {
   json steps = json::array();
@@ -139,7 +133,7 @@ json evaluation_json(const DesignEvaluation& e) {
   j["residual_deflection_m"] = m.residual_deflection_m;
   j["residual_exact"] = e.residual_exact;
   j["peak_endpoint_deflection_m"] = m.peak_endpoint_deflection_m;
-  j[e.design.is_rod() ? "max_abs_beta_rad" : "max_abs_stroke_m"] = m.max_abs_beta_rad;
+  j[families::of(e.design).coordinate_objective()] = m.max_abs_beta_rad;
   j["reduction_times_s"] = metrics_json(m)["reduction_times_s"];
   j["envelope_attenuation_time_s"] = m.envelope_attenuation.time_s;
   j["envelope_censored"] = m.envelope_attenuation.censored;
@@ -206,13 +200,15 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["interrupted"] = s.interrupted;
   j["stop_reason"] = s.stop_reason;
   j["nothing_to_attenuate"] = s.nothing_to_attenuate;
-  const bool rod = s.options.bounds.family == AbsorberFamily::Rod2to1;
-  if (!rod) {
-    j["family"] = to_string(s.options.bounds.family);
-    j["variables"] = variable_names(s.options.bounds.family);
+  const families::Family& family = families::get(s.options.bounds.family);
+  if (&family != families::all().front()) {  // the default family's files name no family (they are older)
+    j["family"] = family.name();
+    json names = json::array();
+    for (const families::Variable& v : family.variables()) names.push_back(v.name);
+    j["variables"] = names;
   }
   // Whether the rod swung out of beta0 (a point absorber has no beta0).
-  j["absorber_engages"] = rod ? json(s.absorber_engages(sc.absorber.beta0_rad)) : json(nullptr);
+  j["absorber_engages"] = family.kernel() == families::Kernel::Rod ? json(s.absorber_engages(sc.absorber.beta0_rad)) : json(nullptr);
   j["optimum"] = evaluation_json(s.optimum);
   if (s.optimum.status == EvaluationStatus::Exact)
     j["optimum"]["build_sheet"] = build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
@@ -298,8 +294,8 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
                       {"failed", s.failed},
                       {"rejected", s.rejected}};
   const Box b = s.options.bounds.box();
-  const auto& names = variable_names(s.options.bounds.family);
-  for (int k = 0; k < 4; ++k) j["bounds"][names[k]] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
+  const auto& vars = families::get(s.options.bounds.family).variables();
+  for (std::size_t k = 0; k < vars.size(); ++k) j["bounds"][vars[k].name] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
   j["objective"] = to_string(s.options.objective);
   j["objective_formula"] = objective_formula(s.options.objective);
   if (s.multi) j["multi_objective"] = multi_objective_json(s, /*with_archive=*/false);
@@ -331,20 +327,21 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
 
 std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   std::ostringstream os;
-  const bool rod = s.options.bounds.family == AbsorberFamily::Rod2to1;
+  const families::Family& family = families::get(s.options.bounds.family);
+  const bool columns = family.own_columns();
   const auto row = [&](const char* name, const DesignEvaluation& e, const char* paper) {
-    if (rod) {
-      os << "| " << name << " | " << num(e.design.m3_kg) << " | " << num(e.design.c2_N_m_s_per_rad) << " | "
-         << num(e.design.rc3_m) << " | " << num(e.design.r_m) << " | ";
+    const families::Family& f = families::of(e.design);
+    const std::vector<double> x = f.to_vector(e.design);
+    if (columns) {
+      os << "| " << name << " | ";
+      for (double v : x) os << num(v) << " | ";
     } else {  // mixed families in one table (the paper's rod beside a point absorber): name = value
-      const auto& names = variable_names(e.design.family);
-      const std::vector<double> x = design_vector(e.design);
-      os << "| " << name << " | " << to_string(e.design.family) << ":";
-      for (int k = 0; k < 4; ++k) os << (k ? ", " : " ") << names[k] << " = " << num(x[static_cast<std::size_t>(k)]);
+      os << "| " << name << " | " << f.name() << ":";
+      for (std::size_t k = 0; k < x.size(); ++k) os << (k ? ", " : " ") << f.variables()[k].name << " = " << num(x[k]);
       os << " | ";
     }
     if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-      os << to_string(e.status) << ": " << e.reason << (rod ? " | | | |\n" : " | | | |\n");
+      os << to_string(e.status) << ": " << e.reason << " | | | |\n";
       return;
     }
     os << num(e.metrics.attenuation.time_s) << (e.metrics.attenuation.censored ? " (censored)" : "") << " | "
@@ -361,9 +358,13 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
        << "search was run. The absorber " << (s.absorber_engages(model.scenario().absorber.beta0_rad) ? "does" : "does not")
        << " engage at this amplitude (max |beta| " << num(s.optimum.metrics.max_abs_beta_rad) << " rad from beta0 = "
        << num(model.scenario().absorber.beta0_rad) << " rad).\n\n";
-  if (rod) {
-    os << "| design | m3 [kg] | c2 [N m s/rad] | rc3 [m] | r [m] | t_a [s] | residual [m] | max abs(beta) [rad] | paper |\n";
-    os << "|---|---|---|---|---|---|---|---|---|\n";
+  if (columns) {
+    os << "| design |";
+    for (const families::Variable& v : family.variables()) os << " " << v.short_name() << " [" << v.unit << "] |";
+    os << " t_a [s] | residual [m] | " << family.coordinate_label() << " | paper |\n";
+    os << "|---|";
+    for (std::size_t k = 0; k < family.variables().size(); ++k) os << "---|";
+    os << "---|---|---|---|\n";
   } else {
     os << "| design | variables | t_a [s] | residual [m] | max abs(beta) [rad] or stroke [m] | paper |\n";
     os << "|---|---|---|---|---|---|\n";
@@ -400,7 +401,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     os << build_sheet_markdown(build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
                                                 s.options.constraints.max_spring_torque_N_m));
   if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
-  if (!s.beta0_sensitivity.empty() && rod) {
+  if (!s.beta0_sensitivity.empty() && family.kernel() == families::Kernel::Rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {
       os << " beta0 = " << num(b0) << " rad: ";
@@ -542,15 +543,17 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
 void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
   ensure_directory(dir);
   const std::filesystem::path d(dir);
-  // The family's four variables, as CSV columns and as values.
-  const AbsorberFamily family = s.options.bounds.family;
-  const bool rod = family == AbsorberFamily::Rod2to1;
-  const auto& names = variable_names(family);
-  const std::string columns = std::string(names[0]) + "," + names[1] + "," + names[2] + "," + names[3];
+  // The family's variables, as CSV columns and as values.
+  const families::Family& family = families::get(s.options.bounds.family);
+  const auto& vars = family.variables();
+  std::string columns;
+  for (const families::Variable& v : vars) columns += (columns.empty() ? "" : ",") + v.name;
   auto values = [&](const AbsorberDesign& design) {
-    const std::vector<double> x = design_vector(design);
-    return num(x[0]) + "," + num(x[1]) + "," + num(x[2]) + "," + num(x[3]);
+    std::string out;
+    for (double v : families::of(design).to_vector(design)) out += (out.empty() ? "" : ",") + num(v);
+    return out;
   };
+  const std::string coordinate = family.coordinate_objective();
   write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
     if (s.multi) {  // the multi-objective search: the archive's hypervolume per iteration
       o << "iteration,archive_size,feasible_in_archive,hypervolume,inertia_weight\n";
@@ -564,7 +567,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
     o << "index,phase," << columns << ",status,objective_s,attenuation_time_s,censored,"
          "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
-      << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m")
+      << coordinate
       << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s,"
          "feasible,violation_beta,violation_torque,violation_mass,violation_fit"
       << (s.robust ? ",robust_statistic_s,robust_mean_s,robust_worst_s,robust_spread_s,robust_censored,robust_failed" : "") << "\n";
@@ -617,7 +620,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       const MultiObjectiveSummary& m = *s.multi;
       o << "evaluation," << columns;
       for (const auto& n : m.objectives) o << ",objective_" << n;
-      o << ",attenuation_time_s,residual_deflection_m," << (rod ? "max_abs_beta_rad" : "max_abs_stroke_m") << ",feasible,knee\n";
+      o << ",attenuation_time_s,residual_deflection_m," << coordinate << ",feasible,knee\n";
       for (std::size_t a = 0; a < m.archive.size(); ++a) {
         const DesignEvaluation& e = s.evaluations[m.archive[a]];
         o << m.archive[a] << "," << values(e.design);
@@ -627,7 +630,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       }
       return;
     }
-    o << "front,evaluation," << columns << ",objective_s," << (rod ? "m3_or_residual" : "m_or_residual") << ",knee\n";
+    o << "front,evaluation," << columns << ",objective_s," << vars.front().short_name() + "_or_residual" << ",knee\n";
     auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
       for (const auto& p : f) {
         const auto& e = s.evaluations[p.evaluation];
@@ -639,7 +642,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     rows("ta_vs_residual", s.pareto_residual);
   });
   write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
-    json pj{{"ta_vs_m3", front_json(s, s.pareto_mass, rod ? "m3_kg" : "m_kg")},
+    json pj{{"ta_vs_m3", front_json(s, s.pareto_mass, family.mass_objective())},
             {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}};
     if (s.multi) pj["multi_objective"] = multi_objective_json(s, /*with_archive=*/true);
     o << pj.dump(2) << "\n";
@@ -647,19 +650,17 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
   // variable also as its fraction of the box.
   write_file_atomically((d / "final_swarm.csv").string(), [&](std::ostream& o) {
-    if (rod)
-      o << "m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,objective_s,status,m3_frac,c2_frac,rc3_frac,r_frac\n";
-    else
-      o << columns << ",objective_s,status," << names[0] << "_frac," << names[1] << "_frac," << names[2] << "_frac," << names[3]
-        << "_frac\n";
+    o << columns << ",objective_s,status";
+    for (const families::Variable& v : vars) o << "," << (family.own_columns() ? v.short_name() : v.name) << "_frac";
+    o << "\n";
     const Box b = s.options.bounds.box();
     const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
     for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
       const auto& e = s.evaluations[static_cast<std::size_t>(i)];
-      const std::vector<double> x = design_vector(e.design);
-      for (int k = 0; k < 4; ++k) o << num(x[k]) << ",";
+      const std::vector<double> x = families::of(e.design).to_vector(e.design);
+      for (double v : x) o << num(v) << ",";
       o << num(e.objective) << "," << to_string(e.status);
-      for (int k = 0; k < 4; ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));
+      for (std::size_t k = 0; k < x.size(); ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));
       o << "\n";
     }
   });

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "report/hardware_report.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -154,17 +155,7 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
                                {"primary_omega_rad_s", k.primary_omega_rad_s},
                                {"mu", k.mu},
                                {"c_N_s_per_m", k.c_N_s_per_m}};
-    if (k.family == AbsorberFamily::Tmd) {
-      json& a = j["absorber_constants"];
-      a["frequency_ratio"] = k.frequency_ratio;
-      a["damping_ratio"] = k.damping_ratio;
-      a["k_N_per_m"] = k.k_N_per_m;
-      a["omega_absorber_rad_s"] = k.omega_absorber_rad_s;
-      a["warburton"] = {{"frequency_ratio", k.warburton.frequency_ratio}, {"damping_ratio", k.warburton.damping_ratio}};
-      a["den_hartog"] = {{"frequency_ratio", k.den_hartog.frequency_ratio}, {"damping_ratio", k.den_hartog.damping_ratio}};
-    } else {
-      j["absorber_constants"]["k3_N_per_m3"] = k.k3_N_per_m3;
-    }
+    families::get(k.family).constants_json(k, j["absorber_constants"]);  // the family's spring
   } else if (design)
     j["design"] = {{"m3_kg", design->m3_kg},
                    {"c2_N_m_s_per_rad", design->c2_N_m_s_per_rad},
@@ -331,14 +322,7 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
   os << "  " << scenario_statement(model) << "\n";
   if (res.point_absorber) {
     const PointAbsorberConstants& k = *res.point_absorber;
-    if (k.family == AbsorberFamily::Tmd)
-      std::snprintf(buf, sizeof buf,
-                    "  design: tmd, m = %.6g kg at r = %.6g m (mu = %.4g); f = %.4g, zeta = %.4g (%s); k = %.6g N/m, c = %.6g N s/m\n",
-                    k.m_kg, k.r_m, k.mu, k.frequency_ratio, k.damping_ratio, k.tuning.c_str(), k.k_N_per_m, k.c_N_s_per_m);
-    else
-      std::snprintf(buf, sizeof buf, "  design: nes, m = %.6g kg at r = %.6g m (mu = %.4g); k3 = %.6g N/m^3, c = %.6g N s/m\n", k.m_kg,
-                    k.r_m, k.mu, k.k3_N_per_m3, k.c_N_s_per_m);
-    os << buf;
+    os << families::get(k.family).design_line(k);
     std::snprintf(buf, sizeof buf, "  omega_phi = %.6g rad/s (arm alone: %.6g rad/s)\n", res.omega_phi_rad_s, k.primary_omega_rad_s);
   } else if (design) {
     std::snprintf(buf, sizeof buf, "  design: m3 = %.6g kg, c2 = %.6g N m s/rad, rc3 = %.6g m, r = %.6g m, beta0 = %.3g rad\n",

@@ -8,12 +8,11 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/dynamics/simulate.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
 namespace {
-
-const AbsorberFamily kFamilies[3] = {AbsorberFamily::Rod2to1, AbsorberFamily::Tmd, AbsorberFamily::Nes};
 
 std::vector<double> default_impact_peaks_m() {
   std::vector<double> p;
@@ -35,6 +34,7 @@ nlohmann::json shared_part(const Scenario& s) {
 OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const ComparisonOptions& o) {
   OptimizeOptions opt = p.options;
   const VariableRange pin{mass_kg, mass_kg * (1.0 + 1e-9)};
+  // DesignBounds keeps the rod's ranges by name and a point family's in an array (optimize.hpp).
   if (opt.bounds.family == AbsorberFamily::Rod2to1) opt.bounds.m3_kg = pin;
   else opt.bounds.point[0] = pin;
   opt.threads = o.threads;
@@ -79,7 +79,7 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
 }
 
 // A sweep's scenario: built once, then every family's fixed design on it. A scenario that
-// cannot be built (its calibration failed) fails its three points with the reason.
+// cannot be built (its calibration failed) fails every family's point with the reason.
 struct SweepCase {
   double x = 0.0;
   Scenario scenario;
@@ -96,29 +96,34 @@ class Comparison {
     auto& masses = r_.options.added_masses_kg;
     if (std::find(masses.begin(), masses.end(), o.added_mass_kg) == masses.end()) masses.push_back(o.added_mass_kg);
     std::sort(masses.begin(), masses.end());
-    const OptimizeProblem* problems[3] = {&p.rod, &p.tmd, &p.nes};
-    for (int f = 0; f < 3; ++f) {
-      if (problems[f]->options.bounds.family != kFamilies[f])
-        throw InputError("the " + to_string(kFamilies[f]) + " bounds file", to_string(problems[f]->options.bounds.family),
-                         "must name the family " + to_string(kFamilies[f]));
-      if (f > 0 && shared_part(problems[f]->scenario) != shared_part(p.rod.scenario))
-        throw InputError("the " + to_string(kFamilies[f]) + " bounds file's /scenario", "differs from the rod's",
-                         "the three families are compared on one scenario: only /scenario/absorber may differ");
+    // Every registered family, in the registry's order; the first's scenario is the design one.
+    const auto& registered = families::all();
+    if (p.families.size() != registered.size())
+      throw InputError("the comparison", std::to_string(p.families.size()) + " bounds files",
+                       "needs one per registered family (" + std::to_string(registered.size()) + ")");
+    const OptimizeProblem& first = p.families.front();
+    for (std::size_t f = 0; f < registered.size(); ++f) {
+      const std::string name = registered[f]->name();
+      if (p.families[f].options.bounds.family != registered[f]->id())
+        throw InputError("the " + name + " bounds file", to_string(p.families[f].options.bounds.family), "must name the family " + name);
+      if (f > 0 && shared_part(p.families[f].scenario) != shared_part(first.scenario))
+        throw InputError("the " + name + " bounds file's /scenario", "differs from the " + registered[0]->noun() + "'s",
+                         "the families are compared on one scenario: only /scenario/absorber may differ");
     }
-    const Model design = build_model(p.rod.scenario);  // the design impact, calibrated once
-    r_.scenario = p.rod.scenario;
+    const Model design = build_model(first.scenario);  // the design impact, calibrated once
+    r_.scenario = first.scenario;
     r_.scenario.impact.target_peak_m.reset();
     r_.scenario.impact.speed_m_s = design.impact_speed_m_s();
     r_.design_speed_m_s = design.impact_speed_m_s();
     r_.design_uncontrolled_peak_m = design.uncontrolled().peak_endpoint_deflection_m;
     r_.bare_arm = design.uncontrolled();
     r_.threshold_m = design.threshold_m();
-    for (int f = 0; f < 3; ++f) {
+    for (std::size_t f = 0; f < registered.size(); ++f) {
       Scenario s = r_.scenario;
-      s.absorber = problems[f]->scenario.absorber;
+      s.absorber = p.families[f].scenario.absorber;
       family_models_.push_back(build_model(s));
       FamilyComparison fc;
-      fc.family = kFamilies[f];
+      fc.family = registered[f]->id();
       r_.families.push_back(fc);
     }
     run();
@@ -128,24 +133,30 @@ class Comparison {
 
  private:
   void run() {
-    const OptimizeProblem* problems[3] = {&p_.rod, &p_.tmd, &p_.nes};
+    const std::size_t n_families = r_.families.size();
     // The searches: each family at each added mass (the equal mass among them).
-    for (int f = 0; f < 3; ++f) {
+    for (std::size_t f = 0; f < n_families; ++f) {
       for (double m : r_.options.added_masses_kg) {
-        const OptimizeSummary s = optimize(family_models_[f], pinned(*problems[f], m, o_));
+        const OptimizeSummary s = optimize(family_models_[f], pinned(p_.families[f], m, o_));
         r_.simulations += s.simulations;
         r_.failed += s.failed;
         r_.families[f].mass.push_back(point_from(m, family_models_[f], s.optimum));
         if (m == o_.added_mass_kg) r_.families[f].optimum = s.optimum;
       }
     }
-    for (int f = 0; f < 3; ++f) energy_run(f);
-    if (r_.families[0].optimum.status != EvaluationStatus::Failed)
-      r_.rod_activation = activation_at_impact(family_models_[0], r_.families[0].optimum.design);
+    for (std::size_t f = 0; f < n_families; ++f) energy_run(f);
+    // The rod's own studies (the slow flow's activation estimate, its spring as built): the first
+    // family on the rod's kernel.
+    std::size_t rod = n_families;
+    for (std::size_t f = n_families; f-- > 0;)
+      if (families::get(r_.families[f].family).kernel() == families::Kernel::Rod) rod = f;
+    if (rod < n_families && r_.families[rod].optimum.status != EvaluationStatus::Failed)
+      r_.rod_activation = activation_at_impact(family_models_[rod], r_.families[rod].optimum.design);
     // The sweeps, every family's absorber as built (k22, k and c fixed).
     Scenario base = r_.scenario;
     base.absorber.tuning = TuningKind::ExplicitStiffness;
-    base.absorber.k22_N_m_per_rad = r_.families[0].k22_N_m_per_rad > 0.0 ? r_.families[0].k22_N_m_per_rad : 1.0;
+    const double k22 = rod < n_families ? r_.families[rod].k22_N_m_per_rad : 0.0;
+    base.absorber.k22_N_m_per_rad = k22 > 0.0 ? k22 : 1.0;
     std::vector<SweepCase> impact, payload;
     for (double peak : r_.options.impact_peaks_m) {
       SweepCase c{peak, base, std::nullopt, ""};
@@ -163,7 +174,7 @@ class Comparison {
 
   // The optimum at the design impact, recorded with the energy tracked: the built absorber's
   // constants, and the share of the impact's energy its damper has taken over time.
-  void energy_run(int f) {
+  void energy_run(std::size_t f) {
     FamilyComparison& fc = r_.families[f];
     fc.fixed_design = fc.optimum.design;
     if (fc.optimum.status == EvaluationStatus::Failed || fc.optimum.status == EvaluationStatus::Rejected) {
@@ -184,13 +195,7 @@ class Comparison {
     }
     fc.k22_N_m_per_rad = r.k22_N_m_per_rad;
     fc.point_constants = r.point_absorber;
-    if (r.point_absorber && fc.family == AbsorberFamily::Tmd) {  // the spring and damper as built
-      PointAbsorberDesign& d = fc.fixed_design.point;
-      d.k_N_per_m = r.point_absorber->k_N_per_m;
-      d.c_N_s_per_m = r.point_absorber->c_N_s_per_m;
-      d.frequency_ratio.reset();
-      d.damping_ratio.reset();
-    }
+    if (r.point_absorber) fc.fixed_design = families::of(fc.fixed_design).as_built(fc.fixed_design, *r.point_absorber);
     const Response& resp = r.response;
     const double t_imp = model.scenario().impact.time_s;
     const double input = r.energy.after_impact_J - r.energy.before_impact_J;
@@ -221,11 +226,12 @@ class Comparison {
         c.failure = std::string("the scenario could not be built: ") + e.what();
       }
     }
-    std::vector<ComparisonPoint> points(cases.size() * 3);
+    const long nf = static_cast<long>(r_.families.size());
+    std::vector<ComparisonPoint> points(cases.size() * r_.families.size());
 #pragma omp parallel for num_threads(o_.threads) schedule(dynamic, 1)
-    for (long k = 0; k < 3 * n; ++k) {
-      const SweepCase& c = cases[static_cast<std::size_t>(k / 3)];
-      const FamilyComparison& fc = r_.families[static_cast<std::size_t>(k % 3)];
+    for (long k = 0; k < nf * n; ++k) {
+      const SweepCase& c = cases[static_cast<std::size_t>(k / nf)];
+      const FamilyComparison& fc = r_.families[static_cast<std::size_t>(k % nf)];
       ComparisonPoint& p = points[static_cast<std::size_t>(k)];
       p.x = c.x;
       if (!c.model) {
@@ -243,11 +249,11 @@ class Comparison {
         p.failure = e.what();
       }
     }
-    for (long k = 0; k < 3 * n; ++k) {
+    for (long k = 0; k < nf * n; ++k) {
       ComparisonPoint& p = points[static_cast<std::size_t>(k)];
       ++r_.simulations;
       if (!p.ok) ++r_.failed;
-      (r_.families[static_cast<std::size_t>(k % 3)].*out).push_back(std::move(p));
+      (r_.families[static_cast<std::size_t>(k % nf)].*out).push_back(std::move(p));
     }
   }
 
@@ -277,9 +283,15 @@ bool ComparisonOptions::IsValid(std::string* error) const {
   return true;
 }
 
+ComparisonProblem read_comparison_problem(const std::vector<std::string>& files) {
+  ComparisonProblem p;
+  for (const std::string& f : files) p.families.push_back(read_bounds_file(f));
+  return p;
+}
+
 ComparisonProblem read_comparison_problem(const std::string& rod_file, const std::string& tmd_file,
                                           const std::string& nes_file) {
-  return {read_bounds_file(rod_file), read_bounds_file(tmd_file), read_bounds_file(nes_file)};
+  return read_comparison_problem(std::vector<std::string>{rod_file, tmd_file, nes_file});
 }
 
 ComparisonResult compare_families(const ComparisonProblem& problem, const ComparisonOptions& options) {

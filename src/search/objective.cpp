@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "absorber/dynamics/impact.hpp"
+#include "absorber/model/absorber_family.hpp"
+#include "model/families/family.hpp"
 #include "search/ensemble_batch.hpp"
 #include "search/parallel_runs.hpp"
 
@@ -68,31 +70,9 @@ double objective_value(const Model& model, const Metrics& m, ObjectiveKind kind)
 }
 
 std::optional<std::string> design_rejection(const Model& model, const AbsorberDesign& d) {
-  const ArmParameters& arm = model.scenario().arm;
-  auto num = [](double v) { return std::to_string(v); };
-  if (!d.is_rod()) {
-    // A point mass on a spring, on the face of the beam opposite the impact: it may sit anywhere
-    // on the link, the tip included (the object hits the beam, not the mass).
-    const PointAbsorberDesign& p = d.point;
-    if (!(p.m_kg > 0.0) || !std::isfinite(p.m_kg)) return "m_kg = " + num(p.m_kg) + ": must be > 0";
-    const double r = p.r_m.value_or(arm.l2_m);
-    if (!(r > 0.0 && r <= arm.l2_m)) return "r_m = " + num(r) + ": the mass must be on link 2, in (0, l2_m]";
-    if (d.family == AbsorberFamily::Nes && !(p.k3_N_per_m3 > 0.0 && std::isfinite(p.k3_N_per_m3)))
-      return "k3_N_per_m3 = " + num(p.k3_N_per_m3) + ": must be > 0";
-    return std::nullopt;
-  }
-  if (!(d.m3_kg > 0.0) || !std::isfinite(d.m3_kg)) return "m3_kg = " + num(d.m3_kg) + ": must be > 0";
-  if (!(d.rc3_m > 0.0) || !std::isfinite(d.rc3_m)) return "rc3_m = " + num(d.rc3_m) + ": must be > 0";
-  if (!(d.c2_N_m_s_per_rad >= 0.0) || !std::isfinite(d.c2_N_m_s_per_rad))
-    return "c2_N_m_s_per_rad = " + num(d.c2_N_m_s_per_rad) + ": must be >= 0";
-  if (!(d.r_m > 0.0 && d.r_m < arm.l2_m)) return "r_m = " + num(d.r_m) + ": the joint must be on link 2, in (0, l2_m)";
-  // The rod (length 2 rc3) stands on the beam's face: it must reach beyond half the beam's height.
-  if (!(2.0 * d.rc3_m > 0.5 * arm.h2_m))
-    return "rc3_m = " + num(d.rc3_m) + ": the rod (2 rc3 long) must be longer than half the beam height";
-  // The rod must not pass through the impact point at the tip.
-  const double xp = model.impact_position_m();
-  if (model.scenario().impact.enabled && std::abs(d.r_m - xp) < 0.5 * arm.b2_m)
-    return "r_m = " + num(d.r_m) + ": the absorber joint would sit where the object hits";
+  // The family's own rules (src/model/families/), then the rod kernel's solvability.
+  if (auto why = families::of(d).rejection(model, d)) return why;
+  if (!has_rod_kernel(d)) return std::nullopt;
   // Eqs (25)-(26) must be solvable at the start (mass matrix positive definite at beta0).
   const Coefficients c = compute_coefficients(model, d);
   FlexState x;
@@ -110,11 +90,8 @@ ConstraintViolations constraint_violations(const Model& model, const DesignConst
   auto over = [](double value, double limit) { return std::max(0.0, value - limit) / limit; };
   if (c.max_abs_beta_rad) v.beta = over(m.max_abs_beta_rad, *c.max_abs_beta_rad);
   if (c.max_spring_torque_N_m) v.torque = over(k22 * m.max_abs_beta_rad, *c.max_spring_torque_N_m);
-  if (c.max_added_mass_kg) v.mass = over(d.is_rod() ? d.m3_kg : d.point.m_kg, *c.max_added_mass_kg);
-  if (c.rod_fits_on_link && d.is_rod()) {
-    const double l2 = model.scenario().arm.l2_m;
-    v.fit = std::max({0.0, 2.0 * d.rc3_m - d.r_m, d.r_m + 2.0 * d.rc3_m - l2}) / l2;
-  }
+  if (c.max_added_mass_kg) v.mass = over(families::of(d).added_mass_kg(d), *c.max_added_mass_kg);
+  if (c.rod_fits_on_link) v.fit = families::of(d).fit_violation(model.scenario().arm, d);
   return v;
 }
 

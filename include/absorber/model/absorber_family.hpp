@@ -1,6 +1,7 @@
 #pragma once
-// The point absorbers (tmd, nes; issue 14): their classical tunings and the constants a design
+// The point absorbers (tmd, nes): their classical tunings and the constants a design
 // resolves to on a given arm. The rod's constants are in coefficients.hpp.
+#include <optional>
 #include <string>
 
 #include "absorber/model/coefficients.hpp"
@@ -38,5 +39,11 @@ struct PointAbsorberConstants {
 PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design);
 // The same from the arm's own coefficients (compute_coefficients(model, std::nullopt)), at hand in the kernel.
 PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design, const Coefficients& arm);
+// Any design's constants for the point-mass kernel, resolved by its family: nullopt for a family
+// of another kernel (the rod). What the kernel asks instead of testing the family.
+std::optional<PointAbsorberConstants> point_constants_of(const Model& model, const AbsorberDesign& design);
+std::optional<PointAbsorberConstants> point_constants_of(const Model& model, const AbsorberDesign& design, const Coefficients& arm);
+// Whether the design is simulated by the rod's equations (eqs 25-26), asked of its family.
+bool has_rod_kernel(const AbsorberDesign& design);
 
 }  // namespace absorber

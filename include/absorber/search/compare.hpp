@@ -32,10 +32,14 @@ struct ComparisonOptions {
   bool IsValid(std::string* error) const;
 };
 
-// The three searches' bounds; the rod's file gives the scenario every comparison runs on.
+// Every registered family's search bounds, in the registry's order (absorber_family_names());
+// the first file gives the scenario every comparison runs on.
 struct ComparisonProblem {
-  OptimizeProblem rod, tmd, nes;
+  std::vector<OptimizeProblem> families;
 };
+// One bounds file per registered family, in the registry's order.
+ComparisonProblem read_comparison_problem(const std::vector<std::string>& files);
+// The built-in three (rod-2to1, tmd, nes) when no other family is registered.
 ComparisonProblem read_comparison_problem(const std::string& rod_file, const std::string& tmd_file,
                                           const std::string& nes_file);
 
@@ -61,7 +65,7 @@ struct EnergySharePoint {
 };
 
 struct FamilyComparison {
-  AbsorberFamily family = AbsorberFamily::Rod2to1;
+  AbsorberFamily family{};  // the registry's first (rod-2to1) until set
   DesignEvaluation optimum;  // at ComparisonOptions::added_mass_kg, the design impact
   // The built absorber of the sweeps: the rod's k22, the TMD's k and c made explicit.
   AbsorberDesign fixed_design;
