@@ -80,7 +80,7 @@ int run_simulation_command(const SimCommand& c) {
   if (!res.ok) throw SimulationError(res.failure);
   // The slow flow's activation estimate of the design, for the summaries (~0.2 ms).
   const std::optional<ActivationEstimate> activation =
-      design && design->is_rod() ? std::optional<ActivationEstimate>(activation_at_impact(model, design)) : std::nullopt;
+      design && has_rod_kernel(*design) ? std::optional<ActivationEstimate>(activation_at_impact(model, design)) : std::nullopt;
   // The same design with more beam modes, each calibrated like this run (the runs in parallel).
   std::optional<ModalConvergence> modal;
   if (c.modal_check_extra_modes > 0)
@@ -91,7 +91,7 @@ int run_simulation_command(const SimCommand& c) {
     start_run_directory(out_dir);  // this run owns the directory's run files
     // The slow flow of the same design beside the full response (cheap; Figs 7-8 for any run).
     // A failed slow flow leaves the simulation's own results standing: said, and its file left out.
-    if (design && design->is_rod()) {  // the slow flow is the rod's (2:1 internal resonance)
+    if (design && has_rod_kernel(*design)) {  // the slow flow is the rod's (2:1 internal resonance)
       const SlowFlowResult sf = run_slow_flow(model, design, slow);
       if (sf.ok) {
         write_modal_amplitudes(dir, sf);
@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
     const SimCommand command{scenario, model, design, slow, out_dir, coefficients, quiet, report, modal_check};
     if (slow_flow) {
       if (!design) throw InputError("--no-absorber", "set", "the slow flow needs an absorber (a2 is its mode)");
-      if (!design->is_rod())
+      if (!has_rod_kernel(*design))
         throw InputError("/absorber/family", "\"" + to_string(design->family) + "\"", "the slow flow (Secs 5-7) is the 2:1 rod's; tmd and nes have none");
       return run_slow_flow_command(command);
     }

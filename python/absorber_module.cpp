@@ -163,7 +163,7 @@ PYBIND11_MODULE(absorber, m) {
           o.record = record;
           out.result = simulate(*pm.model, ws, out.design, o);
           if (!out.result.ok) throw SimulationError(out.result.failure);
-          if (out.design && out.design->is_rod()) out.activation = activation_at_impact(*pm.model, out.design);
+          if (out.design && has_rod_kernel(*out.design)) out.activation = activation_at_impact(*pm.model, out.design);
         }
         return out;
       },
@@ -175,7 +175,7 @@ PYBIND11_MODULE(absorber, m) {
       "slow_flow",
       [](const PyModel& pm, const py::object& design) {
         const AbsorberDesign d = design_of(*pm.model, design);
-        if (!d.is_rod()) throw InputError("design", "family " + to_string(d.family), "the slow flow is the 2:1 rod's (rod-2to1)");
+        if (!has_rod_kernel(d)) throw InputError("design", "family " + to_string(d.family), "the slow flow is the 2:1 rod's (rod-2to1)");
         SlowFlowResult sf;
         {
           py::gil_scoped_release release;
@@ -190,7 +190,7 @@ PYBIND11_MODULE(absorber, m) {
       "activation",
       [](const PyModel& pm, const py::object& design) {
         const AbsorberDesign d = design_of(*pm.model, design);
-        if (!d.is_rod()) throw InputError("design", "family " + to_string(d.family), "the activation estimate is the 2:1 rod's");
+        if (!has_rod_kernel(d)) throw InputError("design", "family " + to_string(d.family), "the activation estimate is the 2:1 rod's");
         ActivationEstimate a;
         {
           py::gil_scoped_release release;
