@@ -145,7 +145,9 @@ void PointFamily::validate(const Scenario& s, const std::string& prefix) const {
   finite_at_least(p.k_N_per_m, "k_N_per_m", 0.0, true);
   finite_at_least(p.c_N_s_per_m, "c_N_s_per_m", 0.0, false);
   validate_spring(p, at);
-  const std::string fam = "\"" + name() + "\"";
+  std::string fam = "\"";  // appended, not "..." + name(): GCC 12 warns (-Wrestrict) on the sum
+  fam += name();
+  fam += "\"";
   if (s.model != "exact" && s.impact.enabled && s.impact.mode == ImpactMode::Full)
     throw InputError(prefix + "/impact/mode", "\"full\"",
                      "the " + fam + " family in the modal model takes \"joints-locked\" or \"pulse\" impacts (the joint rows "
