@@ -87,6 +87,7 @@ add_library(absorber
   src/report/summary.cpp
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
+  src/report/opt_report_files.cpp
   src/report/hardware_report.cpp
   src/report/report.cpp
   src/report/figures.cpp

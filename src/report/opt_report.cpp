@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 
 #include "report/atomic_file.hpp"
@@ -39,18 +38,6 @@ std::string num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
-}
-
-json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const std::string& other) {
-  json a = json::array();
-  for (const auto& p : f) {
-    json j = evaluation_json(s.evaluations[p.evaluation]);
-    j["evaluation"] = p.evaluation;
-    j[other] = p.other;
-    j["knee"] = p.knee;
-    a.push_back(j);
-  }
-  return a;
 }
 
 }  // namespace
@@ -509,177 +496,6 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
   if (!s.multi) os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
      << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
   return os.str();
-}
-
-// scenarios.csv (the K search scenarios, with the robust optimum's and the nominal optimum's
-// objective in each) and validation.csv (the fresh sample, the same two columns).
-void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s) {
-  const OptimizeSummary::Robust& rb = *s.robust;
-  auto table = [&](const std::string& file, const std::vector<ScenarioSample>& samples, const DesignEvaluation* robust_opt,
-                   const DesignEvaluation* nominal_opt) {
-    write_file_atomically((d / file).string(), [&](std::ostream& o) {
-      o << "scenario";
-      for (const char* n : kUncertainNames) o << "," << n;
-      o << ",robust_optimum_objective_s,nominal_optimum_objective_s\n";
-      for (std::size_t i = 0; i < samples.size(); ++i) {
-        const ScenarioSample& x = samples[i];
-        o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
-          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << "," << num(x.link_damping_ratio) << ",";
-        auto value = [&](const DesignEvaluation* e) {
-          if (e && e->robust && i < e->robust->values.size()) o << num(e->robust->values[i]);
-        };
-        value(robust_opt);
-        o << ",";
-        value(nominal_opt);
-        o << "\n";
-      }
-    });
-  };
-  // The optimum's own robust statistics are over the search scenarios (s.optimum.robust).
-  table("scenarios.csv", rb.scenarios, &s.optimum, rb.nominal_optimum_on_sample.robust ? &rb.nominal_optimum_on_sample : nullptr);
-  if (!rb.validation.empty()) table("validation.csv", rb.validation, &rb.robust_on_validation, &rb.nominal_on_validation);
-}
-
-void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
-  ensure_directory(dir);
-  const std::filesystem::path d(dir);
-  // The family's variables, as CSV columns and as values.
-  const families::Family& family = families::get(s.options.bounds.family);
-  const auto& vars = family.variables();
-  std::string columns;
-  for (const families::Variable& v : vars) columns += (columns.empty() ? "" : ",") + v.name;
-  auto values = [&](const AbsorberDesign& design) {
-    std::string out;
-    for (double v : families::of(design).to_vector(design)) out += (out.empty() ? "" : ",") + num(v);
-    return out;
-  };
-  const std::string coordinate = family.coordinate_objective();
-  write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
-    if (s.multi) {  // the multi-objective search: the archive's hypervolume per iteration
-      o << "iteration,archive_size,feasible_in_archive,hypervolume,inertia_weight\n";
-      for (const auto& h : s.multi->history)
-        o << h.iteration << "," << h.archive_size << "," << h.feasible << "," << num(h.hypervolume) << "," << num(h.inertia) << "\n";
-      return;
-    }
-    o << "iteration,best_objective_s,mean_objective_s,inertia_weight\n";
-    for (const auto& h : s.pso.history) o << h.iteration << "," << num(h.best) << "," << num(h.mean) << "," << num(h.inertia) << "\n";
-  });
-  write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
-    o << "index,phase," << columns << ",status,objective_s,attenuation_time_s,censored,"
-         "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
-      << coordinate
-      << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s,"
-         "feasible,violation_beta,violation_torque,violation_mass,violation_fit"
-      << (s.robust ? ",robust_statistic_s,robust_mean_s,robust_worst_s,robust_spread_s,robust_censored,robust_failed" : "") << "\n";
-    for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
-      const auto& e = s.evaluations[i];
-      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? (s.multi ? "mopso" : "pso") : "polish") << "," << values(e.design) << ","
-        << to_string(e.status) << "," << num(e.objective) << ",";
-      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-        std::string why = e.reason;
-        for (char& c : why)
-          if (c == ',' || c == '"' || c == '\n') c = ';';
-        o << ",,,,,,\"" << why << "\"";
-      } else {
-        const Metrics& m = e.metrics;
-        o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
-          << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
-      }
-      // The slow flow's activation estimate of every design (issue 3), none for a rejected one.
-      if (!e.activation) {
-        o << ",,";
-      } else {
-        const ActivationEstimate& a = *e.activation;
-        if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0);
-        else o << ",,";  // the estimate failed (optimum.json says why for the optimum)
-      }
-      // The smooth measures (issue 18), none for a failed or rejected design.
-      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-        o << ",,,,,,,";
-      } else {
-        const Metrics& m = e.metrics;
-        const ConstraintViolations& v = e.violations;
-        o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
-          << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
-          << num(v.mass) << "," << num(v.fit);
-      }
-      // A robust search's statistics over the K scenarios (issue 16); a failed run is in them as
-      // its failed objective, and counted.
-      if (s.robust) {
-        if (e.robust)
-          o << "," << num(e.robust->statistic) << "," << num(e.robust->mean) << "," << num(e.robust->worst) << ","
-            << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed;
-        else
-          o << ",,,,,,";
-      }
-      o << "\n";
-    }
-  });
-  write_file_atomically((d / "pareto.csv").string(), [&](std::ostream& o) {
-    if (s.multi) {  // the archive: its objectives, then the measures every front shows
-      const MultiObjectiveSummary& m = *s.multi;
-      o << "evaluation," << columns;
-      for (const auto& n : m.objectives) o << ",objective_" << n;
-      o << ",attenuation_time_s,residual_deflection_m," << coordinate << ",feasible,knee\n";
-      for (std::size_t a = 0; a < m.archive.size(); ++a) {
-        const DesignEvaluation& e = s.evaluations[m.archive[a]];
-        o << m.archive[a] << "," << values(e.design);
-        for (double v : m.values[a]) o << "," << num(v);
-        o << "," << num(e.metrics.attenuation.time_s) << "," << num(e.metrics.residual_deflection_m) << ","
-          << num(e.metrics.max_abs_beta_rad) << "," << (m.feasible[a] ? 1 : 0) << "," << (m.knee && *m.knee == a ? 1 : 0) << "\n";
-      }
-      return;
-    }
-    o << "front,evaluation," << columns << ",objective_s," << vars.front().short_name() + "_or_residual" << ",knee\n";
-    auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
-      for (const auto& p : f) {
-        const auto& e = s.evaluations[p.evaluation];
-        o << name << "," << p.evaluation << "," << values(e.design) << "," << num(p.objective_s) << "," << num(p.other) << ","
-          << (p.knee ? 1 : 0) << "\n";
-      }
-    };
-    rows("ta_vs_m3", s.pareto_mass);
-    rows("ta_vs_residual", s.pareto_residual);
-  });
-  write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
-    json pj{{"ta_vs_m3", front_json(s, s.pareto_mass, family.mass_objective())},
-            {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}};
-    if (s.multi) pj["multi_objective"] = multi_objective_json(s, /*with_archive=*/true);
-    o << pj.dump(2) << "\n";
-  });
-  // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
-  // variable also as its fraction of the box.
-  write_file_atomically((d / "final_swarm.csv").string(), [&](std::ostream& o) {
-    o << columns << ",objective_s,status";
-    for (const families::Variable& v : vars) o << "," << (family.own_columns() ? v.short_name() : v.name) << "_frac";
-    o << "\n";
-    const Box b = s.options.bounds.box();
-    const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
-    for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
-      const auto& e = s.evaluations[static_cast<std::size_t>(i)];
-      const std::vector<double> x = families::of(e.design).to_vector(e.design);
-      for (double v : x) o << num(v) << ",";
-      o << num(e.objective) << "," << to_string(e.status);
-      for (std::size_t k = 0; k < x.size(); ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));
-      o << "\n";
-    }
-  });
-  if (!s.scans.empty()) write_scans_csv((d / "scans.csv").string(), s.scans, model);
-  write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
-    o << "beta0_rad,attenuation_time_s,censored,status\n";
-    // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.
-    for (const auto& [b0, e] : s.beta0_sensitivity) {
-      const bool has_ta = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
-      o << num(b0) << ",";
-      if (has_ta) o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0);
-      else o << ",";
-      o << "," << to_string(e.status) << "\n";
-    }
-  });
-  if (s.robust) write_robust_files(d, s);
-  write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
-  // Last: optimum.json's presence means the set is complete.
-  write_file_atomically((d / "optimum.json").string(), [&](std::ostream& o) { o << optimum_json(model, s).dump(2) << "\n"; });
 }
 
 }  // namespace absorber
