@@ -70,10 +70,16 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
   const families::Family& family = families::get(s.options.bounds.family);
   const auto& vars = family.variables();
   std::string columns;
-  for (const families::Variable& v : vars) columns += (columns.empty() ? "" : ",") + v.name;
+  for (const families::Variable& v : vars) {
+    if (!columns.empty()) columns += ',';
+    columns += v.name;
+  }
   auto values = [&](const AbsorberDesign& design) {
     std::string out;
-    for (double v : families::of(design).to_vector(design)) out += (out.empty() ? "" : ",") + num(v);
+    for (double v : families::of(design).to_vector(design)) {
+      if (!out.empty()) out += ',';
+      out += num(v);
+    }
     return out;
   };
   const std::string coordinate = family.coordinate_objective();
