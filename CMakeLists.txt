@@ -75,7 +75,15 @@ add_library(absorber
   src/search/objective.cpp
   src/search/hardware_checks.cpp
   src/search/polish.cpp
-  src/search/optimize.cpp
+  src/search/design_space.cpp
+  src/search/optimize_options.cpp
+  src/search/optimize_summary.cpp
+  src/search/bounds_file.cpp
+  src/search/optimization.cpp
+  src/search/optimization_multi.cpp
+  src/search/checkpoint.cpp
+  src/search/companion_runs.cpp
+  src/search/pareto_fronts.cpp
   src/search/compare.cpp
   src/search/landscape.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)

@@ -95,7 +95,7 @@ MopsoResult mopso_minimize(const MopsoOptions& options, const Box& box, std::siz
 // objectives of the normalised gap between its two neighbours; the extremes of each objective +inf.
 std::vector<double> crowding_distances(const std::vector<std::vector<double>>& f);
 
-// The archive's rule, for designs found outside the swarm (the front's polish, optimize.cpp): adds p
+// The archive's rule, for designs found outside the swarm (the front's polish, optimization_multi.cpp): adds p
 // unless a member dominates it (constrained domination) or has its objective vector and violation;
 // drops the members it dominates; then, over capacity, the most crowded member (the first of the
 // smallest crowding distances: among ties, the earliest in `members`).

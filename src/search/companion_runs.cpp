@@ -1,0 +1,175 @@
+// The runs the reports read beside the optimum: the other model, beta0, the classical tunings,
+// the hardware checks, the robust validation, the active bounds, the landscape, the activation estimates.
+#include "optimization.hpp"
+
+#include <cmath>
+
+#include "absorber/analysis/calibration.hpp"
+#include "absorber/core/error.hpp"
+#include "absorber/model/paper.hpp"
+
+namespace absorber::detail {
+
+// The robust optimum beside the nominal one (issue 16): the nominal search with the same
+// settings, both optima's runs in the search's scenarios, and both on a fresh validation sample.
+void Optimization::validate_robust() {
+  OptimizeSummary::Robust& rb = *s_.robust;
+  RobustBatchEvaluator full(scenario_models_, options_.threads, exact_run(), options_.robust);
+  rb.optimum_runs = full.runs(s_.optimum.design);
+  OptimizeOptions nominal = options_;
+  nominal.uncertainty = {};
+  nominal.companion_runs = false;
+  const OptimizeSummary ns = optimize(model_, nominal);
+  s_.simulations += ns.simulations + 2 * static_cast<long>(scenario_models_.size());
+  rb.nominal_optimum = ns.optimum;
+  rb.nominal_optimum_on_sample = full.evaluate({ns.optimum.design}).front();
+  if (options_.uncertainty.validation_samples == 0 || !options_.uncertainty.scenarios.empty()) return;
+  rb.validation = draw_scenarios(options_.uncertainty, model_.scenario(), options_.uncertainty.validation_samples,
+                                 options_.uncertainty.validation_seed);
+  const std::vector<Model> vm = build_scenario_models(model_, rb.validation);
+  RobustBatchEvaluator ve(vm, options_.threads, exact_run(), options_.robust);
+  const auto r = ve.evaluate({s_.optimum.design, ns.optimum.design});
+  rb.robust_on_validation = r[0];
+  rb.nominal_on_validation = r[1];
+  s_.simulations += ve.simulations();
+}
+
+// The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
+void Optimization::evaluate_in_other_model() {
+  Scenario other = model_.scenario();
+  other.model = other.model == "exact" ? "paper" : "exact";
+  other.impact.target_peak_m.reset();
+  other.impact.speed_m_s = model_.impact_speed_m_s();
+  s_.other_model = other.model;
+  // A scenario the other model cannot take (free joints are the exact model's alone) leaves
+  // these two evaluations failed with the reason; the search's own result stands.
+  try {
+    const Model other_model = build_model(other);
+    BatchDesignEvaluator ev(other_model, std::min(options_.threads, 2), exact_run());
+    const auto r = ev.evaluate({s_.optimum.design, paper_optimum_design()}, {});
+    s_.optimum_other_model = r[0];
+    s_.paper_optimum_other_model = r[1];
+    s_.simulations += 3;
+  } catch (const InputError& e) {
+    const std::string why = std::string("not evaluated in the ") + other.model + " model: " + e.what();
+    s_.optimum_other_model = failed_evaluation(model_, s_.optimum.design, why, options_.objective);
+    s_.paper_optimum_other_model = failed_evaluation(model_, paper_optimum_design(), why, options_.objective);
+  }
+}
+
+// A TMD optimum beside the classical tunings at its own mass and position.
+void Optimization::evaluate_classical_tunings() {
+  if (options_.bounds.family != AbsorberFamily::Tmd || !s_.optimum.design.point.r_m) return;
+  const PointAbsorberConstants k = point_absorber_constants(model_, s_.optimum.design);
+  std::vector<AbsorberDesign> ds;
+  for (const TmdTuning& t : {k.warburton, k.den_hartog}) {
+    AbsorberDesign d = s_.optimum.design;
+    d.point.frequency_ratio = t.frequency_ratio;
+    d.point.damping_ratio = t.damping_ratio;
+    ds.push_back(d);
+  }
+  const auto r = exact(ds);
+  s_.classical_tunings = {{"warburton", r[0]}, {"den-hartog", r[1]}};
+  s_.simulations += 2;
+}
+
+// The optimum at beta0 / 10 and beta0 * 10 (same impact speed); the rod's alone (a point
+// absorber starts at rest on its spring).
+void Optimization::evaluate_beta0_sensitivity() {
+  const double b0 = model_.scenario().absorber.beta0_rad;
+  for (double f : {0.1, 1.0, 10.0}) {
+    if (!s_.optimum.design.is_rod() && f != 1.0) continue;
+    if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
+      if (f == 1.0) s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
+      continue;
+    }
+    Scenario sc = model_.scenario();
+    sc.absorber.beta0_rad = b0 * f;
+    sc.impact.target_peak_m.reset();
+    sc.impact.speed_m_s = model_.impact_speed_m_s();
+    const Model mb = build_model(sc);
+    Workspace ws(mb);
+    s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, exact_run()));
+    s_.simulations += 2;
+  }
+}
+
+// The optimum with more beam modes and over link damping ratios (hardware_checks.hpp).
+void Optimization::check_hardware() {
+  if (options_.modal_check_extra_modes > 0) {
+    s_.modal_convergence = modal_convergence(model_, s_.optimum.design, options_.modal_check_extra_modes, options_.threads, options_.objective);
+    s_.simulations += static_cast<long>(s_.modal_convergence->runs.size());
+  }
+  if (options_.damping_table) {
+    s_.damping_sensitivity = damping_sensitivity(model_, s_.optimum.design, damping_table_ratios(), options_.threads, options_.objective);
+    s_.simulations += static_cast<long>(s_.damping_sensitivity.size());
+  }
+}
+
+// The optimum's neighbourhood and the 1-D scans through it (issue 18): exact runs.
+// The optimum's variables on a bound, each with one exact run a step inside (issue 15).
+void Optimization::find_active_bounds() {
+  const Box box = options_.bounds.box();
+  const auto& names = variable_names(options_.bounds.family);
+  const std::vector<double> x = design_vector(s_.optimum.design);
+  std::vector<AbsorberDesign> inside;
+  for (int k = 0; k < 4; ++k) {
+    const auto K = static_cast<std::size_t>(k);
+    const double lo = box.lower[K], hi = box.upper[K], range = hi - lo;
+    for (bool upper : {false, true}) {
+      const double b = upper ? hi : lo;
+      if (!(std::abs(x[K] - b) <= kActiveBoundTolerance * range)) continue;
+      ActiveBound a;
+      a.variable = names[K];
+      a.upper = upper;
+      a.bound = b;
+      a.step = 0.01 * range;
+      std::vector<double> xi = x;
+      xi[K] = b + (upper ? -a.step : a.step);
+      inside.push_back(design_at(xi));
+      s_.active_bounds.push_back(a);
+    }
+  }
+  if (inside.empty()) return;
+  const std::vector<DesignEvaluation> r = robust_ ? robust_exact(inside) : exact(inside);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    ActiveBound& a = s_.active_bounds[i];
+    count(r[i]);
+    a.inward = r[i];
+    a.attenuation_time_change_s = r[i].metrics.attenuation.time_s - s_.optimum.metrics.attenuation.time_s;
+    a.objective_change = r[i].objective - s_.optimum.objective;
+    a.slope_per_unit = a.objective_change / a.step;
+  }
+}
+
+void Optimization::local_landscape() {
+  LandscapeOptions lo;
+  lo.threads = options_.threads;
+  lo.objective = options_.objective;
+  lo.coarse_points = 0;  // the fine scans only: the report draws them; absorber-landscape has the whole box
+  s_.local_robustness = local_robustness(model_, options_.bounds, s_.optimum.design, lo);
+  s_.scans = scans_through(model_, options_.bounds, s_.optimum.design, lo);
+  s_.simulations += static_cast<long>(s_.local_robustness->neighbours.size()) + 1;
+  for (const Scan1D& sc : s_.scans) s_.simulations += static_cast<long>(sc.points.size());
+}
+
+// The slow flow's activation estimate of every evaluated design and of the optimum, for the
+// reports (which compute nothing themselves).
+void Optimization::add_activation_estimates() {
+  auto estimate = [&](DesignEvaluation& e) {
+    if (e.status == EvaluationStatus::Rejected || !e.design.is_rod()) return;  // the slow flow is the rod's
+    try {  // no exception may leave the parallel loop: one becomes the estimate's failure
+      e.activation = activation_at_impact(model_, e.design);
+    } catch (const std::exception& ex) {
+      e.activation = ActivationEstimate{};
+      e.activation->failure = ex.what();
+    }
+  };
+  const long n = static_cast<long>(s_.evaluations.size());
+  // Independent estimates, each into its own slot: the same result on any thread count.
+#pragma omp parallel for num_threads(options_.threads) schedule(dynamic, 16)
+  for (long i = 0; i < n; ++i) estimate(s_.evaluations[static_cast<std::size_t>(i)]);
+  estimate(s_.optimum);
+}
+
+}  // namespace absorber::detail

@@ -1,0 +1,63 @@
+// OptimizeOptions::IsValid: the options' rules, checked once before a run.
+#include "absorber/search/optimize.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absorber/core/error.hpp"
+#include "core/json_reader.hpp"
+
+namespace absorber {
+
+bool OptimizeOptions::IsValid(std::string* error) const {
+  auto bad = [&](const std::string& field, const std::string& value, const std::string& rule) {
+    if (error) *error = "OptimizeOptions::" + field + " = " + value + ": " + rule;
+    return false;
+  };
+  std::string pso_error;
+  if (!pso.IsValid(&pso_error)) {
+    if (error) *error = pso_error;
+    return false;
+  }
+  if (threads < 1) return bad("threads", std::to_string(threads), "must be >= 1");
+  // Every evaluation is kept for the reports (evaluations.csv, the fronts): bounded work and memory.
+  if (const double n = static_cast<double>(pso.swarm_size) * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
+    return bad("pso.swarm_size x (pso.iterations + 1)", detail::show(n),
+               "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
+  const Box b = bounds.box();
+  for (std::size_t j = 0; j < 4; ++j) {
+    if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] < b.upper[j]))
+      return bad(std::string("bounds.") + variable_names(bounds.family)[j], detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
+                 "must be finite with lower < upper");
+  }
+  if (polish.max_evaluations < 0) return bad("polish.max_evaluations", std::to_string(polish.max_evaluations), "must be >= 0");
+  if (!(polish.initial_step_fraction > 0.0 && polish.initial_step_fraction <= 0.5))
+    return bad("polish.initial_step_fraction", detail::show(polish.initial_step_fraction), "must be in (0, 0.5]");
+  if (!(polish.xtol_rel > 0.0)) return bad("polish.xtol_rel", detail::show(polish.xtol_rel), "must be > 0");
+  if (uncertainty.active()) {
+    if (multi.active()) return bad("uncertainty", "with objectives", "a robust multi-objective search is not built: one objective");
+    if (uncertainty.samples > 4096) return bad("uncertainty.samples", std::to_string(uncertainty.samples), "must be <= 4096");
+    if (!(robust.alpha >= 0.0 && robust.alpha < 1.0)) return bad("robust.alpha", detail::show(robust.alpha), "must be in [0, 1)");
+    if (uncertainty.validation_samples < 0) return bad("uncertainty.validation_samples", std::to_string(uncertainty.validation_samples), "must be >= 0");
+  }
+  if (!multi.objectives.empty()) {
+    if (multi.objectives.size() > 3)
+      return bad("multi.objectives", std::to_string(multi.objectives.size()) + " names", "one, two or three objectives");
+    const std::vector<std::string> allowed = design_objective_names(bounds.family);
+    for (std::size_t k = 0; k < multi.objectives.size(); ++k) {
+      const std::string& n = multi.objectives[k];
+      if (std::find(allowed.begin(), allowed.end(), n) == allowed.end())
+        return bad("multi.objectives[" + std::to_string(k) + "]", n, "not an objective of family " + to_string(bounds.family));
+      for (std::size_t j = 0; j < k; ++j)
+        if (multi.objectives[j] == n) return bad("multi.objectives[" + std::to_string(k) + "]", n, "named twice");
+    }
+    if (!multi.reference.empty() && multi.reference.size() != multi.objectives.size())
+      return bad("multi.reference", std::to_string(multi.reference.size()) + " values", "one per objective or none");
+    if (multi.archive_size < 2) return bad("multi.archive_size", std::to_string(multi.archive_size), "must be >= 2");
+    if (!(multi.mutation_fraction >= 0.0 && multi.mutation_fraction <= 1.0))
+      return bad("multi.mutation_fraction", detail::show(multi.mutation_fraction), "must be in [0, 1]");
+  }
+  return true;
+}
+
+}  // namespace absorber
