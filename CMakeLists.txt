@@ -84,6 +84,11 @@ add_library(absorber
   src/search/checkpoint.cpp
   src/search/companion_runs.cpp
   src/search/pareto_fronts.cpp
+  src/search/evaluation/nominal_evaluator.cpp
+  src/search/evaluation/robust_evaluator.cpp
+  src/search/evaluation/counting_evaluator.cpp
+  src/search/algorithms/search_loop.cpp
+  src/search/algorithms/pso_algorithm.cpp
   src/search/compare.cpp
   src/search/landscape.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include "absorber/model/model.hpp"
 #include "report/opt_report.hpp"
 #include "absorber/search/optimize.hpp"
+#include "absorber/search/search_rules.hpp"
 #include "absorber/report/summary.hpp"
 #include "report/report.hpp"
 #include "cli_common.hpp"
@@ -41,34 +43,52 @@ extern "C" void on_sigint(int) {
   }
 }
 
-// Progress on stderr: a bar redrawn in place on a terminal, one plain line per step otherwise.
+// Progress on stderr, per phase (pso, polish, mopso, companion): a bar redrawn in place on a
+// terminal, its ETA from this phase's own pace; otherwise one line when a phase starts, at most
+// one every kLineSeconds, and its last step. "best" is the best so far.
 class Progress {
  public:
+  static constexpr double kLineSeconds = 2.0;
   Progress(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0) {}
   void operator()(const OptimizeProgress& p) {
     if (quiet_) return;
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = t > 0 ? p.evaluations / t : 0.0;
-    const double done = p.iterations > 0 ? static_cast<double>(p.iteration) / p.iterations : 1.0;
-    const double eta = done > 0 ? t * (1.0 - done) / done : 0.0;
+    const auto now = std::chrono::steady_clock::now();
+    const bool new_phase = p.phase != last_phase_;
+    if (new_phase) {
+      phase_start_ = now;
+      phase_first_ = p.iteration;
+      last_line_ = {};
+    }
+    const double t = std::chrono::duration<double>(now - phase_start_).count();
+    const double all = std::chrono::duration<double>(now - start_).count();
+    const double rate = all > 0 ? p.evaluations / all : 0.0;
+    const double done = p.iterations > 0 ? std::min(1.0, static_cast<double>(p.iteration) / p.iterations) : 1.0;
+    // The pace of this phase's steps so far (its first step is where it started timing).
+    const int steps = p.iteration - phase_first_;
+    const double eta = steps > 0 ? t / steps * std::max(0, p.iterations - p.iteration) : -1.0;
     char line[256];
     // The multi-objective search reports the archive's hypervolume, the others the best objective.
     const bool multi = p.phase == "mopso";
-    const char* measure = multi ? "hypervolume" : "best t_a";
+    const char* measure = multi ? "hypervolume" : p.phase == "companion" ? "optimum t_a" : "best t_a";
     const char* unit = multi ? "" : " s";
     if (tty_) {
+      if (new_phase && !last_phase_.empty()) std::cerr << "\n";
       const int width = 24, filled = static_cast<int>(done * width + 0.5);
       std::string bar(static_cast<std::size_t>(filled), '#');
       bar.resize(width, '.');
       char eta_text[32] = "?";
-      if (done > 0) std::snprintf(eta_text, sizeof eta_text, "%.0f s", eta);
-      std::snprintf(line, sizeof line, "\r%-6s [%s] %d/%d  %s %.4g%s  %.1f eval/s  ETA %s   ", p.phase.c_str(),
+      if (eta >= 0 && (eta >= 0.5 || p.iteration >= p.iterations)) std::snprintf(eta_text, sizeof eta_text, "%.0f s", eta);
+      std::snprintf(line, sizeof line, "\r%-9s [%s] %d/%d  %s %.4g%s  %.1f eval/s  ETA %s   ", p.phase.c_str(),
                     bar.c_str(), p.iteration, p.iterations, measure, p.best_objective_s, unit, rate, eta_text);
       std::cerr << line << std::flush;
     } else {
-      std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
-                    p.iterations, measure, p.best_objective_s, unit, p.evaluations, rate);
-      std::cerr << line;
+      const bool last = p.iteration >= p.iterations;
+      if (new_phase || last || std::chrono::duration<double>(now - last_line_).count() >= kLineSeconds) {
+        std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
+                      p.iterations, measure, p.best_objective_s, unit, p.evaluations, rate);
+        std::cerr << line;
+        last_line_ = now;
+      }
     }
     last_phase_ = p.phase;
   }
@@ -79,14 +99,15 @@ class Progress {
  private:
   bool quiet_, tty_;
   std::string last_phase_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  int phase_first_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), phase_start_ = start_, last_line_{};
 };
 
 // The command line's overrides of the bounds file's search settings.
 struct SearchFlags {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::int64_t seed = -1;
-  int iterations = -1;
+  std::optional<long long> iterations;  // unset: the file's
   std::string polish;
   bool no_early = false;
 };
@@ -96,22 +117,17 @@ void apply_search_flags(const SearchFlags& f, OptimizeOptions& o) {
   if (f.threads < 1) throw InputError("--threads", std::to_string(f.threads), "must be >= 1");
   if (f.seed >= 0) o.pso.seed = static_cast<std::uint64_t>(f.seed);
   if (f.seed < -1) throw InputError("--seed", std::to_string(f.seed), "must be >= 0");
-  if (f.iterations != -1) {
-    if (f.iterations < 1) throw InputError("--iterations", std::to_string(f.iterations), "must be >= 1");
-    o.pso.iterations = f.iterations;
+  if (f.iterations) {  // the bounds file's rule (search_rules.hpp): -1 and 0 are refused, not defaults
+    if (!kIterationsRule.accepts(*f.iterations)) throw InputError("--iterations", std::to_string(*f.iterations), kIterationsRule.text());
+    o.pso.iterations = static_cast<int>(*f.iterations);
   }
   if (!f.polish.empty()) {
-    const std::vector<std::pair<std::string, PolishAlgorithm>> names = {{"none", PolishAlgorithm::None},
-                                                                        {"LN_SBPLX", PolishAlgorithm::Sbplx},
-                                                                        {"LN_BOBYQA", PolishAlgorithm::Bobyqa},
-                                                                        {"LN_NELDERMEAD", PolishAlgorithm::NelderMead}};
-    bool found = false;
-    for (const auto& [n, a] : names)
-      if (f.polish == n) {
-        o.polish.algorithm = a;
-        found = true;
-      }
-    if (!found) throw InputError("--polish", f.polish, "must be one of LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, none");
+    const std::vector<std::string>& names = polish_algorithm_names();
+    const auto at = std::find(names.begin(), names.end(), f.polish);
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    if (at == names.end()) throw InputError("--polish", f.polish, "must be one of " + list);
+    o.polish.algorithm = static_cast<PolishAlgorithm>(at - names.begin());
   }
   if (f.no_early) o.early_stopping = false;
   std::string why;
@@ -230,7 +246,14 @@ int main(int argc, char** argv) {
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
     bar.finish();
 #ifdef ABSORBER_WITH_MPI
-    if (executor) executor->stop();
+    if (executor) {
+      executor->stop();
+      if (!quiet) {  // where the runs happened: every phase's batches go through the executor
+        std::cout << "MPI: runs per rank:";
+        for (long n : executor->runs_per_rank()) std::cout << " " << n;
+        std::cout << "\n";
+      }
+    }
 #endif
     start_run_directory(out_dir);  // this run owns the directory's run files
     write_optimizer_reports(out_dir, model, s);

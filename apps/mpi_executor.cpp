@@ -61,7 +61,7 @@ DesignEvaluation unpack(const char*& p, const AbsorberDesign& design) {
   return e;
 }
 
-constexpr int kValuesPerRequest = 6;  // model, the four variables, the cutoff
+constexpr int kValuesPerRequest = 7;  // model, the four variables, the cutoff, the mode
 
 std::vector<double> encode(const std::vector<RunRequest>& requests) {
   std::vector<double> flat;
@@ -69,6 +69,7 @@ std::vector<double> encode(const std::vector<RunRequest>& requests) {
     flat.push_back(r.model);
     flat.insert(flat.end(), r.x.begin(), r.x.end());
     flat.push_back(r.cutoff);
+    flat.push_back(static_cast<double>(r.mode));
   }
   return flat;
 }
@@ -77,7 +78,7 @@ std::vector<RunRequest> decode(const std::vector<double>& flat) {
   std::vector<RunRequest> requests(flat.size() / kValuesPerRequest);
   for (std::size_t i = 0; i < requests.size(); ++i) {
     const double* v = flat.data() + i * kValuesPerRequest;
-    requests[i] = {static_cast<std::uint32_t>(v[0]), {v[1], v[2], v[3], v[4]}, v[5]};
+    requests[i] = {static_cast<std::uint32_t>(v[0]), {v[1], v[2], v[3], v[4]}, v[5], static_cast<RunMode>(static_cast<int>(v[6]))};
   }
   return requests;
 }
@@ -111,7 +112,7 @@ Session::Session(int* argc, char*** argv) {
 Session::~Session() { MPI_Finalize(); }
 
 Executor::Executor(const SearchModels& models, const OptimizeOptions& options, int size)
-    : local_(models, options), options_(options), models_(models), size_(size) {}
+    : local_(models, options), options_(options), models_(models), size_(size), runs_per_rank_(static_cast<std::size_t>(size), 0) {}
 Executor::~Executor() { stop(); }
 
 std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& requests) {
@@ -130,6 +131,8 @@ std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& reque
   }
   std::vector<char> all(static_cast<std::size_t>(total));
   MPI_Gatherv(bytes.data(), count, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  for (int r = 0; r < size_; ++r)  // request i runs on rank i % size
+    runs_per_rank_[static_cast<std::size_t>(r)] += static_cast<long>((requests.size() + static_cast<std::size_t>(size_ - 1 - r)) / static_cast<std::size_t>(size_));
   std::vector<DesignEvaluation> out(requests.size());
   const AbsorberDesign& base = models_.nominal->scenario().absorber.design;
   for (int r = 0; r < size_; ++r) {

@@ -6,6 +6,7 @@
 // A failed simulation comes back as a failed evaluation (counted as ever); a rank that dies ends
 // the job through Open MPI's fatal error handler (mpirun names the rank), never a hang.
 #include <memory>
+#include <vector>
 
 #include "absorber/search/executor.hpp"
 
@@ -33,12 +34,15 @@ class Executor : public RunExecutor {
   ~Executor() override;
   std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override;
   void stop();
+  // How many runs each rank made so far (request i of a batch runs on rank i % size).
+  const std::vector<long>& runs_per_rank() const { return runs_per_rank_; }
 
  private:
   LocalRunner local_;
   const OptimizeOptions& options_;
   const SearchModels& models_;
   int size_;
+  std::vector<long> runs_per_rank_;
   bool stopped_ = false;
 };
 

@@ -150,7 +150,7 @@ TEST(CliOpt, BadBoundsFilesExitTwo) {
     return t;
   };
   expect_bad_bounds(replaced(R"("lower": 0.05, "upper": 0.3)", R"("lower": 0.3, "upper": 0.05)"),
-                    "/variables/m3_kg = {\"lower\":0.3,\"upper\":0.05}: lower must be < upper");
+                    "/variables/m3_kg = {\"lower\":0.3,\"upper\":0.05}: lower must be <= upper (equal: a fixed variable)");
   expect_bad_bounds(replaced(R"("lower": 0.05, "upper": 0.3)", R"("lower": NaN, "upper": 0.3)"), "not valid JSON");
   expect_bad_bounds(replaced(R"("lower": 0.05, "upper": 0.3)", R"("lower": "NaN", "upper": 0.3)"),
                     "/variables/m3_kg/lower = \"NaN\": must be a number");
@@ -377,7 +377,7 @@ TEST(Cli, UnboundedWorkIsRefusedWithTheLimit) {
   const std::string bounds = write(d, "b.json", R"({"scenario": {"model": "paper"},
     "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                   "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}}})");
-  const CliRun r = run_program(ABSORBER_OPT, "--bounds " + bounds + " --iterations 1000000000 --out " + (d / "o").string());
+  const CliRun r = run_program(ABSORBER_OPT, "--bounds " + bounds + " --iterations 1000000 --out " + (d / "o").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("must be <= 1e+06 (every evaluation is kept"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "o" / "optimum.json"));

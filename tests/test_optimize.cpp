@@ -4,6 +4,8 @@
 // point and only exact values; and a synthetic front with a known knee.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "absorber/core/error.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/search/landscape.hpp"
@@ -637,4 +639,32 @@ TEST(Checkpoint, AMultiObjectiveSearchResumesWithItsArchive) {
   optimize(calibrated_model(), single);
   r.resume = nlohmann::json::parse(pso_states[1]);
   EXPECT_THROW(optimize(calibrated_model(), r), InputError);
+}
+
+// The progress a run reports: per phase, "best" is the best so far. Reference: an invariant of a
+// minimisation's record (the best so far never rises); the polish starts from the PSO's best, so
+// its first best is not above it.
+TEST(Optimize, ProgressBestNeverRisesWithinAPhase) {
+  OptimizeOptions o = small_options(2, true);
+  o.companion_runs = false;
+  std::vector<OptimizeProgress> seen;
+  const OptimizeSummary s = optimize(calibrated_model(), o, [&](const OptimizeProgress& p) { seen.push_back(p); });
+  std::map<std::string, double> last;
+  int polish_steps = 0;
+  for (const OptimizeProgress& p : seen) {
+    if (last.count(p.phase)) EXPECT_LE(p.best_objective_s, last[p.phase]) << p.phase << " step " << p.iteration;
+    last[p.phase] = p.best_objective_s;
+    if (p.phase == "polish") {
+      ++polish_steps;
+      EXPECT_LE(p.best_objective_s, s.pso.best_f);
+    }
+  }
+  EXPECT_EQ(polish_steps, s.polish_evaluations);
+  ASSERT_TRUE(last.count("polish"));
+  EXPECT_EQ(last["polish"], std::min(s.pso.best_f, [&] {
+              double b = s.pso.best_f;
+              for (std::size_t i = static_cast<std::size_t>(s.pso.evaluations); i < s.evaluations.size(); ++i)
+                b = std::min(b, s.evaluations[i].objective);
+              return b;
+            }()));
 }

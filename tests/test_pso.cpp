@@ -155,11 +155,11 @@ TEST(Pso, InvalidOptionsNameTheField) {
   PsoOptions o;
   o.swarm_size = 1;
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_EQ(e, "PsoOptions::swarm_size = 1: must be >= 2");
+  EXPECT_EQ(e, "PsoOptions::swarm_size = 1: must be in [2, 100000]");  // the bounds file's rule (search_rules.hpp)
   o = PsoOptions{};
   o.iterations = 0;
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_EQ(e, "PsoOptions::iterations = 0: must be >= 1");
+  EXPECT_EQ(e, "PsoOptions::iterations = 0: must be in [1, 1000000]");
   o = PsoOptions{};
   o.inertia_start = 1.5;
   EXPECT_FALSE(o.IsValid(&e));

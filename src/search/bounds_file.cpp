@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "absorber/core/error.hpp"
+#include "absorber/search/search_rules.hpp"
 #include "core/json_reader.hpp"
 
 namespace absorber {
@@ -162,17 +163,12 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
 
 }  // namespace
 
-OptimizeProblem parse_bounds(const nlohmann::json& j) {
+namespace {
+
+// "variables": the family's four ranges (lower == upper: a fixed variable), r within link 2.
+void parse_variables(detail::ObjectReader& r, const Scenario& sc, DesignBounds& bounds) {
   using detail::ObjectReader;
-  OptimizeProblem p;
-  ObjectReader r(j, "");
-  r.text("description", p.description);
-  r.get("scenario");
-  r.get("family");
-  p.scenario = bounds_scenario(j);
-  const AbsorberFamily family = p.scenario.absorber.design.family;
-  DesignBounds& bounds = p.options.bounds;
-  bounds.family = family;
+  const AbsorberFamily family = bounds.family;
   const auto& names = variable_names(family);
   const auto* vars = r.get("variables");
   if (!vars)
@@ -196,45 +192,67 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
     rr.number("lower", ranges[k]->lower, ok, rule);
     rr.number("upper", ranges[k]->upper, ok, rule);
     rr.finish();
-    if (!(ranges[k]->lower < ranges[k]->upper))
-      throw InputError("/variables/" + name, v->dump(), "lower must be < upper");
+    if (!(ranges[k]->lower <= ranges[k]->upper))  // equal: a fixed variable, held at its value
+      throw InputError("/variables/" + name, v->dump(), "lower must be <= upper (equal: a fixed variable)");
   }
   vr.finish();
-  if (family == AbsorberFamily::Rod2to1 && !(bounds.r_m.upper < p.scenario.arm.l2_m))
+  if (family == AbsorberFamily::Rod2to1 && !(bounds.r_m.upper < sc.arm.l2_m))
     throw InputError("/variables/r_m/upper", detail::show(bounds.r_m.upper),
-                     "must be < l2_m = " + detail::show(p.scenario.arm.l2_m) + " (the joint must be on link 2)");
-  if (family != AbsorberFamily::Rod2to1 && !(bounds.point[1].upper <= p.scenario.arm.l2_m))
+                     "must be < l2_m = " + detail::show(sc.arm.l2_m) + " (the joint must be on link 2)");
+  if (family != AbsorberFamily::Rod2to1 && !(bounds.point[1].upper <= sc.arm.l2_m))
     throw InputError("/variables/r_m/upper", detail::show(bounds.point[1].upper),
-                     "must be <= l2_m = " + detail::show(p.scenario.arm.l2_m) + " (the mass must be on link 2)");
+                     "must be <= l2_m = " + detail::show(sc.arm.l2_m) + " (the mass must be on link 2)");
+}
+
+// "pso" and "polish": the swarm's and the polish's settings, by the rules of search_rules.hpp.
+void parse_swarm_and_polish(detail::ObjectReader& r, OptimizeOptions& o) {
+  using detail::ObjectReader;
   if (const auto* pso = r.get("pso")) {
     ObjectReader pr(*pso, "/pso");
-    PsoOptions& o = p.options.pso;
-    pr.integer("swarm_size", o.swarm_size, 2, 100000);
-    pr.integer("iterations", o.iterations, 1, 1000000);
+    PsoOptions& po = o.pso;
+    pr.integer("swarm_size", po.swarm_size, kSwarmSizeRule.lower, kSwarmSizeRule.upper);
+    pr.integer("iterations", po.iterations, kIterationsRule.lower, kIterationsRule.upper);
     auto nonneg = [](double x) { return x >= 0.0; };
-    pr.number("cognitive", o.cognitive, nonneg, "must be >= 0");
-    pr.number("social", o.social, nonneg, "must be >= 0");
+    pr.number("cognitive", po.cognitive, nonneg, "must be >= 0");
+    pr.number("social", po.social, nonneg, "must be >= 0");
     auto unit = [](double x) { return x >= 0.0 && x <= 1.0; };
-    pr.number("inertia_start", o.inertia_start, unit, "must be in [0, 1]");
-    pr.number("inertia_end", o.inertia_end, unit, "must be in [0, 1]");
-    pr.number("velocity_clamp_fraction", o.velocity_clamp_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
+    pr.number("inertia_start", po.inertia_start, unit, "must be in [0, 1]");
+    pr.number("inertia_end", po.inertia_end, unit, "must be in [0, 1]");
+    pr.number("velocity_clamp_fraction", po.velocity_clamp_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
               "must be in (0, 1]");
-    pr.integer("stall_iterations", o.stall_iterations, 0, 1000000);
-    int seed = static_cast<int>(o.seed);
+    pr.integer("stall_iterations", po.stall_iterations, kStallIterationsRule.lower, kStallIterationsRule.upper);
+    int seed = static_cast<int>(po.seed);
     pr.integer("seed", seed, 0, 2147483647);
-    o.seed = static_cast<std::uint64_t>(seed);
+    po.seed = static_cast<std::uint64_t>(seed);
     pr.finish();
   }
   if (const auto* pol = r.get("polish")) {
     ObjectReader pr(*pol, "/polish");
-    const int a = pr.choice("algorithm", {"none", "LN_SBPLX", "LN_BOBYQA", "LN_NELDERMEAD"});
-    if (a >= 0) p.options.polish.algorithm = static_cast<PolishAlgorithm>(a);
-    pr.integer("max_evaluations", p.options.polish.max_evaluations, 0, 100000);
-    pr.number("initial_step_fraction", p.options.polish.initial_step_fraction, [](double x) { return x > 0.0 && x <= 0.5; },
+    const int a = pr.choice("algorithm", polish_algorithm_names());
+    if (a >= 0) o.polish.algorithm = static_cast<PolishAlgorithm>(a);
+    pr.integer("max_evaluations", o.polish.max_evaluations, kPolishEvaluationsRule.lower, kPolishEvaluationsRule.upper);
+    pr.number("initial_step_fraction", o.polish.initial_step_fraction, [](double x) { return x > 0.0 && x <= 0.5; },
               "must be in (0, 0.5]");
-    pr.number("xtol_rel", p.options.polish.xtol_rel, [](double x) { return x > 0.0; }, "must be > 0");
+    pr.number("xtol_rel", o.polish.xtol_rel, [](double x) { return x > 0.0; }, "must be > 0");
     pr.finish();
   }
+}
+
+}  // namespace
+
+OptimizeProblem parse_bounds(const nlohmann::json& j) {
+  using detail::ObjectReader;
+  OptimizeProblem p;
+  ObjectReader r(j, "");
+  r.text("description", p.description);
+  r.get("scenario");
+  r.get("family");
+  p.scenario = bounds_scenario(j);
+  const AbsorberFamily family = p.scenario.absorber.design.family;
+  DesignBounds& bounds = p.options.bounds;
+  bounds.family = family;
+  parse_variables(r, p.scenario, bounds);
+  parse_swarm_and_polish(r, p.options);
   r.boolean("early_stopping", p.options.early_stopping);
   if (const int k = r.choice("objective", objective_kind_names()); k >= 0) p.options.objective = static_cast<ObjectiveKind>(k);
   if (const auto* c = r.get("constraints")) {

@@ -37,13 +37,10 @@ nlohmann::json Optimization::fingerprint() const {
           {"sizeof_metrics", sizeof(Metrics)}};
 }
 
-nlohmann::json Optimization::checkpoint_json(const PsoState& st) const {
+// The algorithm's state under its name ("pso"), beside the run's evaluations and counters.
+nlohmann::json Optimization::checkpoint_json(const SearchAlgorithm& a) const {
   nlohmann::json j = common_checkpoint_json();
-  j["pso"] = {{"iteration", st.iteration}, {"x", st.x}, {"v", st.v}, {"pbest", st.pbest}, {"pbest_f", st.pbest_f},
-              {"gbest", st.gbest}, {"gbest_f", st.gbest_f}, {"stalled", st.stalled}, {"rng", st.rng},
-              {"evaluations", st.evaluations}};
-  j["pso"]["history"] = nlohmann::json::array();
-  for (const PsoIteration& h : st.history) j["pso"]["history"].push_back({h.iteration, h.best, h.mean, h.inertia});
+  j[a.name()] = a.state();
   return j;
 }
 
@@ -90,10 +87,7 @@ void Optimization::restore_common(const nlohmann::json& j, const char* search) {
       throw InputError("--resume", it.key() + " = " + (theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "missing"),
                        "differs from this run's " + it.value().dump() + ": the checkpoint is of another problem, flags or build");
   const auto& c = j.at("counters");
-  s_.simulations = c[0].get<long>();
-  s_.failed = c[1].get<long>();
-  s_.rejected = c[2].get<long>();
-  s_.stopped_early = c[3].get<long>();
+  eval_->counts = {c[0].get<long>(), c[1].get<long>(), c[2].get<long>(), c[3].get<long>()};
   s_.evaluations.clear();
   for (const auto& ej : j.at("evaluations")) s_.evaluations.push_back(restored_evaluation(ej));
 }
@@ -102,7 +96,8 @@ nlohmann::json Optimization::common_checkpoint_json() const {
   nlohmann::json j;
   j["format"] = "absorber-opt checkpoint 1";
   j["fingerprint"] = fingerprint();
-  j["counters"] = {s_.simulations, s_.failed, s_.rejected, s_.stopped_early};
+  const RunCounts& n = eval_->counts;
+  j["counters"] = {n.simulations, n.failed, n.rejected, n.stopped_early};
   j["evaluations"] = nlohmann::json::array();
   for (const DesignEvaluation& e : s_.evaluations) j["evaluations"].push_back(checkpoint_evaluation(e));
   return j;
@@ -148,23 +143,10 @@ MopsoState Optimization::restore_mopso_checkpoint(const nlohmann::json& j) {
   }
 }
 
-PsoState Optimization::restore_checkpoint(const nlohmann::json& j) {
+void Optimization::restore_checkpoint(const nlohmann::json& j, SearchAlgorithm& a) {
   try {
-    restore_common(j, "pso");
-    const nlohmann::json& p = j.at("pso");
-    PsoState st;
-    st.iteration = p.at("iteration").get<int>();
-    st.x = p.at("x").get<std::vector<std::vector<double>>>();
-    st.v = p.at("v").get<std::vector<std::vector<double>>>();
-    st.pbest = p.at("pbest").get<std::vector<std::vector<double>>>();
-    st.pbest_f = p.at("pbest_f").get<std::vector<double>>();
-    st.gbest = p.at("gbest").get<std::vector<double>>();
-    st.gbest_f = p.at("gbest_f").get<double>();
-    st.stalled = p.at("stalled").get<int>();
-    st.rng = p.at("rng").get<std::string>();
-    st.evaluations = p.at("evaluations").get<long>();
-    for (const auto& h : p.at("history")) st.history.push_back({h[0].get<int>(), h[1].get<double>(), h[2].get<double>(), h[3].get<double>()});
-    return st;
+    restore_common(j, a.name());
+    a.restore(j.at(a.name()));
   } catch (const nlohmann::json::exception& e) {
     throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
   }

@@ -14,13 +14,15 @@ namespace absorber::detail {
 // settings, both optima's runs in the search's scenarios, and both on a fresh validation sample.
 void Optimization::validate_robust() {
   OptimizeSummary::Robust& rb = *s_.robust;
-  RobustBatchEvaluator full(scenario_models_, options_.threads, exact_run(), options_.robust);
+  // The runs in each scenario, unreduced, and the validation sample's models (not the executor's):
+  // on this process's threads.
+  RobustBatchEvaluator full(models_.scenarios, options_.threads, exact_run(), options_.robust);
   rb.optimum_runs = full.runs(s_.optimum.design);
   OptimizeOptions nominal = options_;
   nominal.uncertainty = {};
   nominal.companion_runs = false;
   const OptimizeSummary ns = optimize(model_, nominal);
-  s_.simulations += ns.simulations + 2 * static_cast<long>(scenario_models_.size());
+  eval_->add(ns.simulations + 2 * static_cast<long>(models_.scenarios.size()));
   rb.nominal_optimum = ns.optimum;
   rb.nominal_optimum_on_sample = full.evaluate({ns.optimum.design}).front();
   if (options_.uncertainty.validation_samples == 0 || !options_.uncertainty.scenarios.empty()) return;
@@ -31,7 +33,7 @@ void Optimization::validate_robust() {
   const auto r = ve.evaluate({s_.optimum.design, ns.optimum.design});
   rb.robust_on_validation = r[0];
   rb.nominal_on_validation = r[1];
-  s_.simulations += ve.simulations();
+  eval_->add(ve.simulations());
 }
 
 // The two optima in the other model, same impulse (the speed is fixed, not recalibrated).
@@ -49,7 +51,7 @@ void Optimization::evaluate_in_other_model() {
     const auto r = ev.evaluate({s_.optimum.design, paper_optimum_design()}, {});
     s_.optimum_other_model = r[0];
     s_.paper_optimum_other_model = r[1];
-    s_.simulations += 3;
+    eval_->add(3);
   } catch (const InputError& e) {
     const std::string why = std::string("not evaluated in the ") + other.model + " model: " + e.what();
     s_.optimum_other_model = failed_evaluation(model_, s_.optimum.design, why, options_.objective);
@@ -68,9 +70,8 @@ void Optimization::evaluate_classical_tunings() {
     d.point.damping_ratio = t.damping_ratio;
     ds.push_back(d);
   }
-  const auto r = exact(ds);
+  const auto r = rerun(*eval_->nominal, ds);
   s_.classical_tunings = {{"warburton", r[0]}, {"den-hartog", r[1]}};
-  s_.simulations += 2;
 }
 
 // The optimum at beta0 / 10 and beta0 * 10 (same impact speed); the rod's alone (a point
@@ -90,7 +91,7 @@ void Optimization::evaluate_beta0_sensitivity() {
     const Model mb = build_model(sc);
     Workspace ws(mb);
     s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, exact_run()));
-    s_.simulations += 2;
+    eval_->add(2);
   }
 }
 
@@ -98,11 +99,11 @@ void Optimization::evaluate_beta0_sensitivity() {
 void Optimization::check_hardware() {
   if (options_.modal_check_extra_modes > 0) {
     s_.modal_convergence = modal_convergence(model_, s_.optimum.design, options_.modal_check_extra_modes, options_.threads, options_.objective);
-    s_.simulations += static_cast<long>(s_.modal_convergence->runs.size());
+    eval_->add(static_cast<long>(s_.modal_convergence->runs.size()));
   }
   if (options_.damping_table) {
     s_.damping_sensitivity = damping_sensitivity(model_, s_.optimum.design, damping_table_ratios(), options_.threads, options_.objective);
-    s_.simulations += static_cast<long>(s_.damping_sensitivity.size());
+    eval_->add(static_cast<long>(s_.damping_sensitivity.size()));
   }
 }
 
@@ -116,6 +117,7 @@ void Optimization::find_active_bounds() {
   for (int k = 0; k < 4; ++k) {
     const auto K = static_cast<std::size_t>(k);
     const double lo = box.lower[K], hi = box.upper[K], range = hi - lo;
+    if (!(range > 0.0)) continue;  // a fixed variable: at its value by the designer's choice, not a bound
     for (bool upper : {false, true}) {
       const double b = upper ? hi : lo;
       if (!(std::abs(x[K] - b) <= kActiveBoundTolerance * range)) continue;
@@ -131,10 +133,9 @@ void Optimization::find_active_bounds() {
     }
   }
   if (inside.empty()) return;
-  const std::vector<DesignEvaluation> r = robust_ ? robust_exact(inside) : exact(inside);
+  const std::vector<DesignEvaluation> r = rerun(*eval_->search, inside);
   for (std::size_t i = 0; i < r.size(); ++i) {
     ActiveBound& a = s_.active_bounds[i];
-    count(r[i]);
     a.inward = r[i];
     a.attenuation_time_change_s = r[i].metrics.attenuation.time_s - s_.optimum.metrics.attenuation.time_s;
     a.objective_change = r[i].objective - s_.optimum.objective;
@@ -149,8 +150,8 @@ void Optimization::local_landscape() {
   lo.coarse_points = 0;  // the fine scans only: the report draws them; absorber-landscape has the whole box
   s_.local_robustness = local_robustness(model_, options_.bounds, s_.optimum.design, lo);
   s_.scans = scans_through(model_, options_.bounds, s_.optimum.design, lo);
-  s_.simulations += static_cast<long>(s_.local_robustness->neighbours.size()) + 1;
-  for (const Scan1D& sc : s_.scans) s_.simulations += static_cast<long>(sc.points.size());
+  eval_->add(static_cast<long>(s_.local_robustness->neighbours.size()) + 1);  // landscape.cpp runs them
+  for (const Scan1D& sc : s_.scans) eval_->add(static_cast<long>(sc.points.size()));
 }
 
 // The slow flow's activation estimate of every evaluated design and of the optimum, for the

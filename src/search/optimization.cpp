@@ -14,16 +14,20 @@ namespace detail {
 
 Optimization::Optimization(const Model& model, const OptimizeOptions& options,
                            const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop)
-    : model_(model), options_(options), progress_(progress), stop_(stop),
-      evaluator_(model, options.threads, {options.early_stopping, options.objective, options.constraints}) {
+    : model_(model), options_(options), progress_(progress), stop_(stop) {
   s_.options = options;
   s_.beta0_rad_ = model.scenario().absorber.beta0_rad;
+  models_.nominal = &model;
+  const Box box = options.bounds.box();
+  for (std::size_t j = 0; j < box.dim(); ++j)
+    if (box.lower[j] < box.upper[j]) free_.push_back(j);
   if (options.uncertainty.active()) {  // the K scenarios, drawn once for every design (common random numbers)
     s_.robust.emplace();
     s_.robust->scenarios = draw_scenarios(options.uncertainty, model.scenario(), options.uncertainty.samples, options.uncertainty.seed);
-    scenario_models_ = build_scenario_models(model, s_.robust->scenarios);
-    robust_ = std::make_unique<RobustBatchEvaluator>(scenario_models_, options.threads, search_run(), options.robust);
+    models_.scenarios = build_scenario_models(model, s_.robust->scenarios);
+    robust_ = true;
   }
+  eval_ = make_evaluators(models_, options);
 }
 
 OptimizeSummary Optimization::run() {
@@ -47,58 +51,95 @@ OptimizeSummary Optimization::run() {
   }
   evaluate_classical_tunings();
   if (options_.companion_runs) {
+    // Each companion step a progress step ("companion", k of 6): they take seconds after the search.
+    int step = 0;
+    const auto stepped = [&] {
+      if (progress_) progress_({"companion", ++step, 6, s_.optimum.objective, eval_->counts.simulations});
+    };
     evaluate_in_other_model();
+    stepped();
     evaluate_beta0_sensitivity();
+    stepped();
     check_hardware();
+    stepped();
     if (robust_) {
       // The nominal landscape and residual front would describe another objective than the
       // robust statistic: a robust search reports its validation instead.
       validate_robust();
+      stepped();
       find_active_bounds();
+      stepped();
       s_.pareto_mass = front_of(false);
+      stepped();
     } else {
       local_landscape();
+      stepped();
       find_active_bounds();
+      stepped();
       pareto_fronts();
+      stepped();
     }
   } else if (robust_) {
-    s_.robust->optimum_runs = RobustBatchEvaluator(scenario_models_, options_.threads, exact_run(), options_.robust).runs(s_.optimum.design);
+    s_.robust->optimum_runs = RobustBatchEvaluator(models_.scenarios, options_.threads, exact_run(), options_.robust).runs(s_.optimum.design);
   }
   return finish();
 }
 
-void Optimization::count(const DesignEvaluation& e) {
-  ++s_.simulations;  // a robust design's other K - 1 runs are added where it is evaluated
-  if (e.status == EvaluationStatus::Failed) ++s_.failed;
-  if (e.status == EvaluationStatus::Rejected) ++s_.rejected;
-  if (e.status == EvaluationStatus::LowerBound || !e.residual_exact) ++s_.stopped_early;
+std::vector<DesignEvaluation> Optimization::rerun(Evaluator& e, const std::vector<AbsorberDesign>& ds) {
+  std::vector<std::vector<double>> xs;
+  for (const AbsorberDesign& d : ds) xs.push_back(design_vector(d));
+  return e.evaluate(xs, RunMode::Exact);
 }
 
-// Exact, full-length runs (reference designs, the optimum, Pareto points).
-std::vector<DesignEvaluation> Optimization::exact(const std::vector<AbsorberDesign>& ds) const {
-  BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), exact_run());
-  return full.evaluate(ds, {});
-}
-
+// The paper's optimum is a rod design in every family and the scenario's own design may give a
+// TMD's k and c instead of its ratios: neither is a point of the search's design space, which
+// is what an evaluator takes, so these two run here, on the nominal model.
 void Optimization::evaluate_reference_designs() {
-  const auto refs = exact({paper_optimum_design(), resolve_design(model_, model_.scenario().absorber.design)});
+  const std::vector<AbsorberDesign> ds{paper_optimum_design(), resolve_design(model_, model_.scenario().absorber.design)};
+  BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), exact_run());
+  const auto refs = full.evaluate(ds, {});
   s_.paper_optimum = refs[0];
   s_.scenario_design = refs[1];
-  s_.simulations += 2;
+  eval_->add(2);
 }
 
-// PSO over the box; the batch evaluator is all it sees.
+Box Optimization::free_box() const {
+  const Box b = options_.bounds.box();
+  Box out;
+  for (std::size_t j : free_) {
+    out.lower.push_back(b.lower[j]);
+    out.upper.push_back(b.upper[j]);
+  }
+  return out;
+}
+
+std::vector<double> Optimization::expand(const std::vector<double>& y) const {
+  std::vector<double> x = options_.bounds.box().lower;  // a fixed variable's value (lower == upper)
+  for (std::size_t k = 0; k < free_.size(); ++k) x[free_[k]] = y[k];
+  return x;
+}
+
+std::vector<double> Optimization::reduce(const std::vector<double>& x) const {
+  std::vector<double> y;
+  for (std::size_t j : free_) y.push_back(x[j]);
+  return y;
+}
+
+std::vector<std::vector<double>> Optimization::expand_all(const std::vector<std::vector<double>>& ys) const {
+  std::vector<std::vector<double>> xs;
+  xs.reserve(ys.size());
+  for (const auto& y : ys) xs.push_back(expand(y));
+  return xs;
+}
+
+// The algorithm over the free variables' box; the batch evaluator is all it sees.
 void Optimization::search() {
-  const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff,
+  const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& ys, const std::vector<double>& cutoff,
                                    std::vector<double>& f) {
-    std::vector<AbsorberDesign> ds;
-    for (const auto& x : xs) ds.push_back(design_at(x));
-    // A robust search compares exact statistics (no cutoff: a statistic has no per-run bound).
-    const auto results = options_.executor ? execute(xs, cutoff) : robust_ ? robust_->evaluate(ds) : evaluator_.evaluate(ds, cutoff);
-    if (robust_) s_.simulations += static_cast<long>(ds.size() * (scenario_models_.size() - 1));
+    // A robust search compares exact statistics (RobustEvaluator: a statistic has no per-run bound).
+    const auto results = eval_->search->evaluate(expand_all(ys), RunMode::Search, cutoff);
     for (std::size_t i = 0; i < results.size(); ++i) {
       f[i] = results[i].objective;
-      count(results[i]);
       s_.evaluations.push_back(results[i]);
     }
   };
@@ -106,11 +147,15 @@ void Optimization::search() {
     if (progress_) progress_({"pso", it.iteration, options_.pso.iterations, it.best, evaluations});
     return !(stop_ && stop_->load());
   };
-  std::optional<PsoState> resumed;
-  if (!options_.resume.is_null()) resumed = restore_checkpoint(options_.resume);
-  PsoCheckpoint checkpoint;
-  if (options_.checkpoint) checkpoint = [&](const PsoState& st) { options_.checkpoint(checkpoint_json(st)); };
-  s_.pso = pso_minimize(options_.pso, options_.bounds.box(), batch, observer, stop_, checkpoint, resumed ? &*resumed : nullptr);
+  // The algorithm by name (algorithm.hpp's registry; "pso" by default), in the one search loop.
+  const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, options_.pso, free_box());
+  const bool resumed = !options_.resume.is_null();
+  if (resumed) restore_checkpoint(options_.resume, *algorithm);
+  std::function<void(const SearchAlgorithm&)> checkpoint;
+  if (options_.checkpoint) checkpoint = [&](const SearchAlgorithm& a) { options_.checkpoint(checkpoint_json(a)); };
+  s_.pso = run_search(*algorithm, batch, observer, stop_, checkpoint, resumed);
+  s_.pso.best_x = expand(s_.pso.best_x);
+  s_.pso.final_positions = expand_all(s_.pso.final_positions);
   s_.interrupted = s_.pso.stop_reason == "interrupted";
   s_.stop_reason = s_.pso.stop_reason;
   best_x_ = s_.pso.best_x;
@@ -124,23 +169,20 @@ void Optimization::polish() {
     s_.polish_result = "skipped";
     return;
   }
-  Workspace ws(model_);  // NLopt is sequential: its callback runs on this thread
-  const auto f = [&](const std::vector<double>& x) {
-    const DesignEvaluation e = options_.executor ? execute({x}, {}).front()
-                               : robust_         ? robust_->evaluate({design_at(x)}).front()
-                                                 : evaluate_design(model_, ws, design_at(x), HUGE_VAL, search_run());
-    if (robust_) s_.simulations += static_cast<long>(scenario_models_.size() - 1);
-    count(e);
+  double best = best_f_;  // the best so far (the progress never shows a value that goes up)
+  const auto f = [&](const std::vector<double>& y) {  // NLopt is sequential: one design a call
+    const DesignEvaluation e = eval_->search->evaluate({expand(y)}, RunMode::Search).front();
     s_.evaluations.push_back(e);
+    best = std::min(best, e.objective);
     if (progress_)
-      progress_({"polish", static_cast<int>(s_.evaluations.size() - s_.pso.evaluations), options_.polish.max_evaluations,
-                 std::min(best_f_, e.objective), s_.simulations});
+      progress_({"polish", static_cast<int>(s_.evaluations.size() - s_.pso.evaluations), options_.polish.max_evaluations, best,
+                 eval_->counts.simulations});
     return e.objective;
   };
-  const PolishResult p = polish_minimize(options_.polish, options_.bounds.box(), f, best_x_, best_f_, stop_);
+  const PolishResult p = polish_minimize(options_.polish, free_box(), f, reduce(best_x_), best_f_, stop_);
   s_.polish_result = p.result;
   s_.polish_evaluations = p.evaluations;
-  best_x_ = p.x;
+  best_x_ = expand(p.x);
   best_f_ = p.f;
   if (p.interrupted) {
     s_.interrupted = true;
@@ -150,43 +192,16 @@ void Optimization::polish() {
 
 // Exact full-length runs of the two bests (the residual needs the whole horizon).
 void Optimization::rerun_bests() {
-  const auto r = robust_ ? robust_exact({design_at(s_.pso.best_x), design_at(best_x_)}) : exact({design_at(s_.pso.best_x), design_at(best_x_)});
+  const auto r = eval_->search->evaluate({s_.pso.best_x, best_x_}, RunMode::Exact);
   s_.pso_best = r[0];
   s_.optimum = r[1].objective <= r[0].objective ? r[1] : r[0];  // the polish never makes it worse
   s_.polish_gain_s = s_.pso_best.objective - s_.optimum.objective;
-  s_.simulations += 2;
-}
-
-// A batch through the executor (executor.hpp): one run per design, or K for a robust search
-// (models 1..K, reduced here as RobustBatchEvaluator does).
-std::vector<DesignEvaluation> Optimization::execute(const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff) {
-  std::vector<RunRequest> req;
-  const std::size_t k = scenario_models_.size();
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    if (!robust_) req.push_back({0, xs[i], cutoff.empty() ? HUGE_VAL : cutoff[i]});
-    for (std::size_t s = 0; robust_ && s < k; ++s) req.push_back({static_cast<std::uint32_t>(1 + s), xs[i], HUGE_VAL});
-  }
-  std::vector<DesignEvaluation> runs = options_.executor->run(req);
-  if (!robust_) return runs;
-  std::vector<DesignEvaluation> out;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    const std::vector<DesignEvaluation> mine(runs.begin() + static_cast<long>(i * k), runs.begin() + static_cast<long>((i + 1) * k));
-    out.push_back(reduce_runs(scenario_models_, mine, search_run(), options_.robust));
-  }
-  return out;
-}
-
-// Robust evaluations in full (no settled stop): the optimum's statistic as reported.
-std::vector<DesignEvaluation> Optimization::robust_exact(const std::vector<AbsorberDesign>& ds) {
-  RobustBatchEvaluator full(scenario_models_, options_.threads, exact_run(), options_.robust);
-  auto r = full.evaluate(ds);
-  s_.simulations += static_cast<long>(ds.size() * (scenario_models_.size() - 1));  // the callers count one per design
-  return r;
 }
 
 OptimizeSummary Optimization::finish() {
   if (options_.companion_runs) add_activation_estimates();
   if (!s_.nothing_to_attenuate) s_.benefit = benefit_over_bare_arm(model_, s_.optimum.metrics);
+  sync_counts();
   s_.wall_time_s = clock_.seconds();
   return std::move(s_);
 }

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "absorber/search/algorithm.hpp"
+#include "absorber/search/evaluator.hpp"
 #include "absorber/search/optimize.hpp"
 
 namespace absorber::detail {
@@ -37,9 +39,21 @@ class Optimization {
   AbsorberDesign design_at(const std::vector<double>& x) const {
     return options_.bounds.to_design(x, model_.scenario().absorber.design);
   }
-  void count(const DesignEvaluation& e);
-  std::vector<DesignEvaluation> exact(const std::vector<AbsorberDesign>& ds) const;
+  // Exact runs of designs of the search's space through an evaluator (the optimum, the fronts' points).
+  std::vector<DesignEvaluation> rerun(Evaluator& e, const std::vector<AbsorberDesign>& ds);
+  void sync_counts() {  // the evaluators' counters into the summary
+    s_.simulations = eval_->counts.simulations;
+    s_.failed = eval_->counts.failed;
+    s_.rejected = eval_->counts.rejected;
+    s_.stopped_early = eval_->counts.stopped_early;
+  }
   void evaluate_reference_designs();
+  // The search's space: the free variables (lower < upper); a fixed one (lower == upper) is held
+  // at its value. With none fixed, expand and reduce copy.
+  Box free_box() const;
+  std::vector<double> expand(const std::vector<double>& y) const;
+  std::vector<double> reduce(const std::vector<double>& x) const;
+  std::vector<std::vector<double>> expand_all(const std::vector<std::vector<double>>& ys) const;
   void search();
   void search_multi();
   void polish_front_ends(MultiObjectiveSummary& m, std::vector<ArchiveMember>& front, const MultiBatchEvaluator& batch,
@@ -49,16 +63,14 @@ class Optimization {
 
   // checkpoint.cpp
   nlohmann::json fingerprint() const;
-  nlohmann::json checkpoint_json(const PsoState& st) const;
+  nlohmann::json checkpoint_json(const SearchAlgorithm& a) const;
   void restore_common(const nlohmann::json& j, const char* search);
   nlohmann::json common_checkpoint_json() const;
   nlohmann::json mopso_checkpoint_json(const MopsoState& st) const;
   MopsoState restore_mopso_checkpoint(const nlohmann::json& j);
-  PsoState restore_checkpoint(const nlohmann::json& j);
+  void restore_checkpoint(const nlohmann::json& j, SearchAlgorithm& a);
   DesignEvaluation restored_evaluation(const nlohmann::json& ej) const;
 
-  std::vector<DesignEvaluation> execute(const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff);
-  std::vector<DesignEvaluation> robust_exact(const std::vector<AbsorberDesign>& ds);
 
   // companion_runs.cpp
   void validate_robust();
@@ -88,9 +100,10 @@ class Optimization {
   const std::atomic<bool>* stop_;
   const Clock clock_;
   OptimizeSummary s_;
-  BatchDesignEvaluator evaluator_;
-  std::vector<Model> scenario_models_;             // a robust search's K scenarios
-  std::unique_ptr<RobustBatchEvaluator> robust_;   // and their evaluator
+  SearchModels models_;                  // the nominal model and a robust search's K scenarios
+  bool robust_ = false;                  // a robust search (uncertainty.active())
+  std::vector<std::size_t> free_;        // the free variables' indices, in order
+  std::unique_ptr<RunEvaluators> eval_;  // every phase's evaluators and the run's counters
   std::vector<double> best_x_;
   double best_f_ = 0.0;
 };

@@ -21,18 +21,17 @@ void Optimization::search_multi() {
     m.reference.push_back(*r);
   }
   m.early_stopping = multi_objective_early_stopping(options_);
-  BatchDesignEvaluator ev(model_, options_.threads, {m.early_stopping, ObjectiveKind::AttenuationTime, options_.constraints});
   const std::size_t first = s_.evaluations.size();
-  const MultiBatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, std::vector<ObjectiveVector>& out) {
-    std::vector<AbsorberDesign> ds;
-    for (const auto& x : xs) ds.push_back(design_at(x));
-    const auto results = ev.evaluate(ds, {});
+  // The run's evaluator, as every phase (under mpirun: every rank); RunMode::MultiObjective runs
+  // with m.early_stopping and no cutoff.
+  // Over the free variables (a fixed one is held at its value by expand_all).
+  const MultiBatchEvaluator batch = [&](const std::vector<std::vector<double>>& ys, std::vector<ObjectiveVector>& out) {
+    const auto results = eval_->search->evaluate(expand_all(ys), RunMode::MultiObjective);
     for (std::size_t i = 0; i < results.size(); ++i) {
       const DesignEvaluation& e = results[i];
       out[i].f.clear();
       for (const std::string& name : mo.objectives) out[i].f.push_back(design_objective_value(model_, e, name));
       out[i].violation = usable(e) ? e.violations.total() : kFailedViolation;
-      count(e);
       s_.evaluations.push_back(e);
     }
   };
@@ -48,7 +47,7 @@ void Optimization::search_multi() {
   if (!options_.resume.is_null()) resumed = restore_mopso_checkpoint(options_.resume);
   MopsoCheckpoint checkpoint;
   if (options_.checkpoint) checkpoint = [&](const MopsoState& st) { options_.checkpoint(mopso_checkpoint_json(st)); };
-  const MopsoResult r = mopso_minimize(o, options_.bounds.box(), mo.objectives.size(), m.reference, batch, observer, stop_, checkpoint,
+  const MopsoResult r = mopso_minimize(o, free_box(), mo.objectives.size(), m.reference, batch, observer, stop_, checkpoint,
                                        resumed ? &*resumed : nullptr);
   s_.pso.evaluations = r.evaluations;
   s_.pso.iterations_done = r.iterations_done;
@@ -83,8 +82,7 @@ void Optimization::search_multi() {
   // The optimum the other reports describe: the knee (or, with nothing feasible, the archive's
   // least violating member), re-run in full.
   const std::size_t pick = m.archive[m.knee.value_or(0)];
-  const auto full = exact({s_.evaluations[pick].design});
-  s_.simulations += 1;
+  const auto full = rerun(*eval_->search, {s_.evaluations[pick].design});
   s_.optimum = full[0];
   s_.pso_best = full[0];
   best_x_ = design_vector(s_.optimum.design);
@@ -123,10 +121,10 @@ void Optimization::polish_front_ends(MultiObjectiveSummary& m, std::vector<Archi
         if (j != k) excess += std::max(0.0, v.f[j] - s0.f[j]) / m.reference[j];
       const double value = excess > 0.0 ? s0.f[k] + 1.0 + excess : v.f[k];
       best = std::min(best, value);
-      if (progress_) progress_({"polish", ++done, options_.polish.max_evaluations, best, s_.simulations});
+      if (progress_) progress_({"polish", ++done, options_.polish.max_evaluations, best, eval_->counts.simulations});
       return value;
     };
-    const PolishResult p = polish_minimize(options_.polish, options_.bounds.box(), scalar, x0, s0.f[k], stop_);
+    const PolishResult p = polish_minimize(options_.polish, free_box(), scalar, x0, s0.f[k], stop_);
     if (p.result == "skipped") return;  // no polish configured
     m.polished_ends.push_back({m.objectives[k], s0.f[k], p.f, p.evaluations, p.result});
     s_.polish_evaluations += p.evaluations;

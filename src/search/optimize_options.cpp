@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "absorber/core/error.hpp"
+#include "absorber/search/algorithm.hpp"
 #include "core/json_reader.hpp"
 
 namespace absorber {
@@ -20,16 +21,24 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     return false;
   }
   if (threads < 1) return bad("threads", std::to_string(threads), "must be >= 1");
+  if (!algorithm_registered(algorithm)) {
+    std::string names;
+    for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;
+    return bad("algorithm", algorithm, "not a registered search algorithm (" + names + ")");
+  }
   // Every evaluation is kept for the reports (evaluations.csv, the fronts): bounded work and memory.
   if (const double n = static_cast<double>(pso.swarm_size) * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
     return bad("pso.swarm_size x (pso.iterations + 1)", detail::show(n),
                "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
   const Box b = bounds.box();
+  std::size_t free = 0;
   for (std::size_t j = 0; j < 4; ++j) {
-    if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] < b.upper[j]))
+    if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] <= b.upper[j]))
       return bad(std::string("bounds.") + variable_names(bounds.family)[j], detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
-                 "must be finite with lower < upper");
+                 "must be finite with lower <= upper (equal: a fixed variable)");
+    if (b.lower[j] < b.upper[j]) ++free;
   }
+  if (free == 0) return bad("bounds", "every variable fixed", "at least one variable must have lower < upper: nothing to search");
   if (polish.max_evaluations < 0) return bad("polish.max_evaluations", std::to_string(polish.max_evaluations), "must be >= 0");
   if (!(polish.initial_step_fraction > 0.0 && polish.initial_step_fraction <= 0.5))
     return bad("polish.initial_step_fraction", detail::show(polish.initial_step_fraction), "must be in (0, 0.5]");

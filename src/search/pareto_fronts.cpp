@@ -64,9 +64,8 @@ std::vector<ParetoPoint> Optimization::front_of(bool residual) {
     if (stale.empty()) return front;
     std::vector<AbsorberDesign> ds;
     for (std::size_t i : stale) ds.push_back(s_.evaluations[i].design);
-    const auto redo = exact(ds);
+    const auto redo = rerun(*eval_->nominal, ds);
     for (std::size_t k = 0; k < stale.size(); ++k) s_.evaluations[stale[k]] = redo[k];
-    s_.simulations += static_cast<long>(stale.size());
     ++s_.pareto_reruns;
   }
 }
@@ -102,9 +101,8 @@ void Optimization::rerun_best_for_residual() {
       ds.push_back(s_.evaluations[i].design);
     }
   }
-  const auto redo = exact(ds);
+  const auto redo = rerun(*eval_->nominal, ds);
   for (std::size_t k = 0; k < redo_idx.size(); ++k) s_.evaluations[redo_idx[k]] = redo[k];
-  s_.simulations += static_cast<long>(redo_idx.size());
 }
 
 void Optimization::pareto_fronts() {

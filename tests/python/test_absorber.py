@@ -72,7 +72,7 @@ def test_bad_values_raise_value_error_with_the_cpp_message():
         absorber.simulate(absorber.Model(SCENARIO), {"m3_kg": -1})
     bad = json.loads(json.dumps(SMALL_BOUNDS))
     bad["variables"]["m3_kg"] = {"lower": 0.3, "upper": 0.05}
-    with pytest.raises(ValueError, match=r"/variables/m3_kg = .*lower must be < upper"):
+    with pytest.raises(ValueError, match=r"/variables/m3_kg = .*lower must be <= upper"):
         absorber.optimize(bad)
 
 

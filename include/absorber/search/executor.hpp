@@ -5,6 +5,7 @@
 //
 // A run names its model by index: 0 the nominal model, 1..K the robust search's scenarios in
 // order; every process builds the same models from the same bounds file (search_models()).
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -14,10 +15,20 @@
 
 namespace absorber {
 
+// How a run is made. Search: the search's settings (early stopping as the options say, cutoffs
+// honoured); Exact: the whole horizon, no early stop (the reported optimum, the fronts' points);
+// MultiObjective: the multi-objective search's (the settled stop only where it leaves every
+// objective exact, multi_objective_early_stopping(); never a cutoff).
+enum class RunMode : std::uint8_t { Search = 0, Exact = 1, MultiObjective = 2 };
+inline constexpr std::size_t kRunModes = 3;
+// The evaluation options of a run in that mode.
+EvaluationOptions evaluation_options(const OptimizeOptions& options, RunMode mode);
+
 struct RunRequest {
   std::uint32_t model = 0;
   std::vector<double> x;  // the family's four variables (DesignBounds::to_design)
   double cutoff = HUGE_VAL;
+  RunMode mode = RunMode::Search;
 };
 
 class RunExecutor {
@@ -37,7 +48,8 @@ struct SearchModels {
   std::size_t size() const { return 1 + scenarios.size(); }
 };
 SearchModels search_models(const Model& nominal, const OptimizeOptions& options);
-// The evaluation options of the search's runs (early stopping as the options say).
+// The evaluation options of the search's runs (early stopping as the options say):
+// evaluation_options(options, RunMode::Search).
 EvaluationOptions search_evaluation_options(const OptimizeOptions& options);
 
 // Runs requests on this process's threads, one workspace per thread and model. Both the default
@@ -51,8 +63,22 @@ class LocalRunner {
  private:
   const SearchModels& models_;
   const OptimizeOptions& options_;
-  EvaluationOptions evaluation_;
+  std::array<EvaluationOptions, kRunModes> evaluation_;  // by RunMode
   std::vector<std::vector<Workspace>> workspaces_;  // [thread][model], made on first use
+};
+
+// LocalRunner as an executor: every request on this process's threads (the default).
+class ThreadExecutor : public RunExecutor {
+ public:
+  ThreadExecutor(const SearchModels& models, const OptimizeOptions& options) : local_(models, options) {}
+  std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override {
+    std::vector<DesignEvaluation> out;
+    local_.run(requests, 0, 1, out);
+    return out;
+  }
+
+ private:
+  LocalRunner local_;
 };
 
 }  // namespace absorber

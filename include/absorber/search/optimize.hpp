@@ -88,6 +88,9 @@ class RunExecutor;  // executor.hpp
 
 struct OptimizeOptions {
   DesignBounds bounds;
+  // The single-objective search algorithm by its registered name (algorithm.hpp), run with `pso`'s
+  // swarm size, iterations and seed (and the PSO's weights).
+  std::string algorithm = "pso";
   PsoOptions pso;
   PolishOptions polish;
   int threads = 1;
@@ -167,7 +170,9 @@ struct ParetoPoint {
 };
 
 struct OptimizeProgress {
-  std::string phase;  // "pso", "polish" or "mopso" (the multi-objective search)
+  // "pso", "polish", "mopso" (the multi-objective search) or "companion" (the runs beside the
+  // optimum, best_objective_s the optimum's)
+  std::string phase;
   int iteration = 0, iterations = 0;
   double best_objective_s = 0.0;  // phase "mopso": the archive's hypervolume
   long evaluations = 0;
