@@ -157,7 +157,7 @@ TEST(Optimize, InvalidOptionsAreRejected) {
   o = small_options(1, true);
   o.bounds.r_m = {0.8, 0.2};
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_EQ(e, "OptimizeOptions::bounds.r_m = 0.8..0.2: must be finite with lower < upper");
+  EXPECT_EQ(e, "OptimizeOptions::bounds.r_m = 0.8..0.2: must be finite with lower <= upper (equal: a fixed variable)");
 }
 
 // Issue 14: the optimiser on each point family, from the shipped bounds files.
