@@ -148,6 +148,8 @@ bool no_design_evaluated(const OptimizeSummary& s, const std::string& out_dir) {
 
 }  // namespace
 
+// One function on purpose (~175 lines): the program's steps in order (flags, MPI ranks, the bounds
+// file, the search, the files, the report), each a call; its exits and their statuses read top down.
 int main(int argc, char** argv) {
 #ifdef ABSORBER_WITH_MPI
   // Under mpirun (issue 16): every rank parses the same command line and bounds file and builds
