@@ -44,8 +44,9 @@ extern "C" void on_sigint(int) {
 }
 
 // Progress on stderr, per phase (pso, polish, mopso, companion): a bar redrawn in place on a
-// terminal, its ETA from this phase's own pace; otherwise one line when a phase starts, at most
-// one every kLineSeconds, and its last step. "best" is the best so far.
+// terminal, its ETA from this phase's own pace; otherwise a line per search iteration or
+// companion step, and for the polish (one evaluation a step) a line when it starts, at most one
+// every kLineSeconds, and its last. "best" is the best so far.
 class Progress {
  public:
   static constexpr double kLineSeconds = 2.0;
@@ -82,8 +83,11 @@ class Progress {
                     bar.c_str(), p.iteration, p.iterations, measure, p.best_objective_s, unit, rate, eta_text);
       std::cerr << line << std::flush;
     } else {
+      // A search iteration is a batch: a line each. A polish step is one evaluation: a line when
+      // the phase starts, at most one every kLineSeconds, and its last.
+      const bool per_evaluation = p.phase == "polish";
       const bool last = p.iteration >= p.iterations;
-      if (new_phase || last || std::chrono::duration<double>(now - last_line_).count() >= kLineSeconds) {
+      if (!per_evaluation || new_phase || last || std::chrono::duration<double>(now - last_line_).count() >= kLineSeconds) {
         std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
                       p.iterations, measure, p.best_objective_s, unit, p.evaluations, rate);
         std::cerr << line;
