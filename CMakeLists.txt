@@ -38,6 +38,7 @@ add_library(absorber
   src/model/quadrature.cpp
   src/model/mode_shape.cpp
   src/model/scenario.cpp
+  src/model/impact_size.cpp
   src/model/model.cpp
   src/model/coefficients.cpp
   src/model/motion.cpp
@@ -193,6 +194,14 @@ install(TARGETS absorber EXPORT absorberTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape absorber-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The bounds files, found by name from any directory (apps/cli_common.cpp, find_bounds_file): beside
+# the installed programs, at the configured prefix, or (a build tree's programs) in the sources.
+install(DIRECTORY bounds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/absorber/bounds FILES_MATCHING PATTERN "*.json")
+foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
+  target_compile_definitions(${app} PRIVATE ABSORBER_DATADIR_RELATIVE="${CMAKE_INSTALL_DATADIR}"
+    ABSORBER_INSTALLED_BOUNDS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/absorber/bounds"
+    ABSORBER_SOURCE_BOUNDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bounds")
+endforeach()
 install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the public headers only
 install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
 configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake

@@ -22,7 +22,7 @@ namespace {
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 Scenario calibrated(const std::string& model, IntegratorKind kind) {
-  Scenario s = parse_scenario(default_scenario_json());
+  Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
   s.model = model;
   s.impact.target_peak_m = 0.0881;
   s.simulation.integrator = kind;

@@ -30,7 +30,7 @@ SimulationResult timed_simulations(benchmark::State& state, const Model& model) 
 }
 
 Scenario scenario_with(IntegratorKind kind, double rtol, bool calibrated, bool exact) {
-  Scenario s = parse_scenario(default_scenario_json());
+  Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
   s.simulation.integrator = kind;
   s.simulation.rtol = rtol;
   if (calibrated) s.impact.target_peak_m = 0.0881;
@@ -82,7 +82,7 @@ namespace {
 // Issue 5: the exact model against the paper model, one 100 s simulation of the default design
 // at the calibrated impact speed, default integrator and rtol. Arg: 0 = paper, N = exact with N modes.
 void BM_SimulateModel(benchmark::State& state) {
-  Scenario s = parse_scenario(default_scenario_json());
+  Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
   s.impact.speed_m_s = 523.251;  // the calibrated speed (0.0881 m uncontrolled), not recalibrated per model
   if (state.range(0) > 0) {
     s.model = "exact";
@@ -106,7 +106,7 @@ namespace {
 // exchange every ~3 s in ~0.1 s bursts). Slow flow: rtol 1e-8, envelope metrics on a 0.05 s grid
 // (cubic output), or no grid at all (the step points only: activation and the invariant).
 Scenario slow_case(int k) {
-  Scenario s = parse_scenario(default_scenario_json());
+  Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
   if (k == 1) s.impact.target_peak_m = 0.005;
   if (k == 2) s.impact.target_peak_m = 0.0881;
   return s;
@@ -141,7 +141,7 @@ void BM_FullSameCase(benchmark::State& state) {
 namespace {
 // Issue 7: one right-hand-side evaluation of each model (ns), Sec 8 design, a state mid-swing.
 void BM_Rhs(benchmark::State& state) {
-  Scenario s = parse_scenario(default_scenario_json());
+  Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
   if (state.range(0) > 0) {
     s.model = "exact";
     s.modes = static_cast<int>(state.range(0));

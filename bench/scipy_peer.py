@@ -117,7 +117,7 @@ def simulate(design, speed, t_end, method, rtol):
 
 
 def ours(sim, design, speed, t_end, rtol):
-    scen = {"impact": {"speed_m_s": speed}, "simulation": {"t_end_s": t_end, "rtol": rtol}}
+    scen = {"model": "paper", "impact": {"speed_m_s": speed}, "simulation": {"t_end_s": t_end, "rtol": rtol}}
     with tempfile.TemporaryDirectory() as d:
         path = d + "/s.json"
         with open(path, "w") as f:

@@ -41,7 +41,7 @@ json value(const SimulationResult& r, double v) {
 }
 
 json run_case(const Case& k) {
-  Scenario s = parse_scenario(default_scenario_json());
+  Scenario s = paper_scenario();  // the printed impact unless the case calibrates
   s.model = k.model;
   if (k.calibrated) s.impact.target_peak_m = PaperStatements::uncontrolled_peak_m;
   const Model m = build_model(s);

@@ -1,6 +1,8 @@
 #include "absorber/dynamics/impact.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace absorber {
 
@@ -95,6 +97,93 @@ ImpactOutcome apply_impact(const Model& model, const Coefficients& c, const Join
   x.phi_rate_m_s += dflex(0);
   x.beta_rate_rad_s += dflex(1);
   return out;
+}
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+std::string given_key(const ImpactSettings& im) {
+  if (im.target_peak_m) return "target_peak_m";
+  if (im.impulse_N_s) return "impulse_N_s";
+  if (im.peak_force_N) return "peak_force_N";
+  if (im.initial_tip_deflection_m) return "initial_tip_deflection_m";
+  return "speed_m_s";
+}
+}  // namespace
+
+double half_sine_residual_factor(double d, double T) {
+  const double r = 2.0 * d / T;
+  if (std::abs(r - 1.0) < 1e-6) return kPi / 4.0;  // the removable singularity at d = T/2
+  return std::abs(std::cos(kPi * d / T)) / std::abs(1.0 - r * r);
+}
+
+double rectangular_residual_factor(double d, double T) {
+  const double x = kPi * d / T;
+  return x == 0.0 ? 1.0 : std::abs(std::sin(x)) / x;
+}
+
+ImpactEquivalents impact_equivalents(const Model& model) {
+  const ImpactSettings& im = model.scenario().impact;
+  const ModeIntegrals& I = model.integrals();
+  ImpactEquivalents e;
+  e.enabled = im.enabled;
+  e.given = given_key(im);
+  e.impulse_N_s = im.enabled ? im.mass_kg * model.impact_speed_m_s() : 0.0;  // as the dynamics apply it
+  e.position_m = model.impact_position_m();
+  e.impactor_mass_kg = im.mass_kg;
+  e.impactor_speed_m_s = im.enabled ? model.impact_speed_m_s() : 0.0;
+  e.tool_speed_m_s = e.impulse_N_s / e.tool_mass_kg;
+  const double m11 = I.B2_kg + model.scenario().arm.tip_mass_kg * I.u1_tip * I.u1_tip;
+  const double omega = std::sqrt(I.k11_N_per_m / m11);
+  e.first_period_s = 2.0 * kPi / omega;
+  e.tip_velocity_jump_m_s = e.impulse_N_s * im.direction_y2 * model.mode().u(e.position_m) * I.u1_tip / m11;
+  e.tip_deflection_m = std::abs(e.tip_velocity_jump_m_s) / omega;
+  if (im.mode == ImpactMode::Pulse) {
+    e.pulse_shape = "rectangle";
+    e.pulse_duration_s = im.pulse_duration_s;
+    e.peak_force_N = e.impulse_N_s / im.pulse_duration_s;
+    e.pulse_residual_factor = rectangular_residual_factor(im.pulse_duration_s, e.first_period_s);
+  } else if (im.peak_force_N) {
+    e.pulse_shape = "half-sine";
+    e.pulse_duration_s = im.pulse_duration_s;
+    e.peak_force_N = *im.peak_force_N;
+    e.pulse_residual_factor = half_sine_residual_factor(im.pulse_duration_s, e.first_period_s);
+  }
+  return e;
+}
+
+nlohmann::json impact_equivalents_json(const ImpactEquivalents& e) {
+  nlohmann::json j = {{"enabled", e.enabled},
+                      {"given_as", e.given},
+                      {"impulse_N_s", e.impulse_N_s},
+                      {"position_m", e.position_m},
+                      {"impactor_mass_kg", e.impactor_mass_kg},
+                      {"impactor_speed_m_s", e.impactor_speed_m_s},
+                      {"tool_mass_kg", e.tool_mass_kg},
+                      {"tool_speed_m_s", e.tool_speed_m_s},
+                      {"bare_arm_tip_velocity_jump_m_s", e.tip_velocity_jump_m_s},
+                      {"bare_arm_tip_deflection_m", e.tip_deflection_m},
+                      {"bare_arm_first_period_s", e.first_period_s}};
+  if (e.pulse_shape) {
+    j["pulse"] = {{"shape", *e.pulse_shape},
+                  {"peak_force_N", *e.peak_force_N},
+                  {"duration_s", *e.pulse_duration_s},
+                  {"residual_factor_vs_impulse", *e.pulse_residual_factor}};
+  }
+  return j;
+}
+
+std::string impact_sentence(const ImpactEquivalents& e) {
+  if (!e.enabled) return "no impact";
+  std::ostringstream os;
+  os << std::setprecision(3) << "an impulse of " << e.impulse_N_s << " N s at x2 = " << e.position_m << " m ("
+     << e.impactor_mass_kg << " kg at " << e.impactor_speed_m_s << " m/s, or a " << e.tool_mass_kg << " kg tool at "
+     << e.tool_speed_m_s << " m/s); the bare arm's tip jumps to " << std::abs(e.tip_velocity_jump_m_s)
+     << " m/s, a first-mode amplitude of " << e.tip_deflection_m << " m (period " << 1e3 * e.first_period_s << " ms)";
+  if (e.pulse_shape)
+    os << "; as a " << *e.pulse_shape << " pulse of " << *e.peak_force_N << " N over " << 1e3 * *e.pulse_duration_s
+       << " ms it leaves " << *e.pulse_residual_factor << " of the impulse's first-mode amplitude";
+  return os.str();
 }
 
 }  // namespace absorber

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <fstream>
+#include <algorithm>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -141,14 +142,39 @@ void read_absorber(ObjectReader& r, AbsorberSettings& a) {
   r.finish();
 }
 
+// The impact's size: one kind per object; a kind given replaces the one it overlays.
+void read_impact_kind(ObjectReader& r, ImpactSettings& im) {
+  const std::vector<std::string>& kinds = impact_kind_keys();
+  std::string first;
+  for (const std::string& k : kinds) {
+    if (!r.has(k)) continue;
+    if (first.empty()) {
+      first = k;
+      continue;
+    }
+    const json* v = r.get(k);
+    throw InputError(r.at(k), v ? show(*v) : "given",
+                     "give one impact size, not two (" + first + " is given too; one of speed_m_s, target_peak_m, "
+                     "impulse_N_s, peak_force_N, initial_tip_deflection_m)");
+  }
+  if (!first.empty()) {
+    im.target_peak_m.reset();
+    im.impulse_N_s.reset();
+    im.peak_force_N.reset();
+    im.initial_tip_deflection_m.reset();
+  }
+  r.number("speed_m_s", im.speed_m_s, non_negative, kNonNegative);
+  r.number("target_peak_m", im.target_peak_m, positive, kPositive);
+  r.number("impulse_N_s", im.impulse_N_s, non_negative, kNonNegative);
+  r.number("peak_force_N", im.peak_force_N, non_negative, kNonNegative);
+  r.number("initial_tip_deflection_m", im.initial_tip_deflection_m, non_negative, kNonNegative);
+}
+
 void read_impact(ObjectReader& r, ImpactSettings& im) {
   r.boolean("enabled", im.enabled);
   r.number("time_s", im.time_s, non_negative, kNonNegative);
   r.number("mass_kg", im.mass_kg, positive, kPositive);
-  one_of_two(r, "speed_m_s", "target_peak_m");
-  if (r.has("speed_m_s")) im.target_peak_m.reset();
-  r.number("speed_m_s", im.speed_m_s, non_negative, kNonNegative);
-  r.number("target_peak_m", im.target_peak_m, positive, kPositive);
+  read_impact_kind(r, im);
   r.number("position_m", im.position_m, positive, kPositive);
   if (const json* d = r.get("direction")) {
     if (!d->is_array() || d->size() != 2 || !(*d)[0].is_number() || !(*d)[1].is_number())
@@ -196,7 +222,7 @@ void read_metrics(ObjectReader& r, MetricSettings& m) {
 }  // namespace
 
 Scenario parse_scenario(const json& j, const std::string& prefix) {
-  Scenario s;
+  Scenario s = default_scenario();
   ObjectReader r(j, prefix);
   r.text("description", s.description);
   const int model = r.choice("model", {"paper", "exact"});
@@ -234,6 +260,7 @@ Scenario parse_scenario(const json& j, const std::string& prefix) {
   }
   r.finish();
   validate(s, prefix);
+  resolve_impact(s, prefix);
   return s;
 }
 
@@ -343,6 +370,12 @@ json to_json(const Scenario& s) {
   j["impact"] = {{"enabled", im.enabled}, {"time_s", im.time_s}, {"mass_kg", im.mass_kg}};
   if (im.target_peak_m)
     j["impact"]["target_peak_m"] = *im.target_peak_m;
+  else if (im.impulse_N_s)
+    j["impact"]["impulse_N_s"] = *im.impulse_N_s;
+  else if (im.peak_force_N)
+    j["impact"]["peak_force_N"] = *im.peak_force_N;
+  else if (im.initial_tip_deflection_m)
+    j["impact"]["initial_tip_deflection_m"] = *im.initial_tip_deflection_m;
   else
     j["impact"]["speed_m_s"] = im.speed_m_s;
   if (im.position_m) j["impact"]["position_m"] = *im.position_m;
@@ -363,12 +396,23 @@ json to_json(const Scenario& s) {
   return j;
 }
 
+Scenario default_scenario() {
+  Scenario s;
+  s.description = "Table 1 + Sec 8 motion, impact calibrated to an uncontrolled peak of 0.0881 m, exact model (1 mode), "
+                  "Sec 8 absorber, 2:1 tuning";
+  s.model = "exact";
+  s.impact.target_peak_m = kDefaultTargetPeak_m;
+  return s;
+}
+
+Scenario paper_scenario() {
+  Scenario s;
+  s.description = "Table 1 + Sec 8 motion + printed impact (0.05 kg at 0.3 m/s) + Sec 8 absorber, 2:1 tuning, eqs (25)-(26)";
+  return s;
+}
+
 const json& default_scenario_json() {
-  static const json j = [] {
-    Scenario s;
-    s.description = "Table 1 + Sec 8 motion + printed impact (0.05 kg at 0.3 m/s) + default absorber, 2:1 tuning";
-    return to_json(s);
-  }();
+  static const json j = to_json(default_scenario());
   return j;
 }
 
@@ -405,6 +449,11 @@ void apply_dotted_override(Scenario& s, const std::string& name, const std::stri
     throw InputError("--set " + name, value, ptr.parent_pointer().to_string() + " is not an object in the scenario");
   json v = json::parse(value, nullptr, false);
   if (v.is_discarded()) v = value;
+  // An impact size replaces the scenario's (speed, calibration, impulse, ...), as in a file.
+  const std::vector<std::string>& kinds = impact_kind_keys();
+  if (ptr.parent_pointer().to_string() == "/impact" && std::find(kinds.begin(), kinds.end(), ptr.back()) != kinds.end() &&
+      j.contains("impact") && j["impact"].is_object())
+    for (const std::string& k : kinds) j["impact"].erase(k);
   j[ptr] = v;
   try {
     s = parse_scenario(j);
@@ -465,6 +514,9 @@ void apply_override(Scenario& s, const std::string& assignment) {
   } else if (name == "speed_m_s") {
     s.impact.speed_m_s = x;
     s.impact.target_peak_m.reset();
+    s.impact.impulse_N_s.reset();
+    s.impact.peak_force_N.reset();
+    s.impact.initial_tip_deflection_m.reset();
     if (x < 0) throw InputError("--set " + name, value, kNonNegative);
   } else {
     throw InputError("--set", name,

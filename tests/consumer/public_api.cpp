@@ -33,6 +33,7 @@ int main() {
   validate(sc);
   const Scenario again = parse_scenario(to_json(sc));
   check(to_json(again) == to_json(sc), "scenario: to_json / parse_scenario round trip", 1, 1);
+  sc = paper_scenario();  // from here on the paper's equations (eqs 25-26), calibrated below
 
   // invalid input: the JSON pointer and the rule in the message (InputError).
   try {

@@ -5,6 +5,9 @@
 // (b4 = 2 b3 makes the phi_dot^2 and phi phi_ddot terms exactly its Lagrange terms), so the
 // flexible mass matrix and the generalised momenta below are those of the printed equations.
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "absorber/model/coefficients.hpp"
 #include "absorber/model/motion.hpp"
@@ -46,5 +49,36 @@ struct ImpactOutcome {
 // Applies the impulsive impact (JointsLocked or Full) to x; for Pulse nothing is applied here
 // and the outcome holds h and the impulse only (the force acts in the simulation).
 ImpactOutcome apply_impact(const Model& model, const Coefficients& c, const JointState& joints, FlexState& x);
+
+// The impact in a designer's terms, whatever the scenario gave it as (speed, calibration, impulse,
+// force pulse, tip deflection): for every report and summary. The arm-side numbers are the bare
+// arm's first mode at rest with the joints held, the same closed form that resolves a deflection
+// (impulse_per_tip_deflection_N_s_per_m), so they do not depend on the design.
+struct ImpactEquivalents {
+  bool enabled = true;
+  std::string given;                 // the scenario's key: speed_m_s, target_peak_m, impulse_N_s, ...
+  double impulse_N_s = 0.0;          // M0 v0, as eq (18) applies it
+  double position_m = 0.0;           // along link 2
+  double impactor_mass_kg = 0.0, impactor_speed_m_s = 0.0;  // the scenario's impactor
+  double tool_mass_kg = 2.0, tool_speed_m_s = 0.0;          // the same impulse from a 2 kg tool
+  double tip_velocity_jump_m_s = 0.0;  // the bare arm's tip
+  double tip_deflection_m = 0.0;       // the bare arm's first-mode tip amplitude
+  double first_period_s = 0.0;         // the bare arm's first period, 2 pi / omega
+  // A finite pulse against the instantaneous impulse: the residual first-mode amplitude it leaves,
+  // as a fraction of the impulse's (closed form for an undamped mode). With "mode": "pulse" the
+  // rectangle that is simulated; with peak_force_N otherwise the half-sine that the impulse stands for.
+  std::optional<std::string> pulse_shape;
+  std::optional<double> peak_force_N, pulse_duration_s, pulse_residual_factor;
+};
+ImpactEquivalents impact_equivalents(const Model& model);
+nlohmann::json impact_equivalents_json(const ImpactEquivalents& e);
+// One line: "an impulse of 26.2 N s at x2 = 1 m (0.05 kg at 523 m/s, or a 2 kg tool at 13.1 m/s): ...".
+std::string impact_sentence(const ImpactEquivalents& e);
+
+// Residual amplitude of an undamped oscillator of period T after a force pulse of duration d, over
+// that after the impulse of the same area: |cos(pi d/T)| / |1 - (2 d/T)^2| for a half-sine (pi/4 at
+// d = T/2), 2 |sin(pi d/T)| / (2 pi d/T) for a rectangle.
+double half_sine_residual_factor(double duration_s, double period_s);
+double rectangular_residual_factor(double duration_s, double period_s);
 
 }  // namespace absorber

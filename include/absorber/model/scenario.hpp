@@ -88,12 +88,20 @@ enum class ImpactMode {
 };
 std::string to_string(ImpactMode mode);
 
+// How big the impact is: one of these kinds (docs/scenario.md, "impact"). Every kind but the
+// calibration is resolved to speed_m_s, the impulse over mass_kg, when the scenario is read
+// (resolve_impact), so the dynamics always apply the impulse M0 v0 of eq (18).
 struct ImpactSettings {
   bool enabled = true;
   double time_s = 10.0;
   double mass_kg = 0.05;
   double speed_m_s = 0.3;          // relative speed; resolved by calibration when target given
   std::optional<double> target_peak_m;  // calibrate speed so the uncontrolled peak equals this
+  std::optional<double> impulse_N_s;    // an impulse at position_m
+  std::optional<double> peak_force_N;   // a half-sine force pulse of pulse_duration_s: impulse 2 F d / pi
+  // The bare arm's first-mode tip amplitude: the impulse that gives it (m11 omega d / (u(xp) u(l2)),
+  // the same first-mode energy as a release from this static deflection).
+  std::optional<double> initial_tip_deflection_m;
   std::optional<double> position_m;  // along link 2 (x2); default (empty) the endpoint l2
   double direction_x2 = 0.0;       // unit direction of the impulse in the link-2 frame;
   double direction_y2 = 1.0;       // default perpendicular to x2, in plane
@@ -151,10 +159,36 @@ inline constexpr const char* kModesLimitWhy = "each mode's frequency is ~7 times
 inline constexpr double kMaxHorizonS = 10000.0;
 inline constexpr int kMaxModalDampingRatios = 8;
 
-// The embedded default as JSON (also what `absorber-sim --print-default` shows).
+// The one default of every program and of Python (absorber-sim without a scenario, a scenario
+// file's missing keys, absorber.Model({})): the main job's scenario, Table 1 + the Sec 8 motion and
+// absorber in the exact-kinematics model with the impact calibrated so that the arm alone peaks at
+// the paper's 0.0881 m. The Scenario struct's own member defaults are the paper as printed (eqs
+// (25)-(26), 0.05 kg at 0.3 m/s): paper_scenario(), one scenario file or --set away.
+inline constexpr double kDefaultTargetPeak_m = 0.0881;  // Fig 5's uncontrolled peak
+Scenario default_scenario();
+Scenario paper_scenario();
+
+// The default as JSON (also what `absorber-sim --print-default` shows).
 const nlohmann::json& default_scenario_json();
 
-// Parses `j` over the default; every key is checked (unknown keys, types, ranges).
+// The names of the impact's size, of which a scenario gives one.
+const std::vector<std::string>& impact_kind_keys();  // speed_m_s, target_peak_m, impulse_N_s, ...
+
+// Resolves an impulse, force pulse or tip deflection to impact.speed_m_s (the one place; the
+// deflection needs the arm's first mode). parse_scenario calls it; a program that sets one of them
+// on a Scenario calls it before building the Model. Throws InputError.
+void resolve_impact(Scenario& s, const std::string& pointer_prefix = "");
+
+// The impulse of a half-sine force pulse: 2 F d / pi.
+double half_sine_impulse_N_s(double peak_force_N, double duration_s);
+
+class Model;
+// The impulse across link 2 at the impact point per metre of the bare arm's first-mode tip
+// amplitude: m11 omega / (u(xp) u(l2)), the arm at rest, joints held (eq 18). Infinite for an
+// impact along the link.
+double impulse_per_tip_deflection_N_s_per_m(const Model& model);
+
+// Parses `j` over default_scenario(); every key is checked (unknown keys, types, ranges).
 // `pointer_prefix` is prepended to JSON pointers in errors (e.g. "/scenario" in a bounds file).
 // Throws InputError.
 Scenario parse_scenario(const nlohmann::json& j, const std::string& pointer_prefix = "");
