@@ -10,6 +10,7 @@
 #include "report/atomic_file.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
+#include "absorber/dynamics/impact.hpp"
 #include "absorber/model/model.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/analysis/slow_flow.hpp"
@@ -32,6 +33,7 @@ struct SimCommand {
   const std::string& out_dir;
   bool coefficients, quiet, report;
   int modal_check_extra_modes;  // 0: no modal check
+  bool record_full;             // response.csv: every step, or decimated (cli::decimate_response)
 };
 
 void write_modal_amplitudes(const std::filesystem::path& dir, const SlowFlowResult& sf) {
@@ -52,6 +54,7 @@ int run_slow_flow_command(const SimCommand& c) {
     start_run_directory(out_dir);  // this run owns the directory's run files
     nlohmann::json summary = slow_flow_summary_json(model, *design, sf);
     summary["scenario_input"] = to_json(c.scenario);
+    summary["impact"] = impact_equivalents_json(impact_equivalents(model));
     write_modal_amplitudes(dir, sf);
     write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
     if (c.report) {
@@ -105,7 +108,12 @@ int run_simulation_command(const SimCommand& c) {
     summary["coefficients"] = coeffs;
     summary["simulation_wall_time_s"] = wall_s;  // this one simulation (bench/scipy_peer.py reads it)
     summary["scenario_input"] = to_json(c.scenario);
-    write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, res.response); });
+    summary["impact"] = impact_equivalents_json(impact_equivalents(model));
+    summary["response_csv"] = c.record_full ? "every sample (--record full)"
+                                            : "decimated: per 20 ms the smallest and largest endpoint deflection and the "
+                                              "largest |beta| (--record full: every sample)";
+    const Response kept = c.record_full ? res.response : cli::decimate_response(res.response);
+    write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, kept); });
     write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
     if (c.report) {
       for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, true}))) std::cerr << "report: " << f << "\n";
@@ -115,6 +123,7 @@ int run_simulation_command(const SimCommand& c) {
   }
   if (!c.quiet && !c.coefficients) {
     std::cout << summary_text(model, design, res, activation);
+    std::cout << "  impact equivalents: " << impact_sentence(impact_equivalents(model)) << "\n";
     if (modal) std::cout << "  " << modal->message << "\n";
   }
   return 0;
@@ -127,14 +136,15 @@ int main(int argc, char** argv) {
   cli::ScenarioSource src;
   std::string out_dir;
   bool coefficients = false, print_default = false, quiet = false;
-  app.add_option("--scenario", src.scenario_file, "scenario JSON file (default: the embedded default)");
+  app.add_option("--scenario", src.scenario_file,
+                 "scenario JSON file (default: the main job's scenario, as bounds/paper.json; --print-default shows it)");
   app.add_option("--bounds", src.bounds_file, "bounds JSON file: its \"scenario\" member is used");
   app.add_option("--set", src.overrides,
                  "override NAME=VALUE: a design value (m3_kg, c2, rc3_m, r_m, beta0_rad, speed_m_s) or any scenario key by its "
                  "dotted path (arm.link_damping_ratio=0.005)");
   app.add_flag("--no-absorber", src.no_absorber, "the arm without absorber");
   app.add_option("--model", src.model,
-                 "paper (eqs 25-26, the default here), exact, or slowflow (the modulation equations 56-61 of eqs 25-26)");
+                 "exact (the default's), paper (eqs 25-26), or slowflow (the modulation equations 56-61 of eqs 25-26)");
   SlowFlowOptions slow;
   slow.sample_interpolant_degree = 5;  // modal_amplitudes.csv is for people: the finer output
   slow.sample_interval_s = 0.01;
@@ -146,7 +156,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir,
                  "write DIR/summary.json, DIR/response.csv (not for slowflow) and DIR/modal_amplitudes.csv (with an absorber)");
   app.add_flag("--coefficients", coefficients, "print the coefficients of eqs (25)-(29), (64) as JSON");
-  app.add_flag("--print-default", print_default, "print the embedded default scenario and exit");
+  app.add_flag("--print-default", print_default, "print the default scenario and exit");
+  std::string record = "decimated";
+  app.add_option("--record", record,
+                 "response.csv: decimated (default; per 20 ms the extremes of the endpoint deflection and |beta|) or full "
+                 "(every sample)");
   app.add_flag("--quiet", quiet, "no summary on stdout");
   bool report = false;
   app.add_flag("--report", report,
@@ -170,18 +184,19 @@ int main(int argc, char** argv) {
       throw InputError("--epsilon", std::to_string(slow.epsilon), "must be in (0, 1]");
     if (polar) slow.form = SlowFlowForm::Polar;
     if (report && out_dir.empty()) throw InputError("--report", "set", "needs --out DIR");
+    if (record != "decimated" && record != "full") throw InputError("--record", record, "must be decimated or full");
     const Scenario scenario = cli::load_scenario(src);
-    const Model model = build_model(scenario);
-    const auto design = model.default_design();
+    // Every check on the inputs before the calibration, which simulates.
+    const auto design = Model::uncalibrated(scenario).default_design();
     // The optimiser's rules for a buildable design hold here too (one validation for both).
     if (design)
-      if (const auto why = design_rejection(model, *design)) throw InputError("/absorber/design: " + *why);
-    if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
-    const auto dir = std::filesystem::path(out_dir);
+      if (const auto why = design_rejection(Model::uncalibrated(scenario), *design)) throw InputError("/absorber/design: " + *why);
     if (modal_check < 0 || modal_check > kMaxModesAccepted - 1)
       throw InputError("--modal-check", std::to_string(modal_check), "must be in [1, " + std::to_string(kMaxModesAccepted - 1) + "]");
     if (modal_check > 0 && !design) throw InputError("--modal-check", "set", "checks a design: not with --no-absorber");
-    const SimCommand command{scenario, model, design, slow, out_dir, coefficients, quiet, report, modal_check};
+    if (!out_dir.empty()) cli::check_output_directory(out_dir);  // before the simulation
+    const Model model = build_model(scenario);
+    const SimCommand command{scenario, model, design, slow, out_dir, coefficients, quiet, report, modal_check, record == "full"};
     if (slow_flow) {
       if (!design) throw InputError("--no-absorber", "set", "the slow flow needs an absorber (a2 is its mode)");
       if (!design->is_rod())

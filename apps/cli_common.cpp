@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -56,7 +58,46 @@ void apply_model_flags(Scenario& s, const std::string& model, int modes) {
   }
 }
 
+std::string find_bounds_file(const std::string& given, std::string* looked_in) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(given);
+  if (given.empty() || fs::exists(p, ec) || p.is_absolute()) return given;
+  // Only a name, or bounds/NAME as the repository's commands write it.
+  const fs::path rel = p.has_parent_path() && p.parent_path() == "bounds" ? p.filename() : p;
+  if (rel.has_parent_path()) {
+    if (looked_in) *looked_in = fs::absolute(p, ec).string();
+    return "";
+  }
+  std::vector<fs::path> dirs;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / ABSORBER_DATADIR_RELATIVE / "absorber" / "bounds");
+  dirs.emplace_back(ABSORBER_INSTALLED_BOUNDS_DIR);
+  dirs.emplace_back(ABSORBER_SOURCE_BOUNDS_DIR);
+  std::string tried = fs::absolute(p, ec).string();
+  for (const fs::path& d : dirs) {
+    const fs::path f = d.lexically_normal() / rel;
+    if (fs::is_regular_file(f, ec)) return f.string();
+    tried += ", " + f.string();
+  }
+  if (looked_in) *looked_in = tried;
+  return "";
+}
+
 int parse_command_line(CLI::App& app, const std::string& program, int argc, char** argv) {
+  for (const char* flag : {"--bounds", "--rod", "--tmd", "--nes"}) {
+    if (CLI::Option* o = app.get_option_no_throw(flag)) {
+      o->transform(CLI::Validator(
+          [](std::string& value) {
+            std::string looked_in;
+            const std::string found = find_bounds_file(value, &looked_in);
+            if (found.empty()) return value + ": no such file (looked in " + looked_in + ")";
+            value = found;
+            return std::string();
+          },
+          "FILE", "bounds file"));
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -88,6 +129,42 @@ int report(const std::string& dir, const std::string& gnuplot, const std::string
 void check_export_format(const std::string& format) {
   if (!format.empty() && format != "svg" && format != "pdf" && format != "png")
     throw InputError("--export-figures", format, "must be svg, pdf or png");
+}
+
+Response decimate_response(const Response& r, double window_s) {
+  const std::size_t n = r.t_s.size();
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < n;) {
+    const double end = r.t_s[i] + window_s;
+    std::size_t lo = i, hi = i, beta = i, j = i;
+    for (; j < n && (j == i || r.t_s[j] < end); ++j) {
+      if (r.endpoint_deflection_m[j] < r.endpoint_deflection_m[lo]) lo = j;
+      if (r.endpoint_deflection_m[j] > r.endpoint_deflection_m[hi]) hi = j;
+      if (std::abs(r.beta_rad[j]) > std::abs(r.beta_rad[beta])) beta = j;
+    }
+    for (std::size_t k : {lo, hi, beta}) keep.push_back(k);
+    i = j;
+  }
+  if (n > 0) keep.push_back(0), keep.push_back(n - 1);
+  std::sort(keep.begin(), keep.end());
+  keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+  auto pick = [&](const std::vector<double>& v) {
+    std::vector<double> out;
+    if (v.size() != n) return out;  // a series not recorded stays empty
+    out.reserve(keep.size());
+    for (std::size_t k : keep) out.push_back(v[k]);
+    return out;
+  };
+  Response d;
+  d.t_s = pick(r.t_s);
+  d.endpoint_deflection_m = pick(r.endpoint_deflection_m);
+  d.phi1_m = pick(r.phi1_m);
+  d.beta_rad = pick(r.beta_rad);
+  d.phi1_rate_m_s = pick(r.phi1_rate_m_s);
+  d.beta_rate_rad_s = pick(r.beta_rate_rad_s);
+  d.dissipated_energy_J = pick(r.dissipated_energy_J);
+  d.absorber_dissipated_energy_J = pick(r.absorber_dissipated_energy_J);
+  return d;
 }
 
 int run_guarded(const std::string& program, const std::function<int()>& body) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "absorber/dynamics/simulate.hpp"
 #include "absorber/model/scenario.hpp"
 
 namespace absorber::cli {
@@ -29,8 +30,16 @@ void apply_model_flags(Scenario& s, const std::string& model, int modes);
 // --no-absorber. Throws InputError.
 Scenario load_scenario(const ScenarioSource& src);
 
+// A bounds file as a flag names it: the path itself when it exists or names a directory; a bare
+// name (paper.json, or bounds/paper.json) that is not there is looked up in the installed bounds
+// (<prefix>/share/absorber/bounds beside the program, then the configured prefix's), then in the
+// source tree's bounds/ (the programs of a build tree). Returns the path to read, or "" with
+// `looked_in` listing every place tried.
+std::string find_bounds_file(const std::string& given, std::string* looked_in = nullptr);
+
 // Parses the command line; returns the exit status to leave with (help: 0, a bad flag: 2), or
-// -1 to go on.
+// -1 to go on. --bounds, --rod, --tmd and --nes go through find_bounds_file: a name found nowhere
+// is a bad flag naming where it looked.
 int parse_command_line(CLI::App& app, const std::string& program, int argc, char** argv);
 
 // Computes the reproduction table into DIR/reproduction.json and DIR/reproduction.md.
@@ -44,6 +53,13 @@ void check_export_format(const std::string& format);
 // The output directory, checked before any work: created if missing, and a file can be written in
 // it. Throws InputError naming --out, so that a long run never ends unable to write its result.
 void check_output_directory(const std::string& dir);
+
+// response.csv by default: per window of window_s (20 ms, under the link's ~28 ms period, so
+// each window holds about one crest and one trough), the samples of the smallest and the largest
+// endpoint deflection and of the largest |beta|, in time order, plus the first and last samples.
+// The extremes of delta and beta over the run are those of the full record, to the bit.
+inline constexpr double kResponseWindow_s = 0.02;
+Response decimate_response(const Response& r, double window_s = kResponseWindow_s);
 
 // Runs body(); InputError -> message on stderr and exit 2; other errors -> exit 1.
 int run_guarded(const std::string& program, const std::function<int()>& body);
