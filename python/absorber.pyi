@@ -4,7 +4,8 @@ from typing import Any, Callable, Optional, Union
 import numpy as np
 
 def default_scenario() -> dict[str, Any]:
-    """The embedded default scenario (Table 1, Sec 8's motion and design) as a dict."""
+    """The default scenario (the main job's: Table 1, Sec 8's motion and absorber, exact model, impact
+    calibrated to an uncontrolled peak of 0.0881 m) as a dict; Model() and Model({}) build it."""
 
 class Model:
     """An immutable, calibrated model of a scenario dict (ValueError names the JSON pointer and rule)."""
@@ -15,6 +16,8 @@ class Model:
     def impact_speed_m_s(self) -> float: ...
     @property
     def threshold_m(self) -> float: ...
+    @property
+    def impact(self) -> dict[str, Any]: ...  # impulse_N_s, impactor and 2 kg tool speeds, the bare arm's tip jump
     @property
     def calibrated(self) -> bool: ...
     @property
@@ -43,7 +46,8 @@ class Simulation:
     def to_dict(self) -> dict[str, Any]: ...
 
 def simulate(model: Model, design: Optional[dict[str, Any]] = None, record: bool = True, absorber: bool = True) -> Simulation:
-    """Simulates with a design dict (keys as in a scenario's "absorber"); absorber=False: the arm alone."""
+    """Simulates with a design dict (keys as in a scenario's "absorber", and c2 for c2_N_m_s_per_rad);
+    absorber=False: the arm alone."""
 
 def slow_flow(model: Model, design: Optional[dict[str, Any]] = None) -> dict[str, Any]:
     """The slow flow of a rod design: absorber-sim --model slowflow's summary."""

@@ -15,6 +15,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/core/error.hpp"
+#include "absorber/dynamics/impact.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/report/summary.hpp"
 #include "absorber/search/optimize.hpp"
@@ -43,10 +44,13 @@ AbsorberDesign design_of(const Model& model, const py::object& design) {
   if (d.contains("family") && d.at("family") != j["absorber"]["family"]) {  // another family: start from its defaults
     j["absorber"] = {{"enabled", true}};  // (beta0 stays the model's: the simulation reads it there)
   }
+  // "c2", the paper's name for the rod's damper, as the programs' --set c2 takes it.
+  if (d.contains("c2") && d.contains("c2_N_m_s_per_rad"))
+    throw InputError("/absorber/c2", d.at("c2").dump(), "give either c2 or c2_N_m_s_per_rad (the same damper), not both");
   for (auto it = d.begin(); it != d.end(); ++it) {
     if (it.key() == "beta0_rad" || it.key() == "enabled" || it.key() == "tuning")
       throw InputError("/absorber/" + it.key(), it.value().dump(), "belongs to the scenario (Model), not to a design");
-    j["absorber"][it.key()] = it.value();
+    j["absorber"][it.key() == "c2" ? "c2_N_m_s_per_rad" : it.key()] = it.value();
   }
   return parse_scenario(j).absorber.design;
 }
@@ -81,7 +85,7 @@ PYBIND11_MODULE(absorber, m) {
   });
 
   m.def("default_scenario", [] { return to_python(default_scenario_json()); },
-        "The embedded default scenario (Table 1, Sec 8's motion and design) as a dict.");
+        "The default scenario as a dict: the main job's (Table 1, Sec 8's motion and absorber, exact model, impact calibrated to an uncontrolled peak of 0.0881 m).");
 
   py::class_<PyModel>(m, "Model", "An immutable, calibrated model of a scenario (build_model).")
       .def(py::init([](const py::object& scenario) {
@@ -93,6 +97,8 @@ PYBIND11_MODULE(absorber, m) {
            py::arg("scenario") = py::none(), "Validates the scenario dict (as absorber-sim --scenario would) and builds the model.")
       .def_property_readonly("scenario", [](const PyModel& p) { return to_python(to_json(p.model->scenario())); })
       .def_property_readonly("impact_speed_m_s", [](const PyModel& p) { return p.model->impact_speed_m_s(); })
+      .def_property_readonly("impact", [](const PyModel& p) { return to_python(impact_equivalents_json(impact_equivalents(*p.model))); },
+                             "the impact as an impulse [N s], the impactor's and a 2 kg tool's speed, the bare arm's tip jump and amplitude")
       .def_property_readonly("threshold_m", [](const PyModel& p) { return p.model->threshold_m(); })
       .def_property_readonly("calibrated", [](const PyModel& p) { return p.model->calibrated(); })
       .def_property_readonly("uncontrolled_peak_m", [](const PyModel& p) { return p.model->uncontrolled().peak_endpoint_deflection_m; })
