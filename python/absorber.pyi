@@ -8,7 +8,8 @@ def default_scenario() -> dict[str, Any]:
     calibrated to an uncontrolled peak of 0.0881 m) as a dict; Model() and Model({}) build it."""
 
 class Model:
-    """An immutable, calibrated model of a scenario dict (ValueError names the JSON pointer and rule)."""
+    """An immutable, calibrated model of a scenario dict over the default (None or {}: the default itself);
+    ValueError names the JSON pointer and rule."""
     def __init__(self, scenario: Optional[dict[str, Any]] = None) -> None: ...
     @property
     def scenario(self) -> dict[str, Any]: ...

@@ -62,7 +62,11 @@ struct PySimulation {
   std::optional<AbsorberDesign> design;
   SimulationResult result;
   std::optional<ActivationEstimate> activation;
-  json summary() const { return summary_json(*model, design, result, activation); }
+  json summary() const {  // absorber-sim's summary.json (which adds the impact equivalents to summary_json)
+    json j = summary_json(*model, design, result, activation);
+    j["impact"] = impact_equivalents_json(impact_equivalents(*model));
+    return j;
+  }
 };
 
 struct PyModel {

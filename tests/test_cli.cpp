@@ -368,6 +368,9 @@ TEST(Cli, ModelFlag) {
   // The exact model tunes to its own omega_phi, a little below the paper model's (rod inertia).
   EXPECT_LT(j["omega_phi_rad_s"].get<double>(), 226.64);
   EXPECT_GT(j["omega_phi_rad_s"].get<double>(), 226.0);
+  // The default model is exact; --model paper asks for eqs (25)-(26).
+  ASSERT_EQ(run_cli("--scenario " + scenario + " --model paper --quiet --out " + (d / "p").string()).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(d / "p" / "summary.json"))["model"], "paper");
   fs::remove_all(d);
 }
 
@@ -404,7 +407,7 @@ TEST(Cli, SlowFlowWritesModalAmplitudes) {
   EXPECT_FALSE(fs::exists(d / "o" / "response.csv"));
 
   // The full run of the printed impact reports the same threshold and that it does not engage.
-  const CliRun full = run_cli("--out " + (d / "f").string());
+  const CliRun full = run_cli("--model paper --set speed_m_s=0.3 --out " + (d / "f").string());
   ASSERT_EQ(full.status, 0) << full.output;
   std::ifstream fin(d / "f" / "summary.json");
   const auto jf = nlohmann::json::parse(fin);

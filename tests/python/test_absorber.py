@@ -37,7 +37,7 @@ def run(cmd):
     return r
 
 
-def numbers(d, skip=("simulation_wall_time_s", "scenario_input", "coefficients")):
+def numbers(d, skip=("simulation_wall_time_s", "scenario_input", "coefficients", "response_csv")):
     return {k: v for k, v in d.items() if k not in skip}
 
 
