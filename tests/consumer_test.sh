@@ -21,6 +21,14 @@ out=$("$work/build/sweep" "$work/b.json" 0.1 0.2)
 echo "$out"
 rows=$(echo "$out" | grep -c -E '^0\.(1|2),')
 [ "$rows" -eq 2 ] || { echo "expected 2 rows, got $rows"; exit 1; }
+# The bounds files are installed and found by name from any directory, the installed ones first.
+for f in "$source_dir"/bounds/*.json; do
+  cmp -s "$f" "$work/prefix/share/absorber/bounds/$(basename "$f")" || { echo "not installed: bounds/$(basename "$f")"; exit 1; }
+done
+msg=$(cd "$work" && "$work/prefix/bin/absorber-opt" --bounds no-such.json --out o 2>&1) && { echo "a missing bounds file was accepted"; exit 1; }
+case "$msg" in *"looked in $work/no-such.json, $work/prefix/share/absorber/bounds/no-such.json"*) ;; *) echo "unexpected: $msg"; exit 1;; esac
+msg=$(cd "$work" && "$work/prefix/bin/absorber-opt" --bounds paper.json --iterations 1000000000 --out o 2>&1) && { echo "no limit"; exit 1; }
+case "$msg" in *"must be <= 1e+06"*) ;; *) echo "paper.json not found from $work: $msg"; exit 1;; esac
 # The public surface (tests/consumer/public_api.cpp): every check prints its reference; any failure exits 1.
 "$work/build/public_api"
 # Only the public headers are installed: no internal one (src/<layer>/*.hpp) leaks into the prefix.
