@@ -42,6 +42,8 @@ absorber_test(test_compare)
 absorber_test(test_web_page)
 absorber_test(test_cli)
 add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
+absorber_test(test_cli_defaults)
+add_dependencies(test_cli_defaults absorber-sim absorber-opt)
 
 # absorber-opt under mpirun -np 2 against its threaded run (issue 16), when MPI was found.
 find_program(MPIRUN mpirun)
