@@ -76,6 +76,13 @@ TEST(Scenario, PartialFileOverlaysTheDefault) {
   EXPECT_EQ(s.arm.tip_mass_kg, 0.5);
   EXPECT_DOUBLE_EQ(s.arm.l2_m, 1.0);
   EXPECT_EQ(s.model, "exact");
+  // No impact: the default's calibration goes with it (a calibration given with it is refused).
+  EXPECT_FALSE(parse_scenario(json::parse(R"({"impact": {"enabled": false}})")).impact.target_peak_m.has_value());
+  EXPECT_EQ(error_of(json::parse(R"({"impact": {"enabled": false, "target_peak_m": 0.05}})")),
+            "/impact/target_peak_m = 0.05: calibration needs an enabled impact");
+  Scenario t = default_scenario();
+  apply_override(t, "impact.enabled=false");
+  EXPECT_FALSE(t.impact.enabled || t.impact.target_peak_m.has_value());
 }
 
 TEST(Scenario, BadInputNamesPointerValueAndRule) {

@@ -172,6 +172,8 @@ void read_impact_kind(ObjectReader& r, ImpactSettings& im) {
 
 void read_impact(ObjectReader& r, ImpactSettings& im) {
   r.boolean("enabled", im.enabled);
+  // No impact: nothing to calibrate (the default's calibration goes; one given here is refused).
+  if (r.has("enabled") && !im.enabled && !r.has("target_peak_m")) im.target_peak_m.reset();
   r.number("time_s", im.time_s, non_negative, kNonNegative);
   r.number("mass_kg", im.mass_kg, positive, kPositive);
   read_impact_kind(r, im);
@@ -454,6 +456,8 @@ void apply_dotted_override(Scenario& s, const std::string& name, const std::stri
   if (ptr.parent_pointer().to_string() == "/impact" && std::find(kinds.begin(), kinds.end(), ptr.back()) != kinds.end() &&
       j.contains("impact") && j["impact"].is_object())
     for (const std::string& k : kinds) j["impact"].erase(k);
+  if (ptr.to_string() == "/impact/enabled" && v == false && j.contains("impact") && j["impact"].is_object())
+    j["impact"].erase("target_peak_m");  // no impact, nothing to calibrate
   j[ptr] = v;
   try {
     s = parse_scenario(j);
