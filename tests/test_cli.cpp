@@ -8,54 +8,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-namespace fs = std::filesystem;
-
-namespace {
-
-struct CliRun {
-  int status;
-  std::string output;  // stdout + stderr
-};
-
-CliRun run_program(const std::string& program, const std::string& args) {
-  const std::string cmd = program + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-CliRun run_cli(const std::string& args) { return run_program(ABSORBER_SIM, args); }
-
-fs::path temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("absorber-cli-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string write(const fs::path& dir, const std::string& name, const std::string& text) {
-  std::ofstream(dir / name) << text;
-  return (dir / name).string();
-}
-
-void expect_bad(const std::string& args, const std::string& message) {
-  const fs::path out = temp_dir("bad");
-  const CliRun r = run_cli(args + " --out " + (out / "o").string());
-  EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
-  EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
-  EXPECT_FALSE(fs::exists(out / "o" / "summary.json")) << args;
-  EXPECT_FALSE(fs::exists(out / "o" / "response.csv")) << args;
-  fs::remove_all(out);
-}
-
-}  // namespace
+#include "cli_test_helpers.hpp"
 
 TEST(Cli, BadInputExitsTwoWithTheRule) {
   const fs::path d = temp_dir("inputs");
@@ -75,14 +34,20 @@ TEST(Cli, BadInputExitsTwoWithTheRule) {
   expect_bad("--scenario /nonexistent/file.json", "cannot open file");
   expect_bad("--bounds " + write(d, "i.json", R"({"scenario": {"arm": {"l1_m": -1}}})"), "/scenario/arm/l1_m = -1: must be > 0");
   expect_bad("--frobnicate", "frobnicate");
+  expect_bad("--scenario " + write(d, "j.json", R"({"impact": {"impulse_N_s": 3, "initial_tip_deflection_m": 0.01}})"),
+             "/impact/initial_tip_deflection_m = 0.01: give one impact size, not two (impulse_N_s is given too");
+  expect_bad("--scenario " + write(d, "k.json", R"({"impact": {"peak_force_N": -5}})"), "/impact/peak_force_N = -5: must be >= 0");
+  expect_bad("--set impact.impulse_N_s=-2", "--set impact.impulse_N_s = -2: must be >= 0");
+  expect_bad("--record sparse", "--record = sparse: must be decimated or full");
   fs::remove_all(d);
 }
 
 TEST(Cli, GoodRunWritesSummaryAndResponse) {
   const fs::path d = temp_dir("good");
-  const std::string scenario = write(d, "s.json", R"({"simulation": {"t_end_s": 12}, "metrics": {"residual_window_s": 1}})");
-  const CliRun r = run_cli("--scenario " + scenario + " --set m3_kg=0.0507 --set c2=0.0009 --set rc3_m=0.1031 --set r_m=0.6013 --out " +
-                    (d / "o").string());
+  const std::string scenario = write(d, "s.json", R"({"model": "paper", "impact": {"speed_m_s": 0.3},
+      "simulation": {"t_end_s": 12}, "metrics": {"residual_window_s": 1}})");
+  const CliRun r = run_cli("--scenario " + scenario + " --set m3_kg=0.0507 --set c2=0.0009 --set rc3_m=0.1031 --set r_m=0.6013 " +
+                           "--record full --out " + (d / "o").string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(d / "o" / "summary.json");
   const auto j = nlohmann::json::parse(in);
@@ -276,6 +241,9 @@ TEST(Cli, ModelFlag) {
   // The exact model tunes to its own omega_phi, a little below the paper model's (rod inertia).
   EXPECT_LT(j["omega_phi_rad_s"].get<double>(), 226.64);
   EXPECT_GT(j["omega_phi_rad_s"].get<double>(), 226.0);
+  // The default model is exact; --model paper asks for eqs (25)-(26).
+  ASSERT_EQ(run_cli("--scenario " + scenario + " --model paper --quiet --out " + (d / "p").string()).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(d / "p" / "summary.json"))["model"], "paper");
   fs::remove_all(d);
 }
 
@@ -312,7 +280,7 @@ TEST(Cli, SlowFlowWritesModalAmplitudes) {
   EXPECT_FALSE(fs::exists(d / "o" / "response.csv"));
 
   // The full run of the printed impact reports the same threshold and that it does not engage.
-  const CliRun full = run_cli("--out " + (d / "f").string());
+  const CliRun full = run_cli("--model paper --set speed_m_s=0.3 --out " + (d / "f").string());
   ASSERT_EQ(full.status, 0) << full.output;
   std::ifstream fin(d / "f" / "summary.json");
   const auto jf = nlohmann::json::parse(fin);
