@@ -78,6 +78,7 @@ add_library(absorber
   src/search/optimize.cpp
   src/search/compare.cpp
   src/search/landscape.cpp
+  src/search/convergence.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)
   src/report/summary.cpp
   src/report/atomic_file.cpp
