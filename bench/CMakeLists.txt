@@ -18,6 +18,11 @@ if(Pagmo_FOUND)
   # The engine's problem suite (ZDT1-4, 6, DTLZ2) beside nsga2 and nspso: where engine changes are chosen.
   add_executable(bench_mopso_suite bench_mopso_suite.cpp)
   target_link_libraries(bench_mopso_suite PRIVATE absorber_internal Pagmo::pagmo)
+  # Runtime distributions (COCO / BBOB method): evaluations to a target over many runs, ours beside
+  # pagmo's pso_gen, sade, cmaes and NLopt's CRS2.
+  add_executable(bench_runtime_distribution bench_runtime_distribution.cpp)
+  target_link_libraries(bench_runtime_distribution PRIVATE absorber_internal Pagmo::pagmo NLopt::nlopt OpenMP::OpenMP_CXX)
+  target_compile_definitions(bench_runtime_distribution PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()
   message(STATUS "pagmo2 not found: bench_pagmo is not built (apt-get install libpagmo-dev)")
 endif()

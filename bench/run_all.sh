@@ -17,6 +17,7 @@ if [ $QUICK = 1 ]; then
   if [ -x "$B/bench/bench_pagmo" ]; then "$B/bench/bench_pagmo" --budget 80 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_pagmo" ]; then "$B/bench/bench_mopso_pagmo" --iterations 2 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_suite" ]; then "$B/bench/bench_mopso_suite" --iterations 3 --swarm 12 --seeds 1; fi
+  if [ -x "$B/bench/bench_runtime_distribution" ]; then "$B/bench/bench_runtime_distribution" --problems sphere,two-basins --budget 120 --seeds 2; fi
   exit 0
 fi
 
@@ -34,6 +35,8 @@ echo "== peer 3: pagmo2 nsga2 and nspso on the two-objective problem of bounds/w
 "$B/bench/bench_mopso_pagmo" --iterations 31 --seeds 10
 echo "== the multi-objective engine's problem suite (ZDT1-4, 6, DTLZ2) beside nsga2 and nspso (~2 min)"
 "$B/bench/bench_mopso_suite" --seeds 10
+echo "== runtime distributions: evaluations to a target over 15 runs per algorithm (the functions and bounds/paper.json, bounds/wide-single.json)"
+"$B/bench/bench_runtime_distribution" --budget 600 --seeds 15 --csv bench-runtime-distribution.csv
 echo "== the optimiser on 1 and 2 threads (whole runs: bounds/paper.json and bounds/paper-equations.json)"
 "$B/bench/bench_optimize" --benchmark_counters_tabular=true
 echo "== instruction counts (callgrind; do not move with the machine's load)"
