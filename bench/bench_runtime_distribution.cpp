@@ -165,18 +165,20 @@ struct AbsorberObjective {  // t_a of a design on a bounds file's scenario, as t
   std::shared_ptr<const Model> model;
   DesignBounds bounds;
   AbsorberDesign base;
+  EvaluationOptions options;  // the file's objective and constraints, as its search uses them
   double operator()(const std::vector<double>& x) const {
     thread_local std::unique_ptr<Workspace> ws;
     thread_local const Model* ws_model = nullptr;
     if (!ws || ws_model != model.get()) ws = std::make_unique<Workspace>(*model), ws_model = model.get();
-    return evaluate_design(*model, *ws, bounds.to_design(x, base), HUGE_VAL, EvaluationOptions{true}).objective;
+    return evaluate_design(*model, *ws, bounds.to_design(x, base), HUGE_VAL, options).objective;
   }
 };
 
 Problem absorber_problem(const std::string& name, const std::string& file) {
   const OptimizeProblem problem = read_bounds_file(file);
   auto model = std::make_shared<const Model>(build_model(problem.scenario));
-  const AbsorberObjective f{model, problem.options.bounds, model->scenario().absorber.design};
+  const AbsorberObjective f{model, problem.options.bounds, model->scenario().absorber.design,
+                            {true, problem.options.objective, problem.options.constraints}};
   return {name, problem.options.bounds.box(), f, std::numeric_limits<double>::quiet_NaN()};
 }
 
