@@ -4,6 +4,7 @@
 #   ./setup.sh test  installs what is missing, builds and runs the whole test suite
 #   ./setup.sh sanitize  the test suite built with AddressSanitizer + UBSan (build-asan/)
 #   ./setup.sh fuzz      the libFuzzer targets of tests/fuzz, FUZZ_RUNS inputs each (build-fuzz/)
+#   ./setup.sh bench     builds everything and runs every benchmark of bench/README.md (bench/run_all.sh)
 #   ./setup.sh screenshot PAGE.html OUT.png   looks at a report as a reader would (installs Chromium)
 # Every dependency is a Debian package listed here, or an npm package pinned by package-lock.json
 # (installed by `npm ci`); nothing is installed by hand.
@@ -58,16 +59,19 @@ install_web() {
   fi
 }
 
+# build [TARGET...]: everything, or only the named targets (and what they need).
 build() {
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-  cmake --build build -j"$(nproc)"
+  local targets=()
+  (($#)) && targets=(--target "$@")
+  cmake --build build -j"$(nproc)" "${targets[@]}"
 }
 
 case "${1:-}" in
   run)
     install_missing
     install_web
-    build
+    build absorber-opt  # the main job needs only this program (the tests and benchmarks build with `test`)
     ./build/absorber-opt --bounds bounds/paper.json --out out
     ;;
   test)
@@ -75,6 +79,12 @@ case "${1:-}" in
     install_web
     build
     ctest --test-dir build --output-on-failure -j"$(nproc)"
+    ;;
+  bench)
+    install_missing
+    install_web
+    build
+    bench/run_all.sh build
     ;;
   sanitize)
     # The whole suite but the benchmark smoke run, the install test (neither exercises new code
@@ -115,7 +125,7 @@ case "${1:-}" in
       --screenshot="$3" "file://$(realpath "$2")"
     ;;
   *)
-    echo "usage: ./setup.sh run|test|sanitize|fuzz|screenshot" >&2
+    echo "usage: ./setup.sh run|test|bench|sanitize|fuzz|screenshot" >&2
     exit 2
     ;;
 esac
