@@ -221,6 +221,7 @@ void parse_swarm_and_polish(detail::ObjectReader& r, OptimizeOptions& o) {
     pr.number("velocity_clamp_fraction", po.velocity_clamp_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
               "must be in (0, 1]");
     pr.integer("stall_iterations", po.stall_iterations, kStallIterationsRule.lower, kStallIterationsRule.upper);
+    pr.integer("restarts", o.restarts, kRestartsRule.lower, kRestartsRule.upper);
     int seed = static_cast<int>(po.seed);
     pr.integer("seed", seed, 0, 2147483647);
     po.seed = static_cast<std::uint64_t>(seed);

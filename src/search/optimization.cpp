@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
@@ -45,8 +46,7 @@ OptimizeSummary Optimization::run() {
   if (options_.multi.active()) {
     search_multi();
   } else {
-    search();
-    polish();
+    search_restarts();
     rerun_bests();
   }
   evaluate_classical_tunings();
@@ -132,8 +132,51 @@ std::vector<std::vector<double>> Optimization::expand_all(const std::vector<std:
   return xs;
 }
 
+// Restart k: the search and its polish from seed restart_seed(seed, k); the best restart is the
+// answer (the first of equals, so one restart is the plain search, bit for bit), every restart
+// goes to the convergence verdict. Restarts run one after another: each already fills the
+// evaluator's batches, and the same seed then gives the same restarts on any executor.
+void Optimization::search_restarts() {
+  struct Kept {
+    PsoResult pso;
+    std::vector<double> x;
+    double f = 0.0;
+    std::string polish_result;
+    int polish_evaluations = 0;
+  };
+  std::optional<Kept> best;
+  for (int k = 0; k < options_.restarts; ++k) {
+    PsoOptions pso = options_.pso;
+    pso.seed = restart_seed(options_.pso.seed, k);
+    const std::size_t first = s_.evaluations.size();
+    search(pso);
+    polish();
+    RestartOutcome o;
+    o.seed = pso.seed;
+    o.objective = best_f_;
+    o.x = best_x_;
+    o.evaluations = static_cast<long>(s_.evaluations.size() - first);
+    // When the swarm last improved, as a share of its iterations (the verdict's advice reads it).
+    const auto& h = s_.pso.history;
+    int last = 0;
+    for (std::size_t i = 1; i < h.size(); ++i)
+      if (h[i].best < h[i - 1].best) last = h[i].iteration;
+    o.last_improvement_fraction = s_.pso.iterations_done > 0 ? static_cast<double>(last) / s_.pso.iterations_done : 0.0;
+    s_.restarts.push_back(o);
+    if (!best || best_f_ < best->f) best = Kept{s_.pso, best_x_, best_f_, s_.polish_result, s_.polish_evaluations};
+    if (s_.interrupted) break;  // what was found so far is the answer
+  }
+  s_.pso = std::move(best->pso);
+  best_x_ = std::move(best->x);
+  best_f_ = best->f;
+  s_.polish_result = std::move(best->polish_result);
+  s_.polish_evaluations = best->polish_evaluations;
+  const Box box = options_.bounds.box();
+  s_.convergence = judge_convergence(s_.restarts, box.lower, box.upper);
+}
+
 // The algorithm over the free variables' box; the batch evaluator is all it sees.
-void Optimization::search() {
+void Optimization::search(const PsoOptions& pso) {
   const BatchEvaluator batch = [&](const std::vector<std::vector<double>>& ys, const std::vector<double>& cutoff,
                                    std::vector<double>& f) {
     // A robust search compares exact statistics (RobustEvaluator: a statistic has no per-run bound).
@@ -144,11 +187,11 @@ void Optimization::search() {
     }
   };
   const PsoObserver observer = [&](const PsoIteration& it, long evaluations) {
-    if (progress_) progress_({"pso", it.iteration, options_.pso.iterations, it.best, evaluations});
+    if (progress_) progress_({"pso", it.iteration, pso.iterations, it.best, evaluations});
     return !(stop_ && stop_->load());
   };
   // The algorithm by name (algorithm.hpp's registry; "pso" by default), in the one search loop.
-  const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, options_.pso, free_box());
+  const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, pso, free_box());
   const bool resumed = !options_.resume.is_null();
   if (resumed) restore_checkpoint(options_.resume, *algorithm);
   std::function<void(const SearchAlgorithm&)> checkpoint;
@@ -170,12 +213,13 @@ void Optimization::polish() {
     return;
   }
   double best = best_f_;  // the best so far (the progress never shows a value that goes up)
+  const std::size_t start = s_.evaluations.size();  // this restart's polish steps are counted from here
   const auto f = [&](const std::vector<double>& y) {  // NLopt is sequential: one design a call
     const DesignEvaluation e = eval_->search->evaluate({expand(y)}, RunMode::Search).front();
     s_.evaluations.push_back(e);
     best = std::min(best, e.objective);
     if (progress_)
-      progress_({"polish", static_cast<int>(s_.evaluations.size() - s_.pso.evaluations), options_.polish.max_evaluations, best,
+      progress_({"polish", static_cast<int>(s_.evaluations.size() - start), options_.polish.max_evaluations, best,
                  eval_->counts.simulations});
     return e.objective;
   };

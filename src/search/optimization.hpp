@@ -54,7 +54,8 @@ class Optimization {
   std::vector<double> expand(const std::vector<double>& y) const;
   std::vector<double> reduce(const std::vector<double>& x) const;
   std::vector<std::vector<double>> expand_all(const std::vector<std::vector<double>>& ys) const;
-  void search();
+  void search(const PsoOptions& pso);
+  void search_restarts();
   void search_multi();
   void polish_front_ends(MultiObjectiveSummary& m, std::vector<ArchiveMember>& front, const MultiBatchEvaluator& batch,
                          std::size_t first);

@@ -6,6 +6,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/algorithm.hpp"
+#include "absorber/search/search_rules.hpp"
 #include "core/json_reader.hpp"
 
 namespace absorber {
@@ -21,14 +22,19 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     return false;
   }
   if (threads < 1) return bad("threads", std::to_string(threads), "must be >= 1");
+  if (!kRestartsRule.accepts(restarts)) return bad("restarts", std::to_string(restarts), kRestartsRule.text());
+  if (restarts > 1 && multi.active())
+    return bad("restarts", std::to_string(restarts), "restarts are of the single-objective search: 1 with objectives");
+  if (restarts > 1 && (checkpoint || !resume.is_null()))
+    return bad("restarts", std::to_string(restarts), "a checkpoint holds one search: 1 with --checkpoint or --resume");
   if (!algorithm_registered(algorithm)) {
     std::string names;
     for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;
     return bad("algorithm", algorithm, "not a registered search algorithm (" + names + ")");
   }
   // Every evaluation is kept for the reports (evaluations.csv, the fronts): bounded work and memory.
-  if (const double n = static_cast<double>(pso.swarm_size) * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
-    return bad("pso.swarm_size x (pso.iterations + 1)", detail::show(n),
+  if (const double n = static_cast<double>(restarts) * pso.swarm_size * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
+    return bad("restarts x pso.swarm_size x (pso.iterations + 1)", detail::show(n),
                "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
   const Box b = bounds.box();
   std::size_t free = 0;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "absorber/search/convergence.hpp"
 #include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/landscape.hpp"
 #include "absorber/search/mopso.hpp"
@@ -92,6 +93,10 @@ struct OptimizeOptions {
   // swarm size, iterations and seed (and the PSO's weights).
   std::string algorithm = "pso";
   PsoOptions pso;
+  // Independent searches (a bounds file's pso.restarts): restart k runs the algorithm and the
+  // polish from seed restart_seed(pso.seed, k) (convergence.hpp; restart 0 keeps the seed, so 1 is
+  // the plain search); the best is the answer and all of them feed the convergence verdict.
+  int restarts = 1;
   PolishOptions polish;
   int threads = 1;
   bool early_stopping = true;
@@ -245,6 +250,10 @@ struct OptimizeSummary {
   std::optional<Robust> robust;
 
   PsoResult pso;  // the multi-objective search fills its counters and stop reason, no history
+  // The single-objective search's restarts (one for a plain search; pso is the best one's) and
+  // whether they agree; none for a multi-objective search or with nothing to attenuate.
+  std::vector<RestartOutcome> restarts;
+  std::optional<ConvergenceVerdict> convergence;
   std::optional<MultiObjectiveSummary> multi;  // a multi-objective search's archive; then optimum = its knee
   std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
   std::vector<ParetoPoint> pareto_mass;       // (t_a, m3), exact values, knee marked

@@ -20,6 +20,8 @@ inline constexpr IntegerRule kSwarmSizeRule{2, 100000};
 inline constexpr IntegerRule kIterationsRule{1, 1000000};
 inline constexpr IntegerRule kStallIterationsRule{0, 1000000};
 inline constexpr IntegerRule kPolishEvaluationsRule{0, 100000};
+// Independent searches of one run (pso.restarts): each a whole search and polish from its own seed.
+inline constexpr IntegerRule kRestartsRule{1, 64};
 
 // The polish algorithms by name, in PolishAlgorithm's order.
 inline const std::vector<std::string>& polish_algorithm_names() {
