@@ -97,6 +97,7 @@ add_library(absorber
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
   src/report/hardware_report.cpp
+  src/report/convergence_report.cpp
   src/report/report.cpp
   src/report/figures.cpp
   src/report/comparison_report.cpp
