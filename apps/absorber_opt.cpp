@@ -71,6 +71,8 @@ class Progress {
     // The multi-objective search reports the archive's hypervolume, the others the best objective.
     const bool multi = p.phase == "mopso";
     const char* measure = multi ? "hypervolume" : p.phase == "companion" ? "optimum t_a" : "best t_a";
+    // A restarted search's phases carry the restart (its best is that restart's own).
+    const std::string phase = p.restarts > 1 ? p.phase + " " + std::to_string(p.restart + 1) + "/" + std::to_string(p.restarts) : p.phase;
     const char* unit = multi ? "" : " s";
     if (tty_) {
       if (new_phase && !last_phase_.empty()) std::cerr << "\n";
@@ -79,7 +81,7 @@ class Progress {
       bar.resize(width, '.');
       char eta_text[32] = "?";
       if (eta >= 0 && (eta >= 0.5 || p.iteration >= p.iterations)) std::snprintf(eta_text, sizeof eta_text, "%.0f s", eta);
-      std::snprintf(line, sizeof line, "\r%-9s [%s] %d/%d  %s %.4g%s  %.1f eval/s  ETA %s   ", p.phase.c_str(),
+      std::snprintf(line, sizeof line, "\r%-9s [%s] %d/%d  %s %.4g%s  %.1f eval/s  ETA %s   ", phase.c_str(),
                     bar.c_str(), p.iteration, p.iterations, measure, p.best_objective_s, unit, rate, eta_text);
       std::cerr << line << std::flush;
     } else {
@@ -88,7 +90,7 @@ class Progress {
       const bool per_evaluation = p.phase == "polish";
       const bool last = p.iteration >= p.iterations;
       if (!per_evaluation || new_phase || last || std::chrono::duration<double>(now - last_line_).count() >= kLineSeconds) {
-        std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", p.phase.c_str(), p.iteration,
+        std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", phase.c_str(), p.iteration,
                       p.iterations, measure, p.best_objective_s, unit, p.evaluations, rate);
         std::cerr << line;
         last_line_ = now;
@@ -112,6 +114,7 @@ struct SearchFlags {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::int64_t seed = -1;
   std::optional<long long> iterations;  // unset: the file's
+  std::optional<long long> restarts;    // unset: the file's
   std::string polish;
   bool no_early = false;
 };
@@ -124,6 +127,10 @@ void apply_search_flags(const SearchFlags& f, OptimizeOptions& o) {
   if (f.iterations) {  // the bounds file's rule (search_rules.hpp): -1 and 0 are refused, not defaults
     if (!kIterationsRule.accepts(*f.iterations)) throw InputError("--iterations", std::to_string(*f.iterations), kIterationsRule.text());
     o.pso.iterations = static_cast<int>(*f.iterations);
+  }
+  if (f.restarts) {
+    if (!kRestartsRule.accepts(*f.restarts)) throw InputError("--restarts", std::to_string(*f.restarts), kRestartsRule.text());
+    o.restarts = static_cast<int>(*f.restarts);
   }
   if (!f.polish.empty()) {
     const std::vector<std::string>& names = polish_algorithm_names();
@@ -179,6 +186,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", flags.threads, "simulation threads (default: all cores)");
   app.add_option("--seed", flags.seed, "PSO seed (default: the file's, else 1)");
   app.add_option("--iterations", flags.iterations, "PSO iterations (default: the file's)");
+  app.add_option("--restarts", flags.restarts,
+                 "independent searches from derived seeds; the best is the answer and they tell whether it converged "
+                 "(default: the file's pso.restarts, else 1)");
   app.add_option("--polish", flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
   app.add_flag("--no-early-stopping", flags.no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");

@@ -148,6 +148,7 @@ void Optimization::search_restarts() {
   for (int k = 0; k < options_.restarts; ++k) {
     PsoOptions pso = options_.pso;
     pso.seed = restart_seed(options_.pso.seed, k);
+    restart_ = k;
     const std::size_t first = s_.evaluations.size();
     search(pso);
     polish();
@@ -187,7 +188,7 @@ void Optimization::search(const PsoOptions& pso) {
     }
   };
   const PsoObserver observer = [&](const PsoIteration& it, long evaluations) {
-    if (progress_) progress_({"pso", it.iteration, pso.iterations, it.best, evaluations});
+    if (progress_) progress_({"pso", it.iteration, pso.iterations, it.best, evaluations, restart_, options_.restarts});
     return !(stop_ && stop_->load());
   };
   // The algorithm by name (algorithm.hpp's registry; "pso" by default), in the one search loop.
@@ -220,7 +221,7 @@ void Optimization::polish() {
     best = std::min(best, e.objective);
     if (progress_)
       progress_({"polish", static_cast<int>(s_.evaluations.size() - start), options_.polish.max_evaluations, best,
-                 eval_->counts.simulations});
+                 eval_->counts.simulations, restart_, options_.restarts});
     return e.objective;
   };
   const PolishResult p = polish_minimize(options_.polish, free_box(), f, reduce(best_x_), best_f_, stop_);

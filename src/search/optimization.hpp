@@ -105,6 +105,7 @@ class Optimization {
   bool robust_ = false;                  // a robust search (uncertainty.active())
   std::vector<std::size_t> free_;        // the free variables' indices, in order
   std::unique_ptr<RunEvaluators> eval_;  // every phase's evaluators and the run's counters
+  int restart_ = 0;  // the restart under way (search_restarts)
   std::vector<double> best_x_;
   double best_f_ = 0.0;
 };

@@ -181,6 +181,7 @@ struct OptimizeProgress {
   int iteration = 0, iterations = 0;
   double best_objective_s = 0.0;  // phase "mopso": the archive's hypervolume
   long evaluations = 0;
+  int restart = 0, restarts = 1;  // phases "pso" and "polish" of a restarted search: restart k (0-based) of n
 };
 
 // At most this many PSO evaluations in one run (swarm x (iterations + 1)); each is kept in memory.
