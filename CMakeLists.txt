@@ -97,12 +97,14 @@ add_library(absorber
   src/search/algorithms/pso_algorithm.cpp
   src/search/compare.cpp
   src/search/landscape.cpp
+  src/search/convergence.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)
   src/report/summary.cpp
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
   src/report/opt_report_files.cpp
   src/report/hardware_report.cpp
+  src/report/convergence_report.cpp
   src/report/report.cpp
   src/report/figures.cpp
   src/report/comparison_report.cpp

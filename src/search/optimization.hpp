@@ -54,7 +54,8 @@ class Optimization {
   std::vector<double> expand(const std::vector<double>& y) const;
   std::vector<double> reduce(const std::vector<double>& x) const;
   std::vector<std::vector<double>> expand_all(const std::vector<std::vector<double>>& ys) const;
-  void search();
+  void search(const PsoOptions& pso);
+  void search_restarts();
   void search_multi();
   void polish_front_ends(MultiObjectiveSummary& m, std::vector<ArchiveMember>& front, const MultiBatchEvaluator& batch,
                          std::size_t first);
@@ -104,6 +105,7 @@ class Optimization {
   bool robust_ = false;                  // a robust search (uncertainty.active())
   std::vector<std::size_t> free_;        // the free variables' indices, in order
   std::unique_ptr<RunEvaluators> eval_;  // every phase's evaluators and the run's counters
+  int restart_ = 0;  // the restart under way (search_restarts)
   std::vector<double> best_x_;
   double best_f_ = 0.0;
 };
