@@ -1,3 +1,4 @@
+#include "absorber/model/absorber_family.hpp"
 #include "analysis/report_runs.hpp"
 
 #include <cmath>
@@ -20,7 +21,7 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   if (!design) return out;
   out.has_design = true;
   if (what.design_response) out.design_response = simulate(model, ws, design, rec);
-  if (!design->is_rod()) return out;  // the slow flow and beta0 are the rod's
+  if (!has_rod_kernel(*design)) return out;  // the slow flow and beta0 are the rod's
   SlowFlowOptions so;
   so.sample_interval_s = 0.01;
   so.sample_interpolant_degree = 5;

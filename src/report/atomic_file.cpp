@@ -40,7 +40,7 @@ const std::vector<std::string>& run_file_names() {
       "report_notes.json", "optimum.json",    "optimum.md",                "history.csv",
       "evaluations.csv",   "pareto.csv",      "pareto.json",               "final_swarm.csv",
       "reproduction.json", "reproduction.md", "manifest.json",             "scans.csv",
-      "linked_responses.json"};
+      "linked_responses.json", "restarts.csv"};
   return names;
 }
 

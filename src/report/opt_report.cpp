@@ -1,3 +1,5 @@
+#include "convergence_report.hpp"
+#include "absorber/dynamics/impact.hpp"
 #include "report/opt_report.hpp"
 #include "report/hardware_report.hpp"
 #include "model/families/family.hpp"
@@ -181,6 +183,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["scenario"] = {{"calibrated", model.calibrated()},
                    {"statement", scenario_statement(model)},
                    {"impact_speed_m_s", model.impact_speed_m_s()},
+                   {"impact", impact_equivalents_json(impact_equivalents(model))},
                    {"description", sc.description},
                    {"beta0_rad", sc.absorber.beta0_rad},
                    {"threshold_m", model.threshold_m()}};
@@ -209,6 +212,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   if (s.benefit) j["benefit"] = benefit_json(*s.benefit);
   if (s.modal_convergence) j["modal_convergence"] = modal_convergence_json(*s.modal_convergence);
   if (!s.damping_sensitivity.empty()) j["damping_sensitivity"] = damping_sensitivity_json(s.damping_sensitivity);
+  if (s.convergence) j["convergence"] = convergence_json(s);
   j["paper_optimum"] = evaluation_json(s.paper_optimum);
   j["paper_optimum"]["paper_says"] = {{"attenuation_time_s", PaperStatements::optimum_attenuation_time_s},
                                       {"residual_deflection_m", PaperStatements::optimum_residual_m}};
@@ -388,6 +392,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     os << build_sheet_markdown(build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
                                                 s.options.constraints.max_spring_torque_N_m));
   if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
+  os << convergence_markdown(s) << "\n";
   if (!s.beta0_sensitivity.empty() && family.kernel() == families::Kernel::Rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "convergence_report.hpp"
 #include "absorber/report/summary.hpp"
 #include "model/families/family.hpp"
 #include "report/atomic_file.hpp"
@@ -189,11 +190,13 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       const std::vector<double> x = families::of(e.design).to_vector(e.design);
       for (double v : x) o << num(v) << ",";
       o << num(e.objective) << "," << to_string(e.status);
-      for (std::size_t k = 0; k < x.size(); ++k) o << "," << num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k]));
+      for (std::size_t k = 0; k < x.size(); ++k)  // a fixed variable (lower == upper) has no position in its range: empty
+        o << "," << (b.upper[k] > b.lower[k] ? num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k])) : std::string());
       o << "\n";
     }
   });
   if (!s.scans.empty()) write_scans_csv((d / "scans.csv").string(), s.scans, model);
+  if (!s.restarts.empty()) write_restarts_csv((d / "restarts.csv").string(), s);
   write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
     o << "beta0_rad,attenuation_time_s,censored,status\n";
     // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.

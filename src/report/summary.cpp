@@ -1,3 +1,4 @@
+#include "absorber/dynamics/impact.hpp"
 #include "absorber/report/summary.hpp"
 
 #include <cmath>
@@ -103,6 +104,8 @@ std::string scenario_statement(const Model& model) {
   } else {
     os << "impact as given: " << im.mass_kg << " kg at " << model.impact_speed_m_s() << " m/s";
   }
+  // The same impact in terms a designer can relate to (an impulse, a 2 kg tool's speed, the tip's jump).
+  os << ". In other terms: " << impact_sentence(impact_equivalents(model));
   return os.str();
 }
 

@@ -124,9 +124,14 @@ std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
      << big(number_at(opt, "residual_deflection_m", "m"), "residual deflection (last 5 s)") << "</div>\n";
   os << "<div class=\"cols\"><div><h3>The optimum</h3>\n" << design_rows(opt.at("design"));
   if (!text_at(benefit, "message").empty()) os << "<p>" << esc(text_at(benefit, "message")) << "</p>\n";
+  // Would another seed find it (the restarts' verdict; a single search says it cannot judge).
+  if (o.contains("convergence") && o.at("convergence").is_object())
+    os << "<p id=\"card-convergence\">" << esc(text_at(o.at("convergence"), "sentence")) << "</p>\n";
   os << "</div><div>" << extra_blocks(o, &warnings) << "</div></div>\n";
 
   if (flag(benefit, "worse_than_bare_arm")) warnings.insert(warnings.begin(), "The optimum is WORSE than the bare arm: " + text_at(benefit, "message"));
+  if (o.contains("convergence") && o.at("convergence").is_object() && text_at(o.at("convergence"), "status") == "not_converged")
+    warnings.push_back(text_at(o.at("convergence"), "sentence") + " " + text_at(o.at("convergence"), "advice"));
   if (flag(opt, "censored")) warnings.push_back("The optimum's t_a is censored: the endpoint is still above the threshold at the end of the run.");
   if (o.contains("absorber_engages") && o.at("absorber_engages").is_boolean() && !o.at("absorber_engages").get<bool>())
     warnings.push_back("The absorber does not swing out of its initial angle: it does not engage.");

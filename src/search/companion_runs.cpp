@@ -1,5 +1,6 @@
 // The runs the reports read beside the optimum: the other model, beta0, the classical tunings,
 // the hardware checks, the robust validation, the active bounds, the landscape, the activation estimates.
+#include "absorber/model/absorber_family.hpp"
 #include "optimization.hpp"
 
 #include <cmath>
@@ -79,7 +80,7 @@ void Optimization::evaluate_classical_tunings() {
 void Optimization::evaluate_beta0_sensitivity() {
   const double b0 = model_.scenario().absorber.beta0_rad;
   for (double f : {0.1, 1.0, 10.0}) {
-    if (!s_.optimum.design.is_rod() && f != 1.0) continue;
+    if (!has_rod_kernel(s_.optimum.design) && f != 1.0) continue;  // only the rod has a beta0
     if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
       if (f == 1.0) s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
       continue;
@@ -158,7 +159,7 @@ void Optimization::local_landscape() {
 // reports (which compute nothing themselves).
 void Optimization::add_activation_estimates() {
   auto estimate = [&](DesignEvaluation& e) {
-    if (e.status == EvaluationStatus::Rejected || !e.design.is_rod()) return;  // the slow flow is the rod's
+    if (e.status == EvaluationStatus::Rejected || !has_rod_kernel(e.design)) return;  // the slow flow is the rod's
     try {  // no exception may leave the parallel loop: one becomes the estimate's failure
       e.activation = activation_at_impact(model_, e.design);
     } catch (const std::exception& ex) {

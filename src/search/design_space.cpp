@@ -2,6 +2,7 @@
 #include "absorber/search/optimize.hpp"
 
 #include "absorber/model/paper.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -34,48 +35,17 @@ Box DesignBounds::box() const {
           {m3_kg.upper, c2_N_m_s_per_rad.upper, rc3_m.upper, r_m.upper}};
 }
 
+// Design <-> vector and the resolved constants are the family's (src/model/families/).
 AbsorberDesign DesignBounds::to_design(const std::vector<double>& x, const AbsorberDesign& base) const {
-  if (family == AbsorberFamily::Rod2to1) return absorber::to_design(x);
-  AbsorberDesign d = base;
-  d.family = family;
-  PointAbsorberDesign& p = d.point;
-  p.m_kg = x[0];
-  p.r_m = x[1];
-  if (family == AbsorberFamily::Tmd) {
-    p.frequency_ratio = x[2];
-    p.damping_ratio = x[3];
-    p.k_N_per_m.reset();
-    p.c_N_s_per_m.reset();
-  } else {
-    p.k3_N_per_m3 = x[2];
-    p.c_N_s_per_m = x[3];
-  }
-  return d;
+  return families::get(family).to_design(x, base);
 }
 
-std::vector<double> design_vector(const AbsorberDesign& d) {
-  if (d.is_rod()) return to_vector(d);
-  const PointAbsorberDesign& p = d.point;
-  const double r = p.r_m.value_or(0.0);
-  if (d.family == AbsorberFamily::Tmd) return {p.m_kg, r, p.frequency_ratio.value_or(0.0), p.damping_ratio.value_or(0.0)};
-  return {p.m_kg, r, p.k3_N_per_m3, p.c_N_s_per_m.value_or(kNesDefaultDamping_N_s_per_m)};
-}
+std::vector<double> design_vector(const AbsorberDesign& d) { return families::of(d).to_vector(d); }
 
-AbsorberDesign resolve_design(const Model& model, const AbsorberDesign& d) {
-  if (d.is_rod()) return d;
-  AbsorberDesign out = d;
-  const PointAbsorberConstants k = point_absorber_constants(model, d);
-  out.point.r_m = k.r_m;
-  if (d.family == AbsorberFamily::Tmd && !d.point.k_N_per_m) {
-    out.point.frequency_ratio = k.frequency_ratio;
-    out.point.damping_ratio = k.damping_ratio;
-  }
-  if (d.family == AbsorberFamily::Nes) out.point.c_N_s_per_m = k.c_N_s_per_m;
-  return out;
-}
+AbsorberDesign resolve_design(const Model& model, const AbsorberDesign& d) { return families::of(d).resolve(model, d); }
 
 AbsorberDesign to_design(const std::vector<double>& x) { return {x[0], x[1], x[2], x[3]}; }
 std::vector<double> to_vector(const AbsorberDesign& d) { return {d.m3_kg, d.c2_N_m_s_per_rad, d.rc3_m, d.r_m}; }
-double added_mass_kg(const AbsorberDesign& d) { return d.is_rod() ? d.m3_kg : d.point.m_kg; }
+double added_mass_kg(const AbsorberDesign& d) { return families::of(d).added_mass_kg(d); }
 
 }  // namespace absorber

@@ -3,17 +3,14 @@
 #include <cmath>
 #include <limits>
 
+#include "model/families/family.hpp"
 #include "absorber/search/optimize.hpp"
 
 namespace absorber {
 
 std::vector<std::string> design_objective_names(AbsorberFamily family) {
   std::vector<std::string> n = objective_kind_names();
-  if (family == AbsorberFamily::Rod2to1) {
-    for (const char* x : {"m3_kg", "residual_deflection_m", "max_abs_beta_rad", "max_spring_torque_N_m"}) n.emplace_back(x);
-  } else {
-    for (const char* x : {"m_kg", "residual_deflection_m", "max_abs_stroke_m"}) n.emplace_back(x);
-  }
+  for (const std::string& x : families::get(family).objective_names()) n.push_back(x);  // the family's own
   return n;
 }
 
