@@ -27,7 +27,7 @@ for f in "$source_dir"/bounds/*.json; do
 done
 msg=$(cd "$work" && "$work/prefix/bin/absorber-opt" --bounds no-such.json --out o 2>&1) && { echo "a missing bounds file was accepted"; exit 1; }
 case "$msg" in *"looked in $work/no-such.json, $work/prefix/share/absorber/bounds/no-such.json"*) ;; *) echo "unexpected: $msg"; exit 1;; esac
-msg=$(cd "$work" && "$work/prefix/bin/absorber-opt" --bounds paper.json --iterations 1000000000 --out o 2>&1) && { echo "no limit"; exit 1; }
+msg=$(cd "$work" && "$work/prefix/bin/absorber-opt" --bounds paper.json --iterations 1000000 --out o 2>&1) && { echo "no limit"; exit 1; }
 case "$msg" in *"must be <= 1e+06"*) ;; *) echo "paper.json not found from $work: $msg"; exit 1;; esac
 # The public surface (tests/consumer/public_api.cpp): every check prints its reference; any failure exits 1.
 "$work/build/public_api"

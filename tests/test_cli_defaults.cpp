@@ -77,7 +77,7 @@ TEST(Cli, ResponseIsDecimatedKeepingThePeaks) {
 TEST(Cli, BoundsFileByNameFromAnyDirectory) {
   const fs::path d = temp_dir("anywhere");
   const std::string cd = "cd " + d.string() + " && ";
-  const CliRun r = run_program(cd + ABSORBER_OPT, "--bounds paper.json --iterations 1000000000 --out o");
+  const CliRun r = run_program(cd + ABSORBER_OPT, "--bounds paper.json --iterations 1000000 --out o");
   EXPECT_EQ(r.status, 2) << r.output;  // read and checked: the bound on the work is paper.json's swarm times this
   EXPECT_NE(r.output.find("must be <= 1e+06"), std::string::npos) << r.output;
   const CliRun missing = run_program(cd + ABSORBER_OPT, "--bounds no-such-bounds.json --out o");

@@ -165,8 +165,9 @@ TEST(FamilyRegistry, DesignVectorJsonAndScenarioRoundTripsAreIdentities) {
     EXPECT_EQ(fam->to_vector(d), x) << fam->name();  // exact: values are copied, never computed
     // The report's JSON and back.
     EXPECT_EQ(fam->to_vector(fam->design_from_json(fam->design_json(d), base)), x) << fam->name();
-    // The scenario's JSON and back (parse_scenario reads every key of to_json's output).
-    Scenario s;
+    // The scenario's JSON and back (parse_scenario reads every key of to_json's output, over the
+    // default scenario: so the round trip starts from it).
+    Scenario s = default_scenario();
     s.absorber.design = d;
     const Scenario back = parse_scenario(to_json(s));
     EXPECT_EQ(back.absorber.design.family, fam->id()) << fam->name();
