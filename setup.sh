@@ -59,11 +59,17 @@ install_web() {
   fi
 }
 
-# build [TARGET...]: everything, or only the named targets (and what they need).
+PROGRAMS=(absorber-opt absorber-sim absorber-compare absorber-landscape absorber-report)
+
+# build [TARGET...]: everything, or only the named targets (and what they need); the Python module
+# too when they are named and pybind11 is there.
 build() {
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
   local targets=()
-  (($#)) && targets=(--target "$@")
+  if (($#)); then
+    targets=(--target "$@")
+    cmake --build build --target help | grep -q absorber_python && targets+=(absorber_python)
+  fi
   cmake --build build -j"$(nproc)" "${targets[@]}"
 }
 
@@ -71,7 +77,9 @@ case "${1:-}" in
   run)
     install_missing
     install_web
-    build absorber-opt  # the main job needs only this program (the tests and benchmarks build with `test`)
+    # The programs and the Python module (the README's tour uses them); the tests and benchmarks
+    # build with `test`.
+    build "${PROGRAMS[@]}"
     ./build/absorber-opt --bounds bounds/paper.json --out out
     ;;
   test)

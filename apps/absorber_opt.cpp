@@ -54,7 +54,8 @@ class Progress {
   void operator()(const OptimizeProgress& p) {
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
-    const bool new_phase = p.phase != last_phase_;
+    const std::string key = p.phase + "#" + std::to_string(p.restart);  // each restart's phases are new phases
+    const bool new_phase = key != last_phase_;
     if (new_phase) {
       phase_start_ = now;
       phase_first_ = p.iteration;
@@ -96,7 +97,7 @@ class Progress {
         last_line_ = now;
       }
     }
-    last_phase_ = p.phase;
+    last_phase_ = key;
   }
   void finish() {
     if (!quiet_ && tty_) std::cerr << "\n";

@@ -207,6 +207,10 @@ int main(int argc, char** argv) {
   const char* names[] = {"ours", "ours x3", "pagmo pso_gen", "pagmo sade", "pagmo cmaes", "nlopt crs2"};
   constexpr int kAlgorithms = 6;
   std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
+  if (!csv.empty() && !out) {
+    std::fprintf(stderr, "bench_runtime_distribution: --csv %s: cannot be written\n", csv.c_str());
+    return 2;
+  }
   if (out) std::fprintf(out, "problem,algorithm,seed,delta,target,evaluations_to_target,final_best\n");
   std::printf("bench_runtime_distribution: budget %ld evaluations, %d seeds, %d threads (runs in parallel)\n"
               "targets 1, 2, 3: the best known value f* times 1 + (1, 0.1, 0.01); for f* = 0: 1, 0.1, 0.01\n",
@@ -236,7 +240,8 @@ int main(int argc, char** argv) {
         case 1: t = run_pso(p, budget, seed, 3); break;
         case 2: t = run_pagmo<pagmo::pso_gen>(p, budget, seed, [](unsigned g) { return pagmo::pso_gen(g, 0.675, 2.0, 2.0, 0.5, 1u, 1u, 4u, false); }, 20, 20); break;
         case 3: t = run_pagmo<pagmo::sade>(p, budget, seed, [](unsigned g) { return pagmo::sade(g, 2u, 1u); }, 20, 20); break;
-        case 4: t = run_pagmo<pagmo::cmaes>(p, budget, seed, [](unsigned g) { return pagmo::cmaes(g); }, 20, 20); break;
+        case 4: t = run_pagmo<pagmo::cmaes>(p, budget, seed, [](unsigned g) {  // force_bounds: pagmo's default lets CMA-ES evaluate outside the box
+          return pagmo::cmaes(g, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true); }, 20, 20); break;
         default:
 #pragma omp critical(nlopt_rng)
           t = run_crs2(p, budget, seed);

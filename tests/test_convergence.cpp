@@ -112,7 +112,8 @@ TEST(Convergence, RestartSeedKeepsTheFirstAndSpreadsTheOthers) {
   std::set<std::uint64_t> seen;
   for (std::uint64_t s = 1; s <= 4; ++s)
     for (int k = 0; k < 8; ++k) seen.insert(restart_seed(s, k));
-  EXPECT_EQ(seen.size(), 32u);  // SplitMix64 is a bijection: no two (seed, k) collide here
+  EXPECT_EQ(seen.size(), 32u);  // 31 bits of SplitMix64: a collision among 32 has odds ~2e-7
+  for (int k = 1; k < 8; ++k) EXPECT_LE(restart_seed(1, k), 2147483647u);  // a seed a bounds file accepts
 }
 
 TEST(Convergence, TwoBasinsTinySwarmsLandInBothAndAreNotConverged) {

@@ -70,7 +70,15 @@ TEST(Restarts, TheAnswerIsTheBestRestartAndRestartZeroIsThePlainSearch) {
   EXPECT_EQ(three.convergence->best_objective, best);
   EXPECT_LE(three.optimum.objective, best + 1e-12);
   long total = 0;
-  for (const auto& r : three.restarts) total += r.evaluations;
+  for (const auto& r : three.restarts) {
+    EXPECT_EQ(r.first_evaluation, total);  // restarts follow one another in the list of evaluations
+    // Its search: the initial swarm and 4 iterations of 8 (the PSO evaluates every particle each
+    // iteration); the rest is its polish (at most its budget of 8).
+    EXPECT_EQ(r.search_evaluations, 8 * (4 + 1));
+    EXPECT_LE(r.evaluations - r.search_evaluations, 8);
+    EXPECT_FALSE(r.interrupted);
+    total += r.evaluations;
+  }
   EXPECT_EQ(total, static_cast<long>(three.evaluations.size()));  // every evaluation belongs to one restart
   EXPECT_NE(three.convergence->status, ConvergenceStatus::SingleRun);
 }

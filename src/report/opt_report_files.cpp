@@ -62,6 +62,15 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
   if (!rb.validation.empty()) table("validation.csv", rb.validation, &rb.robust_on_validation, &rb.nominal_on_validation);
 }
 
+// Which phase made evaluation i: each restart's search, then its polish (one restart: the search's
+// evaluations come first); a multi-objective search's are "mopso".
+const char* evaluation_phase(const OptimizeSummary& s, long i) {
+  if (s.multi) return i < s.pso.evaluations ? "mopso" : "polish";
+  for (const RestartOutcome& r : s.restarts)
+    if (i >= r.first_evaluation && i < r.first_evaluation + r.evaluations) return i - r.first_evaluation < r.search_evaluations ? "pso" : "polish";
+  return i < s.pso.evaluations ? "pso" : "polish";
+}
+
 }  // namespace
 
 void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
@@ -103,7 +112,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       << (s.robust ? ",robust_statistic_s,robust_mean_s,robust_worst_s,robust_spread_s,robust_censored,robust_failed" : "") << "\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
       const auto& e = s.evaluations[i];
-      o << i << "," << (static_cast<long>(i) < s.pso.evaluations ? (s.multi ? "mopso" : "pso") : "polish") << "," << values(e.design) << ","
+      o << i << "," << evaluation_phase(s, static_cast<long>(i)) << "," << values(e.design) << ","
         << to_string(e.status) << "," << num(e.objective) << ",";
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
         std::string why = e.reason;
@@ -184,7 +193,13 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     for (const families::Variable& v : vars) o << "," << (family.own_columns() ? v.short_name() : v.name) << "_frac";
     o << "\n";
     const Box b = s.options.bounds.box();
-    const long n = s.pso.evaluations, k0 = std::max<long>(0, n - s.options.pso.swarm_size);
+    // The answer's restart's last batch (one restart: the search's last batch).
+    long n = s.pso.evaluations;
+    if (s.convergence && !s.restarts.empty()) {
+      const RestartOutcome& r = s.restarts[static_cast<std::size_t>(s.convergence->best_index)];
+      n = r.first_evaluation + r.search_evaluations;
+    }
+    const long k0 = std::max<long>(0, n - s.options.pso.swarm_size);
     for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
       const auto& e = s.evaluations[static_cast<std::size_t>(i)];
       const std::vector<double> x = families::of(e.design).to_vector(e.design);

@@ -18,12 +18,13 @@ const char* to_string(ConvergenceStatus s) {
 
 std::uint64_t restart_seed(std::uint64_t seed, int k) {
   if (k == 0) return seed;
-  // SplitMix64 (Steele, Lea, Flood 2014) of seed + k * golden gamma: a bijection, so distinct k give
-  // distinct seeds, and its mixing keeps seeds 1 and 2 from giving neighbouring streams.
+  // SplitMix64 (Steele, Lea, Flood 2014) of seed + k * golden gamma: its mixing keeps seeds 1 and 2
+  // from giving neighbouring streams. Kept to 31 bits, the range a bounds file's seed takes, so that
+  // `--seed S` reruns restart k alone.
   std::uint64_t z = seed + static_cast<std::uint64_t>(k) * 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return (z ^ (z >> 31)) & 0x7fffffffULL;
 }
 
 namespace {
@@ -111,9 +112,10 @@ ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes
   }
   v.status = ConvergenceStatus::NotConverged;
   v.sentence = fmt("Not converged: no other of the %.0f independent searches comes within ", v.restarts) + pct +
-               fmt(" of the best objective; their results range up to %.3g times the best, at designs %.0f %% of the "
-                   "box apart.",
-                   v.best_objective != 0.0 ? v.worst_objective / v.best_objective : 0.0, 100.0 * v.design_spread);
+               " of the best objective; " +
+               (v.best_objective > 0.0 ? fmt("their results range up to %.3g times the best", v.worst_objective / v.best_objective)
+                                       : fmt("their results range from %.4g to %.4g", v.best_objective, v.worst_objective)) +
+               fmt(", at designs %.0f %% of the box apart.", 100.0 * v.design_spread);
   // Were the searches still improving when they stopped? Then more iterations; else they had stalled
   // in different basins, and more (or larger) swarms are what helps.
   std::vector<double> late;

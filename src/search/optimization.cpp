@@ -157,12 +157,16 @@ void Optimization::search_restarts() {
     o.objective = best_f_;
     o.x = best_x_;
     o.evaluations = static_cast<long>(s_.evaluations.size() - first);
+    o.first_evaluation = static_cast<long>(first);
+    o.search_evaluations = s_.pso.evaluations;
+    o.interrupted = s_.interrupted;
     // When the swarm last improved, as a share of its iterations (the verdict's advice reads it).
     const auto& h = s_.pso.history;
     int last = 0;
     for (std::size_t i = 1; i < h.size(); ++i)
       if (h[i].best < h[i - 1].best) last = h[i].iteration;
-    o.last_improvement_fraction = s_.pso.iterations_done > 0 ? static_cast<double>(last) / s_.pso.iterations_done : 0.0;
+    // Of the planned iterations: a swarm that stopped itself on a stall did not improve late.
+    o.last_improvement_fraction = pso.iterations > 0 ? static_cast<double>(last) / pso.iterations : 0.0;
     s_.restarts.push_back(o);
     if (!best || best_f_ < best->f) best = Kept{s_.pso, best_x_, best_f_, s_.polish_result, s_.polish_evaluations};
     if (s_.interrupted) break;  // what was found so far is the answer
@@ -172,8 +176,14 @@ void Optimization::search_restarts() {
   best_f_ = best->f;
   s_.polish_result = std::move(best->polish_result);
   s_.polish_evaluations = best->polish_evaluations;
+  if (!s_.interrupted) s_.stop_reason = s_.pso.stop_reason;  // the answer's search's (an interrupt stays "interrupted")
+  // The verdict over the restarts that ran to the end (a restart cut short by the user says nothing
+  // about convergence); with none, the one that was cut short, which cannot judge alone.
+  std::vector<RestartOutcome> complete;
+  for (const RestartOutcome& r : s_.restarts)
+    if (!r.interrupted) complete.push_back(r);
   const Box box = options_.bounds.box();
-  s_.convergence = judge_convergence(s_.restarts, box.lower, box.upper);
+  s_.convergence = judge_convergence(complete.empty() ? std::vector<RestartOutcome>{s_.restarts.back()} : complete, box.lower, box.upper);
 }
 
 // The algorithm over the free variables' box; the batch evaluator is all it sees.

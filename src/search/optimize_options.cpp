@@ -6,6 +6,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/algorithm.hpp"
+#include "model/families/family.hpp"
 #include "absorber/search/search_rules.hpp"
 #include "core/json_reader.hpp"
 
@@ -36,6 +37,12 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (const double n = static_cast<double>(restarts) * pso.swarm_size * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
     return bad("restarts x pso.swarm_size x (pso.iterations + 1)", detail::show(n),
                "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
+  // The search's design space is four variables wide (DesignBounds): a family added at run time with
+  // another count cannot be searched yet, and is refused rather than read under another's names.
+  if (families::get(bounds.family).variables().size() != 4)
+    return bad("bounds.family", families::get(bounds.family).name(),
+               "absorber-opt searches families of four variables; this one has " +
+                   std::to_string(families::get(bounds.family).variables().size()));
   const Box b = bounds.box();
   std::size_t free = 0;
   for (std::size_t j = 0; j < 4; ++j) {

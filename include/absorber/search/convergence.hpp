@@ -12,7 +12,10 @@ struct RestartOutcome {
   std::uint64_t seed = 0;
   double objective = 0.0;            // the restart's best (lower is better)
   std::vector<double> x;             // its design, in the box's coordinates
-  long evaluations = 0;              // simulations it used
+  long evaluations = 0;              // designs it evaluated (its search's, then its polish's)
+  long first_evaluation = 0;         // its first in the run's list of evaluations
+  long search_evaluations = 0;       // how many of its evaluations were the search's (the rest: its polish)
+  bool interrupted = false;          // cut short by a stop: listed, but not judged
   double last_improvement_fraction = 0.0;  // share of its iterations done when it last improved (0-1)
 };
 
@@ -52,7 +55,8 @@ ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes
 
 // The seed of restart k (0-based) of a search seeded with `seed`: restart 0 keeps the seed, so a
 // one-restart search is the search it always was; the others are spread by a SplitMix64 step so
-// that nearby user seeds do not give overlapping streams.
+// that nearby user seeds do not give overlapping streams; in [0, 2^31 - 1], so that a bounds file's
+// seed (or --seed) reproduces any restart on its own.
 std::uint64_t restart_seed(std::uint64_t seed, int k);
 
 }  // namespace absorber

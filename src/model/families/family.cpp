@@ -105,7 +105,8 @@ std::vector<Range> Family::read_box(const json& variables_block, const Scenario&
     rr.number("lower", box[k].lower, ok, rule);
     rr.number("upper", box[k].upper, ok, rule);
     rr.finish();
-    if (!(box[k].lower < box[k].upper)) throw InputError("/variables/" + name, v->dump(), "lower must be < upper");
+    if (!(box[k].lower <= box[k].upper))  // equal: a fixed variable, as the search's bounds parser reads it
+      throw InputError("/variables/" + name, v->dump(), "lower must be <= upper (equal: a fixed variable)");
   }
   vr.finish();
   check_box(box, s);
