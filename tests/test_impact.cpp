@@ -102,6 +102,8 @@ TEST(Impact, RectangularPulseAmplitudeClosedForm) {
   const double impulsive = free_amplitude(ImpactMode::JointsLocked, T);
   const double expected = 2.0 * std::abs(std::sin(w * T / 2.0)) / (w * T);
   EXPECT_NEAR(free_amplitude(ImpactMode::Pulse, T) / impulsive, expected, 1e-4);
+  // The factor the reports print for a rectangular pulse, against the same simulated ratio.
+  EXPECT_NEAR(rectangular_residual_factor(T, 2.0 * M_PI / w), free_amplitude(ImpactMode::Pulse, T) / impulsive, 1e-4);
 }
 
 // ---- The impact's size as a designer gives it (scenario "impact": impulse_N_s, peak_force_N,
@@ -210,7 +212,6 @@ TEST(ImpactSize, HalfSineResidualFactorAgainstIntegration) {
     EXPECT_NEAR(half_sine_residual_factor(d, T), amplitude / impulsive, 1e-8) << d / T;
   }
   EXPECT_NEAR(half_sine_residual_factor(1e-9, 0.0277), 1.0, 1e-12);
-  EXPECT_NEAR(rectangular_residual_factor(0.05, 0.0277), std::abs(std::sin(M_PI * 0.05 / 0.0277)) / (M_PI * 0.05 / 0.0277), 1e-15);
 }
 
 // Every size reads back from to_json as given (the speed resolved to the same bits), and a bad
