@@ -10,19 +10,12 @@
 #include "absorber/core/error.hpp"
 #include "absorber/search/optimize.hpp"
 
+#include "optimize_test_helpers.hpp"  // the calibrated model on a 30 s horizon
+
 using namespace absorber;
+using absorber::test::calibrated_model;
 
 namespace {
-
-const Model& calibrated_model() {
-  static const Model m = [] {
-    Scenario s;
-    s.impact.target_peak_m = 0.0881;
-    s.simulation.t_end_s = 30.0;
-    return build_model(s);
-  }();
-  return m;
-}
 
 OptimizeOptions options(int restarts, int threads) {
   OptimizeOptions o;
