@@ -68,7 +68,8 @@ build() {
   local targets=()
   if (($#)); then
     targets=(--target "$@")
-    cmake --build build --target help | grep -q absorber_python && targets+=(absorber_python)
+    # grep reads the whole list: grep -q would stop early, and under pipefail the pipe would fail
+    cmake --build build --target help | grep absorber_python >/dev/null && targets+=(absorber_python)
   fi
   cmake --build build -j"$(nproc)" "${targets[@]}"
 }
