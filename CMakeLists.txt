@@ -95,9 +95,11 @@ add_library(absorber
   src/search/evaluation/counting_evaluator.cpp
   src/search/algorithms/search_loop.cpp
   src/search/algorithms/pso_algorithm.cpp
+  src/search/algorithms/de_algorithm.cpp
   src/search/compare.cpp
   src/search/landscape.cpp
   src/search/convergence.cpp
+  src/search/cross_check.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)
   src/report/summary.cpp
   src/report/atomic_file.cpp

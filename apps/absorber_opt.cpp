@@ -17,6 +17,7 @@
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"
 #include "report/opt_report.hpp"
+#include "absorber/search/algorithm.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/search_rules.hpp"
 #include "absorber/report/summary.hpp"
@@ -88,7 +89,7 @@ class Progress {
     } else {
       // A search iteration is a batch: a line each. A polish step is one evaluation: a line when
       // the phase starts, at most one every kLineSeconds, and its last.
-      const bool per_evaluation = p.phase == "polish";
+      const bool per_evaluation = p.phase.size() >= 6 && p.phase.compare(p.phase.size() - 6, 6, "polish") == 0;
       const bool last = p.iteration >= p.iterations;
       if (!per_evaluation || new_phase || last || std::chrono::duration<double>(now - last_line_).count() >= kLineSeconds) {
         std::snprintf(line, sizeof line, "%s %d/%d: %s %.6g%s, %ld evaluations, %.1f eval/s\n", phase.c_str(), p.iteration,
@@ -117,6 +118,7 @@ struct SearchFlags {
   std::optional<long long> iterations;  // unset: the file's
   std::optional<long long> restarts;    // unset: the file's
   std::string polish;
+  std::string cross_check;  // empty: the file's
   bool no_early = false;
 };
 
@@ -132,6 +134,17 @@ void apply_search_flags(const SearchFlags& f, OptimizeOptions& o) {
   if (f.restarts) {
     if (!kRestartsRule.accepts(*f.restarts)) throw InputError("--restarts", std::to_string(*f.restarts), kRestartsRule.text());
     o.restarts = static_cast<int>(*f.restarts);
+  }
+  if (!f.cross_check.empty()) {
+    const std::vector<std::string> names = algorithm_names();
+    if (std::find(names.begin(), names.end(), f.cross_check) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw InputError("--cross-check", f.cross_check, "must be one of " + list);
+    }
+    if (f.cross_check == o.algorithm)
+      throw InputError("--cross-check", f.cross_check, "must differ from the search's algorithm (" + o.algorithm + ")");
+    o.cross_check = f.cross_check;
   }
   if (!f.polish.empty()) {
     const std::vector<std::string>& names = polish_algorithm_names();
@@ -190,6 +203,9 @@ int main(int argc, char** argv) {
   app.add_option("--restarts", flags.restarts,
                  "independent searches from derived seeds; the best is the answer and they tell whether it converged "
                  "(default: the file's pso.restarts, else 1)");
+  app.add_option("--cross-check", flags.cross_check,
+                 "a second opinion: after the run, the search again with this algorithm (de) at the same budget; "
+                 "the reports say whether it found a better design (default: the file's pso.cross_check)");
   app.add_option("--polish", flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
   app.add_flag("--no-early-stopping", flags.no_early, "simulate every candidate to the horizon");
   app.add_flag("--quiet", quiet, "no progress output");

@@ -204,3 +204,20 @@ TEST(Algorithms, IterationsFlagRefusesMinusOneAndZero) {
     EXPECT_NE(out.find(std::string("--iterations = ") + v + ": must be in [1, 1000000]"), std::string::npos) << out;
   }
 }
+
+// --cross-check takes a registered algorithm other than the search's; anything else is refused
+// (exit 2) with the flag, the value and the rule, before any simulation. Reference: the registry's
+// names ("pso", "de") and the rule that a second opinion is another algorithm's.
+TEST(Algorithms, CrossCheckFlagRefusesUnknownAndSameAlgorithm) {
+  const std::string bounds = std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json";
+  {
+    const auto [status, out] = run_opt("--quiet --bounds " + bounds + " --cross-check annealing --out /nonexistent/never");
+    EXPECT_EQ(status, 2) << out;
+    EXPECT_NE(out.find("--cross-check = annealing: must be one of pso, de"), std::string::npos) << out;
+  }
+  {
+    const auto [status, out] = run_opt("--quiet --bounds " + bounds + " --cross-check pso --out /nonexistent/never");
+    EXPECT_EQ(status, 2) << out;
+    EXPECT_NE(out.find("--cross-check = pso: must differ from the search's algorithm (pso)"), std::string::npos) << out;
+  }
+}

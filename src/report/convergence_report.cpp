@@ -72,6 +72,32 @@ std::string convergence_markdown(const OptimizeSummary& s) {
   return os.str();
 }
 
+nlohmann::json cross_check_json(const OptimizeSummary& s) {
+  if (!s.cross_check) return nullptr;
+  const OptimizeSummary::CrossCheck& c = *s.cross_check;
+  const auto& names = variable_names(s.options.bounds.family);
+  const std::vector<double> x = design_vector(c.optimum.design);
+  nlohmann::json design = nlohmann::json::object();
+  for (std::size_t j = 0; j < x.size() && j < names.size(); ++j) design[names[j]] = x[j];
+  return {{"algorithm", c.algorithm},
+          {"objective", c.optimum.objective},
+          {"attenuation_time_s", c.optimum.metrics.attenuation.time_s},
+          {"design", design},
+          {"evaluations", c.evaluations},
+          {"simulations", c.simulations},
+          {"relative_difference", c.relative_difference},
+          {"design_distance", c.design_distance},
+          {"found_better", c.found_better},
+          {"rule", "found_better: the cross-check's objective more than 1 % below the answer's; same budget and seed"},
+          {"sentence", c.sentence}};
+}
+
+std::string cross_check_markdown(const OptimizeSummary& s) {
+  if (!s.cross_check) return "";
+  return "\n**Second opinion** (" + s.cross_check->algorithm + ", " + std::to_string(s.cross_check->evaluations) +
+         " evaluations): " + s.cross_check->sentence + "\n";
+}
+
 void write_restarts_csv(const std::string& path, const OptimizeSummary& s) {
   write_file_atomically(path, [&](std::ostream& o) {
     const auto& names = variable_names(s.options.bounds.family);

@@ -12,6 +12,9 @@ namespace absorber {
 nlohmann::json convergence_json(const OptimizeSummary& s);
 // optimum.md's section "Would another seed find it?" ("" without a verdict).
 std::string convergence_markdown(const OptimizeSummary& s);
+// optimum.json /cross_check (null without one) and optimum.md's paragraph on it ("" without).
+nlohmann::json cross_check_json(const OptimizeSummary& s);
+std::string cross_check_markdown(const OptimizeSummary& s);
 // One row per restart: seed, objective, the design's variables, evaluations, last improvement.
 void write_restarts_csv(const std::string& path, const OptimizeSummary& s);
 

@@ -213,6 +213,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   if (s.modal_convergence) j["modal_convergence"] = modal_convergence_json(*s.modal_convergence);
   if (!s.damping_sensitivity.empty()) j["damping_sensitivity"] = damping_sensitivity_json(s.damping_sensitivity);
   if (s.convergence) j["convergence"] = convergence_json(s);
+  if (s.cross_check) j["cross_check"] = cross_check_json(s);
   j["paper_optimum"] = evaluation_json(s.paper_optimum);
   j["paper_optimum"]["paper_says"] = {{"attenuation_time_s", PaperStatements::optimum_attenuation_time_s},
                                       {"residual_deflection_m", PaperStatements::optimum_residual_m}};
@@ -392,7 +393,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     os << build_sheet_markdown(build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
                                                 s.options.constraints.max_spring_torque_N_m));
   if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
-  os << convergence_markdown(s) << "\n";
+  os << convergence_markdown(s) << cross_check_markdown(s) << "\n";
   if (!s.beta0_sensitivity.empty() && family.kernel() == families::Kernel::Rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {

@@ -127,9 +127,13 @@ std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
   // Would another seed find it (the restarts' verdict; a single search says it cannot judge).
   if (o.contains("convergence") && o.at("convergence").is_object())
     os << "<p id=\"card-convergence\">" << esc(text_at(o.at("convergence"), "sentence")) << "</p>\n";
+  if (o.contains("cross_check") && o.at("cross_check").is_object())
+    os << "<p id=\"card-cross-check\">Second opinion: " << esc(text_at(o.at("cross_check"), "sentence")) << "</p>\n";
   os << "</div><div>" << extra_blocks(o, &warnings) << "</div></div>\n";
 
   if (flag(benefit, "worse_than_bare_arm")) warnings.insert(warnings.begin(), "The optimum is WORSE than the bare arm: " + text_at(benefit, "message"));
+  if (o.contains("cross_check") && o.at("cross_check").is_object() && flag(o.at("cross_check"), "found_better"))
+    warnings.push_back("Second opinion: " + text_at(o.at("cross_check"), "sentence"));
   if (o.contains("convergence") && o.at("convergence").is_object() && text_at(o.at("convergence"), "status") == "not_converged")
     warnings.push_back(text_at(o.at("convergence"), "sentence") + " " + text_at(o.at("convergence"), "advice"));
   if (flag(opt, "censored")) warnings.push_back("The optimum's t_a is censored: the endpoint is still above the threshold at the end of the run.");

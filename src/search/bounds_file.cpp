@@ -1,4 +1,5 @@
 // Bounds files: the scenario, the variables' bounds and the search settings, read with JSON pointers.
+#include "absorber/search/algorithm.hpp"
 #include "absorber/search/optimize.hpp"
 
 #include <algorithm>
@@ -222,6 +223,10 @@ void parse_swarm_and_polish(detail::ObjectReader& r, OptimizeOptions& o) {
               "must be in (0, 1]");
     pr.integer("stall_iterations", po.stall_iterations, kStallIterationsRule.lower, kStallIterationsRule.upper);
     pr.integer("restarts", o.restarts, kRestartsRule.lower, kRestartsRule.upper);
+    // The search's algorithm and a second opinion, by their registered names (algorithm.hpp).
+    const std::vector<std::string> algorithms = algorithm_names();
+    if (const int a = pr.choice("algorithm", algorithms); a >= 0) o.algorithm = algorithms[static_cast<std::size_t>(a)];
+    if (const int a = pr.choice("cross_check", algorithms); a >= 0) o.cross_check = algorithms[static_cast<std::size_t>(a)];
     int seed = static_cast<int>(po.seed);
     pr.integer("seed", seed, 0, 2147483647);
     po.seed = static_cast<std::uint64_t>(seed);

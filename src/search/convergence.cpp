@@ -27,8 +27,6 @@ std::uint64_t restart_seed(std::uint64_t seed, int k) {
   return (z ^ (z >> 31)) & 0x7fffffffULL;
 }
 
-namespace {
-
 double normalised_distance(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& lower,
                            const std::vector<double>& upper) {
   double sum = 0.0;
@@ -42,6 +40,8 @@ double normalised_distance(const std::vector<double>& a, const std::vector<doubl
   }
   return free ? std::sqrt(sum / free) : 0.0;
 }
+
+namespace {
 
 double max_pairwise(const std::vector<const RestartOutcome*>& set, const std::vector<double>& lower,
                     const std::vector<double>& upper) {

@@ -1,5 +1,6 @@
 // The run's order of phases; optimize(), the single-objective search and polish, the reruns of the bests.
 #include "optimization.hpp"
+#include "search/cross_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -267,7 +268,12 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
                          const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
-  return detail::Optimization(model, options, progress, stop).run();
+  OptimizeSummary s = detail::Optimization(model, options, progress, stop).run();
+  if (!options.cross_check.empty() && !s.interrupted && !s.nothing_to_attenuate) {
+    s.cross_check = detail::cross_check(model, options, s, progress, stop);
+    if (s.cross_check) s.simulations += s.cross_check->simulations;
+  }
+  return s;
 }
 
 }  // namespace absorber

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/algorithm.hpp"
@@ -32,6 +33,23 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     std::string names;
     for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;
     return bad("algorithm", algorithm, "not a registered search algorithm (" + names + ")");
+  }
+  if (!cross_check.empty()) {
+    if (!algorithm_registered(cross_check)) {
+      std::string names;
+      for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;
+      return bad("cross_check", cross_check, "not a registered search algorithm (" + names + ")");
+    }
+    if (cross_check == algorithm)
+      return bad("cross_check", cross_check, "must differ from the search's algorithm (\"" + algorithm + "\"): a second opinion is another algorithm's");
+    try {
+      (void)make_algorithm(cross_check, pso, bounds.box());  // its own rules on the settings (DE: a population of 4 or more)
+    } catch (const std::invalid_argument& e) {
+      return bad("cross_check", cross_check, e.what());
+    }
+    if (multi.active()) return bad("cross_check", cross_check, "a cross-check is of the single-objective search: none with objectives");
+    if (checkpoint || !resume.is_null())
+      return bad("cross_check", cross_check, "a checkpoint holds one search: no cross-check with --checkpoint or --resume");
   }
   // Every evaluation is kept for the reports (evaluations.csv, the fronts): bounded work and memory.
   if (const double n = static_cast<double>(restarts) * pso.swarm_size * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)

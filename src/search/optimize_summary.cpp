@@ -47,6 +47,7 @@ std::string OptimizeSummary::BriefReport() const {
   if (benefit) os << "  " << benefit->message << "\n";
   if (modal_convergence) os << "  " << modal_convergence->message << "\n";
   if (convergence) os << "  " << convergence->sentence << (convergence->advice.empty() ? "" : " " + convergence->advice) << "\n";
+  if (cross_check) os << "  Second opinion: " << cross_check->sentence << "\n";
   os << "  paper's optimum in this model: t_a = " << paper_optimum.metrics.attenuation.time_s
      << " s, residual = " << paper_optimum.metrics.residual_deflection_m << " m (paper: 2.3 s, 0.005 m)\n";
   os << "  " << simulations << " simulations (" << stopped_early << " stopped early, " << failed << " failed, " << rejected

@@ -6,7 +6,7 @@
 // population or a restored state, then iterations until the budget is spent, the algorithm stops
 // itself (a stall), or the observer or the stop flag says stop.
 //
-// Algorithms are found by name (make_algorithm): "pso" is built in (algorithms/pso_algorithm.cpp);
+// Algorithms are found by name (make_algorithm): "pso" and "de" are built in (algorithms/);
 // register_algorithm() adds one (a test registers a random search and runs it through optimize()).
 #include <atomic>
 #include <functional>

@@ -48,6 +48,11 @@ struct ConvergenceVerdict {
 // flat optimum rather than one design.
 inline constexpr double kFlatSpread = 0.1;
 
+// The distance between two designs, each coordinate over its box width, over sqrt(free dimensions)
+// (a fixed variable, lower == upper, does not count): 0 the same design, 1 opposite corners.
+double normalised_distance(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& lower,
+                           const std::vector<double>& upper);
+
 // lower/upper: the box (a fixed variable, lower == upper, does not count in the distance).
 // Throws std::invalid_argument for no outcomes, a size mismatch or a non-finite objective.
 ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes, const std::vector<double>& lower,

@@ -97,6 +97,10 @@ struct OptimizeOptions {
   // polish from seed restart_seed(pso.seed, k) (convergence.hpp; restart 0 keeps the seed, so 1 is
   // the plain search); the best is the answer and all of them feed the convergence verdict.
   int restarts = 1;
+  // A second opinion (a bounds file's pso.cross_check, --cross-check): after the run, the search
+  // and its polish again with this registered algorithm, the same budget and seed, no companion
+  // runs; the summary says whether it found something better. Empty: none.
+  std::string cross_check;
   PolishOptions polish;
   int threads = 1;
   bool early_stopping = true;
@@ -255,6 +259,17 @@ struct OptimizeSummary {
   // whether they agree; none for a multi-objective search or with nothing to attenuate.
   std::vector<RestartOutcome> restarts;
   std::optional<ConvergenceVerdict> convergence;
+  // The second opinion's outcome (options.cross_check).
+  struct CrossCheck {
+    std::string algorithm;
+    DesignEvaluation optimum;       // its best design, re-run exactly as the answer's
+    long evaluations = 0, simulations = 0;
+    double relative_difference = 0.0;  // (its objective - the answer's) / the answer's
+    double design_distance = 0.0;      // between the two designs, normalised by the box (convergence.hpp)
+    bool found_better = false;         // more than 1 % lower than the answer
+    std::string sentence;
+  };
+  std::optional<CrossCheck> cross_check;
   std::optional<MultiObjectiveSummary> multi;  // a multi-objective search's archive; then optimum = its knee
   std::vector<DesignEvaluation> evaluations;  // every evaluated design, in order (PSO, then polish)
   std::vector<ParetoPoint> pareto_mass;       // (t_a, m3), exact values, knee marked

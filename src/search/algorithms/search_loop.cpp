@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absorber/search/algorithm.hpp"
+#include "search/algorithms/de_algorithm.hpp"
 #include "search/algorithms/pso_algorithm.hpp"
 
 namespace absorber {
@@ -58,7 +59,8 @@ namespace {
 struct Registry {
   std::mutex mutex;
   std::vector<std::pair<std::string, AlgorithmFactory>> entries{
-      {"pso", [](const PsoOptions& o, const Box& b) { return std::make_unique<detail::PsoAlgorithm>(o, b); }}};
+      {"pso", [](const PsoOptions& o, const Box& b) { return std::make_unique<detail::PsoAlgorithm>(o, b); }},
+      {"de", [](const PsoOptions& o, const Box& b) { return std::make_unique<detail::DeAlgorithm>(o, b); }}};
 };
 Registry& registry() {
   static Registry r;

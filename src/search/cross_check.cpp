@@ -1,0 +1,69 @@
+// The second opinion (OptimizeOptions::cross_check): the whole search and its polish again with
+// another algorithm at the same budget and seed. Two algorithms of different kinds that end on
+// the same design are better evidence than one that ended there twice; one that finds a lower
+// value shows that the answer is not the box's best.
+#include <cmath>
+#include <cstdio>
+
+#include "absorber/search/convergence.hpp"
+#include "absorber/search/optimize.hpp"
+#include "search/cross_check.hpp"
+#include "search/optimization.hpp"
+
+namespace absorber::detail {
+
+namespace {
+std::string seconds(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+}  // namespace
+
+std::optional<OptimizeSummary::CrossCheck> cross_check(const Model& model, const OptimizeOptions& options, const OptimizeSummary& answer,
+                                                       const std::function<void(const OptimizeProgress&)>& progress,
+                                                       const std::atomic<bool>* stop) {
+  OptimizeOptions o = options;
+  o.algorithm = options.cross_check;
+  o.cross_check.clear();
+  o.restarts = 1;
+  o.companion_runs = false;  // the optimum alone: the reports describe the answer's
+  o.checkpoint = nullptr;
+  o.resume = nlohmann::json();
+  const std::string label = "cross-check " + o.algorithm;
+  std::function<void(const OptimizeProgress&)> relabelled;
+  if (progress)
+    relabelled = [&](const OptimizeProgress& p) {
+      OptimizeProgress q = p;
+      q.phase = p.phase == "polish" ? "cross-check polish" : label;
+      progress(q);
+    };
+  const OptimizeSummary other = Optimization(model, o, relabelled, stop).run();
+  if (other.interrupted) return std::nullopt;  // half a second opinion is none
+  OptimizeSummary::CrossCheck c;
+  c.algorithm = o.algorithm;
+  c.optimum = other.optimum;
+  c.evaluations = static_cast<long>(other.evaluations.size());
+  c.simulations = other.simulations;
+  const double ours = answer.optimum.objective, theirs = other.optimum.objective;
+  c.relative_difference = ours != 0.0 ? (theirs - ours) / std::abs(ours) : 0.0;
+  const Box box = options.bounds.box();
+  c.design_distance = normalised_distance(design_vector(answer.optimum.design), design_vector(other.optimum.design), box.lower, box.upper);
+  c.found_better = theirs < ours * (1.0 - kCrossCheckTolerance);
+  const std::string pct = seconds(100.0 * std::abs(c.relative_difference)) + " %";
+  if (c.found_better)
+    c.sentence = o.algorithm + " at the same budget found " + seconds(theirs) + " s against the answer's " + seconds(ours) +
+                 " s (" + pct + " lower): the answer is not the box's best; raise pso.iterations or pso.restarts, "
+                 "or take the cross-check's design.";
+  else if (std::abs(c.relative_difference) <= kCrossCheckTolerance)
+    c.sentence = o.algorithm + " at the same budget ends within 1 % (" + seconds(theirs) + " s against " + seconds(ours) + " s)" +
+                 (c.design_distance > kFlatSpread ? ", at a different design (normalised distance " + seconds(c.design_distance) +
+                                                        "): the optimum is flat, several designs are as good."
+                                                  : ", at the same design: a second algorithm agrees.");
+  else
+    c.sentence = o.algorithm + " at the same budget found nothing better (" + seconds(theirs) + " s against " + seconds(ours) +
+                 " s, " + pct + " higher).";
+  return c;
+}
+
+}  // namespace absorber::detail
