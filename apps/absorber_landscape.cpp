@@ -82,6 +82,15 @@ int main(int argc, char** argv) {
     if (comma == std::string::npos) throw InputError("--vars", vars, "must be two variable names, A,B");
     const int ia = variable_index(b.family, vars.substr(0, comma)), ib = variable_index(b.family, vars.substr(comma + 1));
     if (ia == ib) throw InputError("--vars", vars, "must name two different variables");
+    {
+      // A map over a fixed variable (lower == upper in the file) would be one line drawn as a plane.
+      const Box fixed = b.box();
+      for (const int k : {ia, ib})
+        if (fixed.lower[static_cast<std::size_t>(k)] == fixed.upper[static_cast<std::size_t>(k)])
+          throw InputError("--vars", vars,
+                           std::string(variable_names(b.family)[static_cast<std::size_t>(k)]) +
+                               " is fixed by the bounds file (lower == upper): a map needs two free variables");
+    }
     LandscapeRun run;
     run.bounds_file = bounds_file;
     run.family = b.family;

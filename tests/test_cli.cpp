@@ -123,6 +123,8 @@ TEST(CliOpt, BadBoundsFilesExitTwo) {
   expect_bad_bounds(replaced(R"("swarm_size": 4)", R"("swarm_size": 4, "colour": 1)"), "/pso/colour = 1: unknown key");
   expect_bad_bounds(replaced(R"("swarm_size": 4)", R"("swarm_size": 1)"), "/pso/swarm_size = 1: must be in [2,");
   expect_bad_bounds(replaced(R"("iterations": 2)", R"("iterations": 0)"), "/pso/iterations = 0: must be in [1,");
+  expect_bad_bounds(replaced(R"("swarm_size": 4)", R"("swarm_size": 4, "cross_check": "annealing")"),
+                    "/pso/cross_check = \"annealing\": must be one of \"pso\", \"de\"");
   expect_bad_bounds(replaced(R"("upper": 0.8})", R"("upper": 1.5})"), "/variables/r_m/upper = 1.5: must be < l2_m");
   const fs::path d = temp_dir("flags");
   const std::string file = write(d, "b.json", s);
@@ -469,6 +471,15 @@ TEST(LandscapeCli, BadFlagsExitTwoAndASmallGridWritesItsFiles) {
   r = run_program(ABSORBER_LANDSCAPE, "--bounds " + b + " --vars m3_kg,r_m --center " + b + out);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("/optimum/design"), std::string::npos) << r.output;
+  {  // a variable the file fixes (lower == upper) is not an axis of a map
+    std::string fixed = small_bounds();
+    const std::string from = R"("lower": 0.05, "upper": 0.3)";
+    fixed.replace(fixed.find(from), from.size(), R"("lower": 0.1, "upper": 0.1)");
+    const std::string f = write(d, "fixed.json", fixed);
+    r = run_program(ABSORBER_LANDSCAPE, "--bounds " + f + " --vars m3_kg,r_m" + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--vars = m3_kg,r_m: m3_kg is fixed by the bounds file"), std::string::npos) << r.output;
+  }
   EXPECT_FALSE(fs::exists(d / "o" / "landscape.csv"));
   r = run_program(ABSORBER_LANDSCAPE, "--bounds " + b + " --vars r_m,m3_kg --grid 2 --threads 2" + out);
   ASSERT_EQ(r.status, 0) << r.output;
