@@ -1,5 +1,7 @@
 #include "absorber/dynamics/impact.hpp"
 
+#include "absorber/model/absorber_family.hpp"
+
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -69,7 +71,11 @@ Eigen::Vector4d impulse_partials(const Model& model, double q2, const FlexState&
   h(0) = dx * (l1 * std::sin(q2) - delta) + dy * (l1 * std::cos(q2) + xp + axial);
   h(1) = dx * (-delta) + dy * (xp + axial);
   h(2) = dx * (-model.B1(xp) * x.phi_m) + dy * model.mode().u(xp);
-  h(3) = 0.0;  // P is on the beam, not on the absorber
+  // P is on the beam, or on the rod's joint housing when |xp - r| < b2 / 2: the housing is fixed
+  // to the beam there, so (to first order in its width) P moves as the beam's point xp does and
+  // the impulse enters the beam at xp. The rod is reached only through its joint (the mass
+  // matrix's coupling), never struck on its body, so beta has no partial velocity.
+  h(3) = 0.0;
   return h;
 }
 
@@ -97,6 +103,12 @@ ImpactOutcome apply_impact(const Model& model, const Coefficients& c, const Join
   x.phi_rate_m_s += dflex(0);
   x.beta_rate_rad_s += dflex(1);
   return out;
+}
+
+bool impact_on_joint_housing(const Model& model, const AbsorberDesign& d) {
+  // The point absorbers sit on the face opposite the impact: only the rod's joint can be struck.
+  if (!model.scenario().impact.enabled || !has_rod_kernel(d)) return false;
+  return std::abs(model.impact_position_m() - d.r_m) < 0.5 * model.scenario().arm.b2_m;
 }
 
 namespace {

@@ -172,8 +172,11 @@ json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
 json robust_stats_json(const DesignEvaluation& e) {
   if (!e.robust) return nullptr;
   const RobustStats& r = *e.robust;
+  const int modelled = static_cast<int>(r.values.size()) - r.failed;
   return {{"statistic_s", r.statistic}, {"mean_s", r.mean}, {"median_s", r.median}, {"worst_s", r.worst}, {"best_s", r.best},
-          {"spread_s", r.spread}, {"censored", r.censored}, {"failed_or_rejected", r.failed}, {"scenarios", r.values.size()}};
+          {"spread_s", r.spread}, {"censored", r.censored},
+          {"censored_share", modelled > 0 ? static_cast<double>(r.censored) / modelled : 0.0},
+          {"failed_or_rejected", r.failed}, {"not_modelled", r.not_modelled}, {"scenarios", r.values.size()}};
 }
 
 json optimum_json(const Model& model, const OptimizeSummary& s) {
@@ -305,11 +308,29 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
     rj["optimum"] = robust_stats_json(s.optimum);
     rj["nominal_optimum"] = evaluation_json(rb.nominal_optimum);
     rj["nominal_optimum"]["on_search_scenarios"] = robust_stats_json(rb.nominal_optimum_on_sample);
-    if (!rb.validation.empty())
+    const ArmParameters& arm = model.scenario().arm;
+    rj["optimum_impacts_on_joint_housing"] = impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm);
+    if (!rb.validation.empty()) {
+      const ValidationComparison c = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
       rj["validation"] = {{"samples", rb.validation.size()},
                           {"seed", u.validation_seed},
                           {"robust_optimum", robust_stats_json(rb.robust_on_validation)},
-                          {"nominal_optimum", robust_stats_json(rb.nominal_on_validation)}};
+                          {"nominal_optimum", robust_stats_json(rb.nominal_on_validation)},
+                          {"robust_optimum_impacts_on_joint_housing", impacts_on_joint_housing(rb.validation, s.optimum.design, arm)},
+                          {"nominal_optimum_impacts_on_joint_housing", impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm)},
+                          {"both_modelled", c.both_modelled},
+                          {"robust_faster", c.robust_faster},
+                          {"nominal_faster", c.nominal_faster},
+                          {"robust_statistic_no_worse", c.robust_statistic_no_worse}};
+    }
+    if (!rb.rounds.empty()) {
+      rj["samples_auto"] = {{"tolerance", u.auto_tolerance}, {"max_samples", u.auto_max_samples}, {"stop", rb.rounds_stop},
+                            {"rounds", json::array()}};
+      for (const SampleRound& r : rb.rounds)
+        rj["samples_auto"]["rounds"].push_back({{"samples", r.samples}, {"optimum", r.optimum_x}, {"in_sample_s", r.in_sample_s},
+                                                {"validation_s", r.validation_s}, {"agree", r.agree}, {"simulations", r.simulations},
+                                                {"wall_time_s", r.wall_time_s}});
+    }
     j["robust"] = rj;
   }
   j["wall_time_s"] = s.wall_time_s;
@@ -466,13 +487,14 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
           "search's optimum (same settings, the nominal scenario only)";
     os << (rb.validation.empty() ? ".\n\n" : ", on the search's scenarios and on a fresh validation sample of " +
                                                   std::to_string(rb.validation.size()) + " (validation.csv, not used in the search).\n\n");
-    os << "| design | sample | " << stat << " [s] | median [s] | mean [s] | worst [s] | spread [s] | censored | failed or rejected |\n"
+    os << "| design | sample | " << stat << " [s] | median [s] | mean [s] | worst [s] | spread [s] | censored | not modelled |\n"
           "|---|---|---|---|---|---|---|---|---|\n";
     auto line = [&](const char* name, const char* sample, const DesignEvaluation& e) {
       if (!e.robust) return;
       const RobustStats& r = *e.robust;
+      const auto modelled = static_cast<double>(r.values.size()) - r.failed;
       os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.median) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
-         << num(r.spread) << " | " << r.censored << " | " << r.failed << " |\n";
+         << num(r.spread) << " | " << r.censored << " (" << num(modelled > 0 ? 100.0 * r.censored / modelled : 0.0) << " %) | " << r.failed << " |\n";
     };
     line("robust optimum", "search", s.optimum);
     line("nominal optimum", "search", rb.nominal_optimum_on_sample);
@@ -480,10 +502,41 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
       line("robust optimum", "validation", rb.robust_on_validation);
       line("nominal optimum", "validation", rb.nominal_on_validation);
     }
+    if (!rb.validation.empty() && rb.robust_on_validation.robust && rb.nominal_on_validation.robust && s.optimum.robust) {
+      const ValidationComparison c = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
+      const double rv = rb.robust_on_validation.robust->statistic, nv = rb.nominal_on_validation.robust->statistic;
+      os << "\nOut of sample: on the validation sample the robust optimum's " << stat << " is " << num(rv) << " s against the nominal optimum's "
+         << num(nv) << " s, so "
+         << (c.robust_statistic_no_worse ? "the robust optimum is the better of the two there"
+                                         : "the robust optimum is WORSE there: its advantage on the search's scenarios does not hold on fresh impacts")
+         << ". Of the " << c.both_modelled << " validation impacts both modelled, the robust optimum is faster in " << c.robust_faster
+         << " and the nominal optimum in " << c.nominal_faster << ". The robust optimum's " << stat << " on its search sample is "
+         << num(s.optimum.robust->statistic) << " s and " << num(rv) << " s on the validation sample";
+      if (rv > 0.0) os << " (ratio " << num(s.optimum.robust->statistic / rv) << ")";
+      os << ".\n";
+    }
+    if (!rb.rounds.empty()) {
+      os << "\nSample size by validation (samples \"auto\"): the search ran with K doubling until the optimum's " << stat
+         << " on the validation sample and on its search sample agreed within " << num(100.0 * s.options.uncertainty.auto_tolerance)
+         << " % of the former.\n\n| K | optimum | in sample [s] | validation [s] | agree | simulations |\n|---|---|---|---|---|---|\n";
+      for (const SampleRound& r : rb.rounds) {
+        os << "| " << r.samples << " | ";
+        for (std::size_t i = 0; i < r.optimum_x.size(); ++i) os << (i ? ", " : "") << num(r.optimum_x[i]);
+        os << " | " << num(r.in_sample_s) << " | " << num(r.validation_s) << " | " << (r.agree ? "yes" : "no") << " | " << r.simulations << " |\n";
+      }
+      os << "\nStopped: " << rb.rounds_stop << ".\n";
+    }
+    const ArmParameters& arm = model.scenario().arm;
     os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
-       << " s. A failed or rejected run (most often the impact point falling on the rod, which the "
-          "rejection rules refuse) enters the statistics as 100 T, as in a nominal search; the median is "
-          "the measure a few of them do not move. The optimum's metrics above are those of its worst scenario.\n\n";
+       << " s. An impact within the rod's joint footprint (|x_P - r| < b2 / 2) is simulated: the object strikes the joint housing, "
+          "fixed to the beam, and the impulse enters the beam at that point with the rod moving with its joint ("
+       << impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm) << " of the search's impacts strike the robust optimum's housing";
+    if (!rb.validation.empty())
+      os << "; of the validation impacts " << impacts_on_joint_housing(rb.validation, s.optimum.design, arm) << " strike the robust optimum's and "
+         << impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm) << " the nominal optimum's";
+    os << "). A run that cannot be modelled (a failed integration, or a rejection in that scenario) is outside every statistic "
+          "and counted under not modelled; for the search's ranking such a design stands below every design modelled in all "
+          "its scenarios. The optimum's metrics above are those of its worst scenario.\n\n";
   }
   if (s.local_robustness) os << "Local robustness: " << local_robustness_sentence(*s.local_robustness, s.options.bounds.family) << "\n\n";
   for (const Scan1D& sc : s.scans) {

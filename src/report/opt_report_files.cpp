@@ -48,7 +48,9 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
         o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
           << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << "," << num(x.link_damping_ratio) << ",";
         auto value = [&](const DesignEvaluation* e) {
-          if (e && e->robust && i < e->robust->values.size()) o << num(e->robust->values[i]);
+          if (!e || !e->robust || i >= e->robust->values.size()) return;
+          const auto& nm = e->robust->not_modelled;  // a scenario not modelled has no objective: left empty
+          if (std::find(nm.begin(), nm.end(), static_cast<int>(i)) == nm.end()) o << num(e->robust->values[i]);
         };
         value(robust_opt);
         o << ",";

@@ -278,8 +278,8 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                                      stat("robust_optimum") + " s, nominal " + stat("nominal_optimum") + " s\n" + sub) +
                        "\nset logscale x\nset xlabel 't_a objective in each impact [s]'\nset ylabel 'fraction of the impacts'\n"
                        "set yrange [0:1.02]\nset key bottom right\n"
-                       "plot " + vc + " every ::1 using 7:(1) smooth cnormal with steps lw 2 lc rgb '#1f77b4' title 'robust optimum', " +
-                       vc + " every ::1 using 8:(1) smooth cnormal with steps lw 2 lc rgb '#d62728' title 'nominal optimum'\n",
+                       "plot " + vc + " every ::1 using 8:(1) smooth cnormal with steps lw 2 lc rgb '#1f77b4' title 'robust optimum', " +
+                       vc + " every ::1 using 9:(1) smooth cnormal with steps lw 2 lc rgb '#d62728' title 'nominal optimum'\n",
                    {"validation.csv"}});
   }
   if (o.contains("multi_objective")) {

@@ -144,7 +144,16 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
   if (uo.scenarios.empty()) {
     if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, link_damping_ratio, or scenarios");
     if (!ur.has("samples")) throw InputError("/uncertainty/samples", "missing", "the number of scenarios K is required with ranges");
-    ur.integer("samples", uo.samples, 1, 4096);
+    const auto* k = ur.get("samples");
+    if (k->is_string()) {  // "auto": K doubles from 16 until the validation agrees (robust.hpp)
+      if (k->get<std::string>() != "auto") throw InputError("/uncertainty/samples", k->dump(), "a number of scenarios K, or \"auto\"");
+      uo.auto_samples = true;
+      uo.samples = 16;
+      ur.integer("auto_max_samples", uo.auto_max_samples, 16, 4096);
+      ur.number("auto_tolerance", uo.auto_tolerance, [](double x) { return x > 0.0 && x < 1.0; }, "must be in (0, 1)");
+    } else {
+      ur.integer("samples", uo.samples, 1, 4096);
+    }
   } else {
     if (ur.has("samples")) ur.integer("samples", uo.samples, static_cast<int>(uo.scenarios.size()), static_cast<int>(uo.scenarios.size()),
                                       "the explicit list's size");

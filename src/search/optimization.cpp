@@ -267,6 +267,7 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
                          const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
+  if (options.uncertainty.auto_samples) return optimize_auto_samples(model, options, progress, stop);  // rounds of K (robust.cpp)
   return detail::Optimization(model, options, progress, stop).run();
 }
 

@@ -61,6 +61,15 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     if (uncertainty.samples > 4096) return bad("uncertainty.samples", std::to_string(uncertainty.samples), "must be <= 4096");
     if (!(robust.alpha >= 0.0 && robust.alpha < 1.0)) return bad("robust.alpha", detail::show(robust.alpha), "must be in [0, 1)");
     if (uncertainty.validation_samples < 0) return bad("uncertainty.validation_samples", std::to_string(uncertainty.validation_samples), "must be >= 0");
+    if (uncertainty.auto_samples) {
+      if (uncertainty.validation_samples < 1)
+        return bad("uncertainty.validation_samples", std::to_string(uncertainty.validation_samples), "must be >= 1 with samples \"auto\" (the rounds stop on it)");
+      if (!uncertainty.scenarios.empty()) return bad("uncertainty.samples", "auto", "needs ranges to draw from, not an explicit list");
+      if (uncertainty.auto_max_samples < uncertainty.samples || uncertainty.auto_max_samples > 4096)
+        return bad("uncertainty.auto_max_samples", std::to_string(uncertainty.auto_max_samples), "must be in [samples, 4096]");
+      if (!(uncertainty.auto_tolerance > 0.0 && uncertainty.auto_tolerance < 1.0))
+        return bad("uncertainty.auto_tolerance", detail::show(uncertainty.auto_tolerance), "must be in (0, 1)");
+    }
   }
   if (!multi.objectives.empty()) {
     if (multi.objectives.size() > 3)

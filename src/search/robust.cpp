@@ -7,6 +7,9 @@
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
+#include "absorber/search/optimize.hpp"
+#include "core/json_reader.hpp"
+#include "absorber/model/absorber_family.hpp"
 #include "search/parallel_runs.hpp"
 #include "search/swarm.hpp"
 
@@ -175,22 +178,47 @@ std::vector<Model> build_scenario_models(const Model& nominal, const std::vector
   return models;
 }
 
+namespace {
+
+// The statistics of the values, in place (values must not be empty).
+void fill_statistics(RobustStats& st, const std::vector<double>& v, const RobustOptions& robust) {
+  st.statistic = robust_statistic(v, robust);
+  st.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  st.worst = sorted.back();
+  st.best = sorted.front();
+  const std::size_t h = sorted.size() / 2;
+  st.median = sorted.size() % 2 ? sorted[h] : 0.5 * (sorted[h - 1] + sorted[h]);
+  double ss = 0.0;
+  for (double x : v) ss += (x - st.mean) * (x - st.mean);
+  st.spread = std::sqrt(ss / static_cast<double>(v.size()));
+}
+
+}  // namespace
+
 DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector<DesignEvaluation>& runs,
                              const EvaluationOptions& options, const RobustOptions& robust) {
   RobustStats st;
   double worst_violation = 0.0;
-  std::size_t worst = 0;
+  std::size_t worst = runs.size();
   bool all_exact = true;
   DesignEvaluation out = runs.front();
+  std::vector<double> modelled;  // the objective in the scenarios that ran: the statistics' values
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const DesignEvaluation& e = runs[k];
     const bool ran = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
     // The unranked objective in this scenario: what a nominal search compares before Deb's rule.
     const double v = ran ? objective_value(models[k], e.metrics, options.objective) : failed_objective(models[k], options.objective);
     st.values.push_back(v);
-    if (!ran) ++st.failed;
-    else if (e.metrics.attenuation.censored) ++st.censored;
-    if (v > st.values[worst]) worst = k;
+    if (!ran) {
+      ++st.failed;
+      st.not_modelled.push_back(static_cast<int>(k));
+    } else {
+      modelled.push_back(v);
+      if (e.metrics.attenuation.censored) ++st.censored;
+      if (worst == runs.size() || v > st.values[worst]) worst = k;
+    }
     all_exact = all_exact && e.residual_exact;
     if (e.violations.total() > worst_violation) {
       worst_violation = e.violations.total();
@@ -201,19 +229,9 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
       out.reason = "scenario " + std::to_string(k) + ": " + e.reason;
     }
   }
-  st.statistic = robust_statistic(st.values, robust);
-  st.mean = std::accumulate(st.values.begin(), st.values.end(), 0.0) / static_cast<double>(st.values.size());
-  st.worst = *std::max_element(st.values.begin(), st.values.end());
-  {
-    std::vector<double> sorted = st.values;
-    std::sort(sorted.begin(), sorted.end());
-    const std::size_t h = sorted.size() / 2;
-    st.median = sorted.size() % 2 ? sorted[h] : 0.5 * (sorted[h - 1] + sorted[h]);
-  }
-  st.best = *std::min_element(st.values.begin(), st.values.end());
-  double ss = 0.0;
-  for (double v : st.values) ss += (v - st.mean) * (v - st.mean);
-  st.spread = std::sqrt(ss / static_cast<double>(st.values.size()));
+  // A scenario that could not be modelled is outside the statistics (counted in failed), never
+  // a 100 T inside a mean; with none modelled the statistics are the failed runs' rank.
+  fill_statistics(st, modelled.empty() ? st.values : modelled, robust);
   if (st.failed == 0) {
     const DesignEvaluation& w = runs[worst];
     out.status = EvaluationStatus::Exact;
@@ -223,13 +241,39 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
   }
   out.residual_exact = all_exact;
   out.feasible = st.failed == 0 && worst_violation <= 0.0;
-  out.objective = st.failed > 0 ? st.statistic
+  // The rank: a design not modelled in some scenario is ranked by the statistic of all its values,
+  // the failed ones at 100 T (below every design modelled everywhere, as in a nominal search).
+  out.objective = st.failed > 0 ? robust_statistic(st.values, robust)
                                 : (options.constraints.any() ? feasibility_ranked(st.statistic, worst_violation, failed_objective(models.front(), options.objective))
                                                              : st.statistic);
   out.rhs_evaluations = 0;
   for (const auto& e : runs) out.rhs_evaluations += e.rhs_evaluations;
   out.robust = std::move(st);
   return out;
+}
+
+int impacts_on_joint_housing(const std::vector<ScenarioSample>& samples, const AbsorberDesign& d, const ArmParameters& arm) {
+  if (!has_rod_kernel(d)) return 0;  // a point absorber sits on the face opposite the impact
+  int n = 0;
+  for (const ScenarioSample& x : samples) n += std::abs(x.impact_position_m - d.r_m) < 0.5 * arm.b2_m ? 1 : 0;
+  return n;
+}
+
+ValidationComparison compare_on_sample(const DesignEvaluation& robust_optimum, const DesignEvaluation& nominal_optimum) {
+  ValidationComparison c;
+  if (!robust_optimum.robust || !nominal_optimum.robust) return c;
+  const RobustStats &a = *robust_optimum.robust, &b = *nominal_optimum.robust;
+  auto modelled = [](const RobustStats& r, std::size_t i) {
+    return std::find(r.not_modelled.begin(), r.not_modelled.end(), static_cast<int>(i)) == r.not_modelled.end();
+  };
+  for (std::size_t i = 0; i < a.values.size() && i < b.values.size(); ++i) {
+    if (!modelled(a, i) || !modelled(b, i)) continue;
+    ++c.both_modelled;
+    if (a.values[i] < b.values[i]) ++c.robust_faster;
+    else if (b.values[i] < a.values[i]) ++c.nominal_faster;
+  }
+  c.robust_statistic_no_worse = a.statistic <= b.statistic;
+  return c;
 }
 
 RobustBatchEvaluator::RobustBatchEvaluator(const std::vector<Model>& models, int threads, EvaluationOptions options,
@@ -268,5 +312,64 @@ std::vector<DesignEvaluation> RobustBatchEvaluator::evaluate(const std::vector<A
 }
 
 std::vector<DesignEvaluation> RobustBatchEvaluator::runs(const AbsorberDesign& design) { return all_runs({design}).front(); }
+
+}  // namespace absorber
+
+namespace absorber {
+
+// samples "auto": the whole search per K, K doubling, each round's optimum checked on the one
+// validation sample (drawn once: every round's optimum meets the same fresh impacts). With sobol
+// or random sampling a round's K scenarios are the first K of one sequence (same seed), so K and
+// 2 K share their first K impacts; within a round every design meets the same K.
+OptimizeSummary optimize_auto_samples(const Model& model, const OptimizeOptions& options,
+                                      const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
+  const UncertaintyOptions& u = options.uncertainty;
+  if (options.executor)
+    throw InputError("/uncertainty/samples", "auto", "is not built under mpirun (each round draws another K): give a number of samples");
+  if (options.checkpoint || !options.resume.is_null())
+    throw InputError("/uncertainty/samples", "auto", "does not checkpoint or resume its rounds: give a number of samples");
+  const std::vector<ScenarioSample> validation = draw_scenarios(u, model.scenario(), u.validation_samples, u.validation_seed);
+  const std::vector<Model> vm = build_scenario_models(model, validation);
+  std::vector<SampleRound> rounds;
+  long earlier_simulations = 0;
+  for (int k = u.samples;; k *= 2) {
+    OptimizeOptions o = options;
+    o.uncertainty.auto_samples = false;
+    o.uncertainty.samples = k;
+    OptimizeSummary s = optimize(model, o, progress, stop);
+    SampleRound r;
+    r.samples = k;
+    r.optimum_x = design_vector(s.optimum.design);
+    r.in_sample_s = s.optimum.robust ? s.optimum.robust->statistic : s.optimum.objective;
+    long validation_runs = 0;
+    if (s.robust && s.robust->robust_on_validation.robust) {
+      r.validation_s = s.robust->robust_on_validation.robust->statistic;  // the companion runs validated it
+    } else {
+      RobustBatchEvaluator ve(vm, options.threads, {false, options.objective, options.constraints}, options.robust);
+      const DesignEvaluation e = ve.evaluate({s.optimum.design}).front();
+      r.validation_s = e.robust->statistic;
+      validation_runs = ve.simulations();
+    }
+    r.agree = std::abs(r.validation_s - r.in_sample_s) <= u.auto_tolerance * std::abs(r.validation_s);
+    r.simulations = s.simulations + validation_runs;
+    r.wall_time_s = s.wall_time_s;
+    rounds.push_back(r);
+    std::string why;
+    if (r.agree) why = "the optimum's validation and in-sample statistics agree within " + detail::show(100.0 * u.auto_tolerance) + " % at K = " + std::to_string(k);
+    else if (s.interrupted) why = "interrupted at K = " + std::to_string(k);
+    else if (2 * k > u.auto_max_samples)
+      why = "budget: K = " + std::to_string(2 * k) + " would pass auto_max_samples = " + std::to_string(u.auto_max_samples) +
+            "; the statistics still differ by more than " + detail::show(100.0 * u.auto_tolerance) + " % at K = " + std::to_string(k);
+    if (!why.empty()) {
+      if (s.robust) {
+        s.robust->rounds = std::move(rounds);
+        s.robust->rounds_stop = why;
+      }
+      s.simulations += earlier_simulations + validation_runs;
+      return s;
+    }
+    earlier_simulations += r.simulations;
+  }
+}
 
 }  // namespace absorber

@@ -34,6 +34,10 @@ Eigen::Matrix4d arm_mass_matrix(const Model& model, const Coefficients& c, doubl
 // impulse direction, for chi = (q1, q2, phi1, beta).
 Eigen::Vector4d impulse_partials(const Model& model, double q2, const FlexState& x);
 
+// Whether the impact point lies in the rod's joint footprint (|xp - r| < b2 / 2): the object then
+// strikes the joint housing, which impulse_partials treats as the beam's point xp (no rejection).
+bool impact_on_joint_housing(const Model& model, const AbsorberDesign& design);
+
 // Total energy of eqs (25)-(26) with the joints at rest: T + 1/2 k11 phi^2 + 1/2 k22 beta^2.
 // Conserved without damping and joint motion (a test invariant).
 double flexible_energy(const Coefficients& c, const FlexState& x);

@@ -247,6 +247,10 @@ struct OptimizeSummary {
     DesignEvaluation nominal_optimum_on_sample;        // ... reduced over the search's scenarios
     std::vector<ScenarioSample> validation;
     DesignEvaluation robust_on_validation, nominal_on_validation;  // reduced over the validation sample
+    // samples "auto": every round's K and statistics (the summary is the last round's search), and
+    // why the rounds stopped; empty with a fixed K.
+    std::vector<SampleRound> rounds;
+    std::string rounds_stop;
   };
   std::optional<Robust> robust;
 
@@ -274,6 +278,9 @@ struct OptimizeSummary {
 OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
                          const std::function<void(const OptimizeProgress&)>& progress = {},
                          const std::atomic<bool>* stop = nullptr);
+// uncertainty.samples "auto": optimize() hands the search to this, which runs it per K (robust.hpp).
+OptimizeSummary optimize_auto_samples(const Model& model, const OptimizeOptions& options,
+                                      const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop);
 
 // Non-dominated points (minimise both), on values given; knee = largest distance from the line
 // through the two ends, in coordinates normalised to the front's span.

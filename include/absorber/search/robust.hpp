@@ -43,7 +43,24 @@ struct UncertaintyOptions {
   // The fresh sample the report validates the robust and the nominal optima on (not used in the search).
   int validation_samples = 64;
   std::uint64_t validation_seed = 1000003;
+  // samples "auto" (sample average approximation validated): the whole search is run with K =
+  // samples, 2 K, 4 K, ... until the optimum's statistic on the validation sample and on its
+  // search sample agree within auto_tolerance (relative to the validation one), or K would pass
+  // auto_max_samples. Every round is reported (OptimizeSummary::Robust::rounds).
+  bool auto_samples = false;
+  int auto_max_samples = 128;
+  double auto_tolerance = 0.1;
   bool active() const { return samples > 0; }
+};
+
+// One round of samples "auto": its K, its optimum, the optimum's statistic in and out of sample.
+struct SampleRound {
+  int samples = 0;
+  std::vector<double> optimum_x;  // the optimum's design vector
+  double in_sample_s = 0.0, validation_s = 0.0;
+  bool agree = false;       // |validation - in sample| <= tolerance * |validation|
+  long simulations = 0;     // the round's search and its validation
+  double wall_time_s = 0.0;
 };
 
 enum class RobustStatistic { Mean, Worst, Cvar };
@@ -99,5 +116,16 @@ class RobustBatchEvaluator {
 // The reduction the evaluator applies, for a design's runs in each scenario.
 DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector<DesignEvaluation>& runs,
                              const EvaluationOptions& options, const RobustOptions& robust);
+
+// The robust optimum against the nominal one on the same sample: in how many of the scenarios both
+// modelled each is faster (a tie counts for neither), and whether the robust optimum's statistic
+// (over the scenarios it modelled) is no worse than the nominal optimum's.
+struct ValidationComparison {
+  int both_modelled = 0, robust_faster = 0, nominal_faster = 0;
+  bool robust_statistic_no_worse = false;
+};
+ValidationComparison compare_on_sample(const DesignEvaluation& robust_optimum, const DesignEvaluation& nominal_optimum);
+// How many of the samples' impacts strike the design's joint housing (impact_on_joint_housing).
+int impacts_on_joint_housing(const std::vector<ScenarioSample>& samples, const AbsorberDesign& design, const ArmParameters& arm);
 
 }  // namespace absorber

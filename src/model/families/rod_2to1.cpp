@@ -110,10 +110,9 @@ class Rod2to1 final : public Family {
     // The rod (length 2 rc3) stands on the beam's face: it must reach beyond half the beam's height.
     if (!(2.0 * d.rc3_m > 0.5 * arm.h2_m))
       return "rc3_m = " + num(d.rc3_m) + ": the rod (2 rc3 long) must be longer than half the beam height";
-    // The rod must not pass through the impact point at the tip.
-    const double xp = model.impact_position_m();
-    if (model.scenario().impact.enabled && std::abs(d.r_m - xp) < 0.5 * arm.b2_m)
-      return "r_m = " + num(d.r_m) + ": the absorber joint would sit where the object hits";
+    // No rule on the impact point: one within the joint's footprint (|xp - r| < b2 / 2) strikes
+    // the joint housing, fixed to the beam there, and enters the beam at xp like any other
+    // (impact.cpp); the rod moves with its joint through the mass matrix.
     return std::nullopt;
   }
 
