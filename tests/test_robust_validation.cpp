@@ -128,7 +128,9 @@ TEST(RobustValidation, ImpactsOnTheJointAreSimulatedInTheRobustStatistics) {
 }
 
 TEST(RobustValidation, SamplesAutoParsesAndIsChecked) {
-  nlohmann::json j = {{"uncertainty", {{"samples", "auto"}, {"auto_max_samples", 64}, {"impact_speed_scale", {{"lower", 0.5}, {"upper", 1.5}}}}},
+  nlohmann::json j = {{"variables", {{"m3_kg", {{"lower", 0.05}, {"upper", 0.3}}}, {"c2_N_m_s_per_rad", {{"lower", 1e-4}, {"upper", 1e-3}}},
+                                     {"rc3_m", {{"lower", 0.1}, {"upper", 0.5}}}, {"r_m", {{"lower", 0.2}, {"upper", 0.8}}}}},
+                       {"uncertainty", {{"samples", "auto"}, {"auto_max_samples", 64}, {"impact_speed_scale", {{"lower", 0.5}, {"upper", 1.5}}}}},
                       {"robust", {{"statistic", "cvar"}}}};
   const OptimizeProblem p = parse_bounds(j);
   EXPECT_TRUE(p.options.uncertainty.auto_samples);
@@ -199,10 +201,27 @@ TEST(RobustValidation, ValidationOfBothOptimaIsReportedOutOfSample) {
   const auto r = ve.evaluate({s.optimum.design, rb.nominal_optimum.design});
   EXPECT_EQ(r[0].robust->values, rb.robust_on_validation.robust->values);
   EXPECT_EQ(r[1].robust->values, rb.nominal_on_validation.robust->values);
-  EXPECT_EQ(rb.robust_on_validation.robust->failed, 0);  // impacts on the joint are simulated
-  EXPECT_EQ(rb.nominal_on_validation.robust->failed, 0);
+  // No validation run is rejected (impacts on the joint are simulated). The paper's truncated
+  // equations may still break down at the largest impacts (a singular mass matrix): such a run is
+  // not modelled, outside the statistic, and counted.
   const ValidationComparison c = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
-  EXPECT_EQ(c.both_modelled, 8);
+  const auto ra = ve.runs(s.optimum.design), na = ve.runs(rb.nominal_optimum.design);
+  int both = 0, robust_failed = 0, nominal_failed = 0;
+  std::vector<double> modelled;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    EXPECT_NE(ra[i].status, EvaluationStatus::Rejected) << ra[i].reason;
+    EXPECT_NE(na[i].status, EvaluationStatus::Rejected) << na[i].reason;
+    const bool a = ra[i].status == EvaluationStatus::Exact, b = na[i].status == EvaluationStatus::Exact;
+    robust_failed += a ? 0 : 1;
+    nominal_failed += b ? 0 : 1;
+    both += a && b ? 1 : 0;
+    if (b) modelled.push_back(rb.nominal_on_validation.robust->values[i]);
+  }
+  EXPECT_EQ(rb.robust_on_validation.robust->failed, robust_failed);
+  EXPECT_EQ(rb.nominal_on_validation.robust->failed, nominal_failed);
+  EXPECT_EQ(c.both_modelled, both);
+  ASSERT_FALSE(modelled.empty());
+  EXPECT_EQ(rb.nominal_on_validation.robust->statistic, robust_statistic(modelled, o.robust));
   const std::string md = optimum_markdown(m, s);
   EXPECT_NE(md.find("Out of sample"), std::string::npos);
   EXPECT_NE(md.find(c.robust_statistic_no_worse ? "the robust optimum is the better of the two there" : "the robust optimum is WORSE there"),

@@ -529,11 +529,12 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     const ArmParameters& arm = model.scenario().arm;
     os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
        << " s. An impact within the rod's joint footprint (|x_P - r| < b2 / 2) is simulated: the object strikes the joint housing, "
-          "fixed to the beam, and the impulse enters the beam at that point with the rod moving with its joint ("
-       << impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm) << " of the search's impacts strike the robust optimum's housing";
+          "fixed to the beam, and the impulse enters the beam at that point with the rod moving with its joint (impacts on "
+          "the robust optimum's housing: "
+       << impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm) << " of the search's " << rb.scenarios.size();
     if (!rb.validation.empty())
-      os << "; of the validation impacts " << impacts_on_joint_housing(rb.validation, s.optimum.design, arm) << " strike the robust optimum's and "
-         << impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm) << " the nominal optimum's";
+      os << ", " << impacts_on_joint_housing(rb.validation, s.optimum.design, arm) << " of the validation's " << rb.validation.size()
+         << "; on the nominal optimum's: " << impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm) << " of the validation's";
     os << "). A run that cannot be modelled (a failed integration, or a rejection in that scenario) is outside every statistic "
           "and counted under not modelled; for the search's ranking such a design stands below every design modelled in all "
           "its scenarios. The optimum's metrics above are those of its worst scenario.\n\n";
