@@ -509,7 +509,12 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
          << num(nv) << " s, so "
          << (c.robust_statistic_no_worse ? "the robust optimum is the better of the two there"
                                          : "the robust optimum is WORSE there: its advantage on the search's scenarios does not hold on fresh impacts")
-         << ". Of the " << c.both_modelled << " validation impacts both modelled, the robust optimum is faster in " << c.robust_faster
+         << ".";
+      const RobustStats &ra = *rb.robust_on_validation.robust, &na = *rb.nominal_on_validation.robust;
+      if (ra.failed > 0 || na.failed > 0)  // the two statistics are then over different impacts: said, not hidden
+        os << " The robust optimum's " << stat << " is over the " << ra.values.size() - static_cast<std::size_t>(ra.failed)
+           << " validation impacts it could be modelled in, the nominal optimum's over " << na.values.size() - static_cast<std::size_t>(na.failed) << ".";
+      os << " Of the " << c.both_modelled << " validation impacts both modelled, the robust optimum is faster in " << c.robust_faster
          << " and the nominal optimum in " << c.nominal_faster << ". The robust optimum's " << stat << " on its search sample is "
          << num(s.optimum.robust->statistic) << " s and " << num(rv) << " s on the validation sample";
       if (rv > 0.0) os << " (ratio " << num(s.optimum.robust->statistic / rv) << ")";
