@@ -226,4 +226,6 @@ TEST(RobustValidation, ValidationOfBothOptimaIsReportedOutOfSample) {
   EXPECT_NE(md.find("Out of sample"), std::string::npos);
   EXPECT_NE(md.find(c.robust_statistic_no_worse ? "the robust optimum is the better of the two there" : "the robust optimum is WORSE there"),
             std::string::npos);
+  // Statistics over different impacts are said to be so.
+  EXPECT_EQ(md.find("validation impacts it could be modelled in") != std::string::npos, robust_failed + nominal_failed > 0);
 }
