@@ -268,6 +268,7 @@ OptimizeSummary optimize(const Model& model, const OptimizeOptions& options,
                          const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
+  if (options.uncertainty.auto_samples) return optimize_auto_samples(model, options, progress, stop);  // rounds of K (robust.cpp)
   OptimizeSummary s = detail::Optimization(model, options, progress, stop).run();
   if (!options.cross_check.empty() && !s.interrupted && !s.nothing_to_attenuate) {
     s.cross_check = detail::cross_check(model, options, s, progress, stop);
