@@ -48,6 +48,7 @@ add_library(absorber
   src/model/families/rod_2to1.cpp
   src/model/families/tmd.cpp
   src/model/families/nes.cpp
+  src/model/families/tmd_end_stops.cpp
   # dynamics: equations of motion, the impact, the integrator driver, the streamed metrics
   src/dynamics/impact.cpp
   src/dynamics/metrics.cpp

@@ -97,8 +97,11 @@ class TipTmd final : public families::PointFamily {
 TEST(FamilyRegistry, ListsTheBuiltInThreeInTheEnumsOrderWithTheirVariables) {
   const auto& all = families::all();
   ASSERT_GE(all.size(), 3u);
-  // The toy of the last test may already be registered (same binary): it comes after the three.
-  EXPECT_EQ(all.size(), 3u + (families::find("tmd-at-tip") ? 1u : 0u));
+  // Then tmd-end-stops (registered at start-up, no enum value); the toy of the last test may
+  // already be registered (same binary): it comes after them.
+  EXPECT_EQ(all.size(), 4u + (families::find("tmd-at-tip") ? 1u : 0u));
+  ASSERT_NE(families::find("tmd-end-stops"), nullptr);
+  EXPECT_EQ(static_cast<int>(families::find("tmd-end-stops")->id()), 3);
   const AbsorberFamily ids[3] = {AbsorberFamily::Rod2to1, AbsorberFamily::Tmd, AbsorberFamily::Nes};
   const char* names[3] = {"rod-2to1", "tmd", "nes"};
   for (int f = 0; f < 3; ++f) {
@@ -184,7 +187,7 @@ TEST(FamilyRegistry, DesignVectorJsonAndScenarioRoundTripsAreIdentities) {
 
 TEST(FamilyRegistry, AToyFamilyIsFoundReadAndSimulatedThroughTheKernel) {
   const AbsorberFamily id = families::find("tmd-at-tip") ? families::find("tmd-at-tip")->id() : families::add(std::make_unique<TipTmd>());
-  EXPECT_EQ(static_cast<int>(id), 3);  // after the built-in three
+  EXPECT_EQ(static_cast<int>(id), 4);  // after the built-in three and tmd-end-stops
   const families::Family* toy = families::find("tmd-at-tip");
   ASSERT_NE(toy, nullptr);
   EXPECT_EQ(families::find("tip-tmd"), toy);  // by its alias

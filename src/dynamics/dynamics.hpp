@@ -38,6 +38,11 @@ class Dynamics {
   virtual double dissipated_power(const double* eta, const double* eta_dot) const = 0;
   // The absorber's own damper (on the last coordinate, whose rate leads the rates' end).
   virtual double absorber_damping() const = 0;
+  // The power the absorber alone dissipates: its damper's, and its end stops' where it has them.
+  virtual double absorber_dissipated_power(const double* eta, const double* eta_dot) const {
+    (void)eta;
+    return absorber_damping() * eta_dot[dofs() - 1] * eta_dot[dofs() - 1];
+  }
   virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
   // The exact model with prescribed joints: its arm's numbers, for the ensemble's SIMD lanes
   // (nullptr for the other models, whose lanes call accelerations() one by one).
@@ -134,6 +139,30 @@ class PaperDynamics final : public ModalLinkDynamics {
   double absorber_damping() const override { return c_.has_absorber ? c_.c22_N_m_s_per_rad : 0.0; }
 };
 
+// End stops on a point absorber's stroke z (PointAbsorberConstants::stop_gap_m): past the gap the
+// mass meets a spring on the penetration delta = |z| - gap and a dashpot on its rate, the rate
+// limited to +-w delta: the force is continuous (0 at contact and at separation), which the
+// adaptive integrators need (a plain dashpot's jump c v at contact stalls them: measured), and the
+// law is homogeneous in (delta, delta'), so its restitution does not depend on the impact speed.
+// Why a compliant law and not an event with a restitution: both drivers (SUNDIALS and the
+// ensemble's own controller) would have to stop and restart at every contact (docs/architecture.md,
+// "End stops"). Callers test |z| > gap first, so a design without stops runs the operations it ran before.
+inline double end_stop_damper_rate(const PointAbsorberConstants& k, double delta, double zd) {
+  const double limit = k.stop_rate_limit_1_per_s * delta;
+  return zd > limit ? limit : zd < -limit ? -limit : zd;
+}
+inline double end_stop_force(const PointAbsorberConstants& k, double z, double zd) {
+  const double delta = std::abs(z) - k.stop_gap_m;
+  return -(std::copysign(k.stop_stiffness_N_per_m * delta, z) + k.stop_damping_N_s_per_m * end_stop_damper_rate(k, delta, zd));
+}
+inline double end_stop_power(const PointAbsorberConstants& k, double z, double zd) {
+  return k.stop_damping_N_s_per_m * end_stop_damper_rate(k, std::abs(z) - k.stop_gap_m, zd) * zd;
+}
+inline double end_stop_energy(const PointAbsorberConstants& k, double z) {
+  const double delta = std::abs(z) - k.stop_gap_m;
+  return 0.5 * k.stop_stiffness_N_per_m * delta * delta;
+}
+
 // A point absorber (tmd, nes) on the link's mode, the modal model of issue 14. The state is
 // (phi, z): w = u1(r) phi + z is the mass's displacement along y2 in link 2's frame, z its stroke
 // on the spring. The mass's transverse acceleration there, to first order in w, is
@@ -161,15 +190,18 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
     add_pulse(phi, &f1);
     const double w = k_.u1r * phi + z;
     const double g = (k_.r_m + l1_ * cq) * j.q1_acc + k_.r_m * j.q2_acc + l1_ * sq * j.q1_rate * j.q1_rate - qsum * qsum * w;
-    const double s = -(k_.k_N_per_m * z + k_.k3_N_per_m3 * z * z * z + k_.c_N_s_per_m * zd);
+    double s = -(k_.k_N_per_m * z + k_.k3_N_per_m3 * z * z * z + k_.c_N_s_per_m * zd);
+    if (std::abs(z) > k_.stop_gap_m) s += end_stop_force(k_, z, zd);
     a[0] = (f1 - k_.u1r * s) / c.m11_kg;
     a[1] = s / k_.m_kg - g - k_.u1r * a[0];
     return true;
   }
   double energy(const double* eta, const double* eta_dot) const override {
     const double phi = eta[0], z = eta[1], phid = eta_dot[0], wd = k_.u1r * eta_dot[0] + eta_dot[1];
-    return 0.5 * c_.m11_kg * phid * phid + 0.5 * k_.m_kg * wd * wd + 0.5 * c_.k11_N_per_m * phi * phi +
-           0.5 * k_.k_N_per_m * z * z + 0.25 * k_.k3_N_per_m3 * z * z * z * z;
+    double e = 0.5 * c_.m11_kg * phid * phid + 0.5 * k_.m_kg * wd * wd + 0.5 * c_.k11_N_per_m * phi * phi +
+               0.5 * k_.k_N_per_m * z * z + 0.25 * k_.k3_N_per_m3 * z * z * z * z;
+    if (std::abs(z) > k_.stop_gap_m) e += end_stop_energy(k_, z);
+    return e;
   }
   // Joints held (eq 18's flexible rows): the impulse acts on the beam, so with M = [[m11 + m u1r^2,
   // m u1r], [m u1r, m]] and h = (h_phi, 0): dphi' = h_phi / m11, dz' = -u1r h_phi / m11, and the
@@ -189,10 +221,17 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
     eta_dot[1] += out.dbeta_rate_rad_s;
     return out;
   }
-  double dissipated_power(const double*, const double* eta_dot) const override {
-    return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
+  double dissipated_power(const double* eta, const double* eta_dot) const override {
+    double p = c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
+    if (std::abs(eta[1]) > k_.stop_gap_m) p += end_stop_power(k_, eta[1], eta_dot[1]);
+    return p;
   }
   double absorber_damping() const override { return k_.c_N_s_per_m; }
+  double absorber_dissipated_power(const double* eta, const double* eta_dot) const override {
+    double p = k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
+    if (std::abs(eta[1]) > k_.stop_gap_m) p += end_stop_power(k_, eta[1], eta_dot[1]);
+    return p;
+  }
 
  private:
   PointAbsorberConstants k_;
@@ -212,11 +251,18 @@ class ExactArmDynamics : public Dynamics {
   void start_pulse(double force_N) override { pulse_force_ = force_N; }
   // The balance closes with the joints at rest or free without torques; a prescribed motion's
   // work on the arm is not in it.
-  double dissipated_power(const double*, const double* y_dot) const override {
+  double dissipated_power(const double* y, const double* y_dot) const override {
     Eigen::Map<const Eigen::VectorXd> v(y_dot + joints(), arm_.dofs());
-    return v.dot(arm_.damping() * v);
+    double p = v.dot(arm_.damping() * v);
+    if (std::abs(y[dofs() - 1]) > arm_.stop_gap_m()) p += end_stop_power(arm_.stops(), y[dofs() - 1], y_dot[dofs() - 1]);
+    return p;
   }
   double absorber_damping() const override { return arm_.has_absorber() ? arm_.damping()(arm_.dofs() - 1, arm_.dofs() - 1) : 0.0; }
+  double absorber_dissipated_power(const double* y, const double* y_dot) const override {
+    double p = Dynamics::absorber_dissipated_power(y, y_dot);
+    if (std::abs(y[dofs() - 1]) > arm_.stop_gap_m()) p += end_stop_power(arm_.stops(), y[dofs() - 1], y_dot[dofs() - 1]);
+    return p;
+  }
 
  protected:
   const Model& model_;
@@ -290,7 +336,7 @@ inline bool rhs_with_energy(void* dynamics, double t, const double* y, double* f
   auto& d = *static_cast<Dynamics*>(dynamics);
   const int n = d.dofs();
   f[2 * n] = d.dissipated_power(y, y + n);
-  f[2 * n + 1] = d.absorber_damping() * y[2 * n - 1] * y[2 * n - 1];
+  f[2 * n + 1] = d.absorber_dissipated_power(y, y + n);
   return rhs(dynamics, t, y, f, error);
 }
 

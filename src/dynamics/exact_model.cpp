@@ -173,6 +173,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
     mass_[i_rod_] = point->m_kg;  // one point; the second rod point stays massless
     c22_ = point->c_N_s_per_m;
     k3_ = point->k3_N_per_m3;
+    stops_ = *point;
   } else if (design_) {
     r_m_ = design_->r_m;
   }

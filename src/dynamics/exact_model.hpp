@@ -15,10 +15,12 @@
 // the convective accelerations a0 (including the prescribed joint accelerations) come from
 // forward-mode automatic differentiation of the point positions: nothing is differentiated by hand.
 #include <Eigen/Dense>
+#include <cmath>
 #include <optional>
 #include <vector>
 
 #include "absorber/dynamics/impact.hpp"
+#include "absorber/model/absorber_family.hpp"
 #include "absorber/model/model.hpp"
 #include "absorber/model/motion.hpp"
 
@@ -68,6 +70,10 @@ class ExactArm {
   const Eigen::MatrixXd& stiffness() const { return K_; }
   const Eigen::MatrixXd& damping() const { return D_; }
   double k3_N_per_m3() const { return k3_; }  // the point absorber's cubic spring (nes), else 0
+  // The point absorber's end stops (PointAbsorberConstants; none: an infinite gap). The
+  // equations (FloatingFrameArm) apply them; this class's own oracle equations do not.
+  double stop_gap_m() const { return stops_.stop_gap_m; }
+  const PointAbsorberConstants& stops() const { return stops_; }  // its stop_* fields
   // Linear natural frequencies of the flexible block at rest (joints at rest), ascending.
   Eigen::VectorXd linear_frequencies_rad_s() const;
 
@@ -94,6 +100,7 @@ class ExactArm {
   double omega_phi_ = 0, omega_beta_ = 0, k22_ = 0, c22_ = 0, energy_gain_ = 0, link1_extra_inertia_ = 0;
   bool point_ = false;
   double r_m_ = 0, k3_ = 0;  // the absorber's joint (rod) or mass (point) on the beam; the nes spring
+  PointAbsorberConstants stops_;  // the end stops (stop_* fields; none by default)
 };
 
 }  // namespace absorber

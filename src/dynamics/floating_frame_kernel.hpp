@@ -17,6 +17,7 @@ struct FFData {
   const double *imp_u = nullptr, *imp_C = nullptr, *r_u = nullptr, *r_du = nullptr, *r_C = nullptr, *K = nullptr, *D = nullptr;
   const double *l1 = nullptr, *r = nullptr, *rod_m = nullptr, *rod_h = nullptr, *rod_I2 = nullptr, *k3 = nullptr;
   const double *dir_x = nullptr, *dir_y = nullptr;
+  const double *stop_gap = nullptr, *stop_k = nullptr, *stop_c = nullptr, *stop_w = nullptr;  // the point mass's end stops
 };
 
 template <class T>
@@ -232,6 +233,20 @@ void assemble(const FFData& A, const JointsT<T>& j, const T* eta, const T* eta_d
   }
 }
 
+// The point mass's end stops on its generalised force (dynamics.hpp's end_stop_force, the same
+// law): only the lanes past their gap change, so a lane without stops (an infinite gap) keeps
+// its operations.
+template <class T>
+inline void add_end_stop(const FFData& A, const T& z, const T& zd, T* f) {
+  using L = lanes::Traits<T>;
+  const T delta = L::abs(z) - ld<T>(A.stop_gap, 0);
+  const auto in = delta > 0.0;
+  if (!L::any(in)) return;
+  const T spring = ld<T>(A.stop_k, 0) * delta, limit = ld<T>(A.stop_w, 0) * delta;
+  const T rate = L::select(zd > limit, limit, L::select(zd < -limit, -limit, zd));
+  *f = L::select(in, *f - (L::select(z < 0.0, -spring, spring) + ld<T>(A.stop_c, 0) * rate), *f);
+}
+
 // eta'' from eta, eta', the joints and the pulse force (0 without); false where the mass matrix
 // is not positive definite.
 template <class T, int N>
@@ -244,6 +259,7 @@ typename lanes::Traits<T>::Mask accelerations(const FFData& A, const JointsT<T>&
   for (int a = 0; a < W; ++a)
     for (int b = 0; b < W; ++b) f[a] -= ld<T>(A.K, a * W + b) * eta[b] + ld<T>(A.D, a * W + b) * eta_dot[b];
   if (A.point) f[N] -= ld<T>(A.k3, 0) * eta[N] * eta[N] * eta[N];
+  if (A.point) add_end_stop<T>(A, eta[N], eta_dot[N], &f[N]);
   const auto pulsed = pulse_force_N != 0.0;
   if (L::any(pulsed)) {
     const T dx = ld<T>(A.dir_x, 0), dy = ld<T>(A.dir_y, 0);

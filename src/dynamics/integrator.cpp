@@ -175,6 +175,7 @@ struct Integrator::Impl {
       ARKStepSetUserData(arkstep, this);
       ARKStepSetErrHandlerFn(arkstep, on_error, this);
       ARKStepSetMaxNumSteps(arkstep, method.max_num_steps);
+      ARKStepSetMaxErrTestFails(arkstep, kMaxErrorTestFailures);
     }
     ARKStepSVtolerances(arkstep, rtol, atol);
     ARKStepSetStopTime(arkstep, t_stop);

@@ -12,6 +12,11 @@
 
 namespace absorber::detail {
 
+// Error-test failures in a row before a run fails (ARKODE's default is 7): the end stops' contact
+// force has kinks (dynamics.hpp) that tight tolerances pass only after more cuts of the step.
+// Both drivers use it; a run that passed with 7 takes the same steps.
+inline constexpr int kMaxErrorTestFailures = 30;
+
 struct IntegratorMethod {
   enum class Stepper { CvodeAdams, ErkStep, ArkStepExplicit };
   Stepper stepper = Stepper::ArkStepExplicit;

@@ -1,6 +1,9 @@
 // The design space: each family's variables, the box, design <-> vector.
 #include "absorber/search/optimize.hpp"
 
+#include <deque>
+#include <mutex>
+
 #include "absorber/model/paper.hpp"
 #include "model/families/family.hpp"
 
@@ -13,9 +16,23 @@ const std::array<const char*, 4>& variable_names(AbsorberFamily family) {
   switch (family) {
     case AbsorberFamily::Tmd: return tmd;
     case AbsorberFamily::Nes: return nes;
-    case AbsorberFamily::Rod2to1: break;
+    case AbsorberFamily::Rod2to1: return rod;
   }
-  return rod;
+  // A family added through the registry (four variables: DesignBounds' limit): its own names,
+  // which live as long as the family does. A deque: the references handed out stay valid.
+  static std::deque<std::array<const char*, 4>> added;
+  static std::mutex guard;
+  const std::lock_guard<std::mutex> lock(guard);
+  const auto k = static_cast<std::size_t>(family) - 3;
+  const auto& all = families::all();
+  while (added.size() <= k) {
+    const std::size_t id = added.size() + 3;
+    std::array<const char*, 4> names = rod;
+    if (id < all.size() && all[id]->variables().size() == 4)
+      for (std::size_t i = 0; i < 4; ++i) names[i] = all[id]->variables()[i].name.c_str();
+    added.push_back(names);
+  }
+  return added[k];
 }
 
 const char* variable_unit(const std::string& name) {

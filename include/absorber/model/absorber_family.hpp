@@ -1,6 +1,7 @@
 #pragma once
 // The point absorbers (tmd, nes): their classical tunings and the constants a design
 // resolves to on a given arm. The rod's constants are in coefficients.hpp.
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -35,6 +36,12 @@ struct PointAbsorberConstants {
   double k3_N_per_m3 = 0.0;                           // NES
   double omega_absorber_rad_s = 0.0;                  // TMD: sqrt(k / m); NES: 0 (no linear frequency)
   TmdTuning warburton, den_hartog;                    // the classical tunings at this mu, for reference
+  // End stops (any point family may set them; default: none, an infinite gap the kernel never
+  // reaches): once |z| > stop_gap_m, a spring on the penetration delta and a dashpot whose rate is
+  // limited to +-stop_rate_limit_1_per_s delta (so the force starts and ends at 0; docs/architecture.md).
+  double stop_gap_m = HUGE_VAL;
+  double stop_stiffness_N_per_m = 0.0, stop_damping_N_s_per_m = 0.0, stop_rate_limit_1_per_s = 0.0;
+  double stop_restitution = 1.0;  // what stop_damping_N_s_per_m was derived from (reported)
 };
 PointAbsorberConstants point_absorber_constants(const Model& model, const AbsorberDesign& design);
 // The same from the arm's own coefficients (compute_coefficients(model, std::nullopt)), at hand in the kernel.

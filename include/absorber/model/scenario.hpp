@@ -53,6 +53,9 @@ struct PointAbsorberDesign {
   std::optional<double> k_N_per_m;
   std::optional<double> c_N_s_per_m;  // TMD (with k_N_per_m) and NES
   double k3_N_per_m3 = 1e5;           // NES: force k3 z^3 (default: a good sink for the calibrated impact, docs/findings.md)
+  // End stops at |z| = stop_gap_m (tmd-end-stops; unset: none), a contact of restitution
+  // stop_restitution and stiffness stop_stiffness_N_per_m (unset: the family's default).
+  std::optional<double> stop_gap_m, stop_restitution, stop_stiffness_N_per_m;
 };
 inline constexpr double kNesDefaultDamping_N_s_per_m = 0.05;
 

@@ -10,6 +10,7 @@
 
 #include "dynamics/butcher.hpp"
 #include "dynamics/ensemble/exact_lanes.hpp"
+#include "dynamics/integrator.hpp"
 #include "dynamics/ensemble/lane_kernels.hpp"
 
 namespace absorber::detail {
@@ -19,11 +20,11 @@ namespace {
 // The controller: ARKODE's defaults for an explicit method (its PID controller with k1 = 0.58,
 // k2 = 0.21, k3 = 0.1 over the embedding's order, safety 0.96, bias 1.5 on the error, growth at
 // most 20 per step and 1e4 on the first, h kept when it would grow by less than 1.5, a failed step cut to [0.1, 1) of h and to 0.3 after
-// two failures, no growth right after a failure, 7 failures in a row end the run).
+// two failures, no growth right after a failure); kMaxFailures failures in a row end the run.
 constexpr double kK1 = 0.58, kK2 = 0.21, kK3 = 0.1, kSafety = 0.96, kBias = 1.5, kGrowth = 20.0, kFirstGrowth = 1e4;
 constexpr double kFixedLow = 1.0, kFixedHigh = 1.5;
 constexpr double kFailMin = 0.1, kFailAfterTwo = 0.3, kTiny = 1e-10;
-constexpr int kMaxFailures = 7;
+constexpr int kMaxFailures = kMaxErrorTestFailures;  // integrator.hpp: the SUNDIALS driver's too
 constexpr long kMaxStepsPerPhase = 10'000'000;  // as the SUNDIALS driver's: a runaway, not work
 constexpr int kMaxM = kMaxStateWithEnergy;
 

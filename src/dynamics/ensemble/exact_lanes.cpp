@@ -8,12 +8,13 @@ ExactLanePack::ExactLanePack(int width, int modes) : W_(width), N_(modes) {
   sized(mu_, N), sized(mxu_, N), sized(Muu_, N * N), sized(Mc_, N * N), sized(Mxc_, N * N), sized(P_, N * N * N);
   sized(Q_, N * N * N * N), sized(imp_u_, N), sized(imp_C_, N * N), sized(r_u_, N), sized(r_du_, N), sized(r_C_, N * N);
   sized(K_, n * n), sized(D_, n * n);
-  for (auto* v : {&l1_, &r_, &rod_m_, &rod_h_, &rod_I2_, &k3_, &dir_x_, &dir_y_, &pulse_}) sized(*v, 1);
+  for (auto* v : {&l1_, &r_, &rod_m_, &rod_h_, &rod_I2_, &k3_, &dir_x_, &dir_y_, &pulse_, &stop_gap_, &stop_k_, &stop_c_, &stop_w_}) sized(*v, 1);
   d_.mu = mu_.data(), d_.mxu = mxu_.data(), d_.Muu = Muu_.data(), d_.Mc = Mc_.data(), d_.Mxc = Mxc_.data();
   d_.P = P_.data(), d_.Q = Q_.data(), d_.imp_u = imp_u_.data(), d_.imp_C = imp_C_.data(), d_.r_u = r_u_.data();
   d_.r_du = r_du_.data(), d_.r_C = r_C_.data(), d_.K = K_.data(), d_.D = D_.data(), d_.l1 = l1_.data(), d_.r = r_.data();
   d_.rod_m = rod_m_.data(), d_.rod_h = rod_h_.data(), d_.rod_I2 = rod_I2_.data(), d_.k3 = k3_.data();
   d_.dir_x = dir_x_.data(), d_.dir_y = dir_y_.data();
+  d_.stop_gap = stop_gap_.data(), d_.stop_k = stop_k_.data(), d_.stop_c = stop_c_.data(), d_.stop_w = stop_w_.data();
 }
 
 bool ExactLanePack::pack(int l, const ff::FFData& a, double pulse_force_N) {
@@ -35,6 +36,7 @@ bool ExactLanePack::pack(int l, const ff::FFData& a, double pulse_force_N) {
   put(l1_, a.l1, 1), put(r_, a.r, 1), put(rod_m_, a.rod_m, 1), put(rod_h_, a.rod_h, 1), put(rod_I2_, a.rod_I2, 1);
   put(k3_, a.k3, 1), put(dir_x_, a.dir_x, 1), put(dir_y_, a.dir_y, 1);
   put(pulse_, &pulse_force_N, 1);
+  put(stop_gap_, a.stop_gap, 1), put(stop_k_, a.stop_k, 1), put(stop_c_, a.stop_c, 1), put(stop_w_, a.stop_w, 1);
   return true;
 }
 

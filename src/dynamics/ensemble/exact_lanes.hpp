@@ -24,7 +24,7 @@ class ExactLanePack {
   int W_, N_;
   bool kind_set_ = false;
   std::vector<double> mu_, mxu_, Muu_, Mc_, Mxc_, P_, Q_, imp_u_, imp_C_, r_u_, r_du_, r_C_, K_, D_;
-  std::vector<double> l1_, r_, rod_m_, rod_h_, rod_I2_, k3_, dir_x_, dir_y_, pulse_;
+  std::vector<double> l1_, r_, rod_m_, rod_h_, rod_I2_, k3_, dir_x_, dir_y_, pulse_, stop_gap_, stop_k_, stop_c_, stop_w_;
   ff::FFData d_;
 };
 

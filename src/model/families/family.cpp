@@ -51,6 +51,7 @@ class Registry {
     insert(make_rod_2to1());
     insert(make_tmd());
     insert(make_nes());
+    insert(make_tmd_end_stops());
   }
   std::vector<std::unique_ptr<Family>> owned_;
   std::vector<const Family*> list_;

@@ -155,7 +155,8 @@ class Family {
   AbsorberFamily id_ = AbsorberFamily::Rod2to1;
 };
 
-// The registry. Built-in families first (rod-2to1, tmd, nes: the enum's order), then any added.
+// The registry. Built-in families first (rod-2to1, tmd, nes: the enum's order; then tmd-end-stops,
+// id 3, which has no enum value), then any added.
 // add() is for start-up (a test, a program's main), before any simulation runs: the registry is
 // not locked. It throws std::invalid_argument if the name or an alias is taken.
 AbsorberFamily add(std::unique_ptr<Family> family);
@@ -168,6 +169,13 @@ inline const Family& of(const AbsorberDesign& d) { return get(d.family); }
 std::unique_ptr<Family> make_rod_2to1();
 std::unique_ptr<Family> make_tmd();
 std::unique_ptr<Family> make_nes();
+// Added through the registry after the three (no enum value): the TMD in a housing with end stops.
+std::unique_ptr<Family> make_tmd_end_stops();
+// The end stops' contact law (src/dynamics/dynamics.hpp's end_stop_force), in units of the
+// contact's frequency omega_c: the restitution at damping ratio zeta and dashpot rate limit
+// r omega_c, and the damping ratio that gives restitution e in (0, 1] (tmd_end_stops.cpp).
+double stop_contact_restitution(double zeta, double rate_limit_ratio);
+double stop_damping_ratio_for_restitution(double e, double rate_limit_ratio);
 
 // Shared by the point absorbers (a mass m at r on the link, the point-mass kernel): m_kg and r_m,
 // their rules, the constants common to every tuning. tmd.cpp and nes.cpp add the spring.
