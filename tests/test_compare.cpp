@@ -12,6 +12,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/compare.hpp"
+#include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
 
 namespace absorber {
@@ -19,7 +20,10 @@ namespace {
 
 ComparisonProblem small_problem() {
   const std::string dir = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
-  ComparisonProblem p = read_comparison_problem(dir + "paper.json", dir + "tmd.json", dir + "nes.json");
+  // Every registered family's bounds file (the comparison takes one each), the rod's as paper.json.
+  std::vector<std::string> files{dir + "paper.json"};
+  for (std::size_t f = 1; f < families::all().size(); ++f) files.push_back(std::string(ABSORBER_SOURCE_DIR) + "/" + families::all()[f]->bounds_file());
+  ComparisonProblem p = read_comparison_problem(files);
   for (OptimizeProblem& q : p.families) {
     q.scenario.simulation.t_end_s = 30.0;
     q.options.pso.swarm_size = 4;
@@ -37,7 +41,7 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
   o.energy_horizon_s = 10.0;
   o.threads = 2;
   const ComparisonResult r = compare_families(small_problem(), o);
-  ASSERT_EQ(r.families.size(), 3u);
+  ASSERT_EQ(r.families.size(), families::all().size());
   for (const FamilyComparison& fc : r.families) {
     SCOPED_TRACE(to_string(fc.family));
     ASSERT_EQ(fc.optimum.status, EvaluationStatus::Exact) << fc.optimum.reason;
@@ -48,7 +52,11 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
     // Payload 1x is the design case with the absorber as built (the rod's k22 and the TMD's k, c
     // made explicit): the optimum's t_a, to rounding.
     ASSERT_TRUE(fc.payload[0].ok) << fc.payload[0].failure;
-    EXPECT_NEAR(fc.payload[0].attenuation_time_s, fc.optimum.metrics.attenuation.time_s, 1e-9);
+    // With end stops the contacts amplify the rounding of the as-built spring (k = m w^2 made
+    // explicit, then w = sqrt(k / m) back): measured 4.6e-8 s on 1.64 s, so 1e-6 of t_a there.
+    const bool stops = fc.family == families::find("tmd-end-stops")->id();
+    EXPECT_NEAR(fc.payload[0].attenuation_time_s, fc.optimum.metrics.attenuation.time_s,
+                stops ? 1e-6 * fc.optimum.metrics.attenuation.time_s : 1e-9);
     // The mass sweep's search ran with the mass pinned: its optimum has that mass.
     ASSERT_TRUE(fc.mass[0].design.has_value());
     EXPECT_NEAR(added_mass_kg(*fc.mass[0].design), 0.05, 1e-9 * 0.05);
@@ -92,7 +100,7 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
       EXPECT_EQ(ss.str().find("nan"), std::string::npos) << name;
   }
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "comparison.json"));
-  EXPECT_EQ(j.at("families").size(), 3u);
+  EXPECT_EQ(j.at("families").size(), families::all().size());
   EXPECT_EQ(j.at("families")[1].at("payload_sweep")[0].at("attenuation_time_s").get<double>(), tmd.payload[0].attenuation_time_s);
   std::filesystem::remove_all(d);
 }
