@@ -444,7 +444,8 @@ TEST(CliOpt, OutputsOfTwoRunsNeverMix) {
 TEST(CompareCli, BadInputExitsTwoWithTheFlagAndNothingWritten) {
   const fs::path d = temp_dir("compare");
   const std::string src = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
-  const std::string files = " --rod " + src + "paper.json --tmd " + src + "tmd.json --nes " + src + "nes.json";
+  const std::string files = " --rod " + src + "paper.json --tmd " + src + "tmd.json --nes " + src + "nes.json --tmd-end-stops " + src +
+                            "tmd-end-stops.json";
   CliRun r = run_program(ABSORBER_COMPARE, "--rod " + (d / "missing.json").string() + " --out " + (d / "o").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--rod"), std::string::npos) << r.output;
