@@ -111,8 +111,8 @@ case "${1:-}" in
     install_missing
     CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DABSORBER_FUZZ=ON \
       -DABSORBER_BUILD_TESTS=OFF -DABSORBER_BUILD_BENCH=OFF
-    cmake --build build-fuzz -j"$(nproc)" --target fuzz_scenario fuzz_bounds fuzz_report
-    for t in scenario bounds report; do
+    cmake --build build-fuzz -j"$(nproc)" --target fuzz_scenario fuzz_bounds fuzz_report fuzz_checkpoint
+    for t in scenario bounds report checkpoint; do
       # A copy of the seeds: libFuzzer adds what it finds to its first corpus directory.
       corpus=$(mktemp -d)
       cp tests/fuzz/corpus/$t/* "$corpus"/

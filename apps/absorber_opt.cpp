@@ -8,8 +8,13 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <thread>
 
 #include "report/atomic_file.hpp"
@@ -17,6 +22,7 @@
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"
 #include "report/opt_report.hpp"
+#include "absorber/search/checkpoint.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/search_rules.hpp"
 #include "absorber/report/summary.hpp"
@@ -198,8 +204,8 @@ int main(int argc, char** argv) {
                  "scenario key by its dotted path, KEY=VALUE (e.g. arm.link_damping_ratio=0.005, modes=2 is --modes): "
                  "changes the bounds file's scenario; the design variables are the search's");
   std::string checkpoint_file, resume_file;
-  app.add_option("--checkpoint", checkpoint_file, "write the search state to this file after every PSO iteration (atomic)");
-  app.add_option("--resume", resume_file, "continue the search from a --checkpoint file (same bounds file and flags)");
+  app.add_option("--checkpoint", checkpoint_file, "write the whole run's state to this file after every search iteration (atomic, with a checksum)");
+  app.add_option("--resume", resume_file, "continue the run from a --checkpoint file (same bounds file and flags; a larger --iterations extends it)");
   bool no_report = false, no_reproduction = false;
   app.add_flag("--no-report", no_report, "no report.html (by default written, with its figures and their data)");
   app.add_flag("--no-reproduction", no_reproduction,
@@ -207,6 +213,8 @@ int main(int argc, char** argv) {
   if (const int status = cli::parse_command_line(app, "absorber-opt", argc, argv); status >= 0) return status;
 
   std::signal(SIGINT, on_sigint);  // before anything slow: the model's calibration simulates too
+  // A file size limit (ulimit -f) fails the write with EFBIG, reported, instead of killing the run.
+  std::signal(SIGXFSZ, SIG_IGN);
   return cli::run_guarded("absorber-opt", [&]() -> int {
     OptimizeProblem problem = read_bounds_file(bounds_file);
     for (const std::string& a : scenario_sets) {
@@ -219,17 +227,34 @@ int main(int argc, char** argv) {
     OptimizeOptions& o = problem.options;
     apply_search_flags(flags, o);
     if (!checkpoint_file.empty()) {
-      // The state after each iteration replaces the last one atomically: a Ctrl-C (or a crash)
-      // leaves the last complete iteration's state to --resume from.
+      // Its directory is tried now, not after the first iteration's runs.
+      try {
+        const std::string probe = checkpoint_file + ".probe." + std::to_string(::getpid());
+        write_text_atomically(probe, "probe\n");
+        std::filesystem::remove(probe);
+      } catch (const std::exception& e) {
+        throw InputError("--checkpoint", checkpoint_file, std::string("cannot be written: ") + e.what());
+      }
+      // The state after each iteration replaces the last one atomically and durably: a Ctrl-C, a
+      // kill or a crash leaves the last complete iteration's state to --resume from. A write that
+      // fails (a full disk, a size limit) ends the run and leaves the last state in place.
       o.checkpoint = [&](const nlohmann::json& state) {
-        write_file_atomically(checkpoint_file, [&](std::ostream& out) { out << state.dump() << "\n"; });
+        try {
+          write_text_atomically(checkpoint_file, checkpoint_file_text(state), true);
+        } catch (const std::runtime_error& e) {
+          throw std::runtime_error("the checkpoint could not be written (" + std::string(e.what()) + "); the previous one in " +
+                                   checkpoint_file + " is intact: --resume " + checkpoint_file + " continues from it");
+        }
       };
     }
     if (!resume_file.empty()) {
+      std::ifstream in(resume_file, std::ios::binary);
+      if (!in) throw InputError("--resume", resume_file, std::string("cannot be read: ") + std::strerror(errno));
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       try {
-        o.resume = read_json_file(resume_file);
+        o.resume = checkpoint_file_state(text);
       } catch (const InputError& e) {
-        throw InputError("--resume", resume_file, e.what());
+        throw InputError("--resume", resume_file, e.value() + " " + e.rule());
       }
     }
 

@@ -5,6 +5,11 @@ foreach(b bench_simulate bench_optimize bench_ensemble)
   target_compile_definitions(${b} PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# The checkpoint's size and write time against the evaluations it holds (no Google Benchmark:
+# one table).
+add_executable(bench_checkpoint bench_checkpoint.cpp)
+target_link_libraries(bench_checkpoint PRIVATE absorber_internal)
+
 # Peer 2 of issue 7: pagmo2's pso_gen on the same objective (Debian libpagmo-dev, in setup.sh).
 find_package(Pagmo QUIET)
 if(Pagmo_FOUND)

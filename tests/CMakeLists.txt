@@ -38,6 +38,7 @@ absorber_test(test_mopso)
 absorber_test(test_robust)
 absorber_test(test_optimize)
 absorber_test(test_optimize_multi)
+absorber_test(test_faults)
 absorber_test(test_algorithms)
 absorber_test(test_families)
 absorber_test(test_family_registry)
@@ -66,6 +67,20 @@ if(TARGET absorber_python)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ABSORBER_SIM=$<TARGET_FILE:absorber-sim>;ABSORBER_OPT=$<TARGET_FILE:absorber-opt>;ABSORBER_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
   set_tests_properties(Python.ExampleSweepR PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*sweep_r.png")
 endif()
+
+# Faults injected into real absorber-opt runs (tests/fault_injection.py): SIGINT and SIGKILL at
+# seeded moments across a restarted, a robust and a multi-objective run, each resume against the
+# uninterrupted run's files; a file size limit during a checkpoint's write; checkpoints with bytes
+# changed or cut.
+foreach(mode interrupt disk-full corrupt)
+  foreach(problem nominal robust multi)
+    if(mode STREQUAL "interrupt" OR problem STREQUAL "nominal")
+      add_test(NAME Faults.${mode}.${problem}
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py ${mode} ${problem} $<TARGET_FILE:absorber-opt> ${PROJECT_SOURCE_DIR})
+      set_tests_properties(Faults.${mode}.${problem} PROPERTIES TIMEOUT 300)
+    endif()
+  endforeach()
+endforeach()
 
 # find_package(absorber) from a separate project after cmake --install.
 add_test(NAME Install.ConsumerProjectBuildsAndRuns

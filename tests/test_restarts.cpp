@@ -101,8 +101,7 @@ TEST(Restarts, TheOptionsRulesNameTheField) {
   EXPECT_NE(error.find("single-objective"), std::string::npos) << error;
   o = options(2, 1);
   o.checkpoint = [](const nlohmann::json&) {};
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("checkpoint"), std::string::npos) << error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;  // a checkpoint holds every restart (test_faults.cpp)
   // The bounds file: the pointer, the value and the rule.
   nlohmann::json j = nlohmann::json::parse(R"({"variables": {"m3_kg": {"lower": 0.01, "upper": 0.05},
     "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001}, "rc3_m": {"lower": 0.02, "upper": 0.1},

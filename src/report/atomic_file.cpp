@@ -2,10 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace absorber {
@@ -16,20 +20,54 @@ void ensure_directory(const std::string& dir) {
   if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
 }
 
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+namespace {
+// The text to the file descriptor, every byte or an error naming the system's reason (a full disk,
+// a file size limit: ulimit -f, with SIGXFSZ ignored by the program).
+void write_all(int fd, const std::string& text, const std::string& name) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error("cannot write " + name + ": " + std::strerror(n < 0 ? errno : ENOSPC));
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool durable) {
+  std::ostringstream text;
+  write(text);
+  write_text_atomically(path, text.str(), durable);
+}
+
+void write_text_atomically(const std::string& path, const std::string& text, bool durable) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
   try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    write(out);
-    out.flush();
-    if (!out) throw std::runtime_error("write to " + tmp + " failed");
-    out.close();
-    std::filesystem::rename(tmp, path);
+    write_all(fd, text, tmp);
+    // A checkpoint must be on disk before it replaces the last one (a crash of the machine too).
+    if (durable && ::fsync(fd) != 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    if (::close(fd) != 0) {
+      const int e = errno;
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(e));
+    }
   } catch (...) {
+    ::close(fd);
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
   }
 }
 

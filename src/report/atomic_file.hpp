@@ -11,9 +11,12 @@ namespace absorber {
 // Creates `dir` (and parents) if needed. Throws std::runtime_error on failure.
 void ensure_directory(const std::string& dir);
 
-// Calls write(stream) on a temporary file, then renames it to `path`. On any exception the
-// temporary file is removed and the exception propagates.
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+// Calls write(stream), writes what it wrote to a temporary file, then renames that to `path`. On
+// any failure (a full disk, a file size limit, a directory that is not one) the temporary file is
+// removed and std::runtime_error names the system's reason; the file at `path` is untouched.
+// `durable`: the file is flushed to disk (fsync) before the rename (a checkpoint).
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool durable = false);
+void write_text_atomically(const std::string& path, const std::string& text, bool durable = false);
 
 // A run directory belongs to one run (issue 12: outputs of two runs never mix in one page).
 // The names of every file the programs write there.

@@ -1,12 +1,20 @@
-// Checkpoint and resume: the search's whole state as JSON (PSO or MOPSO), and back.
+// Checkpoint and resume: the whole run's state as JSON (the restarts done, the PSO or MOPSO
+// under way, a robust run's nominal companion search), and back; the file's checksum.
 #include "optimization.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
 #include "absorber/core/error.hpp"
+#include "absorber/search/checkpoint.hpp"
 
 namespace absorber::detail {
+
+constexpr const char* kFormat = "absorber-opt checkpoint 2";
 
 // What a checkpoint must match to be resumed: the problem and the search's settings.
 nlohmann::json Optimization::fingerprint() const {
@@ -15,6 +23,7 @@ nlohmann::json Optimization::fingerprint() const {
   const PsoOptions& p = options_.pso;
   const DesignConstraints& c = options_.constraints;
   const UncertaintyOptions& u = options_.uncertainty;
+  const PolishOptions& pol = options_.polish;
   nlohmann::json ranges = nlohmann::json::array();
   for (const auto& r : u.ranges) ranges.push_back(r ? nlohmann::json{r->lower, r->upper} : nlohmann::json(nullptr));
   return {{"model", sc.model}, {"modes", sc.modes}, {"impact_speed_m_s", model_.impact_speed_m_s()},
@@ -22,7 +31,8 @@ nlohmann::json Optimization::fingerprint() const {
           {"lower", b.lower}, {"upper", b.upper}, {"swarm_size", p.swarm_size}, {"iterations", p.iterations},
           {"weights", {p.cognitive, p.social, p.inertia_start, p.inertia_end, p.velocity_clamp_fraction}},
           {"stall_iterations", p.stall_iterations}, {"seed", p.seed}, {"objective", to_string(options_.objective)},
-          {"early_stopping", options_.early_stopping},
+          {"early_stopping", options_.early_stopping}, {"restarts", options_.restarts}, {"algorithm", options_.algorithm},
+          {"polish", {static_cast<int>(pol.algorithm), pol.max_evaluations, pol.initial_step_fraction, pol.xtol_rel}},
           {"constraints", {c.max_abs_beta_rad.value_or(0.0), c.max_spring_torque_N_m.value_or(0.0), c.max_added_mass_kg.value_or(0.0),
                            c.rod_fits_on_link}},
           {"uncertainty", {u.samples, u.seed, to_string(u.sampling), ranges, u.scenarios.size()}},
@@ -37,11 +47,89 @@ nlohmann::json Optimization::fingerprint() const {
           {"sizeof_metrics", sizeof(Metrics)}};
 }
 
-// The algorithm's state under its name ("pso"), beside the run's evaluations and counters.
+static nlohmann::json pso_result_json(const PsoResult& r) {
+  nlohmann::json h = nlohmann::json::array();
+  for (const PsoIteration& it : r.history) h.push_back({it.iteration, it.best, it.mean, it.inertia});
+  return {{"best_x", r.best_x}, {"best_f", r.best_f}, {"history", h}, {"final_positions", r.final_positions},
+          {"evaluations", r.evaluations}, {"iterations_done", r.iterations_done}, {"stop_reason", r.stop_reason}};
+}
+
+static PsoResult pso_result(const nlohmann::json& j) {
+  PsoResult r;
+  r.best_x = j.at("best_x").get<std::vector<double>>();
+  r.best_f = j.at("best_f").get<double>();
+  for (const auto& h : j.at("history"))
+    r.history.push_back({h.at(0).get<int>(), h.at(1).get<double>(), h.at(2).get<double>(), h.at(3).get<double>()});
+  r.final_positions = j.at("final_positions").get<std::vector<std::vector<double>>>();
+  r.evaluations = j.at("evaluations").get<long>();
+  r.iterations_done = j.at("iterations_done").get<int>();
+  r.stop_reason = j.at("stop_reason").get<std::string>();
+  return r;
+}
+
+static nlohmann::json outcome_json(const RestartOutcome& o) {
+  return {{"seed", o.seed}, {"objective", o.objective}, {"x", o.x}, {"evaluations", o.evaluations},
+          {"first_evaluation", o.first_evaluation}, {"search_evaluations", o.search_evaluations}, {"interrupted", o.interrupted},
+          {"last_improvement_fraction", o.last_improvement_fraction}};
+}
+
+static RestartOutcome outcome(const nlohmann::json& j) {
+  RestartOutcome o;
+  o.seed = j.at("seed").get<std::uint64_t>();
+  o.objective = j.at("objective").get<double>();
+  o.x = j.at("x").get<std::vector<double>>();
+  o.evaluations = j.at("evaluations").get<long>();
+  o.first_evaluation = j.at("first_evaluation").get<long>();
+  o.search_evaluations = j.at("search_evaluations").get<long>();
+  o.interrupted = j.at("interrupted").get<bool>();
+  o.last_improvement_fraction = j.at("last_improvement_fraction").get<double>();
+  return o;
+}
+
+// The algorithm's state under its name ("pso"), beside the run's evaluations and counters and
+// the restarts done so far (their outcomes and the best one's result).
 nlohmann::json Optimization::checkpoint_json(const SearchAlgorithm& a) const {
   nlohmann::json j = common_checkpoint_json();
+  j["restart"] = restart_;
+  j["restart_first"] = restart_first_;
+  j["restarts_done"] = nlohmann::json::array();
+  for (const RestartOutcome& o : s_.restarts) j["restarts_done"].push_back(outcome_json(o));
+  j["best_restart"] = best_restart_ ? nlohmann::json{{"pso", pso_result_json(best_restart_->pso)},
+                                                     {"x", best_restart_->x},
+                                                     {"f", best_restart_->f},
+                                                     {"polish_result", best_restart_->polish_result},
+                                                     {"polish_evaluations", best_restart_->polish_evaluations}}
+                                    : nlohmann::json(nullptr);
   j[a.name()] = a.state();
   return j;
+}
+
+// The restarts done before the checkpoint's, and where the one under way started.
+void Optimization::restore_restarts(const nlohmann::json& j) {
+  const int k = j.at("restart").get<int>();
+  const auto first = j.at("restart_first").get<std::size_t>();
+  const nlohmann::json& done = j.at("restarts_done");
+  if (k < 0 || k >= options_.restarts || done.size() != static_cast<std::size_t>(k) || first > s_.evaluations.size() ||
+      j.at("best_restart").is_null() != (k == 0))
+    throw InputError("--resume", "restart " + std::to_string(k) + " of " + std::to_string(done.size()) + " done",
+                     "does not fit this run's " + std::to_string(options_.restarts) + " restarts and its evaluations");
+  s_.restarts.clear();
+  for (const auto& o : done) s_.restarts.push_back(outcome(o));
+  best_restart_.reset();
+  if (k > 0) {
+    const nlohmann::json& b = j.at("best_restart");
+    best_restart_ = KeptRestart{pso_result(b.at("pso")), b.at("x").get<std::vector<double>>(), b.at("f").get<double>(),
+                                b.at("polish_result").get<std::string>(), b.at("polish_evaluations").get<int>()};
+  }
+  resume_restart_ = k;
+  restart_first_ = first;
+}
+
+// The checkpoint's planned iterations below this run's: it is extended (one search only: with
+// restarts each would run another inertia schedule than the others).
+bool Optimization::extends(const nlohmann::json& j) const {
+  const nlohmann::json& f = j.at("fingerprint");
+  return f.contains("iterations") && f.at("iterations").is_number_integer() && f.at("iterations").get<long>() < options_.pso.iterations;
 }
 
 static std::string hex_of(const void* p, std::size_t n) {
@@ -57,7 +145,11 @@ static std::string hex_of(const void* p, std::size_t n) {
 
 static void from_hex(const std::string& h, void* p, std::size_t n) {
   if (h.size() != 2 * n) throw InputError("--resume", "a metrics record of " + std::to_string(h.size() / 2) + " bytes", "not this build's");
-  auto val = [](char c) { return c <= '9' ? c - '0' : c - 'a' + 10; };
+  auto val = [](char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    throw InputError("--resume", "a metrics record", "is not hexadecimal");
+  };
   for (std::size_t i = 0; i < n; ++i) static_cast<unsigned char*>(p)[i] = static_cast<unsigned char>(val(h[2 * i]) * 16 + val(h[2 * i + 1]));
 }
 
@@ -75,26 +167,40 @@ static nlohmann::json checkpoint_evaluation(const DesignEvaluation& e) {
   return j;
 }
 
-// Restores the evaluations and counters of a checkpoint; returns its swarm. Throws InputError
-// for a state of another problem or build.
-// The checkpoint's fingerprint against this run's, then its evaluations and counters into the summary.
+// The checkpoint's fingerprint against this run's, then its evaluations and counters into the
+// summary. A larger iteration count than the checkpoint's extends its search (extends()).
 void Optimization::restore_common(const nlohmann::json& j, const char* search) {
-  if (j.value("format", "") != "absorber-opt checkpoint 1") throw InputError("--resume", j.value("format", "?"), "not an absorber-opt checkpoint");
+  if (!j.is_object() || !j.contains("format") || !j.at("format").is_string() || j.at("format").get<std::string>() != kFormat)
+    throw InputError("--resume", j.is_object() && j.contains("format") ? j.at("format").dump() : "no format",
+                     std::string("not an absorber-opt checkpoint of this version (\"") + kFormat + "\")");
   if (!j.contains(search)) throw InputError("--resume", "the checkpoint", std::string("holds no ") + search + " state (another kind of search)");
-  const nlohmann::json mine = fingerprint(), theirs = j.at("fingerprint");
-  for (auto it = mine.begin(); it != mine.end(); ++it)
+  const nlohmann::json mine = fingerprint(), &theirs = j.at("fingerprint");
+  for (auto it = mine.begin(); it != mine.end(); ++it) {
+    if (it.key() == "iterations" && extends(j)) {
+      if (options_.restarts > 1)
+        throw InputError("--iterations", it.value().dump(), "extends a checkpoint of " + theirs.at("iterations").dump() +
+                                                                " iterations only with one restart (each restart would run another schedule)");
+      continue;
+    }
     if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value())
       throw InputError("--resume", it.key() + " = " + (theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "missing"),
-                       "differs from this run's " + it.value().dump() + ": the checkpoint is of another problem, flags or build");
+                       "differs from this run's " + it.value().dump() + ": the checkpoint is of another problem, flags or build" +
+                           (it.key() == "iterations" ? " (a resume may add iterations, not remove them)" : ""));
+  }
   const auto& c = j.at("counters");
-  eval_->counts = {c[0].get<long>(), c[1].get<long>(), c[2].get<long>(), c[3].get<long>()};
+  const auto count = [&](std::size_t i) {
+    const long n = c.at(i).get<long>();
+    if (n < 0) throw InputError("--resume", "counter " + std::to_string(n), "must be >= 0");
+    return n;
+  };
+  eval_->counts = {count(0), count(1), count(2), count(3)};
   s_.evaluations.clear();
   for (const auto& ej : j.at("evaluations")) s_.evaluations.push_back(restored_evaluation(ej));
 }
 
 nlohmann::json Optimization::common_checkpoint_json() const {
   nlohmann::json j;
-  j["format"] = "absorber-opt checkpoint 1";
+  j["format"] = kFormat;
   j["fingerprint"] = fingerprint();
   const RunCounts& n = eval_->counts;
   j["counters"] = {n.simulations, n.failed, n.rejected, n.stopped_early};
@@ -136,26 +242,68 @@ MopsoState Optimization::restore_mopso_checkpoint(const nlohmann::json& j) {
     for (const auto& a : m.at("archive"))
       st.archive.push_back({a.at("x").get<std::vector<double>>(), objective_vector(a.at("value")), a.at("evaluation").get<long>()});
     for (const auto& h : m.at("history"))
-      st.history.push_back({h[0].get<int>(), h[1].get<std::size_t>(), h[2].get<std::size_t>(), h[3].get<double>(), h[4].get<double>()});
+      st.history.push_back({h.at(0).get<int>(), h.at(1).get<std::size_t>(), h.at(2).get<std::size_t>(), h.at(3).get<double>(),
+                            h.at(4).get<double>()});
+    // What the search indexes with these (mopso_minimize checks the swarm's own sizes).
+    const std::size_t d = free_.size(), k = options_.multi.objectives.size();
+    auto fits = [&](const ObjectiveVector& v) { return v.f.size() == k; };
+    for (const auto& v : st.pbest_f)
+      if (!fits(v)) throw InputError("--resume", "an own best of " + std::to_string(v.f.size()) + " objectives", "not this run's " + std::to_string(k));
+    for (const auto& a : st.archive)
+      if (a.x.size() != d || !fits(a.value) || a.evaluation < 0 || a.evaluation >= static_cast<long>(s_.evaluations.size()))
+        throw InputError("--resume", "an archive member", "does not fit this run's design space, objectives or evaluations");
     return st;
   } catch (const nlohmann::json::exception& e) {
     throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
   }
 }
 
+// The run's evaluations, counters and restarts; the restart under way's algorithm state.
 void Optimization::restore_checkpoint(const nlohmann::json& j, SearchAlgorithm& a) {
   try {
     restore_common(j, a.name());
+    restore_restarts(j);
     a.restore(j.at(a.name()));
   } catch (const nlohmann::json::exception& e) {
     throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--resume", "the search state", e.what());
+  }
+}
+
+// As a resume: the state into this run, nothing searched. A robust run's nominal companion
+// search's state (inside its own) is checked against that search's problem.
+void Optimization::check_resume() {
+  const nlohmann::json& j = options_.resume;
+  if (options_.multi.active()) {
+    const MopsoState st = restore_mopso_checkpoint(j);
+    const std::size_t n = static_cast<std::size_t>(options_.pso.swarm_size), d = free_.size();
+    auto fits = [&](const std::vector<std::vector<double>>& m) {
+      return m.size() == n && std::all_of(m.begin(), m.end(), [&](const auto& row) { return row.size() == d; });
+    };
+    if (!fits(st.x) || !fits(st.v) || !fits(st.pbest) || st.pbest_f.size() != n || st.iteration < 0 || st.iteration > options_.pso.iterations)
+      throw InputError("--resume", "the multi-objective swarm", "does not match this run's swarm and box");
+    return;
+  }
+  const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, options_.pso, free_box());
+  restore_checkpoint(j, *algorithm);
+  if (j.contains("companion") && robust_ && !extends(j)) {
+    OptimizeOptions nominal = nominal_companion_options();
+    nominal.resume = j.at("companion");
+    check_checkpoint(model_, nominal);
   }
 }
 
 DesignEvaluation Optimization::restored_evaluation(const nlohmann::json& ej) const {
   DesignEvaluation e;
-  e.design = design_at(ej.at("x").get<std::vector<double>>());
-  e.status = static_cast<EvaluationStatus>(ej.at("status").get<int>());
+  const auto x = ej.at("x").get<std::vector<double>>();
+  if (x.size() != options_.bounds.box().dim())
+    throw InputError("--resume", "a design of " + std::to_string(x.size()) + " variables", "not this run's " + std::to_string(options_.bounds.box().dim()));
+  e.design = design_at(x);
+  const int status = ej.at("status").get<int>();
+  if (status < 0 || status > static_cast<int>(EvaluationStatus::Failed))
+    throw InputError("--resume", "an evaluation's status " + std::to_string(status), "is not one of 0-3");
+  e.status = static_cast<EvaluationStatus>(status);
   e.reason = ej.at("reason").get<std::string>();
   e.objective = ej.at("objective").get<double>();
   from_hex(ej.at("metrics").get<std::string>(), &e.metrics, sizeof(Metrics));
@@ -163,14 +311,66 @@ DesignEvaluation Optimization::restored_evaluation(const nlohmann::json& ej) con
   e.rhs_evaluations = ej.at("rhs").get<long>();
   e.k22_N_m_per_rad = ej.at("k22").get<double>();
   const auto& v = ej.at("violations");
-  e.violations = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>()};
+  e.violations = {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>(), v.at(3).get<double>()};
   e.feasible = ej.at("feasible").get<bool>();
   if (ej.contains("robust")) {
     const auto& r = ej.at("robust");
-    e.robust = RobustStats{r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>(), r[4].get<double>(),
-                           r[5].get<double>(), r[6].get<int>(),    r[7].get<int>(),    r[8].get<std::vector<double>>()};
+    e.robust = RobustStats{r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>(),
+                           r.at(4).get<double>(), r.at(5).get<double>(), r.at(6).get<int>(),    r.at(7).get<int>(),
+                           r.at(8).get<std::vector<double>>()};
   }
   return e;
 }
 
 }  // namespace absorber::detail
+
+namespace absorber {
+
+namespace {
+// FNV-1a, 64 bits: a check against bytes altered or lost on disk, not against a forger.
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+}  // namespace
+
+std::string checkpoint_file_text(const nlohmann::json& state) {
+  const std::string body = state.dump();
+  return "{\"checksum\":\"fnv1a64:" + fnv1a_hex(body) + "\",\"state\":" + body + "}\n";
+}
+
+nlohmann::json checkpoint_file_state(const std::string& text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError("--resume", std::to_string(text.size()) + " bytes",
+                     std::string("are not a checkpoint (cut short or altered?): ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("checksum") || !j.at("checksum").is_string() || !j.contains("state") || !j.at("state").is_object())
+    throw InputError("--resume", "the file", "holds no checksum and state: not a checkpoint file");
+  const std::string want = j.at("checksum").get<std::string>(), got = "fnv1a64:" + fnv1a_hex(j.at("state").dump());
+  if (want != got)
+    throw InputError("--resume", "checksum " + want, "does not match the state's " + got + ": the file was altered or cut short");
+  return j.at("state");
+}
+
+void check_checkpoint(const Model& model, const OptimizeOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  try {
+    detail::Optimization(model, options, {}, nullptr).check_resume();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--resume", "the checkpoint", e.what());
+  }
+}
+
+}  // namespace absorber

@@ -11,6 +11,16 @@
 
 namespace absorber::detail {
 
+// The robust run's nominal search: the same problem and settings without the uncertainty.
+OptimizeOptions Optimization::nominal_companion_options() const {
+  OptimizeOptions nominal = options_;
+  nominal.uncertainty = {};
+  nominal.companion_runs = false;
+  nominal.checkpoint = {};
+  nominal.resume = nullptr;
+  return nominal;
+}
+
 // The robust optimum beside the nominal one (issue 16): the nominal search with the same
 // settings, both optima's runs in the search's scenarios, and both on a fresh validation sample.
 void Optimization::validate_robust() {
@@ -19,10 +29,23 @@ void Optimization::validate_robust() {
   // on this process's threads.
   RobustBatchEvaluator full(models_.scenarios, options_.threads, exact_run(), options_.robust);
   rb.optimum_runs = full.runs(s_.optimum.design);
-  OptimizeOptions nominal = options_;
-  nominal.uncertainty = {};
-  nominal.companion_runs = false;
-  const OptimizeSummary ns = optimize(model_, nominal);
+  OptimizeOptions nominal = nominal_companion_options();
+  // Its checkpoint is written inside the robust run's last search state, so that a resume finds
+  // the robust search done and this one under way. A run already interrupted writes none (its
+  // checkpoint stays the robust search's); a resume past the robust search continues this one.
+  const nlohmann::json& resume = options_.resume;
+  if (!resume.is_null() && resume.is_object() && resume.contains("companion") && !extends(resume)) nominal.resume = resume.at("companion");
+  if (options_.checkpoint && !s_.interrupted && !last_search_state_.is_null())
+    nominal.checkpoint = [this](const nlohmann::json& inner) {
+      nlohmann::json j = last_search_state_;
+      j["companion"] = inner;
+      options_.checkpoint(j);
+    };
+  const OptimizeSummary ns = optimize(model_, nominal, {}, stop_);
+  if (ns.interrupted) {  // the comparison is not complete: the run is resumed from here
+    s_.interrupted = true;
+    s_.stop_reason = "interrupted";
+  }
   eval_->add(ns.simulations + 2 * static_cast<long>(models_.scenarios.size()));
   rb.nominal_optimum = ns.optimum;
   rb.nominal_optimum_on_sample = full.evaluate({ns.optimum.design}).front();

@@ -137,19 +137,27 @@ std::vector<std::vector<double>> Optimization::expand_all(const std::vector<std:
 // goes to the convergence verdict. Restarts run one after another: each already fills the
 // evaluator's batches, and the same seed then gives the same restarts on any executor.
 void Optimization::search_restarts() {
-  struct Kept {
-    PsoResult pso;
-    std::vector<double> x;
-    double f = 0.0;
-    std::string polish_result;
-    int polish_evaluations = 0;
-  };
-  std::optional<Kept> best;
-  for (int k = 0; k < options_.restarts; ++k) {
+  int from = 0;
+  if (!options_.resume.is_null()) {
+    // The restarts done and the one under way come back from the checkpoint (search() restores
+    // the latter's algorithm state); a checkpoint taken after the search continues its last.
+    try {
+      restore_common(options_.resume, options_.algorithm.c_str());
+      restore_restarts(options_.resume);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
+    }
+    from = resume_restart_;
+    // The state a later phase's checkpoint is written inside, until this run writes its own.
+    last_search_state_ = options_.resume;
+    last_search_state_.erase("companion");
+  }
+  for (int k = from; k < options_.restarts; ++k) {
     PsoOptions pso = options_.pso;
     pso.seed = restart_seed(options_.pso.seed, k);
     restart_ = k;
-    const std::size_t first = s_.evaluations.size();
+    if (k != resume_restart_) restart_first_ = s_.evaluations.size();
+    const std::size_t first = restart_first_;
     search(pso);
     polish();
     RestartOutcome o;
@@ -168,14 +176,16 @@ void Optimization::search_restarts() {
     // Of the planned iterations: a swarm that stopped itself on a stall did not improve late.
     o.last_improvement_fraction = pso.iterations > 0 ? static_cast<double>(last) / pso.iterations : 0.0;
     s_.restarts.push_back(o);
-    if (!best || best_f_ < best->f) best = Kept{s_.pso, best_x_, best_f_, s_.polish_result, s_.polish_evaluations};
+    if (!best_restart_ || best_f_ < best_restart_->f)
+      best_restart_ = KeptRestart{s_.pso, best_x_, best_f_, s_.polish_result, s_.polish_evaluations};
     if (s_.interrupted) break;  // what was found so far is the answer
   }
-  s_.pso = std::move(best->pso);
-  best_x_ = std::move(best->x);
-  best_f_ = best->f;
-  s_.polish_result = std::move(best->polish_result);
-  s_.polish_evaluations = best->polish_evaluations;
+  KeptRestart& best = *best_restart_;
+  s_.pso = best.pso;
+  best_x_ = best.x;
+  best_f_ = best.f;
+  s_.polish_result = best.polish_result;
+  s_.polish_evaluations = best.polish_evaluations;
   if (!s_.interrupted) s_.stop_reason = s_.pso.stop_reason;  // the answer's search's (an interrupt stays "interrupted")
   // The verdict over the restarts that ran to the end (a restart cut short by the user says nothing
   // about convergence); with none, the one that was cut short, which cannot judge alone.
@@ -203,10 +213,23 @@ void Optimization::search(const PsoOptions& pso) {
   };
   // The algorithm by name (algorithm.hpp's registry; "pso" by default), in the one search loop.
   const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, pso, free_box());
-  const bool resumed = !options_.resume.is_null();
-  if (resumed) restore_checkpoint(options_.resume, *algorithm);
+  // The checkpoint's restart continues from its state; the restarts after it start afresh.
+  const bool resumed = restart_ == resume_restart_;
+  if (resumed) {
+    try {
+      algorithm->restore(options_.resume.at(algorithm->name()));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--resume", "the search state", std::string("is not complete: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--resume", "the search state", e.what());
+    }
+  }
   std::function<void(const SearchAlgorithm&)> checkpoint;
-  if (options_.checkpoint) checkpoint = [&](const SearchAlgorithm& a) { options_.checkpoint(checkpoint_json(a)); };
+  if (options_.checkpoint)
+    checkpoint = [&](const SearchAlgorithm& a) {
+      last_search_state_ = checkpoint_json(a);
+      options_.checkpoint(last_search_state_);
+    };
   s_.pso = run_search(*algorithm, batch, observer, stop_, checkpoint, resumed);
   s_.pso.best_x = expand(s_.pso.best_x);
   s_.pso.final_positions = expand_all(s_.pso.final_positions);

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "absorber/search/algorithm.hpp"
@@ -63,9 +64,17 @@ class Optimization {
   void rerun_bests();
 
   // checkpoint.cpp
+ public:
+  // The checkpoint's state restored as a resume would, without searching (check_checkpoint()).
+  void check_resume();
+
+ private:
   nlohmann::json fingerprint() const;
   nlohmann::json checkpoint_json(const SearchAlgorithm& a) const;
   void restore_common(const nlohmann::json& j, const char* search);
+  void restore_restarts(const nlohmann::json& j);
+  // A larger iteration count than the checkpoint's: the search goes on (checkpoint.cpp).
+  bool extends(const nlohmann::json& j) const;
   nlohmann::json common_checkpoint_json() const;
   nlohmann::json mopso_checkpoint_json(const MopsoState& st) const;
   MopsoState restore_mopso_checkpoint(const nlohmann::json& j);
@@ -74,6 +83,7 @@ class Optimization {
 
 
   // companion_runs.cpp
+  OptimizeOptions nominal_companion_options() const;  // the robust run's nominal search
   void validate_robust();
   void evaluate_in_other_model();
   void evaluate_classical_tunings();
@@ -106,6 +116,20 @@ class Optimization {
   std::vector<std::size_t> free_;        // the free variables' indices, in order
   std::unique_ptr<RunEvaluators> eval_;  // every phase's evaluators and the run's counters
   int restart_ = 0;  // the restart under way (search_restarts)
+  // The best restart so far: what the answer is taken from when the restarts are done.
+  struct KeptRestart {
+    PsoResult pso;
+    std::vector<double> x;
+    double f = 0.0;
+    std::string polish_result;
+    int polish_evaluations = 0;
+  };
+  std::optional<KeptRestart> best_restart_;
+  std::size_t restart_first_ = 0;  // the restart under way's first evaluation
+  int resume_restart_ = -1;        // the restart a checkpoint continues (-1: none)
+  // The last search state written: a later phase's checkpoint (the robust run's nominal
+  // companion search) is written inside it, so that a resume finds the search done.
+  nlohmann::json last_search_state_;
   std::vector<double> best_x_;
   double best_f_ = 0.0;
 };

@@ -44,9 +44,17 @@ void Optimization::search_multi() {
   o.archive_size = mo.archive_size;
   o.mutation_fraction = mo.mutation_fraction;
   std::optional<MopsoState> resumed;
-  if (!options_.resume.is_null()) resumed = restore_mopso_checkpoint(options_.resume);
+  if (!options_.resume.is_null()) {
+    resumed = restore_mopso_checkpoint(options_.resume);
+    last_search_state_ = options_.resume;
+    last_search_state_.erase("companion");
+  }
   MopsoCheckpoint checkpoint;
-  if (options_.checkpoint) checkpoint = [&](const MopsoState& st) { options_.checkpoint(mopso_checkpoint_json(st)); };
+  if (options_.checkpoint)
+    checkpoint = [&](const MopsoState& st) {
+      last_search_state_ = mopso_checkpoint_json(st);
+      options_.checkpoint(last_search_state_);
+    };
   const MopsoResult r = mopso_minimize(o, free_box(), mo.objectives.size(), m.reference, batch, observer, stop_, checkpoint,
                                        resumed ? &*resumed : nullptr);
   s_.pso.evaluations = r.evaluations;

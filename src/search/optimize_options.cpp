@@ -26,8 +26,6 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (!kRestartsRule.accepts(restarts)) return bad("restarts", std::to_string(restarts), kRestartsRule.text());
   if (restarts > 1 && multi.active())
     return bad("restarts", std::to_string(restarts), "restarts are of the single-objective search: 1 with objectives");
-  if (restarts > 1 && (checkpoint || !resume.is_null()))
-    return bad("restarts", std::to_string(restarts), "a checkpoint holds one search: 1 with --checkpoint or --resume");
   if (!algorithm_registered(algorithm)) {
     std::string names;
     for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;

@@ -118,12 +118,16 @@ struct OptimizeOptions {
   RobustOptions robust;
   // Where the search's and the polish's runs happen (executor.hpp); empty: this process's threads.
   std::shared_ptr<RunExecutor> executor;
-  // Checkpoint and resume (issue 16): `checkpoint` receives, after every PSO iteration, the
-  // search's whole state as JSON (swarm, bests, the random engine's state, every evaluation so
-  // far, the counters, and a fingerprint of the problem); a non-null `resume` continues from such
-  // a state, and the finished summary is bit for bit that of the uninterrupted run (timings
-  // aside). A state is read back by the same build (metrics travel as bytes). Every search: PSO +
-  // polish (nominal or robust) and the multi-objective one (its archive too).
+  // Checkpoint and resume: `checkpoint` receives, after every search iteration, the whole run's
+  // state as JSON (the restarts done, the swarm under way with its bests and random engine's
+  // state, every evaluation so far, the counters, a fingerprint of the problem; in a robust run's
+  // nominal companion search, that search's state inside the robust one's); a non-null `resume`
+  // continues from such a state, and the finished summary is bit for bit that of the
+  // uninterrupted run (timings aside). A polish cut short is redone from its start. A larger
+  // pso.iterations than the state's extends its search (one restart only): the inertia schedule
+  // is re-planned over the new total for the iterations still to run, so the result is not the
+  // longer uninterrupted run's. A state is read back by the same build (metrics travel as bytes).
+  // checkpoint.hpp: the file's text with a checksum, and a check of a state without a search.
   std::function<void(const nlohmann::json&)> checkpoint;
   nlohmann::json resume;
   bool IsValid(std::string* error) const;

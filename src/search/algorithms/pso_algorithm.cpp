@@ -79,7 +79,7 @@ void PsoAlgorithm::restore(const PsoState& r) {
     return m.size() == n_ && std::all_of(m.begin(), m.end(), [&](const auto& row) { return row.size() == d; });
   };
   if (!fits(r.x) || !fits(r.v) || !fits(r.pbest) || r.pbest_f.size() != n_ || r.gbest.size() != d || r.iteration < 0 ||
-      r.iteration > o_.iterations)
+      r.iteration > o_.iterations || r.history.size() != static_cast<std::size_t>(r.iteration) + 1 || r.stalled < 0)
     throw std::invalid_argument("pso_minimize: the state to resume does not match the swarm and box");
   sw_.x = r.x;
   sw_.v = r.v;
@@ -115,7 +115,8 @@ void PsoAlgorithm::restore(const nlohmann::json& p) {
   st.stalled = p.at("stalled").get<int>();
   st.rng = p.at("rng").get<std::string>();
   st.evaluations = p.at("evaluations").get<long>();
-  for (const auto& h : p.at("history")) st.history.push_back({h[0].get<int>(), h[1].get<double>(), h[2].get<double>(), h[3].get<double>()});
+  for (const auto& h : p.at("history"))
+    st.history.push_back({h.at(0).get<int>(), h.at(1).get<double>(), h.at(2).get<double>(), h.at(3).get<double>()});
   restore(st);
 }
 

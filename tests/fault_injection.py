@@ -1,0 +1,221 @@
+#!/usr/bin/python3
+"""Faults injected into absorber-opt runs, checked against the uninterrupted run.
+
+usage: fault_injection.py MODE PROBLEM ABSORBER_OPT SOURCE_DIR
+  MODE     interrupt  SIGINT and SIGKILL at seeded moments; every resume (or, with no checkpoint
+                      written yet, a fresh start) ends with the uninterrupted run's files
+           disk-full  a file size limit (ulimit -f) stops the checkpoint's write mid-run: a clear
+                      message, a non-zero exit, the previous checkpoint intact and resumable; a
+                      file where the checkpoint's directory should be: exit 2 before any search
+           corrupt    a checkpoint with bytes changed or cut at seeded places: exit 2 naming
+                      --resume and why, never a crash
+  PROBLEM  nominal (two restarts), robust (robust search, then its nominal companion search) or
+           multi (multi-objective search)
+The reference of every comparison is the uninterrupted run's output files (timing fields aside),
+compared exactly. Runs as root too: a file size limit and a file in place of a directory stop
+root, where chmod would not.
+"""
+import json
+import os
+import random
+import re
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+MODE, PROBLEM, OPT, SRC = sys.argv[1:5]
+TRIALS = 4  # per signal and problem: 8 interruptions a problem, 24 in all (the suite's time budget)
+SEED = {"nominal": 11, "robust": 12, "multi": 13}[PROBLEM]
+TIMING = re.compile(r"(wall|elapsed|seconds|duration|timing|time_taken|started|finished|date|cpu_s|run_time|runtime|threads|host|version|git)", re.I)
+CHECKS = {"modal_extra_modes": 0, "damping_table": False}
+
+
+def problem_file(work):
+    """A small copy of one of the repository's bounds files (seconds a run)."""
+    name = {"nominal": "paper", "robust": "robust", "multi": "wide"}[PROBLEM]
+    d = json.load(open(os.path.join(SRC, "bounds", name + ".json")))
+    d["scenario"]["model"] = "paper"
+    d.setdefault("checks", {}).update(CHECKS)
+    d["pso"].update({"iterations": 3, "swarm_size": 6})
+    d.setdefault("polish", {})["max_evaluations"] = 12
+    if PROBLEM == "nominal":
+        d["pso"]["restarts"] = 2
+    if PROBLEM == "robust":
+        d["pso"]["iterations"] = 2
+        d["uncertainty"].update({"samples": 3, "validation_samples": 4})
+    path = os.path.join(work, PROBLEM + ".json")
+    json.dump(d, open(path, "w"))
+    return path
+
+
+def run(args, **kw):
+    return subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report"] + args, capture_output=True, text=True, **kw)
+
+
+def strip(o):
+    if isinstance(o, dict):
+        return {k: strip(v) for k, v in o.items() if not TIMING.search(k)}
+    if isinstance(o, list):
+        return [strip(v) for v in o]
+    return o
+
+
+def differences(a, b):
+    """The output files of a that b lacks or that differ (timing fields and lines aside)."""
+    bad = []
+    for f in sorted(os.listdir(a)):
+        pa, pb = os.path.join(a, f), os.path.join(b, f)
+        if not f.endswith((".json", ".csv", ".md")) or f == "manifest.json":
+            continue
+        if not os.path.exists(pb):
+            bad.append(f + " missing")
+        elif f.endswith(".json"):
+            if strip(json.load(open(pa))) != strip(json.load(open(pb))):
+                bad.append(f)
+        else:
+            la = [l for l in open(pa) if not TIMING.search(l)]
+            lb = [l for l in open(pb) if not TIMING.search(l)]
+            if la != lb:
+                bad.append(f)
+    return bad
+
+
+def phase_of(checkpoint):
+    s = json.load(open(checkpoint))["state"]
+    if "companion" in s:
+        return "companion search %d" % s["companion"]["pso"]["iteration"]
+    if "mopso" in s:
+        return "mopso %d" % s["mopso"]["iteration"]
+    return "restart %d pso %d" % (s["restart"], s["pso"]["iteration"])
+
+
+def reference(work, bounds):
+    start = time.monotonic()
+    r = run(["--bounds", bounds, "--out", os.path.join(work, "ref"), "--checkpoint", os.path.join(work, "ref.ck")])
+    if r.returncode != 0:
+        sys.exit("the uninterrupted run failed: " + r.stderr)
+    return time.monotonic() - start
+
+
+def interrupt(work, bounds):
+    seconds = reference(work, bounds)
+    rng = random.Random(SEED)
+    failures, phases = [], []
+    for trial, sig in enumerate([signal.SIGINT] * TRIALS + [signal.SIGKILL] * TRIALS):
+        d = os.path.join(work, "t%d" % trial)
+        os.makedirs(d)
+        ck = os.path.join(d, "ck.json")
+        # A moment over the whole run (the calibration, every search phase, the files).
+        moment = rng.uniform(0.05, 1.0) * seconds
+        p = subprocess.Popen([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(d, "a"),
+                              "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(moment)
+        p.send_signal(sig)
+        _, err = p.communicate(timeout=120)
+        allowed = (0, 130) if sig == signal.SIGINT else (0, -signal.SIGKILL)
+        if p.returncode not in allowed:
+            failures.append("trial %d: %s gave exit %d: %s" % (trial, sig.name, p.returncode, err[-300:]))
+            continue
+        resumed = os.path.exists(ck)
+        phases.append((sig.name, round(moment, 2), phase_of(ck) if resumed else "no checkpoint yet: a fresh start"))
+        again = ["--resume", ck, "--checkpoint", ck] if resumed else ["--checkpoint", ck]
+        r = run(["--bounds", bounds, "--out", os.path.join(d, "r")] + again)
+        if r.returncode != 0:
+            failures.append("trial %d: the resume gave exit %d: %s" % (trial, r.returncode, r.stderr[-300:]))
+            continue
+        bad = differences(os.path.join(work, "ref"), os.path.join(d, "r"))
+        if bad:
+            failures.append("trial %d (%s at %.2f s, %s): differs in %s" % ((trial,) + phases[-1] + (bad,)))
+    for p in phases:
+        print("%s at %.2f s: resumed from %s" % p)
+    print("uninterrupted run: %.2f s; %d interruptions, %d failures" % (seconds, 2 * TRIALS, len(failures)))
+    return failures
+
+
+def disk_full(work, bounds):
+    reference(work, bounds)
+    final = os.path.getsize(os.path.join(work, "ref.ck"))
+    failures = []
+    ck = os.path.join(work, "ck.json")
+    # Half the last checkpoint's size: the first states fit, a later one does not (they grow).
+    limit = final // 2
+
+    def limited():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    r = subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(work, "a"),
+                        "--checkpoint", ck], capture_output=True, text=True, preexec_fn=limited)
+    if r.returncode in (0, 2) or r.returncode < 0:
+        failures.append("a checkpoint past the size limit gave exit %d (want a run failure): %s" % (r.returncode, r.stderr[-300:]))
+    if "checkpoint could not be written" not in r.stderr or "File too large" not in r.stderr:
+        failures.append("the message does not say what failed and why: " + r.stderr[-300:])
+    if not os.path.exists(ck) or os.path.getsize(ck) > limit:
+        failures.append("no intact previous checkpoint")
+    else:
+        print("size limit %d bytes: stopped at %s (%d bytes); %s" % (limit, phase_of(ck), os.path.getsize(ck), r.stderr.strip()[-200:]))
+        leftovers = [f for f in os.listdir(work) if ".tmp." in f]
+        if leftovers:
+            failures.append("temporary files left: %s" % leftovers)
+        r2 = run(["--bounds", bounds, "--out", os.path.join(work, "r"), "--resume", ck])
+        bad = differences(os.path.join(work, "ref"), os.path.join(work, "r")) if r2.returncode == 0 else ["exit %d" % r2.returncode]
+        if bad:
+            failures.append("the resume from the previous checkpoint differs: %s %s" % (bad, r2.stderr[-300:]))
+    # A file where the checkpoint's directory should be (root is not stopped by chmod).
+    blocker = os.path.join(work, "not-a-directory")
+    open(blocker, "w").write("x")
+    r = run(["--bounds", bounds, "--out", os.path.join(work, "b"), "--checkpoint", os.path.join(blocker, "ck.json")])
+    if r.returncode != 2 or "--checkpoint" not in r.stderr:
+        failures.append("a checkpoint in a file's place gave exit %d: %s" % (r.returncode, r.stderr[-300:]))
+    else:
+        print("checkpoint under a file: exit 2: " + r.stderr.strip())
+    return failures
+
+
+def corrupt(work, bounds):
+    reference(work, bounds)
+    text = open(os.path.join(work, "ref.ck"), "rb").read()
+    original = json.loads(text)
+    rng = random.Random(SEED)
+    failures, changed = [], []
+    for k in range(8):
+        b = bytearray(text)
+        at = rng.randrange(len(b))
+        b[at] ^= rng.randrange(1, 256)
+        changed.append(("byte %d changed" % at, bytes(b)))
+    for k in range(8):
+        n = rng.randrange(len(text) - 1)
+        changed.append(("cut at %d of %d bytes" % (n, len(text)), text[:n]))
+    for what, data in changed:
+        try:
+            if json.loads(data) == original:
+                continue  # reads the same (e.g. 'E' for 'e' in an exponent): not a change
+        except (ValueError, UnicodeDecodeError):
+            pass
+        path = os.path.join(work, "bad.json")
+        open(path, "wb").write(data)
+        r = run(["--bounds", bounds, "--out", os.path.join(work, "c"), "--resume", path])
+        if r.returncode != 2 or "--resume" not in r.stderr:
+            failures.append("%s: exit %d: %s" % (what, r.returncode, r.stderr[-300:]))
+        else:
+            print("%s: exit 2: %s" % (what, r.stderr.strip()[:160]))
+    return failures
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="absorber-faults-")
+    try:
+        bounds = problem_file(work)
+        failures = {"interrupt": interrupt, "disk-full": disk_full, "corrupt": corrupt}[MODE](work, bounds)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    for f in failures:
+        print("FAIL:", f)
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
