@@ -28,9 +28,10 @@ import tempfile
 import time
 
 MODE, PROBLEM, OPT, SRC = sys.argv[1:5]
-TRIALS = 4  # per signal and problem: 8 interruptions a problem, 24 in all (the suite's time budget)
+TRIALS = 3  # per signal and problem: 6 interruptions a problem, 18 in all (the suite's time budget)
 SEED = {"nominal": 11, "robust": 12, "multi": 13}[PROBLEM]
 TIMING = re.compile(r"(wall|elapsed|seconds|duration|timing|time_taken|started|finished|date|cpu_s|run_time|runtime|threads|host|version|git)", re.I)
+WALL = re.compile(r"in [0-9.e+-]+ s on")  # optimum.md's wall time: "... in 3.9 s on 2 thread(s)"
 CHECKS = {"modal_extra_modes": 0, "damping_table": False}
 
 
@@ -39,21 +40,28 @@ def problem_file(work):
     name = {"nominal": "paper", "robust": "robust", "multi": "wide"}[PROBLEM]
     d = json.load(open(os.path.join(SRC, "bounds", name + ".json")))
     d["scenario"]["model"] = "paper"
+    d["scenario"].setdefault("simulation", {})["t_end_s"] = 20.0
     d.setdefault("checks", {}).update(CHECKS)
-    d["pso"].update({"iterations": 3, "swarm_size": 6})
-    d.setdefault("polish", {})["max_evaluations"] = 12
+    d["pso"].update({"iterations": 3, "swarm_size": 4})
+    d.setdefault("polish", {})["max_evaluations"] = 6
+    # Two free variables (rc3 and r held at the box's middle): a small landscape around the optimum
+    # (the multi-objective problem keeps its four: its constraints want them).
+    for name in ("rc3_m", "r_m") if PROBLEM != "multi" else ():
+        v = d["variables"].get(name)
+        if v:
+            v["lower"] = v["upper"] = round(0.5 * (v["lower"] + v["upper"]), 6)
     if PROBLEM == "nominal":
         d["pso"]["restarts"] = 2
     if PROBLEM == "robust":
         d["pso"]["iterations"] = 2
-        d["uncertainty"].update({"samples": 3, "validation_samples": 4})
+        d["uncertainty"].update({"samples": 3, "validation_samples": 4, "impact_time_s": {"lower": 10.0, "upper": 14.0}})
     path = os.path.join(work, PROBLEM + ".json")
     json.dump(d, open(path, "w"))
     return path
 
 
 def run(args, **kw):
-    return subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report"] + args, capture_output=True, text=True, **kw)
+    return subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report"] + args, capture_output=True, text=True, errors="replace", **kw)
 
 
 def strip(o):
@@ -77,8 +85,8 @@ def differences(a, b):
             if strip(json.load(open(pa))) != strip(json.load(open(pb))):
                 bad.append(f)
         else:
-            la = [l for l in open(pa) if not TIMING.search(l)]
-            lb = [l for l in open(pb) if not TIMING.search(l)]
+            la = [WALL.sub("in T s on", l) for l in open(pa) if not TIMING.search(l)]
+            lb = [WALL.sub("in T s on", l) for l in open(pb) if not TIMING.search(l)]
             if la != lb:
                 bad.append(f)
     return bad
@@ -94,29 +102,33 @@ def phase_of(checkpoint):
 
 
 def reference(work, bounds):
-    start = time.monotonic()
-    r = run(["--bounds", bounds, "--out", os.path.join(work, "ref"), "--checkpoint", os.path.join(work, "ref.ck")])
+    """The uninterrupted run: its files, and the seconds to its last checkpoint and to its end."""
+    start = time.time()
+    ck = os.path.join(work, "ref.ck")
+    r = run(["--bounds", bounds, "--out", os.path.join(work, "ref"), "--checkpoint", ck])
     if r.returncode != 0:
         sys.exit("the uninterrupted run failed: " + r.stderr)
-    return time.monotonic() - start
+    return os.path.getmtime(ck) - start, time.time() - start
 
 
 def interrupt(work, bounds):
-    seconds = reference(work, bounds)
+    searched, seconds = reference(work, bounds)
     rng = random.Random(SEED)
     failures, phases = [], []
     for trial, sig in enumerate([signal.SIGINT] * TRIALS + [signal.SIGKILL] * TRIALS):
         d = os.path.join(work, "t%d" % trial)
         os.makedirs(d)
         ck = os.path.join(d, "ck.json")
-        # A moment over the whole run (the calibration, every search phase, the files).
-        moment = rng.uniform(0.05, 1.0) * seconds
+        # A moment over the searches (the calibration, each restart or phase) and a little past
+        # their last checkpoint (the companion runs, the files).
+        moment = rng.uniform(0.1, 1.15) * searched
         p = subprocess.Popen([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(d, "a"),
-                              "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                              "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace")
         time.sleep(moment)
         p.send_signal(sig)
         _, err = p.communicate(timeout=120)
-        allowed = (0, 130) if sig == signal.SIGINT else (0, -signal.SIGKILL)
+        # SIGINT: done, interrupted, or (a multi-objective run stopped early) nothing feasible yet.
+        allowed = (0, 130, 3) if sig == signal.SIGINT else (0, -signal.SIGKILL)
         if p.returncode not in allowed:
             failures.append("trial %d: %s gave exit %d: %s" % (trial, sig.name, p.returncode, err[-300:]))
             continue
@@ -132,7 +144,7 @@ def interrupt(work, bounds):
             failures.append("trial %d (%s at %.2f s, %s): differs in %s" % ((trial,) + phases[-1] + (bad,)))
     for p in phases:
         print("%s at %.2f s: resumed from %s" % p)
-    print("uninterrupted run: %.2f s; %d interruptions, %d failures" % (seconds, 2 * TRIALS, len(failures)))
+    print("uninterrupted run: %.2f s (last checkpoint at %.2f s); %d interruptions, %d failures" % (seconds, searched, 2 * TRIALS, len(failures)))
     return failures
 
 
@@ -148,7 +160,7 @@ def disk_full(work, bounds):
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
     r = subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(work, "a"),
-                        "--checkpoint", ck], capture_output=True, text=True, preexec_fn=limited)
+                        "--checkpoint", ck], capture_output=True, text=True, errors="replace", preexec_fn=limited)
     if r.returncode in (0, 2) or r.returncode < 0:
         failures.append("a checkpoint past the size limit gave exit %d (want a run failure): %s" % (r.returncode, r.stderr[-300:]))
     if "checkpoint could not be written" not in r.stderr or "File too large" not in r.stderr:

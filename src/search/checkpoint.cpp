@@ -350,8 +350,10 @@ nlohmann::json checkpoint_file_state(const std::string& text) {
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError("--resume", std::to_string(text.size()) + " bytes",
-                     std::string("are not a checkpoint (cut short or altered?): ") + e.what());
+    std::string why = e.what();  // quotes the bytes it read last: only printable ones to a terminal
+    for (char& c : why)
+      if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+    throw InputError("--resume", std::to_string(text.size()) + " bytes", "are not a checkpoint (cut short or altered?): " + why);
   }
   if (!j.is_object() || !j.contains("checksum") || !j.at("checksum").is_string() || !j.contains("state") || !j.at("state").is_object())
     throw InputError("--resume", "the file", "holds no checksum and state: not a checkpoint file");
