@@ -551,7 +551,7 @@ TEST(CliOpt, CtrlCLeavesACheckpointThatResumesToTheUninterruptedResult) {
   ASSERT_TRUE(run.signalled) << run.text;
   ASSERT_TRUE(WIFEXITED(run.status)) << run.text;
   ASSERT_EQ(WEXITSTATUS(run.status), 130) << run.text;
-  const nlohmann::json state = nlohmann::json::parse(std::ifstream(cp));
+  const nlohmann::json state = nlohmann::json::parse(std::ifstream(cp)).at("state");  // beside its checksum
   EXPECT_GE(state.at("pso").at("iteration").get<int>(), 2);
   EXPECT_LT(state.at("pso").at("iteration").get<int>(), 5);
   const CliRun resumed = run_opt("--bounds " + file + " --threads 1 --quiet --no-report --resume " + cp + " --out " + (d / "r").string());

@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kBounds = R"({"scenario": {"model": "paper", "simulation": {"t_end_s": 20}},
   "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                 "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
-  "pso": {"swarm_size": 3, "iterations": 2, "seed": 1, "restarts": 2}, "polish": {"max_evaluations": 3},
+  "pso": {"swarm_size": 2, "iterations": 1, "seed": 1, "restarts": 2}, "polish": {"max_evaluations": 2},
   "checks": {"modal_extra_modes": 0, "damping_table": false}})";
 
 const absorber::OptimizeProblem& problem() {
