@@ -127,8 +127,9 @@ def interrupt(work, bounds):
         time.sleep(moment)
         p.send_signal(sig)
         _, err = p.communicate(timeout=120)
-        # SIGINT: done, interrupted, or (a multi-objective run stopped early) nothing feasible yet.
-        allowed = (0, 130, 3) if sig == signal.SIGINT else (0, -signal.SIGKILL)
+        # SIGINT: done, interrupted, (a multi-objective run stopped early) nothing feasible yet, or
+        # killed before the program set its handler.
+        allowed = (0, 130, 3, -signal.SIGINT) if sig == signal.SIGINT else (0, -signal.SIGKILL)
         if p.returncode not in allowed:
             failures.append("trial %d: %s gave exit %d: %s" % (trial, sig.name, p.returncode, err[-300:]))
             continue
