@@ -349,7 +349,7 @@ nlohmann::json checkpoint_file_state(const std::string& text) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range (406)
     std::string why = e.what();  // quotes the bytes it read last: only printable ones to a terminal
     for (char& c : why)
       if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';

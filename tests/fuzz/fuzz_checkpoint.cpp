@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/search/checkpoint.hpp"
 #include "absorber/search/optimize.hpp"
