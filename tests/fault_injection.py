@@ -143,6 +143,14 @@ def interrupt(work, bounds):
         bad = differences(os.path.join(work, "ref"), os.path.join(d, "r"))
         if bad:
             failures.append("trial %d (%s at %.2f s, %s): differs in %s" % ((trial,) + phases[-1] + (bad,)))
+    # Whatever the moments hit: the uninterrupted run's last checkpoint (the last restart's end;
+    # the robust run's nominal companion search; the multi-objective search's end) resumed.
+    last = os.path.join(work, "ref.ck")
+    phases.append(("no signal", seconds, phase_of(last)))
+    r = run(["--bounds", bounds, "--out", os.path.join(work, "last"), "--resume", last])
+    bad = differences(os.path.join(work, "ref"), os.path.join(work, "last")) if r.returncode == 0 else ["exit %d" % r.returncode]
+    if bad:
+        failures.append("the last checkpoint (%s) resumed: %s %s" % (phases[-1][2], bad, r.stderr[-300:]))
     for p in phases:
         print("%s at %.2f s: resumed from %s" % p)
     print("uninterrupted run: %.2f s (last checkpoint at %.2f s); %d interruptions, %d failures" % (seconds, searched, 2 * TRIALS, len(failures)))
