@@ -162,7 +162,7 @@ static nlohmann::json checkpoint_evaluation(const DesignEvaluation& e) {
                       {"feasible", e.feasible}};
   if (e.robust) {
     const RobustStats& r = *e.robust;
-    j["robust"] = {r.statistic, r.mean, r.median, r.worst, r.best, r.spread, r.censored, r.failed, r.values};
+    j["robust"] = {r.statistic, r.mean, r.median, r.worst, r.best, r.spread, r.censored, r.failed, r.values, r.not_modelled};
   }
   return j;
 }
@@ -317,7 +317,7 @@ DesignEvaluation Optimization::restored_evaluation(const nlohmann::json& ej) con
     const auto& r = ej.at("robust");
     e.robust = RobustStats{r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>(),
                            r.at(4).get<double>(), r.at(5).get<double>(), r.at(6).get<int>(),    r.at(7).get<int>(),
-                           r.at(8).get<std::vector<double>>()};
+                           r.at(8).get<std::vector<double>>(), r.at(9).get<std::vector<int>>()};
   }
   return e;
 }
