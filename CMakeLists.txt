@@ -108,6 +108,8 @@ add_library(absorber
   src/report/report.cpp
   src/report/figures.cpp
   src/report/comparison_report.cpp
+  src/report/comparison_common.cpp
+  src/report/comparison_axes.cpp
   src/report/landscape_report.cpp
   src/report/reproduction_tables.cpp
   src/report/web_page.cpp

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "report/comparison_axes.hpp"
+#include "report/comparison_common.hpp"
 #include "report/html.hpp"
 #include "report/opt_report.hpp"
 #include "report/summary_card.hpp"
@@ -56,6 +58,90 @@ std::string design_cell(const AbsorberDesign& d) {
   return s;
 }
 
+// The damping axis and the budget sweep: their figures (into `figures`) and tables.
+std::string axes_html(const ComparisonResult& r, json* figures) {
+  std::ostringstream body;
+  auto series_of = [](const std::string& name, const std::vector<ComparisonPoint>& ps, const char* col, bool dashed, json* series, double xscale) {
+    json line = json::array(), cens = json::array(), over = json::array();
+    for (const ComparisonPoint& p : ps) {
+      if (!p.ok) continue;
+      (!p.infeasible.empty() ? over : p.censored ? cens : line).push_back({r6(xscale * p.x), r6(p.attenuation_time_s)});
+    }
+    json l = {{"name", name}, {"kind", "linepoints"}, {"data", line}, {"color", col}};
+    if (dashed) l["dash"] = true;
+    series->push_back(l);
+    if (!cens.empty())
+      series->push_back({{"name", name + " censored (lower bound)"}, {"kind", "points"}, {"data", cens}, {"color", col}, {"hollow", true},
+                         {"symbol", "triangle"}, {"size", 10}});
+    if (!over.empty())
+      series->push_back({{"name", name + " infeasible (over the budget)"}, {"kind", "points"}, {"data", over}, {"color", col},
+                         {"hollow", true}, {"symbol", "diamond"}, {"size", 10}});
+  };
+  if (!r.bare_damping.empty()) {
+    json series = json::array(), bare = json::array();
+    for (const BareArmPoint& b : r.bare_damping)
+      if (b.ok) bare.push_back({r6(100.0 * b.x), r6(b.bare_arm.attenuation_time_s)});
+    series.push_back({{"name", "bare arm"}, {"kind", "linepoints"}, {"data", bare}, {"color", "#555555"}, {"dash", true}});
+    for (std::size_t f = 0; f < r.families.size(); ++f) {
+      series_of(family_name(r, f) + " re-optimised", r.families[f].damping, colour(f), false, &series, 100.0);
+      series_of(family_name(r, f) + " design-point optimum re-run", r.families[f].damping_rerun, colour(f), true, &series, 100.0);
+    }
+    figures->push_back({{"id", "damping"}, {"kind", "xy"}, {"title", "Attenuation against the link's structural damping"},
+                        {"x", {{"name", "link damping ratio [%]"}}}, {"y", {{"name", "t_a [s]"}, {"log", true}}}, {"series", series}});
+    body << "<h2>Structural damping</h2>\n"
+         << figure_html("damping", html_escape(damping_finding(r)) + " Solid: each family re-optimised at each ratio; dashed: its design-point "
+                                   "optimum as built, re-run; grey: the bare arm (censored bare-arm times at their lower bound).");
+    std::vector<std::vector<std::string>> t;
+    for (std::size_t i = 0; i < r.bare_damping.size(); ++i) {
+      const BareArmPoint& b = r.bare_damping[i];
+      std::vector<std::string> row{n3(100.0 * b.x) + " %", !b.ok ? "failed" : (b.bare_arm.censored ? "> " : "") + n3(b.bare_arm.attenuation_time_s)};
+      for (const FamilyComparison& fc : r.families)
+        for (const ComparisonPoint* p : {&fc.damping[i], &fc.damping_rerun[i]})
+          row.push_back(cmp::show(*p, cmp::Measure::Attenuation) +
+                        (p->ok && p->infeasible.empty() && p->benefit ? " (x" + n3(p->benefit->ratio_to_bare_arm) + ")" +
+                                                                          (p->benefit->worse_than_bare_arm ? " WORSE than the bare arm" : "")
+                                                                    : ""));
+      t.push_back(row);
+    }
+    std::vector<std::string> header{"link damping ratio", "bare arm t_a [s]"};
+    for (const FamilyComparison& fc : r.families) {
+      header.push_back(to_string(fc.family) + " re-optimised");
+      header.push_back(to_string(fc.family) + " re-run");
+    }
+    body << html_table(header, t, {}, std::vector<bool>(header.size(), true));
+  }
+  const std::vector<std::string> findings = budget_findings(r);
+  std::size_t k = 0;
+  for (const std::string unit : {"m", "rad"}) {
+    const auto cols = cmp::columns(r, &FamilyComparison::budget_sweep, unit);
+    if (cols.empty() || cols[0].points->empty()) continue;
+    json series = json::array();
+    std::vector<std::vector<std::string>> t(cols[0].points->size());
+    for (std::size_t i = 0; i < t.size(); ++i) t[i].push_back(format_number((*cols[0].points)[i].x, "%.4g"));
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      std::size_t f = 0;
+      while (f < r.families.size() && family_name(r, f) != cols[c].name) ++f;
+      series_of(cols[c].name, *cols[c].points, colour(f), false, &series, 1.0);
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const ComparisonPoint& p = (*cols[c].points)[i];
+        t[i].push_back(cmp::show(p, cmp::Measure::Attenuation) + (p.ok && p.infeasible.empty() ? ", " + n3(p.max_abs_coordinate) + " " + unit : ""));
+      }
+    }
+    const std::string id = unit == "m" ? "budget_travel" : "budget_swing";
+    const std::string what = unit == "m" ? "travel" : "swing";
+    figures->push_back({{"id", id}, {"kind", "xy"}, {"title", "Attenuation against the " + what + " budget"},
+                        {"x", {{"name", what + " budget [" + unit + "]"}, {"log", true}}}, {"y", {{"name", "t_a [s]"}, {"log", true}}},
+                        {"series", series}});
+    body << "<h2>The " << what << " budget</h2>\n"
+         << figure_html(id, html_escape(findings[k++]) + " Each family re-optimised at the equal mass under each budget; hollow diamonds: "
+                            "the search found no design within it (infeasible, not a result).");
+    std::vector<std::string> header{what + " budget [" + unit + "]"};
+    for (const auto& c : cols) header.push_back(c.name + ": t_a [s], " + what + " used");
+    body << html_table(header, t, {}, std::vector<bool>(header.size(), true));
+  }
+  return body.str();
+}
+
 }  // namespace
 
 std::string comparison_page(const ComparisonResult& r, const std::vector<std::string>& findings, bool quick) {
@@ -77,17 +163,17 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
   for (const FamilyComparison& fc : r.families) {
     const DesignEvaluation& e = fc.optimum;
     const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
-    numbers.push_back({ok ? (e.metrics.attenuation.censored ? "> " : "") + n3(e.metrics.attenuation.time_s) + " s" : "failed",
+    numbers.push_back({!fc.infeasible.empty() ? "infeasible"
+                       : ok ? (e.metrics.attenuation.censored ? "> " : "") + n3(e.metrics.attenuation.time_s) + " s" : "failed",
                        "t_a of the " + to_string(fc.family) + " optimum at " + n3(r.options.added_mass_kg) + " kg"});
-    if (ok && !e.metrics.attenuation.censored && !r.bare_arm.censored && e.metrics.attenuation.time_s > r.bare_arm.attenuation_time_s)
-      warnings.push_back(to_string(fc.family) + " is slower than the bare arm: the arm settles later with it than with no absorber.");
   }
+  for (const std::string& w : headline_warnings(r)) warnings.push_back(w);
   numbers.push_back({bare_ta, "t_a of the bare arm (no absorber; link damping ratio " + n3(r.scenario.arm.link_damping_ratio) + ")"});
   std::ostringstream card_body;
   card_body << "<ul>\n";
   for (const auto& f : findings) card_body << "<li>" << html_escape(f) << "</li>\n";
   card_body << "</ul>\n";
-  body << "<h1>Is the 2:1 rod worth it? Three absorber families at " << html_escape(n3(r.options.added_mass_kg)) << " kg"
+  body << "<h1>Is the 2:1 rod worth it? " << r.families.size() << " absorber families at " << html_escape(n3(r.options.added_mass_kg)) << " kg"
        << (quick ? " (quick study)" : "") << "</h1>\n<p class=\"lead\">Model <code>" << html_escape(r.scenario.model)
        << "</code>, impact at t = " << html_escape(n3(r.scenario.impact.time_s)) << " s with speed " << html_escape(format_number(r.design_speed_m_s, "%.6g"))
        << " m/s (bare-arm endpoint peak " << html_escape(format_number(r.design_uncontrolled_peak_m, "%.4g")) << " m), t_a to "
@@ -141,15 +227,18 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     const DesignEvaluation& e = fc.optimum;
     const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
     rows.push_back({to_string(fc.family), design_cell(e.design), design_cell(fc.fixed_design),
-                    ok ? (e.metrics.attenuation.censored ? "> " : "") + format_number(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason,
-                    ok ? format_number(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-",
+                    !fc.infeasible.empty() ? "infeasible: " + fc.infeasible
+                    : ok ? (e.metrics.attenuation.censored ? "> " : "") + format_number(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason,
+                    benefit_cell(fc), ok ? format_number(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-",
+                    ok ? n3(e.metrics.residual_deflection_m) : "-",
                     ok ? n3(e.metrics.max_abs_beta_rad) + families::get(fc.family).coordinate_unit_text() : "-",
                     fc.energy_ok ? format_number(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure});
   }
   rows.push_back({"bare arm (no absorber, the same scenario)", "-", "-", (r.bare_arm.censored ? "> " : "") + format_number(r.bare_arm.attenuation_time_s, "%.4g"),
-                  format_number(r.bare_arm.peak_endpoint_deflection_m, "%.4g"), "-", "-"});
-  body << html_table({"family", "optimum design", "as built", "t_a [s]", "peak [m]", "max absorber coordinate", "absorber's share of the energy by the end"},
-                     rows, {}, {false, false, false, true, true, true, true});
+                  "1", format_number(r.bare_arm.peak_endpoint_deflection_m, "%.4g"), n3(r.bare_arm.residual_deflection_m), "-", "-"});
+  body << html_table({"family", "optimum design", "as built", "t_a [s]", "t_a / bare arm's", "peak [m]", "residual [m]", "max absorber coordinate",
+                      "absorber's share of the energy by the end"},
+                     rows, {}, {false, false, false, true, true, true, true, true, true});
   for (const Sweep& s : sweeps) {
     body << "<h3>" << html_escape(s.title) << ": " << html_escape(s.y) << "</h3>\n";
     std::vector<std::vector<std::string>> t;
@@ -158,17 +247,20 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
       for (const auto& fc : r.families) row.push_back(cell((fc.*s.sweep)[i], s.m));
       t.push_back(row);
     }
-    body << html_table({s.x, "rod-2to1", "tmd", "nes"}, t, {}, {true, true, true, true});
+    std::vector<std::string> header{s.x};
+    for (const auto& fc : r.families) header.push_back(to_string(fc.family));
+    body << html_table(header, t, {}, std::vector<bool>(header.size(), true));
   }
+  body << axes_html(r, &figures);
   std::vector<std::vector<std::string>> failures;
   for (const auto& fc : r.families)
-    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass})
+    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
       for (const auto& p : *sweep)
         if (!p.ok) failures.push_back({to_string(fc.family), format_number(p.x, "%.4g"), p.failure});
   if (!failures.empty()) body << "<h3>Failed simulations</h3>\n" << html_table({"family", "x", "why"}, failures);
   body << "<p class=\"note\">" << r.simulations << " simulations (" << r.failed << " failed), " << format_number(r.wall_time_s, "%.1f")
        << " s wall time. Every number is in comparison.json; comparison.md has the same tables as text.</p>\n";
-  return web_page(std::string("Three absorber families at ") + n3(r.options.added_mass_kg) + " kg" + (quick ? " (quick study)" : ""), body.str(),
+  return web_page(std::to_string(r.families.size()) + " absorber families at " + n3(r.options.added_mass_kg) + " kg" + (quick ? " (quick study)" : ""), body.str(),
                   {{"figures", figures}, {"designs", json::object()}});
 }
 

@@ -9,7 +9,10 @@
 
 #include "report/atomic_file.hpp"
 #include "report/figures.hpp"
+#include "report/comparison_axes.hpp"
+#include "report/comparison_common.hpp"
 #include "report/comparison_page.hpp"
+#include "report/hardware_report.hpp"
 #include "report/html.hpp"
 #include "report/web_page.hpp"
 #include "report/opt_report.hpp"
@@ -22,93 +25,24 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string num(double v, const char* fmt = "%.3g") { return detail::format_number(v, fmt); }
-std::string exact(double v) { return num(v, "%.10g"); }
+using namespace detail::cmp;
 
 // The families compared, in the registry's order (compare_families() runs them so).
 int count(const ComparisonResult& r) { return static_cast<int>(r.families.size()); }
 std::string name(const ComparisonResult& r, int f) { return to_string(r.families[static_cast<std::size_t>(f)].family); }
 
-double horizon_s(const ComparisonResult& r) { return r.scenario.simulation.t_end_s - r.scenario.impact.time_s; }
-
-// What a sweep's figure and sentence rank by.
-enum class Measure { Attenuation, Reduction10 };
-double value_of(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.attenuation_time_s : p.reduction_10_s; }
-bool censored_of(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.censored : p.reduction_10_censored; }
-// Smaller is better: an attenuated run by its time, then censored runs (at the horizon, a lower
-// bound), then failed runs.
-double rank_key(const ComparisonPoint& p, Measure m, double horizon) {
-  if (!p.ok) return std::numeric_limits<double>::infinity();
-  return censored_of(p, m) ? 10.0 * horizon : value_of(p, m);
-}
-std::string show(const ComparisonPoint& p, Measure m) {
-  if (!p.ok) return "failed";
-  return censored_of(p, m) ? "> " + num(value_of(p, m)) + " (censored)" : num(value_of(p, m));
-}
-
-json point_json(const ComparisonPoint& p) {
-  json j = {{"x", p.x}, {"ok", p.ok}, {"uncontrolled_peak_m", p.uncontrolled_peak_m}};
-  if (!p.ok) {
-    j["failure"] = p.failure;
-    return j;
-  }
-  j["attenuation_time_s"] = p.attenuation_time_s;
-  j["censored"] = p.censored;
-  j["reduction_10_s"] = p.reduction_10_s;
-  j["reduction_10_censored"] = p.reduction_10_censored;
-  j["peak_endpoint_deflection_m"] = p.peak_m;
-  j["max_abs_coordinate"] = p.max_abs_coordinate;
-  if (p.design) j["design"] = design_json(*p.design);
-  return j;
-}
-
-json sweep_json(const std::vector<ComparisonPoint>& ps) {
-  json a = json::array();
-  for (const auto& p : ps) a.push_back(point_json(p));
-  return a;
-}
-
-// "tmd from 1 mm to 0.2 m; nes at 0.5": the winner of each x, runs of the same winner joined.
+// The winner sentence of one of the sweeps every family runs.
 std::string winners(const ComparisonResult& r, std::vector<ComparisonPoint> FamilyComparison::*sweep, Measure m,
-                    const std::function<std::string(double)>& label, int* wins) {
-  const double T = horizon_s(r);
-  const std::size_t n = (r.families[0].*sweep).size();
-  std::vector<int> best(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    double key = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < count(r); ++f) {
-      const double k = rank_key((r.families[static_cast<std::size_t>(f)].*sweep)[i], m, T);
-      if (k < key) {
-        key = k;
-        best[i] = f;
-      }
-    }
-    if (best[i] >= 0 && wins) ++wins[best[i]];
-  }
-  std::ostringstream os;
-  std::size_t i = 0;
-  bool first = true;
-  while (i < n) {
-    std::size_t j = i;
-    while (j + 1 < n && best[j + 1] == best[i]) ++j;
-    os << (first ? "" : "; ") << (best[i] < 0 ? "none (all failed)" : name(r, best[i])) << " ";
-    const double x0 = (r.families[0].*sweep)[i].x, x1 = (r.families[0].*sweep)[j].x;
-    os << (i == j ? "at " + label(x0) : "from " + label(x0) + " to " + label(x1));
-    first = false;
-    i = j + 1;
-  }
-  return os.str();
+                    const std::function<std::string(double)>& label, std::vector<int>* wins) {
+  return detail::cmp::winners(columns(r, sweep), m, horizon_s(r), label, wins);
 }
-
 std::string wins_text(const ComparisonResult& r, const std::vector<int>& wins, std::size_t n) {
-  std::ostringstream os;
-  for (int f = 0; f < count(r); ++f) os << (f ? ", " : "") << name(r, f) << " " << wins[f] << " of " << n;
-  return os.str();
+  return detail::cmp::wins_text(columns(r, &FamilyComparison::impact), wins, n);
 }
 
 std::string impact_finding(const ComparisonResult& r) {
   std::vector<int> wins(r.families.size(), 0);
-  const std::string w = winners(r, &FamilyComparison::impact, Measure::Reduction10, [](double x) { return num(x) + " m"; }, wins.data());
+  const std::string w = winners(r, &FamilyComparison::impact, Measure::Reduction10, [](double x) { return num(x) + " m"; }, &wins);
   std::ostringstream os;
   os << "Impact level (time to 10 % of each level's uncontrolled peak, the absorbers as built): fastest is " << w
      << " (" << wins_text(r, wins, r.families[0].impact.size()) << " levels).";
@@ -129,7 +63,7 @@ std::string impact_finding(const ComparisonResult& r) {
 
 std::string payload_finding(const ComparisonResult& r) {
   std::vector<int> wins(r.families.size(), 0);
-  const std::string w = winners(r, &FamilyComparison::payload, Measure::Attenuation, [](double x) { return num(x) + "x"; }, wins.data());
+  const std::string w = winners(r, &FamilyComparison::payload, Measure::Attenuation, [](double x) { return num(x) + "x"; }, &wins);
   std::ostringstream os;
   os << "Payload (tip mass from " << num(r.options.payload_factors.front()) << "x to " << num(r.options.payload_factors.back())
      << "x, the design impact's speed, springs as built): smallest t_a is " << w << " (" << wins_text(r, wins, r.families[0].payload.size())
@@ -147,7 +81,7 @@ std::string payload_finding(const ComparisonResult& r) {
 
 std::string mass_finding(const ComparisonResult& r) {
   std::vector<int> wins(r.families.size(), 0);
-  const std::string w = winners(r, &FamilyComparison::mass, Measure::Attenuation, [](double x) { return num(x) + " kg"; }, wins.data());
+  const std::string w = winners(r, &FamilyComparison::mass, Measure::Attenuation, [](double x) { return num(x) + " kg"; }, &wins);
   std::ostringstream os;
   os << "Added mass (each family re-optimised at each mass, the design impact): smallest t_a is " << w << " ("
      << wins_text(r, wins, r.families[0].mass.size()) << " masses).";
@@ -223,7 +157,8 @@ void write_sweep_csv(const fs::path& p, const ComparisonResult& r, std::vector<C
           continue;
         }
         o << "," << exact(q.attenuation_time_s) << "," << (q.censored ? 1 : 0) << "," << exact(q.reduction_10_s) << ","
-          << (q.reduction_10_censored ? 1 : 0) << "," << exact(q.max_abs_coordinate) << "," << (q.censored ? "censored" : "attenuated");
+          << (q.reduction_10_censored ? 1 : 0) << "," << exact(q.max_abs_coordinate) << ","
+          << (!q.infeasible.empty() ? "infeasible" : q.censored ? "censored" : "attenuated");
       }
       o << "\n";
     }
@@ -232,8 +167,14 @@ void write_sweep_csv(const fs::path& p, const ComparisonResult& r, std::vector<C
 
 void write_energy_csv(const fs::path& p, const ComparisonResult& r) {
   write_file_atomically(p.string(), [&](std::ostream& o) {
-    o << "time_after_impact_s,rod_2to1_absorber_share,tmd_absorber_share,nes_absorber_share,rod_2to1_all_dampers_share,"
-         "tmd_all_dampers_share,nes_all_dampers_share\n";
+    o << "time_after_impact_s";
+    for (const char* what : {"_absorber_share", "_all_dampers_share"})
+      for (const auto& fc : r.families) {
+        std::string c = to_string(fc.family);
+        std::replace(c.begin(), c.end(), '-', '_');
+        o << "," << c << what;
+      }
+    o << "\n";
     std::size_t n = 0;
     for (const auto& fc : r.families) n = std::max(n, fc.energy.size());
     for (std::size_t i = 0; i < n; ++i) {
@@ -297,6 +238,7 @@ std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector
   e << "\n";
   out.push_back({"energy", "The absorber's own damper's share of the impact's input energy over time (link damping excluded). " + findings[3],
                  e.str(), {"energy_share.csv"}});
+  for (detail::Figure& f : detail::axes_figures(r, dir)) out.push_back(std::move(f));
   return out;
 }
 
@@ -306,11 +248,7 @@ json comparison_json(const ComparisonResult& r) {
   json j;
   j["scenario"] = to_json(r.scenario);
   j["design_impact"] = {{"speed_m_s", r.design_speed_m_s}, {"uncontrolled_peak_m", r.design_uncontrolled_peak_m}, {"threshold_m", r.threshold_m}};
-  j["bare_arm"] = {{"attenuation_time_s", r.bare_arm.attenuation_time_s},
-                   {"censored", r.bare_arm.censored},
-                   {"peak_endpoint_deflection_m", r.bare_arm.peak_endpoint_deflection_m},
-                   {"residual_deflection_m", r.bare_arm.residual_deflection_m},
-                   {"link_damping_ratio", r.scenario.arm.link_damping_ratio}};
+  j["bare_arm"] = detail::bare_arm_json(r);
   j["added_mass_kg"] = r.options.added_mass_kg;
   j["options"] = {{"impact_peaks_m", r.options.impact_peaks_m},
                   {"payload_factors", r.options.payload_factors},
@@ -318,6 +256,11 @@ json comparison_json(const ComparisonResult& r) {
                   {"energy_horizon_s", r.options.energy_horizon_s},
                   {"threads", r.options.threads}};
   if (r.options.pso_iterations) j["options"]["pso_iterations"] = *r.options.pso_iterations;
+  if (!r.options.link_damping_ratios.empty()) j["options"]["link_damping_ratios"] = r.options.link_damping_ratios;
+  if (!r.options.budget_strokes_m.empty()) j["options"]["budget_strokes_m"] = r.options.budget_strokes_m;
+  if (!r.options.budget_swings_rad.empty()) j["options"]["budget_swings_rad"] = r.options.budget_swings_rad;
+  j["budget"] = detail::budget_json(r);
+  j["damping_axis"] = detail::damping_axis_json(r);
   j["families"] = json::array();
   for (const FamilyComparison& fc : r.families) {
     json f = {{"family", to_string(fc.family)}, {"optimum", evaluation_json(fc.optimum)}, {"built", design_json(fc.fixed_design)}};
@@ -339,6 +282,7 @@ json comparison_json(const ComparisonResult& r) {
     } else {
       f["energy_failure"] = fc.energy_failure;
     }
+    detail::add_family_axes_json(fc, &f);
     j["families"].push_back(f);
   }
   if (r.rod_activation) {
@@ -354,7 +298,10 @@ json comparison_json(const ComparisonResult& r) {
 }
 
 std::vector<std::string> comparison_findings(const ComparisonResult& r) {
-  return {impact_finding(r), payload_finding(r), mass_finding(r), energy_finding(r)};
+  std::vector<std::string> f{impact_finding(r), payload_finding(r), mass_finding(r), energy_finding(r)};
+  if (!r.bare_damping.empty()) f.push_back(detail::damping_finding(r));
+  for (const std::string& b : detail::budget_findings(r)) f.push_back(b);
+  return f;
 }
 
 std::string comparison_markdown(const ComparisonResult& r) {
@@ -365,22 +312,35 @@ std::string comparison_markdown(const ComparisonResult& r) {
      << " m/s (uncontrolled endpoint peak " << num(r.design_uncontrolled_peak_m, "%.4g") << " m), t_a to " << num(r.threshold_m)
      << " m, horizon " << num(horizon_s(r)) << " s after the impact. Each family at its own optimum for the design impact with "
      << num(r.options.added_mass_kg) << " kg added; in the sweeps its spring and damper stay as built.\n\n";
-  os << "| family | optimum design | as built | t_a [s] | peak [m] | max absorber coordinate | absorber's share of the energy by the end |\n"
-        "|---|---|---|---|---|---|---|\n";
+  os << "| family | optimum design | as built | t_a [s] | t_a / bare arm's | peak [m] | residual [m] | max absorber coordinate | "
+        "absorber's share of the energy by the end |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const FamilyComparison& fc : r.families) {
     const DesignEvaluation& e = fc.optimum;
     const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
-    os << "| " << to_string(fc.family) << " | " << design_text(e.design) << " | " << built_text(fc) << " | "
-       << (ok ? (e.metrics.attenuation.censored ? "> " : "") + num(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason) << " | "
-       << (ok ? num(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-") << " | "
+    const std::string ta = !fc.infeasible.empty() ? "INFEASIBLE: " + fc.infeasible
+                           : ok ? (e.metrics.attenuation.censored ? "> " : "") + num(e.metrics.attenuation.time_s, "%.4g")
+                                : "failed: " + e.reason;
+    os << "| " << to_string(fc.family) << " | " << design_text(e.design) << " | " << built_text(fc) << " | " << ta << " | "
+       << detail::benefit_cell(fc) << " | " << (ok ? num(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-") << " | "
+       << (ok ? num(e.metrics.residual_deflection_m, "%.3g") : "-") << " | "
        << (ok ? num(e.metrics.max_abs_beta_rad, "%.3g") + families::get(fc.family).coordinate_unit_text() : "-") << " | "
        << (fc.energy_ok ? num(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure) << " |\n";
   }
-  os << "| bare arm (no absorber, the same scenario) | - | - | " << (r.bare_arm.censored ? "> " : "")
-     << num(r.bare_arm.attenuation_time_s, "%.4g") << " | " << num(r.bare_arm.peak_endpoint_deflection_m, "%.4g") << " | - | - |\n";
+  const int modes = r.scenario.model == "exact" ? r.scenario.modes : 1;
+  os << "| bare arm (no absorber; the same model, " << modes << (modes == 1 ? " mode" : " modes") << ", damping and impact) | - | - | "
+     << (r.bare_arm.censored ? "> " : "") << num(r.bare_arm.attenuation_time_s, "%.4g") << " | 1 | "
+     << num(r.bare_arm.peak_endpoint_deflection_m, "%.4g") << " | " << num(r.bare_arm.residual_deflection_m, "%.3g") << " | - | - |\n";
   os << "\nLink damping ratio " << num(100.0 * r.scenario.arm.link_damping_ratio, "%.3g")
      << " % (the paper's idealisation is 0; absorber-compare --link-damping-ratio sets it). A family slower than the bare arm "
-        "makes the arm settle later than no absorber at all.\n\n";
+        "makes the arm settle later than no absorber at all; a censored time is a lower bound, so its ratio is a bound.\n\n";
+  if (r.options.max_stroke_m || r.options.max_swing_rad) {
+    os << "Travel budget:" << (r.options.max_stroke_m ? " a point absorber's travel <= " + num(*r.options.max_stroke_m, "%.4g") + " m" : "")
+       << (r.options.max_stroke_m && r.options.max_swing_rad ? "," : "")
+       << (r.options.max_swing_rad ? " the rod's swing <= " + num(*r.options.max_swing_rad, "%.4g") + " rad" : "")
+       << " (every search limits it; a design over it is infeasible, not a result).\n\n";
+  }
+  for (const std::string& w : detail::headline_warnings(r)) os << "- **" << w << "**\n";
+  if (!detail::headline_warnings(r).empty()) os << "\n";
   const std::vector<std::string> findings = comparison_findings(r);
   struct Table {
     const char* title;
@@ -393,17 +353,22 @@ std::string comparison_markdown(const ComparisonResult& r) {
                            {"Added mass (re-optimised at each): t_a [s]", &FamilyComparison::mass, Measure::Attenuation, "added mass [kg]"}};
   for (int k = 0; k < 3; ++k) {
     const Table& t = tables[k];
-    os << "\n## " << t.title << "\n\n" << findings[static_cast<std::size_t>(k)] << "\n\n| " << t.x << " | rod-2to1 | tmd | nes |\n|---|---|---|---|\n";
+    os << "\n## " << t.title << "\n\n" << findings[static_cast<std::size_t>(k)] << "\n\n| " << t.x;
+    for (const auto& fc : r.families) os << " | " << to_string(fc.family);
+    os << " |\n|---";
+    for (std::size_t f = 0; f < r.families.size(); ++f) os << "|---";
+    os << "|\n";
     for (std::size_t i = 0; i < (r.families[0].*t.sweep).size(); ++i) {
       os << "| " << num((r.families[0].*t.sweep)[i].x, "%.4g");
       for (const auto& fc : r.families) os << " | " << show((fc.*t.sweep)[i], t.m);
       os << " |\n";
     }
   }
-  os << "\n## Energy\n\n" << findings[3] << "\n\n";
+  os << "\n## Energy\n\n" << findings[3] << "\n";
+  os << detail::damping_markdown(r) << detail::budget_sweep_markdown(r) << "\n";
   std::vector<std::string> failures;
   for (const auto& fc : r.families)
-    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass})
+    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
       for (const auto& p : *sweep)
         if (!p.ok) failures.push_back(to_string(fc.family) + " at x = " + num(p.x, "%.4g") + ": " + p.failure);
   if (!failures.empty()) {
@@ -426,13 +391,14 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   write_sweep_csv(d / "payload_sweep.csv", r, &FamilyComparison::payload, "tip_mass_factor");
   write_sweep_csv(d / "mass_sweep.csv", r, &FamilyComparison::mass, "added_mass_kg");
   write_energy_csv(d / "energy_share.csv", r);
+  detail::write_axes_csv(d, r);
 
   const std::vector<std::string> findings = comparison_findings(r);
   ReportOutcome out;
   if (detail::chart_library_available()) {  // the interactive page; gnuplot only for print export
     const std::string page = detail::comparison_page(r, findings, quick);
     write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
-    out.figures = 4;
+    out.figures = static_cast<int>(figures(r, findings, d).size());
     out.gnuplot_found = true;
     if (!export_format.empty())
       for (const auto& n : detail::export_figures(figures(r, findings, d), d, gnuplot, export_format, d / "figures")) out.note += (out.note.empty() ? "" : "; ") + n;
@@ -445,7 +411,7 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   html << "<h2>Findings</h2>\n<ul>\n";
   for (const auto& f : findings) html << "<li>" << detail::html_escape(f) << "</li>\n";
   html << "</ul>\n<h2>Figures</h2>\n" << drawn.html << "<h2>Tables</h2>\n<pre>" << detail::html_escape(md) << "</pre>\n";
-  const std::string page = detail::page_html("Is the 2:1 rod worth it? Three absorber families at " + num(r.options.added_mass_kg) + " kg", html.str());
+  const std::string page = detail::page_html("Is the 2:1 rod worth it? " + std::to_string(r.families.size()) + " absorber families at " + num(r.options.added_mass_kg) + " kg", html.str());
   write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
   out.figures = drawn.drawn;
   out.gnuplot_found = drawn.gnuplot_found;

@@ -37,16 +37,17 @@ std::string time_cell(double t, bool censored) { return num(t) + (censored ? " (
 
 }  // namespace
 
-json bare_arm_json(const Model& model) {
-  const Scenario& s = model.scenario();
+json bare_arm_json(const Model& model) { return bare_arm_json(model.scenario(), model.uncontrolled(), model.impact_speed_m_s()); }
+
+json bare_arm_json(const Scenario& s, const UncontrolledReference& bare, double impact_speed_m_s) {
   const int modes = s.model == "exact" ? s.modes : 1;
-  json j = bare_json(model.uncontrolled());
+  json j = bare_json(bare);
   json z = json::array();
   for (int i = 0; i < modes; ++i) z.push_back(s.arm.damping_ratio(i));
   j["model"] = s.model;
   j["modes"] = modes;
   j["modal_damping_ratios"] = z;
-  j["impact_speed_m_s"] = model.impact_speed_m_s();
+  j["impact_speed_m_s"] = impact_speed_m_s;
   return j;
 }
 

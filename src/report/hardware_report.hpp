@@ -12,6 +12,8 @@ namespace absorber {
 
 // The bare arm of the model's scenario, with the scenario's model, modes and damping ratios.
 nlohmann::json bare_arm_json(const Model& model);
+// The same for a scenario's bare arm computed elsewhere (absorber-compare's sweeps).
+nlohmann::json bare_arm_json(const Scenario& s, const UncontrolledReference& bare, double impact_speed_m_s);
 nlohmann::json benefit_json(const Benefit& b);
 nlohmann::json modal_convergence_json(const ModalConvergence& c);
 nlohmann::json damping_sensitivity_json(const std::vector<DampingRow>& rows);

@@ -231,14 +231,15 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   if (s.options.constraints.any()) {
     const DesignConstraints& c = s.options.constraints;
     json cj = json::object();
-    if (c.max_abs_beta_rad) cj["max_abs_beta_rad"] = *c.max_abs_beta_rad;
+    const std::string coordinate = families::get(s.options.bounds.family).coordinate_objective();  // the bounds file's name
+    if (c.max_abs_beta_rad) cj[coordinate] = *c.max_abs_beta_rad;
     if (c.max_spring_torque_N_m) cj["max_spring_torque_N_m"] = *c.max_spring_torque_N_m;
     if (c.max_added_mass_kg) cj["max_added_mass_kg"] = *c.max_added_mass_kg;
     cj["rod_fits_on_link"] = c.rod_fits_on_link;
     cj["rule"] = "Deb (2000): a feasible design beats an infeasible one; infeasible ones rank by total normalised violation";
     const ConstraintViolations& v = s.optimum.violations;
     cj["optimum_feasible"] = s.optimum.feasible;
-    cj["optimum_violations"] = {{"max_abs_beta_rad", v.beta}, {"max_spring_torque_N_m", v.torque}, {"max_added_mass_kg", v.mass},
+    cj["optimum_violations"] = {{coordinate, v.beta}, {"max_spring_torque_N_m", v.torque}, {"max_added_mass_kg", v.mass},
                                 {"rod_fits_on_link", v.fit}, {"total", v.total()}};
     cj["optimum_spring_torque_N_m"] = s.optimum.k22_N_m_per_rad * s.optimum.metrics.max_abs_beta_rad;
     j["constraints"] = cj;

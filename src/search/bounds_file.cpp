@@ -7,6 +7,7 @@
 #include "absorber/core/error.hpp"
 #include "absorber/search/search_rules.hpp"
 #include "core/json_reader.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -69,7 +70,7 @@ void parse_objectives(detail::ObjectReader& r, OptimizeOptions& o) {
       const std::string& n = mo.objectives[k];
       if ((n == "max_abs_beta_rad" || n == "max_abs_stroke_m") && !o.constraints.max_abs_beta_rad &&
           !(k < mo.reference.size() && mo.reference[k]))
-        throw InputError("/hypervolume_reference/" + n, "missing", "needed without /constraints/max_abs_beta_rad (the default reference)");
+        throw InputError("/hypervolume_reference/" + n, "missing", "needed without /constraints/" + n + " (the default reference)");
       if (n == "max_spring_torque_N_m" && !o.constraints.max_spring_torque_N_m && !(k < mo.reference.size() && mo.reference[k]))
         throw InputError("/hypervolume_reference/" + n, "missing", "needed without /constraints/max_spring_torque_N_m (the default reference)");
     }
@@ -265,7 +266,16 @@ OptimizeProblem parse_bounds(const nlohmann::json& j) {
       cr.number(key, v, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be > 0");
       out = v;
     };
-    limit("max_abs_beta_rad", dc.max_abs_beta_rad);
+    // The absorber's largest coordinate, under the family's own name: the rod's swing
+    // (max_abs_beta_rad [rad]), a point absorber's travel (max_abs_stroke_m [m]). One limit in
+    // DesignConstraints (the metric is one: Metrics::max_abs_beta_rad holds either); the other
+    // family's name is refused so that no angle is read as metres or the reverse.
+    const std::string own = families::get(family).coordinate_objective();
+    for (const char* key : {"max_abs_beta_rad", "max_abs_stroke_m"})
+      if (key != own && cr.has(key))
+        throw InputError("/constraints/" + std::string(key), cr.get(key)->dump(),
+                         "not a " + to_string(family) + " limit: its largest coordinate is limited by /constraints/" + own);
+    limit(own.c_str(), dc.max_abs_beta_rad);
     limit("max_spring_torque_N_m", dc.max_spring_torque_N_m);
     limit("max_added_mass_kg", dc.max_added_mass_kg);
     cr.boolean("rod_fits_on_link", dc.rod_fits_on_link);

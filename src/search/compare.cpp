@@ -29,18 +29,49 @@ nlohmann::json shared_part(const Scenario& s) {
   return j;
 }
 
+// The family's travel budget in the options (the point absorbers' stroke, the rod's swing: by the
+// name of the family's largest coordinate), and its unit.
+std::optional<double> option_budget(AbsorberFamily f, const ComparisonOptions& o, std::string* unit) {
+  const bool stroke = families::get(f).coordinate_objective() == "max_abs_stroke_m";
+  if (unit) *unit = stroke ? "m" : "rad";
+  return stroke ? o.max_stroke_m : o.max_swing_rad;
+}
+
+// The tighter of a budget and the bounds file's own limit of the same coordinate.
+std::optional<double> tighter(std::optional<double> a, std::optional<double> b) {
+  if (a && b) return std::min(*a, *b);
+  return a ? a : b;
+}
+
 // The family's search at one added mass: its bounds with the mass pinned (the PSO and the
-// polish move the other three variables), none of the report's companion runs.
-OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const ComparisonOptions& o) {
+// polish move the other three variables), none of the report's companion runs, the largest
+// coordinate limited to `limit` (the bounds file's own limit when nullopt).
+OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const ComparisonOptions& o, std::optional<double> limit) {
   OptimizeOptions opt = p.options;
   const VariableRange pin{mass_kg, mass_kg * (1.0 + 1e-9)};
-  // DesignBounds keeps the rod's ranges by name and a point family's in an array (optimize.hpp).
+  // DesignBounds keeps the rod's ranges by name and a point family's in an array (its box()):
+  // the first variable is the added mass in both layouts.
   if (opt.bounds.family == AbsorberFamily::Rod2to1) opt.bounds.m3_kg = pin;
   else opt.bounds.point[0] = pin;
   opt.threads = o.threads;
   opt.companion_runs = false;
   if (o.pso_iterations) opt.pso.iterations = *o.pso_iterations;
+  opt.constraints.max_abs_beta_rad = tighter(opt.constraints.max_abs_beta_rad, limit);
   return opt;
+}
+
+std::string coordinate_text(double v, const std::string& unit) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v << " " << unit;
+  return os.str();
+}
+
+// A point whose measured largest coordinate exceeds the limit breaks the budget: said, not hidden.
+void check_budget(ComparisonPoint& p, const std::optional<double>& limit, const std::string& unit) {
+  if (!limit || !p.ok || !p.infeasible.empty() || !(p.max_abs_coordinate > *limit)) return;
+  p.infeasible = (unit == "m" ? "travel " : "swing ") + coordinate_text(p.max_abs_coordinate, unit) + " over the budget of " +
+                 coordinate_text(*limit, unit);
 }
 
 // One point from a run's outcome: ok (with its metrics) or the reason it failed.
@@ -62,10 +93,17 @@ ComparisonPoint point_from(double x, const Model& model, bool ok, const std::str
 ComparisonPoint point_from(double x, const Model& model, const SimulationResult& r) {
   return point_from(x, model, r.ok, r.failure, r.metrics);
 }
+// A search's optimum: infeasible when the search found no design within its constraints.
 ComparisonPoint point_from(double x, const Model& model, const DesignEvaluation& e) {
   ComparisonPoint p = point_from(x, model, e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected,
                                  e.reason, e.metrics);
   p.design = e.design;
+  if (p.ok && !e.feasible) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "the search found no design within the constraints (total normalised violation " << e.violations.total() << ")";
+    p.infeasible = os.str();
+  }
   return p;
 }
 
@@ -124,6 +162,7 @@ class Comparison {
       family_models_.push_back(build_model(s));
       FamilyComparison fc;
       fc.family = registered[f]->id();
+      fc.budget = tighter(p.families[f].options.constraints.max_abs_beta_rad, option_budget(fc.family, o, &fc.budget_unit));
       r_.families.push_back(fc);
     }
     run();
@@ -136,12 +175,18 @@ class Comparison {
     const std::size_t n_families = r_.families.size();
     // The searches: each family at each added mass (the equal mass among them).
     for (std::size_t f = 0; f < n_families; ++f) {
+      FamilyComparison& fc = r_.families[f];
       for (double m : r_.options.added_masses_kg) {
-        const OptimizeSummary s = optimize(family_models_[f], pinned(p_.families[f], m, o_));
+        const OptimizeSummary s = optimize(family_models_[f], pinned(p_.families[f], m, o_, fc.budget));
         r_.simulations += s.simulations;
         r_.failed += s.failed;
-        r_.families[f].mass.push_back(point_from(m, family_models_[f], s.optimum));
-        if (m == o_.added_mass_kg) r_.families[f].optimum = s.optimum;
+        ComparisonPoint point = point_from(m, family_models_[f], s.optimum);
+        check_budget(point, fc.budget, fc.budget_unit);
+        if (m == o_.added_mass_kg) {
+          fc.optimum = s.optimum;
+          fc.infeasible = point.infeasible;
+        }
+        fc.mass.push_back(std::move(point));
       }
     }
     for (std::size_t f = 0; f < n_families; ++f) energy_run(f);
@@ -170,6 +215,109 @@ class Comparison {
     }
     sweep(impact, &FamilyComparison::impact);
     sweep(payload, &FamilyComparison::payload);
+    damping_axis();
+    budget_sweep();
+  }
+
+  // The structural damping axis: per ratio the bare arm (the impact calibrated to the same bare
+  // peak, as the damping table of optimum.json does), each family re-optimised at the equal mass
+  // and its design-impact optimum as built re-run.
+  void damping_axis() {
+    for (double zeta : r_.options.link_damping_ratios) {
+      Scenario s = p_.families.front().scenario;
+      s.arm.link_damping_ratio = zeta;
+      s.arm.modal_damping_ratios.clear();
+      BareArmPoint bare;
+      bare.x = zeta;
+      std::optional<Model> bare_model;
+      try {
+        bare_model.emplace(build_model(s));
+        bare.ok = true;
+        bare.bare_arm = bare_model->uncontrolled();
+        bare.impact_speed_m_s = bare_model->impact_speed_m_s();
+      } catch (const std::exception& e) {
+        bare.failure = std::string("the scenario could not be built: ") + e.what();
+      }
+      r_.bare_damping.push_back(bare);
+      // The design scenario itself (its damping uniform and equal): its optimum is already known.
+      const bool design_point = p_.families.front().scenario.arm.modal_damping_ratios.empty() &&
+                                zeta == p_.families.front().scenario.arm.link_damping_ratio;
+      for (std::size_t f = 0; f < r_.families.size(); ++f) {
+        FamilyComparison& fc = r_.families[f];
+        ComparisonPoint opt, rerun;
+        opt.x = rerun.x = zeta;
+        if (!bare.ok) {
+          opt.failure = rerun.failure = bare.failure;
+        } else {
+          try {
+            Scenario sf = s;
+            sf.impact.target_peak_m.reset();
+            sf.impact.speed_m_s = bare.impact_speed_m_s;
+            sf.absorber = p_.families[f].scenario.absorber;
+            const Model m = build_model(sf);
+            DesignEvaluation best = fc.optimum;
+            if (!design_point) {
+              const OptimizeSummary os = optimize(m, pinned(p_.families[f], o_.added_mass_kg, o_, fc.budget));
+              r_.simulations += os.simulations;
+              r_.failed += os.failed;
+              best = os.optimum;
+            }
+            opt = point_from(zeta, m, best);
+            if (opt.ok) opt.benefit = benefit_over_bare_arm(m, best.metrics);
+            if (fc.energy_ok) {
+              // As built, as in the other sweeps: the rod's spring k22 kept (not retuned).
+              Scenario built = sf;
+              if (fc.k22_N_m_per_rad > 0.0) {
+                built.absorber.tuning = TuningKind::ExplicitStiffness;
+                built.absorber.k22_N_m_per_rad = fc.k22_N_m_per_rad;
+              }
+              const Model mb = build_model(built);
+              Workspace ws(mb);
+              const SimulationResult run = simulate(mb, ws, fc.fixed_design, SimulateOptions{});
+              ++r_.simulations;
+              r_.failed += run.ok ? 0 : 1;
+              rerun = point_from(zeta, mb, run);
+              if (rerun.ok) rerun.benefit = benefit_over_bare_arm(mb, run.metrics);
+            } else {
+              rerun.failure = "no built absorber: " + fc.energy_failure;
+            }
+          } catch (const std::exception& e) {
+            opt.failure = rerun.failure = e.what();
+            opt.ok = rerun.ok = false;
+          }
+        }
+        check_budget(opt, fc.budget, fc.budget_unit);
+        check_budget(rerun, fc.budget, fc.budget_unit);
+        fc.damping.push_back(std::move(opt));
+        fc.damping_rerun.push_back(std::move(rerun));
+      }
+    }
+  }
+
+  // The budget sweep: each family re-optimised at the equal mass with its largest coordinate
+  // limited to each budget of its kind (the tighter of it and the bounds file's own limit).
+  void budget_sweep() {
+    if (r_.options.budget_strokes_m.empty() && r_.options.budget_swings_rad.empty()) return;
+    for (std::size_t f = 0; f < r_.families.size(); ++f) {
+      FamilyComparison& fc = r_.families[f];
+      const std::vector<double>& budgets = fc.budget_unit == "m" ? r_.options.budget_strokes_m : r_.options.budget_swings_rad;
+      for (double b : budgets) {
+        const std::optional<double> limit = tighter(p_.families[f].options.constraints.max_abs_beta_rad, b);
+        ComparisonPoint point;
+        point.x = b;
+        try {
+          const OptimizeSummary os = optimize(family_models_[f], pinned(p_.families[f], o_.added_mass_kg, o_, limit));
+          r_.simulations += os.simulations;
+          r_.failed += os.failed;
+          point = point_from(b, family_models_[f], os.optimum);
+          if (point.ok) point.benefit = benefit_over_bare_arm(family_models_[f], os.optimum.metrics);
+        } catch (const std::exception& e) {
+          point.failure = e.what();
+        }
+        check_budget(point, limit, fc.budget_unit);
+        fc.budget_sweep.push_back(std::move(point));
+      }
+    }
   }
 
   // The optimum at the design impact, recorded with the energy tracked: the built absorber's
@@ -182,6 +330,7 @@ class Comparison {
       return;
     }
     const Model& model = family_models_[f];
+    fc.benefit = benefit_over_bare_arm(model, fc.optimum.metrics);
     Workspace ws(model);
     SimulateOptions so;
     so.record = true;
@@ -193,6 +342,10 @@ class Comparison {
       fc.energy_failure = r.failure;
       return;
     }
+    // The travel measured on this full run (not the search's): over the budget is infeasible.
+    ComparisonPoint measured = point_from(o_.added_mass_kg, model, r);
+    check_budget(measured, fc.budget, fc.budget_unit);
+    if (fc.infeasible.empty()) fc.infeasible = measured.infeasible;
     fc.k22_N_m_per_rad = r.k22_N_m_per_rad;
     fc.point_constants = r.point_absorber;
     if (r.point_absorber) fc.fixed_design = families::of(fc.fixed_design).as_built(fc.fixed_design, *r.point_absorber);
@@ -245,6 +398,7 @@ class Comparison {
       try {
         Workspace ws(*c.model);
         p = point_from(c.x, *c.model, simulate(*c.model, ws, fc.fixed_design, SimulateOptions{}));
+        check_budget(p, fc.budget, fc.budget_unit);
       } catch (const std::exception& e) {
         p.failure = e.what();
       }
@@ -280,7 +434,29 @@ bool ComparisonOptions::IsValid(std::string* error) const {
   if (!(energy_horizon_s > 0.01)) return fail("energy_horizon_s must be > 0.01 s");
   if (threads < 1) return fail("threads must be >= 1");
   if (pso_iterations && *pso_iterations < 1) return fail("pso_iterations must be >= 1");
+  auto positive = [](const std::optional<double>& v) { return !v || (*v > 0.0 && std::isfinite(*v)); };
+  if (!positive(max_stroke_m)) return fail("max_stroke_m must be > 0 m");
+  if (!positive(max_swing_rad)) return fail("max_swing_rad must be > 0 rad");
+  for (double z : link_damping_ratios)
+    if (!(z >= 0.0 && z < 1.0)) return fail("every link damping ratio must be in [0, 1)");
+  for (double b : budget_strokes_m)
+    if (!(b > 0.0) || !std::isfinite(b)) return fail("every stroke budget must be > 0 m");
+  for (double b : budget_swings_rad)
+    if (!(b > 0.0) || !std::isfinite(b)) return fail("every swing budget must be > 0 rad");
   return true;
+}
+
+const std::vector<double>& default_link_damping_ratios() {
+  static const std::vector<double> z{0.0, 0.002, 0.005, 0.01};
+  return z;
+}
+const std::vector<double>& default_budget_strokes_m() {
+  static const std::vector<double> b{0.01, 0.02, 0.05, 0.10, 0.25};
+  return b;
+}
+const std::vector<double>& default_budget_swings_rad() {
+  static const std::vector<double> b{M_PI / 4.0, M_PI / 2.0, M_PI, 2.0 * M_PI};
+  return b;
 }
 
 ComparisonProblem read_comparison_problem(const std::vector<std::string>& files) {

@@ -1,12 +1,16 @@
 #pragma once
-// Issue 14: is the 2:1 rod worth it? The three absorber families (rod-2to1, tmd, nes) at equal
+// Is the 2:1 rod worth it? Every registered absorber family at equal
 // added mass, each at its own optimum for the design impact (optimize() on its bounds file with
 // the mass pinned), then with their springs and dampers fixed (a built absorber does not retune):
 //   - t_a against the impact level (the uncontrolled peak from 1 mm to 0.2 m, the impact speed
 //     calibrated to each level); with the rod's activation threshold (slow flow) beside it;
 //   - t_a against the payload (tip mass 0.5x to 2x; the design impact's speed);
 //   - t_a against the added mass (each family re-optimised at each mass);
-//   - the share of the impact's energy each absorber's own damper has dissipated by a given time.
+//   - the share of the impact's energy each absorber's own damper has dissipated by a given time;
+//   - t_a against the link's structural damping (each family re-optimised, the bare arm beside);
+//   - t_a against a travel budget (each family re-optimised with its stroke or swing limited).
+// Under a travel budget every search limits the absorber's largest coordinate; a design whose
+// measured coordinate exceeds the budget is reported infeasible, never as a result.
 // Every simulation that fails is kept with its reason; nothing is written as NaN.
 //
 //   const absorber::ComparisonProblem p = absorber::read_comparison_problem("bounds/paper.json",
@@ -17,6 +21,7 @@
 #include <vector>
 
 #include "absorber/analysis/slow_flow.hpp"
+#include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/optimize.hpp"
 
 namespace absorber {
@@ -29,8 +34,23 @@ struct ComparisonOptions {
   double energy_horizon_s = 30.0;              // the energy-share curve: this long after the impact
   int threads = 1;
   std::optional<int> pso_iterations;           // overrides the bounds files' (a quick look)
+  // Travel budgets (the room a housing gives): every search limits each family's largest
+  // coordinate, the tighter of this and its bounds file's constraint. A point absorber's travel
+  // [m], the rod's swing [rad]. nullopt: no budget (the bounds files' constraints only).
+  std::optional<double> max_stroke_m, max_swing_rad;
+  // The damping axis: at each link damping ratio (every mode's; the impact calibrated to the same
+  // bare-arm peak) each family re-optimised at added_mass_kg, its design-impact optimum re-run,
+  // and the bare arm. Empty: no damping axis.
+  std::vector<double> link_damping_ratios;
+  // The budget sweep: each family re-optimised at added_mass_kg under each budget of its
+  // coordinate's kind (the point absorbers' strokes, the rod's swings). Both empty: none.
+  std::vector<double> budget_strokes_m, budget_swings_rad;
   bool IsValid(std::string* error) const;
 };
+// The damping axis and the budget sweep's values when asked for without values.
+const std::vector<double>& default_link_damping_ratios();  // 0, 0.2, 0.5, 1 %
+const std::vector<double>& default_budget_strokes_m();     // 1, 2, 5, 10, 25 cm
+const std::vector<double>& default_budget_swings_rad();    // pi/4, pi/2, pi, 2 pi
 
 // Every registered family's search bounds, in the registry's order (absorber_family_names());
 // the first file gives the scenario every comparison runs on.
@@ -56,6 +76,20 @@ struct ComparisonPoint {
   double max_abs_coordinate = 0.0;     // rod: |beta| [rad]; tmd, nes: the stroke [m]
   double uncontrolled_peak_m = 0.0;    // of this scenario
   std::optional<AbsorberDesign> design;  // the mass sweep: that mass's optimum
+  // Why the point breaks the travel budget or the bounds file's constraints (empty: it does not):
+  // its measured largest coordinate over the budget, or a search that found no feasible design.
+  std::string infeasible;
+  // Against the bare arm of the point's own scenario (the damping axis; the headline optimum).
+  std::optional<Benefit> benefit;
+};
+
+// The arm without absorber in one scenario of a sweep (the damping axis).
+struct BareArmPoint {
+  double x = 0.0;
+  bool ok = false;
+  std::string failure;
+  UncontrolledReference bare_arm;
+  double impact_speed_m_s = 0.0;  // as calibrated in that scenario
 };
 
 struct EnergySharePoint {
@@ -72,6 +106,14 @@ struct FamilyComparison {
   double k22_N_m_per_rad = 0.0;  // rod
   std::optional<PointAbsorberConstants> point_constants;  // tmd, nes
   std::vector<ComparisonPoint> impact, payload, mass;
+  // The damping axis (x: link damping ratio): re-optimised at each, and the optimum above re-run.
+  std::vector<ComparisonPoint> damping, damping_rerun;
+  // The budget sweep (x: the budget of this family's coordinate, budget_unit's).
+  std::vector<ComparisonPoint> budget_sweep;
+  std::optional<double> budget;  // the limit every search of this family ran under
+  std::string budget_unit;       // "m" (travel) or "rad" (swing)
+  std::string infeasible;        // why the optimum breaks the budget (empty: it meets it, or none)
+  Benefit benefit;               // the optimum against the bare arm (when the optimum ran)
   std::vector<EnergySharePoint> energy;
   bool energy_ok = false;
   std::string energy_failure;
@@ -83,6 +125,7 @@ struct ComparisonResult {
   Scenario scenario;  // the design scenario (the rod's bounds file), calibrated speed made explicit
   double design_speed_m_s = 0.0, design_uncontrolled_peak_m = 0.0, threshold_m = 0.0;
   UncontrolledReference bare_arm;  // the arm without absorber at the design impact (same scenario)
+  std::vector<BareArmPoint> bare_damping;  // the bare arm at each link damping ratio of the axis
   std::vector<FamilyComparison> families;  // rod-2to1, tmd, nes
   std::optional<ActivationEstimate> rod_activation;  // at the design impact
   long simulations = 0, failed = 0;

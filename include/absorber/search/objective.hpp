@@ -21,7 +21,9 @@ std::string to_string(EvaluationStatus s);
 // A bounds file's "constraints" (issue 15), each optional. Violations are normalised by their
 // limit (l2 for the fit), 0 when met.
 struct DesignConstraints {
-  std::optional<double> max_abs_beta_rad;       // the spring's stroke (the rod's angle)
+  // The absorber's largest coordinate (Metrics::max_abs_beta_rad): the rod's swing [rad], a point
+  // absorber's travel [m]; a bounds file names it /constraints/max_abs_beta_rad or max_abs_stroke_m.
+  std::optional<double> max_abs_beta_rad;
   std::optional<double> max_spring_torque_N_m;  // k22 times the largest |beta|
   std::optional<double> max_added_mass_kg;
   // The rod (2 rc3 long) swings about its joint at r: the circle it sweeps must stay on the link,

@@ -1,0 +1,47 @@
+#pragma once
+// What absorber-compare's writers share (comparison_report.cpp, comparison_axes.cpp): the
+// numbers' text, how a sweep point ranks and reads, its JSON, and the sentence naming the
+// winner at each x of a sweep. Internal to the report layer.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "absorber/search/compare.hpp"
+
+namespace absorber::detail::cmp {
+
+std::string num(double v, const char* fmt = "%.3g");
+std::string exact(double v);  // the CSV files' numbers
+
+double horizon_s(const ComparisonResult& r);  // after the impact
+
+// What a sweep's figure and sentence rank by.
+enum class Measure { Attenuation, Reduction10 };
+double value_of(const ComparisonPoint& p, Measure m);
+bool censored_of(const ComparisonPoint& p, Measure m);
+// Smaller is better: an attenuated run by its time, then censored runs (at the horizon, a lower
+// bound), then runs that break the travel budget, then failed runs.
+double rank_key(const ComparisonPoint& p, Measure m, double horizon);
+// A table cell: the time, "> t (censored)", "infeasible: why" or "failed".
+std::string show(const ComparisonPoint& p, Measure m);
+
+nlohmann::json point_json(const ComparisonPoint& p);
+nlohmann::json sweep_json(const std::vector<ComparisonPoint>& ps);
+
+// One column of a sweep: a family's name and its points (every column has the same x).
+struct Column {
+  std::string name;
+  const std::vector<ComparisonPoint>* points = nullptr;
+};
+// Every family's points of one sweep, in the registry's order; with `unit` only the families
+// whose budget is in that unit ("m": the point absorbers, "rad": the rod).
+std::vector<Column> columns(const ComparisonResult& r, std::vector<ComparisonPoint> FamilyComparison::*sweep,
+                            const std::string& unit = "");
+// "tmd from 1 mm to 0.2 m; nes at 0.5": the winner of each x, runs of the same winner joined;
+// wins (one per column) counts each column's wins.
+std::string winners(const std::vector<Column>& c, Measure m, double horizon, const std::function<std::string(double)>& label,
+                    std::vector<int>* wins);
+std::string wins_text(const std::vector<Column>& c, const std::vector<int>& wins, std::size_t n);
+
+}  // namespace absorber::detail::cmp
