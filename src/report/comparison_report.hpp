@@ -1,8 +1,9 @@
 #pragma once
-// absorber-compare's files (issue 14): comparison.json (every number, failures with their
+// absorber-compare's files: comparison.json (every number, failures with their
 // reasons), comparison.md (tables and one sentence per figure, derived from the numbers),
-// impact_sweep.csv, payload_sweep.csv, mass_sweep.csv, energy_share.csv, and report.html with the
-// four figures (interactive: comparison_page.hpp). The writers compute nothing; compare_families() did.
+// impact_sweep.csv, payload_sweep.csv, mass_sweep.csv, energy_share.csv, damping_sweep.csv and
+// budget_sweep.csv (when run; comparison_axes.hpp), and report.html with the figures
+// (interactive: comparison_page.hpp). The writers compute nothing; compare_families() did.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
