@@ -128,7 +128,8 @@ void add_family_axes_json(const FamilyComparison& fc, json* f) {
   if (has_benefit(fc)) (*f)["benefit"] = benefit_json(fc.benefit);
   if (fc.budget)
     (*f)["budget"] = {{"limit", *fc.budget}, {"unit", fc.budget_unit}, {"meets_budget", fc.infeasible.empty()},
-                      {"infeasible", fc.infeasible}};
+                      {"infeasible", fc.infeasible}, {"recorded_run_max_abs_coordinate", fc.recorded_coordinate},
+                      {"note", fc.budget_note}};
   if (!fc.damping.empty()) {
     (*f)["damping_axis"] = sweep_json(fc.damping);
     (*f)["damping_axis_rerun"] = sweep_json(fc.damping_rerun);
@@ -180,6 +181,7 @@ std::vector<std::string> headline_warnings(const ComparisonResult& r) {
     if (!fc.infeasible.empty())
       w.push_back(to_string(fc.family) + " is INFEASIBLE under its " + kind_text(fc.budget_unit) + " budget of " +
                   budget_label(*fc.budget, fc.budget_unit) + ": " + fc.infeasible + "; its t_a is not a result.");
+    if (!fc.budget_note.empty()) w.push_back(to_string(fc.family) + " is " + fc.budget_note + ".");
   }
   return w;
 }

@@ -163,9 +163,10 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
   for (const FamilyComparison& fc : r.families) {
     const DesignEvaluation& e = fc.optimum;
     const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
-    numbers.push_back({!fc.infeasible.empty() ? "infeasible"
-                       : ok ? (e.metrics.attenuation.censored ? "> " : "") + n3(e.metrics.attenuation.time_s) + " s" : "failed",
-                       "t_a of the " + to_string(fc.family) + " optimum at " + n3(r.options.added_mass_kg) + " kg"});
+    const std::string ta = (e.metrics.attenuation.censored ? "> " : "") + n3(e.metrics.attenuation.time_s) + " s";
+    numbers.push_back({!fc.infeasible.empty() ? "infeasible" : ok ? ta : "failed",
+                       "t_a of the " + to_string(fc.family) + " optimum at " + n3(r.options.added_mass_kg) + " kg" +
+                           (!fc.infeasible.empty() ? " (its best design, " + ta + ", breaks the travel budget)" : "")});
   }
   for (const std::string& w : headline_warnings(r)) warnings.push_back(w);
   numbers.push_back({bare_ta, "t_a of the bare arm (no absorber; link damping ratio " + n3(r.scenario.arm.link_damping_ratio) + ")"});

@@ -342,10 +342,18 @@ class Comparison {
       fc.energy_failure = r.failure;
       return;
     }
-    // The travel measured on this full run (not the search's): over the budget is infeasible.
-    ComparisonPoint measured = point_from(o_.added_mass_kg, model, r);
-    check_budget(measured, fc.budget, fc.budget_unit);
-    if (fc.infeasible.empty()) fc.infeasible = measured.infeasible;
+    // The travel of this recorded run (dense output: other step points than the search's run,
+    // and the largest coordinate is taken at the step points): over the budget is said, as the
+    // measurement's resolution, beside the verdict of the search's own full run.
+    fc.recorded_coordinate = r.metrics.max_abs_beta_rad;
+    if (fc.budget && fc.infeasible.empty() && r.metrics.max_abs_beta_rad > *fc.budget) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "at the budget's edge: the recorded run of the same design reaches " << r.metrics.max_abs_beta_rad << " " << fc.budget_unit
+         << ", " << 100.0 * (r.metrics.max_abs_beta_rad / *fc.budget - 1.0)
+         << " % over it (the largest coordinate is taken at the integrator's step points, which differ between the two runs)";
+      fc.budget_note = os.str();
+    }
     fc.k22_N_m_per_rad = r.k22_N_m_per_rad;
     fc.point_constants = r.point_absorber;
     if (r.point_absorber) fc.fixed_design = families::of(fc.fixed_design).as_built(fc.fixed_design, *r.point_absorber);

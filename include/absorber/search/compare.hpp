@@ -113,6 +113,8 @@ struct FamilyComparison {
   std::optional<double> budget;  // the limit every search of this family ran under
   std::string budget_unit;       // "m" (travel) or "rad" (swing)
   std::string infeasible;        // why the optimum breaks the budget (empty: it meets it, or none)
+  double recorded_coordinate = 0.0;  // the largest coordinate in the recorded (energy) run
+  std::string budget_note;       // the recorded run over the budget while the search's run is within it
   Benefit benefit;               // the optimum against the bare arm (when the optimum ran)
   std::vector<EnergySharePoint> energy;
   bool energy_ok = false;
