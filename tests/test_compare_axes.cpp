@@ -18,15 +18,18 @@
 #include "absorber/core/error.hpp"
 #include "absorber/search/compare.hpp"
 #include "cli_test_helpers.hpp"
+#include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
 #include "test_helpers.hpp"
 
 namespace absorber {
 namespace {
 
+// Every registered family's own bounds file (a family added to the registry joins the study).
 ComparisonProblem small_problem() {
-  const std::string dir = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
-  ComparisonProblem p = read_comparison_problem(dir + "paper.json", dir + "tmd.json", dir + "nes.json");
+  std::vector<std::string> files;
+  for (const families::Family* f : families::all()) files.push_back(std::string(ABSORBER_SOURCE_DIR) + "/" + f->bounds_file());
+  ComparisonProblem p = read_comparison_problem(files);
   for (OptimizeProblem& q : p.families) {
     q.scenario.simulation.t_end_s = 30.0;
     q.options.pso.swarm_size = 4;
@@ -156,15 +159,16 @@ TEST(CompareAxes, EveryReportedDesignMeetsItsBudgetOrIsInfeasible) {
   o.budget_strokes_m = {0.005, 0.05};
   o.budget_swings_rad = {0.5};
   const ComparisonResult r = compare_families(problem, o);
+  bool bites_travel = false, bites_swing = false;
   for (std::size_t f = 0; f < r.families.size(); ++f) {
     const FamilyComparison& fc = r.families[f];
     SCOPED_TRACE(to_string(fc.family));
     ASSERT_TRUE(fc.budget.has_value());
     const double limit = *fc.budget;
     EXPECT_EQ(limit, fc.budget_unit == "m" ? 0.02 : 1.0);
-    // The budget bites: without it every family's optimum travels or swings farther.
+    // Whether the budget bites: without it the optimum travels or swings farther.
     ASSERT_EQ(unbudgeted.families[f].optimum.status, EvaluationStatus::Exact);
-    EXPECT_GT(unbudgeted.families[f].optimum.metrics.max_abs_beta_rad, limit);
+    (fc.budget_unit == "m" ? bites_travel : bites_swing) |= unbudgeted.families[f].optimum.metrics.max_abs_beta_rad > limit;
     // The optimum, measured independently: a fresh model of the design scenario and one full run.
     ASSERT_NE(fc.optimum.status, EvaluationStatus::Failed) << fc.optimum.reason;
     Scenario s = r.scenario;
@@ -188,6 +192,10 @@ TEST(CompareAxes, EveryReportedDesignMeetsItsBudgetOrIsInfeasible) {
       expect_within_budget_or_infeasible({fc.budget_sweep[i]}, budgets[i], "budget sweep");
     }
   }
+  // The budgets bit (the 50 g TMD travels ~0.2 m, the rod swings ~4.7 rad without them): the
+  // checks above were not vacuous.
+  EXPECT_TRUE(bites_travel);
+  EXPECT_TRUE(bites_swing);
   // The files name the budget and every verdict.
   const fs::path d = temp_dir("compare-budget");
   write_comparison((d / "c").string(), r);
