@@ -4,7 +4,8 @@
 #   ./setup.sh test  installs what is missing, builds and runs the whole test suite
 #   ./setup.sh sanitize  the test suite built with AddressSanitizer + UBSan (build-asan/)
 #   ./setup.sh fuzz      the libFuzzer targets of tests/fuzz, FUZZ_RUNS inputs each (build-fuzz/)
-#   ./setup.sh bench     builds everything and runs every benchmark of bench/README.md (bench/run_all.sh)
+#   ./setup.sh bench     builds everything and runs every benchmark of bench/README.md (bench/run_all.sh;
+#                        installs GNU Octave too, for its peer)
 #   ./setup.sh screenshot PAGE.html OUT.png   looks at a report as a reader would (installs Chromium)
 # Every dependency is a Debian package listed here, or an npm package pinned by package-lock.json
 # (installed by `npm ci`); nothing is installed by hand.
@@ -59,6 +60,16 @@ install_web() {
   fi
 }
 
+# The MATLAB user's path as a peer benchmark (bench/octave_peer.sh): GNU Octave and its ode45.
+# Only for `bench`: it is ~50-90 packages that nothing else needs. Optional: without it the Octave
+# peer reports itself skipped.
+install_bench_extras() {
+  if ! command -v octave-cli >/dev/null; then
+    (PACKAGES=(); install_missing octave) ||
+      echo "setup: could not install octave: the Octave peer is skipped" >&2
+  fi
+}
+
 PROGRAMS=(absorber-opt absorber-sim absorber-compare absorber-landscape absorber-report)
 
 # build [TARGET...]: everything, or only the named targets (and what they need); the Python module
@@ -92,6 +103,7 @@ case "${1:-}" in
   bench)
     install_missing
     install_web
+    install_bench_extras
     build
     bench/run_all.sh build
     ;;
