@@ -4,7 +4,8 @@
 % the tip-mass mode shape (fzero on the frequency equation), the integrals (integral), the
 % coefficients of eqs (25)-(26), the Sec 8 motion, the joints-locked impact of eq (18), ode45
 % (Dormand-Prince 5(4), what a MATLAB user reaches for) and the metrics (t_a, peak, residual) from
-% the solution on a 1e-4 s grid. It runs absorber-sim on the same inputs and compares.
+% the solution on a 1e-4 s grid (interpolated between ode45's steps). It runs absorber-sim on the
+% same inputs and compares.
 %
 %   octave-cli bench/octave_peer.m --sim build/absorber-sim [--t-end 100] [--rtol 1e-9|default]
 %                                  [--sim-rtol 1e-9] [--speed 523.251] [--check]
@@ -12,8 +13,7 @@
 % --rtol default: ode45's own tolerances (RelTol 1e-3, AbsTol 1e-6); otherwise RelTol = rtol and
 % AbsTol = rtol x 1e-5, as the SciPy peer. --sim-rtol: absorber-sim's rtol (by default the same as
 % --rtol, 1e-9 when --rtol is default). --check: exit 1 unless peak, t_a and residual agree to 1e-3.
-% Wall times: Octave's is tic/toc around the two ode45 calls (the solution on the output grid
-% included: ode45 writes it as it steps); absorber-sim's is simulation_wall_time_s of its
+% Wall times: Octave's is tic/toc around the two ode45 calls (the integration only); absorber-sim's is simulation_wall_time_s of its
 % summary.json (one simulation, no process start-up).
 1;
 
@@ -97,8 +97,6 @@ function out = simulate(p, design, speed, t_end, rtol)
     opts = odeset('RelTol', rtol, 'AbsTol', rtol * 1e-5);
   end
   f = @(t, y) rhs(t, y, c);
-  grid = p.t_impact:1e-4:t_end;  % ~280 points a period, as the SciPy peer
-  if grid(end) >= t_end, grid(end) = []; end
   start = tic(); cpu0 = cputime();
   [~, ya] = ode45(f, [0, p.t_impact], [0; 0; 1e-3; 0], opts);
   y = ya(end, :).';
@@ -108,14 +106,24 @@ function out = simulate(p, design, speed, t_end, rtol)
   det = a11 * a22 - a12 * a12;
   y(2) += a22 * h / det;
   y(4) += -a12 * h / det;
-  % The output grid: ode45 interpolates its own solution at these times (its dense output).
-  [tb, yb] = ode45(f, [grid, t_end], y, opts);
+  [tb, yb] = ode45(f, [p.t_impact, t_end], y, opts);
   out.wall_s = toc(start); out.cpu_s = cputime() - cpu0;  % wall / cpu shows the machine's load
-  tb = tb(1:end-1); d = abs(c.uL * yb(1:end-1, 1));
+  out.steps = numel(tb) - 1 + rows(ya) - 1;
+  % The metrics on a 1e-4 s grid (~280 points a period, as the SciPy peer), outside the timing.
+  % Octave 7's ode45 keeps no interpolant (no deval) and its fixed-output-times path scans the
+  % whole time list at every step (quadratic: far slower than the integration); so the grid is a
+  % cubic Hermite interpolation of phi between the steps, from phi and phi' at each step.
+  grid = (p.t_impact:1e-4:t_end).';
+  grid = grid(grid < t_end);
+  i = min(lookup(tb, grid), numel(tb) - 1);
+  hs = tb(i + 1) - tb(i); s = (grid - tb(i)) ./ hs;
+  phi = (2*s.^3 - 3*s.^2 + 1) .* yb(i, 1) + (s.^3 - 2*s.^2 + s) .* hs .* yb(i, 2) ...
+      + (-2*s.^3 + 3*s.^2) .* yb(i + 1, 1) + (s.^3 - s.^2) .* hs .* yb(i + 1, 2);
+  d = abs(c.uL * phi);
   above = find(d >= p.threshold);
-  if isempty(above), out.ta = 0; else, out.ta = tb(above(end)) - p.t_impact; end
+  if isempty(above), out.ta = 0; else, out.ta = grid(above(end)) - p.t_impact; end
   out.peak = max(d);
-  out.residual = max(d(tb >= t_end - 5.0));
+  out.residual = max(d(grid >= t_end - 5.0));
 end
 
 function cc = ours(sim, design, speed, t_end, rtol)
@@ -164,8 +172,8 @@ function status = main(args)
   oc = simulate(p, design, speed, t_end, rtol);
   if isempty(rtol), label = 'default tolerances (RelTol 1e-3, AbsTol 1e-6)';
   else, label = sprintf('RelTol %g, AbsTol %g', rtol, rtol * 1e-5); end
-  printf('Octave %s ode45 %s: one simulation %.2f s (%.2f s CPU); ratio Octave / absorber-sim %.0f\n', ...
-         OCTAVE_VERSION, label, oc.wall_s, oc.cpu_s, oc.wall_s / cc.sim_s);
+  printf('Octave %s ode45 %s: one simulation %.2f s (%.2f s CPU, %d steps); ratio Octave / absorber-sim %.0f\n', ...
+         OCTAVE_VERSION, label, oc.wall_s, oc.cpu_s, oc.steps, oc.wall_s / cc.sim_s);
   bad = {};
   names = {'peak', 'ta', 'residual'};
   for k = 1:3
