@@ -29,8 +29,10 @@ echo "== the ensemble integrator against ARKStep (per width, 1 and 2 threads)"
 "$B/bench/bench_ensemble" 16 3
 echo "== peer 1: scipy solve_ivp on the same equations"
 /usr/bin/python3 bench/scipy_peer.py --sim "$B/absorber-sim" --method both
-echo "== peer 1b: GNU Octave ode45 on the same equations (the MATLAB user's path; skipped without octave)"
-for rtol in default 1e-6 1e-9; do bench/octave_peer.sh "$B/absorber-sim" --rtol $rtol; done
+echo "== peer 1b: GNU Octave ode45 on the same equations (the MATLAB user's path; skipped without octave; ~10 min)"
+for rtol in default 1e-6; do bench/octave_peer.sh "$B/absorber-sim" --rtol $rtol; done
+# At 1e-9 a 100 s run takes ~4 CPU minutes in Octave: the README's figure is for 30 s.
+bench/octave_peer.sh "$B/absorber-sim" --rtol 1e-9 --t-end 30
 echo "== peer 2: pagmo2 pso_gen on the same objective"
 "$B/bench/bench_pagmo" --budget 400 --seeds 10
 echo "== peer 3: pagmo2 nsga2 and nspso on the two-objective problem of bounds/wide.json (~16 min)"
