@@ -16,6 +16,7 @@
 % Wall times: Octave's is tic/toc around the two ode45 calls (the integration only); absorber-sim's is simulation_wall_time_s of its
 % summary.json (one simulation, no process start-up).
 1;
+crash_dumps_octave_core(false);  % an interrupted run leaves no octave-workspace file behind
 
 function p = params()
   % Table 1, Sec 8, docs/model.md
