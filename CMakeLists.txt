@@ -53,6 +53,7 @@ add_library(absorber
   src/dynamics/impact.cpp
   src/dynamics/metrics.cpp
   src/dynamics/exact_model.cpp
+  src/dynamics/exact_model_equations.cpp
   src/dynamics/floating_frame.cpp
   src/dynamics/simulate.cpp
   src/dynamics/integrator.cpp
@@ -69,6 +70,7 @@ add_library(absorber
   # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)
   src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
+  src/analysis/slow_flow_equilibria.cpp
   src/analysis/reproduction.cpp
   src/analysis/report_runs.cpp
   # search: PSO, polish, the objective, batch evaluators, fronts

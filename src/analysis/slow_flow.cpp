@@ -8,6 +8,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/model/motion.hpp"
+#include "analysis/slow_flow_scaled.hpp"
 #include "dynamics/integrator.hpp"
 #include "dynamics/phases.hpp"
 
@@ -15,49 +16,14 @@ namespace absorber {
 
 namespace {
 
-using cd = std::complex<double>;
-constexpr cd kJ{0.0, 1.0};
+using slow_scaled::cartesian_rhs;
+using slow_scaled::cd;
+using slow_scaled::gamma1;
+using slow_scaled::Scaled;
 
 double wrap_angle(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
-}
-
-// Damping of the flow in scaled slow time: zeta = eta / epsilon (eq 33).
-struct Scaled {
-  const SlowFlowParameters& p;
-  double eps, zeta11, zeta22, sigma;
-  Scaled(const SlowFlowParameters& par, double e, bool undamped)
-      : p(par), eps(e), zeta11(undamped ? 0.0 : par.nd.eta11 / e), zeta22(undamped ? 0.0 : par.nd.eta22 / e),
-        sigma(par.detuning / e) {}
-  double time_s(double T1) const { return T1 / (eps * p.omega_beta_rad_s); }
-  double slow_time(double t_s) const { return eps * p.omega_beta_rad_s * t_s; }
-};
-
-// The phase rate of the link's own (joint-motion) terms, Gamma1 = (G2 - d4 w^2 x_s) / (2 w), unscaled.
-// Our solvability condition of eq (47) gives -d4 w^2 x_s = 2 d4 w^2 g1 where eq (52) prints
-// d4 g1 w^2: x0 x0'' carries the quasi-static part -2 g1 (eq 45 with its "+ cc") times -w^2 A1.
-// The factor only moves the phase under joint acceleration (|d4 x_s| ~ 1e-8 here).
-double gamma1(const SlowFlowParameters& p, const SlowForcing& f) {
-  const double w = p.omega;
-  return (f.G2 - p.nd.d4 * w * w * f.x_static_g1) / (2.0 * w);
-}
-
-// Cartesian slow flow, eqs (52)-(53) divided through, with Z = z / epsilon and T1 = epsilon t*:
-//   Z1' = (-zeta11/2 - j Gamma1/eps) Z1 + j d5/(2w) Z2^2 exp(j sigma T1)
-//   Z2' = (-zeta22/2 - j G3/(2 eps)) Z2 + j d12 w^2/4 Z1 conj(Z2) exp(-j sigma T1)
-void cartesian_rhs(const Scaled& s, double T1, const double* y, double* dy) {
-  const SlowFlowParameters& p = s.p;
-  const SlowForcing f = slow_forcing(p, s.time_s(T1));
-  const double w = p.omega;
-  const cd Z1{y[0], y[1]}, Z2{y[2], y[3]};
-  const cd e = std::polar(1.0, s.sigma * T1);
-  const cd dZ1 = (-0.5 * s.zeta11 - kJ * gamma1(p, f) / s.eps) * Z1 + kJ * (p.nd.d5 / (2.0 * w)) * Z2 * Z2 * e;
-  const cd dZ2 = (-0.5 * s.zeta22 - kJ * (0.5 * f.G3 / s.eps)) * Z2 + kJ * (p.nd.d12 * w * w / 4.0) * Z1 * std::conj(Z2) * std::conj(e);
-  dy[0] = dZ1.real();
-  dy[1] = dZ1.imag();
-  dy[2] = dZ2.real();
-  dy[3] = dZ2.imag();
 }
 
 // Polar slow flow (a1, a2, gamma, theta2), eqs (56)-(57), (59), (61), scaled amplitudes.
@@ -551,53 +517,5 @@ ScaledRun integrate_scaled_equations(const Model& model, const AbsorberDesign& d
   out.ok = true;
   return out;
 }
-
-EquilibriumAnalysis equilibrium_analysis(const SlowFlowParameters& p, double eps, double gamma, double t_s) {
-  const Scaled s(p, eps, false);
-  const double T1 = s.slow_time(t_s);
-  EquilibriumAnalysis e;
-  e.mu1 = -0.5 * s.zeta11 + 0.0;  // + 0.0: no "-0" in the reports
-  e.mu2 = -0.5 * s.zeta22 + 0.0;
-  // Central differences: exact for the linear part, and the quadratic terms cancel at 0.
-  const double h = 1e-6;
-  // Polar (a1, a2, gamma) at a1 = a2 = 0. gamma' divides by a1; on the equilibria a2 = 0 that
-  // term vanishes, so its row is taken along a2 = 0 (the a2 column of that row is then 0).
-  const SlowForcing fo = slow_forcing(p, t_s);
-  auto polar = [&](double a1, double a2, double g, double* f) {
-    const double w = p.omega, d5 = p.nd.d5, d12 = p.nd.d12;
-    f[0] = -0.5 * s.zeta11 * a1 + d5 / (2.0 * w) * a2 * a2 * std::sin(g);
-    f[1] = -0.5 * s.zeta22 * a2 - d12 * w * w / 4.0 * a1 * a2 * std::sin(g);
-    const double slow_term = (a1 == 0.0 || a2 == 0.0) ? 0.0 : d5 / (2.0 * w * a1) * a2 * a2 * std::cos(g);
-    f[2] = -gamma1(p, fo) / eps + slow_term - 2.0 * (-0.5 * fo.G3 / eps + d12 * w * w / 4.0 * a1 * std::cos(g)) - s.sigma;
-  };
-  const double base[3] = {0.0, 0.0, gamma};
-  for (int k = 0; k < 3; ++k) {
-    double xp[3] = {base[0], base[1], base[2]}, xm[3] = {base[0], base[1], base[2]};
-    xp[k] += h;
-    xm[k] -= h;
-    double fp[3], fm[3];
-    if (k == 1) {  // along a2 at a1 = 0 only (56)-(57) are defined; gamma' is not
-      polar(0.0, h, gamma, fp);
-      polar(0.0, -h, gamma, fm);
-      fp[2] = fm[2] = 0.0;
-    } else {
-      polar(xp[0], xp[1], xp[2], fp);
-      polar(xm[0], xm[1], xm[2], fm);
-    }
-    for (int i = 0; i < 3; ++i) e.polar_jacobian(i, k) = (fp[i] - fm[i]) / (2.0 * h);
-  }
-  e.polar_eigenvalues = e.polar_jacobian.eigenvalues();
-  for (int k = 0; k < 4; ++k) {
-    double yp[4] = {0, 0, 0, 0}, ym[4] = {0, 0, 0, 0}, fp[4], fm[4];
-    yp[k] = h;
-    ym[k] = -h;
-    cartesian_rhs(s, T1, yp, fp);
-    cartesian_rhs(s, T1, ym, fm);
-    for (int i = 0; i < 4; ++i) e.cartesian_jacobian(i, k) = (fp[i] - fm[i]) / (2.0 * h);
-  }
-  e.cartesian_eigenvalues = e.cartesian_jacobian.eigenvalues();
-  return e;
-}
-
 
 }  // namespace absorber
