@@ -12,6 +12,7 @@
 #include "absorber/model/absorber_family.hpp"
 #include "absorber/model/motion.hpp"
 #include "core/fast_trig.hpp"
+#include "dynamics/end_stops.hpp"
 #include "dynamics/exact_model.hpp"
 #include "dynamics/floating_frame.hpp"
 #include "dynamics/small_nvector.hpp"
@@ -139,28 +140,16 @@ class PaperDynamics final : public ModalLinkDynamics {
   double absorber_damping() const override { return c_.has_absorber ? c_.c22_N_m_s_per_rad : 0.0; }
 };
 
-// End stops on a point absorber's stroke z (PointAbsorberConstants::stop_gap_m): past the gap the
-// mass meets a spring on the penetration delta = |z| - gap and a dashpot on its rate, the rate
-// limited to +-w delta: the force is continuous (0 at contact and at separation), which the
-// adaptive integrators need (a plain dashpot's jump c v at contact stalls them: measured), and the
-// law is homogeneous in (delta, delta'), so its restitution does not depend on the impact speed.
-// Why a compliant law and not an event with a restitution: both drivers (SUNDIALS and the
-// ensemble's own controller) would have to stop and restart at every contact (docs/architecture.md,
-// "End stops"). Callers test |z| > gap first, so a design without stops runs the operations it ran before.
-inline double end_stop_damper_rate(const PointAbsorberConstants& k, double delta, double zd) {
-  const double limit = k.stop_rate_limit_1_per_s * delta;
-  return zd > limit ? limit : zd < -limit ? -limit : zd;
+// The end stops' numbers of a point design (end_stops.hpp; none: an infinite gap).
+inline EndStops<double> end_stops_of(const PointAbsorberConstants& k) {
+  return {k.stop_gap_m, k.stop_stiffness_N_per_m, k.stop_damping_N_s_per_m, k.stop_rate_limit_1_per_s};
 }
+// The stops' force alone (0 before the gap), for checks of the law. From -0, IEEE's additive
+// identity (x + -0 = x for every x, signed zeros too): the law's own force, to the bit.
 inline double end_stop_force(const PointAbsorberConstants& k, double z, double zd) {
-  const double delta = std::abs(z) - k.stop_gap_m;
-  return -(std::copysign(k.stop_stiffness_N_per_m * delta, z) + k.stop_damping_N_s_per_m * end_stop_damper_rate(k, delta, zd));
-}
-inline double end_stop_power(const PointAbsorberConstants& k, double z, double zd) {
-  return k.stop_damping_N_s_per_m * end_stop_damper_rate(k, std::abs(z) - k.stop_gap_m, zd) * zd;
-}
-inline double end_stop_energy(const PointAbsorberConstants& k, double z) {
-  const double delta = std::abs(z) - k.stop_gap_m;
-  return 0.5 * k.stop_stiffness_N_per_m * delta * delta;
+  double f = -0.0;
+  add_end_stop_force(end_stops_of(k), z, zd, &f);
+  return f;
 }
 
 // A point absorber (tmd, nes) on the link's mode, the modal model of issue 14. The state is
@@ -173,7 +162,7 @@ inline double end_stop_energy(const PointAbsorberConstants& k, double z) {
 class PointAbsorberDynamics final : public ModalLinkDynamics {
  public:
   PointAbsorberDynamics(const Model& m, const Coefficients& link, const PointAbsorberConstants& k)
-      : ModalLinkDynamics(m, link), k_(k), l1_(m.scenario().arm.l1_m) {
+      : ModalLinkDynamics(m, link), k_(k), stops_(end_stops_of(k)), l1_(m.scenario().arm.l1_m) {
     omega_phi = link.omega_phi_rad_s;
     omega_beta = k.omega_absorber_rad_s > 0.0 ? k.omega_absorber_rad_s : link.omega_phi_rad_s;
     k22 = 0.0;
@@ -191,7 +180,7 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
     const double w = k_.u1r * phi + z;
     const double g = (k_.r_m + l1_ * cq) * j.q1_acc + k_.r_m * j.q2_acc + l1_ * sq * j.q1_rate * j.q1_rate - qsum * qsum * w;
     double s = -(k_.k_N_per_m * z + k_.k3_N_per_m3 * z * z * z + k_.c_N_s_per_m * zd);
-    if (std::abs(z) > k_.stop_gap_m) s += end_stop_force(k_, z, zd);
+    add_end_stop_force(stops_, z, zd, &s);
     a[0] = (f1 - k_.u1r * s) / c.m11_kg;
     a[1] = s / k_.m_kg - g - k_.u1r * a[0];
     return true;
@@ -200,7 +189,7 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
     const double phi = eta[0], z = eta[1], phid = eta_dot[0], wd = k_.u1r * eta_dot[0] + eta_dot[1];
     double e = 0.5 * c_.m11_kg * phid * phid + 0.5 * k_.m_kg * wd * wd + 0.5 * c_.k11_N_per_m * phi * phi +
                0.5 * k_.k_N_per_m * z * z + 0.25 * k_.k3_N_per_m3 * z * z * z * z;
-    if (std::abs(z) > k_.stop_gap_m) e += end_stop_energy(k_, z);
+    add_end_stop_energy(stops_, z, &e);
     return e;
   }
   // Joints held (eq 18's flexible rows): the impulse acts on the beam, so with M = [[m11 + m u1r^2,
@@ -222,19 +211,23 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
     return out;
   }
   double dissipated_power(const double* eta, const double* eta_dot) const override {
-    double p = c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
-    if (std::abs(eta[1]) > k_.stop_gap_m) p += end_stop_power(k_, eta[1], eta_dot[1]);
-    return p;
+    return plus_absorber_power(c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0], eta, eta_dot);
   }
   double absorber_damping() const override { return k_.c_N_s_per_m; }
   double absorber_dissipated_power(const double* eta, const double* eta_dot) const override {
-    double p = k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
-    if (std::abs(eta[1]) > k_.stop_gap_m) p += end_stop_power(k_, eta[1], eta_dot[1]);
-    return p;
+    return plus_absorber_power(-0.0, eta, eta_dot);
   }
 
  private:
+  // p + the absorber's damper + its stops, summed in that order (the total's order). From p = -0,
+  // IEEE's additive identity (x + -0 = x for every x, signed zeros too), it is the absorber's own.
+  double plus_absorber_power(double p, const double* eta, const double* eta_dot) const {
+    p += k_.c_N_s_per_m * eta_dot[1] * eta_dot[1];
+    add_end_stop_power(stops_, eta[1], eta_dot[1], &p);
+    return p;
+  }
   PointAbsorberConstants k_;
+  EndStops<double> stops_;
   double l1_;
 };
 
@@ -242,7 +235,8 @@ class PointAbsorberDynamics final : public ModalLinkDynamics {
 // invariants (FloatingFrameArm, the equations), the frequencies, the energy bound, the pulse.
 class ExactArmDynamics : public Dynamics {
  public:
-  ExactArmDynamics(const Model& m, const std::optional<AbsorberDesign>& d) : model_(m), arm_(m, d), fast_(arm_) {
+  ExactArmDynamics(const Model& m, const std::optional<AbsorberDesign>& d)
+      : model_(m), arm_(m, d), fast_(arm_), stops_(end_stops_of(arm_.stops())) {
     omega_phi = arm_.omega_phi_rad_s();
     omega_beta = d ? arm_.omega_beta_rad_s() : 1.0;
     k22 = arm_.k22_N_m_per_rad();
@@ -254,13 +248,13 @@ class ExactArmDynamics : public Dynamics {
   double dissipated_power(const double* y, const double* y_dot) const override {
     Eigen::Map<const Eigen::VectorXd> v(y_dot + joints(), arm_.dofs());
     double p = v.dot(arm_.damping() * v);
-    if (std::abs(y[dofs() - 1]) > arm_.stop_gap_m()) p += end_stop_power(arm_.stops(), y[dofs() - 1], y_dot[dofs() - 1]);
+    add_end_stop_power(stops_, y[dofs() - 1], y_dot[dofs() - 1], &p);
     return p;
   }
   double absorber_damping() const override { return arm_.has_absorber() ? arm_.damping()(arm_.dofs() - 1, arm_.dofs() - 1) : 0.0; }
   double absorber_dissipated_power(const double* y, const double* y_dot) const override {
     double p = Dynamics::absorber_dissipated_power(y, y_dot);
-    if (std::abs(y[dofs() - 1]) > arm_.stop_gap_m()) p += end_stop_power(arm_.stops(), y[dofs() - 1], y_dot[dofs() - 1]);
+    add_end_stop_power(stops_, y[dofs() - 1], y_dot[dofs() - 1], &p);
     return p;
   }
 
@@ -268,6 +262,7 @@ class ExactArmDynamics : public Dynamics {
   const Model& model_;
   ExactArm arm_;
   FloatingFrameArm fast_;
+  EndStops<double> stops_;  // the point absorber's (none: an infinite gap)
   double pulse_force_ = 0.0;
 };
 

@@ -70,10 +70,9 @@ class ExactArm {
   const Eigen::MatrixXd& stiffness() const { return K_; }
   const Eigen::MatrixXd& damping() const { return D_; }
   double k3_N_per_m3() const { return k3_; }  // the point absorber's cubic spring (nes), else 0
-  // The point absorber's end stops (PointAbsorberConstants; none: an infinite gap). The
-  // equations (FloatingFrameArm) apply them; this class's own oracle equations do not.
-  double stop_gap_m() const { return stops_.stop_gap_m; }
-  const PointAbsorberConstants& stops() const { return stops_; }  // its stop_* fields
+  // The point absorber's end stops (PointAbsorberConstants' stop_* fields; none: an infinite gap).
+  // The equations (FloatingFrameArm) apply them; this class's own oracle equations do not.
+  const PointAbsorberConstants& stops() const { return stops_; }
   // Linear natural frequencies of the flexible block at rest (joints at rest), ascending.
   Eigen::VectorXd linear_frequencies_rad_s() const;
 

@@ -53,10 +53,8 @@ FloatingFrameArm::FloatingFrameArm(const ExactArm& A) {
   absorber_ = A.has_absorber();
   point_ = A.point_absorber();
   k3_ = A.k3_;
-  stop_gap_ = A.stops_.stop_gap_m;
-  stop_k_ = A.stops_.stop_stiffness_N_per_m;
-  stop_c_ = A.stops_.stop_damping_N_s_per_m;
-  stop_w_ = A.stops_.stop_rate_limit_1_per_s;
+  stops_ = {A.stops_.stop_gap_m, A.stops_.stop_stiffness_N_per_m, A.stops_.stop_damping_N_s_per_m,
+            A.stops_.stop_rate_limit_1_per_s};
   l1_ = A.model_.scenario().arm.l1_m;
   mu_.assign(N, 0.0);
   mxu_.assign(N, 0.0);
@@ -403,7 +401,7 @@ bool FloatingFrameArm::free_accelerations_n(const double* chi, const double* chi
   for (int a = 0; a < W; ++a)
     for (int b = 0; b < W; ++b) f[2 + a] -= K_[a * W + b] * chi[2 + b] + D_[a * W + b] * chi_dot[2 + b];
   if (point_) f[n - 1] -= k3_ * chi[n - 1] * chi[n - 1] * chi[n - 1];
-  if (point_ && std::abs(chi[n - 1]) > stop_gap_) ff::add_end_stop<double>(data(), chi[n - 1], chi_dot[n - 1], &f[n - 1]);
+  if (point_) add_end_stop_force(stops_, chi[n - 1], chi_dot[n - 1], &f[n - 1]);
   f[0] += tau[0];
   f[1] += tau[1];
   if (pulse_force_N != 0.0) {
@@ -478,7 +476,7 @@ double FloatingFrameArm::free_energy(const double* chi, const double* chi_dot) c
     for (int b = 0; b < W; ++b)
       if (absorber_ || (a < W - 1 && b < W - 1)) e += 0.5 * chi[2 + a] * K_[a * W + b] * chi[2 + b];
   if (point_) e += 0.25 * k3_ * std::pow(chi[n - 1], 4);
-  if (point_ && std::abs(chi[n - 1]) > stop_gap_) e += 0.5 * stop_k_ * (std::abs(chi[n - 1]) - stop_gap_) * (std::abs(chi[n - 1]) - stop_gap_);
+  if (point_) add_end_stop_energy(stops_, chi[n - 1], &e);
   return e;
 }
 
@@ -522,10 +520,10 @@ ff::FFData FloatingFrameArm::data() const {
   d.rod_h = &rod_h_;
   d.rod_I2 = &rod_I2_;
   d.k3 = &k3_;
-  d.stop_gap = &stop_gap_;
-  d.stop_k = &stop_k_;
-  d.stop_c = &stop_c_;
-  d.stop_w = &stop_w_;
+  d.stop_gap = &stops_.gap_m;
+  d.stop_k = &stops_.stiffness_N_per_m;
+  d.stop_c = &stops_.damping_N_s_per_m;
+  d.stop_w = &stops_.rate_limit_1_per_s;
   d.dir_x = &dir_x_;
   d.dir_y = &dir_y_;
   return d;
@@ -557,7 +555,7 @@ double FloatingFrameArm::energy(const double* eta, const double* eta_dot) const 
       if (absorber_ || (a < W - 1 && b < W - 1)) e += 0.5 * eta[a] * K_[a * W + b] * eta[b];
     }
   if (point_) e += 0.25 * k3_ * std::pow(eta[W - 1], 4);
-  if (point_ && std::abs(eta[W - 1]) > stop_gap_) e += 0.5 * stop_k_ * (std::abs(eta[W - 1]) - stop_gap_) * (std::abs(eta[W - 1]) - stop_gap_);
+  if (point_) add_end_stop_energy(stops_, eta[W - 1], &e);
   return e;
 }
 

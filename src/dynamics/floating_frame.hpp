@@ -79,7 +79,7 @@ class FloatingFrameArm {
   int n_ = 0;
   bool absorber_ = false, point_ = false;
   double k3_ = 0.0;  // the nes's cubic spring
-  double stop_gap_ = HUGE_VAL, stop_k_ = 0.0, stop_c_ = 0.0, stop_w_ = 0.0;  // the point mass's end stops (none: infinite gap)
+  EndStops<double> stops_{HUGE_VAL, 0.0, 0.0, 0.0};  // the point mass's end stops (none: an infinite gap)
   double l1_ = 0.0;
   std::vector<double> mu_, mxu_, Muu_, Mc_, Mxc_, P_, Q_;
   std::vector<double> imp_u_, imp_C_;        // the impact point (massless): pulse direction

@@ -7,6 +7,7 @@
 // lane count (1 for the scalar path), so the scalar arm and a lane pack share the code.
 #include <numbers>
 
+#include "dynamics/end_stops.hpp"
 #include "dynamics/lane_math.hpp"
 
 namespace absorber::detail::ff {
@@ -233,18 +234,12 @@ void assemble(const FFData& A, const JointsT<T>& j, const T* eta, const T* eta_d
   }
 }
 
-// The point mass's end stops on its generalised force (dynamics.hpp's end_stop_force, the same
-// law): only the lanes past their gap change, so a lane without stops (an infinite gap) keeps
+// The point mass's end stops on its generalised force (end_stops.hpp's law, the scalar paths'
+// too): only the lanes past their gap change, so a lane without stops (an infinite gap) keeps
 // its operations.
 template <class T>
 inline void add_end_stop(const FFData& A, const T& z, const T& zd, T* f) {
-  using L = lanes::Traits<T>;
-  const T delta = L::abs(z) - ld<T>(A.stop_gap, 0);
-  const auto in = delta > 0.0;
-  if (!L::any(in)) return;
-  const T spring = ld<T>(A.stop_k, 0) * delta, limit = ld<T>(A.stop_w, 0) * delta;
-  const T rate = L::select(zd > limit, limit, L::select(zd < -limit, -limit, zd));
-  *f = L::select(in, *f - (L::select(z < 0.0, -spring, spring) + ld<T>(A.stop_c, 0) * rate), *f);
+  add_end_stop_force<T>({ld<T>(A.stop_gap, 0), ld<T>(A.stop_k, 0), ld<T>(A.stop_c, 0), ld<T>(A.stop_w, 0)}, z, zd, f);
 }
 
 // eta'' from eta, eta', the joints and the pulse force (0 without); false where the mass matrix
