@@ -144,11 +144,14 @@ class Tmd final : public PointFamily {
     a["warburton"] = {{"frequency_ratio", k.warburton.frequency_ratio}, {"damping_ratio", k.warburton.damping_ratio}};
     a["den_hartog"] = {{"frequency_ratio", k.den_hartog.frequency_ratio}, {"damping_ratio", k.den_hartog.damping_ratio}};
   }
+  // Named by the family the constants are of (k.family): a family built on the TMD, such as
+  // tmd-end-stops, reuses the line under its own name and adds its own below.
   std::string design_line(const PointAbsorberConstants& k) const override {
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "  design: tmd, m = %.6g kg at r = %.6g m (mu = %.4g); f = %.4g, zeta = %.4g (%s); k = %.6g N/m, c = %.6g N s/m\n",
-                  k.m_kg, k.r_m, k.mu, k.frequency_ratio, k.damping_ratio, k.tuning.c_str(), k.k_N_per_m, k.c_N_s_per_m);
+                  "  design: %s, m = %.6g kg at r = %.6g m (mu = %.4g); f = %.4g, zeta = %.4g (%s); k = %.6g N/m, c = %.6g N s/m\n",
+                  get(k.family).name().c_str(), k.m_kg, k.r_m, k.mu, k.frequency_ratio, k.damping_ratio, k.tuning.c_str(),
+                  k.k_N_per_m, k.c_N_s_per_m);
     return buf;
   }
   AbsorberDesign as_built(const AbsorberDesign& design, const PointAbsorberConstants& k) const override {

@@ -1,6 +1,6 @@
 // A tuned mass damper in a housing: the TMD of tmd.cpp (the same variables, tunings and spring)
 // whose mass meets end stops at z = +-gap_m. The contact is a linear spring-dashpot on the
-// penetration (the point-mass kernel's end_stop_force, src/dynamics/dynamics.hpp) whose damping
+// penetration (the point-mass kernel's end-stop law, src/dynamics/end_stops.hpp) whose damping
 // gives the stated coefficient of restitution. Everything the TMD already knows is asked of the
 // TMD family itself (delegation, not a copy); this file adds the stops' keys, rules and constants.
 #include <algorithm>
@@ -67,7 +67,7 @@ constexpr double kDefaultRestitution = 0.5;
 // 20 x the absorber's, so a contact lasts 1/40 of the absorber's period. Chosen by measurement
 // (docs/architecture.md, "End stops").
 constexpr double kDefaultStiffnessRatio = 400.0;
-// The dashpot's rate limit over the contact's frequency (end_stop_force in src/dynamics/dynamics.hpp).
+// The dashpot's rate limit over the contact's frequency (the law in src/dynamics/end_stops.hpp).
 constexpr double kRateLimitRatio = 20.0;
 
 // The same design seen as a plain TMD (what the TMD family's operations read).
@@ -174,8 +174,8 @@ class TmdEndStops final : public PointFamily {
     a["stop_rate_limit_1_per_s"] = k.stop_rate_limit_1_per_s;
   }
   std::string design_line(const PointAbsorberConstants& k) const override {
-    std::string line = tmd().design_line(k);
-    line.replace(line.find("tmd,"), 4, "tmd-end-stops,");
+    // The TMD's line (named by k.family, this family) and the stops' own.
+    const std::string line = tmd().design_line(k);
     char buf[256];
     std::snprintf(buf, sizeof buf, "          stops at +-%.4g m, restitution %.3g (contact k = %.4g N/m, c = %.4g N s/m)\n", k.stop_gap_m,
                   k.stop_restitution, k.stop_stiffness_N_per_m, k.stop_damping_N_s_per_m);
