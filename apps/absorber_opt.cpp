@@ -343,7 +343,7 @@ int main(int argc, char** argv) {
     if (!no_report && !s.interrupted) {
       if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                             << (no_reproduction ? "" : ", the reproduction table") << "\n";
-      ReportRunsRequest request{true, true, false, {}};
+      ReportRunsRequest request;  // the design's response and slow flow, no beta0 sweep
       // The page's linked views: every front member's response (evaluation index as its id), at
       // most 40 evenly along each front so that the page stays small.
       auto link = [&](std::vector<std::size_t> members) {
@@ -362,6 +362,7 @@ int main(int argc, char** argv) {
         for (const ParetoPoint& p : *front) members.push_back(p.evaluation);
         link(members);
       }
+      link_comparison_designs(s, &request);  // the alternatives and the swarm's best so far
       for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, request)))
         std::cerr << "absorber-opt: report: " << f << "\n";
       if (stopped_in_report()) return 130;

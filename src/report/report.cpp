@@ -130,8 +130,10 @@ std::vector<std::string> write_report_data(const std::string& dir, const ReportR
   {
     // The impact's time (the page draws time after it) and the linked designs' responses, thinned
     // as the page draws them (report.html reads this file).
-    json linked = json::object();
-    for (const auto& [id, r] : runs.linked) {
+    json linked = json::object(), sheets = json::object();
+    for (std::size_t k = 0; k < runs.linked.size(); ++k) {
+      const auto& [id, r] = runs.linked[k];
+      if (k < runs.linked_build_sheets.size() && !runs.linked_build_sheets[k].is_null()) sheets[id] = runs.linked_build_sheets[k];
       if (!r.ok) {
         failed.push_back("linked_responses.json: design " + id + ": " + r.failure);
         continue;
@@ -139,7 +141,7 @@ std::vector<std::string> write_report_data(const std::string& dir, const ReportR
       linked[id] = detail::decimate(r.response.t_s, r.response.endpoint_deflection_m, 0.0, runs.impact_time_s - 1.0,
                                     runs.impact_time_s + 20.0, 1200, 400);
     }
-    write_csv(d / "linked_responses.json", [&](std::ostream& o) { o << json{{"impact_time_s", runs.impact_time_s}, {"responses", linked}}.dump() << "\n"; });
+    write_csv(d / "linked_responses.json", [&](std::ostream& o) { o << json{{"impact_time_s", runs.impact_time_s}, {"responses", linked}, {"build_sheets", sheets}, {"alternatives", runs.alternatives}}.dump() << "\n"; });
   }
   write_csv(d / "report_notes.json", [&](std::ostream& o) { o << json(failed).dump(2) << "\n"; });
   return failed;
@@ -412,7 +414,7 @@ std::string tables(const RunFacts& f, const fs::path& d, const std::string& dir)
     }
     html << "<h2>Every evaluation</h2>\n<p class=\"note\">" << rows.size()
          << " simulations of the search, in order (evaluations.csv has every column). Click a row to see its numbers (and its "
-            "response, for a front's member).</p>\n<div class=\"scroll\">" << detail::html_table(header, rows, ids, numeric) << "</div>\n";
+            "response and build sheet, for a front's member, a design to compare and a best so far).</p>\n<div class=\"scroll\">" << detail::html_table(header, rows, ids, numeric) << "</div>\n";
   }
   html << "<h2>The paper's Sec 8 numbers beside ours</h2>\n";
   if (fs::exists(d / "reproduction.json")) {

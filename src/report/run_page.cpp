@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include "absorber/search/convergence.hpp"
 #include "report/html.hpp"
 #include "report/summary_card.hpp"
 #include "report/web_page.hpp"
@@ -43,11 +45,21 @@ struct Page {
   std::ostringstream body;
 };
 
+// A build sheet on the design panel: its parts as the summary card prints them, its warnings.
+void attach_sheet(json& design, const json& sheet) {
+  json rows = json::array();
+  for (const auto& [part, v] : build_sheet_rows(sheet)) rows.push_back({part, v});
+  design["sheet"] = rows;
+  design["sheet_warnings"] = sheet.value("warnings", json::array());
+}
+
+// The results the design panel shows, by evaluations.csv's (and optimum.json's) names.
+const char* const kResultColumns[] = {"objective_s", "attenuation_time_s", "residual_deflection_m", "peak_endpoint_deflection_m", "max_abs_beta_rad",
+                                      "max_abs_stroke_m", "envelope_attenuation_time_s", "decay_integral_m2_s"};
+
 // Every evaluation as a selectable design: its variables and results (the build-sheet panel).
-void evaluation_designs(const CsvTable& ev, const std::vector<std::string>& vars, const json& linked, Page* p) {
+void evaluation_designs(const CsvTable& ev, const std::vector<std::string>& vars, const json& linked, const json& sheets, Page* p) {
   const int status = ev.column("status");
-  const char* cols[] = {"objective_s", "attenuation_time_s", "residual_deflection_m", "peak_endpoint_deflection_m", "max_abs_beta_rad",
-                        "max_abs_stroke_m", "envelope_attenuation_time_s", "decay_integral_m2_s"};
   for (std::size_t r = 0; r < ev.rows.size() && r < 5000; ++r) {
     const auto& row = ev.rows[r];
     if (row.empty()) continue;
@@ -60,7 +72,7 @@ void evaluation_designs(const CsvTable& ev, const std::vector<std::string>& vars
       label += " " + v + " " + (x.empty() ? "-" : num(std::stod(x), "%.4g"));
     }
     if (status >= 0 && static_cast<std::size_t>(status) < row.size()) rows.push_back({"status", row[static_cast<std::size_t>(status)]});
-    for (const char* c : cols) {
+    for (const char* c : kResultColumns) {
       const int k = ev.column(c);
       if (k < 0 || static_cast<std::size_t>(k) >= row.size() || row[static_cast<std::size_t>(k)].empty()) continue;
       std::string v = num(std::stod(row[static_cast<std::size_t>(k)]), "%.5g");
@@ -71,8 +83,72 @@ void evaluation_designs(const CsvTable& ev, const std::vector<std::string>& vars
     const std::string id = eval_id(row[0]);
     json d = {{"label", label}, {"rows", rows}, {"response", nullptr}, {"points", json::object()}};
     if (linked.contains(id)) d["response"] = linked.at(id);
+    if (sheets.contains(id)) attach_sheet(d, sheets.at(id));
     p->designs[id] = d;
   }
+}
+
+// The optimum itself (optimum.json), the reference the panel shows beside a selected design.
+void optimum_design(const json& o, const std::vector<std::string>& vars, Page* p) {
+  const json& opt = o.at("optimum");
+  const json design = opt.value("design", json::object());
+  json rows = json::array();
+  for (const auto& v : vars) rows.push_back({v, design.contains(v) && design.at(v).is_number() ? num(design.at(v).get<double>(), "%.5g") : "-"});
+  if (opt.contains("status") && opt.at("status").is_string()) rows.push_back({"status", opt.at("status")});
+  for (const char* c : kResultColumns) {
+    if (!opt.contains(c) || !opt.at(c).is_number()) continue;
+    std::string v = num(opt.at(c).get<double>(), "%.5g");
+    if (std::string(c) == "attenuation_time_s" && opt.value("censored", false)) v = "> " + v + " (censored)";
+    rows.push_back({c, v});
+  }
+  json d = {{"label", "the optimum"}, {"rows", rows}, {"response", nullptr}, {"points", json::object()}};
+  if (opt.contains("build_sheet") && opt.at("build_sheet").is_object()) attach_sheet(d, opt.at("build_sheet"));
+  p->designs["opt"] = d;
+}
+
+// The designs to compare with the optimum (linked_responses.json's alternatives, chosen by
+// analysis/report_runs.hpp), one row each: a click shows its response and build sheet.
+void alternatives_table(const RunFacts& f, const CsvTable& ev, const json& alternatives, Page* p) {
+  const json& o = f.optimum;
+  if (!alternatives.is_array() || alternatives.empty() || !o.contains("bounds")) return;
+  const std::vector<std::string> vars = design_variables(o);
+  std::vector<double> lo, hi, xo;
+  for (const auto& v : vars) {
+    lo.push_back(o.at("bounds").at(v).at("lower").get<double>());
+    hi.push_back(o.at("bounds").at(v).at("upper").get<double>());
+    xo.push_back(o.at("optimum").at("design").at(v).get<double>());
+  }
+  std::vector<std::string> header{"evaluation", "distance from the optimum"};
+  header.insert(header.end(), vars.begin(), vars.end());
+  const std::vector<std::string> results{"attenuation_time_s", "residual_deflection_m", "peak_endpoint_deflection_m"};
+  header.insert(header.end(), results.begin(), results.end());
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> ids;
+  for (const auto& a : alternatives) {
+    const std::string id = a.get<std::string>();
+    const auto it = std::find_if(ev.rows.begin(), ev.rows.end(), [&](const std::vector<std::string>& r) { return !r.empty() && eval_id(r[0]) == id; });
+    if (it == ev.rows.end()) continue;
+    auto field = [&](const std::string& c) {
+      const int k = ev.column(c);
+      return k >= 0 && static_cast<std::size_t>(k) < it->size() ? (*it)[static_cast<std::size_t>(k)] : std::string();
+    };
+    std::vector<double> x;
+    for (const auto& v : vars) x.push_back(field(v).empty() ? NAN : std::stod(field(v)));
+    std::vector<std::string> row{(*it)[0], num(normalised_distance(x, xo, lo, hi), "%.3g")};
+    for (const auto& v : vars) row.push_back(field(v).empty() ? "-" : num(std::stod(field(v)), "%.5g"));
+    for (const auto& c : results) {
+      const bool censored = c == results[0] && field("censored") == "1";  // a lower bound, as the panel prints it
+      row.push_back(field(c).empty() ? "-" : (censored ? "> " : "") + num(std::stod(field(c)), "%.5g") + (censored ? " (censored)" : ""));
+    }
+    rows.push_back(row);
+    ids.push_back(id);
+  }
+  if (rows.empty()) return;
+  p->body << "<h3>Designs to compare with the optimum</h3>\n<p class=\"note\">The best exactly evaluated designs that differ from the "
+             "optimum (and from each other) by at least " << num(kFlatSpread) << " in the normalised distance (each variable over its "
+             "range, root mean square): other ways of building a good absorber. Click a row: its response is drawn beside the optimum's "
+             "and its build sheet beside the optimum's.</p>\n"
+          << "<div id=\"alternatives\">" << html_table(header, rows, ids, std::vector<bool>(header.size(), true)) << "</div>\n";
 }
 
 // The response with and without the absorber, opening on the impact's first seconds.
@@ -236,15 +312,28 @@ void front_figures(const RunFacts& f, const fs::path& d, const CsvTable& ev, Pag
   (void)opt_id;
 }
 
-void history_figure(const RunFacts& f, const fs::path& d, Page* p) {
+void history_figure(const RunFacts& f, const fs::path& d, const CsvTable& ev, Page* p) {
   if (!fs::exists(d / "history.csv")) return;
   const CsvTable h = read_csv((d / "history.csv").string());
   const auto it = h.numbers("iteration");
+  // Each best so far as the first evaluation with that objective (both files print it alike):
+  // the rule by which analysis/report_runs.cpp linked its response, so that a click selects it.
+  std::map<std::string, std::string> first;
+  const int oc = ev.column("objective_s"), bc = h.column("best_objective_s");
+  for (const auto& r : ev.rows)
+    if (oc >= 0 && static_cast<std::size_t>(oc) < r.size()) first.emplace(r[static_cast<std::size_t>(oc)], eval_id(r[0]));
   auto col = [&](const char* c) {
     json a = json::array();
     const auto v = h.numbers(c);
-    for (std::size_t i = 0; i < it.size(); ++i)
-      if (finite(v[i])) a.push_back({it[i], round6(v[i])});
+    const bool best = std::string(c) == "best_objective_s";
+    for (std::size_t i = 0; i < it.size(); ++i) {
+      if (!finite(v[i])) continue;
+      a.push_back({it[i], round6(v[i])});
+      const auto e = best && bc >= 0 ? first.find(h.rows[i][static_cast<std::size_t>(bc)]) : first.end();
+      if (e == first.end()) continue;
+      a.back().push_back(e->second);
+      if (p->designs.contains(e->second) && !p->designs[e->second]["points"].contains("pso")) p->designs[e->second]["points"]["pso"] = a.back();
+    }
     return a;
   };
   json s;
@@ -256,11 +345,18 @@ void history_figure(const RunFacts& f, const fs::path& d, Page* p) {
     y2 = axis("designs in the archive");
   } else {
     s = json::array({series("best so far", "linepoints", col("best_objective_s"), kBlue), series("mean of the iteration", "linepoints", col("mean_objective_s"), kOrange)});
+    s[0]["z"] = 3;  // over the mean: a click on a best so far selects its design
+    s.push_back(series("selected design", "points", json::array(), "#8c2d9c"));
+    s.back()["role"] = "selected-point";
+    s.back()["size"] = 16;
+    s.back()["symbol"] = "diamond";
+    s.back()["z"] = 4;
   }
   json fig = {{"id", "pso"}, {"kind", "xy"}, {"title", "Convergence of the swarm"}, {"x", axis("iteration (0: the initial swarm)")}, {"y", y}, {"series", s}};
   if (!y2.is_null()) fig["y2"] = y2;
   p->figures.push_back(fig);
-  p->body << figure_html("pso", "The search's progress per iteration; the polish after it is in the tables below.");
+  p->body << figure_html("pso", std::string("The search's progress per iteration; the polish after it is in the tables below.") +
+                                    (f.optimum.contains("multi_objective") ? "" : " Click a best so far: its response and build sheet appear above."));
 }
 
 void swarm_figure(const RunFacts& f, const fs::path& d, const CsvTable& ev, Page* p) {
@@ -344,10 +440,12 @@ std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std
   const CsvTable bare = read_csv((d / "response_uncontrolled.csv").string());
   // The impact's time as the report's runs recorded it (summary.json's scenario for older runs).
   double t_imp = f.impact_time_s;
-  json linked = json::object();
+  json linked = json::object(), sheets = json::object(), alternatives = json::array();
   if (fs::exists(d / "linked_responses.json")) {
     const json l = read_json(d / "linked_responses.json");
     linked = l.value("responses", json::object());
+    sheets = l.value("build_sheets", json::object());  // older files have none
+    alternatives = l.value("alternatives", json::array());
     if (l.contains("impact_time_s") && l.at("impact_time_s").is_number()) t_imp = l.at("impact_time_s").get<double>();
   }
   // Linked responses are stored on absolute time: shift them to time after the impact.
@@ -356,8 +454,9 @@ std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std
   CsvTable ev;
   if (f.optimizer && fs::exists(d / "evaluations.csv")) {
     ev = read_csv((d / "evaluations.csv").string());
-    evaluation_designs(ev, design_variables(f.optimum), linked, &p);
+    evaluation_designs(ev, design_variables(f.optimum), linked, sheets, &p);
   }
+  if (f.optimizer) optimum_design(f.optimum, design_variables(f.optimum), &p);
   p.body << "<h1>" << (f.optimizer ? "Absorber optimisation" : "Absorber simulation") << ": model <code>" << html_escape(f.model)
          << "</code></h1>\n<p class=\"lead\">" << html_escape(f.scenario_statement) << ".</p>\n";
   p.body << (f.optimizer ? optimum_card(f.optimum, notes) : simulation_card(f.summary, notes));
@@ -365,10 +464,11 @@ std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std
   if (fs::exists(d / "response_uncontrolled.csv")) response_figure(f, d, t_imp, bare, &p);
   if (f.optimizer) {
     p.body << "<h2>Choose a design</h2>\n<div class=\"cols\"><div id=\"selected-design\"><p class=\"note\">Click a design on a front, "
-              "or a row of the tables below.</p></div></div>\n";
+              "a best so far of the search, or a row of the tables.</p></div></div>\n";
+    alternatives_table(f, ev, alternatives, &p);
     front_figures(f, d, ev, &p);
     p.body << "<h2>The search</h2>\n";
-    history_figure(f, d, &p);
+    history_figure(f, d, ev, &p);
     swarm_figure(f, d, ev, &p);
     if (f.optimum.contains("scans")) p.body << "<h2>The landscape through the optimum</h2>\n";
     scan_figures(f, d, &p);
@@ -380,10 +480,12 @@ std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std
   }
   p.body << tables_html;
   json data = {{"figures", p.figures}, {"designs", p.designs}};
+  if (p.designs.contains("opt")) data["reference"] = "opt";  // the panel shows it beside the selected design
   // The knee (the optimum) selected first: its numbers in the panel, its point marked.
   for (const auto& fig : p.figures)
     for (const auto& s : fig.value("series", json::array()))
       if (!data.contains("initial") && s.value("name", "") == "knee (the optimum)" && !s.at("data").empty()) data["initial"] = s.at("data")[0][2];
+  if (!data.contains("initial") && p.designs.contains("opt")) data["initial"] = "opt";
   return web_page(std::string("absorber-opt report: ") + (f.optimizer ? "optimisation" : "simulation") + ", model " + f.model, p.body.str(), data);
 }
 

@@ -56,12 +56,7 @@ std::string extra_blocks(const json& o, std::vector<std::string>* warnings) {
   if (o.contains("/optimum/build_sheet"_json_pointer) && o.at("/optimum/build_sheet"_json_pointer).is_object()) {
     const json& b = o.at("/optimum/build_sheet"_json_pointer);
     os << "<h3>Build sheet</h3>\n<table>\n";
-    for (auto it = b.begin(); it != b.end(); ++it) {
-      if (it.key() == "warnings") continue;
-      const std::string v = it.value().is_number() ? num(it.value().get<double>(), "%.5g")
-                            : it.value().is_string() ? it.value().get<std::string>() : it.value().dump();
-      os << "<tr><th>" << esc(it.key()) << "</th><td class=\"num\">" << esc(v) << "</td></tr>\n";
-    }
+    for (const auto& [part, v] : build_sheet_rows(b)) os << "<tr><th>" << esc(part) << "</th><td class=\"num\">" << esc(v) << "</td></tr>\n";
     os << "</table>\n";
     if (b.contains("warnings") && b.at("warnings").is_array())
       for (const json& w : b.at("warnings"))
@@ -106,6 +101,17 @@ std::string extra_blocks(const json& o, std::vector<std::string>* warnings) {
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> build_sheet_rows(const json& b) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  if (!b.is_object()) return rows;
+  for (auto it = b.begin(); it != b.end(); ++it) {
+    if (it.key() == "warnings") continue;
+    rows.emplace_back(it.key(), it.value().is_number() ? num(it.value().get<double>(), "%.5g")
+                                : it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
+  }
+  return rows;
+}
 
 std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
   const json& opt = o.at("optimum");

@@ -9,6 +9,10 @@
 
 namespace absorber::detail {
 
+// A build sheet's parts (optimum.json /optimum/build_sheet, linked_responses.json's build_sheets)
+// as (part, value) rows, numbers to 5 digits: the card and the design panel print them alike.
+std::vector<std::pair<std::string, std::string>> build_sheet_rows(const nlohmann::json& sheet);
+
 std::string optimum_card(const nlohmann::json& optimum, const std::vector<std::string>& notes);
 std::string simulation_card(const nlohmann::json& summary, const std::vector<std::string>& notes);
 // Any other page: big numbers (value, what), a body and its warnings.

@@ -5,8 +5,11 @@
 // error and no uncaught exception, every figure drawn (its canvas has non-background pixels);
 // the summary card shows the run's own numbers (read here from its JSON, the reference); on an
 // absorber-opt page a real mouse click on a front member selects that design and changes the
-// response figure's pixels and its purple series to the member's precomputed response; on the
-// landscape page a click on a cell fills the design panel. A 1280 px screenshot of each page is
+// response figure's pixels and its purple series to the member's precomputed response, a click on
+// a row of the designs to compare does the same and fills the panel with that design's numbers and
+// build sheet (against evaluations.csv) beside the optimum's (against optimum.json), and a click on
+// a best so far of the swarm's history selects its design; on the landscape page a click on a cell
+// fills the design panel with the cell's variables and t_a. A 1280 px screenshot of each page is
 // kept in SHOTS_DIR. Exit status 1 on any problem, each one printed.
 'use strict';
 const fs = require('fs');
@@ -112,6 +115,82 @@ async function checkOptimisation(page, name, dir) {
   if (after.shown === 0 || after.shown !== after.want) fail(name, `the response figure shows ${after.shown} points of the selected design, its response has ${after.want}`);
   if ((await canvasHash(page, 'response')) === before) fail(name, 'the response figure did not change after the click');
   if (!after.panel.includes('evaluation ' + target.point[2].slice(1))) fail(name, 'the design panel does not name the clicked evaluation');
+  await checkAlternative(page, name, dir, o);
+  await checkHistory(page, name);
+}
+
+// evaluations.csv as rows of strings by column name (the reference for the design panel).
+function readEvaluations(dir) {
+  const [head, ...lines] = fs.readFileSync(path.join(dir, 'evaluations.csv'), 'utf8').trim().split('\n');
+  const names = head.split(',');
+  return lines.map((l) => { const v = l.split(','); const r = {}; names.forEach((n, i) => { r[n] = v[i]; }); return r; });
+}
+// A panel's number (printed to 5 digits, "> x (censored)" allowed) against a file's value:
+// equal within the printed precision (half a unit of the 5th digit, 5e-5 relative).
+const near = (text, want, rel = 6e-5) => { const v = parseFloat(String(text).replace(/^> /, '')); return isFinite(v) && Math.abs(v - want) <= rel * Math.abs(want) + 1e-300; };
+async function panelValues(page, table, column) {
+  return page.evaluate((table, column) => {
+    const t = document.getElementById(table);
+    if (!t) return null;
+    const out = {};
+    t.querySelectorAll('tr').forEach((tr) => { const th = tr.querySelector('th'), td = tr.querySelectorAll('td')[column]; if (th && td) out[th.textContent] = td.textContent; });
+    return out;
+  }, table, column);
+}
+
+// A real click on a row of the designs to compare: the response figure draws that design's
+// precomputed response, the panel shows its numbers and its build sheet (checked against
+// evaluations.csv, the search's own record of the design) beside the optimum's (optimum.json).
+async function checkAlternative(page, name, dir, o) {
+  const rows = await page.$$('#alternatives tr.pick');
+  if (!rows.length) return fail(name, 'no table of designs to compare with the optimum');
+  const row = rows[rows.length - 1];  // the last: the farthest down the ranking from the knee
+  const id = await row.evaluate((tr) => tr.dataset.design);
+  const before = await canvasHash(page, 'response');
+  await row.evaluate((tr) => tr.scrollIntoView({ block: 'center' }));
+  await row.click();
+  await new Promise((ok) => setTimeout(ok, 300));
+  const shown = await page.evaluate(() => {
+    const r = window.absorberReport;
+    const k = r.data.figures.find((f) => f.id === 'response').series.findIndex((s) => s.role === 'selected-response');
+    const d = r.data.designs[r.state.selected];
+    return { selected: r.state.selected, points: r.charts.response.getOption().series[k].data.length, want: d && d.response ? d.response.length : -1 };
+  });
+  if (shown.selected !== id) return fail(name, `a click on the row of ${id} selected ${shown.selected}`);
+  if (!(shown.points > 0) || shown.points !== shown.want) fail(name, `the response figure shows ${shown.points} points of ${id}, its precomputed response has ${shown.want}`);
+  if ((await canvasHash(page, 'response')) === before) fail(name, `the response figure did not change after a click on the row of ${id}`);
+  const ev = readEvaluations(dir).find((r) => r.index === id.slice(1));
+  const numbers = await panelValues(page, 'selected-numbers', 0);
+  const sheet = await panelValues(page, 'selected-sheet', 0);
+  const optSheet = await panelValues(page, 'selected-sheet', 1);
+  if (!ev || !numbers || !sheet || !optSheet) return fail(name, `the panel of ${id} lacks its numbers, its build sheet or the optimum's beside it`);
+  for (const c of ['attenuation_time_s', 'residual_deflection_m', 'm3_kg', 'rc3_m'])
+    if (!near(numbers[c], Number(ev[c]))) fail(name, `the panel shows ${c} = ${numbers[c]} for ${id}, evaluations.csv says ${ev[c]}`);
+  // The rod's build sheet from its variables (rod-2to1: the rod is 2 rc3 long, its mass m3, mounted
+  // at r, damped by c2) and its largest swing, which the page's own run of the design repeats:
+  // the same swing as the search's run to the integration tolerance (1e-3 relative, generous).
+  const want = { rod_mass_kg: Number(ev.m3_kg), rod_length_m: 2 * Number(ev.rc3_m), mounting_point_m: Number(ev.r_m), c2_N_m_s_per_rad: Number(ev.c2_N_m_s_per_rad) };
+  for (const [k, v] of Object.entries(want)) if (!near(sheet[k], v)) fail(name, `the build sheet of ${id} shows ${k} = ${sheet[k]}, evaluations.csv gives ${v}`);
+  if (!near(sheet.largest_swing_rad, Number(ev.max_abs_beta_rad), 1e-3)) fail(name, `the build sheet of ${id} shows largest_swing_rad = ${sheet.largest_swing_rad}, evaluations.csv's max_abs_beta_rad is ${ev.max_abs_beta_rad}`);
+  // Beside it the optimum's build sheet, as optimum.json has it.
+  for (const [k, v] of Object.entries(o.optimum.build_sheet || {}))
+    if (typeof v === 'number' && !near(optSheet[k], v)) fail(name, `the optimum's build sheet beside ${id} shows ${k} = ${optSheet[k]}, optimum.json says ${v}`);
+}
+
+// A real click on a best-so-far point of the swarm's history selects that design.
+async function checkHistory(page, name) {
+  const target = await page.evaluate(() => {
+    const r = window.absorberReport;
+    const f = r.data.figures.find((x) => x.id === 'pso');
+    const s = f && f.series.find((x) => x.name === 'best so far');
+    const linked = s ? s.data.filter((p) => p[2] && r.data.designs[p[2]] && r.data.designs[p[2]].response) : [];
+    return linked.find((p) => p[2] !== r.state.selected) || linked[0] || null;
+  });
+  if (!target) return fail(name, 'no best so far of the swarm\'s history carries a design with a precomputed response');
+  await clickPoint(page, 'pso', 'best so far', target.slice(0, 2));
+  const got = await page.evaluate(() => ({ selected: window.absorberReport.state.selected, panel: document.getElementById('selected-design').textContent }));
+  if (got.selected !== target[2]) fail(name, `a click on the history's best so far at iteration ${target[0]} (${target[2]}) selected ${got.selected}`);
+  if (!got.panel.includes('Build sheet')) fail(name, `the panel of the history's ${target[2]} has no build sheet`);
 }
 
 async function checkSimulation(page, name, dir) {
@@ -147,6 +226,17 @@ async function checkLandscape(page, name, dir) {
   await clickPoint(page, 'heat_ta', 't_a', cell.slice(0, 2));
   const panel = await page.$eval('#selected-design', (e) => e.textContent);
   if (!panel.includes('attenuation_time_s')) fail(name, 'a click on a heat-map cell did not show its numbers');
+  // The cell's variables and t_a against landscape.csv (row i * columns + j, blank lines between
+  // gnuplot's blocks left out), to the printed precision (5 digits for variables, 4 for t_a).
+  const [head, ...lines] = fs.readFileSync(path.join(dir, 'landscape.csv'), 'utf8').split('\n').filter((x) => x.trim());
+  const cols = head.split(',');
+  const nb = await page.evaluate(() => window.absorberReport.data.figures.find((f) => f.id === 'heat_ta').y.values.length);
+  const row = lines[cell[0] * nb + cell[1]].split(',');
+  const shown = await panelValues(page, 'selected-numbers', 0);
+  for (const [k, rel] of [[cols[0], 6e-5], [cols[1], 6e-5], ['attenuation_time_s', 6e-4]]) {
+    const want = Number(row[cols.indexOf(k)]);
+    if (!shown || !near(shown[k], want, rel)) fail(name, `a click on cell (${cell[0]}, ${cell[1]}) shows ${k} = ${shown && shown[k]}, landscape.csv says ${want}`);
+  }
   if ((await page.$$('pre')).length) fail(name, 'raw JSON in a <pre> block');
 }
 

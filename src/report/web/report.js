@@ -116,12 +116,7 @@
     if (!d) return;
     state.selected = id;
     const panel = document.getElementById('selected-design');
-    if (panel) {
-      let h = '<h3>' + esc(d.label) + '</h3><table>';
-      d.rows.forEach((r) => { h += '<tr><th>' + esc(r[0]) + '</th><td class="num">' + esc(r[1]) + '</td></tr>'; });
-      h += '</table>' + (d.response ? '' : '<p class="note">Its response was not precomputed for this page.</p>');
-      panel.innerHTML = h;
-    }
+    if (panel) panel.innerHTML = panelHtml(id, d);
     data.figures.forEach((f) => {
       const c = charts[f.id];
       if (!c || f.kind !== 'xy') return;
@@ -132,6 +127,30 @@
       });
     });
     document.querySelectorAll('tr.pick').forEach((tr) => tr.classList.toggle('selected', tr.dataset.design === id));
+  }
+  // The selected design's numbers and build sheet, beside the optimum's (the page's reference)
+  // unless it is the optimum: one table each, a row per name of either design.
+  function panelHtml(id, d) {
+    const ref = data.reference && designs[data.reference];
+    const two = ref && id !== data.reference && id !== data.initial;
+    const table = (tid, key) => {
+      const a = d[key] || [], b = two ? ref[key] || [] : [];
+      const names = a.map((r) => r[0]).concat(b.map((r) => r[0]).filter((n) => !a.some((r) => r[0] === n)));
+      const value = (rows, n) => { const r = rows.find((x) => x[0] === n); return r ? r[1] : '-'; };
+      let h = '<table id="' + tid + '"><tr><th></th><th>this design</th>' + (two ? '<th>' + esc(ref.label) + '</th>' : '') + '</tr>';
+      names.forEach((n) => { h += '<tr><th>' + esc(n) + '</th><td class="num" data-name="' + esc(n) + '">' + esc(value(a, n)) + '</td>' + (two ? '<td class="num">' + esc(value(b, n)) + '</td>' : '') + '</tr>'; });
+      return h + '</table>';
+    };
+    let h = '<h3>' + esc(d.label) + '</h3>' + table('selected-numbers', 'rows');
+    h += d.response ? (two ? '<p class="note">Its response: purple in the response figure, the optimum\'s blue.</p>' : '')
+      : '<p class="note">Its response was not precomputed for this page.</p>';
+    if (d.sheet) {
+      h += '<h3>Build sheet</h3>' + table('selected-sheet', 'sheet');
+      if (d.sheet_warnings && d.sheet_warnings.length) h += '<ul class="warnings">' + d.sheet_warnings.map((w) => '<li>' + esc(w) + '</li>').join('') + '</ul>';
+    } else if (ref) {  // an optimisation's page: the linked designs have one
+      h += '<p class="note">Its build sheet was not computed for this page (the designs with a precomputed response have one).</p>';
+    }
+    return h;
   }
   function seriesUpdate(f, k, points, label) {
     const out = f.series.map(() => ({}));
