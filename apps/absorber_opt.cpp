@@ -28,6 +28,7 @@
 #include "absorber/search/search_rules.hpp"
 #include "absorber/report/summary.hpp"
 #include "report/report.hpp"
+#include "report/run_page.hpp"
 #include "cli_common.hpp"
 #ifdef ABSORBER_WITH_MPI
 #include <optional>

@@ -1,4 +1,4 @@
-// The designs a report page links to beside the optimum (analysis/report_runs.hpp,
+// The designs a report page links to beside the optimum (report/run_page.hpp,
 // link_comparison_designs). References: the rule as its header states it, checked on a hand-made
 // search record whose normalised distances are worked out here by hand (moving r alone by dr on the
 // rod's default box, r in [0.2, 0.8] of four free variables, is a distance |dr| / 0.6 / sqrt(4)).
@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <set>
 
-#include "analysis/report_runs.hpp"
+#include "report/run_page.hpp"
 
 namespace absorber {
 namespace {

@@ -1,60 +1,13 @@
 #include "absorber/model/absorber_family.hpp"
 #include "analysis/report_runs.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 
 #include "absorber/analysis/calibration.hpp"
-#include "absorber/search/convergence.hpp"
-#include "report/hardware_report.hpp"
 
 namespace absorber {
-
-namespace {
-
-void link(const OptimizeSummary& s, std::size_t e, ReportRunsRequest* what) {
-  if (e >= s.evaluations.size()) return;
-  const std::string id = "e" + std::to_string(e);
-  for (const auto& l : what->linked)
-    if (l.first == id) return;
-  what->linked.emplace_back(id, s.evaluations[e].design);
-}
-
-}  // namespace
-
-void link_comparison_designs(const OptimizeSummary& s, ReportRunsRequest* what) {
-  what->torque_limit_N_m = s.options.constraints.max_spring_torque_N_m;
-  if (s.multi) return;
-  const Box box = s.options.bounds.box();
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < s.evaluations.size(); ++i)
-    if (s.evaluations[i].status == EvaluationStatus::Exact && s.evaluations[i].feasible) order.push_back(i);
-  // Stable: equal objectives keep the evaluations' order (deterministic).
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.evaluations[a].objective < s.evaluations[b].objective; });
-  std::vector<std::vector<double>> kept{design_vector(s.optimum.design)};
-  for (std::size_t i : order) {
-    if (what->alternatives.size() >= kAlternatives) break;
-    const std::vector<double> x = design_vector(s.evaluations[i].design);
-    bool apart = true;
-    for (const auto& k : kept) apart = apart && normalised_distance(x, k, box.lower, box.upper) >= kFlatSpread;
-    if (!apart) continue;
-    kept.push_back(x);
-    what->alternatives.push_back("e" + std::to_string(i));
-    link(s, i, what);
-  }
-  // The best so far of each iteration, the distinct ones, then thinned evenly.
-  std::vector<std::size_t> best;
-  for (const PsoIteration& h : s.pso.history)
-    for (std::size_t i = 0; i < s.evaluations.size(); ++i)
-      if (s.evaluations[i].objective == h.best) {
-        if (best.empty() || best.back() != i) best.push_back(i);
-        break;
-      }
-  const std::size_t n = best.size(), keep = std::min(n, kHistoryLinks);
-  for (std::size_t k = 0; k < keep; ++k) link(s, best[keep < 2 ? n - 1 : k * (n - 1) / (keep - 1)], what);
-}
 
 ReportRuns run_report_simulations(const Model& model, const std::optional<AbsorberDesign>& design,
                                   const ReportRunsRequest& what) {
@@ -67,7 +20,8 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   for (const auto& [id, d] : what.linked) {
     out.linked.emplace_back(id, simulate(model, ws, d, rec));
     const SimulationResult& r = out.linked.back().second;
-    out.linked_build_sheets.push_back(r.ok ? build_sheet_json(model, d, r.metrics, r.k22_N_m_per_rad, what.torque_limit_N_m) : nlohmann::json());
+    if (r.ok) out.linked_build_sheets.push_back(families::of(d).build_sheet(model, d, r.metrics.max_abs_beta_rad, r.k22_N_m_per_rad, what.torque_limit_N_m));
+    else out.linked_build_sheets.emplace_back();
   }
   out.alternatives = what.alternatives;
   if (!design) return out;

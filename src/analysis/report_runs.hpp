@@ -3,7 +3,6 @@
 // (report/report.hpp, write_report_data), which only writes: the arm alone (recorded), and with a
 // design, as asked: its recorded response, the slow flow damped and undamped, and t_a at beta0 / 10,
 // beta0, 10 beta0 for the same impact. A run that fails is kept with its reason.
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,7 +11,7 @@
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/model/model.hpp"
-#include "absorber/search/optimize.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -40,23 +39,11 @@ struct ReportRuns {
   std::vector<std::pair<double, SimulationResult>> beta0_rows;  // (beta0_rad, run), in order
   std::vector<std::string> beta0_notes;  // the points left out, and why
   std::vector<std::pair<std::string, SimulationResult>> linked;  // recorded, in the request's order
-  // Each linked design's build sheet (report/hardware_report.hpp) from its recorded run, in the
-  // same order; null for a run that failed.
-  std::vector<nlohmann::json> linked_build_sheets;
+  // Each linked design's build sheet (its family's, from its recorded run: the largest swing and
+  // k22 it ran with), in the same order; none for a run that failed.
+  std::vector<std::optional<families::BuildSheet>> linked_build_sheets;
   std::vector<std::string> alternatives;  // the request's
 };
-
-// The designs a designer compares with the optimum, added to `what` (ids "e" + evaluation index,
-// as the page names evaluations; each at most once in `linked`):
-// - the alternatives: the best kAlternatives exactly evaluated, feasible designs that are at
-//   least kFlatSpread (search/convergence.hpp's normalised distance) from the optimum and from
-//   each other: the other ways of building a good absorber, not the optimum's near copies
-//   (those are the scans through the optimum);
-// - the swarm's best so far at each iteration (history.csv's best_objective_s: the first
-//   evaluation with that objective), at most kHistoryLinks of them evenly over the iterations.
-// A multi-objective search links its front instead (the caller does). Sets the torque limit.
-inline constexpr std::size_t kAlternatives = 6, kHistoryLinks = 8;
-void link_comparison_designs(const OptimizeSummary& s, ReportRunsRequest* what);
 
 ReportRuns run_report_simulations(const Model& model, const std::optional<AbsorberDesign>& design,
                                   const ReportRunsRequest& what);

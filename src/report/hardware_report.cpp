@@ -126,7 +126,10 @@ namespace absorber {
 
 nlohmann::json build_sheet_json(const Model& model, const AbsorberDesign& d, const Metrics& m, double k22, const std::optional<double>& torque_limit) {
   // The family lists its parts and its mechanical demands (src/model/families/).
-  const families::BuildSheet b = families::of(d).build_sheet(model, d, m.max_abs_beta_rad, k22, torque_limit);
+  return build_sheet_json(families::of(d).build_sheet(model, d, m.max_abs_beta_rad, k22, torque_limit));
+}
+
+nlohmann::json build_sheet_json(const families::BuildSheet& b) {
   json j = b.values;
   j["warnings"] = b.warnings;
   return j;

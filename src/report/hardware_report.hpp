@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absorber/search/hardware_checks.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -33,6 +34,8 @@ namespace absorber {
 // a swing over pi rad, a travel over 10 % of the link, a torque over the search's torque limit.
 nlohmann::json build_sheet_json(const Model& model, const AbsorberDesign& design, const Metrics& m, double k22_N_m_per_rad,
                                 const std::optional<double>& torque_limit_N_m = std::nullopt);
+// A family's build sheet as that JSON (the form above's, for the designs a report page links to).
+nlohmann::json build_sheet_json(const families::BuildSheet& sheet);
 // The build sheet as optimum.md's section: one line per part, the warnings in bold.
 std::string build_sheet_markdown(const nlohmann::json& sheet);
 

@@ -22,6 +22,7 @@
 #include "report/reproduction_tables.hpp"
 #include "absorber/report/summary.hpp"
 #include "report/figures.hpp"
+#include "report/hardware_report.hpp"
 #include "report/html.hpp"
 #include "report/run_facts.hpp"
 #include "report/web_page.hpp"
@@ -133,7 +134,7 @@ std::vector<std::string> write_report_data(const std::string& dir, const ReportR
     json linked = json::object(), sheets = json::object();
     for (std::size_t k = 0; k < runs.linked.size(); ++k) {
       const auto& [id, r] = runs.linked[k];
-      if (k < runs.linked_build_sheets.size() && !runs.linked_build_sheets[k].is_null()) sheets[id] = runs.linked_build_sheets[k];
+      if (k < runs.linked_build_sheets.size() && runs.linked_build_sheets[k]) sheets[id] = build_sheet_json(*runs.linked_build_sheets[k]);
       if (!r.ok) {
         failed.push_back("linked_responses.json: design " + id + ": " + r.failure);
         continue;

@@ -490,3 +490,58 @@ std::string run_page(const RunFacts& f, const fs::path& d, const std::vector<std
 }
 
 }  // namespace absorber::detail
+
+namespace absorber {
+
+namespace {
+
+// "e" + the index, as the page names evaluations (appended: GCC 12 warns, wrongly, on "e" + string).
+std::string evaluation_id(std::size_t e) {
+  std::string id = "e";
+  id += std::to_string(e);
+  return id;
+}
+
+void link(const OptimizeSummary& s, std::size_t e, ReportRunsRequest* what) {
+  if (e >= s.evaluations.size()) return;
+  const std::string id = evaluation_id(e);
+  for (const auto& l : what->linked)
+    if (l.first == id) return;
+  what->linked.emplace_back(id, s.evaluations[e].design);
+}
+
+}  // namespace
+
+void link_comparison_designs(const OptimizeSummary& s, ReportRunsRequest* what) {
+  what->torque_limit_N_m = s.options.constraints.max_spring_torque_N_m;
+  if (s.multi) return;
+  const Box box = s.options.bounds.box();
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < s.evaluations.size(); ++i)
+    if (s.evaluations[i].status == EvaluationStatus::Exact && s.evaluations[i].feasible) order.push_back(i);
+  // Stable: equal objectives keep the evaluations' order (deterministic).
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.evaluations[a].objective < s.evaluations[b].objective; });
+  std::vector<std::vector<double>> kept{design_vector(s.optimum.design)};
+  for (std::size_t i : order) {
+    if (what->alternatives.size() >= kAlternatives) break;
+    const std::vector<double> x = design_vector(s.evaluations[i].design);
+    bool apart = true;
+    for (const auto& k : kept) apart = apart && normalised_distance(x, k, box.lower, box.upper) >= kFlatSpread;
+    if (!apart) continue;
+    kept.push_back(x);
+    what->alternatives.push_back(evaluation_id(i));
+    link(s, i, what);
+  }
+  // The best so far of each iteration, the distinct ones, then thinned evenly.
+  std::vector<std::size_t> best;
+  for (const PsoIteration& h : s.pso.history)
+    for (std::size_t i = 0; i < s.evaluations.size(); ++i)
+      if (s.evaluations[i].objective == h.best) {
+        if (best.empty() || best.back() != i) best.push_back(i);
+        break;
+      }
+  const std::size_t n = best.size(), keep = std::min(n, kHistoryLinks);
+  for (std::size_t k = 0; k < keep; ++k) link(s, best[keep < 2 ? n - 1 : k * (n - 1) / (keep - 1)], what);
+}
+
+}  // namespace absorber
