@@ -78,6 +78,8 @@ void evaluation_designs(const CsvTable& ev, const std::vector<std::string>& vars
       std::string v = num(std::stod(row[static_cast<std::size_t>(k)]), "%.5g");
       if (std::string(c) == "attenuation_time_s" && ev.column("censored") >= 0 && row[static_cast<std::size_t>(ev.column("censored"))] == "1")
         v = "> " + v + " (censored)";
+      if (std::string(c) == "residual_deflection_m" && ev.column("residual_exact") >= 0 && row[static_cast<std::size_t>(ev.column("residual_exact"))] == "0")
+        v += " (not measured: the run stopped early)";
       rows.push_back({c, v});
     }
     const std::string id = eval_id(row[0]);
@@ -138,7 +140,9 @@ void alternatives_table(const RunFacts& f, const CsvTable& ev, const json& alter
     for (const auto& v : vars) row.push_back(field(v).empty() ? "-" : num(std::stod(field(v)), "%.5g"));
     for (const auto& c : results) {
       const bool censored = c == results[0] && field("censored") == "1";  // a lower bound, as the panel prints it
-      row.push_back(field(c).empty() ? "-" : (censored ? "> " : "") + num(std::stod(field(c)), "%.5g") + (censored ? " (censored)" : ""));
+      const bool stopped = c == "residual_deflection_m" && field("residual_exact") == "0";  // the run stopped once settled
+      row.push_back(field(c).empty() ? "-" : (censored ? "> " : "") + num(std::stod(field(c)), "%.5g") + (censored ? " (censored)" : "") +
+                                                 (stopped ? " (not measured)" : ""));
     }
     rows.push_back(row);
     ids.push_back(id);

@@ -146,7 +146,7 @@
       : '<p class="note">Its response was not precomputed for this page.</p>';
     if (d.sheet) {
       h += '<h3>Build sheet</h3>' + table('selected-sheet', 'sheet');
-      if (d.sheet_warnings && d.sheet_warnings.length) h += '<ul class="warnings">' + d.sheet_warnings.map((w) => '<li>' + esc(w) + '</li>').join('') + '</ul>';
+      if (d.sheet_warnings && d.sheet_warnings.length) h += '<ul class="warnings">' + d.sheet_warnings.map((w) => '<li>' + (two ? 'This design: ' : '') + esc(w) + '</li>').join('') + '</ul>';
     } else if (ref) {  // an optimisation's page: the linked designs have one
       h += '<p class="note">Its build sheet was not computed for this page (the designs with a precomputed response have one).</p>';
     }
