@@ -17,7 +17,13 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   rec.record = true;
   out.uncontrolled = simulate(model, ws, std::nullopt, rec);
   out.impact_time_s = model.scenario().impact.time_s;
-  for (const auto& [id, d] : what.linked) out.linked.emplace_back(id, simulate(model, ws, d, rec));
+  for (const auto& [id, d] : what.linked) {
+    out.linked.emplace_back(id, simulate(model, ws, d, rec));
+    const SimulationResult& r = out.linked.back().second;
+    if (r.ok) out.linked_build_sheets.push_back(families::of(d).build_sheet(model, d, r.metrics.max_abs_beta_rad, r.k22_N_m_per_rad, what.torque_limit_N_m));
+    else out.linked_build_sheets.emplace_back();
+  }
+  out.alternatives = what.alternatives;
   if (!design) return out;
   out.has_design = true;
   if (what.design_response) out.design_response = simulate(model, ws, design, rec);

@@ -11,6 +11,7 @@
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/model/model.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber {
 
@@ -21,6 +22,10 @@ struct ReportRunsRequest {
   // Designs the page links to (a front's members, the optimum's neighbours), by the page's id:
   // each one's recorded response, so that selecting it shows how it decays.
   std::vector<std::pair<std::string, AbsorberDesign>> linked;
+  // The ids of `linked` the page lists as the designs to compare with the optimum.
+  std::vector<std::string> alternatives;
+  // The search's torque limit, for the linked designs' build sheets (their warnings).
+  std::optional<double> torque_limit_N_m;
 };
 
 struct ReportRuns {
@@ -34,6 +39,10 @@ struct ReportRuns {
   std::vector<std::pair<double, SimulationResult>> beta0_rows;  // (beta0_rad, run), in order
   std::vector<std::string> beta0_notes;  // the points left out, and why
   std::vector<std::pair<std::string, SimulationResult>> linked;  // recorded, in the request's order
+  // Each linked design's build sheet (its family's, from its recorded run: the largest swing and
+  // k22 it ran with), in the same order; none for a run that failed.
+  std::vector<std::optional<families::BuildSheet>> linked_build_sheets;
+  std::vector<std::string> alternatives;  // the request's
 };
 
 ReportRuns run_report_simulations(const Model& model, const std::optional<AbsorberDesign>& design,
