@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "absorber/search/landscape.hpp"
 #include "absorber/search/optimize.hpp"
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "report/landscape_report.hpp"
 
 using namespace absorber;
@@ -66,6 +68,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory (default landscape/)");
   app.add_option("--model", model, "paper or exact (default: the file's, else exact)");
   app.add_option("--threads", threads, "simulation threads (default: all cores)");
+  bool quiet = false;
+  app.add_flag("--quiet", quiet, "no progress output");
   std::string export_format;
   app.add_option("--export-figures", export_format, "also the figures at print quality (svg, pdf or png, by gnuplot) in OUT/figures/");
   if (const int status = cli::parse_command_line(app, "absorber-landscape", argc, argv); status >= 0) return status;
@@ -110,9 +114,22 @@ int main(int argc, char** argv) {
     LandscapeOptions lo;
     lo.threads = threads;
     lo.objective = p.options.objective;
+    // Progress per phase of runs (the map, the scans, the neighbours), the runs counted across them.
+    cli::Progress bar(quiet);
+    long runs_before = 0;
+    const auto phase = [&](const char* name) {
+      return [&bar, &runs_before, name](long done, long total) {
+        bar({name, static_cast<int>(done), static_cast<int>(total), std::nan(""), runs_before + done});
+        if (done == total) runs_before += total;
+      };
+    };
+    lo.progress = phase("map");
     run.grid = landscape_grid(m, b, run.center, std::min(ia, ib), std::max(ia, ib), grid, lo);
+    lo.progress = phase("scans");
     run.scans = scans_through(m, b, run.center, lo);
+    lo.progress = phase("neighbours");
     run.robustness = local_robustness(m, b, run.center, lo);
+    bar.finish();
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const ReportOutcome rep = write_landscape(out_dir, m, run, "gnuplot", export_format);
     if (!rep.note.empty()) std::cerr << "absorber-landscape: report: " << rep.note << "\n";

@@ -504,6 +504,22 @@ TEST(LandscapeCli, BadFlagsExitTwoAndASmallGridWritesItsFiles) {
   EXPECT_EQ(j.at("grid").at("failed_or_rejected"), 0);
   EXPECT_EQ(j.at("local_robustness").at("neighbours"), 24);
   EXPECT_TRUE(fs::exists(d / "o" / "report.html"));
+  // Progress off a terminal: each phase's last line counts its runs, the runs added up across
+  // phases (the grid's 2 x 2; the scans' points, scans.csv's rows; the centre and its 24
+  // neighbours), and no objective is claimed for runs that have none.
+  long scan_points = 0;
+  {
+    std::ifstream sc(d / "o" / "scans.csv");
+    for (std::string row; std::getline(sc, row);) scan_points += row.empty() ? 0 : 1;
+    --scan_points;  // the header
+  }
+  ASSERT_GT(scan_points, 0);
+  EXPECT_NE(r.output.find("map 4/4: 4 evaluations"), std::string::npos) << r.output;
+  const std::string scans = "scans " + std::to_string(scan_points) + "/" + std::to_string(scan_points) + ": " +
+                            std::to_string(4 + scan_points) + " evaluations";
+  EXPECT_NE(r.output.find(scans), std::string::npos) << scans << "\n" << r.output;
+  EXPECT_NE(r.output.find("neighbours 25/25: " + std::to_string(4 + scan_points + 25) + " evaluations"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("best t_a"), std::string::npos) << r.output;
   fs::remove_all(d);
 }
 

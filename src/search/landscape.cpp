@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "absorber/search/evaluator.hpp"
 #include "absorber/search/optimize.hpp"
 
 namespace absorber {
@@ -14,14 +15,29 @@ bool is_length(AbsorberFamily family, int k) {
   return n == "r_m" || n == "rc3_m";
 }
 
-// Exact runs of the designs at xs (the family's vectors), in order, on the options' threads.
-std::vector<DesignEvaluation> evaluate_all(const Model& model, const DesignBounds& bounds, const AbsorberDesign& base,
+// Exact runs of the designs at xs (the family's vectors), in order, through the one evaluation
+// interface (evaluator.hpp) on the options' threads; no constraints: a map shows the measures.
+std::vector<DesignEvaluation> evaluate_all(const Model& model, const DesignBounds& bounds,
                                            const std::vector<std::vector<double>>& xs, const LandscapeOptions& o) {
-  std::vector<AbsorberDesign> designs;
-  designs.reserve(xs.size());
-  for (const auto& x : xs) designs.push_back(bounds.to_design(x, base));
-  BatchDesignEvaluator ev(model, std::max(1, std::min<int>(o.threads, static_cast<int>(designs.size()))), {false, o.objective, {}});
-  return ev.evaluate(designs, {});
+  // The executor fills a design's other fields from the model's scenario: every centre is made
+  // that way (bounds.to_design over the scenario's design).
+  SearchModels models;
+  models.nominal = &model;
+  OptimizeOptions opt;
+  opt.bounds = bounds;
+  opt.objective = o.objective;
+  opt.threads = std::max(1, std::min<int>(o.threads, static_cast<int>(xs.size())));
+  const std::unique_ptr<RunEvaluators> ev = make_evaluators(models, opt);
+  std::vector<DesignEvaluation> out;
+  out.reserve(xs.size());
+  const long total = static_cast<long>(xs.size());
+  for (long at = 0; at < total; at += kLandscapeChunk) {
+    const long end = std::min(total, at + kLandscapeChunk);
+    const std::vector<std::vector<double>> chunk(xs.begin() + at, xs.begin() + end);
+    for (DesignEvaluation& e : ev->nominal->evaluate(chunk, RunMode::Exact)) out.push_back(std::move(e));
+    if (o.progress) o.progress(end, total);
+  }
+  return out;
 }
 
 bool usable(const DesignEvaluation& e) { return e.status == EvaluationStatus::Exact; }
@@ -86,7 +102,7 @@ std::vector<Scan1D> scans_through(const Model& model, const DesignBounds& bounds
       }
       scans.push_back(s);
     }
-  const std::vector<DesignEvaluation> e = evaluate_all(model, bounds, center, xs, o);
+  const std::vector<DesignEvaluation> e = evaluate_all(model, bounds, xs, o);
   std::size_t at = 0;
   for (Scan1D& s : scans)
     for (std::size_t i = 0; i < s.x.size(); ++i) s.points.push_back(e[at++]);
@@ -111,7 +127,7 @@ LocalRobustness local_robustness(const Model& model, const DesignBounds& bounds,
     for (int k = 0; k < 4; ++k) x[static_cast<std::size_t>(k)] += ((corner >> k) & 1 ? 1.0 : -1.0) * h[k];
     xs.push_back(x);
   }
-  std::vector<DesignEvaluation> e = evaluate_all(model, bounds, center, xs, o);
+  std::vector<DesignEvaluation> e = evaluate_all(model, bounds, xs, o);
   LocalRobustness r;
   const DesignEvaluation self = e.front();
   r.neighbours.assign(e.begin() + 1, e.end());
@@ -159,7 +175,7 @@ Landscape2D landscape_grid(const Model& model, const DesignBounds& bounds, const
       x[static_cast<std::size_t>(b)] = v;
       xs.push_back(x);
     }
-  g.points = evaluate_all(model, bounds, center, xs, o);
+  g.points = evaluate_all(model, bounds, xs, o);
   return g;
 }
 

@@ -4,6 +4,7 @@
 // nearest jump of t_a is found), a 2-D grid over two variables (absorber-landscape), and the local
 // robustness of a design (its neighbours within manufacturing tolerances). Every point keeps all
 // three measures (t_a, the envelope's time, the decay integral) whatever the search minimised.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,7 +20,11 @@ struct LandscapeOptions {
   ObjectiveKind objective = ObjectiveKind::AttenuationTime;
   int coarse_points = 17;  // a scan over the whole range of each variable (0: none)
   int fine_points = 21;    // and one over +-5 local steps (local_step()) around the design
+  // Called as the runs of one call finish (runs done, runs in the call), from the calling thread:
+  // a map is run in chunks of kLandscapeChunk designs so that a long one reports as it goes.
+  std::function<void(long done, long total)> progress;
 };
+inline constexpr long kLandscapeChunk = 64;
 
 // The local step of variable k of a family: 1 mm for lengths (r_m, rc3_m), 1 % of the value for
 // the others (masses, dampers, ratios, k3): a manufacturing tolerance, not a search setting.
