@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -83,21 +84,35 @@ std::vector<RunRequest> decode(const std::vector<double>& flat) {
   return requests;
 }
 
-// This rank's share (i % size == rank), run and packed in index order.
-std::vector<char> run_share(LocalRunner& local, const std::vector<RunRequest>& requests, int rank, int size) {
-  std::vector<DesignEvaluation> mine;
+// The batch is handed out in chunks on request (guided self-scheduling: each chunk is
+// ceil(remaining / (2 size)) runs), because the runs vary 5-50 fold (early stops) and a fixed
+// split waits for the slowest rank at every batch. Each worker holds two chunks at a time, so it
+// computes while rank 0, which works too, is busy with its own chunk; a worker's result for a
+// chunk asks for its next one, and an empty chunk ends its batch. Which rank ran a request
+// changes none of its numbers (results are placed by index).
+constexpr std::uint64_t kEndOfWork = UINT64_MAX;  // no batch has that many runs
+constexpr int kTagWork = 1, kTagResult = 2;
+constexpr int kChunksAhead = 2;
+
+std::size_t guided_chunk(std::size_t remaining, int size) {
+  const std::size_t d = 2 * static_cast<std::size_t>(size);
+  return std::max<std::size_t>(1, (remaining + d - 1) / d);
+}
+
+// Requests [begin, end) run on this rank's threads, packed in index order.
+std::vector<char> run_chunk(LocalRunner& local, const std::vector<RunRequest>& requests, std::size_t begin, std::size_t end, int rank) {
+  const std::vector<RunRequest> chunk(requests.begin() + static_cast<std::ptrdiff_t>(begin), requests.begin() + static_cast<std::ptrdiff_t>(end));
+  std::vector<DesignEvaluation> done;
   try {
-    local.run(requests, static_cast<std::size_t>(rank), static_cast<std::size_t>(size), mine);
+    local.run(chunk, 0, 1, done);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "absorber-opt: rank %d: %s\n", rank, e.what());  // std::cerr is muted on workers
     MPI_Abort(MPI_COMM_WORLD, 4);
   }
   std::vector<char> bytes;
-  for (std::size_t i = static_cast<std::size_t>(rank); i < requests.size(); i += static_cast<std::size_t>(size)) pack(bytes, mine[i]);
+  for (const DesignEvaluation& e : done) pack(bytes, e);
   return bytes;
 }
-
-constexpr std::uint64_t kEndOfWork = UINT64_MAX;  // no batch has that many runs
 
 }  // namespace
 
@@ -120,25 +135,57 @@ std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& reque
   MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   std::vector<double> flat = encode(requests);
   MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  const std::vector<char> bytes = run_share(local_, requests, 0, size_);
-  int count = static_cast<int>(bytes.size());
-  std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  int total = 0;
-  for (int r = 0; r < size_; ++r) {
-    offsets[static_cast<std::size_t>(r)] = total;
-    total += counts[static_cast<std::size_t>(r)];
-  }
-  std::vector<char> all(static_cast<std::size_t>(total));
-  MPI_Gatherv(bytes.data(), count, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
-  for (int r = 0; r < size_; ++r)  // request i runs on rank i % size
-    runs_per_rank_[static_cast<std::size_t>(r)] += static_cast<long>((requests.size() + static_cast<std::size_t>(size_ - 1 - r)) / static_cast<std::size_t>(size_));
   std::vector<DesignEvaluation> out(requests.size());
   const AbsorberDesign& base = models_.nominal->scenario().absorber.design;
-  for (int r = 0; r < size_; ++r) {
-    const char* p = all.data() + offsets[static_cast<std::size_t>(r)];
-    for (std::size_t i = static_cast<std::size_t>(r); i < requests.size(); i += static_cast<std::size_t>(size_))
-      out[i] = unpack(p, options_.bounds.to_design(requests[i].x, base));
+  const auto place = [&](const char* p, std::size_t begin, std::size_t end, int rank) {
+    for (std::size_t i = begin; i < end; ++i) out[i] = unpack(p, options_.bounds.to_design(requests[i].x, base));
+    runs_per_rank_[static_cast<std::size_t>(rank)] += static_cast<long>(end - begin);
+  };
+  std::size_t next = 0;
+  std::vector<int> held(static_cast<std::size_t>(size_), 0);  // chunks a worker holds
+  int finished = 0;                                            // workers sent their empty chunk
+  const auto hand_out = [&](int w) {  // the next chunk to worker w, or its end of the batch
+    std::uint64_t range[2] = {next, next};
+    if (next < requests.size()) {
+      range[1] = next + guided_chunk(requests.size() - next, size_);
+      next = range[1];
+      ++held[static_cast<std::size_t>(w)];
+    } else if (held[static_cast<std::size_t>(w)] > 0) {
+      return;  // its end comes after its last result
+    } else {
+      ++finished;
+    }
+    MPI_Send(range, 2, MPI_UINT64_T, w, kTagWork, MPI_COMM_WORLD);
+  };
+  for (int k = 0; k < kChunksAhead; ++k)
+    for (int w = 1; w < size_; ++w)
+      if (k == 0 || next < requests.size()) hand_out(w);
+  const auto receive = [&](const MPI_Status& st) {  // a worker's result, then its next chunk
+    int count = 0;
+    MPI_Get_count(&st, MPI_CHAR, &count);
+    std::vector<char> msg(static_cast<std::size_t>(count));
+    MPI_Recv(msg.data(), count, MPI_CHAR, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    std::uint64_t range[2];
+    std::memcpy(range, msg.data(), sizeof range);
+    place(msg.data() + sizeof range, range[0], range[1], st.MPI_SOURCE);
+    --held[static_cast<std::size_t>(st.MPI_SOURCE)];
+    hand_out(st.MPI_SOURCE);
+  };
+  for (;;) {
+    int flag = 1;
+    MPI_Status st;
+    while (MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st), flag) receive(st);
+    if (next < requests.size()) {  // rank 0's own chunk
+      const std::size_t begin = next, end = next + guided_chunk(requests.size() - next, size_);
+      next = end;
+      const std::vector<char> bytes = run_chunk(local_, requests, begin, end, 0);
+      place(bytes.data(), begin, end, 0);
+    } else if (finished < size_ - 1) {
+      MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &st);
+      receive(st);
+    } else {
+      break;
+    }
   }
   return out;
 }
@@ -151,6 +198,7 @@ void Executor::stop() {
 }
 
 void serve(const SearchModels& models, const OptimizeOptions& options, int rank, int size) {
+  (void)size;
   LocalRunner local(models, options);
   for (;;) {
     std::uint64_t n = 0;
@@ -158,10 +206,22 @@ void serve(const SearchModels& models, const OptimizeOptions& options, int rank,
     if (n == kEndOfWork) return;
     std::vector<double> flat(n * kValuesPerRequest);
     MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    const std::vector<char> bytes = run_share(local, decode(flat), rank, size);
-    int count = static_cast<int>(bytes.size());
-    MPI_Gather(&count, 1, MPI_INT, nullptr, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    MPI_Gatherv(bytes.data(), count, MPI_CHAR, nullptr, nullptr, nullptr, MPI_CHAR, 0, MPI_COMM_WORLD);
+    const std::vector<RunRequest> requests = decode(flat);
+    std::vector<char> sending;  // the result in flight (its buffer lives until the send completes)
+    MPI_Request pending = MPI_REQUEST_NULL;
+    for (;;) {
+      std::uint64_t range[2];
+      MPI_Recv(range, 2, MPI_UINT64_T, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (range[0] == range[1]) break;
+      std::vector<char> msg(sizeof range);
+      std::memcpy(msg.data(), range, sizeof range);
+      const std::vector<char> bytes = run_chunk(local, requests, range[0], range[1], rank);
+      msg.insert(msg.end(), bytes.begin(), bytes.end());
+      MPI_Wait(&pending, MPI_STATUS_IGNORE);
+      sending = std::move(msg);
+      MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD, &pending);
+    }
+    MPI_Wait(&pending, MPI_STATUS_IGNORE);
   }
 }
 

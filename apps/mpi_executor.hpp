@@ -1,8 +1,9 @@
 #pragma once
 // The MPI batch executor of absorber-opt (issue 16), built when CMake finds MPI. Under mpirun,
-// rank 0 runs the search and writes every file; each batch's runs are broadcast, every rank
-// (rank 0 too) runs the requests i with i % size == rank on its OpenMP threads (LocalRunner), and
-// the results are gathered back to rank 0 in request order: the same numbers as a threaded run.
+// rank 0 runs the search and writes every file; each batch's runs are broadcast and handed out in
+// chunks on request (guided: ceil(remaining / (2 size)) runs, two held by each worker at a time),
+// every rank (rank 0 too) running its chunks on its OpenMP threads (LocalRunner); the results are
+// placed by request index on rank 0: the same numbers as a threaded run, whichever rank ran them.
 // A failed simulation comes back as a failed evaluation (counted as ever); a rank that dies ends
 // the job through Open MPI's fatal error handler (mpirun names the rank), never a hang.
 #include <memory>
@@ -34,7 +35,7 @@ class Executor : public RunExecutor {
   ~Executor() override;
   std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override;
   void stop();
-  // How many runs each rank made so far (request i of a batch runs on rank i % size).
+  // How many runs each rank made so far.
   const std::vector<long>& runs_per_rank() const { return runs_per_rank_; }
 
  private:

@@ -3,9 +3,10 @@
 # threaded run's optimum.json (timings and thread count aside) and evaluations.csv (and, for the
 # multi-objective search, pareto.csv: its archive) bit for bit, for a nominal, a robust and a
 # multi-objective search. Reference: the threaded run (an invariant of the executor: where a run
-# happens changes no number). And the work is shared: rank 1 makes at least its round-robin share
-# of every search batch (swarm x (iterations + 1) / 2 runs), which a search evaluating on rank 0
-# alone (0 runs on rank 1) fails.
+# happens changes no number). And the work is shared: the batches are handed out in guided chunks
+# (ceil(remaining / (2 ranks)) each) and a worker holds two at a time, so rank 1 makes at least the
+# first two chunks of every search batch (the closed form below), which a search evaluating on
+# rank 0 alone (0 runs on rank 1) fails.
 set -euo pipefail
 B=$1 S=$2
 OPT=$B/absorber-opt
@@ -22,8 +23,10 @@ bounds = json.load(open(sys.argv[3]))
 runs = [int(n) for n in re.search(r"MPI: runs per rank:((?: \d+)+)", open(sys.argv[4]).read()).group(1).split()]
 pso = bounds["pso"]
 per_design = bounds.get("uncertainty", {}).get("samples", 1)
-share = pso["swarm_size"] // 2 * (pso["iterations"] + 1) * per_design
-assert len(runs) == 2 and runs[1] >= share, f"rank 1 made {runs[1]} runs, fewer than its share {share} of the search's batches"
+n = pso["swarm_size"] * per_design  # the runs of one search batch
+first = -(-n // 4)
+share = (first + -(-(n - first) // 4)) * (pso["iterations"] + 1)
+assert len(runs) == 2 and runs[1] >= share, f"rank 1 made {runs[1]} runs, fewer than its first two chunks {share} of the search's batches"
 a, b = (json.load(open(d + "/optimum.json")) for d in sys.argv[1:3])
 for j in (a, b):
     j.pop("wall_time_s"); j.pop("threads")
