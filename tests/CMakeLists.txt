@@ -88,6 +88,12 @@ foreach(mode interrupt disk-full corrupt)
     endif()
   endforeach()
 endforeach()
+if(MPI_CXX_FOUND AND MPIRUN)
+  # A worker rank killed under mpirun: the job ends, and its checkpoint resumes on threads.
+  add_test(NAME Faults.rank-kill.robust
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py rank-kill robust $<TARGET_FILE:absorber-opt> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Faults.rank-kill.robust PROPERTIES TIMEOUT 300)
+endif()
 
 # find_package(absorber) from a separate project after cmake --install.
 add_test(NAME Install.ConsumerProjectBuildsAndRuns

@@ -9,6 +9,10 @@ usage: fault_injection.py MODE PROBLEM ABSORBER_OPT SOURCE_DIR
                       file where the checkpoint's directory should be: exit 2 before any search
            corrupt    a checkpoint with bytes changed or cut at seeded places: exit 2 naming
                       --resume and why, never a crash
+           rank-kill  under `mpirun -np 2`, worker rank 1 killed (SIGKILL) once the first checkpoint
+                      is written: the job ends within seconds, mpirun naming the rank; the checkpoint
+                      resumed on one process with another thread count ends with the uninterrupted
+                      (threaded) run's files
   PROBLEM  nominal (two restarts), robust (robust search, then its nominal companion search) or
            multi (multi-objective search)
 The reference of every comparison is the uninterrupted run's output files (timing fields aside),
@@ -226,11 +230,65 @@ def corrupt(work, bounds):
     return failures
 
 
+def mpi_rank_pids(out_dir, rank):
+    """The processes of our absorber-opt run (by its --out) that are MPI rank `rank`."""
+    pids = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            cmd = open("/proc/%s/cmdline" % pid, "rb").read().split(b"\0")
+            env = open("/proc/%s/environ" % pid, "rb").read().split(b"\0")
+        except OSError:
+            continue
+        if os.path.basename(cmd[0]) == b"absorber-opt" and out_dir.encode() in cmd and ("OMPI_COMM_WORLD_RANK=%d" % rank).encode() in env:
+            pids.append(int(pid))
+    return pids
+
+
+def rank_kill(work, bounds):
+    reference(work, bounds)
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    out, ck = os.path.join(work, "a"), os.path.join(work, "ck.json")
+    p = subprocess.Popen(["mpirun", "-np", "2", "--oversubscribe", OPT, "--threads", "1", "--quiet", "--no-report", "--bounds", bounds,
+                          "--out", out, "--checkpoint", ck], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                         text=True, errors="replace", env=env)
+    failures = []
+    deadline = time.time() + 120
+    while not os.path.exists(ck) and p.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    victims = mpi_rank_pids(out, 1)
+    if p.poll() is not None or not victims:
+        p.kill()
+        return ["no worker rank to kill (mpirun exit %s, checkpoint %s): %s" % (p.poll(), os.path.exists(ck), p.communicate()[0][-300:])]
+    killed = time.time()
+    for pid in victims:
+        os.kill(pid, signal.SIGKILL)
+    try:
+        log, _ = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        return ["the job still ran 30 s after rank 1 was killed: a hang"]
+    ended = time.time() - killed
+    print("rank 1 killed at %s: mpirun exit %d after %.2f s: %s" % (phase_of(ck), p.returncode, ended, " ".join(log.split())[-200:]))
+    if p.returncode == 0:
+        failures.append("mpirun exit 0 after a rank was killed")
+    if ended > 10:
+        failures.append("the job took %.1f s to end after rank 1 died (want seconds)" % ended)
+    if not re.search(r"rank 1\b", log):
+        failures.append("mpirun's message does not name rank 1: " + log[-300:])
+    r = run(["--bounds", bounds, "--out", os.path.join(work, "r"), "--resume", ck])  # one process, 2 threads
+    bad = differences(os.path.join(work, "ref"), os.path.join(work, "r")) if r.returncode == 0 else ["exit %d: %s" % (r.returncode, r.stderr[-300:])]
+    if bad:
+        failures.append("the checkpoint of the killed job resumed on threads differs: %s" % bad)
+    else:
+        print("resumed on one process x 2 threads: the uninterrupted run's files")
+    return failures
+
+
 def main():
     work = tempfile.mkdtemp(prefix="absorber-faults-")
     try:
         bounds = problem_file(work)
-        failures = {"interrupt": interrupt, "disk-full": disk_full, "corrupt": corrupt}[MODE](work, bounds)
+        failures = {"interrupt": interrupt, "disk-full": disk_full, "corrupt": corrupt, "rank-kill": rank_kill}[MODE](work, bounds)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     for f in failures:
