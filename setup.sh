@@ -109,15 +109,16 @@ case "${1:-}" in
     ;;
   sanitize)
     # The whole suite but the benchmark smoke run, the install test (neither exercises new code
-    # paths; the install test builds a second project), the mpirun test (Open MPI's own
-    # start-up allocations read as leaks to LeakSanitizer) and the browser test (Chromium's own
-    # memory is not ours to check; check_report.py covers the pages' writers under the sanitizers).
+    # paths; the install test builds a second project), the mpirun tests (Open MPI's own
+    # start-up allocations read as leaks to LeakSanitizer: the MPI test and the rank-kill fault
+    # test) and the browser test (Chromium's own memory is not ours to check; check_report.py
+    # covers the pages' writers under the sanitizers).
     # Any sanitizer report fails the test.
     install_missing
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DABSORBER_SANITIZE=ON -DABSORBER_BUILD_BENCH=OFF
     cmake --build build-asan -j"$(nproc)"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Install\.|Bench\.|Mpi\.|Browser\.'
+      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Install\.|Bench\.|Mpi\.|Faults\.rank-kill|Browser\.'
     ;;
   fuzz)
     install_missing
