@@ -69,6 +69,7 @@ add_library(absorber
   # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)
   src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
+  src/analysis/effective_damping.cpp
   src/analysis/reproduction.cpp
   src/analysis/report_runs.cpp
   # search: PSO, polish, the objective, batch evaluators, fronts
