@@ -70,6 +70,7 @@ add_library(absorber
   src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
   src/analysis/effective_damping.cpp
+  src/analysis/frequency_response.cpp
   src/analysis/reproduction.cpp
   src/analysis/report_runs.cpp
   # search: PSO, polish, the objective, batch evaluators, fronts

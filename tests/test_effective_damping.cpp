@@ -4,7 +4,9 @@
 //    ratio of an envelope, -A'/(w A) = b / (w A), rising as the amplitude falls;
 //  - a mode that does not decay: zeta = 0;
 //  - the bare arm of the exact model (one mode) at link damping 0.005: the linear limit of the
-//    model, whose modal damping is that ratio by construction (an invariant of the model).
+//    model, whose modal damping is that ratio by construction (an invariant of the model);
+//  - the TMD's linear frequency response (frequency_response.cpp): Den Hartog's fixed points
+//    (J. P. Den Hartog, Mechanical Vibrations, 4th ed., Sec 3.3), the bare arm's 1 / |1 - g^2|.
 // The synthetic signals are sampled as the recorder samples: 32 samples a period from t = 0.
 #include <gtest/gtest.h>
 
@@ -13,6 +15,8 @@
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/analysis/effective_damping.hpp"
+#include "absorber/analysis/frequency_response.hpp"
+#include "absorber/model/coefficients.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/dynamics/simulate.hpp"
 
@@ -149,6 +153,56 @@ TEST(EffectiveDamping, BareArmOfTheExactModelHasItsLinkDampingAtEveryAmplitude) 
   // From the impact's amplitude (centimetres) over the decay the run holds.
   EXPECT_GT(c.points.front().amplitude_m, 3.0 * c.points.back().amplitude_m);
   for (const DampingPoint& p : c.points) EXPECT_NEAR(p.zeta_eff, 0.005, 0.02 * 0.005) << "at " << p.amplitude_m << " m, t " << p.time_s;
+}
+
+// For a primary mode of modal mass M and a TMD of mass m at a point of mode-shape value u(r):
+// mu = m u(r)^2 / M, and the fixed points' frequencies (over the primary's) solve
+//   g^4 - 2 g^2 (1 + f^2 + mu f^2) / (2 + mu) + 2 f^2 / (2 + mu) = 0,
+// where every damping's curve has the amplitude of the locked system (c -> infinity),
+// 1 / |1 - g^2 (1 + mu)|; at f = 1 / (1 + mu) both are sqrt(1 + 2 / mu).
+TEST(FrequencyResponse, TmdCurvesPassThroughDenHartogsFixedPoints) {
+  Scenario s = default_scenario();
+  s.model = "paper";
+  s.motion = MotionKind::None;
+  s.arm.link_damping_ratio = 0.0;  // Den Hartog's primary is undamped
+  s.arm.modal_damping_ratios.clear();
+  const Model m = build_model(s);
+  const double r = 0.9 * s.arm.l2_m, mass = 0.05;
+  const Coefficients arm = compute_coefficients(m, std::nullopt);
+  const double u = m.mode().u(r), mu = mass * u * u / arm.m11_kg;
+  for (double f : {1.0 / (1.0 + mu), 0.9}) {
+    SCOPED_TRACE("f = " + std::to_string(f));
+    const double p = 2.0 * (1.0 + f * f + mu * f * f) / (2.0 + mu), q = 2.0 * f * f / (2.0 + mu);
+    const double g1 = std::sqrt(0.5 * p - std::sqrt(0.25 * p * p - q)), g2 = std::sqrt(0.5 * p + std::sqrt(0.25 * p * p - q));
+    const std::array<FixedPoint, 2> code = den_hartog_fixed_points(mu, f);
+    EXPECT_NEAR(code[0].frequency_ratio, g1, 1e-12);
+    EXPECT_NEAR(code[1].frequency_ratio, g2, 1e-12);
+    std::vector<std::vector<double>> curves;
+    FrequencyResponse last;
+    for (double zeta : {0.02, 0.1, 0.5}) {
+      AbsorberDesign d;
+      d.family = AbsorberFamily::Tmd;
+      d.point.m_kg = mass;
+      d.point.r_m = r;
+      d.point.frequency_ratio = f;
+      d.point.damping_ratio = zeta;
+      last = tip_frequency_response(m, d, {g1, g2, 0.5, 1.5});
+      ASSERT_TRUE(last.ok) << last.failure;
+      curves.push_back(last.with_absorber);
+    }
+    for (int i = 0; i < 2; ++i) {
+      const double g = i == 0 ? g1 : g2, locked = 1.0 / std::abs(1.0 - g * g * (1.0 + mu));
+      for (const auto& c : curves) EXPECT_NEAR(c[i], locked, 1e-4 * locked) << "fixed point " << i + 1 << " at g = " << g;
+      if (f != 0.9) EXPECT_NEAR(curves[0][i], std::sqrt(1.0 + 2.0 / mu), 1e-4 * std::sqrt(1.0 + 2.0 / mu));
+    }
+    // Away from them the damping matters (the test can tell curves apart).
+    EXPECT_GT(std::abs(curves[0][3] - curves[2][3]), 1e-3 * curves[2][3]);
+    // The bare arm: an undamped mode, 1 / |1 - g^2|.
+    for (std::size_t i = 0; i < last.frequency_ratio.size(); ++i) {
+      const double g = last.frequency_ratio[i];
+      EXPECT_NEAR(last.bare_arm[i], 1.0 / std::abs(1.0 - g * g), 1e-6 / std::abs(1.0 - g * g));
+    }
+  }
 }
 
 }  // namespace
