@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     if (!quiet) {
       std::cout << comparison_markdown(r);
       std::cout << "files in " << out_dir << "/: comparison.json, comparison.md, impact_sweep.csv, payload_sweep.csv, "
-                   "mass_sweep.csv, energy_share.csv, "
+                   "mass_sweep.csv, energy_share.csv, damping_vs_amplitude.csv, linear_frequency_response.csv, "
                 << (o.link_damping_ratios.empty() ? "" : "damping_sweep.csv, ") << (budget_sweep ? "budget_sweep.csv, " : "") << "report.html\n";
     }
     return 0;

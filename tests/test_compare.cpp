@@ -2,7 +2,8 @@
 // horizon, swarm 4, 2 iterations, 5 polish steps. References: invariants of the study itself
 // (a sweep point that is the design case reproduces the optimum; the built absorber is the tuned
 // one), the TMD's linearity (its relative decay does not depend on the impact level), and the
-// energy balance (a damper cannot take more than the input).
+// energy balance (a damper cannot take more than the input), and an undamped bare arm's link mode
+// keeping its energy (zeta_eff ~ 0 at every amplitude).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,15 +84,48 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
   EXPECT_TRUE(r.rod_activation->failure.empty()) << r.rod_activation->failure;
   EXPECT_GT(r.rod_activation->threshold_m, 0.0);
   const std::vector<std::string> f = comparison_findings(r);
-  ASSERT_EQ(f.size(), 4u);
+  ASSERT_EQ(f.size(), 6u);  // impact, payload, mass, energy, damping against amplitude, linear response
   EXPECT_NE(f[0].find("fastest is"), std::string::npos);
+  EXPECT_EQ(f[4].rfind("Damping against amplitude", 0), 0u) << f[4];
+  EXPECT_EQ(f[5].rfind("Linear frequency response", 0), 0u) << f[5];
+
+  // The TMD's linear frequency response in the exact model on the undamped link of paper.json:
+  // every damping's curve passes through Den Hartog's fixed points, whose amplitude is that of the
+  // locked system, 1 / |1 - g^2 (1 + mu)| (Den Hartog, Mechanical Vibrations, Sec 3.3).
+  ASSERT_TRUE(r.families[1].linear_response.has_value());
+  const LinearResponse& lin = *r.families[1].linear_response;
+  ASSERT_TRUE(lin.curve.ok) << lin.curve.failure;
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_NEAR(lin.measured[i], lin.den_hartog[i].amplitude, 1e-3 * lin.den_hartog[i].amplitude) << "fixed point " << i + 1;
+  EXPECT_FALSE(r.families[2].linear_response.has_value());  // the nes has no linear spring
+
+  // Damping against amplitude. The bare arm of paper.json has no damper at all (link damping 0):
+  // its link mode keeps its energy, so zeta_eff ~ 0 at every amplitude (the joints' work on the
+  // arm is ~1e-9 of the impact's), and the run ends before any floor.
+  const EffectiveDampingCurve& bare = r.bare_arm_amplitude_damping;
+  ASSERT_GT(bare.points.size(), 100u) << bare.note;
+  EXPECT_FALSE(bare.reached_floor);
+  for (const DampingPoint& p : bare.points) EXPECT_NEAR(p.zeta_eff, 0.0, 1e-4) << "bare arm at " << p.amplitude_m << " m";
+  std::size_t windows = bare.points.size();
+  for (const FamilyComparison& fc : r.families) {
+    SCOPED_TRACE(to_string(fc.family));
+    ASSERT_FALSE(fc.amplitude_damping.points.empty()) << fc.amplitude_damping.note;
+    // Each optimum's damper takes more than half the impact's energy (above): the link mode's
+    // energy falls over the curve, so its windows' damping is positive on average.
+    const auto& pts = fc.amplitude_damping.points;
+    EXPECT_LT(pts.back().energy_J, pts.front().energy_J);
+    double sum = 0.0;
+    for (const DampingPoint& p : pts) sum += p.zeta_eff;
+    EXPECT_GT(sum, 0.0);
+    windows += fc.amplitude_damping.points.size();
+  }
 
   // The files: every number written, nothing as NaN.
   const std::filesystem::path d = std::filesystem::temp_directory_path() / ("absorber-compare-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   write_comparison(d.string(), r);
   for (const char* name : {"comparison.json", "comparison.md", "impact_sweep.csv", "payload_sweep.csv", "mass_sweep.csv",
-                           "energy_share.csv", "report.html"}) {
+                           "energy_share.csv", "damping_vs_amplitude.csv", "linear_frequency_response.csv", "report.html"}) {
     std::ifstream in(d / name);
     ASSERT_TRUE(in) << name;
     std::stringstream ss;
@@ -102,6 +136,17 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "comparison.json"));
   EXPECT_EQ(j.at("families").size(), families::all().size());
   EXPECT_EQ(j.at("families")[1].at("payload_sweep")[0].at("attenuation_time_s").get<double>(), tmd.payload[0].attenuation_time_s);
+  // damping_vs_amplitude.csv: one row per window of every curve; comparison.json's summaries.
+  std::ifstream csv(d / "damping_vs_amplitude.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "family,time_s,amplitude_m,energy_J,zeta_eff");
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, windows);
+  EXPECT_EQ(j.at("bare_arm").at("damping_vs_amplitude").at("windows").get<std::size_t>(), bare.points.size());
+  EXPECT_EQ(j.at("families")[1].at("damping_vs_amplitude").at("first").at("zeta_eff").get<double>(),
+            tmd.amplitude_damping.points.front().zeta_eff);
   std::filesystem::remove_all(d);
 }
 

@@ -30,15 +30,6 @@ std::string bare_cell(const BareArmPoint& b) {
   if (!b.ok) return "failed";
   return b.bare_arm.censored ? "> " + num(b.bare_arm.attenuation_time_s) + " (censored)" : num(b.bare_arm.attenuation_time_s);
 }
-// t_a, then its ratio to the bare arm's in the same scenario.
-std::string with_ratio(const ComparisonPoint& p) {
-  std::string s = show(p, Measure::Attenuation);
-  if (p.ok && p.infeasible.empty() && p.benefit) {
-    s += " (x" + num(p.benefit->ratio_to_bare_arm) + (p.benefit->bound == "exact" ? "" : ", " + p.benefit->bound) + ")";
-    if (p.benefit->worse_than_bare_arm) s += " **worse than the bare arm**";
-  }
-  return s;
-}
 
 std::string status(const ComparisonPoint& p) {
   if (!p.ok) return "failed";
@@ -229,8 +220,115 @@ std::string budget_sweep_markdown(const ComparisonResult& r) {
   return os.str();
 }
 
+namespace {
+
+// The curves of the comparison: the bare arm's, then each family's in the registry's order.
+std::vector<std::pair<std::string, const EffectiveDampingCurve*>> amplitude_curves(const ComparisonResult& r) {
+  std::vector<std::pair<std::string, const EffectiveDampingCurve*>> c{{"bare-arm", &r.bare_arm_amplitude_damping}};
+  for (const FamilyComparison& fc : r.families) c.push_back({to_string(fc.family), &fc.amplitude_damping});
+  return c;
+}
+
+// "3.1 % at 0.052 m"
+std::string at_text(const DampingPoint& p) { return num(100.0 * p.zeta_eff) + " % at " + num(p.amplitude_m) + " m"; }
+
+}  // namespace
+
+json amplitude_damping_json(const EffectiveDampingCurve& c) { return to_json(c, false); }
+
+std::vector<std::string> amplitude_damping_sentences(const ComparisonResult& r) {
+  std::vector<std::string> out;
+  for (const auto& [name, c] : amplitude_curves(r)) {
+    std::ostringstream os;
+    os << (name == "bare-arm" ? "bare arm" : name) << ": ";
+    if (c->points.empty()) {
+      os << "no damping-against-amplitude curve (" << c->note << ").";
+      out.push_back(os.str());
+      continue;
+    }
+    const auto [lo, hi] = std::minmax_element(c->points.begin(), c->points.end(),
+                                              [](const DampingPoint& a, const DampingPoint& b) { return a.zeta_eff < b.zeta_eff; });
+    os << "zeta_eff " << at_text(c->points.front()) << " (the first window)";
+    for (double f : {0.1, 0.01})
+      if (const std::optional<DampingPoint> p = damping_at_fraction(*c, f)) os << ", " << at_text(*p) << " (" << num(100.0 * f) << " % of it)";
+    os << ", " << at_text(c->points.back()) << " (the last, " << (c->reached_floor ? "at the noise floor" : "where the run ends") << ")"
+       << "; between " << num(100.0 * lo->zeta_eff) << " and " << num(100.0 * hi->zeta_eff) << " % over " << c->points.size() << " windows.";
+    out.push_back(os.str());
+  }
+  return out;
+}
+
+std::string amplitude_damping_markdown(const ComparisonResult& r) {
+  std::ostringstream os;
+  os << "\n## Damping against amplitude\n\nThe link mode's effective damping ratio over the decay of each recorded run at the "
+        "design impact (the cycle-mean energy of the mode, a log decrement over " << r.bare_arm_amplitude_damping.window_cycles
+     << " cycles, windows sliding by one; "
+        "damping_vs_amplitude.csv has every window).\n\n";
+  for (const std::string& s : amplitude_damping_sentences(r)) os << "- " << s << "\n";
+  return os.str();
+}
+
+json linear_response_json(const LinearResponse& l) {
+  json j = {{"mu", l.mu}, {"tuning", l.tuning}, {"ok", l.curve.ok}};
+  if (!l.curve.ok) {
+    j["failure"] = l.curve.failure;
+    return j;
+  }
+  j["omega_primary_rad_s"] = l.curve.omega_primary_rad_s;
+  json fp = json::array();
+  for (std::size_t i = 0; i < 2; ++i)
+    fp.push_back({{"frequency_ratio", l.den_hartog[i].frequency_ratio}, {"den_hartog", l.den_hartog[i].amplitude}, {"measured", l.measured[i]}});
+  j["fixed_points"] = fp;
+  const auto peak = std::max_element(l.curve.with_absorber.begin(), l.curve.with_absorber.end());
+  j["peak"] = {{"frequency_ratio", l.curve.frequency_ratio[static_cast<std::size_t>(peak - l.curve.with_absorber.begin())]}, {"amplitude", *peak}};
+  return j;
+}
+
+std::string linear_response_finding(const ComparisonResult& r) {
+  std::ostringstream os;
+  for (const FamilyComparison& fc : r.families) {
+    if (!fc.linear_response) continue;
+    const LinearResponse& l = *fc.linear_response;
+    os << (os.tellp() > 0 ? " " : "") << to_string(fc.family) << " (mu = " << num(l.mu) << ", tuned to " << num(l.tuning, "%.4g") << "): ";
+    if (!l.curve.ok) {
+      os << "no frequency response (" << l.curve.failure << ").";
+      continue;
+    }
+    const auto peak = std::max_element(l.curve.with_absorber.begin(), l.curve.with_absorber.end());
+    os << "|tip| over the static tip at Den Hartog's fixed points g = " << num(l.den_hartog[0].frequency_ratio, "%.4g") << " and "
+       << num(l.den_hartog[1].frequency_ratio, "%.4g") << " is " << num(l.measured[0], "%.4g") << " and " << num(l.measured[1], "%.4g")
+       << " (predicted " << num(l.den_hartog[0].amplitude, "%.4g") << " and " << num(l.den_hartog[1].amplitude, "%.4g")
+       << (r.scenario.arm.link_damping_ratio > 0.0 || !r.scenario.arm.modal_damping_ratios.empty() ? ", for an undamped link" : "")
+       << "); its peak from g = 0.5 to 1.5 is " << num(*peak, "%.4g") << " at g = "
+       << num(l.curve.frequency_ratio[static_cast<std::size_t>(peak - l.curve.with_absorber.begin())], "%.4g") << ".";
+  }
+  if (os.tellp() <= 0) return "";
+  return "Linear frequency response of the tip (a harmonic force at the impact point, the joints held): " + os.str();
+}
+
 std::vector<std::string> write_axes_csv(const fs::path& dir, const ComparisonResult& r) {
   std::vector<std::string> written;
+  bool linear = false;
+  for (const FamilyComparison& fc : r.families) linear = linear || (fc.linear_response && fc.linear_response->curve.ok);
+  if (linear) {
+    write_file_atomically((dir / "linear_frequency_response.csv").string(), [&](std::ostream& o) {
+      o << "family,frequency_ratio,bare_arm,with_absorber\n";
+      for (const FamilyComparison& fc : r.families) {
+        if (!fc.linear_response || !fc.linear_response->curve.ok) continue;
+        const FrequencyResponse& c = fc.linear_response->curve;
+        for (std::size_t i = 0; i < c.frequency_ratio.size(); ++i)
+          o << to_string(fc.family) << "," << exact(c.frequency_ratio[i]) << "," << exact(c.bare_arm[i]) << "," << exact(c.with_absorber[i]) << "\n";
+      }
+    });
+    written.push_back("linear_frequency_response.csv");
+  }
+  write_file_atomically((dir / "damping_vs_amplitude.csv").string(), [&](std::ostream& o) {
+    o << "family,time_s,amplitude_m,energy_J,zeta_eff\n";
+    for (const auto& [name, c] : amplitude_curves(r))
+      for (const DampingPoint& p : c->points)
+        o << name << "," << exact(p.time_s) << "," << exact(p.amplitude_m) << "," << exact(p.energy_J) << "," << exact(p.zeta_eff) << "\n";
+  });
+  written.push_back("damping_vs_amplitude.csv");
   if (!r.bare_damping.empty()) {
     write_file_atomically((dir / "damping_sweep.csv").string(), [&](std::ostream& o) {
       o << "link_damping_ratio,bare_arm_attenuation_time_s,bare_arm_censored,bare_arm_status";
@@ -280,18 +378,45 @@ std::vector<std::string> write_axes_csv(const fs::path& dir, const ComparisonRes
 std::vector<Figure> axes_figures(const ComparisonResult& r, const fs::path& dir) {
   std::vector<Figure> out;
   const std::string style = "set datafile missing ''\nset logscale y\nset offsets graph 0.03, graph 0.03, 0, 0\n";
-  const char* colours[8] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
   if (!r.bare_damping.empty()) {
     std::ostringstream s;
     s << style << "set title " << gp("Attenuation against the link's structural damping")
       << "\nset xlabel 'link damping ratio [%]'\nset ylabel 't_a [s]'\nplot " << gp_file(dir / "damping_sweep.csv")
       << " using ($1*100):2 with linespoints lw 2 dt 2 lc rgb '#555555' title 'bare arm'";
     for (std::size_t f = 0; f < r.families.size(); ++f)
-      s << ", '' using ($1*100):" << 5 + 8 * f << " with linespoints lw 2 pt 7 lc rgb '" << colours[f % 8] << "' title '"
+      s << ", '' using ($1*100):" << 5 + 8 * f << " with linespoints lw 2 pt 7 lc rgb '" << family_colour(f) << "' title '"
         << to_string(r.families[f].family) << " re-optimised'";
     s << "\n";
     out.push_back({"damping", "t_a against the link damping ratio, each family re-optimised at each, the bare arm dashed. " + damping_finding(r),
                    s.str(), {"damping_sweep.csv"}});
+  }
+  {
+    std::ostringstream s;
+    s << "set datafile missing ''\nset logscale x\nset title " << gp("Damping against amplitude")
+      << "\nset xlabel 'link mode amplitude at the tip [m]'\nset ylabel 'effective damping ratio [%]'\nplot ";
+    const auto curves = amplitude_curves(r);
+    for (std::size_t f = 0; f < curves.size(); ++f)
+      s << (f ? ", ''" : gp_file(dir / "damping_vs_amplitude.csv")) << " using 3:(strcol(1) eq '" << curves[f].first
+        << "' ? 100*$5 : 1/0) with lines lw 2 " << (f ? std::string("lc rgb '") + family_colour(f - 1) + "'" : "dt 2 lc rgb '#555555'")
+        << " title '" << (f ? curves[f].first : "bare arm") << "'";
+    s << "\n";
+    std::string caption = "The link mode's effective damping ratio against its amplitude over the decay of each recorded run.";
+    for (const std::string& t : amplitude_damping_sentences(r)) caption += " " + t;
+    out.push_back({"amplitude_damping", caption, s.str(), {"damping_vs_amplitude.csv"}});
+  }
+  std::vector<std::size_t> linear;
+  for (std::size_t f = 0; f < r.families.size(); ++f)
+    if (r.families[f].linear_response && r.families[f].linear_response->curve.ok) linear.push_back(f);
+  if (!linear.empty()) {
+    std::ostringstream s;
+    s << style << "set title " << gp("Linear frequency response of the tip")
+      << "\nset xlabel " << gp("frequency / the bare arm's link frequency") << "\nset ylabel '|tip| / static tip'\nplot " << gp_file(dir / "linear_frequency_response.csv")
+      << " using 2:(strcol(1) eq '" << to_string(r.families[linear[0]].family) << "' ? $3 : 1/0) with lines lw 2 dt 2 lc rgb '#555555' title 'bare arm'";
+    for (std::size_t f : linear)
+      s << ", '' using 2:(strcol(1) eq '" << to_string(r.families[f].family) << "' ? $4 : 1/0) with lines lw 2 lc rgb '" << family_colour(f)
+        << "' title '" << to_string(r.families[f].family) << "'";
+    s << "\n";
+    out.push_back({"linear_response", linear_response_finding(r), s.str(), {"linear_frequency_response.csv"}});
   }
   const std::vector<std::string> findings = budget_findings(r);
   std::size_t k = 0;
@@ -303,7 +428,7 @@ std::vector<Figure> axes_figures(const ComparisonResult& r, const fs::path& dir)
       << "\nset xlabel '" << kind_text(unit) << " budget [" << unit << "]'\nset ylabel 't_a [s]'\nplot ";
     for (std::size_t f = 0; f < cols.size(); ++f)
       s << (f ? ", ''" : gp_file(dir / "budget_sweep.csv")) << " using 2:(strcol(1) eq '" << cols[f].name
-        << "' && strcol(8) ne 'infeasible' ? $4 : 1/0) with linespoints lw 2 pt 7 lc rgb '" << colours[f % 8] << "' title '" << cols[f].name << "'";
+        << "' && strcol(8) ne 'infeasible' ? $4 : 1/0) with linespoints lw 2 pt 7 lc rgb '" << family_colour(f) << "' title '" << cols[f].name << "'";
     s << "\n";
     out.push_back({unit == "m" ? "budget_travel" : "budget_swing",
                    "t_a against the budget, each family re-optimised under each (infeasible budgets left out). " + findings[k++], s.str(),

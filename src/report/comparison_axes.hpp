@@ -26,6 +26,21 @@ void add_family_axes_json(const FamilyComparison& fc, nlohmann::json* family);
 nlohmann::json budget_json(const ComparisonResult& r);
 nlohmann::json damping_axis_json(const ComparisonResult& r);
 
+// Damping against amplitude (each optimum's recorded run and the bare arm's): its summary in
+// comparison.json (the windows, zeta_eff at the first window's amplitude, at 50 %, 10 % and 1 % of
+// it and at the last window, the range), one sentence per curve, comparison.md's section, and
+// damping_vs_amplitude.csv (always written; its name is in write_axes_csv's list).
+nlohmann::json amplitude_damping_json(const EffectiveDampingCurve& c);
+std::vector<std::string> amplitude_damping_sentences(const ComparisonResult& r);
+std::string amplitude_damping_markdown(const ComparisonResult& r);
+
+// The linear frequency response of each absorber with a linear spring (the TMD's): comparison.json's
+// "linear_response" of a family (mu, tuning, Den Hartog's fixed points predicted and measured,
+// the curve's peak), one sentence per family (empty without one), and
+// linear_frequency_response.csv (written when any family has one).
+nlohmann::json linear_response_json(const LinearResponse& l);
+std::string linear_response_finding(const ComparisonResult& r);
+
 // The benefit cell of the headline table ("0.5 (at most)"), and the warnings after it: every
 // family worse than the bare arm, the budget and every family infeasible under it.
 std::string benefit_cell(const FamilyComparison& fc);
@@ -34,7 +49,8 @@ std::vector<std::string> headline_warnings(const ComparisonResult& r);
 std::string damping_markdown(const ComparisonResult& r);
 std::string budget_sweep_markdown(const ComparisonResult& r);
 
-// damping_sweep.csv and budget_sweep.csv, when run; the names of the files written.
+// damping_vs_amplitude.csv, and damping_sweep.csv and budget_sweep.csv when run; the names of the
+// files written.
 std::vector<std::string> write_axes_csv(const std::filesystem::path& dir, const ComparisonResult& r);
 // Their gnuplot figures (the page without the chart library, and --export-figures).
 std::vector<Figure> axes_figures(const ComparisonResult& r, const std::filesystem::path& dir);

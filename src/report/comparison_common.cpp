@@ -31,6 +31,20 @@ std::string show(const ComparisonPoint& p, Measure m) {
   return censored_of(p, m) ? "> " + num(value_of(p, m)) + " (censored)" : num(value_of(p, m));
 }
 
+std::string with_ratio(const ComparisonPoint& p, bool markdown) {
+  std::string s = show(p, Measure::Attenuation);
+  if (p.ok && p.infeasible.empty() && p.benefit) {
+    s += " (x" + num(p.benefit->ratio_to_bare_arm) + (p.benefit->bound == "exact" ? "" : ", " + p.benefit->bound) + ")";
+    if (p.benefit->worse_than_bare_arm) s += markdown ? " **worse than the bare arm**" : " WORSE than the bare arm";
+  }
+  return s;
+}
+
+const char* family_colour(std::size_t f) {
+  static const char* palette[8] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  return palette[f % 8];
+}
+
 json point_json(const ComparisonPoint& p) {
   json j = {{"x", p.x}, {"ok", p.ok}, {"uncontrolled_peak_m", p.uncontrolled_peak_m}};
   if (!p.ok) {

@@ -26,6 +26,13 @@ double rank_key(const ComparisonPoint& p, Measure m, double horizon);
 // A table cell: the time, "> t (censored)", "infeasible: why" or "failed".
 std::string show(const ComparisonPoint& p, Measure m);
 
+// t_a, then its ratio to the bare arm's in the same scenario (its bound when not exact) and
+// "worse than the bare arm" where it is (bold in Markdown, capitals in HTML).
+std::string with_ratio(const ComparisonPoint& p, bool markdown = true);
+
+// A family's colour in every figure (the registry's order; cycled beyond eight).
+const char* family_colour(std::size_t f);
+
 nlohmann::json point_json(const ComparisonPoint& p);
 nlohmann::json sweep_json(const std::vector<ComparisonPoint>& ps);
 

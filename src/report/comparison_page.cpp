@@ -17,20 +17,11 @@ using json = nlohmann::json;
 
 namespace {
 
-// A colour per family in the registry's order (compare_families() runs them so); cycled beyond eight.
-const char* kPalette[8] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
-const char* colour(std::size_t f) { return kPalette[f % 8]; }
 std::string family_name(const ComparisonResult& r, std::size_t f) { return to_string(r.families[f].family); }
 std::string n3(double v) { return format_number(v, "%.3g"); }
 double r6(double v) { return std::stod(format_number(v, "%.6g")); }
-
-enum class Measure { Attenuation, Reduction10 };
-double value(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.attenuation_time_s : p.reduction_10_s; }
-bool censored(const ComparisonPoint& p, Measure m) { return m == Measure::Attenuation ? p.censored : p.reduction_10_censored; }
-std::string cell(const ComparisonPoint& p, Measure m) {
-  if (!p.ok) return "failed";
-  return censored(p, m) ? "> " + n3(value(p, m)) + " (censored)" : n3(value(p, m));
-}
+using cmp::family_colour;
+using cmp::Measure;
 
 // One family's sweep: a line through the attenuated runs, censored runs as hollow triangles at
 // their lower bound (never joined to the line), failed runs as dashed vertical lines.
@@ -39,14 +30,14 @@ void sweep_series(const ComparisonResult& r, std::vector<ComparisonPoint> Family
     json line = json::array(), cens = json::array();
     for (const ComparisonPoint& p : r.families[f].*sweep) {
       if (!p.ok) {
-        vlines->push_back({{"x", p.x}, {"label", family_name(r, f) + " failed"}, {"color", colour(f)}, {"dash", true}});
+        vlines->push_back({{"x", p.x}, {"label", family_name(r, f) + " failed"}, {"color", family_colour(f)}, {"dash", true}});
         continue;
       }
-      (censored(p, m) ? cens : line).push_back({r6(p.x), r6(value(p, m))});
+      (cmp::censored_of(p, m) ? cens : line).push_back({r6(p.x), r6(cmp::value_of(p, m))});
     }
-    series->push_back({{"name", family_name(r, f)}, {"kind", "linepoints"}, {"data", line}, {"color", colour(f)}});
+    series->push_back({{"name", family_name(r, f)}, {"kind", "linepoints"}, {"data", line}, {"color", family_colour(f)}});
     series->push_back({{"name", family_name(r, f) + " censored (lower bound)"}, {"kind", "points"}, {"data", cens},
-                       {"color", colour(f)}, {"hollow", true}, {"symbol", "triangle"}, {"size", 10}});
+                       {"color", family_colour(f)}, {"hollow", true}, {"symbol", "triangle"}, {"size", 10}});
   }
 }
 
@@ -83,8 +74,8 @@ std::string axes_html(const ComparisonResult& r, json* figures) {
       if (b.ok) bare.push_back({r6(100.0 * b.x), r6(b.bare_arm.attenuation_time_s)});
     series.push_back({{"name", "bare arm"}, {"kind", "linepoints"}, {"data", bare}, {"color", "#555555"}, {"dash", true}});
     for (std::size_t f = 0; f < r.families.size(); ++f) {
-      series_of(family_name(r, f) + " re-optimised", r.families[f].damping, colour(f), false, &series, 100.0);
-      series_of(family_name(r, f) + " design-point optimum re-run", r.families[f].damping_rerun, colour(f), true, &series, 100.0);
+      series_of(family_name(r, f) + " re-optimised", r.families[f].damping, family_colour(f), false, &series, 100.0);
+      series_of(family_name(r, f) + " design-point optimum re-run", r.families[f].damping_rerun, family_colour(f), true, &series, 100.0);
     }
     figures->push_back({{"id", "damping"}, {"kind", "xy"}, {"title", "Attenuation against the link's structural damping"},
                         {"x", {{"name", "link damping ratio [%]"}}}, {"y", {{"name", "t_a [s]"}, {"log", true}}}, {"series", series}});
@@ -97,10 +88,7 @@ std::string axes_html(const ComparisonResult& r, json* figures) {
       std::vector<std::string> row{n3(100.0 * b.x) + " %", !b.ok ? "failed" : (b.bare_arm.censored ? "> " : "") + n3(b.bare_arm.attenuation_time_s)};
       for (const FamilyComparison& fc : r.families)
         for (const ComparisonPoint* p : {&fc.damping[i], &fc.damping_rerun[i]})
-          row.push_back(cmp::show(*p, cmp::Measure::Attenuation) +
-                        (p->ok && p->infeasible.empty() && p->benefit ? " (x" + n3(p->benefit->ratio_to_bare_arm) + ")" +
-                                                                          (p->benefit->worse_than_bare_arm ? " WORSE than the bare arm" : "")
-                                                                    : ""));
+          row.push_back(cmp::with_ratio(*p, false));
       t.push_back(row);
     }
     std::vector<std::string> header{"link damping ratio", "bare arm t_a [s]"};
@@ -121,7 +109,7 @@ std::string axes_html(const ComparisonResult& r, json* figures) {
     for (std::size_t c = 0; c < cols.size(); ++c) {
       std::size_t f = 0;
       while (f < r.families.size() && family_name(r, f) != cols[c].name) ++f;
-      series_of(cols[c].name, *cols[c].points, colour(f), false, &series, 1.0);
+      series_of(cols[c].name, *cols[c].points, family_colour(f), false, &series, 1.0);
       for (std::size_t i = 0; i < t.size(); ++i) {
         const ComparisonPoint& p = (*cols[c].points)[i];
         t[i].push_back(cmp::show(p, cmp::Measure::Attenuation) + (p.ok && p.infeasible.empty() ? ", " + n3(p.max_abs_coordinate) + " " + unit : ""));
@@ -138,6 +126,64 @@ std::string axes_html(const ComparisonResult& r, json* figures) {
     std::vector<std::string> header{what + " budget [" + unit + "]"};
     for (const auto& c : cols) header.push_back(c.name + ": t_a [s], " + what + " used");
     body << html_table(header, t, {}, std::vector<bool>(header.size(), true));
+  }
+  return body.str();
+}
+
+// Damping against amplitude: each optimum's curve and the bare arm's (log amplitude axis), one
+// sentence per curve below it.
+std::string amplitude_damping_html(const ComparisonResult& r, json* figures) {
+  // At most ~500 windows a curve on the page (a link of ~35 Hz gives thousands over 90 s; every
+  // window is in damping_vs_amplitude.csv).
+  auto line = [](const EffectiveDampingCurve& c) {
+    json pts = json::array();
+    const std::size_t stride = c.points.size() / 500 + 1;
+    for (std::size_t i = 0; i < c.points.size(); i += stride) pts.push_back({r6(c.points[i].amplitude_m), r6(100.0 * c.points[i].zeta_eff)});
+    return pts;
+  };
+  json series = json::array();
+  series.push_back({{"name", "bare arm"}, {"kind", "line"}, {"data", line(r.bare_arm_amplitude_damping)}, {"color", "#555555"}, {"dash", true}});
+  for (std::size_t f = 0; f < r.families.size(); ++f)
+    series.push_back({{"name", family_name(r, f)}, {"kind", "line"}, {"data", line(r.families[f].amplitude_damping)}, {"color", family_colour(f)}});
+  figures->push_back({{"id", "amplitude_damping"}, {"kind", "xy"}, {"title", "Damping against amplitude"},
+                      {"x", {{"name", "link mode amplitude at the tip [m]"}, {"log", true}}}, {"y", {{"name", "effective damping ratio [%]"}}},
+                      {"series", series}});
+  std::string caption =
+      "The link mode's effective damping ratio against its amplitude, over the decay of each optimum's recorded run at the design impact "
+      "and the bare arm's (the cycle-mean energy of the mode, a log decrement over " +
+      std::to_string(r.bare_arm_amplitude_damping.window_cycles) +
+      " cycles; the amplitude is the tip deflection that energy corresponds to). A linear absorber's curve is flat; a nonlinear one's "
+      "shows where it engages.";
+  std::ostringstream body;
+  body << "<h2>Damping against amplitude</h2>\n" << figure_html("amplitude_damping", html_escape(caption)) << "<ul>\n";
+  for (const std::string& s : amplitude_damping_sentences(r)) body << "<li>" << html_escape(s) << "</li>\n";
+  body << "</ul>\n";
+  // The linear frequency response of the absorbers with a linear spring, Den Hartog's fixed points marked.
+  json lin = json::array(), marks = json::array();
+  bool bare = false;
+  for (std::size_t f = 0; f < r.families.size(); ++f) {
+    const auto& l = r.families[f].linear_response;
+    if (!l || !l->curve.ok) continue;
+    json with = json::array(), without = json::array();
+    for (std::size_t i = 0; i < l->curve.frequency_ratio.size(); ++i) {
+      with.push_back({r6(l->curve.frequency_ratio[i]), r6(l->curve.with_absorber[i])});
+      without.push_back({r6(l->curve.frequency_ratio[i]), r6(l->curve.bare_arm[i])});
+    }
+    if (!bare) lin.push_back({{"name", "bare arm"}, {"kind", "line"}, {"data", without}, {"color", "#555555"}, {"dash", true}});
+    bare = true;
+    lin.push_back({{"name", family_name(r, f)}, {"kind", "line"}, {"data", with}, {"color", family_colour(f)}});
+    json fixed = json::array();
+    for (const FixedPoint& p : l->den_hartog) fixed.push_back({r6(p.frequency_ratio), r6(p.amplitude)});
+    lin.push_back({{"name", family_name(r, f) + ": Den Hartog's fixed points"}, {"kind", "points"}, {"data", fixed}, {"color", family_colour(f)},
+                   {"hollow", true}, {"symbol", "circle"}, {"size", 10}});
+  }
+  if (bare) {
+    figures->push_back({{"id", "linear_response"}, {"kind", "xy"}, {"title", "Linear frequency response of the tip"},
+                        {"x", {{"name", "frequency / the bare arm's link frequency"}}}, {"y", {{"name", "|tip| / static tip"}, {"log", true}}},
+                        {"series", lin}});
+    body << figure_html("linear_response", html_escape(linear_response_finding(r)) +
+                                                " Hollow circles: Den Hartog's fixed points for each absorber's mass ratio and tuning, which "
+                                                "every damping's curve passes through.");
   }
   return body.str();
 }
@@ -214,12 +260,13 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     if (r.families[f].energy_ok)
       for (const auto& e : r.families[f].energy)
         if (e.time_after_impact_s > 0) pts.push_back({r6(e.time_after_impact_s), r6(e.absorber_share)});
-    energy.push_back({{"name", family_name(r, f)}, {"kind", "line"}, {"data", pts}, {"color", colour(f)}});
+    energy.push_back({{"name", family_name(r, f)}, {"kind", "line"}, {"data", pts}, {"color", family_colour(f)}});
   }
   figures.push_back({{"id", "energy"}, {"kind", "xy"}, {"title", "Share of the impact's energy dissipated by the absorber's damper"},
                      {"x", {{"name", "time after the impact [s]"}, {"log", true}}}, {"y", {{"name", "share of the input energy"}, {"min", 0}, {"max", 1}}},
                      {"series", energy}});
   body << figure_html("energy", "The absorber's own damper's share of the impact's input energy over time (link damping excluded). " + html_escape(findings[3]));
+  body << amplitude_damping_html(r, &figures);
 
   // Tables, as HTML.
   body << "<h2>Tables</h2>\n<h3>The optima at the design impact</h3>\n";
@@ -245,7 +292,7 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     std::vector<std::vector<std::string>> t;
     for (std::size_t i = 0; i < (r.families[0].*s.sweep).size(); ++i) {
       std::vector<std::string> row{format_number((r.families[0].*s.sweep)[i].x, "%.4g")};
-      for (const auto& fc : r.families) row.push_back(cell((fc.*s.sweep)[i], s.m));
+      for (const auto& fc : r.families) row.push_back(cmp::show((fc.*s.sweep)[i], s.m));
       t.push_back(row);
     }
     std::vector<std::string> header{s.x};

@@ -194,9 +194,12 @@ void write_energy_csv(const fs::path& p, const ComparisonResult& r) {
 
 std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector<std::string>& findings, const fs::path& dir) {
   using detail::gp;
-  const std::string style =
-      "set datafile missing ''\nset autoscale xfix\nset offsets graph 0.03, graph 0.03, 0, 0\nset style line 1 lw 2 pt 7 lc rgb '#d62728'\nset style line 2 lw 2 pt 5 lc rgb '#1f77b4'\n"
-      "set style line 3 lw 2 pt 9 lc rgb '#2ca02c'\n";
+  // One line style per family, in the colours of the interactive page.
+  std::string style = "set datafile missing ''\nset autoscale xfix\nset offsets graph 0.03, graph 0.03, 0, 0\n";
+  const int points[8] = {7, 5, 9, 11, 13, 4, 6, 8};
+  for (int f = 0; f < count(r); ++f)
+    style += "set style line " + std::to_string(f + 1) + " lw 2 pt " + std::to_string(points[f % 8]) + " lc rgb '" +
+             detail::cmp::family_colour(static_cast<std::size_t>(f)) + "'\n";
   // Censored runs are drawn at their lower bound; every column's status is in the CSV.
   auto three = [&dir, &r](const std::string& file, int first_col) {
     std::ostringstream os;
@@ -249,6 +252,7 @@ json comparison_json(const ComparisonResult& r) {
   j["scenario"] = to_json(r.scenario);
   j["design_impact"] = {{"speed_m_s", r.design_speed_m_s}, {"uncontrolled_peak_m", r.design_uncontrolled_peak_m}, {"threshold_m", r.threshold_m}};
   j["bare_arm"] = detail::bare_arm_json(r);
+  j["bare_arm"]["damping_vs_amplitude"] = detail::amplitude_damping_json(r.bare_arm_amplitude_damping);
   j["added_mass_kg"] = r.options.added_mass_kg;
   j["options"] = {{"impact_peaks_m", r.options.impact_peaks_m},
                   {"payload_factors", r.options.payload_factors},
@@ -282,6 +286,8 @@ json comparison_json(const ComparisonResult& r) {
     } else {
       f["energy_failure"] = fc.energy_failure;
     }
+    f["damping_vs_amplitude"] = detail::amplitude_damping_json(fc.amplitude_damping);
+    if (fc.linear_response) f["linear_response"] = detail::linear_response_json(*fc.linear_response);
     detail::add_family_axes_json(fc, &f);
     j["families"].push_back(f);
   }
@@ -301,6 +307,10 @@ std::vector<std::string> comparison_findings(const ComparisonResult& r) {
   std::vector<std::string> f{impact_finding(r), payload_finding(r), mass_finding(r), energy_finding(r)};
   if (!r.bare_damping.empty()) f.push_back(detail::damping_finding(r));
   for (const std::string& b : detail::budget_findings(r)) f.push_back(b);
+  std::string amplitude = "Damping against amplitude (the link mode's effective damping ratio over the decay after the design impact):";
+  for (const std::string& s : detail::amplitude_damping_sentences(r)) amplitude += " " + s;
+  f.push_back(amplitude);
+  if (const std::string l = detail::linear_response_finding(r); !l.empty()) f.push_back(l);
   return f;
 }
 
@@ -364,7 +374,8 @@ std::string comparison_markdown(const ComparisonResult& r) {
       os << " |\n";
     }
   }
-  os << "\n## Energy\n\n" << findings[3] << "\n";
+  os << "\n## Energy\n\n" << findings[3] << "\n" << detail::amplitude_damping_markdown(r);
+  if (const std::string l = detail::linear_response_finding(r); !l.empty()) os << "\n## Linear frequency response\n\n" << l << "\n";
   os << detail::damping_markdown(r) << detail::budget_sweep_markdown(r) << "\n";
   std::vector<std::string> failures;
   for (const auto& fc : r.families)

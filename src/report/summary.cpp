@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "absorber/analysis/effective_damping.hpp"
 #include "report/hardware_report.hpp"
 #include "model/families/family.hpp"
 
@@ -22,6 +23,13 @@ bool same_design(const AbsorberDesign& a, const AbsorberDesign& b) {
 }
 
 json crossing_time(const LevelCrossing& c) { return c.time_s; }
+
+// Damping against amplitude of a recorded run: the decay after the impact (or from the start).
+EffectiveDampingOptions amplitude_damping_options(const Model& model) {
+  EffectiveDampingOptions o;
+  if (model.scenario().impact.enabled) o.start_time_s = model.scenario().impact.time_s;
+  return o;
+}
 
 }  // namespace
 
@@ -217,6 +225,7 @@ json summary_json(const Model& model, const std::optional<AbsorberDesign>& desig
   j["steps"] = res.steps;
   j["sample_interval_s"] = res.sample_interval_s;
   if (activation) add_activation_json(j, *activation);
+  if (!res.response.t_s.empty()) j["damping_vs_amplitude"] = to_json(effective_damping(res, amplitude_damping_options(model)), true);
   return j;
 }
 
@@ -364,6 +373,17 @@ std::string summary_text(const Model& model, const std::optional<AbsorberDesign>
   else
     os << "  the bare arm: t_a " << model.uncontrolled().attenuation_time_s << " s" << (model.uncontrolled().censored ? " (censored)" : "")
        << ", residual " << model.uncontrolled().residual_deflection_m << " m\n";
+  if (!res.response.t_s.empty()) {
+    const EffectiveDampingCurve c = effective_damping(res, amplitude_damping_options(model));
+    if (c.points.empty()) {
+      os << "  damping against amplitude: " << c.note << "\n";
+    } else {
+      std::snprintf(buf, sizeof buf, "  damping against amplitude (link mode): zeta_eff %.3g %% at %.3g m, %.3g %% at %.3g m (%s)\n",
+                    100.0 * c.points.front().zeta_eff, c.points.front().amplitude_m, 100.0 * c.points.back().zeta_eff,
+                    c.points.back().amplitude_m, c.reached_floor ? "the noise floor" : "the run's end");
+      os << buf;
+    }
+  }
   std::snprintf(buf, sizeof buf, "  %ld RHS evaluations, %ld steps\n", res.rhs_evaluations, res.steps);
   os << buf;
   return os.str();

@@ -45,7 +45,8 @@ std::optional<double> tighter(std::optional<double> a, std::optional<double> b) 
 
 // The family's search at one added mass: its bounds with the mass pinned (the PSO and the
 // polish move the other three variables), none of the report's companion runs, the largest
-// coordinate limited to `limit` (the bounds file's own limit when nullopt).
+// coordinate limited to `limit`, which every caller has already tightened with the bounds file's
+// own limit (nullopt: neither has one).
 OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const ComparisonOptions& o, std::optional<double> limit) {
   OptimizeOptions opt = p.options;
   const VariableRange pin{mass_kg, mass_kg * (1.0 + 1e-9)};
@@ -56,7 +57,7 @@ OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const Compariso
   opt.threads = o.threads;
   opt.companion_runs = false;
   if (o.pso_iterations) opt.pso.iterations = *o.pso_iterations;
-  opt.constraints.max_abs_beta_rad = tighter(opt.constraints.max_abs_beta_rad, limit);
+  if (limit) opt.constraints.max_abs_beta_rad = limit;
   return opt;
 }
 
@@ -116,13 +117,16 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
   return y[k - 1] + w * (y[k] - y[k - 1]);
 }
 
-// A sweep's scenario: built once, then every family's fixed design on it. A scenario that
-// cannot be built (its calibration failed) fails every family's point with the reason.
+// A sweep's scenario: built once, then every family's fixed design on it (or only `family`'s, on
+// a scenario of its own). A scenario that cannot be built (its calibration failed), or a case
+// failed before (`failure` given), fails its points with the reason.
 struct SweepCase {
   double x = 0.0;
   Scenario scenario;
   std::optional<Model> model;
   std::string failure;
+  std::optional<std::size_t> family;  // only this family's design (none: every family's)
+  bool benefit = false;               // each point's benefit over the bare arm of its scenario
 };
 
 class Comparison {
@@ -189,7 +193,11 @@ class Comparison {
         fc.mass.push_back(std::move(point));
       }
     }
-    for (std::size_t f = 0; f < n_families; ++f) energy_run(f);
+    for (std::size_t f = 0; f < n_families; ++f) {
+      energy_run(f);
+      if (!r_.families[f].energy_ok) r_.families[f].amplitude_damping.note = "no recorded run: " + r_.families[f].energy_failure;
+    }
+    bare_arm_run();
     // The rod's own studies (the slow flow's activation estimate, its spring as built): the first
     // family on the rod's kernel.
     std::size_t rod = n_families;
@@ -223,6 +231,7 @@ class Comparison {
   // peak, as the damping table of optimum.json does), each family re-optimised at the equal mass
   // and its design-impact optimum as built re-run.
   void damping_axis() {
+    std::vector<SweepCase> reruns;  // per ratio, per family
     for (double zeta : r_.options.link_damping_ratios) {
       Scenario s = p_.families.front().scenario;
       s.arm.link_damping_ratio = zeta;
@@ -244,8 +253,9 @@ class Comparison {
                                 zeta == p_.families.front().scenario.arm.link_damping_ratio;
       for (std::size_t f = 0; f < r_.families.size(); ++f) {
         FamilyComparison& fc = r_.families[f];
-        ComparisonPoint opt, rerun;
-        opt.x = rerun.x = zeta;
+        ComparisonPoint opt;
+        opt.x = zeta;
+        SweepCase rerun{zeta, s, std::nullopt, "", f, true};  // the design-point optimum as built, re-run
         if (!bare.ok) {
           opt.failure = rerun.failure = bare.failure;
         } else {
@@ -264,34 +274,23 @@ class Comparison {
             }
             opt = point_from(zeta, m, best);
             if (opt.ok) opt.benefit = benefit_over_bare_arm(m, best.metrics);
-            if (fc.energy_ok) {
-              // As built, as in the other sweeps: the rod's spring k22 kept (not retuned).
-              Scenario built = sf;
-              if (fc.k22_N_m_per_rad > 0.0) {
-                built.absorber.tuning = TuningKind::ExplicitStiffness;
-                built.absorber.k22_N_m_per_rad = fc.k22_N_m_per_rad;
-              }
-              const Model mb = build_model(built);
-              Workspace ws(mb);
-              const SimulationResult run = simulate(mb, ws, fc.fixed_design, SimulateOptions{});
-              ++r_.simulations;
-              r_.failed += run.ok ? 0 : 1;
-              rerun = point_from(zeta, mb, run);
-              if (rerun.ok) rerun.benefit = benefit_over_bare_arm(mb, run.metrics);
-            } else {
-              rerun.failure = "no built absorber: " + fc.energy_failure;
+            // As built, as in the other sweeps: the rod's spring k22 kept (not retuned).
+            rerun.scenario = sf;
+            if (fc.k22_N_m_per_rad > 0.0) {
+              rerun.scenario.absorber.tuning = TuningKind::ExplicitStiffness;
+              rerun.scenario.absorber.k22_N_m_per_rad = fc.k22_N_m_per_rad;
             }
           } catch (const std::exception& e) {
             opt.failure = rerun.failure = e.what();
-            opt.ok = rerun.ok = false;
+            opt.ok = false;
           }
         }
         check_budget(opt, fc.budget, fc.budget_unit);
-        check_budget(rerun, fc.budget, fc.budget_unit);
         fc.damping.push_back(std::move(opt));
-        fc.damping_rerun.push_back(std::move(rerun));
+        reruns.push_back(std::move(rerun));
       }
     }
+    sweep(reruns, &FamilyComparison::damping_rerun);
   }
 
   // The budget sweep: each family re-optimised at the equal mass with its largest coordinate
@@ -374,6 +373,50 @@ class Comparison {
     }
     fc.absorber_share_at_end = (r.energy.absorber_dissipated_J - a0) / input;
     fc.energy_ok = true;
+    fc.amplitude_damping = effective_damping(r, amplitude_damping_options());
+    if (fc.point_constants && fc.point_constants->omega_absorber_rad_s > 0.0) linear_response(fc, model);
+  }
+
+  // The built absorber's linear frequency response and Den Hartog's fixed points beside it.
+  void linear_response(FamilyComparison& fc, const Model& model) {
+    LinearResponse l;
+    const PointAbsorberConstants& k = *fc.point_constants;
+    l.mu = k.mu;
+    l.tuning = k.omega_absorber_rad_s / k.primary_omega_rad_s;
+    l.den_hartog = den_hartog_fixed_points(l.mu, l.tuning);
+    std::vector<double> g;
+    const int n = 200;  // midpoints: never g = 1 itself, where an undamped bare arm's response is unbounded
+    for (int i = 0; i < n; ++i) g.push_back(0.5 + (i + 0.5) / n);
+    g.push_back(l.den_hartog[0].frequency_ratio);
+    g.push_back(l.den_hartog[1].frequency_ratio);
+    l.curve = tip_frequency_response(model, fc.fixed_design, g);
+    r_.simulations += 2;  // the impact's direction, with and without the absorber
+    if (l.curve.ok) {
+      for (std::size_t i = 0; i < 2; ++i) l.measured[i] = l.curve.with_absorber[n + i];
+      for (auto* v : {&l.curve.frequency_ratio, &l.curve.bare_arm, &l.curve.with_absorber}) v->resize(n);
+    } else {
+      ++r_.failed;
+    }
+    fc.linear_response = std::move(l);
+  }
+
+  // The decay after the impact, its first cycle left out (effective_damping.hpp).
+  EffectiveDampingOptions amplitude_damping_options() const {
+    EffectiveDampingOptions o;
+    o.start_time_s = r_.scenario.impact.time_s;
+    return o;
+  }
+
+  // The bare arm at the design impact, recorded: its damping against amplitude (the link's own).
+  void bare_arm_run() {
+    const Model& model = family_models_.front();
+    Workspace ws(model);
+    SimulateOptions so;
+    so.record = true;
+    const SimulationResult r = simulate(model, ws, std::nullopt, so);
+    ++r_.simulations;
+    if (!r.ok) ++r_.failed;
+    r_.bare_arm_amplitude_damping = effective_damping(r, amplitude_damping_options());
   }
 
   void sweep(std::vector<SweepCase>& cases, std::vector<ComparisonPoint> FamilyComparison::*out) {
@@ -381,6 +424,7 @@ class Comparison {
 #pragma omp parallel for num_threads(o_.threads) schedule(dynamic, 1)
     for (long i = 0; i < n; ++i) {
       SweepCase& c = cases[static_cast<std::size_t>(i)];
+      if (!c.failure.empty()) continue;
       try {
         c.model.emplace(build_model(c.scenario));
       } catch (const std::exception& e) {
@@ -394,6 +438,7 @@ class Comparison {
       const SweepCase& c = cases[static_cast<std::size_t>(k / nf)];
       const FamilyComparison& fc = r_.families[static_cast<std::size_t>(k % nf)];
       ComparisonPoint& p = points[static_cast<std::size_t>(k)];
+      if (c.family && *c.family != static_cast<std::size_t>(k % nf)) continue;
       p.x = c.x;
       if (!c.model) {
         p.failure = c.failure;
@@ -405,13 +450,17 @@ class Comparison {
       }
       try {
         Workspace ws(*c.model);
-        p = point_from(c.x, *c.model, simulate(*c.model, ws, fc.fixed_design, SimulateOptions{}));
+        const SimulationResult run = simulate(*c.model, ws, fc.fixed_design, SimulateOptions{});
+        p = point_from(c.x, *c.model, run);
+        if (c.benefit && p.ok) p.benefit = benefit_over_bare_arm(*c.model, run.metrics);
         check_budget(p, fc.budget, fc.budget_unit);
       } catch (const std::exception& e) {
         p.failure = e.what();
       }
     }
     for (long k = 0; k < nf * n; ++k) {
+      const SweepCase& c = cases[static_cast<std::size_t>(k / nf)];
+      if (c.family && *c.family != static_cast<std::size_t>(k % nf)) continue;
       ComparisonPoint& p = points[static_cast<std::size_t>(k)];
       ++r_.simulations;
       if (!p.ok) ++r_.failed;

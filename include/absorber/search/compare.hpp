@@ -8,7 +8,9 @@
 //   - t_a against the added mass (each family re-optimised at each mass);
 //   - the share of the impact's energy each absorber's own damper has dissipated by a given time;
 //   - t_a against the link's structural damping (each family re-optimised, the bare arm beside);
-//   - t_a against a travel budget (each family re-optimised with its stroke or swing limited).
+//   - t_a against a travel budget (each family re-optimised with its stroke or swing limited);
+//   - the link mode's effective damping ratio against its amplitude in the recorded run of each
+//     optimum and of the bare arm (effective_damping.hpp).
 // Under a travel budget every search limits the absorber's largest coordinate; a design whose
 // measured coordinate exceeds the budget is reported infeasible, never as a result.
 // Every simulation that fails is kept with its reason; nothing is written as NaN.
@@ -20,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "absorber/analysis/effective_damping.hpp"
+#include "absorber/analysis/frequency_response.hpp"
 #include "absorber/analysis/slow_flow.hpp"
 #include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/optimize.hpp"
@@ -98,6 +102,16 @@ struct EnergySharePoint {
   double all_dampers_share = 0.0;  // link damping included
 };
 
+// A built absorber with a linear spring (the TMD's) on the design scenario: the tip's linear
+// frequency response with and without it (frequency_response.hpp) and Den Hartog's fixed points
+// for its mass ratio and tuning beside the curve's values there (exact with an undamped link).
+struct LinearResponse {
+  FrequencyResponse curve;  // 200 g from 0.5 to 1.5 of the bare arm's frequency (midpoints: never 1 itself)
+  double mu = 0.0, tuning = 0.0;  // m u(r)^2 / M; the absorber's frequency over the bare arm's
+  std::array<FixedPoint, 2> den_hartog{};
+  std::array<double, 2> measured{};  // the curve with the absorber at den_hartog's frequencies
+};
+
 struct FamilyComparison {
   AbsorberFamily family{};  // the registry's first (rod-2to1) until set
   DesignEvaluation optimum;  // at ComparisonOptions::added_mass_kg, the design impact
@@ -120,6 +134,9 @@ struct FamilyComparison {
   bool energy_ok = false;
   std::string energy_failure;
   double absorber_share_at_end = 0.0;  // of the run's input energy, by the horizon's end
+  // Damping against amplitude: the link mode's zeta_eff over the decay of the recorded run above.
+  EffectiveDampingCurve amplitude_damping;
+  std::optional<LinearResponse> linear_response;  // a point absorber with a linear spring
 };
 
 struct ComparisonResult {
@@ -127,6 +144,7 @@ struct ComparisonResult {
   Scenario scenario;  // the design scenario (the rod's bounds file), calibrated speed made explicit
   double design_speed_m_s = 0.0, design_uncontrolled_peak_m = 0.0, threshold_m = 0.0;
   UncontrolledReference bare_arm;  // the arm without absorber at the design impact (same scenario)
+  EffectiveDampingCurve bare_arm_amplitude_damping;  // its damping against amplitude (a recorded run)
   std::vector<BareArmPoint> bare_damping;  // the bare arm at each link damping ratio of the axis
   std::vector<FamilyComparison> families;  // rod-2to1, tmd, nes
   std::optional<ActivationEstimate> rod_activation;  // at the design impact
