@@ -109,6 +109,7 @@ EffectiveDampingCurve effective_damping(const SimulationResult& run, const Effec
   const Response& r = run.response;
   if (r.t_s.empty()) {
     EffectiveDampingCurve c;
+    c.window_cycles = options.window_cycles;
     c.note = run.ok ? "the run was not recorded" : "the run failed: " + run.failure;
     return c;
   }
