@@ -105,10 +105,12 @@ ImpactOutcome apply_impact(const Model& model, const Coefficients& c, const Join
   return out;
 }
 
+bool strikes_joint_housing(double impact_position_m, const AbsorberDesign& d, const ArmParameters& arm) {
+  return has_rod_kernel(d) && std::abs(impact_position_m - d.r_m) < 0.5 * arm.b2_m;
+}
+
 bool impact_on_joint_housing(const Model& model, const AbsorberDesign& d) {
-  // The point absorbers sit on the face opposite the impact: only the rod's joint can be struck.
-  if (!model.scenario().impact.enabled || !has_rod_kernel(d)) return false;
-  return std::abs(model.impact_position_m() - d.r_m) < 0.5 * model.scenario().arm.b2_m;
+  return model.scenario().impact.enabled && strikes_joint_housing(model.impact_position_m(), d, model.scenario().arm);
 }
 
 namespace {

@@ -172,12 +172,41 @@ json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
 json robust_stats_json(const DesignEvaluation& e) {
   if (!e.robust) return nullptr;
   const RobustStats& r = *e.robust;
-  const int modelled = static_cast<int>(r.values.size()) - r.failed;
+  const int modelled = static_cast<int>(r.values.size()) - r.failed();
   return {{"statistic_s", r.statistic}, {"mean_s", r.mean}, {"median_s", r.median}, {"worst_s", r.worst}, {"best_s", r.best},
           {"spread_s", r.spread}, {"censored", r.censored},
           {"censored_share", modelled > 0 ? static_cast<double>(r.censored) / modelled : 0.0},
-          {"failed_or_rejected", r.failed}, {"not_modelled", r.not_modelled}, {"scenarios", r.values.size()}};
+          {"failed_or_rejected", r.failed()}, {"not_modelled", r.not_modelled}, {"scenarios", r.values.size()}};
 }
+
+namespace {
+
+// The robust section's counts, one computation for optimum.json and optimum.md alike: the
+// impacts on each optimum's joint housing, and the two optima compared on the validation sample.
+struct RobustCounts {
+  int robust_search_housing = 0, robust_validation_housing = 0, nominal_validation_housing = 0;
+  ValidationComparison validation;
+};
+
+RobustCounts robust_counts(const Model& model, const OptimizeSummary& s) {
+  const OptimizeSummary::Robust& rb = *s.robust;
+  const ArmParameters& arm = model.scenario().arm;
+  RobustCounts c;
+  c.robust_search_housing = impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm);
+  if (rb.validation.empty()) return c;
+  c.robust_validation_housing = impacts_on_joint_housing(rb.validation, s.optimum.design, arm);
+  c.nominal_validation_housing = impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm);
+  c.validation = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
+  return c;
+}
+
+// A range of kUncertainNames as optimum.json gives it: the mode count's as integers.
+json range_json(std::size_t k, const UncertainRange& r) {
+  if (k == kUncertainModes) return {{"lower", static_cast<int>(r.lower)}, {"upper", static_cast<int>(r.upper)}};
+  return {{"lower", r.lower}, {"upper", r.upper}};
+}
+
+}  // namespace
 
 json optimum_json(const Model& model, const OptimizeSummary& s) {
   const Scenario& sc = model.scenario();
@@ -306,20 +335,20 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
     rj["seed"] = u.seed;
     rj["ranges"] = json::object();
     for (std::size_t k = 0; k < kUncertainNames.size(); ++k)
-      if (u.ranges[k]) rj["ranges"][kUncertainNames[k]] = {{"lower", u.ranges[k]->lower}, {"upper", u.ranges[k]->upper}};
+      if (u.ranges[k]) rj["ranges"][kUncertainNames[k]] = range_json(k, *u.ranges[k]);
     rj["optimum"] = robust_stats_json(s.optimum);
     rj["nominal_optimum"] = evaluation_json(rb.nominal_optimum);
     rj["nominal_optimum"]["on_search_scenarios"] = robust_stats_json(rb.nominal_optimum_on_sample);
-    const ArmParameters& arm = model.scenario().arm;
-    rj["optimum_impacts_on_joint_housing"] = impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm);
+    const RobustCounts counts = robust_counts(model, s);
+    rj["optimum_impacts_on_joint_housing"] = counts.robust_search_housing;
     if (!rb.validation.empty()) {
-      const ValidationComparison c = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
+      const ValidationComparison& c = counts.validation;
       rj["validation"] = {{"samples", rb.validation.size()},
                           {"seed", u.validation_seed},
                           {"robust_optimum", robust_stats_json(rb.robust_on_validation)},
                           {"nominal_optimum", robust_stats_json(rb.nominal_on_validation)},
-                          {"robust_optimum_impacts_on_joint_housing", impacts_on_joint_housing(rb.validation, s.optimum.design, arm)},
-                          {"nominal_optimum_impacts_on_joint_housing", impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm)},
+                          {"robust_optimum_impacts_on_joint_housing", counts.robust_validation_housing},
+                          {"nominal_optimum_impacts_on_joint_housing", counts.nominal_validation_housing},
                           {"both_modelled", c.both_modelled},
                           {"robust_faster", c.robust_faster},
                           {"nominal_faster", c.nominal_faster},
@@ -489,14 +518,15 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
           "search's optimum (same settings, the nominal scenario only)";
     os << (rb.validation.empty() ? ".\n\n" : ", on the search's scenarios and on a fresh validation sample of " +
                                                   std::to_string(rb.validation.size()) + " (validation.csv, not used in the search).\n\n");
+    const RobustCounts counts = robust_counts(model, s);
     os << "| design | sample | " << stat << " [s] | median [s] | mean [s] | worst [s] | spread [s] | censored | not modelled |\n"
           "|---|---|---|---|---|---|---|---|---|\n";
     auto line = [&](const char* name, const char* sample, const DesignEvaluation& e) {
       if (!e.robust) return;
       const RobustStats& r = *e.robust;
-      const auto modelled = static_cast<double>(r.values.size()) - r.failed;
+      const auto modelled = static_cast<double>(r.values.size()) - r.failed();
       os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.median) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
-         << num(r.spread) << " | " << r.censored << " (" << num(modelled > 0 ? 100.0 * r.censored / modelled : 0.0) << " %) | " << r.failed << " |\n";
+         << num(r.spread) << " | " << r.censored << " (" << num(modelled > 0 ? 100.0 * r.censored / modelled : 0.0) << " %) | " << r.failed() << " |\n";
     };
     line("robust optimum", "search", s.optimum);
     line("nominal optimum", "search", rb.nominal_optimum_on_sample);
@@ -505,7 +535,7 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
       line("nominal optimum", "validation", rb.nominal_on_validation);
     }
     if (!rb.validation.empty() && rb.robust_on_validation.robust && rb.nominal_on_validation.robust && s.optimum.robust) {
-      const ValidationComparison c = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
+      const ValidationComparison& c = counts.validation;
       const double rv = rb.robust_on_validation.robust->statistic, nv = rb.nominal_on_validation.robust->statistic;
       os << "\nOut of sample: on the validation sample the robust optimum's " << stat << " is " << num(rv) << " s against the nominal optimum's "
          << num(nv) << " s, so "
@@ -513,9 +543,9 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
                                          : "the robust optimum is WORSE there: its advantage on the search's scenarios does not hold on fresh impacts")
          << ".";
       const RobustStats &ra = *rb.robust_on_validation.robust, &na = *rb.nominal_on_validation.robust;
-      if (ra.failed > 0 || na.failed > 0)  // the two statistics are then over different impacts: said, not hidden
-        os << " The robust optimum's " << stat << " is over the " << ra.values.size() - static_cast<std::size_t>(ra.failed)
-           << " validation impacts it could be modelled in, the nominal optimum's over " << na.values.size() - static_cast<std::size_t>(na.failed) << ".";
+      if (ra.failed() > 0 || na.failed() > 0)  // the two statistics are then over different impacts: said, not hidden
+        os << " The robust optimum's " << stat << " is over the " << ra.values.size() - static_cast<std::size_t>(ra.failed())
+           << " validation impacts it could be modelled in, the nominal optimum's over " << na.values.size() - static_cast<std::size_t>(na.failed()) << ".";
       os << " Of the " << c.both_modelled << " validation impacts both modelled, the robust optimum is faster in " << c.robust_faster
          << " and the nominal optimum in " << c.nominal_faster << ". The robust optimum's " << stat << " on its search sample is "
          << num(s.optimum.robust->statistic) << " s and " << num(rv) << " s on the validation sample";
@@ -533,15 +563,14 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
       }
       os << "\nStopped: " << rb.rounds_stop << ".\n";
     }
-    const ArmParameters& arm = model.scenario().arm;
     os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
        << " s. An impact within the rod's joint footprint (|x_P - r| < b2 / 2) is simulated: the object strikes the joint housing, "
           "fixed to the beam, and the impulse enters the beam at that point with the rod moving with its joint (impacts on "
           "the robust optimum's housing: "
-       << impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm) << " of the search's " << rb.scenarios.size();
+       << counts.robust_search_housing << " of the search's " << rb.scenarios.size();
     if (!rb.validation.empty())
-      os << ", " << impacts_on_joint_housing(rb.validation, s.optimum.design, arm) << " of the validation's " << rb.validation.size()
-         << "; on the nominal optimum's: " << impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm) << " of the validation's";
+      os << ", " << counts.robust_validation_housing << " of the validation's " << rb.validation.size()
+         << "; on the nominal optimum's: " << counts.nominal_validation_housing << " of the validation's";
     os << "). A run that cannot be modelled (a failed integration, or a rejection in that scenario) is outside every statistic "
           "and counted under not modelled; for the search's ranking such a design stands below every design modelled in all "
           "its scenarios. The optimum's metrics above are those of its worst scenario.\n\n";

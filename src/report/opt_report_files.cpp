@@ -41,12 +41,12 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
                    const DesignEvaluation* nominal_opt) {
     write_file_atomically((d / file).string(), [&](std::ostream& o) {
       o << "scenario";
-      for (const char* n : kUncertainNames) o << "," << n;
+      for (const char* n : kUncertainNames) o << "," << n;  // the drawn values; report.cpp's figure counts these columns
       o << ",robust_optimum_objective_s,nominal_optimum_objective_s\n";
       for (std::size_t i = 0; i < samples.size(); ++i) {
         const ScenarioSample& x = samples[i];
         o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
-          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << "," << num(x.link_damping_ratio) << ",";
+          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << "," << num(x.link_damping_ratio) << "," << x.modes << ",";
         auto value = [&](const DesignEvaluation* e) {
           if (!e || !e->robust || i >= e->robust->values.size()) return;
           const auto& nm = e->robust->not_modelled;  // a scenario not modelled has no objective: left empty
@@ -149,7 +149,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       if (s.robust) {
         if (e.robust)
           o << "," << num(e.robust->statistic) << "," << num(e.robust->mean) << "," << num(e.robust->worst) << ","
-            << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed;
+            << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed();
         else
           o << ",,,,,,";
       }

@@ -267,6 +267,8 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   if (o.contains("robust") && o.at("robust").contains("validation")) {  // issue 16: the two optima over fresh impacts
     const json& v = o.at("robust").at("validation");
     const std::string vc = file("validation.csv");
+    // validation.csv: the scenario, its drawn values (kUncertainNames), then the two optima's objectives.
+    const std::string robust_col = std::to_string(kUncertainNames.size() + 2), nominal_col = std::to_string(kUncertainNames.size() + 3);
     auto stat = [&](const char* who) { return num(v.at(who).at("statistic_s").get<double>()); };
     out.push_back({"robust_validation",
                    "The robust optimum and the nominal optimum on a fresh validation sample of " +
@@ -278,8 +280,8 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                                      stat("robust_optimum") + " s, nominal " + stat("nominal_optimum") + " s\n" + sub) +
                        "\nset logscale x\nset xlabel 't_a objective in each impact [s]'\nset ylabel 'fraction of the impacts'\n"
                        "set yrange [0:1.02]\nset key bottom right\n"
-                       "plot " + vc + " every ::1 using 8:(1) smooth cnormal with steps lw 2 lc rgb '#1f77b4' title 'robust optimum', " +
-                       vc + " every ::1 using 9:(1) smooth cnormal with steps lw 2 lc rgb '#d62728' title 'nominal optimum'\n",
+                       "plot " + vc + " every ::1 using " + robust_col + ":(1) smooth cnormal with steps lw 2 lc rgb '#1f77b4' title 'robust optimum', " +
+                       vc + " every ::1 using " + nominal_col + ":(1) smooth cnormal with steps lw 2 lc rgb '#d62728' title 'nominal optimum'\n",
                    {"validation.csv"}});
   }
   if (o.contains("multi_objective")) {

@@ -79,8 +79,8 @@ void parse_objectives(detail::ObjectReader& r, OptimizeOptions& o) {
 }
 
 // "uncertainty": {samples, seed, sampling, validation_samples, validation_seed, and a
-// {"lower", "upper"} range for any of kUncertainNames, or "scenarios": [{name: value, ...}]};
-// "robust": {statistic, alpha}.
+// {"lower", "upper"} range for any of kUncertainNames (integers for "modes"), or "scenarios":
+// [{name: value, ...}]}; "robust": {statistic, alpha}.
 void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, OptimizeOptions& o) {
   using detail::ObjectReader;
   const auto* robust = r.get("robust");
@@ -106,7 +106,13 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
     ObjectReader rr(*v, at);
     UncertainRange range;
     if (!rr.has("lower") || !rr.has("upper")) throw InputError(at, v->dump(), "a range {\"lower\": ..., \"upper\": ...} is required");
-    if (name == "link_damping_ratio") {  // a ratio: 0 (the paper's idealisation) allowed
+    if (name == "modes") {  // the link's mode count: integers the model can run
+      const int most = max_link_modes(nominal);
+      int lower = 1, upper = 1;
+      rr.integer("lower", lower, 1, most, max_link_modes_reason(nominal));
+      rr.integer("upper", upper, 1, most, max_link_modes_reason(nominal));
+      range = {static_cast<double>(lower), static_cast<double>(upper)};
+    } else if (name == "link_damping_ratio") {  // a ratio: 0 (the paper's idealisation) allowed
       auto ratio = [](double x) { return x >= 0.0 && x < 1.0; };
       rr.number("lower", range.lower, ratio, "must be in [0, 1)");
       rr.number("upper", range.upper, ratio, "must be in [0, 1)");
@@ -137,6 +143,7 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
       sr.number("beta0_rad", smp.beta0_rad, [](double x) { return std::abs(x) < 3.14159; }, "must be in (-pi, pi)");
       sr.number("tip_mass_kg", smp.tip_mass_kg, [](double x) { return x >= 0.0 && std::isfinite(x); }, "must be >= 0");
       sr.number("link_damping_ratio", smp.link_damping_ratio, [](double x) { return x >= 0.0 && x < 1.0; }, "must be in [0, 1)");
+      sr.integer("modes", smp.modes, 1, max_link_modes(nominal), max_link_modes_reason(nominal));
       sr.finish();
       uo.scenarios.push_back(smp);
     }
@@ -144,7 +151,7 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
   const bool ranged = std::any_of(uo.ranges.begin(), uo.ranges.end(), [](const auto& x) { return x.has_value(); });
   if (!uo.scenarios.empty() && ranged) throw InputError("/uncertainty/scenarios", "with ranges", "give ranges or an explicit list, not both");
   if (uo.scenarios.empty()) {
-    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, link_damping_ratio, or scenarios");
+    if (!ranged) throw InputError("/uncertainty", u->dump(), "needs a range of at least one of impact_speed_scale, impact_position_m, impact_time_s, beta0_rad, tip_mass_kg, link_damping_ratio, modes, or scenarios");
     if (!ur.has("samples")) throw InputError("/uncertainty/samples", "missing", "the number of scenarios K is required with ranges");
     const auto* k = ur.get("samples");
     if (k->is_string()) {  // "auto": K doubles from 16 until the validation agrees (robust.hpp)

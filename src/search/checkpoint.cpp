@@ -25,7 +25,9 @@ nlohmann::json Optimization::fingerprint() const {
   const UncertaintyOptions& u = options_.uncertainty;
   const PolishOptions& pol = options_.polish;
   nlohmann::json ranges = nlohmann::json::array();
-  for (const auto& r : u.ranges) ranges.push_back(r ? nlohmann::json{r->lower, r->upper} : nlohmann::json(nullptr));
+  // The mode count's range only when given: a checkpoint written before it was uncertain still matches.
+  for (std::size_t k = 0; k < u.ranges.size(); ++k)
+    if (u.ranges[k] || k != kUncertainModes) ranges.push_back(u.ranges[k] ? nlohmann::json{u.ranges[k]->lower, u.ranges[k]->upper} : nlohmann::json(nullptr));
   return {{"model", sc.model}, {"modes", sc.modes}, {"impact_speed_m_s", model_.impact_speed_m_s()},
           {"threshold_m", model_.threshold_m()}, {"t_end_s", sc.simulation.t_end_s}, {"family", to_string(options_.bounds.family)},
           {"lower", b.lower}, {"upper", b.upper}, {"swarm_size", p.swarm_size}, {"iterations", p.iterations},
@@ -162,7 +164,7 @@ static nlohmann::json checkpoint_evaluation(const DesignEvaluation& e) {
                       {"feasible", e.feasible}};
   if (e.robust) {
     const RobustStats& r = *e.robust;
-    j["robust"] = {r.statistic, r.mean, r.median, r.worst, r.best, r.spread, r.censored, r.failed, r.values, r.not_modelled};
+    j["robust"] = {r.statistic, r.mean, r.median, r.worst, r.best, r.spread, r.censored, r.failed(), r.values, r.not_modelled};
   }
   return j;
 }
@@ -315,9 +317,10 @@ DesignEvaluation Optimization::restored_evaluation(const nlohmann::json& ej) con
   e.feasible = ej.at("feasible").get<bool>();
   if (ej.contains("robust")) {
     const auto& r = ej.at("robust");
-    e.robust = RobustStats{r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>(),
-                           r.at(4).get<double>(), r.at(5).get<double>(), r.at(6).get<int>(),    r.at(7).get<int>(),
-                           r.at(8).get<std::vector<double>>(), r.at(9).get<std::vector<int>>()};
+    // Entry 7, the failed count, is not_modelled's size (RobustStats::failed): written, not read back.
+    e.robust = RobustStats{r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(),
+                           r.at(3).get<double>(), r.at(4).get<double>(), r.at(5).get<double>(),
+                           r.at(6).get<int>(),    r.at(8).get<std::vector<double>>(), r.at(9).get<std::vector<int>>()};
   }
   return e;
 }

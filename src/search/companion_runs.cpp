@@ -22,39 +22,45 @@ OptimizeOptions Optimization::nominal_companion_options() const {
 }
 
 // The robust optimum beside the nominal one (issue 16): the nominal search with the same
-// settings, both optima's runs in the search's scenarios, and both on a fresh validation sample.
+// settings (samples "auto": the first round's, reused), both optima's runs in the search's
+// scenarios, and both on a fresh validation sample.
 void Optimization::validate_robust() {
   OptimizeSummary::Robust& rb = *s_.robust;
   // The runs in each scenario, unreduced, and the validation sample's models (not the executor's):
   // on this process's threads.
   RobustBatchEvaluator full(models_.scenarios, options_.threads, exact_run(), options_.robust);
   rb.optimum_runs = full.runs(s_.optimum.design);
-  OptimizeOptions nominal = nominal_companion_options();
-  // Its checkpoint is written inside the robust run's last search state, so that a resume finds
-  // the robust search done and this one under way. A run already interrupted writes none (its
-  // checkpoint stays the robust search's); a resume past the robust search continues this one.
-  const nlohmann::json& resume = options_.resume;
-  if (!resume.is_null() && resume.is_object() && resume.contains("companion") && !extends(resume)) nominal.resume = resume.at("companion");
-  if (options_.checkpoint && !s_.interrupted && !last_search_state_.is_null())
-    nominal.checkpoint = [this](const nlohmann::json& inner) {
-      nlohmann::json j = last_search_state_;
-      j["companion"] = inner;
-      options_.checkpoint(j);
-    };
-  const OptimizeSummary ns = optimize(model_, nominal, {}, stop_);
-  if (ns.interrupted) {  // the comparison is not complete: the run is resumed from here
-    s_.interrupted = true;
-    s_.stop_reason = "interrupted";
+  if (options_.uncertainty.nominal_optimum) {
+    rb.nominal_optimum = *options_.uncertainty.nominal_optimum;  // samples "auto": searched in an earlier round
+  } else {
+    OptimizeOptions nominal = nominal_companion_options();
+    // Its checkpoint is written inside the robust run's last search state, so that a resume finds
+    // the robust search done and this one under way. A run already interrupted writes none (its
+    // checkpoint stays the robust search's); a resume past the robust search continues this one.
+    const nlohmann::json& resume = options_.resume;
+    if (!resume.is_null() && resume.is_object() && resume.contains("companion") && !extends(resume)) nominal.resume = resume.at("companion");
+    if (options_.checkpoint && !s_.interrupted && !last_search_state_.is_null())
+      nominal.checkpoint = [this](const nlohmann::json& inner) {
+        nlohmann::json j = last_search_state_;
+        j["companion"] = inner;
+        options_.checkpoint(j);
+      };
+    const OptimizeSummary ns = optimize(model_, nominal, {}, stop_);
+    if (ns.interrupted) {  // the comparison is not complete: the run is resumed from here
+      s_.interrupted = true;
+      s_.stop_reason = "interrupted";
+    }
+    eval_->add(ns.simulations);
+    rb.nominal_optimum = ns.optimum;
   }
-  eval_->add(ns.simulations + 2 * static_cast<long>(models_.scenarios.size()));
-  rb.nominal_optimum = ns.optimum;
-  rb.nominal_optimum_on_sample = full.evaluate({ns.optimum.design}).front();
+  eval_->add(2 * static_cast<long>(models_.scenarios.size()));
+  rb.nominal_optimum_on_sample = full.evaluate({rb.nominal_optimum.design}).front();
   if (options_.uncertainty.validation_samples == 0 || !options_.uncertainty.scenarios.empty()) return;
   rb.validation = draw_scenarios(options_.uncertainty, model_.scenario(), options_.uncertainty.validation_samples,
                                  options_.uncertainty.validation_seed);
   const std::vector<Model> vm = build_scenario_models(model_, rb.validation);
   RobustBatchEvaluator ve(vm, options_.threads, exact_run(), options_.robust);
-  const auto r = ve.evaluate({s_.optimum.design, ns.optimum.design});
+  const auto r = ve.evaluate({s_.optimum.design, rb.nominal_optimum.design});
   rb.robust_on_validation = r[0];
   rb.nominal_on_validation = r[1];
   eval_->add(ve.simulations());

@@ -7,6 +7,7 @@
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
+#include "absorber/dynamics/impact.hpp"
 #include "absorber/search/optimize.hpp"
 #include "core/json_reader.hpp"
 #include "absorber/model/absorber_family.hpp"
@@ -51,13 +52,13 @@ double robust_statistic(const std::vector<double>& values, const RobustOptions& 
 
 namespace {
 
-// Joe and Kuo (2008), new-joe-kuo-6.21201, dimensions 2-6: degree s, coefficients a, initial m.
+// Joe and Kuo (2008), new-joe-kuo-6.21201, dimensions 2-7: degree s, coefficients a, initial m.
 struct Direction {
   unsigned s, a;
   std::array<unsigned, 4> m;
 };
-constexpr Direction kDirections[5] = {{1, 0, {1, 0, 0, 0}}, {2, 1, {1, 3, 0, 0}}, {3, 1, {1, 3, 1, 0}}, {3, 2, {1, 1, 1, 0}},
-                                      {4, 1, {1, 1, 3, 3}}};
+constexpr Direction kDirections[6] = {{1, 0, {1, 0, 0, 0}}, {2, 1, {1, 3, 0, 0}}, {3, 1, {1, 3, 1, 0}}, {3, 2, {1, 1, 1, 0}},
+                                      {4, 1, {1, 1, 3, 3}}, {4, 4, {1, 3, 5, 13}}};
 
 std::array<std::uint32_t, 32> direction_numbers(std::size_t dim) {
   std::array<std::uint32_t, 32> v{};
@@ -79,7 +80,7 @@ std::array<std::uint32_t, 32> direction_numbers(std::size_t dim) {
 }  // namespace
 
 std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, std::uint64_t seed) {
-  if (dims < 1 || dims > 6) throw std::invalid_argument("sobol_points: 1 to 6 dimensions");
+  if (dims < 1 || dims > 7) throw std::invalid_argument("sobol_points: 1 to 7 dimensions");
   std::vector<std::array<std::uint32_t, 32>> v(dims);
   std::vector<std::uint32_t> shift(dims, 0u), x(dims, 0u);
   detail::Uniform rnd(seed);
@@ -111,9 +112,38 @@ std::vector<std::vector<double>> latin_hypercube_points(std::size_t n, std::size
   return out;
 }
 
-ScenarioSample nominal_sample(const Scenario& s) {
-  return {1.0, s.impact.position_m.value_or(s.arm.l2_m), s.impact.time_s, s.absorber.beta0_rad, s.arm.tip_mass_kg, s.arm.link_damping_ratio};
+int max_link_modes(const Scenario& s) { return s.model == "exact" ? kMaxModesAccepted : 1; }
+
+std::string max_link_modes_reason(const Scenario& s) {
+  if (s.model == "exact") return kModesLimitWhy;
+  return "the paper model has one mode; \"model\": \"exact\" has up to " + std::to_string(kMaxModesAccepted);
 }
+
+int draw_mode_count(double u, int lower, int upper) {
+  const double n = std::floor(static_cast<double>(lower) + u * static_cast<double>(upper - lower + 1));
+  return std::clamp(static_cast<int>(n), lower, upper);  // u just below 1 may round up to upper + 1
+}
+
+ScenarioSample nominal_sample(const Scenario& s) {
+  // The paper's equations have one mode whatever the scenario's (unused) mode count says.
+  return {1.0, s.impact.position_m.value_or(s.arm.l2_m), s.impact.time_s, s.absorber.beta0_rad, s.arm.tip_mass_kg, s.arm.link_damping_ratio,
+          s.model == "exact" ? s.modes : 1};
+}
+
+namespace {
+
+// A mode count range within what the nominal model can run, checked when it is drawn: the
+// scenario may have changed since the bounds file was read (--model, --set).
+void check_modes_range(const UncertainRange& r, const Scenario& nominal) {
+  const int most = max_link_modes(nominal);
+  if (!(r.lower >= 1.0 && r.lower == std::floor(r.lower)))
+    throw InputError("/uncertainty/modes/lower", detail::show(r.lower), "must be an integer >= 1");
+  if (!(r.upper >= r.lower && r.upper <= most && r.upper == std::floor(r.upper)))
+    throw InputError("/uncertainty/modes/upper", detail::show(r.upper),
+                     "must be an integer in [lower, " + std::to_string(most) + "] (" + max_link_modes_reason(nominal) + ")");
+}
+
+}  // namespace
 
 std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Scenario& nominal, int count, std::uint64_t seed) {
   if (!u.scenarios.empty() && seed == u.seed) return u.scenarios;
@@ -131,15 +161,17 @@ std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Sc
     for (auto& q : p)
       for (double& x : q) x = rnd();
   }
+  if (u.ranges[kUncertainModes]) check_modes_range(*u.ranges[kUncertainModes], nominal);
   std::vector<ScenarioSample> out(n, nominal_sample(nominal));
   for (std::size_t i = 0; i < n; ++i) {
-    double* fields[kUncertainNames.size()] = {&out[i].impact_speed_scale, &out[i].impact_position_m, &out[i].impact_time_s,
-                                              &out[i].beta0_rad,          &out[i].tip_mass_kg,       &out[i].link_damping_ratio};
+    double* fields[kUncertainModes] = {&out[i].impact_speed_scale, &out[i].impact_position_m, &out[i].impact_time_s,
+                                       &out[i].beta0_rad,          &out[i].tip_mass_kg,       &out[i].link_damping_ratio};
     for (std::size_t j = 0; j < uncertain.size(); ++j) {
       const std::size_t k = uncertain[j];
       const UncertainRange& r = *u.ranges[k];
       const double t = p[i][j];
-      *fields[k] = k == 3 ? std::exp(std::log(r.lower) + t * (std::log(r.upper) - std::log(r.lower))) : r.lower + t * (r.upper - r.lower);
+      if (k == kUncertainModes) out[i].modes = draw_mode_count(t, static_cast<int>(r.lower), static_cast<int>(r.upper));
+      else *fields[k] = k == 3 ? std::exp(std::log(r.lower) + t * (std::log(r.upper) - std::log(r.lower))) : r.lower + t * (r.upper - r.lower);
     }
   }
   return out;
@@ -158,6 +190,8 @@ Scenario apply_sample(const Scenario& nominal, double nominal_speed_m_s, const S
     if (s.link_damping_ratio != nominal.arm.link_damping_ratio) sc.arm.modal_damping_ratios.clear();
     sc.arm.link_damping_ratio = s.link_damping_ratio;
   }
+  // Another mode count is another model of the same arm: the impulse above stays the nominal one.
+  if (s.modes != nominal_sample(nominal).modes) sc.modes = s.modes;
   return sc;
 }
 
@@ -166,6 +200,10 @@ std::vector<Model> build_scenario_models(const Model& nominal, const std::vector
   models.reserve(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
     try {
+      const int most = max_link_modes(nominal.scenario());
+      if (samples[i].modes < 1 || samples[i].modes > most)
+        throw InputError("/modes", std::to_string(samples[i].modes),
+                         "must be in [1, " + std::to_string(most) + "] (" + max_link_modes_reason(nominal.scenario()) + ")");
       Scenario sc = apply_sample(nominal.scenario(), nominal.impact_speed_m_s(), samples[i]);
       // A relative threshold stays the nominal's absolute one: every scenario is judged by the same level.
       sc.metrics.threshold_relative.reset();
@@ -212,7 +250,6 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
     const double v = ran ? objective_value(models[k], e.metrics, options.objective) : failed_objective(models[k], options.objective);
     st.values.push_back(v);
     if (!ran) {
-      ++st.failed;
       st.not_modelled.push_back(static_cast<int>(k));
     } else {
       modelled.push_back(v);
@@ -229,10 +266,10 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
       out.reason = "scenario " + std::to_string(k) + ": " + e.reason;
     }
   }
-  // A scenario that could not be modelled is outside the statistics (counted in failed), never
+  // A scenario that could not be modelled is outside the statistics (counted in failed()), never
   // a 100 T inside a mean; with none modelled the statistics are the failed runs' rank.
   fill_statistics(st, modelled.empty() ? st.values : modelled, robust);
-  if (st.failed == 0) {
+  if (st.failed() == 0) {
     const DesignEvaluation& w = runs[worst];
     out.status = EvaluationStatus::Exact;
     out.reason.clear();
@@ -240,10 +277,10 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
     out.k22_N_m_per_rad = w.k22_N_m_per_rad;
   }
   out.residual_exact = all_exact;
-  out.feasible = st.failed == 0 && worst_violation <= 0.0;
+  out.feasible = st.failed() == 0 && worst_violation <= 0.0;
   // The rank: a design not modelled in some scenario is ranked by the statistic of all its values,
   // the failed ones at 100 T (below every design modelled everywhere, as in a nominal search).
-  out.objective = st.failed > 0 ? robust_statistic(st.values, robust)
+  out.objective = st.failed() > 0 ? robust_statistic(st.values, robust)
                                 : (options.constraints.any() ? feasibility_ranked(st.statistic, worst_violation, failed_objective(models.front(), options.objective))
                                                              : st.statistic);
   out.rhs_evaluations = 0;
@@ -253,9 +290,8 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
 }
 
 int impacts_on_joint_housing(const std::vector<ScenarioSample>& samples, const AbsorberDesign& d, const ArmParameters& arm) {
-  if (!has_rod_kernel(d)) return 0;  // a point absorber sits on the face opposite the impact
   int n = 0;
-  for (const ScenarioSample& x : samples) n += std::abs(x.impact_position_m - d.r_m) < 0.5 * arm.b2_m ? 1 : 0;
+  for (const ScenarioSample& x : samples) n += strikes_joint_housing(x.impact_position_m, d, arm) ? 1 : 0;
   return n;
 }
 
@@ -320,7 +356,8 @@ namespace absorber {
 // samples "auto": the whole search per K, K doubling, each round's optimum checked on the one
 // validation sample (drawn once: every round's optimum meets the same fresh impacts). With sobol
 // or random sampling a round's K scenarios are the first K of one sequence (same seed), so K and
-// 2 K share their first K impacts; within a round every design meets the same K.
+// 2 K share their first K impacts; within a round every design meets the same K. The nominal
+// companion search does not depend on K: the first round's optimum is reused by the later ones.
 OptimizeSummary optimize_auto_samples(const Model& model, const OptimizeOptions& options,
                                       const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop) {
   const UncertaintyOptions& u = options.uncertainty;
@@ -332,11 +369,16 @@ OptimizeSummary optimize_auto_samples(const Model& model, const OptimizeOptions&
   const std::vector<Model> vm = build_scenario_models(model, validation);
   std::vector<SampleRound> rounds;
   long earlier_simulations = 0;
+  std::optional<DesignEvaluation> nominal_optimum;
   for (int k = u.samples;; k *= 2) {
     OptimizeOptions o = options;
     o.uncertainty.auto_samples = false;
     o.uncertainty.samples = k;
+    o.uncertainty.nominal_optimum = nominal_optimum;
     OptimizeSummary s = optimize(model, o, progress, stop);
+    // The companion runs' nominal search ran to its end (it fills the nominal optimum on the sample).
+    if (!nominal_optimum && !s.interrupted && s.robust && s.robust->nominal_optimum_on_sample.robust)
+      nominal_optimum = s.robust->nominal_optimum;
     SampleRound r;
     r.samples = k;
     r.optimum_x = design_vector(s.optimum.design);

@@ -36,6 +36,9 @@ Eigen::Vector4d impulse_partials(const Model& model, double q2, const FlexState&
 
 // Whether the impact point lies in the rod's joint footprint (|xp - r| < b2 / 2): the object then
 // strikes the joint housing, which impulse_partials treats as the beam's point xp (no rejection).
+// A point absorber sits on the face opposite the impact: only the rod's joint can be struck.
+bool strikes_joint_housing(double impact_position_m, const AbsorberDesign& design, const ArmParameters& arm);
+// The same for the model's impact (none when the impact is disabled).
 bool impact_on_joint_housing(const Model& model, const AbsorberDesign& design);
 
 // Total energy of eqs (25)-(26) with the joints at rest: T + 1/2 k11 phi^2 + 1/2 k22 beta^2.

@@ -42,11 +42,12 @@ struct RobustStats {
   double statistic = 0.0, mean = 0.0, median = 0.0, worst = 0.0, best = 0.0;
   double spread = 0.0;  // standard deviation over the scenarios
   int censored = 0;
-  int failed = 0;  // failed or rejected runs: outside every statistic above (not_modelled lists them)
   // The objective in each scenario, in scenario order; a scenario not modelled holds the failed
   // run's rank (100 T), which only ranks the design below every design modelled everywhere.
   std::vector<double> values;
   std::vector<int> not_modelled;  // scenarios whose run failed or was rejected, in order
+  // Failed or rejected runs: outside every statistic above.
+  int failed() const { return static_cast<int>(not_modelled.size()); }
 };
 
 struct DesignEvaluation {

@@ -1,8 +1,9 @@
 #pragma once
 // Robust design over uncertain impacts and payloads (issue 16). A bounds file's "uncertainty"
 // draws K scenarios once (common random numbers: every design meets the same K), each a copy of
-// the nominal scenario with some of the impact speed, position, time, beta0 and tip mass changed;
-// its "robust" names the statistic of the objective over them that the search minimises.
+// the nominal scenario with some of the impact speed, position, time, beta0, tip mass, link
+// damping ratio and link mode count changed; its "robust" names the statistic of the objective
+// over them that the search minimises.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -28,16 +29,27 @@ struct ScenarioSample {
   double beta0_rad = 0.0;
   double tip_mass_kg = 0.0;
   double link_damping_ratio = 0.0;  // every mode's (the scenario's per-mode list is replaced)
+  int modes = 1;                    // the link's modes in the exact model (the paper's equations have one)
 };
-inline constexpr std::array<const char*, 6> kUncertainNames = {"impact_speed_scale", "impact_position_m", "impact_time_s",
-                                                               "beta0_rad",          "tip_mass_kg",       "link_damping_ratio"};
+inline constexpr std::array<const char*, 7> kUncertainNames = {"impact_speed_scale", "impact_position_m", "impact_time_s", "beta0_rad",
+                                                               "tip_mass_kg",        "link_damping_ratio", "modes"};
+inline constexpr std::size_t kUncertainModes = 6;  // the mode count's index in kUncertainNames (an integer range)
+
+// The most link modes a scenario of this model may have: 1 in the paper's equations, kMaxModesAccepted
+// in the exact model.
+int max_link_modes(const Scenario& s);
+std::string max_link_modes_reason(const Scenario& s);  // why, for a message
+// The integer of [lower, upper] a unit coordinate u in [0, 1) draws, each with probability
+// 1 / (upper - lower + 1): floor(lower + u (upper - lower + 1)), clamped to [lower, upper].
+int draw_mode_count(double u, int lower, int upper);
 
 struct UncertaintyOptions {
   int samples = 0;  // K (0: no uncertainty)
   std::uint64_t seed = 1;
   Sampling sampling = Sampling::Sobol;
   // Ranges, in kUncertainNames order; beta0 is drawn log-uniformly (t_a goes roughly like
-  // log(1 / beta0), docs/model.md), the others uniformly.
+  // log(1 / beta0), docs/model.md), the mode count uniformly over the integers of its range
+  // (draw_mode_count), the others uniformly.
   std::array<std::optional<UncertainRange>, kUncertainNames.size()> ranges{};
   std::vector<ScenarioSample> scenarios;  // an explicit list instead (then samples = its size)
   // The fresh sample the report validates the robust and the nominal optima on (not used in the search).
@@ -50,6 +62,9 @@ struct UncertaintyOptions {
   bool auto_samples = false;
   int auto_max_samples = 128;
   double auto_tolerance = 0.1;
+  // samples "auto": the nominal companion search's optimum, once its first round has run. The
+  // nominal search does not depend on K, so the later rounds reuse it instead of searching again.
+  std::optional<DesignEvaluation> nominal_optimum;
   bool active() const { return samples > 0; }
 };
 
@@ -74,7 +89,7 @@ struct RobustOptions {
 // the mean of the upper (1 - alpha) K of them, the boundary one counted by its fraction.
 double robust_statistic(const std::vector<double>& values, const RobustOptions& options);
 
-// Sobol points (Joe and Kuo 2008 direction numbers, dimensions 1-6), the first n including the
+// Sobol points (Joe and Kuo 2008 direction numbers, dimensions 1-7), the first n including the
 // origin, each dimension XOR-shifted by a seed-derived 32-bit word (seed 0: unshifted). In [0, 1).
 std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, std::uint64_t seed);
 // Latin hypercube: each dimension's n strata each hold one point, uniform within.
@@ -83,11 +98,12 @@ std::vector<std::vector<double>> latin_hypercube_points(std::size_t n, std::size
 // The K scenarios of the options (drawn, or the explicit list) around the nominal scenario.
 std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Scenario& nominal, int count, std::uint64_t seed);
 ScenarioSample nominal_sample(const Scenario& nominal);
-// The nominal scenario with a sample's values, the impact speed fixed to scale x nominal_speed.
+// The nominal scenario with a sample's values, the impact speed fixed to scale x nominal_speed:
+// never recalibrated, so that every scenario (another mode count too) meets the same impulse.
 Scenario apply_sample(const Scenario& nominal, double nominal_speed_m_s, const ScenarioSample& s);
 
 // The models of a scenario set, built once (each its own uncontrolled reference). Throws InputError
-// naming the sample for one that cannot be built.
+// naming the sample for one that cannot be built (a mode count above max_link_modes at /uncertainty/modes).
 std::vector<Model> build_scenario_models(const Model& nominal, const std::vector<ScenarioSample>& samples);
 
 // Evaluates each design in every scenario ((design x scenario) runs spread over the threads, one
@@ -125,7 +141,7 @@ struct ValidationComparison {
   bool robust_statistic_no_worse = false;
 };
 ValidationComparison compare_on_sample(const DesignEvaluation& robust_optimum, const DesignEvaluation& nominal_optimum);
-// How many of the samples' impacts strike the design's joint housing (impact_on_joint_housing).
+// How many of the samples' impacts strike the design's joint housing (strikes_joint_housing).
 int impacts_on_joint_housing(const std::vector<ScenarioSample>& samples, const AbsorberDesign& design, const ArmParameters& arm);
 
 }  // namespace absorber
