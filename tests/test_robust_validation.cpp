@@ -38,7 +38,6 @@ RobustStats stats(std::vector<double> v, std::vector<int> not_modelled, double s
   RobustStats r;
   r.values = std::move(v);
   r.not_modelled = std::move(not_modelled);
-  r.failed = static_cast<int>(r.not_modelled.size());
   r.statistic = statistic;
   return r;
 }
@@ -73,7 +72,7 @@ TEST(RobustValidation, AScenarioNotModelledIsOutsideTheStatisticsAndCounted) {
   const EvaluationOptions eo{false, ObjectiveKind::AttenuationTime, {}};
   const DesignEvaluation mean = reduce_runs(models, runs, eo, {RobustStatistic::Mean, 0.9});
   ASSERT_TRUE(mean.robust);
-  EXPECT_EQ(mean.robust->failed, 1);
+  EXPECT_EQ(mean.robust->failed(), 1);
   EXPECT_EQ(mean.robust->not_modelled, std::vector<int>{1});
   EXPECT_DOUBLE_EQ(mean.robust->statistic, 3.0);  // (2 + 4) / 2: the rejected run is not in it
   EXPECT_DOUBLE_EQ(mean.robust->mean, 3.0);
@@ -89,7 +88,7 @@ TEST(RobustValidation, AScenarioNotModelledIsOutsideTheStatisticsAndCounted) {
   EXPECT_DOUBLE_EQ(cvar.robust->statistic, 4.0);
   // All modelled: the statistics and the rank are the plain ones.
   const DesignEvaluation all = reduce_runs(models, {ran(2.0), ran(6.0), ran(4.0)}, eo, {RobustStatistic::Mean, 0.9});
-  EXPECT_EQ(all.robust->failed, 0);
+  EXPECT_EQ(all.robust->failed(), 0);
   EXPECT_DOUBLE_EQ(all.objective, 4.0);
   EXPECT_DOUBLE_EQ(all.robust->statistic, 4.0);
 }
@@ -112,17 +111,19 @@ TEST(RobustValidation, ComparisonCountsTheScenariosBothModelled) {
 
 TEST(RobustValidation, ImpactsOnTheJointAreSimulatedInTheRobustStatistics) {
   // An explicit scenario list with an impact on the rod's joint (r = 0.6) and two 1 mm beyond
-  // either edge of its footprint: all three are simulated (none rejected or failed).
+  // either edge of its footprint (half the link's width b2 from the joint's centre): all three
+  // are simulated (none rejected or failed).
   const Model& m = quick_model();
+  const double beyond_edge_m = 0.5 * m.scenario().arm.b2_m + 0.001;
   std::vector<ScenarioSample> list(3, nominal_sample(m.scenario()));
   list[0].impact_position_m = 0.6;
-  list[1].impact_position_m = 0.6 + 0.016;
-  list[2].impact_position_m = 0.6 - 0.016;
+  list[1].impact_position_m = 0.6 + beyond_edge_m;
+  list[2].impact_position_m = 0.6 - beyond_edge_m;
   const std::vector<Model> models = build_scenario_models(m, list);
   RobustBatchEvaluator ev(models, 2, {false, ObjectiveKind::AttenuationTime, {}}, {RobustStatistic::Worst, 0.9});
   const DesignEvaluation e = ev.evaluate({AbsorberDesign{0.1, 0.0005, 0.2, 0.6}}).front();
   ASSERT_TRUE(e.robust);
-  EXPECT_EQ(e.robust->failed, 0);
+  EXPECT_EQ(e.robust->failed(), 0);
   EXPECT_EQ(e.status, EvaluationStatus::Exact);
   EXPECT_EQ(impacts_on_joint_housing(list, AbsorberDesign{0.1, 0.0005, 0.2, 0.6}, m.scenario().arm), 1);
 }
@@ -176,13 +177,61 @@ TEST(RobustValidation, SamplesAutoRoundsAreTheFixedKSearchesAndTheirValidation) 
   EXPECT_EQ(rounds[1].validation_s, ve.evaluate({f.optimum.design}).front().robust->statistic);
   for (const SampleRound& r : rounds)
     EXPECT_EQ(r.agree, std::abs(r.validation_s - r.in_sample_s) <= 1e-9 * std::abs(r.validation_s));
-  // A tolerance every round meets stops at the first.
+  // A tolerance every round meets stops at the first. Its first round is the K = 2 search above
+  // (the tolerance only decides when the rounds stop): its two statistics are positive times of
+  // one design within a factor of two of each other, so |validation - in sample| < 0.999999
+  // validation holds; asserted first so that the stop below is not checked vacuously.
   o.uncertainty.auto_tolerance = 0.999999;
   const OptimizeSummary one = optimize(m, o);
-  if (one.robust->rounds.front().agree) EXPECT_EQ(one.robust->rounds.size(), 1u);
+  ASSERT_FALSE(one.robust->rounds.empty());
+  const SampleRound& first = one.robust->rounds.front();
+  EXPECT_EQ(first.in_sample_s, rounds[0].in_sample_s);
+  EXPECT_EQ(first.validation_s, rounds[0].validation_s);
+  ASSERT_GT(first.in_sample_s, 0.0);
+  ASSERT_LT(first.in_sample_s, 2.0 * first.validation_s);
+  ASSERT_TRUE(first.agree);
+  EXPECT_EQ(one.robust->rounds.size(), 1u);
   // The report lists the rounds.
   const std::string md = optimum_markdown(m, s);
   EXPECT_NE(md.find("Sample size by validation"), std::string::npos);
+}
+
+TEST(RobustValidation, SamplesAutoSearchesTheNominalProblemOnce) {
+  // The nominal companion search does not depend on K: the rounds after the first reuse its
+  // optimum. References: the nominal search run alone (the same optimum), and the fixed-K run
+  // with its companion runs (the same optima and validation; its simulations less the nominal
+  // search's are the second round's).
+  const Model& m = quick_model();
+  OptimizeOptions o = tiny_robust(2);
+  o.companion_runs = true;
+  o.modal_check_extra_modes = 0;
+  o.damping_table = false;
+  o.uncertainty.auto_samples = true;
+  o.uncertainty.auto_max_samples = 4;
+  o.uncertainty.auto_tolerance = 1e-9;  // never met: two rounds, K = 2 and 4
+  const OptimizeSummary s = optimize(m, o);
+  ASSERT_TRUE(s.robust);
+  ASSERT_EQ(s.robust->rounds.size(), 2u);
+  OptimizeOptions nominal = o;
+  nominal.uncertainty = {};
+  nominal.companion_runs = false;
+  const OptimizeSummary ns = optimize(m, nominal);
+  EXPECT_EQ(design_vector(s.robust->nominal_optimum.design), design_vector(ns.optimum.design));
+  EXPECT_EQ(s.robust->nominal_optimum.objective, ns.optimum.objective);
+  OptimizeOptions fixed = o;
+  fixed.uncertainty.auto_samples = false;
+  fixed.uncertainty.samples = 4;
+  const OptimizeSummary f = optimize(m, fixed);
+  ASSERT_TRUE(f.robust);
+  EXPECT_EQ(design_vector(s.optimum.design), design_vector(f.optimum.design));
+  ASSERT_TRUE(s.robust->robust_on_validation.robust && f.robust->robust_on_validation.robust);
+  EXPECT_EQ(s.robust->robust_on_validation.robust->values, f.robust->robust_on_validation.robust->values);
+  EXPECT_EQ(s.robust->nominal_on_validation.robust->values, f.robust->nominal_on_validation.robust->values);
+  EXPECT_EQ(s.robust->nominal_optimum_on_sample.robust->values, f.robust->nominal_optimum_on_sample.robust->values);
+  // The saving: the second round ran all the fixed-K run did but the nominal search.
+  ASSERT_GT(ns.simulations, 0);
+  EXPECT_EQ(s.robust->rounds[1].simulations, f.simulations - ns.simulations);
+  EXPECT_EQ(s.simulations, s.robust->rounds[0].simulations + s.robust->rounds[1].simulations);
 }
 
 TEST(RobustValidation, ValidationOfBothOptimaIsReportedOutOfSample) {
@@ -217,8 +266,8 @@ TEST(RobustValidation, ValidationOfBothOptimaIsReportedOutOfSample) {
     both += a && b ? 1 : 0;
     if (b) modelled.push_back(rb.nominal_on_validation.robust->values[i]);
   }
-  EXPECT_EQ(rb.robust_on_validation.robust->failed, robust_failed);
-  EXPECT_EQ(rb.nominal_on_validation.robust->failed, nominal_failed);
+  EXPECT_EQ(rb.robust_on_validation.robust->failed(), robust_failed);
+  EXPECT_EQ(rb.nominal_on_validation.robust->failed(), nominal_failed);
   EXPECT_EQ(c.both_modelled, both);
   ASSERT_FALSE(modelled.empty());
   EXPECT_EQ(rb.nominal_on_validation.robust->statistic, robust_statistic(modelled, o.robust));
