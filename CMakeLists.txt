@@ -97,6 +97,7 @@ add_library(absorber
   src/search/algorithms/search_loop.cpp
   src/search/algorithms/pso_algorithm.cpp
   src/search/algorithms/de_algorithm.cpp
+  src/search/algorithms/mopso_algorithm.cpp
   src/search/compare.cpp
   src/search/landscape.cpp
   src/search/convergence.cpp

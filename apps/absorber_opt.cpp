@@ -141,15 +141,9 @@ void apply_search_flags(const SearchFlags& f, OptimizeOptions& o) {
     if (!kRestartsRule.accepts(*f.restarts)) throw InputError("--restarts", std::to_string(*f.restarts), kRestartsRule.text());
     o.restarts = static_cast<int>(*f.restarts);
   }
-  if (!f.cross_check.empty()) {
-    const std::vector<std::string> names = algorithm_names();
-    if (std::find(names.begin(), names.end(), f.cross_check) == names.end()) {
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--cross-check", f.cross_check, "must be one of " + list);
-    }
-    if (f.cross_check == o.algorithm)
-      throw InputError("--cross-check", f.cross_check, "must differ from the search's algorithm (" + o.algorithm + ")");
+  if (!f.cross_check.empty()) {  // OptimizeOptions::IsValid's check, under the flag's name
+    if (const std::string why = cross_check_refusal(f.cross_check, o.algorithm, o.pso, o.bounds.box()); !why.empty())
+      throw InputError("--cross-check", f.cross_check, why);
     o.cross_check = f.cross_check;
   }
   if (!f.polish.empty()) {

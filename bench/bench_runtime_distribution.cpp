@@ -15,6 +15,7 @@
 // Algorithms, each at the same budget (20 particles or its own population):
 //   ours           the in-house PSO, one swarm (budget / 20 - 1 iterations)
 //   ours x3        three restarts of it, each a third of the budget, seeds derived as a restarted search does
+//   ours de        the in-house differential evolution (pso.algorithm "de"), population 20, one run
 //   pagmo pso_gen  variant 1 (inertia), gbest, eta1 = eta2 = 2, omega 0.675 (the mean of 0.95 -> 0.4)
 //   pagmo sade     self-adaptive differential evolution (jDE), population 20
 //   pagmo cmaes    CMA-ES, population 20
@@ -43,6 +44,7 @@
 #include "absorber/search/convergence.hpp"
 #include "absorber/search/objective.hpp"
 #include "absorber/search/optimize.hpp"
+#include "absorber/search/algorithm.hpp"
 #include "absorber/search/pso.hpp"
 #include "peer_common.hpp"
 
@@ -78,14 +80,16 @@ struct TracedProblem {  // a pagmo user-defined problem that records every evalu
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {box.lower, box.upper}; }
 };
 
-Trace run_pso(const Problem& p, long budget, std::uint64_t seed, int restarts) {
+// One of our registered algorithms ("pso", "de") by name, as a run of absorber-opt makes it.
+Trace run_ours(const Problem& p, long budget, std::uint64_t seed, int restarts, const char* algorithm = "pso") {
   Trace t;
   const long each = budget / restarts;
   for (int k = 0; k < restarts; ++k) {
     PsoOptions o;
     o.seed = restart_seed(seed, k);
     o.iterations = static_cast<int>(each / o.swarm_size) - 1;
-    pso_minimize(o, p.box, [&](const std::vector<std::vector<double>>& xs, const std::vector<double>&, std::vector<double>& f) {
+    const auto a = make_algorithm(algorithm, o, p.box);
+    run_search(*a, [&](const std::vector<std::vector<double>>& xs, const std::vector<double>&, std::vector<double>& f) {
       for (std::size_t i = 0; i < xs.size(); ++i) t.add(f[i] = p.f(xs[i]));
     });
   }
@@ -204,8 +208,8 @@ int main(int argc, char** argv) {
   }
   // Targets: best_known * (1 + delta); for a zero optimum, delta itself.
   const std::vector<double> deltas{1.0, 0.1, 0.01};
-  const char* names[] = {"ours", "ours x3", "pagmo pso_gen", "pagmo sade", "pagmo cmaes", "nlopt crs2"};
-  constexpr int kAlgorithms = 6;
+  const char* names[] = {"ours", "ours x3", "ours de", "pagmo pso_gen", "pagmo sade", "pagmo cmaes", "nlopt crs2"};
+  constexpr int kAlgorithms = 7;
   std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (!csv.empty() && !out) {
     std::fprintf(stderr, "bench_runtime_distribution: --csv %s: cannot be written\n", csv.c_str());
@@ -236,11 +240,12 @@ int main(int argc, char** argv) {
       const unsigned seed = 1000u + static_cast<unsigned>(job % seeds);
       Trace t;
       switch (a) {  // the bench's own list of peers, not an extension point
-        case 0: t = run_pso(p, budget, seed, 1); break;
-        case 1: t = run_pso(p, budget, seed, 3); break;
-        case 2: t = run_pagmo<pagmo::pso_gen>(p, budget, seed, [](unsigned g) { return pagmo::pso_gen(g, 0.675, 2.0, 2.0, 0.5, 1u, 1u, 4u, false); }, 20, 20); break;
-        case 3: t = run_pagmo<pagmo::sade>(p, budget, seed, [](unsigned g) { return pagmo::sade(g, 2u, 1u); }, 20, 20); break;
-        case 4: t = run_pagmo<pagmo::cmaes>(p, budget, seed, [](unsigned g) {  // force_bounds: pagmo's default lets CMA-ES evaluate outside the box
+        case 0: t = run_ours(p, budget, seed, 1); break;
+        case 1: t = run_ours(p, budget, seed, 3); break;
+        case 2: t = run_ours(p, budget, seed, 1, "de"); break;
+        case 3: t = run_pagmo<pagmo::pso_gen>(p, budget, seed, [](unsigned g) { return pagmo::pso_gen(g, 0.675, 2.0, 2.0, 0.5, 1u, 1u, 4u, false); }, 20, 20); break;
+        case 4: t = run_pagmo<pagmo::sade>(p, budget, seed, [](unsigned g) { return pagmo::sade(g, 2u, 1u); }, 20, 20); break;
+        case 5: t = run_pagmo<pagmo::cmaes>(p, budget, seed, [](unsigned g) {  // force_bounds: pagmo's default lets CMA-ES evaluate outside the box
           return pagmo::cmaes(g, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true); }, 20, 20); break;
         default:
 #pragma omp critical(nlopt_rng)

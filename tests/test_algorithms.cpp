@@ -23,15 +23,15 @@ using namespace absorber;
 namespace {
 
 // Uniform points in the box, a fresh batch every iteration; the best so far is kept.
-class RandomSearch : public SearchAlgorithm {
+class RandomSearch : public SingleObjectiveAlgorithm {
  public:
   RandomSearch(const PsoOptions& o, const Box& box) : o_(o), box_(box), engine_(o.seed) {
     std::string error;
     if (!o.IsValid(&error)) throw std::invalid_argument(error);
   }
   const char* name() const override { return "random-search"; }
-  void initialize(const BatchEvaluator& evaluate) override { batch(evaluate, 0); }
-  void evolve(const BatchEvaluator& evaluate) override { batch(evaluate, done_ + 1); }
+  void initialize(const ObjectiveBatchEvaluator& evaluate) override { batch(evaluate, 0); }
+  void evolve(const ObjectiveBatchEvaluator& evaluate) override { batch(evaluate, done_ + 1); }
   int iterations_done() const override { return done_; }
   int iterations_planned() const override { return o_.iterations; }
   std::optional<StopReason> own_stop() const override { return std::nullopt; }
@@ -45,13 +45,13 @@ class RandomSearch : public SearchAlgorithm {
   std::vector<double> seen;  // every value it was given, in order
 
  private:
-  void batch(const BatchEvaluator& evaluate, int k) {
+  void batch(const ObjectiveBatchEvaluator& evaluate, int k) {
     x_.assign(static_cast<std::size_t>(o_.swarm_size), std::vector<double>(box_.dim()));
     for (auto& p : x_)
       for (std::size_t d = 0; d < p.size(); ++d)
         p[d] = box_.lower[d] + (box_.upper[d] - box_.lower[d]) * static_cast<double>(engine_() >> 11) * 0x1.0p-53;
     std::vector<double> f(x_.size());
-    evaluate(x_, std::vector<double>(x_.size(), HUGE_VAL), f);  // no cutoff: every value exact
+    evaluate_first(evaluate, x_, std::vector<double>(x_.size(), HUGE_VAL), f);  // no cutoff: every value exact
     evaluations_ += static_cast<long>(x_.size());
     double sum = 0.0;
     for (std::size_t i = 0; i < f.size(); ++i) {

@@ -87,6 +87,29 @@ TEST(DifferentialEvolution, AStateRestoredFromJsonContinuesBitForBit) {
   EXPECT_THROW(other->restore(saved), std::invalid_argument);
 }
 
+// A state whose history does not hold one record per iteration done, or whose stall count is
+// negative, is refused (the invariants the state's own iteration count fixes: iteration + 1
+// records, stalled >= 0), as the PSO's restore refuses them; the good state itself is accepted.
+TEST(DifferentialEvolution, AStateWithABadHistoryOrStallCountIsRefused) {
+  const Box box{{-2, -1}, {2, 3}};
+  auto first = make_algorithm("de", settings(6, 10, 4), box);
+  nlohmann::json saved;
+  const PsoObserver stop_at_3 = [&](const PsoIteration& it, long) { return it.iteration < 3; };
+  (void)run_search(*first, of(rosenbrock), stop_at_3, nullptr, [&](const SearchAlgorithm& s) { saved = s.state(); });
+  ASSERT_EQ(saved.at("iteration").get<int>(), 3);
+  ASSERT_EQ(saved.at("history").size(), 4u);
+  EXPECT_NO_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(saved));
+  nlohmann::json short_history = saved;
+  short_history["history"].erase(short_history["history"].size() - 1);
+  EXPECT_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(short_history), std::invalid_argument);
+  nlohmann::json long_history = saved;
+  long_history["history"].push_back(saved["history"].back());
+  EXPECT_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(long_history), std::invalid_argument);
+  nlohmann::json negative_stall = saved;
+  negative_stall["stalled"] = -1;
+  EXPECT_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(negative_stall), std::invalid_argument);
+}
+
 TEST(DifferentialEvolution, AValueAboveItsCutoffChangesNothing) {
   // An evaluator allowed to return any value above a trial's cutoff (its target's value), as the
   // simulation's early stop does: here cutoff + 1, so the run must be the exact one.

@@ -64,13 +64,15 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
   if (!rb.validation.empty()) table("validation.csv", rb.validation, &rb.robust_on_validation, &rb.nominal_on_validation);
 }
 
-// Which phase made evaluation i: each restart's search, then its polish (one restart: the search's
-// evaluations come first); a multi-objective search's are "mopso".
+// Which phase made evaluation i: each restart's search, named by its algorithm ("pso", "de", a
+// registered one), then its polish (one restart: the search's evaluations come first); a
+// multi-objective search's are "mopso".
 const char* evaluation_phase(const OptimizeSummary& s, long i) {
   if (s.multi) return i < s.pso.evaluations ? "mopso" : "polish";
+  const char* search = s.options.algorithm.c_str();
   for (const RestartOutcome& r : s.restarts)
-    if (i >= r.first_evaluation && i < r.first_evaluation + r.evaluations) return i - r.first_evaluation < r.search_evaluations ? "pso" : "polish";
-  return i < s.pso.evaluations ? "pso" : "polish";
+    if (i >= r.first_evaluation && i < r.first_evaluation + r.evaluations) return i - r.first_evaluation < r.search_evaluations ? search : "polish";
+  return i < s.pso.evaluations ? search : "polish";
 }
 
 }  // namespace

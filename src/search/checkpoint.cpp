@@ -11,6 +11,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/checkpoint.hpp"
+#include "search/algorithms/mopso_algorithm.hpp"
 
 namespace absorber::detail {
 
@@ -48,9 +49,7 @@ nlohmann::json Optimization::fingerprint() const {
 }
 
 static nlohmann::json pso_result_json(const PsoResult& r) {
-  nlohmann::json h = nlohmann::json::array();
-  for (const PsoIteration& it : r.history) h.push_back({it.iteration, it.best, it.mean, it.inertia});
-  return {{"best_x", r.best_x}, {"best_f", r.best_f}, {"history", h}, {"final_positions", r.final_positions},
+  return {{"best_x", r.best_x}, {"best_f", r.best_f}, {"history", history_json(r.history)}, {"final_positions", r.final_positions},
           {"evaluations", r.evaluations}, {"iterations_done", r.iterations_done}, {"stop_reason", r.stop_reason}};
 }
 
@@ -58,8 +57,7 @@ static PsoResult pso_result(const nlohmann::json& j) {
   PsoResult r;
   r.best_x = j.at("best_x").get<std::vector<double>>();
   r.best_f = j.at("best_f").get<double>();
-  for (const auto& h : j.at("history"))
-    r.history.push_back({h.at(0).get<int>(), h.at(1).get<double>(), h.at(2).get<double>(), h.at(3).get<double>()});
+  r.history = history_from_json(j.at("history"));
   r.final_positions = j.at("final_positions").get<std::vector<std::vector<double>>>();
   r.evaluations = j.at("evaluations").get<long>();
   r.iterations_done = j.at("iterations_done").get<int>();
@@ -209,52 +207,25 @@ nlohmann::json Optimization::common_checkpoint_json() const {
   return j;
 }
 
-static nlohmann::json objective_vector_json(const ObjectiveVector& v) { return {{"f", v.f}, {"violation", v.violation}}; }
-
-static ObjectiveVector objective_vector(const nlohmann::json& j) { return {j.at("f").get<std::vector<double>>(), j.at("violation").get<double>()}; }
-
-nlohmann::json Optimization::mopso_checkpoint_json(const MopsoState& st) const {
+nlohmann::json Optimization::multi_checkpoint_json(const SearchAlgorithm& a) const {
   nlohmann::json j = common_checkpoint_json();
-  nlohmann::json m = {{"iteration", st.iteration}, {"x", st.x}, {"v", st.v}, {"pbest", st.pbest}, {"rng", st.rng},
-                      {"evaluations", st.evaluations}};
-  m["pbest_f"] = nlohmann::json::array();
-  for (const auto& v : st.pbest_f) m["pbest_f"].push_back(objective_vector_json(v));
-  m["archive"] = nlohmann::json::array();
-  for (const auto& a : st.archive) m["archive"].push_back({{"x", a.x}, {"value", objective_vector_json(a.value)}, {"evaluation", a.evaluation}});
-  m["history"] = nlohmann::json::array();
-  for (const auto& h : st.history) m["history"].push_back({h.iteration, h.archive_size, h.feasible, h.hypervolume, h.inertia});
-  j["mopso"] = m;
+  j[a.name()] = a.state();
   return j;
 }
 
-MopsoState Optimization::restore_mopso_checkpoint(const nlohmann::json& j) {
+// The run's evaluations and counters, the MOPSO's state (which checks its own sizes); its archive
+// members must be evaluations of this run.
+void Optimization::restore_multi_checkpoint(const nlohmann::json& j, SearchAlgorithm& a) {
   try {
-    restore_common(j, "mopso");
-    const nlohmann::json& m = j.at("mopso");
-    MopsoState st;
-    st.iteration = m.at("iteration").get<int>();
-    st.x = m.at("x").get<std::vector<std::vector<double>>>();
-    st.v = m.at("v").get<std::vector<std::vector<double>>>();
-    st.pbest = m.at("pbest").get<std::vector<std::vector<double>>>();
-    st.rng = m.at("rng").get<std::string>();
-    st.evaluations = m.at("evaluations").get<long>();
-    for (const auto& v : m.at("pbest_f")) st.pbest_f.push_back(objective_vector(v));
-    for (const auto& a : m.at("archive"))
-      st.archive.push_back({a.at("x").get<std::vector<double>>(), objective_vector(a.at("value")), a.at("evaluation").get<long>()});
-    for (const auto& h : m.at("history"))
-      st.history.push_back({h.at(0).get<int>(), h.at(1).get<std::size_t>(), h.at(2).get<std::size_t>(), h.at(3).get<double>(),
-                            h.at(4).get<double>()});
-    // What the search indexes with these (mopso_minimize checks the swarm's own sizes).
-    const std::size_t d = free_.size(), k = options_.multi.objectives.size();
-    auto fits = [&](const ObjectiveVector& v) { return v.f.size() == k; };
-    for (const auto& v : st.pbest_f)
-      if (!fits(v)) throw InputError("--resume", "an own best of " + std::to_string(v.f.size()) + " objectives", "not this run's " + std::to_string(k));
-    for (const auto& a : st.archive)
-      if (a.x.size() != d || !fits(a.value) || a.evaluation < 0 || a.evaluation >= static_cast<long>(s_.evaluations.size()))
+    restore_common(j, a.name());
+    a.restore(j.at(a.name()));
+    for (const auto& m : j.at(a.name()).at("archive"))
+      if (m.at("evaluation").get<long>() >= static_cast<long>(s_.evaluations.size()))
         throw InputError("--resume", "an archive member", "does not fit this run's design space, objectives or evaluations");
-    return st;
   } catch (const nlohmann::json::exception& e) {
     throw InputError("--resume", "the checkpoint", std::string("is not a complete checkpoint: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--resume", "the multi-objective swarm", e.what());
   }
 }
 
@@ -276,13 +247,10 @@ void Optimization::restore_checkpoint(const nlohmann::json& j, SearchAlgorithm& 
 void Optimization::check_resume() {
   const nlohmann::json& j = options_.resume;
   if (options_.multi.active()) {
-    const MopsoState st = restore_mopso_checkpoint(j);
-    const std::size_t n = static_cast<std::size_t>(options_.pso.swarm_size), d = free_.size();
-    auto fits = [&](const std::vector<std::vector<double>>& m) {
-      return m.size() == n && std::all_of(m.begin(), m.end(), [&](const auto& row) { return row.size() == d; });
-    };
-    if (!fits(st.x) || !fits(st.v) || !fits(st.pbest) || st.pbest_f.size() != n || st.iteration < 0 || st.iteration > options_.pso.iterations)
-      throw InputError("--resume", "the multi-objective swarm", "does not match this run's swarm and box");
+    // The reference point only scores the archive: any of the right size checks the state.
+    const std::size_t k = options_.multi.objectives.size();
+    MopsoAlgorithm mopso(mopso_options(), free_box(), k, std::vector<double>(k, 1.0));
+    restore_multi_checkpoint(j, mopso);
     return;
   }
   const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, options_.pso, free_box());

@@ -3,21 +3,17 @@
 // the same design are better evidence than one that ended there twice; one that finds a lower
 // value shows that the answer is not the box's best.
 #include <cmath>
-#include <cstdio>
 
 #include "absorber/search/convergence.hpp"
 #include "absorber/search/optimize.hpp"
+#include "model/families/helpers.hpp"
 #include "search/cross_check.hpp"
 #include "search/optimization.hpp"
 
 namespace absorber::detail {
 
 namespace {
-std::string seconds(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string seconds(double v) { return families::format("%.4g", v); }  // the build sheet's and comparison's formatter
 }  // namespace
 
 std::optional<OptimizeSummary::CrossCheck> cross_check(const Model& model, const OptimizeOptions& options, const OptimizeSummary& answer,
@@ -56,7 +52,7 @@ std::optional<OptimizeSummary::CrossCheck> cross_check(const Model& model, const
                  " s (" + pct + " lower): the answer is not the box's best; raise pso.iterations or pso.restarts, "
                  "or take the cross-check's design.";
   else if (std::abs(c.relative_difference) <= kCrossCheckTolerance)
-    c.sentence = o.algorithm + " at the same budget ends within 1 % (" + seconds(theirs) + " s against " + seconds(ours) + " s)" +
+    c.sentence = o.algorithm + " at the same budget ends within " + seconds(100.0 * kCrossCheckTolerance) + " % (" + seconds(theirs) + " s against " + seconds(ours) + " s)" +
                  (c.design_distance > kFlatSpread ? ", at a different design (normalised distance " + seconds(c.design_distance) +
                                                         "): the optimum is flat, several designs are as good."
                                                   : ", at the same design: a second algorithm agrees.");

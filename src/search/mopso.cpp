@@ -8,7 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "search/swarm.hpp"
+#include "search/algorithms/mopso_algorithm.hpp"
 
 namespace absorber {
 
@@ -175,141 +175,23 @@ void offer_to_archive(std::vector<ArchiveMember>& members, const ArchiveMember& 
   }
 }
 
-namespace {
-
-class Archive {
- public:
-  explicit Archive(std::size_t capacity) : capacity_(capacity) {}
-  void restore(std::vector<ArchiveMember> members) { members_ = std::move(members); }
-
-  // members_ keeps insertion order: among equally crowded members the older one leaves.
-  void offer(const ArchiveMember& p) { offer_to_archive(members_, p, capacity_); }
-
-  std::vector<std::size_t> leader_pool(const std::vector<double>& reference) const {
-    std::vector<ObjectiveVector> v;
-    for (const auto& a : members_) v.push_back(a.value);
-    return absorber::leader_pool(v, reference);
-  }
-  const std::vector<double>& leader(const std::vector<std::size_t>& pool, detail::Uniform& rnd) const {
-    return members_[pool[rnd.index(pool.size())]].x;
-  }
-
-  double hypervolume_of_feasible(const std::vector<double>& ref) const {
-    std::vector<std::vector<double>> f;
-    for (const auto& a : members_)
-      if (a.value.feasible()) f.push_back(a.value.f);
-    return hypervolume(f, ref);
-  }
-  std::size_t feasible() const {
-    return static_cast<std::size_t>(std::count_if(members_.begin(), members_.end(), [](const auto& a) { return a.value.feasible(); }));
-  }
-  const std::vector<ArchiveMember>& members() const { return members_; }
-
- private:
-  std::size_t capacity_;
-  std::vector<ArchiveMember> members_;
-};
-
-}  // namespace
-
+// The MOPSO as an algorithm type in the one search loop (algorithm.hpp); a whole run, its archive
+// sorted by objective 1. A checkpoint or resume goes through optimize() (the algorithm's state).
 MopsoResult mopso_minimize(const MopsoOptions& o, const Box& box, std::size_t objectives, const std::vector<double>& reference,
-                           const MultiBatchEvaluator& evaluate, const MopsoObserver& observer, const std::atomic<bool>* stop,
-                           const MopsoCheckpoint& checkpoint, const MopsoState* resume) {
-  std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument(error);
-  detail::check_box(box, "mopso_minimize");
-  if (objectives != 2 && objectives != 3) throw std::invalid_argument("mopso_minimize: 2 or 3 objectives");
-  if (reference.size() != objectives) throw std::invalid_argument("mopso_minimize: one reference value per objective");
-  const std::size_t n = static_cast<std::size_t>(o.pso.swarm_size), d = box.dim();
-  detail::Uniform rnd(o.pso.seed);
-  detail::Swarm sw = detail::initial_swarm(o.pso, box, rnd);
-
-  MopsoResult res;
-  Archive archive(static_cast<std::size_t>(o.archive_size));
-  std::vector<ObjectiveVector> f(n);
-  auto run_batch = [&] {
-    evaluate(sw.x, f);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (f[i].f.size() != objectives) throw std::invalid_argument("mopso_minimize: the evaluator returned a wrong-sized vector");
-      archive.offer({sw.x[i], f[i], res.evaluations + static_cast<long>(i)});
-    }
-    res.evaluations += static_cast<long>(n);
-  };
-  auto record = [&](int k, double w) {
-    res.history.push_back({k, archive.members().size(), archive.feasible(), archive.hypervolume_of_feasible(reference), w});
-    return !observer || observer(res.history.back(), res.evaluations);
-  };
-
-  std::vector<std::vector<double>> pbest;
-  std::vector<ObjectiveVector> pbest_f;
-  auto state = [&](int k) { return MopsoState{k, sw.x, sw.v, pbest, pbest_f, archive.members(), rnd.state(), res.history, res.evaluations}; };
-  int first = 1;
-  res.stop_reason = "iterations";
-  if (resume) {
-    const MopsoState& r = *resume;
-    auto fits = [&](const std::vector<std::vector<double>>& m) {
-      return m.size() == n && std::all_of(m.begin(), m.end(), [&](const auto& row) { return row.size() == d; });
-    };
-    if (!fits(r.x) || !fits(r.v) || !fits(r.pbest) || r.pbest_f.size() != n || r.iteration < 0 || r.iteration > o.pso.iterations)
-      throw std::invalid_argument("mopso_minimize: the state to resume does not match the swarm and box");
-    sw.x = r.x;
-    sw.v = r.v;
-    pbest = r.pbest;
-    pbest_f = r.pbest_f;
-    archive.restore(r.archive);
-    rnd.set_state(r.rng);
-    res.history = r.history;
-    res.evaluations = r.evaluations;
-    res.iterations_done = r.iteration;
-    first = r.iteration + 1;
-  } else {
-    run_batch();
-    pbest = sw.x;
-    pbest_f = f;
-    const bool go_on = record(0, 0.0);
-    if (checkpoint) checkpoint(state(0));
-    if (!go_on) res.stop_reason = "interrupted";
-  }
-
-  const double mutation_iterations = o.mutation_fraction * o.pso.iterations;
-  for (int k = first; k <= o.pso.iterations && res.stop_reason == "iterations"; ++k) {
-    if (stop && stop->load()) {
-      res.stop_reason = "interrupted";
-      break;
-    }
-    const double w = inertia_weight(o.pso, k, o.pso.iterations);
-    const std::vector<std::size_t> pool = archive.leader_pool(reference);
-    // Coello's mutation: probability and range (1 - progress)^1.5, to zero at mutation_iterations.
-    const double progress = mutation_iterations > 0.0 ? (k - 1) / mutation_iterations : 1.0;
-    const double strength = progress < 1.0 ? std::pow(1.0 - progress, 1.5) : 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::vector<double> leader = archive.leader(pool, rnd);
-      detail::move_particle(o.pso, box, w, pbest[i], leader, sw.vmax, sw.x[i], sw.v[i], rnd);
-      if (strength > 0.0 && rnd() < strength) {
-        const std::size_t j = rnd.index(d);
-        const double range = strength * (box.upper[j] - box.lower[j]);
-        const double lo = std::max(box.lower[j], sw.x[i][j] - range), hi = std::min(box.upper[j], sw.x[i][j] + range);
-        sw.x[i][j] = lo + rnd() * (hi - lo);
-      }
-    }
-    run_batch();
-    // The own best moves to the new position unless it dominates it (MOPSO-CD's rule; Coello's
-    // coin between two non-dominated ones converged more slowly on ZDT1/2: 0.96 of the true
-    // hypervolume instead of 0.98 at the tests' budget).
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!constrained_dominates(pbest_f[i], f[i])) {
-        pbest[i] = sw.x[i];
-        pbest_f[i] = f[i];
-      }
-    }
-    res.iterations_done = k;
-    const bool go_on = record(k, w);
-    if (checkpoint) checkpoint(state(k));
-    if (!go_on) res.stop_reason = "interrupted";
-  }
-  res.archive = archive.members();
-  std::stable_sort(res.archive.begin(), res.archive.end(), [](const auto& a, const auto& b) { return a.value.f[0] < b.value.f[0]; });
-  return res;
+                           const MultiBatchEvaluator& evaluate, const MopsoObserver& observer, const std::atomic<bool>* stop) {
+  detail::MopsoAlgorithm a(o, box, objectives, reference);
+  const ObjectiveBatchEvaluator batch = [&](const std::vector<std::vector<double>>& xs, const std::vector<double>&,
+                                            std::vector<ObjectiveVector>& out) { evaluate(xs, out); };
+  std::function<bool(const SearchAlgorithm&)> observed;
+  if (observer) observed = [&](const SearchAlgorithm&) { return observer(a.history().back(), a.evaluations()); };
+  const StopReason reason = run_iterations(a, batch, observed, stop);
+  MopsoResult r;
+  r.archive = a.archive_by_first_objective();
+  r.history = a.history();
+  r.evaluations = a.evaluations();
+  r.iterations_done = a.iterations_done();
+  r.stop_reason = to_string(reason);
+  return r;
 }
 
 }  // namespace absorber

@@ -213,7 +213,7 @@ void Optimization::search(const PsoOptions& pso) {
     return !(stop_ && stop_->load());
   };
   // The algorithm by name (algorithm.hpp's registry; "pso" by default), in the one search loop.
-  const std::unique_ptr<SearchAlgorithm> algorithm = make_algorithm(options_.algorithm, pso, free_box());
+  const std::unique_ptr<SingleObjectiveAlgorithm> algorithm = make_algorithm(options_.algorithm, pso, free_box());
   // The checkpoint's restart continues from its state; the restarts after it start afresh.
   const bool resumed = restart_ == resume_restart_;
   if (resumed) {

@@ -58,6 +58,7 @@ class Optimization {
   void search(const PsoOptions& pso);
   void search_restarts();
   void search_multi();
+  MopsoOptions mopso_options() const;  // the run's swarm settings and its archive's
   void polish_front_ends(MultiObjectiveSummary& m, std::vector<ArchiveMember>& front, const MultiBatchEvaluator& batch,
                          std::size_t first);
   void polish();
@@ -76,8 +77,9 @@ class Optimization {
   // A larger iteration count than the checkpoint's: the search goes on (checkpoint.cpp).
   bool extends(const nlohmann::json& j) const;
   nlohmann::json common_checkpoint_json() const;
-  nlohmann::json mopso_checkpoint_json(const MopsoState& st) const;
-  MopsoState restore_mopso_checkpoint(const nlohmann::json& j);
+  // The multi-objective search's checkpoint: the run's evaluations and counters, the MOPSO's state.
+  nlohmann::json multi_checkpoint_json(const SearchAlgorithm& a) const;
+  void restore_multi_checkpoint(const nlohmann::json& j, SearchAlgorithm& a);
   void restore_checkpoint(const nlohmann::json& j, SearchAlgorithm& a);
   DesignEvaluation restored_evaluation(const nlohmann::json& ej) const;
 

@@ -5,8 +5,17 @@
 #include <cmath>
 
 #include "absorber/core/error.hpp"
+#include "search/algorithms/mopso_algorithm.hpp"
 
 namespace absorber::detail {
+
+MopsoOptions Optimization::mopso_options() const {
+  MopsoOptions o;
+  o.pso = options_.pso;
+  o.archive_size = options_.multi.archive_size;
+  o.mutation_fraction = options_.multi.mutation_fraction;
+  return o;
+}
 
 // The multi-objective PSO over the box (issue 15): exact values (no cutoff; the settled stop
 // only where it leaves every objective exact), the archive's knee re-run in full as the optimum.
@@ -35,34 +44,35 @@ void Optimization::search_multi() {
       s_.evaluations.push_back(e);
     }
   };
-  const MopsoObserver observer = [&](const MopsoIteration& it, long evaluations) {
-    if (progress_) progress_({"mopso", it.iteration, options_.pso.iterations, it.hypervolume, evaluations});
-    return !(stop_ && stop_->load());
-  };
-  MopsoOptions o;
-  o.pso = options_.pso;
-  o.archive_size = mo.archive_size;
-  o.mutation_fraction = mo.mutation_fraction;
-  std::optional<MopsoState> resumed;
-  if (!options_.resume.is_null()) {
-    resumed = restore_mopso_checkpoint(options_.resume);
+  // The MOPSO in the one search loop (algorithm.hpp), as the single-objective search runs.
+  MopsoAlgorithm mopso(mopso_options(), free_box(), mo.objectives.size(), m.reference);
+  const bool resumed = !options_.resume.is_null();
+  if (resumed) {
+    restore_multi_checkpoint(options_.resume, mopso);
     last_search_state_ = options_.resume;
     last_search_state_.erase("companion");
   }
-  MopsoCheckpoint checkpoint;
+  const std::function<bool(const SearchAlgorithm&)> observer = [&](const SearchAlgorithm&) {
+    const MopsoIteration& it = mopso.history().back();
+    if (progress_) progress_({"mopso", it.iteration, options_.pso.iterations, it.hypervolume, mopso.evaluations()});
+    return !(stop_ && stop_->load());
+  };
+  std::function<void(const SearchAlgorithm&)> checkpoint;
   if (options_.checkpoint)
-    checkpoint = [&](const MopsoState& st) {
-      last_search_state_ = mopso_checkpoint_json(st);
+    checkpoint = [&](const SearchAlgorithm& searched) {
+      last_search_state_ = multi_checkpoint_json(searched);
       options_.checkpoint(last_search_state_);
     };
-  const MopsoResult r = mopso_minimize(o, free_box(), mo.objectives.size(), m.reference, batch, observer, stop_, checkpoint,
-                                       resumed ? &*resumed : nullptr);
-  s_.pso.evaluations = r.evaluations;
-  s_.pso.iterations_done = r.iterations_done;
-  s_.pso.stop_reason = r.stop_reason;
-  s_.interrupted = r.stop_reason == "interrupted";
-  s_.stop_reason = r.stop_reason;
-  std::vector<ArchiveMember> front = r.archive;
+  // The evaluator needs no cutoff: the MOPSO hands +inf.
+  const ObjectiveBatchEvaluator searched_batch = [&](const std::vector<std::vector<double>>& ys, const std::vector<double>&,
+                                                     std::vector<ObjectiveVector>& out) { batch(ys, out); };
+  const std::string stop_reason = to_string(run_iterations(mopso, searched_batch, observer, stop_, checkpoint, resumed));
+  s_.pso.evaluations = mopso.evaluations();
+  s_.pso.iterations_done = mopso.iterations_done();
+  s_.pso.stop_reason = stop_reason;
+  s_.interrupted = stop_reason == "interrupted";
+  s_.stop_reason = stop_reason;
+  std::vector<ArchiveMember> front = mopso.archive_by_first_objective();
   s_.polish_result = "skipped";
   if (!s_.interrupted) polish_front_ends(m, front, batch, first);
   std::stable_sort(front.begin(), front.end(), [](const auto& a, const auto& b) { return a.value.f[0] < b.value.f[0]; });
@@ -85,7 +95,7 @@ void Optimization::search_multi() {
   }
   if (!counted.empty()) m.knee = counted_at[knee_index(counted)];
   else if (!feasible.empty()) m.knee = feasible_at[knee_index(feasible)];
-  m.history = r.history;
+  m.history = mopso.history();
   m.hypervolume = hypervolume(feasible, m.reference);
   // The optimum the other reports describe: the knee (or, with nothing feasible, the archive's
   // least violating member), re-run in full.

@@ -27,24 +27,10 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (!kRestartsRule.accepts(restarts)) return bad("restarts", std::to_string(restarts), kRestartsRule.text());
   if (restarts > 1 && multi.active())
     return bad("restarts", std::to_string(restarts), "restarts are of the single-objective search: 1 with objectives");
-  if (!algorithm_registered(algorithm)) {
-    std::string names;
-    for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;
-    return bad("algorithm", algorithm, "not a registered search algorithm (" + names + ")");
-  }
+  if (!algorithm_registered(algorithm)) return bad("algorithm", algorithm, "not a registered search algorithm (" + algorithm_name_list() + ")");
   if (!cross_check.empty()) {
-    if (!algorithm_registered(cross_check)) {
-      std::string names;
-      for (const auto& n : algorithm_names()) names += (names.empty() ? "" : ", ") + n;
-      return bad("cross_check", cross_check, "not a registered search algorithm (" + names + ")");
-    }
-    if (cross_check == algorithm)
-      return bad("cross_check", cross_check, "must differ from the search's algorithm (\"" + algorithm + "\"): a second opinion is another algorithm's");
-    try {
-      (void)make_algorithm(cross_check, pso, bounds.box());  // its own rules on the settings (DE: a population of 4 or more)
-    } catch (const std::invalid_argument& e) {
-      return bad("cross_check", cross_check, e.what());
-    }
+    if (const std::string why = cross_check_refusal(cross_check, algorithm, pso, bounds.box()); !why.empty())
+      return bad("cross_check", cross_check, why);
     if (uncertainty.auto_samples)
       return bad("cross_check", cross_check, "not with uncertainty.samples \"auto\" (each round is a search of its own)");
     if (multi.active()) return bad("cross_check", cross_check, "a cross-check is of the single-objective search: none with objectives");

@@ -26,12 +26,16 @@ enum class ConvergenceStatus {
 };
 const char* to_string(ConvergenceStatus s);
 
+// Two objectives agree within this share of the better one (1 %): the verdict's default, and the
+// cross-check's "better" or "agrees".
+inline constexpr double kObjectiveToleranceFraction = 0.01;
+
 struct ConvergenceVerdict {
   ConvergenceStatus status = ConvergenceStatus::SingleRun;
   int restarts = 0;
   int best_index = 0;                   // the restart that gave the answer
   double best_objective = 0.0;
-  double objective_tolerance_fraction = 0.01;
+  double objective_tolerance_fraction = kObjectiveToleranceFraction;
   int within_tolerance = 0;             // restarts within the tolerance of the best (the best included)
   double worst_objective = 0.0;
   // Distances between designs, each coordinate divided by its box width, over sqrt(dim): 0 the same
@@ -56,7 +60,7 @@ double normalised_distance(const std::vector<double>& a, const std::vector<doubl
 // lower/upper: the box (a fixed variable, lower == upper, does not count in the distance).
 // Throws std::invalid_argument for no outcomes, a size mismatch or a non-finite objective.
 ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes, const std::vector<double>& lower,
-                                     const std::vector<double>& upper, double objective_tolerance_fraction = 0.01);
+                                     const std::vector<double>& upper, double objective_tolerance_fraction = kObjectiveToleranceFraction);
 
 // The seed of restart k (0-based) of a search seeded with `seed`: restart 0 keeps the seed, so a
 // one-restart search is the search it always was; the others are spread by a SplitMix64 step so

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "absorber/search/pso.hpp"
+#include "absorber/search/algorithm.hpp"
 
 namespace absorber {
 
@@ -30,13 +30,7 @@ struct MopsoOptions {
   bool IsValid(std::string* error) const;
 };
 
-// One design's objective vector (all minimised, finite) and its total normalised constraint
-// violation (0: feasible).
-struct ObjectiveVector {
-  std::vector<double> f;
-  double violation = 0.0;
-  bool feasible() const { return violation <= 0.0; }
-};
+// ObjectiveVector (one design's objectives and violation) is the search algorithms' (algorithm.hpp).
 
 // a dominates b: Deb's constrained domination (see above).
 bool constrained_dominates(const ObjectiveVector& a, const ObjectiveVector& b);
@@ -70,26 +64,13 @@ struct MopsoResult {
 
 using MopsoObserver = std::function<bool(const MopsoIteration&, long evaluations)>;
 
-// The search's whole state after an iteration (issue 16): continuing from it gives, bit for bit,
-// what the uninterrupted run gives.
-struct MopsoState {
-  int iteration = 0;  // iterations done (0: the initial swarm evaluated)
-  std::vector<std::vector<double>> x, v, pbest;
-  std::vector<ObjectiveVector> pbest_f;
-  std::vector<ArchiveMember> archive;  // in the archive's own (insertion) order
-  std::string rng;                     // the random engine's state (text)
-  std::vector<MopsoIteration> history;
-  long evaluations = 0;
-};
-using MopsoCheckpoint = std::function<void(const MopsoState&)>;
-
 // Minimises `objectives` objectives (2 or 3) over the box; `reference` is the hypervolume's
-// reference point (one value per objective). `checkpoint` receives the state after each
-// iteration; `resume` continues from one. Throws std::invalid_argument for invalid input.
+// reference point (one value per objective). The observer sees each iteration (false: stop);
+// a checkpoint and a resume are the algorithm's JSON state (algorithms/mopso_algorithm.hpp, run
+// by run_iterations, as optimize() does). Throws std::invalid_argument for invalid input.
 MopsoResult mopso_minimize(const MopsoOptions& options, const Box& box, std::size_t objectives,
                            const std::vector<double>& reference, const MultiBatchEvaluator& evaluate,
-                           const MopsoObserver& observer = {}, const std::atomic<bool>* stop = nullptr,
-                           const MopsoCheckpoint& checkpoint = {}, const MopsoState* resume = nullptr);
+                           const MopsoObserver& observer = {}, const std::atomic<bool>* stop = nullptr);
 
 // Crowding distance of each point of a set of objective vectors (Deb et al. 2002): the sum over
 // objectives of the normalised gap between its two neighbours; the extremes of each objective +inf.

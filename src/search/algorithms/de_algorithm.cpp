@@ -37,8 +37,8 @@ void DeAlgorithm::record(int iteration, const std::vector<double>& batch_f) {
   history_.push_back({iteration, best_f_, s / static_cast<double>(batch_f.size()), 0.0});  // no inertia in DE
 }
 
-void DeAlgorithm::initialize(const BatchEvaluator& evaluate) {
-  evaluate(x_, std::vector<double>(n_, HUGE_VAL), f_);
+void DeAlgorithm::initialize(const ObjectiveBatchEvaluator& evaluate) {
+  evaluate_first(evaluate, x_, std::vector<double>(n_, HUGE_VAL), f_);
   evaluations_ += static_cast<long>(n_);
   std::size_t g = 0;
   for (std::size_t i = 1; i < n_; ++i)
@@ -48,7 +48,7 @@ void DeAlgorithm::initialize(const BatchEvaluator& evaluate) {
   record(0, f_);
 }
 
-void DeAlgorithm::evolve(const BatchEvaluator& evaluate) {
+void DeAlgorithm::evolve(const ObjectiveBatchEvaluator& evaluate) {
   const std::size_t d = box_.dim();
   std::vector<std::vector<double>> trial(n_, std::vector<double>(d));
   for (std::size_t i = 0; i < n_; ++i) {
@@ -69,7 +69,7 @@ void DeAlgorithm::evolve(const BatchEvaluator& evaluate) {
     }
   }
   std::vector<double> ft(n_);
-  evaluate(trial, f_, ft);  // a trial only has to beat its target
+  evaluate_first(evaluate, trial, f_, ft);  // a trial only has to beat its target
   evaluations_ += static_cast<long>(n_);
   const double before = best_f_;
   for (std::size_t i = 0; i < n_; ++i) {
@@ -94,8 +94,7 @@ std::optional<StopReason> DeAlgorithm::own_stop() const {
 nlohmann::json DeAlgorithm::state() const {
   nlohmann::json j = {{"iteration", iteration_}, {"x", x_}, {"f", f_}, {"best_x", best_x_}, {"best_f", best_f_},
                       {"stalled", stalled_}, {"rng", rnd_.state()}, {"evaluations", evaluations_}};
-  j["history"] = nlohmann::json::array();
-  for (const PsoIteration& h : history_) j["history"].push_back({h.iteration, h.best, h.mean, h.inertia});
+  j["history"] = history_json(history_);
   return j;
 }
 
@@ -105,17 +104,19 @@ void DeAlgorithm::restore(const nlohmann::json& p) {
   auto f = p.at("f").get<std::vector<double>>();
   auto bx = p.at("best_x").get<std::vector<double>>();
   const int it = p.at("iteration").get<int>();
+  const int stalled = p.at("stalled").get<int>();
+  std::vector<PsoIteration> history = history_from_json(p.at("history"));
+  // As the PSO's: one history record per iteration done (0 first), a stall count >= 0.
   const bool fits = x.size() == n_ && f.size() == n_ && bx.size() == d && it >= 0 && it <= o_.iterations &&
+                    history.size() == static_cast<std::size_t>(it) + 1 && stalled >= 0 &&
                     std::all_of(x.begin(), x.end(), [&](const auto& row) { return row.size() == d; });
-  if (!fits) throw std::invalid_argument("de: the state to resume does not match the population and box");
-  std::vector<PsoIteration> history;
-  for (const auto& h : p.at("history")) history.push_back({h[0].get<int>(), h[1].get<double>(), h[2].get<double>(), h[3].get<double>()});
+  if (!fits) throw std::invalid_argument("de: the state to resume does not match the population and box, or its history and stall count its iteration");
   rnd_.set_state(p.at("rng").get<std::string>());
   x_ = std::move(x);
   f_ = std::move(f);
   best_x_ = std::move(bx);
   best_f_ = p.at("best_f").get<double>();
-  stalled_ = p.at("stalled").get<int>();
+  stalled_ = stalled;
   evaluations_ = p.at("evaluations").get<long>();
   iteration_ = it;
   history_ = std::move(history);

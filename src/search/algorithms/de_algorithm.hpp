@@ -17,13 +17,13 @@ struct DeSettings {
   double crossover = 0.9;  // CR, the share of a trial taken from the mutant (pagmo's default)
 };
 
-class DeAlgorithm : public SearchAlgorithm {
+class DeAlgorithm : public SingleObjectiveAlgorithm {
  public:
   // Throws std::invalid_argument for invalid options, a population under 4, or an invalid box.
   DeAlgorithm(const PsoOptions& options, const Box& box, DeSettings settings = {});
   const char* name() const override { return "de"; }
-  void initialize(const BatchEvaluator& evaluate) override;
-  void evolve(const BatchEvaluator& evaluate) override;
+  void initialize(const ObjectiveBatchEvaluator& evaluate) override;
+  void evolve(const ObjectiveBatchEvaluator& evaluate) override;
   int iterations_done() const override { return iteration_; }
   int iterations_planned() const override { return o_.iterations; }
   std::optional<StopReason> own_stop() const override;

@@ -26,8 +26,8 @@ double PsoAlgorithm::mean_of() const {
   return s / static_cast<double>(n_);
 }
 
-void PsoAlgorithm::initialize(const BatchEvaluator& evaluate) {
-  evaluate(sw_.x, cutoff_, f_);
+void PsoAlgorithm::initialize(const ObjectiveBatchEvaluator& evaluate) {
+  evaluate_first(evaluate, sw_.x, cutoff_, f_);
   evaluations_ += static_cast<long>(n_);
   pbest_ = sw_.x;
   pbest_f_ = f_;
@@ -39,14 +39,14 @@ void PsoAlgorithm::initialize(const BatchEvaluator& evaluate) {
   history_.push_back({0, gbest_f_, mean_of(), 0.0});
 }
 
-void PsoAlgorithm::evolve(const BatchEvaluator& evaluate) {
+void PsoAlgorithm::evolve(const ObjectiveBatchEvaluator& evaluate) {
   const int k = iteration_ + 1;
   const double w = inertia_weight(o_, k, o_.iterations);
   for (std::size_t i = 0; i < n_; ++i) {
     move_particle(o_, box_, w, pbest_[i], gbest_, sw_.vmax, sw_.x[i], sw_.v[i], rnd_);
     cutoff_[i] = pbest_f_[i];  // above its own best, a particle's value changes nothing
   }
-  evaluate(sw_.x, cutoff_, f_);
+  evaluate_first(evaluate, sw_.x, cutoff_, f_);
   evaluations_ += static_cast<long>(n_);
   const double before = gbest_f_;
   for (std::size_t i = 0; i < n_; ++i) {
@@ -98,8 +98,7 @@ nlohmann::json PsoAlgorithm::state() const {
   nlohmann::json j = {{"iteration", iteration_}, {"x", sw_.x}, {"v", sw_.v}, {"pbest", pbest_}, {"pbest_f", pbest_f_},
                       {"gbest", gbest_}, {"gbest_f", gbest_f_}, {"stalled", stalled_}, {"rng", rnd_.state()},
                       {"evaluations", evaluations_}};
-  j["history"] = nlohmann::json::array();
-  for (const PsoIteration& h : history_) j["history"].push_back({h.iteration, h.best, h.mean, h.inertia});
+  j["history"] = history_json(history_);
   return j;
 }
 
@@ -115,8 +114,7 @@ void PsoAlgorithm::restore(const nlohmann::json& p) {
   st.stalled = p.at("stalled").get<int>();
   st.rng = p.at("rng").get<std::string>();
   st.evaluations = p.at("evaluations").get<long>();
-  for (const auto& h : p.at("history"))
-    st.history.push_back({h.at(0).get<int>(), h.at(1).get<double>(), h.at(2).get<double>(), h.at(3).get<double>()});
+  st.history = history_from_json(p.at("history"));
   restore(st);
 }
 

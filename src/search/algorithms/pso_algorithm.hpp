@@ -5,13 +5,13 @@
 
 namespace absorber::detail {
 
-class PsoAlgorithm : public SearchAlgorithm {
+class PsoAlgorithm : public SingleObjectiveAlgorithm {
  public:
   // Throws std::invalid_argument for invalid options or box.
   PsoAlgorithm(const PsoOptions& options, const Box& box);
   const char* name() const override { return "pso"; }
-  void initialize(const BatchEvaluator& evaluate) override;
-  void evolve(const BatchEvaluator& evaluate) override;
+  void initialize(const ObjectiveBatchEvaluator& evaluate) override;
+  void evolve(const ObjectiveBatchEvaluator& evaluate) override;
   int iterations_done() const override { return iteration_; }
   int iterations_planned() const override { return o_.iterations; }
   std::optional<StopReason> own_stop() const override;
