@@ -52,7 +52,7 @@ void expect_same_run(const MopsoAlgorithm& a, const MopsoAlgorithm& b) {
 nlohmann::json state_at(int iterations, int at) {
   MopsoAlgorithm a(options(iterations), kBox, 2, kReference);
   nlohmann::json saved;
-  const auto observer = [&](const SearchAlgorithm& s) { return s.iterations_done() < at; };
+  const auto observer = [&](const SearchAlgorithm& s) { return at == iterations || s.iterations_done() < at; };
   EXPECT_EQ(run_iterations(a, zdt1(), observer, nullptr, [&](const SearchAlgorithm& s) { saved = nlohmann::json::parse(s.state().dump()); }),
             at < iterations ? StopReason::Interrupted : StopReason::Iterations);
   return saved;
