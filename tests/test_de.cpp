@@ -12,6 +12,11 @@
 #include "absorber/search/algorithm.hpp"
 #include "absorber/search/optimize.hpp"
 #include "optimize_test_helpers.hpp"
+#include "report/opt_report.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
 
 using namespace absorber;
 
@@ -171,4 +176,30 @@ TEST(CrossCheck, ReportsWhatTheSecondAlgorithmFoundAtTheSameBudget) {
   std::string error;
   EXPECT_FALSE(same.IsValid(&error));
   EXPECT_NE(error.find("must differ"), std::string::npos) << error;
+}
+
+// evaluations.csv names each search evaluation's phase by the algorithm that made it: a DE search's
+// are "de", its polish's "polish", none "pso". Reference: the run's plan, swarm x (iterations + 1)
+// search evaluations (closed form) and the polish's count from the summary.
+TEST(DifferentialEvolution, EvaluationsCsvNamesTheSearchPhaseByItsAlgorithm) {
+  OptimizeOptions o = test::small_options(2, true);
+  o.companion_runs = false;
+  o.algorithm = "de";
+  const OptimizeSummary s = optimize(test::calibrated_model(), o);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "absorber-test-de-phase";
+  std::filesystem::remove_all(dir);
+  write_optimizer_reports(dir.string(), test::calibrated_model(), s);
+  std::ifstream in(dir / "evaluations.csv");
+  std::string line;
+  std::getline(in, line);  // the header
+  ASSERT_EQ(line.substr(0, line.find(',', line.find(',') + 1)), "index,phase") << line;
+  std::map<std::string, long> phases;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    ++phases[line.substr(a + 1, b - a - 1)];
+  }
+  EXPECT_EQ(phases["de"], static_cast<long>(o.pso.swarm_size) * (o.pso.iterations + 1));
+  EXPECT_EQ(phases["polish"], s.polish_evaluations);
+  EXPECT_EQ(phases.count("pso"), 0u);
+  std::filesystem::remove_all(dir);
 }
