@@ -12,6 +12,11 @@
 #include "absorber/search/algorithm.hpp"
 #include "absorber/search/optimize.hpp"
 #include "optimize_test_helpers.hpp"
+#include "report/opt_report.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
 
 using namespace absorber;
 
@@ -87,6 +92,29 @@ TEST(DifferentialEvolution, AStateRestoredFromJsonContinuesBitForBit) {
   EXPECT_THROW(other->restore(saved), std::invalid_argument);
 }
 
+// A state whose history does not hold one record per iteration done, or whose stall count is
+// negative, is refused (the invariants the state's own iteration count fixes: iteration + 1
+// records, stalled >= 0), as the PSO's restore refuses them; the good state itself is accepted.
+TEST(DifferentialEvolution, AStateWithABadHistoryOrStallCountIsRefused) {
+  const Box box{{-2, -1}, {2, 3}};
+  auto first = make_algorithm("de", settings(6, 10, 4), box);
+  nlohmann::json saved;
+  const PsoObserver stop_at_3 = [&](const PsoIteration& it, long) { return it.iteration < 3; };
+  (void)run_search(*first, of(rosenbrock), stop_at_3, nullptr, [&](const SearchAlgorithm& s) { saved = s.state(); });
+  ASSERT_EQ(saved.at("iteration").get<int>(), 3);
+  ASSERT_EQ(saved.at("history").size(), 4u);
+  EXPECT_NO_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(saved));
+  nlohmann::json short_history = saved;
+  short_history["history"].erase(short_history["history"].size() - 1);
+  EXPECT_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(short_history), std::invalid_argument);
+  nlohmann::json long_history = saved;
+  long_history["history"].push_back(saved["history"].back());
+  EXPECT_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(long_history), std::invalid_argument);
+  nlohmann::json negative_stall = saved;
+  negative_stall["stalled"] = -1;
+  EXPECT_THROW(make_algorithm("de", settings(6, 10, 4), box)->restore(negative_stall), std::invalid_argument);
+}
+
 TEST(DifferentialEvolution, AValueAboveItsCutoffChangesNothing) {
   // An evaluator allowed to return any value above a trial's cutoff (its target's value), as the
   // simulation's early stop does: here cutoff + 1, so the run must be the exact one.
@@ -148,4 +176,30 @@ TEST(CrossCheck, ReportsWhatTheSecondAlgorithmFoundAtTheSameBudget) {
   std::string error;
   EXPECT_FALSE(same.IsValid(&error));
   EXPECT_NE(error.find("must differ"), std::string::npos) << error;
+}
+
+// evaluations.csv names each search evaluation's phase by the algorithm that made it: a DE search's
+// are "de", its polish's "polish", none "pso". Reference: the run's plan, swarm x (iterations + 1)
+// search evaluations (closed form) and the polish's count from the summary.
+TEST(DifferentialEvolution, EvaluationsCsvNamesTheSearchPhaseByItsAlgorithm) {
+  OptimizeOptions o = test::small_options(2, true);
+  o.companion_runs = false;
+  o.algorithm = "de";
+  const OptimizeSummary s = optimize(test::calibrated_model(), o);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "absorber-test-de-phase";
+  std::filesystem::remove_all(dir);
+  write_optimizer_reports(dir.string(), test::calibrated_model(), s);
+  std::ifstream in(dir / "evaluations.csv");
+  std::string line;
+  std::getline(in, line);  // the header
+  ASSERT_EQ(line.substr(0, line.find(',', line.find(',') + 1)), "index,phase") << line;
+  std::map<std::string, long> phases;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    ++phases[line.substr(a + 1, b - a - 1)];
+  }
+  EXPECT_EQ(phases["de"], static_cast<long>(o.pso.swarm_size) * (o.pso.iterations + 1));
+  EXPECT_EQ(phases["polish"], s.polish_evaluations);
+  EXPECT_EQ(phases.count("pso"), 0u);
+  std::filesystem::remove_all(dir);
 }
