@@ -12,6 +12,7 @@
 #include "absorber/core/error.hpp"
 #include "absorber/search/compare.hpp"
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "core/json_reader.hpp"
 #include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
   app.add_option("--budget-strokes-m", budget_strokes, "the budget sweep's travel budgets [m] (default 0.01 0.02 0.05 0.1 0.25)");
   app.add_option("--budget-swings-rad", budget_swings, "the budget sweep's swing budgets [rad] (default pi/4 pi/2 pi 2pi)");
   app.add_flag("--quick", quick, "a first look: 5 PSO iterations, 4 impact levels, 3 payloads, 2 masses, damping 0 and 0.5 %");
-  app.add_flag("--quiet", quiet, "no summary on stdout");
+  app.add_flag("--quiet", quiet, "no progress on stderr and no summary on stdout");
   std::string export_format;
   app.add_option("--export-figures", export_format, "also the figures at print quality (svg, pdf or png, by gnuplot) in OUT/figures/");
   if (const int status = cli::parse_command_line(app, "absorber-compare", argc, argv); status >= 0) return status;
@@ -114,7 +115,10 @@ int main(int argc, char** argv) {
       }
     }
     cli::check_output_directory(out_dir);
+    cli::Progress bar(quiet);  // per step of the study: the searches, the recorded runs, the sweeps
+    o.progress = [&bar](const OptimizeProgress& step) { bar(step); };
     const ComparisonResult r = compare_families(p, o);
+    bar.finish();
     const ReportOutcome rep = write_comparison(out_dir, r, "gnuplot", export_format, quick);
     if (!rep.note.empty()) std::cerr << "absorber-compare: report: " << rep.note << "\n";
     if (!quiet) {

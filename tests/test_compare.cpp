@@ -181,7 +181,22 @@ TEST(Compare, OneAndTwoThreadsGiveTheSameStudy) {
   o.threads = 1;
   const ComparisonResult a = compare_families(small_problem(), o);
   o.threads = 2;
+  // Progress: one call per step, counted 1, 2, ... up to the planned steps (closed form for these
+  // options: each family's one search, the recorded runs, three sweeps; no damping axis or budgets),
+  // the simulations never falling and, at the last step, the study's own count.
+  std::vector<OptimizeProgress> steps;
+  o.progress = [&steps](const OptimizeProgress& p) { steps.push_back(p); };
   const ComparisonResult b = compare_families(small_problem(), o);
+  const int planned = static_cast<int>(families::all().size()) + 1 + 3;
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(planned));
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_EQ(steps[k].phase, "compare");
+    EXPECT_EQ(steps[k].iteration, static_cast<int>(k) + 1);
+    EXPECT_EQ(steps[k].iterations, planned);
+    EXPECT_TRUE(std::isnan(steps[k].best_objective_s));
+    if (k > 0) EXPECT_GE(steps[k].evaluations, steps[k - 1].evaluations);
+  }
+  EXPECT_EQ(steps.back().evaluations, b.simulations);
   for (std::size_t f = 0; f < 3; ++f) {
     EXPECT_EQ(a.families[f].optimum.objective, b.families[f].optimum.objective);
     EXPECT_EQ(a.families[f].impact[0].reduction_10_s, b.families[f].impact[0].reduction_10_s);

@@ -175,8 +175,23 @@ class Comparison {
   ComparisonResult result() { return std::move(r_); }
 
  private:
+  // The study's steps, planned before the first so that progress can say how far it is.
+  int planned_steps() const {
+    const int n = static_cast<int>(r_.families.size());
+    int steps = n * static_cast<int>(r_.options.added_masses_kg.size()) + 1 + 3;  // searches, recorded runs, sweeps
+    steps += n * static_cast<int>(r_.options.link_damping_ratios.size());
+    for (const FamilyComparison& fc : r_.families)
+      steps += static_cast<int>((fc.budget_unit == "m" ? r_.options.budget_strokes_m : r_.options.budget_swings_rad).size());
+    return steps;
+  }
+  void advance() {
+    ++step_;
+    if (o_.progress) o_.progress({"compare", step_, steps_, std::nan(""), r_.simulations});
+  }
+
   void run() {
     const std::size_t n_families = r_.families.size();
+    steps_ = planned_steps();
     // The searches: each family at each added mass (the equal mass among them).
     for (std::size_t f = 0; f < n_families; ++f) {
       FamilyComparison& fc = r_.families[f];
@@ -191,6 +206,7 @@ class Comparison {
           fc.infeasible = point.infeasible;
         }
         fc.mass.push_back(std::move(point));
+        advance();
       }
     }
     for (std::size_t f = 0; f < n_families; ++f) {
@@ -198,6 +214,7 @@ class Comparison {
       if (!r_.families[f].energy_ok) r_.families[f].amplitude_damping.note = "no recorded run: " + r_.families[f].energy_failure;
     }
     bare_arm_run();
+    advance();
     // The rod's own studies (the slow flow's activation estimate, its spring as built): the first
     // family on the rod's kernel.
     std::size_t rod = n_families;
@@ -222,7 +239,9 @@ class Comparison {
       payload.push_back(c);
     }
     sweep(impact, &FamilyComparison::impact);
+    advance();
     sweep(payload, &FamilyComparison::payload);
+    advance();
     damping_axis();
     budget_sweep();
   }
@@ -288,9 +307,11 @@ class Comparison {
         check_budget(opt, fc.budget, fc.budget_unit);
         fc.damping.push_back(std::move(opt));
         reruns.push_back(std::move(rerun));
+        advance();
       }
     }
     sweep(reruns, &FamilyComparison::damping_rerun);
+    advance();
   }
 
   // The budget sweep: each family re-optimised at the equal mass with its largest coordinate
@@ -315,6 +336,7 @@ class Comparison {
         }
         check_budget(point, limit, fc.budget_unit);
         fc.budget_sweep.push_back(std::move(point));
+        advance();
       }
     }
   }
@@ -472,6 +494,7 @@ class Comparison {
   const ComparisonOptions& o_;
   ComparisonResult r_;
   std::vector<Model> family_models_;
+  int step_ = 0, steps_ = 0;
 };
 
 }  // namespace

@@ -18,6 +18,7 @@
 //   const absorber::ComparisonProblem p = absorber::read_comparison_problem("bounds/paper.json",
 //       "bounds/tmd.json", "bounds/nes.json");
 //   const absorber::ComparisonResult r = absorber::compare_families(p, {});
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct ComparisonOptions {
   // The budget sweep: each family re-optimised at added_mass_kg under each budget of its
   // coordinate's kind (the point absorbers' strokes, the rod's swings). Both empty: none.
   std::vector<double> budget_strokes_m, budget_swings_rad;
+  // Called after each step of the study (a family's search, a sweep, the recorded runs) with
+  // phase "compare", the step and the planned steps, and the simulations so far (best NaN).
+  std::function<void(const OptimizeProgress&)> progress;
   bool IsValid(std::string* error) const;
 };
 // The damping axis and the budget sweep's values when asked for without values.
