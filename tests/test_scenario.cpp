@@ -131,7 +131,7 @@ TEST(Scenario, IntegratorNames) {
   }
   EXPECT_EQ(parse_scenario({{"simulation", {{"integrator", "arkode-erk"}}}}).simulation.integrator,
             IntegratorKind::ErkStepFehlberg78);
-  EXPECT_EQ(Scenario{}.simulation.integrator, IntegratorKind::Verner98);
+  EXPECT_EQ(Scenario{}.simulation.integrator, IntegratorKind::EnsembleVerner98);  // the default (docs/scenario.md)
 }
 
 // Issue 14: --set on a TMD's tuning. Reference: Warburton's closed form (absorber_family.hpp) for

@@ -116,12 +116,13 @@ struct ImpactSettings {
 // constant torques joint_torques_N_m (exact model only).
 enum class MotionKind { Sec8, None, Free };
 
-// The ODE integrator (all SUNDIALS). The explicit pairs run in ARKStep with the table given
+// The ODE integrator. The explicit pairs run in SUNDIALS' ARKStep with the table given
 // explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel before issue 11, kept
 // for comparison: SUNDIALS 6.4.1's ERKStep takes every table whose last node is 1 as
 // first-same-as-last, which Fehlberg 7(8) is not (docs/model.md, "The integrator").
-// EnsembleVerner98 is the same pair (with its own controller, not SUNDIALS') on the ensemble
-// integrator, W designs per SIMD register, each with its own step (src/dynamics/ensemble/).
+// EnsembleVerner98 (the default) is Verner 9(8) (with its own controller, not SUNDIALS') on the
+// ensemble integrator, W designs per SIMD register, each with its own step (src/dynamics/ensemble/);
+// Verner98 is the same pair in ARKStep, the tests' oracle.
 enum class IntegratorKind { CvodeAdams, ErkStepFehlberg78, Fehlberg78, PrinceDormand87, Verner87, Verner98, EnsembleVerner98 };
 std::string to_string(IntegratorKind kind);
 // Every kind by its scenario name, in enum order.
@@ -130,7 +131,9 @@ const std::vector<std::string>& integrator_names();
 struct SimulationSettings {
   double t_end_s = 100.0;
   double rtol = 1e-6;  // with Verner 9(8): the old ERKStep default's accuracy at half its cost (bench/README)
-  IntegratorKind integrator = IntegratorKind::Verner98;  // chosen by a work-precision diagram (bench/README)
+  // Verner 9(8), chosen by a work-precision diagram (bench/README), on the ensemble integrator: in
+  // ARKStep's error class, faster, and a single run is one lane of the search's (docs/model.md).
+  IntegratorKind integrator = IntegratorKind::EnsembleVerner98;
   int samples_per_period = 32;  // samples per linear link period; peaks refined by a parabola
 };
 
