@@ -40,7 +40,11 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
   o.added_masses_kg = {0.05};
   o.energy_horizon_s = 10.0;
   o.threads = 2;
-  const ComparisonResult r = compare_families(small_problem(), o);
+  // ARKStep, whose rounding amplification by the end stops the tolerance below was measured on;
+  // on the ensemble the as-built spring's rounding moves t_a by 8e-6 s (its error class: 3e-5 s).
+  ComparisonProblem problem = small_problem();
+  for (OptimizeProblem& q : problem.families) q.scenario.simulation.integrator = IntegratorKind::Verner98;
+  const ComparisonResult r = compare_families(problem, o);
   ASSERT_EQ(r.families.size(), families::all().size());
   for (const FamilyComparison& fc : r.families) {
     SCOPED_TRACE(to_string(fc.family));

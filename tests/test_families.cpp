@@ -96,6 +96,9 @@ TEST(Tmd, ImpulseResponseMatchesTheModalSolution) {
   // own velocity does not jump). The simulated endpoint u1(l2) phi at every recorded sample.
   Scenario s = point_scenario(AbsorberFamily::Tmd, 2.0);
   s.simulation.rtol = 1e-13;
+  // ARKStep: the samples are the recorded grid, which the ensemble fills by a cubic interpolant
+  // (6.6e-8 m here at any rtol); ARKStep's is of degree 5.
+  s.simulation.integrator = IntegratorKind::Verner98;
   const Model model = build_model(s);
   const SimulationResult r = run(model, true);
   ASSERT_TRUE(r.ok) << r.failure;
