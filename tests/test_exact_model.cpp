@@ -153,9 +153,6 @@ TEST(ExactModel, EnergyConservedUndampedWithoutJointMotion) {
   // 1e-12: ARKStep's error control takes the 1e-10 literally (4100 steps, drift 3e-7); ERKStep's
   // wrong first stage made it take 10 000 steps here (issue 11, test_integrator.cpp).
   s.simulation.rtol = 1e-12;
-  // ARKStep, whose numbers these are: the energy is read from the recorded grid, which the
-  // ensemble fills by a cubic interpolant whose error (1.2e-5 here) does not shrink with rtol.
-  s.simulation.integrator = IntegratorKind::Verner98;
   const Model m = build_model(s);
   const ExactArm arm(m, s.absorber.design);
   const SimulationResult r = test_support::recorded_run(m);

@@ -96,8 +96,8 @@ TEST(Tmd, ImpulseResponseMatchesTheModalSolution) {
   // own velocity does not jump). The simulated endpoint u1(l2) phi at every recorded sample.
   Scenario s = point_scenario(AbsorberFamily::Tmd, 2.0);
   s.simulation.rtol = 1e-13;
-  // ARKStep: the samples are the recorded grid, which the ensemble fills by a cubic interpolant
-  // (6.6e-8 m here at any rtol); ARKStep's is of degree 5.
+  // ARKStep: the samples are the recorded grid; the ensemble's quintic gives 1.2e-9 m here against
+  // ARKStep's 8.6e-10 m at rtol 1e-13 (its cubic before, 6.6e-8 m).
   s.simulation.integrator = IntegratorKind::Verner98;
   const Model model = build_model(s);
   const SimulationResult r = run(model, true);

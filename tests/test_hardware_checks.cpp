@@ -77,9 +77,6 @@ TEST(HardwareChecks, PerModeDampingIsTheLinearBeamsModalDamping) {
   s.modes = 2;
   s.arm.modal_damping_ratios = {0.01, 0.03};
   s.impact.speed_m_s = 1.0;  // linear: foreshortening terms ~ (eta / l)^2 negligible
-  // ARKStep: the tip response is read from the recorded grid, which the ensemble fills by a cubic
-  // interpolant (1.9e-4 of the peak here); ARKStep's is of degree 5.
-  s.simulation.integrator = IntegratorKind::Verner98;
   const Model m = build_model(s);
   const ExactArm arm(m, std::nullopt);
   const int N = arm.modes();

@@ -123,9 +123,6 @@ TEST(Simulate, PhaseBeforeTheImpactIsResolved) {
     s.impact.speed_m_s = 523.251;
     s.simulation.t_end_s = 10.5;
     s.simulation.rtol = rtol;
-    // ARKStep: the numbers above are its; its recorded grid comes from a degree-5 interpolant, the
-    // ensemble's from a cubic one, whose own error (2.6e-3 here) would hide the phase's tolerance.
-    s.simulation.integrator = IntegratorKind::Verner98;
     const SimulationResult r = test_support::recorded_run(build_model(s));
     EXPECT_TRUE(r.ok) << r.failure;
     std::vector<double> d;

@@ -154,11 +154,7 @@ TEST(SlowFlow, PolarFormRefusesToStartAtZeroAmplitude) {
 // other units: this checks d1..d12, eta, the scalings (27), (30), (33). Reference: simulate() at
 // rtol 1e-9, an independent code path.
 TEST(SlowFlow, ScaledEquationsAreTheEquationsOfMotion) {
-  // ARKStep: the comparison is on the recorded grid, which the ensemble fills by a cubic
-  // interpolant (1.6e-4 here, not shrinking with rtol); ARKStep's is of degree 5.
-  Scenario s = sec8_model(0.005, MotionKind::Sec8, 40.0).scenario();
-  s.simulation.integrator = IntegratorKind::Verner98;
-  const Model m = build_model(s);
+  const Model m = sec8_model(0.005, MotionKind::Sec8, 40.0);
   const SimulationResult full = recorded(m);
   ASSERT_TRUE(full.ok);
   for (double eps : {0.01, 0.1}) {

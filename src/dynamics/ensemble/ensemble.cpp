@@ -315,19 +315,37 @@ class Ensemble {
     return !start_phase(l);
   }
 
-  // A recorded run's grid within the step just accepted: the cubic Hermite interpolant of the
-  // step's ends and slopes (the start's is stage 1; the end's one more right-hand side, as the
-  // end-slope stage of ARKStep's recorded runs). Plotting only: the metrics use the step points.
+  // A recorded run's grid within the step just accepted: a quintic through the step's ends, their
+  // slopes (the start's is stage 1; the end's one more right-hand side, as ARKStep's end-slope
+  // stage) and the slopes at a third and two thirds of the step, evaluated on the cubic Hermite
+  // interpolant of the ends (two more right-hand sides, only in steps that hold a grid time): the
+  // construction of ARKODE's degree-5 Hermite dense output. A cubic alone left the grid 2-3 times
+  // less accurate than the steps (its error does not fall with rtol). Plotting and grid-based
+  // measures only: the metrics use the step points.
   bool record_grid(int l, double t0, double h, const double* y0, const double* y1) {
     Lane& a = lanes_[l];
-    double f0[kMaxM], f1[kMaxM], v[kMaxM];
+    double f0[kMaxM], f1[kMaxM], fa[kMaxM], fb[kMaxM], ya[kMaxM], yb[kMaxM], v[kMaxM];
     for (int i = 0; i < m_; ++i) f0[i] = K_[static_cast<std::size_t>(i * W + l)];
     std::string why;
     if (!eval(a, a.t, y1, f1, &why)) return fail_rhs(l, a.t, why);
-    while (a.run->wants_grid(a.t)) {
-      const double s = (a.run->next_grid_time() - t0) / h, s2 = s * s, s3 = s2 * s;
+    const auto cubic = [&](double s, double* out) {
+      const double s2 = s * s, s3 = s2 * s;
       const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-      for (int i = 0; i < m_; ++i) v[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+      for (int i = 0; i < m_; ++i) out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+    };
+    cubic(1.0 / 3.0, ya);
+    cubic(2.0 / 3.0, yb);
+    if (!eval(a, t0 + h / 3.0, ya, fa, &why)) return fail_rhs(l, t0 + h / 3.0, why);
+    if (!eval(a, t0 + 2.0 * h / 3.0, yb, fb, &why)) return fail_rhs(l, t0 + 2.0 * h / 3.0, why);
+    while (a.run->wants_grid(a.t)) {
+      // The basis of p(0), p(1), p'(0), p'(1), p'(1/3), p'(2/3) on [0, 1] (p' per unit s: h f).
+      const double s = (a.run->next_grid_time() - t0) / h, s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+      const double b0 = 1 - 30 * s2 + 110 * s3 - 135 * s4 + 54 * s5, b1 = 1 - b0;
+      const double c0 = s - 6.5 * s2 + 16.75 * s3 - 18 * s4 + 6.75 * s5;
+      const double c1 = -3.25 * s2 + 12.25 * s3 - 15.75 * s4 + 6.75 * s5;
+      const double ca = -6.75 * s2 + 33.75 * s3 - 47.25 * s4 + 20.25 * s5;
+      const double cb = -13.5 * s2 + 47.25 * s3 - 54 * s4 + 20.25 * s5;
+      for (int i = 0; i < m_; ++i) v[i] = b0 * y0[i] + b1 * y1[i] + h * (c0 * f0[i] + c1 * f1[i] + ca * fa[i] + cb * fb[i]);
       a.run->record_grid(v);
     }
     return true;
