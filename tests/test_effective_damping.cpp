@@ -177,6 +177,10 @@ TEST(FrequencyResponse, TmdCurvesPassThroughDenHartogsFixedPoints) {
     const std::array<FixedPoint, 2> code = den_hartog_fixed_points(mu, f);
     EXPECT_NEAR(code[0].frequency_ratio, g1, 1e-12);
     EXPECT_NEAR(code[1].frequency_ratio, g2, 1e-12);
+    if (f != 0.9) {  // Den Hartog's closed form at optimal tuning: g^2 = (1 -+ sqrt(mu / (2 + mu))) / (1 + mu)
+      EXPECT_NEAR(code[0].frequency_ratio, std::sqrt((1.0 - std::sqrt(mu / (2.0 + mu))) / (1.0 + mu)), 1e-12);
+      EXPECT_NEAR(code[1].frequency_ratio, std::sqrt((1.0 + std::sqrt(mu / (2.0 + mu))) / (1.0 + mu)), 1e-12);
+    }
     std::vector<std::vector<double>> curves;
     FrequencyResponse last;
     for (double zeta : {0.02, 0.1, 0.5}) {

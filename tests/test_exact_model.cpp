@@ -150,8 +150,9 @@ TEST(ExactModel, EnergyConservedUndampedWithoutJointMotion) {
   Scenario s = exact_scenario(5.5);
   s.absorber.beta0_rad = 0.5;  // large angles: the exact rotation matters
   s.impact.speed_m_s = 300.0;
-  // 1e-12: ARKStep's error control takes the 1e-10 literally (4100 steps, drift 3e-7); ERKStep's
-  // wrong first stage made it take 10 000 steps here (issue 11, test_integrator.cpp).
+  // 1e-12 (measured with ARKStep: its error control takes the 1e-10 literally, 4100 steps, drift
+  // 3e-7; ERKStep's wrong first stage made it take 10 000 steps here, test_integrator.cpp). The
+  // default ensemble integrator meets the same limit on its quintic recorded grid.
   s.simulation.rtol = 1e-12;
   const Model m = build_model(s);
   const ExactArm arm(m, s.absorber.design);

@@ -76,8 +76,8 @@ TEST(RobustModes, TheDrawMapsTheUnitIntervalOntoTheIntegersEvenly) {
 
 TEST(RobustModes, SobolDrawsCoverEachModeCountWithItsFrequency) {
   // K = 64 Sobol points over [1, 3]: 64 / 3 each. One point per interval [j / 64, (j + 1) / 64)
-  // (also after the seed's digital shift) leaves each third within 4 / 3 of that; the brief's
-  // tolerance is +-2.
+  // (also after the seed's digital shift) leaves each third within 4 / 3 of that; the test allows
+  // +-2.
   UncertaintyOptions u;
   u.samples = 64;
   u.seed = 17;

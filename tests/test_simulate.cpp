@@ -115,8 +115,9 @@ TEST(Simulate, JointMotionAloneGivesMicrometres) {
 
 // Issue 12: the phase before the impact has its own absolute tolerance. At the calibrated speed
 // the impact's amplitude is 1e5 times the joint-driven response before it; with one tolerance for
-// both, that response was 11 % off (former kernel) and 3.4e-3 off (this one). Reference: the same
-// run at rtol 1e-12.
+// both, that response was 11 % off (former kernel) and 3.4e-3 off (ARKStep's Verner 9(8)); the
+// phases' own tolerances hold it within 2e-3 on ARKStep and on the default ensemble integrator.
+// Reference: the same run at rtol 1e-12.
 TEST(Simulate, PhaseBeforeTheImpactIsResolved) {
   auto pre_impact = [](double rtol) {
     Scenario s;

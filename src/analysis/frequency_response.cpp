@@ -23,6 +23,12 @@ struct Linear {
 // right-hand side is autonomous); B from the impact's velocity jump per unit impulse (a short run
 // to just after the impact); C the tip's mode-shape value on phi1.
 std::optional<Linear> linearise(const Scenario& base, const std::optional<AbsorberDesign>& design, std::string* failure) {
+  // B and C below take the first mode's rate and coordinate: with more modes the "tip" would be
+  // the first mode's share only, so say it cannot be drawn rather than draw it.
+  if (base.modes > 1) {
+    *failure = "the linear response is drawn for one beam mode (this scenario has " + std::to_string(base.modes) + ")";
+    return std::nullopt;
+  }
   Scenario s = base;
   s.motion = MotionKind::None;
   s.impact.target_peak_m.reset();

@@ -30,7 +30,8 @@ nlohmann::json Optimization::fingerprint() const {
   for (std::size_t k = 0; k < u.ranges.size(); ++k)
     if (u.ranges[k] || k != kUncertainModes) ranges.push_back(u.ranges[k] ? nlohmann::json{u.ranges[k]->lower, u.ranges[k]->upper} : nlohmann::json(nullptr));
   return {{"model", sc.model}, {"modes", sc.modes}, {"impact_speed_m_s", model_.impact_speed_m_s()},
-          {"threshold_m", model_.threshold_m()}, {"t_end_s", sc.simulation.t_end_s}, {"family", to_string(options_.bounds.family)},
+          {"threshold_m", model_.threshold_m()}, {"t_end_s", sc.simulation.t_end_s},
+          {"integrator", to_string(sc.simulation.integrator)}, {"rtol", sc.simulation.rtol}, {"family", to_string(options_.bounds.family)},
           {"lower", b.lower}, {"upper", b.upper}, {"swarm_size", p.swarm_size}, {"iterations", p.iterations},
           {"weights", {p.cognitive, p.social, p.inertia_start, p.inertia_end, p.velocity_clamp_fraction}},
           {"stall_iterations", p.stall_iterations}, {"seed", p.seed}, {"objective", to_string(options_.objective)},
