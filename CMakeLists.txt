@@ -11,7 +11,7 @@ endif()
 
 option(ABSORBER_BUILD_TESTS "Build the test suite" ON)
 option(ABSORBER_BUILD_BENCH "Build the benchmarks" ON)
-# Issue 12: ./setup.sh sanitize builds everything with AddressSanitizer + UndefinedBehaviorSanitizer
+# ./setup.sh sanitize builds everything with AddressSanitizer + UndefinedBehaviorSanitizer
 # (any report ends the process: no recovery), ./setup.sh fuzz the libFuzzer targets (clang).
 option(ABSORBER_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(ABSORBER_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
@@ -136,6 +136,16 @@ set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynami
                             PROPERTIES COMPILE_OPTIONS "-mavx2")
 set_source_files_properties(src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx512f")
+if(ABSORBER_SANITIZE)
+  # The sanitized suite runs nearly every simulation through these SIMD templates; at -O1 they are
+  # not inlined and the suite's searches run several times slower. -O2 here (still instrumented)
+  # keeps the sanitizer step within CI's time.
+  set_property(SOURCE src/dynamics/ensemble/ensemble.cpp src/dynamics/ensemble/lane_kernels_w1.cpp
+                      src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/lane_kernels_w8.cpp
+                      src/dynamics/ensemble/exact_lanes.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
+                      src/dynamics/ensemble/exact_lanes_w8.cpp src/search/ensemble_batch.cpp
+               APPEND PROPERTY COMPILE_OPTIONS -O2)
+endif()
 target_compile_options(absorber PRIVATE -ffp-contract=off)
 # The report pages' script and style (src/report/web/) and the chart library that npm ci installed
 # from package-lock.json, embedded into the library (web_assets.cpp). Without node_modules the
