@@ -93,6 +93,7 @@ add_library(absorber
   src/search/optimization.cpp
   src/search/optimization_multi.cpp
   src/search/checkpoint.cpp
+  src/search/checkpoint_file.cpp
   src/search/companion_runs.cpp
   src/search/pareto_fronts.cpp
   src/search/evaluation/nominal_evaluator.cpp

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <thread>
 
 #include "report/atomic_file.hpp"
@@ -149,8 +150,9 @@ int main(int argc, char** argv) {
                  "scenario key by its dotted path, KEY=VALUE (e.g. arm.link_damping_ratio=0.005, modes=2 is --modes): "
                  "changes the bounds file's scenario; the design variables are the search's");
   std::string checkpoint_file, resume_file;
-  app.add_option("--checkpoint", checkpoint_file, "write the whole run's state to this file after every search iteration (atomic, with a checksum)");
-  app.add_option("--resume", resume_file, "continue the run from a --checkpoint file (same bounds file and flags; a larger --iterations extends it)");
+  app.add_option("--checkpoint", checkpoint_file, "write the whole run's state after every search iteration: FILE, a snapshot replaced atomically, and FILE.journal, "
+                 "the evaluations appended (both checksummed)");
+  app.add_option("--resume", resume_file, "continue the run from a --checkpoint FILE and its FILE.journal (same bounds file and flags; a larger --iterations extends it)");
   bool no_report = false, no_reproduction = false;
   app.add_flag("--no-report", no_report, "no report.html (by default written, with its figures and their data)");
   app.add_flag("--no-reproduction", no_reproduction,
@@ -180,28 +182,23 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         throw InputError("--checkpoint", checkpoint_file, std::string("cannot be written: ") + e.what());
       }
-      // The state after each iteration replaces the last one atomically and durably: a Ctrl-C, a
-      // kill or a crash leaves the last complete iteration's state to --resume from. A write that
-      // fails (a full disk, a size limit) ends the run and leaves the last state in place.
-      o.checkpoint = [&](const nlohmann::json& state) {
+      // After each iteration the new evaluations are appended to FILE.journal and the snapshot
+      // FILE is replaced atomically, both durably: a Ctrl-C, a kill or a crash leaves the last
+      // complete iteration's state to --resume from. A write that fails (a full disk, a size
+      // limit) ends the run and leaves the last state in place.
+      auto writer = std::make_shared<CheckpointWriter>(checkpoint_file);
+      o.checkpoint = [writer, &checkpoint_file](const nlohmann::json& state) {
         try {
-          write_text_atomically(checkpoint_file, checkpoint_file_text(state), true);
+          writer->write(state);
         } catch (const std::runtime_error& e) {
-          throw std::runtime_error("the checkpoint could not be written (" + std::string(e.what()) + "); the previous one in " +
-                                   checkpoint_file + " is intact: --resume " + checkpoint_file + " continues from it");
+          throw std::runtime_error("the checkpoint could not be written (" + std::string(e.what()) + "); " +
+                                   (std::filesystem::exists(checkpoint_file)
+                                        ? "the previous one in " + checkpoint_file + " is intact: --resume " + checkpoint_file + " continues from it"
+                                        : "no earlier one was kept"));
         }
       };
     }
-    if (!resume_file.empty()) {
-      std::ifstream in(resume_file, std::ios::binary);
-      if (!in) throw InputError("--resume", resume_file, std::string("cannot be read: ") + std::strerror(errno));
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      try {
-        o.resume = checkpoint_file_state(text);
-      } catch (const InputError& e) {
-        throw InputError("--resume", resume_file, e.value() + " " + e.rule());
-      }
-    }
+    if (!resume_file.empty()) o.resume = read_checkpoint_file(resume_file);  // the snapshot and its journal
 
     cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = build_model(problem.scenario);

@@ -9,6 +9,9 @@ endforeach()
 # one table).
 add_executable(bench_checkpoint bench_checkpoint.cpp)
 target_link_libraries(bench_checkpoint PRIVATE absorber_internal)
+# A real run's checkpoints written both ways: the whole file each iteration, and snapshot + journal.
+add_executable(bench_checkpoint_run bench_checkpoint_run.cpp)
+target_link_libraries(bench_checkpoint_run PRIVATE absorber_internal)
 
 # Peer 2 of issue 7: pagmo2's pso_gen on the same objective (Debian libpagmo-dev, in setup.sh).
 find_package(Pagmo QUIET)

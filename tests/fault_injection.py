@@ -7,8 +7,11 @@ usage: fault_injection.py MODE PROBLEM ABSORBER_OPT SOURCE_DIR
            disk-full  a file size limit (ulimit -f) stops the checkpoint's write mid-run: a clear
                       message, a non-zero exit, the previous checkpoint intact and resumable; a
                       file where the checkpoint's directory should be: exit 2 before any search
-           corrupt    a checkpoint with bytes changed or cut at seeded places: exit 2 naming
-                      --resume and why, never a crash
+           corrupt    a checkpoint's snapshot with bytes changed or cut at seeded places: exit 2
+                      naming --resume and why, never a crash; its journal (with a record cut
+                      mid-write past the snapshot's, as a kill leaves it) cut or changed at seeded
+                      places: before the bytes the snapshot covers, exit 2 naming the journal;
+                      past them, the uninterrupted run's files; the journal missing: exit 2
            rank-kill  under `mpirun -np 2`, worker rank 1 killed (SIGKILL) once the first checkpoint
                       is written: the job ends within seconds, mpirun naming the rank; the checkpoint
                       resumed on one process with another thread count ends with the uninterrupted
@@ -163,10 +166,11 @@ def interrupt(work, bounds):
 
 def disk_full(work, bounds):
     reference(work, bounds)
-    final = os.path.getsize(os.path.join(work, "ref.ck"))
+    # The limit is per file: the journal (every evaluation) grows with the run, the snapshot little.
+    final = max(os.path.getsize(os.path.join(work, "ref.ck")), os.path.getsize(os.path.join(work, "ref.ck.journal")))
     failures = []
     ck = os.path.join(work, "ck.json")
-    # Half the last checkpoint's size: the first states fit, a later one does not (they grow).
+    # Half the last checkpoint's largest file: the first states fit, a later one does not.
     limit = final // 2
 
     def limited():
@@ -203,6 +207,7 @@ def disk_full(work, bounds):
 def corrupt(work, bounds):
     reference(work, bounds)
     text = open(os.path.join(work, "ref.ck"), "rb").read()
+    journal = open(os.path.join(work, "ref.ck.journal"), "rb").read()
     original = json.loads(text)
     rng = random.Random(SEED)
     failures, changed = [], []
@@ -222,11 +227,62 @@ def corrupt(work, bounds):
             pass
         path = os.path.join(work, "bad.json")
         open(path, "wb").write(data)
+        shutil.copy(os.path.join(work, "ref.ck.journal"), path + ".journal")
         r = run(["--bounds", bounds, "--out", os.path.join(work, "c"), "--resume", path])
         if r.returncode != 2 or "--resume" not in r.stderr:
             failures.append("%s: exit %d: %s" % (what, r.returncode, r.stderr[-300:]))
         else:
             print("%s: exit 2: %s" % (what, r.stderr.strip()[:160]))
+    return failures + corrupt_journal(work, bounds, text, journal, rng)
+
+
+def corrupt_journal(work, bounds, snapshot, journal, rng):
+    """The snapshot intact, its journal cut or changed: refused before the bytes it covers, the
+    uninterrupted run past them (a resume reads exactly the covered records: docs/search.md)."""
+    covered = json.loads(snapshot)["state"]["journal"]["bytes"]
+    if covered != len(journal):
+        return ["the finished run's journal has %d bytes, its snapshot covers %d" % (len(journal), covered)]
+    # A record cut mid-write past the snapshot's (a kill between the journal's write and the
+    # snapshot's): its first half.
+    last = journal[journal.rindex(b"\n", 0, len(journal) - 1) + 1:]
+    journal += last[: len(last) // 2]
+    failures, cases = [], []
+    for k in range(6):
+        cases.append(("journal cut at %d (covered %d)", rng.randrange(covered), None))
+        cases.append(("journal byte %d changed (covered %d)", rng.randrange(covered), rng.randrange(1, 256)))
+    for k in range(2):  # past the covered bytes: each a whole resumed run, the reference's files
+        cases.append(("journal cut at %d (covered %d)", rng.randrange(covered, len(journal) + 1), None))
+        cases.append(("journal byte %d changed (covered %d)", rng.randrange(covered, len(journal)), rng.randrange(1, 256)))
+    path = os.path.join(work, "j.json")
+    open(path, "wb").write(snapshot)
+    for n, (what, at, flip) in enumerate(cases):
+        what = what % (at, covered)
+        if flip is None:
+            data = journal[:at]
+        else:
+            data = bytearray(journal)
+            data[at] ^= flip
+            data = bytes(data)
+        open(path + ".journal", "wb").write(data)
+        out = os.path.join(work, "j%d" % n)
+        r = run(["--bounds", bounds, "--out", out, "--resume", path])
+        if at < covered:
+            if r.returncode != 2 or "--resume" not in r.stderr or "journal" not in r.stderr:
+                failures.append("%s: exit %d (want 2 naming the journal): %s" % (what, r.returncode, r.stderr[-300:]))
+            else:
+                print("%s: exit 2: %s" % (what, r.stderr.strip()[:200]))
+        else:
+            bad = differences(os.path.join(work, "ref"), out) if r.returncode == 0 else ["exit %d: %s" % (r.returncode, r.stderr[-300:])]
+            if bad:
+                failures.append("%s (past the covered bytes): %s" % (what, bad))
+            else:
+                print("%s: past the covered bytes: the uninterrupted run's files" % what)
+    os.remove(path + ".journal")
+    r = run(["--bounds", bounds, "--out", os.path.join(work, "m"), "--resume", path])
+    if r.returncode != 2 or ".journal" not in r.stderr:
+        failures.append("the journal missing: exit %d: %s" % (r.returncode, r.stderr[-300:]))
+    else:
+        print("journal missing: exit 2: " + r.stderr.strip()[:200])
     return failures
 
 

@@ -1,13 +1,13 @@
 // Checkpoint and resume: the whole run's state as JSON (the restarts done, the PSO or MOPSO
-// under way, a robust run's nominal companion search), and back; the file's checksum.
+// under way, a robust run's nominal companion search), and back. Its files: checkpoint_file.cpp.
 #include "optimization.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/checkpoint.hpp"
@@ -15,7 +15,7 @@
 
 namespace absorber::detail {
 
-constexpr const char* kFormat = "absorber-opt checkpoint 2";
+constexpr const char* kFormat = "absorber-opt checkpoint 3";
 
 // What a checkpoint must match to be resumed: the problem and the search's settings.
 nlohmann::json Optimization::fingerprint() const {
@@ -133,31 +133,72 @@ bool Optimization::extends(const nlohmann::json& j) const {
   return f.contains("iterations") && f.at("iterations").is_number_integer() && f.at("iterations").get<long>() < options_.pso.iterations;
 }
 
-static std::string hex_of(const void* p, std::size_t n) {
+// Metrics field by field, in declaration order (a hex dump of the struct would carry its padding
+// bytes after each bool, uninitialised: two runs of one problem would write different files). A
+// double travels as its 64-bit pattern in 16 hex digits (exact, NaN and infinities included), a
+// bool as one digit 0 or 1.
+template <class M, class OnDouble, class OnBool>
+static void visit_metrics(M& m, OnDouble&& on_double, OnBool&& on_bool) {
+  static_assert(sizeof(LevelCrossing) == 4 * sizeof(double) && sizeof(Metrics) == 5 * sizeof(double) + 5 * sizeof(LevelCrossing),
+                "a field added to Metrics or LevelCrossing: add it here too (the checkpoint would lose it)");
+  const auto crossing = [&](auto& c) {
+    on_double(c.level_m);
+    on_bool(c.ever_reached);
+    on_double(c.time_s);
+    on_bool(c.censored);
+  };
+  on_double(m.peak_endpoint_deflection_m);
+  on_double(m.peak_time_s);
+  crossing(m.attenuation);
+  on_double(m.residual_deflection_m);
+  for (auto& r : m.reductions) crossing(r);
+  on_double(m.max_abs_beta_rad);
+  crossing(m.envelope_attenuation);
+  on_double(m.decay_integral_m2_s);
+}
+
+static std::string metrics_text(const Metrics& m) {
   static const char* digits = "0123456789abcdef";
   std::string out;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto b = static_cast<const unsigned char*>(p)[i];
-    out += digits[b >> 4];
-    out += digits[b & 15];
-  }
+  visit_metrics(
+      m,
+      [&](double v) {
+        const auto bits = std::bit_cast<std::uint64_t>(v);
+        for (int shift = 60; shift >= 0; shift -= 4) out += digits[(bits >> shift) & 15];
+      },
+      [&](bool b) { out += b ? '1' : '0'; });
   return out;
 }
 
-static void from_hex(const std::string& h, void* p, std::size_t n) {
-  if (h.size() != 2 * n) throw InputError("--resume", "a metrics record of " + std::to_string(h.size() / 2) + " bytes", "not this build's");
-  auto val = [](char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+static Metrics metrics_of(const std::string& h) {
+  Metrics m;
+  std::size_t at = 0;
+  const auto digit = [&]() -> std::uint64_t {
+    if (at >= h.size()) throw InputError("--resume", "a metrics record of " + std::to_string(h.size()) + " characters", "is short (not this build's fields)");
+    const char c = h[at++];
+    if (c >= '0' && c <= '9') return static_cast<std::uint64_t>(c - '0');
+    if (c >= 'a' && c <= 'f') return static_cast<std::uint64_t>(c - 'a' + 10);
     throw InputError("--resume", "a metrics record", "is not hexadecimal");
   };
-  for (std::size_t i = 0; i < n; ++i) static_cast<unsigned char*>(p)[i] = static_cast<unsigned char>(val(h[2 * i]) * 16 + val(h[2 * i + 1]));
+  visit_metrics(
+      m,
+      [&](double& v) {
+        std::uint64_t bits = 0;
+        for (int k = 0; k < 16; ++k) bits = bits << 4 | digit();
+        v = std::bit_cast<double>(bits);
+      },
+      [&](bool& b) {
+        const std::uint64_t d = digit();
+        if (d > 1) throw InputError("--resume", "a metrics record's flag " + std::to_string(d), "is not 0 or 1");
+        b = d == 1;
+      });
+  if (at != h.size()) throw InputError("--resume", "a metrics record of " + std::to_string(h.size()) + " characters", "is long (not this build's fields)");
+  return m;
 }
 
 static nlohmann::json checkpoint_evaluation(const DesignEvaluation& e) {
-  static_assert(std::is_trivially_copyable_v<Metrics>, "a checkpoint keeps Metrics as bytes");
   nlohmann::json j = {{"x", design_vector(e.design)}, {"status", static_cast<int>(e.status)}, {"reason", e.reason},
-                      {"objective", e.objective}, {"metrics", hex_of(&e.metrics, sizeof(Metrics))},
+                      {"objective", e.objective}, {"metrics", metrics_text(e.metrics)},
                       {"residual_exact", e.residual_exact}, {"rhs", e.rhs_evaluations}, {"k22", e.k22_N_m_per_rad},
                       {"violations", {e.violations.beta, e.violations.torque, e.violations.mass, e.violations.fit}},
                       {"feasible", e.feasible}};
@@ -174,6 +215,8 @@ void Optimization::restore_common(const nlohmann::json& j, const char* search) {
   if (!j.is_object() || !j.contains("format") || !j.at("format").is_string() || j.at("format").get<std::string>() != kFormat)
     throw InputError("--resume", j.is_object() && j.contains("format") ? j.at("format").dump() : "no format",
                      std::string("not an absorber-opt checkpoint of this version (\"") + kFormat + "\")");
+  if (j.contains("journal"))  // read_checkpoint_file() puts the journal's evaluations back and drops the key
+    throw InputError("--resume", "the checkpoint", "is a snapshot without the evaluations of its journal");
   if (!j.contains(search)) throw InputError("--resume", "the checkpoint", std::string("holds no ") + search + " state (another kind of search)");
   const nlohmann::json mine = fingerprint(), &theirs = j.at("fingerprint");
   for (auto it = mine.begin(); it != mine.end(); ++it) {
@@ -277,7 +320,7 @@ DesignEvaluation Optimization::restored_evaluation(const nlohmann::json& ej) con
   e.status = static_cast<EvaluationStatus>(status);
   e.reason = ej.at("reason").get<std::string>();
   e.objective = ej.at("objective").get<double>();
-  from_hex(ej.at("metrics").get<std::string>(), &e.metrics, sizeof(Metrics));
+  e.metrics = metrics_of(ej.at("metrics").get<std::string>());
   e.residual_exact = ej.at("residual_exact").get<bool>();
   e.rhs_evaluations = ej.at("rhs").get<long>();
   e.k22_N_m_per_rad = ej.at("k22").get<double>();
@@ -297,43 +340,6 @@ DesignEvaluation Optimization::restored_evaluation(const nlohmann::json& ej) con
 }  // namespace absorber::detail
 
 namespace absorber {
-
-namespace {
-// FNV-1a, 64 bits: a check against bytes altered or lost on disk, not against a forger.
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
-}  // namespace
-
-std::string checkpoint_file_text(const nlohmann::json& state) {
-  const std::string body = state.dump();
-  return "{\"checksum\":\"fnv1a64:" + fnv1a_hex(body) + "\",\"state\":" + body + "}\n";
-}
-
-nlohmann::json checkpoint_file_state(const std::string& text) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range (406)
-    std::string why = e.what();  // quotes the bytes it read last: only printable ones to a terminal
-    for (char& c : why)
-      if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-    throw InputError("--resume", std::to_string(text.size()) + " bytes", "are not a checkpoint (cut short or altered?): " + why);
-  }
-  if (!j.is_object() || !j.contains("checksum") || !j.at("checksum").is_string() || !j.contains("state") || !j.at("state").is_object())
-    throw InputError("--resume", "the file", "holds no checksum and state: not a checkpoint file");
-  const std::string want = j.at("checksum").get<std::string>(), got = "fnv1a64:" + fnv1a_hex(j.at("state").dump());
-  if (want != got)
-    throw InputError("--resume", "checksum " + want, "does not match the state's " + got + ": the file was altered or cut short");
-  return j.at("state");
-}
 
 void check_checkpoint(const Model& model, const OptimizeOptions& options) {
   std::string error;

@@ -1,0 +1,242 @@
+// The checkpoint's files (checkpoint.hpp, checkpoint_file.cpp): the snapshot and its journal hold
+// the state written last, each evaluation is written once, a resumed run continues the journal,
+// a journal cut short or altered gives back the state or is refused, and two runs of one problem
+// write the same bytes. The references: the state handed to the writer (an invariant: the files
+// hold it), the journal's format as docs/search.md gives it (reimplemented here), the
+// uninterrupted run.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "absorber/core/error.hpp"
+#include "absorber/search/checkpoint.hpp"
+#include "absorber/search/optimize.hpp"
+#include "optimize_test_helpers.hpp"
+
+using namespace absorber;
+using namespace absorber::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+OptimizeOptions journal_options() {
+  OptimizeOptions o = small_options(2, true);
+  o.companion_runs = false;
+  o.pso.iterations = 3;
+  o.restarts = 2;
+  return o;
+}
+
+// The states of one run, as the writer receives them (through text, as a file holds them).
+const std::vector<nlohmann::json>& run_states() {
+  static const std::vector<nlohmann::json> states = [] {
+    std::vector<nlohmann::json> s;
+    OptimizeOptions o = journal_options();
+    o.checkpoint = [&](const nlohmann::json& j) { s.push_back(nlohmann::json::parse(j.dump())); };
+    optimize(calibrated_model(), o);
+    return s;
+  }();
+  return states;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+fs::path temp_path(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("absorber-journal-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+
+// A journal record as docs/search.md specifies it, written independently of checkpoint_file.cpp.
+std::size_t record_bytes(const std::string& list, std::size_t index, const nlohmann::json& e) {
+  const std::string payload = nlohmann::json{{"list", list}, {"index", index}, {"evaluation", e}}.dump();
+  return std::to_string(payload.size()).size() + 1 + 16 + 1 + payload.size() + 1;
+}
+
+}  // namespace
+
+TEST(CheckpointJournal, TheFilesHoldTheLastStateAndEachEvaluationOnce) {
+  const auto& states = run_states();
+  ASSERT_EQ(states.size(), 8u);  // 2 restarts of 3 iterations: 4 states each
+  const fs::path ck = temp_path("once.json");
+  CheckpointWriter w(ck.string());
+  for (const nlohmann::json& s : states) {
+    w.write(s);
+    EXPECT_EQ(read_checkpoint_file(ck.string()), s);
+  }
+  EXPECT_EQ(w.compactions(), 1);  // the first write only: every later state extends the last
+  // The journal: its header line, then one record per evaluation of the last state, none twice.
+  const nlohmann::json& last = states.back();
+  std::size_t want = std::string("absorber-opt checkpoint journal 1 ").size() + 16 + 1;
+  for (std::size_t i = 0; i < last.at("evaluations").size(); ++i) want += record_bytes("/evaluations", i, last.at("evaluations")[i]);
+  EXPECT_EQ(fs::file_size(checkpoint_journal_path(ck.string())), want);
+  // The snapshot holds no evaluation: it is smaller than one evaluation's record times 8 designs
+  // plus the swarm's state, far below the whole state's text.
+  const nlohmann::json snapshot = nlohmann::json::parse(read(ck)).at("state");
+  EXPECT_TRUE(snapshot.at("evaluations").empty());
+  EXPECT_EQ(snapshot.at("journal").at("records").get<std::size_t>(), last.at("evaluations").size());
+  EXPECT_EQ(snapshot.at("journal").at("bytes").get<std::size_t>(), want);
+  // The snapshot alone is not a checkpoint: refused, naming its journal, not resumed without it.
+  EXPECT_THROW(checkpoint_file_state(read(ck)), InputError);
+  OptimizeOptions c = journal_options();
+  c.resume = snapshot;
+  EXPECT_THROW(check_checkpoint(calibrated_model(), c), InputError);
+  fs::remove_all(ck.parent_path());
+}
+
+TEST(CheckpointJournal, AResumedRunContinuesTheJournalPastADeadTail) {
+  // A run killed after state 4's records were appended but before its snapshot: the journal has
+  // a dead tail (here a record cut mid-write). The resumed run's writer continues the files from
+  // state 3 (no compaction, the tail cut off); its files are byte for byte those of one writer
+  // over every state, and the resume from them is the uninterrupted run.
+  const auto& states = run_states();
+  const fs::path a = temp_path("resumed.json"), b = temp_path("whole.json");
+  {
+    CheckpointWriter w(a.string());
+    for (std::size_t k = 0; k <= 3; ++k) w.write(states[k]);
+  }
+  const std::string tail = "9999 0123456789abcdef {\"evaluation\":{\"x\":[0.1";
+  std::ofstream(checkpoint_journal_path(a.string()), std::ios::app | std::ios::binary) << tail;
+  EXPECT_EQ(read_checkpoint_file(a.string()), states[3]);  // the tail is past the snapshot: ignored
+  CheckpointWriter resumed(a.string());
+  for (std::size_t k = 4; k < states.size(); ++k) resumed.write(states[k]);
+  EXPECT_EQ(resumed.compactions(), 0);
+  CheckpointWriter whole(b.string());
+  for (const nlohmann::json& s : states) whole.write(s);
+  EXPECT_EQ(read(a), read(b));
+  EXPECT_EQ(read(checkpoint_journal_path(a.string())), read(checkpoint_journal_path(b.string())));
+  // Resumed from the files at state 3 (restart 0 done but for its polish): the uninterrupted run.
+  OptimizeOptions o = journal_options();
+  const OptimizeSummary full = optimize(calibrated_model(), o);
+  {
+    CheckpointWriter w(b.string());
+    for (std::size_t k = 0; k <= 3; ++k) w.write(states[k]);
+  }
+  o.resume = read_checkpoint_file(b.string());
+  const OptimizeSummary r = optimize(calibrated_model(), o);
+  expect_same_design(full.optimum.design, r.optimum.design);
+  EXPECT_EQ(full.optimum.objective, r.optimum.objective);
+  ASSERT_EQ(full.evaluations.size(), r.evaluations.size());
+  for (std::size_t k = 0; k < full.evaluations.size(); ++k) EXPECT_EQ(full.evaluations[k].objective, r.evaluations[k].objective) << k;
+  fs::remove_all(a.parent_path());
+}
+
+TEST(CheckpointJournal, AJournalCutOrAlteredGivesTheStateOrIsRefused) {
+  // The files of state 5 with a dead tail of 300 bytes. Seeded: 300 cut lengths and 300
+  // single-byte changes of the journal. The rule (docs/search.md): a resume reads the records the
+  // snapshot covers (bytes [0, B)) and ignores the rest. So a journal cut at B or later, or
+  // changed past B, gives back the state exactly; cut before B, or changed before B (every such
+  // byte is the header, a length, a checksum, a payload or a record's end), is refused with an
+  // InputError naming --resume. Never another exception, never another state.
+  const auto& states = run_states();
+  const fs::path ck = temp_path("cut.json");
+  CheckpointWriter w(ck.string());
+  for (std::size_t k = 0; k <= 5; ++k) w.write(states[k]);
+  const std::string snapshot = read(ck);
+  const std::size_t covered = nlohmann::json::parse(snapshot).at("state").at("journal").at("bytes").get<std::size_t>();
+  std::string journal = read(checkpoint_journal_path(ck.string()));
+  ASSERT_EQ(journal.size(), covered);
+  journal += std::string(300, 'x');
+  std::mt19937_64 rng(5);
+  int refused = 0, same = 0, past = 0;
+  auto check = [&](const std::string& j, bool expect_same) {
+    try {
+      EXPECT_EQ(checkpoint_state_with_journal(snapshot, j), states[5]);
+      EXPECT_TRUE(expect_same);
+      ++same;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), "--resume");
+      EXPECT_FALSE(expect_same) << e.what();
+      ++refused;
+    }
+  };
+  for (int k = 0; k < 300; ++k) {
+    const std::size_t n = rng() % (journal.size() + 1);
+    past += n >= covered;
+    check(journal.substr(0, n), n >= covered);
+  }
+  for (int k = 0; k < 300; ++k) {
+    std::string j = journal;
+    const std::size_t at = rng() % j.size();
+    j[at] = static_cast<char>(j[at] ^ static_cast<char>(1 + rng() % 255));
+    past += at >= covered;
+    check(j, at >= covered);
+  }
+  EXPECT_EQ(same, past);
+  EXPECT_EQ(refused + same, 600);
+  EXPECT_GE(refused, 300);  // the tail is 300 of ~2e4 bytes: most cuts and changes fall before B
+  fs::remove_all(ck.parent_path());
+}
+
+TEST(CheckpointJournal, TwoRunsOfOneProblemWriteTheSameBytes) {
+  // Deterministic files: the same problem and seed twice (Metrics written field by field, not as
+  // the struct's bytes with their padding); the whole-file text of every state too.
+  std::vector<std::string> texts[2];
+  std::string files[2][2];
+  for (int r = 0; r < 2; ++r) {
+    const fs::path ck = temp_path("same" + std::to_string(r) + ".json");
+    CheckpointWriter w(ck.string());
+    OptimizeOptions o = journal_options();
+    o.checkpoint = [&](const nlohmann::json& j) {
+      texts[r].push_back(checkpoint_file_text(j));
+      w.write(j);
+    };
+    optimize(calibrated_model(), o);
+    files[r][0] = read(ck);
+    files[r][1] = read(checkpoint_journal_path(ck.string()));
+  }
+  ASSERT_EQ(texts[0].size(), 8u);
+  EXPECT_EQ(texts[0], texts[1]);
+  EXPECT_EQ(files[0][0], files[1][0]);
+  EXPECT_EQ(files[0][1], files[1][1]);
+  fs::remove_all(temp_path("x").parent_path());
+}
+
+TEST(CheckpointJournal, MetricsTravelFieldByFieldInDeclarationOrder) {
+  // docs/search.md's layout, decoded here independently: each double as the 16 hex digits of its
+  // bits, each bool as 0 or 1, in Metrics' declaration order; against the run's own evaluations.
+  OptimizeOptions o = journal_options();
+  o.restarts = 1;
+  nlohmann::json last;
+  o.checkpoint = [&](const nlohmann::json& j) { last = j; };
+  const OptimizeSummary s = optimize(calibrated_model(), o);
+  const std::size_t n = last.at("evaluations").size();
+  ASSERT_GT(n, 0u);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string h = last.at("evaluations")[k].at("metrics").get<std::string>();
+    ASSERT_EQ(h.size(), 15u * 16u + 10u);  // 15 doubles, 10 bools
+    std::size_t at = 0;
+    auto dbl = [&] {  // the bits: NaN and -0 compare too
+      const auto v = static_cast<std::uint64_t>(std::stoull(h.substr(at, 16), nullptr, 16));
+      at += 16;
+      return v;
+    };
+    const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+    auto flag = [&] { return h.at(at++) == '1'; };
+    const Metrics& m = s.evaluations[k].metrics;
+    const auto crossing = [&](const LevelCrossing& c) {
+      EXPECT_EQ(dbl(), bits(c.level_m));
+      EXPECT_EQ(flag(), c.ever_reached);
+      EXPECT_EQ(dbl(), bits(c.time_s));
+      EXPECT_EQ(flag(), c.censored);
+    };
+    EXPECT_EQ(dbl(), bits(m.peak_endpoint_deflection_m));
+    EXPECT_EQ(dbl(), bits(m.peak_time_s));
+    crossing(m.attenuation);
+    EXPECT_EQ(dbl(), bits(m.residual_deflection_m));
+    for (const LevelCrossing& c : m.reductions) crossing(c);
+    EXPECT_EQ(dbl(), bits(m.max_abs_beta_rad));
+    crossing(m.envelope_attenuation);
+    EXPECT_EQ(dbl(), bits(m.decay_integral_m2_s));
+  }
+}
