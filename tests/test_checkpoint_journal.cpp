@@ -80,12 +80,23 @@ TEST(CheckpointJournal, TheFilesHoldTheLastStateAndEachEvaluationOnce) {
   std::size_t want = std::string("absorber-opt checkpoint journal 1 ").size() + 16 + 1;
   for (std::size_t i = 0; i < last.at("evaluations").size(); ++i) want += record_bytes("/evaluations", i, last.at("evaluations")[i]);
   EXPECT_EQ(fs::file_size(checkpoint_journal_path(ck.string())), want);
-  // The snapshot holds no evaluation: it is smaller than one evaluation's record times 8 designs
-  // plus the swarm's state, far below the whole state's text.
+  // The snapshot holds no evaluation, and names the journal's records and bytes it covers.
   const nlohmann::json snapshot = nlohmann::json::parse(read(ck)).at("state");
   EXPECT_TRUE(snapshot.at("evaluations").empty());
   EXPECT_EQ(snapshot.at("journal").at("records").get<std::size_t>(), last.at("evaluations").size());
   EXPECT_EQ(snapshot.at("journal").at("bytes").get<std::size_t>(), want);
+  // A state that does not extend the last (fewer evaluations: another run's) is written by a
+  // compaction, and so is a new writer's first state that does not extend the file's.
+  w.write(states[1]);
+  EXPECT_EQ(w.compactions(), 2);
+  EXPECT_EQ(read_checkpoint_file(ck.string()), states[1]);
+  CheckpointWriter fresh(ck.string());
+  fresh.write(states[0]);
+  EXPECT_EQ(fresh.compactions(), 1);
+  EXPECT_EQ(read_checkpoint_file(ck.string()), states[0]);
+  fresh.write(last);  // extends states[0]: appended, no compaction
+  EXPECT_EQ(fresh.compactions(), 1);
+  EXPECT_EQ(read_checkpoint_file(ck.string()), last);
   // The snapshot alone is not a checkpoint: refused, naming its journal, not resumed without it.
   EXPECT_THROW(checkpoint_file_state(read(ck)), InputError);
   OptimizeOptions c = journal_options();
