@@ -103,6 +103,7 @@ add_library(absorber
   src/search/algorithms/de_algorithm.cpp
   src/search/algorithms/mopso_algorithm.cpp
   src/search/compare.cpp
+  src/search/compare_maps.cpp
   src/search/landscape.cpp
   src/search/convergence.cpp
   src/search/cross_check.cpp
@@ -118,6 +119,7 @@ add_library(absorber
   src/report/comparison_report.cpp
   src/report/comparison_common.cpp
   src/report/comparison_axes.cpp
+  src/report/comparison_maps.cpp
   src/report/landscape_report.cpp
   src/report/reproduction_tables.cpp
   src/report/web_page.cpp

@@ -5,6 +5,7 @@
 
 #include "report/comparison_axes.hpp"
 #include "report/comparison_common.hpp"
+#include "report/comparison_maps.hpp"
 #include "report/html.hpp"
 #include "report/opt_report.hpp"
 #include "report/summary_card.hpp"
@@ -299,12 +300,18 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     for (const auto& fc : r.families) header.push_back(to_string(fc.family));
     body << html_table(header, t, {}, std::vector<bool>(header.size(), true));
   }
-  body << axes_html(r, &figures);
+  body << axes_html(r, &figures) << winner_maps_html(r);
   std::vector<std::vector<std::string>> failures;
   for (const auto& fc : r.families)
     for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
       for (const auto& p : *sweep)
         if (!p.ok) failures.push_back({to_string(fc.family), format_number(p.x, "%.4g"), p.failure});
+  for (const WinnerMap& m : r.winner_maps.maps)
+    for (const WinnerCell& c : m.cells)
+      for (std::size_t f = 0; f < c.families.size(); ++f)
+        if (!c.families[f].ok)
+          failures.push_back({to_string(r.families[f].family), m.axis + " map, row " + std::to_string(c.row + 1) + ", " + format_number(c.factor, "%.4g") + "x",
+                              c.families[f].failure});
   if (!failures.empty()) body << "<h3>Failed simulations</h3>\n" << html_table({"family", "x", "why"}, failures);
   body << "<p class=\"note\">" << r.simulations << " simulations (" << r.failed << " failed), " << format_number(r.wall_time_s, "%.1f")
        << " s wall time. Every number is in comparison.json; comparison.md has the same tables as text.</p>\n";

@@ -11,6 +11,7 @@
 #include "report/figures.hpp"
 #include "report/comparison_axes.hpp"
 #include "report/comparison_common.hpp"
+#include "report/comparison_maps.hpp"
 #include "report/comparison_page.hpp"
 #include "report/hardware_report.hpp"
 #include "report/html.hpp"
@@ -242,6 +243,7 @@ std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector
   out.push_back({"energy", "The absorber's own damper's share of the impact's input energy over time (link damping excluded). " + findings[3],
                  e.str(), {"energy_share.csv"}});
   for (detail::Figure& f : detail::axes_figures(r, dir)) out.push_back(std::move(f));
+  for (detail::Figure& f : detail::winner_map_figures(r, dir)) out.push_back(std::move(f));
   return out;
 }
 
@@ -263,7 +265,11 @@ json comparison_json(const ComparisonResult& r) {
   if (!r.options.link_damping_ratios.empty()) j["options"]["link_damping_ratios"] = r.options.link_damping_ratios;
   if (!r.options.budget_strokes_m.empty()) j["options"]["budget_strokes_m"] = r.options.budget_strokes_m;
   if (!r.options.budget_swings_rad.empty()) j["options"]["budget_swings_rad"] = r.options.budget_swings_rad;
+  if (!r.options.map_strokes_m.empty())
+    j["options"]["winner_maps"] = {{"travel_budgets_m", r.options.map_strokes_m}, {"swing_budgets_rad", r.options.map_swings_rad},
+                                   {"impact_factors", r.options.map_impact_factors}, {"payload_factors", r.options.map_payload_factors}};
   j["budget"] = detail::budget_json(r);
+  j["winner_maps"] = detail::winner_maps_json(r);
   j["damping_axis"] = detail::damping_axis_json(r);
   j["families"] = json::array();
   for (const FamilyComparison& fc : r.families) {
@@ -307,6 +313,7 @@ std::vector<std::string> comparison_findings(const ComparisonResult& r) {
   std::vector<std::string> f{impact_finding(r), payload_finding(r), mass_finding(r), energy_finding(r)};
   if (!r.bare_damping.empty()) f.push_back(detail::damping_finding(r));
   for (const std::string& b : detail::budget_findings(r)) f.push_back(b);
+  for (const std::string& m : detail::winner_map_findings(r)) f.push_back(m);
   std::string amplitude = "Damping against amplitude (the link mode's effective damping ratio over the decay after the design impact):";
   for (const std::string& s : detail::amplitude_damping_sentences(r)) amplitude += " " + s;
   f.push_back(amplitude);
@@ -376,7 +383,7 @@ std::string comparison_markdown(const ComparisonResult& r) {
   }
   os << "\n## Energy\n\n" << findings[3] << "\n" << detail::amplitude_damping_markdown(r);
   if (const std::string l = detail::linear_response_finding(r); !l.empty()) os << "\n## Linear frequency response\n\n" << l << "\n";
-  os << detail::damping_markdown(r) << detail::budget_sweep_markdown(r) << "\n";
+  os << detail::damping_markdown(r) << detail::budget_sweep_markdown(r) << detail::winner_maps_markdown(r) << "\n";
   std::vector<std::string> failures;
   for (const auto& fc : r.families)
     for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
@@ -403,6 +410,7 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   write_sweep_csv(d / "mass_sweep.csv", r, &FamilyComparison::mass, "added_mass_kg");
   write_energy_csv(d / "energy_share.csv", r);
   detail::write_axes_csv(d, r);
+  detail::write_winner_maps_csv(d, r);
 
   const std::vector<std::string> findings = comparison_findings(r);
   ReportOutcome out;

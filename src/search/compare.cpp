@@ -9,6 +9,7 @@
 #include "absorber/core/error.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "model/families/family.hpp"
+#include "search/compare_maps.hpp"
 
 namespace absorber {
 
@@ -182,7 +183,7 @@ class Comparison {
     steps += n * static_cast<int>(r_.options.link_damping_ratios.size());
     for (const FamilyComparison& fc : r_.families)
       steps += static_cast<int>((fc.budget_unit == "m" ? r_.options.budget_strokes_m : r_.options.budget_swings_rad).size());
-    return steps;
+    return steps + detail::winner_map_searches(r_.options, r_.families.size());
   }
   void advance() {
     ++step_;
@@ -244,6 +245,7 @@ class Comparison {
     advance();
     damping_axis();
     budget_sweep();
+    winner_maps();
   }
 
   // The structural damping axis: per ratio the bare arm (the impact calibrated to the same bare
@@ -339,6 +341,33 @@ class Comparison {
         advance();
       }
     }
+  }
+
+  // The winner maps (compare_maps.cpp): each cell's search is the budget sweep's on the cell's
+  // scenario, so the nominal cell under a budget is that budget's sweep point.
+  void winner_maps() {
+    const long before = r_.simulations;
+    r_.winner_maps = detail::winner_maps(r_, [this](std::size_t f, const Scenario& s, double x, double budget, std::optional<double>* limit) {
+      *limit = tighter(p_.families[f].options.constraints.max_abs_beta_rad, budget);
+      ComparisonPoint point;
+      point.x = x;
+      try {
+        Scenario sf = s;
+        sf.absorber = p_.families[f].scenario.absorber;
+        const Model m = build_model(sf);
+        const OptimizeSummary os = optimize(m, pinned(p_.families[f], o_.added_mass_kg, o_, *limit));
+        r_.simulations += os.simulations;
+        r_.failed += os.failed;
+        point = point_from(x, m, os.optimum);
+        if (point.ok) point.benefit = benefit_over_bare_arm(m, os.optimum.metrics);
+      } catch (const std::exception& e) {
+        point.failure = e.what();
+      }
+      check_budget(point, *limit, r_.families[f].budget_unit);
+      advance();
+      return point;
+    });
+    r_.winner_maps.simulations = r_.simulations - before;
   }
 
   // The optimum at the design impact, recorded with the energy tracked: the built absorber's
@@ -523,6 +552,7 @@ bool ComparisonOptions::IsValid(std::string* error) const {
     if (!(b > 0.0) || !std::isfinite(b)) return fail("every stroke budget must be > 0 m");
   for (double b : budget_swings_rad)
     if (!(b > 0.0) || !std::isfinite(b)) return fail("every swing budget must be > 0 rad");
+  if (const std::string e = detail::winner_map_options_error(*this); !e.empty()) return fail(e);
   return true;
 }
 

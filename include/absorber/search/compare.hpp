@@ -9,6 +9,8 @@
 //   - the share of the impact's energy each absorber's own damper has dissipated by a given time;
 //   - t_a against the link's structural damping (each family re-optimised, the bare arm beside);
 //   - t_a against a travel budget (each family re-optimised with its stroke or swing limited);
+//   - winner maps: the fastest family per cell of (travel budget x impact level) and (travel
+//     budget x payload), each family re-optimised in every cell, with the winner's margin;
 //   - the link mode's effective damping ratio against its amplitude in the recorded run of each
 //     optimum and of the bare arm (effective_damping.hpp).
 // Under a travel budget every search limits the absorber's largest coordinate; a design whose
@@ -50,6 +52,12 @@ struct ComparisonOptions {
   // The budget sweep: each family re-optimised at added_mass_kg under each budget of its
   // coordinate's kind (the point absorbers' strokes, the rod's swings). Both empty: none.
   std::vector<double> budget_strokes_m, budget_swings_rad;
+  // The winner maps: row k is a housing's room, the point absorbers' travel map_strokes_m[k] and
+  // the rod's swing map_swings_rad[k] (paired: equal lengths); a column is an impact level (the
+  // design impulse times the factor) or a payload (the tip mass times the factor, the design
+  // impact's speed). Every family is re-optimised at added_mass_kg in every cell. No rows: none.
+  std::vector<double> map_strokes_m, map_swings_rad;
+  std::vector<double> map_impact_factors{0.5, 1.0, 2.0}, map_payload_factors{0.5, 1.0, 2.0};
   // Called after each step of the study (a family's search, a sweep, the recorded runs) with
   // phase "compare", the step and the planned steps, and the simulations so far (best NaN).
   std::function<void(const OptimizeProgress&)> progress;
@@ -59,6 +67,8 @@ struct ComparisonOptions {
 const std::vector<double>& default_link_damping_ratios();  // 0, 0.2, 0.5, 1 %
 const std::vector<double>& default_budget_strokes_m();     // 1, 2, 5, 10, 25 cm
 const std::vector<double>& default_budget_swings_rad();    // pi/4, pi/2, pi, 2 pi
+const std::vector<double>& default_map_strokes_m();        // 2, 5, 10 cm (rows of the winner maps)
+const std::vector<double>& default_map_swings_rad();       // pi/2, pi, 2 pi (paired with them)
 
 // Every registered family's search bounds, in the registry's order (absorber_family_names());
 // the first file gives the scenario every comparison runs on.
@@ -143,6 +153,38 @@ struct FamilyComparison {
   std::optional<LinearResponse> linear_response;  // a point absorber with a linear spring
 };
 
+// One cell of a winner map: every family's optimum under the row's budget in the column's
+// scenario. The winner is the smallest t_a among the runs that attenuate within the horizon and
+// meet their budget; a censored, infeasible or failed run never wins and never gets a number.
+struct WinnerCell {
+  std::size_t row = 0;     // index of the budget pair
+  double factor = 1.0;     // the column: impact level or payload factor
+  std::vector<ComparisonPoint> families;       // the registry's order (x: the factor)
+  std::vector<std::optional<double>> limits;   // each family's limit there (with its bounds file's)
+  std::vector<bool> budget_active;             // its optimum uses >= 99 % of its limit
+  int winner = -1, runner_up = -1;             // into families; -1: none
+  // The runner-up's t_a over the winner's (>= 1). "exact"; "at least" when the runner-up is
+  // censored (its t_a a lower bound); "none" when no other family has a feasible run.
+  double margin = 0.0;
+  std::string margin_bound = "none";
+  bool shared = false;  // the nominal cell, searched once for both maps (the same scenario)
+};
+struct WinnerMap {
+  std::string axis;              // "impact_level" or "payload"
+  std::vector<double> factors;   // the columns
+  std::vector<WinnerCell> cells; // row-major: every factor of row 0, then of row 1, ...
+  const WinnerCell& at(std::size_t row, std::size_t column) const { return cells[row * factors.size() + column]; }
+};
+// The winner and margin of a cell from its points (the rule above).
+void rank_winner_cell(WinnerCell* cell);
+// The study's rows, the cost of the maps.
+struct WinnerMaps {
+  std::vector<double> strokes_m, swings_rad;
+  std::vector<WinnerMap> maps;  // impact level, payload
+  long simulations = 0;
+  int searches = 0;
+};
+
 struct ComparisonResult {
   ComparisonOptions options;
   Scenario scenario;  // the design scenario (the rod's bounds file), calibrated speed made explicit
@@ -152,6 +194,7 @@ struct ComparisonResult {
   std::vector<BareArmPoint> bare_damping;  // the bare arm at each link damping ratio of the axis
   std::vector<FamilyComparison> families;  // rod-2to1, tmd, nes
   std::optional<ActivationEstimate> rod_activation;  // at the design impact
+  WinnerMaps winner_maps;  // no maps when not asked for
   long simulations = 0, failed = 0;
   double wall_time_s = 0.0;
 };
