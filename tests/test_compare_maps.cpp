@@ -180,15 +180,21 @@ TEST(CompareMaps, WinnersMarginsAndTheNominalCellFollowFromTheNumbers) {
         fams.emplace_back(f.at("family").get<std::string>(), status, f.value("attenuation_time_s", 0.0));
         if (f.at("family") == "rod-2to1" && status == "attenuated") ++rod_attenuated;
         // Infeasible and failed runs carry their reason, never a fake number.
-        if (status == "infeasible") EXPECT_FALSE(f.at("infeasible").get<std::string>().empty());
-        if (status == "failed") EXPECT_FALSE(f.contains("attenuation_time_s"));
+        if (status == "infeasible") {
+          EXPECT_FALSE(f.at("infeasible").get<std::string>().empty());
+        }
+        if (status == "failed") {
+          EXPECT_FALSE(f.contains("attenuation_time_s"));
+        }
       }
       const Recomputed want = recompute(fams);
       SCOPED_TRACE(m.at("axis").get<std::string>() + " cell " + std::to_string(k));
       EXPECT_EQ(c.at("winner").is_null() ? "" : c.at("winner").get<std::string>(), want.winner);
       EXPECT_EQ(c.at("runner_up").is_null() ? "" : c.at("runner_up").get<std::string>(), want.runner_up);
       EXPECT_EQ(c.at("margin_bound").get<std::string>(), want.bound);
-      if (want.bound != "none") EXPECT_NEAR(c.at("margin").get<double>(), want.margin, 1e-12 * want.margin);
+      if (want.bound != "none") {
+        EXPECT_NEAR(c.at("margin").get<double>(), want.margin, 1e-12 * want.margin);
+      }
       by_cell[m.at("axis").get<std::string>() + " " + std::to_string(k / cols) + " " + std::to_string(k % cols)] = want;
     }
   }
@@ -218,7 +224,9 @@ TEST(CompareMaps, WinnersMarginsAndTheNominalCellFollowFromTheNumbers) {
     const Recomputed want = recompute(fams);
     EXPECT_EQ(v[col("winner")], want.winner) << line;
     EXPECT_EQ(v[col("margin_bound")], want.bound) << line;
-    if (want.bound != "none") EXPECT_NEAR(std::stod(v[col("margin")]), want.margin, 1e-9 * want.margin) << line;
+    if (want.bound != "none") {
+      EXPECT_NEAR(std::stod(v[col("margin")]), want.margin, 1e-9 * want.margin) << line;
+    }
     const Recomputed& js = by_cell.at(v[col("map")] + " " + v[col("row")] + " " + v[col("column")]);
     EXPECT_EQ(js.winner, want.winner) << line;
     ++rows;
@@ -255,13 +263,14 @@ TEST(CompareMaps, WinnersMarginsAndTheNominalCellFollowFromTheNumbers) {
       EXPECT_NE(sentence.find("(x" + g3(best) + " the winner's t_a)"), std::string::npos) << best;
     }
   }
-  // comparison.md and the page carry the maps; the findings list has one sentence per map.
+  // comparison.md carries the maps; the findings list has one sentence per map.
   std::stringstream md, page;
   md << std::ifstream(d / "c" / "comparison.md").rdbuf();
   page << std::ifstream(d / "c" / "report.html").rdbuf();
   EXPECT_NE(md.str().find("## Winner map: travel budget x impact level"), std::string::npos);
   EXPECT_NE(md.str().find("## Winner map: travel budget x payload"), std::string::npos);
-  EXPECT_NE(page.str().find("class=\"winner-map\""), std::string::npos);
+  // The page (interactive, or gnuplot's without the chart library) carries each map's sentence.
+  EXPECT_NE(page.str().find("Winner map: travel budget x impact level"), std::string::npos);
   const std::vector<std::string> findings = comparison_findings(r);
   EXPECT_EQ(std::count_if(findings.begin(), findings.end(), [](const std::string& s) { return s.rfind("Winner map", 0) == 0; }), 2);
   fs::remove_all(d);

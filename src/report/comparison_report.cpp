@@ -389,6 +389,12 @@ std::string comparison_markdown(const ComparisonResult& r) {
     for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
       for (const auto& p : *sweep)
         if (!p.ok) failures.push_back(to_string(fc.family) + " at x = " + num(p.x, "%.4g") + ": " + p.failure);
+  for (const WinnerMap& m : r.winner_maps.maps)
+    for (const WinnerCell& c : m.cells)
+      for (std::size_t f = 0; f < c.families.size(); ++f)
+        if (!c.families[f].ok)
+          failures.push_back(to_string(r.families[f].family) + " in the " + m.axis + " map, row " + std::to_string(c.row + 1) + ", " +
+                             num(c.factor, "%.4g") + "x: " + c.families[f].failure);
   if (!failures.empty()) {
     os << "## Failed simulations\n\n";
     for (const auto& f : failures) os << "- " << f << "\n";
