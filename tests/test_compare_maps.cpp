@@ -20,6 +20,7 @@
 #include "cli_test_helpers.hpp"
 #include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
+#include "report/web_page.hpp"
 
 namespace absorber {
 namespace {
@@ -271,6 +272,12 @@ TEST(CompareMaps, WinnersMarginsAndTheNominalCellFollowFromTheNumbers) {
   EXPECT_NE(md.str().find("## Winner map: travel budget x payload"), std::string::npos);
   // The page (interactive, or gnuplot's without the chart library) carries each map's sentence.
   EXPECT_NE(page.str().find("Winner map: travel budget x impact level"), std::string::npos);
+  // The interactive page draws each map as a grid of cells coloured by the winner.
+  if (detail::chart_library_available()) {
+    std::size_t grids = 0;
+    for (std::size_t at = page.str().find("<svg class=\"winner-map\""); at != std::string::npos; at = page.str().find("<svg class=\"winner-map\"", at + 1)) ++grids;
+    EXPECT_EQ(grids, 2u);
+  }
   const std::vector<std::string> findings = comparison_findings(r);
   EXPECT_EQ(std::count_if(findings.begin(), findings.end(), [](const std::string& s) { return s.rfind("Winner map", 0) == 0; }), 2);
   fs::remove_all(d);
