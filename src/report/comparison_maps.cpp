@@ -41,7 +41,7 @@ bool attenuated(const ComparisonPoint& p) { return p.ok && p.infeasible.empty() 
 // "x3.2" or "x3.2 at least"; "-" without a runner-up.
 std::string margin_text(const WinnerCell& c) {
   if (c.margin_bound == "none") return "-";
-  return "x" + num(c.margin) + (c.margin_bound == "at least" ? " at least" : "");
+  return "x" + num(c.margin, "%.4g") + (c.margin_bound == "at least" ? " at least" : "");
 }
 // A cell in one line: "tmd by x3.2 (0.37 s)", or why there is no winner.
 std::string cell_text(const ComparisonResult& r, const WinnerCell& c) {
@@ -96,7 +96,7 @@ std::string rod_text(const ComparisonResult& r, const WinnerMap& m, int rod) {
        << ": " << num(p.attenuation_time_s) << " s against " << family_name(r, best->winner) << "'s "
        << num(best->families[static_cast<std::size_t>(best->winner)].attenuation_time_s) << " s (x" << num(best_ratio)
        << " the winner's t_a), its swing " << num(p.max_abs_coordinate) << " of " << num(best->limits[f].value_or(0.0)) << " rad ("
-       << (best->budget_active[f] ? "the budget active: more swing would help" : "the budget not active: the swing does not limit it") << ").";
+       << (best->budget_active[f] ? "the budget active: it uses >= 99 % of it" : "the budget not active: under 99 % of it") << ").";
   }
   os << " The rod is censored in " << censored << ", infeasible in " << infeasible << " and failed in " << failed << " of " << m.cells.size()
      << " cells.";
@@ -130,7 +130,7 @@ std::string finding(const ComparisonResult& r, const WinnerMap& m) {
     }
   if (first) os << "no family wins a cell";
   os << (none ? ", no winner in " + std::to_string(none) : "") << " of " << m.cells.size() << " cells";
-  if (any) os << "; the winner's margin (the runner-up's t_a over its own) is x" << num(lo) << " to x" << num(hi);
+  if (any) os << "; the winner's margin (the runner-up's t_a over its own) is x" << num(lo, "%.4g") << " to x" << num(hi, "%.4g");
   os << ".";
   if (const int rod = rod_index(r); rod >= 0) os << " " << rod_text(r, m, rod);
   return os.str();
