@@ -259,7 +259,8 @@ std::string winner_maps_html(const ComparisonResult& r) {
        << w.searches << " searches, " << w.simulations << " simulations.</p>\n";
   const int cw = 170, ch = 48, left = 150, top = 24;
   for (const WinnerMap& m : w.maps) {
-    const int width = left + cw * static_cast<int>(m.factors.size()) + 10, height = top + ch * static_cast<int>(w.strokes_m.size()) + 40;
+    const int legend = 130 * static_cast<int>(r.families.size() + 1);  // every family and "no winner"
+    const int width = left + std::max(cw * static_cast<int>(m.factors.size()), legend) + 10, height = top + ch * static_cast<int>(w.strokes_m.size()) + 40;
     std::ostringstream svg;
     svg << "<svg class=\"winner-map\" role=\"img\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 " << width << " " << height
         << "\" font-family=\"sans-serif\" font-size=\"12\"><title>" << html_escape(map_title(m)) << "</title>\n";
@@ -289,7 +290,8 @@ std::string winner_maps_html(const ComparisonResult& r) {
     for (std::size_t f = 0; f < r.families.size(); ++f, lx += 130)
       svg << "<rect x=\"" << lx << "\" y=\"" << height - 14 << "\" width=\"12\" height=\"12\" fill=\"" << family_colour(f) << "\"/><text x=\"" << lx + 16
           << "\" y=\"" << height - 4 << "\">" << html_escape(family_name(r, static_cast<int>(f))) << "</text>\n";
-    svg << "</svg>";
+    svg << "<rect x=\"" << lx << "\" y=\"" << height - 14 << "\" width=\"12\" height=\"12\" fill=\"#bbbbbb\"/><text x=\"" << lx + 16 << "\" y=\""
+        << height - 4 << "\">no winner</text>\n</svg>";
     body << "<h3>" << html_escape(map_title(m)) << "</h3>\n<figure class=\"winner-map\">" << svg.str() << "<figcaption>" << html_escape(finding(r, m))
          << "</figcaption></figure>\n";
     std::vector<std::string> header{"budget", m.axis == "impact_level" ? "impact" : "payload", "winner, margin"};
