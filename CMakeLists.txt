@@ -97,6 +97,7 @@ add_library(absorber
   src/search/pareto_fronts.cpp
   src/search/evaluation/nominal_evaluator.cpp
   src/search/evaluation/robust_evaluator.cpp
+  src/search/evaluation/robust_placement.cpp
   src/search/evaluation/counting_evaluator.cpp
   src/search/algorithms/search_loop.cpp
   src/search/algorithms/pso_algorithm.cpp

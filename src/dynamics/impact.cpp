@@ -109,6 +109,11 @@ bool strikes_joint_housing(double impact_position_m, const AbsorberDesign& d, co
   return has_rod_kernel(d) && std::abs(impact_position_m - d.r_m) < 0.5 * arm.b2_m;
 }
 
+std::optional<std::pair<double, double>> joint_housing_footprint_m(const AbsorberDesign& d, const ArmParameters& arm) {
+  if (!has_rod_kernel(d)) return std::nullopt;
+  return std::make_pair(d.r_m - 0.5 * arm.b2_m, d.r_m + 0.5 * arm.b2_m);
+}
+
 bool impact_on_joint_housing(const Model& model, const AbsorberDesign& d) {
   return model.scenario().impact.enabled && strikes_joint_housing(model.impact_position_m(), d, model.scenario().arm);
 }

@@ -192,10 +192,10 @@ RobustCounts robust_counts(const Model& model, const OptimizeSummary& s) {
   const OptimizeSummary::Robust& rb = *s.robust;
   const ArmParameters& arm = model.scenario().arm;
   RobustCounts c;
-  c.robust_search_housing = impacts_on_joint_housing(rb.scenarios, s.optimum.design, arm);
+  c.robust_search_housing = impacts_on_joint_housing(rb.scenarios, s.options.uncertainty, s.optimum.design, arm);
   if (rb.validation.empty()) return c;
-  c.robust_validation_housing = impacts_on_joint_housing(rb.validation, s.optimum.design, arm);
-  c.nominal_validation_housing = impacts_on_joint_housing(rb.validation, rb.nominal_optimum.design, arm);
+  c.robust_validation_housing = impacts_on_joint_housing(rb.validation, s.options.uncertainty, s.optimum.design, arm);
+  c.nominal_validation_housing = impacts_on_joint_housing(rb.validation, s.options.uncertainty, rb.nominal_optimum.design, arm);
   c.validation = compare_on_sample(rb.robust_on_validation, rb.nominal_on_validation);
   return c;
 }
@@ -336,6 +336,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
     rj["ranges"] = json::object();
     for (std::size_t k = 0; k < kUncertainNames.size(); ++k)
       if (u.ranges[k]) rj["ranges"][kUncertainNames[k]] = range_json(k, *u.ranges[k]);
+    if (u.exclude_absorber_footprint) rj["ranges"]["impact_position_m"]["exclude_absorber_footprint"] = true;
     rj["optimum"] = robust_stats_json(s.optimum);
     rj["nominal_optimum"] = evaluation_json(rb.nominal_optimum);
     rj["nominal_optimum"]["on_search_scenarios"] = robust_stats_json(rb.nominal_optimum_on_sample);
@@ -514,7 +515,9 @@ std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
     const std::string stat = to_string(s.options.robust.statistic) +
                              (s.options.robust.statistic == RobustStatistic::Cvar ? " " + num(s.options.robust.alpha) : std::string());
     os << "Robust design: the search minimised the " << stat << " of the objective over " << rb.scenarios.size()
-       << " scenarios (scenarios.csv; the same for every design). The table compares the robust optimum with the nominal "
+       << " scenarios (scenarios.csv; the same for every design"
+       << (s.options.uncertainty.exclude_absorber_footprint ? ", each impact position drawn on the range minus the design's own joint footprint by the same u" : "")
+       << "). The table compares the robust optimum with the nominal "
           "search's optimum (same settings, the nominal scenario only)";
     os << (rb.validation.empty() ? ".\n\n" : ", on the search's scenarios and on a fresh validation sample of " +
                                                   std::to_string(rb.validation.size()) + " (validation.csv, not used in the search).\n\n");

@@ -35,14 +35,19 @@ json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, con
 
 // scenarios.csv (the K search scenarios, with the robust optimum's and the nominal optimum's
 // objective in each) and validation.csv (the fresh sample, the same two columns).
-void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s) {
+void write_robust_files(const std::filesystem::path& d, const Model& model, const OptimizeSummary& s) {
   const OptimizeSummary::Robust& rb = *s.robust;
   auto table = [&](const std::string& file, const std::vector<ScenarioSample>& samples, const DesignEvaluation* robust_opt,
                    const DesignEvaluation* nominal_opt) {
     write_file_atomically((d / file).string(), [&](std::ostream& o) {
       o << "scenario";
       for (const char* n : kUncertainNames) o << "," << n;  // the drawn values; report.cpp's figure counts these columns
-      o << ",robust_optimum_objective_s,nominal_optimum_objective_s\n";
+      o << ",robust_optimum_objective_s,nominal_optimum_objective_s";
+      // exclude_absorber_footprint: the draw's u and where each optimum's impact fell (its own allowed set).
+      const UncertaintyOptions& u = s.options.uncertainty;
+      const ArmParameters& arm = model.scenario().arm;
+      if (u.exclude_absorber_footprint) o << ",impact_position_u,robust_optimum_impact_position_m,nominal_optimum_impact_position_m";
+      o << "\n";
       for (std::size_t i = 0; i < samples.size(); ++i) {
         const ScenarioSample& x = samples[i];
         o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
@@ -55,6 +60,13 @@ void write_robust_files(const std::filesystem::path& d, const OptimizeSummary& s
         value(robust_opt);
         o << ",";
         value(nominal_opt);
+        if (u.exclude_absorber_footprint) {
+          o << "," << (x.impact_position_u ? num(*x.impact_position_u) : std::string());
+          for (const DesignEvaluation* e : {robust_opt, nominal_opt}) {
+            const auto p = e ? placed_impact_position_m(x, u, e->design, arm) : std::nullopt;
+            o << "," << (p ? num(*p) : std::string());  // empty: the footprint covers the range
+          }
+        }
         o << "\n";
       }
     });
@@ -227,7 +239,7 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       o << "," << to_string(e.status) << "\n";
     }
   });
-  if (s.robust) write_robust_files(d, s);
+  if (s.robust) write_robust_files(d, model, s);
   write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
   // Last: optimum.json's presence means the set is complete.
   write_file_atomically((d / "optimum.json").string(), [&](std::ostream& o) { o << optimum_json(model, s).dump(2) << "\n"; });

@@ -120,6 +120,8 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
       auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
       rr.number("lower", range.lower, positive, "must be > 0");
       rr.number("upper", range.upper, positive, "must be > 0");
+      // Placement rule: impacts only on the bare link, each design's range minus its joint footprint.
+      if (name == "impact_position_m") rr.boolean("exclude_absorber_footprint", uo.exclude_absorber_footprint);
     }
     rr.finish();
     if (!(range.lower <= range.upper)) throw InputError(at, v->dump(), "lower must be <= upper");

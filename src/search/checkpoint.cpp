@@ -29,6 +29,7 @@ nlohmann::json Optimization::fingerprint() const {
   // The mode count's range only when given: a checkpoint written before it was uncertain still matches.
   for (std::size_t k = 0; k < u.ranges.size(); ++k)
     if (u.ranges[k] || k != kUncertainModes) ranges.push_back(u.ranges[k] ? nlohmann::json{u.ranges[k]->lower, u.ranges[k]->upper} : nlohmann::json(nullptr));
+  if (u.exclude_absorber_footprint) ranges.push_back("exclude_absorber_footprint");  // only when on: older fingerprints stand
   return {{"model", sc.model}, {"modes", sc.modes}, {"impact_speed_m_s", model_.impact_speed_m_s()},
           {"threshold_m", model_.threshold_m()}, {"t_end_s", sc.simulation.t_end_s},
           {"integrator", to_string(sc.simulation.integrator)}, {"rtol", sc.simulation.rtol}, {"family", to_string(options_.bounds.family)},

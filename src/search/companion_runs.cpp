@@ -28,7 +28,8 @@ void Optimization::validate_robust() {
   OptimizeSummary::Robust& rb = *s_.robust;
   // The runs in each scenario, unreduced, and the validation sample's models (not the executor's):
   // on this process's threads.
-  RobustBatchEvaluator full(models_.scenarios, options_.threads, exact_run(), options_.robust);
+  RobustBatchEvaluator full(models_.scenarios, options_.threads, exact_run(), options_.robust,
+                            footprint_placement(model_, options_.uncertainty, rb.scenarios));
   rb.optimum_runs = full.runs(s_.optimum.design);
   if (options_.uncertainty.nominal_optimum) {
     rb.nominal_optimum = *options_.uncertainty.nominal_optimum;  // samples "auto": searched in an earlier round
@@ -59,7 +60,7 @@ void Optimization::validate_robust() {
   rb.validation = draw_scenarios(options_.uncertainty, model_.scenario(), options_.uncertainty.validation_samples,
                                  options_.uncertainty.validation_seed);
   const std::vector<Model> vm = build_scenario_models(model_, rb.validation);
-  RobustBatchEvaluator ve(vm, options_.threads, exact_run(), options_.robust);
+  RobustBatchEvaluator ve(vm, options_.threads, exact_run(), options_.robust, footprint_placement(model_, options_.uncertainty, rb.validation));
   const auto r = ve.evaluate({s_.optimum.design, rb.nominal_optimum.design});
   rb.robust_on_validation = r[0];
   rb.nominal_on_validation = r[1];

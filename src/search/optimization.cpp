@@ -81,7 +81,9 @@ OptimizeSummary Optimization::run() {
       stepped();
     }
   } else if (robust_) {
-    s_.robust->optimum_runs = RobustBatchEvaluator(models_.scenarios, options_.threads, exact_run(), options_.robust).runs(s_.optimum.design);
+    s_.robust->optimum_runs = RobustBatchEvaluator(models_.scenarios, options_.threads, exact_run(), options_.robust,
+                                                   footprint_placement(model_, options_.uncertainty, s_.robust->scenarios))
+                                  .runs(s_.optimum.design);
   }
   return finish();
 }

@@ -170,6 +170,7 @@ std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Sc
       const std::size_t k = uncertain[j];
       const UncertainRange& r = *u.ranges[k];
       const double t = p[i][j];
+      if (k == 1) out[i].impact_position_u = t;  // the placement rules map it per design
       if (k == kUncertainModes) out[i].modes = draw_mode_count(t, static_cast<int>(r.lower), static_cast<int>(r.upper));
       else *fields[k] = k == 3 ? std::exp(std::log(r.lower) + t * (std::log(r.upper) - std::log(r.lower))) : r.lower + t * (r.upper - r.lower);
     }
@@ -237,6 +238,14 @@ void fill_statistics(RobustStats& st, const std::vector<double>& v, const Robust
 
 DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector<DesignEvaluation>& runs,
                              const EvaluationOptions& options, const RobustOptions& robust) {
+  std::vector<const Model*> m;
+  m.reserve(models.size());
+  for (const Model& x : models) m.push_back(&x);
+  return reduce_runs(m, runs, options, robust);
+}
+
+DesignEvaluation reduce_runs(const std::vector<const Model*>& models, const std::vector<DesignEvaluation>& runs,
+                             const EvaluationOptions& options, const RobustOptions& robust) {
   RobustStats st;
   double worst_violation = 0.0;
   std::size_t worst = runs.size();
@@ -247,7 +256,7 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
     const DesignEvaluation& e = runs[k];
     const bool ran = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
     // The unranked objective in this scenario: what a nominal search compares before Deb's rule.
-    const double v = ran ? objective_value(models[k], e.metrics, options.objective) : failed_objective(models[k], options.objective);
+    const double v = ran ? objective_value(*models[k], e.metrics, options.objective) : failed_objective(*models[k], options.objective);
     st.values.push_back(v);
     if (!ran) {
       st.not_modelled.push_back(static_cast<int>(k));
@@ -281,7 +290,7 @@ DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector
   // The rank: a design not modelled in some scenario is ranked by the statistic of all its values,
   // the failed ones at 100 T (below every design modelled everywhere, as in a nominal search).
   out.objective = st.failed() > 0 ? robust_statistic(st.values, robust)
-                                : (options.constraints.any() ? feasibility_ranked(st.statistic, worst_violation, failed_objective(models.front(), options.objective))
+                                : (options.constraints.any() ? feasibility_ranked(st.statistic, worst_violation, failed_objective(*models.front(), options.objective))
                                                              : st.statistic);
   out.rhs_evaluations = 0;
   for (const auto& e : runs) out.rhs_evaluations += e.rhs_evaluations;
@@ -313,8 +322,8 @@ ValidationComparison compare_on_sample(const DesignEvaluation& robust_optimum, c
 }
 
 RobustBatchEvaluator::RobustBatchEvaluator(const std::vector<Model>& models, int threads, EvaluationOptions options,
-                                           RobustOptions robust)
-    : models_(models), threads_(std::max(1, threads)), options_(options), robust_(robust) {
+                                           RobustOptions robust, std::optional<ScenarioPlacement> placement)
+    : models_(models), threads_(std::max(1, threads)), options_(options), robust_(robust), placement_(std::move(placement)) {
   if (models.empty()) throw std::invalid_argument("RobustBatchEvaluator: no scenarios");
   workspaces_.resize(static_cast<std::size_t>(threads_));
   for (auto& per_thread : workspaces_)
@@ -324,6 +333,11 @@ RobustBatchEvaluator::RobustBatchEvaluator(const std::vector<Model>& models, int
 std::vector<std::vector<DesignEvaluation>> RobustBatchEvaluator::all_runs(const std::vector<AbsorberDesign>& designs) {
   const std::size_t k = models_.size();
   const long n = static_cast<long>(designs.size() * k);
+  if (placement_) {  // each design at its own impact positions (robust_placement.cpp)
+    PlacedRuns placed = placed_runs(*placement_, models_, designs, options_, threads_);
+    simulations_ += n + static_cast<long>(placed.built.size());  // a moved position's bare-arm run too
+    return std::move(placed.runs);
+  }
   std::vector<std::vector<DesignEvaluation>> out(designs.size(), std::vector<DesignEvaluation>(k));
   auto slot = [&](long i) -> DesignEvaluation& { return out[static_cast<std::size_t>(i) / k][static_cast<std::size_t>(i) % k]; };
   detail::parallel_runs(
@@ -340,6 +354,13 @@ std::vector<std::vector<DesignEvaluation>> RobustBatchEvaluator::all_runs(const 
 }
 
 std::vector<DesignEvaluation> RobustBatchEvaluator::evaluate(const std::vector<AbsorberDesign>& designs) {
+  if (placement_) {  // reduced on the models each design ran on (a moved position has its own bare arm)
+    const PlacedRuns placed = placed_runs(*placement_, models_, designs, options_, threads_);
+    simulations_ += static_cast<long>(designs.size() * models_.size() + placed.built.size());
+    std::vector<DesignEvaluation> out;
+    for (std::size_t d = 0; d < designs.size(); ++d) out.push_back(reduce_runs(placed.models[d], placed.runs[d], options_, robust_));
+    return out;
+  }
   const auto runs = all_runs(designs);
   std::vector<DesignEvaluation> out;
   out.reserve(designs.size());
@@ -387,7 +408,8 @@ OptimizeSummary optimize_auto_samples(const Model& model, const OptimizeOptions&
     if (s.robust && s.robust->robust_on_validation.robust) {
       r.validation_s = s.robust->robust_on_validation.robust->statistic;  // the companion runs validated it
     } else {
-      RobustBatchEvaluator ve(vm, options.threads, {false, options.objective, options.constraints}, options.robust);
+      RobustBatchEvaluator ve(vm, options.threads, {false, options.objective, options.constraints}, options.robust,
+                              footprint_placement(model, u, validation));
       const DesignEvaluation e = ve.evaluate({s.optimum.design}).front();
       r.validation_s = e.robust->statistic;
       validation_runs = ve.simulations();

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "absorber/model/coefficients.hpp"
 #include "absorber/model/motion.hpp"
@@ -38,6 +39,9 @@ Eigen::Vector4d impulse_partials(const Model& model, double q2, const FlexState&
 // strikes the joint housing, which impulse_partials treats as the beam's point xp (no rejection).
 // A point absorber sits on the face opposite the impact: only the rod's joint can be struck.
 bool strikes_joint_housing(double impact_position_m, const AbsorberDesign& design, const ArmParameters& arm);
+// That footprint as an interval of link 2, [r - b2 / 2, r + b2 / 2] (open: its ends are outside the
+// housing); none for a point absorber (never struck).
+std::optional<std::pair<double, double>> joint_housing_footprint_m(const AbsorberDesign& design, const ArmParameters& arm);
 // The same for the model's impact (none when the impact is disabled).
 bool impact_on_joint_housing(const Model& model, const AbsorberDesign& design);
 

@@ -46,8 +46,9 @@ class NominalEvaluator : public Evaluator {
 // cutoff reaches the runs.
 class RobustEvaluator : public Evaluator {
  public:
-  RobustEvaluator(std::shared_ptr<RunExecutor> executor, const SearchModels& models, const OptimizeOptions& options)
-      : executor_(std::move(executor)), models_(models), options_(options) {}
+  // With exclude_absorber_footprint the runs are on this process's threads (each design's models
+  // are its own): refused with an executor of another kind (mpirun), InputError.
+  RobustEvaluator(std::shared_ptr<RunExecutor> executor, const SearchModels& models, const OptimizeOptions& options);
   std::vector<DesignEvaluation> evaluate(const std::vector<std::vector<double>>& xs, RunMode mode,
                                          const std::vector<double>& cutoffs = {}) override;
   long runs_per_design() const override { return static_cast<long>(models_.scenarios.size()); }
@@ -56,6 +57,7 @@ class RobustEvaluator : public Evaluator {
   std::shared_ptr<RunExecutor> executor_;
   const SearchModels& models_;
   const OptimizeOptions& options_;
+  std::optional<ScenarioPlacement> placement_;
 };
 
 // The counters of a run's simulations and of its search's evaluations' outcomes.

@@ -6,8 +6,10 @@
 // over them that the search minimises.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absorber/search/objective.hpp"
@@ -30,6 +32,9 @@ struct ScenarioSample {
   double tip_mass_kg = 0.0;
   double link_damping_ratio = 0.0;  // every mode's (the scenario's per-mode list is replaced)
   int modes = 1;                    // the link's modes in the exact model (the paper's equations have one)
+  // A position drawn from a range: its unit coordinate u in [0, 1) (none for the nominal or a listed
+  // one). With exclude_absorber_footprint each design maps this u onto its own allowed set.
+  std::optional<double> impact_position_u;
 };
 inline constexpr std::array<const char*, 7> kUncertainNames = {"impact_speed_scale", "impact_position_m", "impact_time_s", "beta0_rad",
                                                                "tip_mass_kg",        "link_damping_ratio", "modes"};
@@ -52,6 +57,10 @@ struct UncertaintyOptions {
   // (draw_mode_count), the others uniformly.
   std::array<std::optional<UncertainRange>, kUncertainNames.size()> ranges{};
   std::vector<ScenarioSample> scenarios;  // an explicit list instead (then samples = its size)
+  // impact_position_m's "exclude_absorber_footprint": each design's impacts are drawn on the range
+  // minus its own joint footprint (the absorber is shielded), the same u per scenario for every
+  // design (placed_impact_position_m).
+  bool exclude_absorber_footprint = false;
   // The fresh sample the report validates the robust and the nominal optima on (not used in the search).
   int validation_samples = 64;
   std::uint64_t validation_seed = 1000003;
@@ -95,6 +104,29 @@ std::vector<std::vector<double>> sobol_points(std::size_t n, std::size_t dims, s
 // Latin hypercube: each dimension's n strata each hold one point, uniform within.
 std::vector<std::vector<double>> latin_hypercube_points(std::size_t n, std::size_t dims, std::uint64_t seed);
 
+// Placement rules. The point at arc length u L of [lower, upper] minus the open interval
+// `excluded` (L: the allowed length): monotone in u, measure preserving (a uniform u gives a
+// uniform position on the allowed set), the excluded interval skipped. None when L <= 0.
+std::optional<double> position_on_allowed_set(double u, const UncertainRange& range, const std::optional<std::pair<double, double>>& excluded);
+double allowed_length_m(const UncertainRange& range, const std::optional<std::pair<double, double>>& excluded);
+// A scenario's impact position for one design: the drawn one, or with exclude_absorber_footprint
+// its u on the range minus the design's joint footprint (never on the housing). None when the
+// footprint covers the whole range (the scenario is then not modelled for this design).
+std::optional<double> placed_impact_position_m(const ScenarioSample& s, const UncertaintyOptions& u, const AbsorberDesign& design,
+                                               const ArmParameters& arm);
+// Why such a scenario is not modelled, for its reason.
+std::string footprint_covers_range_reason(const UncertaintyOptions& u, const AbsorberDesign& design, const ArmParameters& arm);
+
+// What a robust evaluation needs to place each design's impacts (exclude_absorber_footprint):
+// the nominal model (to build a scenario at another position) and the scenarios' draws.
+struct ScenarioPlacement {
+  const Model* nominal = nullptr;
+  UncertaintyOptions uncertainty;
+  std::vector<ScenarioSample> samples;
+};
+// The placement of these samples, or none when the options place no impact per design.
+std::optional<ScenarioPlacement> footprint_placement(const Model& nominal, const UncertaintyOptions& u, const std::vector<ScenarioSample>& samples);
+
 // The K scenarios of the options (drawn, or the explicit list) around the nominal scenario.
 std::vector<ScenarioSample> draw_scenarios(const UncertaintyOptions& u, const Scenario& nominal, int count, std::uint64_t seed);
 ScenarioSample nominal_sample(const Scenario& nominal);
@@ -111,9 +143,14 @@ std::vector<Model> build_scenario_models(const Model& nominal, const std::vector
 // the per-scenario objectives (censored and failed runs ranked as in a nominal search), metrics =
 // the worst scenario's, violations = the largest in any scenario. The result does not depend on
 // the thread count.
+//
+// With a placement (exclude_absorber_footprint) a design meets scenario k at its own impact
+// position: scenario k's model where that is the drawn position, else a model of scenario k built
+// at the design's position (with its own bare-arm reference, one more simulation).
 class RobustBatchEvaluator {
  public:
-  RobustBatchEvaluator(const std::vector<Model>& models, int threads, EvaluationOptions options, RobustOptions robust);
+  RobustBatchEvaluator(const std::vector<Model>& models, int threads, EvaluationOptions options, RobustOptions robust,
+                       std::optional<ScenarioPlacement> placement = std::nullopt);
   std::vector<DesignEvaluation> evaluate(const std::vector<AbsorberDesign>& designs);
   // One design's runs in every scenario, unreduced.
   std::vector<DesignEvaluation> runs(const AbsorberDesign& design);
@@ -125,6 +162,7 @@ class RobustBatchEvaluator {
   int threads_;
   EvaluationOptions options_;
   RobustOptions robust_;
+  std::optional<ScenarioPlacement> placement_;
   std::vector<std::vector<Workspace>> workspaces_;  // [thread][scenario]
   long simulations_ = 0;
 };
@@ -132,6 +170,20 @@ class RobustBatchEvaluator {
 // The reduction the evaluator applies, for a design's runs in each scenario.
 DesignEvaluation reduce_runs(const std::vector<Model>& models, const std::vector<DesignEvaluation>& runs,
                              const EvaluationOptions& options, const RobustOptions& robust);
+DesignEvaluation reduce_runs(const std::vector<const Model*>& models, const std::vector<DesignEvaluation>& runs,
+                             const EvaluationOptions& options, const RobustOptions& robust);
+
+// A batch of designs in every scenario of a placement, each at its own impact positions (the
+// exclude_absorber_footprint path of both robust evaluators): runs[d][k], and the models they ran
+// on (null where the footprint covers the range: that run is Rejected with the reason). `built`
+// keeps the models made for moved positions; `built_count` how many (each one bare-arm run).
+struct PlacedRuns {
+  std::vector<std::vector<DesignEvaluation>> runs;
+  std::vector<std::vector<const Model*>> models;
+  std::vector<std::unique_ptr<Model>> built;
+};
+PlacedRuns placed_runs(const ScenarioPlacement& placement, const std::vector<Model>& scenarios, const std::vector<AbsorberDesign>& designs,
+                       const EvaluationOptions& options, int threads);
 
 // The robust optimum against the nominal one on the same sample: in how many of the scenarios both
 // modelled each is faster (a tie counts for neither), and whether the robust optimum's statistic
@@ -143,5 +195,8 @@ struct ValidationComparison {
 ValidationComparison compare_on_sample(const DesignEvaluation& robust_optimum, const DesignEvaluation& nominal_optimum);
 // How many of the samples' impacts strike the design's joint housing (strikes_joint_housing).
 int impacts_on_joint_housing(const std::vector<ScenarioSample>& samples, const AbsorberDesign& design, const ArmParameters& arm);
+// The same at the design's placed positions (placed_impact_position_m: none with exclude_absorber_footprint).
+int impacts_on_joint_housing(const std::vector<ScenarioSample>& samples, const UncertaintyOptions& u, const AbsorberDesign& design,
+                             const ArmParameters& arm);
 
 }  // namespace absorber
