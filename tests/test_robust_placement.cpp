@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "absorber/core/error.hpp"
 #include "absorber/dynamics/impact.hpp"
 #include "absorber/dynamics/simulate.hpp"
+#include "absorber/search/executor.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/robust.hpp"
 #include "cli_test_helpers.hpp"
@@ -289,4 +291,20 @@ TEST(RobustPlacement, ANonBooleanFlagExitsWithStatusTwo) {
     EXPECT_NE(e.where().find("/uncertainty/impact_speed_scale"), std::string::npos) << e.where();
   }
   fs::remove_all(dir);
+}
+
+TEST(RobustPlacement, RefusedWithAnExecutorOfAnotherKind) {
+  // Under mpirun the search's runs go through OptimizeOptions::executor; each design's own models
+  // are not built on the ranks, so the flag is refused there naming it (docs/search.md).
+  Problem pr = problem(bounds_json(0.5, 1.0, true, true));
+  const SearchModels sm = search_models(pr.model, pr.p.options);
+  const OptimizeOptions held = pr.p.options;
+  pr.p.options.executor = std::make_shared<ThreadExecutor>(sm, held);
+  try {
+    optimize(pr.model, pr.p.options);
+    ADD_FAILURE() << "the flag ran with an executor";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "/uncertainty/impact_position_m/exclude_absorber_footprint");
+    EXPECT_NE(e.rule().find("mpirun"), std::string::npos) << e.rule();
+  }
 }
