@@ -53,12 +53,18 @@ using namespace absorber;
 namespace {
 
 using Objective = std::function<double(const std::vector<double>&)>;  // thread-safe
+// A batch as our search hands it: f[i] for xs[i]; a value above cutoff[i] may be any value above it
+// (an absorber simulation stops early), as in a run of absorber-opt. The best-so-far trace is the
+// same either way: a value above the cutoff is above the run's best.
+using BatchObjective = std::function<void(const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff,
+                                          std::vector<double>& f)>;
 
 struct Problem {
   std::string name;
   Box box;
   Objective f;
   double best_known = std::numeric_limits<double>::quiet_NaN();  // NaN: the best any run finds
+  BatchObjective batch;  // empty: f point by point
 };
 
 // The best-so-far after each evaluation of one run, in evaluation order.
@@ -89,8 +95,11 @@ Trace run_ours(const Problem& p, long budget, std::uint64_t seed, int restarts, 
     o.seed = restart_seed(seed, k);
     o.iterations = static_cast<int>(each / o.swarm_size) - 1;
     const auto a = make_algorithm(algorithm, o, p.box);
-    run_search(*a, [&](const std::vector<std::vector<double>>& xs, const std::vector<double>&, std::vector<double>& f) {
-      for (std::size_t i = 0; i < xs.size(); ++i) t.add(f[i] = p.f(xs[i]));
+    run_search(*a, [&](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff, std::vector<double>& f) {
+      if (p.batch) p.batch(xs, cutoff, f);
+      else
+        for (std::size_t i = 0; i < xs.size(); ++i) f[i] = p.f(xs[i]);
+      for (double v : f) t.add(v);
     });
   }
   return t;
@@ -176,6 +185,15 @@ struct AbsorberObjective {  // t_a of a design on a bounds file's scenario, as t
     if (!ws || ws_model != model.get()) ws = std::make_unique<Workspace>(*model), ws_model = model.get();
     return evaluate_design(*model, *ws, bounds.to_design(x, base), HUGE_VAL, options).objective;
   }
+  // Our search's batches on the ensemble integrator's lanes (one thread: the runs go in parallel);
+  // a design's value does not depend on its lane-mates, so this is the point-by-point value.
+  void batch(const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff, std::vector<double>& f) const {
+    std::vector<AbsorberDesign> designs;
+    for (const auto& x : xs) designs.push_back(bounds.to_design(x, base));
+    BatchDesignEvaluator evaluator(*model, 1, options);
+    const std::vector<DesignEvaluation> e = evaluator.evaluate(designs, cutoff);
+    for (std::size_t i = 0; i < e.size(); ++i) f[i] = e[i].objective;
+  }
 };
 
 Problem absorber_problem(const std::string& name, const std::string& file) {
@@ -183,7 +201,10 @@ Problem absorber_problem(const std::string& name, const std::string& file) {
   auto model = std::make_shared<const Model>(build_model(problem.scenario));
   const AbsorberObjective f{model, problem.options.bounds, model->scenario().absorber.design,
                             {true, problem.options.objective, problem.options.constraints}};
-  return {name, problem.options.bounds.box(), f, std::numeric_limits<double>::quiet_NaN()};
+  return {name, problem.options.bounds.box(), f, std::numeric_limits<double>::quiet_NaN(),
+          [f](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoff, std::vector<double>& out) {
+            f.batch(xs, cutoff, out);
+          }};
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -193,34 +214,100 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// The q-quantile of v (the lower of the two middle values' kind: the ceil(q n)-th smallest), +inf
+// counting as a run that did not reach the target.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = static_cast<std::size_t>(std::max(1.0, std::ceil(q * static_cast<double>(v.size()))));
+  return v[k - 1];
+}
+
+std::string count_text(double n) { return std::isinf(n) ? "-" : std::to_string(static_cast<long>(n)); }
+
+// One problem's rows of the table, its CSV rows and its trace rows.
+void summarize(const Problem& p, const std::vector<Trace>& traces, const std::vector<int>& chosen, const std::vector<std::string>& names,
+               int seeds, int first_seed, long budget, std::FILE* out, std::FILE* trace_out) {
+  const std::vector<double> deltas{1.0, 0.1, 0.01};  // targets: best_known * (1 + delta); for a zero optimum, delta itself
+  const std::string& name = p.name;
+  const int n_algorithms = static_cast<int>(chosen.size());
+    double best = p.best_known;
+    if (std::isnan(best)) {
+      best = HUGE_VAL;
+      for (const Trace& t : traces)
+        if (!t.best.empty()) best = std::min(best, t.best.back());
+      std::printf("| %s | (best known: the best of every run, %.6g) | | | | |\n", name.c_str(), best);
+    }
+    for (int j = 0; j < n_algorithms; ++j) {
+      const int a = chosen[static_cast<std::size_t>(j)];
+      std::vector<double> finals, to10, to1;
+      int reached[3] = {0, 0, 0};
+      for (int s = 0; s < seeds; ++s) {
+        const Trace& t = traces[static_cast<std::size_t>(j * seeds + s)];
+        finals.push_back(t.best.empty() ? HUGE_VAL : t.best.back());
+        for (std::size_t e = 0; e < t.best.size(); ++e)
+          if (trace_out && (e == 0 || t.best[e] < t.best[e - 1]))
+            std::fprintf(trace_out, "%s,%s,%d,%ld,%zu,%.17g\n", name.c_str(), names[a].c_str(), first_seed + s, budget, e + 1, t.best[e]);
+        for (int d = 0; d < 3; ++d) {
+          const double target = best == 0.0 ? deltas[d] : best * (1.0 + deltas[d]);
+          const long n = evaluations_to(t, target);
+          if (n > 0) ++reached[d];
+          if (d == 1) to10.push_back(n > 0 ? static_cast<double>(n) : HUGE_VAL);
+          if (d == 2) to1.push_back(n > 0 ? static_cast<double>(n) : HUGE_VAL);
+          if (out)
+            std::fprintf(out, "%s,%s,%d,%g,%.9g,%ld,%.9g\n", name.c_str(), names[a].c_str(), first_seed + s, deltas[d], target, n,
+                         finals.back());
+        }
+      }
+      std::printf("| %s | %s | %.4g / %.4g | %d / %d / %d of %d | %s | %s / %s / %s |\n", name.c_str(), names[a].c_str(),
+                  bench::median(finals), *std::min_element(finals.begin(), finals.end()), reached[0], reached[1], reached[2], seeds,
+                  count_text(bench::median(to10)).c_str(), count_text(quantile(to1, 0.25)).c_str(),
+                  count_text(quantile(to1, 0.5)).c_str(), count_text(quantile(to1, 0.75)).c_str());
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bench::Flags flags(argc, argv, "bench_runtime_distribution", {"--problems", "--budget", "--seeds", "--threads", "--csv"}, {});
+  const bench::Flags flags(argc, argv, "bench_runtime_distribution",
+                           {"--problems", "--algorithms", "--budget", "--seeds", "--first-seed", "--threads", "--csv", "--trace"}, {});
   if (!flags.ok()) return 2;
   const auto problems = split(flags.text("--problems", "sphere,rastrigin,two-basins,paper,wide"));
   const long budget = flags.integer("--budget", 600);
   const int seeds = flags.integer("--seeds", 15), threads = flags.integer("--threads", 2);
-  const std::string csv = flags.text("--csv", "");
-  if (budget < 120 || budget % 60 != 0 || seeds < 1 || threads < 1) {
-    std::fprintf(stderr, "bench_runtime_distribution: --budget must be a multiple of 60, >= 120; --seeds, --threads >= 1\n");
+  const int first_seed = flags.integer("--first-seed", 1000);
+  const std::string csv = flags.text("--csv", ""), trace_csv = flags.text("--trace", "");
+  if (budget < 120 || budget % 60 != 0 || seeds < 1 || threads < 1 || first_seed < 0) {
+    std::fprintf(stderr, "bench_runtime_distribution: --budget must be a multiple of 60, >= 120; --seeds, --threads >= 1; --first-seed >= 0\n");
     return 2;
   }
-  // Targets: best_known * (1 + delta); for a zero optimum, delta itself.
-  const std::vector<double> deltas{1.0, 0.1, 0.01};
-  const char* names[] = {"ours", "ours x3", "ours de", "pagmo pso_gen", "pagmo sade", "pagmo cmaes", "nlopt crs2"};
-  constexpr int kAlgorithms = 7;
+  const std::vector<std::string> names{"ours", "ours x3", "ours de", "pagmo pso_gen", "pagmo sade", "pagmo cmaes", "nlopt crs2"};
+  const std::vector<std::string> keys{"ours", "ours-x3", "ours-de", "pso_gen", "sade", "cmaes", "crs2"};  // --algorithms
+  std::vector<int> chosen;
+  for (const std::string& k : split(flags.text("--algorithms", "ours,ours-x3,ours-de,pso_gen,sade,cmaes,crs2"))) {
+    const auto it = std::find(keys.begin(), keys.end(), k);
+    if (it == keys.end()) {
+      std::fprintf(stderr, "bench_runtime_distribution: --algorithms: unknown algorithm '%s' (ours, ours-x3, ours-de, pso_gen, sade, cmaes, crs2)\n",
+                   k.c_str());
+      return 2;
+    }
+    chosen.push_back(static_cast<int>(it - keys.begin()));
+  }
+  const int n_algorithms = static_cast<int>(chosen.size());
   std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
-  if (!csv.empty() && !out) {
-    std::fprintf(stderr, "bench_runtime_distribution: --csv %s: cannot be written\n", csv.c_str());
+  std::FILE* trace_out = trace_csv.empty() ? nullptr : std::fopen(trace_csv.c_str(), "w");
+  if ((!csv.empty() && !out) || (!trace_csv.empty() && !trace_out)) {
+    std::fprintf(stderr, "bench_runtime_distribution: --csv / --trace: cannot be written\n");
     return 2;
   }
   if (out) std::fprintf(out, "problem,algorithm,seed,delta,target,evaluations_to_target,final_best\n");
-  std::printf("bench_runtime_distribution: budget %ld evaluations, %d seeds, %d threads (runs in parallel)\n"
+  // Every improvement of every run (the best so far after that evaluation): targets from another
+  // best known value, or runs of several invocations pooled, are computed from it.
+  if (trace_out) std::fprintf(trace_out, "problem,algorithm,seed,budget,evaluation,best_so_far\n");
+  std::printf("bench_runtime_distribution: budget %ld evaluations, %d seeds from %d, %d threads (runs in parallel)\n"
               "targets 1, 2, 3: the best known value f* times 1 + (1, 0.1, 0.01); for f* = 0: 1, 0.1, 0.01\n",
-              budget, seeds, threads);
-  std::printf("\n| problem | algorithm | median final best | runs reaching target 1 / 2 / 3 | median evaluations to target 2 |\n"
-              "|---|---|---|---|---|\n");
+              budget, seeds, first_seed, threads);
+  std::printf("\n| problem | algorithm | final best: median / min | runs reaching target 1 / 2 / 3 | evaluations to target 2: median "
+              "| evaluations to target 3: 25 / 50 / 75 %% of runs |\n|---|---|---|---|---|---|\n");
   for (const std::string& name : problems) {
     Problem p = function_problem(name);
     if (p.name.empty()) {
@@ -232,12 +319,12 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
-    std::vector<Trace> traces(static_cast<std::size_t>(kAlgorithms * seeds));
+    std::vector<Trace> traces(static_cast<std::size_t>(n_algorithms * seeds));
     omp_set_num_threads(threads);
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int job = 0; job < kAlgorithms * seeds; ++job) {
-      const int a = job / seeds;
-      const unsigned seed = 1000u + static_cast<unsigned>(job % seeds);
+    for (int job = 0; job < n_algorithms * seeds; ++job) {
+      const int a = chosen[static_cast<std::size_t>(job / seeds)];
+      const unsigned seed = static_cast<unsigned>(first_seed + job % seeds);
       Trace t;
       switch (a) {  // the bench's own list of peers, not an extension point
         case 0: t = run_ours(p, budget, seed, 1); break;
@@ -253,35 +340,10 @@ int main(int argc, char** argv) {
       }
       traces[static_cast<std::size_t>(job)] = std::move(t);
     }
-    double best = p.best_known;
-    if (std::isnan(best)) {
-      best = HUGE_VAL;
-      for (const Trace& t : traces)
-        if (!t.best.empty()) best = std::min(best, t.best.back());
-      std::printf("| %s | (best known: the best of every run, %.6g) | | | |\n", name.c_str(), best);
-    }
-    for (int a = 0; a < kAlgorithms; ++a) {
-      std::vector<double> finals, to10;
-      int reached[3] = {0, 0, 0};
-      for (int s = 0; s < seeds; ++s) {
-        const Trace& t = traces[static_cast<std::size_t>(a * seeds + s)];
-        finals.push_back(t.best.empty() ? HUGE_VAL : t.best.back());
-        for (int d = 0; d < 3; ++d) {
-          const double target = best == 0.0 ? deltas[d] : best * (1.0 + deltas[d]);
-          const long n = evaluations_to(t, target);
-          if (n > 0) ++reached[d];
-          if (d == 1) to10.push_back(n > 0 ? static_cast<double>(n) : HUGE_VAL);
-          if (out)
-            std::fprintf(out, "%s,%s,%d,%g,%.9g,%ld,%.9g\n", name.c_str(), names[a], 1000 + s, deltas[d], target, n,
-                         finals.back());
-        }
-      }
-      const double m10 = bench::median(to10);
-      std::printf("| %s | %s | %.4g | %d / %d / %d of %d | %s |\n", name.c_str(), names[a], bench::median(finals), reached[0],
-                  reached[1], reached[2], seeds, std::isinf(m10) ? "not reached" : std::to_string(static_cast<long>(m10)).c_str());
-    }
+    summarize(p, traces, chosen, names, seeds, first_seed, budget, out, trace_out);
     std::fflush(stdout);
   }
   if (out) std::fclose(out);
+  if (trace_out) std::fclose(trace_out);
   return 0;
 }
