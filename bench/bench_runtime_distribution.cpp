@@ -296,7 +296,10 @@ int main(int argc, char** argv) {
   std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   std::FILE* trace_out = trace_csv.empty() ? nullptr : std::fopen(trace_csv.c_str(), "w");
   if ((!csv.empty() && !out) || (!trace_csv.empty() && !trace_out)) {
-    std::fprintf(stderr, "bench_runtime_distribution: --csv / --trace: cannot be written\n");
+    std::fprintf(stderr, "bench_runtime_distribution: %s %s: cannot be written\n", out || csv.empty() ? "--trace" : "--csv",
+                 out || csv.empty() ? trace_csv.c_str() : csv.c_str());
+    if (out) std::fclose(out), std::remove(csv.c_str());  // no half-written output
+    if (trace_out) std::fclose(trace_out), std::remove(trace_csv.c_str());
     return 2;
   }
   if (out) std::fprintf(out, "problem,algorithm,seed,delta,target,evaluations_to_target,final_best\n");

@@ -18,6 +18,7 @@ import tempfile
 
 KNOWN = {"sphere": 0.0, "rastrigin": 0.0, "two-basins": 0.5}  # the bench's closed-form minima
 DELTAS = (1.0, 0.1, 0.01)
+COLOURS = ("#9400d3", "#009e73", "#56b4e9", "#e69f00", "#8b4513", "#000000", "#e51e10")  # by algorithm, in file order
 
 args = sys.argv[1:]
 here = os.path.dirname(os.path.abspath(__file__))
@@ -34,13 +35,16 @@ order_p, order_a = [], []
 for path in args:
     with open(path) as f:
         for r in csv.DictReader(f):
-            key = (r["problem"], r["algorithm"], int(r["seed"]))
+            # An algorithm run at two budgets is two rows (its settings follow the budget: iterations).
+            alg = (r["algorithm"], int(r["budget"]))
+            key = (r["problem"], alg, int(r["seed"]))
             if r["problem"] not in order_p:
                 order_p.append(r["problem"])
-            if r["algorithm"] not in order_a:
-                order_a.append(r["algorithm"])
+            if alg not in order_a:
+                order_a.append(alg)
             runs.setdefault(key, (int(r["budget"]), []))[1].append((int(r["evaluation"]), float(r["best_so_far"])))
 
+names = list(dict.fromkeys(a for a, _ in order_a))  # colours by algorithm name
 best = {}
 for p in order_p:
     best[p] = KNOWN.get(p, min(t[-1][1] for (q, _, _), (_, t) in runs.items() if q == p))
@@ -63,7 +67,7 @@ def text(n):
     return "-" if math.isinf(n) else str(n)
 
 
-print("| problem | algorithm | runs | budget | final best: median / min | runs reaching target 1 / 2 / 3 "
+print("| problem | algorithm | runs | budget (evaluations) | final best: median / min | runs reaching target 1 / 2 / 3 "
       "| evaluations to target 2: median | evaluations to target 3 (1 %): 25 / 50 / 75 % of runs |")
 print("|---|---|---|---|---|---|---|---|")
 for p in order_p:
@@ -79,8 +83,7 @@ for p in order_p:
         t2 = [to_target(t, target(p, 0.1)) for _, t in rs]
         t3 = [to_target(t, target(p, 0.01)) for _, t in rs]
         m2 = quantile(t2, 0.5) if len(t2) % 2 else 0.5 * (sorted(t2)[len(t2) // 2 - 1] + sorted(t2)[len(t2) // 2])
-        budgets = sorted({b for b, _ in rs})
-        print(f"| {p} | {a} | {len(rs)} | {'/'.join(map(str, budgets))} | {med:.4g} / {finals[0]:.4g} | "
+        print(f"| {p} | {a[0]} | {len(rs)} | {a[1]} | {med:.4g} / {finals[0]:.4g} | "
               f"{reached[0]} / {reached[1]} / {reached[2]} | {text(int(m2) if not math.isinf(m2) else m2)} | "
               f"{text(quantile(t3, 0.25))} / {text(quantile(t3, 0.5))} / {text(quantile(t3, 0.75))} |")
 
@@ -99,12 +102,15 @@ with tempfile.TemporaryDirectory() as tmp:
             total = len(rs) * len(DELTAS)
             path = os.path.join(tmp, f"{p}-{k}.dat")
             with open(path, "w") as f:
-                f.write(f"1 0\n")
+                f.write("1 0\n")
                 for i, n in enumerate(hits):
                     f.write(f"{n} {i / total}\n{n} {(i + 1) / total}\n")
                 f.write(f"{max(b for b, _ in rs)} {len(hits) / total}\n")
-            style = "lw 2" if a.startswith("ours") else "lw 2 dt 2"  # ours solid, the peers dashed
-            plots.append(f"'{path}' using 1:2 with lines {style} lc {k + 1} title '{a}'")
+            style = "lw 2.5" if a.startswith("ours") else "lw 1.5"  # ours thicker
+            several = len({b for (q, (x, b), _) in runs if q == p and x == a[0]}) > 1
+            title = f"{a[0]}, budget {a[1]}" if several else a[0]
+            style += " dt 2" if several and a[1] != min(b for (q, (x, b), _) in runs if q == p and x == a[0]) else ""
+            plots.append(f"'{path}' using 1:2 with lines {style} lc rgb '{COLOURS[names.index(a[0]) % len(COLOURS)]}' title '{title}'")
         cmds.append(f"set title '{p} (f* {best[p]:.4g}; targets f* x (1 + 1, 0.1, 0.01))'" if best[p] else
                     f"set title '{p} (f* = 0; targets 1, 0.1, 0.01)'")
         cmds.append("plot " + ", ".join(plots))
