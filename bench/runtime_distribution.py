@@ -18,7 +18,7 @@ import tempfile
 
 KNOWN = {"sphere": 0.0, "rastrigin": 0.0, "two-basins": 0.5}  # the bench's closed-form minima
 DELTAS = (1.0, 0.1, 0.01)
-COLOURS = ("#9400d3", "#009e73", "#56b4e9", "#e69f00", "#8b4513", "#000000", "#e51e10")  # by algorithm, in file order
+COLOURS = ("#9400d3", "#009e73", "#56b4e9", "#e69f00", "#8b4513", "#000000", "#e51e10", "#ff69b4", "#808000")  # in file order
 
 args = sys.argv[1:]
 here = os.path.dirname(os.path.abspath(__file__))
@@ -44,7 +44,6 @@ for path in args:
                 order_a.append(alg)
             runs.setdefault(key, (int(r["budget"]), []))[1].append((int(r["evaluation"]), float(r["best_so_far"])))
 
-names = list(dict.fromkeys(a for a, _ in order_a))  # colours by algorithm name
 best = {}
 for p in order_p:
     best[p] = KNOWN.get(p, min(t[-1][1] for (q, _, _), (_, t) in runs.items() if q == p))
@@ -106,11 +105,10 @@ with tempfile.TemporaryDirectory() as tmp:
                 for i, n in enumerate(hits):
                     f.write(f"{n} {i / total}\n{n} {(i + 1) / total}\n")
                 f.write(f"{max(b for b, _ in rs)} {len(hits) / total}\n")
-            style = "lw 2.5" if a.startswith("ours") else "lw 1.5"  # ours thicker
+            style = "lw 2.5" if a[0].startswith("ours") else "lw 1.5"  # ours thicker
             several = len({b for (q, (x, b), _) in runs if q == p and x == a[0]}) > 1
             title = f"{a[0]}, budget {a[1]}" if several else a[0]
-            style += " dt 2" if several and a[1] != min(b for (q, (x, b), _) in runs if q == p and x == a[0]) else ""
-            plots.append(f"'{path}' using 1:2 with lines {style} lc rgb '{COLOURS[names.index(a[0]) % len(COLOURS)]}' title '{title}'")
+            plots.append(f"'{path}' using 1:2 with lines {style} lc rgb '{COLOURS[k % len(COLOURS)]}' title '{title}'")
         cmds.append(f"set title '{p} (f* {best[p]:.4g}; targets f* x (1 + 1, 0.1, 0.01))'" if best[p] else
                     f"set title '{p} (f* = 0; targets 1, 0.1, 0.01)'")
         cmds.append("plot " + ", ".join(plots))
