@@ -39,11 +39,12 @@ echo "== peer 3: pagmo2 nsga2 and nspso on the two-objective problem of bounds/w
 "$B/bench/bench_mopso_pagmo" --iterations 31 --seeds 10
 echo "== the multi-objective engine's problem suite (ZDT1-4, 6, DTLZ2) beside nsga2 and nspso (~2 min)"
 "$B/bench/bench_mopso_suite" --seeds 10
-echo "== runtime distributions (COCO method): the functions (51 runs), bounds/paper.json and bounds/wide-single.json (6 runs each, ~35 CPU-minutes), our PSO alone at 1860 on the wide box; the table and bench/runtime-distribution.png"
+echo "== runtime distributions (COCO method): the functions (51 runs), bounds/paper.json and bounds/wide-single.json (9 and 5 runs, ~30 CPU-minutes under load), our PSO alone at 1860 on the wide box (15 runs); the table and bench/runtime-distribution.png"
 "$B/bench/bench_runtime_distribution" --problems sphere,rastrigin,two-basins --budget 600 --seeds 51 --threads 1 --trace rd-functions.csv
-"$B/bench/bench_runtime_distribution" --problems paper,wide --budget 600 --seeds 6 --trace rd-absorber.csv
-"$B/bench/bench_runtime_distribution" --problems wide --algorithms ours,ours-x3 --budget 1860 --seeds 10 --trace rd-wide1860.csv
-/usr/bin/python3 bench/runtime_distribution.py rd-functions.csv rd-absorber.csv rd-wide1860.csv
+"$B/bench/bench_runtime_distribution" --problems paper --budget 600 --seeds 9 --trace rd-paper.csv
+"$B/bench/bench_runtime_distribution" --problems wide --budget 600 --seeds 5 --trace rd-wide.csv
+"$B/bench/bench_runtime_distribution" --problems wide --algorithms ours,ours-x3 --budget 1860 --seeds 15 --trace rd-wide1860.csv
+/usr/bin/python3 bench/runtime_distribution.py rd-functions.csv rd-paper.csv rd-wide.csv rd-wide1860.csv
 echo "== the optimiser on 1 and 2 threads (whole runs: bounds/paper.json and bounds/paper-equations.json)"
 "$B/bench/bench_optimize" --benchmark_counters_tabular=true
 echo "== instruction counts (callgrind; do not move with the machine's load)"
