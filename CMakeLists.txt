@@ -110,6 +110,7 @@ add_library(absorber
   src/report/summary.cpp
   src/report/atomic_file.cpp
   src/report/opt_report.cpp
+  src/report/opt_report_markdown.cpp
   src/report/opt_report_files.cpp
   src/report/hardware_report.cpp
   src/report/convergence_report.cpp

@@ -24,8 +24,8 @@ namespace {
 
 int variable_index(AbsorberFamily family, const std::string& name) {
   const auto& names = variable_names(family);
-  for (int k = 0; k < 4; ++k)
-    if (names[static_cast<std::size_t>(k)] == name) return k;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return static_cast<int>(k);
   std::string list;
   for (const char* n : names) list += (list.empty() ? "" : ", ") + std::string(n);
   throw InputError("--vars", name, "not a variable of the " + to_string(family) + " family (" + list + ")");

@@ -108,8 +108,168 @@ bool no_design_evaluated(const OptimizeSummary& s, const std::string& out_dir) {
 
 }  // namespace
 
-// One function on purpose (~175 lines): the program's steps in order (flags, MPI ranks, the bounds
-// file, the search, the files, the report), each a call; its exits and their statuses read top down.
+namespace {
+
+// absorber-opt's command line.
+struct CommandLine {
+  std::string bounds_file, out_dir = "out";
+  SearchFlags flags;
+  bool quiet = false;
+  std::string model;
+  int modes = 0;
+  std::vector<std::string> scenario_sets;
+  std::string checkpoint_file, resume_file;
+  bool no_report = false, no_reproduction = false;
+};
+
+void add_options(CLI::App& app, CommandLine& c) {
+  app.add_option("--model", c.model, "paper or exact (default: the file's, else exact)");
+  app.add_option("--modes", c.modes, "assumed modes of the exact model (1-5)");
+  app.add_option("--bounds", c.bounds_file, "bounds JSON file (scenario, variables, pso, polish)")->required();
+  app.add_option("--out", c.out_dir, "output directory (default out/)");
+  app.add_option("--threads", c.flags.threads, "simulation threads (default: all cores)");
+  app.add_option("--seed", c.flags.seed, "PSO seed (default: the file's, else 1)");
+  app.add_option("--iterations", c.flags.iterations, "PSO iterations (default: the file's)");
+  app.add_option("--restarts", c.flags.restarts,
+                 "independent searches from derived seeds; the best is the answer and they tell whether it converged "
+                 "(default: the file's pso.restarts, else 1)");
+  app.add_option("--cross-check", c.flags.cross_check,
+                 "a second opinion: after the run, the search again with this algorithm (de) at the same budget; "
+                 "the reports say whether it found a better design (default: the file's pso.cross_check)");
+  app.add_option("--polish", c.flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
+  app.add_flag("--no-early-stopping", c.flags.no_early, "simulate every candidate to the horizon");
+  app.add_flag("--quiet", c.quiet, "no progress output");
+  app.add_option("--set", c.scenario_sets,
+                 "scenario key by its dotted path, KEY=VALUE (e.g. arm.link_damping_ratio=0.005, modes=2 is --modes): "
+                 "changes the bounds file's scenario; the design variables are the search's");
+  app.add_option("--checkpoint", c.checkpoint_file, "write the whole run's state to this file after every search iteration (atomic, with a checksum)");
+  app.add_option("--resume", c.resume_file, "continue the run from a --checkpoint file (same bounds file and flags; a larger --iterations extends it)");
+  app.add_flag("--no-report", c.no_report, "no report.html (by default written, with its figures and their data)");
+  app.add_flag("--no-reproduction", c.no_reproduction,
+               "the report without the reproduction table (which simulates the paper's cases: ~20 s)");
+}
+
+// --checkpoint: the state after every iteration written atomically (its directory tried now);
+// --resume: the run continued from such a file.
+void set_up_checkpoint(OptimizeOptions& o, const std::string& checkpoint_file, const std::string& resume_file) {
+  if (!checkpoint_file.empty()) {
+    // Its directory is tried now, not after the first iteration's runs.
+    try {
+      const std::string probe = checkpoint_file + ".probe." + std::to_string(::getpid());
+      write_text_atomically(probe, "probe\n");
+      std::filesystem::remove(probe);
+    } catch (const std::exception& e) {
+      throw InputError("--checkpoint", checkpoint_file, std::string("cannot be written: ") + e.what());
+    }
+    // The state after each iteration replaces the last one atomically and durably: a Ctrl-C, a
+    // kill or a crash leaves the last complete iteration's state to --resume from. A write that
+    // fails (a full disk, a size limit) ends the run and leaves the last state in place.
+    o.checkpoint = [checkpoint_file](const nlohmann::json& state) {
+      try {
+        write_text_atomically(checkpoint_file, checkpoint_file_text(state), true);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("the checkpoint could not be written (" + std::string(e.what()) + "); the previous one in " +
+                                 checkpoint_file + " is intact: --resume " + checkpoint_file + " continues from it");
+      }
+    };
+  }
+  if (!resume_file.empty()) {
+    std::ifstream in(resume_file, std::ios::binary);
+    if (!in) throw InputError("--resume", resume_file, std::string("cannot be read: ") + std::strerror(errno));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    try {
+      o.resume = checkpoint_file_state(text);
+    } catch (const InputError& e) {
+      throw InputError("--resume", resume_file, e.value() + " " + e.rule());
+    }
+  }
+}
+
+// The report page's runs: the optimum's response and slow flow, and the linked views' designs
+// (every front member's response, evaluation index as its id, at most 40 evenly along each front
+// so that the page stays small; the alternatives and the swarm's best so far).
+void write_report_runs(const std::string& out_dir, const Model& model, const OptimizeSummary& s) {
+  ReportRunsRequest request;  // the design's response and slow flow, no beta0 sweep
+  auto link = [&](std::vector<std::size_t> members) {
+    const std::size_t n = members.size(), keep = std::min<std::size_t>(n, 40);
+    for (std::size_t k = 0; k < keep; ++k) {
+      const std::size_t e = members[keep < 2 ? 0 : k * (n - 1) / (keep - 1)];
+      const std::string id = "e" + std::to_string(e);
+      bool seen = false;
+      for (const auto& l : request.linked) seen = seen || l.first == id;
+      if (!seen && e < s.evaluations.size()) request.linked.emplace_back(id, s.evaluations[e].design);
+    }
+  };
+  if (s.multi) link(s.multi->archive);
+  for (const auto* front : {&s.pareto_mass, &s.pareto_residual}) {
+    std::vector<std::size_t> members;
+    for (const ParetoPoint& p : *front) members.push_back(p.evaluation);
+    link(members);
+  }
+  link_comparison_designs(s, &request);  // the alternatives and the swarm's best so far
+  for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, request)))
+    std::cerr << "absorber-opt: report: " << f << "\n";
+}
+
+// After the search: the files, the checks of the answer, the report page, the brief report; the
+// program's exit status (0, 3: nothing usable or feasible, 130: interrupted).
+int write_results(const CommandLine& cl, const Model& model, const OptimizeOptions& o, const OptimizeSummary& s) {
+  const std::string& out_dir = cl.out_dir;
+  const bool quiet = cl.quiet, no_report = cl.no_report, no_reproduction = cl.no_reproduction;
+  const SearchFlags& flags = cl.flags;
+  start_run_directory(out_dir);  // this run owns the directory's run files
+  write_optimizer_reports(out_dir, model, s);
+  struct Manifest {  // on every way out from here: the files this run left
+    const std::string& dir;
+    ~Manifest() {
+      try {
+        write_run_manifest(dir, "absorber-opt");
+      } catch (const std::exception&) {
+      }
+    }
+  } manifest{out_dir};
+  if (no_design_evaluated(s, out_dir)) return 3;
+  if (o.constraints.any() && !s.optimum.feasible) {
+    std::cerr << "absorber-opt: nothing feasible was found: the best design violates the constraints by "
+              << s.optimum.violations.total() << " (normalised; optimum.json /constraints says which); the files in "
+              << out_dir << "/ list each design's violations (evaluations.csv). Relax the constraints or move the bounds.\n";
+    return 3;
+  }
+  // Ctrl-C after the search (its exact re-runs, or the report below): the results written above
+  // are complete; the report is left for `absorber-report DIR`.
+  auto stopped_in_report = [&] {
+    if (!g_stop || s.interrupted) return false;
+    std::cerr << "absorber-opt: interrupted after the search: the results in " << out_dir
+              << "/ are complete; the report was not finished (absorber-report " << out_dir << " makes it)\n";
+    return true;
+  };
+  if (stopped_in_report()) return 130;
+  if (!no_report && !s.interrupted) {
+    if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
+                          << (no_reproduction ? "" : ", the reproduction table") << "\n";
+    write_report_runs(out_dir, model, s);
+    if (stopped_in_report()) return 130;
+    if (!no_reproduction) cli::write_reproduction(out_dir, flags.threads);
+    if (stopped_in_report()) return 130;
+    cli::report(out_dir);
+  }
+  if (!quiet) {
+    std::cout << "absorber-opt: model " << model.scenario().model << "; " << scenario_statement(model) << "\n";
+    std::cout << s.BriefReport();
+    std::cout << "reports in " << out_dir << "/ (optimum.json, optimum.md, history.csv, evaluations.csv, pareto.csv, pareto.json"
+              << (no_report || s.interrupted ? "" : ", report.html") << ")\n";
+  }
+  if (s.interrupted) {
+    std::cerr << "absorber-opt: interrupted; the best design found so far is in " << out_dir << "/optimum.json\n";
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace
+
+// The program's steps in order (flags, MPI ranks, the bounds file, the search, then the results),
+// each a call; its exits and their statuses read top down.
 int main(int argc, char** argv) {
 #ifdef ABSORBER_WITH_MPI
   // Under mpirun (issue 16): every rank parses the same command line and bounds file and builds
@@ -123,38 +283,14 @@ int main(int argc, char** argv) {
   }
 #endif
   CLI::App app{"absorber-opt: PSO + NLopt polish of the absorber's m3, c2, rc3, r to minimise t_a"};
-  std::string bounds_file, out_dir = "out";
-  SearchFlags flags;
-  bool quiet = false;
-  std::string model;
-  int modes = 0;
-  app.add_option("--model", model, "paper or exact (default: the file's, else exact)");
-  app.add_option("--modes", modes, "assumed modes of the exact model (1-5)");
-  app.add_option("--bounds", bounds_file, "bounds JSON file (scenario, variables, pso, polish)")->required();
-  app.add_option("--out", out_dir, "output directory (default out/)");
-  app.add_option("--threads", flags.threads, "simulation threads (default: all cores)");
-  app.add_option("--seed", flags.seed, "PSO seed (default: the file's, else 1)");
-  app.add_option("--iterations", flags.iterations, "PSO iterations (default: the file's)");
-  app.add_option("--restarts", flags.restarts,
-                 "independent searches from derived seeds; the best is the answer and they tell whether it converged "
-                 "(default: the file's pso.restarts, else 1)");
-  app.add_option("--cross-check", flags.cross_check,
-                 "a second opinion: after the run, the search again with this algorithm (de) at the same budget; "
-                 "the reports say whether it found a better design (default: the file's pso.cross_check)");
-  app.add_option("--polish", flags.polish, "LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD or none (default: the file's)");
-  app.add_flag("--no-early-stopping", flags.no_early, "simulate every candidate to the horizon");
-  app.add_flag("--quiet", quiet, "no progress output");
-  std::vector<std::string> scenario_sets;
-  app.add_option("--set", scenario_sets,
-                 "scenario key by its dotted path, KEY=VALUE (e.g. arm.link_damping_ratio=0.005, modes=2 is --modes): "
-                 "changes the bounds file's scenario; the design variables are the search's");
-  std::string checkpoint_file, resume_file;
-  app.add_option("--checkpoint", checkpoint_file, "write the whole run's state to this file after every search iteration (atomic, with a checksum)");
-  app.add_option("--resume", resume_file, "continue the run from a --checkpoint file (same bounds file and flags; a larger --iterations extends it)");
-  bool no_report = false, no_reproduction = false;
-  app.add_flag("--no-report", no_report, "no report.html (by default written, with its figures and their data)");
-  app.add_flag("--no-reproduction", no_reproduction,
-               "the report without the reproduction table (which simulates the paper's cases: ~20 s)");
+  CommandLine cl;
+  add_options(app, cl);
+  const std::string &bounds_file = cl.bounds_file, &out_dir = cl.out_dir, &model = cl.model;
+  const std::string &checkpoint_file = cl.checkpoint_file, &resume_file = cl.resume_file;
+  SearchFlags& flags = cl.flags;
+  const bool& quiet = cl.quiet;
+  const int& modes = cl.modes;
+  const std::vector<std::string>& scenario_sets = cl.scenario_sets;
   if (const int status = cli::parse_command_line(app, "absorber-opt", argc, argv); status >= 0) return status;
 
   std::signal(SIGINT, on_sigint);  // before anything slow: the model's calibration simulates too
@@ -171,38 +307,7 @@ int main(int argc, char** argv) {
     cli::apply_model_flags(problem.scenario, model, modes);
     OptimizeOptions& o = problem.options;
     apply_search_flags(flags, o);
-    if (!checkpoint_file.empty()) {
-      // Its directory is tried now, not after the first iteration's runs.
-      try {
-        const std::string probe = checkpoint_file + ".probe." + std::to_string(::getpid());
-        write_text_atomically(probe, "probe\n");
-        std::filesystem::remove(probe);
-      } catch (const std::exception& e) {
-        throw InputError("--checkpoint", checkpoint_file, std::string("cannot be written: ") + e.what());
-      }
-      // The state after each iteration replaces the last one atomically and durably: a Ctrl-C, a
-      // kill or a crash leaves the last complete iteration's state to --resume from. A write that
-      // fails (a full disk, a size limit) ends the run and leaves the last state in place.
-      o.checkpoint = [&](const nlohmann::json& state) {
-        try {
-          write_text_atomically(checkpoint_file, checkpoint_file_text(state), true);
-        } catch (const std::runtime_error& e) {
-          throw std::runtime_error("the checkpoint could not be written (" + std::string(e.what()) + "); the previous one in " +
-                                   checkpoint_file + " is intact: --resume " + checkpoint_file + " continues from it");
-        }
-      };
-    }
-    if (!resume_file.empty()) {
-      std::ifstream in(resume_file, std::ios::binary);
-      if (!in) throw InputError("--resume", resume_file, std::string("cannot be read: ") + std::strerror(errno));
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      try {
-        o.resume = checkpoint_file_state(text);
-      } catch (const InputError& e) {
-        throw InputError("--resume", resume_file, e.value() + " " + e.rule());
-      }
-    }
-
+    set_up_checkpoint(o, checkpoint_file, resume_file);
     cli::check_output_directory(out_dir);  // before the search, not after it
     const Model model = build_model(problem.scenario);
     if (g_stop) {
@@ -242,73 +347,6 @@ int main(int argc, char** argv) {
       }
     }
 #endif
-    start_run_directory(out_dir);  // this run owns the directory's run files
-    write_optimizer_reports(out_dir, model, s);
-    struct Manifest {  // on every way out from here: the files this run left
-      const std::string& dir;
-      ~Manifest() {
-        try {
-          write_run_manifest(dir, "absorber-opt");
-        } catch (const std::exception&) {
-        }
-      }
-    } manifest{out_dir};
-    if (no_design_evaluated(s, out_dir)) return 3;
-    if (o.constraints.any() && !s.optimum.feasible) {
-      std::cerr << "absorber-opt: nothing feasible was found: the best design violates the constraints by "
-                << s.optimum.violations.total() << " (normalised; optimum.json /constraints says which); the files in "
-                << out_dir << "/ list each design's violations (evaluations.csv). Relax the constraints or move the bounds.\n";
-      return 3;
-    }
-    // Ctrl-C after the search (its exact re-runs, or the report below): the results written above
-    // are complete; the report is left for `absorber-report DIR`.
-    auto stopped_in_report = [&] {
-      if (!g_stop || s.interrupted) return false;
-      std::cerr << "absorber-opt: interrupted after the search: the results in " << out_dir
-                << "/ are complete; the report was not finished (absorber-report " << out_dir << " makes it)\n";
-      return true;
-    };
-    if (stopped_in_report()) return 130;
-    if (!no_report && !s.interrupted) {
-      if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
-                            << (no_reproduction ? "" : ", the reproduction table") << "\n";
-      ReportRunsRequest request;  // the design's response and slow flow, no beta0 sweep
-      // The page's linked views: every front member's response (evaluation index as its id), at
-      // most 40 evenly along each front so that the page stays small.
-      auto link = [&](std::vector<std::size_t> members) {
-        const std::size_t n = members.size(), keep = std::min<std::size_t>(n, 40);
-        for (std::size_t k = 0; k < keep; ++k) {
-          const std::size_t e = members[keep < 2 ? 0 : k * (n - 1) / (keep - 1)];
-          const std::string id = "e" + std::to_string(e);
-          bool seen = false;
-          for (const auto& l : request.linked) seen = seen || l.first == id;
-          if (!seen && e < s.evaluations.size()) request.linked.emplace_back(id, s.evaluations[e].design);
-        }
-      };
-      if (s.multi) link(s.multi->archive);
-      for (const auto* front : {&s.pareto_mass, &s.pareto_residual}) {
-        std::vector<std::size_t> members;
-        for (const ParetoPoint& p : *front) members.push_back(p.evaluation);
-        link(members);
-      }
-      link_comparison_designs(s, &request);  // the alternatives and the swarm's best so far
-      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, s.optimum.design, request)))
-        std::cerr << "absorber-opt: report: " << f << "\n";
-      if (stopped_in_report()) return 130;
-      if (!no_reproduction) cli::write_reproduction(out_dir, flags.threads);
-      if (stopped_in_report()) return 130;
-      cli::report(out_dir);
-    }
-    if (!quiet) {
-      std::cout << "absorber-opt: model " << model.scenario().model << "; " << scenario_statement(model) << "\n";
-      std::cout << s.BriefReport();
-      std::cout << "reports in " << out_dir << "/ (optimum.json, optimum.md, history.csv, evaluations.csv, pareto.csv, pareto.json"
-                << (no_report || s.interrupted ? "" : ", report.html") << ")\n";
-    }
-    if (s.interrupted) {
-      std::cerr << "absorber-opt: interrupted; the best design found so far is in " << out_dir << "/optimum.json\n";
-      return 130;
-    }
-    return 0;
+    return write_results(cl, model, o, s);
   });
 }

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <stdexcept>
 #include <type_traits>
 
 namespace absorber::mpi {
@@ -62,7 +63,16 @@ DesignEvaluation unpack(const char*& p, const AbsorberDesign& design) {
   return e;
 }
 
-constexpr int kValuesPerRequest = 7;  // model, the four variables, the cutoff, the mode
+// A request travels as model, its design vector, the cutoff, the mode: 3 + width doubles, with
+// the batch's width (the family's variable count) broadcast beside the batch's size.
+std::size_t values_per_request(std::size_t width) { return 3 + width; }
+
+std::size_t batch_width(const std::vector<RunRequest>& requests) {
+  const std::size_t width = requests.empty() ? 0 : requests.front().x.size();
+  for (const RunRequest& r : requests)
+    if (r.x.size() != width) throw std::logic_error("mpi executor: a batch of designs of different lengths");
+  return width;
+}
 
 std::vector<double> encode(const std::vector<RunRequest>& requests) {
   std::vector<double> flat;
@@ -75,11 +85,13 @@ std::vector<double> encode(const std::vector<RunRequest>& requests) {
   return flat;
 }
 
-std::vector<RunRequest> decode(const std::vector<double>& flat) {
-  std::vector<RunRequest> requests(flat.size() / kValuesPerRequest);
+std::vector<RunRequest> decode(const std::vector<double>& flat, std::size_t width) {
+  const std::size_t stride = values_per_request(width);
+  std::vector<RunRequest> requests(flat.size() / stride);
   for (std::size_t i = 0; i < requests.size(); ++i) {
-    const double* v = flat.data() + i * kValuesPerRequest;
-    requests[i] = {static_cast<std::uint32_t>(v[0]), {v[1], v[2], v[3], v[4]}, v[5], static_cast<RunMode>(static_cast<int>(v[6]))};
+    const double* v = flat.data() + i * stride;
+    requests[i] = {static_cast<std::uint32_t>(v[0]), std::vector<double>(v + 1, v + 1 + width), v[1 + width],
+                   static_cast<RunMode>(static_cast<int>(v[2 + width]))};
   }
   return requests;
 }
@@ -131,8 +143,8 @@ Executor::Executor(const SearchModels& models, const OptimizeOptions& options, i
 Executor::~Executor() { stop(); }
 
 std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& requests) {
-  std::uint64_t n = requests.size();
-  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  std::uint64_t header[2] = {requests.size(), batch_width(requests)};  // the batch's size and width
+  MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   std::vector<double> flat = encode(requests);
   MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
   std::vector<DesignEvaluation> out(requests.size());
@@ -193,20 +205,21 @@ std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& reque
 void Executor::stop() {
   if (stopped_) return;
   stopped_ = true;
-  std::uint64_t done = kEndOfWork;
-  MPI_Bcast(&done, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  std::uint64_t done[2] = {kEndOfWork, 0};
+  MPI_Bcast(done, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
 }
 
 void serve(const SearchModels& models, const OptimizeOptions& options, int rank, int size) {
   (void)size;
   LocalRunner local(models, options);
   for (;;) {
-    std::uint64_t n = 0;
-    MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
-    if (n == kEndOfWork) return;
-    std::vector<double> flat(n * kValuesPerRequest);
+    std::uint64_t header[2] = {0, 0};  // the batch's size and its designs' width
+    MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    if (header[0] == kEndOfWork) return;
+    const std::size_t width = static_cast<std::size_t>(header[1]);
+    std::vector<double> flat(static_cast<std::size_t>(header[0]) * values_per_request(width));
     MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    const std::vector<RunRequest> requests = decode(flat);
+    const std::vector<RunRequest> requests = decode(flat, width);
     std::vector<char> sending;  // the result in flight (its buffer lives until the send completes)
     MPI_Request pending = MPI_REQUEST_NULL;
     for (;;) {

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     std::printf("m3_upper_kg,m3_kg,c2_N_m_s_per_rad,rc3_m,r_m,attenuation_time_s,censored,residual_deflection_m\n");
     for (int i = 2; i < argc; ++i) {
       absorber::OptimizeOptions options = problem.options;
-      options.bounds.m3_kg.upper = std::stod(argv[i]);
+      options.bounds.range("m3_kg").upper = std::stod(argv[i]);  // a rod bounds file
       std::string error;
       if (!options.IsValid(&error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
       const absorber::OptimizeSummary s = absorber::optimize(model, options);
       const auto& d = s.optimum.design;
       const auto& m = s.optimum.metrics;
-      std::printf("%g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g\n", options.bounds.m3_kg.upper, d.m3_kg, d.c2_N_m_s_per_rad,
+      std::printf("%g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g\n", options.bounds.range("m3_kg").upper, d.m3_kg, d.c2_N_m_s_per_rad,
                   d.rc3_m, d.r_m, m.attenuation.time_s, m.attenuation.censored ? 1 : 0, m.residual_deflection_m);
     }
   } catch (const std::exception& e) {

@@ -241,5 +241,74 @@ TEST(FamilyRegistry, AToyFamilyIsFoundReadAndSimulatedThroughTheKernel) {
   EXPECT_EQ(why->rfind("m_kg", 0), 0u) << *why;
 }
 
+// The toy of three variables searched by optimize() from a bounds file: the design space is the
+// family's (three ranges), the search counts swarm x (iterations + 1) evaluations (the PSO's
+// budget: one initial swarm, then one batch per iteration; no stall stop, no polish) and every
+// design it ran lies in the box (the PSO clamps its particles to the box).
+TEST(FamilyRegistry, AToyFamilyOfThreeVariablesIsSearchedFromABoundsFile) {
+  const AbsorberFamily id = families::find("tmd-at-tip") ? families::find("tmd-at-tip")->id() : families::add(std::make_unique<TipTmd>());
+  const families::Family& toy = families::get(id);
+  Scenario s = test_support::quiet_scenario(3.0);
+  json sc = to_json(s);
+  sc["absorber"] = {{"family", "tmd-at-tip"}, {"m_kg", 0.05}, {"frequency_ratio", 0.95}, {"damping_ratio", 0.08}};
+  json b = {{"scenario", sc},
+            {"variables",
+             {{"m_kg", {{"lower", 0.02}, {"upper", 0.1}}},
+              {"frequency_ratio", {{"lower", 0.85}, {"upper", 1.05}}},
+              {"damping_ratio", {{"lower", 0.02}, {"upper", 0.2}}}}},
+            {"pso", {{"swarm_size", 6}, {"iterations", 2}, {"seed", 3}}},
+            {"polish", {{"max_evaluations", 0}}}};
+  OptimizeProblem p = parse_bounds(b);
+  ASSERT_EQ(p.options.bounds.family, id);
+  ASSERT_EQ(p.options.bounds.ranges.size(), 3u);
+  EXPECT_EQ(p.options.bounds.range("frequency_ratio").lower, 0.85);  // read by name, exact
+  EXPECT_THROW(p.options.bounds.range("r_m"), std::invalid_argument);  // not one of its variables
+
+  // The bounds file's round trip: variables_json() writes the block parse_bounds() reads back.
+  json again = b;
+  again["variables"] = variables_json(p.options.bounds);
+  EXPECT_EQ(again["variables"], b["variables"]);
+  const OptimizeProblem q = parse_bounds(again);
+  ASSERT_EQ(q.options.bounds.ranges.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(q.options.bounds.ranges[k].lower, p.options.bounds.ranges[k].lower) << k;
+    EXPECT_EQ(q.options.bounds.ranges[k].upper, p.options.bounds.ranges[k].upper) << k;
+  }
+  // A missing variable is named at its pointer; r_m, the other point families' second variable,
+  // is not one of the toy's.
+  json missing = b;
+  missing["variables"].erase("damping_ratio");
+  EXPECT_EQ(test_support::bounds_error_at(missing), "/variables/damping_ratio");
+  json extra = b;
+  extra["variables"]["r_m"] = {{"lower", 0.2}, {"upper", 0.5}};
+  EXPECT_EQ(test_support::bounds_error_at(extra), "/variables/r_m");
+
+  std::string why;
+  ASSERT_TRUE(p.options.IsValid(&why)) << why;
+  p.options.companion_runs = false;
+  p.options.threads = 2;
+  const Model model = build_model(p.scenario);
+  const OptimizeSummary r = optimize(model, p.options);
+  EXPECT_EQ(r.pso.evaluations, 6 * (2 + 1));
+  EXPECT_EQ(r.evaluations.size(), 6u * (2 + 1));
+  EXPECT_EQ(r.polish_evaluations, 0);
+  const Box box = p.options.bounds.box();
+  ASSERT_EQ(box.dim(), 3u);
+  for (const DesignEvaluation& e : r.evaluations) {
+    ASSERT_EQ(e.design.family, id);
+    const std::vector<double> x = toy.to_vector(e.design);
+    ASSERT_EQ(x.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_GE(x[k], box.lower[k]) << k;
+      EXPECT_LE(x[k], box.upper[k]) << k;
+    }
+  }
+  // The optimum is one of the designs it ran, so in the box too, and the summary names its
+  // three variables (the point families' text layout).
+  const std::vector<double> best = toy.to_vector(r.optimum.design);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(best[k] >= box.lower[k] && best[k] <= box.upper[k]) << k;
+  EXPECT_NE(r.BriefReport().find("optimum (tmd-at-tip): m_kg = "), std::string::npos) << r.BriefReport();
+}
+
 }  // namespace
 }  // namespace absorber

@@ -118,7 +118,7 @@ TEST(Optimize, InvalidOptionsAreRejected) {
   EXPECT_EQ(e, "OptimizeOptions::threads = 0: must be >= 1");
   EXPECT_THROW(optimize(calibrated_model(), o), InputError);
   o = small_options(1, true);
-  o.bounds.r_m = {0.8, 0.2};
+  o.bounds.range("r_m") = {0.8, 0.2};
   EXPECT_FALSE(o.IsValid(&e));
   EXPECT_EQ(e, "OptimizeOptions::bounds.r_m = 0.8..0.2: must be finite with lower <= upper (equal: a fixed variable)");
 }

@@ -21,8 +21,8 @@ OptimizeOptions small_multi_options(int threads) {
   // On this small problem (t_a, m3) has a front of one point (the lightest rod is also the
   // fastest); t_a against the residual trades (3 designs).
   o.multi.objectives = {"attenuation_time_s", "residual_deflection_m"};
-  o.bounds.m3_kg = {0.01, 0.3};
-  o.bounds.c2_N_m_s_per_rad = {0.0001, 0.01};
+  o.bounds.range("m3_kg") = {0.01, 0.3};
+  o.bounds.range("c2_N_m_s_per_rad") = {0.0001, 0.01};
   o.pso.iterations = 6;
   o.companion_runs = false;
   return o;

@@ -15,6 +15,40 @@ using exact_ad::jacobians;
 using exact_ad::kMaxPoints;
 using exact_ad::Mat;
 
+namespace {
+
+// The mode shapes at the points xs: values and slopes ([point][mode]) and C ([point][i][j] =
+// int_0^x u_i' u_j', on the model's fine rule).
+void shape_tables(const GaussLegendreRule& fine, const std::vector<ModeShape>& shapes, const std::vector<double>& xs,
+                  std::vector<double>& u, std::vector<double>& du, std::vector<double>& C) {
+  const int N = static_cast<int>(shapes.size()), n = static_cast<int>(xs.size());
+  auto c = [&](double x, int i, int j) {
+    return integrate(fine, 0.0, x, [&](double z) { return shapes[i].du(z) * shapes[j].du(z); });
+  };
+  u.resize(n * N);
+  du.resize(n * N);
+  C.resize(n * N * N);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < N; ++i) {
+      u[k * N + i] = shapes[i].u(xs[k]);
+      du[k * N + i] = shapes[i].du(xs[k]);
+      for (int j = 0; j < N; ++j) C[(k * N + i) * N + j] = c(xs[k], i, j);
+    }
+}
+
+// The beam's stiffness from its strain energy (docs/model.md): EI int_0^L u_i'' u_j'', in the
+// top-left N x N block of a dofs x dofs matrix.
+Eigen::MatrixXd beam_stiffness(const GaussLegendreRule& fine, const std::vector<ModeShape>& shapes, double EI, double L, int dofs) {
+  const int N = static_cast<int>(shapes.size());
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(dofs, dofs);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j)
+      K(i, j) = EI * integrate(fine, 0.0, L, [&](double x) { return shapes[i].d2u(x) * shapes[j].d2u(x); });
+  return K;
+}
+
+}  // namespace
+
 ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& design) : model_(model), design_(design) {
   const Scenario& s = model.scenario();
   const ArmParameters& a = s.arm;
@@ -40,18 +74,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   mass_[i_tip_] = a.tip_mass_kg;
   node_x_[i_impact_] = model.impact_position_m();  // massless: only its partial velocities are used
   const GaussLegendreRule& fine = model.rule();
-  auto C = [&](double x, int i, int j) {
-    return integrate(fine, 0.0, x, [&](double z) { return shapes_[i].du(z) * shapes_[j].du(z); });
-  };
-  node_u_.resize((n_beam_ + 2) * N);
-  node_du_.resize((n_beam_ + 2) * N);
-  node_C_.resize((n_beam_ + 2) * N * N);
-  for (int k = 0; k < n_beam_ + 2; ++k)
-    for (int i = 0; i < N; ++i) {
-      node_u_[k * N + i] = shapes_[i].u(node_x_[k]);
-      node_du_[k * N + i] = shapes_[i].du(node_x_[k]);
-      for (int j = 0; j < N; ++j) node_C_[(k * N + i) * N + j] = C(node_x_[k], i, j);
-    }
+  shape_tables(fine, shapes_, node_x_, node_u_, node_du_, node_C_);
   // Link 1 as a rigid rod: two Gauss points of half its mass each (exact kinetic energy), plus its
   // section's own inertia about z (used only in the full eq 18).
   const double m1 = a.link1_mass_kg();
@@ -70,17 +93,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   } else if (design_) {
     r_m_ = design_->r_m;
   }
-  if (design_) {
-    const double r = r_m_;
-    r_u_.resize(N);
-    r_du_.resize(N);
-    r_C_.resize(N * N);
-    for (int i = 0; i < N; ++i) {
-      r_u_[i] = shapes_[i].u(r);
-      r_du_[i] = shapes_[i].du(r);
-      for (int j = 0; j < N; ++j) r_C_[i * N + j] = C(r, i, j);
-    }
-  }
+  if (design_) shape_tables(fine, shapes_, {r_m_}, r_u_, r_du_, r_C_);
   if (design_ && !point_) {
     const double rc = design_->rc3_m;
     s_rod_[0] = rc * (1.0 - 1.0 / std::sqrt(3.0));
@@ -90,11 +103,7 @@ ExactArm::ExactArm(const Model& model, const std::optional<AbsorberDesign>& desi
   }
 
   // Stiffness: strain energy of the beam (docs/model.md), and the absorber spring.
-  const double EI = a.flexural_rigidity_N_m2();
-  K_ = Eigen::MatrixXd::Zero(dofs(), dofs());
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j)
-      K_(i, j) = EI * integrate(fine, 0.0, L, [&](double x) { return shapes_[i].d2u(x) * shapes_[j].d2u(x); });
+  K_ = beam_stiffness(fine, shapes_, a.flexural_rigidity_N_m2(), L, dofs());
   u_tip_ = Eigen::VectorXd::Zero(N);
   for (int i = 0; i < N; ++i) u_tip_(i) = shapes_[i].u(L);
 

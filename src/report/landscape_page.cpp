@@ -102,7 +102,7 @@ std::string landscape_page(const Model& model, const LandscapeRun& run, const js
        << "</div><div>" << figure_html("heat_integral", "The decay integral (log colour scale) over the same grid.", "square") << "</div></div>\n"
        << "<div id=\"selected-design\"><p class=\"note\">Click a cell of a heat map to see its design and numbers.</p></div>\n";
   json centres = json::array();
-  for (int k = 0; k < 4; ++k) centres.push_back({{"variable", names[static_cast<std::size_t>(k)]}, {"center", c[static_cast<std::size_t>(k)]}});
+  for (std::size_t k = 0; k < c.size() && k < names.size(); ++k) centres.push_back({{"variable", names[k]}, {"center", c[k]}});
   body << "<h2>Scans through the centre over the box</h2>\n" << scans_section(scans, "coarse", centres, &figures);
   body << "<h2>Scans around the centre (+-5 local steps)</h2>\n" << scans_section(scans, "fine", centres, &figures);
   // landscape.json as tables.

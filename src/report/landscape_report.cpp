@@ -93,7 +93,7 @@ ReportOutcome write_landscape(const std::string& dir, const Model& model, const 
   heat.script = hm.str();
   heat.needs = {"landscape.csv"};
   std::vector<std::pair<std::string, double>> centres;
-  for (int k = 0; k < 4; ++k) centres.emplace_back(names[static_cast<std::size_t>(k)], c[static_cast<std::size_t>(k)]);
+  for (std::size_t k = 0; k < c.size() && k < names.size(); ++k) centres.emplace_back(names[k], c[k]);
   ReportOutcome out;
   if (detail::chart_library_available()) {  // the interactive page; gnuplot only for print export
     const std::string page = detail::landscape_page(model, run, j, detail::read_csv((d / "scans.csv").string()));

@@ -1,6 +1,7 @@
 #include "convergence_report.hpp"
 #include "absorber/dynamics/impact.hpp"
 #include "report/opt_report.hpp"
+#include "report/opt_report_detail.hpp"
 #include "report/hardware_report.hpp"
 #include "model/families/family.hpp"
 
@@ -15,7 +16,7 @@ namespace absorber {
 
 using nlohmann::json;
 
-namespace {
+namespace opt_report_detail {
 
 std::string objective_formula(ObjectiveKind k) {
   switch (k) {
@@ -42,15 +43,22 @@ std::string num(double v) {
   return b;
 }
 
-}  // namespace
+}  // namespace opt_report_detail
+
+using opt_report_detail::num;
+using opt_report_detail::objective_formula;
+using opt_report_detail::robust_counts;
+using opt_report_detail::RobustCounts;
 
 json design_json(const AbsorberDesign& d) { return families::of(d).design_json(d); }
 
 json local_robustness_json(const LocalRobustness& r, AbsorberFamily family) {
   json steps = json::array();
-  for (int k = 0; k < 4; ++k) steps.push_back(local_step_text(family, k));
+  const int n = static_cast<int>(variable_names(family).size());
+  for (int k = 0; k < n; ++k) steps.push_back(local_step_text(family, k));
   return {{"neighbourhood", steps},
-          {"points", "the 8 one-at-a-time +-steps and the 16 corners of the box of steps, exact runs"},
+          {"points", "the " + std::to_string(2 * n) + " one-at-a-time +-steps and the " + std::to_string(1L << n) +
+                         " corners of the box of steps, exact runs"},
           {"neighbours", static_cast<long>(r.neighbours.size())},
           {"center_attenuation_time_s", r.center_attenuation_time_s},
           {"worst_attenuation_time_s", r.worst_attenuation_time_s},
@@ -66,8 +74,9 @@ std::string local_robustness_sentence(const LocalRobustness& r, AbsorberFamily f
   std::ostringstream os;
   os.precision(4);
   os << "Within ";
-  for (int k = 0; k < 4; ++k) os << (k ? ", " : "") << local_step_text(family, k);
-  os << " (24 neighbours) t_a is at worst " << r.worst_attenuation_time_s << " s and on average " << r.mean_attenuation_time_s
+  const int n = static_cast<int>(variable_names(family).size());
+  for (int k = 0; k < n; ++k) os << (k ? ", " : "") << local_step_text(family, k);
+  os << " (" << r.neighbours.size() << " neighbours) t_a is at worst " << r.worst_attenuation_time_s << " s and on average " << r.mean_attenuation_time_s
      << " s against the design's " << r.center_attenuation_time_s << " s";
   if (r.failed) os << "; " << r.failed << " neighbour(s) failed or were rejected";
   if (r.on_cliff)
@@ -179,16 +188,7 @@ json robust_stats_json(const DesignEvaluation& e) {
           {"failed_or_rejected", r.failed()}, {"not_modelled", r.not_modelled}, {"scenarios", r.values.size()}};
 }
 
-namespace {
-
-// The robust section's counts, one computation for optimum.json and optimum.md alike: the
-// impacts on each optimum's joint housing, and the two optima compared on the validation sample.
-struct RobustCounts {
-  int robust_search_housing = 0, robust_validation_housing = 0, nominal_validation_housing = 0;
-  ValidationComparison validation;
-};
-
-RobustCounts robust_counts(const Model& model, const OptimizeSummary& s) {
+RobustCounts opt_report_detail::robust_counts(const Model& model, const OptimizeSummary& s) {
   const OptimizeSummary::Robust& rb = *s.robust;
   const ArmParameters& arm = model.scenario().arm;
   RobustCounts c;
@@ -200,10 +200,117 @@ RobustCounts robust_counts(const Model& model, const OptimizeSummary& s) {
   return c;
 }
 
+namespace {
+
 // A range of kUncertainNames as optimum.json gives it: the mode count's as integers.
 json range_json(std::size_t k, const UncertainRange& r) {
   if (k == kUncertainModes) return {{"lower", static_cast<int>(r.lower)}, {"upper", static_cast<int>(r.upper)}};
   return {{"lower", r.lower}, {"upper", r.upper}};
+}
+
+// The search's constraints and the optimum's violations, under the bounds file's names.
+json constraints_json(const OptimizeSummary& s) {
+  const DesignConstraints& c = s.options.constraints;
+  json cj = json::object();
+  const std::string coordinate = families::get(s.options.bounds.family).coordinate_objective();  // the bounds file's name
+  if (c.max_abs_beta_rad) cj[coordinate] = *c.max_abs_beta_rad;
+  if (c.max_spring_torque_N_m) cj["max_spring_torque_N_m"] = *c.max_spring_torque_N_m;
+  if (c.max_added_mass_kg) cj["max_added_mass_kg"] = *c.max_added_mass_kg;
+  cj["rod_fits_on_link"] = c.rod_fits_on_link;
+  cj["rule"] = "Deb (2000): a feasible design beats an infeasible one; infeasible ones rank by total normalised violation";
+  const ConstraintViolations& v = s.optimum.violations;
+  cj["optimum_feasible"] = s.optimum.feasible;
+  cj["optimum_violations"] = {{coordinate, v.beta}, {"max_spring_torque_N_m", v.torque}, {"max_added_mass_kg", v.mass},
+                              {"rod_fits_on_link", v.fit}, {"total", v.total()}};
+  cj["optimum_spring_torque_N_m"] = s.optimum.k22_N_m_per_rad * s.optimum.metrics.max_abs_beta_rad;
+  return cj;
+}
+
+// The optimum's variables on a bound, each with its step inward.
+json active_bounds_json(const OptimizeSummary& s) {
+  json out = json::array();
+  for (const ActiveBound& a : s.active_bounds) {
+    json b = {{"variable", a.variable}, {"bound", a.upper ? "upper" : "lower"}, {"value", a.bound}, {"inward_step", a.step},
+              {"inward", evaluation_json(a.inward)}};
+    if (a.inward.status == EvaluationStatus::Exact) {
+      b["attenuation_time_change_s"] = a.attenuation_time_change_s;
+      b["objective_change"] = a.objective_change;
+      b["objective_slope_per_unit"] = a.slope_per_unit;
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+// A robust search's settings, its optimum's statistics beside the nominal optimum's, and the
+// validation and the rounds of samples "auto".
+json robust_json(const Model& model, const OptimizeSummary& s) {
+  const OptimizeSummary::Robust& rb = *s.robust;
+  const UncertaintyOptions& u = s.options.uncertainty;
+  json rj;
+  rj["statistic"] = to_string(s.options.robust.statistic);
+  rj["alpha"] = s.options.robust.alpha;
+  rj["samples"] = rb.scenarios.size();
+  rj["sampling"] = u.scenarios.empty() ? to_string(u.sampling) : "explicit list";
+  rj["seed"] = u.seed;
+  rj["ranges"] = json::object();
+  for (std::size_t k = 0; k < kUncertainNames.size(); ++k)
+    if (u.ranges[k]) rj["ranges"][kUncertainNames[k]] = range_json(k, *u.ranges[k]);
+  rj["optimum"] = robust_stats_json(s.optimum);
+  rj["nominal_optimum"] = evaluation_json(rb.nominal_optimum);
+  rj["nominal_optimum"]["on_search_scenarios"] = robust_stats_json(rb.nominal_optimum_on_sample);
+  const RobustCounts counts = robust_counts(model, s);
+  rj["optimum_impacts_on_joint_housing"] = counts.robust_search_housing;
+  if (!rb.validation.empty()) {
+    const ValidationComparison& c = counts.validation;
+    rj["validation"] = {{"samples", rb.validation.size()},
+                        {"seed", u.validation_seed},
+                        {"robust_optimum", robust_stats_json(rb.robust_on_validation)},
+                        {"nominal_optimum", robust_stats_json(rb.nominal_on_validation)},
+                        {"robust_optimum_impacts_on_joint_housing", counts.robust_validation_housing},
+                        {"nominal_optimum_impacts_on_joint_housing", counts.nominal_validation_housing},
+                        {"both_modelled", c.both_modelled},
+                        {"robust_faster", c.robust_faster},
+                        {"nominal_faster", c.nominal_faster},
+                        {"robust_statistic_no_worse", c.robust_statistic_no_worse}};
+  }
+  if (!rb.rounds.empty()) {
+    rj["samples_auto"] = {{"tolerance", u.auto_tolerance}, {"max_samples", u.auto_max_samples}, {"stop", rb.rounds_stop},
+                          {"rounds", json::array()}};
+    for (const SampleRound& r : rb.rounds)
+      rj["samples_auto"]["rounds"].push_back({{"samples", r.samples}, {"optimum", r.optimum_x}, {"in_sample_s", r.in_sample_s},
+                                              {"validation_s", r.validation_s}, {"agree", r.agree}, {"simulations", r.simulations},
+                                              {"wall_time_s", r.wall_time_s}});
+  }
+  return rj;
+}
+
+// The search's settings and counters: the swarm, the polish, the seed, the threads, the runs.
+void add_search_json(json& j, const OptimizeSummary& s) {
+  const PsoOptions& p = s.options.pso;
+  j["pso"] = {{"swarm_size", p.swarm_size},
+              {"iterations", p.iterations},
+              {"iterations_done", s.pso.iterations_done},
+              {"cognitive", p.cognitive},
+              {"social", p.social},
+              {"inertia_start", p.inertia_start},
+              {"inertia_end", p.inertia_end},
+              {"velocity_clamp_fraction", p.velocity_clamp_fraction},
+              {"stall_iterations", p.stall_iterations},
+              {"best_objective_s", s.pso.best_f},
+              {"stop_reason", s.pso.stop_reason}};
+  j["polish"] = {{"algorithm", to_string(s.options.polish.algorithm)},
+                 {"result", s.polish_result},
+                 {"evaluations", s.polish_evaluations},
+                 {"pso_best", evaluation_json(s.pso_best)},
+                 {"gain_s", s.polish_gain_s}};
+  j["seed"] = p.seed;
+  j["threads"] = s.options.threads;
+  j["early_stopping"] = s.options.early_stopping;
+  j["evaluations"] = {{"simulations", s.simulations},
+                      {"stopped_early", s.stopped_early},
+                      {"failed", s.failed},
+                      {"rejected", s.rejected}};
 }
 
 }  // namespace
@@ -223,7 +330,7 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   j["stop_reason"] = s.stop_reason;
   j["nothing_to_attenuate"] = s.nothing_to_attenuate;
   const families::Family& family = families::get(s.options.bounds.family);
-  if (&family != families::all().front()) {  // the default family's files name no family (they are older)
+  if (family.files_name_family()) {
     j["family"] = family.name();
     json names = json::array();
     for (const families::Variable& v : family.variables()) names.push_back(v.name);
@@ -261,336 +368,24 @@ json optimum_json(const Model& model, const OptimizeSummary& s) {
   }
   if (s.local_robustness) j["local_robustness"] = local_robustness_json(*s.local_robustness, s.options.bounds.family);
   if (!s.scans.empty()) j["scans"] = scans_json(s.scans);
-  if (s.options.constraints.any()) {
-    const DesignConstraints& c = s.options.constraints;
-    json cj = json::object();
-    const std::string coordinate = families::get(s.options.bounds.family).coordinate_objective();  // the bounds file's name
-    if (c.max_abs_beta_rad) cj[coordinate] = *c.max_abs_beta_rad;
-    if (c.max_spring_torque_N_m) cj["max_spring_torque_N_m"] = *c.max_spring_torque_N_m;
-    if (c.max_added_mass_kg) cj["max_added_mass_kg"] = *c.max_added_mass_kg;
-    cj["rod_fits_on_link"] = c.rod_fits_on_link;
-    cj["rule"] = "Deb (2000): a feasible design beats an infeasible one; infeasible ones rank by total normalised violation";
-    const ConstraintViolations& v = s.optimum.violations;
-    cj["optimum_feasible"] = s.optimum.feasible;
-    cj["optimum_violations"] = {{coordinate, v.beta}, {"max_spring_torque_N_m", v.torque}, {"max_added_mass_kg", v.mass},
-                                {"rod_fits_on_link", v.fit}, {"total", v.total()}};
-    cj["optimum_spring_torque_N_m"] = s.optimum.k22_N_m_per_rad * s.optimum.metrics.max_abs_beta_rad;
-    j["constraints"] = cj;
-  }
-  j["active_bounds"] = json::array();
-  for (const ActiveBound& a : s.active_bounds) {
-    json b = {{"variable", a.variable}, {"bound", a.upper ? "upper" : "lower"}, {"value", a.bound}, {"inward_step", a.step},
-              {"inward", evaluation_json(a.inward)}};
-    if (a.inward.status == EvaluationStatus::Exact) {
-      b["attenuation_time_change_s"] = a.attenuation_time_change_s;
-      b["objective_change"] = a.objective_change;
-      b["objective_slope_per_unit"] = a.slope_per_unit;
-    }
-    j["active_bounds"].push_back(b);
-  }
+  if (s.options.constraints.any()) j["constraints"] = constraints_json(s);
+  j["active_bounds"] = active_bounds_json(s);
   j["beta0_sensitivity"] = json::array();
   for (const auto& [b0, e] : s.beta0_sensitivity) {
     json row = evaluation_json(e);
     row["beta0_rad"] = b0;
     j["beta0_sensitivity"].push_back(row);
   }
-  const PsoOptions& p = s.options.pso;
-  j["pso"] = {{"swarm_size", p.swarm_size},
-              {"iterations", p.iterations},
-              {"iterations_done", s.pso.iterations_done},
-              {"cognitive", p.cognitive},
-              {"social", p.social},
-              {"inertia_start", p.inertia_start},
-              {"inertia_end", p.inertia_end},
-              {"velocity_clamp_fraction", p.velocity_clamp_fraction},
-              {"stall_iterations", p.stall_iterations},
-              {"best_objective_s", s.pso.best_f},
-              {"stop_reason", s.pso.stop_reason}};
-  j["polish"] = {{"algorithm", to_string(s.options.polish.algorithm)},
-                 {"result", s.polish_result},
-                 {"evaluations", s.polish_evaluations},
-                 {"pso_best", evaluation_json(s.pso_best)},
-                 {"gain_s", s.polish_gain_s}};
-  j["seed"] = p.seed;
-  j["threads"] = s.options.threads;
-  j["early_stopping"] = s.options.early_stopping;
-  j["evaluations"] = {{"simulations", s.simulations},
-                      {"stopped_early", s.stopped_early},
-                      {"failed", s.failed},
-                      {"rejected", s.rejected}};
+  add_search_json(j, s);
   const Box b = s.options.bounds.box();
   const auto& vars = families::get(s.options.bounds.family).variables();
   for (std::size_t k = 0; k < vars.size(); ++k) j["bounds"][vars[k].name] = {{"lower", b.lower[k]}, {"upper", b.upper[k]}};
   j["objective"] = to_string(s.options.objective);
   j["objective_formula"] = objective_formula(s.options.objective);
   if (s.multi) j["multi_objective"] = multi_objective_json(s, /*with_archive=*/false);
-  if (s.robust) {
-    const OptimizeSummary::Robust& rb = *s.robust;
-    const UncertaintyOptions& u = s.options.uncertainty;
-    json rj;
-    rj["statistic"] = to_string(s.options.robust.statistic);
-    rj["alpha"] = s.options.robust.alpha;
-    rj["samples"] = rb.scenarios.size();
-    rj["sampling"] = u.scenarios.empty() ? to_string(u.sampling) : "explicit list";
-    rj["seed"] = u.seed;
-    rj["ranges"] = json::object();
-    for (std::size_t k = 0; k < kUncertainNames.size(); ++k)
-      if (u.ranges[k]) rj["ranges"][kUncertainNames[k]] = range_json(k, *u.ranges[k]);
-    rj["optimum"] = robust_stats_json(s.optimum);
-    rj["nominal_optimum"] = evaluation_json(rb.nominal_optimum);
-    rj["nominal_optimum"]["on_search_scenarios"] = robust_stats_json(rb.nominal_optimum_on_sample);
-    const RobustCounts counts = robust_counts(model, s);
-    rj["optimum_impacts_on_joint_housing"] = counts.robust_search_housing;
-    if (!rb.validation.empty()) {
-      const ValidationComparison& c = counts.validation;
-      rj["validation"] = {{"samples", rb.validation.size()},
-                          {"seed", u.validation_seed},
-                          {"robust_optimum", robust_stats_json(rb.robust_on_validation)},
-                          {"nominal_optimum", robust_stats_json(rb.nominal_on_validation)},
-                          {"robust_optimum_impacts_on_joint_housing", counts.robust_validation_housing},
-                          {"nominal_optimum_impacts_on_joint_housing", counts.nominal_validation_housing},
-                          {"both_modelled", c.both_modelled},
-                          {"robust_faster", c.robust_faster},
-                          {"nominal_faster", c.nominal_faster},
-                          {"robust_statistic_no_worse", c.robust_statistic_no_worse}};
-    }
-    if (!rb.rounds.empty()) {
-      rj["samples_auto"] = {{"tolerance", u.auto_tolerance}, {"max_samples", u.auto_max_samples}, {"stop", rb.rounds_stop},
-                            {"rounds", json::array()}};
-      for (const SampleRound& r : rb.rounds)
-        rj["samples_auto"]["rounds"].push_back({{"samples", r.samples}, {"optimum", r.optimum_x}, {"in_sample_s", r.in_sample_s},
-                                                {"validation_s", r.validation_s}, {"agree", r.agree}, {"simulations", r.simulations},
-                                                {"wall_time_s", r.wall_time_s}});
-    }
-    j["robust"] = rj;
-  }
+  if (s.robust) j["robust"] = robust_json(model, s);
   j["wall_time_s"] = s.wall_time_s;
   return j;
-}
-
-std::string optimum_markdown(const Model& model, const OptimizeSummary& s) {
-  std::ostringstream os;
-  const families::Family& family = families::get(s.options.bounds.family);
-  const bool columns = family.own_columns();
-  const auto row = [&](const char* name, const DesignEvaluation& e, const char* paper) {
-    const families::Family& f = families::of(e.design);
-    const std::vector<double> x = f.to_vector(e.design);
-    if (columns) {
-      os << "| " << name << " | ";
-      for (double v : x) os << num(v) << " | ";
-    } else {  // mixed families in one table (the paper's rod beside a point absorber): name = value
-      os << "| " << name << " | " << f.name() << ":";
-      for (std::size_t k = 0; k < x.size(); ++k) os << (k ? ", " : " ") << f.variables()[k].name << " = " << num(x[k]);
-      os << " | ";
-    }
-    if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-      os << to_string(e.status) << ": " << e.reason << " | | | |\n";
-      return;
-    }
-    os << num(e.metrics.attenuation.time_s) << (e.metrics.attenuation.censored ? " (censored)" : "") << " | "
-       << num(e.metrics.residual_deflection_m) << " | " << num(e.metrics.max_abs_beta_rad) << " | " << paper << " |\n";
-  };
-  os << "# Absorber optimum\n\n";
-  os << "Model `" << model.scenario().model << "` ("
-     << (model.scenario().model == "exact" ? "exact kinematics, no small-angle truncation" : "eqs 25-26 as printed") << "). "
-     << scenario_statement(model) << ".\n\n";
-  if (s.interrupted) os << "**The run was interrupted**: this is the best design found so far.\n\n";
-  if (s.nothing_to_attenuate)
-    os << "**Nothing to attenuate**: the uncontrolled endpoint peak (" << num(model.uncontrolled().peak_endpoint_deflection_m)
-       << " m) is already below the threshold (" << num(model.threshold_m()) << " m), so every design has t_a = 0 and no "
-       << "search was run. The absorber " << (s.absorber_engages(model.scenario().absorber.beta0_rad) ? "does" : "does not")
-       << " engage at this amplitude (max |beta| " << num(s.optimum.metrics.max_abs_beta_rad) << " rad from beta0 = "
-       << num(model.scenario().absorber.beta0_rad) << " rad).\n\n";
-  if (columns) {
-    os << "| design |";
-    for (const families::Variable& v : family.variables()) os << " " << v.short_name() << " [" << v.unit << "] |";
-    os << " t_a [s] | residual [m] | " << family.coordinate_label() << " | paper |\n";
-    os << "|---|";
-    for (std::size_t k = 0; k < family.variables().size(); ++k) os << "---|";
-    os << "---|---|---|---|\n";
-  } else {
-    os << "| design | variables | t_a [s] | residual [m] | max abs(beta) [rad] or stroke [m] | paper |\n";
-    os << "|---|---|---|---|---|---|\n";
-  }
-  row("optimum (this run)", s.optimum, "");
-  row("PSO best before polish", s.pso_best, "");
-  row("paper's optimum, same model", s.paper_optimum, "t_a 2.3 s, residual 0.005 m");
-  row("scenario's design", s.scenario_design, "");
-  for (const auto& [tname, e] : s.classical_tunings) {
-    const std::string label = tname == "warburton" ? "Warburton's tuning (impulse), same m and r" : "Den Hartog's tuning (harmonic), same m and r";
-    row(label.c_str(), e, "");
-  }
-  if (!s.other_model.empty()) {
-    const std::string a = "optimum, in model `" + s.other_model + "`", b = "paper's optimum, in model `" + s.other_model + "`";
-    row(a.c_str(), s.optimum_other_model, "");
-    row(b.c_str(), s.paper_optimum_other_model, "");
-  }
-  if (s.optimum.activation) {
-    const ActivationEstimate& a = *s.optimum.activation;
-    if (!a.failure.empty()) {
-      os << "\nActivation estimate: the slow flow failed (" << a.failure << ").\n";
-    } else {
-      os << "\nActivation (slow flow of eqs 25-26 about a2 = 0): the optimum engages above a link amplitude of "
-         << num(a.threshold_m) << " m; the impact gives " << num(a.link_amplitude_m) << " m, so it "
-         << (a.engages ? "engages" : "does NOT engage");
-      if (a.first_exchange_time_s) os << ", first exchange predicted " << num(*a.first_exchange_time_s) << " s after the impact";
-      os << ".\n";
-    }
-  }
-  os << "\nBare arm (no absorber, same scenario): peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
-     << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
-     << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
-  if (s.optimum.status == EvaluationStatus::Exact)
-    os << build_sheet_markdown(build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
-                                                s.options.constraints.max_spring_torque_N_m));
-  if (s.benefit) os << hardware_markdown(*s.benefit, s.modal_convergence ? &*s.modal_convergence : nullptr, s.damping_sensitivity);
-  os << convergence_markdown(s) << cross_check_markdown(s) << "\n";
-  if (!s.beta0_sensitivity.empty() && family.kernel() == families::Kernel::Rod) {
-    os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
-    for (const auto& [b0, e] : s.beta0_sensitivity) {
-      os << " beta0 = " << num(b0) << " rad: ";
-      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected)
-        os << to_string(e.status) << ";";
-      else
-        os << num(e.metrics.attenuation.time_s) << " s" << (e.metrics.attenuation.censored ? " (censored)" : "") << ";";
-    }
-    os << "\n\n";
-  }
-  if (s.multi) {
-    const MultiObjectiveSummary& m = *s.multi;
-    os << "Multi-objective search (MOPSO, swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
-       << s.options.pso.iterations << " iterations, stop: " << s.pso.stop_reason << ", seed " << s.options.pso.seed
-       << ") over";
-    for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : " ") << m.objectives[k];
-    os << ": " << m.archive.size() << " non-dominated designs in the archive ("
-       << std::count(m.feasible.begin(), m.feasible.end(), true) << " feasible), hypervolume " << num(m.hypervolume)
-       << " against the reference point (";
-    for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : "") << num(m.reference[k]);
-    os << "). The optimum above is the front's knee (smallest sum of the objectives normalised to the front's span)";
-    if (m.knee) {
-      os << ":";
-      for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? "," : "") << " " << m.objectives[k] << " = " << num(m.values[*m.knee][k]);
-    } else {
-      os << "; no archive member is feasible, so it is the least violating one";
-    }
-    if (m.polished_ends.empty()) os << "; no polish (the archive is the result)";
-    for (std::size_t k = 0; k < m.polished_ends.size(); ++k) {
-      const FrontEndPolish& p = m.polished_ends[k];
-      os << (k ? "; " : ". The front's ends were polished (") << p.objective << " from " << num(p.start) << " to " << num(p.end) << " in "
-         << p.evaluations << " evaluations, " << p.result << (k + 1 == m.polished_ends.size() ? "; " : "");
-    }
-    if (!m.polished_ends.empty())
-      os << "each with " << to_string(s.options.polish.algorithm)
-         << " on that objective alone, the others held no worse; every polish evaluation was offered to the archive)";
-    os << ". The whole front with exact values is in pareto.csv and pareto.json. "
-       << s.simulations << " simulations (" << s.stopped_early << " stopped early, " << s.failed << " failed, " << s.rejected
-       << " rejected) in " << num(s.wall_time_s) << " s on " << s.options.threads << " thread(s).\n\n";
-  } else {
-  os << "Search: PSO swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
-     << s.options.pso.iterations << " iterations (stop: " << s.pso.stop_reason << "), seed " << s.options.pso.seed
-     << "; polish " << to_string(s.options.polish.algorithm) << " (" << s.polish_result << ", " << s.polish_evaluations
-     << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
-     << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
-     << s.options.threads << " thread(s).\n\n";
-  }
-  if (!s.active_bounds.empty()) {
-    os << "Active bounds: ";
-    for (std::size_t i = 0; i < s.active_bounds.size(); ++i) {
-      const ActiveBound& a = s.active_bounds[i];
-      os << (i ? "; " : "") << a.variable << " at its " << (a.upper ? "upper" : "lower") << " bound " << num(a.bound);
-      if (a.inward.status == EvaluationStatus::Exact)
-        os << " (one step of " << num(a.step) << " inward changes t_a by " << num(a.attenuation_time_change_s) << " s)";
-      else
-        os << " (the step inward " << to_string(a.inward.status) << ": " << a.inward.reason << ")";
-    }
-    int held = 0;
-    for (const ActiveBound& a : s.active_bounds) held += a.objective_change > 0.0 ? 1 : 0;
-    os << ". " << held << " of " << s.active_bounds.size()
-       << " would improve beyond the box (moving inward makes the objective worse): for those the box, not the physics, "
-          "fixes the optimum; widen it to learn where the physics would put them.\n\n";
-  }
-  if (s.robust) {
-    const OptimizeSummary::Robust& rb = *s.robust;
-    const std::string stat = to_string(s.options.robust.statistic) +
-                             (s.options.robust.statistic == RobustStatistic::Cvar ? " " + num(s.options.robust.alpha) : std::string());
-    os << "Robust design: the search minimised the " << stat << " of the objective over " << rb.scenarios.size()
-       << " scenarios (scenarios.csv; the same for every design). The table compares the robust optimum with the nominal "
-          "search's optimum (same settings, the nominal scenario only)";
-    os << (rb.validation.empty() ? ".\n\n" : ", on the search's scenarios and on a fresh validation sample of " +
-                                                  std::to_string(rb.validation.size()) + " (validation.csv, not used in the search).\n\n");
-    const RobustCounts counts = robust_counts(model, s);
-    os << "| design | sample | " << stat << " [s] | median [s] | mean [s] | worst [s] | spread [s] | censored | not modelled |\n"
-          "|---|---|---|---|---|---|---|---|---|\n";
-    auto line = [&](const char* name, const char* sample, const DesignEvaluation& e) {
-      if (!e.robust) return;
-      const RobustStats& r = *e.robust;
-      const auto modelled = static_cast<double>(r.values.size()) - r.failed();
-      os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.median) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
-         << num(r.spread) << " | " << r.censored << " (" << num(modelled > 0 ? 100.0 * r.censored / modelled : 0.0) << " %) | " << r.failed() << " |\n";
-    };
-    line("robust optimum", "search", s.optimum);
-    line("nominal optimum", "search", rb.nominal_optimum_on_sample);
-    if (!rb.validation.empty()) {
-      line("robust optimum", "validation", rb.robust_on_validation);
-      line("nominal optimum", "validation", rb.nominal_on_validation);
-    }
-    if (!rb.validation.empty() && rb.robust_on_validation.robust && rb.nominal_on_validation.robust && s.optimum.robust) {
-      const ValidationComparison& c = counts.validation;
-      const double rv = rb.robust_on_validation.robust->statistic, nv = rb.nominal_on_validation.robust->statistic;
-      os << "\nOut of sample: on the validation sample the robust optimum's " << stat << " is " << num(rv) << " s against the nominal optimum's "
-         << num(nv) << " s, so "
-         << (c.robust_statistic_no_worse ? "the robust optimum is the better of the two there"
-                                         : "the robust optimum is WORSE there: its advantage on the search's scenarios does not hold on fresh impacts")
-         << ".";
-      const RobustStats &ra = *rb.robust_on_validation.robust, &na = *rb.nominal_on_validation.robust;
-      if (ra.failed() > 0 || na.failed() > 0)  // the two statistics are then over different impacts: said, not hidden
-        os << " The robust optimum's " << stat << " is over the " << ra.values.size() - static_cast<std::size_t>(ra.failed())
-           << " validation impacts it could be modelled in, the nominal optimum's over " << na.values.size() - static_cast<std::size_t>(na.failed()) << ".";
-      os << " Of the " << c.both_modelled << " validation impacts both modelled, the robust optimum is faster in " << c.robust_faster
-         << " and the nominal optimum in " << c.nominal_faster << ". The robust optimum's " << stat << " on its search sample is "
-         << num(s.optimum.robust->statistic) << " s and " << num(rv) << " s on the validation sample";
-      if (rv > 0.0) os << " (ratio " << num(s.optimum.robust->statistic / rv) << ")";
-      os << ".\n";
-    }
-    if (!rb.rounds.empty()) {
-      os << "\nSample size by validation (samples \"auto\"): the search ran with K doubling until the optimum's " << stat
-         << " on the validation sample and on its search sample agreed within " << num(100.0 * s.options.uncertainty.auto_tolerance)
-         << " % of the former.\n\n| K | optimum | in sample [s] | validation [s] | agree | simulations |\n|---|---|---|---|---|---|\n";
-      for (const SampleRound& r : rb.rounds) {
-        os << "| " << r.samples << " | ";
-        for (std::size_t i = 0; i < r.optimum_x.size(); ++i) os << (i ? ", " : "") << num(r.optimum_x[i]);
-        os << " | " << num(r.in_sample_s) << " | " << num(r.validation_s) << " | " << (r.agree ? "yes" : "no") << " | " << r.simulations << " |\n";
-      }
-      os << "\nStopped: " << rb.rounds_stop << ".\n";
-    }
-    os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
-       << " s. An impact within the rod's joint footprint (|x_P - r| < b2 / 2) is simulated: the object strikes the joint housing, "
-          "fixed to the beam, and the impulse enters the beam at that point with the rod moving with its joint (impacts on "
-          "the robust optimum's housing: "
-       << counts.robust_search_housing << " of the search's " << rb.scenarios.size();
-    if (!rb.validation.empty())
-      os << ", " << counts.robust_validation_housing << " of the validation's " << rb.validation.size()
-         << "; on the nominal optimum's: " << counts.nominal_validation_housing << " of the validation's";
-    os << "). A run that cannot be modelled (a failed integration, or a rejection in that scenario) is outside every statistic "
-          "and counted under not modelled; for the search's ranking such a design stands below every design modelled in all "
-          "its scenarios. The optimum's metrics above are those of its worst scenario.\n\n";
-  }
-  if (s.local_robustness) os << "Local robustness: " << local_robustness_sentence(*s.local_robustness, s.options.bounds.family) << "\n\n";
-  for (const Scan1D& sc : s.scans) {
-    if (!sc.fine) continue;
-    const auto jump = nearest_jump(sc);
-    os << "Scan of " << sc.name << " over [" << num(sc.x.front()) << ", " << num(sc.x.back()) << "]: "
-       << (jump ? "the nearest jump of t_a (" + num(jump->size_s) + " s) is " + num(jump->distance) + " from the optimum, at " + num(jump->at)
-                : std::string("no jump of t_a"))
-       << ".\n";
-  }
-  if (!s.scans.empty()) os << "\n";
-  os << "Objective: " << objective_formula(s.options.objective) << ". The optimum's three measures: t_a "
-     << num(s.optimum.metrics.attenuation.time_s) << " s, envelope t_a " << num(s.optimum.metrics.envelope_attenuation.time_s)
-     << " s, decay integral " << num(s.optimum.metrics.decay_integral_m2_s) << " m^2 s.\n\n";
-  if (!s.multi) os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
-     << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
-  return os.str();
 }
 
 }  // namespace absorber

@@ -75,28 +75,30 @@ const char* evaluation_phase(const OptimizeSummary& s, long i) {
   return i < s.pso.evaluations ? search : "polish";
 }
 
-}  // namespace
-
-void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
-  ensure_directory(dir);
-  const std::filesystem::path d(dir);
-  // The family's variables, as CSV columns and as values.
-  const families::Family& family = families::get(s.options.bounds.family);
-  const auto& vars = family.variables();
-  std::string columns;
-  for (const families::Variable& v : vars) {
-    if (!columns.empty()) columns += ',';
-    columns += v.name;
-  }
-  auto values = [&](const AbsorberDesign& design) {
+// The family's variables as CSV columns (their names) and a design's values under them.
+struct VariableColumns {
+  std::string header;
+  std::string values(const AbsorberDesign& design) const {
     std::string out;
     for (double v : families::of(design).to_vector(design)) {
       if (!out.empty()) out += ',';
       out += num(v);
     }
     return out;
-  };
-  const std::string coordinate = family.coordinate_objective();
+  }
+};
+
+VariableColumns variable_columns(const families::Family& family) {
+  VariableColumns c;
+  for (const families::Variable& v : family.variables()) {
+    if (!c.header.empty()) c.header += ',';
+    c.header += v.name;
+  }
+  return c;
+}
+
+// history.csv: the best and mean per iteration, or the archive's hypervolume per iteration.
+void write_history_csv(const std::filesystem::path& d, const OptimizeSummary& s) {
   write_file_atomically((d / "history.csv").string(), [&](std::ostream& o) {
     if (s.multi) {  // the multi-objective search: the archive's hypervolume per iteration
       o << "iteration,archive_size,feasible_in_archive,hypervolume,inertia_weight\n";
@@ -107,93 +109,109 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
     o << "iteration,best_objective_s,mean_objective_s,inertia_weight\n";
     for (const auto& h : s.pso.history) o << h.iteration << "," << num(h.best) << "," << num(h.mean) << "," << num(h.inertia) << "\n";
   });
+}
+
+// One row of evaluations.csv after its index and phase: the variables, the status, the metrics,
+// the activation estimate, the smooth measures and violations, a robust search's statistics.
+void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableColumns& columns, std::size_t i) {
+  const auto& e = s.evaluations[i];
+  o << i << "," << evaluation_phase(s, static_cast<long>(i)) << "," << columns.values(e.design) << ","
+    << to_string(e.status) << "," << num(e.objective) << ",";
+  if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
+    std::string why = e.reason;
+    for (char& c : why)
+      if (c == ',' || c == '"' || c == '\n') c = ';';
+    o << ",,,,,,\"" << why << "\"";
+  } else {
+    const Metrics& m = e.metrics;
+    o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
+      << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
+  }
+  // The slow flow's activation estimate of every design (issue 3), none for a rejected one.
+  if (!e.activation) {
+    o << ",,";
+  } else {
+    const ActivationEstimate& a = *e.activation;
+    if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0);
+    else o << ",,";  // the estimate failed (optimum.json says why for the optimum)
+  }
+  // The smooth measures (issue 18), none for a failed or rejected design.
+  if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
+    o << ",,,,,,,";
+  } else {
+    const Metrics& m = e.metrics;
+    const ConstraintViolations& v = e.violations;
+    o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
+      << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
+      << num(v.mass) << "," << num(v.fit);
+  }
+  // A robust search's statistics over the K scenarios (issue 16); a failed run is in them as
+  // its failed objective, and counted.
+  if (s.robust) {
+    if (e.robust)
+      o << "," << num(e.robust->statistic) << "," << num(e.robust->mean) << "," << num(e.robust->worst) << ","
+        << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed();
+    else
+      o << ",,,,,,";
+  }
+}
+
+// evaluations.csv: every design evaluated, in order.
+void write_evaluations_csv(const std::filesystem::path& d, const OptimizeSummary& s, const VariableColumns& columns,
+                           const std::string& coordinate) {
   write_file_atomically((d / "evaluations.csv").string(), [&](std::ostream& o) {
-    o << "index,phase," << columns << ",status,objective_s,attenuation_time_s,censored,"
+    o << "index,phase," << columns.header << ",status,objective_s,attenuation_time_s,censored,"
          "residual_deflection_m,residual_exact,peak_endpoint_deflection_m,"
       << coordinate
       << ",reason,activation_threshold_m,engages,envelope_attenuation_time_s,envelope_censored,decay_integral_m2_s,"
          "feasible,violation_beta,violation_torque,violation_mass,violation_fit"
       << (s.robust ? ",robust_statistic_s,robust_mean_s,robust_worst_s,robust_spread_s,robust_censored,robust_failed" : "") << "\n";
     for (std::size_t i = 0; i < s.evaluations.size(); ++i) {
-      const auto& e = s.evaluations[i];
-      o << i << "," << evaluation_phase(s, static_cast<long>(i)) << "," << values(e.design) << ","
-        << to_string(e.status) << "," << num(e.objective) << ",";
-      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-        std::string why = e.reason;
-        for (char& c : why)
-          if (c == ',' || c == '"' || c == '\n') c = ';';
-        o << ",,,,,,\"" << why << "\"";
-      } else {
-        const Metrics& m = e.metrics;
-        o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
-          << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
-      }
-      // The slow flow's activation estimate of every design (issue 3), none for a rejected one.
-      if (!e.activation) {
-        o << ",,";
-      } else {
-        const ActivationEstimate& a = *e.activation;
-        if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0);
-        else o << ",,";  // the estimate failed (optimum.json says why for the optimum)
-      }
-      // The smooth measures (issue 18), none for a failed or rejected design.
-      if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
-        o << ",,,,,,,";
-      } else {
-        const Metrics& m = e.metrics;
-        const ConstraintViolations& v = e.violations;
-        o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
-          << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
-          << num(v.mass) << "," << num(v.fit);
-      }
-      // A robust search's statistics over the K scenarios (issue 16); a failed run is in them as
-      // its failed objective, and counted.
-      if (s.robust) {
-        if (e.robust)
-          o << "," << num(e.robust->statistic) << "," << num(e.robust->mean) << "," << num(e.robust->worst) << ","
-            << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed();
-        else
-          o << ",,,,,,";
-      }
+      evaluation_row(o, s, columns, i);
       o << "\n";
     }
   });
+}
+
+// pareto.csv: the two fronts (t_a against the mass and the residual), or the multi-objective archive.
+void write_pareto_csv(const std::filesystem::path& d, const OptimizeSummary& s, const families::Family& family,
+                      const VariableColumns& columns, const std::string& coordinate) {
+  const auto& vars = family.variables();
   write_file_atomically((d / "pareto.csv").string(), [&](std::ostream& o) {
     if (s.multi) {  // the archive: its objectives, then the measures every front shows
       const MultiObjectiveSummary& m = *s.multi;
-      o << "evaluation," << columns;
+      o << "evaluation," << columns.header;
       for (const auto& n : m.objectives) o << ",objective_" << n;
       o << ",attenuation_time_s,residual_deflection_m," << coordinate << ",feasible,knee\n";
       for (std::size_t a = 0; a < m.archive.size(); ++a) {
         const DesignEvaluation& e = s.evaluations[m.archive[a]];
-        o << m.archive[a] << "," << values(e.design);
+        o << m.archive[a] << "," << columns.values(e.design);
         for (double v : m.values[a]) o << "," << num(v);
         o << "," << num(e.metrics.attenuation.time_s) << "," << num(e.metrics.residual_deflection_m) << ","
           << num(e.metrics.max_abs_beta_rad) << "," << (m.feasible[a] ? 1 : 0) << "," << (m.knee && *m.knee == a ? 1 : 0) << "\n";
       }
       return;
     }
-    o << "front,evaluation," << columns << ",objective_s," << vars.front().short_name() + "_or_residual" << ",knee\n";
+    o << "front,evaluation," << columns.header << ",objective_s," << vars.front().short_name() + "_or_residual" << ",knee\n";
     auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
       for (const auto& p : f) {
         const auto& e = s.evaluations[p.evaluation];
-        o << name << "," << p.evaluation << "," << values(e.design) << "," << num(p.objective_s) << "," << num(p.other) << ","
+        o << name << "," << p.evaluation << "," << columns.values(e.design) << "," << num(p.objective_s) << "," << num(p.other) << ","
           << (p.knee ? 1 : 0) << "\n";
       }
     };
     rows("ta_vs_m3", s.pareto_mass);
     rows("ta_vs_residual", s.pareto_residual);
   });
-  write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
-    json pj{{"ta_vs_m3", front_json(s, s.pareto_mass, family.mass_objective())},
-            {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}};
-    if (s.multi) pj["multi_objective"] = multi_objective_json(s, /*with_archive=*/true);
-    o << pj.dump(2) << "\n";
-  });
-  // The last PSO batch (the final swarm), for the report's parallel-coordinates figure; each
-  // variable also as its fraction of the box.
+}
+
+// final_swarm.csv: the last PSO batch (the final swarm), for the report's parallel-coordinates
+// figure; each variable also as its fraction of the box.
+void write_final_swarm_csv(const std::filesystem::path& d, const OptimizeSummary& s, const families::Family& family,
+                           const VariableColumns& columns) {
+  const auto& vars = family.variables();
   write_file_atomically((d / "final_swarm.csv").string(), [&](std::ostream& o) {
-    o << columns << ",objective_s,status";
+    o << columns.header << ",objective_s,status";
     for (const families::Variable& v : vars) o << "," << (family.own_columns() ? v.short_name() : v.name) << "_frac";
     o << "\n";
     const Box b = s.options.bounds.box();
@@ -214,8 +232,10 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       o << "\n";
     }
   });
-  if (!s.scans.empty()) write_scans_csv((d / "scans.csv").string(), s.scans, model);
-  if (!s.restarts.empty()) write_restarts_csv((d / "restarts.csv").string(), s);
+}
+
+// beta0_sensitivity.csv: the optimum's t_a at other initial absorber angles.
+void write_beta0_csv(const std::filesystem::path& d, const OptimizeSummary& s) {
   write_file_atomically((d / "beta0_sensitivity.csv").string(), [&](std::ostream& o) {
     o << "beta0_rad,attenuation_time_s,censored,status\n";
     // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.
@@ -227,6 +247,29 @@ void write_optimizer_reports(const std::string& dir, const Model& model, const O
       o << "," << to_string(e.status) << "\n";
     }
   });
+}
+
+}  // namespace
+
+void write_optimizer_reports(const std::string& dir, const Model& model, const OptimizeSummary& s) {
+  ensure_directory(dir);
+  const std::filesystem::path d(dir);
+  const families::Family& family = families::get(s.options.bounds.family);
+  const VariableColumns columns = variable_columns(family);
+  const std::string coordinate = family.coordinate_objective();
+  write_history_csv(d, s);
+  write_evaluations_csv(d, s, columns, coordinate);
+  write_pareto_csv(d, s, family, columns, coordinate);
+  write_file_atomically((d / "pareto.json").string(), [&](std::ostream& o) {
+    json pj{{"ta_vs_m3", front_json(s, s.pareto_mass, family.mass_objective())},
+            {"ta_vs_residual", front_json(s, s.pareto_residual, "residual_deflection_m")}};
+    if (s.multi) pj["multi_objective"] = multi_objective_json(s, /*with_archive=*/true);
+    o << pj.dump(2) << "\n";
+  });
+  write_final_swarm_csv(d, s, family, columns);
+  if (!s.scans.empty()) write_scans_csv((d / "scans.csv").string(), s.scans, model);
+  if (!s.restarts.empty()) write_restarts_csv((d / "restarts.csv").string(), s);
+  write_beta0_csv(d, s);
   if (s.robust) write_robust_files(d, s);
   write_file_atomically((d / "optimum.md").string(), [&](std::ostream& o) { o << optimum_markdown(model, s); });
   // Last: optimum.json's presence means the set is complete.

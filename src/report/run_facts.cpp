@@ -7,6 +7,8 @@
 #include "absorber/core/error.hpp"
 #include "report/html.hpp"
 
+#include "model/families/family.hpp"
+
 namespace absorber::detail {
 
 namespace fs = std::filesystem;
@@ -56,8 +58,10 @@ RunFacts run_facts(const fs::path& d) {
     f.point_absorber = f.optimum.contains("family");
   } else if (fs::exists(d / "summary.json")) {
     f.summary = read_json(d / "summary.json");
-    f.point_absorber = f.summary.contains("family") && f.summary.at("family").is_string() &&
-                       f.summary.at("family").get<std::string>() != "rod-2to1";
+    // A family this build does not know counts as a point absorber (no rod angle to report).
+    const families::Family* fam =
+        f.summary.contains("family") && f.summary.at("family").is_string() ? families::find(f.summary.at("family").get<std::string>()) : nullptr;
+    f.point_absorber = f.summary.contains("family") && f.summary.at("family").is_string() && (!fam || fam->kernel() != families::Kernel::Rod);
     f.model = f.summary.at("model").get<std::string>();
     f.scenario_statement = f.summary.at("scenario").at("statement").get<std::string>();
     f.threshold_m = f.summary.at("threshold_m").get<double>();

@@ -183,43 +183,19 @@ void parse_uncertainty(detail::ObjectReader& r, const Scenario& nominal, Optimiz
 
 namespace {
 
-// "variables": the family's four ranges (lower == upper: a fixed variable), r within link 2.
+// "variables": a range per variable of the family (lower == upper: a fixed variable), read by the
+// family (its read_box: the ranges' rules, then its own on the box, e.g. where r_m may reach).
 void parse_variables(detail::ObjectReader& r, const Scenario& sc, DesignBounds& bounds) {
-  using detail::ObjectReader;
-  const AbsorberFamily family = bounds.family;
-  const auto& names = variable_names(family);
+  const families::Family& family = families::get(bounds.family);
   const auto* vars = r.get("variables");
-  if (!vars)
-    throw InputError("/variables", "missing",
-                     std::string("the bounds of ") + names[0] + ", " + names[1] + ", " + names[2] + " and " + names[3] +
-                         " are required (family " + to_string(family) + ")");
-  ObjectReader vr(*vars, "/variables");
-  VariableRange* ranges[4] = {&bounds.m3_kg, &bounds.c2_N_m_s_per_rad, &bounds.rc3_m, &bounds.r_m};
-  if (family != AbsorberFamily::Rod2to1)
-    for (int k = 0; k < 4; ++k) ranges[k] = &bounds.point[static_cast<std::size_t>(k)];
-  for (int k = 0; k < 4; ++k) {
-    const std::string name = names[k];
-    const auto* v = vr.get(name);
-    if (!v) throw InputError("/variables/" + name, "missing", "a range {\"lower\": ..., \"upper\": ...} is required");
-    ObjectReader rr(*v, "/variables/" + name);
-    const bool can_be_zero = name == "c2_N_m_s_per_rad" || name == "damping_ratio" || name == "c_N_s_per_m";
-    auto ok = [&](double x) { return can_be_zero ? x >= 0.0 : x > 0.0; };
-    const std::string rule = can_be_zero ? "must be >= 0" : "must be > 0";
-    if (!rr.has("lower")) throw InputError("/variables/" + name + "/lower", "missing", "a value is required");
-    if (!rr.has("upper")) throw InputError("/variables/" + name + "/upper", "missing", "a value is required");
-    rr.number("lower", ranges[k]->lower, ok, rule);
-    rr.number("upper", ranges[k]->upper, ok, rule);
-    rr.finish();
-    if (!(ranges[k]->lower <= ranges[k]->upper))  // equal: a fixed variable, held at its value
-      throw InputError("/variables/" + name, v->dump(), "lower must be <= upper (equal: a fixed variable)");
+  if (!vars) {
+    const auto& vs = family.variables();
+    std::string names;
+    for (std::size_t k = 0; k < vs.size(); ++k) names += (k == 0 ? "" : k + 1 == vs.size() ? " and " : ", ") + vs[k].name;
+    throw InputError("/variables", "missing", "the bounds of " + names + " are required (family " + family.name() + ")");
   }
-  vr.finish();
-  if (family == AbsorberFamily::Rod2to1 && !(bounds.r_m.upper < sc.arm.l2_m))
-    throw InputError("/variables/r_m/upper", detail::show(bounds.r_m.upper),
-                     "must be < l2_m = " + detail::show(sc.arm.l2_m) + " (the joint must be on link 2)");
-  if (family != AbsorberFamily::Rod2to1 && !(bounds.point[1].upper <= sc.arm.l2_m))
-    throw InputError("/variables/r_m/upper", detail::show(bounds.point[1].upper),
-                     "must be <= l2_m = " + detail::show(sc.arm.l2_m) + " (the mass must be on link 2)");
+  bounds.ranges.clear();
+  for (const families::Range& x : family.read_box(*vars, sc)) bounds.ranges.push_back({x.lower, x.upper});
 }
 
 // "pso" and "polish": the swarm's and the polish's settings, by the rules of search_rules.hpp.
@@ -339,6 +315,14 @@ Scenario bounds_scenario(const nlohmann::json& b) {
       throw InputError("/family", b.at("family").dump(), e.rule());
     throw;
   }
+}
+
+nlohmann::json variables_json(const DesignBounds& bounds) {
+  const auto& names = variable_names(bounds.family);
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t k = 0; k < names.size() && k < bounds.ranges.size(); ++k)
+    j[names[k]] = {{"lower", bounds.ranges[k].lower}, {"upper", bounds.ranges[k].upper}};
+  return j;
 }
 
 OptimizeProblem read_bounds_file(const std::string& path) { return parse_bounds(read_json_file(path)); }

@@ -8,6 +8,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/paper.hpp"
+#include "model/families/family.hpp"
 
 namespace absorber::detail {
 
@@ -89,19 +90,14 @@ void Optimization::evaluate_in_other_model() {
   }
 }
 
-// A TMD optimum beside the classical tunings at its own mass and position.
+// The optimum beside its family's classical tunings at its own mass and position (the TMD's).
 void Optimization::evaluate_classical_tunings() {
-  if (options_.bounds.family != AbsorberFamily::Tmd || !s_.optimum.design.point.r_m) return;
-  const PointAbsorberConstants k = point_absorber_constants(model_, s_.optimum.design);
+  const auto refs = families::get(options_.bounds.family).reference_tunings(model_, s_.optimum.design);
+  if (refs.empty()) return;
   std::vector<AbsorberDesign> ds;
-  for (const TmdTuning& t : {k.warburton, k.den_hartog}) {
-    AbsorberDesign d = s_.optimum.design;
-    d.point.frequency_ratio = t.frequency_ratio;
-    d.point.damping_ratio = t.damping_ratio;
-    ds.push_back(d);
-  }
+  for (const auto& r : refs) ds.push_back(r.second);
   const auto r = rerun(*eval_->nominal, ds);
-  s_.classical_tunings = {{"warburton", r[0]}, {"den-hartog", r[1]}};
+  for (std::size_t i = 0; i < refs.size(); ++i) s_.classical_tunings.emplace_back(refs[i].first, r[i]);
 }
 
 // The optimum at beta0 / 10 and beta0 * 10 (same impact speed); the rod's alone (a point
@@ -144,8 +140,7 @@ void Optimization::find_active_bounds() {
   const auto& names = variable_names(options_.bounds.family);
   const std::vector<double> x = design_vector(s_.optimum.design);
   std::vector<AbsorberDesign> inside;
-  for (int k = 0; k < 4; ++k) {
-    const auto K = static_cast<std::size_t>(k);
+  for (std::size_t K = 0; K < x.size(); ++K) {
     const double lo = box.lower[K], hi = box.upper[K], range = hi - lo;
     if (!(range > 0.0)) continue;  // a fixed variable: at its value by the designer's choice, not a bound
     for (bool upper : {false, true}) {

@@ -50,10 +50,8 @@ std::optional<double> tighter(std::optional<double> a, std::optional<double> b) 
 OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const ComparisonOptions& o, std::optional<double> limit) {
   OptimizeOptions opt = p.options;
   const VariableRange pin{mass_kg, mass_kg * (1.0 + 1e-9)};
-  // DesignBounds keeps the rod's ranges by name and a point family's in an array (its box()):
-  // the first variable is the added mass in both layouts.
-  if (opt.bounds.family == AbsorberFamily::Rod2to1) opt.bounds.m3_kg = pin;
-  else opt.bounds.point[0] = pin;
+  // The first of a family's variables is always its added mass (DesignBounds::ranges).
+  opt.bounds.ranges[0] = pin;
   opt.threads = o.threads;
   opt.companion_runs = false;
   if (o.pso_iterations) opt.pso.iterations = *o.pso_iterations;

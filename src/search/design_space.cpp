@@ -3,36 +3,25 @@
 
 #include <deque>
 #include <mutex>
+#include <stdexcept>
 
 #include "absorber/model/paper.hpp"
 #include "model/families/family.hpp"
 
 namespace absorber {
 
-const std::array<const char*, 4>& variable_names(AbsorberFamily family) {
-  static const std::array<const char*, 4> rod{"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
-  static const std::array<const char*, 4> tmd{"m_kg", "r_m", "frequency_ratio", "damping_ratio"};
-  static const std::array<const char*, 4> nes{"m_kg", "r_m", "k3_N_per_m3", "c_N_s_per_m"};
-  switch (family) {
-    case AbsorberFamily::Tmd: return tmd;
-    case AbsorberFamily::Nes: return nes;
-    case AbsorberFamily::Rod2to1: return rod;
-  }
-  // A family added through the registry (four variables: DesignBounds' limit): its own names,
-  // which live as long as the family does. A deque: the references handed out stay valid.
-  static std::deque<std::array<const char*, 4>> added;
+const std::vector<const char*>& variable_names(AbsorberFamily family) {
+  // The family's own names (they live as long as the family, i.e. the program), cached per id
+  // so that the references handed out stay valid; a deque: growing it moves no element.
+  static std::deque<std::vector<const char*>> cache;
   static std::mutex guard;
   const std::lock_guard<std::mutex> lock(guard);
-  const auto k = static_cast<std::size_t>(family) - 3;
-  const auto& all = families::all();
-  while (added.size() <= k) {
-    const std::size_t id = added.size() + 3;
-    std::array<const char*, 4> names = rod;
-    if (id < all.size() && all[id]->variables().size() == 4)
-      for (std::size_t i = 0; i < 4; ++i) names[i] = all[id]->variables()[i].name.c_str();
-    added.push_back(names);
-  }
-  return added[k];
+  const auto k = static_cast<std::size_t>(family);
+  const families::Family& f = families::get(family);  // std::out_of_range for an unknown id
+  while (cache.size() <= k) cache.emplace_back();
+  if (cache[k].empty())
+    for (const families::Variable& v : f.variables()) cache[k].push_back(v.name.c_str());
+  return cache[k];
 }
 
 const char* variable_unit(const std::string& name) {
@@ -44,12 +33,32 @@ const char* variable_unit(const std::string& name) {
   return "1";
 }
 
+DesignBounds DesignBounds::defaults(AbsorberFamily family) {
+  DesignBounds b;
+  b.family = family;
+  b.ranges.clear();
+  for (const families::Range& r : families::get(family).default_box()) b.ranges.push_back({r.lower, r.upper});
+  return b;
+}
+
+const VariableRange& DesignBounds::range(const std::string& name) const {
+  const auto& names = variable_names(family);
+  for (std::size_t k = 0; k < names.size() && k < ranges.size(); ++k)
+    if (name == names[k]) return ranges[k];
+  throw std::invalid_argument("DesignBounds::range: the family " + to_string(family) + " has no variable " + name);
+}
+
+VariableRange& DesignBounds::range(const std::string& name) {
+  return const_cast<VariableRange&>(static_cast<const DesignBounds&>(*this).range(name));
+}
+
 Box DesignBounds::box() const {
-  if (family != AbsorberFamily::Rod2to1)
-    return {{point[0].lower, point[1].lower, point[2].lower, point[3].lower},
-            {point[0].upper, point[1].upper, point[2].upper, point[3].upper}};
-  return {{m3_kg.lower, c2_N_m_s_per_rad.lower, rc3_m.lower, r_m.lower},
-          {m3_kg.upper, c2_N_m_s_per_rad.upper, rc3_m.upper, r_m.upper}};
+  Box b;
+  for (const VariableRange& r : ranges) {
+    b.lower.push_back(r.lower);
+    b.upper.push_back(r.upper);
+  }
+  return b;
 }
 
 // Design <-> vector and the resolved constants are the family's (src/model/families/).

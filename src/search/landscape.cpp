@@ -82,8 +82,9 @@ std::vector<Scan1D> scans_through(const Model& model, const DesignBounds& bounds
   const auto& names = variable_names(bounds.family);
   std::vector<Scan1D> scans;
   std::vector<std::vector<double>> xs;
+  const int n_vars = static_cast<int>(c.size());
   for (int fine = 0; fine < 2; ++fine)
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < n_vars; ++k) {
       Scan1D s;
       s.variable = k;
       s.name = names[static_cast<std::size_t>(k)];
@@ -112,19 +113,22 @@ std::vector<Scan1D> scans_through(const Model& model, const DesignBounds& bounds
 LocalRobustness local_robustness(const Model& model, const DesignBounds& bounds, const AbsorberDesign& center,
                                  const LandscapeOptions& o) {
   const std::vector<double> c = design_vector(center);
-  double h[4];
-  for (int k = 0; k < 4; ++k) h[k] = local_step(bounds.family, k, c[static_cast<std::size_t>(k)]);
+  // The design, its 2n axis neighbours and its 2^n corners (n variables: 4 for the built-in families).
+  const int n_vars = static_cast<int>(c.size());
+  std::vector<double> h(c.size());
+  for (int k = 0; k < n_vars; ++k) h[static_cast<std::size_t>(k)] = local_step(bounds.family, k, c[static_cast<std::size_t>(k)]);
   std::vector<std::vector<double>> xs;
   xs.push_back(c);  // the design itself, run the same way
-  for (int k = 0; k < 4; ++k)
+  for (int k = 0; k < n_vars; ++k)
     for (double sgn : {-1.0, 1.0}) {
       std::vector<double> x = c;
-      x[static_cast<std::size_t>(k)] += sgn * h[k];
+      x[static_cast<std::size_t>(k)] += sgn * h[static_cast<std::size_t>(k)];
       xs.push_back(x);
     }
-  for (int corner = 0; corner < 16; ++corner) {
+  for (int corner = 0; corner < (1 << n_vars); ++corner) {
     std::vector<double> x = c;
-    for (int k = 0; k < 4; ++k) x[static_cast<std::size_t>(k)] += ((corner >> k) & 1 ? 1.0 : -1.0) * h[k];
+    for (int k = 0; k < n_vars; ++k)
+      x[static_cast<std::size_t>(k)] += ((corner >> k) & 1 ? 1.0 : -1.0) * h[static_cast<std::size_t>(k)];
     xs.push_back(x);
   }
   std::vector<DesignEvaluation> e = evaluate_all(model, bounds, xs, o);

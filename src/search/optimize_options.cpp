@@ -41,17 +41,16 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (const double n = static_cast<double>(restarts) * pso.swarm_size * (static_cast<double>(pso.iterations) + 1.0); n > kMaxEvaluations)
     return bad("restarts x pso.swarm_size x (pso.iterations + 1)", detail::show(n),
                "must be <= " + detail::show(kMaxEvaluations) + " (every evaluation is kept for the reports)");
-  // The search's design space is four variables wide (DesignBounds): a family added at run time with
-  // another count cannot be searched yet, and is refused rather than read under another's names.
-  if (families::get(bounds.family).variables().size() != 4)
-    return bad("bounds.family", families::get(bounds.family).name(),
-               "absorber-opt searches families of four variables; this one has " +
-                   std::to_string(families::get(bounds.family).variables().size()));
+  // One range per variable of the family, in its order (DesignBounds::ranges).
+  const families::Family& family = families::get(bounds.family);
+  if (bounds.ranges.size() != family.variables().size())
+    return bad("bounds.ranges", std::to_string(bounds.ranges.size()) + " ranges",
+               "one per variable of the family " + family.name() + ": " + std::to_string(family.variables().size()));
   const Box b = bounds.box();
   std::size_t free = 0;
-  for (std::size_t j = 0; j < 4; ++j) {
+  for (std::size_t j = 0; j < b.dim(); ++j) {
     if (!std::isfinite(b.lower[j]) || !std::isfinite(b.upper[j]) || !(b.lower[j] <= b.upper[j]))
-      return bad(std::string("bounds.") + variable_names(bounds.family)[j], detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
+      return bad("bounds." + family.variables()[j].name, detail::show(b.lower[j]) + ".." + detail::show(b.upper[j]),
                  "must be finite with lower <= upper (equal: a fixed variable)");
     if (b.lower[j] < b.upper[j]) ++free;
   }

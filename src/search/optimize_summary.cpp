@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "model/families/family.hpp"
+
 namespace absorber {
 
 bool OptimizeSummary::absorber_engages(double beta0_rad) const {
@@ -20,21 +22,21 @@ std::string OptimizeSummary::BriefReport() const {
        << " rad).\n";
   }
   const auto& d = optimum.design;
-  if (d.is_rod()) {
-    os << "optimum: m3 = " << d.m3_kg << " kg, c2 = " << d.c2_N_m_s_per_rad << " N m s/rad, rc3 = " << d.rc3_m
-       << " m, r = " << d.r_m << " m\n";
+  const families::Family& family = families::of(d);
+  const std::vector<double> x = design_vector(d);
+  const auto& vars = family.variables();
+  if (family.own_columns()) {  // the rod's layout: each variable under its symbol, with its unit
+    os << "optimum:";
+    for (std::size_t k = 0; k < vars.size(); ++k) os << (k ? ", " : " ") << vars[k].short_name() << " = " << x[k] << " " << vars[k].unit;
   } else {
-    const auto& names = variable_names(d.family);
-    const std::vector<double> x = design_vector(d);
-    os << "optimum (" << to_string(d.family) << "):";
-    for (int k = 0; k < 4; ++k) os << (k ? ", " : " ") << names[k] << " = " << x[k];
-    os << "\n";
+    os << "optimum (" << family.name() << "):";
+    for (std::size_t k = 0; k < vars.size(); ++k) os << (k ? ", " : " ") << vars[k].name << " = " << x[k];
   }
+  os << "\n";
   os << "  t_a = " << optimum.metrics.attenuation.time_s << " s" << (optimum.metrics.attenuation.censored ? " (censored)" : "")
      << ", residual = " << optimum.metrics.residual_deflection_m << " m, peak = "
-     << optimum.metrics.peak_endpoint_deflection_m << " m, "
-     << (optimum.design.is_rod() ? "max |beta| = " : "max |stroke| = ") << optimum.metrics.max_abs_beta_rad
-     << (optimum.design.is_rod() ? " rad\n" : " m\n");
+     << optimum.metrics.peak_endpoint_deflection_m << " m, max |" << family.coordinate_symbol()
+     << "| = " << optimum.metrics.max_abs_beta_rad << " " << family.coordinate_unit() << "\n";
   if (multi) {
     os << "  multi-objective (";
     for (std::size_t k = 0; k < multi->objectives.size(); ++k) os << (k ? ", " : "") << multi->objectives[k];

@@ -53,7 +53,7 @@ std::vector<Scan1D> scans_through(const Model& model, const DesignBounds& bounds
                                   const LandscapeOptions& options);
 
 struct LocalRobustness {
-  std::vector<DesignEvaluation> neighbours;  // 8 one-at-a-time +-steps, then the 16 corners
+  std::vector<DesignEvaluation> neighbours;  // 2n one-at-a-time +-steps, then the 2^n corners (n variables)
   double center_attenuation_time_s = 0.0;
   double worst_attenuation_time_s = 0.0, mean_attenuation_time_s = 0.0;
   double worst_objective = 0.0, mean_objective = 0.0;

@@ -1,5 +1,5 @@
 #pragma once
-// The design optimiser: PSO over (m3, c2, rc3, r), then an NLopt polish, on a thread-parallel
+// The design optimiser: PSO over the family's variables (the rod's m3, c2, rc3, r), then an NLopt polish, on a thread-parallel
 // batch of simulations; one entry point, options validated Ceres style, a summary the report
 // writers read. Usable from a design script:
 //
@@ -30,34 +30,38 @@ struct VariableRange {
   double lower = 0.0, upper = 0.0;
 };
 
-// Each family's four design variables, in the order of the design vector:
+// A family's design variables, in the order of the design vector (its registry entry,
+// src/model/families/); the first is always the added mass. The built-in ones:
 //   rod-2to1: m3_kg, c2_N_m_s_per_rad, rc3_m, r_m (Sec 8)
 //   tmd:      m_kg, r_m, frequency_ratio, damping_ratio
 //   nes:      m_kg, r_m, k3_N_per_m3, c_N_s_per_m
-// The first is always the added mass.
-inline const char* kVariableNames[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
-const std::array<const char*, 4>& variable_names(AbsorberFamily family);
+// The names live as long as the program (the registry never drops a family).
+const std::vector<const char*>& variable_names(AbsorberFamily family);
 const char* variable_unit(const std::string& name);  // "kg", "N m s/rad", "m", "1", ...
 
 struct DesignBounds {
   AbsorberFamily family = AbsorberFamily::Rod2to1;
-  // The rod's ranges (family rod-2to1).
-  VariableRange m3_kg{0.05, 0.3};
-  VariableRange c2_N_m_s_per_rad{0.0001, 0.001};
-  VariableRange rc3_m{0.1, 0.5};
-  VariableRange r_m{0.2, 0.8};
-  // A point family's ranges, in variable_names(family) order.
-  std::array<VariableRange, 4> point{};
+  // One range per variable of the family, in variable_names(family) order (as many as it has
+  // variables); the default is the rod's search box of Sec 8.
+  std::vector<VariableRange> ranges{{0.05, 0.3}, {0.0001, 0.001}, {0.1, 0.5}, {0.2, 0.8}};
+  // A family's bounds at its variables' default ranges.
+  static DesignBounds defaults(AbsorberFamily family);
+  // The range of the family's variable of this name (std::invalid_argument if it has none).
+  VariableRange& range(const std::string& name);
+  const VariableRange& range(const std::string& name) const;
   Box box() const;
   // The design at x: the family's variables set on `base` (the scenario's design, whose other
   // settings it keeps); design_vector() is the way back.
   AbsorberDesign to_design(const std::vector<double>& x, const AbsorberDesign& base) const;
 };
+// A bounds file's "variables" block of these bounds: {name: {"lower", "upper"}} in the family's
+// order, what parse_bounds() reads back into the same ranges.
+nlohmann::json variables_json(const DesignBounds& bounds);
 // The rod's design vector (family rod-2to1).
 AbsorberDesign to_design(const std::vector<double>& x);
 std::vector<double> to_vector(const AbsorberDesign& d);
 double added_mass_kg(const AbsorberDesign& d);  // m3 of the rod, m of a point absorber
-// Any design's four variables, in variable_names(d.family) order (a point design's unset r_m or
+// Any design's variables, in variable_names(d.family) order (a point design's unset r_m or
 // tuning reads 0: resolve_design() sets them).
 std::vector<double> design_vector(const AbsorberDesign& d);
 // A point design with its defaults made explicit on this model (r_m = l2 when unset; a TMD's

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absorber/model/absorber_family.hpp"
@@ -75,9 +76,13 @@ class Family {
   virtual Kernel kernel() const = 0;
   // The project's bounds file of the family's search (absorber-compare's default, flag --noun()).
   virtual std::string bounds_file() const = 0;
-  // Whether the report's tables give each variable its own column under its symbol (the rod's
-  // layout, older than the other families) rather than one "name = value" column.
+  // Whether the reports give each variable its own column (tables) or entry (the summary's text)
+  // under its symbol and unit (the rod's layout, older than the other families) rather than one
+  // "name = value" column.
   virtual bool own_columns() const { return false; }
+  // Whether a search's optimum.json names the family and its variables (the rod's files, older
+  // than the other families, do not: their readers take a file without "family" for the rod's).
+  virtual bool files_name_family() const { return true; }
 
   // The design vector: variables() in order; the first is always the added mass.
   virtual const std::vector<Variable>& variables() const = 0;
@@ -120,6 +125,12 @@ class Family {
 
   // The tunings a point family knows, by name ("warburton", ...; empty for the rod).
   virtual std::vector<std::string> tunings() const { return {}; }
+  // The classical designs a search's optimum is set beside in the reports, by name, at the
+  // optimum's own mass and position (the TMD's Warburton and Den Hartog tunings); none by default.
+  virtual std::vector<std::pair<std::string, AbsorberDesign>> reference_tunings(const Model& model, const AbsorberDesign& d) const {
+    (void)model, (void)d;
+    return {};
+  }
   // The constants the point-mass kernel reads (nullopt for a family of another kernel).
   virtual std::optional<PointAbsorberConstants> point_constants(const Model& model, const AbsorberDesign& d,
                                                                 const Coefficients& arm) const {
@@ -134,6 +145,8 @@ class Family {
   virtual std::string coordinate_objective() const = 0;
   virtual std::string coordinate_unit_text() const = 0;
   virtual std::string coordinate_label() const = 0;  // a table's column header
+  virtual std::string coordinate_symbol() const = 0;  // in a sentence's "max |beta|"
+  virtual std::string coordinate_unit() const = 0;    // "rad", "m"
   virtual std::vector<std::string> objective_names() const = 0;
 
   // The build sheet of a design as run: its largest coordinate, its spring k22 (the rod) and a
@@ -189,6 +202,8 @@ class PointFamily : public Family {
   std::string coordinate_objective() const override { return "max_abs_stroke_m"; }
   std::string coordinate_unit_text() const override { return " m stroke"; }
   std::string coordinate_label() const override { return "max abs(stroke) [m]"; }
+  std::string coordinate_symbol() const override { return "stroke"; }
+  std::string coordinate_unit() const override { return "m"; }
   std::vector<std::string> objective_names() const override { return {"m_kg", "residual_deflection_m", "max_abs_stroke_m"}; }
   BuildSheet build_sheet(const Model& model, const AbsorberDesign& d, double largest_coordinate, double k22,
                          const std::optional<double>& torque_limit) const override;

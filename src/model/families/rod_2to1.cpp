@@ -19,6 +19,7 @@ class Rod2to1 final : public Family {
   std::string noun() const override { return "rod"; }
   Kernel kernel() const override { return Kernel::Rod; }
   bool own_columns() const override { return true; }
+  bool files_name_family() const override { return false; }
   std::string bounds_file() const override { return "bounds/paper.json"; }
   const std::vector<Variable>& variables() const override {
     // The four of Sec 8, in its order; the default box is the paper's search box.
@@ -124,6 +125,8 @@ class Rod2to1 final : public Family {
   std::string coordinate_objective() const override { return "max_abs_beta_rad"; }
   std::string coordinate_unit_text() const override { return " rad"; }
   std::string coordinate_label() const override { return "max abs(beta) [rad]"; }
+  std::string coordinate_symbol() const override { return "beta"; }
+  std::string coordinate_unit() const override { return "rad"; }
   std::vector<std::string> objective_names() const override {
     return {"m3_kg", "residual_deflection_m", "max_abs_beta_rad", "max_spring_torque_N_m"};
   }

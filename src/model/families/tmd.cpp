@@ -41,6 +41,20 @@ class Tmd final : public PointFamily {
     const PointAbsorberDesign& p = d.point;
     return {p.m_kg, p.r_m.value_or(0.0), p.frequency_ratio.value_or(0.0), p.damping_ratio.value_or(0.0)};
   }
+  // Warburton's and Den Hartog's tunings at the design's own m and r (a design without its r
+  // set has none: its position is the model's, not the search's).
+  std::vector<std::pair<std::string, AbsorberDesign>> reference_tunings(const Model& model, const AbsorberDesign& d) const override {
+    if (!d.point.r_m) return {};
+    const PointAbsorberConstants k = point_absorber_constants(model, d);
+    std::vector<std::pair<std::string, AbsorberDesign>> out;
+    for (const auto& [tname, t] : {std::pair<const char*, TmdTuning>{"warburton", k.warburton}, {"den-hartog", k.den_hartog}}) {
+      AbsorberDesign x = d;
+      x.point.frequency_ratio = t.frequency_ratio;
+      x.point.damping_ratio = t.damping_ratio;
+      out.emplace_back(tname, x);
+    }
+    return out;
+  }
   AbsorberDesign resolve(const Model& model, const AbsorberDesign& d) const override {
     AbsorberDesign out = d;
     const PointAbsorberConstants k = point_absorber_constants(model, d);
