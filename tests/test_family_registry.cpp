@@ -249,6 +249,7 @@ TEST(FamilyRegistry, AToyFamilyOfThreeVariablesIsSearchedFromABoundsFile) {
   const AbsorberFamily id = families::find("tmd-at-tip") ? families::find("tmd-at-tip")->id() : families::add(std::make_unique<TipTmd>());
   const families::Family& toy = families::get(id);
   Scenario s = test_support::quiet_scenario(3.0);
+  s.impact.target_peak_m = 0.0881;  // the paper's impact (as tests/test_optimize.cpp's): something to attenuate
   json sc = to_json(s);
   sc["absorber"] = {{"family", "tmd-at-tip"}, {"m_kg", 0.05}, {"frequency_ratio", 0.95}, {"damping_ratio", 0.08}};
   json b = {{"scenario", sc},
@@ -289,6 +290,7 @@ TEST(FamilyRegistry, AToyFamilyOfThreeVariablesIsSearchedFromABoundsFile) {
   p.options.threads = 2;
   const Model model = build_model(p.scenario);
   const OptimizeSummary r = optimize(model, p.options);
+  ASSERT_FALSE(r.nothing_to_attenuate);  // else no search runs (and nothing below could fail)
   EXPECT_EQ(r.pso.evaluations, 6 * (2 + 1));
   EXPECT_EQ(r.evaluations.size(), 6u * (2 + 1));
   EXPECT_EQ(r.polish_evaluations, 0);

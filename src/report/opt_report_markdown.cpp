@@ -253,8 +253,11 @@ void robust_rounds_markdown(std::ostream& os, const OptimizeSummary& s, const st
 // The robust design's section: the table, the out-of-sample comparison, the rounds, the housing impacts.
 void robust_markdown(std::ostream& os, const Model& model, const OptimizeSummary& s) {
   const OptimizeSummary::Robust& rb = *s.robust;
-  const std::string stat = to_string(s.options.robust.statistic) +
-                           (s.options.robust.statistic == RobustStatistic::Cvar ? " " + num(s.options.robust.alpha) : std::string());
+  std::string stat = to_string(s.options.robust.statistic);
+  if (s.options.robust.statistic == RobustStatistic::Cvar) {  // appended, not " " + num(): GCC 12 warns (-Wrestrict) on the sum
+    stat += ' ';
+    stat += num(s.options.robust.alpha);
+  }
   robust_table_markdown(os, s, stat);
   const opt_report_detail::RobustCounts counts = opt_report_detail::robust_counts(model, s);
   robust_validation_markdown(os, s, counts, stat);
