@@ -282,8 +282,8 @@ TEST(Landscape, TheMainJobsOptimumIsOnACliffAndTheGridHasItsShape) {
   lo.objective = ObjectiveKind::DecayIntegral;
   const Landscape2D g = landscape_grid(m30, b, d, 0, 3, 3, lo);
   ASSERT_EQ(g.points.size(), 9u);
-  EXPECT_EQ(g.xa.front(), b.m3_kg.lower);
-  EXPECT_EQ(g.xb.back(), b.r_m.upper);
+  EXPECT_EQ(g.xa.front(), b.range("m3_kg").lower);
+  EXPECT_EQ(g.xb.back(), b.range("r_m").upper);
   EXPECT_EQ(g.points[1 * 3 + 2].design.m3_kg, g.xa[1]);
   EXPECT_EQ(g.points[1 * 3 + 2].design.r_m, g.xb[2]);
   EXPECT_EQ(g.points[4].design.c2_N_m_s_per_rad, d.c2_N_m_s_per_rad);
