@@ -181,7 +181,6 @@ void set_up_checkpoint(OptimizeOptions& o, const std::string& checkpoint_file, c
   }
   if (!resume_file.empty()) o.resume = read_checkpoint_file(resume_file);  // the snapshot and its journal
 }
-}
 
 // The report page's runs: the optimum's response and slow flow, and the linked views' designs
 // (every front member's response, evaluation index as its id, at most 40 evenly along each front
