@@ -5,10 +5,13 @@
 // response figure then shows its precomputed response and the build-sheet panel its numbers.
 (function () {
   'use strict';
+  const start_ms = performance.now();
   const data = JSON.parse(document.getElementById('report-data').textContent);
   const designs = data.designs || {};
   const charts = {};
-  const state = { selected: null, drawn: {}, errors: [], start_ms: performance.now() };  // start: the library parsed
+  // Marks (performance.now(), from navigation start; bench/web/page_speed.js reads them): start, the
+  // library parsed and run; data_ms, the page's JSON parsed; chart_ms, each figure's init and setOption.
+  const state = { selected: null, drawn: {}, errors: [], start_ms, data_ms: performance.now(), chart_ms: {} };
   const fmt = (v) => (v === null || v === undefined || !isFinite(v) ? '-' : Math.abs(v) >= 1e4 || (v !== 0 && Math.abs(v) < 1e-3) ? v.toExponential(3) : (+v.toPrecision(4)).toString());
 
   function axis(a, kind) {
@@ -160,9 +163,12 @@
   }
   function esc(s) { return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c])); }
 
+  // The figures in the first screen: the time they are all drawn is the page's time to be read.
+  const firstScreen = data.figures.filter((f) => { const el = document.getElementById('chart-' + f.id); return el && el.getBoundingClientRect().top < window.innerHeight; }).map((f) => f.id);
   data.figures.forEach((f) => {
     const el = document.getElementById('chart-' + f.id);
     if (!el) return;
+    const t0 = performance.now();
     try {
       const c = echarts.init(el, null, { renderer: 'canvas' });
       charts[f.id] = c;
@@ -170,6 +176,7 @@
         state.drawn[f.id] = true;
         // The time from navigation to the last figure drawn (bench/web/report_pages.js reads it).
         if (state.drawn_ms === undefined && Object.keys(state.drawn).length === data.figures.length) state.drawn_ms = performance.now();
+        if (state.visible_ms === undefined && firstScreen.every((id) => state.drawn[id])) state.visible_ms = performance.now();
       });
       c.setOption(f.kind === 'heatmap' ? heatOption(f) : f.kind === 'parallel' ? parallelOption(f) : xyOption(f));
       c.on('click', (p) => {
@@ -179,6 +186,7 @@
         const id = v && (f.kind === 'heatmap' ? (f.cell_id || '').replace('{i}', v[0]).replace('{j}', v[1]) : v[2]);
         if (id !== undefined && designs[id]) select(id);
       });
+      state.chart_ms[f.id] = performance.now() - t0;
     } catch (e) {
       state.errors.push(f.id + ': ' + e.message);
       el.textContent = 'This figure could not be drawn: ' + e.message;
