@@ -11,7 +11,8 @@
 namespace absorber::detail {
 
 std::string json_for_script(const nlohmann::json& j) {
-  // Numbers with 6 significant digits: the page's data are for looking, the run's files keep all.
+  // The numbers as the writers rounded them (decimate: 6 and 5 significant digits): the page's
+  // data are for looking, the run's files keep all.
   std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string o;
   o.reserve(s.size());
@@ -58,7 +59,9 @@ std::string html_table(const std::vector<std::string>& header, const std::vector
 }
 
 namespace {
-double round6(double v) { return std::isfinite(v) ? std::stod(format_number(v, "%.6g")) : v; }
+// The page's precision: times to 6 significant digits (a millisecond over a 100 s run), values to
+// 5 (the tooltips print 4); the run's CSV files keep every digit.
+double round_to(double v, const char* f) { return std::isfinite(v) ? std::stod(format_number(v, f)) : v; }
 }  // namespace
 
 nlohmann::json decimate(const std::vector<double>& t, const std::vector<double>& y, double t_shift, double dense_from,
@@ -69,11 +72,14 @@ nlohmann::json decimate(const std::vector<double>& t, const std::vector<double>&
   const double t0 = t.front(), t1 = t.back();
   const double dense_w = std::max(1e-12, (dense_to - dense_from) / std::max(1, dense_buckets));
   const double sparse_w = std::max(1e-12, (t1 - t0) / std::max(1, sparse_buckets));
-  // The bucket of each sample; within one, its first, minimum and maximum in time order.
+  // The bucket of each sample; within one, its minimum and maximum in time order (a line through
+  // them draws the envelope and every peak at a slice's width; the samples between add nothing
+  // a screen can show), and the run's first and last samples so that the line spans the run.
   auto bucket = [&](double tt) -> long {
     if (tt >= dense_from && tt < dense_to) return 1000000000L + static_cast<long>((tt - dense_from) / dense_w);
     return static_cast<long>((tt - t0) / sparse_w);
   };
+  auto keep = [&](std::size_t k) { out.push_back({round_to(t[k] - t_shift, "%.6g"), round_to(y[k], "%.5g")}); };
   std::size_t i = 0;
   while (i < n) {
     const long b = bucket(t[i]);
@@ -82,10 +88,12 @@ nlohmann::json decimate(const std::vector<double>& t, const std::vector<double>&
       if (y[j] < y[lo]) lo = j;
       if (y[j] > y[hi]) hi = j;
     }
-    std::vector<std::size_t> keep{i, lo, hi, j - 1};
-    std::sort(keep.begin(), keep.end());
-    keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
-    for (std::size_t k : keep) out.push_back({round6(t[k] - t_shift), round6(y[k])});
+    std::vector<std::size_t> kept{lo, hi};
+    if (i == 0) kept.push_back(0);
+    if (j == n) kept.push_back(n - 1);
+    std::sort(kept.begin(), kept.end());
+    kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+    for (std::size_t k : kept) keep(k);
     i = j;
   }
   return out;

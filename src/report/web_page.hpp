@@ -33,7 +33,8 @@ std::string html_table(const std::vector<std::string>& header, const std::vector
                        const std::vector<std::string>& row_ids = {}, const std::vector<bool>& numeric = {});
 
 // A time history thinned for the page: the minimum and maximum of each of `buckets` equal time
-// slices (the envelope and every peak survive), finer over [dense_from, dense_to].
+// slices, in time order (the envelope and every peak survive), finer over [dense_from, dense_to],
+// and the first and last samples; at most 2 points a slice, plus 2. Times are shifted by t_shift.
 nlohmann::json decimate(const std::vector<double>& t, const std::vector<double>& y, double t_shift, double dense_from,
                         double dense_to, int dense_buckets, int sparse_buckets);
 

@@ -8,9 +8,11 @@
 // response figure's pixels and its purple series to the member's precomputed response, a click on
 // a row of the designs to compare does the same and fills the panel with that design's numbers and
 // build sheet (against evaluations.csv) beside the optimum's (against optimum.json), and a click on
-// a best so far of the swarm's history selects its design; on the landscape page a click on a cell
-// fills the design panel with the cell's variables and t_a. A 1280 px screenshot of each page is
-// kept in SHOTS_DIR. Exit status 1 on any problem, each one printed.
+// a best so far of the swarm's history selects its design; on a multi-objective page (a front of at
+// least 3 members) a click on each member besides the knee selects it, changes the response figure
+// to its response and fills the panel with its numbers, checked against pareto.csv; on the
+// landscape page a click on a cell fills the design panel with the cell's variables and t_a. A
+// 1280 px screenshot of each page is kept in SHOTS_DIR. Exit status 1 on any problem, each one printed.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -79,12 +81,24 @@ async function checkOptimisation(page, name, dir) {
     const want = String(Number(o.optimum.design[v].toPrecision(5)));
     if (!cardText.includes(v) || !cardText.includes(want)) fail(name, `the summary card lacks ${v} = ${want}`);
   }
+  if (o.multi_objective) return checkMultiObjectiveFront(page, name, dir);
   // A front member other than the one selected, with a precomputed response, the one farthest
   // (on screen) from every other point drawn over the grey cloud, so that the click cannot land
   // on a neighbour (at least 10 px: the largest marker's half-width is 9).
-  const target = await page.evaluate(() => {
+  const target = (await frontTargets(page)).sort((a, b) => b.gap - a.gap)[0];
+  if (!target) return fail(name, 'no front member apart from the selected one (10 px) has a precomputed response');
+  await clickFrontMember(page, name, target);
+  await checkAlternative(page, name, dir, o);
+  await checkHistory(page, name);
+}
+
+// Every front member with a precomputed response, other than the one selected, that stands at
+// least 10 px (on screen) from every other point drawn over the grey cloud, so that a click cannot
+// land on a neighbour (the largest marker's half-width is 9): {figure, point, gap}.
+async function frontTargets(page) {
+  return page.evaluate(() => {
     const r = window.absorberReport;
-    let best = null;
+    const out = [];
     for (const f of r.data.figures) {
       const k = f.series ? f.series.findIndex((x) => x.name === 'front') : -1;
       if (k < 0) continue;
@@ -95,12 +109,17 @@ async function checkOptimisation(page, name, dir) {
         if (m[2] === r.state.selected || !r.data.designs[m[2]] || !r.data.designs[m[2]].response) continue;
         const at = px(m, k);
         const gap = Math.min(...others.filter((o) => o.id !== m[2]).map((o) => Math.hypot(o.at[0] - at[0], o.at[1] - at[1])));
-        if (gap > 10 && (!best || gap > best.gap)) best = { figure: f.id, point: m, gap };
+        if (gap > 10) out.push({ figure: f.id, point: m, gap });
       }
     }
-    return best;
+    return out;
   });
-  if (!target) return fail(name, 'no front member apart from the selected one (10 px) has a precomputed response');
+}
+
+// A real click on a front member: it is selected, the response figure's pixels change and its
+// purple series is the member's precomputed response, the panel names the member. The panel's
+// numbers (column "this design") are returned.
+async function clickFrontMember(page, name, target) {
   const before = await canvasHash(page, 'response');
   await clickPoint(page, target.figure, 'front', target.point.slice(0, 2));
   const after = await page.evaluate(() => {
@@ -113,10 +132,35 @@ async function checkOptimisation(page, name, dir) {
   });
   if (after.selected !== target.point[2]) fail(name, `a click on front member ${target.point[2]} selected ${after.selected}`);
   if (after.shown === 0 || after.shown !== after.want) fail(name, `the response figure shows ${after.shown} points of the selected design, its response has ${after.want}`);
-  if ((await canvasHash(page, 'response')) === before) fail(name, 'the response figure did not change after the click');
+  if ((await canvasHash(page, 'response')) === before) fail(name, `the response figure did not change after a click on front member ${target.point[2]}`);
   if (!after.panel.includes('evaluation ' + target.point[2].slice(1))) fail(name, 'the design panel does not name the clicked evaluation');
-  await checkAlternative(page, name, dir, o);
-  await checkHistory(page, name);
+  return panelValues(page, 'selected-numbers', 0);
+}
+
+// A multi-objective page: its front (the archive) has at least 3 members; a click on each member
+// other than the knee (the design the page opens on) selects it, redraws the response figure with
+// its response, and fills the panel with its variables and results, checked against pareto.csv
+// (the search's own record of the archive) to the printed precision.
+async function checkMultiObjectiveFront(page, name, dir) {
+  const [head, ...lines] = fs.readFileSync(path.join(dir, 'pareto.csv'), 'utf8').trim().split('\n');
+  const cols = head.split(',');
+  const rows = lines.map((l) => { const v = l.split(','); const r = {}; cols.forEach((c, i) => { r[c] = v[i]; }); return r; });
+  if (rows.length < 3) return fail(name, `the multi-objective front has ${rows.length} members; this check needs at least 3`);
+  const targets = await frontTargets(page);
+  // Every member but the knee, each with its response and far enough from the others to be clicked.
+  const knee = rows.find((r) => r.knee === '1');
+  if (targets.length !== rows.length - 1) fail(name, `${targets.length} front members can be clicked (apart by 10 px, with a response), pareto.csv has ${rows.length} with the knee`);
+  let clicked = 0;
+  for (const t of targets) {
+    const row = rows.find((r) => 'e' + r.evaluation === t.point[2]);
+    if (!row) { fail(name, `front member ${t.point[2]} is not in pareto.csv`); continue; }
+    if (knee && row === knee) fail(name, `the knee ${t.point[2]} is not the design the page opens on`);
+    const shown = await clickFrontMember(page, name, t);
+    ++clicked;
+    for (const c of ['m3_kg', 'c2_N_m_s_per_rad', 'rc3_m', 'r_m', 'attenuation_time_s', 'residual_deflection_m'])
+      if (!shown || !near(shown[c], Number(row[c]))) fail(name, `the panel of front member ${t.point[2]} shows ${c} = ${shown && shown[c]}, pareto.csv says ${row[c]}`);
+  }
+  if (clicked < 2) fail(name, `${clicked} front members clicked; the multi-objective check needs 2 besides the knee`);
 }
 
 // evaluations.csv as rows of strings by column name (the reference for the design panel).
@@ -279,8 +323,9 @@ async function checkLandscape(page, name, dir) {
     else if (kind === 'landscape') await checkLandscape(page, name, dir);
     else fail(name, 'unknown kind ' + kind);
     for (const e of errors) fail(name, 'console: ' + e);
-    await page.screenshot({ path: path.join(shots, `${kind}.png`), fullPage: true });
-    console.log(`${name}: ${ids.length} figures drawn; screenshot ${path.join(shots, kind + '.png')}`);
+    const shot = path.join(shots, path.basename(dir) + '.png');
+    await page.screenshot({ path: shot, fullPage: true });
+    console.log(`${name}: ${ids.length} figures drawn; screenshot ${shot}`);
     await page.close();
   }
   await browser.close();

@@ -25,7 +25,8 @@
   // An xy figure: lines, points, steps; reference lines; an initial zoom window on x.
   function xyOption(f) {
     const series = f.series.map((s) => {
-      const o = { name: s.name, type: s.kind === 'points' ? 'scatter' : 'line', data: s.data, yAxisIndex: s.y2 ? 1 : 0,
+      // A series of the selected design opens with the design selected when the figure is drawn.
+      const o = { name: s.name, type: s.kind === 'points' ? 'scatter' : 'line', data: s.role ? selectedData(f, s, state.selected) : s.data, yAxisIndex: s.y2 ? 1 : 0,
         showSymbol: s.kind !== 'line', symbol: s.symbol || 'circle', symbolSize: s.size || 7, step: s.kind === 'step' ? 'end' : false,
         lineStyle: { width: s.width || 1.5, type: s.dash ? 'dashed' : 'solid', color: s.color }, itemStyle: { color: s.color },
         animation: false, z: s.z || 2, emphasis: { disabled: s.kind === 'line' } };
@@ -120,16 +121,36 @@
     state.selected = id;
     const panel = document.getElementById('selected-design');
     if (panel) panel.innerHTML = panelHtml(id, d);
-    data.figures.forEach((f) => {
-      const c = charts[f.id];
-      if (!c || f.kind !== 'xy') return;
-      f.series.forEach((s, k) => {
-        // The design the page opens on is the optimum, drawn already: only another one is overlaid.
-        if (s.role === 'selected-response') c.setOption({ series: seriesUpdate(f, k, id !== data.initial && d.response ? d.response : [], d.label) });
-        if (s.role === 'selected-point') c.setOption({ series: seriesUpdate(f, k, d.points && d.points[f.id] ? [d.points[f.id]] : [], null) });
-      });
-    });
+    data.figures.forEach((f) => showSelected(f, id));
     document.querySelectorAll('tr.pick').forEach((tr) => tr.classList.toggle('selected', tr.dataset.design === id));
+  }
+  // What a series of the selected design draws: its precomputed response (none for the design the
+  // page opens on, the optimum, drawn already) or its point on this figure.
+  const none = [];
+  function selectedData(f, s, id) {
+    const d = designs[id];
+    if (!d) return none;
+    if (s.role === 'selected-response') return id !== data.initial && d.response ? d.response : none;
+    return d.points && d.points[f.id] ? [d.points[f.id]] : none;
+  }
+  // One figure's view of the selected design: redrawn only when what it shows changes. A figure
+  // drawn later opens with it (xyOption) and only records it (opening).
+  const shown = {};
+  function showSelected(f, id, opening) {
+    const c = charts[f.id];
+    if (!c || f.kind !== 'xy') return;
+    const out = f.series.map(() => ({}));
+    let changed = false;
+    f.series.forEach((s, k) => {
+      if (!s.role) return;
+      const v = selectedData(f, s, id), key = f.id + '/' + k, ref = s.role === 'selected-point' ? v[0] : v;
+      if (!opening && shown[key] !== ref) {
+        out[k] = { data: v };
+        changed = true;
+      }
+      shown[key] = ref;
+    });
+    if (changed) c.setOption({ series: out });
   }
   // The selected design's numbers and build sheet, beside the optimum's (the page's reference)
   // unless it is the optimum: one table each, a row per name of either design.
@@ -155,28 +176,27 @@
     }
     return h;
   }
-  function seriesUpdate(f, k, points, label) {
-    const out = f.series.map(() => ({}));
-    out[k] = { data: points };
-    if (label) out[k].name = f.series[k].name;
-    return out;
-  }
   function esc(s) { return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c])); }
 
-  // The figures in the first screen: the time they are all drawn is the page's time to be read.
-  const firstScreen = data.figures.filter((f) => { const el = document.getElementById('chart-' + f.id); return el && el.getBoundingClientRect().top < window.innerHeight; }).map((f) => f.id);
-  data.figures.forEach((f) => {
+  // Drawing: the figures in the first screen at once; then the others, one per task in page order
+  // (the page can be read and scrolled while they draw), a figure about to scroll into view first.
+  // Every figure is drawn without scrolling; the marks say when the first screen and all are done.
+  function draw(f) {
     const el = document.getElementById('chart-' + f.id);
-    if (!el) return;
+    if (!el || charts[f.id]) return;
     const t0 = performance.now();
     try {
       const c = echarts.init(el, null, { renderer: 'canvas' });
       charts[f.id] = c;
       c.on('finished', () => {
+        if (state.drawn[f.id]) return;
         state.drawn[f.id] = true;
-        // The time from navigation to the last figure drawn (bench/web/report_pages.js reads it).
+        if (state.visible_ms === undefined && firstScreen.every((id) => state.drawn[id])) {
+          state.visible_ms = performance.now();
+          setTimeout(drawNext, 0);
+        }
+        // The time from navigation to the last figure drawn (bench/web/page_speed.js reads it).
         if (state.drawn_ms === undefined && Object.keys(state.drawn).length === data.figures.length) state.drawn_ms = performance.now();
-        if (state.visible_ms === undefined && firstScreen.every((id) => state.drawn[id])) state.visible_ms = performance.now();
       });
       c.setOption(f.kind === 'heatmap' ? heatOption(f) : f.kind === 'parallel' ? parallelOption(f) : xyOption(f));
       c.on('click', (p) => {
@@ -186,15 +206,38 @@
         const id = v && (f.kind === 'heatmap' ? (f.cell_id || '').replace('{i}', v[0]).replace('{j}', v[1]) : v[2]);
         if (id !== undefined && designs[id]) select(id);
       });
+      if (state.selected) showSelected(f, state.selected, true);
       state.chart_ms[f.id] = performance.now() - t0;
     } catch (e) {
       state.errors.push(f.id + ': ' + e.message);
       el.textContent = 'This figure could not be drawn: ' + e.message;
       throw e;
     }
-  });
-  document.querySelectorAll('tr.pick').forEach((tr) => tr.addEventListener('click', () => select(tr.dataset.design)));
-  window.addEventListener('resize', () => Object.values(charts).forEach((c) => c.resize()));
+  }
+  const onPage = data.figures.filter((f) => document.getElementById('chart-' + f.id));
+  const firstScreen = onPage.filter((f) => document.getElementById('chart-' + f.id).getBoundingClientRect().top < window.innerHeight).map((f) => f.id);
+  const queue = onPage.filter((f) => !firstScreen.includes(f.id));
+  // A task draws figures for up to 50 ms, then lets the browser paint and handle input.
+  function drawNext() {
+    const t0 = performance.now();
+    while (queue.length && performance.now() - t0 < 50) draw(queue.shift());
+    if (queue.length) setTimeout(drawNext, 0);
+  }
+  if ('IntersectionObserver' in window) {
+    // A quarter of a screen ahead: a figure the reader scrolls to is drawn before it appears.
+    const seen = new IntersectionObserver((entries) => entries.forEach((e) => {
+      if (!e.isIntersecting) return;
+      const k = queue.findIndex((f) => 'chart-' + f.id === e.target.id);
+      if (k >= 0) draw(queue.splice(k, 1)[0]);
+      seen.unobserve(e.target);
+    }), { rootMargin: '25% 0px' });
+    queue.forEach((f) => seen.observe(document.getElementById('chart-' + f.id)));
+  }
   if (data.initial && designs[data.initial]) select(data.initial);
+  firstScreen.forEach((id) => draw(onPage.find((f) => f.id === id)));
+  if (!firstScreen.length) { state.visible_ms = performance.now(); drawNext(); }
+  // One listener for every selectable row (the table of every evaluation has hundreds).
+  document.addEventListener('click', (e) => { const tr = e.target.closest && e.target.closest('tr.pick'); if (tr) select(tr.dataset.design); });
+  window.addEventListener('resize', () => Object.values(charts).forEach((c) => c.resize()));
   window.absorberReport = { charts, select, state, data };
 })();
