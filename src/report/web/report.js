@@ -217,10 +217,11 @@
   const onPage = data.figures.filter((f) => document.getElementById('chart-' + f.id));
   const firstScreen = onPage.filter((f) => document.getElementById('chart-' + f.id).getBoundingClientRect().top < window.innerHeight).map((f) => f.id);
   const queue = onPage.filter((f) => !firstScreen.includes(f.id));
-  // A task draws figures for up to 50 ms, then lets the browser paint and handle input.
+  // A task draws figures for up to 250 ms, then lets the browser paint and handle input (each
+  // pause costs a frame: fewer, longer tasks finish sooner; bench/README.md).
   function drawNext() {
     const t0 = performance.now();
-    while (queue.length && performance.now() - t0 < 50) draw(queue.shift());
+    while (queue.length && performance.now() - t0 < 250) draw(queue.shift());
     if (queue.length) setTimeout(drawNext, 0);
   }
   if ('IntersectionObserver' in window) {
