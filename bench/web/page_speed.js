@@ -12,7 +12,7 @@
 // measures the other builds sharing the machine as much as the page. Medians (and the slowest) of
 // N; the load average before and after each page. With --trace, one more load of the first page is
 // recorded as a DevTools performance trace (FILE, for chrome://tracing or the DevTools panel) and
-// its main-thread time summarised by event. A benchmark, not a test: bench/README.md keeps numbers.
+// its main-thread CPU time summarised by event. A benchmark, not a test: bench/README.md keeps numbers.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -86,22 +86,26 @@ async function trace(browser, file, out) {
   await page.tracing.stop();
   await page.close();
   const events = JSON.parse(fs.readFileSync(out, 'utf8')).traceEvents;
-  const main = events.find((e) => e.name === 'thread_name' && e.args.name === 'CrRendererMain' &&
-    events.some((x) => x.pid === e.pid && x.name === 'ParseHTML'));
-  if (!main) return;
-  const mine = events.filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur !== undefined).sort((a, b) => a.ts - b.ts);
-  // Time inside each event, less the time in the events it contains (self time), by name.
-  const self = new Map(), wall = new Map(), stack = [];
+  // The page's renderer: the process that parsed the most HTML (about:blank's parses little).
+  const parsed = new Map();
+  for (const e of events) if (e.name === 'ParseHTML' && e.ph === 'X') parsed.set(e.pid, (parsed.get(e.pid) || 0) + e.dur);
+  if (!parsed.size) return;
+  const pid = [...parsed].sort((a, b) => b[1] - a[1])[0][0];
+  const main = { pid, tid: pid };  // a renderer's main thread has its process's id
+  const mine = events.filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur !== undefined).sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+  // CPU time (tdur; wall where a trace event has none) inside each event, less the events it
+  // contains (self time), by name.
+  const cpu = (e) => (e.tdur !== undefined ? e.tdur : e.dur);
+  const self = new Map(), stack = [];
   for (const e of mine) {
     while (stack.length && stack[stack.length - 1].ts + stack[stack.length - 1].dur <= e.ts) stack.pop();
-    if (stack.length) self.set(stack[stack.length - 1].name, (self.get(stack[stack.length - 1].name) || 0) - e.dur);
-    self.set(e.name, (self.get(e.name) || 0) + e.dur);
-    wall.set(e.name, (wall.get(e.name) || 0) + (stack.length ? 0 : e.dur));
+    if (stack.length) self.set(stack[stack.length - 1].name, (self.get(stack[stack.length - 1].name) || 0) - cpu(e));
+    self.set(e.name, (self.get(e.name) || 0) + cpu(e));
     stack.push(e);
   }
   const rows = [...self.entries()].filter(([, v]) => v > 5000).sort((a, b) => b[1] - a[1]).slice(0, 14);
-  console.log(`\nTrace of one load (${out}), the renderer's main thread, self time by event (over 5 ms):\n`);
-  console.log('| event | self time [ms] |\n|---|---|');
+  console.log(`\nTrace of one load (${out}), the renderer's main thread, CPU self time by event (over 5 ms):\n`);
+  console.log('| event | CPU self time [ms] |\n|---|---|');
   for (const [n, v] of rows) console.log(`| ${n} | ${(v / 1000).toFixed(0)} |`);
 }
 
