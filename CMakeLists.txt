@@ -190,7 +190,7 @@ foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-
   target_compile_options(${app} PRIVATE -Wall -Wextra)
 endforeach()
 
-# The MPI batch executor of absorber-opt (issue 16): built when MPI is there (Debian
+# The MPI batch executor of absorber-opt: built when MPI is there (Debian
 # libopenmpi-dev); without it absorber-opt runs on its threads only.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
@@ -202,7 +202,7 @@ else()
   message(STATUS "MPI not found: absorber-opt without the MPI executor (apt-get install libopenmpi-dev)")
 endif()
 
-# The Python module `absorber` (issue 17; Debian pybind11-dev, python3-numpy): build/python/,
+# The Python module `absorber` (Debian pybind11-dev, python3-numpy): build/python/,
 # installed beside Python's site packages by cmake --install.
 # Debian's interpreter, for which python3-numpy and python3-pytest are installed (not one a
 # version manager put first on PATH).

@@ -1,4 +1,4 @@
-// absorber-landscape (issue 18): the objective's landscape over two design variables of a bounds
+// absorber-landscape: the objective's landscape over two design variables of a bounds
 // file, the others at a centre (an optimum.json's optimum, or the box's midpoint), with 1-D scans
 // along every variable through the centre and the centre's local robustness. Exact runs only.
 //   absorber-landscape --bounds bounds/paper.json --vars m3_kg,r_m --grid 21 --center out/optimum.json

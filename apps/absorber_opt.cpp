@@ -269,7 +269,7 @@ int write_results(const CommandLine& cl, const Model& model, const OptimizeOptio
 // each a call; its exits and their statuses read top down.
 int main(int argc, char** argv) {
 #ifdef ABSORBER_WITH_MPI
-  // Under mpirun (issue 16): every rank parses the same command line and bounds file and builds
+  // Under mpirun: every rank parses the same command line and bounds file and builds
   // the same models; rank 0 searches and writes, the others run their share of each batch.
   std::optional<mpi::Session> session;
   if (mpi::launched_by_mpirun()) session.emplace(&argc, &argv);

@@ -1,5 +1,5 @@
 #pragma once
-// The MPI batch executor of absorber-opt (issue 16), built when CMake finds MPI. Under mpirun,
+// The MPI batch executor of absorber-opt, built when CMake finds MPI. Under mpirun,
 // rank 0 runs the search and writes every file; each batch's runs are broadcast and handed out in
 // chunks on request (guided: ceil(remaining / (2 size)) runs, two held by each worker at a time),
 // every rank (rank 0 too) running its chunks on its OpenMP threads (LocalRunner); the results are

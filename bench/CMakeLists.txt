@@ -13,13 +13,13 @@ target_link_libraries(bench_checkpoint PRIVATE absorber_internal)
 add_executable(bench_checkpoint_run bench_checkpoint_run.cpp)
 target_link_libraries(bench_checkpoint_run PRIVATE absorber_internal)
 
-# Peer 2 of issue 7: pagmo2's pso_gen on the same objective (Debian libpagmo-dev, in setup.sh).
+# A peer: pagmo2's pso_gen on the same objective (Debian libpagmo-dev, in setup.sh).
 find_package(Pagmo QUIET)
 if(Pagmo_FOUND)
   add_executable(bench_pagmo bench_pagmo.cpp)
   target_link_libraries(bench_pagmo PRIVATE absorber_internal Pagmo::pagmo)
   target_compile_definitions(bench_pagmo PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # Peer 3 of issue 15: pagmo2's nsga2 and nspso on the two-objective problem of bounds/wide.json.
+  # A peer: pagmo2's nsga2 and nspso on the two-objective problem of bounds/wide.json.
   add_executable(bench_mopso_pagmo bench_mopso_pagmo.cpp)
   target_link_libraries(bench_mopso_pagmo PRIVATE absorber_internal Pagmo::pagmo)
   target_compile_definitions(bench_mopso_pagmo PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,4 @@
-// Peer 3 (issue 15): the multi-objective PSO against pagmo2's nsga2 and nspso on the same
+// Peer 3: the multi-objective PSO against pagmo2's nsga2 and nspso on the same
 // two-objective problem (bounds/wide.json: t_a and the added mass, stroke <= pi, the rod on the
 // link) with the same budget, over several seeds, compared by hypervolume against the same
 // reference point (the search's default: the horizon after the impact, the box's upper mass).
@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
                 *std::max_element(all[v].begin(), all[v].end()), median(last[v]), median(secs[v]));
   if (ours_only) return 0;
   const double best_peer = std::max(*std::max_element(all[1].begin(), all[1].end()), *std::max_element(all[2].begin(), all[2].end()));
-  std::printf("\ntarget (issue 15): our median %.4f %s pagmo's best %.4f\n", median(all[0]), median(all[0]) >= best_peer ? ">=" : "<",
+  std::printf("\ntarget: our median %.4f %s pagmo's best %.4f\n", median(all[0]), median(all[0]) >= best_peer ? ">=" : "<",
               best_peer);
   return 0;
 }

@@ -1,6 +1,6 @@
 // The multi-objective PSO on problems with known fronts (ZDT1, 2, 3, 4, 6 and DTLZ2 with three
 // objectives; absorber/search/test_problems.hpp), beside pagmo2's nsga2 and nspso with the same
-// population and generations: the suite on which changes to the engine are chosen (issue 15),
+// population and generations: the suite on which changes to the engine are chosen,
 // rather than on the absorber problem alone.
 //
 //   bench_mopso_suite [--seeds K] [--iterations N] [--swarm S] [--mutation-fraction X]

@@ -1,4 +1,4 @@
-// The optimiser on 2 cores (issue 4): the whole bounds/paper.json run with 1 and 2 threads, and
+// The optimiser on 2 cores: the whole bounds/paper.json run with 1 and 2 threads, and
 // one PSO batch of 20 full-horizon evaluations with 1 and 2 threads (early stopping off, so the
 // batch is the same work each time). Speedup = time(1 thread) / time(2 threads).
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Peer 2 (issue 7): the optimiser against pagmo2's pso_gen on the same objective and the same
+// Peer 2: the optimiser against pagmo2's pso_gen on the same objective and the same
 // number of evaluations, over several seeds. Not a Google Benchmark: each variant is a whole
 // search, and what matters is the best t_a it reaches, then its wall time.
 //

@@ -1,4 +1,4 @@
-// One 100 s simulation of the default design (issue 2's figure): wall time, RHS evaluations,
+// One 100 s simulation of the default design: wall time, RHS evaluations,
 // ns per evaluation, for both SUNDIALS integrators across tolerances, with the error of the
 // peak and t_a against a tight reference run (ARKStep Verner 9(8) at rtol 1e-12) as counters.
 #include <benchmark/benchmark.h>
@@ -50,7 +50,7 @@ const Metrics& reference(bool calibrated, bool exact) {
   return ref[calibrated][exact];
 }
 
-// The work-precision diagram of issue 11: args (integrator, -log10 rtol, calibrated, exact model).
+// The work-precision diagram: args (integrator, -log10 rtol, calibrated, exact model).
 void BM_Simulate(benchmark::State& state) {
   const auto kind = static_cast<IntegratorKind>(state.range(0));
   const double rtol = std::pow(10.0, -static_cast<double>(state.range(1)));
@@ -79,7 +79,7 @@ BENCHMARK(BM_Simulate)
 
 
 namespace {
-// Issue 5: the exact model against the paper model, one 100 s simulation of the default design
+// The exact model against the paper model, one 100 s simulation of the default design
 // at the calibrated impact speed, default integrator and rtol. Arg: 0 = paper, N = exact with N modes.
 void BM_SimulateModel(benchmark::State& state) {
   Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
@@ -100,7 +100,7 @@ BENCHMARK(BM_SimulateModel)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Mi
 
 
 namespace {
-// Issue 3: the slow flow (the screening model) against the full simulation of the same design and
+// The slow flow (the screening model) against the full simulation of the same design and
 // scenario, 100 s each. Case: 0 = Table 1 impact (5e-5 m, the absorber does not engage),
 // 1 = uncontrolled peak 5 mm (engages, one exchange every ~12 s), 2 = 0.0881 m (calibrated: an
 // exchange every ~3 s in ~0.1 s bursts). Slow flow: rtol 1e-8, envelope metrics on a 0.05 s grid
@@ -139,7 +139,7 @@ void BM_FullSameCase(benchmark::State& state) {
 }
 }  // namespace
 namespace {
-// Issue 7: one right-hand-side evaluation of each model (ns), Sec 8 design, a state mid-swing.
+// One right-hand-side evaluation of each model (ns), Sec 8 design, a state mid-swing.
 void BM_Rhs(benchmark::State& state) {
   Scenario s = paper_scenario();  // the paper as printed: each case sets what it changes
   if (state.range(0) > 0) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Throughput of a robust search (issue 16), in simulations per second of the search phase:
+# Throughput of a robust search, in simulations per second of the search phase:
 # 1 rank x 1 thread, 1 rank x 2 threads, 2 ranks x 1 thread (mpirun), on bounds/robust.json
 # (K = 16) with ITERATIONS PSO iterations (default 3) and no polish. The rate is the progress
 # line's designs per second at the last PSO iteration (since the search started) times K.

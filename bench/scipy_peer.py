@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""An independent implementation of the paper model in Python/SciPy (issue 7, peer 1).
+"""An independent implementation of the paper model in Python/SciPy (peer 1).
 
 Everything is written again here from the paper and docs/model.md, not read from the C++ code:
 the tip-mass mode shape (brentq on the frequency equation), the integrals (scipy quad), the

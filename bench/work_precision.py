@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Work-precision diagram of the kernel's integrators (issue 11), from one bench_simulate run:
+"""Work-precision diagram of the kernel's integrators, from one bench_simulate run:
 RHS evaluations and wall time of one 100 s calibrated simulation against the error of the peak,
 per model, each integrator a line over rtol 1e-6..1e-9. Writes bench/work-precision.md (the table)
 and bench/work-precision.png (gnuplot, pngcairo).

@@ -1,4 +1,4 @@
-// The Python module `absorber` (issue 17): thin over the C++ API, the same names and the same
+// The Python module `absorber`: thin over the C++ API, the same names and the same
 // validation (an InputError becomes ValueError with the C++ message: JSON pointer and rule).
 // Dicts cross as JSON (Python's json module on this side, nlohmann on the other): the numbers are
 // the C++ ones to the last digit. The GIL is released while simulating and searching.

@@ -66,14 +66,14 @@ add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-com
 absorber_test(test_cli_defaults)
 add_dependencies(test_cli_defaults absorber-sim absorber-opt)
 
-# absorber-opt under mpirun -np 2 against its threaded run (issue 16), when MPI was found.
+# absorber-opt under mpirun -np 2 against its threaded run, when MPI was found.
 find_program(MPIRUN mpirun)
 if(MPI_CXX_FOUND AND MPIRUN)
   add_test(NAME Mpi.SameOptimumAsThreads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Mpi.SameOptimumAsThreads PROPERTIES TIMEOUT 300)
 endif()
 
-# The Python module (issue 17) against the programs, and the example design script, when built.
+# The Python module against the programs, and the example design script, when built.
 if(TARGET absorber_python)
   add_test(NAME Python.Module COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   add_test(NAME Python.ExampleSweepR COMMAND ${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/sweep_r.py --points 3 --t-end 30
@@ -115,7 +115,7 @@ add_test(NAME Peer.ScipyAgreesOnTheSec8Design
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/scipy_peer.py --sim $<TARGET_FILE:absorber-sim> --check)
 set_tests_properties(Peer.ScipyAgreesOnTheSec8Design PROPERTIES TIMEOUT 300)
 
-# report.html (issue 6) through the real programs: valid HTML, one embedded image per figure,
+# report.html through the real programs: valid HTML, one embedded image per figure,
 # nothing outside the page, the run without gnuplot, the reproduction table against its JSON,
 # and absorber-report rebuilding the same page from the files.
 foreach(case sim no-gnuplot opt hostile)

@@ -8,7 +8,7 @@
                                            browser draws it), and the print export says gnuplot is
                                            missing
   check_report.py BUILD_DIR hostile        a hostile --out path and a crafted optimum.json field with
-                                           back-quoted commands: drawn as text, nothing runs (issue 12)
+                                           back-quoted commands: drawn as text, nothing runs
   check_report.py BUILD_DIR opt            absorber-opt (report on by default, with the reproduction
                                            table): the figures of an optimisation, the table's numbers
                                            equal to reproduction.json's, absorber-report DIR
@@ -233,7 +233,7 @@ def main():
                 if rc != 2 or "--export-figures" not in text or "bmp" not in text:
                     problems.append(f"--export-figures bmp: exit {rc}, expected 2 naming the flag and the value: {text}")
         elif case == "hostile":
-            # Issue 12: gnuplot runs back-quoted text inside double-quoted strings as a shell command.
+            # gnuplot runs back-quoted text inside double-quoted strings as a shell command.
             # A path and a field of a run's own JSON carrying `touch ...` must draw as text, run nothing.
             out = os.path.join(work, "o`touch PWNED_BY_PATH`'\"q $(touch PWNED_BY_SUBST)")
             rc, text = run([sim, "--scenario", scen, "--report", "--out", out, "--quiet"], cwd=work)

@@ -101,7 +101,13 @@ TEST(CheckpointJournal, TheFilesHoldTheLastStateAndEachEvaluationOnce) {
   EXPECT_THROW(checkpoint_file_state(read(ck)), InputError);
   OptimizeOptions c = journal_options();
   c.resume = snapshot;
-  EXPECT_THROW(check_checkpoint(calibrated_model(), c), InputError);
+  // The reason must be the journal rule's, not some other mismatch of the emptied lists.
+  try {
+    check_checkpoint(calibrated_model(), c);
+    ADD_FAILURE() << "a snapshot without its journal was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a snapshot without the evaluations of its journal"), std::string::npos) << e.what();
+  }
   fs::remove_all(ck.parent_path());
 }
 

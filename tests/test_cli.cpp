@@ -295,7 +295,7 @@ TEST(Cli, SlowFlowWritesModalAmplitudes) {
   fs::remove_all(d);
 }
 
-// Issue 12: a box in which every design is impossible (rods shorter than half the beam height) is
+// A box in which every design is impossible (rods shorter than half the beam height) is
 // not a result: exit 3 with the reason, not exit 0 with t_a = 0.
 TEST(CliOpt, EveryDesignRejectedExitsThree) {
   const fs::path d = temp_dir("rejected");
@@ -311,7 +311,7 @@ TEST(CliOpt, EveryDesignRejectedExitsThree) {
   fs::remove_all(d);
 }
 
-// Issue 12: what can be checked is checked before the search, and a finished search is never
+// What can be checked is checked before the search, and a finished search is never
 // thrown away. An output directory that cannot be made fails at once (exit 2, nothing run); a
 // valid free-joint bounds file, which the paper model cannot take for the cross-model check,
 // still writes its optimum, with that check reported as not done and why.
@@ -335,7 +335,7 @@ TEST(CliOpt, ChecksBeforeTheSearchAndKeepsAFinishedOne) {
   fs::remove_all(d);
 }
 
-// Issue 12: accepted inputs have bounded cost. Each limit is stated in the error, exit 2, and
+// Accepted inputs have bounded cost. Each limit is stated in the error, exit 2, and
 // nothing runs: 4+ exact-model modes, a horizon past 1e4 s, a rod the optimiser calls impossible
 // (absorber-sim and absorber-opt share the rule), a search of more than 1e6 evaluations.
 TEST(Cli, UnboundedWorkIsRefusedWithTheLimit) {
@@ -354,7 +354,7 @@ TEST(Cli, UnboundedWorkIsRefusedWithTheLimit) {
   fs::remove_all(d);
 }
 
-// Issue 12: --set changes what it names and nothing else. The impact speed leaves a disabled
+// --set changes what it names and nothing else. The impact speed leaves a disabled
 // absorber disabled; a design value beside --no-absorber is a conflict, not silently dropped.
 TEST(Cli, SetChangesOnlyWhatItNames) {
   const fs::path d = temp_dir("set");
@@ -367,7 +367,7 @@ TEST(Cli, SetChangesOnlyWhatItNames) {
   fs::remove_all(d);
 }
 
-// Issue 12: --report with a large beta0 (10 beta0 outside (-pi, pi)) succeeds and says which
+// --report with a large beta0 (10 beta0 outside (-pi, pi)) succeeds and says which
 // point it left out, instead of failing after writing half the files with a beta0 never given.
 TEST(Cli, ReportWithALargeBeta0LeavesThatPointOut) {
   const fs::path d = temp_dir("beta0");
@@ -387,7 +387,7 @@ TEST(Cli, ReportWithALargeBeta0LeavesThatPointOut) {
   fs::remove_all(d);
 }
 
-// Issue 12: messages say what is wrong in the user's terms. A number beyond double is bad input
+// Messages say what is wrong in the user's terms. A number beyond double is bad input
 // (exit 2), beta0 = 0 does not "engage", and a malformed optimum.json gives exit 2 naming the run
 // and leaves no temporary directory behind.
 TEST(Cli, MessagesForNumbersRestAndMalformedRuns) {
@@ -410,7 +410,7 @@ TEST(Cli, MessagesForNumbersRestAndMalformedRuns) {
   fs::remove_all(d);
 }
 
-// Issue 12: each run owns what it writes. A simulation into an optimiser's directory removes the
+// Each run owns what it writes. A simulation into an optimiser's directory removes the
 // optimiser's files (its page would otherwise show the old optimum beside the new response); a run
 // without an absorber removes the modal and beta0 files of the run before; manifest.json lists
 // exactly the run files that are there.
@@ -524,7 +524,7 @@ TEST(LandscapeCli, BadFlagsExitTwoAndASmallGridWritesItsFiles) {
 }
 
 TEST(CliOpt, NothingFeasibleExitsThreeWithTheReason) {
-  // Issue 15: constraints no design in the box can meet (an added-mass limit below m3's lower
+  // Constraints no design in the box can meet (an added-mass limit below m3's lower
   // bound) end with status 3 and the message, the files written for inspection.
   const fs::path d = temp_dir("infeasible");
   std::string b = small_bounds();
@@ -543,7 +543,7 @@ TEST(CliOpt, NothingFeasibleExitsThreeWithTheReason) {
 }
 
 TEST(CliOpt, CheckpointThenResumeGivesTheSameOptimum) {
-  // Issue 16: --checkpoint writes the state after every iteration; --resume from the file the
+  // --checkpoint writes the state after every iteration; --resume from the file the
   // run left gives the uninterrupted run's optimum.json (timings aside). Bad uses exit 2.
   const fs::path d = temp_dir("checkpoint");
   const std::string b = write(d, "b.json", small_bounds());
@@ -568,7 +568,7 @@ TEST(CliOpt, CheckpointThenResumeGivesTheSameOptimum) {
 }
 
 TEST(CliOpt, CtrlCLeavesACheckpointThatResumesToTheUninterruptedResult) {
-  // Issue 16: interrupted after iteration 2 of 5, the checkpoint holds the last complete
+  // Interrupted after iteration 2 of 5, the checkpoint holds the last complete
   // iteration; --resume from it ends with the uninterrupted run's optimum.json (timings aside).
   const fs::path d = temp_dir("sigint-resume");
   const std::string file = write(d, "b.json", small_bounds().replace(small_bounds().find("\"iterations\": 2"), 15,

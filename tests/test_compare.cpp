@@ -1,4 +1,4 @@
-// absorber-compare's study (issue 14) on a small problem: the three bounds files with a 30 s
+// absorber-compare's study on a small problem: the three bounds files with a 30 s
 // horizon, swarm 4, 2 iterations, 5 polish steps. References: invariants of the study itself
 // (a sweep point that is the design case reproduces the optimum; the built absorber is the tuned
 // one), the TMD's linearity (its relative decay does not depend on the impact level), and the

@@ -1,4 +1,4 @@
-// The exact-kinematics model (issue 5) against independent references:
+// The exact-kinematics model against independent references:
 // - its second-order Taylor coefficients, computed numerically from its own Lagrange residual,
 //   against the paper's printed m11, k11, m22, b1..b11: equal where the paper is complete, and
 //   where it is not, different by exactly the terms the exact kinematics adds (formulas below);

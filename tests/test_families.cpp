@@ -1,4 +1,4 @@
-// Issue 14: the point absorbers (tmd, nes) in the modal and the exact model. References: the closed-form modal
+// The point absorbers (tmd, nes) in the modal and the exact model. References: the closed-form modal
 // solution of the linear two-degree-of-freedom system, Warburton's (1982) optimum, the energy
 // balance (an invariant), and the nonlinear energy sink's threshold (Vakakis, Gendelman).
 #include <gtest/gtest.h>

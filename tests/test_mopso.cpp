@@ -1,4 +1,4 @@
-// The multi-objective PSO (issue 15) on problems with known fronts, and its parts against
+// The multi-objective PSO on problems with known fronts, and its parts against
 // independent computations.
 //   ZDT1 and ZDT2 (Zitzler, Deb and Thiele 2000, 30 variables in [0, 1]): the true front is
 //   f2 = 1 - sqrt(f1) (ZDT1) and f2 = 1 - f1^2 (ZDT2) for f1 in [0, 1], so against the reference

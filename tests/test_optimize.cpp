@@ -123,7 +123,7 @@ TEST(Optimize, InvalidOptionsAreRejected) {
   EXPECT_EQ(e, "OptimizeOptions::bounds.r_m = 0.8..0.2: must be finite with lower <= upper (equal: a fixed variable)");
 }
 
-// Issue 14: the optimiser on each point family, from the shipped bounds files.
+// The optimiser on each point family, from the shipped bounds files.
 TEST(OptimizeFamilies, TmdSearchIsNoWorseThanWarburtonsDesigns) {
   // Reference: Warburton's tuning is the textbook design for an impulse. The search over
   // bounds/tmd.json (the full file: 100 s, swarm 20, 30 iterations, ~2 s) must find a t_a no worse
@@ -185,7 +185,7 @@ TEST(OptimizeFamilies, BoundsFileNamesTheFamilyAndItsVariables) {
 }
 
 TEST(Objective, TheCliffOfTheMainJobIsAnExchangeBeatsOnlyTheIntegralIsContinuous) {
-  // Issue 18's case, exact model, calibrated, m3 = 0.05, c2 = 0.001, rc3 = 0.1: between
+  // The cliff's case, exact model, calibrated, m3 = 0.05, c2 = 0.001, rc3 = 0.1: between
   // r = 0.7417 and 0.742 m t_a jumps by 0.26 s (measured 2026-12-14: 5.9185 -> 6.1776 s). The
   // envelope's time jumps too (5.922 -> 6.178 s): a beat of the energy exchange, not a crest, moves
   // across the threshold there, and every "last time above" measure jumps with it. The decay
@@ -259,7 +259,7 @@ TEST(Landscape, NearestJumpOfASyntheticScan) {
 }
 
 TEST(Landscape, TheMainJobsOptimumIsOnACliffAndTheGridHasItsShape) {
-  // The cliff of issue 18 (Objective.TheCliff... above): 1 mm in r crosses it, so the worst of the
+  // The cliff (Objective.TheCliff... above): 1 mm in r crosses it, so the worst of the
   // 24 neighbours is > 2 % above the design (measured 2026-12-14: 6.32 s against 5.918 s).
   Scenario sc;
   sc.model = "exact";

@@ -1,4 +1,4 @@
-// Robust design (issue 16). References: closed forms for the statistics (CVaR of equally
+// Robust design. References: closed forms for the statistics (CVaR of equally
 // weighted values, Rockafellar and Uryasev 2000), the published first Sobol points and the
 // (0, m, s)-net property of dimensions 1-2 (Joe and Kuo 2008), Latin hypercube stratification,
 // and invariants of the search: common random numbers, the thread count changes nothing, and a

@@ -100,6 +100,18 @@ TEST(RobustPlacement, EdgeCasesOfTheExcludedInterval) {
     EXPECT_EQ(*position_on_allowed_set(u, r, std::nullopt), r.lower + u * (r.upper - r.lower));
     EXPECT_EQ(*position_on_allowed_set(u, r, std::make_pair(0.2, 0.3)), r.lower + u * (r.upper - r.lower));
   }
+  // The contract that matters: with nothing excluded, the map gives draw_scenarios' own positions
+  // bit for bit (a moved position would make the evaluator build a model for that scenario).
+  {
+    UncertaintyOptions u;
+    u.ranges[1] = r;
+    u.sampling = Sampling::Sobol;
+    const auto drawn = draw_scenarios(u, Scenario{}, 16, 7);
+    for (const ScenarioSample& x : drawn) {
+      ASSERT_TRUE(x.impact_position_u);
+      EXPECT_EQ(*position_on_allowed_set(*x.impact_position_u, r, std::nullopt), x.impact_position_m);
+    }
+  }
   // A footprint across the lower end: the allowed set is [0.55, 1.0], L = 0.45.
   EXPECT_NEAR(allowed_length_m(r, std::make_pair(0.45, 0.55)), 0.45, 1e-15);
   EXPECT_NEAR(*position_on_allowed_set(0.0, r, std::make_pair(0.45, 0.55)), 0.55, 1e-15);

@@ -122,7 +122,7 @@ TEST(Scenario, OverridesAreChecked) {
   EXPECT_EQ(msg("m3_kg=abc"), "--set m3_kg = abc: must be a number");
 }
 
-// The integrator names of issue 11 round-trip, and the former "arkode-erk" still reads as what it
+// The integrator names round-trip, and the former "arkode-erk" still reads as what it
 // was (ERKStep, Fehlberg 7(8)).
 TEST(Scenario, IntegratorNames) {
   for (const std::string& name : integrator_names()) {
@@ -134,7 +134,7 @@ TEST(Scenario, IntegratorNames) {
   EXPECT_EQ(Scenario{}.simulation.integrator, IntegratorKind::EnsembleVerner98);  // the default (docs/scenario.md)
 }
 
-// Issue 14: --set on a TMD's tuning. Reference: Warburton's closed form (absorber_family.hpp) for
+// --set on a TMD's tuning. Reference: Warburton's closed form (absorber_family.hpp) for
 // the ratio not given, and the pair read back from to_json as given.
 TEST(Scenario, TmdTuningOverrides) {
   Scenario s = parse_scenario(nlohmann::json{{"absorber", {{"family", "tmd"}, {"m_kg", 0.05}}}});

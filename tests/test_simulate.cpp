@@ -113,7 +113,7 @@ TEST(Simulate, JointMotionAloneGivesMicrometres) {
   EXPECT_LT(r.metrics.peak_endpoint_deflection_m, 3.0 * bound);
 }
 
-// Issue 12: the phase before the impact has its own absolute tolerance. At the calibrated speed
+// The phase before the impact has its own absolute tolerance. At the calibrated speed
 // the impact's amplitude is 1e5 times the joint-driven response before it; with one tolerance for
 // both, that response was 11 % off (former kernel) and 3.4e-3 off (ARKStep's Verner 9(8)); the
 // phases' own tolerances hold it within 2e-3 on ARKStep and on the default ensemble integrator.

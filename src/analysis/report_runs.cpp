@@ -41,7 +41,7 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   const double b0 = model.scenario().absorber.beta0_rad;
   for (double f : {0.1, 1.0, 10.0}) {
     // 10 beta0 can leave (-pi, pi), where beta0 means nothing: that point is left out and said so
-    // (issue 12: it used to end the run with exit 2, naming a beta0 the user never gave).
+    // (it used to end the run with exit 2, naming a beta0 the user never gave).
     char b0_text[32];
     std::snprintf(b0_text, sizeof b0_text, "%.4g", f * b0);
     if (std::abs(f * b0) >= 3.14159) {

@@ -152,7 +152,7 @@ inline double end_stop_force(const PointAbsorberConstants& k, double z, double z
   return f;
 }
 
-// A point absorber (tmd, nes) on the link's mode, the modal model of issue 14. The state is
+// A point absorber (tmd, nes) on the link's mode, a modal model. The state is
 // (phi, z): w = u1(r) phi + z is the mass's displacement along y2 in link 2's frame, z its stroke
 // on the spring. The mass's transverse acceleration there, to first order in w, is
 //   a_w = w'' + g,  g = (r + l1 cos q2) q1'' + r q2'' + l1 sin q2 q1'^2 - (q1' + q2')^2 w

@@ -1,5 +1,5 @@
 #pragma once
-// The "exact" model (issue 5): the same arm without the truncations of eqs (25)-(26).
+// The "exact" model: the same arm without the truncations of eqs (25)-(26).
 // Kinematics written once, exactly: link 2's frame turned by q1 + q2 at the end of link 1; a beam
 // point at (x + v(x), delta(x)) with delta = sum u_i phi_i over N modes and the foreshortening v of
 // eq (23); the tip mass; the absorber rod at x2 = r, turned by the exact slope angle of the beam
@@ -7,7 +7,7 @@
 // a point: the beam by Gauss-Legendre nodes (weights rho2 w_k), the tip, and the uniform rod by
 // its two Gauss points (m3/2 each at rc3 (1 +- 1/sqrt 3)), which carry its kinetic energy exactly
 // (the rod's speed is linear along it), rotary inertia m3 (2 rc3)^2 / 12 included.
-// A point absorber (tmd, nes; issue 14) is one point of mass m at the beam point x2 = r displaced
+// A point absorber (tmd, nes) is one point of mass m at the beam point x2 = r displaced
 // by its stroke w along the beam's exact normal there: its coordinate is w in place of beta, its
 // spring k w^2 / 2 + k3 w^4 / 4 and damper c (the constants of absorber_family.hpp).
 // Equations of motion: Lagrange's equations of T = 1/2 sum m |p_dot|^2 and V = 1/2 EI int delta''^2

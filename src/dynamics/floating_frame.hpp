@@ -1,6 +1,6 @@
 #pragma once
 // The exact model's equations of motion with prescribed joints, from inertia invariants
-// (issue 11). The beam and tip mass enter the kinetic energy only through integrals of the mode
+//. The beam and tip mass enter the kinetic energy only through integrals of the mode
 // shapes, computed once: the floating-frame-of-reference "inertia shape integrals" (Shabana,
 // Dynamics of Multibody Systems, Ch. 5), here over the very nodes and weights of ExactArm:
 //   mu_a = sum m u_a,        mxu_a = sum m x u_a,      Muu_ab = sum m u_a u_b,

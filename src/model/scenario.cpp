@@ -151,7 +151,7 @@ void read_simulation(ObjectReader& r, SimulationSettings& s) {
   r.number("t_end_s", s.t_end_s, [](double x) { return x > 0.0 && x <= kMaxHorizonS; },
            "must be in (0, " + show(kMaxHorizonS) + "] s (100 times the paper's horizon; the cost grows with it)");
   r.number("rtol", s.rtol, [](double x) { return x >= 1e-13 && x <= 1e-3; }, "must be in [1e-13, 1e-3]");
-  // "arkode-erk", the name before issue 11, is still read: it was ERKStep with Fehlberg 7(8).
+  // "arkode-erk", the name of an earlier version, is still read: it was ERKStep with Fehlberg 7(8).
   std::vector<std::string> names = integrator_names();
   names.push_back("arkode-erk");
   const int k = r.choice("integrator", names);

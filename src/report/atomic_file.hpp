@@ -18,7 +18,7 @@ void ensure_directory(const std::string& dir);
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool durable = false);
 void write_text_atomically(const std::string& path, const std::string& text, bool durable = false);
 
-// A run directory belongs to one run (issue 12: outputs of two runs never mix in one page).
+// A run directory belongs to one run (outputs of two runs never mix in one page).
 // The names of every file the programs write there.
 const std::vector<std::string>& run_file_names();
 // Before a run writes its first file: removes what an earlier run left (the run files above and

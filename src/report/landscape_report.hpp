@@ -1,5 +1,5 @@
 #pragma once
-// absorber-landscape's files (issue 18): landscape.csv (the 2-D grid, gnuplot's grid layout: a
+// absorber-landscape's files: landscape.csv (the 2-D grid, gnuplot's grid layout: a
 // blank line between rows), scans.csv (1-D scans through the centre over the whole box and finely
 // around it), landscape.json (what was run, the best point of each measure, the centre's local
 // robustness and nearest jumps) and report.html (heat maps of t_a and the decay integral, the

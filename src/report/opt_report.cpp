@@ -139,7 +139,7 @@ json evaluation_json(const DesignEvaluation& e) {
   return j;
 }
 
-// The multi-objective search (issue 15): objectives, reference point, hypervolume, knee, and
+// The multi-objective search: objectives, reference point, hypervolume, knee, and
 // (pareto.json) the archive with exact values.
 json multi_objective_json(const OptimizeSummary& s, bool with_archive) {
   const MultiObjectiveSummary& m = *s.multi;

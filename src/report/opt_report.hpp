@@ -11,7 +11,7 @@ namespace absorber {
 // A design's variables (by its family's names) and one evaluation, as optimum.json writes them.
 nlohmann::json design_json(const AbsorberDesign& d);
 nlohmann::json evaluation_json(const DesignEvaluation& e);
-// The landscape through a design (issue 18): optimum.json's and landscape.json's parts, optimum.md's
+// The landscape through a design: optimum.json's and landscape.json's parts, optimum.md's
 // sentence, and scans.csv (every point of the 1-D scans, all three measures).
 nlohmann::json local_robustness_json(const LocalRobustness& r, AbsorberFamily family);
 std::string local_robustness_sentence(const LocalRobustness& r, AbsorberFamily family);

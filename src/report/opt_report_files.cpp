@@ -139,7 +139,7 @@ void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableCol
     o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
       << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
   }
-  // The slow flow's activation estimate of every design (issue 3), none for a rejected one.
+  // The slow flow's activation estimate of every design, none for a rejected one.
   if (!e.activation) {
     o << ",,";
   } else {
@@ -147,7 +147,7 @@ void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableCol
     if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0);
     else o << ",,";  // the estimate failed (optimum.json says why for the optimum)
   }
-  // The smooth measures (issue 18), none for a failed or rejected design.
+  // The smooth measures, none for a failed or rejected design.
   if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
     o << ",,,,,,,";
   } else {
@@ -157,7 +157,7 @@ void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableCol
       << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
       << num(v.mass) << "," << num(v.fit);
   }
-  // A robust search's statistics over the K scenarios (issue 16); a failed run is in them as
+  // A robust search's statistics over the K scenarios; a failed run is in them as
   // its failed objective, and counted.
   if (s.robust) {
     if (e.robust)

@@ -72,7 +72,9 @@ void designs_markdown(std::ostream& os, const OptimizeSummary& s) {
   row("paper's optimum, same model", s.paper_optimum, "t_a 2.3 s, residual 0.005 m");
   row("scenario's design", s.scenario_design, "");
   for (const auto& [tname, e] : s.classical_tunings) {
-    const std::string label = tname == "warburton" ? "Warburton's tuning (impulse), same m and r" : "Den Hartog's tuning (harmonic), same m and r";
+    const std::string label = tname == "warburton"    ? "Warburton's tuning (impulse), same m and r"
+                              : tname == "den-hartog" ? "Den Hartog's tuning (harmonic), same m and r"
+                                                      : tname + " tuning, same m and r";
     row(label.c_str(), e, "");
   }
   if (!s.other_model.empty()) {

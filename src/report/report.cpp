@@ -39,7 +39,7 @@ using detail::gp_file;
 
 namespace {
 
-// The multi-objective search (issue 15): the archive's hypervolume per iteration.
+// The multi-objective search: the archive's hypervolume per iteration.
 Figure hypervolume_figure(const json& mo, const std::string& history, const std::string& sub) {
   return {"hypervolume",
           "Multi-objective search: the hypervolume of the archive's feasible designs against the reference point, "
@@ -198,7 +198,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                         " nohead dt 2 lw 1.5 lc rgb '#d62728' front\n";
     std::string label = "threshold " + num(f.threshold_m) + " m";
     // The slow flow's envelope over the full response: the map back from (a1, a2, phases) to the
-    // endpoint, plotted against the equations it approximates (issue 3).
+    // endpoint, plotted against the equations it approximates.
     const std::string envelope =
         fs::exists(d / "modal_amplitudes.csv")
             ? file("modal_amplitudes.csv") + " every ::1 using 1:6 with lines lw 1.5 dt 3 lc rgb '#ff7f0e' title 'slow-flow envelope', " +
@@ -239,7 +239,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   const json& o = f.optimum;
   const json& opt = o.at("optimum");
   const std::vector<std::string> vars = design_variables(o);
-  if (o.contains("scans")) {  // the 1-D scans through the optimum (issue 18)
+  if (o.contains("scans")) {  // the 1-D scans through the optimum
     std::vector<std::pair<std::string, double>> centres;
     std::string jumps;
     for (const json& sc : o.at("scans")) {
@@ -267,7 +267,7 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
   const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
   const double opt_res = opt.value("residual_deflection_m", std::nan(""));
   const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
-  if (o.contains("robust") && o.at("robust").contains("validation")) {  // issue 16: the two optima over fresh impacts
+  if (o.contains("robust") && o.at("robust").contains("validation")) {  // The two optima over fresh impacts
     const json& v = o.at("robust").at("validation");
     const std::string vc = file("validation.csv");
     // validation.csv: the scenario, its drawn values (kUncertainNames), then the two optima's objectives.

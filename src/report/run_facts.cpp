@@ -159,7 +159,7 @@ std::string inputs_and_results(const RunFacts& f) {
         {"simulations", std::to_string(o.at("evaluations").at("simulations").get<long>()) + " (" +
                             std::to_string(o.at("evaluations").at("failed").get<long>()) + " failed), wall time " +
                             num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
-    if (opt.contains("envelope_attenuation_time_s"))  // the three measures whatever was minimised (issue 18)
+    if (opt.contains("envelope_attenuation_time_s"))  // the three measures whatever was minimised
       res.push_back({"the optimum's smooth measures", "envelope t_a " + num(opt.at("envelope_attenuation_time_s").get<double>()) +
                                                           " s, decay integral " + num(opt.at("decay_integral_m2_s").get<double>()) + " m^2 s"});
     if (o.contains("active_bounds") && !o.at("active_bounds").empty()) {

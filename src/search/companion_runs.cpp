@@ -22,7 +22,7 @@ OptimizeOptions Optimization::nominal_companion_options() const {
   return nominal;
 }
 
-// The robust optimum beside the nominal one (issue 16): the nominal search with the same
+// The robust optimum beside the nominal one: the nominal search with the same
 // settings (samples "auto": the first round's, reused), both optima's runs in the search's
 // scenarios, and both on a fresh validation sample.
 void Optimization::validate_robust() {
@@ -134,8 +134,8 @@ void Optimization::check_hardware() {
   }
 }
 
-// The optimum's neighbourhood and the 1-D scans through it (issue 18): exact runs.
-// The optimum's variables on a bound, each with one exact run a step inside (issue 15).
+// The optimum's neighbourhood and the 1-D scans through it: exact runs.
+// The optimum's variables on a bound, each with one exact run a step inside.
 void Optimization::find_active_bounds() {
   const Box box = options_.bounds.box();
   const auto& names = variable_names(options_.bounds.family);

@@ -1,4 +1,4 @@
-// The design objectives of the multi-objective search (issue 15): names, values, the hypervolume's
+// The design objectives of the multi-objective search: names, values, the hypervolume's
 // reference point. The search itself is in optimization_multi.cpp (Optimization::search_multi) on mopso.hpp.
 #include <cmath>
 #include <limits>

@@ -17,7 +17,7 @@ MopsoOptions Optimization::mopso_options() const {
   return o;
 }
 
-// The multi-objective PSO over the box (issue 15): exact values (no cutoff; the settled stop
+// The multi-objective PSO over the box: exact values (no cutoff; the settled stop
 // only where it leaves every objective exact), the archive's knee re-run in full as the optimum.
 void Optimization::search_multi() {
   const MultiObjectiveOptions& mo = options_.multi;

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 12), built only with -DABSORBER_FUZZ=ON and clang (./setup.sh fuzz): the
+# libFuzzer targets, built only with -DABSORBER_FUZZ=ON and clang (./setup.sh fuzz): the
 # library is instrumented (fuzzer-no-link, ASan, UBSan) by the top-level CMakeLists.txt.
 foreach(t fuzz_scenario fuzz_bounds fuzz_report fuzz_checkpoint)
   add_executable(${t} ${t}.cpp)

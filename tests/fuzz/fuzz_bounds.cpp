@@ -1,4 +1,4 @@
-// libFuzzer target: the bounds-file reader (issue 12): any bytes give a problem or an InputError.
+// libFuzzer target: the bounds-file reader: any bytes give a problem or an InputError.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 

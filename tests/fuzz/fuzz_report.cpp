@@ -1,4 +1,4 @@
-// libFuzzer target: absorber-report's readers (issue 12). The first byte picks the file the rest
+// libFuzzer target: absorber-report's readers. The first byte picks the file the rest
 // becomes (O: optimum.json, S: summary.json, R: reproduction.json beside a small summary.json) in
 // a run directory of its own; write_report builds the page from it without gnuplot. Any bytes: a
 // page or an exception, never a crash, a leak or undefined behaviour.

@@ -1,4 +1,4 @@
-// libFuzzer target: the scenario reader (issue 12). Any bytes: either an InputError / JSON error or
+// libFuzzer target: the scenario reader. Any bytes: either an InputError / JSON error or
 // a scenario that round-trips through to_json (a property checked here; a mismatch aborts).
 #include <cstdint>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-"""The Python module against the programs (issue 17). References: absorber-sim's summary.json and
+"""The Python module against the programs. References: absorber-sim's summary.json and
 absorber-opt's optimum.json for the same inputs (the same numbers to the last digit, since both
 sides run the same C++), the C++ validation messages, and invariants (array shapes, the callback's
 stop, the GIL released). Run by CTest (Python.Module) with PYTHONPATH=build/python."""

@@ -23,7 +23,7 @@ struct Metrics {
   // 50 %, 25 %, 10 % of the uncontrolled peak; empty level (0) when no reference is known.
   std::array<LevelCrossing, 3> reductions{};
   double max_abs_beta_rad = 0.0;
-  // Issue 18, the smooth measures beside t_a. The link mode's amplitude from its energy,
+  // The smooth measures beside t_a. The link mode's amplitude from its energy,
   // A(t) = u1(l2) sqrt(2 E_link / k11) = hypot(delta, delta' / omega_phi) with
   // E_link = 1/2 m11 phi'^2 + 1/2 k11 phi^2 (one mode; with more, the same formula on the
   // endpoint's signal at the first mode's frequency): unlike |delta| it has no crests, so its last

@@ -36,7 +36,7 @@ struct ArmParameters {
   double link1_mass_kg() const { return rho1_kg_m3 * s1_m * s1_m * l1_m; }
 };
 
-// The absorber families (issue 14): the paper's rod tuned 2:1 (default), a linear tuned mass
+// The absorber families: the paper's rod tuned 2:1 (default), a linear tuned mass
 // damper and a nonlinear energy sink, both a point mass at x2 = r moving along y2 relative to the
 // beam, on a linear spring and damper (TMD) or a purely cubic spring and a damper (NES).
 enum class AbsorberFamily { Rod2to1, Tmd, Nes };
@@ -117,7 +117,7 @@ struct ImpactSettings {
 enum class MotionKind { Sec8, None, Free };
 
 // The ODE integrator. The explicit pairs run in SUNDIALS' ARKStep with the table given
-// explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel before issue 11, kept
+// explicitly; ErkStepFehlberg78 is ERKStep with Fehlberg 7(8), the kernel of earlier versions, kept
 // for comparison: SUNDIALS 6.4.1's ERKStep takes every table whose last node is 1 as
 // first-same-as-last, which Fehlberg 7(8) is not (docs/model.md, "The integrator").
 // EnsembleVerner98 (the default) is Verner 9(8) (with its own controller, not SUNDIALS') on the
@@ -157,7 +157,7 @@ struct Scenario {
   MetricSettings metrics;
 };
 
-// Stated limits on what a scenario may ask for (issue 12: accepted inputs have bounded cost).
+// Stated limits on what a scenario may ask for (accepted inputs have bounded cost).
 // Each exact-model mode brings a frequency ~7 times the last for the explicit integrator: 3 modes
 // take ~5 s per 100 s simulation, 4 would take minutes.
 inline constexpr int kMaxModesAccepted = 3;

@@ -43,7 +43,8 @@ std::string fnv1a64_hex(const std::string& text);
 // already at `path` when the state extends it (a resume: the journal's records past its snapshot
 // are cut off); otherwise, and whenever a state does not extend the last one, it compacts: the
 // journal is rewritten with the state's evaluations alone. Throws std::runtime_error naming the
-// system's reason when a file cannot be written; the files then still hold the last state.
+// system's reason when a file cannot be written; an append leaves the last state in the files, a
+// compaction (which removes the old snapshot first) may leave none.
 class CheckpointWriter {
  public:
   explicit CheckpointWriter(std::string path);

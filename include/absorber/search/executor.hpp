@@ -1,5 +1,5 @@
 #pragma once
-// Where the search's runs happen (issue 16). By default on this process's OpenMP threads; an
+// Where the search's runs happen. By default on this process's OpenMP threads; an
 // executor set in OptimizeOptions::executor takes every batch of the search and the polish
 // instead (the MPI executor of apps/ spreads them over the ranks). The searches see only results.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Issue 18: the objective's landscape around a design, from exact runs (no early stopping):
+// The objective's landscape around a design, from exact runs (no early stopping):
 // 1-D scans along each variable (over the whole box, and finely around the design, where the
 // nearest jump of t_a is found), a 2-D grid over two variables (absorber-landscape), and the local
 // robustness of a design (its neighbours within manufacturing tolerances). Every point keeps all

@@ -1,5 +1,5 @@
 #pragma once
-// Multi-objective particle swarm optimisation, written here (issue 15): Coello Coello, Pulido and
+// Multi-objective particle swarm optimisation, written here: Coello Coello, Pulido and
 // Lechuga (2004), with the leaders chosen by their hypervolume contribution (see leader_pool).
 //   - An external archive holds the non-dominated designs seen so far, at most archive_size; when
 //     it is full the most crowded member leaves (smallest crowding distance, extremes never).

@@ -18,7 +18,7 @@ enum class EvaluationStatus {
 };
 std::string to_string(EvaluationStatus s);
 
-// A bounds file's "constraints" (issue 15), each optional. Violations are normalised by their
+// A bounds file's "constraints", each optional. Violations are normalised by their
 // limit (l2 for the fit), 0 when met.
 struct DesignConstraints {
   // The absorber's largest coordinate (Metrics::max_abs_beta_rad): the rod's swing [rad], a point
@@ -36,7 +36,7 @@ struct ConstraintViolations {
   double total() const { return beta + torque + mass + fit; }
 };
 
-// A design over a scenario set (issue 16, robust.hpp): the objective in each scenario and its
+// A design over a scenario set (robust.hpp): the objective in each scenario and its
 // statistics (seconds, as the objective).
 struct RobustStats {
   double statistic = 0.0, mean = 0.0, median = 0.0, worst = 0.0, best = 0.0;
@@ -76,7 +76,7 @@ struct DesignEvaluation {
 //   kFailedObjectiveFactor * T            for a failed or rejected design (finite, worst).
 inline constexpr double kFailedObjectiveFactor = 100.0;
 
-// What the search minimises (issue 18; a bounds file's "objective"):
+// What the search minimises (a bounds file's "objective"):
 //   attenuation_time_s (default): t_a as above;
 //   envelope_attenuation_time_s: the same rule on the link mode's energy envelope
 //     (Metrics::envelope_attenuation), censored designs ranked by T (1 + residual / threshold);

@@ -68,7 +68,7 @@ std::vector<double> design_vector(const AbsorberDesign& d);
 // frequency and damping ratios from its tuning); a rod design unchanged.
 AbsorberDesign resolve_design(const Model& model, const AbsorberDesign& d);
 
-// A bounds file's "objectives" (issue 15): with two or three, the multi-objective PSO (mopso.hpp)
+// A bounds file's "objectives": with two or three, the multi-objective PSO (mopso.hpp)
 // searches instead of PSO + polish, on the same batch evaluator and swarm settings.
 //   attenuation_time_s, envelope_attenuation_time_s, decay_integral_s: objective_value() of that
 //     kind (a censored design ranked as in the single-objective search);
@@ -108,8 +108,8 @@ struct OptimizeOptions {
   PolishOptions polish;
   int threads = 1;
   bool early_stopping = true;
-  ObjectiveKind objective = ObjectiveKind::AttenuationTime;  // a bounds file's "objective" (issue 18)
-  DesignConstraints constraints;  // a bounds file's "constraints" (issue 15): Deb's feasibility rules
+  ObjectiveKind objective = ObjectiveKind::AttenuationTime;  // a bounds file's "objective"
+  DesignConstraints constraints;  // a bounds file's "constraints": Deb's feasibility rules
   // The runs the reports read beside the optimum: the other model, the beta0 sensitivity, the
   // Pareto fronts' re-runs and every evaluation's activation estimate. Off for studies that need
   // only the optimum (absorber-compare runs many searches).
@@ -119,8 +119,8 @@ struct OptimizeOptions {
   // ratios of damping_table_ratios() (damping_table).
   int modal_check_extra_modes = 2;
   bool damping_table = true;
-  MultiObjectiveOptions multi;  // a bounds file's "objectives" (issue 15)
-  // A bounds file's "uncertainty" and "robust" (issue 16): with samples, every design is run in
+  MultiObjectiveOptions multi;  // a bounds file's "objectives"
+  // A bounds file's "uncertainty" and "robust": with samples, every design is run in
   // the K scenarios and the search minimises the statistic of its objective over them.
   UncertaintyOptions uncertainty;
   RobustOptions robust;
@@ -202,7 +202,7 @@ inline constexpr double kMaxEvaluations = 1e6;
 // How many of the best designs get a full-horizon re-run for the (t_a, residual) front.
 inline constexpr int kParetoResidualReruns = 40;
 
-// A variable of the optimum on a bound of the box (issue 15): within kActiveBoundTolerance of its
+// A variable of the optimum on a bound of the box: within kActiveBoundTolerance of its
 // range from it. The change of t_a and of the objective for one step inward (1 % of the range,
 // an exact re-run): positive, the optimum would go beyond the box: the box, not the physics, fixes it.
 struct ActiveBound {
@@ -213,7 +213,7 @@ struct ActiveBound {
   double attenuation_time_change_s = 0.0, objective_change = 0.0;  // inward minus at the bound
   double slope_per_unit = 0.0;     // objective change / step (per unit of the variable)
 };
-// Of the variable's range. Issue 15 says 1e-6; the polish stops up to ~5e-5 of the range inside
+// Of the variable's range. A tolerance of 1e-6 was asked for; the polish stops up to ~5e-5 of the range inside
 // a bound the PSO put the design on (the main job's c2 = 0.000999955 of an upper 0.001), so 1e-3.
 inline constexpr double kActiveBoundTolerance = 1e-3;
 
@@ -240,7 +240,7 @@ struct OptimizeSummary {
   // The optimum at other initial absorber angles (docs/model.md: t_a depends on beta0 roughly
   // like log(1 / beta0), and the reports show it): beta0 / 10, the scenario's, beta0 * 10.
   std::vector<std::pair<double, DesignEvaluation>> beta0_sensitivity;
-  // The landscape through the optimum (issue 18): its neighbours within manufacturing tolerances
+  // The landscape through the optimum: its neighbours within manufacturing tolerances
   // and the 1-D scans along each variable (exact runs, companion runs).
   std::optional<LocalRobustness> local_robustness;
   std::vector<ActiveBound> active_bounds;
@@ -250,7 +250,7 @@ struct OptimizeSummary {
   std::optional<ModalConvergence> modal_convergence;
   std::vector<DampingRow> damping_sensitivity;
 
-  // A robust search (issue 16): its K scenarios, the optimum's runs in each, the nominal search's
+  // A robust search: its K scenarios, the optimum's runs in each, the nominal search's
   // optimum beside it, and both on a fresh validation sample (exact runs, not used in the search).
   struct Robust {
     std::vector<ScenarioSample> scenarios;

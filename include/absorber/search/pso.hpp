@@ -60,7 +60,7 @@ struct PsoResult {
 // Called after each iteration (progress display); return false to stop.
 using PsoObserver = std::function<bool(const PsoIteration&, long evaluations)>;
 
-// The swarm's whole state after an iteration (issue 16): continuing from it gives, bit for bit,
+// The swarm's whole state after an iteration: continuing from it gives, bit for bit,
 // what the uninterrupted run gives.
 struct PsoState {
   int iteration = 0;  // iterations done (0: the initial swarm evaluated)

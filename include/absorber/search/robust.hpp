@@ -1,5 +1,5 @@
 #pragma once
-// Robust design over uncertain impacts and payloads (issue 16). A bounds file's "uncertainty"
+// Robust design over uncertain impacts and payloads. A bounds file's "uncertainty"
 // draws K scenarios once (common random numbers: every design meets the same K), each a copy of
 // the nominal scenario with some of the impact speed, position, time, beta0, tip mass, link
 // damping ratio and link mode count changed; its "robust" names the statistic of the objective
@@ -175,7 +175,8 @@ DesignEvaluation reduce_runs(const std::vector<const Model*>& models, const std:
 
 // A batch of designs in every scenario of a placement, each at its own impact positions (the
 // exclude_absorber_footprint path of both robust evaluators): runs[d][k], and the models they ran
-// on (null where the footprint covers the range: that run is Rejected with the reason). `built`
+// on (where the footprint covers the range, the scenario's own model: that run is Rejected with
+// the reason, and the model is never null). `built`
 // keeps the models made for moved positions; `built_count` how many (each one bare-arm run).
 struct PlacedRuns {
   std::vector<std::vector<DesignEvaluation>> runs;

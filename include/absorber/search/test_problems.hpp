@@ -1,6 +1,6 @@
 #pragma once
 // Multi-objective problems with known Pareto fronts, for checking and comparing search engines
-// (issue 15): the test suite and bench_mopso_suite use the same definitions, as pagmo2 ships its
+//: the test suite and bench_mopso_suite use the same definitions, as pagmo2 ships its
 // own zdt and dtlz problems.
 //   ZDT1, 2, 3, 4, 6: Zitzler, Deb and Thiele (2000), Evolutionary Computation 8(2); 30 variables
 //   (ZDT1-3) or 10 (ZDT4, 6); every variable in [0, 1] except ZDT4's x2..x10 in [-5, 5].
