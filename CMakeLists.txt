@@ -33,7 +33,8 @@ find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_library(absorber
-  # core: errors, JSON reading, small numeric helpers (no physics)
+  # core: errors, JSON reading, atomic file writes, small numeric helpers (no physics)
+  src/core/atomic_file.cpp
   # model: the scenario and what is derived from it once (data only)
   src/model/quadrature.cpp
   src/model/mode_shape.cpp
@@ -111,7 +112,6 @@ add_library(absorber
   src/search/cross_check.cpp
   # report: writers only (JSON, Markdown, CSV, HTML, figures)
   src/report/summary.cpp
-  src/report/atomic_file.cpp
   src/report/opt_report.cpp
   src/report/opt_report_markdown.cpp
   src/report/opt_report_files.cpp

@@ -18,7 +18,7 @@
 #include <memory>
 #include <thread>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"

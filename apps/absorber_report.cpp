@@ -5,7 +5,7 @@
 #include <iostream>
 #include <thread>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "absorber/core/error.hpp"
 #include "report/report.hpp"
 #include "analysis/reproduction.hpp"

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <omp.h>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/dynamics/impact.hpp"

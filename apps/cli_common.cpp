@@ -10,7 +10,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/optimize.hpp"
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "report/report.hpp"
 #include "analysis/reproduction.hpp"
 #include "report/reproduction_tables.hpp"

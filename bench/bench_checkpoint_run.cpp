@@ -17,7 +17,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/search/checkpoint.hpp"
 #include "absorber/search/optimize.hpp"
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 using namespace absorber;
 

@@ -51,3 +51,13 @@ inline void expect_bad(const std::string& args, const std::string& message) {
   fs::remove_all(out);
 }
 
+// absorber-compare refusing a flag: exit 2, the message, no comparison.json. (Run from the source
+// tree, where it finds its bounds files.)
+inline void expect_compare_refuses(const std::string& args, const std::string& message) {
+  const fs::path d = temp_dir("compare-bad");
+  const CliRun r = run_program("cd " + std::string(ABSORBER_SOURCE_DIR) + " && " + ABSORBER_COMPARE, args + " --quiet --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "comparison.json")) << args;
+  fs::remove_all(d);
+}

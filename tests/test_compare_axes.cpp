@@ -238,15 +238,7 @@ TEST(CompareAxesCli, BadBudgetAndDampingFlagsAreRefused) {
       {"--budget-swings-rad 1", "--budget-swings-rad = given: needs --budget-sweep"},
       {"--no-damping-axis --damping-ratios 0.01", "--no-damping-axis = given: conflicts with --damping-ratios"},
   };
-  const std::string cd = "cd " + std::string(ABSORBER_SOURCE_DIR) + " && ";
-  for (const Bad& b : bad) {
-    const fs::path d = temp_dir("compare-bad");
-    const CliRun r = run_program(cd + ABSORBER_COMPARE, std::string(b.args) + " --quiet --out " + (d / "o").string());
-    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.output;
-    EXPECT_NE(r.output.find(b.message), std::string::npos) << b.args << "\n" << r.output;
-    EXPECT_FALSE(fs::exists(d / "o" / "comparison.json")) << b.args;
-    fs::remove_all(d);
-  }
+  for (const Bad& b : bad) expect_compare_refuses(b.args, b.message);
 }
 
 }  // namespace

@@ -298,15 +298,7 @@ TEST(CompareMapsCli, BadMapFlagsAreRefused) {
       {"--winner-maps --map-payloads 1 1", "--map-payloads = 1: given twice"},
       {"--winner-maps --map-impact-levels x", "--map-impact-levels"},
   };
-  const std::string cd = "cd " + std::string(ABSORBER_SOURCE_DIR) + " && ";
-  for (const Bad& b : bad) {
-    const fs::path d = temp_dir("compare-maps-bad");
-    const CliRun r = run_program(cd + ABSORBER_COMPARE, std::string(b.args) + " --quiet --out " + (d / "o").string());
-    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.output;
-    EXPECT_NE(r.output.find(b.message), std::string::npos) << b.args << "\n" << r.output;
-    EXPECT_FALSE(fs::exists(d / "o" / "comparison.json")) << b.args;
-    fs::remove_all(d);
-  }
+  for (const Bad& b : bad) expect_compare_refuses(b.args, b.message);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "model/families/family.hpp"
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "report/comparison_common.hpp"
 #include "report/hardware_report.hpp"
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "report/figures.hpp"
 #include "report/comparison_axes.hpp"
 #include "report/comparison_common.hpp"

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "report/figures.hpp"
 #include "report/html.hpp"
 #include "report/landscape_page.hpp"

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "absorber/report/summary.hpp"
 
 namespace absorber {

@@ -8,7 +8,7 @@
 #include "convergence_report.hpp"
 #include "absorber/report/summary.hpp"
 #include "model/families/family.hpp"
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "report/html.hpp"
 #include "report/opt_report.hpp"
 

@@ -16,7 +16,7 @@
 #include <sstream>
 #include <vector>
 
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/search/optimize.hpp"
 #include "report/reproduction_tables.hpp"

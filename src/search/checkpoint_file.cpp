@@ -30,7 +30,7 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/checkpoint.hpp"
-#include "report/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 namespace absorber {
 
