@@ -143,8 +143,10 @@ set_source_files_properties(src/dynamics/ensemble/lane_kernels_w8.cpp src/dynami
                             PROPERTIES COMPILE_OPTIONS "-mavx512f")
 if(ABSORBER_SANITIZE)
   # The sanitized suite runs nearly every simulation through these SIMD templates; at -O1 they are
-  # not inlined and the suite's searches run several times slower. -O2 here (still instrumented)
-  # keeps the sanitizer step within CI's time.
+  # not inlined. -O2 here (still instrumented) was meant to inline them; measured, GCC 12 still
+  # calls std::experimental::simd's operators out of line under the sanitizers, so this alone does
+  # not make the sanitized searches fast (the next step: flatten the lane kernels, or leave these
+  # files to UBSan only).
   set_property(SOURCE src/dynamics/ensemble/ensemble.cpp src/dynamics/ensemble/lane_kernels_w1.cpp
                       src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/lane_kernels_w8.cpp
                       src/dynamics/ensemble/exact_lanes.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
