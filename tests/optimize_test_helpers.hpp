@@ -31,6 +31,16 @@ inline OptimizeOptions small_options(int threads, bool early) {
   return o;
 }
 
+// Two restarts of three iterations each, no companion runs: a run whose checkpoints hold finished
+// restarts and a swarm under way (the checkpoint and fault tests).
+inline OptimizeOptions small_restart_options() {
+  OptimizeOptions o = small_options(2, true);
+  o.companion_runs = false;
+  o.pso.iterations = 3;
+  o.restarts = 2;
+  return o;
+}
+
 inline const OptimizeSummary& run(int threads, bool early) {
   static std::map<std::pair<int, bool>, OptimizeSummary> cache;
   auto key = std::make_pair(threads, early);

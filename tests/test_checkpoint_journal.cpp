@@ -26,19 +26,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-OptimizeOptions journal_options() {
-  OptimizeOptions o = small_options(2, true);
-  o.companion_runs = false;
-  o.pso.iterations = 3;
-  o.restarts = 2;
-  return o;
-}
-
 // The states of one run, as the writer receives them (through text, as a file holds them).
 const std::vector<nlohmann::json>& run_states() {
   static const std::vector<nlohmann::json> states = [] {
     std::vector<nlohmann::json> s;
-    OptimizeOptions o = journal_options();
+    OptimizeOptions o = small_restart_options();
     o.checkpoint = [&](const nlohmann::json& j) { s.push_back(nlohmann::json::parse(j.dump())); };
     optimize(calibrated_model(), o);
     return s;
@@ -99,7 +91,7 @@ TEST(CheckpointJournal, TheFilesHoldTheLastStateAndEachEvaluationOnce) {
   EXPECT_EQ(read_checkpoint_file(ck.string()), last);
   // The snapshot alone is not a checkpoint: refused, naming its journal, not resumed without it.
   EXPECT_THROW(checkpoint_file_state(read(ck)), InputError);
-  OptimizeOptions c = journal_options();
+  OptimizeOptions c = small_restart_options();
   c.resume = snapshot;
   // The reason must be the journal rule's, not some other mismatch of the emptied lists.
   try {
@@ -133,7 +125,7 @@ TEST(CheckpointJournal, AResumedRunContinuesTheJournalPastADeadTail) {
   EXPECT_EQ(read(a), read(b));
   EXPECT_EQ(read(checkpoint_journal_path(a.string())), read(checkpoint_journal_path(b.string())));
   // Resumed from the files at state 3 (restart 0 done but for its polish): the uninterrupted run.
-  OptimizeOptions o = journal_options();
+  OptimizeOptions o = small_restart_options();
   const OptimizeSummary full = optimize(calibrated_model(), o);
   {
     CheckpointWriter w(b.string());
@@ -203,7 +195,7 @@ TEST(CheckpointJournal, TwoRunsOfOneProblemWriteTheSameBytes) {
   for (int r = 0; r < 2; ++r) {
     const fs::path ck = temp_path("same" + std::to_string(r) + ".json");
     CheckpointWriter w(ck.string());
-    OptimizeOptions o = journal_options();
+    OptimizeOptions o = small_restart_options();
     o.checkpoint = [&](const nlohmann::json& j) {
       texts[r].push_back(checkpoint_file_text(j));
       w.write(j);
@@ -222,7 +214,7 @@ TEST(CheckpointJournal, TwoRunsOfOneProblemWriteTheSameBytes) {
 TEST(CheckpointJournal, MetricsTravelFieldByFieldInDeclarationOrder) {
   // docs/search.md's layout, decoded here independently: each double as the 16 hex digits of its
   // bits, each bool as 0 or 1, in Metrics' declaration order; against the run's own evaluations.
-  OptimizeOptions o = journal_options();
+  OptimizeOptions o = small_restart_options();
   o.restarts = 1;
   nlohmann::json last;
   o.checkpoint = [&](const nlohmann::json& j) { last = j; };

@@ -13,26 +13,12 @@
 
 #include "absorber/core/error.hpp"
 #include "absorber/search/compare.hpp"
+#include "compare_test_helpers.hpp"
 #include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
 
 namespace absorber {
 namespace {
-
-ComparisonProblem small_problem() {
-  const std::string dir = std::string(ABSORBER_SOURCE_DIR) + "/bounds/";
-  // Every registered family's bounds file (the comparison takes one each), the rod's as paper.json.
-  std::vector<std::string> files{dir + "paper.json"};
-  for (std::size_t f = 1; f < families::all().size(); ++f) files.push_back(std::string(ABSORBER_SOURCE_DIR) + "/" + families::all()[f]->bounds_file());
-  ComparisonProblem p = read_comparison_problem(files);
-  for (OptimizeProblem& q : p.families) {
-    q.scenario.simulation.t_end_s = 30.0;
-    q.options.pso.swarm_size = 4;
-    q.options.pso.iterations = 2;
-    q.options.polish.max_evaluations = 5;
-  }
-  return p;
-}
 
 TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
   ComparisonOptions o;
@@ -43,7 +29,7 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
   o.threads = 2;
   // ARKStep, whose rounding amplification by the end stops the tolerance below was measured on;
   // on the ensemble the as-built spring's rounding moves t_a by 8e-6 s (its error class: 3e-5 s).
-  ComparisonProblem problem = small_problem();
+  ComparisonProblem problem = test::small_comparison_problem();
   for (OptimizeProblem& q : problem.families) q.scenario.simulation.integrator = IntegratorKind::Verner98;
   const ComparisonResult r = compare_families(problem, o);
   ASSERT_EQ(r.families.size(), families::all().size());
@@ -155,7 +141,7 @@ TEST(Compare, SweepsReproduceTheDesignCaseAndTheTmdIsLinear) {
 }
 
 TEST(Compare, RefusesFilesThatDescribeDifferentScenarios) {
-  ComparisonProblem p = small_problem();
+  ComparisonProblem p = test::small_comparison_problem();
   p.families[2].scenario.arm.tip_mass_kg = 0.5;  // the nes's
   ComparisonOptions o;
   try {
@@ -165,7 +151,7 @@ TEST(Compare, RefusesFilesThatDescribeDifferentScenarios) {
     EXPECT_NE(std::string(e.what()).find("one scenario"), std::string::npos) << e.what();
   }
   o.added_mass_kg = -1.0;
-  EXPECT_THROW(compare_families(small_problem(), o), InputError);
+  EXPECT_THROW(compare_families(test::small_comparison_problem(), o), InputError);
 }
 
 }  // namespace
@@ -183,14 +169,14 @@ TEST(Compare, OneAndTwoThreadsGiveTheSameStudy) {
   o.added_masses_kg = {0.05};
   o.energy_horizon_s = 5.0;
   o.threads = 1;
-  const ComparisonResult a = compare_families(small_problem(), o);
+  const ComparisonResult a = compare_families(test::small_comparison_problem(), o);
   o.threads = 2;
   // Progress: one call per step, counted 1, 2, ... up to the planned steps (closed form for these
   // options: each family's one search, the recorded runs, three sweeps; no damping axis or budgets),
   // the simulations never falling and, at the last step, the study's own count.
   std::vector<OptimizeProgress> steps;
   o.progress = [&steps](const OptimizeProgress& p) { steps.push_back(p); };
-  const ComparisonResult b = compare_families(small_problem(), o);
+  const ComparisonResult b = compare_families(test::small_comparison_problem(), o);
   const int planned = static_cast<int>(families::all().size()) + 1 + 3;
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(planned));
   for (std::size_t k = 0; k < steps.size(); ++k) {

@@ -17,6 +17,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/search/compare.hpp"
+#include "compare_test_helpers.hpp"
 #include "cli_test_helpers.hpp"
 #include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
@@ -25,19 +26,6 @@
 namespace absorber {
 namespace {
 
-// Every registered family's own bounds file (a family added to the registry joins the study).
-ComparisonProblem small_problem() {
-  std::vector<std::string> files;
-  for (const families::Family* f : families::all()) files.push_back(std::string(ABSORBER_SOURCE_DIR) + "/" + f->bounds_file());
-  ComparisonProblem p = read_comparison_problem(files);
-  for (OptimizeProblem& q : p.families) {
-    q.scenario.simulation.t_end_s = 30.0;
-    q.options.pso.swarm_size = 4;
-    q.options.pso.iterations = 2;
-    q.options.polish.max_evaluations = 5;
-  }
-  return p;
-}
 
 ComparisonOptions small_options() {
   ComparisonOptions o;
@@ -71,7 +59,7 @@ void expect_same_bare_arm(const UncontrolledReference& b, const nlohmann::json& 
 TEST(CompareAxes, TheBareArmRowAndTheDampingAxisAreTheProgramsBareArm) {
   ComparisonOptions o = small_options();
   o.link_damping_ratios = {0.0, 0.005};
-  const ComparisonResult r = compare_families(small_problem(), o);
+  const ComparisonResult r = compare_families(test::small_comparison_problem(), o);
   const nlohmann::json sim0 = bare_arm_by_the_program(0.0), sim5 = bare_arm_by_the_program(0.005);
   {
     SCOPED_TRACE("the headline's bare arm (undamped)");
@@ -139,7 +127,7 @@ void expect_within_budget_or_infeasible(const std::vector<ComparisonPoint>& ps, 
 }
 
 TEST(CompareAxes, EveryReportedDesignMeetsItsBudgetOrIsInfeasible) {
-  const ComparisonProblem problem = small_problem();
+  const ComparisonProblem problem = test::small_comparison_problem();
   ComparisonOptions free = small_options();
   const ComparisonResult unbudgeted = compare_families(problem, free);
   // Budgets that never bind change nothing: the same optima, bit for bit.

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "absorber/search/compare.hpp"
+#include "compare_test_helpers.hpp"
 #include "cli_test_helpers.hpp"
 #include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
@@ -25,18 +26,6 @@
 namespace absorber {
 namespace {
 
-ComparisonProblem small_problem() {
-  std::vector<std::string> files;
-  for (const families::Family* f : families::all()) files.push_back(std::string(ABSORBER_SOURCE_DIR) + "/" + f->bounds_file());
-  ComparisonProblem p = read_comparison_problem(files);
-  for (OptimizeProblem& q : p.families) {
-    q.scenario.simulation.t_end_s = 30.0;
-    q.options.pso.swarm_size = 4;
-    q.options.pso.iterations = 2;
-    q.options.polish.max_evaluations = 5;
-  }
-  return p;
-}
 
 ComparisonPoint point(double t_s, bool censored = false, const std::string& infeasible = "", bool ok = true) {
   ComparisonPoint p;
@@ -131,7 +120,7 @@ TEST(CompareMaps, WinnersMarginsAndTheNominalCellFollowFromTheNumbers) {
   o.map_swings_rad = o.budget_swings_rad;
   o.map_impact_factors = {1.0, 2.0};
   o.map_payload_factors = {0.5, 1.0};
-  const ComparisonResult r = compare_families(small_problem(), o);
+  const ComparisonResult r = compare_families(test::small_comparison_problem(), o);
   const std::size_t n = r.families.size();
   const WinnerMaps& w = r.winner_maps;
   ASSERT_EQ(w.maps.size(), 2u);

@@ -18,14 +18,6 @@ using namespace absorber::test;
 
 namespace {
 
-OptimizeOptions restart_options() {
-  OptimizeOptions o = small_options(2, true);
-  o.companion_runs = false;
-  o.pso.iterations = 3;
-  o.restarts = 2;
-  return o;
-}
-
 // Bit for bit: the optimum, every evaluation's objective, the counters and each restart.
 void expect_same_run(const OptimizeSummary& a, const OptimizeSummary& b) {
   expect_same_design(a.optimum.design, b.optimum.design);
@@ -56,7 +48,7 @@ TEST(Faults, ResumingInAnyRestartGivesTheUninterruptedRun) {
   // last (its polish redone), and the second's first and last, gives the uninterrupted run bit
   // for bit: the done restart comes back from the state (the first state of all:
   // Checkpoint.ResumingFromAnyIterationGivesTheUninterruptedResult).
-  OptimizeOptions o = restart_options();
+  OptimizeOptions o = small_restart_options();
   std::vector<std::string> states;
   o.checkpoint = [&](const nlohmann::json& j) { states.push_back(checkpoint_file_text(j)); };
   const OptimizeSummary full = optimize(calibrated_model(), o);
@@ -64,7 +56,7 @@ TEST(Faults, ResumingInAnyRestartGivesTheUninterruptedRun) {
   ASSERT_EQ(full.restarts.size(), 2u);
   for (std::size_t k : {std::size_t{3}, std::size_t{4}, std::size_t{7}}) {
     SCOPED_TRACE(k);
-    OptimizeOptions r = restart_options();
+    OptimizeOptions r = small_restart_options();
     r.resume = checkpoint_file_state(states[k]);
     EXPECT_EQ(r.resume.at("restart").get<int>(), k < 4 ? 0 : 1);
     expect_same_run(full, optimize(calibrated_model(), r));
@@ -107,10 +99,10 @@ TEST(Faults, ALargerIterationCountExtendsTheSearch) {
     EXPECT_NE(std::string(err.what()).find("iterations"), std::string::npos) << err.what();
   }
   // With restarts, each would run another schedule: refused.
-  OptimizeOptions restarts = restart_options();
+  OptimizeOptions restarts = small_restart_options();
   restarts.pso.iterations = 5;
   std::vector<nlohmann::json> restart_states;
-  OptimizeOptions ro = restart_options();
+  OptimizeOptions ro = small_restart_options();
   ro.checkpoint = [&](const nlohmann::json& j) { restart_states.push_back(j); };
   optimize(calibrated_model(), ro);
   restarts.resume = restart_states.back();
