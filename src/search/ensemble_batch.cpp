@@ -8,6 +8,8 @@
 #include <new>
 #include <string>
 
+#include "search/parallel_runs.hpp"
+
 namespace absorber::detail {
 
 void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, int threads,
@@ -68,6 +70,27 @@ void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const Evaluat
       stats->width = s.width;
     }
   }
+}
+
+void evaluate_requests(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, std::vector<Workspace>& workspaces,
+                       std::vector<DesignEvaluation>& out) {
+  out.resize(req.size());
+  if (req.empty()) return;
+  const int threads = static_cast<int>(std::max<std::size_t>(1, workspaces.size()));
+  if (is_ensemble(req.front().model->scenario().simulation.integrator)) {
+    evaluate_on_ensemble(req, options, threads, out);
+    return;
+  }
+  parallel_runs(
+      static_cast<long>(req.size()), threads,
+      [&](long i, int t) {
+        const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
+        out[static_cast<std::size_t>(i)] = evaluate_design(*r.model, workspaces[static_cast<std::size_t>(t)], *r.design, r.cutoff, options);
+      },
+      [&](long i, const std::string& why) {
+        const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
+        out[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, why, options.objective);
+      });
 }
 
 }  // namespace absorber::detail

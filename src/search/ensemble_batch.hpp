@@ -27,4 +27,10 @@ struct EnsembleRequest {
 void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, int threads,
                           std::vector<DesignEvaluation>& out, EnsembleStats* stats = nullptr);
 
+// out[k] for every request on the integrator the requests' scenario names: the ensemble's lanes,
+// or one design at a time per thread (one workspace per thread: a workspace holds no model
+// data, so any request's model runs in it). A design that throws is a failed evaluation.
+void evaluate_requests(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, std::vector<Workspace>& workspaces,
+                       std::vector<DesignEvaluation>& out);
+
 }  // namespace absorber::detail

@@ -192,20 +192,10 @@ BatchDesignEvaluator::BatchDesignEvaluator(const Model& model, int threads, Eval
 
 std::vector<DesignEvaluation> BatchDesignEvaluator::evaluate(const std::vector<AbsorberDesign>& designs,
                                                              const std::vector<double>& cutoffs) {
-  std::vector<DesignEvaluation> out(designs.size());
-  if (detail::is_ensemble(model_.scenario().simulation.integrator)) {
-    std::vector<detail::EnsembleRequest> req;
-    for (std::size_t i = 0; i < designs.size(); ++i) req.push_back({&model_, &designs[i], cutoffs.empty() ? HUGE_VAL : cutoffs[i]});
-    detail::evaluate_on_ensemble(req, options_, threads_, out);
-    return out;
-  }
-  detail::parallel_runs(
-      static_cast<long>(designs.size()), threads_,
-      [&](long i, int thread) {
-        out[i] = evaluate_design(model_, workspaces_[static_cast<std::size_t>(thread)], designs[i],
-                                 cutoffs.empty() ? HUGE_VAL : cutoffs[i], options_);
-      },
-      [&](long i, const std::string& why) { out[i] = failed_evaluation(model_, designs[i], why, options_.objective); });
+  std::vector<detail::EnsembleRequest> req;
+  for (std::size_t i = 0; i < designs.size(); ++i) req.push_back({&model_, &designs[i], cutoffs.empty() ? HUGE_VAL : cutoffs[i]});
+  std::vector<DesignEvaluation> out;
+  detail::evaluate_requests(req, options_, workspaces_, out);
   return out;
 }
 

@@ -145,23 +145,10 @@ PlacedRuns placed_runs(const ScenarioPlacement& p, const std::vector<Model>& sce
       req.push_back({out.models[d][s], &designs[d], HUGE_VAL});
       at.emplace_back(d, s);
     }
-  std::vector<DesignEvaluation> got(req.size());
-  if (detail::is_ensemble(p.nominal->scenario().simulation.integrator)) {
-    detail::evaluate_on_ensemble(req, options, threads, got);
-  } else {
-    std::vector<Workspace> ws;
-    for (int t = 0; t < std::max(1, threads); ++t) ws.emplace_back(*p.nominal);  // a workspace holds no model data
-    detail::parallel_runs(
-        static_cast<long>(req.size()), std::max(1, threads),
-        [&](long i, int t) {
-          const auto& r = req[static_cast<std::size_t>(i)];
-          got[static_cast<std::size_t>(i)] = evaluate_design(*r.model, ws[static_cast<std::size_t>(t)], *r.design, HUGE_VAL, options);
-        },
-        [&](long i, const std::string& why) {
-          const auto& r = req[static_cast<std::size_t>(i)];
-          got[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, why, options.objective);
-        });
-  }
+  std::vector<Workspace> ws;
+  for (int t = 0; t < std::max(1, threads); ++t) ws.emplace_back(*p.nominal);
+  std::vector<DesignEvaluation> got;
+  detail::evaluate_requests(req, options, ws, got);
   for (std::size_t j = 0; j < at.size(); ++j) out.runs[at[j].first][at[j].second] = std::move(got[j]);
   return out;
 }
