@@ -142,16 +142,18 @@ set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynami
 set_source_files_properties(src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx512f")
 if(ABSORBER_SANITIZE)
-  # The sanitized suite runs nearly every simulation through these SIMD templates; at -O1 they are
-  # not inlined. -O2 here (still instrumented) was meant to inline them; measured, GCC 12 still
-  # calls std::experimental::simd's operators out of line under the sanitizers, so this alone does
-  # not make the sanitized searches fast (the next step: flatten the lane kernels, or leave these
-  # files to UBSan only).
+  # The sanitized suite runs nearly every simulation through the ensemble's SIMD lanes, and with
+  # AddressSanitizer checking each of their vector loads and stores (spilled at -O1) the longest
+  # sanitized case took 535 s against 16.5 s unsanitized. The 4- and 8-lane kernels keep UBSan and
+  # leave ASan out, at -O2 (measured: that case then takes 69 s). Their memory is still checked
+  # through the same templates at one lane: the W = 1 kernels, which every single run uses, stay
+  # address-checked (at -O2), and so do the driver (ensemble.cpp) and the batch evaluator.
   set_property(SOURCE src/dynamics/ensemble/ensemble.cpp src/dynamics/ensemble/lane_kernels_w1.cpp
-                      src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/lane_kernels_w8.cpp
-                      src/dynamics/ensemble/exact_lanes.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
-                      src/dynamics/ensemble/exact_lanes_w8.cpp src/search/ensemble_batch.cpp
+                      src/dynamics/ensemble/exact_lanes.cpp src/search/ensemble_batch.cpp
                APPEND PROPERTY COMPILE_OPTIONS -O2)
+  set_property(SOURCE src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/lane_kernels_w8.cpp
+                      src/dynamics/ensemble/exact_lanes_w4.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+               APPEND PROPERTY COMPILE_OPTIONS -O2 -fno-sanitize=address)
 endif()
 target_compile_options(absorber PRIVATE -ffp-contract=off)
 # The report pages' script and style (src/report/web/) and the chart library that npm ci installed
