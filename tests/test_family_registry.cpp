@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
@@ -14,6 +17,8 @@
 #include "absorber/search/optimize.hpp"
 #include "core/json_reader.hpp"
 #include "model/families/family.hpp"
+#include "report/opt_report.hpp"
+#include "report/report.hpp"
 #include "test_helpers.hpp"
 
 namespace absorber {
@@ -310,6 +315,24 @@ TEST(FamilyRegistry, AToyFamilyOfThreeVariablesIsSearchedFromABoundsFile) {
   const std::vector<double> best = toy.to_vector(r.optimum.design);
   for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(best[k] >= box.lower[k] && best[k] <= box.upper[k]) << k;
   EXPECT_NE(r.BriefReport().find("optimum (tmd-at-tip): m_kg = "), std::string::npos) << r.BriefReport();
+
+  // Its reports: the final swarm's parallel coordinates have one axis per variable, three here
+  // (the figure once drew exactly four axes).
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "absorber-test-toy-family-report";
+  std::filesystem::remove_all(dir);
+  write_optimizer_reports(dir.string(), model, r);
+  ReportOptions ro;
+  ro.export_format = "svg";
+  const ReportOutcome out = write_report(dir.string(), ro);
+  if (!out.gnuplot_found) GTEST_SKIP() << "gnuplot not found: " << out.note;
+  std::ifstream in(dir / "figures" / "swarm.svg");
+  ASSERT_TRUE(in) << "no figures/swarm.svg; " << out.note;
+  std::stringstream svg;
+  svg << in.rdbuf();
+  for (const char* name : {"m_kg", "frequency_ratio", "damping_ratio"})
+    EXPECT_NE(svg.str().find(name), std::string::npos) << name;  // each variable's axis label
+  EXPECT_EQ(svg.str().find("r_m"), std::string::npos);          // and no fourth
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

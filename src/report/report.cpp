@@ -158,8 +158,8 @@ using detail::design_variables;
 std::string escape(const std::string& s) { return detail::html_escape(s); }
 
 
-std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
-  std::vector<Figure> out;
+// The responses of any run: the arm alone, the slow flow (the rod's), the arm with the absorber, beta0.
+void response_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& out) {
   const std::string sub = f.subtitle;
   auto file = [&](const char* n) { return gp_file(d / n); };
   out.push_back({"fig5",
@@ -234,11 +234,13 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                      "plot " + file("beta0_sensitivity.csv") + " every ::1 using 1:2 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#1f77b4' title 't_a', " +
                      file("beta0_sensitivity.csv") + " every ::1 using 1:($3 > 0 ? $2 : NaN) with points pt 6 ps 3 lc rgb '#d62728' title 'censored (still above at the end)'\n",
                  {"beta0_sensitivity.csv"}});
-  if (!f.optimizer) return out;
+}
 
+// Around the optimum: the 1-D scans through it and, for a robust search, both optima on fresh impacts.
+void optimum_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& out) {
+  const std::string sub = f.subtitle;
+  auto file = [&](const char* n) { return gp_file(d / n); };
   const json& o = f.optimum;
-  const json& opt = o.at("optimum");
-  const std::vector<std::string> vars = design_variables(o);
   if (o.contains("scans")) {  // the 1-D scans through the optimum
     std::vector<std::pair<std::string, double>> centres;
     std::string jumps;
@@ -263,10 +265,6 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
         "Nearest jumps of t_a: " + (jumps.empty() ? std::string("none in the windows") : jumps) + "." + robust,
         "Landscape through the optimum (exact runs)\n" + sub));
   }
-  const bool rod = vars.front() == "m3_kg";
-  const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
-  const double opt_res = opt.value("residual_deflection_m", std::nan(""));
-  const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
   if (o.contains("robust") && o.at("robust").contains("validation")) {  // The two optima over fresh impacts
     const json& v = o.at("robust").at("validation");
     const std::string vc = file("validation.csv");
@@ -287,6 +285,19 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
                        vc + " every ::1 using " + nominal_col + ":(1) smooth cnormal with steps lw 2 lc rgb '#d62728' title 'nominal optimum'\n",
                    {"validation.csv"}});
   }
+}
+
+// How the search converged: the PSO's history and its Pareto fronts, or the multi-objective front.
+void search_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& out) {
+  const std::string sub = f.subtitle;
+  auto file = [&](const char* n) { return gp_file(d / n); };
+  const json& o = f.optimum;
+  const json& opt = o.at("optimum");
+  const std::vector<std::string> vars = design_variables(o);
+  const bool rod = vars.front() == "m3_kg";
+  const double opt_m3 = opt.at("design").at(vars.front()).get<double>(), opt_f = opt.at("objective_s").get<double>();
+  const double opt_res = opt.value("residual_deflection_m", std::nan(""));
+  const double pso_best = o.at("pso").at("best_objective_s").get<double>(), gain = o.at("polish").at("gain_s").get<double>();
   if (o.contains("multi_objective")) {
     out.push_back(hypervolume_figure(o.at("multi_objective"), file("history.csv"), sub));
     out.push_back(front_figure(o.at("multi_objective"), file("pareto.csv"), sub));
@@ -319,49 +330,65 @@ std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
     out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, rod ? "absorber mass m3 [kg]" : "absorber mass m [kg]", opt_m3, rod ? "m3" : "m"));
     out.push_back(pareto("pareto_residual", "ta_vs_residual", 11, "residual deflection (last 5 s) [m]", opt_res, "the residual"));
   }
-  {
-    const json& b = o.at("bounds");
-    auto tic = [&](const std::string& name, int k) {
-      return gp(name + " [" + variable_unit(name) + "]\n" + num(b.at(name).at("lower").get<double>()) + " .. " +
-                num(b.at(name).at("upper").get<double>())) + " " + std::to_string(k);
-    };
-    const json& od = opt.at("design");
-    auto frac = [&](const std::string& name) {
-      const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
-      return num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g");
-    };
-    // Parallel coordinates as plain lines: swarm_lines.dat (written by prepare from final_swarm.csv)
-    // holds, per design, the points (axis, fraction of the range), designs apart by a blank line.
-    out.push_back({"swarm",
-                   "The final swarm in the four variables (parallel coordinates, each axis from its lower to its upper "
-                   "bound), with the optimum in red.",
-                   "set title " + gp("Final PSO swarm in the four variables (axes: lower to upper bound)\n" + sub) +
-                       "\nset xtics (" + tic(vars[0], 1) + ", " + tic(vars[1], 2) + ", " + tic(vars[2], 3) + ", " + tic(vars[3], 4) +
-                       ")\nset xrange [0.8:4.2]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 6\n"
-                       "set grid xtics lc rgb '#999999'\nset datafile separator whitespace\n"
-                       "plot SWARM_LINES using 1:2 with linespoints pt 7 ps 0.8 lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
-                       "'-' using 1:2 with linespoints pt 7 ps 1.5 lw 4 lc rgb '#d62728' title 'optimum'\n1 " +
-                       frac(vars[0]) + "\n2 " + frac(vars[1]) + "\n3 " + frac(vars[2]) + "\n4 " + frac(vars[3]) + "\ne\n",
-                   {"final_swarm.csv"}});
-    out.back().prepare = [](const fs::path& run_dir, const fs::path& tmp, std::string* body) {
-      if (const auto at = body->find("SWARM_LINES"); at != std::string::npos) {
-        const fs::path lines = tmp / "swarm_lines.dat";
-        std::ifstream in(run_dir / "final_swarm.csv");
-        std::ofstream o(lines);
-        std::string line;
-        std::getline(in, line);  // header
-        while (std::getline(in, line)) {
-          std::vector<std::string> f;
-          std::stringstream ss(line);
-          for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-          if (f.size() < 10) continue;
-          for (int k = 0; k < 4; ++k) o << k + 1 << " " << f[6 + static_cast<std::size_t>(k)] << "\n";
-          o << "\n";
-        }
-        body->replace(at, 11, gp_file(lines));
-      }
-    };
+}
+
+// The final swarm in parallel coordinates, one axis per design variable.
+void swarm_figure(const RunFacts& f, std::vector<Figure>& out) {
+  const json& o = f.optimum;
+  const json& od = o.at("optimum").at("design");
+  const json& b = o.at("bounds");
+  const std::vector<std::string> vars = design_variables(o);
+  const int n = static_cast<int>(vars.size());
+  static const char* const kCount[] = {"", "one", "two", "three", "four", "five", "six", "seven", "eight"};
+  const std::string count = n < 9 ? kCount[n] : std::to_string(n);
+  std::string tics, optimum;
+  for (int k = 0; k < n; ++k) {
+    const std::string& name = vars[static_cast<std::size_t>(k)];
+    const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
+    tics += (k ? ", " : "") + gp(name + " [" + variable_unit(name) + "]\n" + num(lo) + " .. " + num(hi)) + " " + std::to_string(k + 1);
+    optimum += std::to_string(k + 1) + " " + num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g") + "\n";
   }
+  // Parallel coordinates as plain lines: swarm_lines.dat (written by prepare from final_swarm.csv)
+  // holds, per design, the points (axis, fraction of the range), designs apart by a blank line.
+  out.push_back({"swarm",
+                 "The final swarm in the " + count + " variables (parallel coordinates, each axis from its lower to its upper "
+                 "bound), with the optimum in red.",
+                 "set title " + gp("Final PSO swarm in the " + count + " variables (axes: lower to upper bound)\n" + f.subtitle) +
+                     "\nset xtics (" + tics + ")\nset xrange [0.8:" + num(n + 0.2, "%.10g") +
+                     "]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 6\n"
+                     "set grid xtics lc rgb '#999999'\nset datafile separator whitespace\n"
+                     "plot SWARM_LINES using 1:2 with linespoints pt 7 ps 0.8 lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
+                     "'-' using 1:2 with linespoints pt 7 ps 1.5 lw 4 lc rgb '#d62728' title 'optimum'\n" + optimum + "e\n",
+                 {"final_swarm.csv"}});
+  // final_swarm.csv: the n variables, the objective, the status, then the n fractions of the ranges.
+  out.back().prepare = [n](const fs::path& run_dir, const fs::path& tmp, std::string* body) {
+    if (const auto at = body->find("SWARM_LINES"); at != std::string::npos) {
+      const fs::path lines = tmp / "swarm_lines.dat";
+      std::ifstream in(run_dir / "final_swarm.csv");
+      std::ofstream o(lines);
+      std::string line;
+      std::getline(in, line);  // header
+      const std::size_t first_fraction = static_cast<std::size_t>(n) + 2;
+      while (std::getline(in, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        if (f.size() < first_fraction + static_cast<std::size_t>(n)) continue;
+        for (int k = 0; k < n; ++k) o << k + 1 << " " << f[first_fraction + static_cast<std::size_t>(k)] << "\n";
+        o << "\n";
+      }
+      body->replace(at, 11, gp_file(lines));
+    }
+  };
+}
+
+std::vector<Figure> figures(const RunFacts& f, const fs::path& d) {
+  std::vector<Figure> out;
+  response_figures(f, d, out);
+  if (!f.optimizer) return out;
+  optimum_figures(f, d, out);
+  search_figures(f, d, out);
+  swarm_figure(f, out);
   return out;
 }
 
