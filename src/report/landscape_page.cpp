@@ -19,11 +19,16 @@ double r6(double v) { return std::stod(format_number(v, "%.6g")); }
 std::string value_text(const json& v) { return v.is_number() ? n4(v.get<double>()) : v.is_null() ? "-" : v.dump(); }
 }  // namespace
 
-std::string landscape_page(const Model& model, const LandscapeRun& run, const json& summary, const CsvTable& scans) {
+namespace {
+
+// The two heat maps over the grid (t_a and the decay integral), and each cell's numbers for the
+// page's click panel.
+void heat_maps(const Model& model, const LandscapeRun& run, json* figures_out, json* designs_out) {
   const auto& names = variable_names(run.family);
   const std::string na = names[static_cast<std::size_t>(run.grid.a)], nb = names[static_cast<std::size_t>(run.grid.b)];
   const double thr = model.threshold_m();
-  json figures = json::array(), designs = json::object();
+  json& figures = *figures_out;
+  json& designs = *designs_out;
   const std::vector<double> c = design_vector(run.center);
   const double ca = c[static_cast<std::size_t>(run.grid.a)], cb = c[static_cast<std::size_t>(run.grid.b)];
   // The centre's cell: the grid point nearest to it on each axis (the marker sits on a category).
@@ -49,7 +54,11 @@ std::string landscape_page(const Model& model, const LandscapeRun& run, const js
     for (std::size_t i = 0; i < run.grid.xa.size(); ++i)
       for (std::size_t j = 0; j < run.grid.xb.size(); ++j) {
         const DesignEvaluation& e = run.grid.points[i * run.grid.xb.size() + j];
-        const std::string id = "g" + std::to_string(i) + "_" + std::to_string(j);
+        // Appended piece by piece: "g" + std::to_string(i) trips GCC 12's false -Wrestrict.
+        std::string id = "g";
+        id += std::to_string(i);
+        id += "_";
+        id += std::to_string(j);
         if (e.status != EvaluationStatus::Exact) {
           failed.push_back({i, j});
         } else {
@@ -77,6 +86,48 @@ std::string landscape_page(const Model& model, const LandscapeRun& run, const js
                        {"value", {{"name", m.name}, {"unit", m.unit}, {"log", true}}}, {"cells", cells}, {"censored", censored},
                        {"failed", failed}, {"marker", marker}, {"cell_id", "g{i}_{j}"}});
   }
+}
+
+// landscape.json as tables: what was run, the best grid point of each measure, the nearest jumps.
+std::string what_was_run_html(const LandscapeRun& run, const json& summary, const std::string& na, const std::string& nb) {
+  std::ostringstream body;
+  body << "<h2>What was run</h2>\n";
+  std::vector<std::vector<std::string>> best;
+  for (const json& b : summary.at("best")) {
+    if (!b.is_object()) continue;
+    std::string d;
+    for (auto it = b.at("design").begin(); it != b.at("design").end(); ++it)
+      d += (d.empty() ? "" : ", ") + it.key() + " " + value_text(it.value());
+    best.push_back({b.at("measure").get<std::string>(), n4(b.at("value").get<double>()), d});
+  }
+  body << html_table({"objective, model, grid", "value"},
+                     {{"objective", summary.at("objective").get<std::string>()},
+                      {"model", summary.at("model").get<std::string>()},
+                      {"grid", std::to_string(run.grid.xa.size()) + " x " + std::to_string(run.grid.xb.size()) + " points over " + na + " x " + nb},
+                      {"failed or rejected", std::to_string(summary.at("grid").at("failed_or_rejected").get<int>())},
+                      {"wall time", format_number(run.wall_time_s, "%.1f") + " s"}})
+       << "<h3>The best grid point of each measure</h3>\n" << html_table({"measure", "value", "design"}, best, {}, {false, true, false});
+  std::vector<std::vector<std::string>> jumps;
+  for (const json& s : summary.at("scans")) {
+    const json& j = s.at("nearest_jump");
+    jumps.push_back({s.at("variable").get<std::string>(), value_text(s.at("window")[0]) + " .. " + value_text(s.at("window")[1]),
+                     j.is_object() ? value_text(j.at("at")) : "none", j.is_object() ? value_text(j.at("distance")) : "-",
+                     j.is_object() ? value_text(j.at("t_a_change_s")) : "-"});
+  }
+  body << "<h3>Nearest jumps of t_a in the local scans</h3>\n"
+       << html_table({"variable", "window", "jump at", "distance from the centre", "t_a change [s]"}, jumps, {}, {false, true, true, true, true})
+       << "<p class=\"note\">Every number is in landscape.json, landscape.csv and scans.csv.</p>\n";
+  return body.str();
+}
+
+}  // namespace
+
+std::string landscape_page(const Model& model, const LandscapeRun& run, const json& summary, const CsvTable& scans) {
+  const auto& names = variable_names(run.family);
+  const std::string na = names[static_cast<std::size_t>(run.grid.a)], nb = names[static_cast<std::size_t>(run.grid.b)];
+  json figures = json::array(), designs = json::object();
+  const std::vector<double> c = design_vector(run.center);
+  heat_maps(model, run, &figures, &designs);
   std::ostringstream body;
   body << "<h1>Objective landscape: " << html_escape(na) << " x " << html_escape(nb) << "</h1>\n<p class=\"lead\">Bounds "
        << html_escape(run.bounds_file) << ", family " << to_string(run.family) << ", model " << html_escape(model.scenario().model)
@@ -105,33 +156,7 @@ std::string landscape_page(const Model& model, const LandscapeRun& run, const js
   for (std::size_t k = 0; k < c.size() && k < names.size(); ++k) centres.push_back({{"variable", names[k]}, {"center", c[k]}});
   body << "<h2>Scans through the centre over the box</h2>\n" << scans_section(scans, "coarse", centres, &figures);
   body << "<h2>Scans around the centre (+-5 local steps)</h2>\n" << scans_section(scans, "fine", centres, &figures);
-  // landscape.json as tables.
-  body << "<h2>What was run</h2>\n";
-  std::vector<std::vector<std::string>> best;
-  for (const json& b : summary.at("best")) {
-    if (!b.is_object()) continue;
-    std::string d;
-    for (auto it = b.at("design").begin(); it != b.at("design").end(); ++it)
-      d += (d.empty() ? "" : ", ") + it.key() + " " + value_text(it.value());
-    best.push_back({b.at("measure").get<std::string>(), n4(b.at("value").get<double>()), d});
-  }
-  body << html_table({"objective, model, grid", "value"},
-                     {{"objective", summary.at("objective").get<std::string>()},
-                      {"model", summary.at("model").get<std::string>()},
-                      {"grid", std::to_string(run.grid.xa.size()) + " x " + std::to_string(run.grid.xb.size()) + " points over " + na + " x " + nb},
-                      {"failed or rejected", std::to_string(summary.at("grid").at("failed_or_rejected").get<int>())},
-                      {"wall time", format_number(run.wall_time_s, "%.1f") + " s"}})
-       << "<h3>The best grid point of each measure</h3>\n" << html_table({"measure", "value", "design"}, best, {}, {false, true, false});
-  std::vector<std::vector<std::string>> jumps;
-  for (const json& s : summary.at("scans")) {
-    const json& j = s.at("nearest_jump");
-    jumps.push_back({s.at("variable").get<std::string>(), value_text(s.at("window")[0]) + " .. " + value_text(s.at("window")[1]),
-                     j.is_object() ? value_text(j.at("at")) : "none", j.is_object() ? value_text(j.at("distance")) : "-",
-                     j.is_object() ? value_text(j.at("t_a_change_s")) : "-"});
-  }
-  body << "<h3>Nearest jumps of t_a in the local scans</h3>\n"
-       << html_table({"variable", "window", "jump at", "distance from the centre", "t_a change [s]"}, jumps, {}, {false, true, true, true, true})
-       << "<p class=\"note\">Every number is in landscape.json, landscape.csv and scans.csv.</p>\n";
+  body << what_was_run_html(run, summary, na, nb);
   return web_page("Objective landscape: " + na + " x " + nb, body.str(), {{"figures", figures}, {"designs", designs}});
 }
 
