@@ -191,8 +191,11 @@ std::string amplitude_damping_html(const ComparisonResult& r, json* figures) {
 
 }  // namespace
 
-std::string comparison_page(const ComparisonResult& r, const std::vector<std::string>& findings, bool quick) {
-  json figures = json::array();
+namespace {
+
+// The heading and the answer card: each family's t_a at the design impact beside the bare arm's,
+// and what the reader must know first.
+std::string answer_html(const ComparisonResult& r, const std::vector<std::string>& findings, bool quick) {
   std::ostringstream body;
   std::vector<std::string> warnings;
   if (quick)
@@ -227,6 +230,54 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
        << " m/s (bare-arm endpoint peak " << html_escape(format_number(r.design_uncontrolled_peak_m, "%.4g")) << " m), t_a to "
        << html_escape(n3(r.threshold_m)) << " m.</p>\n"
        << plain_card("The answer", numbers, card_body.str(), warnings);
+  return body.str();
+}
+
+// The optima at the design impact, one row per family and the bare arm's.
+std::string optima_table_html(const ComparisonResult& r) {
+  std::ostringstream body;
+  std::vector<std::vector<std::string>> rows;
+  for (const FamilyComparison& fc : r.families) {
+    const DesignEvaluation& e = fc.optimum;
+    const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
+    rows.push_back({to_string(fc.family), design_cell(e.design), design_cell(fc.fixed_design),
+                    !fc.infeasible.empty() ? "infeasible: " + fc.infeasible
+                    : ok ? (e.metrics.attenuation.censored ? "> " : "") + format_number(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason,
+                    benefit_cell(fc), ok ? format_number(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-",
+                    ok ? n3(e.metrics.residual_deflection_m) : "-",
+                    ok ? n3(e.metrics.max_abs_beta_rad) + families::get(fc.family).coordinate_unit_text() : "-",
+                    fc.energy_ok ? format_number(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure});
+  }
+  rows.push_back({"bare arm (no absorber, the same scenario)", "-", "-", (r.bare_arm.censored ? "> " : "") + format_number(r.bare_arm.attenuation_time_s, "%.4g"),
+                  "1", format_number(r.bare_arm.peak_endpoint_deflection_m, "%.4g"), n3(r.bare_arm.residual_deflection_m), "-", "-"});
+  body << html_table({"family", "optimum design", "as built", "t_a [s]", "t_a / bare arm's", "peak [m]", "residual [m]", "max absorber coordinate",
+                      "absorber's share of the energy by the end"},
+                     rows, {}, {false, false, false, true, true, true, true, true, true});
+  return body.str();
+}
+
+// Every failed simulation of the study's sweeps and maps, with its reason.
+std::string failures_html(const ComparisonResult& r) {
+  std::vector<std::vector<std::string>> failures;
+  for (const auto& fc : r.families)
+    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
+      for (const auto& p : *sweep)
+        if (!p.ok) failures.push_back({to_string(fc.family), format_number(p.x, "%.4g"), p.failure});
+  for (const WinnerMap& m : r.winner_maps.maps)
+    for (const WinnerCell& c : m.cells)
+      for (std::size_t f = 0; f < c.families.size(); ++f)
+        if (!c.families[f].ok)
+          failures.push_back({to_string(r.families[f].family), m.axis + " map, row " + std::to_string(c.row + 1) + ", " + format_number(c.factor, "%.4g") + "x",
+                              c.families[f].failure});
+  return failures.empty() ? std::string() : "<h3>Failed simulations</h3>\n" + html_table({"family", "x", "why"}, failures);
+}
+
+}  // namespace
+
+std::string comparison_page(const ComparisonResult& r, const std::vector<std::string>& findings, bool quick) {
+  json figures = json::array();
+  std::ostringstream body;
+  body << answer_html(r, findings, quick);
 
   struct Sweep {
     const char* id;
@@ -271,23 +322,7 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
 
   // Tables, as HTML.
   body << "<h2>Tables</h2>\n<h3>The optima at the design impact</h3>\n";
-  std::vector<std::vector<std::string>> rows;
-  for (const FamilyComparison& fc : r.families) {
-    const DesignEvaluation& e = fc.optimum;
-    const bool ok = e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected;
-    rows.push_back({to_string(fc.family), design_cell(e.design), design_cell(fc.fixed_design),
-                    !fc.infeasible.empty() ? "infeasible: " + fc.infeasible
-                    : ok ? (e.metrics.attenuation.censored ? "> " : "") + format_number(e.metrics.attenuation.time_s, "%.4g") : "failed: " + e.reason,
-                    benefit_cell(fc), ok ? format_number(e.metrics.peak_endpoint_deflection_m, "%.4g") : "-",
-                    ok ? n3(e.metrics.residual_deflection_m) : "-",
-                    ok ? n3(e.metrics.max_abs_beta_rad) + families::get(fc.family).coordinate_unit_text() : "-",
-                    fc.energy_ok ? format_number(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure});
-  }
-  rows.push_back({"bare arm (no absorber, the same scenario)", "-", "-", (r.bare_arm.censored ? "> " : "") + format_number(r.bare_arm.attenuation_time_s, "%.4g"),
-                  "1", format_number(r.bare_arm.peak_endpoint_deflection_m, "%.4g"), n3(r.bare_arm.residual_deflection_m), "-", "-"});
-  body << html_table({"family", "optimum design", "as built", "t_a [s]", "t_a / bare arm's", "peak [m]", "residual [m]", "max absorber coordinate",
-                      "absorber's share of the energy by the end"},
-                     rows, {}, {false, false, false, true, true, true, true, true, true});
+  body << optima_table_html(r);
   for (const Sweep& s : sweeps) {
     body << "<h3>" << html_escape(s.title) << ": " << html_escape(s.y) << "</h3>\n";
     std::vector<std::vector<std::string>> t;
@@ -301,18 +336,7 @@ std::string comparison_page(const ComparisonResult& r, const std::vector<std::st
     body << html_table(header, t, {}, std::vector<bool>(header.size(), true));
   }
   body << axes_html(r, &figures) << winner_maps_html(r);
-  std::vector<std::vector<std::string>> failures;
-  for (const auto& fc : r.families)
-    for (const auto* sweep : {&fc.impact, &fc.payload, &fc.mass, &fc.damping, &fc.damping_rerun, &fc.budget_sweep})
-      for (const auto& p : *sweep)
-        if (!p.ok) failures.push_back({to_string(fc.family), format_number(p.x, "%.4g"), p.failure});
-  for (const WinnerMap& m : r.winner_maps.maps)
-    for (const WinnerCell& c : m.cells)
-      for (std::size_t f = 0; f < c.families.size(); ++f)
-        if (!c.families[f].ok)
-          failures.push_back({to_string(r.families[f].family), m.axis + " map, row " + std::to_string(c.row + 1) + ", " + format_number(c.factor, "%.4g") + "x",
-                              c.families[f].failure});
-  if (!failures.empty()) body << "<h3>Failed simulations</h3>\n" << html_table({"family", "x", "why"}, failures);
+  body << failures_html(r);
   body << "<p class=\"note\">" << r.simulations << " simulations (" << r.failed << " failed), " << format_number(r.wall_time_s, "%.1f")
        << " s wall time. Every number is in comparison.json; comparison.md has the same tables as text.</p>\n";
   return web_page(std::to_string(r.families.size()) + " absorber families at " + n3(r.options.added_mass_kg) + " kg" + (quick ? " (quick study)" : ""), body.str(),
