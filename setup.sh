@@ -68,6 +68,10 @@ install_bench_extras() {
     (PACKAGES=(); install_missing octave) ||
       echo "setup: could not install octave: the Octave peer is skipped" >&2
   fi
+  # Header-only SIMD libraries for bench/bench_simd_types (the ensemble's lane type, measured
+  # against std::experimental::simd); without them that benchmark is not built.
+  (PACKAGES=(); install_missing libxsimd-dev libhwy-dev) ||
+    echo "setup: could not install libxsimd-dev libhwy-dev: bench_simd_types is skipped" >&2
 }
 
 PROGRAMS=(absorber-opt absorber-sim absorber-compare absorber-landscape absorber-report)
