@@ -35,6 +35,40 @@ else()
   message(STATUS "pagmo2 not found: bench_pagmo is not built (apt-get install libpagmo-dev)")
 endif()
 
+# The ensemble's SIMD type by measurement: std::experimental::simd against xsimd (Debian
+# libxsimd-dev) and Highway (libhwy-dev), header-only, installed by setup.sh's bench extras. One
+# source compiled once per instruction set (BENCH_SIMD_PART), each with the kernel's
+# -ffp-contract=off; Highway's static AVX2 / AVX3 targets need more flags than the library's.
+find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
+find_path(HWY_INCLUDE_DIR hwy/highway.h)
+if(XSIMD_INCLUDE_DIR)
+  set(simd_parts 4 8)
+  set(simd_flags_4 -mavx2)
+  set(simd_flags_8 -mavx512f)
+  if(HWY_INCLUDE_DIR)
+    list(APPEND simd_parts 41 81)
+    set(simd_flags_41 -mavx2 -mfma -mbmi -mbmi2 -mf16c -mpclmul -maes)
+    set(simd_flags_81 ${simd_flags_41} -mavx512f -mavx512vl -mavx512dq -mavx512bw)
+  else()
+    message(STATUS "Highway not found: bench_simd_types measures xsimd only (apt-get install libhwy-dev)")
+  endif()
+  add_executable(bench_simd_types bench_simd_types.cpp)
+  foreach(id ${simd_parts})
+    add_library(bench_simd_types_${id} OBJECT bench_simd_types.cpp)
+    target_link_libraries(bench_simd_types_${id} PRIVATE absorber_internal)
+    target_include_directories(bench_simd_types_${id} PRIVATE ${XSIMD_INCLUDE_DIR})
+    target_compile_definitions(bench_simd_types_${id} PRIVATE BENCH_SIMD_PART=${id})
+    target_compile_options(bench_simd_types_${id} PRIVATE -ffp-contract=off ${simd_flags_${id}})
+    target_sources(bench_simd_types PRIVATE $<TARGET_OBJECTS:bench_simd_types_${id}>)
+  endforeach()
+  target_link_libraries(bench_simd_types PRIVATE absorber_internal)
+  target_compile_definitions(bench_simd_types PRIVATE BENCH_SIMD_PART=0 ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             $<$<BOOL:${HWY_INCLUDE_DIR}>:BENCH_SIMD_HAVE_HWY>)
+  target_compile_options(bench_simd_types PRIVATE -ffp-contract=off)
+else()
+  message(STATUS "xsimd not found: bench_simd_types is not built (apt-get install libxsimd-dev libhwy-dev)")
+endif()
+
 # CI runs each benchmark program once at a tiny size: they still build and run (no timing asserted).
 if(ABSORBER_BUILD_TESTS)
   add_test(NAME Bench.Smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${PROJECT_BINARY_DIR} --quick)
