@@ -3,9 +3,10 @@
 // ensemble/exact_lanes_w8.cpp runs it) instantiated over GCC's std::experimental::simd, xsimd and
 // Highway, on lanes packed by the library's own ExactLanePack from real designs of
 // bounds/paper.json's box, 1 and 3 modes. Prints nanoseconds per lane-RHS call (one call
-// computes W lanes), the median of interleaved rounds, and whether each type's slopes equal the
+// computes W lanes; the thread's CPU time), the median of interleaved rounds, the median of the
+// rounds' ratios to the library's own call, and whether each type's slopes equal the
 // library's exact_lanes_w4/w8 bit for bit (the ensemble's rule: a lane's numbers are a run's alone).
-//   bench_simd_types [rounds=15] [calls_per_round=4000]
+//   bench_simd_types [rounds=101] [calls_per_round=2000]
 //
 // One source, compiled four times (bench/CMakeLists.txt): BENCH_SIMD_PART 4 (-mavx2: std::simd
 // and xsimd, the library's W = 4 flags), 8 (-mavx512f: std::simd and xsimd, the library's W = 8
@@ -250,7 +251,7 @@ std::vector<Candidate> part81() {
 #else
 // ----------------------------------------------------------------------------------------- main
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <memory>
 
@@ -265,7 +266,13 @@ std::vector<Candidate> part81() { return {}; }
 #endif
 namespace {
 
-double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// The thread's CPU time, not the wall clock: on a loaded machine the time this thread was not
+// running is left out, so the types' ratios do not follow the other processes' load.
+double now_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Inputs of one lane-RHS call: the packed arms, and many (t, Y) points in the lane layout.
 struct Inputs {
@@ -383,10 +390,11 @@ void bench_width(int W, int modes, const std::vector<Candidate>& cands, int roun
       }
       ns[c].push_back((now_s() - t0) / calls * 1e9);
     }
-  const double base = median(ns[0]);
   for (std::size_t c = 0; c < all.size(); ++c) {
     const long ulp = max_ulp(all_slopes(in, W, all[c].fn), want);
-    std::printf("| %d | %d | %-36s | %8.1f | %5.2f | %s |\n", W, modes, all[c].name, median(ns[c]), median(ns[c]) / base,
+    std::vector<double> ratio;  // per round, against the library's call in the same round
+    for (int r = 0; r < rounds; ++r) ratio.push_back(ns[c][r] / ns[0][r]);
+    std::printf("| %d | %d | %-36s | %8.1f | %5.2f | %s |\n", W, modes, all[c].name, median(ns[c]), median(ratio),
                 ulp == 0 ? "yes" : ("no (" + std::to_string(ulp) + " ulp)").c_str());
   }
   if (sink == 12345.678) std::printf("\n");  // keeps the calls
@@ -397,12 +405,13 @@ void bench_width(int W, int modes, const std::vector<Candidate>& cands, int roun
 
 int main(int argc, char** argv) {
   using namespace absorber::detail::ensemble::simd_bench;
-  const int rounds = argc > 1 ? std::atoi(argv[1]) : 15, calls = argc > 2 ? std::atoi(argv[2]) : 4000;
+  const int rounds = argc > 1 ? std::atoi(argv[1]) : 101, calls = argc > 2 ? std::atoi(argv[2]) : 2000;
   if (rounds < 1 || calls < 1) {
     std::fprintf(stderr, "bench_simd_types: rounds (%s) and calls per round must be positive integers\n", argc > 1 ? argv[1] : "");
     return 2;
   }
-  std::printf("ns per lane-RHS call (W lanes at once), median of %d interleaved rounds of %d calls; pulse on, Sec 8 motion\n",
+  std::printf("ns per lane-RHS call (W lanes at once, thread CPU time), median of %d interleaved rounds of %d calls;"
+              " vs library: the median of the rounds' ratios; pulse on, Sec 8 motion\n",
               rounds, calls);
   std::printf("| W | modes | type | ns/call | vs library | bit for bit |\n|---|---|---|---|---|---|\n");
   for (int modes : {1, 3}) {
