@@ -14,6 +14,7 @@ if [ $QUICK = 1 ]; then
   "$B/bench/bench_simulate" --benchmark_filter='BM_Rhs/0|BM_SlowFlow/0/0|BM_FullSameCase/0' --benchmark_min_time=0.01
   "$B/bench/bench_optimize" --benchmark_filter='BM_PsoBatch20/1' --benchmark_min_time=0.01 >/dev/null
   "$B/bench/bench_ensemble" 2 1 paper >/dev/null
+  if [ -x "$B/bench/bench_simd_types" ]; then "$B/bench/bench_simd_types" 1 2 >/dev/null; fi
   if [ -x "$B/bench/bench_pagmo" ]; then "$B/bench/bench_pagmo" --budget 80 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_pagmo" ]; then "$B/bench/bench_mopso_pagmo" --iterations 2 --seeds 1 --t-end 12; fi
   if [ -x "$B/bench/bench_mopso_suite" ]; then "$B/bench/bench_mopso_suite" --iterations 3 --swarm 12 --seeds 1; fi
@@ -27,6 +28,7 @@ echo "== single simulation, slow flow, RHS per model"
 "$B/bench/bench_simulate" --benchmark_counters_tabular=true
 echo "== the ensemble integrator against ARKStep (per width, 1 and 2 threads)"
 "$B/bench/bench_ensemble" 16 3
+echo "== the ensemble's SIMD type: std::experimental::simd, xsimd, Highway (skipped without their headers)"; if [ -x "$B/bench/bench_simd_types" ]; then nice -n 10 "$B/bench/bench_simd_types" 201 2000; fi
 echo "== peer 1: scipy solve_ivp on the same equations"
 /usr/bin/python3 bench/scipy_peer.py --sim "$B/absorber-sim" --method both
 echo "== peer 1b: GNU Octave ode45 on the same equations (the MATLAB user's path; skipped without octave; ~10 min)"
