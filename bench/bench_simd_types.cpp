@@ -3,16 +3,17 @@
 // ensemble/exact_lanes_w8.cpp runs it) instantiated over GCC's std::experimental::simd, xsimd and
 // Highway, on lanes packed by the library's own ExactLanePack from real designs of
 // bounds/paper.json's box, 1 and 3 modes. Prints nanoseconds per lane-RHS call (one call
-// computes W lanes; the thread's CPU time), the median of interleaved rounds, the median of the
-// rounds' ratios to the library's own call, and whether each type's slopes equal the
+// computes W lanes; the thread's CPU time), the median of interleaved repeats, the median of the
+// repeats' ratios to the library's own call, and whether each type's slopes equal the
 // library's exact_lanes_w4/w8 bit for bit (the ensemble's rule: a lane's numbers are a run's alone).
-//   bench_simd_types [rounds=101] [calls_per_round=2000]
+//   bench_simd_types [repeats=101] [calls_per_repeat=2000]
 //
 // One source, compiled four times (bench/CMakeLists.txt): BENCH_SIMD_PART 4 (-mavx2: std::simd
 // and xsimd, the library's W = 4 flags), 8 (-mavx512f: std::simd and xsimd, the library's W = 8
 // flags), 41 and 81 (Highway's static AVX2 / AVX3 targets need FMA, BMI2, F16C and AVX512VL/DQ/BW
 // as well; std::simd is compiled there again so that the flags' own effect is seen), 0 (main).
 // Every part keeps -ffp-contract=off, as the library's kernels do.
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -370,18 +371,27 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-void bench_width(int W, int modes, const std::vector<Candidate>& cands, int rounds, int calls) {
+void bench_width(int W, int modes, const std::vector<Candidate>& cands, int repeats, int calls) {
   const Inputs in = make_inputs(W, modes, 64);
   const ExactLanesFn ref = W == 8 ? exact_lanes_w8() : exact_lanes_w4();
   std::vector<Candidate> all{{"std::simd (library, exact_lanes_w)", W, ref}};
   all.insert(all.end(), cands.begin(), cands.end());
   const std::vector<double> want = all_slopes(in, W, ref);
+  {  // the comparison can fail: one flipped last bit of one slope must read as one ulp
+    std::vector<double> flipped = want;
+    std::uint64_t u;
+    std::memcpy(&u, &flipped[0], 8), u ^= 1u, std::memcpy(&flipped[0], &u, 8);
+    if (max_ulp(flipped, want) != 1) {
+      std::fprintf(stderr, "bench_simd_types: the bit-for-bit comparison missed a flipped bit\n");
+      std::exit(1);
+    }
+  }
   std::vector<std::vector<double>> ns(all.size());
   std::vector<double> F(static_cast<std::size_t>(in.m * W));
   std::vector<unsigned char> bad(static_cast<std::size_t>(W));
   double sink = 0.0;
-  for (int r = 0; r < rounds; ++r)
-    for (std::size_t c = 0; c < all.size(); ++c) {  // interleaved: every type in every round
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t c = 0; c < all.size(); ++c) {  // interleaved: every type in every repeat
       const double t0 = now_s();
       for (int i = 0; i < calls; ++i) {
         const int k = i % in.points;
@@ -392,8 +402,8 @@ void bench_width(int W, int modes, const std::vector<Candidate>& cands, int roun
     }
   for (std::size_t c = 0; c < all.size(); ++c) {
     const long ulp = max_ulp(all_slopes(in, W, all[c].fn), want);
-    std::vector<double> ratio;  // per round, against the library's call in the same round
-    for (int r = 0; r < rounds; ++r) ratio.push_back(ns[c][r] / ns[0][r]);
+    std::vector<double> ratio;  // per repeat, against the library's call in the same repeat
+    for (int r = 0; r < repeats; ++r) ratio.push_back(ns[c][r] / ns[0][r]);
     std::printf("| %d | %d | %-36s | %8.1f | %5.2f | %s |\n", W, modes, all[c].name, median(ns[c]), median(ratio),
                 ulp == 0 ? "yes" : ("no (" + std::to_string(ulp) + " ulp)").c_str());
   }
@@ -405,21 +415,21 @@ void bench_width(int W, int modes, const std::vector<Candidate>& cands, int roun
 
 int main(int argc, char** argv) {
   using namespace absorber::detail::ensemble::simd_bench;
-  const int rounds = argc > 1 ? std::atoi(argv[1]) : 101, calls = argc > 2 ? std::atoi(argv[2]) : 2000;
-  if (rounds < 1 || calls < 1) {
-    std::fprintf(stderr, "bench_simd_types: rounds (%s) and calls per round must be positive integers\n", argc > 1 ? argv[1] : "");
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 101, calls = argc > 2 ? std::atoi(argv[2]) : 2000;
+  if (repeats < 1 || calls < 1) {
+    std::fprintf(stderr, "bench_simd_types: repeats (%s) and calls per repeat must be positive integers\n", argc > 1 ? argv[1] : "");
     return 2;
   }
-  std::printf("ns per lane-RHS call (W lanes at once, thread CPU time), median of %d interleaved rounds of %d calls;"
-              " vs library: the median of the rounds' ratios; pulse on, Sec 8 motion\n",
-              rounds, calls);
+  std::printf("ns per lane-RHS call (W lanes at once, thread CPU time), median of %d interleaved repeats of %d calls;"
+              " vs library: the median of the repeats' ratios; pulse on, Sec 8 motion\n",
+              repeats, calls);
   std::printf("| W | modes | type | ns/call | vs library | bit for bit |\n|---|---|---|---|---|---|\n");
   for (int modes : {1, 3}) {
     std::vector<Candidate> c4 = part4(), c8 = part8();
     for (const auto& c : part41()) c4.push_back(c);
     for (const auto& c : part81()) c8.push_back(c);
-    bench_width(4, modes, c4, rounds, calls);
-    bench_width(8, modes, c8, rounds, calls);
+    bench_width(4, modes, c4, repeats, calls);
+    bench_width(8, modes, c8, repeats, calls);
   }
   return 0;
 }
