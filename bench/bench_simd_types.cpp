@@ -254,6 +254,7 @@ std::vector<Candidate> part81() {
 #include <algorithm>
 #include <ctime>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "absorber/analysis/calibration.hpp"
@@ -292,9 +293,11 @@ Inputs make_inputs(int W, int modes, int points) {
   Scenario s = prob.scenario;
   s.modes = modes;
   s.impact.mode = ImpactMode::Pulse;  // the pulse's force path is timed as well
-  static std::vector<std::unique_ptr<Model>> models;  // the runs refer to their model
-  models.push_back(std::make_unique<Model>(build_model(s)));
-  const Model& model = *models.back();
+  // One model per mode count (its impact calibration is most of this program's set-up time); the
+  // runs refer to it, so it lives to the end.
+  static std::map<int, std::unique_ptr<Model>> models;
+  if (!models.count(modes)) models[modes] = std::make_unique<Model>(build_model(s));
+  const Model& model = *models[modes];
   const DesignBounds& b = prob.options.bounds;
   Inputs in;
   in.pulsed = std::make_unique<ExactLanePack>(W, modes);
