@@ -94,28 +94,7 @@ struct Traits<xsimd::batch<double, A>> {
     v = T::load_unaligned(b);
   }
 };
-// std::simd with the ABI the compiler deduces for W doubles (one native register: GCC's
-// _VecBuiltin / _VecBltnBtmsk) instead of the library's fixed_size ABI: the same standard type
-// family, another representation. The library's Traits<fixed_size_simd> stays the more specialised.
-template <class Abi>
-struct Traits<std::experimental::simd<double, Abi>> {
-  using T = std::experimental::simd<double, Abi>;
-  using Mask = typename T::mask_type;
-  static constexpr int width = static_cast<int>(T::size());
-  static T load(const double* p) { return T(p, std::experimental::element_aligned); }
-  static void store(const T& v, double* p) { v.copy_to(p, std::experimental::element_aligned); }
-  static T sqrt(const T& x) { return std::experimental::sqrt(x); }
-  static T abs(const T& x) { return std::experimental::abs(x); }
-  static T floor(const T& x) { return std::experimental::floor(x); }
-  static T select(const Mask& m, const T& a, const T& b) {
-    T r = b;
-    std::experimental::where(m, r) = a;
-    return r;
-  }
-  static bool any(const Mask& m) { return std::experimental::any_of(m); }
-  static double lane(const T& v, int l) { return v[l]; }
-  static void set_lane(T& v, int l, double x) { v[l] = x; }
-};
+// std::simd with the deduced ABI uses the library's own Traits (lane_math.hpp: any std::simd ABI).
 }  // namespace absorber::detail::lanes
 
 namespace absorber::detail::ensemble::simd_bench {
@@ -126,7 +105,7 @@ std::vector<Candidate> part4() {
   using S = std::experimental::fixed_size_simd<double, 4>;
   using X = xsimd::batch<double, xsimd::avx2>;
   static_assert(NativeStd<4>::size() == 4);
-  return {{"std::simd (bench copy)", 4, &lanes<S, 4>}, {"std::simd, deduced ABI", 4, &lanes<NativeStd<4>, 4>},
+  return {{"std::simd, fixed_size ABI", 4, &lanes<S, 4>}, {"std::simd, deduced ABI", 4, &lanes<NativeStd<4>, 4>},
           {"xsimd avx2", 4, &lanes<X, 4>}};
 }
 #else
@@ -134,7 +113,7 @@ std::vector<Candidate> part8() {
   using S = std::experimental::fixed_size_simd<double, 8>;
   using X = xsimd::batch<double, xsimd::avx512f>;
   static_assert(NativeStd<8>::size() == 8);
-  return {{"std::simd (bench copy)", 8, &lanes<S, 8>}, {"std::simd, deduced ABI", 8, &lanes<NativeStd<8>, 8>},
+  return {{"std::simd, fixed_size ABI", 8, &lanes<S, 8>}, {"std::simd, deduced ABI", 8, &lanes<NativeStd<8>, 8>},
           {"xsimd avx512f", 8, &lanes<X, 8>}};
 }
 #endif
@@ -209,28 +188,7 @@ struct Traits<ensemble::simd_bench::HwyVec<W>> {
     x = load(b);
   }
 };
-// std::simd with the ABI the compiler deduces for W doubles (one native register: GCC's
-// _VecBuiltin / _VecBltnBtmsk) instead of the library's fixed_size ABI: the same standard type
-// family, another representation. The library's Traits<fixed_size_simd> stays the more specialised.
-template <class Abi>
-struct Traits<std::experimental::simd<double, Abi>> {
-  using T = std::experimental::simd<double, Abi>;
-  using Mask = typename T::mask_type;
-  static constexpr int width = static_cast<int>(T::size());
-  static T load(const double* p) { return T(p, std::experimental::element_aligned); }
-  static void store(const T& v, double* p) { v.copy_to(p, std::experimental::element_aligned); }
-  static T sqrt(const T& x) { return std::experimental::sqrt(x); }
-  static T abs(const T& x) { return std::experimental::abs(x); }
-  static T floor(const T& x) { return std::experimental::floor(x); }
-  static T select(const Mask& m, const T& a, const T& b) {
-    T r = b;
-    std::experimental::where(m, r) = a;
-    return r;
-  }
-  static bool any(const Mask& m) { return std::experimental::any_of(m); }
-  static double lane(const T& v, int l) { return v[l]; }
-  static void set_lane(T& v, int l, double x) { v[l] = x; }
-};
+// std::simd with the deduced ABI uses the library's own Traits (lane_math.hpp: any std::simd ABI).
 }  // namespace absorber::detail::lanes
 
 namespace absorber::detail::ensemble::simd_bench {
@@ -239,12 +197,12 @@ using NativeStd = std::experimental::simd<double, std::experimental::simd_abi::d
 #if BENCH_SIMD_PART == 41
 std::vector<Candidate> part41() {
   using S = std::experimental::fixed_size_simd<double, 4>;
-  return {{"std::simd, Highway's flags", 4, &lanes<S, 4>}, {"Highway (static target)", 4, &lanes<HwyVec<4>, 4>}};
+  return {{"std::simd fixed_size, Highway's flags", 4, &lanes<S, 4>}, {"Highway (static target)", 4, &lanes<HwyVec<4>, 4>}};
 }
 #else
 std::vector<Candidate> part81() {
   using S = std::experimental::fixed_size_simd<double, 8>;
-  return {{"std::simd, Highway's flags", 8, &lanes<S, 8>}, {"Highway (static target)", 8, &lanes<HwyVec<8>, 8>}};
+  return {{"std::simd fixed_size, Highway's flags", 8, &lanes<S, 8>}, {"Highway (static target)", 8, &lanes<HwyVec<8>, 8>}};
 }
 #endif
 }  // namespace absorber::detail::ensemble::simd_bench

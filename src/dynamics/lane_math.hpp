@@ -28,11 +28,14 @@ struct Traits<double> {
   static void set_lane(double& v, int, double x) { v = x; }
 };
 
-template <int W>
-struct Traits<stdx::fixed_size_simd<double, W>> {
-  using T = stdx::fixed_size_simd<double, W>;
+// Any std::simd of doubles. The ensemble uses the ABI the compiler deduces for W doubles (one
+// native register), not fixed_size: measured (bench_simd_types), GCC 12's fixed_size ABI made the
+// right-hand side 1.3-1.6 times slower for the same numbers, bit for bit.
+template <class Abi>
+struct Traits<stdx::simd<double, Abi>> {
+  using T = stdx::simd<double, Abi>;
   using Mask = typename T::mask_type;
-  static constexpr int width = W;
+  static constexpr int width = static_cast<int>(T::size());
   static T load(const double* p) { return T(p, stdx::element_aligned); }
   static void store(const T& v, double* p) { v.copy_to(p, stdx::element_aligned); }
   static T sqrt(const T& x) { return stdx::sqrt(x); }

@@ -5,7 +5,8 @@ namespace absorber::detail::ensemble {
 
 namespace {
 
-using T = std::experimental::fixed_size_simd<double, 4>;
+// One native register of 4 doubles (lane_math.hpp says why not fixed_size).
+using T = std::experimental::simd<double, std::experimental::simd_abi::deduce_t<double, 4>>;
 
 template <int N>
 void lanes_n(const ExactLanePack& p, bool sec8, const double* t, const double* Y, double* F, unsigned char* bad) {
