@@ -34,7 +34,25 @@ void write_all(int fd, const std::string& text, const std::string& name) {
     left -= static_cast<std::size_t>(n);
   }
 }
+// The directory holding `path` flushed to disk: a rename in it is on disk only then.
+void sync_directory_of(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot open directory " + dir.string() + ": " + std::strerror(errno));
+  const int rc = ::fsync(fd), e = errno;
+  ::close(fd);
+  // EINVAL: a file system that cannot flush a directory (its renames are as durable as it gets).
+  if (rc != 0 && e != EINVAL) throw std::runtime_error("cannot flush directory " + dir.string() + ": " + std::strerror(e));
+}
 }  // namespace
+
+void rename_durably(const std::string& from, const std::string& to) {
+  std::error_code ec;
+  std::filesystem::rename(from, to, ec);
+  if (ec) throw std::runtime_error("cannot rename " + from + " to " + to + ": " + ec.message());
+  sync_directory_of(to);
+}
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool durable) {
   std::ostringstream text;
@@ -69,6 +87,7 @@ void write_text_atomically(const std::string& path, const std::string& text, boo
     std::filesystem::remove(tmp, ignored);
     throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
   }
+  if (durable) sync_directory_of(path);
 }
 
 const std::vector<std::string>& run_file_names() {
