@@ -5,12 +5,15 @@
 // hold it), the journal's format as docs/search.md gives it (reimplemented here), the
 // uninterrupted run.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -55,7 +58,130 @@ std::size_t record_bytes(const std::string& list, std::size_t index, const nlohm
   return std::to_string(payload.size()).size() + 1 + 16 + 1 + payload.size() + 1;
 }
 
+using StepHook = std::function<void(const std::string&)>;
+
+// body(hook) in a child process that ends (_exit: no destructor, no cleanup, as a kill leaves the
+// files) right after the hook's n-th call; the name of that step, or "" when the body ended first.
+std::string stop_after_step(int n, const std::function<void(const StepHook&)>& body) {
+  int fds[2];
+  if (::pipe(fds) != 0) return "";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    int seen = 0;
+    try {
+      body([&](const std::string& step) {
+        if (++seen < n) return;
+        if (::write(fds[1], step.data(), step.size()) < 0) ::_exit(3);
+        ::_exit(0);
+      });
+    } catch (...) {
+      ::_exit(2);
+    }
+    ::_exit(1);
+  }
+  ::close(fds[1]);
+  std::string name;
+  char buf[256];
+  for (ssize_t k; (k = ::read(fds[0], buf, sizeof buf)) > 0;) name.append(buf, static_cast<std::size_t>(k));
+  ::close(fds[0]);
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return "";
+  return name;
+}
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// Every step of a sequence of writes (the files' changes one by one), each a kill: the files
+// already hold states[before...] (written by one writer); then `during` (indices into the run's
+// states) is written by a new writer (a fresh run into the old name) or, `same_writer`, by the
+// same one. After a kill at each step: the files read back as the last state whose snapshot
+// landed (the old one while none of `during` did), never refused; a resumed writer then writes
+// the run's remaining states, and the files read back as the last state with no other file
+// beside them. Returns the states read back after the kills that fell inside a compaction.
+std::vector<std::size_t> kill_at_every_step(const std::string& name, const std::vector<std::size_t>& before,
+                                            const std::vector<std::size_t>& during, bool same_writer) {
+  const auto& states = run_states();
+  const fs::path dir = temp_path(name).parent_path() / name, ck = dir / "ck.json";
+  const auto body = [&](const StepHook& hook) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    CheckpointWriter first(ck.string());
+    for (std::size_t k : before) first.write(states[k]);
+    CheckpointWriter second(ck.string());
+    CheckpointWriter& w = same_writer ? first : second;
+    w.set_step_hook(hook);
+    for (std::size_t k : during) w.write(states[k]);
+  };
+  // The steps uninterrupted, each with its write and whether the snapshot landed at it.
+  std::vector<std::pair<std::size_t, std::string>> steps;
+  std::size_t at = 0;
+  body([&](const std::string& s) {
+    steps.emplace_back(at, s);
+    if (s.find("snapshot written") != std::string::npos) ++at;
+  });
+  EXPECT_EQ(at, during.size());
+  std::vector<std::size_t> in_compaction;
+  std::size_t landed = before.back();  // the state in the files: the old run's until a snapshot lands
+  for (std::size_t n = 0; n < steps.size(); ++n) {
+    const std::string& step = steps[n].second;
+    SCOPED_TRACE(name + ": killed after step " + std::to_string(n + 1) + " (" + step + ") of write " + std::to_string(steps[n].first));
+    if (step.find("snapshot written") != std::string::npos) landed = during[steps[n].first];
+    ASSERT_EQ(stop_after_step(static_cast<int>(n + 1), body), step);
+    try {
+      EXPECT_EQ(read_checkpoint_file(ck.string()), states[landed]);
+    } catch (const InputError& e) {
+      ADD_FAILURE() << "a valid state refused: " << e.what();
+      continue;
+    }
+    if (step.rfind("compaction", 0) == 0) in_compaction.push_back(landed);
+    // The resumed run (--resume ck --checkpoint ck): its states after the one read back.
+    CheckpointWriter resumed(ck.string());
+    for (std::size_t k = landed + 1; k < states.size(); ++k) resumed.write(states[k]);
+    EXPECT_EQ(read_checkpoint_file(ck.string()), states.back());
+    EXPECT_EQ(files_in(dir), (std::vector<std::string>{"ck.json", "ck.json.journal"}));
+  }
+  fs::remove_all(dir);
+  return in_compaction;
+}
+
 }  // namespace
+
+TEST(CheckpointJournal, AKillAtEveryStepOfAWriteLeavesTheLastStateThatLanded) {
+  // The reference: the states handed to the writer (a kill between two steps must leave the files
+  // holding the last state whose snapshot landed: every earlier step is durable before the next
+  // starts), and the uninterrupted run (a resume from such a state ends as it does).
+  const auto& states = run_states();
+  ASSERT_EQ(states.size(), 8u);
+  // A fresh run into an old checkpoint's name (a compaction at its first write, then appends), and
+  // a state that does not extend the last (a compaction mid-run: a robust run extended, whose
+  // nominal companion search starts afresh).
+  const std::vector<std::size_t> fresh = kill_at_every_step("fresh", {0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6, 7}, false);
+  const std::vector<std::size_t> midrun = kill_at_every_step("midrun", {0, 1, 2, 3, 4, 5}, {2, 3}, true);
+  EXPECT_GE(fresh.size(), 2u);  // a compaction has at least two steps (a journal, a snapshot)
+  EXPECT_GE(midrun.size(), 2u);
+  // The resume from each state a kill inside the fresh run's compaction left: the uninterrupted run.
+  OptimizeOptions o = small_restart_options();
+  const OptimizeSummary full = optimize(calibrated_model(), o);
+  std::vector<std::size_t> resumed_from = fresh;
+  std::sort(resumed_from.begin(), resumed_from.end());
+  resumed_from.erase(std::unique(resumed_from.begin(), resumed_from.end()), resumed_from.end());
+  for (std::size_t k : resumed_from) {
+    SCOPED_TRACE("resumed from state " + std::to_string(k));
+    OptimizeOptions r = small_restart_options();
+    r.resume = states[k];
+    const OptimizeSummary s = optimize(calibrated_model(), r);
+    expect_same_design(full.optimum.design, s.optimum.design);
+    EXPECT_EQ(full.optimum.objective, s.optimum.objective);
+    ASSERT_EQ(full.evaluations.size(), s.evaluations.size());
+    for (std::size_t e = 0; e < full.evaluations.size(); ++e) EXPECT_EQ(full.evaluations[e].objective, s.evaluations[e].objective) << e;
+  }
+}
 
 TEST(CheckpointJournal, TheFilesHoldTheLastStateAndEachEvaluationOnce) {
   const auto& states = run_states();

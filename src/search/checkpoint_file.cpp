@@ -327,13 +327,16 @@ void CheckpointWriter::compact(const nlohmann::json& state) {
   std::error_code ec;
   std::filesystem::remove(path_, ec);
   if (ec) throw std::runtime_error("cannot replace " + path_ + ": " + ec.message());
+  step("compaction: old snapshot removed");
   const std::string text = journal_header(id_) + records;
   write_text_atomically(journal_, text, true);
+  step("compaction: new journal written");
   records_ = n;
   journal_bytes_ = text.size();
   bytes_written_ += text.size();
   ++compactions_;
   write_snapshot(state);
+  step("compaction: new snapshot written");
 }
 
 // The evaluations new since the last write, appended; then the snapshot that covers them.
@@ -354,10 +357,12 @@ void CheckpointWriter::append(const nlohmann::json& state) {
     if (!list->empty()) last_[k] = list->back();
   }
   if (!records.empty()) append_durably(journal_, records);
+  step("records appended");
   records_ += n;
   journal_bytes_ += records.size();
   bytes_written_ += records.size();
   write_snapshot(state);
+  step("snapshot written");
 }
 
 void CheckpointWriter::write_snapshot(const nlohmann::json& state) {

@@ -8,6 +8,7 @@
 // journal's records it covers (their count and the byte offset they end at): resume = snapshot +
 // those records; a record past them (written before a kill cut the snapshot's write) is ignored.
 #include <cstddef>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -52,6 +53,9 @@ class CheckpointWriter {
   // What the writes cost so far (bench/): bytes written to both files, compactions.
   std::size_t bytes_written() const { return bytes_written_; }
   int compactions() const { return compactions_; }
+  // Tests: called after each step of a write that changes the files on disk, with the step's
+  // name, so that a test can stop the process there (_exit) as a kill would.
+  void set_step_hook(std::function<void(const std::string& step)> hook) { step_ = std::move(hook); }
 
  private:
   bool continues(const nlohmann::json& state);
@@ -68,6 +72,10 @@ class CheckpointWriter {
   bool fresh_ = true;                 // nothing written yet, or a write failed: start over
   std::size_t bytes_written_ = 0;
   int compactions_ = 0;
+  std::function<void(const std::string&)> step_;
+  void step(const std::string& name) const {
+    if (step_) step_(name);
+  }
 };
 
 // The whole state in a checkpoint file and its journal, as the run wrote it. Throws InputError
