@@ -132,7 +132,9 @@ std::vector<std::size_t> kill_at_every_step(const std::string& name, const std::
     const std::string& step = steps[n].second;
     SCOPED_TRACE(name + ": killed after step " + std::to_string(n + 1) + " (" + step + ") of write " + std::to_string(steps[n].first));
     if (step.find("snapshot written") != std::string::npos) landed = during[steps[n].first];
-    ASSERT_EQ(stop_after_step(static_cast<int>(n + 1), body), step);
+    const std::string stopped = stop_after_step(static_cast<int>(n + 1), body);
+    EXPECT_EQ(stopped, step);
+    if (stopped != step) continue;
     try {
       EXPECT_EQ(read_checkpoint_file(ck.string()), states[landed]);
     } catch (const InputError& e) {
