@@ -51,6 +51,7 @@ struct ReadCheckpoint {
   nlohmann::json state;
   std::optional<JournalPosition> position;
   bool inline_evaluations = false;
+  std::string journal;  // the journal file read (FILE.journal or the pending one), empty if none
 };
 
 const nlohmann::json* list_in(const nlohmann::json& state, const char* pointer) {
@@ -173,6 +174,25 @@ std::string read_file(const std::string& path, std::size_t at_most, const std::s
   return text;
 }
 
+// At most the first n bytes of a file; empty if it cannot be read.
+std::string head_of(const std::string& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text(n, '\0');
+  if (!in) return {};
+  in.read(text.data(), static_cast<std::streamsize>(n));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+// The journal the snapshot's ID names: FILE.journal, or the pending FILE.journal.next of a
+// compaction stopped after its snapshot landed and before that journal was renamed into place.
+// Neither: FILE.journal (its refusal names why).
+std::string journal_named(const std::string& path, const std::string& id) {
+  const std::string header = journal_header(id), journal = checkpoint_journal_path(path), pending = checkpoint_pending_journal_path(path);
+  if (head_of(journal, header.size()) != header && head_of(pending, header.size()) == header) return pending;
+  return journal;
+}
+
 ReadCheckpoint read_checkpoint_files(const std::string& path) {
   const std::string text = read_file(path, std::string::npos, "");
   ReadCheckpoint r;
@@ -182,7 +202,8 @@ ReadCheckpoint read_checkpoint_files(const std::string& path) {
     throw InputError("--resume", path, e.value() + " " + e.rule());
   }
   if (!r.position || r.position->records == 0) return r;
-  const std::string journal = checkpoint_journal_path(path);
+  const std::string journal = journal_named(path, r.position->id);
+  r.journal = journal;
   std::error_code ec;
   const auto size = std::filesystem::file_size(journal, ec);
   const std::string holds = ": it holds the checkpoint's last " + std::to_string(r.position->records) + " evaluations";
@@ -217,6 +238,22 @@ void append_durably(const std::string& path, const std::string& text) {
   }
 }
 
+// The files as a compaction leaves them finished, before a writer changes them: the pending
+// journal that the snapshot names renamed into place; one that no snapshot names (a compaction
+// stopped before its snapshot landed, or a write that failed) removed. The step done, or "".
+std::string settle_journals(const std::string& path, const ReadCheckpoint& disk) {
+  const std::string journal = checkpoint_journal_path(path), pending = checkpoint_pending_journal_path(path);
+  if (!disk.journal.empty() && disk.journal == pending) {
+    rename_durably(pending, journal);
+    return "pending journal renamed";
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(pending, ec)) return "";
+  std::filesystem::remove(pending, ec);
+  if (ec) throw std::runtime_error("cannot remove " + pending + ": " + ec.message());
+  return "stale journal removed";
+}
+
 }  // namespace
 
 std::string fnv1a64_hex(const std::string& text) {
@@ -231,6 +268,8 @@ std::string fnv1a64_hex(const std::string& text) {
 }
 
 std::string checkpoint_journal_path(const std::string& checkpoint_path) { return checkpoint_path + ".journal"; }
+
+std::string checkpoint_pending_journal_path(const std::string& checkpoint_path) { return checkpoint_journal_path(checkpoint_path) + ".next"; }
 
 std::string checkpoint_file_text(const nlohmann::json& state) {
   const std::string body = state.dump();
@@ -277,6 +316,7 @@ bool CheckpointWriter::continues(const nlohmann::json& state) {
   } catch (const InputError&) {
     return false;
   }
+  if (const std::string done = settle_journals(path_, disk); !done.empty()) step(done);
   if (disk.inline_evaluations || !disk.position || disk.position->records == 0) return false;
   counts_.clear();
   last_.clear();
@@ -307,9 +347,11 @@ bool CheckpointWriter::extends(const nlohmann::json& state) const {
   return true;
 }
 
-// The journal rewritten with the state's evaluations alone (under a new id), then the snapshot.
-// The earlier snapshot goes first: a kill in between leaves no checkpoint, never a snapshot
-// beside another's journal.
+// A new journal with the state's evaluations alone (under a new id) beside the old files, then the
+// snapshot that names it, then the new journal renamed over the old one; each step on disk before
+// the next. A kill before the snapshot lands leaves the old checkpoint whole (its snapshot and
+// journal untouched; the new journal, named by no snapshot, is removed by the next writer); after
+// it, the new state (read from the pending journal until the rename, which the next writer does).
 void CheckpointWriter::compact(const nlohmann::json& state) {
   std::string records;
   std::size_t n = 0;
@@ -324,12 +366,8 @@ void CheckpointWriter::compact(const nlohmann::json& state) {
   }
   // Deterministic (two runs of one problem write the same files) and another for another state.
   id_ = fnv1a64_hex(records + emptied(state, true).dump());
-  std::error_code ec;
-  std::filesystem::remove(path_, ec);
-  if (ec) throw std::runtime_error("cannot replace " + path_ + ": " + ec.message());
-  step("compaction: old snapshot removed");
-  const std::string text = journal_header(id_) + records;
-  write_text_atomically(journal_, text, true);
+  const std::string text = journal_header(id_) + records, pending = checkpoint_pending_journal_path(path_);
+  write_text_atomically(pending, text, true);
   step("compaction: new journal written");
   records_ = n;
   journal_bytes_ = text.size();
@@ -337,6 +375,8 @@ void CheckpointWriter::compact(const nlohmann::json& state) {
   ++compactions_;
   write_snapshot(state);
   step("compaction: new snapshot written");
+  rename_durably(pending, journal_);
+  step("compaction: new journal renamed into place");
 }
 
 // The evaluations new since the last write, appended; then the snapshot that covers them.

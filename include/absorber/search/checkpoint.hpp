@@ -7,6 +7,8 @@
 // evaluations, appended one self-delimiting, checksummed record each. The snapshot names the
 // journal's records it covers (their count and the byte offset they end at): resume = snapshot +
 // those records; a record past them (written before a kill cut the snapshot's write) is ignored.
+// A compaction writes its new journal to FILE.journal.next and renames it over FILE.journal after
+// the snapshot naming it has landed; a reader takes the one whose ID is the snapshot's.
 #include <cstddef>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -31,6 +33,9 @@ nlohmann::json checkpoint_file_state(const std::string& text);
 
 // The journal beside a checkpoint file: FILE.journal.
 std::string checkpoint_journal_path(const std::string& checkpoint_path);
+// A compaction's new journal until the snapshot naming it has landed and it is renamed over
+// FILE.journal: FILE.journal.next. A reader takes it when FILE.journal is not the snapshot's.
+std::string checkpoint_pending_journal_path(const std::string& checkpoint_path);
 
 // FNV-1a, 64 bits, as 16 hex digits: the files' checksum (against bytes altered or lost on disk,
 // not against a forger).
@@ -42,10 +47,11 @@ std::string fnv1a64_hex(const std::string& text);
 // state readable, and a write costs the new evaluations plus the small snapshot (the bytes over a
 // run grow with its length, not with its square). The first write continues the checkpoint
 // already at `path` when the state extends it (a resume: the journal's records past its snapshot
-// are cut off); otherwise, and whenever a state does not extend the last one, it compacts: the
-// journal is rewritten with the state's evaluations alone. Throws std::runtime_error naming the
-// system's reason when a file cannot be written; an append leaves the last state in the files, a
-// compaction (which removes the old snapshot first) may leave none.
+// are cut off); otherwise, and whenever a state does not extend the last one, it compacts: a new
+// journal with the state's evaluations alone, then the snapshot naming it, then that journal
+// renamed over the old one. Throws std::runtime_error naming the system's reason when a file
+// cannot be written; a kill or a failed write at any step leaves the last state whose snapshot
+// landed readable (the old checkpoint while a compaction's snapshot has not).
 class CheckpointWriter {
  public:
   explicit CheckpointWriter(std::string path);
@@ -80,7 +86,8 @@ class CheckpointWriter {
 
 // The whole state in a checkpoint file and its journal, as the run wrote it. Throws InputError
 // ("--resume") naming the file and why: unreadable, cut short or altered (the snapshot's checksum,
-// a journal record's length or checksum), or a journal of another checkpoint.
+// a journal record's length or checksum), or a journal of another checkpoint. Reads only: a
+// pending journal (a compaction stopped after its snapshot) is read, not renamed.
 nlohmann::json read_checkpoint_file(const std::string& path);
 
 // The state of a checkpoint file's snapshot text and its journal's text: read_checkpoint_file
