@@ -83,10 +83,10 @@ if(TARGET absorber_python)
   set_tests_properties(Python.ExampleSweepR PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*sweep_r.png")
 endif()
 
-# Faults injected into real absorber-opt runs (tests/fault_injection.py): SIGINT and SIGKILL at
-# seeded moments across a restarted, a robust and a multi-objective run, each resume against the
-# uninterrupted run's files; a file size limit during a checkpoint's write; checkpoints with bytes
-# changed or cut.
+# Faults injected into real absorber-opt runs (tests/fault_injection.py): SIGINT and SIGKILL at 7
+# seeded moments each across a restarted, a robust and a multi-objective run (21 a signal), chosen
+# by progress over the run's stretches between checkpoints, each resume against the uninterrupted
+# run's files; a file size limit during a checkpoint's write; checkpoints with bytes changed or cut.
 foreach(mode interrupt disk-full corrupt)
   foreach(problem nominal robust multi)
     if(mode STREQUAL "interrupt" OR problem STREQUAL "nominal")

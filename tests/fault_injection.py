@@ -35,7 +35,7 @@ import tempfile
 import time
 
 MODE, PROBLEM, OPT, SRC = sys.argv[1:5]
-TRIALS = 3  # per signal and problem: 6 interruptions a problem, 18 in all (the suite's time budget)
+TRIALS = 7  # per signal and problem: 14 interruptions a problem, 21 a signal over the three problems
 SEED = {"nominal": 11, "robust": 12, "multi": 13}[PROBLEM]
 TIMING = re.compile(r"(wall|elapsed|seconds|duration|timing|time_taken|started|finished|date|cpu_s|run_time|runtime|threads|host|version|git)", re.I)
 WALL = re.compile(r"in [0-9.e+-]+ s on")  # optimum.md's wall time: "... in 3.9 s on 2 thread(s)"
@@ -108,31 +108,85 @@ def phase_of(checkpoint):
     return "restart %d pso %d" % (s["restart"], s["pso"]["iteration"])
 
 
+def snapshot_id(path):
+    """The snapshot's identity (a new inode at every write: it is renamed into place), or None."""
+    try:
+        st = os.stat(path)
+        return (st.st_ino, st.st_mtime_ns, st.st_size)
+    except OSError:
+        return None
+
+
+def watch(p, ck, until_writes=None):
+    """Polls the run's checkpoint every 2 ms: the seconds from `start` of each snapshot written and
+    its phase, until the run ends or (until_writes) that many snapshots were seen."""
+    start, last, writes = time.time(), None, []
+    while p.poll() is None and (until_writes is None or len(writes) < until_writes):
+        now = snapshot_id(ck)
+        if now is not None and now != last:
+            last = now
+            try:
+                writes.append((time.time() - start, phase_of(ck)))
+            except (OSError, ValueError, KeyError):
+                last = None  # read as it was replaced: read again
+        time.sleep(0.002)
+    return writes
+
+
 def reference(work, bounds):
-    """The uninterrupted run: its files, and the seconds to its last checkpoint and to its end."""
-    start = time.time()
+    """The uninterrupted run: its files; the seconds and phase of each checkpoint it wrote, and the
+    seconds to its end."""
     ck = os.path.join(work, "ref.ck")
-    r = run(["--bounds", bounds, "--out", os.path.join(work, "ref"), "--checkpoint", ck])
-    if r.returncode != 0:
-        sys.exit("the uninterrupted run failed: " + r.stderr)
-    return os.path.getmtime(ck) - start, time.time() - start
+    start = time.time()
+    p = subprocess.Popen([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(work, "ref"),
+                          "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace")
+    writes = watch(p, ck)
+    _, err = p.communicate()
+    if p.returncode != 0:
+        sys.exit("the uninterrupted run failed: " + err)
+    return writes, time.time() - start
+
+
+def moments(writes, seconds, rng):
+    """TRIALS moments a signal, by progress: the run's stretches (before its first checkpoint,
+    between two, after its last: the companion runs and the files) split evenly among them
+    (stratified), each moment a checkpoint count k and a fraction of the stretch after the k-th."""
+    ends = [w[0] for w in writes] + [seconds]
+    chosen = []
+    for j in range(TRIALS):
+        u = (j + rng.random()) / TRIALS * len(ends)
+        k = min(int(u), len(ends) - 1)
+        begin = ends[k - 1] if k > 0 else 0.0
+        chosen.append((k, (u - k) * (ends[k] - begin)))
+    return chosen
+
+
+def stretch_name(writes, k):
+    if k == 0:
+        return "before the first checkpoint"
+    if k == len(writes):
+        return "after the last checkpoint (%s)" % writes[-1][1]
+    return "after checkpoint %d (%s)" % (k, writes[k - 1][1])
 
 
 def interrupt(work, bounds):
-    searched, seconds = reference(work, bounds)
+    writes, seconds = reference(work, bounds)
+    if not writes:
+        return ["the uninterrupted run wrote no checkpoint the test saw"]
     rng = random.Random(SEED)
     failures, phases = [], []
-    for trial, sig in enumerate([signal.SIGINT] * TRIALS + [signal.SIGKILL] * TRIALS):
+    plan = [(signal.SIGINT, m) for m in moments(writes, seconds, rng)] + [(signal.SIGKILL, m) for m in moments(writes, seconds, rng)]
+    for trial, (sig, (k, delay)) in enumerate(plan):
         d = os.path.join(work, "t%d" % trial)
         os.makedirs(d)
         ck = os.path.join(d, "ck.json")
-        # A moment over the searches (the calibration, each restart or phase) and a little past
-        # their last checkpoint (the companion runs, the files).
-        moment = rng.uniform(0.1, 1.15) * searched
         p = subprocess.Popen([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(d, "a"),
                               "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace")
-        time.sleep(moment)
-        p.send_signal(sig)
+        watch(p, ck, until_writes=k)
+        time.sleep(delay)
+        ended = p.poll() is not None  # the run finished before the moment (a faster machine than the reference's)
+        if not ended:
+            p.send_signal(sig)
         _, err = p.communicate(timeout=120)
         # SIGINT: done, interrupted, (a multi-objective run stopped early) nothing feasible yet, or
         # killed before the program set its handler.
@@ -141,7 +195,8 @@ def interrupt(work, bounds):
             failures.append("trial %d: %s gave exit %d: %s" % (trial, sig.name, p.returncode, err[-300:]))
             continue
         resumed = os.path.exists(ck)
-        phases.append((sig.name, round(moment, 2), phase_of(ck) if resumed else "no checkpoint yet: a fresh start"))
+        where = stretch_name(writes, k) + (", the run ended first" if ended else "")
+        phases.append((sig.name, where, delay, phase_of(ck) if resumed else "no checkpoint yet: a fresh start"))
         again = ["--resume", ck, "--checkpoint", ck] if resumed else ["--checkpoint", ck]
         r = run(["--bounds", bounds, "--out", os.path.join(d, "r")] + again)
         if r.returncode != 0:
@@ -149,18 +204,21 @@ def interrupt(work, bounds):
             continue
         bad = differences(os.path.join(work, "ref"), os.path.join(d, "r"))
         if bad:
-            failures.append("trial %d (%s at %.2f s, %s): differs in %s" % ((trial,) + phases[-1] + (bad,)))
+            failures.append("trial %d (%s %s + %.3f s, resumed from %s): differs in %s" % ((trial,) + phases[-1] + (bad,)))
+        shutil.rmtree(d, ignore_errors=True)
     # Whatever the moments hit: the uninterrupted run's last checkpoint (the last restart's end;
     # the robust run's nominal companion search; the multi-objective search's end) resumed.
     last = os.path.join(work, "ref.ck")
-    phases.append(("no signal", seconds, phase_of(last)))
     r = run(["--bounds", bounds, "--out", os.path.join(work, "last"), "--resume", last])
     bad = differences(os.path.join(work, "ref"), os.path.join(work, "last")) if r.returncode == 0 else ["exit %d" % r.returncode]
     if bad:
-        failures.append("the last checkpoint (%s) resumed: %s %s" % (phases[-1][2], bad, r.stderr[-300:]))
+        failures.append("the last checkpoint (%s) resumed: %s %s" % (phase_of(last), bad, r.stderr[-300:]))
     for p in phases:
-        print("%s at %.2f s: resumed from %s" % p)
-    print("uninterrupted run: %.2f s (last checkpoint at %.2f s); %d interruptions, %d failures" % (seconds, searched, 2 * TRIALS, len(failures)))
+        print("%s %s + %.3f s: resumed from %s" % p)
+    print("the last checkpoint (%s) resumed" % phase_of(last))
+    stretches = sorted({where for _, where, _, _ in phases})
+    print("uninterrupted run: %.2f s, %d checkpoints; %d interruptions (%d a signal) over %d of its %d stretches; %d failures"
+          % (seconds, len(writes), len(plan), TRIALS, len(stretches), len(writes) + 1, len(failures)))
     return failures
 
 
