@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -141,13 +142,30 @@ std::vector<std::size_t> kill_at_every_step(const std::string& name, const std::
       ADD_FAILURE() << "a valid state refused: " << e.what();
       continue;
     }
-    if (step.rfind("compaction", 0) == 0) in_compaction.push_back(landed);
+    if (step.rfind("compaction", 0) == 0) {
+      in_compaction.push_back(landed);
+      // The resumed run killed too, after its first step (a pending journal renamed into place, a
+      // stale one removed, or its first append): the files still read back as the state landed.
+      const std::string first = stop_after_step(1, [&](const StepHook& hook) {
+        CheckpointWriter w(ck.string());
+        w.set_step_hook(hook);
+        for (std::size_t k = landed + 1; k < states.size(); ++k) w.write(states[k]);
+      });
+      EXPECT_TRUE(first == "pending journal renamed" || first == "stale journal removed" || first == "records appended") << first;
+      try {
+        EXPECT_EQ(read_checkpoint_file(ck.string()), states[landed]) << "the resumed run killed after " << first;
+      } catch (const InputError& e) {
+        ADD_FAILURE() << "a valid state refused after the resumed run's first step (" << first << "): " << e.what();
+        continue;
+      }
+    }
     // The resumed run (--resume ck --checkpoint ck): its states after the one read back.
     CheckpointWriter resumed(ck.string());
     for (std::size_t k = landed + 1; k < states.size(); ++k) resumed.write(states[k]);
     EXPECT_EQ(read_checkpoint_file(ck.string()), states.back());
     EXPECT_EQ(files_in(dir), (std::vector<std::string>{"ck.json", "ck.json.journal"}));
   }
+  std::printf("%s: killed after each of %zu steps (%zu inside a compaction)\n", name.c_str(), steps.size(), in_compaction.size());
   fs::remove_all(dir);
   return in_compaction;
 }

@@ -15,6 +15,11 @@
 // belong to a write whose snapshot never landed (a kill between the two) and are ignored, so a
 // resume is the state of the last snapshot, bit for bit. Fewer than N whole records before B is a
 // journal cut short or altered: refused.
+//
+// A compaction (a new journal) never removes the old state before the new one is on disk: the new
+// journal goes to FILE.journal.next, then the snapshot naming its ID, then the rename over
+// FILE.journal. The reader takes the journal whose header has the snapshot's ID, so a kill at any
+// step leaves the old checkpoint or the new one; the next writer finishes or removes what is left.
 #include <fcntl.h>
 #include <unistd.h>
 
