@@ -2,8 +2,10 @@
 """Faults injected into absorber-opt runs, checked against the uninterrupted run.
 
 usage: fault_injection.py MODE PROBLEM ABSORBER_OPT SOURCE_DIR
-  MODE     interrupt  SIGINT and SIGKILL at seeded moments; every resume (or, with no checkpoint
-                      written yet, a fresh start) ends with the uninterrupted run's files
+  MODE     interrupt  SIGINT and SIGKILL at TRIALS seeded moments each, chosen by progress (the
+                      run's stretches before, between and after its checkpoints split evenly
+                      among them); every resume (or, with no checkpoint written yet, a fresh
+                      start) ends with the uninterrupted run's files
            disk-full  a file size limit (ulimit -f) stops the checkpoint's write mid-run: a clear
                       message, a non-zero exit, the previous checkpoint intact and resumable; a
                       file where the checkpoint's directory should be: exit 2 before any search
@@ -174,7 +176,7 @@ def interrupt(work, bounds):
     if not writes:
         return ["the uninterrupted run wrote no checkpoint the test saw"]
     rng = random.Random(SEED)
-    failures, phases = [], []
+    failures, phases, hit = [], [], set()
     plan = [(signal.SIGINT, m) for m in moments(writes, seconds, rng)] + [(signal.SIGKILL, m) for m in moments(writes, seconds, rng)]
     for trial, (sig, (k, delay)) in enumerate(plan):
         d = os.path.join(work, "t%d" % trial)
@@ -195,6 +197,7 @@ def interrupt(work, bounds):
             failures.append("trial %d: %s gave exit %d: %s" % (trial, sig.name, p.returncode, err[-300:]))
             continue
         resumed = os.path.exists(ck)
+        hit.add(k)
         where = stretch_name(writes, k) + (", the run ended first" if ended else "")
         phases.append((sig.name, where, delay, phase_of(ck) if resumed else "no checkpoint yet: a fresh start"))
         again = ["--resume", ck, "--checkpoint", ck] if resumed else ["--checkpoint", ck]
@@ -216,9 +219,11 @@ def interrupt(work, bounds):
     for p in phases:
         print("%s %s + %.3f s: resumed from %s" % p)
     print("the last checkpoint (%s) resumed" % phase_of(last))
-    stretches = sorted({where for _, where, _, _ in phases})
-    print("uninterrupted run: %.2f s, %d checkpoints; %d interruptions (%d a signal) over %d of its %d stretches; %d failures"
-          % (seconds, len(writes), len(plan), TRIALS, len(stretches), len(writes) + 1, len(failures)))
+    # Stratified: one signal's moments alone reach at least half of min(stretches, TRIALS) of them.
+    if len(hit) < min(len(writes) + 1, TRIALS) // 2:
+        failures.append("the moments hit %d of the run's %d stretches: bunched" % (len(hit), len(writes) + 1))
+    print("uninterrupted run: %.2f s, %d checkpoints; %d interruptions (%d a signal) in %d of its %d stretches; %d failures"
+          % (seconds, len(writes), len(plan), TRIALS, len(hit), len(writes) + 1, len(failures)))
     return failures
 
 
