@@ -107,6 +107,8 @@ add_library(absorber
   src/search/algorithms/mopso_algorithm.cpp
   src/search/compare.cpp
   src/search/compare_maps.cpp
+  src/search/compare_runs.cpp
+  src/search/shared_executor.cpp
   src/search/landscape.cpp
   src/search/convergence.cpp
   src/search/cross_check.cpp
@@ -192,16 +194,18 @@ foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-
   target_compile_options(${app} PRIVATE -Wall -Wextra)
 endforeach()
 
-# The MPI batch executor of absorber-opt: built when MPI is there (Debian
-# libopenmpi-dev); without it absorber-opt runs on its threads only.
+# The MPI batch executor of absorber-opt and absorber-compare: built when MPI is there (Debian
+# libopenmpi-dev); without it both run on their threads only.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
-  target_sources(absorber-opt PRIVATE apps/mpi_executor.cpp)
-  target_link_libraries(absorber-opt PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(absorber-opt PRIVATE ABSORBER_WITH_MPI)
-  message(STATUS "MPI found: absorber-opt runs under mpirun")
+  foreach(app absorber-opt absorber-compare)
+    target_sources(${app} PRIVATE apps/mpi_executor.cpp)
+    target_link_libraries(${app} PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(${app} PRIVATE ABSORBER_WITH_MPI)
+  endforeach()
+  message(STATUS "MPI found: absorber-opt and absorber-compare run under mpirun")
 else()
-  message(STATUS "MPI not found: absorber-opt without the MPI executor (apt-get install libopenmpi-dev)")
+  message(STATUS "MPI not found: absorber-opt and absorber-compare without the MPI executor (apt-get install libopenmpi-dev)")
 endif()
 
 # The Python module `absorber` (Debian pybind11-dev, python3-numpy): build/python/,

@@ -20,6 +20,9 @@
 #include "core/json_reader.hpp"
 #include "model/families/family.hpp"
 #include "report/comparison_report.hpp"
+#ifdef ABSORBER_WITH_MPI
+#include "mpi_executor.hpp"
+#endif
 
 using namespace absorber;
 
@@ -157,9 +160,34 @@ ComparisonOptions options_from(const CLI::App& app, Flags& a) {
   return o;
 }
 
+// The study's problem: one bounds file per family, the model and link damping flags applied.
+ComparisonProblem problem_from(const Flags& a) {
+  ComparisonProblem p = read_comparison_problem(a.files);
+  for (OptimizeProblem& q : p.families) {
+    cli::apply_model_flags(q.scenario, a.model, 0);
+    if (a.link_damping) {
+      q.scenario.arm.link_damping_ratio = *a.link_damping;
+      q.scenario.arm.modal_damping_ratios.clear();
+    }
+  }
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef ABSORBER_WITH_MPI
+  // Under mpirun: every rank parses the same command line and bounds files; rank 0 runs the study
+  // and writes every file, the others build each search's and sweep's runs from its description
+  // and run their share of its batches (one executor for the whole study).
+  std::optional<mpi::Session> session;
+  if (mpi::launched_by_mpirun()) session.emplace(&argc, &argv);
+  const int rank = session ? session->rank() : 0, ranks = session ? session->size() : 1;
+  if (rank != 0) {  // one voice: rank 0 reports (a worker's own failure goes to stderr through MPI_Abort)
+    std::cout.setstate(std::ios::failbit);
+    std::cerr.setstate(std::ios::failbit);
+  }
+#endif
   CLI::App app{"absorber-compare: every absorber family at equal added mass, each optimised, then swept"};
   Flags a;
   a.o.threads = std::max(1, omp_get_max_threads());
@@ -168,19 +196,40 @@ int main(int argc, char** argv) {
 
   return cli::run_guarded("absorber-compare", [&]() -> int {
     ComparisonOptions o = options_from(app, a);
-    ComparisonProblem p = read_comparison_problem(a.files);
-    for (OptimizeProblem& q : p.families) {
-      cli::apply_model_flags(q.scenario, a.model, 0);
-      if (a.link_damping) {
-        q.scenario.arm.link_damping_ratio = *a.link_damping;
-        q.scenario.arm.modal_damping_ratios.clear();
+    const ComparisonProblem p = problem_from(a);
+#ifdef ABSORBER_WITH_MPI
+    std::shared_ptr<mpi::RunWideExecutor> executor;
+    if (ranks > 1) {
+      if (rank != 0) {
+        mpi::serve([&](const std::string& context) { return comparison_runs(p, o, context); }, rank);
+        return 0;
       }
+      executor = std::make_shared<mpi::RunWideExecutor>(ranks);
+      o.executor = executor;
     }
+    // Whatever ends rank 0's study (an error too), the workers are released.
+    struct Release {
+      std::shared_ptr<mpi::RunWideExecutor>& e;
+      ~Release() {
+        if (e) e->stop();
+      }
+    } release{executor};
+#endif
     cli::check_output_directory(a.out_dir);
     cli::Progress bar(a.quiet);  // per step of the study: the searches, the recorded runs, the sweeps
     o.progress = [&bar](const OptimizeProgress& step) { bar(step); };
     const ComparisonResult r = compare_families(p, o);
     bar.finish();
+#ifdef ABSORBER_WITH_MPI
+    if (executor) {
+      executor->stop();
+      if (!a.quiet) {  // where the runs happened: every search's and sweep's batches went through the executor
+        std::cout << "MPI: runs per rank:";
+        for (long n : executor->runs_per_rank()) std::cout << " " << n;
+        std::cout << "\n";
+      }
+    }
+#endif
     const ReportOutcome rep = write_comparison(a.out_dir, r, "gnuplot", a.export_format, a.quick);
     if (!rep.note.empty()) std::cerr << "absorber-compare: report: " << rep.note << "\n";
     if (a.quiet) return 0;

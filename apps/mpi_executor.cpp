@@ -3,12 +3,15 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 namespace absorber::mpi {
@@ -103,6 +106,9 @@ std::vector<RunRequest> decode(const std::vector<double>& flat, std::size_t widt
 // chunk asks for its next one, and an empty chunk ends its batch. Which rank ran a request
 // changes none of its numbers (results are placed by index).
 constexpr std::uint64_t kEndOfWork = UINT64_MAX;  // no batch has that many runs
+// A new context (a run-wide executor's next search or sweep): its description's length follows,
+// then its bytes; the batches after it are that context's.
+constexpr std::uint64_t kNewContext = UINT64_MAX - 1;
 constexpr int kTagWork = 1, kTagResult = 2;
 constexpr int kChunksAhead = 2;
 
@@ -111,15 +117,36 @@ std::size_t guided_chunk(std::size_t remaining, int size) {
   return std::max<std::size_t>(1, (remaining + d - 1) / d);
 }
 
+// A search's LocalRunner as a context's runs (absorber-opt's one context).
+class RunnerRuns : public LocalRuns {
+ public:
+  RunnerRuns(const SearchModels& models, const OptimizeOptions& options) : runner_(models, options), models_(models), options_(options) {}
+  void run(const std::vector<RunRequest>& requests, std::vector<DesignEvaluation>& out) override { runner_.run(requests, 0, 1, out); }
+  AbsorberDesign design(const RunRequest& r) const override {
+    return options_.bounds.to_design(r.x, models_.nominal->scenario().absorber.design);
+  }
+
+ private:
+  LocalRunner runner_;
+  const SearchModels& models_;
+  const OptimizeOptions& options_;
+};
+
+// A worker's failure ends the job (std::cerr is muted on workers): mpirun names the rank.
+[[noreturn]] void abort_job(int rank, const char* what) {
+  std::fprintf(stderr, "%s: rank %d: %s\n", program_invocation_short_name, rank, what);
+  MPI_Abort(MPI_COMM_WORLD, 4);
+  std::abort();
+}
+
 // Requests [begin, end) run on this rank's threads, packed in index order.
-std::vector<char> run_chunk(LocalRunner& local, const std::vector<RunRequest>& requests, std::size_t begin, std::size_t end, int rank) {
+std::vector<char> run_chunk(LocalRuns& local, const std::vector<RunRequest>& requests, std::size_t begin, std::size_t end, int rank) {
   const std::vector<RunRequest> chunk(requests.begin() + static_cast<std::ptrdiff_t>(begin), requests.begin() + static_cast<std::ptrdiff_t>(end));
   std::vector<DesignEvaluation> done;
   try {
-    local.run(chunk, 0, 1, done);
+    local.run(chunk, done);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "absorber-opt: rank %d: %s\n", rank, e.what());  // std::cerr is muted on workers
-    MPI_Abort(MPI_COMM_WORLD, 4);
+    abort_job(rank, e.what());
   }
   std::vector<char> bytes;
   for (const DesignEvaluation& e : done) pack(bytes, e);
@@ -138,28 +165,27 @@ Session::Session(int* argc, char*** argv) {
 }
 Session::~Session() { MPI_Finalize(); }
 
-Executor::Executor(const SearchModels& models, const OptimizeOptions& options, int size)
-    : local_(models, options), options_(options), models_(models), size_(size), runs_per_rank_(static_cast<std::size_t>(size), 0) {}
-Executor::~Executor() { stop(); }
+namespace {
 
-std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& requests) {
+// Rank 0's side of one batch: broadcast, handed out in chunks, rank 0 running chunks too; each
+// result placed by its index (its design rebuilt by `local`), runs counted per rank.
+std::vector<DesignEvaluation> run_batch(LocalRuns& local, const std::vector<RunRequest>& requests, int size, std::vector<long>& runs_per_rank) {
   std::uint64_t header[2] = {requests.size(), batch_width(requests)};  // the batch's size and width
   MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   std::vector<double> flat = encode(requests);
   MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
   std::vector<DesignEvaluation> out(requests.size());
-  const AbsorberDesign& base = models_.nominal->scenario().absorber.design;
   const auto place = [&](const char* p, std::size_t begin, std::size_t end, int rank) {
-    for (std::size_t i = begin; i < end; ++i) out[i] = unpack(p, options_.bounds.to_design(requests[i].x, base));
-    runs_per_rank_[static_cast<std::size_t>(rank)] += static_cast<long>(end - begin);
+    for (std::size_t i = begin; i < end; ++i) out[i] = unpack(p, local.design(requests[i]));
+    runs_per_rank[static_cast<std::size_t>(rank)] += static_cast<long>(end - begin);
   };
   std::size_t next = 0;
-  std::vector<int> held(static_cast<std::size_t>(size_), 0);  // chunks a worker holds
+  std::vector<int> held(static_cast<std::size_t>(size), 0);  // chunks a worker holds
   int finished = 0;                                            // workers sent their empty chunk
   const auto hand_out = [&](int w) {  // the next chunk to worker w, or its end of the batch
     std::uint64_t range[2] = {next, next};
     if (next < requests.size()) {
-      range[1] = next + guided_chunk(requests.size() - next, size_);
+      range[1] = next + guided_chunk(requests.size() - next, size);
       next = range[1];
       ++held[static_cast<std::size_t>(w)];
     } else if (held[static_cast<std::size_t>(w)] > 0) {
@@ -170,7 +196,7 @@ std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& reque
     MPI_Send(range, 2, MPI_UINT64_T, w, kTagWork, MPI_COMM_WORLD);
   };
   for (int k = 0; k < kChunksAhead; ++k)
-    for (int w = 1; w < size_; ++w)
+    for (int w = 1; w < size; ++w)
       if (k == 0 || next < requests.size()) hand_out(w);
   const auto receive = [&](const MPI_Status& st) {  // a worker's result, then its next chunk
     int count = 0;
@@ -188,11 +214,11 @@ std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& reque
     MPI_Status st;
     while (MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st), flag) receive(st);
     if (next < requests.size()) {  // rank 0's own chunk
-      const std::size_t begin = next, end = next + guided_chunk(requests.size() - next, size_);
+      const std::size_t begin = next, end = next + guided_chunk(requests.size() - next, size);
       next = end;
-      const std::vector<char> bytes = run_chunk(local_, requests, begin, end, 0);
+      const std::vector<char> bytes = run_chunk(local, requests, begin, end, 0);
       place(bytes.data(), begin, end, 0);
-    } else if (finished < size_ - 1) {
+    } else if (finished < size - 1) {
       MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &st);
       receive(st);
     } else {
@@ -202,20 +228,30 @@ std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& reque
   return out;
 }
 
-void Executor::stop() {
-  if (stopped_) return;
-  stopped_ = true;
+void release_workers() {
   std::uint64_t done[2] = {kEndOfWork, 0};
   MPI_Bcast(done, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
 }
 
-void serve(const SearchModels& models, const OptimizeOptions& options, int rank, int size) {
-  (void)size;
-  LocalRunner local(models, options);
+// A worker's loop over contexts and batches until rank 0 ends the work.
+void serve_batches(std::shared_ptr<LocalRuns> local, const ContextFactory& factory, int rank) {
   for (;;) {
-    std::uint64_t header[2] = {0, 0};  // the batch's size and its designs' width
+    std::uint64_t header[2] = {0, 0};  // the batch's size and its designs' width (or a new context)
     MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     if (header[0] == kEndOfWork) return;
+    if (header[0] == kNewContext) {
+      std::string context(static_cast<std::size_t>(header[1]), '\0');
+      MPI_Bcast(context.data(), static_cast<int>(context.size()), MPI_CHAR, 0, MPI_COMM_WORLD);
+      local.reset();  // the last context's runs go before the next one's are built
+      try {
+        if (factory) local = factory(context);
+      } catch (const std::exception& e) {
+        abort_job(rank, e.what());
+      }
+      if (!local) abort_job(rank, "a new context without a way to build its runs");
+      continue;
+    }
+    if (!local) abort_job(rank, "a batch before its context");
     const std::size_t width = static_cast<std::size_t>(header[1]);
     std::vector<double> flat(static_cast<std::size_t>(header[0]) * values_per_request(width));
     MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
@@ -228,7 +264,7 @@ void serve(const SearchModels& models, const OptimizeOptions& options, int rank,
       if (range[0] == range[1]) break;
       std::vector<char> msg(sizeof range);
       std::memcpy(msg.data(), range, sizeof range);
-      const std::vector<char> bytes = run_chunk(local, requests, range[0], range[1], rank);
+      const std::vector<char> bytes = run_chunk(*local, requests, range[0], range[1], rank);
       msg.insert(msg.end(), bytes.begin(), bytes.end());
       MPI_Wait(&pending, MPI_STATUS_IGNORE);
       sending = std::move(msg);
@@ -237,5 +273,61 @@ void serve(const SearchModels& models, const OptimizeOptions& options, int rank,
     MPI_Wait(&pending, MPI_STATUS_IGNORE);
   }
 }
+
+}  // namespace
+
+Executor::Executor(const SearchModels& models, const OptimizeOptions& options, int size)
+    : local_(std::make_unique<RunnerRuns>(models, options)), size_(size), runs_per_rank_(static_cast<std::size_t>(size), 0) {}
+Executor::~Executor() { stop(); }
+
+std::vector<DesignEvaluation> Executor::run(const std::vector<RunRequest>& requests) {
+  return run_batch(*local_, requests, size_, runs_per_rank_);
+}
+
+void Executor::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  release_workers();
+}
+
+void serve(const SearchModels& models, const OptimizeOptions& options, int rank, int size) {
+  (void)size;
+  serve_batches(std::make_shared<RunnerRuns>(models, options), {}, rank);
+}
+
+// A context's executor: its batches while it is the open one.
+class RunWideExecutor::Context : public RunExecutor {
+ public:
+  Context(RunWideExecutor& owner, std::shared_ptr<LocalRuns> local, long id) : owner_(owner), local_(std::move(local)), id_(id) {}
+  std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override {
+    if (id_ != owner_.opened_ || owner_.stopped_) throw std::logic_error("mpi executor: a batch of a context no longer open");
+    return run_batch(*local_, requests, owner_.size_, owner_.runs_per_rank_);
+  }
+
+ private:
+  RunWideExecutor& owner_;
+  std::shared_ptr<LocalRuns> local_;
+  long id_;
+};
+
+RunWideExecutor::RunWideExecutor(int size) : size_(size), runs_per_rank_(static_cast<std::size_t>(size), 0) {}
+RunWideExecutor::~RunWideExecutor() { stop(); }
+
+std::shared_ptr<RunExecutor> RunWideExecutor::open(std::shared_ptr<LocalRuns> local, const std::string& context) {
+  if (stopped_) throw std::logic_error("mpi executor: a context opened after the workers were released");
+  std::uint64_t header[2] = {kNewContext, context.size()};
+  MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  std::string bytes = context;
+  MPI_Bcast(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, 0, MPI_COMM_WORLD);
+  return std::make_shared<Context>(*this, std::move(local), ++opened_);
+}
+
+void RunWideExecutor::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  release_workers();
+}
+
+void serve(const ContextFactory& factory, int rank) { serve_batches(nullptr, factory, rank); }
 
 }  // namespace absorber::mpi

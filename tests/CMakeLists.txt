@@ -54,6 +54,7 @@ add_dependencies(test_tmd_end_stops absorber-sim)
 absorber_test(test_hardware_checks)
 add_dependencies(test_hardware_checks absorber-sim)
 absorber_test(test_compare)
+absorber_test(test_compare_executor)
 absorber_test(test_effective_damping)
 absorber_test(test_compare_axes)
 add_dependencies(test_compare_axes absorber-sim absorber-compare)
@@ -71,6 +72,9 @@ find_program(MPIRUN mpirun)
 if(MPI_CXX_FOUND AND MPIRUN)
   add_test(NAME Mpi.SameOptimumAsThreads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Mpi.SameOptimumAsThreads PROPERTIES TIMEOUT 300)
+  # absorber-compare under mpirun -np 2 (one run-wide executor: every search and sweep) against its threaded run.
+  add_test(NAME Mpi.CompareSameStudyAsThreads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_compare_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Mpi.CompareSameStudyAsThreads PROPERTIES TIMEOUT 600)
 endif()
 
 # The Python module against the programs, and the example design script, when built.

@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/dynamics/simulate.hpp"
+#include "absorber/search/shared_executor.hpp"
 #include "model/families/family.hpp"
 #include "search/compare_maps.hpp"
+#include "search/compare_runs.hpp"
 
 namespace absorber {
 
@@ -44,22 +47,6 @@ std::optional<double> tighter(std::optional<double> a, std::optional<double> b) 
   return a ? a : b;
 }
 
-// The family's search at one added mass: its bounds with the mass pinned (the PSO and the
-// polish move the other three variables), none of the report's companion runs, the largest
-// coordinate limited to `limit`, which every caller has already tightened with the bounds file's
-// own limit (nullopt: neither has one).
-OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const ComparisonOptions& o, std::optional<double> limit) {
-  OptimizeOptions opt = p.options;
-  const VariableRange pin{mass_kg, mass_kg * (1.0 + 1e-9)};
-  // The first of a family's variables is always its added mass (DesignBounds::ranges).
-  opt.bounds.ranges[0] = pin;
-  opt.threads = o.threads;
-  opt.companion_runs = false;
-  if (o.pso_iterations) opt.pso.iterations = *o.pso_iterations;
-  if (limit) opt.constraints.max_abs_beta_rad = limit;
-  return opt;
-}
-
 std::string coordinate_text(double v, const std::string& unit) {
   std::ostringstream os;
   os.precision(3);
@@ -90,9 +77,6 @@ ComparisonPoint point_from(double x, const Model& model, bool ok, const std::str
   p.max_abs_coordinate = m.max_abs_beta_rad;
   return p;
 }
-ComparisonPoint point_from(double x, const Model& model, const SimulationResult& r) {
-  return point_from(x, model, r.ok, r.failure, r.metrics);
-}
 // A search's optimum: infeasible when the search found no design within its constraints.
 ComparisonPoint point_from(double x, const Model& model, const DesignEvaluation& e) {
   ComparisonPoint p = point_from(x, model, e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected,
@@ -122,7 +106,7 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
 struct SweepCase {
   double x = 0.0;
   Scenario scenario;
-  std::optional<Model> model;
+  const Model* model = nullptr;  // the sweep's runs own it
   std::string failure;
   std::optional<std::size_t> family;  // only this family's design (none: every family's)
   bool benefit = false;               // each point's benefit over the bare arm of its scenario
@@ -163,6 +147,7 @@ class Comparison {
       Scenario s = r_.scenario;
       s.absorber = p.families[f].scenario.absorber;
       family_models_.push_back(build_model(s));
+      family_scenarios_.push_back(s);
       FamilyComparison fc;
       fc.family = registered[f]->id();
       fc.budget = tighter(p.families[f].options.constraints.max_abs_beta_rad, option_budget(fc.family, o, &fc.budget_unit));
@@ -195,7 +180,7 @@ class Comparison {
     for (std::size_t f = 0; f < n_families; ++f) {
       FamilyComparison& fc = r_.families[f];
       for (double m : r_.options.added_masses_kg) {
-        const OptimizeSummary s = optimize(family_models_[f], pinned(p_.families[f], m, o_, fc.budget));
+        const OptimizeSummary s = search(f, family_scenarios_[f], family_models_[f], m, fc.budget);
         r_.simulations += s.simulations;
         r_.failed += s.failed;
         ComparisonPoint point = point_from(m, family_models_[f], s.optimum);
@@ -228,12 +213,12 @@ class Comparison {
     base.absorber.k22_N_m_per_rad = k22 > 0.0 ? k22 : 1.0;
     std::vector<SweepCase> impact, payload;
     for (double peak : r_.options.impact_peaks_m) {
-      SweepCase c{peak, base, std::nullopt, ""};
+      SweepCase c{peak, base, nullptr, ""};
       c.scenario.impact.target_peak_m = peak;
       impact.push_back(c);
     }
     for (double f : r_.options.payload_factors) {
-      SweepCase c{f, base, std::nullopt, ""};
+      SweepCase c{f, base, nullptr, ""};
       c.scenario.arm.tip_mass_kg *= f;
       payload.push_back(c);
     }
@@ -274,7 +259,7 @@ class Comparison {
         FamilyComparison& fc = r_.families[f];
         ComparisonPoint opt;
         opt.x = zeta;
-        SweepCase rerun{zeta, s, std::nullopt, "", f, true};  // the design-point optimum as built, re-run
+        SweepCase rerun{zeta, s, nullptr, "", f, true};  // the design-point optimum as built, re-run
         if (!bare.ok) {
           opt.failure = rerun.failure = bare.failure;
         } else {
@@ -286,7 +271,7 @@ class Comparison {
             const Model m = build_model(sf);
             DesignEvaluation best = fc.optimum;
             if (!design_point) {
-              const OptimizeSummary os = optimize(m, pinned(p_.families[f], o_.added_mass_kg, o_, fc.budget));
+              const OptimizeSummary os = search(f, sf, m, o_.added_mass_kg, fc.budget);
               r_.simulations += os.simulations;
               r_.failed += os.failed;
               best = os.optimum;
@@ -326,7 +311,7 @@ class Comparison {
         ComparisonPoint point;
         point.x = b;
         try {
-          const OptimizeSummary os = optimize(family_models_[f], pinned(p_.families[f], o_.added_mass_kg, o_, limit));
+          const OptimizeSummary os = search(f, family_scenarios_[f], family_models_[f], o_.added_mass_kg, limit);
           r_.simulations += os.simulations;
           r_.failed += os.failed;
           point = point_from(b, family_models_[f], os.optimum);
@@ -353,7 +338,7 @@ class Comparison {
         Scenario sf = s;
         sf.absorber = p_.families[f].scenario.absorber;
         const Model m = build_model(sf);
-        const OptimizeSummary os = optimize(m, pinned(p_.families[f], o_.added_mass_kg, o_, *limit));
+        const OptimizeSummary os = search(f, sf, m, o_.added_mass_kg, *limit);
         r_.simulations += os.simulations;
         r_.failed += os.failed;
         point = point_from(x, m, os.optimum);
@@ -468,52 +453,62 @@ class Comparison {
     r_.bare_arm_amplitude_damping = effective_damping(r, amplitude_damping_options());
   }
 
+  // Family f's search at one added mass on the scenario its model was built from: on this
+  // process's threads, or through the study's executor (a context of its own).
+  OptimizeSummary search(std::size_t f, const Scenario& scenario, const Model& model, double mass_kg, std::optional<double> limit) {
+    OptimizeOptions opt = detail::pinned(p_.families[f], mass_kg, o_, limit);
+    if (o_.executor) opt.executor = o_.executor->open(search_runs(model, opt), detail::search_context(f, mass_kg, limit, scenario));
+    return optimize(model, opt);
+  }
+
+  // Every family's built absorber on every case's scenario (or only `family`'s), one batch of
+  // runs (detail::SweepRuns) on this process's threads or through the study's executor.
   void sweep(std::vector<SweepCase>& cases, std::vector<ComparisonPoint> FamilyComparison::*out) {
-    const long n = static_cast<long>(cases.size());
-#pragma omp parallel for num_threads(o_.threads) schedule(dynamic, 1)
-    for (long i = 0; i < n; ++i) {
-      SweepCase& c = cases[static_cast<std::size_t>(i)];
-      if (!c.failure.empty()) continue;
-      try {
-        c.model.emplace(build_model(c.scenario));
-      } catch (const std::exception& e) {
-        c.failure = std::string("the scenario could not be built: ") + e.what();
-      }
+    const std::size_t n = cases.size(), nf = r_.families.size();
+    std::vector<std::optional<Scenario>> scenarios;
+    for (const SweepCase& c : cases) scenarios.push_back(c.failure.empty() ? std::optional<Scenario>(c.scenario) : std::nullopt);
+    std::vector<std::optional<AbsorberDesign>> designs;
+    for (const FamilyComparison& fc : r_.families) designs.push_back(fc.energy_ok ? std::optional<AbsorberDesign>(fc.fixed_design) : std::nullopt);
+    const auto runs = std::make_shared<detail::SweepRuns>(scenarios, std::move(designs), o_.threads);
+    for (std::size_t i = 0; i < n; ++i) {
+      cases[i].model = runs->model(i);
+      if (!cases[i].model && cases[i].failure.empty()) cases[i].failure = runs->failure(i);
     }
-    const long nf = static_cast<long>(r_.families.size());
-    std::vector<ComparisonPoint> points(cases.size() * r_.families.size());
-#pragma omp parallel for num_threads(o_.threads) schedule(dynamic, 1)
-    for (long k = 0; k < nf * n; ++k) {
-      const SweepCase& c = cases[static_cast<std::size_t>(k / nf)];
-      const FamilyComparison& fc = r_.families[static_cast<std::size_t>(k % nf)];
-      ComparisonPoint& p = points[static_cast<std::size_t>(k)];
-      if (c.family && *c.family != static_cast<std::size_t>(k % nf)) continue;
+    const auto wanted = [&](std::size_t k) { return !cases[k / nf].family || *cases[k / nf].family == k % nf; };
+    std::vector<RunRequest> requests;
+    std::vector<std::size_t> slot(n * nf, SIZE_MAX);  // into requests
+    for (std::size_t k = 0; k < n * nf; ++k)
+      if (wanted(k) && cases[k / nf].model && r_.families[k % nf].energy_ok) {
+        slot[k] = requests.size();
+        requests.push_back({static_cast<std::uint32_t>(k / nf), {static_cast<double>(k % nf)}, HUGE_VAL, RunMode::Exact});
+      }
+    std::vector<DesignEvaluation> done;
+    if (o_.executor) done = o_.executor->open(runs, runs->context())->run(requests);
+    else runs->run(requests, done);
+    for (std::size_t k = 0; k < n * nf; ++k) {
+      if (!wanted(k)) continue;
+      const SweepCase& c = cases[k / nf];
+      const FamilyComparison& fc = r_.families[k % nf];
+      ComparisonPoint p;
       p.x = c.x;
       if (!c.model) {
         p.failure = c.failure;
-        continue;
-      }
-      if (!fc.energy_ok) {
+      } else if (!fc.energy_ok) {
         p.failure = "no built absorber: " + fc.energy_failure;
-        continue;
+      } else if (const DesignEvaluation& e = done[slot[k]]; e.status == EvaluationStatus::Rejected) {
+        p.failure = e.reason;  // the run threw
+      } else {
+        try {
+          p = point_from(c.x, *c.model, e.status != EvaluationStatus::Failed, e.reason, e.metrics);
+          if (c.benefit && p.ok) p.benefit = benefit_over_bare_arm(*c.model, e.metrics);
+          check_budget(p, fc.budget, fc.budget_unit);
+        } catch (const std::exception& ex) {
+          p.failure = ex.what();
+        }
       }
-      try {
-        Workspace ws(*c.model);
-        const SimulationResult run = simulate(*c.model, ws, fc.fixed_design, SimulateOptions{});
-        p = point_from(c.x, *c.model, run);
-        if (c.benefit && p.ok) p.benefit = benefit_over_bare_arm(*c.model, run.metrics);
-        check_budget(p, fc.budget, fc.budget_unit);
-      } catch (const std::exception& e) {
-        p.failure = e.what();
-      }
-    }
-    for (long k = 0; k < nf * n; ++k) {
-      const SweepCase& c = cases[static_cast<std::size_t>(k / nf)];
-      if (c.family && *c.family != static_cast<std::size_t>(k % nf)) continue;
-      ComparisonPoint& p = points[static_cast<std::size_t>(k)];
       ++r_.simulations;
       if (!p.ok) ++r_.failed;
-      (r_.families[static_cast<std::size_t>(k % nf)].*out).push_back(std::move(p));
+      (r_.families[k % nf].*out).push_back(std::move(p));
     }
   }
 
@@ -521,6 +516,7 @@ class Comparison {
   const ComparisonOptions& o_;
   ComparisonResult r_;
   std::vector<Model> family_models_;
+  std::vector<Scenario> family_scenarios_;  // each family's model was built from
   int step_ = 0, steps_ = 0;
 };
 

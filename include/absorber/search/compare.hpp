@@ -21,6 +21,7 @@
 //       "bounds/tmd.json", "bounds/nes.json");
 //   const absorber::ComparisonResult r = absorber::compare_families(p, {});
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@
 #include "absorber/search/optimize.hpp"
 
 namespace absorber {
+
+class SharedExecutor;  // shared_executor.hpp
+class LocalRuns;
 
 struct ComparisonOptions {
   double added_mass_kg = 0.05;                 // the equal mass of the headline comparison
@@ -61,6 +65,10 @@ struct ComparisonOptions {
   // Called after each step of the study (a family's search, a sweep, the recorded runs) with
   // phase "compare", the step and the planned steps, and the simulations so far (best NaN).
   std::function<void(const OptimizeProgress&)> progress;
+  // Where every search's and every sweep's runs happen: one executor for the whole study
+  // (shared_executor.hpp; absorber-compare under mpirun: the ranks). Empty: this process's threads.
+  // The recorded runs (energy, bare arm, frequency response) stay on this process.
+  std::shared_ptr<SharedExecutor> executor;
   bool IsValid(std::string* error) const;
 };
 // The damping axis and the budget sweep's values when asked for without values.
@@ -200,5 +208,9 @@ struct ComparisonResult {
 };
 
 ComparisonResult compare_families(const ComparisonProblem& problem, const ComparisonOptions& options);
+// A worker process's side of compare_families under ComparisonOptions::executor: the runs of a
+// context the driving process opened, from its description. The problem and options must be the
+// driver's (under mpirun every rank reads the same files and flags); the executor field aside.
+std::shared_ptr<LocalRuns> comparison_runs(const ComparisonProblem& problem, const ComparisonOptions& options, const std::string& context);
 
 }  // namespace absorber
