@@ -22,6 +22,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"
+#include "model/families/family.hpp"
 #include "report/opt_report.hpp"
 #include "absorber/search/algorithm.hpp"
 #include "absorber/search/checkpoint.hpp"
@@ -105,6 +106,17 @@ bool no_design_evaluated(const OptimizeSummary& s, const std::string& out_dir) {
             << " designs were rejected and " << s.failed << " failed (e.g. " << reason
             << "); the files in " << out_dir << "/ list each design's reason (evaluations.csv). Widen or move the bounds.\n";
   return true;
+}
+
+// The help's first line: each registered family's design variables, as the registry names them.
+std::string program_description() {
+  std::string listed;
+  for (const families::Family* f : families::all()) {
+    std::string names;
+    for (const families::Variable& v : f->variables()) names += (names.empty() ? "" : ", ") + v.name;
+    listed += (listed.empty() ? "" : "; ") + f->name() + ": " + names;
+  }
+  return "absorber-opt: PSO + NLopt polish of the absorber's design variables to minimise t_a (" + listed + ")";
 }
 
 }  // namespace
@@ -279,7 +291,7 @@ int main(int argc, char** argv) {
     std::cerr.setstate(std::ios::failbit);
   }
 #endif
-  CLI::App app{"absorber-opt: PSO + NLopt polish of the absorber's m3, c2, rc3, r to minimise t_a"};
+  CLI::App app{program_description()};
   CommandLine cl;
   add_options(app, cl);
   const std::string &bounds_file = cl.bounds_file, &out_dir = cl.out_dir, &model = cl.model;
