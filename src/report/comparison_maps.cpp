@@ -41,7 +41,11 @@ bool attenuated(const ComparisonPoint& p) { return p.ok && p.infeasible.empty() 
 // "x3.2" or "x3.2 at least"; "-" without a runner-up.
 std::string margin_text(const WinnerCell& c) {
   if (c.margin_bound == "none") return "-";
-  return "x" + num(c.margin, "%.4g") + (c.margin_bound == "at least" ? " at least" : "");
+  // Appended piece by piece: "x" + a temporary trips GCC 12's false -Wrestrict.
+  std::string t = "x";
+  t += num(c.margin, "%.4g");
+  if (c.margin_bound == "at least") t += " at least";
+  return t;
 }
 // A cell in one line: "tmd by x3.2 (0.37 s)", or why there is no winner.
 std::string cell_text(const ComparisonResult& r, const WinnerCell& c) {

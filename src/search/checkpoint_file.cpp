@@ -105,7 +105,7 @@ ReadCheckpoint snapshot_of_text(const std::string& text) {
   const std::string want = j.at("checksum").get<std::string>(), got = "fnv1a64:" + fnv1a64_hex(j.at("state").dump());
   if (want != got)
     throw InputError("--resume", "checksum " + want, "does not match the state's " + got + ": the file was altered or cut short");
-  ReadCheckpoint r{j.at("state"), std::nullopt, false};
+  ReadCheckpoint r{j.at("state"), std::nullopt, false, {}};
   for (const char* l : kLists)
     if (const nlohmann::json* list = list_in(r.state, l); list && !list->empty()) r.inline_evaluations = true;
   if (!r.state.contains("journal")) return r;

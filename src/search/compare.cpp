@@ -213,12 +213,12 @@ class Comparison {
     base.absorber.k22_N_m_per_rad = k22 > 0.0 ? k22 : 1.0;
     std::vector<SweepCase> impact, payload;
     for (double peak : r_.options.impact_peaks_m) {
-      SweepCase c{peak, base, nullptr, ""};
+      SweepCase c{peak, base, nullptr, "", std::nullopt, false};
       c.scenario.impact.target_peak_m = peak;
       impact.push_back(c);
     }
     for (double f : r_.options.payload_factors) {
-      SweepCase c{f, base, nullptr, ""};
+      SweepCase c{f, base, nullptr, "", std::nullopt, false};
       c.scenario.arm.tip_mass_kg *= f;
       payload.push_back(c);
     }
