@@ -61,6 +61,7 @@ add_library(absorber
   src/dynamics/butcher.cpp
   src/dynamics/small_nvector.cpp
   src/dynamics/kernel_run.cpp
+  src/dynamics/run_batch.cpp
   src/dynamics/ensemble/ensemble.cpp
   src/dynamics/ensemble/lane_kernels_w1.cpp
   src/dynamics/ensemble/lane_kernels_w4.cpp

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "absorber/analysis/calibration.hpp"
+#include "dynamics/run_batch.hpp"
 
 namespace absorber {
 
@@ -15,10 +16,18 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   Workspace ws(model);
   SimulateOptions rec;
   rec.record = true;
-  out.uncontrolled = simulate(model, ws, std::nullopt, rec);
+  // The recorded runs are independent: one batch (the arm alone, the linked designs, the design's
+  // response), each run's result what simulate() gives it alone.
+  std::vector<detail::RunSpec> runs{{&model, std::nullopt, rec}};
+  for (const auto& l : what.linked) runs.push_back({&model, l.second, rec});
+  const bool response = design && what.design_response;
+  if (response) runs.push_back({&model, design, rec});
+  std::vector<SimulationResult> recorded = detail::simulate_runs(runs, what.threads);
+  out.uncontrolled = std::move(recorded.front());
   out.impact_time_s = model.scenario().impact.time_s;
-  for (const auto& [id, d] : what.linked) {
-    out.linked.emplace_back(id, simulate(model, ws, d, rec));
+  for (std::size_t k = 0; k < what.linked.size(); ++k) {
+    const auto& [id, d] = what.linked[k];
+    out.linked.emplace_back(id, std::move(recorded[1 + k]));
     const SimulationResult& r = out.linked.back().second;
     if (r.ok) out.linked_build_sheets.push_back(families::of(d).build_sheet(model, d, r.metrics.max_abs_beta_rad, r.k22_N_m_per_rad, what.torque_limit_N_m));
     else out.linked_build_sheets.emplace_back();
@@ -26,7 +35,7 @@ ReportRuns run_report_simulations(const Model& model, const std::optional<Absorb
   out.alternatives = what.alternatives;
   if (!design) return out;
   out.has_design = true;
-  if (what.design_response) out.design_response = simulate(model, ws, design, rec);
+  if (response) out.design_response = std::move(recorded.back());
   if (!has_rod_kernel(*design)) return out;  // the slow flow and beta0 are the rod's
   SlowFlowOptions so;
   so.sample_interval_s = 0.01;

@@ -26,6 +26,8 @@ struct ReportRunsRequest {
   std::vector<std::string> alternatives;
   // The search's torque limit, for the linked designs' build sheets (their warnings).
   std::optional<double> torque_limit_N_m;
+  // The threads the recorded runs share (any number gives the same runs).
+  int threads = 1;
 };
 
 struct ReportRuns {

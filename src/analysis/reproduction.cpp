@@ -1,8 +1,7 @@
 #include "analysis/reproduction.hpp"
 
-#include <omp.h>
-
 #include <cstdio>
+#include <algorithm>
 #include <exception>
 #include <sstream>
 #include <vector>
@@ -12,6 +11,8 @@
 #include "absorber/dynamics/simulate.hpp"
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/model/paper.hpp"
+#include "analysis/model_batch.hpp"
+#include "dynamics/run_batch.hpp"
 
 namespace absorber {
 
@@ -40,20 +41,24 @@ json value(const SimulationResult& r, double v) {
   return v;
 }
 
-json run_case(const Case& k) {
-  Scenario s = paper_scenario();  // the printed impact unless the case calibrates
+// A case's scenario: the printed impact unless the case calibrates.
+Scenario case_scenario(const Case& k) {
+  Scenario s = paper_scenario();
   s.model = k.model;
   if (k.calibrated) s.impact.target_peak_m = PaperStatements::uncontrolled_peak_m;
-  const Model m = build_model(s);
-  Workspace ws(m);
-  const SimulationResult sec8 = simulate(m, ws, paper_sec8_design());
-  const SimulationResult opt = simulate(m, ws, paper_optimum_design());
-  // "0.6 m/s": twice the impact speed of this case (0.6 m/s itself for the printed impact).
-  Scenario fast = s;
+  return s;
+}
+
+// "0.6 m/s": twice the impact speed of the case's model (0.6 m/s itself for the printed impact).
+Scenario fast_scenario(const Case& k, const Model& m) {
+  Scenario fast = case_scenario(k);
   fast.impact.target_peak_m.reset();
   fast.impact.speed_m_s = 2.0 * m.impact_speed_m_s();
-  const Model mf = build_model(fast);
-  const SimulationResult fopt = simulate(mf, ws, paper_optimum_design());
+  return fast;
+}
+
+json case_json(const Case& k, const Model& m, const Model& mf, const SimulationResult& sec8, const SimulationResult& opt,
+               const SimulationResult& fopt) {
   const Metrics &a = sec8.metrics, &b = opt.metrics, &f = fopt.metrics;
   json c;
   c["id"] = k.id;
@@ -104,21 +109,40 @@ const Row kRows[] = {
      "the paper gives no number; a failed run is the printed mass matrix turning singular (the rod beyond 12 rad)"},
 };
 
+// The cases' runs in order of dependence, each step one batch over the cases (dynamics/run_batch.hpp):
+// the models, the Sec 8 absorber and the paper's optimum in them, the models at twice the speed,
+// the paper's optimum there. A case that throws ends the table with its error (the first one of
+// the earliest step, in the cases' order).
+std::vector<json> run_cases(int threads) {
+  std::vector<Scenario> scenarios;
+  for (const Case& k : kCases) scenarios.push_back(case_scenario(k));
+  const std::vector<detail::ModelOutcome> models = detail::build_models(scenarios, threads);
+  for (const detail::ModelOutcome& m : models)
+    if (m.error) std::rethrow_exception(m.error);
+  std::vector<detail::RunSpec> runs;
+  for (const detail::ModelOutcome& m : models) {
+    runs.push_back({&*m.model, paper_sec8_design(), {}});
+    runs.push_back({&*m.model, paper_optimum_design(), {}});
+  }
+  const std::vector<SimulationResult> designed = detail::simulate_runs(runs, threads);
+  std::vector<Scenario> fast;
+  for (std::size_t i = 0; i < models.size(); ++i) fast.push_back(fast_scenario(kCases[i], *models[i].model));
+  const std::vector<detail::ModelOutcome> fast_models = detail::build_models(fast, threads);
+  for (const detail::ModelOutcome& m : fast_models)
+    if (m.error) std::rethrow_exception(m.error);
+  std::vector<detail::RunSpec> fast_runs;
+  for (const detail::ModelOutcome& m : fast_models) fast_runs.push_back({&*m.model, paper_optimum_design(), {}});
+  const std::vector<SimulationResult> at_speed = detail::simulate_runs(fast_runs, threads);
+  std::vector<json> cases;
+  for (std::size_t i = 0; i < models.size(); ++i)
+    cases.push_back(case_json(kCases[i], *models[i].model, *fast_models[i].model, designed[2 * i], designed[2 * i + 1], at_speed[i]));
+  return cases;
+}
+
 }  // namespace
 
 json run_reproduction(int threads) {
-  std::vector<json> cases(4);
-  std::exception_ptr error;
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (int i = 0; i < 4; ++i) {
-    try {
-      cases[static_cast<std::size_t>(i)] = run_case(kCases[i]);
-    } catch (...) {
-#pragma omp critical
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
+  const std::vector<json> cases = run_cases(std::max(1, threads));
   json j;
   j["statement"] =
       "Each number the paper states in Sec 8 beside what this project computes for the same inputs (Table 1, Sec 8 "

@@ -8,6 +8,8 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/paper.hpp"
+#include "analysis/model_batch.hpp"
+#include "search/ensemble_batch.hpp"
 #include "model/families/family.hpp"
 
 namespace absorber::detail {
@@ -105,20 +107,39 @@ void Optimization::evaluate_classical_tunings() {
 // absorber starts at rest on its spring).
 void Optimization::evaluate_beta0_sensitivity() {
   const double b0 = model_.scenario().absorber.beta0_rad;
-  for (double f : {0.1, 1.0, 10.0}) {
-    if (!has_rod_kernel(s_.optimum.design) && f != 1.0) continue;  // only the rod has a beta0
-    if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
-      if (f == 1.0) s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
-      continue;
-    }
+  const bool rod = has_rod_kernel(s_.optimum.design);  // only the rod has a beta0
+  std::vector<double> factors;                         // the points with a run of their own
+  std::vector<Scenario> scenarios;
+  for (double f : {0.1, 10.0}) {
+    if (!rod || std::abs(b0 * f) >= 3.14159) continue;
     Scenario sc = model_.scenario();
     sc.absorber.beta0_rad = b0 * f;
     sc.impact.target_peak_m.reset();
     sc.impact.speed_m_s = model_.impact_speed_m_s();
-    const Model mb = build_model(sc);
-    Workspace ws(mb);
-    s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, exact_run()));
+    factors.push_back(f);
+    scenarios.push_back(sc);
+  }
+  // The models, then the runs, each as one batch; an error is thrown where the points one after
+  // another would throw it.
+  const std::vector<ModelOutcome> models = build_models(scenarios, options_.threads);
+  std::vector<EnsembleRequest> req;
+  std::vector<std::exception_ptr> errors;
+  for (const ModelOutcome& m : models) {
+    req.push_back({m.model ? &*m.model : nullptr, &s_.optimum.design, HUGE_VAL});
+    errors.push_back(m.error);
+  }
+  const std::vector<DesignEvaluation> runs = evaluate_runs(req, exact_run(), options_.threads, errors);
+  std::size_t k = 0;
+  for (double f : {0.1, 1.0, 10.0}) {
+    if (f == 1.0) {
+      s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
+      continue;
+    }
+    if (k == factors.size() || factors[k] != f) continue;
+    if (errors[k]) std::rethrow_exception(errors[k]);
+    s_.beta0_sensitivity.emplace_back(b0 * f, runs[k]);
     eval_->add(2);
+    ++k;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <new>
 #include <string>
 
+#include "dynamics/run_batch.hpp"
 #include "search/parallel_runs.hpp"
 
 namespace absorber::detail {
@@ -91,6 +92,42 @@ void evaluate_requests(const std::vector<EnsembleRequest>& req, const Evaluation
         const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
         out[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, why, options.objective);
       });
+}
+
+std::vector<DesignEvaluation> evaluate_runs(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, int threads,
+                                            std::vector<std::exception_ptr>& errors) {
+  std::vector<DesignEvaluation> out(req.size());
+  errors.resize(req.size());
+  std::vector<RunSpec> runs;
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < req.size(); ++i) {
+    if (errors[i]) continue;
+    try {
+      if (auto rejected = rejected_evaluation(*req[i].model, *req[i].design, options)) {
+        out[i] = std::move(*rejected);
+        continue;
+      }
+      runs.push_back({req[i].model, *req[i].design, evaluation_simulate_options(*req[i].model, req[i].cutoff, options)});
+      at.push_back(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  }
+  std::vector<std::exception_ptr> run_errors;
+  const std::vector<SimulationResult> results = simulate_runs(runs, threads, &run_errors);
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const std::size_t i = at[k];
+    if (run_errors[k]) {
+      errors[i] = run_errors[k];
+      continue;
+    }
+    try {
+      out[i] = evaluation_from_result(*req[i].model, *req[i].design, results[k], options);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  }
+  return out;
 }
 
 }  // namespace absorber::detail

@@ -3,6 +3,7 @@
 // lanes per thread, each thread refilling its lanes from the one queue, so every core keeps its
 // registers full. A design's evaluation does not depend on its lane-mates, the thread count or
 // the order (the ensemble's invariant), so the search stays the same with 1 and 2 threads.
+#include <exception>
 #include <optional>
 #include <vector>
 
@@ -32,5 +33,12 @@ void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const Evaluat
 // data, so any request's model runs in it). A design that throws is a failed evaluation.
 void evaluate_requests(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, std::vector<Workspace>& workspaces,
                        std::vector<DesignEvaluation>& out);
+
+// out[k] = evaluate_design(*req[k].model, ws, *req[k].design, req[k].cutoff, options) for requests
+// of any models (any state sizes: dynamics/run_batch.hpp groups them), on `threads` threads. Where
+// evaluate_design() would throw, errors[k] holds the exception instead (errors sized like req; a
+// request whose errors[k] is set on entry is not run).
+std::vector<DesignEvaluation> evaluate_runs(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, int threads,
+                                            std::vector<std::exception_ptr>& errors);
 
 }  // namespace absorber::detail

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <new>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/model/coefficients.hpp"
-#include "search/parallel_runs.hpp"
+#include "analysis/model_batch.hpp"
+#include "search/ensemble_batch.hpp"
 
 namespace absorber {
 
@@ -44,6 +47,28 @@ Scenario same_impact(const Model& model) {
   Scenario s = model.scenario();
   if (!model.calibrated()) s.impact.speed_m_s = model.impact_speed_m_s();
   return s;
+}
+
+// The failure parallel_runs() gives a run that throws (a lost allocation still ends the checks).
+std::string failure_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& x) {
+    return std::string("the evaluation threw: ") + x.what();
+  } catch (...) {
+    return "the evaluation threw an unknown exception";
+  }
+}
+
+// evaluate_design() of `design` with no early stop in each model (none where errors[i] is set:
+// its model failed), as one batch of runs; a run that throws sets errors[i].
+std::vector<DesignEvaluation> evaluate_in_models(const std::vector<const Model*>& models, const AbsorberDesign& design, int threads,
+                                                 ObjectiveKind kind, std::vector<std::exception_ptr>& errors) {
+  std::vector<detail::EnsembleRequest> req;
+  for (const Model* m : models) req.push_back({m, &design, HUGE_VAL});
+  return detail::evaluate_runs(req, exact_options(kind), threads, errors);
 }
 
 }  // namespace
@@ -90,38 +115,38 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
     if (base + k <= kMaxModesAccepted) modes.push_back(base + k);
     else c.skipped_modes.push_back(base + k);
   }
+  // Every added mode count calibrated side by side, then the design in every model in one batch.
+  std::vector<Scenario> scenarios;
+  for (std::size_t i = 1; i < modes.size(); ++i) {
+    Scenario sc = same_impact(model);
+    sc.model = "exact";
+    sc.modes = modes[i];
+    scenarios.push_back(sc);
+  }
+  const std::vector<detail::ModelOutcome> built = detail::build_models(scenarios, std::max(1, threads));
+  std::vector<const Model*> models{&model};
+  std::vector<std::exception_ptr> errors(modes.size());
+  for (std::size_t i = 1; i < modes.size(); ++i) {
+    models.push_back(built[i - 1].model ? &*built[i - 1].model : nullptr);
+    errors[i] = built[i - 1].error;
+  }
+  const std::vector<DesignEvaluation> runs = evaluate_in_models(models, design, std::max(1, threads), kind, errors);
   c.runs.resize(modes.size());
-  detail::parallel_runs(
-      static_cast<long>(modes.size()), std::max(1, threads),
-      [&](long i, int) {
-        ModalRun& r = c.runs[static_cast<std::size_t>(i)];
-        r.modes = modes[static_cast<std::size_t>(i)];
-        r.model = i == 0 ? s.model : "exact";  // the paper's equations have one mode
-        r.failure.clear();
-        if (i == 0) {
-          Workspace ws(model);
-          r.design = evaluate_design(model, ws, design, HUGE_VAL, exact_options(kind));
-          r.bare_arm = model.uncontrolled();
-          r.impact_speed_m_s = model.impact_speed_m_s();
-        } else {
-          Scenario sc = same_impact(model);
-          sc.model = "exact";
-          sc.modes = r.modes;
-          const Model m = build_model(sc);
-          Workspace ws(m);
-          r.design = evaluate_design(m, ws, design, HUGE_VAL, exact_options(kind));
-          r.bare_arm = m.uncontrolled();
-          r.impact_speed_m_s = m.impact_speed_m_s();
-        }
-        r.ok = r.design.status == EvaluationStatus::Exact;
-        if (!r.ok) r.failure = r.design.reason;
-      },
-      [&](long i, const std::string& why) {
-        ModalRun& r = c.runs[static_cast<std::size_t>(i)];
-        r.modes = modes[static_cast<std::size_t>(i)];
-        r.ok = false;
-        r.failure = why;
-      });
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    ModalRun& r = c.runs[i];
+    r.modes = modes[i];
+    r.model = i == 0 ? s.model : "exact";  // the paper's equations have one mode
+    if (errors[i]) {
+      r.ok = false;
+      r.failure = failure_of(errors[i]);
+      continue;
+    }
+    r.design = runs[i];
+    r.bare_arm = models[i]->uncontrolled();
+    r.impact_speed_m_s = models[i]->impact_speed_m_s();
+    r.ok = r.design.status == EvaluationStatus::Exact;
+    if (!r.ok) r.failure = r.design.reason;
+  }
 
   const ModalRun& first = c.runs.front();
   const double t0 = first.design.metrics.attenuation.time_s;
@@ -163,29 +188,37 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
 
 std::vector<DampingRow> damping_sensitivity(const Model& model, const AbsorberDesign& design, const std::vector<double>& ratios,
                                             int threads, ObjectiveKind kind) {
+  // Every ratio's bare arm calibrated side by side, then the design in every model in one batch.
+  std::vector<Scenario> scenarios;
+  for (double ratio : ratios) {
+    Scenario sc = same_impact(model);
+    sc.arm.link_damping_ratio = ratio;
+    sc.arm.modal_damping_ratios.clear();
+    scenarios.push_back(sc);
+  }
+  const std::vector<detail::ModelOutcome> built = detail::build_models(scenarios, std::max(1, threads));
+  std::vector<const Model*> models;
+  std::vector<std::exception_ptr> errors(ratios.size());
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    models.push_back(built[i].model ? &*built[i].model : nullptr);
+    errors[i] = built[i].error;
+  }
+  const std::vector<DesignEvaluation> runs = evaluate_in_models(models, design, std::max(1, threads), kind, errors);
   std::vector<DampingRow> rows(ratios.size());
-  detail::parallel_runs(
-      static_cast<long>(ratios.size()), std::max(1, threads),
-      [&](long i, int) {
-        DampingRow& r = rows[static_cast<std::size_t>(i)];
-        r.link_damping_ratio = ratios[static_cast<std::size_t>(i)];
-        Scenario sc = same_impact(model);
-        sc.arm.link_damping_ratio = r.link_damping_ratio;
-        sc.arm.modal_damping_ratios.clear();
-        const Model m = build_model(sc);
-        Workspace ws(m);
-        r.design = evaluate_design(m, ws, design, HUGE_VAL, exact_options(kind));
-        r.bare_arm = m.uncontrolled();
-        r.ok = r.design.status == EvaluationStatus::Exact;
-        if (!r.ok) r.failure = r.design.reason;
-        else r.benefit = benefit_over_bare_arm(m, r.design.metrics);
-      },
-      [&](long i, const std::string& why) {
-        DampingRow& r = rows[static_cast<std::size_t>(i)];
-        r.link_damping_ratio = ratios[static_cast<std::size_t>(i)];
-        r.ok = false;
-        r.failure = why;
-      });
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    DampingRow& r = rows[i];
+    r.link_damping_ratio = ratios[i];
+    if (errors[i]) {
+      r.ok = false;
+      r.failure = failure_of(errors[i]);
+      continue;
+    }
+    r.design = runs[i];
+    r.bare_arm = models[i]->uncontrolled();
+    r.ok = r.design.status == EvaluationStatus::Exact;
+    if (!r.ok) r.failure = r.design.reason;
+    else r.benefit = benefit_over_bare_arm(*models[i], r.design.metrics);
+  }
   return rows;
 }
 
