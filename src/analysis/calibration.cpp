@@ -117,7 +117,7 @@ void Calibration::finish(const SimulationResult& unc) {
   stage_ = Stage::Done;
 }
 
-std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, int threads) {
+std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, int threads, const std::atomic<bool>* abandon) {
   std::vector<ModelOutcome> out(scenarios.size());
   std::vector<std::optional<Calibration>> cal(scenarios.size());
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
@@ -129,6 +129,14 @@ std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, i
   }
   // Round by round: every calibration's next bare-arm run in one batch.
   for (;;) {
+    if (abandon && abandon->load()) {
+      for (std::size_t i = 0; i < cal.size(); ++i)
+        if (cal[i] && !cal[i]->done()) {
+          out[i].error = std::make_exception_ptr(SimulationError("calibration abandoned: the run ended"));
+          cal[i].reset();
+        }
+      break;
+    }
     std::vector<RunSpec> runs;
     std::vector<std::size_t> who;
     for (std::size_t i = 0; i < cal.size(); ++i)

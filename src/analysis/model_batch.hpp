@@ -3,6 +3,7 @@
 // bare-arm runs one batch (dynamics/run_batch.hpp), so the checks that need several calibrated
 // models (more modes, other damping ratios, the paper's cases) run them side by side. Each model
 // is build_model()'s for its scenario, bit for bit: the same runs in the same order per scenario.
+#include <atomic>
 #include <exception>
 #include <optional>
 #include <vector>
@@ -47,6 +48,9 @@ struct ModelOutcome {
   std::exception_ptr error;  // what build_model() would have thrown
 };
 
-std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, int threads);
+// abandon: when it turns true, the calibrations still under way end after the round under way
+// (their outcome an error saying so).
+std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, int threads,
+                                       const std::atomic<bool>* abandon = nullptr);
 
 }  // namespace absorber::detail

@@ -8,7 +8,7 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/paper.hpp"
-#include "analysis/model_batch.hpp"
+#include "search/modal_models.hpp"
 #include "search/ensemble_batch.hpp"
 #include "model/families/family.hpp"
 
@@ -143,10 +143,27 @@ void Optimization::evaluate_beta0_sensitivity() {
   }
 }
 
+// The modal check's models do not depend on the design: with two threads or more they are built
+// on a thread of their own from the search's start. Their calibrations are the run's longest chain
+// of runs that must run one after another (with 2 and 3 modes the peak's noise keeps the secant
+// from its tolerance: all 12 iterations). The same models either way: build_models() gives
+// build_model()'s on any thread count.
+void Optimization::start_modal_models() {
+  if (!options_.companion_runs || options_.modal_check_extra_modes <= 0 || options_.threads < 2) return;
+  std::vector<Scenario> scenarios = modal_check_scenarios(model_, options_.modal_check_extra_modes);
+  if (scenarios.empty()) return;
+  modal_models_ = std::async(std::launch::async, [this, scenarios = std::move(scenarios)] {
+    return build_models(scenarios, options_.threads, &abandon_modal_);
+  });
+}
+
 // The optimum with more beam modes and over link damping ratios (hardware_checks.hpp).
 void Optimization::check_hardware() {
   if (options_.modal_check_extra_modes > 0) {
-    s_.modal_convergence = modal_convergence(model_, s_.optimum.design, options_.modal_check_extra_modes, options_.threads, options_.objective);
+    const AbsorberDesign& d = s_.optimum.design;
+    s_.modal_convergence = modal_models_.valid()
+                               ? modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective, modal_models_.get())
+                               : modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective);
     eval_->add(static_cast<long>(s_.modal_convergence->runs.size()));
   }
   if (options_.damping_table) {

@@ -8,7 +8,7 @@
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/model/coefficients.hpp"
-#include "analysis/model_batch.hpp"
+#include "search/modal_models.hpp"
 #include "search/ensemble_batch.hpp"
 
 namespace absorber {
@@ -106,7 +106,26 @@ Benefit benefit_over_bare_arm(const Model& model, const Metrics& m) {
   return b;
 }
 
+std::vector<Scenario> modal_check_scenarios(const Model& model, int extra_modes) {
+  const Scenario& s = model.scenario();
+  const int base = s.model == "exact" ? s.modes : 1;
+  std::vector<Scenario> scenarios;
+  for (int k = 1; k <= extra_modes && base + k <= kMaxModesAccepted; ++k) {
+    Scenario sc = same_impact(model);
+    sc.model = "exact";
+    sc.modes = base + k;
+    scenarios.push_back(sc);
+  }
+  return scenarios;
+}
+
 ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& design, int extra_modes, int threads, ObjectiveKind kind) {
+  return modal_convergence(model, design, extra_modes, threads, kind,
+                           detail::build_models(modal_check_scenarios(model, extra_modes), std::max(1, threads)));
+}
+
+ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& design, int extra_modes, int threads, ObjectiveKind kind,
+                                   const std::vector<detail::ModelOutcome>& built) {
   ModalConvergence c;
   const Scenario& s = model.scenario();
   const int base = s.model == "exact" ? s.modes : 1;
@@ -115,15 +134,7 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
     if (base + k <= kMaxModesAccepted) modes.push_back(base + k);
     else c.skipped_modes.push_back(base + k);
   }
-  // Every added mode count calibrated side by side, then the design in every model in one batch.
-  std::vector<Scenario> scenarios;
-  for (std::size_t i = 1; i < modes.size(); ++i) {
-    Scenario sc = same_impact(model);
-    sc.model = "exact";
-    sc.modes = modes[i];
-    scenarios.push_back(sc);
-  }
-  const std::vector<detail::ModelOutcome> built = detail::build_models(scenarios, std::max(1, threads));
+  // The added mode counts' models (calibrated side by side), then the design in every model in one batch.
   std::vector<const Model*> models{&model};
   std::vector<std::exception_ptr> errors(modes.size());
   for (std::size_t i = 1; i < modes.size(); ++i) {

@@ -32,6 +32,8 @@ Optimization::Optimization(const Model& model, const OptimizeOptions& options,
   eval_ = make_evaluators(models_, options);
 }
 
+Optimization::~Optimization() { abandon_modal_ = true; }
+
 OptimizeSummary Optimization::run() {
   evaluate_reference_designs();
   s_.nothing_to_attenuate = model_.uncontrolled().peak_endpoint_deflection_m < model_.threshold_m();
@@ -44,6 +46,7 @@ OptimizeSummary Optimization::run() {
     s_.pso.stop_reason = "not run";
     return finish();
   }
+  start_modal_models();
   if (options_.multi.active()) {
     search_multi();
   } else {
@@ -61,9 +64,9 @@ OptimizeSummary Optimization::run() {
     stepped();
     evaluate_beta0_sensitivity();
     stepped();
-    check_hardware();
-    stepped();
     if (robust_) {
+      check_hardware();
+      stepped();
       // The nominal landscape and residual front would describe another objective than the
       // robust statistic: a robust search reports its validation instead.
       validate_robust();
@@ -78,6 +81,8 @@ OptimizeSummary Optimization::run() {
       find_active_bounds();
       stepped();
       pareto_fronts();
+      stepped();
+      check_hardware();  // last: its models may still be in the making (start_modal_models)
       stepped();
     }
   } else if (robust_) {

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <future>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "absorber/search/algorithm.hpp"
 #include "absorber/search/evaluator.hpp"
 #include "absorber/search/optimize.hpp"
+#include "analysis/model_batch.hpp"
 
 namespace absorber::detail {
 
@@ -34,6 +36,7 @@ class Optimization {
  public:
   Optimization(const Model& model, const OptimizeOptions& options,
                const std::function<void(const OptimizeProgress&)>& progress, const std::atomic<bool>* stop);
+  ~Optimization();
   OptimizeSummary run();
 
  private:
@@ -90,6 +93,7 @@ class Optimization {
   void evaluate_in_other_model();
   void evaluate_classical_tunings();
   void evaluate_beta0_sensitivity();
+  void start_modal_models();
   void check_hardware();
   void find_active_bounds();
   void local_landscape();
@@ -134,6 +138,10 @@ class Optimization {
   nlohmann::json last_search_state_;
   std::vector<double> best_x_;
   double best_f_ = 0.0;
+  // The modal check's models, built on a thread of their own beside the search (start_modal_models);
+  // an abandoned run (an exception) stops them after the round under way.
+  std::atomic<bool> abandon_modal_{false};
+  std::future<std::vector<ModelOutcome>> modal_models_;
 };
 
 }  // namespace absorber::detail
