@@ -127,7 +127,7 @@ std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, i
       out[i].error = std::current_exception();
     }
   }
-  // Round by round: every calibration's next bare-arm run in one batch.
+  // Step by step: every calibration's next bare-arm run in one batch.
   for (;;) {
     if (abandon && abandon->load()) {
       for (std::size_t i = 0; i < cal.size(); ++i)

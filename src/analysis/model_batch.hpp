@@ -1,5 +1,5 @@
 #pragma once
-// build_model() for many scenarios at once: their calibrations advance in lock step, each round's
+// build_model() for many scenarios at once: their calibrations advance in lock step, each step's
 // bare-arm runs one batch (dynamics/run_batch.hpp), so the checks that need several calibrated
 // models (more modes, other damping ratios, the paper's cases) run them side by side. Each model
 // is build_model()'s for its scenario, bit for bit: the same runs in the same order per scenario.
@@ -48,7 +48,7 @@ struct ModelOutcome {
   std::exception_ptr error;  // what build_model() would have thrown
 };
 
-// abandon: when it turns true, the calibrations still under way end after the round under way
+// abandon: when it turns true, the calibrations still under way end after the step under way
 // (their outcome an error saying so).
 std::vector<ModelOutcome> build_models(const std::vector<Scenario>& scenarios, int threads,
                                        const std::atomic<bool>* abandon = nullptr);

@@ -139,7 +139,7 @@ class Optimization {
   std::vector<double> best_x_;
   double best_f_ = 0.0;
   // The modal check's models, built on a thread of their own beside the search (start_modal_models);
-  // an abandoned run (an exception) stops them after the round under way.
+  // an abandoned run (an exception) stops them after the step under way.
   std::atomic<bool> abandon_modal_{false};
   std::future<std::vector<ModelOutcome>> modal_models_;
 };
