@@ -8,6 +8,8 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/paper.hpp"
+#include "search/modal_models.hpp"
+#include "search/ensemble_batch.hpp"
 #include "model/families/family.hpp"
 
 namespace absorber::detail {
@@ -105,27 +107,63 @@ void Optimization::evaluate_classical_tunings() {
 // absorber starts at rest on its spring).
 void Optimization::evaluate_beta0_sensitivity() {
   const double b0 = model_.scenario().absorber.beta0_rad;
-  for (double f : {0.1, 1.0, 10.0}) {
-    if (!has_rod_kernel(s_.optimum.design) && f != 1.0) continue;  // only the rod has a beta0
-    if (f == 1.0 || std::abs(b0 * f) >= 3.14159) {
-      if (f == 1.0) s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
-      continue;
-    }
+  const bool rod = has_rod_kernel(s_.optimum.design);  // only the rod has a beta0
+  std::vector<double> factors;                         // the points with a run of their own
+  std::vector<Scenario> scenarios;
+  for (double f : {0.1, 10.0}) {
+    if (!rod || std::abs(b0 * f) >= 3.14159) continue;
     Scenario sc = model_.scenario();
     sc.absorber.beta0_rad = b0 * f;
     sc.impact.target_peak_m.reset();
     sc.impact.speed_m_s = model_.impact_speed_m_s();
-    const Model mb = build_model(sc);
-    Workspace ws(mb);
-    s_.beta0_sensitivity.emplace_back(b0 * f, evaluate_design(mb, ws, s_.optimum.design, HUGE_VAL, exact_run()));
-    eval_->add(2);
+    factors.push_back(f);
+    scenarios.push_back(sc);
   }
+  // The models, then the runs, each as one batch; an error is thrown where the points one after
+  // another would throw it.
+  const std::vector<ModelOutcome> models = build_models(scenarios, options_.threads);
+  std::vector<EnsembleRequest> req;
+  std::vector<std::exception_ptr> errors;
+  for (const ModelOutcome& m : models) {
+    req.push_back({m.model ? &*m.model : nullptr, &s_.optimum.design, HUGE_VAL});
+    errors.push_back(m.error);
+  }
+  const std::vector<DesignEvaluation> runs = evaluate_runs(req, exact_run(), options_.threads, errors);
+  std::size_t k = 0;
+  for (double f : {0.1, 1.0, 10.0}) {
+    if (f == 1.0) {
+      s_.beta0_sensitivity.emplace_back(b0, s_.optimum);
+      continue;
+    }
+    if (k == factors.size() || factors[k] != f) continue;
+    if (errors[k]) std::rethrow_exception(errors[k]);
+    s_.beta0_sensitivity.emplace_back(b0 * f, runs[k]);
+    eval_->add(2);
+    ++k;
+  }
+}
+
+// The modal check's models do not depend on the design: with two threads or more they are built
+// on a thread of their own from the search's start. Their calibrations are the run's longest chain
+// of runs that must run one after another (with 2 and 3 modes the peak's noise keeps the secant
+// from its tolerance: all 12 iterations). The same models either way: build_models() gives
+// build_model()'s on any thread count.
+void Optimization::start_modal_models() {
+  if (!options_.companion_runs || options_.modal_check_extra_modes <= 0 || options_.threads < 2) return;
+  std::vector<Scenario> scenarios = modal_check_scenarios(model_, options_.modal_check_extra_modes);
+  if (scenarios.empty()) return;
+  modal_models_ = std::async(std::launch::async, [this, scenarios = std::move(scenarios)] {
+    return build_models(scenarios, options_.threads, &abandon_modal_);
+  });
 }
 
 // The optimum with more beam modes and over link damping ratios (hardware_checks.hpp).
 void Optimization::check_hardware() {
   if (options_.modal_check_extra_modes > 0) {
-    s_.modal_convergence = modal_convergence(model_, s_.optimum.design, options_.modal_check_extra_modes, options_.threads, options_.objective);
+    const AbsorberDesign& d = s_.optimum.design;
+    s_.modal_convergence = modal_models_.valid()
+                               ? modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective, modal_models_.get())
+                               : modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective);
     eval_->add(static_cast<long>(s_.modal_convergence->runs.size()));
   }
   if (options_.damping_table) {
