@@ -197,8 +197,9 @@ void set_up_checkpoint(OptimizeOptions& o, const std::string& checkpoint_file, c
 // The report page's runs: the optimum's response and slow flow, and the linked views' designs
 // (every front member's response, evaluation index as its id, at most 40 evenly along each front
 // so that the page stays small; the alternatives and the swarm's best so far).
-void write_report_runs(const std::string& out_dir, const Model& model, const OptimizeSummary& s) {
+void write_report_runs(const std::string& out_dir, const Model& model, const OptimizeSummary& s, int threads) {
   ReportRunsRequest request;  // the design's response and slow flow, no beta0 sweep
+  request.threads = threads;  // the same runs on any number of threads
   auto link = [&](std::vector<std::size_t> members) {
     const std::size_t n = members.size(), keep = std::min<std::size_t>(n, 40);
     for (std::size_t k = 0; k < keep; ++k) {
@@ -256,7 +257,7 @@ int write_results(const CommandLine& cl, const Model& model, const OptimizeOptio
   if (!no_report && !s.interrupted) {
     if (!quiet) std::cout << "absorber-opt: report: the optimum's response and slow flow"
                           << (no_reproduction ? "" : ", the reproduction table") << "\n";
-    write_report_runs(out_dir, model, s);
+    write_report_runs(out_dir, model, s, flags.threads);
     if (stopped_in_report()) return 130;
     if (!no_reproduction) cli::write_reproduction(out_dir, flags.threads);
     if (stopped_in_report()) return 130;

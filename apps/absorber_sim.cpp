@@ -24,6 +24,17 @@ using namespace absorber;
 
 namespace {
 
+// The report's extra runs of a simulation: the run wrote its response and slow flow itself;
+// the beta0 sweep only where asked.
+absorber::ReportRunsRequest sim_report_request(bool beta0_sweep) {
+  absorber::ReportRunsRequest r;
+  r.design_response = false;
+  r.damped_modal = false;
+  r.beta0_sweep = beta0_sweep;
+  return r;
+}
+
+
 // What both commands need: the run's inputs and the command line's choices.
 struct SimCommand {
   const Scenario& scenario;
@@ -58,7 +69,7 @@ int run_slow_flow_command(const SimCommand& c) {
     write_modal_amplitudes(dir, sf);
     write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
     if (c.report) {
-      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, false}))) std::cerr << "report: " << f << "\n";
+      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, sim_report_request(false)))) std::cerr << "report: " << f << "\n";
       cli::report(out_dir);
     }
     write_run_manifest(out_dir, "absorber-sim");
@@ -116,7 +127,7 @@ int run_simulation_command(const SimCommand& c) {
     write_file_atomically((dir / "response.csv").string(), [&](std::ostream& o) { write_response_csv(o, kept); });
     write_file_atomically((dir / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
     if (c.report) {
-      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, {false, false, true}))) std::cerr << "report: " << f << "\n";
+      for (const auto& f : write_report_data(out_dir, run_report_simulations(model, design, sim_report_request(true)))) std::cerr << "report: " << f << "\n";
       cli::report(out_dir);
     }
     write_run_manifest(out_dir, "absorber-sim");

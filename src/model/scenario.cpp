@@ -217,6 +217,10 @@ Scenario parse_scenario(const json& j, const std::string& prefix) {
 }
 
 void validate(const Scenario& s, const std::string& prefix) {
+  // The parser reads the same range; a scenario built in code is checked here too (the kernel's
+  // arrays are sized for the accepted counts: more would run past them).
+  if (s.modes < 1 || s.modes > kMaxModesAccepted)
+    throw InputError(prefix + "/modes", std::to_string(s.modes), "must be in [1, " + std::to_string(kMaxModesAccepted) + "]: " + kModesLimitWhy);
   if (s.absorber.enabled) families::of(s.absorber.design).validate(s, prefix);
   if (s.motion == MotionKind::Free && s.model != "exact")
     throw InputError(prefix + "/motion", "\"free\"", "free joints need \"model\": \"exact\" (eqs 25-26 have no joint rows)");
