@@ -39,6 +39,7 @@ class Calibration {
   double best_v_ = 0.0, best_err_ = 0.0;
   SimulationResult best_run_;
   int it_ = 0, iterations_ = 0;
+  int stalled_ = 0;  // secant iterates in a row that did not improve on the best
   double speed_ = 0.0;
   UncontrolledReference ref_;
 };
