@@ -118,13 +118,16 @@ case "${1:-}" in
     # test) and the browser test (Chromium's own memory is not ours to check; check_report.py
     # covers the pages' writers under the sanitizers); and four long searches whose code other
     # cases run under the sanitizers too (the comparison's 1-against-2-threads study and its
-    # damping axis, the NES and TMD searches: 9 of the sanitized run's CPU minutes, for CI's time).
+    # damping axis, the NES and TMD searches: 9 of the sanitized run's CPU minutes, for CI's time);
+    # and the three kill-and-resume fault tests (42 absorber-opt runs killed and resumed: they check
+    # what a resumed run writes, and the checkpoint code they pass through is run sanitized by the
+    # journal tests, the Ctrl-C and resume cases and the corrupt and disk-full fault tests).
     # Any sanitizer report fails the test.
     install_missing
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DABSORBER_SANITIZE=ON -DABSORBER_BUILD_BENCH=OFF
     cmake --build build-asan -j"$(nproc)"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Install\.|Bench\.|Mpi\.|Faults\.rank-kill|Browser\.|Compare\.OneAndTwoThreadsGiveTheSameStudy|CompareAxes\.TheBareArmRow|OptimizeFamilies\.(Nes|Tmd)Search'
+      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Install\.|Bench\.|Mpi\.|Faults\.rank-kill|Browser\.|Compare\.OneAndTwoThreadsGiveTheSameStudy|CompareAxes\.TheBareArmRow|OptimizeFamilies\.(Nes|Tmd)Search|Faults\.interrupt\.'
     ;;
   fuzz)
     install_missing
