@@ -181,12 +181,8 @@ int main(int argc, char** argv) {
   // and writes every file, the others build each search's and sweep's runs from its description
   // and run their share of its batches (one executor for the whole study).
   std::optional<mpi::Session> session;
-  if (mpi::launched_by_mpirun()) session.emplace(&argc, &argv);
+  mpi::start(&session, &argc, &argv);  // one voice: rank 0 reports
   const int rank = session ? session->rank() : 0, ranks = session ? session->size() : 1;
-  if (rank != 0) {  // one voice: rank 0 reports (a worker's own failure goes to stderr through MPI_Abort)
-    std::cout.setstate(std::ios::failbit);
-    std::cerr.setstate(std::ios::failbit);
-  }
 #endif
   CLI::App app{"absorber-compare: every absorber family at equal added mass, each optimised, then swept"};
   Flags a;

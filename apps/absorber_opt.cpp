@@ -285,12 +285,8 @@ int main(int argc, char** argv) {
   // Under mpirun: every rank parses the same command line and bounds file and builds
   // the same models; rank 0 searches and writes, the others run their share of each batch.
   std::optional<mpi::Session> session;
-  if (mpi::launched_by_mpirun()) session.emplace(&argc, &argv);
+  mpi::start(&session, &argc, &argv);  // one voice: rank 0 reports
   const int rank = session ? session->rank() : 0, ranks = session ? session->size() : 1;
-  if (rank != 0) {  // one voice: rank 0 reports (a worker's own failure goes to stderr through MPI_Abort)
-    std::cout.setstate(std::ios::failbit);
-    std::cerr.setstate(std::ios::failbit);
-  }
 #endif
   CLI::App app{program_description()};
   CommandLine cl;

@@ -165,6 +165,15 @@ Session::Session(int* argc, char*** argv) {
 }
 Session::~Session() { MPI_Finalize(); }
 
+void start(std::optional<Session>* session, int* argc, char*** argv) {
+  if (!launched_by_mpirun()) return;
+  session->emplace(argc, argv);
+  if ((*session)->rank() != 0) {
+    std::cout.setstate(std::ios::failbit);
+    std::cerr.setstate(std::ios::failbit);
+  }
+}
+
 namespace {
 
 // Rank 0's side of one batch: broadcast, handed out in chunks, rank 0 running chunks too; each

@@ -7,6 +7,7 @@
 // A failed simulation comes back as a failed evaluation (counted as ever); a rank that dies ends
 // the job through Open MPI's fatal error handler (mpirun names the rank), never a hang.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <string>
@@ -30,6 +31,10 @@ class Session {
  private:
   int rank_ = 0, size_ = 1;
 };
+
+// A program's start under mpirun: the session (none when not launched by mpirun), and only rank 0
+// speaks (a worker's own failure goes to stderr through MPI_Abort).
+void start(std::optional<Session>* session, int* argc, char*** argv);
 
 // Rank 0's executor of one search's models and options (absorber-opt); stop() (also on
 // destruction) releases the workers.
