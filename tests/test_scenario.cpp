@@ -101,8 +101,9 @@ TEST(Scenario, BadInputNamesPointerValueAndRule) {
             "/impact/time_s = 200: must be before the end of the horizon, t_end_s = 100");
 }
 
-// A scenario built in code is held to the parser's mode range too: build_model() refuses 7 modes
-// with the rule (it once ran the kernel past its arrays). Reference: kMaxModesAccepted, the parser's bound.
+// A scenario built in code is held to the parser's mode range too: Model::uncalibrated() (which
+// build_model() calls first) refuses 7 modes with the rule (it once ran the kernel past its
+// arrays). Reference: kMaxModesAccepted, the parser's bound.
 TEST(Scenario, AModeCountOutsideTheRangeIsRefusedInCodeToo) {
   for (int modes : {0, kMaxModesAccepted + 1, 7}) {
     Scenario s = parse_scenario(default_scenario_json());
@@ -112,7 +113,7 @@ TEST(Scenario, AModeCountOutsideTheRangeIsRefusedInCodeToo) {
       (void)Model::uncalibrated(s);
       ADD_FAILURE() << modes << " modes accepted";
     } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("/modes = " + std::to_string(modes) + ": must be in [1, 3]", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("/modes = " + std::to_string(modes) + ": must be in [1, " + std::to_string(kMaxModesAccepted) + "]", 0), 0u) << e.what();
     }
   }
   Scenario ok = parse_scenario(default_scenario_json());

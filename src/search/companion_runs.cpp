@@ -146,7 +146,7 @@ void Optimization::evaluate_beta0_sensitivity() {
 // The modal check's models do not depend on the design: with two threads or more they are built
 // on a thread of their own from the search's start. Their calibrations are the run's longest chain
 // of runs that must run one after another (with 2 and 3 modes the peak's noise keeps the secant
-// from its tolerance: all 12 iterations). The same models either way: build_models() gives
+// from its tolerance: it runs until it stalls). The same models either way: build_models() gives
 // build_model()'s on any thread count.
 void Optimization::start_modal_models() {
   if (!options_.companion_runs || options_.modal_check_extra_modes <= 0 || options_.threads < 2) return;
