@@ -118,7 +118,8 @@ case "${1:-}" in
     # test) and the browser test (Chromium's own memory is not ours to check; check_report.py
     # covers the pages' writers under the sanitizers); and four long searches whose code other
     # cases run under the sanitizers too (the comparison's 1-against-2-threads study and its
-    # damping axis, the NES and TMD searches: 9 of the sanitized run's CPU minutes, for CI's time);
+    # damping axis, the NES and TMD searches: 9 of the sanitized run's CPU minutes while the SIMD
+    # lanes were address-checked, not measured since; for CI's time);
     # and the three kill-and-resume fault tests (42 absorber-opt runs killed and resumed: they check
     # what a resumed run writes, and the checkpoint code they pass through is run sanitized by the
     # journal tests, the Ctrl-C and resume cases and the corrupt and disk-full fault tests).
