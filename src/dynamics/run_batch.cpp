@@ -15,10 +15,6 @@ namespace absorber::detail {
 
 namespace {
 
-// A register as wide as a thread's share of a group needs: a step of W = 8 costs about 1.5 of
-// W = 4 and 2.5 of W = 1 (bench/README.md), so a few runs go on narrower lanes.
-int width_for(long runs_per_thread) { return runs_per_thread <= 1 ? 1 : runs_per_thread <= 4 ? 4 : 8; }
-
 // A thread's work: pull runs from one queue (one state size's runs, or one SUNDIALS run) until
 // it is empty.
 struct Task {
@@ -58,7 +54,7 @@ std::vector<SimulationResult> simulate_runs(const std::vector<RunSpec>& runs, in
   std::size_t c = 0;
   for (const auto& [size, queue] : groups) {
     const long share = (static_cast<long>(queue.size()) + threads - 1) / threads;
-    for (long t = 0; t < std::min<long>(threads, static_cast<long>(queue.size())); ++t) tasks.push_back({&queue, &counters[c], width_for(share)});
+    for (long t = 0; t < std::min<long>(threads, static_cast<long>(queue.size())); ++t) tasks.push_back({&queue, &counters[c], ensemble_width_for(share)});
     ++c;
   }
   singles.reserve(sundials.size());

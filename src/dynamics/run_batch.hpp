@@ -24,6 +24,11 @@ struct RunSpec {
 // throws leaves its exception in errors[i] (errors sized like runs) or, with no errors vector,
 // the first such exception (by index) is rethrown after the batch. An exception inside a register
 // (a lost allocation) ends the batch.
+// The register width for a thread's share of a batch: a step of W = 8 costs about 1.5 of W = 4
+// and 2.5 of W = 1 (bench/README.md), so a few runs go on narrower lanes (the lanes give the
+// same numbers at any width).
+inline int ensemble_width_for(long runs_per_thread) { return runs_per_thread <= 1 ? 1 : runs_per_thread <= 4 ? 4 : 8; }
+
 std::vector<SimulationResult> simulate_runs(const std::vector<RunSpec>& runs, int threads,
                                             std::vector<std::exception_ptr>* errors = nullptr);
 

@@ -20,10 +20,8 @@ void evaluate_on_ensemble(const std::vector<EnsembleRequest>& req, const Evaluat
   const long n = static_cast<long>(req.size());
   std::exception_ptr fatal;
   std::vector<EnsembleStats> per_thread(static_cast<std::size_t>(std::max(1, threads)));
-  // A register as wide as a thread's share of the batch: one design (the polish's) on one lane
-  // costs 0.4 of a full W = 8 register's step (bench/README.md); the lanes give the same numbers.
-  const long share = (n + std::max(1, threads) - 1) / std::max(1, threads);
-  const int width = share <= 1 ? 1 : share <= 4 ? 4 : 8;
+  // A register as wide as a thread's share of the batch (one design, the polish's, on one lane).
+  const int width = ensemble_width_for((n + std::max(1, threads) - 1) / std::max(1, threads));
   auto fail = [&](long i, const std::string& why) {
     out[static_cast<std::size_t>(i)] = failed_evaluation(*req[i].model, *req[i].design, why, options.objective);
   };

@@ -124,6 +124,24 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
                            detail::build_models(modal_check_scenarios(model, extra_modes), std::max(1, threads)));
 }
 
+namespace {
+// A check's row (modal or damping) from its model's outcome and the design's run in it: the
+// failure if the model could not be built or the run was not exact. False: no model, nothing run.
+template <class Row>
+bool take_run(Row& r, const std::exception_ptr& error, const DesignEvaluation& run, const Model* model) {
+  if (error) {
+    r.ok = false;
+    r.failure = failure_of(error);
+    return false;
+  }
+  r.design = run;
+  r.bare_arm = model->uncontrolled();
+  r.ok = r.design.status == EvaluationStatus::Exact;
+  if (!r.ok) r.failure = r.design.reason;
+  return true;
+}
+}  // namespace
+
 ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& design, int extra_modes, int threads, ObjectiveKind kind,
                                    const std::vector<detail::ModelOutcome>& built) {
   ModalConvergence c;
@@ -147,16 +165,7 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
     ModalRun& r = c.runs[i];
     r.modes = modes[i];
     r.model = i == 0 ? s.model : "exact";  // the paper's equations have one mode
-    if (errors[i]) {
-      r.ok = false;
-      r.failure = failure_of(errors[i]);
-      continue;
-    }
-    r.design = runs[i];
-    r.bare_arm = models[i]->uncontrolled();
-    r.impact_speed_m_s = models[i]->impact_speed_m_s();
-    r.ok = r.design.status == EvaluationStatus::Exact;
-    if (!r.ok) r.failure = r.design.reason;
+    if (take_run(r, errors[i], runs[i], models[i])) r.impact_speed_m_s = models[i]->impact_speed_m_s();
   }
 
   const ModalRun& first = c.runs.front();
@@ -219,16 +228,7 @@ std::vector<DampingRow> damping_sensitivity(const Model& model, const AbsorberDe
   for (std::size_t i = 0; i < ratios.size(); ++i) {
     DampingRow& r = rows[i];
     r.link_damping_ratio = ratios[i];
-    if (errors[i]) {
-      r.ok = false;
-      r.failure = failure_of(errors[i]);
-      continue;
-    }
-    r.design = runs[i];
-    r.bare_arm = models[i]->uncontrolled();
-    r.ok = r.design.status == EvaluationStatus::Exact;
-    if (!r.ok) r.failure = r.design.reason;
-    else r.benefit = benefit_over_bare_arm(*models[i], r.design.metrics);
+    if (take_run(r, errors[i], runs[i], models[i]) && r.ok) r.benefit = benefit_over_bare_arm(*models[i], r.design.metrics);
   }
   return rows;
 }
