@@ -6,6 +6,8 @@
 #include <cmath>
 #include <experimental/simd>
 
+#include "core/fast_trig.hpp"
+
 namespace absorber::detail::lanes {
 
 namespace stdx = std::experimental;
@@ -53,6 +55,9 @@ struct Traits<stdx::simd<double, Abi>> {
 
 // sin and cos together: core/fast_trig.hpp's reduction and kernels, operation for operation,
 // with the quadrant chosen by selects; lanes outside its range (|x| >= 2^19) go to the library.
+// A plain double takes sincos_fast itself (the overload below): the same values, its quadrant by
+// a switch on k mod 4 instead of the selects, which in scalar code evaluated all four cases.
+inline void sincos(double x, double* s, double* c) { sincos_fast(x, s, c); }
 template <class T>
 inline void sincos(const T& x, T* s, T* c) {
   using L = Traits<T>;

@@ -27,6 +27,7 @@ constexpr double kFailMin = 0.1, kFailAfterTwo = 0.3, kTiny = 1e-10;
 constexpr int kMaxFailures = kMaxErrorTestFailures;  // integrator.hpp: the SUNDIALS driver's too
 constexpr long kMaxStepsPerPhase = 10'000'000;  // as the SUNDIALS driver's: a runaway, not work
 constexpr int kMaxM = kMaxStateWithEnergy;
+static_assert(kMaxM <= ensemble::kMaxLaneComponents);
 
 struct Table {
   int stages = 0, order_embedded = 0;
@@ -70,6 +71,12 @@ struct Lane {
   long steps_phase = 0, steps = 0, rhs = 0;
   bool last = false;  // this attempt ends at the phase's end
   bool simd = false;  // its slopes come from the SIMD right-hand side (else one by one)
+  // One by one: the exact model's scalar kernel called directly (ExactOneLaneFn) when it has one,
+  // else its Dynamics through f.
+  ensemble::ExactOneLaneFn exact_one = nullptr;
+  ff::FFData arm;
+  bool sec8 = false;
+  double pulse_force_N = 0.0;
 };
 
 ensemble::ExactLanesFn exact_lanes_for(int width) {
@@ -89,6 +96,17 @@ class Ensemble {
     std::fill(std::begin(h_), std::end(h_), 0.0);
     K_.assign(static_cast<std::size_t>(T_.stages * kMaxM * W), 0.0);
   }
+  // The counts go to the caller's stats once, at the end: several threads' stats may share a
+  // cache line (a vector of them), and a store to it at every right-hand side made the line
+  // travel between the cores at that rate (bench/README.md).
+  ~Ensemble() {
+    if (!stats_) return;
+    stats_->iterations += counts_.iterations;
+    stats_->lane_attempts += counts_.lane_attempts;
+    stats_->rhs_evaluations += counts_.rhs_evaluations;
+  }
+  Ensemble(const Ensemble&) = delete;
+  Ensemble& operator=(const Ensemble&) = delete;
 
   // Runs everything next() gives, refilling lanes as their runs end.
   template <class Next, class Done>
@@ -147,6 +165,15 @@ class Ensemble {
     a.t = ph.begin_s;
     a.t_end = ph.end_s;
     a.simd = false;
+    a.exact_one = nullptr;
+    if (!r.tracks_energy() && r.scenario().motion != MotionKind::Free) {
+      if (const FloatingFrameArm* arm = r.dynamics().prescribed_arm()) {
+        a.exact_one = ensemble::exact_one_lane(arm->modes());
+        a.arm = arm->data();
+        a.sec8 = r.scenario().motion == MotionKind::Sec8;
+        a.pulse_force_N = r.dynamics().pulse_force_N();
+      }
+    }
     if (exact_ && !r.tracks_energy() && r.scenario().motion != MotionKind::Free) {
       if (const FloatingFrameArm* arm = r.dynamics().prescribed_arm()) {
         if (!pack_) pack_.emplace(W, arm->modes());
@@ -188,7 +215,12 @@ class Ensemble {
 
   bool eval(Lane& a, double t, const double* y, double* f, std::string* why) {
     ++a.rhs;
-    if (stats_) ++stats_->rhs_evaluations;
+    if (stats_) ++counts_.rhs_evaluations;
+    if (a.exact_one) {
+      if (a.exact_one(a.arm, a.sec8, a.pulse_force_N, t, y, f)) return true;
+      *why = "the exact model's mass matrix is not positive definite";  // FloatingFrameArm's words
+      return false;
+    }
     return a.f(&a.run->dynamics(), t, y, f, why);
   }
 
@@ -212,8 +244,8 @@ class Ensemble {
       h_[l] = a.h;
     }
     if (stats_) {
-      ++stats_->iterations;
-      for (int l = 0; l < W; ++l) stats_->lane_attempts += lanes_[l].run != nullptr;
+      ++counts_.iterations;
+      for (int l = 0; l < W; ++l) counts_.lane_attempts += lanes_[l].run != nullptr;
     }
     bool any_simd = false;
     for (int l = 0; l < W; ++l) any_simd = any_simd || (lanes_[l].run && lanes_[l].simd);
@@ -230,7 +262,7 @@ class Ensemble {
           Lane& a = lanes_[l];
           if (!a.run || !a.simd || rhs_failed_[l]) continue;
           ++a.rhs;
-          if (stats_) ++stats_->rhs_evaluations;
+          if (stats_) ++counts_.rhs_evaluations;
           if (bad[l]) {
             rhs_failed_[l] = true;
             fail_rhs(l, ts[l], "the exact model's mass matrix is not positive definite");
@@ -240,13 +272,21 @@ class Ensemble {
       for (int l = 0; l < W; ++l) {
         Lane& a = lanes_[l];
         if (!a.run || a.simd || rhs_failed_[l]) continue;
+        const double ts = a.t + T_.c[s] * a.h;
+        if constexpr (W == 1) {  // the lane layout is the state's: no copies
+          if (!eval(a, ts, Y_, Ks, &why_)) {
+            rhs_failed_[l] = true;
+            fail_rhs(l, ts, why_);
+            why_.clear();
+          }
+          continue;
+        }
         double ys[kMaxM], fs[kMaxM];
         for (int i = 0; i < m_; ++i) ys[i] = Y_[i * W + l];
-        std::string why;
-        const double ts = a.t + T_.c[s] * a.h;
-        if (!eval(a, ts, ys, fs, &why)) {
+        if (!eval(a, ts, ys, fs, &why_)) {
           rhs_failed_[l] = true;
-          fail_rhs(l, ts, why);
+          fail_rhs(l, ts, why_);
+          why_.clear();
           continue;
         }
         for (int i = 0; i < m_; ++i) Ks[i * W + l] = fs[i];
@@ -353,6 +393,8 @@ class Ensemble {
 
   ensemble::LaneKernels k_;
   EnsembleStats* stats_;
+  EnsembleStats counts_;  // this register's, added into *stats_ at the end
+  std::string why_;       // a failed right-hand side's reason (empty again once reported)
   const Table& T_;
   ensemble::ExactLanesFn exact_;                 // the SIMD right-hand side (nullptr for W = 1)
   std::optional<ensemble::ExactLanePack> pack_;  // its lanes' arms, made with the first

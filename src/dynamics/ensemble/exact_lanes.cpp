@@ -17,6 +17,26 @@ ExactLanePack::ExactLanePack(int width, int modes) : W_(width), N_(modes) {
   d_.stop_gap = stop_gap_.data(), d_.stop_k = stop_k_.data(), d_.stop_c = stop_c_.data(), d_.stop_w = stop_w_.data();
 }
 
+namespace {
+template <int N>
+bool one_lane_n(const ff::FFData& arm, bool sec8, double pulse_force_N, double t, const double* y, double* f) {
+  constexpr int n = N + 1;
+  for (int i = 0; i < n; ++i) f[i] = y[n + i];
+  return ff::accelerations<double, N>(arm, ff::joint_motion<double>(sec8, t), y, y + n, pulse_force_N, f + n);
+}
+}  // namespace
+
+ExactOneLaneFn exact_one_lane(int modes) {
+  switch (modes) {  // as FloatingFrameArm::accelerations: the mode count fixed at compile time
+    case 1: return &one_lane_n<1>;
+    case 2: return &one_lane_n<2>;
+    case 3: return &one_lane_n<3>;
+    case 4: return &one_lane_n<4>;
+    case 5: return &one_lane_n<5>;
+    default: return nullptr;
+  }
+}
+
 bool ExactLanePack::pack(int l, const ff::FFData& a, double pulse_force_N) {
   if (!kind_set_) {
     d_.absorber = a.absorber;

@@ -35,4 +35,13 @@ using ExactLanesFn = void (*)(const ExactLanePack& pack, bool sec8, const double
 ExactLanesFn exact_lanes_w4();
 ExactLanesFn exact_lanes_w8();
 
+// One lane without a register (W = 1, every single run): f = (y_dot, eta_ddot) for y = (eta,
+// eta_dot) from the arm's numbers, straight into the scalar instance of the same templated source
+// that FloatingFrameArm::accelerations runs (the same operations in the same order, so the same
+// bits), without the virtual Dynamics call, the joint state's copy and the arm's FFData rebuilt
+// at every call; false where the mass matrix is not positive definite. nullptr beyond the modes
+// the kernel instantiates.
+using ExactOneLaneFn = bool (*)(const ff::FFData& arm, bool sec8, double pulse_force_N, double t, const double* y, double* f);
+ExactOneLaneFn exact_one_lane(int modes);
+
 }  // namespace absorber::detail::ensemble

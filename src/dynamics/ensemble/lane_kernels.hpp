@@ -9,43 +9,57 @@
 
 namespace absorber::detail::ensemble {
 
+// The most components a state has here (ensemble.cpp asserts its own bound fits).
+constexpr int kMaxLaneComponents = 32;
+
 // The stage's state Y = y + h sum_{j<s} a_j K_j (zero coefficients skipped: the same in every width).
-template <int W>
-inline void stage_state(int m, int s, const double* a, const double* y, const double* K, const double* h, double* Y) {
-  for (int i = 0; i < m; ++i) {
-    double acc[W];
-    for (int l = 0; l < W; ++l) acc[l] = 0.0;
-    for (int j = 0; j < s; ++j) {
-      if (a[j] == 0.0) continue;
-      const double aj = a[j];
-      const double* k = K + (j * m + i) * W;
-      for (int l = 0; l < W; ++l) acc[l] = acc[l] + aj * k[l];
-    }
-    for (int l = 0; l < W; ++l) Y[i * W + l] = y[i * W + l] + h[l] * acc[l];
+// Each component's sum runs over j in ascending order, as it always did; the loop over j is the
+// outer one so that the m W independent sums proceed side by side (one test of a_j per stage, not
+// one per component, and no chain of dependent adds per component).
+// M > 0: the component count known at compile time (the one-lane file instantiates the common
+// ones: the same operations, unrolled); M = 0: m at run time.
+template <int W, int M = 0>
+inline void stage_state(int m_run, int s, const double* a, const double* y, const double* K, const double* h, double* Y) {
+  const int m = M > 0 ? M : m_run, n = m * W;
+  double acc[kMaxLaneComponents * W];
+  for (int q = 0; q < n; ++q) acc[q] = 0.0;
+  for (int j = 0; j < s; ++j) {
+    if (a[j] == 0.0) continue;
+    const double aj = a[j];
+    const double* k = K + j * n;
+    for (int q = 0; q < n; ++q) acc[q] = acc[q] + aj * k[q];
   }
+  for (int i = 0; i < m; ++i)
+    for (int l = 0; l < W; ++l) Y[i * W + l] = y[i * W + l] + h[l] * acc[i * W + l];
 }
 
 // The step's end: y_new = y + h sum b_j K_j, the error estimate h sum (b_j - d_j) K_j, and its
 // weighted RMS norm with the weights 1 / (rtol |y| + atol_i) of the step's start (ARKODE's).
-template <int W>
-inline void step_end(int m, int stages, const double* b, const double* e, const double* y, const double* K,
+// The sums over j in ascending order (j the outer loop, as in stage_state), the norm's over i.
+template <int W, int M = 0>
+inline void step_end(int m_run, int stages, const double* b, const double* e, const double* y, const double* K,
                      const double* h, double rtol, const double* atol, double* y_new, double* norm) {
+  const int m = M > 0 ? M : m_run, n = m * W;
+  double acc_b[kMaxLaneComponents * W], acc_e[kMaxLaneComponents * W];
+  for (int q = 0; q < n; ++q) acc_b[q] = acc_e[q] = 0.0;
+  for (int j = 0; j < stages; ++j) {
+    const double* k = K + j * n;
+    if (b[j] != 0.0) {
+      const double bj = b[j];
+      for (int q = 0; q < n; ++q) acc_b[q] = acc_b[q] + bj * k[q];
+    }
+    if (e[j] != 0.0) {
+      const double ej = e[j];
+      for (int q = 0; q < n; ++q) acc_e[q] = acc_e[q] + ej * k[q];
+    }
+  }
   double sum[W];
   for (int l = 0; l < W; ++l) sum[l] = 0.0;
   for (int i = 0; i < m; ++i) {
-    double acc_b[W], acc_e[W];
-    for (int l = 0; l < W; ++l) acc_b[l] = acc_e[l] = 0.0;
-    for (int j = 0; j < stages; ++j) {
-      const double* k = K + (j * m + i) * W;
-      if (b[j] != 0.0)
-        for (int l = 0; l < W; ++l) acc_b[l] = acc_b[l] + b[j] * k[l];
-      if (e[j] != 0.0)
-        for (int l = 0; l < W; ++l) acc_e[l] = acc_e[l] + e[j] * k[l];
-    }
     for (int l = 0; l < W; ++l) {
       const double yi = y[i * W + l];
-      y_new[i * W + l] = yi + h[l] * acc_b[l];
-      const double w = (h[l] * acc_e[l]) / (rtol * std::abs(yi) + atol[i * W + l]);
+      y_new[i * W + l] = yi + h[l] * acc_b[i * W + l];
+      const double w = (h[l] * acc_e[i * W + l]) / (rtol * std::abs(yi) + atol[i * W + l]);
       sum[l] = sum[l] + w * w;
     }
   }
