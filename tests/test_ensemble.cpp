@@ -116,14 +116,19 @@ TEST(EnsembleKernels, EveryWidthComputesTheScalarNumbers) {
         for (int j = 0; j < S; ++j) Kw[(j * m + i) * W + l] = K[(j * m + i) * 8 + l];
       }
     for (int s = 1; s < S; ++s) {
-      kw.stage_state(m, s, a.data(), yw.data(), Kw.data(), h.data(), Yw.data());
+      std::vector<int> jn;
+      std::vector<double> an;
+      for (int j = 0; j < s; ++j)
+        if (a[j] != 0.0) jn.push_back(j), an.push_back(a[j]);
+      const int nz = static_cast<int>(jn.size());
+      kw.stage_state(m, nz, jn.data(), an.data(), yw.data(), Kw.data(), h.data(), Yw.data());
       for (int l = 0; l < W; ++l) {
         double y1[m], K1[S * m], Y1[m];
         for (int i = 0; i < m; ++i) {
           y1[i] = yw[i * W + l];
           for (int j = 0; j < S; ++j) K1[j * m + i] = Kw[(j * m + i) * W + l];
         }
-        w1.stage_state(m, s, a.data(), y1, K1, &h[l], Y1);
+        w1.stage_state(m, nz, jn.data(), an.data(), y1, K1, &h[l], Y1);
         for (int i = 0; i < m; ++i) EXPECT_EQ(bits(Yw[i * W + l]), bits(Y1[i])) << "W " << W << " stage " << s;
       }
     }
@@ -233,6 +238,61 @@ TEST(EnsembleTrig, VectorSinCosIsTheScalarOneWithin2UlpOfTheLibrary) {
     }
   }
   EXPECT_LE(worst, 2);
+}
+
+// The one-lane kernels against the Runge-Kutta sums written out as the textbook has them (Hairer,
+// Norsett and Wanner, Solving ODEs I, II.1): per component, Y_i = y_i + h sum_{j<s} a_sj K_ji and
+// y_new_i = y_i + h sum_j b_j K_ji from 0.0 over j ascending, zero coefficients skipped, and the
+// error's weighted RMS norm; bit for bit, since the kernels must keep exactly these operations in
+// this order (every single run's numbers and the lanes' invariant depend on it). m = 4, 6 and 8
+// take the unrolled instances, 10 the run-time loop.
+TEST(EnsembleKernels, OneLaneIsTheTextbookSumsBitForBit) {
+  constexpr int S = 16;
+  const auto w1 = detail::ensemble::lane_kernels_w1();
+  for (int m : {4, 6, 8, 10}) {
+    std::vector<double> A(S * S), b(S), e(S), y(m), K(S * m), atol(m);
+    for (int s = 0; s < S; ++s)
+      for (int j = 0; j < s; ++j) A[s * S + j] = (s + j) % 4 == 1 ? 0.0 : std::sin(0.7 * s + 0.3 * j) / (s + 1.0);
+    for (int j = 0; j < S; ++j) {
+      b[j] = j > 0 && j < 6 ? 0.0 : 1.0 / (j + 2.0);
+      e[j] = j % 3 == 2 ? 0.0 : 1e-3 * std::cos(1.1 * j);
+    }
+    for (int i = 0; i < m; ++i) {
+      y[i] = std::sin(0.37 * i + 0.1) * 1e-2;
+      atol[i] = 1e-8 * (i + 1);
+    }
+    for (int q = 0; q < S * m; ++q) K[q] = std::cos(1.3 * q) * 5.0;
+    const double h = 2.7e-3, rtol = 1e-6;
+    for (int s = 0; s < S; ++s) {
+      std::vector<int> jn;
+      std::vector<double> an;
+      for (int j = 0; j < s; ++j)
+        if (A[s * S + j] != 0.0) jn.push_back(j), an.push_back(A[s * S + j]);
+      std::vector<double> Y(m);
+      w1.stage_state(m, static_cast<int>(jn.size()), jn.data(), an.data(), y.data(), K.data(), &h, Y.data());
+      for (int i = 0; i < m; ++i) {
+        double acc = 0.0;
+        for (int j = 0; j < s; ++j)
+          if (A[s * S + j] != 0.0) acc = acc + A[s * S + j] * K[j * m + i];
+        EXPECT_EQ(bits(Y[i]), bits(y[i] + h * acc)) << "m " << m << " stage " << s << " component " << i;
+      }
+    }
+    std::vector<double> yn(m);
+    double norm = 0.0;
+    w1.step_end(m, S, b.data(), e.data(), y.data(), K.data(), &h, rtol, atol.data(), yn.data(), &norm);
+    double sum = 0.0;
+    for (int i = 0; i < m; ++i) {
+      double ab = 0.0, ae = 0.0;
+      for (int j = 0; j < S; ++j) {
+        if (b[j] != 0.0) ab = ab + b[j] * K[j * m + i];
+        if (e[j] != 0.0) ae = ae + e[j] * K[j * m + i];
+      }
+      EXPECT_EQ(bits(yn[i]), bits(y[i] + h * ab)) << "m " << m << " component " << i;
+      const double w = (h * ae) / (rtol * std::abs(y[i]) + atol[i]);
+      sum = sum + w * w;
+    }
+    EXPECT_EQ(bits(norm), bits(std::sqrt(sum / m))) << "m " << m;
+  }
 }
 
 }  // namespace

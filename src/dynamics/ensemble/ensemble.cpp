@@ -33,6 +33,9 @@ struct Table {
   int stages = 0, order_embedded = 0;
   std::vector<double> c, b, e;       // e = b - d: the error estimate's weights
   std::vector<std::vector<double>> A;
+  // Row s of A without its zeros: the stages a_nz[s][k] multiplies (j_nz[s][k], ascending).
+  std::vector<std::vector<int>> j_nz;
+  std::vector<std::vector<double>> a_nz;
 };
 
 const Table& table() {
@@ -45,6 +48,14 @@ const Table& table() {
     t.b = v.b;
     t.A = v.A;
     for (int j = 0; j < v.stages; ++j) t.e.push_back(v.b[j] - v.d[j]);
+    t.j_nz.resize(static_cast<std::size_t>(v.stages));
+    t.a_nz.resize(static_cast<std::size_t>(v.stages));
+    for (int s = 0; s < v.stages; ++s)
+      for (int j = 0; j < s; ++j)
+        if (v.A[s][j] != 0.0) {
+          t.j_nz[s].push_back(j);
+          t.a_nz[s].push_back(v.A[s][j]);
+        }
     return t;
   }();
   return t;
@@ -250,7 +261,7 @@ class Ensemble {
     bool any_simd = false;
     for (int l = 0; l < W; ++l) any_simd = any_simd || (lanes_[l].run && lanes_[l].simd);
     for (int s = 0; s < S; ++s) {
-      k_.stage_state(m_, s, T_.A[s].data(), y_, K_.data(), h_, Y_);
+      k_.stage_state(m_, static_cast<int>(T_.j_nz[s].size()), T_.j_nz[s].data(), T_.a_nz[s].data(), y_, K_.data(), h_, Y_);
       double* Ks = K_.data() + static_cast<std::size_t>(s * m_ * W);
       if (any_simd) {
         // Every lane at once; the lanes without a run compute on stale numbers, unread.

@@ -12,22 +12,22 @@ namespace absorber::detail::ensemble {
 // The most components a state has here (ensemble.cpp asserts its own bound fits).
 constexpr int kMaxLaneComponents = 32;
 
-// The stage's state Y = y + h sum_{j<s} a_j K_j (zero coefficients skipped: the same in every width).
-// Each component's sum runs over j in ascending order, as it always did; the loop over j is the
-// outer one so that the m W independent sums proceed side by side (one test of a_j per stage, not
-// one per component, and no chain of dependent adds per component).
+// The stage's state Y = y + h sum_k a_k K_{j_k} over the stage's nonzero coefficients a_k (of
+// stages j_k, ascending; the zeros skipped: the same in every width). The loop over the stages is
+// the outer one, so the m W independent sums proceed side by side; each component's sum still
+// runs over j in ascending order from 0.0, as it always did.
 // M > 0: the component count known at compile time (the one-lane file instantiates the common
 // ones: the same operations, unrolled); M = 0: m at run time.
 template <int W, int M = 0>
-inline void stage_state(int m_run, int s, const double* a, const double* y, const double* K, const double* h, double* Y) {
+inline void stage_state(int m_run, int nonzero, const int* j, const double* a, const double* y, const double* K,
+                        const double* h, double* Y) {
   const int m = M > 0 ? M : m_run, n = m * W;
   double acc[kMaxLaneComponents * W];
   for (int q = 0; q < n; ++q) acc[q] = 0.0;
-  for (int j = 0; j < s; ++j) {
-    if (a[j] == 0.0) continue;
-    const double aj = a[j];
-    const double* k = K + j * n;
-    for (int q = 0; q < n; ++q) acc[q] = acc[q] + aj * k[q];
+  for (int k = 0; k < nonzero; ++k) {
+    const double ak = a[k];
+    const double* Kj = K + j[k] * n;
+    for (int q = 0; q < n; ++q) acc[q] = acc[q] + ak * Kj[q];
   }
   for (int i = 0; i < m; ++i)
     for (int l = 0; l < W; ++l) Y[i * W + l] = y[i * W + l] + h[l] * acc[i * W + l];
@@ -69,7 +69,7 @@ inline void step_end(int m_run, int stages, const double* b, const double* e, co
 // The kernels of one width, for the driver's run-time choice.
 struct LaneKernels {
   int width = 1;
-  void (*stage_state)(int, int, const double*, const double*, const double*, const double*, double*) = nullptr;
+  void (*stage_state)(int, int, const int*, const double*, const double*, const double*, const double*, double*) = nullptr;
   void (*step_end)(int, int, const double*, const double*, const double*, const double*, const double*, double,
                    const double*, double*, double*) = nullptr;
 };

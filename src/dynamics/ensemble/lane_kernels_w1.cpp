@@ -6,12 +6,13 @@ namespace absorber::detail::ensemble {
 namespace {
 // Every single run is one lane: its usual state sizes (2 (modes + 1), 1 to 3 modes; the modal
 // models' 4) with the loops unrolled at compile time, the same operations as the run-time loop.
-void stage_state_w(int m, int s, const double* a, const double* y, const double* K, const double* h, double* Y) {
+void stage_state_w(int m, int nonzero, const int* j, const double* a, const double* y, const double* K, const double* h,
+                   double* Y) {
   switch (m) {
-    case 4: return stage_state<1, 4>(m, s, a, y, K, h, Y);
-    case 6: return stage_state<1, 6>(m, s, a, y, K, h, Y);
-    case 8: return stage_state<1, 8>(m, s, a, y, K, h, Y);
-    default: return stage_state<1>(m, s, a, y, K, h, Y);
+    case 4: return stage_state<1, 4>(m, nonzero, j, a, y, K, h, Y);
+    case 6: return stage_state<1, 6>(m, nonzero, j, a, y, K, h, Y);
+    case 8: return stage_state<1, 8>(m, nonzero, j, a, y, K, h, Y);
+    default: return stage_state<1>(m, nonzero, j, a, y, K, h, Y);
   }
 }
 void step_end_w(int m, int stages, const double* b, const double* e, const double* y, const double* K, const double* h,

@@ -4,8 +4,9 @@
 namespace absorber::detail::ensemble {
 
 namespace {
-void stage_state_w(int m, int s, const double* a, const double* y, const double* K, const double* h, double* Y) {
-  stage_state<4>(m, s, a, y, K, h, Y);
+void stage_state_w(int m, int nonzero, const int* j, const double* a, const double* y, const double* K, const double* h,
+                   double* Y) {
+  stage_state<4>(m, nonzero, j, a, y, K, h, Y);
 }
 void step_end_w(int m, int stages, const double* b, const double* e, const double* y, const double* K, const double* h,
                 double rtol, const double* atol, double* y_new, double* norm) {
