@@ -9,6 +9,9 @@ endforeach()
 # one table).
 add_executable(bench_checkpoint bench_checkpoint.cpp)
 target_link_libraries(bench_checkpoint PRIVATE absorber_internal)
+# Two threads' counters in one cache line against 64 bytes apart (no Google Benchmark: one table).
+add_executable(bench_shared_counters bench_shared_counters.cpp)
+target_link_libraries(bench_shared_counters PRIVATE absorber_internal)
 # A real run's checkpoints written both ways: the whole file each iteration, and snapshot + journal.
 add_executable(bench_checkpoint_run bench_checkpoint_run.cpp)
 target_link_libraries(bench_checkpoint_run PRIVATE absorber_internal)
