@@ -22,7 +22,7 @@ template <int W, int M = 0>
 inline void stage_state(int m_run, int nonzero, const int* j, const double* a, const double* y, const double* K,
                         const double* h, double* Y) {
   const int m = M > 0 ? M : m_run, n = m * W;
-  double acc[kMaxLaneComponents * W];
+  double acc[(M > 0 ? M : kMaxLaneComponents) * W];  // exactly M W with M: kept in registers
   for (int q = 0; q < n; ++q) acc[q] = 0.0;
   for (int k = 0; k < nonzero; ++k) {
     const double ak = a[k];
@@ -33,6 +33,23 @@ inline void stage_state(int m_run, int nonzero, const int* j, const double* a, c
     for (int l = 0; l < W; ++l) Y[i * W + l] = y[i * W + l] + h[l] * acc[i * W + l];
 }
 
+// The same sums with the component the outer loop (one register's lanes per sum, as the wide
+// kernels had it): the same operations in the same order per lane; the 4- and 8-lane files use it.
+template <int W>
+inline void stage_state_by_component(int m, int nonzero, const int* j, const double* a, const double* y, const double* K,
+                                     const double* h, double* Y) {
+  for (int i = 0; i < m; ++i) {
+    double acc[W];
+    for (int l = 0; l < W; ++l) acc[l] = 0.0;
+    for (int k = 0; k < nonzero; ++k) {
+      const double ak = a[k];
+      const double* Kj = K + (j[k] * m + i) * W;
+      for (int l = 0; l < W; ++l) acc[l] = acc[l] + ak * Kj[l];
+    }
+    for (int l = 0; l < W; ++l) Y[i * W + l] = y[i * W + l] + h[l] * acc[l];
+  }
+}
+
 // The step's end: y_new = y + h sum b_j K_j, the error estimate h sum (b_j - d_j) K_j, and its
 // weighted RMS norm with the weights 1 / (rtol |y| + atol_i) of the step's start (ARKODE's).
 // The sums over j in ascending order (j the outer loop, as in stage_state), the norm's over i.
@@ -40,7 +57,7 @@ template <int W, int M = 0>
 inline void step_end(int m_run, int stages, const double* b, const double* e, const double* y, const double* K,
                      const double* h, double rtol, const double* atol, double* y_new, double* norm) {
   const int m = M > 0 ? M : m_run, n = m * W;
-  double acc_b[kMaxLaneComponents * W], acc_e[kMaxLaneComponents * W];
+  double acc_b[(M > 0 ? M : kMaxLaneComponents) * W], acc_e[(M > 0 ? M : kMaxLaneComponents) * W];
   for (int q = 0; q < n; ++q) acc_b[q] = acc_e[q] = 0.0;
   for (int j = 0; j < stages; ++j) {
     const double* k = K + j * n;

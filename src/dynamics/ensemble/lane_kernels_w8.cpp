@@ -6,11 +6,16 @@ namespace absorber::detail::ensemble {
 namespace {
 void stage_state_w(int m, int nonzero, const int* j, const double* a, const double* y, const double* K, const double* h,
                    double* Y) {
-  stage_state<8>(m, nonzero, j, a, y, K, h, Y);
+  stage_state_by_component<8>(m, nonzero, j, a, y, K, h, Y);
 }
 void step_end_w(int m, int stages, const double* b, const double* e, const double* y, const double* K, const double* h,
                 double rtol, const double* atol, double* y_new, double* norm) {
-  step_end<8>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+  switch (m) {
+    case 4: return step_end<8, 4>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+    case 6: return step_end<8, 6>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+    case 8: return step_end<8, 8>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+    default: return step_end<8>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+  }
 }
 }  // namespace
 
