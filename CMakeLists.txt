@@ -108,7 +108,10 @@ add_library(absorber
   src/search/algorithms/mopso_algorithm.cpp
   src/search/compare.cpp
   src/search/compare_maps.cpp
+  src/search/compare_options.cpp
+  src/search/compare_points.cpp
   src/search/compare_runs.cpp
+  src/search/compare_searches.cpp
   src/search/shared_executor.cpp
   src/search/landscape.cpp
   src/search/convergence.cpp

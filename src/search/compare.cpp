@@ -12,11 +12,18 @@
 #include "absorber/search/shared_executor.hpp"
 #include "model/families/family.hpp"
 #include "search/compare_maps.hpp"
+#include "search/compare_points.hpp"
 #include "search/compare_runs.hpp"
+#include "search/compare_searches.hpp"
 
 namespace absorber {
 
 namespace {
+
+using detail::check_budget;
+using detail::point_from;
+using detail::SearchJob;
+using detail::tighter;
 
 std::vector<double> default_impact_peaks_m() {
   std::vector<double> p;
@@ -39,56 +46,6 @@ std::optional<double> option_budget(AbsorberFamily f, const ComparisonOptions& o
   const bool stroke = families::get(f).coordinate_objective() == "max_abs_stroke_m";
   if (unit) *unit = stroke ? "m" : "rad";
   return stroke ? o.max_stroke_m : o.max_swing_rad;
-}
-
-// The tighter of a budget and the bounds file's own limit of the same coordinate.
-std::optional<double> tighter(std::optional<double> a, std::optional<double> b) {
-  if (a && b) return std::min(*a, *b);
-  return a ? a : b;
-}
-
-std::string coordinate_text(double v, const std::string& unit) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v << " " << unit;
-  return os.str();
-}
-
-// A point whose measured largest coordinate exceeds the limit breaks the budget: said, not hidden.
-void check_budget(ComparisonPoint& p, const std::optional<double>& limit, const std::string& unit) {
-  if (!limit || !p.ok || !p.infeasible.empty() || !(p.max_abs_coordinate > *limit)) return;
-  p.infeasible = (unit == "m" ? "travel " : "swing ") + coordinate_text(p.max_abs_coordinate, unit) + " over the budget of " +
-                 coordinate_text(*limit, unit);
-}
-
-// One point from a run's outcome: ok (with its metrics) or the reason it failed.
-ComparisonPoint point_from(double x, const Model& model, bool ok, const std::string& failure, const Metrics& m) {
-  ComparisonPoint p;
-  p.x = x;
-  p.uncontrolled_peak_m = model.uncontrolled().peak_endpoint_deflection_m;
-  p.ok = ok;
-  p.failure = failure;
-  if (!ok) return p;
-  p.attenuation_time_s = m.attenuation.time_s;
-  p.censored = m.attenuation.censored;
-  p.reduction_10_s = m.reductions[2].time_s;
-  p.reduction_10_censored = m.reductions[2].censored;
-  p.peak_m = m.peak_endpoint_deflection_m;
-  p.max_abs_coordinate = m.max_abs_beta_rad;
-  return p;
-}
-// A search's optimum: infeasible when the search found no design within its constraints.
-ComparisonPoint point_from(double x, const Model& model, const DesignEvaluation& e) {
-  ComparisonPoint p = point_from(x, model, e.status != EvaluationStatus::Failed && e.status != EvaluationStatus::Rejected,
-                                 e.reason, e.metrics);
-  p.design = e.design;
-  if (p.ok && !e.feasible) {
-    std::ostringstream os;
-    os.precision(3);
-    os << "the search found no design within the constraints (total normalised violation " << e.violations.total() << ")";
-    p.infeasible = os.str();
-  }
-  return p;
 }
 
 double interpolate(const std::vector<double>& t, const std::vector<double>& y, double at) {
@@ -173,16 +130,55 @@ class Comparison {
     if (o_.progress) o_.progress({"compare", step_, steps_, std::nan(""), r_.simulations});
   }
 
+  // Every search of the study, planned first and run together (compare_searches.hpp); the steps
+  // after them read their optima in the study's order. A search is a step when it ends.
+  void run_searches() {
+    const std::size_t nf = r_.families.size();
+    for (std::size_t f = 0; f < nf; ++f)
+      for (double m : r_.options.added_masses_kg) mass_jobs_.push_back(add_job(f, family_scenarios_[f], &family_models_[f], m, r_.families[f].budget));
+    plan_damping_axis();
+    for (std::size_t f = 0; f < nf; ++f)
+      for (double b : budgets(f))
+        budget_jobs_.push_back(add_job(f, family_scenarios_[f], &family_models_[f], o_.added_mass_kg,
+                                       tighter(p_.families[f].options.constraints.max_abs_beta_rad, b)));
+    // The maps' cells in the order detail::winner_maps() asks for them (winner_maps() below asks again).
+    detail::winner_maps(r_, [this](std::size_t f, const Scenario& s, double, double budget, std::optional<double>*) {
+      Scenario sf = s;
+      sf.absorber = p_.families[f].scenario.absorber;
+      map_jobs_.push_back(add_job(f, sf, nullptr, o_.added_mass_kg, tighter(p_.families[f].options.constraints.max_abs_beta_rad, budget)));
+      return ComparisonPoint{};
+    });
+    detail::run_searches(p_, o_, jobs_, [this](std::size_t k) {
+      if (const auto& s = jobs_[k].summary) {
+        r_.simulations += s->simulations;
+        r_.failed += s->failed;
+      }
+      if (jobs_[k].search) advance();
+    });
+  }
+  std::size_t add_job(std::size_t f, const Scenario& s, const Model* model, double mass_kg, std::optional<double> limit, bool search = true) {
+    jobs_.push_back(SearchJob{f, s, model, mass_kg, limit, search, {}, {}, {}});
+    return jobs_.size() - 1;
+  }
+  // A search's outcome: what it threw, rethrown (the step that reads it fails as it did alone).
+  const OptimizeSummary& summary(std::size_t job) const {
+    if (jobs_[job].error) std::rethrow_exception(jobs_[job].error);
+    return *jobs_[job].summary;
+  }
+  const std::vector<double>& budgets(std::size_t f) const {
+    return r_.families[f].budget_unit == "m" ? r_.options.budget_strokes_m : r_.options.budget_swings_rad;
+  }
+
   void run() {
     const std::size_t n_families = r_.families.size();
     steps_ = planned_steps();
-    // The searches: each family at each added mass (the equal mass among them).
+    run_searches();
+    // Each family at each added mass (the equal mass among them).
     for (std::size_t f = 0; f < n_families; ++f) {
       FamilyComparison& fc = r_.families[f];
-      for (double m : r_.options.added_masses_kg) {
-        const OptimizeSummary s = search(f, family_scenarios_[f], family_models_[f], m, fc.budget);
-        r_.simulations += s.simulations;
-        r_.failed += s.failed;
+      for (std::size_t i = 0; i < r_.options.added_masses_kg.size(); ++i) {
+        const double m = r_.options.added_masses_kg[i];
+        const OptimizeSummary& s = summary(mass_jobs_[f * r_.options.added_masses_kg.size() + i]);
         ComparisonPoint point = point_from(m, family_models_[f], s.optimum);
         check_budget(point, fc.budget, fc.budget_unit);
         if (m == o_.added_mass_kg) {
@@ -190,7 +186,6 @@ class Comparison {
           fc.infeasible = point.infeasible;
         }
         fc.mass.push_back(std::move(point));
-        advance();
       }
     }
     for (std::size_t f = 0; f < n_families; ++f) {
@@ -234,52 +229,70 @@ class Comparison {
   // The structural damping axis: per ratio the bare arm (the impact calibrated to the same bare
   // peak, as the damping table of optimum.json does), each family re-optimised at the equal mass
   // and its design-impact optimum as built re-run.
-  void damping_axis() {
-    std::vector<SweepCase> reruns;  // per ratio, per family
-    for (double zeta : r_.options.link_damping_ratios) {
-      Scenario s = p_.families.front().scenario;
-      s.arm.link_damping_ratio = zeta;
-      s.arm.modal_damping_ratios.clear();
-      BareArmPoint bare;
-      bare.x = zeta;
-      std::optional<Model> bare_model;
+  Scenario damping_scenario(double zeta) const {
+    Scenario s = p_.families.front().scenario;
+    s.arm.link_damping_ratio = zeta;
+    s.arm.modal_damping_ratios.clear();
+    return s;
+  }
+  // The design scenario itself (its damping uniform and equal): its optimum is already known.
+  bool design_point(double zeta) const {
+    return p_.families.front().scenario.arm.modal_damping_ratios.empty() && zeta == p_.families.front().scenario.arm.link_damping_ratio;
+  }
+  // Family f's scenario at a ratio: the bare arm's calibrated speed made explicit.
+  Scenario damping_family_scenario(std::size_t f, double zeta, const BareArmPoint& bare) const {
+    Scenario sf = damping_scenario(zeta);
+    sf.impact.target_peak_m.reset();
+    sf.impact.speed_m_s = bare.impact_speed_m_s;
+    sf.absorber = p_.families[f].scenario.absorber;
+    return sf;
+  }
+  // The bare arm at every ratio (each calibrated, threads at a time), then each family's search
+  // there (its model only at the design point).
+  void plan_damping_axis() {
+    const long n = static_cast<long>(r_.options.link_damping_ratios.size());
+    r_.bare_damping.assign(static_cast<std::size_t>(n), BareArmPoint{});
+#pragma omp parallel for num_threads(std::max(1, o_.threads)) schedule(dynamic, 1)
+    for (long i = 0; i < n; ++i) {
+      BareArmPoint& bare = r_.bare_damping[static_cast<std::size_t>(i)];
+      bare.x = r_.options.link_damping_ratios[static_cast<std::size_t>(i)];
       try {
-        bare_model.emplace(build_model(s));
+        const Model bare_model = build_model(damping_scenario(bare.x));
         bare.ok = true;
-        bare.bare_arm = bare_model->uncontrolled();
-        bare.impact_speed_m_s = bare_model->impact_speed_m_s();
+        bare.bare_arm = bare_model.uncontrolled();
+        bare.impact_speed_m_s = bare_model.impact_speed_m_s();
       } catch (const std::exception& e) {
         bare.failure = std::string("the scenario could not be built: ") + e.what();
       }
-      r_.bare_damping.push_back(bare);
-      // The design scenario itself (its damping uniform and equal): its optimum is already known.
-      const bool design_point = p_.families.front().scenario.arm.modal_damping_ratios.empty() &&
-                                zeta == p_.families.front().scenario.arm.link_damping_ratio;
-      for (std::size_t f = 0; f < r_.families.size(); ++f) {
+    }
+    for (const BareArmPoint& bare : r_.bare_damping)
+      for (std::size_t f = 0; f < r_.families.size(); ++f)
+        damping_jobs_.push_back(bare.ok ? add_job(f, damping_family_scenario(f, bare.x, bare), nullptr, o_.added_mass_kg, r_.families[f].budget,
+                                                  !design_point(bare.x))
+                                        : SIZE_MAX);
+  }
+  void damping_axis() {
+    std::vector<SweepCase> reruns;  // per ratio, per family
+    std::size_t k = 0;              // into damping_jobs_
+    for (const BareArmPoint& bare : r_.bare_damping) {
+      const double zeta = bare.x;
+      for (std::size_t f = 0; f < r_.families.size(); ++f, ++k) {
         FamilyComparison& fc = r_.families[f];
         ComparisonPoint opt;
         opt.x = zeta;
-        SweepCase rerun{zeta, s, nullptr, "", f, true};  // the design-point optimum as built, re-run
+        SweepCase rerun{zeta, damping_scenario(zeta), nullptr, "", f, true};  // the design-point optimum as built, re-run
+        const SearchJob* job = bare.ok ? &jobs_[damping_jobs_[k]] : nullptr;
         if (!bare.ok) {
           opt.failure = rerun.failure = bare.failure;
         } else {
           try {
-            Scenario sf = s;
-            sf.impact.target_peak_m.reset();
-            sf.impact.speed_m_s = bare.impact_speed_m_s;
-            sf.absorber = p_.families[f].scenario.absorber;
-            const Model m = build_model(sf);
-            DesignEvaluation best = fc.optimum;
-            if (!design_point) {
-              const OptimizeSummary os = search(f, sf, m, o_.added_mass_kg, fc.budget);
-              r_.simulations += os.simulations;
-              r_.failed += os.failed;
-              best = os.optimum;
-            }
+            const DesignEvaluation& best = job->search ? summary(damping_jobs_[k]).optimum : fc.optimum;
+            if (job->error) std::rethrow_exception(job->error);  // the model could not be built
+            const Model& m = job->used_model();
             opt = point_from(zeta, m, best);
             if (opt.ok) opt.benefit = benefit_over_bare_arm(m, best.metrics);
             // As built, as in the other sweeps: the rod's spring k22 kept (not retuned).
-            rerun.scenario = sf;
+            rerun.scenario = job->scenario;
             if (fc.k22_N_m_per_rad > 0.0) {
               rerun.scenario.absorber.tuning = TuningKind::ExplicitStiffness;
               rerun.scenario.absorber.k22_N_m_per_rad = fc.k22_N_m_per_rad;
@@ -292,7 +305,7 @@ class Comparison {
         check_budget(opt, fc.budget, fc.budget_unit);
         fc.damping.push_back(std::move(opt));
         reruns.push_back(std::move(rerun));
-        advance();
+        if (!job || !job->search) advance();  // a search was a step when it ended
       }
     }
     sweep(reruns, &FamilyComparison::damping_rerun);
@@ -302,26 +315,22 @@ class Comparison {
   // The budget sweep: each family re-optimised at the equal mass with its largest coordinate
   // limited to each budget of its kind (the tighter of it and the bounds file's own limit).
   void budget_sweep() {
-    if (r_.options.budget_strokes_m.empty() && r_.options.budget_swings_rad.empty()) return;
+    std::size_t k = 0;  // into budget_jobs_
     for (std::size_t f = 0; f < r_.families.size(); ++f) {
       FamilyComparison& fc = r_.families[f];
-      const std::vector<double>& budgets = fc.budget_unit == "m" ? r_.options.budget_strokes_m : r_.options.budget_swings_rad;
-      for (double b : budgets) {
-        const std::optional<double> limit = tighter(p_.families[f].options.constraints.max_abs_beta_rad, b);
+      for (double b : budgets(f)) {
+        const SearchJob& job = jobs_[budget_jobs_[k++]];
         ComparisonPoint point;
         point.x = b;
         try {
-          const OptimizeSummary os = search(f, family_scenarios_[f], family_models_[f], o_.added_mass_kg, limit);
-          r_.simulations += os.simulations;
-          r_.failed += os.failed;
+          const OptimizeSummary& os = summary(budget_jobs_[k - 1]);
           point = point_from(b, family_models_[f], os.optimum);
           if (point.ok) point.benefit = benefit_over_bare_arm(family_models_[f], os.optimum.metrics);
         } catch (const std::exception& e) {
           point.failure = e.what();
         }
-        check_budget(point, limit, fc.budget_unit);
+        check_budget(point, job.limit, fc.budget_unit);
         fc.budget_sweep.push_back(std::move(point));
-        advance();
       }
     }
   }
@@ -329,28 +338,25 @@ class Comparison {
   // The winner maps (compare_maps.cpp): each cell's search is the budget sweep's on the cell's
   // scenario, so the nominal cell under a budget is that budget's sweep point.
   void winner_maps() {
-    const long before = r_.simulations;
-    r_.winner_maps = detail::winner_maps(r_, [this](std::size_t f, const Scenario& s, double x, double budget, std::optional<double>* limit) {
-      *limit = tighter(p_.families[f].options.constraints.max_abs_beta_rad, budget);
+    std::size_t k = 0;  // into map_jobs_: the cells in the order planned
+    r_.winner_maps = detail::winner_maps(r_, [this, &k](std::size_t f, const Scenario&, double x, double, std::optional<double>* limit) {
+      const std::size_t j = map_jobs_.at(k++);
+      *limit = jobs_[j].limit;
       ComparisonPoint point;
       point.x = x;
       try {
-        Scenario sf = s;
-        sf.absorber = p_.families[f].scenario.absorber;
-        const Model m = build_model(sf);
-        const OptimizeSummary os = search(f, sf, m, o_.added_mass_kg, *limit);
-        r_.simulations += os.simulations;
-        r_.failed += os.failed;
+        const OptimizeSummary& os = summary(j);
+        const Model& m = jobs_[j].used_model();
         point = point_from(x, m, os.optimum);
         if (point.ok) point.benefit = benefit_over_bare_arm(m, os.optimum.metrics);
       } catch (const std::exception& e) {
         point.failure = e.what();
       }
       check_budget(point, *limit, r_.families[f].budget_unit);
-      advance();
       return point;
     });
-    r_.winner_maps.simulations = r_.simulations - before;
+    for (std::size_t j : map_jobs_)
+      if (jobs_[j].summary) r_.winner_maps.simulations += jobs_[j].summary->simulations;
   }
 
   // The optimum at the design impact, recorded with the energy tracked: the built absorber's
@@ -453,14 +459,6 @@ class Comparison {
     r_.bare_arm_amplitude_damping = effective_damping(r, amplitude_damping_options());
   }
 
-  // Family f's search at one added mass on the scenario its model was built from: on this
-  // process's threads, or through the study's executor (a context of its own).
-  OptimizeSummary search(std::size_t f, const Scenario& scenario, const Model& model, double mass_kg, std::optional<double> limit) {
-    OptimizeOptions opt = detail::pinned(p_.families[f], mass_kg, o_, limit);
-    if (o_.executor) opt.executor = o_.executor->open(search_runs(model, opt), detail::search_context(f, mass_kg, limit, scenario));
-    return optimize(model, opt);
-  }
-
   // Every family's built absorber on every case's scenario (or only `family`'s), one batch of
   // runs (detail::SweepRuns) on this process's threads or through the study's executor.
   void sweep(std::vector<SweepCase>& cases, std::vector<ComparisonPoint> FamilyComparison::*out) {
@@ -517,62 +515,15 @@ class Comparison {
   ComparisonResult r_;
   std::vector<Model> family_models_;
   std::vector<Scenario> family_scenarios_;  // each family's model was built from
+  // The study's searches (run_searches()): every one, and which are whose.
+  std::vector<SearchJob> jobs_;
+  std::vector<std::size_t> mass_jobs_;     // per family, per added mass
+  std::vector<std::size_t> damping_jobs_;  // per ratio, per family (SIZE_MAX: the bare arm failed)
+  std::vector<std::size_t> budget_jobs_, map_jobs_;
   int step_ = 0, steps_ = 0;
 };
 
 }  // namespace
-
-bool ComparisonOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (!(added_mass_kg > 0.0) || !std::isfinite(added_mass_kg)) return fail("added_mass_kg must be > 0");
-  for (double p : impact_peaks_m)
-    if (!(p > 0.0) || !std::isfinite(p)) return fail("every impact peak must be > 0 m");
-  for (double f : payload_factors)
-    if (!(f > 0.0) || !std::isfinite(f)) return fail("every payload factor must be > 0");
-  for (double m : added_masses_kg)
-    if (!(m > 0.0) || !std::isfinite(m)) return fail("every added mass must be > 0 kg");
-  if (!(energy_horizon_s > 0.01)) return fail("energy_horizon_s must be > 0.01 s");
-  if (threads < 1) return fail("threads must be >= 1");
-  if (pso_iterations && *pso_iterations < 1) return fail("pso_iterations must be >= 1");
-  auto positive = [](const std::optional<double>& v) { return !v || (*v > 0.0 && std::isfinite(*v)); };
-  if (!positive(max_stroke_m)) return fail("max_stroke_m must be > 0 m");
-  if (!positive(max_swing_rad)) return fail("max_swing_rad must be > 0 rad");
-  for (double z : link_damping_ratios)
-    if (!(z >= 0.0 && z < 1.0)) return fail("every link damping ratio must be in [0, 1)");
-  for (double b : budget_strokes_m)
-    if (!(b > 0.0) || !std::isfinite(b)) return fail("every stroke budget must be > 0 m");
-  for (double b : budget_swings_rad)
-    if (!(b > 0.0) || !std::isfinite(b)) return fail("every swing budget must be > 0 rad");
-  if (const std::string e = detail::winner_map_options_error(*this); !e.empty()) return fail(e);
-  return true;
-}
-
-const std::vector<double>& default_link_damping_ratios() {
-  static const std::vector<double> z{0.0, 0.002, 0.005, 0.01};
-  return z;
-}
-const std::vector<double>& default_budget_strokes_m() {
-  static const std::vector<double> b{0.01, 0.02, 0.05, 0.10, 0.25};
-  return b;
-}
-const std::vector<double>& default_budget_swings_rad() {
-  static const std::vector<double> b{M_PI / 4.0, M_PI / 2.0, M_PI, 2.0 * M_PI};
-  return b;
-}
-
-ComparisonProblem read_comparison_problem(const std::vector<std::string>& files) {
-  ComparisonProblem p;
-  for (const std::string& f : files) p.families.push_back(read_bounds_file(f));
-  return p;
-}
-
-ComparisonProblem read_comparison_problem(const std::string& rod_file, const std::string& tmd_file,
-                                          const std::string& nes_file) {
-  return read_comparison_problem(std::vector<std::string>{rod_file, tmd_file, nes_file});
-}
 
 ComparisonResult compare_families(const ComparisonProblem& problem, const ComparisonOptions& options) {
   std::string error;

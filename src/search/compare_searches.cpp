@@ -1,0 +1,135 @@
+// absorber-compare's searches side by side on threads, or one after another through the study's
+// run-wide executor (compare_searches.hpp).
+#include "search/compare_searches.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "absorber/analysis/calibration.hpp"
+#include "absorber/search/executor.hpp"
+#include "absorber/search/shared_executor.hpp"
+#include "search/compare_runs.hpp"
+
+namespace absorber::detail {
+
+namespace {
+
+// A search's batches on this process's threads, as many as the study can spare when the batch
+// comes: the threads over the searches still running (one each while the queue is full, all of
+// them for the last search). LocalRunner gives the same numbers on any thread count.
+class SharingExecutor : public RunExecutor {
+ public:
+  SharingExecutor(const Model& model, const OptimizeOptions& options, const std::atomic<int>& running, int threads)
+      : options_(options), running_(running), threads_(threads) {
+    options_.executor.reset();
+    models_ = search_models(model, options_);
+    runners_.resize(static_cast<std::size_t>(threads_) + 1);
+  }
+  std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override {
+    const int t = std::clamp(threads_ / std::max(1, running_.load()), 1, threads_);
+    auto& slot = runners_[static_cast<std::size_t>(t)];
+    if (!slot) {
+      slot = std::make_unique<Runner>();
+      slot->options = options_;
+      slot->options.threads = t;
+      slot->runner.emplace(models_, slot->options);
+    }
+    std::vector<DesignEvaluation> out;
+    slot->runner->run(requests, 0, 1, out);
+    return out;
+  }
+
+ private:
+  struct Runner {
+    OptimizeOptions options;
+    std::optional<LocalRunner> runner;  // refers to options and the executor's models
+  };
+  OptimizeOptions options_;
+  SearchModels models_;
+  const std::atomic<int>& running_;
+  int threads_ = 1;
+  std::vector<std::unique_ptr<Runner>> runners_;  // by thread count
+};
+
+// Job k: its model (built here when the study has none), then its search, whatever throws kept.
+void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, SearchJob& job, const std::atomic<int>* running) {
+  try {
+    if (!job.model) job.built.emplace(build_model(job.scenario));
+    if (!job.search) return;
+    const Model& model = job.used_model();
+    OptimizeOptions opt = pinned(problem.families[job.family], job.mass_kg, o, job.limit);
+    if (o.executor) {
+      opt.executor = o.executor->open(search_runs(model, opt), search_context(job.family, job.mass_kg, job.limit, job.scenario));
+    } else if (running) {
+      // Side by side: the search's own runs (the reference designs) on one thread, its batches on
+      // the threads it may take. A robust search keeps one thread (its evaluator runs some of its
+      // designs outside an executor).
+      opt.threads = 1;
+      if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *running, o.threads);
+    }
+    job.summary = optimize(model, opt);
+  } catch (...) {
+    job.error = std::current_exception();
+  }
+}
+
+}  // namespace
+
+void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, std::vector<SearchJob>& jobs,
+                  const std::function<void(std::size_t)>& done) {
+  const int threads = std::min<int>(o.threads, static_cast<int>(jobs.size()));
+  if (o.executor || threads <= 1) {  // one context at a time (the executor's rule), or one thread
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      run_job(problem, o, jobs[k], nullptr);
+      done(k);
+    }
+    return;
+  }
+  std::mutex m;
+  std::condition_variable ended;
+  std::deque<std::size_t> finished;
+  std::size_t next = 0;
+  std::atomic<int> running{0};
+  const auto worker = [&] {
+    for (;;) {
+      std::size_t k;
+      {
+        const std::lock_guard<std::mutex> lock(m);
+        if (next == jobs.size()) return;
+        k = next++;
+        ++running;
+      }
+      run_job(problem, o, jobs[k], &running);
+      const std::lock_guard<std::mutex> lock(m);
+      --running;
+      finished.push_back(k);
+      ended.notify_one();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  std::exception_ptr failed;  // of done(): the workers are joined first
+  for (std::size_t reported = 0; reported < jobs.size(); ++reported) {
+    std::size_t k;
+    {
+      std::unique_lock<std::mutex> lock(m);
+      ended.wait(lock, [&] { return !finished.empty(); });
+      k = finished.front();
+      finished.pop_front();
+    }
+    try {
+      if (!failed) done(k);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  if (failed) std::rethrow_exception(failed);
+}
+
+}  // namespace absorber::detail
