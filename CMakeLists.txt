@@ -107,6 +107,7 @@ add_library(absorber
   src/search/algorithms/de_algorithm.cpp
   src/search/algorithms/mopso_algorithm.cpp
   src/search/compare.cpp
+  src/search/compare_lockstep.cpp
   src/search/compare_maps.cpp
   src/search/compare_options.cpp
   src/search/compare_points.cpp

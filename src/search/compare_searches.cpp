@@ -13,7 +13,9 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/search/executor.hpp"
 #include "absorber/search/shared_executor.hpp"
+#include "search/compare_lockstep.hpp"
 #include "search/compare_runs.hpp"
+#include "dynamics/ensemble/ensemble.hpp"
 
 namespace absorber::detail {
 
@@ -56,8 +58,16 @@ class SharingExecutor : public RunExecutor {
   std::vector<std::unique_ptr<Runner>> runners_;  // by thread count
 };
 
-// Job k: its model (built here when the study has none), then its search, whatever throws kept.
-void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, SearchJob& job, const std::atomic<int>* running) {
+// How a job's search runs beside the others: nothing given, alone with the study's threads (or
+// through its run-wide executor).
+struct Beside {
+  const std::atomic<int>* running = nullptr;  // side by side: the searches still running
+  LockstepBatches* lockstep = nullptr;        // in lockstep, in this group
+  std::size_t group = 0;
+};
+
+// A job: its model (built here when the study has none), then its search, whatever throws kept.
+void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, SearchJob& job, const Beside& beside) {
   try {
     if (!job.model) job.built.emplace(build_model(job.scenario));
     if (!job.search) return;
@@ -65,12 +75,12 @@ void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, Searc
     OptimizeOptions opt = pinned(problem.families[job.family], job.mass_kg, o, job.limit);
     if (o.executor) {
       opt.executor = o.executor->open(search_runs(model, opt), search_context(job.family, job.mass_kg, job.limit, job.scenario));
-    } else if (running) {
-      // Side by side: the search's own runs (the reference designs) on one thread, its batches on
-      // the threads it may take. A robust search keeps one thread (its evaluator runs some of its
-      // designs outside an executor).
+    } else if (beside.lockstep || beside.running) {
+      // The search's own runs (the reference designs) on its thread, its batches where they go.
+      // A robust search side by side keeps one thread (its evaluator runs some designs itself).
       opt.threads = 1;
-      if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *running, o.threads);
+      if (beside.lockstep) opt.executor = beside.lockstep->executor(model, opt, beside.group);
+      else if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *beside.running, o.threads);
     }
     job.summary = optimize(model, opt);
   } catch (...) {
@@ -78,14 +88,37 @@ void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, Searc
   }
 }
 
+// Lockstep needs the ensemble's lanes and a search whose every run goes through its executor.
+bool lockstep_fits(const ComparisonProblem& problem, const std::vector<SearchJob>& jobs) {
+  for (const OptimizeProblem& f : problem.families)
+    if (f.options.uncertainty.active()) return false;
+  for (const SearchJob& j : jobs)
+    if (!is_ensemble(j.scenario.simulation.integrator)) return false;
+  return true;
+}
+
+// The lockstep groups: one per family and limit (one evaluation: constraints, objective, stop).
+std::vector<std::size_t> lockstep_groups(const std::vector<SearchJob>& jobs) {
+  std::vector<std::pair<std::size_t, std::optional<double>>> keys;
+  std::vector<std::size_t> group;
+  for (const SearchJob& j : jobs) {
+    const std::pair<std::size_t, std::optional<double>> key{j.family, j.limit};
+    const auto at = std::find(keys.begin(), keys.end(), key);
+    group.push_back(static_cast<std::size_t>(at - keys.begin()));
+    if (at == keys.end()) keys.push_back(key);
+  }
+  return group;
+}
+
 }  // namespace
 
 void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, std::vector<SearchJob>& jobs,
                   const std::function<void(std::size_t)>& done) {
+  const bool lockstep = !o.executor && lockstep_fits(problem, jobs);
   const int threads = std::min<int>(o.threads, static_cast<int>(jobs.size()));
-  if (o.executor || threads <= 1) {  // one context at a time (the executor's rule), or one thread
+  if (o.executor || (!lockstep && threads <= 1)) {  // one context at a time (the executor's rule), or one thread
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-      run_job(problem, o, jobs[k], nullptr);
+      run_job(problem, o, jobs[k], Beside{});
       done(k);
     }
     return;
@@ -93,27 +126,41 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
   std::mutex m;
   std::condition_variable ended;
   std::deque<std::size_t> finished;
-  std::size_t next = 0;
-  std::atomic<int> running{0};
-  const auto worker = [&] {
-    for (;;) {
-      std::size_t k;
-      {
-        const std::lock_guard<std::mutex> lock(m);
-        if (next == jobs.size()) return;
-        k = next++;
-        ++running;
-      }
-      run_job(problem, o, jobs[k], &running);
-      const std::lock_guard<std::mutex> lock(m);
-      --running;
-      finished.push_back(k);
-      ended.notify_one();
-    }
+  const auto finish = [&](std::size_t k) {
+    const std::lock_guard<std::mutex> lock(m);
+    finished.push_back(k);
+    ended.notify_one();
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  std::exception_ptr failed;  // of done(): the workers are joined first
+  LockstepBatches batches(jobs.size(), o.threads);
+  std::size_t next = 0;
+  std::atomic<int> running{0};
+  if (lockstep) {  // a thread per search, idle but while its own runs go
+    const std::vector<std::size_t> group = lockstep_groups(jobs);
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      pool.emplace_back([&, k] {
+        run_job(problem, o, jobs[k], Beside{nullptr, &batches, group[k]});
+        batches.leave();
+        finish(k);
+      });
+  } else {  // side by side: `threads` workers, a search each at a time
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (;;) {
+          std::size_t k;
+          {
+            const std::lock_guard<std::mutex> lock(m);
+            if (next == jobs.size()) return;
+            k = next++;
+            ++running;
+          }
+          run_job(problem, o, jobs[k], Beside{&running, nullptr, 0});
+          --running;
+          finish(k);
+        }
+      });
+  }
+  std::exception_ptr failed;  // of done(): the threads are joined first
   for (std::size_t reported = 0; reported < jobs.size(); ++reported) {
     std::size_t k;
     {

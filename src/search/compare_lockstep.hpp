@@ -1,0 +1,42 @@
+#pragma once
+// absorber-compare's searches in lockstep (compare_searches.hpp): each search on a thread of its
+// own sends its batch and waits; when every search still running has sent one (or ended), the
+// round runs, the batches of searches with one evaluation (the same family and limit) and run mode
+// together as one ensemble batch on the study's threads, so a register's lanes are filled from
+// many searches' designs (a polish step's single design beside the other searches'). A design's
+// run does not depend on its lane-mates, the order or the thread count (the ensemble's invariant),
+// so every search gets what it would get alone. Internal to the search layer.
+#include <condition_variable>
+#include <cstddef>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "absorber/search/executor.hpp"
+
+namespace absorber::detail {
+
+class LockstepBatches {
+ public:
+  // `searches`: how many will run (each ends with leave()); `threads`: the rounds' threads.
+  LockstepBatches(std::size_t searches, int threads) : live_(searches), threads_(threads) {}
+  // The executor of one search on `model` with `options` (both kept); `group`: equal for searches
+  // whose runs share one evaluation (the same family, limit and therefore constraints).
+  std::shared_ptr<RunExecutor> executor(const Model& model, const OptimizeOptions& options, std::size_t group);
+  // A search has ended (or will send no batch): the rounds no longer wait for it.
+  void leave();
+
+  struct Pending;  // a search's batch in a round (compare_lockstep.cpp)
+  void submit(Pending& batch);  // returns when the round has run it
+
+ private:
+  void run_round(std::unique_lock<std::mutex>& lock);
+  void evaluate(const std::vector<Pending*>& round) const;
+  std::mutex m_;
+  std::condition_variable ran_;
+  std::size_t live_;
+  std::vector<Pending*> waiting_;
+  int threads_;
+};
+
+}  // namespace absorber::detail
