@@ -1,12 +1,13 @@
 #pragma once
 // absorber-compare's searches (a family at an added mass, a damping ratio, a budget, a map cell)
 // are independent of each other: the study plans them all, runs them here, then reads their
-// optima in its own order. On threads they run side by side, each search's batches on one thread
-// (a PSO batch of 20 designs fills one thread's register lanes better than two threads' share),
-// and a search left alone takes the idle threads for its batches. A search's numbers do not depend
-// on the threads its batches ran on, so the results are those of the searches one after another.
-// Under the study's run-wide executor (mpirun) they run one after another, each its own context.
-// Internal to the search layer: compare.cpp calls it.
+// optima in its own order. On the ensemble integrator they run in lockstep (compare_lockstep.hpp:
+// a round's batches of one family and limit share the registers' lanes, so a 20-design PSO batch
+// or a polish step's single design no longer leaves most lanes idle). Otherwise side by side, a
+// search per thread (the last one's batches on the idle threads too). A search's numbers do not
+// depend on where its batches ran, so the results are those of the searches one after another.
+// Under the study's run-wide executor (mpirun: one context open at a time) they do run one after
+// another, each its own context. Internal to the search layer: compare.cpp calls it.
 #include <cstddef>
 #include <exception>
 #include <functional>
