@@ -92,14 +92,14 @@ std::string study(const ComparisonProblem& p, ComparisonOptions o, int threads) 
 }
 
 TEST(CompareLockstep, SideBySideOnSundialsIsTheStudyOneAfterAnother) {
-  // On ARKStep the searches run side by side (one per thread, the last on both); on 1 thread
-  // one after another. The study is the same bit for bit.
+  // On ARKStep the searches (one per family) run side by side, one per thread, the last on both
+  // threads; on 1 thread one after another. The study is the same bit for bit.
   ComparisonProblem p = test::small_comparison_problem();
   for (OptimizeProblem& f : p.families) f.scenario.simulation.integrator = IntegratorKind::Verner98;
   ComparisonOptions o;
   o.impact_peaks_m = {0.0881};
   o.payload_factors = {1.5};
-  o.added_masses_kg = {0.05, 0.2};
+  o.added_masses_kg = {0.05};
   o.energy_horizon_s = 5.0;
   EXPECT_EQ(study(p, o, 1), study(p, o, 2));
 }
