@@ -1,0 +1,182 @@
+// absorber-compare's searches side by side on threads, or one after another through the study's
+// run-wide executor (compare_searches.hpp).
+#include "search/compare_searches.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "absorber/analysis/calibration.hpp"
+#include "absorber/search/executor.hpp"
+#include "absorber/search/shared_executor.hpp"
+#include "search/compare_lockstep.hpp"
+#include "search/compare_runs.hpp"
+#include "dynamics/ensemble/ensemble.hpp"
+
+namespace absorber::detail {
+
+namespace {
+
+// A search's batches on this process's threads, as many as the study can spare when the batch
+// comes: the threads over the searches still running (one each while the queue is full, all of
+// them for the last search). LocalRunner gives the same numbers on any thread count.
+class SharingExecutor : public RunExecutor {
+ public:
+  SharingExecutor(const Model& model, const OptimizeOptions& options, const std::atomic<int>& running, int threads)
+      : options_(options), running_(running), threads_(threads) {
+    options_.executor.reset();
+    models_ = search_models(model, options_);
+    runners_.resize(static_cast<std::size_t>(threads_) + 1);
+  }
+  std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override {
+    const int t = std::clamp(threads_ / std::max(1, running_.load()), 1, threads_);
+    auto& slot = runners_[static_cast<std::size_t>(t)];
+    if (!slot) {
+      slot = std::make_unique<Runner>();
+      slot->options = options_;
+      slot->options.threads = t;
+      slot->runner.emplace(models_, slot->options);
+    }
+    std::vector<DesignEvaluation> out;
+    slot->runner->run(requests, 0, 1, out);
+    return out;
+  }
+
+ private:
+  struct Runner {
+    OptimizeOptions options;
+    std::optional<LocalRunner> runner;  // refers to options and the executor's models
+  };
+  OptimizeOptions options_;
+  SearchModels models_;
+  const std::atomic<int>& running_;
+  int threads_ = 1;
+  std::vector<std::unique_ptr<Runner>> runners_;  // by thread count
+};
+
+// How a job's search runs beside the others: nothing given, alone with the study's threads (or
+// through its run-wide executor).
+struct Beside {
+  const std::atomic<int>* running = nullptr;  // side by side: the searches still running
+  LockstepBatches* lockstep = nullptr;        // in lockstep, in this group
+  std::size_t group = 0;
+};
+
+// A job: its model (built here when the study has none), then its search, whatever throws kept.
+void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, SearchJob& job, const Beside& beside) {
+  try {
+    if (!job.model) job.built.emplace(build_model(job.scenario));
+    if (!job.search) return;
+    const Model& model = job.used_model();
+    OptimizeOptions opt = pinned(problem.families[job.family], job.mass_kg, o, job.limit);
+    if (o.executor) {
+      opt.executor = o.executor->open(search_runs(model, opt), search_context(job.family, job.mass_kg, job.limit, job.scenario));
+    } else if (beside.lockstep || beside.running) {
+      // The search's own runs (the reference designs) on its thread, its batches where they go.
+      // A robust search side by side keeps one thread (its evaluator runs some designs itself).
+      opt.threads = 1;
+      if (beside.lockstep) opt.executor = beside.lockstep->executor(model, opt, beside.group);
+      else if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *beside.running, o.threads);
+    }
+    job.summary = optimize(model, opt);
+  } catch (...) {
+    job.error = std::current_exception();
+  }
+}
+
+// Lockstep needs the ensemble's lanes and a search whose every run goes through its executor.
+bool lockstep_fits(const ComparisonProblem& problem, const std::vector<SearchJob>& jobs) {
+  for (const OptimizeProblem& f : problem.families)
+    if (f.options.uncertainty.active()) return false;
+  for (const SearchJob& j : jobs)
+    if (!is_ensemble(j.scenario.simulation.integrator)) return false;
+  return true;
+}
+
+// The lockstep groups: one per family and limit (one evaluation: constraints, objective, stop).
+std::vector<std::size_t> lockstep_groups(const std::vector<SearchJob>& jobs) {
+  std::vector<std::pair<std::size_t, std::optional<double>>> keys;
+  std::vector<std::size_t> group;
+  for (const SearchJob& j : jobs) {
+    const std::pair<std::size_t, std::optional<double>> key{j.family, j.limit};
+    const auto at = std::find(keys.begin(), keys.end(), key);
+    group.push_back(static_cast<std::size_t>(at - keys.begin()));
+    if (at == keys.end()) keys.push_back(key);
+  }
+  return group;
+}
+
+}  // namespace
+
+void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, std::vector<SearchJob>& jobs,
+                  const std::function<void(std::size_t)>& done) {
+  const bool lockstep = !o.executor && lockstep_fits(problem, jobs);
+  const int threads = std::min<int>(o.threads, static_cast<int>(jobs.size()));
+  if (o.executor || (!lockstep && threads <= 1)) {  // one context at a time (the executor's rule), or one thread
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      run_job(problem, o, jobs[k], Beside{});
+      done(k);
+    }
+    return;
+  }
+  std::mutex m;
+  std::condition_variable ended;
+  std::deque<std::size_t> finished;
+  const auto finish = [&](std::size_t k) {
+    const std::lock_guard<std::mutex> lock(m);
+    finished.push_back(k);
+    ended.notify_one();
+  };
+  std::vector<std::thread> pool;
+  LockstepBatches batches(jobs.size(), o.threads);
+  std::size_t next = 0;
+  std::atomic<int> running{0};
+  if (lockstep) {  // a thread per search, idle but while its own runs go
+    const std::vector<std::size_t> group = lockstep_groups(jobs);
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      pool.emplace_back([&, k] {
+        run_job(problem, o, jobs[k], Beside{nullptr, &batches, group[k]});
+        batches.leave();
+        finish(k);
+      });
+  } else {  // side by side: `threads` workers, a search each at a time
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (;;) {
+          std::size_t k;
+          {
+            const std::lock_guard<std::mutex> lock(m);
+            if (next == jobs.size()) return;
+            k = next++;
+            ++running;
+          }
+          run_job(problem, o, jobs[k], Beside{&running, nullptr, 0});
+          --running;
+          finish(k);
+        }
+      });
+  }
+  std::exception_ptr failed;  // of done(): the threads are joined first
+  for (std::size_t reported = 0; reported < jobs.size(); ++reported) {
+    std::size_t k;
+    {
+      std::unique_lock<std::mutex> lock(m);
+      ended.wait(lock, [&] { return !finished.empty(); });
+      k = finished.front();
+      finished.pop_front();
+    }
+    try {
+      if (!failed) done(k);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  if (failed) std::rethrow_exception(failed);
+}
+
+}  // namespace absorber::detail
