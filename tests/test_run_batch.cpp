@@ -1,4 +1,5 @@
-// Independent single runs as one batch (dynamics/run_batch.hpp) and many calibrations in lock
+// Independent single runs as one batch (dynamics/run_batch.hpp), the search's batches of
+// evaluations over it (search/ensemble_batch.hpp), and many calibrations in lock
 // step (analysis/model_batch.hpp): each result is the run alone, bit for bit (the ensemble's
 // invariant: a lane's numbers do not depend on its lane-mates, the width or the thread count),
 // whatever the mix of models and state sizes; and a calibrated model's uncontrolled reference is
@@ -8,11 +9,15 @@
 
 #include <bit>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
 #include "analysis/model_batch.hpp"
+#include "absorber/search/objective.hpp"
 #include "dynamics/run_batch.hpp"
+#include "search/ensemble_batch.hpp"
 
 namespace absorber {
 namespace {
@@ -26,6 +31,7 @@ Scenario short_scenario(const std::string& model, int modes, bool calibrated) {
   s.modes = modes;
   s.simulation.t_end_s = 16.0;
   s.metrics.residual_window_s = 5.0;
+  s.simulation.integrator = IntegratorKind::EnsembleVerner98;  // the lanes (the tests that want SUNDIALS say so)
   if (!calibrated) {
     s.impact.target_peak_m.reset();
     s.impact.speed_m_s = 120.0;
@@ -46,28 +52,167 @@ void expect_same(const SimulationResult& a, const SimulationResult& b, std::size
     ASSERT_EQ(bits(a.response.endpoint_deflection_m[k]), bits(b.response.endpoint_deflection_m[k])) << "run " << i << " sample " << k;
 }
 
+// The batch's runs with the references simulate() gives each alone (a fresh workspace per
+// SUNDIALS run's model, as a lone caller would have).
+std::vector<SimulationResult> alone(const std::vector<detail::RunSpec>& runs) {
+  std::vector<SimulationResult> out;
+  for (const auto& r : runs) {
+    Workspace ws(*r.model);
+    out.push_back(simulate(*r.model, ws, r.design, r.options));
+  }
+  return out;
+}
+
 TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
-  // Three state sizes (1 and 2 modes of the exact model with and without absorber, the paper
-  // model), recorded and not, in one batch.
+  // Three state sizes on the ensemble (1 and 2 modes of the exact model, the paper model) and a
+  // SUNDIALS model, recorded and not, in one batch. Per thread the paper model's ten runs go on
+  // W = 8 registers, the 1-mode runs on W = 4, the one 2-mode run on W = 1 (ensemble_width_for):
+  // every width and both integrators in one batch. The reference: simulate() of each run alone
+  // (the ensemble's invariant: a lane's numbers do not depend on its lane-mates or the width; a
+  // SUNDIALS run is simulate() itself, with the same integrator).
   const Model m1 = Model::uncalibrated(short_scenario("exact", 1, false));
   const Model m2 = Model::uncalibrated(short_scenario("exact", 2, false));
   const Model mp = Model::uncalibrated(short_scenario("paper", 1, false));
+  Scenario sv = short_scenario("exact", 1, false);
+  sv.simulation.integrator = IntegratorKind::Verner98;
+  const Model ms = Model::uncalibrated(sv);
   SimulateOptions rec;
   rec.record = true;
   const AbsorberDesign d = m1.scenario().absorber.design;
   AbsorberDesign d2 = d;
   d2.m3_kg = 0.2;
   d2.r_m = 0.7;
-  const std::vector<detail::RunSpec> runs{{&m1, d, {}},          {&m2, std::nullopt, {}}, {&mp, d2, rec}, {&m1, std::nullopt, rec},
-                                          {&m2, d2, {}},         {&m1, d2, {}},           {&mp, d, {}},   {&m1, d, rec},
-                                          {&m2, d, rec},         {&mp, std::nullopt, {}}};
-  Workspace ws(m1);
-  std::vector<SimulationResult> alone;
-  for (const auto& r : runs) alone.push_back(simulate(*r.model, ws, r.design, r.options));
+  std::vector<detail::RunSpec> runs{{&m1, d, {}}, {&m2, d2, rec}, {&mp, d2, rec}, {&m1, std::nullopt, rec}, {&ms, d, {}},
+                                    {&m1, d2, {}}, {&ms, std::nullopt, rec}};
+  for (int k = 0; k < 10; ++k) {
+    AbsorberDesign dk = d;
+    dk.c2_N_m_s_per_rad *= 1.0 + 0.3 * k;
+    dk.r_m = 0.3 + 0.05 * k;
+    runs.push_back({&mp, dk, k % 3 == 0 ? rec : SimulateOptions{}});
+  }
+  const std::vector<SimulationResult> ref = alone(runs);
   for (int threads : {1, 2}) {
     const std::vector<SimulationResult> batch = detail::simulate_runs(runs, threads);
     ASSERT_EQ(batch.size(), runs.size());
-    for (std::size_t i = 0; i < runs.size(); ++i) expect_same(batch[i], alone[i], i);
+    for (std::size_t i = 0; i < runs.size(); ++i) expect_same(batch[i], ref[i], i);
+  }
+  EXPECT_TRUE(ref[4].ok && ref[6].ok);  // the SUNDIALS runs ran (not two equal failures)
+  // The registers' counts summed over the batch: each ensemble run's steps are attempted on some
+  // lane, so the lane attempts are at least their sum (rejected attempts add to it), and a register
+  // never has more runs than lanes.
+  std::vector<SimulationResult> got(runs.size());
+  detail::BatchItems items;
+  items.count = static_cast<long>(runs.size());
+  items.shape = [&](long i) { return detail::shape_of(*runs[i].model, runs[i].design, runs[i].options); };
+  items.spec = [&](long i) { return std::optional<detail::RunSpec>(runs[i]); };
+  items.done = [&](long i, SimulationResult&& r) { got[i] = std::move(r); };
+  items.failed = [](long i, std::exception_ptr) { ADD_FAILURE() << "run " << i; };
+  detail::EnsembleStats st;
+  detail::run_batch(items, 1, nullptr, &st);
+  long steps = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].model != &ms) steps += ref[i].steps;
+  EXPECT_GE(st.lane_attempts, steps);
+  EXPECT_LE(st.lane_attempts, st.width * st.iterations);
+  EXPECT_EQ(st.width, std::min(8, detail::ensemble_width()));  // the paper model's register
+}
+
+TEST(RunBatch, AnItemThatThrowsIsThatItemsErrorAndTheOthersRunAlone) {
+  // Items 0 (the first of its shape, so the next one fixes the shape's state size) and 3 throw in
+  // their setup, item 5 (a SUNDIALS run) too, item 6 in done(); item 2 has nothing to run. Every
+  // other item's result is simulate() of its run alone, bit for bit (the reference, as above).
+  const Model m1 = Model::uncalibrated(short_scenario("exact", 1, false));
+  const Model mp = Model::uncalibrated(short_scenario("paper", 1, false));
+  Scenario sv = short_scenario("paper", 1, false);
+  sv.simulation.integrator = IntegratorKind::Verner98;
+  const Model ms = Model::uncalibrated(sv);
+  const AbsorberDesign d = m1.scenario().absorber.design;
+  AbsorberDesign d2 = d;
+  d2.r_m = 0.7;
+  const std::vector<detail::RunSpec> runs{{&m1, d, {}},  {&m1, d2, {}}, {&mp, d, {}}, {&mp, d2, {}}, {&mp, d, {}},
+                                          {&ms, d, {}},  {&m1, std::nullopt, {}}, {&ms, d2, {}}, {&m1, d, {}}};
+  const std::vector<SimulationResult> ref = alone(runs);
+  const auto throws_in_setup = [](long i) { return i == 0 || i == 3 || i == 5; };
+  for (int threads : {1, 2}) {
+    std::vector<SimulationResult> got(runs.size());
+    std::vector<std::string> error(runs.size());
+    std::vector<int> calls(runs.size(), 0);
+    detail::BatchItems items;
+    items.count = static_cast<long>(runs.size());
+    items.shape = [&](long i) { return detail::shape_of(*runs[i].model, runs[i].design, runs[i].options); };
+    items.spec = [&](long i) -> std::optional<detail::RunSpec> {
+      ++calls[i];
+      if (throws_in_setup(i)) throw std::runtime_error("setup " + std::to_string(i));
+      if (i == 2) return std::nullopt;
+      return runs[i];
+    };
+    items.done = [&](long i, SimulationResult&& r) {
+      if (i == 6) throw std::runtime_error("done 6");
+      got[i] = std::move(r);
+    };
+    items.failed = [&](long i, std::exception_ptr e) {
+      try {
+        std::rethrow_exception(e);
+      } catch (const std::exception& x) {
+        error[i] = x.what();
+      }
+    };
+    detail::run_batch(items, threads);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      EXPECT_EQ(calls[i], 1) << "item " << i << ": spec() once";
+      if (throws_in_setup(static_cast<long>(i))) {
+        EXPECT_EQ(error[i], "setup " + std::to_string(i));
+      } else if (i == 6) {
+        EXPECT_EQ(error[i], "done 6");
+      } else if (i == 2) {
+        EXPECT_TRUE(error[i].empty());
+        EXPECT_EQ(got[i].steps, 0);  // never run
+      } else {
+        EXPECT_TRUE(error[i].empty()) << error[i];
+        expect_same(got[i], ref[i], i);
+      }
+    }
+  }
+}
+
+TEST(EvaluateRequests, EveryDesignIsEvaluateDesignAlone) {
+  // The search's batches (detail::evaluate_requests) over models on both integrators, with
+  // cutoffs (early stops) and a design the rod family rejects: each evaluation is
+  // evaluate_design() of that request alone (the reference; the lanes' invariant as above).
+  const Model me = Model::uncalibrated(short_scenario("exact", 1, false));
+  Scenario sv = short_scenario("paper", 1, false);
+  sv.simulation.integrator = IntegratorKind::Verner98;
+  const Model ms = Model::uncalibrated(sv);
+  std::vector<AbsorberDesign> designs;
+  for (int k = 0; k < 6; ++k) {
+    AbsorberDesign dk = me.scenario().absorber.design;
+    dk.c2_N_m_s_per_rad *= 1.0 + 0.5 * k;
+    dk.r_m = 0.35 + 0.1 * k;
+    designs.push_back(dk);
+  }
+  designs[4].r_m = 50.0;  // off the link
+  std::vector<detail::EnsembleRequest> req;
+  for (std::size_t k = 0; k < designs.size(); ++k)
+    for (const Model* m : {&me, &ms}) req.push_back({m, &designs[k], k % 2 ? 0.5 : HUGE_VAL});
+  const EvaluationOptions options;
+  for (int threads : {1, 2}) {
+    std::vector<Workspace> ws;
+    for (int t = 0; t < threads; ++t) ws.emplace_back(me);
+    std::vector<DesignEvaluation> got;
+    detail::evaluate_requests(req, options, ws, got);
+    ASSERT_EQ(got.size(), req.size());
+    for (std::size_t i = 0; i < req.size(); ++i) {
+      Workspace lone(*req[i].model);
+      const DesignEvaluation ref = evaluate_design(*req[i].model, lone, *req[i].design, req[i].cutoff, options);
+      EXPECT_EQ(got[i].status, ref.status) << i;
+      EXPECT_EQ(got[i].reason, ref.reason) << i;
+      EXPECT_EQ(bits(got[i].objective), bits(ref.objective)) << i;
+      EXPECT_EQ(bits(got[i].metrics.attenuation.time_s), bits(ref.metrics.attenuation.time_s)) << i;
+      EXPECT_EQ(got[i].rhs_evaluations, ref.rhs_evaluations) << i;
+    }
+    EXPECT_EQ(got[8].status, EvaluationStatus::Rejected);
+    EXPECT_EQ(got[9].status, EvaluationStatus::Rejected);
+    EXPECT_EQ(got[2].status, EvaluationStatus::LowerBound);  // a cutoff of 0.5 s stops any design early
   }
 }
 

@@ -4,103 +4,194 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <tuple>
 
-#include "dynamics/ensemble/ensemble.hpp"
 #include "dynamics/kernel_run.hpp"
 
 namespace absorber::detail {
 
 namespace {
 
-// A thread's work: pull runs from one queue (one state size's runs, or one SUNDIALS run) until
-// it is empty.
-struct Task {
-  const std::vector<long>* queue = nullptr;
-  std::atomic<long>* next = nullptr;
-  int width = 0;  // 0: a SUNDIALS run
-};
+using ShapeKey = std::tuple<std::uintptr_t, int, bool>;
+ShapeKey key_of(const RunShape& s) {
+  return {reinterpret_cast<std::uintptr_t>(s.model), s.family ? static_cast<int>(*s.family) : -1, s.track_energy};
+}
 
-}  // namespace
+// f() for item i, where what it throws is the item's failure; a lost allocation is the batch's.
+template <class F>
+void guarded(const BatchItems& items, long i, const F& f) {
+  try {
+    f();
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (...) {
+    items.failed(i, std::current_exception());
+  }
+}
 
-std::vector<SimulationResult> simulate_runs(const std::vector<RunSpec>& runs, int threads, std::vector<std::exception_ptr>* errors) {
-  const long n = static_cast<long>(runs.size());
-  std::vector<SimulationResult> out(runs.size());
-  std::vector<std::exception_ptr> err(runs.size());
-  threads = std::max(1, threads);
-  // The ensemble's runs are set up here, in order (as simulate() would, so a setup that throws is
-  // that run's error); their state sizes group them, the widest (the slowest) first.
-  std::vector<std::unique_ptr<KernelRun>> set_up(runs.size());
-  std::map<int, std::vector<long>, std::greater<int>> groups;
-  std::vector<long> sundials;
-  for (long i = 0; i < n; ++i) {
-    const RunSpec& r = runs[static_cast<std::size_t>(i)];
-    if (!is_ensemble(r.model->scenario().simulation.integrator)) {
-      sundials.push_back(i);
-      continue;
-    }
-    try {
-      set_up[static_cast<std::size_t>(i)] = std::make_unique<KernelRun>(*r.model, r.design, r.options);
-      groups[set_up[static_cast<std::size_t>(i)]->state_size()].push_back(i);
-    } catch (...) {
-      err[static_cast<std::size_t>(i)] = std::current_exception();
-    }
-  }
-  std::vector<std::vector<long>> singles;
-  std::vector<std::atomic<long>> counters(groups.size() + sundials.size());
-  std::vector<Task> tasks;
-  std::size_t c = 0;
-  for (const auto& [size, queue] : groups) {
-    const long share = (static_cast<long>(queue.size()) + threads - 1) / threads;
-    for (long t = 0; t < std::min<long>(threads, static_cast<long>(queue.size())); ++t) tasks.push_back({&queue, &counters[c], ensemble_width_for(share)});
-    ++c;
-  }
-  singles.reserve(sundials.size());
-  for (long i : sundials) {
-    singles.push_back({i});
-    tasks.push_back({&singles.back(), &counters[c++], 0});
-  }
-  std::vector<Workspace> workspaces;
-  if (!sundials.empty())
-    for (int t = 0; t < threads; ++t) workspaces.emplace_back(*runs[static_cast<std::size_t>(sundials.front())].model);
+// Item i's run, set up on the thread that asks: nullptr when there is nothing to run or its setup
+// threw (failed() was told).
+std::unique_ptr<KernelRun> set_up(const BatchItems& items, long i) {
+  std::unique_ptr<KernelRun> run;
+  guarded(items, i, [&] {
+    if (std::optional<RunSpec> r = items.spec(i)) run = std::make_unique<KernelRun>(*r->model, r->design, r->options);
+  });
+  return run;
+}
+
+// body(k, thread) for k in [0, n), one at a time (runs differ in length by orders of magnitude).
+// Nothing may leave an OpenMP region: the first exception is rethrown after the loop.
+template <class Body>
+void parallel_for(long n, int threads, const Body& body) {
+  if (n <= 0) return;
+  if (n == 1) return body(0, 0);
   std::exception_ptr fatal;
-  const long n_tasks = static_cast<long>(tasks.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (long k = 0; k < n_tasks; ++k) {
-    const Task& task = tasks[static_cast<std::size_t>(k)];
+  for (long k = 0; k < n; ++k) {
     try {
-      if (task.width == 0) {
-        for (long j; (j = task.next->fetch_add(1)) < static_cast<long>(task.queue->size());) {
-          const long i = (*task.queue)[static_cast<std::size_t>(j)];
-          const RunSpec& r = runs[static_cast<std::size_t>(i)];
-          try {
-            out[static_cast<std::size_t>(i)] = simulate(*r.model, workspaces[static_cast<std::size_t>(omp_get_thread_num())], r.design, r.options);
-          } catch (const std::bad_alloc&) {
-            throw;
-          } catch (...) {
-            err[static_cast<std::size_t>(i)] = std::current_exception();
-          }
-        }
-        continue;
-      }
-      simulate_ensemble(
-          task.width,
-          [&](long* index, std::unique_ptr<KernelRun>* run) {
-            const long j = task.next->fetch_add(1);
-            if (j >= static_cast<long>(task.queue->size())) return false;
-            *index = (*task.queue)[static_cast<std::size_t>(j)];
-            *run = std::move(set_up[static_cast<std::size_t>(*index)]);
-            return true;
-          },
-          [&](long i, SimulationResult&& res) { out[static_cast<std::size_t>(i)] = std::move(res); });
+      body(k, omp_get_thread_num());
     } catch (...) {
 #pragma omp critical(absorber_run_batch)
       if (!fatal) fatal = std::current_exception();
     }
   }
   if (fatal) std::rethrow_exception(fatal);
+}
+
+// One state size's items, in index order, pulled by every thread its lanes refill.
+struct Group {
+  std::vector<long> queue;
+  std::atomic<long> next{0};
+};
+
+// The ensemble's items by state size, widest first. A shape's state size comes from its first
+// item that sets up, kept as that item's run (ready[i]); those first items are set up in parallel.
+std::map<int, Group, std::greater<int>> group_by_state_size(const BatchItems& items, int threads, std::map<ShapeKey, std::vector<long>>& shapes,
+                                                           std::vector<std::unique_ptr<KernelRun>>& ready) {
+  struct Probe {
+    const std::vector<long>* items;
+    std::size_t tried = 0;
+    int size = 0;
+  };
+  std::vector<Probe> probes;
+  for (const auto& [key, of_shape] : shapes) probes.push_back({&of_shape});
+  for (;;) {
+    std::vector<Probe*> round;
+    for (Probe& p : probes)
+      if (p.size == 0 && p.tried < p.items->size()) round.push_back(&p);
+    if (round.empty()) break;
+    parallel_for(static_cast<long>(round.size()), threads, [&](long k, int) {
+      const long i = (*round[static_cast<std::size_t>(k)]->items)[round[static_cast<std::size_t>(k)]->tried];
+      ready[static_cast<std::size_t>(i)] = set_up(items, i);
+    });
+    for (Probe* p : round) {
+      const long i = (*p->items)[p->tried++];
+      if (ready[static_cast<std::size_t>(i)]) p->size = ready[static_cast<std::size_t>(i)]->state_size();
+    }
+  }
+  std::map<int, Group, std::greater<int>> groups;
+  for (const Probe& p : probes)  // the items before the first that set up are done (nothing to run, or failed)
+    if (p.size) groups[p.size].queue.insert(groups[p.size].queue.end(), p.items->begin() + static_cast<long>(p.tried) - 1, p.items->end());
+  for (auto& [size, g] : groups) std::sort(g.queue.begin(), g.queue.end());
+  return groups;
+}
+
+// One register's work: refill its lanes from a group until the group is empty.
+void run_lanes(const BatchItems& items, Group& g, int state_size, int width, std::vector<std::unique_ptr<KernelRun>>& ready, EnsembleStats* stats) {
+  simulate_ensemble(
+      width,
+      [&](long* index, std::unique_ptr<KernelRun>* run) {
+        for (long j; (j = g.next.fetch_add(1)) < static_cast<long>(g.queue.size());) {
+          const long i = g.queue[static_cast<std::size_t>(j)];
+          std::unique_ptr<KernelRun> r = ready[static_cast<std::size_t>(i)] ? std::move(ready[static_cast<std::size_t>(i)]) : set_up(items, i);
+          if (!r) continue;
+          if (r->state_size() != state_size) {  // a RunShape that does not fix the state size: the caller's bug, this item's failure
+            guarded(items, i, [] { throw std::logic_error("run_batch: a run's state size differs from its shape's"); });
+            continue;
+          }
+          *index = i;
+          *run = std::move(r);
+          return true;
+        }
+        return false;
+      },
+      [&](long i, SimulationResult&& res) { guarded(items, i, [&] { items.done(i, std::move(res)); }); }, stats);
+}
+
+}  // namespace
+
+void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* workspaces, EnsembleStats* stats) {
+  threads = std::max(1, threads);
+  std::map<ShapeKey, std::vector<long>> shapes;
+  std::vector<long> sundials;
+  const Model* sundials_model = nullptr;
+  for (long i = 0; i < items.count; ++i) {
+    const RunShape s = items.shape(i);
+    if (is_ensemble(s.model->scenario().simulation.integrator)) {
+      shapes[key_of(s)].push_back(i);
+    } else {
+      sundials.push_back(i);
+      sundials_model = s.model;
+    }
+  }
+  std::vector<std::unique_ptr<KernelRun>> ready(static_cast<std::size_t>(items.count));
+  std::map<int, Group, std::greater<int>> groups = group_by_state_size(items, threads, shapes, ready);
+  // A thread's task: a register on one group (as wide as a thread's share of it), or one SUNDIALS run.
+  struct Task {
+    Group* group = nullptr;
+    int state_size = 0, width = 0;
+    long item = -1;
+  };
+  std::vector<Task> tasks;
+  for (auto& [size, g] : groups) {
+    const long n = static_cast<long>(g.queue.size());
+    for (long t = 0; t < std::min<long>(threads, n); ++t) tasks.push_back({&g, size, ensemble_width_for((n + threads - 1) / threads)});
+  }
+  for (long i : sundials) tasks.push_back({nullptr, 0, 0, i});
+  std::vector<Workspace> own;
+  std::vector<Workspace>& ws = workspaces ? *workspaces : own;
+  if (sundials_model)
+    while (ws.size() < static_cast<std::size_t>(threads)) ws.emplace_back(*sundials_model);
+  std::vector<EnsembleStats> task_stats(tasks.size());
+  parallel_for(static_cast<long>(tasks.size()), threads, [&](long k, int thread) {
+    const Task& task = tasks[static_cast<std::size_t>(k)];
+    if (task.group) return run_lanes(items, *task.group, task.state_size, task.width, ready, &task_stats[static_cast<std::size_t>(k)]);
+    guarded(items, task.item, [&] {
+      if (std::optional<RunSpec> r = items.spec(task.item))
+        items.done(task.item, simulate(*r->model, ws[static_cast<std::size_t>(thread)], r->design, r->options));
+    });
+  });
+  if (stats) {
+    *stats = EnsembleStats{};
+    for (const EnsembleStats& s : task_stats) {
+      stats->iterations += s.iterations;
+      stats->lane_attempts += s.lane_attempts;
+      stats->rhs_evaluations += s.rhs_evaluations;
+      stats->width = std::max(stats->width, s.width);
+    }
+  }
+}
+
+std::vector<SimulationResult> simulate_runs(const std::vector<RunSpec>& runs, int threads, std::vector<std::exception_ptr>* errors) {
+  std::vector<SimulationResult> out(runs.size());
+  std::vector<std::exception_ptr> err(runs.size());
+  BatchItems items;
+  items.count = static_cast<long>(runs.size());
+  items.shape = [&](long i) {
+    const RunSpec& r = runs[static_cast<std::size_t>(i)];
+    return shape_of(*r.model, r.design, r.options);
+  };
+  items.spec = [&](long i) { return std::optional<RunSpec>(runs[static_cast<std::size_t>(i)]); };
+  items.done = [&](long i, SimulationResult&& r) { out[static_cast<std::size_t>(i)] = std::move(r); };
+  items.failed = [&](long i, std::exception_ptr e) { err[static_cast<std::size_t>(i)] = std::move(e); };
+  run_batch(items, threads, nullptr);
   if (errors) {
     *errors = std::move(err);
   } else {

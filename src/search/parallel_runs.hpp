@@ -1,7 +1,7 @@
 #pragma once
-// The one parallel loop every batch of runs goes through (the nominal batch evaluator, the robust
-// evaluator, the executor's local runner): each run into its own slot, so the result does not
-// depend on the schedule or the thread count.
+// A parallel loop over independent runs, each into its own slot, so the result does not depend on
+// the schedule or the thread count. Batches of evaluations go through dynamics/run_batch.hpp; this
+// loop serves the robust evaluator's design-by-scenario runs and the placement rule's models.
 #include <omp.h>
 
 #include <exception>

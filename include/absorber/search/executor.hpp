@@ -52,8 +52,8 @@ SearchModels search_models(const Model& nominal, const OptimizeOptions& options)
 // evaluation_options(options, RunMode::Search).
 EvaluationOptions search_evaluation_options(const OptimizeOptions& options);
 
-// Runs requests on this process's threads, one workspace per thread and model. Both the default
-// path and each MPI rank use it.
+// Runs requests on this process's threads (a batch per run mode, search/ensemble_batch.hpp). Both
+// the default path and each MPI rank use it.
 class LocalRunner {
  public:
   LocalRunner(const SearchModels& models, const OptimizeOptions& options);
@@ -64,7 +64,7 @@ class LocalRunner {
   const SearchModels& models_;
   const OptimizeOptions& options_;
   std::array<EvaluationOptions, kRunModes> evaluation_;  // by RunMode
-  std::vector<std::vector<Workspace>> workspaces_;  // [thread][model], made on first use
+  std::vector<Workspace> workspaces_;  // a thread's, for any model (a workspace holds no model data)
 };
 
 // LocalRunner as an executor: every request on this process's threads (the default).
