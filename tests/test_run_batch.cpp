@@ -16,6 +16,7 @@
 #include "absorber/core/error.hpp"
 #include "analysis/model_batch.hpp"
 #include "absorber/search/objective.hpp"
+#include "dynamics/kernel_run.hpp"
 #include "dynamics/run_batch.hpp"
 #include "search/ensemble_batch.hpp"
 
@@ -64,14 +65,15 @@ std::vector<SimulationResult> alone(const std::vector<detail::RunSpec>& runs) {
 }
 
 TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
-  // Three state sizes on the ensemble (1 and 2 modes of the exact model, the paper model) and a
-  // SUNDIALS model, recorded and not, in one batch. Per thread the paper model's ten runs go on
-  // W = 8 registers, the 1-mode runs on W = 4, the one 2-mode run on W = 1 (ensemble_width_for):
-  // every width and both integrators in one batch. The reference: simulate() of each run alone
-  // (the ensemble's invariant: a lane's numbers do not depend on its lane-mates or the width; a
-  // SUNDIALS run is simulate() itself, with the same integrator).
+  // Three state sizes on the ensemble and a SUNDIALS model, recorded and not, in one batch: the
+  // 3-mode runs (state size 8) go on W = 4 registers, the one 2-mode run (6) on W = 1, the 1-mode
+  // and paper runs (4: eleven of them) on W = 8, with 1 and 2 threads (ensemble_width_for of a
+  // thread's share): every width and both integrators in one batch. The reference: simulate() of
+  // each run alone (the ensemble's invariant: a lane's numbers do not depend on its lane-mates or
+  // the width; a SUNDIALS run is simulate() itself, with the same integrator).
   const Model m1 = Model::uncalibrated(short_scenario("exact", 1, false));
   const Model m2 = Model::uncalibrated(short_scenario("exact", 2, false));
+  const Model m3 = Model::uncalibrated(short_scenario("exact", 3, false));
   const Model mp = Model::uncalibrated(short_scenario("paper", 1, false));
   Scenario sv = short_scenario("exact", 1, false);
   sv.simulation.integrator = IntegratorKind::Verner98;
@@ -82,9 +84,15 @@ TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
   AbsorberDesign d2 = d;
   d2.m3_kg = 0.2;
   d2.r_m = 0.7;
-  std::vector<detail::RunSpec> runs{{&m1, d, {}}, {&m2, d2, rec}, {&mp, d2, rec}, {&m1, std::nullopt, rec}, {&ms, d, {}},
-                                    {&m1, d2, {}}, {&ms, std::nullopt, rec}};
-  for (int k = 0; k < 10; ++k) {
+  // The state sizes the widths above assume.
+  EXPECT_EQ(detail::KernelRun(m3, d, {}).state_size(), 8);
+  EXPECT_EQ(detail::KernelRun(m3, std::nullopt, {}).state_size(), 8);
+  EXPECT_EQ(detail::KernelRun(m2, d2, {}).state_size(), 6);
+  EXPECT_EQ(detail::KernelRun(m1, d2, {}).state_size(), 4);
+  EXPECT_EQ(detail::KernelRun(mp, d2, {}).state_size(), 4);
+  std::vector<detail::RunSpec> runs{{&m3, d, {}}, {&m2, d2, rec}, {&mp, d2, rec}, {&m3, std::nullopt, rec}, {&ms, d, {}},
+                                    {&m3, d2, {}}, {&ms, std::nullopt, rec}, {&m1, d2, {}}};
+  for (int k = 0; k < 9; ++k) {
     AbsorberDesign dk = d;
     dk.c2_N_m_s_per_rad *= 1.0 + 0.3 * k;
     dk.r_m = 0.3 + 0.05 * k;
@@ -114,7 +122,7 @@ TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
     if (runs[i].model != &ms) steps += ref[i].steps;
   EXPECT_GE(st.lane_attempts, steps);
   EXPECT_LE(st.lane_attempts, st.width * st.iterations);
-  EXPECT_EQ(st.width, std::min(8, detail::ensemble_width()));  // the paper model's register
+  EXPECT_EQ(st.width, std::min(8, detail::ensemble_width()));  // the state size 4's register
 }
 
 TEST(RunBatch, AnItemThatThrowsIsThatItemsErrorAndTheOthersRunAlone) {
