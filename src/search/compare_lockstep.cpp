@@ -1,6 +1,7 @@
 // absorber-compare's searches in lockstep, their batches run together (compare_lockstep.hpp).
 #include "search/compare_lockstep.hpp"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -105,8 +106,11 @@ void LockstepBatches::evaluate(const std::vector<Pending*>& round) const {
     for (const auto& [p, i] : part) req.push_back({&p->models->at((*p->requests)[i].model), &p->designs[i], (*p->requests)[i].cutoff});
     try {
       std::vector<DesignEvaluation> got;
+      // One thread per workspace (the ensemble's lanes hold no workspace: these are only counted).
+      std::vector<Workspace> workspaces;
+      for (int t = 0; t < std::max(1, threads_); ++t) workspaces.emplace_back(*req.front().model);
       // One evaluation for the group: its searches differ only in the added mass's range.
-      evaluate_on_ensemble(req, evaluation_options(*part.front().first->options, static_cast<RunMode>(key.second)), threads_, got);
+      evaluate_requests(req, evaluation_options(*part.front().first->options, static_cast<RunMode>(key.second)), workspaces, got);
       for (std::size_t j = 0; j < part.size(); ++j) part[j].first->out[part[j].second] = std::move(got[j]);
     } catch (...) {
       for (const auto& [p, i] : part) p->error = std::current_exception();
