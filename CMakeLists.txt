@@ -137,6 +137,19 @@ add_library(absorber
   src/report/web_assets.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
+# Precompiled headers: the JSON library and Eigen, which most files include through the public
+# headers, parsed once per target instead of once per file (bench/README.md, "The build").
+# -DABSORBER_PCH=OFF for a compiler cache that does not take precompiled headers.
+option(ABSORBER_PCH "Precompile the heaviest common headers" ON)
+if(ABSORBER_PCH)
+  target_precompile_headers(absorber PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath> <functional>
+                            <map> <memory> <optional> <sstream> <string> <vector>)
+  # The lanes' files are compiled for another instruction set: a header precompiled without it
+  # does not apply to them (and Eigen refuses -mavx512f without -mfma).
+  set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
+                              src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+                              PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 # The ensemble integrator's lanes: one file per register width, chosen at run time
 # (ensemble_width()); no contraction to FMA anywhere on the kernel's path, so every width and the
 # scalar path do the same operations and a lane's numbers are those of a run alone.
@@ -190,10 +203,15 @@ target_link_libraries(absorber
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 
+# The programs' shared command-line code, compiled once (it was one of the heaviest files of the
+# build, compiled five times).
+add_library(absorber_cli STATIC apps/cli_common.cpp)
+target_link_libraries(absorber_cli PUBLIC absorber_internal CLI11::CLI11)
+target_compile_options(absorber_cli PRIVATE -Wall -Wextra)
 foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
   string(REPLACE "-" "_" src ${app})
-  add_executable(${app} apps/${src}.cpp apps/cli_common.cpp)
-  target_link_libraries(${app} PRIVATE absorber_internal CLI11::CLI11)
+  add_executable(${app} apps/${src}.cpp)
+  target_link_libraries(${app} PRIVATE absorber_cli)
   target_compile_options(${app} PRIVATE -Wall -Wextra)
 endforeach()
 
@@ -252,11 +270,9 @@ install(TARGETS absorber-sim absorber-opt absorber-report absorber-compare absor
 # The bounds files, found by name from any directory (apps/cli_common.cpp, find_bounds_file): beside
 # the installed programs, at the configured prefix, or (a build tree's programs) in the sources.
 install(DIRECTORY bounds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/absorber/bounds FILES_MATCHING PATTERN "*.json")
-foreach(app absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
-  target_compile_definitions(${app} PRIVATE ABSORBER_DATADIR_RELATIVE="${CMAKE_INSTALL_DATADIR}"
-    ABSORBER_INSTALLED_BOUNDS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/absorber/bounds"
-    ABSORBER_SOURCE_BOUNDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bounds")
-endforeach()
+target_compile_definitions(absorber_cli PRIVATE ABSORBER_DATADIR_RELATIVE="${CMAKE_INSTALL_DATADIR}"
+  ABSORBER_INSTALLED_BOUNDS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/absorber/bounds"
+  ABSORBER_SOURCE_BOUNDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bounds")
 install(DIRECTORY include/absorber DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the public headers only
 install(EXPORT absorberTargets NAMESPACE absorber:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/absorber)
 configure_package_config_file(cmake/absorberConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/absorberConfig.cmake

@@ -13,6 +13,15 @@ function(absorber_test name)
     ABSORBER_LANDSCAPE="$<TARGET_FILE:absorber-landscape>"
     ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # One precompiled header for every test (the same flags and definitions), made with the first.
+  if(ABSORBER_PCH)
+    if(TARGET test_quadrature AND NOT name STREQUAL "test_quadrature")
+      target_precompile_headers(${name} REUSE_FROM test_quadrature)
+    else()
+      target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath>
+                                <filesystem> <fstream> <sstream> <string> <vector>)
+    endif()
+  endif()
 endfunction()
 
 absorber_test(test_quadrature)
