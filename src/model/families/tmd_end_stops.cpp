@@ -106,7 +106,7 @@ class TmdEndStops final : public PointFamily {
   void read(detail::ObjectReader& r, AbsorberSettings& a) const override {
     tmd().read(r, a);
     PointAbsorberDesign& p = a.design.point;
-    const auto own = [&](const char* key, const std::function<bool(double)>& ok, const std::string& rule) {
+    const auto own = [&](const char* key, const std::function<bool(double)>& ok, const char* rule) {
       std::optional<double> v;
       r.number(key, v, ok, rule);
       if (v) p.own[key] = *v;
