@@ -33,8 +33,8 @@ Scenario stops_scenario(const std::string& model, double gap_m, double restituti
   s.impact.target_peak_m = 0.0881;
   s.absorber.design.family = end_stops().id();
   s.absorber.design.point.m_kg = 0.05;
-  s.absorber.design.point.own["gap_m"] = gap_m;
-  s.absorber.design.point.own["restitution"] = restitution;
+  s.absorber.design.point.stop_gap_m = gap_m;
+  s.absorber.design.point.stop_restitution = restitution;
   return s;
 }
 
@@ -60,8 +60,8 @@ TEST(TmdEndStops, IsRegisteredWithTheTmdsVariablesAndReadsItsBoundsFile) {
   // Its bounds file: the family, its gap and restitution in the scenario, the TMD's box.
   const OptimizeProblem p = read_bounds_file(std::string(ABSORBER_SOURCE_DIR) + "/" + f->bounds_file());
   EXPECT_EQ(p.options.bounds.family, f->id());
-  EXPECT_EQ(p.scenario.absorber.design.point.own_value("gap_m").value_or(0.0), 0.02);
-  EXPECT_EQ(p.scenario.absorber.design.point.own_value("restitution").value_or(0.0), 0.5);
+  EXPECT_EQ(p.scenario.absorber.design.point.stop_gap_m.value_or(0.0), 0.02);
+  EXPECT_EQ(p.scenario.absorber.design.point.stop_restitution.value_or(0.0), 0.5);
   const Box b = p.options.bounds.box();
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_EQ(b.lower[k], f->default_box()[k].lower) << k;
@@ -219,7 +219,7 @@ TEST(TmdEndStops, WithAGapBeyondItsFreeTravelItIsThePlainTmdToTheBit) {
     EXPECT_EQ(a.point_absorber->k_N_per_m, plain.point_absorber->k_N_per_m);
     expect_identical(a, plain);
     // A gap inside the free travel does change the run (so the comparison above can fail).
-    st.absorber.design.point.own["gap_m"] = 0.5 * travel;
+    st.absorber.design.point.stop_gap_m = 0.5 * travel;
     const Model near = build_model(st);
     const SimulationResult b = run(near, false, false);
     ASSERT_TRUE(b.ok) << b.failure;
@@ -236,19 +236,19 @@ TEST(TmdEndStops, ScenarioJsonRoundTripsAndBadInputNamesPointerValueAndRule) {
   const Scenario s = parse_scenario(j);
   const PointAbsorberDesign& p = s.absorber.design.point;
   EXPECT_EQ(s.absorber.design.family, end_stops().id());
-  EXPECT_EQ(p.own_value("gap_m").value_or(0.0), 0.03);
-  EXPECT_EQ(p.own_value("restitution").value_or(0.0), 0.7);
-  EXPECT_EQ(p.own_value("stop_stiffness_N_per_m").value_or(0.0), 5e4);
+  EXPECT_EQ(p.stop_gap_m.value_or(0.0), 0.03);
+  EXPECT_EQ(p.stop_restitution.value_or(0.0), 0.7);
+  EXPECT_EQ(p.stop_stiffness_N_per_m.value_or(0.0), 5e4);
   const Scenario back = parse_scenario(to_json(s));
   EXPECT_EQ(to_json(back), to_json(s));
-  EXPECT_EQ(back.absorber.design.point.own_value("gap_m"), p.own_value("gap_m"));
+  EXPECT_EQ(back.absorber.design.point.stop_gap_m, p.stop_gap_m);
   // The constants carry the given stiffness, and the plain TMD's keys do not know the stops.
   const Model model = build_model(s);
   EXPECT_EQ(point_absorber_constants(model, *model.default_design()).stop_stiffness_N_per_m, 5e4);
   // --set reaches the stops.
   Scenario so = s;
   apply_override(so, "gap_m=0.01");
-  EXPECT_EQ(so.absorber.design.point.own_value("gap_m").value_or(0.0), 0.01);
+  EXPECT_EQ(so.absorber.design.point.stop_gap_m.value_or(0.0), 0.01);
 
   auto error_of = [&](const char* key, const json& value) {
     json b = j;

@@ -3,7 +3,6 @@
 // Parsed from JSON (schema in docs/scenario.md) over the embedded default, which is Table 1 of the
 // paper + the Sec 8 motion and impact + the default absorber (docs/model.md).
 #include <nlohmann/json.hpp>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,14 +53,9 @@ struct PointAbsorberDesign {
   std::optional<double> k_N_per_m;
   std::optional<double> c_N_s_per_m;  // TMD (with k_N_per_m) and NES
   double k3_N_per_m3 = 1e5;           // NES: force k3 z^3 (default: a good sink for the calibrated impact, docs/findings.md)
-  // A family's own design data by name, read, checked, written and used by that family alone
-  // (tmd-end-stops keeps its gap_m, restitution and stop_stiffness_N_per_m here): a family with
-  // data of its own adds no field to this file. A name not set is absent.
-  std::map<std::string, double> own;
-  std::optional<double> own_value(const std::string& name) const {
-    const auto it = own.find(name);
-    return it == own.end() ? std::nullopt : std::optional<double>(it->second);
-  }
+  // End stops at |z| = stop_gap_m (tmd-end-stops; unset: none), a contact of restitution
+  // stop_restitution and stiffness stop_stiffness_N_per_m (unset: the family's default).
+  std::optional<double> stop_gap_m, stop_restitution, stop_stiffness_N_per_m;
 };
 inline constexpr double kNesDefaultDamping_N_s_per_m = 0.05;
 
