@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numeric>
 #include <stdexcept>
 
@@ -11,7 +12,7 @@
 #include "absorber/search/optimize.hpp"
 #include "core/json_reader.hpp"
 #include "absorber/model/absorber_family.hpp"
-#include "search/parallel_runs.hpp"
+#include "search/ensemble_batch.hpp"
 #include "search/swarm.hpp"
 
 namespace absorber {
@@ -325,9 +326,7 @@ RobustBatchEvaluator::RobustBatchEvaluator(const std::vector<Model>& models, int
                                            RobustOptions robust, std::optional<ScenarioPlacement> placement)
     : models_(models), threads_(std::max(1, threads)), options_(options), robust_(robust), placement_(std::move(placement)) {
   if (models.empty()) throw std::invalid_argument("RobustBatchEvaluator: no scenarios");
-  workspaces_.resize(static_cast<std::size_t>(threads_));
-  for (auto& per_thread : workspaces_)
-    for (const Model& m : models_) per_thread.emplace_back(m);
+  for (int t = 0; t < threads_; ++t) workspaces_.emplace_back(models_.front());
 }
 
 std::vector<std::vector<DesignEvaluation>> RobustBatchEvaluator::all_runs(const std::vector<AbsorberDesign>& designs) {
@@ -338,17 +337,17 @@ std::vector<std::vector<DesignEvaluation>> RobustBatchEvaluator::all_runs(const 
     simulations_ += n + static_cast<long>(placed.built.size());  // a moved position's bare-arm run too
     return std::move(placed.runs);
   }
-  std::vector<std::vector<DesignEvaluation>> out(designs.size(), std::vector<DesignEvaluation>(k));
-  auto slot = [&](long i) -> DesignEvaluation& { return out[static_cast<std::size_t>(i) / k][static_cast<std::size_t>(i) % k]; };
-  detail::parallel_runs(
-      n, threads_,
-      [&](long i, int thread) {
-        const auto d = static_cast<std::size_t>(i) / k, s = static_cast<std::size_t>(i) % k;
-        slot(i) = evaluate_design(models_[s], workspaces_[static_cast<std::size_t>(thread)][s], designs[d], HUGE_VAL, options_);
-      },
-      [&](long i, const std::string& why) {
-        slot(i) = failed_evaluation(models_[static_cast<std::size_t>(i) % k], designs[static_cast<std::size_t>(i) / k], why, options_.objective);
-      });
+  // Every (design, scenario) pair as one batch: on the ensemble's lanes (a lane's run is the run
+  // alone, so the numbers are evaluate_design()'s) or one run a thread at a time.
+  std::vector<detail::EnsembleRequest> req;
+  req.reserve(static_cast<std::size_t>(n));
+  for (std::size_t d = 0; d < designs.size(); ++d)
+    for (std::size_t s = 0; s < k; ++s) req.push_back({&models_[s], &designs[d], HUGE_VAL});
+  std::vector<DesignEvaluation> got;
+  detail::evaluate_requests(req, options_, workspaces_, got);
+  std::vector<std::vector<DesignEvaluation>> out(designs.size());
+  for (std::size_t d = 0; d < designs.size(); ++d)
+    out[d].assign(std::make_move_iterator(got.begin() + static_cast<long>(d * k)), std::make_move_iterator(got.begin() + static_cast<long>((d + 1) * k)));
   simulations_ += n;
   return out;
 }

@@ -163,7 +163,7 @@ class RobustBatchEvaluator {
   EvaluationOptions options_;
   RobustOptions robust_;
   std::optional<ScenarioPlacement> placement_;
-  std::vector<std::vector<Workspace>> workspaces_;  // [thread][scenario]
+  std::vector<Workspace> workspaces_;  // a thread's, for any scenario's model
   long simulations_ = 0;
 };
 
