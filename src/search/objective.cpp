@@ -7,7 +7,6 @@
 #include "absorber/model/absorber_family.hpp"
 #include "model/families/family.hpp"
 #include "search/ensemble_batch.hpp"
-#include "search/parallel_runs.hpp"
 
 namespace absorber {
 
