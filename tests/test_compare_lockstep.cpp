@@ -47,7 +47,7 @@ TEST(CompareLockstep, EveryBatchGetsWhatItGetsAlone) {
   const std::vector<Search> searches{{0, {5, 1, 3}}, {0, {1, 1}}, {1, {7, 2, 1}}, {0, {}}, {1, {1}}};
   std::vector<Model> models;
   for (const OptimizeProblem& f : p.families) models.push_back(build_model(f.scenario));
-  detail::LockstepBatches batches(searches.size(), 2);
+  detail::LockstepBatches batches(2);
   std::vector<std::vector<std::vector<DesignEvaluation>>> got(searches.size());
   std::vector<std::thread> threads;
   for (std::size_t s = 0; s < searches.size(); ++s)

@@ -122,6 +122,8 @@ TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
     if (runs[i].model != &ms) steps += ref[i].steps;
   EXPECT_GE(st.lane_attempts, steps);
   EXPECT_LE(st.lane_attempts, st.width * st.iterations);
+  EXPECT_LE(st.lane_slots, st.width * st.iterations);  // each register at most the widest
+  EXPECT_LE(st.lane_attempts, st.lane_slots);
   EXPECT_EQ(st.width, std::min(8, detail::ensemble_width()));  // the state size 4's register
 }
 

@@ -173,6 +173,7 @@ void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* wor
     for (const EnsembleStats& s : task_stats) {
       stats->iterations += s.iterations;
       stats->lane_attempts += s.lane_attempts;
+      stats->lane_slots += s.lane_slots;
       stats->rhs_evaluations += s.rhs_evaluations;
       stats->width = std::max(stats->width, s.width);
     }

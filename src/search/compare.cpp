@@ -263,6 +263,8 @@ class Comparison {
         bare.impact_speed_m_s = bare_model.impact_speed_m_s();
       } catch (const std::exception& e) {
         bare.failure = std::string("the scenario could not be built: ") + e.what();
+      } catch (...) {  // nothing may leave the parallel loop
+        bare.failure = "the scenario could not be built: an unknown exception";
       }
     }
     for (const BareArmPoint& bare : r_.bare_damping)

@@ -63,7 +63,10 @@ void prepare(LockstepBatches::Pending& p) {
 }  // namespace
 
 std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const OptimizeOptions& options, std::size_t group) {
-  return std::make_shared<LockstepExecutor>(*this, model, options, group);
+  auto e = std::make_shared<LockstepExecutor>(*this, model, options, group);
+  const std::lock_guard<std::mutex> lock(m_);
+  ++live_;
+  return e;
 }
 
 void LockstepBatches::submit(Pending& batch) {
@@ -84,7 +87,12 @@ void LockstepBatches::run_round(std::unique_lock<std::mutex>& lock) {
   std::vector<Pending*> round;
   round.swap(waiting_);
   lock.unlock();
-  evaluate(round);
+  try {
+    evaluate(round);
+  } catch (...) {  // (a lost allocation outside a part): every search of the round gets it, none waits on
+    for (Pending* p : round)
+      if (!p->error) p->error = std::current_exception();
+  }
   lock.lock();
   for (Pending* p : round) p->done = true;
   ran_.notify_all();

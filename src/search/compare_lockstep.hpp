@@ -18,12 +18,13 @@ namespace absorber::detail {
 
 class LockstepBatches {
  public:
-  // `searches`: how many will run (each ends with leave()); `threads`: the rounds' threads.
-  LockstepBatches(std::size_t searches, int threads) : live_(searches), threads_(threads) {}
+  // `threads`: the rounds' threads.
+  explicit LockstepBatches(int threads) : threads_(threads) {}
   // The executor of one search on `model` with `options` (both kept); `group`: equal for searches
-  // whose runs share one evaluation (the same family, limit and therefore constraints).
+  // whose runs share one evaluation (the same family, limit and therefore constraints). From here
+  // the rounds wait for this search's batch, until its leave().
   std::shared_ptr<RunExecutor> executor(const Model& model, const OptimizeOptions& options, std::size_t group);
-  // A search has ended (or will send no batch): the rounds no longer wait for it.
+  // A search that has an executor has ended: the rounds no longer wait for it.
   void leave();
 
   struct Pending;  // a search's batch in a round (compare_lockstep.cpp)
@@ -34,7 +35,7 @@ class LockstepBatches {
   void evaluate(const std::vector<Pending*>& round) const;
   std::mutex m_;
   std::condition_variable ran_;
-  std::size_t live_;
+  std::size_t live_ = 0;  // the searches with an executor that have not left
   std::vector<Pending*> waiting_;
   int threads_;
 };

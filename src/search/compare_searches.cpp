@@ -68,6 +68,7 @@ struct Beside {
 
 // A job: its model (built here when the study has none), then its search, whatever throws kept.
 void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, SearchJob& job, const Beside& beside) {
+  bool in_lockstep = false;  // from its executor on, the lockstep rounds wait for this search
   try {
     if (!job.model) job.built.emplace(build_model(job.scenario));
     if (!job.search) return;
@@ -79,13 +80,17 @@ void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, Searc
       // The search's own runs (the reference designs) on its thread, its batches where they go.
       // A robust search side by side keeps one thread (its evaluator runs some designs itself).
       opt.threads = 1;
-      if (beside.lockstep) opt.executor = beside.lockstep->executor(model, opt, beside.group);
-      else if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *beside.running, o.threads);
+      if (beside.lockstep) {
+        opt.executor = beside.lockstep->executor(model, opt, beside.group);
+        in_lockstep = true;
+      } else if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *beside.running, o.threads);
     }
     job.summary = optimize(model, opt);
+    job.summary->options.executor.reset();  // it refers to this run's executors, which end here
   } catch (...) {
     job.error = std::current_exception();
   }
+  if (in_lockstep) beside.lockstep->leave();
 }
 
 // Lockstep needs the ensemble's lanes and a search whose every run goes through its executor.
@@ -132,16 +137,28 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
     ended.notify_one();
   };
   std::vector<std::thread> pool;
-  LockstepBatches batches(jobs.size(), o.threads);
+  LockstepBatches batches(o.threads);
   std::size_t next = 0;
   std::atomic<int> running{0};
-  if (lockstep) {  // a thread per search, idle but while its own runs go
+  if (lockstep) {
+    // A thread per search, idle but while its own runs go; at most kLockstepSearchesPerThread per
+    // study thread at a time (enough designs to fill every register; each thread that runs a
+    // round keeps a pool of OpenMP workers, so not one per search of a large study).
+    constexpr int kLockstepSearchesPerThread = 8;
     const std::vector<std::size_t> group = lockstep_groups(jobs);
-    for (std::size_t k = 0; k < jobs.size(); ++k)
-      pool.emplace_back([&, k] {
-        run_job(problem, o, jobs[k], Beside{nullptr, &batches, group[k]});
-        batches.leave();
-        finish(k);
+    const std::size_t searchers = std::min<std::size_t>(jobs.size(), static_cast<std::size_t>(kLockstepSearchesPerThread * std::max(1, o.threads)));
+    for (std::size_t t = 0; t < searchers; ++t)
+      pool.emplace_back([&] {
+        for (;;) {
+          std::size_t k;
+          {
+            const std::lock_guard<std::mutex> lock(m);
+            if (next == jobs.size()) return;
+            k = next++;
+          }
+          run_job(problem, o, jobs[k], Beside{nullptr, &batches, group[k]});
+          finish(k);
+        }
       });
   } else {  // side by side: `threads` workers, a search each at a time
     for (int t = 0; t < threads; ++t)

@@ -114,6 +114,7 @@ class Ensemble {
     if (!stats_) return;
     stats_->iterations += counts_.iterations;
     stats_->lane_attempts += counts_.lane_attempts;
+    stats_->lane_slots += counts_.lane_slots;
     stats_->rhs_evaluations += counts_.rhs_evaluations;
   }
   Ensemble(const Ensemble&) = delete;
@@ -257,6 +258,7 @@ class Ensemble {
     if (stats_) {
       ++counts_.iterations;
       for (int l = 0; l < W; ++l) counts_.lane_attempts += lanes_[l].run != nullptr;
+      counts_.lane_slots += W;
     }
     bool any_simd = false;
     for (int l = 0; l < W; ++l) any_simd = any_simd || (lanes_[l].run && lanes_[l].simd);

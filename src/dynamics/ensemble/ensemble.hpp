@@ -25,10 +25,11 @@ int ensemble_width();
 
 struct EnsembleStats {
   long iterations = 0;      // step attempts of the whole register
-  long lane_attempts = 0;   // of lanes with a run (the useful share: lane_attempts / (W iterations))
+  long lane_attempts = 0;   // of lanes with a run (the useful share: lane_attempts / lane_slots)
+  long lane_slots = 0;      // W per step attempt, summed (registers of several widths add up right)
   long rhs_evaluations = 0;
-  int width = 1;
-  double utilisation() const { return iterations ? static_cast<double>(lane_attempts) / (static_cast<double>(width) * iterations) : 0.0; }
+  int width = 1;            // the widest register's
+  double utilisation() const { return lane_slots ? static_cast<double>(lane_attempts) / static_cast<double>(lane_slots) : 0.0; }
 };
 
 // next(&index, &run): the batch's next run (false when none is left); done(index, result) as each
