@@ -5,6 +5,9 @@
 // TMD (the same operations when no stop is reached: equality to the bit), and the scenario rules.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <type_traits>
+
 #include <cmath>
 #include <numbers>
 
@@ -33,8 +36,8 @@ Scenario stops_scenario(const std::string& model, double gap_m, double restituti
   s.impact.target_peak_m = 0.0881;
   s.absorber.design.family = end_stops().id();
   s.absorber.design.point.m_kg = 0.05;
-  s.absorber.design.point.stop_gap_m = gap_m;
-  s.absorber.design.point.stop_restitution = restitution;
+  s.absorber.design.point.own.set("gap_m", gap_m);
+  s.absorber.design.point.own.set("restitution", restitution);
   return s;
 }
 
@@ -60,8 +63,8 @@ TEST(TmdEndStops, IsRegisteredWithTheTmdsVariablesAndReadsItsBoundsFile) {
   // Its bounds file: the family, its gap and restitution in the scenario, the TMD's box.
   const OptimizeProblem p = read_bounds_file(std::string(ABSORBER_SOURCE_DIR) + "/" + f->bounds_file());
   EXPECT_EQ(p.options.bounds.family, f->id());
-  EXPECT_EQ(p.scenario.absorber.design.point.stop_gap_m.value_or(0.0), 0.02);
-  EXPECT_EQ(p.scenario.absorber.design.point.stop_restitution.value_or(0.0), 0.5);
+  EXPECT_EQ(p.scenario.absorber.design.point.own.get("gap_m").value_or(0.0), 0.02);
+  EXPECT_EQ(p.scenario.absorber.design.point.own.get("restitution").value_or(0.0), 0.5);
   const Box b = p.options.bounds.box();
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_EQ(b.lower[k], f->default_box()[k].lower) << k;
@@ -219,7 +222,7 @@ TEST(TmdEndStops, WithAGapBeyondItsFreeTravelItIsThePlainTmdToTheBit) {
     EXPECT_EQ(a.point_absorber->k_N_per_m, plain.point_absorber->k_N_per_m);
     expect_identical(a, plain);
     // A gap inside the free travel does change the run (so the comparison above can fail).
-    st.absorber.design.point.stop_gap_m = 0.5 * travel;
+    st.absorber.design.point.own.set("gap_m", 0.5 * travel);
     const Model near = build_model(st);
     const SimulationResult b = run(near, false, false);
     ASSERT_TRUE(b.ok) << b.failure;
@@ -236,19 +239,19 @@ TEST(TmdEndStops, ScenarioJsonRoundTripsAndBadInputNamesPointerValueAndRule) {
   const Scenario s = parse_scenario(j);
   const PointAbsorberDesign& p = s.absorber.design.point;
   EXPECT_EQ(s.absorber.design.family, end_stops().id());
-  EXPECT_EQ(p.stop_gap_m.value_or(0.0), 0.03);
-  EXPECT_EQ(p.stop_restitution.value_or(0.0), 0.7);
-  EXPECT_EQ(p.stop_stiffness_N_per_m.value_or(0.0), 5e4);
+  EXPECT_EQ(p.own.get("gap_m").value_or(0.0), 0.03);
+  EXPECT_EQ(p.own.get("restitution").value_or(0.0), 0.7);
+  EXPECT_EQ(p.own.get("stop_stiffness_N_per_m").value_or(0.0), 5e4);
   const Scenario back = parse_scenario(to_json(s));
   EXPECT_EQ(to_json(back), to_json(s));
-  EXPECT_EQ(back.absorber.design.point.stop_gap_m, p.stop_gap_m);
+  EXPECT_EQ(back.absorber.design.point.own.get("gap_m"), p.own.get("gap_m"));
   // The constants carry the given stiffness, and the plain TMD's keys do not know the stops.
   const Model model = build_model(s);
   EXPECT_EQ(point_absorber_constants(model, *model.default_design()).stop_stiffness_N_per_m, 5e4);
   // --set reaches the stops.
   Scenario so = s;
   apply_override(so, "gap_m=0.01");
-  EXPECT_EQ(so.absorber.design.point.stop_gap_m.value_or(0.0), 0.01);
+  EXPECT_EQ(so.absorber.design.point.own.get("gap_m").value_or(0.0), 0.01);
 
   auto error_of = [&](const char* key, const json& value) {
     json b = j;
@@ -291,3 +294,26 @@ TEST(TmdEndStops, ScenarioJsonRoundTripsAndBadInputNamesPointerValueAndRule) {
 
 }  // namespace
 }  // namespace absorber
+
+// The stops live in the design's own data: fixed size, so a built design still travels as its
+// bytes (absorber-compare's sweep descriptions); a copy of the bytes reads back every value exactly.
+TEST(TmdEndStops, OwnDesignDataSurvivesACopyOfTheDesignsBytesAndRefusesOverflow) {
+  static_assert(std::is_trivially_copyable_v<AbsorberDesign>);
+  AbsorberDesign d;
+  d.point.own.set("gap_m", 0.0123);
+  d.point.own.set("restitution", 0.61);
+  d.point.own.set("gap_m", 0.0125);  // set again: replaced, not added
+  EXPECT_EQ(d.point.own.count, 2u);
+  unsigned char bytes[sizeof(AbsorberDesign)];
+  std::memcpy(bytes, &d, sizeof d);
+  AbsorberDesign back;
+  std::memcpy(&back, bytes, sizeof back);
+  EXPECT_EQ(back.point.own.get("gap_m").value_or(0.0), 0.0125);
+  EXPECT_EQ(back.point.own.get("restitution").value_or(0.0), 0.61);
+  EXPECT_FALSE(back.point.own.get("stop_stiffness_N_per_m").has_value());
+  // Capacity and name length are a family's bug, refused loudly.
+  AbsorberDesign full;
+  for (std::size_t i = 0; i < PointAbsorberDesign::OwnValues::kCapacity; ++i) full.point.own.set("v" + std::to_string(i), 1.0);
+  EXPECT_THROW(full.point.own.set("one_more", 1.0), std::length_error);
+  EXPECT_THROW(d.point.own.set(std::string(PointAbsorberDesign::OwnValues::kNameLength + 1, 'x'), 1.0), std::length_error);
+}

@@ -9,6 +9,7 @@
 #include <functional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "absorber/core/error.hpp"
 #include "absorber/model/absorber_family.hpp"
@@ -17,6 +18,20 @@
 #include "model/families/family.hpp"
 
 namespace absorber {
+
+void PointAbsorberDesign::OwnValues::set(std::string_view name, double value) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (name == entries[i].name.data()) {
+      entries[i].value = value;
+      return;
+    }
+  if (count == kCapacity) throw std::length_error("a point absorber's own design data holds at most " + std::to_string(kCapacity) + " values");
+  if (name.empty() || name.size() > kNameLength)
+    throw std::length_error("a design value's name must have 1 to " + std::to_string(kNameLength) + " characters: '" + std::string(name) + "'");
+  Entry& e = entries[count++];
+  std::copy(name.begin(), name.end(), e.name.begin());  // the rest stays zero: equal designs, equal bytes
+  e.value = value;
+}
 
 using nlohmann::json;
 

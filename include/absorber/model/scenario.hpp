@@ -3,8 +3,11 @@
 // Parsed from JSON (schema in docs/scenario.md) over the embedded default, which is Table 1 of the
 // paper + the Sec 8 motion and impact + the default absorber (docs/model.md).
 #include <nlohmann/json.hpp>
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "absorber/model/mode_shape.hpp"
@@ -53,9 +56,27 @@ struct PointAbsorberDesign {
   std::optional<double> k_N_per_m;
   std::optional<double> c_N_s_per_m;  // TMD (with k_N_per_m) and NES
   double k3_N_per_m3 = 1e5;           // NES: force k3 z^3 (default: a good sink for the calibrated impact, docs/findings.md)
-  // End stops at |z| = stop_gap_m (tmd-end-stops; unset: none), a contact of restitution
-  // stop_restitution and stiffness stop_stiffness_N_per_m (unset: the family's default).
-  std::optional<double> stop_gap_m, stop_restitution, stop_stiffness_N_per_m;
+  // A family's own design data by name, read, checked, written and used by that family alone
+  // (tmd-end-stops keeps its gap_m, restitution and stop_stiffness_N_per_m here): a family with
+  // data of its own adds no field to this file. A name not set is absent.
+  // Fixed size and trivially copyable, as the whole design (absorber-compare sends a built design
+  // to other processes as its bytes).
+  struct OwnValues {
+    static constexpr std::size_t kCapacity = 6, kNameLength = 31;
+    struct Entry {
+      std::array<char, kNameLength + 1> name{};
+      double value = 0.0;
+    };
+    std::array<Entry, kCapacity> entries{};
+    std::size_t count = 0;
+    std::optional<double> get(std::string_view name) const {
+      for (std::size_t i = 0; i < count; ++i)
+        if (name == entries[i].name.data()) return entries[i].value;
+      return std::nullopt;
+    }
+    // Throws std::length_error past kCapacity names or kNameLength characters (a family's bug).
+    void set(std::string_view name, double value);
+  } own;
 };
 inline constexpr double kNesDefaultDamping_N_s_per_m = 0.05;
 

@@ -60,6 +60,10 @@ namespace {
 
 using nlohmann::json;
 
+// The family's own design data (PointAbsorberDesign::own), by the names of its scenario keys.
+constexpr const char* kGap = "gap_m";
+constexpr const char* kRestitution = "restitution";
+constexpr const char* kStiffness = "stop_stiffness_N_per_m";
 // Defaults a designer is expected to replace by the housing's own numbers (docs/scenario.md).
 constexpr double kDefaultGap_m = 0.02;
 constexpr double kDefaultRestitution = 0.5;
@@ -102,40 +106,42 @@ class TmdEndStops final : public PointFamily {
   void read(detail::ObjectReader& r, AbsorberSettings& a) const override {
     tmd().read(r, a);
     PointAbsorberDesign& p = a.design.point;
-    r.number("gap_m", p.stop_gap_m, positive, kPositive);
-    r.number("restitution", p.stop_restitution, [](double e) { return e > 0.0 && e <= 1.0; }, "must be in (0, 1]");
-    r.number("stop_stiffness_N_per_m", p.stop_stiffness_N_per_m, positive, kPositive);
+    const auto own = [&](const char* key, const std::function<bool(double)>& ok, const std::string& rule) {
+      std::optional<double> v;
+      r.number(key, v, ok, rule);
+      if (v) p.own.set(key, *v);
+    };
+    own(kGap, positive, kPositive);
+    own(kRestitution, [](double e) { return e > 0.0 && e <= 1.0; }, "must be in (0, 1]");
+    own(kStiffness, positive, kPositive);
   }
   json to_json(const AbsorberSettings& ab) const override {
     json a = tmd().to_json(ab);
     a["family"] = name();
     const PointAbsorberDesign& p = ab.design.point;
-    a["gap_m"] = p.stop_gap_m.value_or(kDefaultGap_m);
-    a["restitution"] = p.stop_restitution.value_or(kDefaultRestitution);
-    if (p.stop_stiffness_N_per_m) a["stop_stiffness_N_per_m"] = *p.stop_stiffness_N_per_m;
+    a[kGap] = p.own.get(kGap).value_or(kDefaultGap_m);
+    a[kRestitution] = p.own.get(kRestitution).value_or(kDefaultRestitution);
+    if (const auto k = p.own.get(kStiffness)) a[kStiffness] = *k;
     return a;
   }
   void validate(const Scenario& s, const std::string& prefix) const override {
     PointFamily::validate(s, prefix);
     const PointAbsorberDesign& p = s.absorber.design.point;
     const std::string at = prefix + "/absorber/";
-    if (p.stop_gap_m && !(*p.stop_gap_m > 0.0 && std::isfinite(*p.stop_gap_m))) throw InputError(at + "gap_m", shortest(*p.stop_gap_m), kPositive);
-    if (p.stop_restitution && !(*p.stop_restitution > 0.0 && *p.stop_restitution <= 1.0))
-      throw InputError(at + "restitution", shortest(*p.stop_restitution), "must be in (0, 1]");
-    if (p.stop_stiffness_N_per_m && !(*p.stop_stiffness_N_per_m > 0.0 && std::isfinite(*p.stop_stiffness_N_per_m)))
-      throw InputError(at + "stop_stiffness_N_per_m", shortest(*p.stop_stiffness_N_per_m), kPositive);
+    if (const auto g = p.own.get(kGap); g && !(*g > 0.0 && std::isfinite(*g))) throw InputError(at + kGap, shortest(*g), kPositive);
+    if (const auto e = p.own.get(kRestitution); e && !(*e > 0.0 && *e <= 1.0))
+      throw InputError(at + kRestitution, shortest(*e), "must be in (0, 1]");
+    if (const auto k = p.own.get(kStiffness); k && !(*k > 0.0 && std::isfinite(*k))) throw InputError(at + kStiffness, shortest(*k), kPositive);
   }
 
   std::vector<std::string> override_names() const override {
     std::vector<std::string> n = tmd().override_names();
-    n.insert(n.end(), {"gap_m", "restitution", "stop_stiffness_N_per_m"});
+    n.insert(n.end(), {kGap, kRestitution, kStiffness});
     return n;
   }
   bool apply_override(Scenario& s, const std::string& name, double x, const std::string& value) const override {
     PointAbsorberDesign& p = s.absorber.design.point;
-    if (name == "gap_m") p.stop_gap_m = x;
-    else if (name == "restitution") p.stop_restitution = x;
-    else if (name == "stop_stiffness_N_per_m") p.stop_stiffness_N_per_m = x;
+    if (name == kGap || name == kRestitution || name == kStiffness) p.own.set(name, x);
     else return tmd().apply_override(s, name, x, value);
     return true;
   }
@@ -153,9 +159,9 @@ class TmdEndStops final : public PointFamily {
     std::optional<PointAbsorberConstants> k = tmd().point_constants(model, as_tmd(design), arm);
     k->family = id();
     const PointAbsorberDesign& p = design.point;
-    k->stop_gap_m = p.stop_gap_m.value_or(kDefaultGap_m);
-    k->stop_restitution = p.stop_restitution.value_or(kDefaultRestitution);
-    k->stop_stiffness_N_per_m = p.stop_stiffness_N_per_m.value_or(kDefaultStiffnessRatio * k->k_N_per_m);
+    k->stop_gap_m = p.own.get(kGap).value_or(kDefaultGap_m);
+    k->stop_restitution = p.own.get(kRestitution).value_or(kDefaultRestitution);
+    k->stop_stiffness_N_per_m = p.own.get(kStiffness).value_or(kDefaultStiffnessRatio * k->k_N_per_m);
     // The contact joins the mass and the arm's mode at r: over so short a contact it is a two-body
     // impact of the reduced mass m M / (m + M), M = m11 / u1(r)^2 the mode's mass there, = m / (1 + mu).
     const double reduced_mass_kg = k->m_kg / (1.0 + k->mu);
@@ -184,9 +190,9 @@ class TmdEndStops final : public PointFamily {
   AbsorberDesign as_built(const AbsorberDesign& design, const PointAbsorberConstants& k) const override {
     AbsorberDesign out = tmd().as_built(as_tmd(design), k);
     out.family = id();
-    out.point.stop_gap_m = k.stop_gap_m;
-    out.point.stop_restitution = k.stop_restitution;
-    out.point.stop_stiffness_N_per_m = k.stop_stiffness_N_per_m;
+    out.point.own.set(kGap, k.stop_gap_m);
+    out.point.own.set(kRestitution, k.stop_restitution);
+    out.point.own.set(kStiffness, k.stop_stiffness_N_per_m);
     return out;
   }
   std::string built_text(double k22, const std::optional<PointAbsorberConstants>& k) const override {
