@@ -292,8 +292,6 @@ TEST(TmdEndStops, ScenarioJsonRoundTripsAndBadInputNamesPointerValueAndRule) {
   fs::remove_all(d);
 }
 
-}  // namespace
-}  // namespace absorber
 
 // The stops live in the design's own data: fixed size, so a built design still travels as its
 // bytes (absorber-compare's sweep descriptions); a copy of the bytes reads back every value exactly.
@@ -317,3 +315,6 @@ TEST(TmdEndStops, OwnDesignDataSurvivesACopyOfTheDesignsBytesAndRefusesOverflow)
   EXPECT_THROW(full.point.own.set("one_more", 1.0), std::length_error);
   EXPECT_THROW(d.point.own.set(std::string(PointAbsorberDesign::OwnValues::kNameLength + 1, 'x'), 1.0), std::length_error);
 }
+
+}  // namespace
+}  // namespace absorber
