@@ -140,43 +140,29 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
   LockstepBatches batches(o.threads);
   std::size_t next = 0;
   std::atomic<int> running{0};
-  if (lockstep) {
-    // A thread per search, idle but while its own runs go; at most kLockstepSearchesPerThread per
-    // study thread at a time (enough designs to fill every register; each thread that runs a
-    // round keeps a pool of OpenMP workers, so not one per search of a large study).
-    constexpr int kLockstepSearchesPerThread = 8;
-    const std::vector<std::size_t> group = lockstep_groups(jobs);
-    const std::size_t searchers = std::min<std::size_t>(jobs.size(), static_cast<std::size_t>(kLockstepSearchesPerThread * std::max(1, o.threads)));
-    for (std::size_t t = 0; t < searchers; ++t)
-      pool.emplace_back([&] {
-        for (;;) {
-          std::size_t k;
-          {
-            const std::lock_guard<std::mutex> lock(m);
-            if (next == jobs.size()) return;
-            k = next++;
-          }
-          run_job(problem, o, jobs[k], Beside{nullptr, &batches, group[k]});
-          finish(k);
+  // Lockstep: a thread per search, idle but while its own runs go, at most
+  // kLockstepSearchesPerThread per study thread at a time (enough designs to fill every register;
+  // each thread that runs a round keeps a pool of OpenMP workers, so not one per search of a large
+  // study). Side by side: `threads` workers, a search each at a time.
+  constexpr int kLockstepSearchesPerThread = 8;
+  const std::vector<std::size_t> group = lockstep ? lockstep_groups(jobs) : std::vector<std::size_t>(jobs.size(), 0);
+  const std::size_t workers = lockstep ? std::min<std::size_t>(jobs.size(), static_cast<std::size_t>(kLockstepSearchesPerThread * std::max(1, o.threads)))
+                                       : static_cast<std::size_t>(threads);
+  for (std::size_t t = 0; t < workers; ++t)
+    pool.emplace_back([&] {
+      for (;;) {
+        std::size_t k;
+        {
+          const std::lock_guard<std::mutex> lock(m);
+          if (next == jobs.size()) return;
+          k = next++;
+          if (!lockstep) ++running;
         }
-      });
-  } else {  // side by side: `threads` workers, a search each at a time
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&] {
-        for (;;) {
-          std::size_t k;
-          {
-            const std::lock_guard<std::mutex> lock(m);
-            if (next == jobs.size()) return;
-            k = next++;
-            ++running;
-          }
-          run_job(problem, o, jobs[k], Beside{&running, nullptr, 0});
-          --running;
-          finish(k);
-        }
-      });
-  }
+        run_job(problem, o, jobs[k], lockstep ? Beside{nullptr, &batches, group[k]} : Beside{&running, nullptr, 0});
+        if (!lockstep) --running;
+        finish(k);
+      }
+    });
   std::exception_ptr failed;  // of done(): the threads are joined first
   for (std::size_t reported = 0; reported < jobs.size(); ++reported) {
     std::size_t k;
