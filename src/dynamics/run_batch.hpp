@@ -6,7 +6,6 @@
 // time. Every batch of runs goes through run_batch(): the search's designs (search/ensemble_batch),
 // the checks after a search (the bare-arm calibrations, the modal and damping checks, the
 // report's recorded runs).
-#include <compare>
 #include <exception>
 #include <functional>
 #include <optional>

@@ -51,12 +51,9 @@ class LockstepExecutor : public RunExecutor {
 
 // A batch's designs, checked as LocalRunner checks them (a wrong request is the caller's bug).
 void prepare(LockstepBatches::Pending& p) {
-  const AbsorberDesign& base = p.models->nominal->scenario().absorber.design;
-  for (const RunRequest& r : *p.requests) {
-    if (r.model >= p.models->size()) throw std::out_of_range("RunRequest::model " + std::to_string(r.model));
-    if (static_cast<std::size_t>(r.mode) >= kRunModes) throw std::out_of_range("RunRequest::mode " + std::to_string(static_cast<int>(r.mode)));
-  }
-  for (const RunRequest& r : *p.requests) p.designs.push_back(p.options->bounds.to_design(r.x, base));
+  std::vector<std::size_t> all(p.requests->size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  p.designs = checked_designs(*p.requests, all, *p.models, p.options->bounds);
   p.out.assign(p.requests->size(), DesignEvaluation{});
 }
 
@@ -99,7 +96,7 @@ void LockstepBatches::run_round(std::unique_lock<std::mutex>& lock) {
 }
 
 // The round's runs by group and run mode, each part one ensemble batch (LocalRunner's path).
-void LockstepBatches::evaluate(const std::vector<Pending*>& round) const {
+void LockstepBatches::evaluate(const std::vector<Pending*>& round) {
   std::map<std::pair<std::size_t, std::size_t>, std::vector<std::pair<Pending*, std::size_t>>> parts;
   for (Pending* p : round) {
     try {
@@ -114,11 +111,12 @@ void LockstepBatches::evaluate(const std::vector<Pending*>& round) const {
     for (const auto& [p, i] : part) req.push_back({&p->models->at((*p->requests)[i].model), &p->designs[i], (*p->requests)[i].cutoff});
     try {
       std::vector<DesignEvaluation> got;
-      // One thread per workspace (the ensemble's lanes hold no workspace: these are only counted).
-      std::vector<Workspace> workspaces;
-      for (int t = 0; t < std::max(1, threads_); ++t) workspaces.emplace_back(*req.front().model);
+      // One thread per workspace, made once: a workspace holds no model data, and one round runs
+      // at a time (every search still running is in it or has not sent its batch).
+      if (workspaces_.empty())
+        for (int t = 0; t < std::max(1, threads_); ++t) workspaces_.emplace_back(*req.front().model);
       // One evaluation for the group: its searches differ only in the added mass's range.
-      evaluate_requests(req, evaluation_options(*part.front().first->options, static_cast<RunMode>(key.second)), workspaces, got);
+      evaluate_requests(req, evaluation_options(*part.front().first->options, static_cast<RunMode>(key.second)), workspaces_, got);
       for (std::size_t j = 0; j < part.size(); ++j) part[j].first->out[part[j].second] = std::move(got[j]);
     } catch (...) {
       for (const auto& [p, i] : part) p->error = std::current_exception();

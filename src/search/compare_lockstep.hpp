@@ -32,11 +32,12 @@ class LockstepBatches {
 
  private:
   void run_round(std::unique_lock<std::mutex>& lock);
-  void evaluate(const std::vector<Pending*>& round) const;
+  void evaluate(const std::vector<Pending*>& round);
   std::mutex m_;
   std::condition_variable ran_;
   std::size_t live_ = 0;  // the searches with an executor that have not left
   std::vector<Pending*> waiting_;
+  std::vector<Workspace> workspaces_;  // the rounds' (made at the first)
   int threads_;
 };
 

@@ -34,19 +34,30 @@ LocalRunner::LocalRunner(const SearchModels& models, const OptimizeOptions& opti
   for (int t = 0; t < std::max(1, options.threads); ++t) workspaces_.emplace_back(*models.nominal);
 }
 
+namespace detail {
+
+std::vector<AbsorberDesign> checked_designs(const std::vector<RunRequest>& requests, const std::vector<std::size_t>& indices,
+                                            const SearchModels& models, const DesignBounds& bounds) {
+  for (std::size_t i : indices) {
+    if (requests[i].model >= models.size()) throw std::out_of_range("RunRequest::model " + std::to_string(requests[i].model));
+    if (static_cast<std::size_t>(requests[i].mode) >= kRunModes)
+      throw std::out_of_range("RunRequest::mode " + std::to_string(static_cast<int>(requests[i].mode)));
+  }
+  const AbsorberDesign& base = models.nominal->scenario().absorber.design;
+  std::vector<AbsorberDesign> designs;
+  designs.reserve(indices.size());
+  for (std::size_t i : indices) designs.push_back(bounds.to_design(requests[i].x, base));
+  return designs;
+}
+
+}  // namespace detail
+
 void LocalRunner::run(const std::vector<RunRequest>& requests, std::size_t offset, std::size_t stride,
                       std::vector<DesignEvaluation>& out) {
   if (out.size() != requests.size()) out.resize(requests.size());
   std::vector<std::size_t> mine;
   for (std::size_t i = offset; i < requests.size(); i += stride) mine.push_back(i);
-  for (std::size_t i : mine) {  // a wrong index is the caller's bug, not a design's failure
-    if (requests[i].model >= models_.size()) throw std::out_of_range("RunRequest::model " + std::to_string(requests[i].model));
-    if (static_cast<std::size_t>(requests[i].mode) >= kRunModes)
-      throw std::out_of_range("RunRequest::mode " + std::to_string(static_cast<int>(requests[i].mode)));
-  }
-  const AbsorberDesign& base = models_.nominal->scenario().absorber.design;
-  std::vector<AbsorberDesign> designs;  // before any run: a malformed request is the caller's bug too
-  for (std::size_t i : mine) designs.push_back(options_.bounds.to_design(requests[i].x, base));
+  const std::vector<AbsorberDesign> designs = detail::checked_designs(requests, mine, models_, options_.bounds);
   for (std::size_t mode = 0; mode < kRunModes; ++mode) {  // one batch per mode (one set of options each)
     std::vector<detail::EnsembleRequest> req;
     std::vector<std::size_t> at;

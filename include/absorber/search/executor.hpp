@@ -52,6 +52,14 @@ SearchModels search_models(const Model& nominal, const OptimizeOptions& options)
 // evaluation_options(options, RunMode::Search).
 EvaluationOptions search_evaluation_options(const OptimizeOptions& options);
 
+namespace detail {
+// The designs of requests[i] for every i in `indices`, once every one's model and mode is checked:
+// a wrong index is the caller's bug (std::out_of_range before any design is built), not a design's
+// failure. LocalRunner and absorber-compare's lockstep rounds both take their designs from here.
+std::vector<AbsorberDesign> checked_designs(const std::vector<RunRequest>& requests, const std::vector<std::size_t>& indices,
+                                            const SearchModels& models, const DesignBounds& bounds);
+}  // namespace detail
+
 // Runs requests on this process's threads (a batch per run mode, search/ensemble_batch.hpp). Both
 // the default path and each MPI rank use it.
 class LocalRunner {
