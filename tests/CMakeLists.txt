@@ -168,3 +168,18 @@ add_test(NAME Docs.RelativeLinksResolve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME Docs.NoIssueOrSessionNumbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR} numbers)
 set_tests_properties(Docs.NoReferenceOutsideRepository PROPERTIES PASS_REGULAR_EXPRESSION "checked [0-9]+ files .*: 0 found")
 set_tests_properties(Docs.RelativeLinksResolve PROPERTIES PASS_REGULAR_EXPRESSION "checked [1-9][0-9]* relative links .*: 0 broken")
+
+# The longest tests first on a new build directory: ctest -j starts tests by COST until it has
+# timings of its own (build/Testing/Temporary/CTestCostData.txt), and in declaration order these
+# would start last, one core waiting for them at the end. Seconds measured on a fresh clone's
+# suite on a 2-core machine (only their order matters; Bench.Smoke, 27 s, is bench/CMakeLists.txt's).
+foreach(entry Mpi.CompareSameStudyAsThreads:79 Browser.ReportPages:62 Install.ConsumerProjectBuildsAndRuns:50
+              Faults.interrupt.nominal:40 Faults.interrupt.robust:37 Faults.interrupt.multi:37
+              Mpi.SameOptimumAsThreads:33 Peer.ScipyAgreesOnTheSec8Design:21 Python.Module:21)
+  string(REPLACE ":" ";" pair "${entry}")
+  list(GET pair 0 name)
+  list(GET pair 1 seconds)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endif()
+endforeach()
