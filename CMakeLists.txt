@@ -69,6 +69,8 @@ add_library(absorber
   src/dynamics/ensemble/exact_lanes.cpp
   src/dynamics/ensemble/exact_lanes_w4.cpp
   src/dynamics/ensemble/exact_lanes_w8.cpp
+  src/dynamics/ensemble/paper_lanes_w4.cpp
+  src/dynamics/ensemble/paper_lanes_w8.cpp
   # analysis: studies on top of simulations (slow flow, activation, calibration, reproduction)
   src/analysis/calibration.cpp
   src/analysis/slow_flow.cpp
@@ -152,15 +154,16 @@ if(ABSORBER_PCH)
   # does not apply to them (and Eigen refuses -mavx512f without -mfma).
   set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
                               src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+                              src/dynamics/ensemble/paper_lanes_w4.cpp src/dynamics/ensemble/paper_lanes_w8.cpp
                               PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
 # The ensemble integrator's lanes: one file per register width, chosen at run time
 # (ensemble_width()); no contraction to FMA anywhere on the kernel's path, so every width and the
 # scalar path do the same operations and a lane's numbers are those of a run alone.
 set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
-                            PROPERTIES COMPILE_OPTIONS "-mavx2")
+                            src/dynamics/ensemble/paper_lanes_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 set_source_files_properties(src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
-                            PROPERTIES COMPILE_OPTIONS "-mavx512f")
+                            src/dynamics/ensemble/paper_lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
 if(ABSORBER_SANITIZE)
   # The sanitized suite runs nearly every simulation through the ensemble's SIMD lanes, and with
   # AddressSanitizer checking each of their vector loads and stores (spilled at -O1) the longest
@@ -173,6 +176,7 @@ if(ABSORBER_SANITIZE)
                APPEND PROPERTY COMPILE_OPTIONS -O2)
   set_property(SOURCE src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/lane_kernels_w8.cpp
                       src/dynamics/ensemble/exact_lanes_w4.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+                      src/dynamics/ensemble/paper_lanes_w4.cpp src/dynamics/ensemble/paper_lanes_w8.cpp
                APPEND PROPERTY COMPILE_OPTIONS -O2 -fno-sanitize=address)
 endif()
 target_compile_options(absorber PRIVATE -ffp-contract=off)

@@ -11,6 +11,8 @@
 #include "absorber/model/model.hpp"
 #include "dynamics/ensemble/ensemble.hpp"
 #include "dynamics/ensemble/lane_kernels.hpp"
+#include "dynamics/ensemble/paper_lanes.hpp"
+#include "dynamics/kernel_run.hpp"
 
 namespace absorber {
 namespace {
@@ -89,6 +91,30 @@ TEST_P(EnsembleLanes, ALaneIsTheRunAloneBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, EnsembleLanes, ::testing::Values("exact", "paper"));
+
+// The paper model's lanes where they differ from one another: a rectangular force pulse (the
+// pulse's term only on the lanes inside it, runs of several lengths so lanes are in and out of
+// it at once), a bare-arm run first (the pack's kind changes when it ends) and one among the rod
+// designs (its slopes then one by one). The reference, as above: each run alone on one lane.
+TEST(EnsembleLanes, PaperLanesWithAPulseAndABareArmAreTheRunAloneBitForBit) {
+  Scenario s = calibrated("paper", 12.0, IntegratorKind::EnsembleVerner98);
+  s.impact.mode = ImpactMode::Pulse;
+  const Model m = build_model(s);
+  auto d = designs(m, 10);
+  d.insert(d.begin(), std::nullopt);
+  d.insert(d.begin() + 6, std::nullopt);
+  std::vector<SimulateOptions> opts(d.size());
+  for (std::size_t i = 1; i < d.size(); i += 3) opts[i].stop_when_settled = true;
+  std::vector<SimulationResult> alone;
+  Workspace ws(m);
+  for (std::size_t i = 0; i < d.size(); ++i) alone.push_back(simulate(m, ws, d[i], opts[i]));
+  for (int width : {4, 8}) {
+    if (width > detail::ensemble_width()) continue;  // this CPU has no such registers
+    const auto batch = detail::simulate_batch(m, d, opts, width);
+    for (std::size_t i = 0; i < d.size(); ++i) expect_same_bits(batch[i], alone[i], static_cast<int>(i));
+  }
+  EXPECT_TRUE(alone[0].ok && alone[1].ok);  // real runs, not two equal failures
+}
 
 // The lane kernels of every width against the scalar one on the same numbers (the arithmetic the
 // bit-for-bit invariant rests on, checked apart from any model).
@@ -238,6 +264,46 @@ TEST(EnsembleTrig, VectorSinCosIsTheScalarOneWithin2UlpOfTheLibrary) {
     }
   }
   EXPECT_LE(worst, 2);
+}
+
+// The paper model's SIMD right-hand side (paper_lanes_w4/w8) against its scalar one
+// (PaperDynamics::accelerations, every single run's) on each lane's own numbers: a design per
+// lane, a state and a time per lane, a force pulse on every other lane, and one lane at the
+// singular mass matrix (phi = m11 / b4 makes m11 - b4 phi = 0, so det = -(b5 beta)^2 < 0): the
+// same slopes bit for bit, and the singular lane flagged where the scalar path fails.
+TEST(EnsembleKernels, PaperLanesAreTheScalarRightHandSideBitForBit) {
+  const Model m = build_model(calibrated("paper", 12.0, IntegratorKind::EnsembleVerner98));
+  const auto d = designs(m, 8);
+  for (const auto& [W, fn] : {std::pair{4, detail::ensemble::paper_lanes_w4()}, std::pair{8, detail::ensemble::paper_lanes_w8()}}) {
+    if (W > detail::ensemble_width()) continue;  // this CPU has no such registers
+    std::vector<std::unique_ptr<detail::KernelRun>> runs;
+    detail::ensemble::PaperLanePack pack(W);
+    std::vector<double> t(W), Y(4 * W), F(4 * W);
+    std::vector<unsigned char> bad(W);
+    for (int l = 0; l < W; ++l) {
+      runs.push_back(std::make_unique<detail::KernelRun>(m, d[l], SimulateOptions{}));
+      detail::Dynamics& dyn = runs.back()->dynamics();
+      dyn.start_pulse(l % 2 ? 3.0 + l : 0.0);
+      ASSERT_TRUE(pack.pack(l, dyn.paper_numbers(), dyn.paper_absorber(), true, l == 0));
+      t[l] = 10.0 + 0.37 * l;
+      const double y[4] = {2e-3 * std::sin(1.0 + l), 0.3 * std::cos(0.5 * l), 0.05 * std::cos(2.0 + l), 1.5 * std::sin(0.3 * l)};
+      for (int i = 0; i < 4; ++i) Y[i * W + l] = y[i];
+    }
+    const double* v = runs[2]->dynamics().paper_numbers();
+    ASSERT_NE(v[detail::paper::kB4], 0.0);
+    Y[0 * W + 2] = v[detail::paper::kM11] / v[detail::paper::kB4];
+    fn(pack, t.data(), Y.data(), F.data(), bad.data());
+    for (int l = 0; l < W; ++l) {
+      double y[4], f[4];
+      for (int i = 0; i < 4; ++i) y[i] = Y[i * W + l];
+      std::string why;
+      const bool ok = detail::rhs(&runs[l]->dynamics(), t[l], y, f, &why);
+      EXPECT_EQ(ok, l != 2) << "W " << W << " lane " << l << ": " << why;
+      EXPECT_EQ(bad[l] != 0, !ok) << "W " << W << " lane " << l;
+      if (!ok) continue;
+      for (int i = 0; i < 4; ++i) EXPECT_EQ(bits(F[i * W + l]), bits(f[i])) << "W " << W << " lane " << l << " component " << i;
+    }
+  }
 }
 
 // The one-lane kernels against the Runge-Kutta sums written out as the textbook has them (Hairer,

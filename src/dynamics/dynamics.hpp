@@ -15,6 +15,7 @@
 #include "dynamics/end_stops.hpp"
 #include "dynamics/exact_model.hpp"
 #include "dynamics/floating_frame.hpp"
+#include "dynamics/paper_kernel.hpp"
 #include "dynamics/small_nvector.hpp"
 
 namespace absorber::detail {
@@ -49,6 +50,10 @@ class Dynamics {
   // (nullptr for the other models, whose lanes call accelerations() one by one).
   virtual const FloatingFrameArm* prescribed_arm() const { return nullptr; }
   virtual double pulse_force_N() const { return 0.0; }
+  // The paper model: its numbers in paper_kernel.hpp's fields (nullptr for the other models), and
+  // whether it has the rod, for the ensemble's SIMD lanes.
+  virtual const double* paper_numbers() const { return nullptr; }
+  virtual bool paper_absorber() const { return false; }
   double omega_phi = 1.0, omega_beta = 1.0, k22 = 0.0;
 };
 
@@ -80,8 +85,6 @@ class ModalLinkDynamics : public Dynamics {
   }
   const Model& model_;
   const Coefficients& c_;
-
- private:
   double pulse_force_ = 0.0, pulse_u_ = 0.0, pulse_B1_ = 0.0, dir_x_ = 0.0, dir_y_ = 1.0;
 };
 
@@ -93,37 +96,34 @@ class PaperDynamics final : public ModalLinkDynamics {
     omega_phi = c.omega_phi_rad_s;
     omega_beta = c.has_absorber ? c.omega_beta_rad_s : 1.0;
     k22 = c.k22_N_m_per_rad;
+    using namespace paper;
+    const double v[kFields] = {c.c11_N_s_per_m, c.k11_N_per_m, c.b1.c0, c.b1.ccos, c.b1.csin, c.b2, c.b3, c.b5,
+                               c.b6.c0, c.b6.ccos, c.b6.csin, c.b7, c.b8, c.b9.c0, c.b9.ccos, c.b9.csin,
+                               c.m11_kg, c.c22_N_m_s_per_rad, c.k22_N_m_per_rad, c.b10.c0, c.b10.ccos, c.b10.csin,
+                               c.b11, c.b4, c.m22_kg_m2, 0.0, 0.0, 0.0, 0.0, 1.0};
+    std::copy(v, v + kFields, numbers_);
   }
+  // The one templated source (paper_kernel.hpp) at T = double, on this design's numbers.
   bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
-    const Coefficients& c = c_;
-    const double phi = eta[0], beta = eta[1], phid = eta_dot[0], betad = eta_dot[1];
     const JointState j = joint_motion(model_.scenario().motion, t);
-    double sq, cq;
-    sincos_fast(j.q2, &sq, &cq);
-    const double qsum = j.q1_rate + j.q2_rate;
-    double f1 = -c.c11_N_s_per_m * phid - (c.k11_N_per_m - c.b1.at(cq, sq) * j.q1_acc - c.b2 * j.q2_acc) * phi +
-                c.b3 * phid * phid + c.b5 * betad * betad - c.b6.at(cq, sq) * j.q1_acc - c.b7 * j.q2_acc +
-                c.b8 * qsum * qsum - c.b9.at(cq, sq) * j.q1_rate * j.q1_rate;
-    add_pulse(phi, &f1);
-    if (!c.has_absorber) {
-      a[0] = f1 / c.m11_kg;
-      a[1] = 0.0;
-      return true;
-    }
-    const double f2 =
-        -c.c22_N_m_s_per_rad * betad - (c.k22_N_m_per_rad - c.b10.at(cq, sq) * j.q1_acc - c.b11 * j.q2_acc) * beta;
-    const double m11 = c.m11_kg - c.b4 * phi, m12 = -c.b5 * beta, m22 = c.m22_kg_m2;
-    const double det = m11 * m22 - m12 * m12;
-    if (!(det > 1e-12 * std::abs(m11 * m22))) {
-      std::ostringstream os;
-      os << "mass matrix of eqs (25)-(26) singular at t = " << t << " s (phi1 = " << phi << " m, beta = " << beta << " rad)";
-      *error = os.str();
-      return false;
-    }
-    a[0] = (m22 * f1 - m12 * f2) / det;
-    a[1] = (m11 * f2 - m12 * f1) / det;
-    return true;
+    const ff::JointsT<double> jt{j.q1, j.q2, j.q1_rate, j.q2_rate, j.q1_acc, j.q2_acc};
+    if (paper::accelerations<double>(c_.has_absorber, numbers_, jt, eta, eta_dot, a)) return true;
+    std::ostringstream os;
+    os << "mass matrix of eqs (25)-(26) singular at t = " << t << " s (phi1 = " << eta[0] << " m, beta = " << eta[1] << " rad)";
+    *error = os.str();
+    return false;
   }
+  void start_pulse(double force_N) override {
+    ModalLinkDynamics::start_pulse(force_N);
+    numbers_[paper::kPulseForce] = pulse_force_;
+    numbers_[paper::kPulseU] = pulse_u_;
+    numbers_[paper::kPulseB1] = pulse_B1_;
+    numbers_[paper::kDirX] = dir_x_;
+    numbers_[paper::kDirY] = dir_y_;
+  }
+  const double* paper_numbers() const override { return numbers_; }
+  bool paper_absorber() const override { return c_.has_absorber; }
+  double pulse_force_N() const override { return pulse_force_; }
   double energy(const double* eta, const double* eta_dot) const override {
     return flexible_energy(c_, {eta[0], eta_dot[0], eta[1], eta_dot[1]});
   }
@@ -138,6 +138,10 @@ class PaperDynamics final : public ModalLinkDynamics {
     return c_.c11_N_s_per_m * eta_dot[0] * eta_dot[0] + c_.c22_N_m_s_per_rad * eta_dot[1] * eta_dot[1];
   }
   double absorber_damping() const override { return c_.has_absorber ? c_.c22_N_m_s_per_rad : 0.0; }
+
+ private:
+  // paper_kernel.hpp's fields (one lane): the coefficients, and the pulse's once it starts.
+  double numbers_[paper::kFields];
 };
 
 // The end stops' numbers of a point design (end_stops.hpp; none: an infinite gap).

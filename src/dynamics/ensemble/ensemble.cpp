@@ -10,6 +10,7 @@
 
 #include "dynamics/butcher.hpp"
 #include "dynamics/ensemble/exact_lanes.hpp"
+#include "dynamics/ensemble/paper_lanes.hpp"
 #include "dynamics/integrator.hpp"
 #include "dynamics/ensemble/lane_kernels.hpp"
 
@@ -81,7 +82,9 @@ struct Lane {
   int failures = 0;
   long steps_phase = 0, steps = 0, rhs = 0;
   bool last = false;  // this attempt ends at the phase's end
-  bool simd = false;  // its slopes come from the SIMD right-hand side (else one by one)
+  // Where its slopes come from: a SIMD right-hand side (the exact model's or the paper model's
+  // pack), else one by one.
+  enum class Simd { None, Exact, Paper } simd = Simd::None;
   // One by one: the exact model's scalar kernel called directly (ExactOneLaneFn) when it has one,
   // else its Dynamics through f.
   ensemble::ExactOneLaneFn exact_one = nullptr;
@@ -96,10 +99,17 @@ ensemble::ExactLanesFn exact_lanes_for(int width) {
   return nullptr;  // one lane: the scalar instance of the same source, through accelerations()
 }
 
+ensemble::PaperLanesFn paper_lanes_for(int width) {
+  if (width >= 8) return ensemble::paper_lanes_w8();
+  if (width >= 4) return ensemble::paper_lanes_w4();
+  return nullptr;  // one lane: the scalar instance of the same source, through accelerations()
+}
+
 template <int W>
 class Ensemble {
  public:
-  Ensemble(ensemble::LaneKernels k, EnsembleStats* stats) : k_(k), stats_(stats), T_(table()), exact_(exact_lanes_for(W)) {
+  Ensemble(ensemble::LaneKernels k, EnsembleStats* stats) : k_(k), stats_(stats), T_(table()), exact_(exact_lanes_for(W)),
+                                                           paper_(paper_lanes_for(W)) {
     std::fill(std::begin(y_), std::end(y_), 0.0);
     std::fill(std::begin(Y_), std::end(Y_), 0.0);
     std::fill(std::begin(y_new_), std::end(y_new_), 0.0);
@@ -176,7 +186,7 @@ class Ensemble {
     }
     a.t = ph.begin_s;
     a.t_end = ph.end_s;
-    a.simd = false;
+    a.simd = Lane::Simd::None;
     a.exact_one = nullptr;
     if (!r.tracks_energy() && r.scenario().motion != MotionKind::Free) {
       if (const FloatingFrameArm* arm = r.dynamics().prescribed_arm()) {
@@ -191,9 +201,11 @@ class Ensemble {
         if (!pack_) pack_.emplace(W, arm->modes());
         const bool sec8 = r.scenario().motion == MotionKind::Sec8;
         if (!sec8_) sec8_ = sec8;
-        a.simd = pack_->modes() == arm->modes() && *sec8_ == sec8 && pack_->pack(l, arm->data(), r.dynamics().pulse_force_N());
+        if (pack_->modes() == arm->modes() && *sec8_ == sec8 && pack_->pack(l, arm->data(), r.dynamics().pulse_force_N()))
+          a.simd = Lane::Simd::Exact;
       }
     }
+    if (paper_ && !r.tracks_energy()) pack_paper(l);
     a.e1 = a.e2 = 1.0;
     a.eta_max = kFirstGrowth;
     a.failures = 0;
@@ -260,31 +272,18 @@ class Ensemble {
       for (int l = 0; l < W; ++l) counts_.lane_attempts += lanes_[l].run != nullptr;
       counts_.lane_slots += W;
     }
-    bool any_simd = false;
-    for (int l = 0; l < W; ++l) any_simd = any_simd || (lanes_[l].run && lanes_[l].simd);
+    bool any_exact = false, any_paper = false;
+    for (int l = 0; l < W; ++l) {
+      any_exact = any_exact || (lanes_[l].run && lanes_[l].simd == Lane::Simd::Exact);
+      any_paper = any_paper || (lanes_[l].run && lanes_[l].simd == Lane::Simd::Paper);
+    }
     for (int s = 0; s < S; ++s) {
       k_.stage_state(m_, static_cast<int>(T_.j_nz[s].size()), T_.j_nz[s].data(), T_.a_nz[s].data(), y_, K_.data(), h_, Y_);
       double* Ks = K_.data() + static_cast<std::size_t>(s * m_ * W);
-      if (any_simd) {
-        // Every lane at once; the lanes without a run compute on stale numbers, unread.
-        double ts[W];
-        unsigned char bad[W];
-        for (int l = 0; l < W; ++l) ts[l] = lanes_[l].run ? lanes_[l].t + T_.c[s] * lanes_[l].h : 0.0;
-        exact_(*pack_, *sec8_, ts, Y_, Ks, bad);
-        for (int l = 0; l < W; ++l) {
-          Lane& a = lanes_[l];
-          if (!a.run || !a.simd || rhs_failed_[l]) continue;
-          ++a.rhs;
-          if (stats_) ++counts_.rhs_evaluations;
-          if (bad[l]) {
-            rhs_failed_[l] = true;
-            fail_rhs(l, ts[l], "the exact model's mass matrix is not positive definite");
-          }
-        }
-      }
+      if (any_exact || any_paper) simd_stage(s, any_exact, any_paper, Ks);
       for (int l = 0; l < W; ++l) {
         Lane& a = lanes_[l];
-        if (!a.run || a.simd || rhs_failed_[l]) continue;
+        if (!a.run || a.simd != Lane::Simd::None || rhs_failed_[l]) continue;
         const double ts = a.t + T_.c[s] * a.h;
         if constexpr (W == 1) {  // the lane layout is the state's: no copies
           if (!eval(a, ts, Y_, Ks, &why_)) {
@@ -309,6 +308,62 @@ class Ensemble {
     for (int l = 0; l < W; ++l)
       if (lanes_[l].run) rtol_ = lanes_[l].run->scenario().simulation.rtol;
     k_.step_end(m_, S, T_.b.data(), T_.e.data(), y_, K_.data(), h_, rtol_, atol_, y_new_, norm_);
+  }
+
+  // The paper model's lane l on the paper pack when the register's other paper lanes share its
+  // kind (or there are none: then the pack takes its kind).
+  void pack_paper(int l) {
+    Lane& a = lanes_[l];
+    const Dynamics& d = a.run->dynamics();
+    const double* numbers = d.paper_numbers();
+    if (!numbers) return;
+    if (!paper_pack_) paper_pack_.emplace(W);
+    bool others = false;
+    for (int k = 0; k < W; ++k) others = others || (k != l && lanes_[k].run && lanes_[k].simd == Lane::Simd::Paper);
+    if (paper_pack_->pack(l, numbers, d.paper_absorber(), a.run->scenario().motion == MotionKind::Sec8, !others))
+      a.simd = Lane::Simd::Paper;
+  }
+
+  // Stage s's slopes of the lanes on a SIMD right-hand side, every lane of a pack at once (the
+  // lanes without a run compute on stale numbers, unread). With both packs in one register the
+  // paper model's go through a scratch register first, so neither overwrites the other's lanes.
+  void simd_stage(int s, bool any_exact, bool any_paper, double* Ks) {
+    double ts[W];
+    unsigned char bad[W] = {}, bad_paper[W] = {};
+    for (int l = 0; l < W; ++l) ts[l] = lanes_[l].run ? lanes_[l].t + T_.c[s] * lanes_[l].h : 0.0;
+    if (any_exact) exact_(*pack_, *sec8_, ts, Y_, Ks, bad);
+    if (any_paper) {
+      double* F = any_exact ? scratch_ : Ks;
+      paper_(*paper_pack_, ts, Y_, F, bad_paper);
+      if (any_exact)
+        for (int l = 0; l < W; ++l)
+          if (lanes_[l].simd == Lane::Simd::Paper)
+            for (int i = 0; i < m_; ++i) Ks[i * W + l] = F[i * W + l];
+    }
+    for (int l = 0; l < W; ++l) {
+      Lane& a = lanes_[l];
+      if (!a.run || a.simd == Lane::Simd::None || rhs_failed_[l]) continue;
+      ++a.rhs;
+      if (stats_) ++counts_.rhs_evaluations;
+      if (a.simd == Lane::Simd::Exact && bad[l]) {
+        rhs_failed_[l] = true;
+        fail_rhs(l, ts[l], "the exact model's mass matrix is not positive definite");
+      } else if (a.simd == Lane::Simd::Paper && bad_paper[l]) {
+        rhs_failed_[l] = true;
+        paper_failure(l, ts[l]);
+      }
+    }
+  }
+
+  // A paper lane whose mass matrix is singular: its own scalar right-hand side on the same
+  // numbers says why (the message names t, phi and beta), as the run alone would have it.
+  void paper_failure(int l, double t) {
+    Lane& a = lanes_[l];
+    double ys[kMaxM], fs[kMaxM];
+    for (int i = 0; i < m_; ++i) ys[i] = Y_[i * W + l];
+    std::string why;
+    if (a.f(&a.run->dynamics(), t, ys, fs, &why)) why = "mass matrix of eqs (25)-(26) singular";
+    fail_rhs(l, t, why);
   }
 
   // The lane's accept or reject, its next step, and what its run makes of an accepted step
@@ -412,10 +467,13 @@ class Ensemble {
   ensemble::ExactLanesFn exact_;                 // the SIMD right-hand side (nullptr for W = 1)
   std::optional<ensemble::ExactLanePack> pack_;  // its lanes' arms, made with the first
   std::optional<bool> sec8_;                     // the joints' motion of the packed lanes
+  ensemble::PaperLanesFn paper_;                 // the paper model's SIMD right-hand side (nullptr for W = 1)
+  std::optional<ensemble::PaperLanePack> paper_pack_;  // its lanes' numbers, made with the first
   int m_ = 0;
   Lane lanes_[W];
   bool rhs_failed_[W] = {};
   alignas(64) double y_[kMaxM * W], Y_[kMaxM * W], y_new_[kMaxM * W], atol_[kMaxM * W];
+  alignas(64) double scratch_[kMaxM * W];  // the paper lanes' slopes beside the exact model's
   alignas(64) double h_[W], norm_[W];
   double rtol_ = 0.0;
   std::vector<double> K_;
