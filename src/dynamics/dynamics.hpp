@@ -47,7 +47,8 @@ class Dynamics {
   }
   virtual int joints() const { return 0; }        // joint angles leading the state (free joints)
   // The exact model with prescribed joints: its arm's numbers, for the ensemble's SIMD lanes
-  // (nullptr for the other models, whose lanes call accelerations() one by one).
+  // (nullptr for the other models: the paper model's lanes have paper_numbers(), the rest call
+  // accelerations() one by one).
   virtual const FloatingFrameArm* prescribed_arm() const { return nullptr; }
   virtual double pulse_force_N() const { return 0.0; }
   // The paper model: its numbers in paper_kernel.hpp's fields (nullptr for the other models), and
