@@ -2,6 +2,7 @@
 // The equations of one model for the kernel's drivers (simulate.cpp on SUNDIALS, ensemble/ over
 // SIMD lanes): the paper's eqs (25)-(26), the point absorbers on the link's mode, the exact model
 // with prescribed or free joints, and the first-order right-hand side y' = f(t, y) over them.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -97,12 +98,19 @@ class PaperDynamics final : public ModalLinkDynamics {
     omega_phi = c.omega_phi_rad_s;
     omega_beta = c.has_absorber ? c.omega_beta_rad_s : 1.0;
     k22 = c.k22_N_m_per_rad;
+    // Each field by its name (the array's order is paper_kernel.hpp's); the pulse's stay 0 until
+    // start_pulse.
     using namespace paper;
-    const double v[kFields] = {c.c11_N_s_per_m, c.k11_N_per_m, c.b1.c0, c.b1.ccos, c.b1.csin, c.b2, c.b3, c.b5,
-                               c.b6.c0, c.b6.ccos, c.b6.csin, c.b7, c.b8, c.b9.c0, c.b9.ccos, c.b9.csin,
-                               c.m11_kg, c.c22_N_m_s_per_rad, c.k22_N_m_per_rad, c.b10.c0, c.b10.ccos, c.b10.csin,
-                               c.b11, c.b4, c.m22_kg_m2, 0.0, 0.0, 0.0, 0.0, 1.0};
-    std::copy(v, v + kFields, numbers_);
+    std::fill(numbers_, numbers_ + kFields, 0.0);
+    const auto trig = [&](int f, const TrigCoefficient& b) {
+      numbers_[f] = b.c0, numbers_[f + 1] = b.ccos, numbers_[f + 2] = b.csin;
+    };
+    numbers_[kC11] = c.c11_N_s_per_m, numbers_[kK11] = c.k11_N_per_m, numbers_[kM11] = c.m11_kg;
+    numbers_[kC22] = c.c22_N_m_s_per_rad, numbers_[kK22] = c.k22_N_m_per_rad, numbers_[kM22] = c.m22_kg_m2;
+    trig(kB1, c.b1), trig(kB6, c.b6), trig(kB9, c.b9), trig(kB10, c.b10);
+    numbers_[kB2] = c.b2, numbers_[kB3] = c.b3, numbers_[kB4] = c.b4, numbers_[kB5] = c.b5;
+    numbers_[kB7] = c.b7, numbers_[kB8] = c.b8, numbers_[kB11] = c.b11;
+    numbers_[kDirY] = 1.0;
   }
   // The one templated source (paper_kernel.hpp) at T = double, on this design's numbers.
   bool accelerations(double t, const double* eta, const double* eta_dot, double* a, std::string* error) override {
