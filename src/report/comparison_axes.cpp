@@ -20,21 +20,10 @@ bool has_benefit(const FamilyComparison& fc) { return !fc.benefit.message.empty(
 
 std::string percent(double zeta) { return num(100.0 * zeta) + " %"; }
 std::string budget_label(double b, const std::string& unit) { return num(b) + " " + unit; }
-std::string csv_name(const std::string& family) {
-  std::string c = family;
-  std::replace(c.begin(), c.end(), '-', '_');
-  return c;
-}
 
 std::string bare_cell(const BareArmPoint& b) {
   if (!b.ok) return "failed";
   return b.bare_arm.censored ? "> " + num(b.bare_arm.attenuation_time_s) + " (censored)" : num(b.bare_arm.attenuation_time_s);
-}
-
-std::string status(const ComparisonPoint& p) {
-  if (!p.ok) return "failed";
-  if (!p.infeasible.empty()) return "infeasible";
-  return p.censored ? "censored" : "attenuated";
 }
 
 // "rod-2to1 at 0.5 %, 1 %; nes at 1 %": where a column is worse than the bare arm.
@@ -347,9 +336,9 @@ std::vector<std::string> write_axes_csv(const fs::path& dir, const ComparisonRes
           const ComparisonPoint& p = fc.damping[i];
           const ComparisonPoint& q = fc.damping_rerun[i];
           if (p.ok) o << "," << exact(p.attenuation_time_s) << "," << (p.censored ? 1 : 0) << "," << (p.benefit ? exact(p.benefit->ratio_to_bare_arm) : "") << ","
-                      << exact(p.max_abs_coordinate) << "," << status(p);
+                      << exact(p.max_abs_coordinate) << "," << point_status(p);
           else o << ",,,,,failed";
-          if (q.ok) o << "," << exact(q.attenuation_time_s) << "," << (q.censored ? 1 : 0) << "," << status(q);
+          if (q.ok) o << "," << exact(q.attenuation_time_s) << "," << (q.censored ? 1 : 0) << "," << point_status(q);
           else o << ",,,failed";
         }
         o << "\n";
@@ -366,7 +355,7 @@ std::vector<std::string> write_axes_csv(const fs::path& dir, const ComparisonRes
         for (const ComparisonPoint& p : fc.budget_sweep) {
           o << to_string(fc.family) << "," << exact(p.x) << "," << fc.budget_unit;
           if (p.ok) o << "," << exact(p.attenuation_time_s) << "," << (p.censored ? 1 : 0) << "," << exact(p.max_abs_coordinate) << ","
-                      << (p.benefit ? exact(p.benefit->ratio_to_bare_arm) : "") << "," << status(p) << "\n";
+                      << (p.benefit ? exact(p.benefit->ratio_to_bare_arm) : "") << "," << point_status(p) << "\n";
           else o << ",,,,,failed\n";
         }
     });

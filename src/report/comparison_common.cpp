@@ -1,5 +1,6 @@
 #include "report/comparison_common.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 
@@ -13,6 +14,17 @@ using json = nlohmann::json;
 
 std::string num(double v, const char* fmt) { return detail::format_number(v, fmt); }
 std::string exact(double v) { return num(v, "%.10g"); }
+
+std::string csv_name(const std::string& family) {
+  std::string c = family;
+  std::replace(c.begin(), c.end(), '-', '_');
+  return c;
+}
+std::string point_status(const ComparisonPoint& p) {
+  if (!p.ok) return "failed";
+  if (!p.infeasible.empty()) return "infeasible";
+  return p.censored ? "censored" : "attenuated";
+}
 
 double horizon_s(const ComparisonResult& r) { return r.scenario.simulation.t_end_s - r.scenario.impact.time_s; }
 

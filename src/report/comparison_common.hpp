@@ -15,6 +15,10 @@ std::string num(double v, const char* fmt = "%.3g");
 std::string exact(double v);  // the CSV files' numbers
 
 double horizon_s(const ComparisonResult& r);  // after the impact
+// A family's name as the CSV files' column names spell it ("rod-2to1" -> "rod_2to1").
+std::string csv_name(const std::string& family);
+// A sweep point's status word in the CSV files and the maps: failed, infeasible, censored or attenuated.
+std::string point_status(const ComparisonPoint& p);
 
 // What a sweep's figure and sentence rank by.
 enum class Measure { Attenuation, Reduction10 };

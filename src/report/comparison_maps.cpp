@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string family_name(const ComparisonResult& r, int f) { return to_string(r.families[static_cast<std::size_t>(f)].family); }
+std::string map_family_name(const ComparisonResult& r, int f) { return to_string(r.families[static_cast<std::size_t>(f)].family); }
 
 const char* map_title(const WinnerMap& m) {
   return m.axis == "impact_level" ? "Winner map: travel budget x impact level" : "Winner map: travel budget x payload";
@@ -50,8 +50,8 @@ std::string margin_text(const WinnerCell& c) {
 // A cell in one line: "tmd by x3.2 (0.37 s)", or why there is no winner.
 std::string cell_text(const ComparisonResult& r, const WinnerCell& c) {
   if (c.winner < 0) return "no winner (none attenuates within the horizon and its budget)";
-  std::string s = family_name(r, c.winner) + " " + num(c.families[static_cast<std::size_t>(c.winner)].attenuation_time_s) + " s";
-  if (c.runner_up >= 0) s += ", " + margin_text(c) + " over " + family_name(r, c.runner_up);
+  std::string s = map_family_name(r, c.winner) + " " + num(c.families[static_cast<std::size_t>(c.winner)].attenuation_time_s) + " s";
+  if (c.runner_up >= 0) s += ", " + margin_text(c) + " over " + map_family_name(r, c.runner_up);
   else s += ", the only feasible family";
   return s;
 }
@@ -71,7 +71,7 @@ std::string entry_text(const ComparisonResult& r, const WinnerCell& c, std::size
 // limits it there (its budget, censoring, infeasibility elsewhere).
 std::string rod_text(const ComparisonResult& r, const WinnerMap& m, int rod) {
   const WinnerMaps& w = r.winner_maps;
-  std::string name = family_name(r, rod), won;
+  std::string name = map_family_name(r, rod), won;
   int censored = 0, infeasible = 0, failed = 0;
   const WinnerCell* best = nullptr;
   double best_ratio = 0.0;
@@ -97,7 +97,7 @@ std::string rod_text(const ComparisonResult& r, const WinnerMap& m, int rod) {
     const auto f = static_cast<std::size_t>(rod);
     const ComparisonPoint& p = best->families[f];
     os << "The rod (" << name << ") wins nowhere; it comes closest at " << row_label(w, best->row) << " and " << column_label(m, best->factor)
-       << ": " << num(p.attenuation_time_s) << " s against " << family_name(r, best->winner) << "'s "
+       << ": " << num(p.attenuation_time_s) << " s against " << map_family_name(r, best->winner) << "'s "
        << num(best->families[static_cast<std::size_t>(best->winner)].attenuation_time_s) << " s (x" << num(best_ratio)
        << " the winner's t_a), its swing " << num(p.max_abs_coordinate) << " of " << num(best->limits[f].value_or(0.0)) << " rad ("
        << (best->budget_active[f] ? "the budget active: it uses >= 99 % of it" : "the budget not active: under 99 % of it") << ").";
@@ -129,7 +129,7 @@ std::string finding(const ComparisonResult& r, const WinnerMap& m) {
   bool first = true;
   for (std::size_t f = 0; f < wins.size(); ++f)
     if (wins[f] > 0) {
-      os << (first ? "" : ", ") << family_name(r, static_cast<int>(f)) << " wins " << wins[f];
+      os << (first ? "" : ", ") << map_family_name(r, static_cast<int>(f)) << " wins " << wins[f];
       first = false;
     }
   if (first) os << "no family wins a cell";
@@ -138,17 +138,6 @@ std::string finding(const ComparisonResult& r, const WinnerMap& m) {
   os << ".";
   if (const int rod = rod_index(r); rod >= 0) os << " " << rod_text(r, m, rod);
   return os.str();
-}
-
-std::string csv_name(const std::string& family) {
-  std::string c = family;
-  std::replace(c.begin(), c.end(), '-', '_');
-  return c;
-}
-std::string status(const ComparisonPoint& p) {
-  if (!p.ok) return "failed";
-  if (!p.infeasible.empty()) return "infeasible";
-  return p.censored ? "censored" : "attenuated";
 }
 
 }  // namespace
@@ -171,15 +160,15 @@ json winner_maps_json(const ComparisonResult& r) {
       json fams = json::array();
       for (std::size_t f = 0; f < c.families.size(); ++f) {
         json p = point_json(c.families[f]);
-        p["family"] = family_name(r, static_cast<int>(f));
+        p["family"] = map_family_name(r, static_cast<int>(f));
         p["limit"] = c.limits[f] ? json(*c.limits[f]) : json(nullptr);
         p["budget_unit"] = r.families[f].budget_unit;
         p["budget_active"] = static_cast<bool>(c.budget_active[f]);
-        p["status"] = status(c.families[f]);
+        p["status"] = point_status(c.families[f]);
         fams.push_back(p);
       }
-      cells.push_back({{"row", c.row}, {"factor", c.factor}, {"winner", c.winner < 0 ? json(nullptr) : json(family_name(r, c.winner))},
-                       {"runner_up", c.runner_up < 0 ? json(nullptr) : json(family_name(r, c.runner_up))},
+      cells.push_back({{"row", c.row}, {"factor", c.factor}, {"winner", c.winner < 0 ? json(nullptr) : json(map_family_name(r, c.winner))},
+                       {"runner_up", c.runner_up < 0 ? json(nullptr) : json(map_family_name(r, c.runner_up))},
                        {"margin", c.margin_bound == "none" ? json(nullptr) : json(c.margin)}, {"margin_bound", c.margin_bound},
                        {"shared_with_the_other_map", c.shared}, {"families", fams}});
     }
@@ -238,14 +227,14 @@ bool write_winner_maps_csv(const fs::path& dir, const ComparisonResult& r) {
       for (std::size_t k = 0; k < m.cells.size(); ++k) {
         const WinnerCell& c = m.cells[k];
         o << m.axis << "," << c.row << "," << k % m.factors.size() << "," << exact(w.strokes_m[c.row]) << "," << exact(w.swings_rad[c.row]) << ","
-          << exact(c.factor) << "," << (c.winner < 0 ? "" : family_name(r, c.winner)) << "," << (c.runner_up < 0 ? "" : family_name(r, c.runner_up))
+          << exact(c.factor) << "," << (c.winner < 0 ? "" : map_family_name(r, c.winner)) << "," << (c.runner_up < 0 ? "" : map_family_name(r, c.runner_up))
           << "," << (c.margin_bound == "none" ? "" : exact(c.margin)) << "," << c.margin_bound << ","
-          << (c.winner < 0 ? "no winner" : family_name(r, c.winner) + " " + margin_text(c));
+          << (c.winner < 0 ? "no winner" : map_family_name(r, c.winner) + " " + margin_text(c));
         for (std::size_t f = 0; f < c.families.size(); ++f) {
           const ComparisonPoint& p = c.families[f];
           if (p.ok) o << "," << exact(p.attenuation_time_s) << "," << (p.censored ? 1 : 0) << "," << exact(p.max_abs_coordinate);
           else o << ",,,";
-          o << "," << (c.limits[f] ? exact(*c.limits[f]) : "") << "," << (c.budget_active[f] ? 1 : 0) << "," << status(p);
+          o << "," << (c.limits[f] ? exact(*c.limits[f]) : "") << "," << (c.budget_active[f] ? 1 : 0) << "," << point_status(p);
         }
         o << "\n";
       }
@@ -281,11 +270,11 @@ std::string winner_maps_html(const ComparisonResult& r) {
         const std::string fill = c.winner < 0 ? "#bbbbbb" : family_colour(static_cast<std::size_t>(c.winner));
         std::string off;
         for (std::size_t f = 0; f < c.families.size(); ++f)
-          if (!attenuated(c.families[f])) off += (off.empty() ? "" : ", ") + family_name(r, static_cast<int>(f)) + " " + status(c.families[f]);
+          if (!attenuated(c.families[f])) off += (off.empty() ? "" : ", ") + map_family_name(r, static_cast<int>(f)) + " " + point_status(c.families[f]);
         svg << "<g><title>" << html_escape(cell_text(r, c) + (off.empty() ? "" : "; " + off)) << "</title><rect x=\"" << x << "\" y=\"" << y
             << "\" width=\"" << cw - 2 << "\" height=\"" << ch - 2 << "\" fill=\"" << fill << "\"/><text x=\"" << x + cw / 2 << "\" y=\"" << y + 20
             << "\" text-anchor=\"middle\" fill=\"#fff\" font-weight=\"bold\">"
-            << html_escape(c.winner < 0 ? "no winner" : family_name(r, c.winner) + " " + margin_text(c)) << "</text><text x=\"" << x + cw / 2
+            << html_escape(c.winner < 0 ? "no winner" : map_family_name(r, c.winner) + " " + margin_text(c)) << "</text><text x=\"" << x + cw / 2
             << "\" y=\"" << y + 36 << "\" text-anchor=\"middle\" fill=\"#fff\" font-size=\"10\">"
             << html_escape(c.winner < 0 ? "" : num(c.families[static_cast<std::size_t>(c.winner)].attenuation_time_s) + " s") << "</text></g>\n";
       }
@@ -293,7 +282,7 @@ std::string winner_maps_html(const ComparisonResult& r) {
     int lx = left;
     for (std::size_t f = 0; f < r.families.size(); ++f, lx += 130)
       svg << "<rect x=\"" << lx << "\" y=\"" << height - 14 << "\" width=\"12\" height=\"12\" fill=\"" << family_colour(f) << "\"/><text x=\"" << lx + 16
-          << "\" y=\"" << height - 4 << "\">" << html_escape(family_name(r, static_cast<int>(f))) << "</text>\n";
+          << "\" y=\"" << height - 4 << "\">" << html_escape(map_family_name(r, static_cast<int>(f))) << "</text>\n";
     svg << "<rect x=\"" << lx << "\" y=\"" << height - 14 << "\" width=\"12\" height=\"12\" fill=\"#bbbbbb\"/><text x=\"" << lx + 16 << "\" y=\""
         << height - 4 << "\">no winner</text>\n</svg>";
     body << "<h3>" << html_escape(map_title(m)) << "</h3>\n<figure class=\"winner-map\">" << svg.str() << "<figcaption>" << html_escape(finding(r, m))
@@ -323,7 +312,7 @@ std::vector<Figure> winner_map_figures(const ComparisonResult& r, const fs::path
     for (std::size_t k = 0; k < w.strokes_m.size(); ++k) s << (k ? ", " : "") << gp(row_label(w, k)) << " " << k;
     s << ")\ncolour(w) = ";
     for (std::size_t f = 0; f < r.families.size(); ++f)
-      s << "w eq '" << family_name(r, static_cast<int>(f)) << "' ? 0x" << std::string(family_colour(f)).substr(1) << " : ";
+      s << "w eq '" << map_family_name(r, static_cast<int>(f)) << "' ? 0x" << std::string(family_colour(f)).substr(1) << " : ";
     s << "0xbbbbbb\nplot " << gp_file(dir / "winner_maps.csv") << " using 3:(strcol(1) eq '" << m.axis
       << "' ? $2 : 1/0):(0.49):(0.49):(colour(strcol(7))) with boxxyerror fs solid 1.0 noborder lc rgb variable, '' using 3:(strcol(1) eq '"
       << m.axis << "' ? $2 : 1/0):11 with labels tc rgb '#ffffff' font ',11'\n";

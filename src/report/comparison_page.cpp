@@ -20,7 +20,6 @@ namespace {
 
 std::string family_name(const ComparisonResult& r, std::size_t f) { return to_string(r.families[f].family); }
 std::string n3(double v) { return format_number(v, "%.3g"); }
-double r6(double v) { return std::stod(format_number(v, "%.6g")); }
 using cmp::family_colour;
 using cmp::Measure;
 

@@ -193,7 +193,7 @@ void write_energy_csv(const fs::path& p, const ComparisonResult& r) {
   });
 }
 
-std::vector<detail::Figure> figures(const ComparisonResult& r, const std::vector<std::string>& findings, const fs::path& dir) {
+std::vector<detail::Figure> comparison_figures(const ComparisonResult& r, const std::vector<std::string>& findings, const fs::path& dir) {
   using detail::gp;
   // One line style per family, in the colours of the interactive page.
   std::string style = "set datafile missing ''\nset autoscale xfix\nset offsets graph 0.03, graph 0.03, 0, 0\n";
@@ -423,13 +423,13 @@ ReportOutcome write_comparison(const std::string& dir, const ComparisonResult& r
   if (detail::chart_library_available()) {  // the interactive page; gnuplot only for print export
     const std::string page = detail::comparison_page(r, findings, quick);
     write_file_atomically((d / "report.html").string(), [&](std::ostream& o) { o << page; });
-    out.figures = static_cast<int>(figures(r, findings, d).size());
+    out.figures = static_cast<int>(comparison_figures(r, findings, d).size());
     out.gnuplot_found = true;
     if (!export_format.empty())
-      for (const auto& n : detail::export_figures(figures(r, findings, d), d, gnuplot, export_format, d / "figures")) out.note += (out.note.empty() ? "" : "; ") + n;
+      for (const auto& n : detail::export_figures(comparison_figures(r, findings, d), d, gnuplot, export_format, d / "figures")) out.note += (out.note.empty() ? "" : "; ") + n;
     return out;
   }
-  const detail::DrawnFigures drawn = detail::draw_figures(figures(r, findings, d), d, gnuplot, "");
+  const detail::DrawnFigures drawn = detail::draw_figures(comparison_figures(r, findings, d), d, gnuplot, "");
   std::ostringstream html;
   if (!drawn.gnuplot_found) html << "<p class=\"warn\">gnuplot not found on PATH: figures not drawn; the data are in the CSV files.</p>\n";
   for (const auto& n : drawn.notes) html << "<p class=\"warn\">" << detail::html_escape(n) << "</p>\n";

@@ -9,7 +9,7 @@
 namespace absorber {
 namespace {
 
-std::string num(double v) {
+std::string convergence_num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
@@ -64,8 +64,8 @@ std::string convergence_markdown(const OptimizeSummary& s) {
     os << "---|\n";
     for (std::size_t k = 0; k < s.restarts.size(); ++k) {
       const RestartOutcome& r = s.restarts[k];
-      os << "| " << k << (static_cast<int>(k) == v.best_index ? " (best)" : "") << " | " << r.seed << " | " << num(r.objective) << " |";
-      for (std::size_t j = 0; j < names.size(); ++j) os << " " << (j < r.x.size() ? num(r.x[j]) : "") << " |";
+      os << "| " << k << (static_cast<int>(k) == v.best_index ? " (best)" : "") << " | " << r.seed << " | " << convergence_num(r.objective) << " |";
+      for (std::size_t j = 0; j < names.size(); ++j) os << " " << (j < r.x.size() ? convergence_num(r.x[j]) : "") << " |";
       os << " " << r.evaluations << " |\n";
     }
   }

@@ -12,7 +12,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string num(double v) {
+std::string hardware_num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
@@ -33,7 +33,7 @@ json run_json(const DesignEvaluation& e) {
           {"residual_deflection_m", m.residual_deflection_m}};
 }
 
-std::string time_cell(double t, bool censored) { return num(t) + (censored ? " (censored)" : ""); }
+std::string time_cell(double t, bool censored) { return hardware_num(t) + (censored ? " (censored)" : ""); }
 
 }  // namespace
 
@@ -99,20 +99,20 @@ std::string hardware_markdown(const Benefit& b, const ModalConvergence* modal, c
   std::ostringstream os;
   os << "## Does it hold for real hardware?\n\n";
   os << "**Against the bare arm** (the same scenario without absorber): " << b.message << " Ratio t_a / t_a(bare arm) = "
-     << num(b.ratio_to_bare_arm) << " (" << b.bound << ").\n\n";
+     << hardware_num(b.ratio_to_bare_arm) << " (" << b.bound << ").\n\n";
   if (modal) os << "**Beam modes**: " << modal->message << "\n\n";
   if (!damping.empty()) {
     os << "**Structural damping of the link** (every mode's damping ratio; the search ran at the scenario's own, "
           "the paper's idealisation is 0):\n\n";
     os << "| link damping ratio | t_a with the absorber [s] | t_a of the bare arm [s] | ratio | verdict |\n|---|---|---|---|---|\n";
     for (const DampingRow& r : damping) {
-      os << "| " << num(100.0 * r.link_damping_ratio) << " % | ";
+      os << "| " << hardware_num(100.0 * r.link_damping_ratio) << " % | ";
       if (!r.ok) {
         os << "failed: " << r.failure << " | | | |\n";
         continue;
       }
       os << time_cell(r.design.metrics.attenuation.time_s, r.design.metrics.attenuation.censored) << " | "
-         << time_cell(r.bare_arm.attenuation_time_s, r.bare_arm.censored) << " | " << num(r.benefit.ratio_to_bare_arm) << " | "
+         << time_cell(r.bare_arm.attenuation_time_s, r.bare_arm.censored) << " | " << hardware_num(r.benefit.ratio_to_bare_arm) << " | "
          << (r.benefit.worse_than_bare_arm ? "**worse than the bare arm**" : "better") << " |\n";
     }
     os << "\n";
@@ -140,7 +140,7 @@ std::string build_sheet_markdown(const json& sheet) {
   os << "## Build sheet\n\n| part | value |\n|---|---|\n";
   for (auto it = sheet.begin(); it != sheet.end(); ++it) {
     if (it.key() == "warnings") continue;
-    os << "| " << it.key() << " | " << (it.value().is_number() ? num(it.value().get<double>()) : it.value().get<std::string>()) << " |\n";
+    os << "| " << it.key() << " | " << (it.value().is_number() ? hardware_num(it.value().get<double>()) : it.value().get<std::string>()) << " |\n";
   }
   os << "\n";
   for (const auto& w : sheet.at("warnings")) os << "**Mechanical demand**: " << w.get<std::string>() << ".\n\n";

@@ -25,4 +25,7 @@ inline std::string format_number(double v, const char* fmt) {
   return b;
 }
 
+// A number rounded to 6 significant digits, as the pages' figure data carry it.
+inline double r6(double v) { return std::stod(format_number(v, "%.6g")); }
+
 }  // namespace absorber::detail

@@ -15,7 +15,6 @@ using json = nlohmann::json;
 
 namespace {
 std::string n4(double v) { return format_number(v, "%.4g"); }
-double r6(double v) { return std::stod(format_number(v, "%.6g")); }
 std::string value_text(const json& v) { return v.is_number() ? n4(v.get<double>()) : v.is_null() ? "-" : v.dump(); }
 }  // namespace
 

@@ -18,15 +18,15 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string num(double v, const char* fmt = "%.10g") { return detail::format_number(v, fmt); }
+std::string landscape_num(double v, const char* fmt = "%.10g") { return detail::format_number(v, fmt); }
 
-bool usable(const DesignEvaluation& e) { return e.status == EvaluationStatus::Exact; }
+bool landscape_usable(const DesignEvaluation& e) { return e.status == EvaluationStatus::Exact; }
 
 // The grid point with the smallest value of a measure, if any ran.
 json best_of(const Landscape2D& g, const char* name, const std::function<double(const DesignEvaluation&)>& value) {
   const DesignEvaluation* best = nullptr;
   for (const auto& e : g.points)
-    if (usable(e) && (!best || value(e) < value(*best))) best = &e;
+    if (landscape_usable(e) && (!best || value(e) < value(*best))) best = &e;
   if (!best) return nullptr;
   return {{"measure", name}, {"value", value(*best)}, {"design", design_json(best->design)}};
 }
@@ -46,11 +46,11 @@ ReportOutcome write_landscape(const std::string& dir, const Model& model, const 
       if (i) o << "\n";  // gnuplot's grid layout
       for (std::size_t j = 0; j < run.grid.xb.size(); ++j) {
         const DesignEvaluation& e = run.grid.points[i * run.grid.xb.size() + j];
-        o << num(run.grid.xa[i]) << "," << num(run.grid.xb[j]) << "," << to_string(e.status) << ",";
-        if (usable(e))
-          o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
-            << num(e.metrics.envelope_attenuation.time_s) << "," << num(e.metrics.decay_integral_m2_s / (thr * thr)) << ","
-            << num(e.objective) << "\n";
+        o << landscape_num(run.grid.xa[i]) << "," << landscape_num(run.grid.xb[j]) << "," << to_string(e.status) << ",";
+        if (landscape_usable(e))
+          o << landscape_num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
+            << landscape_num(e.metrics.envelope_attenuation.time_s) << "," << landscape_num(e.metrics.decay_integral_m2_s / (thr * thr)) << ","
+            << landscape_num(e.objective) << "\n";
         else
           o << ",,,,\n";
       }
@@ -58,7 +58,7 @@ ReportOutcome write_landscape(const std::string& dir, const Model& model, const 
   });
   write_scans_csv((d / "scans.csv").string(), run.scans, model);
   int failed = 0;
-  for (const auto& e : run.grid.points) failed += usable(e) ? 0 : 1;
+  for (const auto& e : run.grid.points) failed += landscape_usable(e) ? 0 : 1;
   json j;
   j["bounds_file"] = run.bounds_file;
   j["family"] = to_string(run.family);
@@ -76,7 +76,7 @@ ReportOutcome write_landscape(const std::string& dir, const Model& model, const 
 
   // Figures: the two heat maps (t_a and the integral, log colour scales), then the scans.
   const std::vector<double> c = design_vector(run.center);
-  const std::string ca = num(c[static_cast<std::size_t>(run.grid.a)]), cb = num(c[static_cast<std::size_t>(run.grid.b)]);
+  const std::string ca = landscape_num(c[static_cast<std::size_t>(run.grid.a)]), cb = landscape_num(c[static_cast<std::size_t>(run.grid.b)]);
   std::ostringstream hm;
   const std::string file = detail::gp_file(d / "landscape.csv");
   hm << "set datafile missing ''\nset multiplot layout 1,2 title " << detail::gp("t_a and the decay integral over (" + na + ", " + nb + ")")

@@ -37,7 +37,7 @@ std::string objective_formula(ObjectiveKind k) {
 }
 
 
-std::string num(double v) {
+std::string opt_num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
@@ -45,7 +45,7 @@ std::string num(double v) {
 
 }  // namespace opt_report_detail
 
-using opt_report_detail::num;
+using opt_report_detail::opt_num;
 using opt_report_detail::objective_formula;
 using opt_report_detail::robust_counts;
 using opt_report_detail::RobustCounts;
@@ -108,11 +108,11 @@ void write_scans_csv(const std::string& path, const std::vector<Scan1D>& scans, 
     for (const Scan1D& sc : scans)
       for (std::size_t i = 0; i < sc.x.size(); ++i) {
         const DesignEvaluation& e = sc.points[i];
-        o << sc.name << "," << (sc.fine ? "fine" : "coarse") << "," << num(sc.x[i]) << "," << to_string(e.status) << ",";
+        o << sc.name << "," << (sc.fine ? "fine" : "coarse") << "," << opt_num(sc.x[i]) << "," << to_string(e.status) << ",";
         if (e.status == EvaluationStatus::Exact)
-          o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
-            << num(e.metrics.envelope_attenuation.time_s) << "," << num(e.metrics.decay_integral_m2_s / (thr * thr)) << ","
-            << num(e.objective) << "\n";
+          o << opt_num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0) << ","
+            << opt_num(e.metrics.envelope_attenuation.time_s) << "," << opt_num(e.metrics.decay_integral_m2_s / (thr * thr)) << ","
+            << opt_num(e.objective) << "\n";
         else
           o << ",,,,\n";
       }

@@ -6,7 +6,7 @@
 
 namespace absorber::opt_report_detail {
 
-std::string num(double v);  // %.10g
+std::string opt_num(double v);  // %.10g
 std::string objective_formula(ObjectiveKind k);
 
 // The robust section's counts, one computation for optimum.json and optimum.md alike: the

@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "report/html.hpp"
 #include "report/opt_report.hpp"
+#include "report/opt_report_detail.hpp"
 
 namespace absorber {
 
@@ -18,7 +19,8 @@ using nlohmann::json;
 
 namespace {
 
-std::string num(double v) { return detail::format_number(v, "%.10g"); }
+// The files' numbers: %.10g, as optimum.json's writer gives them (one helper for both).
+using opt_report_detail::opt_num;
 
 json front_json(const OptimizeSummary& s, const std::vector<ParetoPoint>& f, const std::string& other) {
   json a = json::array();
@@ -50,21 +52,21 @@ void write_robust_files(const std::filesystem::path& d, const Model& model, cons
       o << "\n";
       for (std::size_t i = 0; i < samples.size(); ++i) {
         const ScenarioSample& x = samples[i];
-        o << i << "," << num(x.impact_speed_scale) << "," << num(x.impact_position_m) << "," << num(x.impact_time_s) << ","
-          << num(x.beta0_rad) << "," << num(x.tip_mass_kg) << "," << num(x.link_damping_ratio) << "," << x.modes << ",";
+        o << i << "," << opt_num(x.impact_speed_scale) << "," << opt_num(x.impact_position_m) << "," << opt_num(x.impact_time_s) << ","
+          << opt_num(x.beta0_rad) << "," << opt_num(x.tip_mass_kg) << "," << opt_num(x.link_damping_ratio) << "," << x.modes << ",";
         auto value = [&](const DesignEvaluation* e) {
           if (!e || !e->robust || i >= e->robust->values.size()) return;
           const auto& nm = e->robust->not_modelled;  // a scenario not modelled has no objective: left empty
-          if (std::find(nm.begin(), nm.end(), static_cast<int>(i)) == nm.end()) o << num(e->robust->values[i]);
+          if (std::find(nm.begin(), nm.end(), static_cast<int>(i)) == nm.end()) o << opt_num(e->robust->values[i]);
         };
         value(robust_opt);
         o << ",";
         value(nominal_opt);
         if (u.exclude_absorber_footprint) {
-          o << "," << (x.impact_position_u ? num(*x.impact_position_u) : std::string());
+          o << "," << (x.impact_position_u ? opt_num(*x.impact_position_u) : std::string());
           for (const DesignEvaluation* e : {robust_opt, nominal_opt}) {
             const auto p = e ? placed_impact_position_m(x, u, e->design, arm) : std::nullopt;
-            o << "," << (p ? num(*p) : std::string());  // empty: the footprint covers the range
+            o << "," << (p ? opt_num(*p) : std::string());  // empty: the footprint covers the range
           }
         }
         o << "\n";
@@ -94,7 +96,7 @@ struct VariableColumns {
     std::string out;
     for (double v : families::of(design).to_vector(design)) {
       if (!out.empty()) out += ',';
-      out += num(v);
+      out += opt_num(v);
     }
     return out;
   }
@@ -115,11 +117,11 @@ void write_history_csv(const std::filesystem::path& d, const OptimizeSummary& s)
     if (s.multi) {  // the multi-objective search: the archive's hypervolume per iteration
       o << "iteration,archive_size,feasible_in_archive,hypervolume,inertia_weight\n";
       for (const auto& h : s.multi->history)
-        o << h.iteration << "," << h.archive_size << "," << h.feasible << "," << num(h.hypervolume) << "," << num(h.inertia) << "\n";
+        o << h.iteration << "," << h.archive_size << "," << h.feasible << "," << opt_num(h.hypervolume) << "," << opt_num(h.inertia) << "\n";
       return;
     }
     o << "iteration,best_objective_s,mean_objective_s,inertia_weight\n";
-    for (const auto& h : s.pso.history) o << h.iteration << "," << num(h.best) << "," << num(h.mean) << "," << num(h.inertia) << "\n";
+    for (const auto& h : s.pso.history) o << h.iteration << "," << opt_num(h.best) << "," << opt_num(h.mean) << "," << opt_num(h.inertia) << "\n";
   });
 }
 
@@ -128,7 +130,7 @@ void write_history_csv(const std::filesystem::path& d, const OptimizeSummary& s)
 void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableColumns& columns, std::size_t i) {
   const auto& e = s.evaluations[i];
   o << i << "," << evaluation_phase(s, static_cast<long>(i)) << "," << columns.values(e.design) << ","
-    << to_string(e.status) << "," << num(e.objective) << ",";
+    << to_string(e.status) << "," << opt_num(e.objective) << ",";
   if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
     std::string why = e.reason;
     for (char& c : why)
@@ -136,15 +138,15 @@ void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableCol
     o << ",,,,,,\"" << why << "\"";
   } else {
     const Metrics& m = e.metrics;
-    o << num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << num(m.residual_deflection_m) << ","
-      << (e.residual_exact ? 1 : 0) << "," << num(m.peak_endpoint_deflection_m) << "," << num(m.max_abs_beta_rad) << ",";
+    o << opt_num(m.attenuation.time_s) << "," << (m.attenuation.censored ? 1 : 0) << "," << opt_num(m.residual_deflection_m) << ","
+      << (e.residual_exact ? 1 : 0) << "," << opt_num(m.peak_endpoint_deflection_m) << "," << opt_num(m.max_abs_beta_rad) << ",";
   }
   // The slow flow's activation estimate of every design, none for a rejected one.
   if (!e.activation) {
     o << ",,";
   } else {
     const ActivationEstimate& a = *e.activation;
-    if (a.failure.empty()) o << "," << num(a.threshold_m) << "," << (a.engages ? 1 : 0);
+    if (a.failure.empty()) o << "," << opt_num(a.threshold_m) << "," << (a.engages ? 1 : 0);
     else o << ",,";  // the estimate failed (optimum.json says why for the optimum)
   }
   // The smooth measures, none for a failed or rejected design.
@@ -153,16 +155,16 @@ void evaluation_row(std::ostream& o, const OptimizeSummary& s, const VariableCol
   } else {
     const Metrics& m = e.metrics;
     const ConstraintViolations& v = e.violations;
-    o << "," << num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
-      << num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << num(v.beta) << "," << num(v.torque) << ","
-      << num(v.mass) << "," << num(v.fit);
+    o << "," << opt_num(m.envelope_attenuation.time_s) << "," << (m.envelope_attenuation.censored ? 1 : 0) << ","
+      << opt_num(m.decay_integral_m2_s) << "," << (e.feasible ? 1 : 0) << "," << opt_num(v.beta) << "," << opt_num(v.torque) << ","
+      << opt_num(v.mass) << "," << opt_num(v.fit);
   }
   // A robust search's statistics over the K scenarios; a failed run is in them as
   // its failed objective, and counted.
   if (s.robust) {
     if (e.robust)
-      o << "," << num(e.robust->statistic) << "," << num(e.robust->mean) << "," << num(e.robust->worst) << ","
-        << num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed();
+      o << "," << opt_num(e.robust->statistic) << "," << opt_num(e.robust->mean) << "," << opt_num(e.robust->worst) << ","
+        << opt_num(e.robust->spread) << "," << e.robust->censored << "," << e.robust->failed();
     else
       o << ",,,,,,";
   }
@@ -198,9 +200,9 @@ void write_pareto_csv(const std::filesystem::path& d, const OptimizeSummary& s, 
       for (std::size_t a = 0; a < m.archive.size(); ++a) {
         const DesignEvaluation& e = s.evaluations[m.archive[a]];
         o << m.archive[a] << "," << columns.values(e.design);
-        for (double v : m.values[a]) o << "," << num(v);
-        o << "," << num(e.metrics.attenuation.time_s) << "," << num(e.metrics.residual_deflection_m) << ","
-          << num(e.metrics.max_abs_beta_rad) << "," << (m.feasible[a] ? 1 : 0) << "," << (m.knee && *m.knee == a ? 1 : 0) << "\n";
+        for (double v : m.values[a]) o << "," << opt_num(v);
+        o << "," << opt_num(e.metrics.attenuation.time_s) << "," << opt_num(e.metrics.residual_deflection_m) << ","
+          << opt_num(e.metrics.max_abs_beta_rad) << "," << (m.feasible[a] ? 1 : 0) << "," << (m.knee && *m.knee == a ? 1 : 0) << "\n";
       }
       return;
     }
@@ -208,7 +210,7 @@ void write_pareto_csv(const std::filesystem::path& d, const OptimizeSummary& s, 
     auto rows = [&](const char* name, const std::vector<ParetoPoint>& f) {
       for (const auto& p : f) {
         const auto& e = s.evaluations[p.evaluation];
-        o << name << "," << p.evaluation << "," << columns.values(e.design) << "," << num(p.objective_s) << "," << num(p.other) << ","
+        o << name << "," << p.evaluation << "," << columns.values(e.design) << "," << opt_num(p.objective_s) << "," << opt_num(p.other) << ","
           << (p.knee ? 1 : 0) << "\n";
       }
     };
@@ -237,10 +239,10 @@ void write_final_swarm_csv(const std::filesystem::path& d, const OptimizeSummary
     for (long i = k0; i < n && i < static_cast<long>(s.evaluations.size()); ++i) {
       const auto& e = s.evaluations[static_cast<std::size_t>(i)];
       const std::vector<double> x = families::of(e.design).to_vector(e.design);
-      for (double v : x) o << num(v) << ",";
-      o << num(e.objective) << "," << to_string(e.status);
+      for (double v : x) o << opt_num(v) << ",";
+      o << opt_num(e.objective) << "," << to_string(e.status);
       for (std::size_t k = 0; k < x.size(); ++k)  // a fixed variable (lower == upper) has no position in its range: empty
-        o << "," << (b.upper[k] > b.lower[k] ? num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k])) : std::string());
+        o << "," << (b.upper[k] > b.lower[k] ? opt_num((x[k] - b.lower[k]) / (b.upper[k] - b.lower[k])) : std::string());
       o << "\n";
     }
   });
@@ -253,8 +255,8 @@ void write_beta0_csv(const std::filesystem::path& d, const OptimizeSummary& s) {
     // A failed or rejected run has no t_a: empty fields (the plot skips them), never 0.
     for (const auto& [b0, e] : s.beta0_sensitivity) {
       const bool has_ta = e.status == EvaluationStatus::Exact || e.status == EvaluationStatus::LowerBound;
-      o << num(b0) << ",";
-      if (has_ta) o << num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0);
+      o << opt_num(b0) << ",";
+      if (has_ta) o << opt_num(e.metrics.attenuation.time_s) << "," << (e.metrics.attenuation.censored ? 1 : 0);
       else o << ",";
       o << "," << to_string(e.status) << "\n";
     }

@@ -16,7 +16,7 @@ namespace absorber {
 
 namespace {
 
-using opt_report_detail::num;
+using opt_report_detail::opt_num;
 
 // The title, the model and the scenario, and what stopped or pre-empted the search.
 void preamble_markdown(std::ostream& os, const Model& model, const OptimizeSummary& s) {
@@ -26,11 +26,11 @@ void preamble_markdown(std::ostream& os, const Model& model, const OptimizeSumma
      << scenario_statement(model) << ".\n\n";
   if (s.interrupted) os << "**The run was interrupted**: this is the best design found so far.\n\n";
   if (s.nothing_to_attenuate)
-    os << "**Nothing to attenuate**: the uncontrolled endpoint peak (" << num(model.uncontrolled().peak_endpoint_deflection_m)
-       << " m) is already below the threshold (" << num(model.threshold_m()) << " m), so every design has t_a = 0 and no "
+    os << "**Nothing to attenuate**: the uncontrolled endpoint peak (" << opt_num(model.uncontrolled().peak_endpoint_deflection_m)
+       << " m) is already below the threshold (" << opt_num(model.threshold_m()) << " m), so every design has t_a = 0 and no "
        << "search was run. The absorber " << (s.absorber_engages(model.scenario().absorber.beta0_rad) ? "does" : "does not")
-       << " engage at this amplitude (max |beta| " << num(s.optimum.metrics.max_abs_beta_rad) << " rad from beta0 = "
-       << num(model.scenario().absorber.beta0_rad) << " rad).\n\n";
+       << " engage at this amplitude (max |beta| " << opt_num(s.optimum.metrics.max_abs_beta_rad) << " rad from beta0 = "
+       << opt_num(model.scenario().absorber.beta0_rad) << " rad).\n\n";
 }
 
 // The designs' table: the optimum, the PSO's best, the paper's optimum, the scenario's design, the
@@ -43,18 +43,18 @@ void designs_markdown(std::ostream& os, const OptimizeSummary& s) {
     const std::vector<double> x = f.to_vector(e.design);
     if (columns) {
       os << "| " << name << " | ";
-      for (double v : x) os << num(v) << " | ";
+      for (double v : x) os << opt_num(v) << " | ";
     } else {  // mixed families in one table (the paper's rod beside a point absorber): name = value
       os << "| " << name << " | " << f.name() << ":";
-      for (std::size_t k = 0; k < x.size(); ++k) os << (k ? ", " : " ") << f.variables()[k].name << " = " << num(x[k]);
+      for (std::size_t k = 0; k < x.size(); ++k) os << (k ? ", " : " ") << f.variables()[k].name << " = " << opt_num(x[k]);
       os << " | ";
     }
     if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected) {
       os << to_string(e.status) << ": " << e.reason << " | | | |\n";
       return;
     }
-    os << num(e.metrics.attenuation.time_s) << (e.metrics.attenuation.censored ? " (censored)" : "") << " | "
-       << num(e.metrics.residual_deflection_m) << " | " << num(e.metrics.max_abs_beta_rad) << " | " << paper << " |\n";
+    os << opt_num(e.metrics.attenuation.time_s) << (e.metrics.attenuation.censored ? " (censored)" : "") << " | "
+       << opt_num(e.metrics.residual_deflection_m) << " | " << opt_num(e.metrics.max_abs_beta_rad) << " | " << paper << " |\n";
   };
   if (columns) {
     os << "| design |";
@@ -94,15 +94,15 @@ void checks_markdown(std::ostream& os, const Model& model, const OptimizeSummary
       os << "\nActivation estimate: the slow flow failed (" << a.failure << ").\n";
     } else {
       os << "\nActivation (slow flow of eqs 25-26 about a2 = 0): the optimum engages above a link amplitude of "
-         << num(a.threshold_m) << " m; the impact gives " << num(a.link_amplitude_m) << " m, so it "
+         << opt_num(a.threshold_m) << " m; the impact gives " << opt_num(a.link_amplitude_m) << " m, so it "
          << (a.engages ? "engages" : "does NOT engage");
-      if (a.first_exchange_time_s) os << ", first exchange predicted " << num(*a.first_exchange_time_s) << " s after the impact";
+      if (a.first_exchange_time_s) os << ", first exchange predicted " << opt_num(*a.first_exchange_time_s) << " s after the impact";
       os << ".\n";
     }
   }
-  os << "\nBare arm (no absorber, same scenario): peak " << num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
-     << num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
-     << ". Threshold " << num(model.threshold_m()) << " m, beta0 " << num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
+  os << "\nBare arm (no absorber, same scenario): peak " << opt_num(model.uncontrolled().peak_endpoint_deflection_m) << " m, t_a "
+     << opt_num(model.uncontrolled().attenuation_time_s) << " s" << (model.uncontrolled().censored ? " (censored)" : "")
+     << ". Threshold " << opt_num(model.threshold_m()) << " m, beta0 " << opt_num(model.scenario().absorber.beta0_rad) << " rad.\n\n";
   if (s.optimum.status == EvaluationStatus::Exact)
     os << build_sheet_markdown(build_sheet_json(model, s.optimum.design, s.optimum.metrics, s.optimum.k22_N_m_per_rad,
                                                 s.options.constraints.max_spring_torque_N_m));
@@ -111,11 +111,11 @@ void checks_markdown(std::ostream& os, const Model& model, const OptimizeSummary
   if (!s.beta0_sensitivity.empty() && family.kernel() == families::Kernel::Rod) {
     os << "The optimum's t_a against the initial absorber angle (beta = 0 never moves; docs/model.md):";
     for (const auto& [b0, e] : s.beta0_sensitivity) {
-      os << " beta0 = " << num(b0) << " rad: ";
+      os << " beta0 = " << opt_num(b0) << " rad: ";
       if (e.status == EvaluationStatus::Failed || e.status == EvaluationStatus::Rejected)
         os << to_string(e.status) << ";";
       else
-        os << num(e.metrics.attenuation.time_s) << " s" << (e.metrics.attenuation.censored ? " (censored)" : "") << ";";
+        os << opt_num(e.metrics.attenuation.time_s) << " s" << (e.metrics.attenuation.censored ? " (censored)" : "") << ";";
     }
     os << "\n\n";
   }
@@ -129,20 +129,20 @@ void multi_search_markdown(std::ostream& os, const OptimizeSummary& s) {
      << ") over";
   for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : " ") << m.objectives[k];
   os << ": " << m.archive.size() << " non-dominated designs in the archive ("
-     << std::count(m.feasible.begin(), m.feasible.end(), true) << " feasible), hypervolume " << num(m.hypervolume)
+     << std::count(m.feasible.begin(), m.feasible.end(), true) << " feasible), hypervolume " << opt_num(m.hypervolume)
      << " against the reference point (";
-  for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : "") << num(m.reference[k]);
+  for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? ", " : "") << opt_num(m.reference[k]);
   os << "). The optimum above is the front's knee (smallest sum of the objectives normalised to the front's span)";
   if (m.knee) {
     os << ":";
-    for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? "," : "") << " " << m.objectives[k] << " = " << num(m.values[*m.knee][k]);
+    for (std::size_t k = 0; k < m.objectives.size(); ++k) os << (k ? "," : "") << " " << m.objectives[k] << " = " << opt_num(m.values[*m.knee][k]);
   } else {
     os << "; no archive member is feasible, so it is the least violating one";
   }
   if (m.polished_ends.empty()) os << "; no polish (the archive is the result)";
   for (std::size_t k = 0; k < m.polished_ends.size(); ++k) {
     const FrontEndPolish& p = m.polished_ends[k];
-    os << (k ? "; " : ". The front's ends were polished (") << p.objective << " from " << num(p.start) << " to " << num(p.end) << " in "
+    os << (k ? "; " : ". The front's ends were polished (") << p.objective << " from " << opt_num(p.start) << " to " << opt_num(p.end) << " in "
        << p.evaluations << " evaluations, " << p.result << (k + 1 == m.polished_ends.size() ? "; " : "");
   }
   if (!m.polished_ends.empty())
@@ -150,7 +150,7 @@ void multi_search_markdown(std::ostream& os, const OptimizeSummary& s) {
        << " on that objective alone, the others held no worse; every polish evaluation was offered to the archive)";
   os << ". The whole front with exact values is in pareto.csv and pareto.json. "
      << s.simulations << " simulations (" << s.stopped_early << " stopped early, " << s.failed << " failed, " << s.rejected
-     << " rejected) in " << num(s.wall_time_s) << " s on " << s.options.threads << " thread(s).\n\n";
+     << " rejected) in " << opt_num(s.wall_time_s) << " s on " << s.options.threads << " thread(s).\n\n";
 }
 
 // The search's paragraph (PSO, polish, counts), or the multi-objective one's.
@@ -162,8 +162,8 @@ void search_markdown(std::ostream& os, const OptimizeSummary& s) {
   os << "Search: PSO swarm " << s.options.pso.swarm_size << ", " << s.pso.iterations_done << " of "
      << s.options.pso.iterations << " iterations (stop: " << s.pso.stop_reason << "), seed " << s.options.pso.seed
      << "; polish " << to_string(s.options.polish.algorithm) << " (" << s.polish_result << ", " << s.polish_evaluations
-     << " evaluations) gained " << num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
-     << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << num(s.wall_time_s) << " s on "
+     << " evaluations) gained " << opt_num(s.polish_gain_s) << " s. " << s.simulations << " simulations (" << s.stopped_early
+     << " stopped early, " << s.failed << " failed, " << s.rejected << " rejected) in " << opt_num(s.wall_time_s) << " s on "
      << s.options.threads << " thread(s).\n\n";
 }
 
@@ -173,9 +173,9 @@ void active_bounds_markdown(std::ostream& os, const OptimizeSummary& s) {
     os << "Active bounds: ";
     for (std::size_t i = 0; i < s.active_bounds.size(); ++i) {
       const ActiveBound& a = s.active_bounds[i];
-      os << (i ? "; " : "") << a.variable << " at its " << (a.upper ? "upper" : "lower") << " bound " << num(a.bound);
+      os << (i ? "; " : "") << a.variable << " at its " << (a.upper ? "upper" : "lower") << " bound " << opt_num(a.bound);
       if (a.inward.status == EvaluationStatus::Exact)
-        os << " (one step of " << num(a.step) << " inward changes t_a by " << num(a.attenuation_time_change_s) << " s)";
+        os << " (one step of " << opt_num(a.step) << " inward changes t_a by " << opt_num(a.attenuation_time_change_s) << " s)";
       else
         os << " (the step inward " << to_string(a.inward.status) << ": " << a.inward.reason << ")";
     }
@@ -203,8 +203,8 @@ void robust_table_markdown(std::ostream& os, const OptimizeSummary& s, const std
     if (!e.robust) return;
     const RobustStats& r = *e.robust;
     const auto modelled = static_cast<double>(r.values.size()) - r.failed();
-    os << "| " << name << " | " << sample << " | " << num(r.statistic) << " | " << num(r.median) << " | " << num(r.mean) << " | " << num(r.worst) << " | "
-       << num(r.spread) << " | " << r.censored << " (" << num(modelled > 0 ? 100.0 * r.censored / modelled : 0.0) << " %) | " << r.failed() << " |\n";
+    os << "| " << name << " | " << sample << " | " << opt_num(r.statistic) << " | " << opt_num(r.median) << " | " << opt_num(r.mean) << " | " << opt_num(r.worst) << " | "
+       << opt_num(r.spread) << " | " << r.censored << " (" << opt_num(modelled > 0 ? 100.0 * r.censored / modelled : 0.0) << " %) | " << r.failed() << " |\n";
   };
   line("robust optimum", "search", s.optimum);
   line("nominal optimum", "search", rb.nominal_optimum_on_sample);
@@ -221,8 +221,8 @@ void robust_validation_markdown(std::ostream& os, const OptimizeSummary& s, cons
   if (!rb.validation.empty() && rb.robust_on_validation.robust && rb.nominal_on_validation.robust && s.optimum.robust) {
     const ValidationComparison& c = counts.validation;
     const double rv = rb.robust_on_validation.robust->statistic, nv = rb.nominal_on_validation.robust->statistic;
-    os << "\nOut of sample: on the validation sample the robust optimum's " << stat << " is " << num(rv) << " s against the nominal optimum's "
-       << num(nv) << " s, so "
+    os << "\nOut of sample: on the validation sample the robust optimum's " << stat << " is " << opt_num(rv) << " s against the nominal optimum's "
+       << opt_num(nv) << " s, so "
        << (c.robust_statistic_no_worse ? "the robust optimum is the better of the two there"
                                        : "the robust optimum is WORSE there: its advantage on the search's scenarios does not hold on fresh impacts")
        << ".";
@@ -232,8 +232,8 @@ void robust_validation_markdown(std::ostream& os, const OptimizeSummary& s, cons
          << " validation impacts it could be modelled in, the nominal optimum's over " << na.values.size() - static_cast<std::size_t>(na.failed()) << ".";
     os << " Of the " << c.both_modelled << " validation impacts both modelled, the robust optimum is faster in " << c.robust_faster
        << " and the nominal optimum in " << c.nominal_faster << ". The robust optimum's " << stat << " on its search sample is "
-       << num(s.optimum.robust->statistic) << " s and " << num(rv) << " s on the validation sample";
-    if (rv > 0.0) os << " (ratio " << num(s.optimum.robust->statistic / rv) << ")";
+       << opt_num(s.optimum.robust->statistic) << " s and " << opt_num(rv) << " s on the validation sample";
+    if (rv > 0.0) os << " (ratio " << opt_num(s.optimum.robust->statistic / rv) << ")";
     os << ".\n";
   }
 }
@@ -243,12 +243,12 @@ void robust_rounds_markdown(std::ostream& os, const OptimizeSummary& s, const st
   const OptimizeSummary::Robust& rb = *s.robust;
   if (!rb.rounds.empty()) {
     os << "\nSample size by validation (samples \"auto\"): the search ran with K doubling until the optimum's " << stat
-       << " on the validation sample and on its search sample agreed within " << num(100.0 * s.options.uncertainty.auto_tolerance)
+       << " on the validation sample and on its search sample agreed within " << opt_num(100.0 * s.options.uncertainty.auto_tolerance)
        << " % of the former.\n\n| K | optimum | in sample [s] | validation [s] | agree | simulations |\n|---|---|---|---|---|---|\n";
     for (const SampleRound& r : rb.rounds) {
       os << "| " << r.samples << " | ";
-      for (std::size_t i = 0; i < r.optimum_x.size(); ++i) os << (i ? ", " : "") << num(r.optimum_x[i]);
-      os << " | " << num(r.in_sample_s) << " | " << num(r.validation_s) << " | " << (r.agree ? "yes" : "no") << " | " << r.simulations << " |\n";
+      for (std::size_t i = 0; i < r.optimum_x.size(); ++i) os << (i ? ", " : "") << opt_num(r.optimum_x[i]);
+      os << " | " << opt_num(r.in_sample_s) << " | " << opt_num(r.validation_s) << " | " << (r.agree ? "yes" : "no") << " | " << r.simulations << " |\n";
     }
     os << "\nStopped: " << rb.rounds_stop << ".\n";
   }
@@ -258,15 +258,15 @@ void robust_rounds_markdown(std::ostream& os, const OptimizeSummary& s, const st
 void robust_markdown(std::ostream& os, const Model& model, const OptimizeSummary& s) {
   const OptimizeSummary::Robust& rb = *s.robust;
   std::string stat = to_string(s.options.robust.statistic);
-  if (s.options.robust.statistic == RobustStatistic::Cvar) {  // appended, not " " + num(): GCC 12 warns (-Wrestrict) on the sum
+  if (s.options.robust.statistic == RobustStatistic::Cvar) {  // appended, not " " + opt_num(): GCC 12 warns (-Wrestrict) on the sum
     stat += ' ';
-    stat += num(s.options.robust.alpha);
+    stat += opt_num(s.options.robust.alpha);
   }
   robust_table_markdown(os, s, stat);
   const opt_report_detail::RobustCounts counts = opt_report_detail::robust_counts(model, s);
   robust_validation_markdown(os, s, counts, stat);
   robust_rounds_markdown(os, s, stat);
-  os << "\nThe nominal optimum in the nominal scenario: t_a " << num(rb.nominal_optimum.metrics.attenuation.time_s)
+  os << "\nThe nominal optimum in the nominal scenario: t_a " << opt_num(rb.nominal_optimum.metrics.attenuation.time_s)
      << " s. An impact within the rod's joint footprint (|x_P - r| < b2 / 2) is simulated: the object strikes the joint housing, "
         "fixed to the beam, and the impulse enters the beam at that point with the rod moving with its joint (impacts on "
         "the robust optimum's housing: "
@@ -285,15 +285,15 @@ void landscape_markdown(std::ostream& os, const OptimizeSummary& s) {
   for (const Scan1D& sc : s.scans) {
     if (!sc.fine) continue;
     const auto jump = nearest_jump(sc);
-    os << "Scan of " << sc.name << " over [" << num(sc.x.front()) << ", " << num(sc.x.back()) << "]: "
-       << (jump ? "the nearest jump of t_a (" + num(jump->size_s) + " s) is " + num(jump->distance) + " from the optimum, at " + num(jump->at)
+    os << "Scan of " << sc.name << " over [" << opt_num(sc.x.front()) << ", " << opt_num(sc.x.back()) << "]: "
+       << (jump ? "the nearest jump of t_a (" + opt_num(jump->size_s) + " s) is " + opt_num(jump->distance) + " from the optimum, at " + opt_num(jump->at)
                 : std::string("no jump of t_a"))
        << ".\n";
   }
   if (!s.scans.empty()) os << "\n";
   os << "Objective: " << opt_report_detail::objective_formula(s.options.objective) << ". The optimum's three measures: t_a "
-     << num(s.optimum.metrics.attenuation.time_s) << " s, envelope t_a " << num(s.optimum.metrics.envelope_attenuation.time_s)
-     << " s, decay integral " << num(s.optimum.metrics.decay_integral_m2_s) << " m^2 s.\n\n";
+     << opt_num(s.optimum.metrics.attenuation.time_s) << " s, envelope t_a " << opt_num(s.optimum.metrics.envelope_attenuation.time_s)
+     << " s, decay integral " << opt_num(s.optimum.metrics.decay_integral_m2_s) << " m^2 s.\n\n";
   if (!s.multi) os << "Pareto fronts (exact values): " << s.pareto_mass.size() << " designs for (t_a, m3), " << s.pareto_residual.size()
      << " for (t_a, residual); see pareto.csv, the knee is marked.\n";
 }

@@ -152,7 +152,7 @@ namespace {
 
 using detail::RunFacts;
 using detail::run_facts;
-using detail::num;
+using detail::page_num;
 using detail::read_json;
 using detail::design_variables;
 std::string escape(const std::string& s) { return detail::html_escape(s); }
@@ -175,7 +175,7 @@ void response_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>&
     // The undamped exchange repeats for ever: show the first few (4 predicted first-exchange times).
     const std::string zoom =
         undamped && f.first_exchange_s
-            ? "set xrange [" + num(f.impact_time_s - 1.0, "%.6g") + ":" + num(f.impact_time_s + std::max(5.0, 4.0 * *f.first_exchange_s), "%.6g") + "]\n"
+            ? "set xrange [" + page_num(f.impact_time_s - 1.0, "%.6g") + ":" + page_num(f.impact_time_s + std::max(5.0, 4.0 * *f.first_exchange_s), "%.6g") + "]\n"
             : "";
     out.push_back(
         {undamped ? "fig7" : "fig8",
@@ -192,11 +192,11 @@ void response_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>&
          true});
   }
   {
-    std::string marks = "set arrow from graph 0, first " + num(f.threshold_m, "%.10g") + " to graph 1, first " +
-                        num(f.threshold_m, "%.10g") + " nohead dt 2 lw 1.5 lc rgb '#d62728' front\nset arrow from graph 0, first " +
-                        num(-f.threshold_m, "%.10g") + " to graph 1, first " + num(-f.threshold_m, "%.10g") +
+    std::string marks = "set arrow from graph 0, first " + page_num(f.threshold_m, "%.10g") + " to graph 1, first " +
+                        page_num(f.threshold_m, "%.10g") + " nohead dt 2 lw 1.5 lc rgb '#d62728' front\nset arrow from graph 0, first " +
+                        page_num(-f.threshold_m, "%.10g") + " to graph 1, first " + page_num(-f.threshold_m, "%.10g") +
                         " nohead dt 2 lw 1.5 lc rgb '#d62728' front\n";
-    std::string label = "threshold " + num(f.threshold_m) + " m";
+    std::string label = "threshold " + page_num(f.threshold_m) + " m";
     // The slow flow's envelope over the full response: the map back from (a1, a2, phases) to the
     // endpoint, plotted against the equations it approximates.
     const std::string envelope =
@@ -206,9 +206,9 @@ void response_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>&
             : "";
     if (f.t_a_s && *f.t_a_s > 0.0) {
       const double t = f.impact_time_s + *f.t_a_s;
-      marks += "set arrow from first " + num(t, "%.10g") + ", graph 0 to first " + num(t, "%.10g") +
+      marks += "set arrow from first " + page_num(t, "%.10g") + ", graph 0 to first " + page_num(t, "%.10g") +
                ", graph 1 nohead lw 2 lc rgb '#2ca02c' front\nset label " +
-               gp(" t_a = " + num(*f.t_a_s) + " s" + (f.censored ? " (censored)" : "")) + " at first " + num(t, "%.10g") +
+               gp(" t_a = " + page_num(*f.t_a_s) + " s" + (f.censored ? " (censored)" : "")) + " at first " + page_num(t, "%.10g") +
                ", graph 0.92 left front tc rgb '#1a7a1a' boxed\nset style textbox opaque noborder\n";
     } else {
       label += " (never reached after the impact: t_a = 0)";
@@ -248,15 +248,15 @@ void optimum_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& 
       centres.emplace_back(sc.at("variable").get<std::string>(), sc.at("center").get<double>());
       if (sc.at("nearest_jump").is_object())
         jumps += (jumps.empty() ? "" : "; ") + sc.at("variable").get<std::string>() + ": " +
-                 num(sc.at("nearest_jump").at("t_a_change_s").get<double>()) + " s at " +
-                 num(sc.at("nearest_jump").at("distance").get<double>()) + " from the optimum";
+                 page_num(sc.at("nearest_jump").at("t_a_change_s").get<double>()) + " s at " +
+                 page_num(sc.at("nearest_jump").at("distance").get<double>()) + " from the optimum";
     }
     std::string robust;
     if (o.contains("local_robustness")) {
       const json& lr = o.at("local_robustness");
       robust = std::string(lr.at("on_cliff").get<bool>() ? " The optimum sits on a cliff: " : " No cliff within the tolerances: ") +
-               "worst t_a of its 24 neighbours " + num(lr.at("worst_attenuation_time_s").get<double>()) + " s against " +
-               num(lr.at("center_attenuation_time_s").get<double>()) + " s.";
+               "worst t_a of its 24 neighbours " + page_num(lr.at("worst_attenuation_time_s").get<double>()) + " s against " +
+               page_num(lr.at("center_attenuation_time_s").get<double>()) + " s.";
     }
     out.push_back(detail::scans_figure(
         d, centres, "fine", "scans",
@@ -270,7 +270,7 @@ void optimum_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& 
     const std::string vc = file("validation.csv");
     // validation.csv: the scenario, its drawn values (kUncertainNames), then the two optima's objectives.
     const std::string robust_col = std::to_string(kUncertainNames.size() + 2), nominal_col = std::to_string(kUncertainNames.size() + 3);
-    auto stat = [&](const char* who) { return num(v.at(who).at("statistic_s").get<double>()); };
+    auto stat = [&](const char* who) { return page_num(v.at(who).at("statistic_s").get<double>()); };
     out.push_back({"robust_validation",
                    "The robust optimum and the nominal optimum on a fresh validation sample of " +
                        std::to_string(v.at("samples").get<int>()) +
@@ -306,7 +306,7 @@ void search_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& o
                    "PSO convergence: the best objective so far and the mean of each iteration's batch (log scale); the "
                    "polish's gain is in the title.",
                    "set title " + gp("PSO convergence; polish (" + o.at("polish").at("algorithm").get<std::string>() + "): " +
-                                     num(pso_best) + " s -> " + num(opt_f) + " s (gain " + num(gain) + " s)\n" + sub) +
+                                     page_num(pso_best) + " s -> " + page_num(opt_f) + " s (gain " + page_num(gain) + " s)\n" + sub) +
                        "\nset logscale y\nset xlabel 'PSO iteration (0: the initial swarm)'\nset ylabel 'objective [s]'\n"
                        "plot " + file("history.csv") + " every ::1 using 1:2 with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'best so far', " +
                        file("history.csv") + " every ::1 using 1:3 with linespoints pt 6 lw 1 lc rgb '#ff7f0e' title 'mean of the iteration'\n",
@@ -323,8 +323,8 @@ void search_figures(const RunFacts& f, const fs::path& d, std::vector<Figure>& o
                         "plot " + ev + " every ::1 using " + x_col + ":(strcol(7) eq 'exact' ? $8 : NaN) with points pt 7 ps 0.5 lc rgb '#cccccc' title 'evaluated designs', " +
                         pc + " every ::1 using 8:(strcol(1) eq '" + front + "' ? $7 : NaN) with linespoints pt 7 lw 2 lc rgb '#1f77b4' title 'front', " +
                         pc + " every ::1 using 8:(strcol(1) eq '" + front + "' && $9 == 1 ? $7 : NaN) with points pt 5 ps 2.5 lc rgb '#ff7f0e' title 'knee', " +
-                        "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + num(opt_x, "%.10g") + "," +
-                        num(opt_f, "%.10g") + "\ne\n",
+                        "'-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb '#d62728' title 'optimum'\n" + page_num(opt_x, "%.10g") + "," +
+                        page_num(opt_f, "%.10g") + "\ne\n",
                     {"evaluations.csv", "pareto.csv"}};
     };
     out.push_back(pareto("pareto_m3", "ta_vs_m3", 3, rod ? "absorber mass m3 [kg]" : "absorber mass m [kg]", opt_m3, rod ? "m3" : "m"));
@@ -345,8 +345,8 @@ void swarm_figure(const RunFacts& f, std::vector<Figure>& out) {
   for (int k = 0; k < n; ++k) {
     const std::string& name = vars[static_cast<std::size_t>(k)];
     const double lo = b.at(name).at("lower").get<double>(), hi = b.at(name).at("upper").get<double>();
-    tics += (k ? ", " : "") + gp(name + " [" + variable_unit(name) + "]\n" + num(lo) + " .. " + num(hi)) + " " + std::to_string(k + 1);
-    optimum += std::to_string(k + 1) + " " + num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g") + "\n";
+    tics += (k ? ", " : "") + gp(name + " [" + variable_unit(name) + "]\n" + page_num(lo) + " .. " + page_num(hi)) + " " + std::to_string(k + 1);
+    optimum += std::to_string(k + 1) + " " + page_num((od.at(name).get<double>() - lo) / (hi - lo), "%.10g") + "\n";
   }
   // Parallel coordinates as plain lines: swarm_lines.dat (written by prepare from final_swarm.csv)
   // holds, per design, the points (axis, fraction of the range), designs apart by a blank line.
@@ -354,7 +354,7 @@ void swarm_figure(const RunFacts& f, std::vector<Figure>& out) {
                  "The final swarm in the " + count + " variables (parallel coordinates, each axis from its lower to its upper "
                  "bound), with the optimum in red.",
                  "set title " + gp("Final PSO swarm in the " + count + " variables (axes: lower to upper bound)\n" + f.subtitle) +
-                     "\nset xtics (" + tics + ")\nset xrange [0.8:" + num(n + 0.2, "%.10g") +
+                     "\nset xtics (" + tics + ")\nset xrange [0.8:" + page_num(n + 0.2, "%.10g") +
                      "]\nset yrange [-0.05:1.05]\nset ylabel 'fraction of the range'\nset bmargin 6\n"
                      "set grid xtics lc rgb '#999999'\nset datafile separator whitespace\n"
                      "plot SWARM_LINES using 1:2 with linespoints pt 7 ps 0.8 lw 1.5 lc rgb '#1f77b4' title 'final swarm', "
@@ -456,8 +456,8 @@ std::string tables(const RunFacts& f, const fs::path& d, const std::string& dir)
       const char* names[4] = {"m3_kg", "c2_N_m_s_per_rad", "rc3_m", "r_m"};
       const double paper[4] = {0.0507, 0.0009, 0.1031, 0.6013};
       for (int k = 0; k < 4; ++k)
-        html << "<tr><td>" << names[k] << "</td><td class=\"num\">" << num(paper[k]) << "</td><td class=\"num\">"
-             << num(od.at(names[k]).get<double>()) << "</td></tr>\n";
+        html << "<tr><td>" << names[k] << "</td><td class=\"num\">" << page_num(paper[k]) << "</td><td class=\"num\">"
+             << page_num(od.at(names[k]).get<double>()) << "</td></tr>\n";
       html << "</table>\n<p class=\"note\">The search agrees on the light, short, well-damped absorber (at or next to "
               "the bounds) and places it further out along the link (docs/findings.md).</p>\n";
     }

@@ -19,7 +19,7 @@ std::string escape(const std::string& s) { return html_escape(s); }
 }  // namespace
 
 
-std::string num(double v, const char* fmt) {
+std::string page_num(double v, const char* fmt) {
   char b[64];
   std::snprintf(b, sizeof b, fmt, v);
   return b;
@@ -95,28 +95,28 @@ std::string design_text(const json& d) {
     bool first = true;
     for (auto it = d.begin(); it != d.end(); ++it) {
       if (it.key() == "family" || !it.value().is_number()) continue;
-      s += (first ? " " : ", ") + it.key() + " = " + num(it.value().get<double>());
+      s += (first ? " " : ", ") + it.key() + " = " + page_num(it.value().get<double>());
       first = false;
     }
     return s;
   }
-  return "m3 = " + num(d.at("m3_kg").get<double>()) + " kg, c2 = " + num(d.at("c2_N_m_s_per_rad").get<double>()) +
-         " N m s/rad, rc3 = " + num(d.at("rc3_m").get<double>()) + " m, r = " + num(d.at("r_m").get<double>()) + " m";
+  return "m3 = " + page_num(d.at("m3_kg").get<double>()) + " kg, c2 = " + page_num(d.at("c2_N_m_s_per_rad").get<double>()) +
+         " N m s/rad, rc3 = " + page_num(d.at("rc3_m").get<double>()) + " m, r = " + page_num(d.at("r_m").get<double>()) + " m";
 }
 
 std::string time_text(const json& j, const char* key, const char* censored_key) {
   if (!j.contains(key) || j.at(key).is_null()) return "-";
-  return num(j.at(key).get<double>()) + " s" + (j.value(censored_key, false) ? " (censored: still above at the end)" : "");
+  return page_num(j.at(key).get<double>()) + " s" + (j.value(censored_key, false) ? " (censored: still above at the end)" : "");
 }
 
 std::string activation_text(const json& j) {
   if (!j.contains("activation_threshold_m")) return "-";
   if (j.at("activation_threshold_m").is_null()) return "the slow flow failed: " + j.at("activation").value("failed", std::string("?"));
-  std::string s = "threshold " + num(j.at("activation_threshold_m").get<double>()) + " m against a link amplitude of " +
-                  num(j.at("activation").at("link_amplitude_m").get<double>()) + " m after the impact: " +
+  std::string s = "threshold " + page_num(j.at("activation_threshold_m").get<double>()) + " m against a link amplitude of " +
+                  page_num(j.at("activation").at("link_amplitude_m").get<double>()) + " m after the impact: " +
                   (j.at("engages").get<bool>() ? "engages" : "does NOT engage");
   if (!j.at("first_exchange_time_s").is_null())
-    s += ", first exchange predicted " + num(j.at("first_exchange_time_s").get<double>()) + " s after the impact";
+    s += ", first exchange predicted " + page_num(j.at("first_exchange_time_s").get<double>()) + " s after the impact";
   return s;
 }
 
@@ -129,16 +129,16 @@ std::string inputs_and_results(const RunFacts& f) {
         {"program", "absorber-opt"},
         {"model", f.model},
         {"scenario", f.scenario_statement},
-        {"threshold of t_a", num(f.threshold_m) + " m"},
-        {"beta0", num(o.at("scenario").at("beta0_rad").get<double>()) + " rad"}};
+        {"threshold of t_a", page_num(f.threshold_m) + " m"},
+        {"beta0", page_num(o.at("scenario").at("beta0_rad").get<double>()) + " rad"}};
     for (const std::string& k : design_variables(o))
-      in.push_back({std::string("bounds ") + k, num(o.at("bounds").at(k).at("lower").get<double>()) + " .. " +
-                                                    num(o.at("bounds").at(k).at("upper").get<double>())});
+      in.push_back({std::string("bounds ") + k, page_num(o.at("bounds").at(k).at("lower").get<double>()) + " .. " +
+                                                    page_num(o.at("bounds").at(k).at("upper").get<double>())});
     const json& p = o.at("pso");
     in.push_back({"PSO", "swarm " + std::to_string(p.at("swarm_size").get<int>()) + ", " +
-                             std::to_string(p.at("iterations_done").get<int>()) + " iterations, c1 " + num(p.at("cognitive").get<double>()) +
-                             ", c2 " + num(p.at("social").get<double>()) + ", inertia " + num(p.at("inertia_start").get<double>()) +
-                             " -> " + num(p.at("inertia_end").get<double>()) + ", seed " + std::to_string(o.at("seed").get<long>())});
+                             std::to_string(p.at("iterations_done").get<int>()) + " iterations, c1 " + page_num(p.at("cognitive").get<double>()) +
+                             ", c2 " + page_num(p.at("social").get<double>()) + ", inertia " + page_num(p.at("inertia_start").get<double>()) +
+                             " -> " + page_num(p.at("inertia_end").get<double>()) + ", seed " + std::to_string(o.at("seed").get<long>())});
     in.push_back({"polish", o.at("polish").at("algorithm").get<std::string>() + ", " +
                                 std::to_string(o.at("polish").at("evaluations").get<int>()) + " evaluations (" +
                                 o.at("polish").at("result").get<std::string>() + ")"});
@@ -147,27 +147,27 @@ std::string inputs_and_results(const RunFacts& f) {
     std::vector<std::pair<std::string, std::string>> res{
         {"optimum", design_text(opt.at("design"))},
         {"t_a of the optimum", time_text(opt, "attenuation_time_s", "censored")},
-        {"residual (last 5 s)", opt.contains("residual_deflection_m") ? num(opt.at("residual_deflection_m").get<double>()) + " m" : "-"},
+        {"residual (last 5 s)", opt.contains("residual_deflection_m") ? page_num(opt.at("residual_deflection_m").get<double>()) + " m" : "-"},
         opt.contains("max_abs_stroke_m")
-            ? std::pair<std::string, std::string>{"max |stroke|", num(opt.at("max_abs_stroke_m").get<double>()) + " m"}
-            : std::pair<std::string, std::string>{"max |beta|", opt.contains("max_abs_beta_rad") ? num(opt.at("max_abs_beta_rad").get<double>()) + " rad" : "-"},
+            ? std::pair<std::string, std::string>{"max |stroke|", page_num(opt.at("max_abs_stroke_m").get<double>()) + " m"}
+            : std::pair<std::string, std::string>{"max |beta|", opt.contains("max_abs_beta_rad") ? page_num(opt.at("max_abs_beta_rad").get<double>()) + " rad" : "-"},
         {"activation (slow flow)", activation_text(opt)},
         {"the paper's optimum, this model", time_text(o.at("paper_optimum"), "attenuation_time_s", "censored") +
                                                 " (the paper: 2.3 s, residual 0.005 m)"},
-        {"uncontrolled", "peak " + num(o.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m, t_a " +
+        {"uncontrolled", "peak " + page_num(o.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m, t_a " +
                              time_text(o.at("uncontrolled"), "attenuation_time_s", "censored")},
         {"simulations", std::to_string(o.at("evaluations").at("simulations").get<long>()) + " (" +
                             std::to_string(o.at("evaluations").at("failed").get<long>()) + " failed), wall time " +
-                            num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
+                            page_num(o.at("wall_time_s").get<double>()) + " s on " + std::to_string(o.at("threads").get<int>()) + " threads"}};
     if (opt.contains("envelope_attenuation_time_s"))  // the three measures whatever was minimised
-      res.push_back({"the optimum's smooth measures", "envelope t_a " + num(opt.at("envelope_attenuation_time_s").get<double>()) +
-                                                          " s, decay integral " + num(opt.at("decay_integral_m2_s").get<double>()) + " m^2 s"});
+      res.push_back({"the optimum's smooth measures", "envelope t_a " + page_num(opt.at("envelope_attenuation_time_s").get<double>()) +
+                                                          " s, decay integral " + page_num(opt.at("decay_integral_m2_s").get<double>()) + " m^2 s"});
     if (o.contains("active_bounds") && !o.at("active_bounds").empty()) {
       std::string t;
       for (const json& a : o.at("active_bounds")) {
         t += (t.empty() ? "" : "; ") + a.at("variable").get<std::string>() + " at its " + a.at("bound").get<std::string>() + " bound";
         if (a.contains("attenuation_time_change_s"))
-          t += " (a step inward: t_a " + num(a.at("attenuation_time_change_s").get<double>()) + " s)";
+          t += " (a step inward: t_a " + page_num(a.at("attenuation_time_change_s").get<double>()) + " s)";
       }
       res.push_back({"active bounds", t + ". Where a step inward makes t_a worse, the box, not the physics, fixes the variable."});
     }
@@ -175,8 +175,8 @@ std::string inputs_and_results(const RunFacts& f) {
       const json& lr = o.at("local_robustness");
       res.push_back({"local robustness (24 neighbours, 1 mm / 1 %)",
                      std::string(lr.at("on_cliff").get<bool>() ? "ON A CLIFF: " : "no cliff: ") + "t_a mean " +
-                         num(lr.at("mean_attenuation_time_s").get<double>()) + " s, worst " +
-                         num(lr.at("worst_attenuation_time_s").get<double>()) + " s"});
+                         page_num(lr.at("mean_attenuation_time_s").get<double>()) + " s, worst " +
+                         page_num(lr.at("worst_attenuation_time_s").get<double>()) + " s"});
     }
     if (o.contains("in_other_model"))
       res.push_back({"the optimum in model " + o.at("in_other_model").at("model").get<std::string>(),
@@ -187,22 +187,22 @@ std::string inputs_and_results(const RunFacts& f) {
     std::vector<std::pair<std::string, std::string>> in{{"program", "absorber-sim"},
                                                         {"model", f.model},
                                                         {"scenario", f.scenario_statement},
-                                                        {"threshold of t_a", num(f.threshold_m) + " m"}};
+                                                        {"threshold of t_a", page_num(f.threshold_m) + " m"}};
     if (!s.at("design").is_null()) {
       in.push_back({"design", design_text(s.at("design"))});
-      if (s.at("design").contains("beta0_rad")) in.push_back({"beta0", num(s.at("design").at("beta0_rad").get<double>()) + " rad"});
+      if (s.at("design").contains("beta0_rad")) in.push_back({"beta0", page_num(s.at("design").at("beta0_rad").get<double>()) + " rad"});
     } else {
       in.push_back({"design", "no absorber"});
     }
     os << "<h2>Inputs</h2>\n" << kv_table(in);
     std::vector<std::pair<std::string, std::string>> res{
-        {"peak endpoint deflection", num(s.at("peak_endpoint_deflection_m").get<double>()) + " m (uncontrolled " +
-                                         num(s.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m; the paper: 0.0881 m)"},
+        {"peak endpoint deflection", page_num(s.at("peak_endpoint_deflection_m").get<double>()) + " m (uncontrolled " +
+                                         page_num(s.at("uncontrolled").at("peak_endpoint_deflection_m").get<double>()) + " m; the paper: 0.0881 m)"},
         {"t_a", s.value("ever_above_threshold", false) ? time_text(s, "attenuation_time_s", "censored")
                                                        : "0 s: the deflection never reaches the threshold after the impact"},
-        {"residual (last 5 s)", num(s.at("residual_deflection_m").get<double>()) + " m"},
-        s.contains("max_abs_stroke_m") ? std::pair<std::string, std::string>{"max |stroke|", num(s.at("max_abs_stroke_m").get<double>()) + " m"}
-                                       : std::pair<std::string, std::string>{"max |beta|", num(s.at("max_abs_beta_rad").get<double>()) + " rad"},
+        {"residual (last 5 s)", page_num(s.at("residual_deflection_m").get<double>()) + " m"},
+        s.contains("max_abs_stroke_m") ? std::pair<std::string, std::string>{"max |stroke|", page_num(s.at("max_abs_stroke_m").get<double>()) + " m"}
+                                       : std::pair<std::string, std::string>{"max |beta|", page_num(s.at("max_abs_beta_rad").get<double>()) + " rad"},
         {"activation (slow flow)", activation_text(s)}};
     os << "<h2>Results</h2>\n" << kv_table(res);
   }

@@ -25,7 +25,7 @@ RunFacts run_facts(const std::filesystem::path& d);
 nlohmann::json read_json(const std::filesystem::path& p);
 // The design variables of an optimum.json, in order (older runs and the rod: the Sec 8 four).
 std::vector<std::string> design_variables(const nlohmann::json& optimum);
-std::string num(double v, const char* fmt = "%.4g");
+std::string page_num(double v, const char* fmt = "%.4g");
 std::string design_text(const nlohmann::json& d);
 std::string time_text(const nlohmann::json& j, const char* key, const char* censored_key);
 std::string activation_text(const nlohmann::json& j);

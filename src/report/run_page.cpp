@@ -68,14 +68,14 @@ void evaluation_designs(const CsvTable& ev, const std::vector<std::string>& vars
     for (const auto& v : vars) {
       const int c = ev.column(v);
       const std::string x = c >= 0 && static_cast<std::size_t>(c) < row.size() ? row[static_cast<std::size_t>(c)] : "";
-      rows.push_back({v, x.empty() ? "-" : num(std::stod(x), "%.5g")});
-      label += " " + v + " " + (x.empty() ? "-" : num(std::stod(x), "%.4g"));
+      rows.push_back({v, x.empty() ? "-" : page_num(std::stod(x), "%.5g")});
+      label += " " + v + " " + (x.empty() ? "-" : page_num(std::stod(x), "%.4g"));
     }
     if (status >= 0 && static_cast<std::size_t>(status) < row.size()) rows.push_back({"status", row[static_cast<std::size_t>(status)]});
     for (const char* c : kResultColumns) {
       const int k = ev.column(c);
       if (k < 0 || static_cast<std::size_t>(k) >= row.size() || row[static_cast<std::size_t>(k)].empty()) continue;
-      std::string v = num(std::stod(row[static_cast<std::size_t>(k)]), "%.5g");
+      std::string v = page_num(std::stod(row[static_cast<std::size_t>(k)]), "%.5g");
       if (std::string(c) == "attenuation_time_s" && ev.column("censored") >= 0 && row[static_cast<std::size_t>(ev.column("censored"))] == "1")
         v = "> " + v + " (censored)";
       if (std::string(c) == "residual_deflection_m" && ev.column("residual_exact") >= 0 && row[static_cast<std::size_t>(ev.column("residual_exact"))] == "0")
@@ -95,11 +95,11 @@ void optimum_design(const json& o, const std::vector<std::string>& vars, Page* p
   const json& opt = o.at("optimum");
   const json design = opt.value("design", json::object());
   json rows = json::array();
-  for (const auto& v : vars) rows.push_back({v, design.contains(v) && design.at(v).is_number() ? num(design.at(v).get<double>(), "%.5g") : "-"});
+  for (const auto& v : vars) rows.push_back({v, design.contains(v) && design.at(v).is_number() ? page_num(design.at(v).get<double>(), "%.5g") : "-"});
   if (opt.contains("status") && opt.at("status").is_string()) rows.push_back({"status", opt.at("status")});
   for (const char* c : kResultColumns) {
     if (!opt.contains(c) || !opt.at(c).is_number()) continue;
-    std::string v = num(opt.at(c).get<double>(), "%.5g");
+    std::string v = page_num(opt.at(c).get<double>(), "%.5g");
     if (std::string(c) == "attenuation_time_s" && opt.value("censored", false)) v = "> " + v + " (censored)";
     rows.push_back({c, v});
   }
@@ -136,12 +136,12 @@ void alternatives_table(const RunFacts& f, const CsvTable& ev, const json& alter
     };
     std::vector<double> x;
     for (const auto& v : vars) x.push_back(field(v).empty() ? NAN : std::stod(field(v)));
-    std::vector<std::string> row{(*it)[0], num(normalised_distance(x, xo, lo, hi), "%.3g")};
-    for (const auto& v : vars) row.push_back(field(v).empty() ? "-" : num(std::stod(field(v)), "%.5g"));
+    std::vector<std::string> row{(*it)[0], page_num(normalised_distance(x, xo, lo, hi), "%.3g")};
+    for (const auto& v : vars) row.push_back(field(v).empty() ? "-" : page_num(std::stod(field(v)), "%.5g"));
     for (const auto& c : results) {
       const bool censored = c == results[0] && field("censored") == "1";  // a lower bound, as the panel prints it
       const bool stopped = c == "residual_deflection_m" && field("residual_exact") == "0";  // the run stopped once settled
-      row.push_back(field(c).empty() ? "-" : (censored ? "> " : "") + num(std::stod(field(c)), "%.5g") + (censored ? " (censored)" : "") +
+      row.push_back(field(c).empty() ? "-" : (censored ? "> " : "") + page_num(std::stod(field(c)), "%.5g") + (censored ? " (censored)" : "") +
                                                  (stopped ? " (not measured)" : ""));
     }
     rows.push_back(row);
@@ -149,7 +149,7 @@ void alternatives_table(const RunFacts& f, const CsvTable& ev, const json& alter
   }
   if (rows.empty()) return;
   p->body << "<h3>Designs to compare with the optimum</h3>\n<p class=\"note\">The best exactly evaluated designs that differ from the "
-             "optimum (and from each other) by at least " << num(kFlatSpread) << " in the normalised distance (each variable over its "
+             "optimum (and from each other) by at least " << page_num(kFlatSpread) << " in the normalised distance (each variable over its "
              "range, root mean square): other ways of building a good absorber. Click a row: its response is drawn beside the optimum's "
              "and its build sheet beside the optimum's.</p>\n"
           << "<div id=\"alternatives\">" << html_table(header, rows, ids, std::vector<bool>(header.size(), true)) << "</div>\n";
@@ -178,11 +178,11 @@ void response_figure(const RunFacts& f, const fs::path& d, double t_imp, const C
     s.back()["role"] = "selected-response";
     s.back()["z"] = 3;
   }
-  json marks = {{"hlines", {{{"y", f.threshold_m}, {"label", "threshold " + num(f.threshold_m) + " m"}},
+  json marks = {{"hlines", {{{"y", f.threshold_m}, {"label", "threshold " + page_num(f.threshold_m) + " m"}},
                             {{"y", -f.threshold_m}, {"label", ""}}}}};
   double open_to = 5.0;
   if (f.t_a_s && *f.t_a_s > 0.0) {
-    marks["vlines"] = {{{"x", *f.t_a_s}, {"label", "t_a = " + num(*f.t_a_s) + " s" + (f.censored ? " (censored)" : "")}, {"color", kGreen}}};
+    marks["vlines"] = {{{"x", *f.t_a_s}, {"label", "t_a = " + page_num(*f.t_a_s) + " s" + (f.censored ? " (censored)" : "")}, {"color", kGreen}}};
     open_to = std::max(open_to, 1.4 * *f.t_a_s + 1.0);
   }
   const auto t = bare.numbers("t_s");

@@ -16,11 +16,11 @@ std::string esc(const std::string& s) { return html_escape(s); }
 // A value of an optional block: "-" when the key is absent or not a number.
 std::string number_at(const json& j, const char* key, const char* unit, const char* fmt = "%.4g") {
   if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return "-";
-  return num(j.at(key).get<double>(), fmt) + (unit[0] ? std::string(" ") + unit : "");
+  return page_num(j.at(key).get<double>(), fmt) + (unit[0] ? std::string(" ") + unit : "");
 }
 std::string seconds(const json& j, const char* key = "attenuation_time_s", const char* censored = "censored") {
   if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return "-";
-  return (j.value(censored, false) ? "> " : "") + num(j.at(key).get<double>()) + " s";
+  return (j.value(censored, false) ? "> " : "") + page_num(j.at(key).get<double>()) + " s";
 }
 bool flag(const json& j, const char* key) { return j.is_object() && j.contains(key) && j.at(key).is_boolean() && j.at(key).get<bool>(); }
 std::string text_at(const json& j, const char* key) {
@@ -36,7 +36,7 @@ std::string design_rows(const json& d) {
   std::ostringstream os;
   os << "<table class=\"design\">\n";
   for (auto it = d.begin(); it != d.end(); ++it)
-    if (it.value().is_number()) os << "<tr><th>" << esc(it.key()) << "</th><td class=\"num\">" << num(it.value().get<double>(), "%.5g") << "</td></tr>\n";
+    if (it.value().is_number()) os << "<tr><th>" << esc(it.key()) << "</th><td class=\"num\">" << page_num(it.value().get<double>(), "%.5g") << "</td></tr>\n";
   os << "</table>\n";
   return os.str();
 }
@@ -66,7 +66,7 @@ std::string extra_blocks(const json& o, std::vector<std::string>* warnings) {
     const json& m = o.at("modal_convergence");
     // The tolerance as a fraction of t_a (tolerance_relative) or in seconds (tolerance_s).
     const std::string tol = m.contains("tolerance_relative") && m.at("tolerance_relative").is_number()
-                                ? num(100.0 * m.at("tolerance_relative").get<double>(), "%.3g") + " %"
+                                ? page_num(100.0 * m.at("tolerance_relative").get<double>(), "%.3g") + " %"
                                 : number_at(m, "tolerance_s", "s");
     os << "<h3>Modal convergence</h3>\n<p>" << (flag(m, "converged") ? "Converged" : "NOT converged") << " (tolerance " << esc(tol)
        << "). " << esc(text_at(m, "message")) << "</p>\n";
@@ -107,7 +107,7 @@ std::vector<std::pair<std::string, std::string>> build_sheet_rows(const json& b)
   if (!b.is_object()) return rows;
   for (auto it = b.begin(); it != b.end(); ++it) {
     if (it.key() == "warnings") continue;
-    rows.emplace_back(it.key(), it.value().is_number() ? num(it.value().get<double>(), "%.5g")
+    rows.emplace_back(it.key(), it.value().is_number() ? page_num(it.value().get<double>(), "%.5g")
                                 : it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
   }
   return rows;
@@ -121,7 +121,7 @@ std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
   std::ostringstream os;
   os << "<section class=\"card\" id=\"summary\">\n<h2 style=\"margin-top:0\">The answer</h2>\n<div class=\"big\">"
      << big(seconds(opt), "t_a of the optimum (time after the impact until the endpoint stays within " +
-                              num(o.at("scenario").at("threshold_m").get<double>()) + " m)", "card-ta")
+                              page_num(o.at("scenario").at("threshold_m").get<double>()) + " m)", "card-ta")
      << big(seconds(bare), "t_a of the bare arm (no absorber)", "card-bare");
   const json benefit = o.value("benefit", json::object());
   if (benefit.contains("ratio_to_bare_arm")) os << big(number_at(benefit, "ratio_to_bare_arm", "", "%.3g") + " x", "t_a against the bare arm's");
@@ -150,7 +150,7 @@ std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
       std::string w = "Active bound: " + a.at("variable").get<std::string>() + " at its " + a.at("bound").get<std::string>() + " bound " +
                       number_at(a, "value", "");
       if (a.contains("attenuation_time_change_s") && a.at("attenuation_time_change_s").is_number())
-        w += " (a step inward changes t_a by " + num(a.at("attenuation_time_change_s").get<double>()) + " s)";
+        w += " (a step inward changes t_a by " + page_num(a.at("attenuation_time_change_s").get<double>()) + " s)";
       warnings.push_back(w + ": the box, not the physics, may fix it.");
     }
   if (o.contains("local_robustness") && flag(o.at("local_robustness"), "on_cliff")) {
@@ -163,7 +163,7 @@ std::string optimum_card(const json& o, const std::vector<std::string>& notes) {
     warnings.push_back("Mechanical demands: the optimum violates a design constraint (see the constraints in optimum.json).");
   // Past pi the rod goes over the top: it spins, which its bearing and stops must allow.
   if (opt.contains("max_abs_beta_rad") && opt.at("max_abs_beta_rad").is_number() && opt.at("max_abs_beta_rad").get<double>() > 3.14159265358979)
-    warnings.push_back("Mechanical demands: the rod turns over (max |beta| " + num(opt.at("max_abs_beta_rad").get<double>()) +
+    warnings.push_back("Mechanical demands: the rod turns over (max |beta| " + page_num(opt.at("max_abs_beta_rad").get<double>()) +
                        " rad, beyond pi): its bearing must allow full turns.");
   if (flag(o, "interrupted")) warnings.push_back("The search was interrupted: " + text_at(o, "stop_reason"));
   if (flag(o, "nothing_to_attenuate")) warnings.push_back("Nothing to attenuate: the bare arm never reaches the threshold.");

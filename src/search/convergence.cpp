@@ -51,7 +51,7 @@ double max_pairwise(const std::vector<const RestartOutcome*>& set, const std::ve
   return m;
 }
 
-std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+std::string convergence_fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, f, a, b, c);
   return buf;
@@ -87,7 +87,7 @@ ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes
   v.agreeing_design_spread = max_pairwise(agreeing, lower, upper);
   v.flat = v.within_tolerance >= 2 && v.agreeing_design_spread > kFlatSpread;
 
-  const std::string pct = fmt("%.3g %%", 100.0 * objective_tolerance_fraction);
+  const std::string pct = convergence_fmt("%.3g %%", 100.0 * objective_tolerance_fraction);
   if (v.restarts == 1) {
     v.status = ConvergenceStatus::SingleRun;
     v.sentence = "One search: it cannot judge whether another seed would find the same optimum.";
@@ -96,26 +96,26 @@ ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes
   }
   if (v.within_tolerance >= 2) {
     v.status = ConvergenceStatus::Converged;
-    v.sentence = fmt("Converged: %.0f of %.0f independent searches end within ", v.within_tolerance, v.restarts) + pct +
+    v.sentence = convergence_fmt("Converged: %.0f of %.0f independent searches end within ", v.within_tolerance, v.restarts) + pct +
                  " of the best objective" +
-                 (v.flat ? fmt(", at designs %.0f %% of the box apart: several designs are as good, the optimum is flat.",
+                 (v.flat ? convergence_fmt(", at designs %.0f %% of the box apart: several designs are as good, the optimum is flat.",
                                100.0 * v.agreeing_design_spread)
-                         : fmt(", at designs %.2g %% of the box apart.", 100.0 * v.agreeing_design_spread));
+                         : convergence_fmt(", at designs %.2g %% of the box apart.", 100.0 * v.agreeing_design_spread));
     if (v.flat)
       v.advice = "Choose among the agreeing designs by what the objective does not see (mass, travel, footprint); "
                  "every restart's design is listed.";
     else if (2 * v.within_tolerance < v.restarts)
-      v.advice = fmt("Only %.0f of %.0f searches reach the best basin: a single search often misses it; keep restarts "
+      v.advice = convergence_fmt("Only %.0f of %.0f searches reach the best basin: a single search often misses it; keep restarts "
                      "(or raise pso.iterations) for studies on this box.",
                      v.within_tolerance, v.restarts);
     return v;
   }
   v.status = ConvergenceStatus::NotConverged;
-  v.sentence = fmt("Not converged: no other of the %.0f independent searches comes within ", v.restarts) + pct +
+  v.sentence = convergence_fmt("Not converged: no other of the %.0f independent searches comes within ", v.restarts) + pct +
                " of the best objective; " +
-               (v.best_objective > 0.0 ? fmt("their results range up to %.3g times the best", v.worst_objective / v.best_objective)
-                                       : fmt("their results range from %.4g to %.4g", v.best_objective, v.worst_objective)) +
-               fmt(", at designs %.0f %% of the box apart.", 100.0 * v.design_spread);
+               (v.best_objective > 0.0 ? convergence_fmt("their results range up to %.3g times the best", v.worst_objective / v.best_objective)
+                                       : convergence_fmt("their results range from %.4g to %.4g", v.best_objective, v.worst_objective)) +
+               convergence_fmt(", at designs %.0f %% of the box apart.", 100.0 * v.design_spread);
   // Were the searches still improving when they stopped? Then more iterations; else they had stalled
   // in different basins, and more (or larger) swarms are what helps.
   std::vector<double> late;
@@ -123,11 +123,11 @@ ConvergenceVerdict judge_convergence(const std::vector<RestartOutcome>& outcomes
   std::sort(late.begin(), late.end());
   const double median_late = late[late.size() / 2];
   if (median_late > 0.8)
-    v.advice = fmt("The searches were still improving in their last fifth (median last improvement at %.0f %% of the "
+    v.advice = convergence_fmt("The searches were still improving in their last fifth (median last improvement at %.0f %% of the "
                    "iterations): raise pso.iterations.",
                    100.0 * median_late);
   else
-    v.advice = fmt("The searches had stopped improving (median last improvement at %.0f %% of the iterations) in "
+    v.advice = convergence_fmt("The searches had stopped improving (median last improvement at %.0f %% of the iterations) in "
                    "different places: raise pso.restarts or pso.swarm_size.",
                    100.0 * median_late);
   return v;

@@ -12,7 +12,7 @@ namespace absorber {
 
 namespace {
 
-std::string fmt(double v) {
+std::string pso_fmt(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
@@ -27,12 +27,12 @@ bool PsoOptions::IsValid(std::string* error) const {
   };
   if (!kSwarmSizeRule.accepts(swarm_size)) return bad("swarm_size", std::to_string(swarm_size), kSwarmSizeRule.text());
   if (!kIterationsRule.accepts(iterations)) return bad("iterations", std::to_string(iterations), kIterationsRule.text());
-  if (!(cognitive >= 0.0) || !std::isfinite(cognitive)) return bad("cognitive", fmt(cognitive), "must be finite and >= 0");
-  if (!(social >= 0.0) || !std::isfinite(social)) return bad("social", fmt(social), "must be finite and >= 0");
-  if (!(inertia_start >= 0.0 && inertia_start <= 1.0)) return bad("inertia_start", fmt(inertia_start), "must be in [0, 1]");
-  if (!(inertia_end >= 0.0 && inertia_end <= 1.0)) return bad("inertia_end", fmt(inertia_end), "must be in [0, 1]");
+  if (!(cognitive >= 0.0) || !std::isfinite(cognitive)) return bad("cognitive", pso_fmt(cognitive), "must be finite and >= 0");
+  if (!(social >= 0.0) || !std::isfinite(social)) return bad("social", pso_fmt(social), "must be finite and >= 0");
+  if (!(inertia_start >= 0.0 && inertia_start <= 1.0)) return bad("inertia_start", pso_fmt(inertia_start), "must be in [0, 1]");
+  if (!(inertia_end >= 0.0 && inertia_end <= 1.0)) return bad("inertia_end", pso_fmt(inertia_end), "must be in [0, 1]");
   if (!(velocity_clamp_fraction > 0.0 && velocity_clamp_fraction <= 1.0))
-    return bad("velocity_clamp_fraction", fmt(velocity_clamp_fraction), "must be in (0, 1]");
+    return bad("velocity_clamp_fraction", pso_fmt(velocity_clamp_fraction), "must be in (0, 1]");
   if (!kStallIterationsRule.accepts(stall_iterations))
     return bad("stall_iterations", std::to_string(stall_iterations), kStallIterationsRule.text());
   return true;

@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace absorber {
 
 namespace {
-
-const double kPi = std::acos(-1.0);
 
 double zdt3_true_hypervolume() {
   // Midpoint rule: the dominated height at f1 is 1 - min over f1' <= f1 of the g = 1 curve.
@@ -16,7 +15,7 @@ double zdt3_true_hypervolume() {
   double low = 1.0, sum = 0.0;
   for (long i = 0; i < n; ++i) {
     const double f1 = (i + 0.5) / n;
-    low = std::min(low, 1.0 - std::sqrt(f1) - f1 * std::sin(10.0 * kPi * f1));
+    low = std::min(low, 1.0 - std::sqrt(f1) - f1 * std::sin(10.0 * std::numbers::pi * f1));
     sum += 1.0 - low;
   }
   return sum / n;
@@ -39,7 +38,7 @@ TestProblem zdt_problem(int id) {
         double s = 0.0;
         for (std::size_t i = 1; i < x.size(); ++i) s += x[i];
         const double g = 1.0 + 9.0 * s / static_cast<double>(x.size() - 1), r = x[0] / g;
-        const double h = id == 1 ? 1.0 - std::sqrt(r) : id == 2 ? 1.0 - r * r : 1.0 - std::sqrt(r) - r * std::sin(10.0 * kPi * x[0]);
+        const double h = id == 1 ? 1.0 - std::sqrt(r) : id == 2 ? 1.0 - r * r : 1.0 - std::sqrt(r) - r * std::sin(10.0 * std::numbers::pi * x[0]);
         return std::vector<double>{x[0], g * h};
       };
       break;
@@ -49,7 +48,7 @@ TestProblem zdt_problem(int id) {
       p.true_hypervolume = 2.0 / 3.0;
       p.f = [](const std::vector<double>& x) {
         double g = 1.0 + 10.0 * static_cast<double>(x.size() - 1);
-        for (std::size_t i = 1; i < x.size(); ++i) g += x[i] * x[i] - 10.0 * std::cos(4.0 * kPi * x[i]);
+        for (std::size_t i = 1; i < x.size(); ++i) g += x[i] * x[i] - 10.0 * std::cos(4.0 * std::numbers::pi * x[i]);
         return std::vector<double>{x[0], g * (1.0 - std::sqrt(x[0] / g))};
       };
       break;
@@ -59,7 +58,7 @@ TestProblem zdt_problem(int id) {
       p.f = [](const std::vector<double>& x) {
         double s = 0.0;
         for (std::size_t i = 1; i < x.size(); ++i) s += x[i];
-        const double f1 = 1.0 - std::exp(-4.0 * x[0]) * std::pow(std::sin(6.0 * kPi * x[0]), 6);
+        const double f1 = 1.0 - std::exp(-4.0 * x[0]) * std::pow(std::sin(6.0 * std::numbers::pi * x[0]), 6);
         const double g = 1.0 + 9.0 * std::pow(s / static_cast<double>(x.size() - 1), 0.25);
         return std::vector<double>{f1, g * (1.0 - (f1 / g) * (f1 / g))};
       };
@@ -78,11 +77,11 @@ TestProblem dtlz2_problem(std::size_t variables) {
   p.objectives = 3;
   p.reference = {1.0, 1.0, 1.0};
   p.box = {std::vector<double>(variables, 0.0), std::vector<double>(variables, 1.0)};
-  p.true_hypervolume = 1.0 - kPi / 6.0;
+  p.true_hypervolume = 1.0 - std::numbers::pi / 6.0;
   p.f = [](const std::vector<double>& x) {
     double g = 0.0;
     for (std::size_t j = 2; j < x.size(); ++j) g += (x[j] - 0.5) * (x[j] - 0.5);
-    const double h = kPi / 2.0;
+    const double h = std::numbers::pi / 2.0;
     return std::vector<double>{(1 + g) * std::cos(h * x[0]) * std::cos(h * x[1]), (1 + g) * std::cos(h * x[0]) * std::sin(h * x[1]),
                                (1 + g) * std::sin(h * x[0])};
   };

@@ -9,7 +9,7 @@
 namespace absorber::detail {
 
 namespace {
-const PsoOptions& validated(const PsoOptions& o) {
+const PsoOptions& de_validated(const PsoOptions& o) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument(error);
   // Three distinct members besides the target make a mutant.
@@ -20,7 +20,7 @@ const PsoOptions& validated(const PsoOptions& o) {
 }  // namespace
 
 DeAlgorithm::DeAlgorithm(const PsoOptions& options, const Box& box, DeSettings settings)
-    : o_(validated(options)), box_(box), de_(settings), n_(static_cast<std::size_t>(options.swarm_size)), rnd_(options.seed) {
+    : o_(de_validated(options)), box_(box), de_(settings), n_(static_cast<std::size_t>(options.swarm_size)), rnd_(options.seed) {
   check_box(box_, "de");
   if (!(de_.weight > 0.0 && de_.weight <= 2.0)) throw std::invalid_argument("de weight F must be in (0, 2]");
   if (!(de_.crossover >= 0.0 && de_.crossover <= 1.0)) throw std::invalid_argument("de crossover CR must be in [0, 1]");

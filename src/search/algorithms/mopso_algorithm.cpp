@@ -10,7 +10,7 @@ namespace absorber::detail {
 
 namespace {
 
-const MopsoOptions& validated(const MopsoOptions& o, const Box& box, std::size_t objectives, const std::vector<double>& reference) {
+const MopsoOptions& mopso_validated(const MopsoOptions& o, const Box& box, std::size_t objectives, const std::vector<double>& reference) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument(error);
   check_box(box, "mopso_minimize");
@@ -32,7 +32,7 @@ ObjectiveVector objective_vector(const nlohmann::json& j) { return {j.at("f").ge
 }  // namespace
 
 MopsoAlgorithm::MopsoAlgorithm(const MopsoOptions& options, const Box& box, std::size_t objectives, std::vector<double> reference)
-    : o_(validated(options, box, objectives, reference)), box_(box), objectives_(objectives), reference_(std::move(reference)),
+    : o_(mopso_validated(options, box, objectives, reference)), box_(box), objectives_(objectives), reference_(std::move(reference)),
       n_(static_cast<std::size_t>(options.pso.swarm_size)), rnd_(options.pso.seed), sw_(initial_swarm(o_.pso, box_, rnd_)), f_(n_) {}
 
 void MopsoAlgorithm::run_batch(const ObjectiveBatchEvaluator& evaluate) {

@@ -9,7 +9,7 @@
 namespace absorber::detail {
 
 namespace {
-const PsoOptions& validated(const PsoOptions& o) {
+const PsoOptions& pso_validated(const PsoOptions& o) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument(error);
   return o;
@@ -17,7 +17,7 @@ const PsoOptions& validated(const PsoOptions& o) {
 }  // namespace
 
 PsoAlgorithm::PsoAlgorithm(const PsoOptions& options, const Box& box)
-    : o_(validated(options)), box_(box), n_(static_cast<std::size_t>(options.swarm_size)), rnd_(options.seed),
+    : o_(pso_validated(options)), box_(box), n_(static_cast<std::size_t>(options.swarm_size)), rnd_(options.seed),
       sw_((check_box(box, "pso_minimize"), initial_swarm(o_, box_, rnd_))), f_(n_), cutoff_(n_, HUGE_VAL) {}
 
 double PsoAlgorithm::mean_of() const {
