@@ -141,6 +141,22 @@ add_library(absorber
   src/report/web_assets.cpp
 )
 add_library(absorber::absorber ALIAS absorber)
+# A unity build: 8 of the library's files compiled as one, so the headers they share (the JSON
+# library, Eigen, the standard library, the model) are parsed once a unit instead of once a file
+# (bench/README.md, "The build": about half the library's compile time). A file's helpers in an
+# anonymous namespace share that unit with its neighbours' helpers, so give them names of their own
+# (or one shared declaration in a header). -DABSORBER_UNITY=OFF compiles every file alone.
+option(ABSORBER_UNITY "Compile the library's files in unity units of 8" ON)
+if(ABSORBER_UNITY)
+  set_target_properties(absorber PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # The 4- and 8-lane kernels are compiled for another instruction set (below): they stay out of
+  # the units, as a unit has one set of flags (CMake would leave them out for their own
+  # COMPILE_OPTIONS anyway; said here so that it stays so). web_assets.cpp stays out for its own
+  # definitions likewise.
+  set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
+                              src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 # Precompiled headers: the JSON library and Eigen, which most files include through the public
 # headers, parsed once per target instead of once per file (bench/README.md, "The build").
 # -DABSORBER_PCH=OFF for a compiler cache that does not take precompiled headers.

@@ -13,7 +13,7 @@
 namespace absorber::detail {
 
 namespace {
-std::string seconds(double v) { return families::format("%.4g", v); }  // the build sheet's and comparison's formatter
+std::string cross_check_num(double v) { return families::format("%.4g", v); }  // the build sheet's and comparison's formatter
 }  // namespace
 
 std::optional<OptimizeSummary::CrossCheck> cross_check(const Model& model, const OptimizeOptions& options, const OptimizeSummary& answer,
@@ -46,18 +46,18 @@ std::optional<OptimizeSummary::CrossCheck> cross_check(const Model& model, const
   const Box box = options.bounds.box();
   c.design_distance = normalised_distance(design_vector(answer.optimum.design), design_vector(other.optimum.design), box.lower, box.upper);
   c.found_better = theirs < ours * (1.0 - kCrossCheckTolerance);
-  const std::string pct = seconds(100.0 * std::abs(c.relative_difference)) + " %";
+  const std::string pct = cross_check_num(100.0 * std::abs(c.relative_difference)) + " %";
   if (c.found_better)
-    c.sentence = o.algorithm + " at the same budget found " + seconds(theirs) + " s against the answer's " + seconds(ours) +
+    c.sentence = o.algorithm + " at the same budget found " + cross_check_num(theirs) + " s against the answer's " + cross_check_num(ours) +
                  " s (" + pct + " lower): the answer is not the box's best; raise pso.iterations or pso.restarts, "
                  "or take the cross-check's design.";
   else if (std::abs(c.relative_difference) <= kCrossCheckTolerance)
-    c.sentence = o.algorithm + " at the same budget ends within " + seconds(100.0 * kCrossCheckTolerance) + " % (" + seconds(theirs) + " s against " + seconds(ours) + " s)" +
-                 (c.design_distance > kFlatSpread ? ", at a different design (normalised distance " + seconds(c.design_distance) +
+    c.sentence = o.algorithm + " at the same budget ends within " + cross_check_num(100.0 * kCrossCheckTolerance) + " % (" + cross_check_num(theirs) + " s against " + cross_check_num(ours) + " s)" +
+                 (c.design_distance > kFlatSpread ? ", at a different design (normalised distance " + cross_check_num(c.design_distance) +
                                                         "): the optimum is flat, several designs are as good."
                                                   : ", at the same design: a second algorithm agrees.");
   else
-    c.sentence = o.algorithm + " at the same budget found nothing better (" + seconds(theirs) + " s against " + seconds(ours) +
+    c.sentence = o.algorithm + " at the same budget found nothing better (" + cross_check_num(theirs) + " s against " + cross_check_num(ours) +
                  " s, " + pct + " higher).";
   return c;
 }
