@@ -157,6 +157,7 @@ if(ABSORBER_UNITY)
   # definitions likewise.
   set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
                               src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
+                              src/dynamics/ensemble/paper_lanes_w4.cpp src/dynamics/ensemble/paper_lanes_w8.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 # Precompiled headers: the JSON library and Eigen, which most files include through the public
