@@ -32,6 +32,30 @@ TEST(Optimize, OneAndTwoThreadsGiveTheSameResult) {
   for (std::size_t i = 0; i < a.evaluations.size(); ++i) EXPECT_EQ(a.evaluations[i].objective, b.evaluations[i].objective);
 }
 
+// With two threads the modal check's models and the optimum's runs in them are computed on a
+// thread of their own beside the search; with one thread after it, in order. The reference is
+// that one-thread run: the same check, number for number, and the same count of simulations.
+TEST(Optimize, TheModalCheckOnItsOwnThreadIsTheOneThreadCheck) {
+  const OptimizeSummary& a = run(1, true);
+  const OptimizeSummary& b = run(2, true);
+  ASSERT_TRUE(a.modal_convergence && b.modal_convergence);
+  const ModalConvergence &ca = *a.modal_convergence, &cb = *b.modal_convergence;
+  ASSERT_EQ(ca.runs.size(), 2u);  // the scenario's mode and one added (small_options)
+  ASSERT_EQ(ca.runs.size(), cb.runs.size());
+  for (std::size_t i = 0; i < ca.runs.size(); ++i) {
+    EXPECT_EQ(ca.runs[i].modes, cb.runs[i].modes);
+    EXPECT_TRUE(ca.runs[i].ok);
+    EXPECT_EQ(ca.runs[i].ok, cb.runs[i].ok);
+    EXPECT_EQ(ca.runs[i].impact_speed_m_s, cb.runs[i].impact_speed_m_s);
+    EXPECT_EQ(ca.runs[i].design.objective, cb.runs[i].design.objective);
+    EXPECT_EQ(ca.runs[i].design.metrics.residual_deflection_m, cb.runs[i].design.metrics.residual_deflection_m);
+    EXPECT_EQ(ca.runs[i].bare_arm.peak_endpoint_deflection_m, cb.runs[i].bare_arm.peak_endpoint_deflection_m);
+  }
+  EXPECT_EQ(ca.converged, cb.converged);
+  EXPECT_EQ(ca.message, cb.message);
+  EXPECT_EQ(a.simulations, b.simulations);
+}
+
 TEST(Optimize, EarlyStoppingChangesNoOptimum) {
   const OptimizeSummary& on = run(2, true);
   const OptimizeSummary& off = run(2, false);

@@ -144,28 +144,40 @@ void Optimization::evaluate_beta0_sensitivity() {
 }
 
 // The modal check's models do not depend on the design: with two threads or more they are built
-// on a thread of their own from the search's start. Their calibrations are the run's longest chain
+// on a thread of their own from the search's start, and the optimum's runs in them follow there
+// as soon as it is known, beside the other checks. Their calibrations are the run's longest chain
 // of runs that must run one after another (with 2 and 3 modes the peak's noise keeps the secant
-// from its tolerance: it runs until it stalls). The same models either way: build_models() gives
+// from its tolerance: it runs until it stalls). The same check either way: build_models() gives
 // build_model()'s on any thread count.
 void Optimization::start_modal_models() {
   if (!options_.companion_runs || options_.modal_check_extra_modes <= 0 || options_.threads < 2) return;
   std::vector<Scenario> scenarios = modal_check_scenarios(model_, options_.modal_check_extra_modes);
   if (scenarios.empty()) return;
-  modal_models_ = std::async(std::launch::async, [this, scenarios = std::move(scenarios)] {
-    return build_models(scenarios, options_.threads, &abandon_modal_);
+  std::future<AbsorberDesign> design = modal_design_.get_future();
+  modal_check_ = std::async(std::launch::async, [this, scenarios = std::move(scenarios), design = std::move(design)]() mutable {
+    const std::vector<ModelOutcome> built = build_models(scenarios, options_.threads, &abandon_modal_);
+    const AbsorberDesign d = design.get();  // throws when the run ended without an optimum
+    return modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective, built);
   });
 }
 
-// The optimum with more beam modes and over link damping ratios (hardware_checks.hpp).
-void Optimization::check_hardware() {
+// The optimum is final: the modal thread may run it.
+void Optimization::release_modal_design() {
+  if (modal_check_.valid()) modal_design_.set_value(s_.optimum.design);
+}
+
+// The optimum with more beam modes (hardware_checks.hpp).
+void Optimization::check_modes() {
   if (options_.modal_check_extra_modes > 0) {
     const AbsorberDesign& d = s_.optimum.design;
-    s_.modal_convergence = modal_models_.valid()
-                               ? modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective, modal_models_.get())
-                               : modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective);
+    s_.modal_convergence = modal_check_.valid() ? modal_check_.get()
+                                                : modal_convergence(model_, d, options_.modal_check_extra_modes, options_.threads, options_.objective);
     eval_->add(static_cast<long>(s_.modal_convergence->runs.size()));
   }
+}
+
+// The optimum over link damping ratios (hardware_checks.hpp).
+void Optimization::check_damping() {
   if (options_.damping_table) {
     s_.damping_sensitivity = damping_sensitivity(model_, s_.optimum.design, damping_table_ratios(), options_.threads, options_.objective);
     eval_->add(static_cast<long>(s_.damping_sensitivity.size()));

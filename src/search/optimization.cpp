@@ -53,6 +53,7 @@ OptimizeSummary Optimization::run() {
     search_restarts();
     rerun_bests();
   }
+  release_modal_design();
   evaluate_classical_tunings();
   if (options_.companion_runs) {
     // Each companion step a progress step ("companion", k of 6): they take seconds after the search.
@@ -65,7 +66,8 @@ OptimizeSummary Optimization::run() {
     evaluate_beta0_sensitivity();
     stepped();
     if (robust_) {
-      check_hardware();
+      check_modes();
+      check_damping();
       stepped();
       // The nominal landscape and residual front would describe another objective than the
       // robust statistic: a robust search reports its validation instead.
@@ -82,7 +84,7 @@ OptimizeSummary Optimization::run() {
       stepped();
       pareto_fronts();
       stepped();
-      check_hardware();  // last: its models may still be in the making (start_modal_models)
+      check_damping();
       stepped();
     }
   } else if (robust_) {
@@ -286,6 +288,8 @@ void Optimization::rerun_bests() {
 
 OptimizeSummary Optimization::finish() {
   if (options_.companion_runs) add_activation_estimates();
+  // Last: the modal check may still be under way on its own thread (start_modal_models).
+  if (options_.companion_runs && !robust_ && !s_.nothing_to_attenuate) check_modes();
   if (!s_.nothing_to_attenuate) s_.benefit = benefit_over_bare_arm(model_, s_.optimum.metrics);
   sync_counts();
   s_.wall_time_s = clock_.seconds();

@@ -94,7 +94,9 @@ class Optimization {
   void evaluate_classical_tunings();
   void evaluate_beta0_sensitivity();
   void start_modal_models();
-  void check_hardware();
+  void release_modal_design();
+  void check_modes();
+  void check_damping();
   void find_active_bounds();
   void local_landscape();
   void add_activation_estimates();
@@ -138,10 +140,13 @@ class Optimization {
   nlohmann::json last_search_state_;
   std::vector<double> best_x_;
   double best_f_ = 0.0;
-  // The modal check's models, built on a thread of their own beside the search (start_modal_models);
-  // an abandoned run (an exception) stops them after the step under way.
+  // The modal check, on a thread of their own beside the search (start_modal_models): its models,
+  // then, once the optimum is known (release_modal_design), the optimum's runs in them. An
+  // abandoned run (an exception) stops the models after the step under way; the promise, declared
+  // after the future, is destroyed first, so a thread still waiting for the design ends.
   std::atomic<bool> abandon_modal_{false};
-  std::future<std::vector<ModelOutcome>> modal_models_;
+  std::future<ModalConvergence> modal_check_;
+  std::promise<AbsorberDesign> modal_design_;
 };
 
 }  // namespace absorber::detail
