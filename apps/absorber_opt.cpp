@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -20,10 +21,12 @@
 
 #include "core/atomic_file.hpp"
 #include "absorber/analysis/calibration.hpp"
+#include "analysis/reproduction.hpp"
 #include "absorber/core/error.hpp"
 #include "absorber/model/model.hpp"
 #include "model/families/family.hpp"
 #include "report/opt_report.hpp"
+#include "report/reproduction_tables.hpp"
 #include "absorber/search/algorithm.hpp"
 #include "absorber/search/checkpoint.hpp"
 #include "absorber/search/optimize.hpp"
@@ -221,9 +224,35 @@ void write_report_runs(const std::string& out_dir, const Model& model, const Opt
     std::cerr << "absorber-opt: report: " << f << "\n";
 }
 
+// The report's reproduction table. Its runs do not depend on the search: with two threads or more
+// they start once the search's own checks are done (its last "companion" step), while the run
+// still waits for the modal check's calibrations on their thread, which leave a core mostly idle;
+// the table is written where it always was. On one thread it is computed there.
+class Reproduction {
+ public:
+  Reproduction(bool wanted, int threads) : wanted_(wanted), threads_(threads) {}
+  void start() {
+    if (wanted_ && threads_ > 1 && !table_.valid())
+      table_ = std::async(std::launch::async, [threads = threads_] { return run_reproduction(threads); });
+  }
+  void write(const std::string& dir) {
+    if (!table_.valid()) return cli::write_reproduction(dir, threads_);
+    const nlohmann::json r = table_.get();  // what cli::write_reproduction writes
+    const std::filesystem::path d(dir);
+    write_file_atomically((d / "reproduction.md").string(), [&](std::ostream& o) { o << reproduction_markdown(r); });
+    write_file_atomically((d / "reproduction.json").string(), [&](std::ostream& o) { o << r.dump(2) << "\n"; });
+  }
+
+ private:
+  bool wanted_;
+  int threads_;
+  std::future<nlohmann::json> table_;
+};
+
 // After the search: the files, the checks of the answer, the report page, the brief report; the
 // program's exit status (0, 3: nothing usable or feasible, 130: interrupted).
-int write_results(const CommandLine& cl, const Model& model, const OptimizeOptions& o, const OptimizeSummary& s) {
+int write_results(const CommandLine& cl, const Model& model, const OptimizeOptions& o, const OptimizeSummary& s,
+                  Reproduction& reproduction) {
   const std::string& out_dir = cl.out_dir;
   const bool quiet = cl.quiet, no_report = cl.no_report, no_reproduction = cl.no_reproduction;
   const SearchFlags& flags = cl.flags;
@@ -259,7 +288,7 @@ int write_results(const CommandLine& cl, const Model& model, const OptimizeOptio
                           << (no_reproduction ? "" : ", the reproduction table") << "\n";
     write_report_runs(out_dir, model, s, flags.threads);
     if (stopped_in_report()) return 130;
-    if (!no_reproduction) cli::write_reproduction(out_dir, flags.threads);
+    if (!no_reproduction) reproduction.write(out_dir);
     if (stopped_in_report()) return 130;
     cli::report(out_dir);
   }
@@ -341,7 +370,11 @@ int main(int argc, char** argv) {
     } release{executor};
 #endif
     cli::Progress bar(quiet);
-    const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) { bar(p); }, &g_stop);
+    Reproduction reproduction(!cl.no_report && !cl.no_reproduction, flags.threads);
+    const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) {
+      bar(p);
+      if (p.phase == "companion" && p.iteration == p.iterations) reproduction.start();
+    }, &g_stop);
     bar.finish();
 #ifdef ABSORBER_WITH_MPI
     if (executor) {
@@ -353,6 +386,6 @@ int main(int argc, char** argv) {
       }
     }
 #endif
-    return write_results(cl, model, o, s);
+    return write_results(cl, model, o, s, reproduction);
   });
 }
