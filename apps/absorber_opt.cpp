@@ -237,10 +237,7 @@ class Reproduction {
   }
   void write(const std::string& dir) {
     if (!table_.valid()) return cli::write_reproduction(dir, threads_);
-    const nlohmann::json r = table_.get();  // what cli::write_reproduction writes
-    const std::filesystem::path d(dir);
-    write_file_atomically((d / "reproduction.md").string(), [&](std::ostream& o) { o << reproduction_markdown(r); });
-    write_file_atomically((d / "reproduction.json").string(), [&](std::ostream& o) { o << r.dump(2) << "\n"; });
+    cli::write_reproduction(dir, table_.get());
   }
 
  private:
@@ -373,7 +370,8 @@ int main(int argc, char** argv) {
     Reproduction reproduction(!cl.no_report && !cl.no_reproduction, flags.threads);
     const OptimizeSummary s = optimize(model, o, [&](const OptimizeProgress& p) {
       bar(p);
-      if (p.phase == "companion" && p.iteration == p.iterations) reproduction.start();
+      // Not once interrupted: the table would not be written (a stop after this waits for it, ~1 s).
+      if (p.phase == "companion" && p.iteration == p.iterations && !g_stop) reproduction.start();
     }, &g_stop);
     bar.finish();
 #ifdef ABSORBER_WITH_MPI

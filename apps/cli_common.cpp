@@ -109,9 +109,10 @@ int parse_command_line(CLI::App& app, const std::string& program, int argc, char
   return -1;
 }
 
-void write_reproduction(const std::string& dir, int threads) {
+void write_reproduction(const std::string& dir, int threads) { write_reproduction(dir, run_reproduction(threads)); }
+
+void write_reproduction(const std::string& dir, const nlohmann::json& r) {
   ensure_directory(dir);
-  const nlohmann::json r = run_reproduction(threads);
   const std::filesystem::path d(dir);
   write_file_atomically((d / "reproduction.md").string(), [&](std::ostream& o) { o << reproduction_markdown(r); });
   write_file_atomically((d / "reproduction.json").string(), [&](std::ostream& o) { o << r.dump(2) << "\n"; });

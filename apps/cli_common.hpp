@@ -2,6 +2,7 @@
 // What the command-line programs share: loading a scenario from the flags, and turning errors
 // into exit statuses (2: bad input, 1: a run that failed).
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <functional>
 #include <string>
 #include <vector>
@@ -44,6 +45,8 @@ int parse_command_line(CLI::App& app, const std::string& program, int argc, char
 
 // Computes the reproduction table into DIR/reproduction.json and DIR/reproduction.md.
 void write_reproduction(const std::string& dir, int threads);
+// The same files from a table already computed (run_reproduction()).
+void write_reproduction(const std::string& dir, const nlohmann::json& table);
 
 // Writes DIR/report.html and says on stderr what it could not draw; returns 0.
 int report(const std::string& dir, const std::string& gnuplot = "gnuplot", const std::string& export_format = "");
