@@ -1,82 +1,44 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Tests see the internal headers too (absorber_internal: src/ on the include path).
-function(absorber_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE absorber_internal GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    ABSORBER_SIM="$<TARGET_FILE:absorber-sim>"
-    ABSORBER_OPT="$<TARGET_FILE:absorber-opt>"
-    ABSORBER_REPORT="$<TARGET_FILE:absorber-report>"
-    ABSORBER_COMPARE="$<TARGET_FILE:absorber-compare>"
-    ABSORBER_LANDSCAPE="$<TARGET_FILE:absorber-landscape>"
-    ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-  # One precompiled header for every test (the same flags and definitions), made with the first.
-  if(ABSORBER_PCH)
-    if(TARGET test_quadrature AND NOT name STREQUAL "test_quadrature")
-      target_precompile_headers(${name} REUSE_FROM test_quadrature)
-    else()
-      target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath>
-                                <filesystem> <fstream> <sstream> <string> <vector>)
-    endif()
-  endif()
-endfunction()
-
-absorber_test(test_quadrature)
-absorber_test(test_butcher)
-absorber_test(test_fast_trig)
-absorber_test(test_integrator)
-absorber_test(test_ensemble)
-absorber_test(test_run_batch)
-target_link_libraries(test_integrator PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
-absorber_test(test_mode_shape)
-absorber_test(test_coefficients)
-absorber_test(test_impact)
-absorber_test(test_impact_footprint)
-absorber_test(test_energy)
-absorber_test(test_metrics)
-absorber_test(test_simulate)
-absorber_test(test_scenario)
-absorber_test(test_exact_model)
-absorber_test(test_floating_frame)
-absorber_test(test_slow_flow)
-absorber_test(test_pso)
-absorber_test(test_convergence)
-absorber_test(test_restarts)
-absorber_test(test_mopso)
-absorber_test(test_mopso_algorithm)
-absorber_test(test_robust)
-absorber_test(test_robust_validation)
-absorber_test(test_robust_modes)
-absorber_test(test_robust_placement)
-absorber_test(test_optimize)
-absorber_test(test_optimize_multi)
-absorber_test(test_faults)
-absorber_test(test_checkpoint_journal)
-absorber_test(test_algorithms)
-absorber_test(test_de)
-absorber_test(test_families)
-absorber_test(test_family_registry)
-absorber_test(test_tmd_end_stops)
-add_dependencies(test_tmd_end_stops absorber-sim)
-absorber_test(test_hardware_checks)
-add_dependencies(test_hardware_checks absorber-sim)
-absorber_test(test_compare)
-absorber_test(test_compare_executor)
-absorber_test(test_compare_lockstep)
-absorber_test(test_effective_damping)
-absorber_test(test_compare_axes)
-add_dependencies(test_compare_axes absorber-sim absorber-compare)
-absorber_test(test_compare_maps)
-add_dependencies(test_compare_maps absorber-compare)
-absorber_test(test_web_page)
-absorber_test(test_report_links)
-absorber_test(test_cli)
-add_dependencies(test_cli absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
-absorber_test(test_cli_defaults)
-add_dependencies(test_cli_defaults absorber-sim absorber-opt)
+# Every test file in one executable (absorber_tests), with the internal headers too
+# (absorber_internal: src/ on the include path). With ABSORBER_UNITY its files are compiled in
+# unity units of 8, so the headers they share (GoogleTest, the JSON library, Eigen, the library's)
+# are parsed once a unit instead of once a file (bench/README.md, "The build"); a test file's
+# helpers in an anonymous namespace then share a unit with its neighbours', so they need names of
+# their own. Each test still runs in a process of its own (gtest_discover_tests).
+set(ABSORBER_TEST_FILES
+  test_quadrature.cpp test_butcher.cpp test_fast_trig.cpp test_integrator.cpp test_ensemble.cpp
+  test_run_batch.cpp test_mode_shape.cpp test_coefficients.cpp test_impact.cpp
+  test_impact_footprint.cpp test_energy.cpp test_metrics.cpp test_simulate.cpp test_scenario.cpp
+  test_exact_model.cpp test_floating_frame.cpp test_slow_flow.cpp test_pso.cpp test_convergence.cpp
+  test_restarts.cpp test_mopso.cpp test_mopso_algorithm.cpp test_robust.cpp
+  test_robust_validation.cpp test_robust_modes.cpp test_robust_placement.cpp test_optimize.cpp
+  test_optimize_multi.cpp test_faults.cpp test_checkpoint_journal.cpp test_algorithms.cpp
+  test_de.cpp test_families.cpp test_family_registry.cpp test_tmd_end_stops.cpp
+  test_hardware_checks.cpp test_compare.cpp test_compare_executor.cpp test_compare_lockstep.cpp
+  test_effective_damping.cpp test_compare_axes.cpp test_compare_maps.cpp test_web_page.cpp
+  test_report_links.cpp test_cli.cpp test_cli_defaults.cpp)
+add_executable(absorber_tests ${ABSORBER_TEST_FILES})
+target_link_libraries(absorber_tests PRIVATE absorber_internal GTest::gtest_main
+                      SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)  # test_integrator drives ARKStep itself
+target_compile_definitions(absorber_tests PRIVATE
+  ABSORBER_SIM="$<TARGET_FILE:absorber-sim>"
+  ABSORBER_OPT="$<TARGET_FILE:absorber-opt>"
+  ABSORBER_REPORT="$<TARGET_FILE:absorber-report>"
+  ABSORBER_COMPARE="$<TARGET_FILE:absorber-compare>"
+  ABSORBER_LANDSCAPE="$<TARGET_FILE:absorber-landscape>"
+  ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The tests that run the programs.
+add_dependencies(absorber_tests absorber-sim absorber-opt absorber-report absorber-compare absorber-landscape)
+if(ABSORBER_UNITY)
+  set_target_properties(absorber_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
+if(ABSORBER_PCH)
+  target_precompile_headers(absorber_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath>
+                            <filesystem> <fstream> <sstream> <string> <vector>)
+endif()
+gtest_discover_tests(absorber_tests DISCOVERY_TIMEOUT 120)
 
 # absorber-opt under mpirun -np 2 against its threaded run, when MPI was found.
 find_program(MPIRUN mpirun)

@@ -75,7 +75,7 @@ class RandomSearch : public SingleObjectiveAlgorithm {
   std::vector<PsoIteration> history_;
 };
 
-const Model& calibrated_model() {
+const Model& short_calibrated_model() {
   static const Model m = [] {
     Scenario s;
     s.impact.target_peak_m = 0.0881;
@@ -103,7 +103,7 @@ TEST(Algorithms, RandomSearchRegisteredInATestRunsThroughOptimize) {
   if (!algorithm_registered("random-search"))
     register_algorithm("random-search", [](const PsoOptions& o, const Box& b) { return std::make_unique<RandomSearch>(o, b); });
   const OptimizeOptions o = toy_options();
-  const OptimizeSummary s = optimize(calibrated_model(), o);
+  const OptimizeSummary s = optimize(short_calibrated_model(), o);
   const long planned = static_cast<long>(o.pso.swarm_size) * (o.pso.iterations + 1);
   EXPECT_EQ(s.pso.evaluations, planned);
   EXPECT_EQ(static_cast<long>(s.evaluations.size()), planned);  // no polish: the search's alone
@@ -153,7 +153,7 @@ TEST(Algorithms, AFixedVariableIsHeldAtItsValueAndTheOthersSearched) {
   OptimizeProblem p = parse_bounds(b);
   p.options.companion_runs = false;
   p.options.threads = 2;
-  const OptimizeSummary s = optimize(calibrated_model(), p.options);
+  const OptimizeSummary s = optimize(short_calibrated_model(), p.options);
   ASSERT_EQ(s.evaluations.size(), static_cast<std::size_t>(4 * 3 + s.polish_evaluations));
   bool others_move = false;
   for (const DesignEvaluation& e : s.evaluations) {

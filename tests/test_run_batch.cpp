@@ -23,7 +23,7 @@
 namespace absorber {
 namespace {
 
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::uint64_t bit_pattern(double x) { return std::bit_cast<std::uint64_t>(x); }
 
 // Short horizons: the impact at 10 s, the residual window of 5 s after it.
 Scenario short_scenario(const std::string& model, int modes, bool calibrated) {
@@ -42,15 +42,15 @@ Scenario short_scenario(const std::string& model, int modes, bool calibrated) {
 
 void expect_same(const SimulationResult& a, const SimulationResult& b, std::size_t i) {
   ASSERT_EQ(a.ok, b.ok) << "run " << i;
-  EXPECT_EQ(bits(a.metrics.peak_endpoint_deflection_m), bits(b.metrics.peak_endpoint_deflection_m)) << "run " << i;
-  EXPECT_EQ(bits(a.metrics.attenuation.time_s), bits(b.metrics.attenuation.time_s)) << "run " << i;
-  EXPECT_EQ(bits(a.metrics.residual_deflection_m), bits(b.metrics.residual_deflection_m)) << "run " << i;
-  EXPECT_EQ(bits(a.metrics.max_abs_beta_rad), bits(b.metrics.max_abs_beta_rad)) << "run " << i;
+  EXPECT_EQ(bit_pattern(a.metrics.peak_endpoint_deflection_m), bit_pattern(b.metrics.peak_endpoint_deflection_m)) << "run " << i;
+  EXPECT_EQ(bit_pattern(a.metrics.attenuation.time_s), bit_pattern(b.metrics.attenuation.time_s)) << "run " << i;
+  EXPECT_EQ(bit_pattern(a.metrics.residual_deflection_m), bit_pattern(b.metrics.residual_deflection_m)) << "run " << i;
+  EXPECT_EQ(bit_pattern(a.metrics.max_abs_beta_rad), bit_pattern(b.metrics.max_abs_beta_rad)) << "run " << i;
   EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations) << "run " << i;
   EXPECT_EQ(a.steps, b.steps) << "run " << i;
   ASSERT_EQ(a.response.t_s.size(), b.response.t_s.size()) << "run " << i;
   for (std::size_t k = 0; k < a.response.t_s.size(); ++k)
-    ASSERT_EQ(bits(a.response.endpoint_deflection_m[k]), bits(b.response.endpoint_deflection_m[k])) << "run " << i << " sample " << k;
+    ASSERT_EQ(bit_pattern(a.response.endpoint_deflection_m[k]), bit_pattern(b.response.endpoint_deflection_m[k])) << "run " << i << " sample " << k;
 }
 
 // The batch's runs with the references simulate() gives each alone (a fresh workspace per
@@ -216,8 +216,8 @@ TEST(EvaluateRequests, EveryDesignIsEvaluateDesignAlone) {
       const DesignEvaluation ref = evaluate_design(*req[i].model, lone, *req[i].design, req[i].cutoff, options);
       EXPECT_EQ(got[i].status, ref.status) << i;
       EXPECT_EQ(got[i].reason, ref.reason) << i;
-      EXPECT_EQ(bits(got[i].objective), bits(ref.objective)) << i;
-      EXPECT_EQ(bits(got[i].metrics.attenuation.time_s), bits(ref.metrics.attenuation.time_s)) << i;
+      EXPECT_EQ(bit_pattern(got[i].objective), bit_pattern(ref.objective)) << i;
+      EXPECT_EQ(bit_pattern(got[i].metrics.attenuation.time_s), bit_pattern(ref.metrics.attenuation.time_s)) << i;
       EXPECT_EQ(got[i].rhs_evaluations, ref.rhs_evaluations) << i;
     }
     EXPECT_EQ(got[8].status, EvaluationStatus::Rejected);
@@ -241,11 +241,11 @@ TEST(BuildModels, EveryModelIsBuildModelsAndItsReferenceAFreshRun) {
       ASSERT_TRUE(built[i].model) << "scenario " << i;
       const Model alone = build_model(sc[i]);
       const Model& m = *built[i].model;
-      EXPECT_EQ(bits(m.impact_speed_m_s()), bits(alone.impact_speed_m_s())) << i;
+      EXPECT_EQ(bit_pattern(m.impact_speed_m_s()), bit_pattern(alone.impact_speed_m_s())) << i;
       EXPECT_EQ(m.calibration_iterations(), alone.calibration_iterations()) << i;
-      EXPECT_EQ(bits(m.uncontrolled().peak_endpoint_deflection_m), bits(alone.uncontrolled().peak_endpoint_deflection_m)) << i;
-      EXPECT_EQ(bits(m.uncontrolled().attenuation_time_s), bits(alone.uncontrolled().attenuation_time_s)) << i;
-      EXPECT_EQ(bits(m.uncontrolled().residual_deflection_m), bits(alone.uncontrolled().residual_deflection_m)) << i;
+      EXPECT_EQ(bit_pattern(m.uncontrolled().peak_endpoint_deflection_m), bit_pattern(alone.uncontrolled().peak_endpoint_deflection_m)) << i;
+      EXPECT_EQ(bit_pattern(m.uncontrolled().attenuation_time_s), bit_pattern(alone.uncontrolled().attenuation_time_s)) << i;
+      EXPECT_EQ(bit_pattern(m.uncontrolled().residual_deflection_m), bit_pattern(alone.uncontrolled().residual_deflection_m)) << i;
       EXPECT_EQ(m.uncontrolled().censored, alone.uncontrolled().censored) << i;
       if (sc[i].metrics.threshold_relative) continue;
       // The reference against a bare-arm run of its own at the resolved speed (what build_model ran before).
@@ -253,9 +253,9 @@ TEST(BuildModels, EveryModelIsBuildModelsAndItsReferenceAFreshRun) {
       SimulateOptions o;
       o.reference_peak_m = 0.0;
       const SimulationResult fresh = simulate(m.with_calibration(m.impact_speed_m_s(), m.calibration_iterations(), {}), ws, std::nullopt, o);
-      EXPECT_EQ(bits(fresh.metrics.peak_endpoint_deflection_m), bits(m.uncontrolled().peak_endpoint_deflection_m)) << i;
-      EXPECT_EQ(bits(fresh.metrics.attenuation.time_s), bits(m.uncontrolled().attenuation_time_s)) << i;
-      EXPECT_EQ(bits(fresh.metrics.residual_deflection_m), bits(m.uncontrolled().residual_deflection_m)) << i;
+      EXPECT_EQ(bit_pattern(fresh.metrics.peak_endpoint_deflection_m), bit_pattern(m.uncontrolled().peak_endpoint_deflection_m)) << i;
+      EXPECT_EQ(bit_pattern(fresh.metrics.attenuation.time_s), bit_pattern(m.uncontrolled().attenuation_time_s)) << i;
+      EXPECT_EQ(bit_pattern(fresh.metrics.residual_deflection_m), bit_pattern(m.uncontrolled().residual_deflection_m)) << i;
     }
     // The calibrated scenarios reach the target within the 0.1 % build_model promises.
     EXPECT_NEAR(built[0].model->uncontrolled().peak_endpoint_deflection_m, kDefaultTargetPeak_m, 1e-3 * kDefaultTargetPeak_m);

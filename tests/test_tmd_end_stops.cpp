@@ -41,7 +41,7 @@ Scenario stops_scenario(const std::string& model, double gap_m, double restituti
   return s;
 }
 
-SimulationResult run(const Model& m, bool record, bool track) {
+SimulationResult stops_run(const Model& m, bool record, bool track) {
   Workspace ws(m);
   SimulateOptions o;
   o.record = record;
@@ -160,7 +160,7 @@ TEST(TmdEndStops, EnergyBalanceClosesWithTheContactLosses) {
     s.absorber.design.point.damping_ratio = c.damping_ratio;
     s.simulation.rtol = 1e-10;
     const Model model = build_model(s);
-    const SimulationResult r = run(model, false, true);
+    const SimulationResult r = stops_run(model, false, true);
     ASSERT_TRUE(r.ok) << r.failure;
     const EnergyBalance& b = r.energy;
     const double input = b.after_impact_J - b.before_impact_J;
@@ -211,20 +211,20 @@ TEST(TmdEndStops, WithAGapBeyondItsFreeTravelItIsThePlainTmdToTheBit) {
     Scenario tmd = st;
     tmd.absorber.design.family = AbsorberFamily::Tmd;
     const Model tmd_model = build_model(tmd);
-    const SimulationResult plain = run(tmd_model, true, true);
+    const SimulationResult plain = stops_run(tmd_model, true, true);
     ASSERT_TRUE(plain.ok) << plain.failure;
     const double travel = plain.metrics.max_abs_beta_rad;
     ASSERT_GT(travel, 0.05);
     ASSERT_LT(travel, 1.0);  // the gap is beyond the free travel: never reached
     const Model stops_model = build_model(st);
-    const SimulationResult a = run(stops_model, true, true);
+    const SimulationResult a = stops_run(stops_model, true, true);
     ASSERT_TRUE(a.ok) << a.failure;
     EXPECT_EQ(a.point_absorber->k_N_per_m, plain.point_absorber->k_N_per_m);
     expect_identical(a, plain);
     // A gap inside the free travel does change the run (so the comparison above can fail).
     st.absorber.design.point.own.set("gap_m", 0.5 * travel);
     const Model near = build_model(st);
-    const SimulationResult b = run(near, false, false);
+    const SimulationResult b = stops_run(near, false, false);
     ASSERT_TRUE(b.ok) << b.failure;
     EXPECT_LT(b.metrics.max_abs_beta_rad, 0.9 * travel);
     EXPECT_GT(b.metrics.max_abs_beta_rad, 0.5 * travel);  // past the gap, by the contact's compliance
