@@ -154,10 +154,14 @@ if(ABSORBER_UNITY)
   # The 4- and 8-lane kernels are compiled for another instruction set (below): they stay out of
   # the units, as a unit has one set of flags (CMake would leave them out for their own
   # COMPILE_OPTIONS anyway; said here so that it stays so). web_assets.cpp stays out for its own
-  # definitions likewise.
+  # definitions likewise. The one-lane path's files (the ensemble's driver, its W = 1 kernels, the
+  # exact model's scalar kernel) stay alone too: in a unit their code came out ~3 % slower per run
+  # (bench_ensemble, W = 1: 51.7 against 49.3-50.2 ms, interleaved runs on an idle machine).
   set_source_files_properties(src/dynamics/ensemble/lane_kernels_w4.cpp src/dynamics/ensemble/exact_lanes_w4.cpp
                               src/dynamics/ensemble/lane_kernels_w8.cpp src/dynamics/ensemble/exact_lanes_w8.cpp
                               src/dynamics/ensemble/paper_lanes_w4.cpp src/dynamics/ensemble/paper_lanes_w8.cpp
+                              src/dynamics/ensemble/ensemble.cpp src/dynamics/ensemble/lane_kernels_w1.cpp
+                              src/dynamics/ensemble/exact_lanes.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 # Precompiled headers: the JSON library and Eigen, which most files include through the public
