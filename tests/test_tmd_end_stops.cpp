@@ -311,7 +311,7 @@ TEST(TmdEndStops, OwnDesignDataSurvivesACopyOfTheDesignsBytesAndRefusesOverflow)
   EXPECT_FALSE(back.point.own.get("stop_stiffness_N_per_m").has_value());
   // Capacity and name length are a family's bug, refused loudly.
   AbsorberDesign full;
-  for (std::size_t i = 0; i < PointAbsorberDesign::OwnValues::kCapacity; ++i) full.point.own.set("v" + std::to_string(i), 1.0);
+  for (std::size_t i = 0; i < PointAbsorberDesign::OwnValues::kCapacity; ++i) full.point.own.set(std::string("v").append(std::to_string(i)), 1.0);
   EXPECT_THROW(full.point.own.set("one_more", 1.0), std::length_error);
   EXPECT_THROW(d.point.own.set(std::string(PointAbsorberDesign::OwnValues::kNameLength + 1, 'x'), 1.0), std::length_error);
 }
