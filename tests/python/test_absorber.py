@@ -119,7 +119,9 @@ def test_the_gil_is_released_during_simulation_and_search():
     t.start()
     try:
         before = count[0]
-        absorber.simulate(absorber.Model(SCENARIO))  # ~0.1-1 s of C++
+        # Two modes over 100 s: ~0.3 s of C++ (one mode over 30 s is now ~15 ms, too short for
+        # the counter to show anything under load).
+        absorber.simulate(absorber.Model(dict(SCENARIO, modes=2, simulation={"t_end_s": 100.0})))
         during_sim = count[0] - before
         before = count[0]
         absorber.optimize(SMALL_BOUNDS, threads=1)
