@@ -212,6 +212,47 @@ TEST(HardwareChecks, ModalConvergenceReRunsEachModeCountAsItsOwnCalibratedModel)
   EXPECT_EQ(none.skipped_modes.size(), 2u);
 }
 
+// The calibration's stopping rule with several modes (docs/model.md, "The calibrated scenario"),
+// run here on its own: the secant from 0.3 m/s on the bare arm's peak, stopped at the first iterate
+// within 1e-5 of the target, or at the first one no better than the best once the best is within
+// 0.1 %. Reference: this independent loop over Model::with_calibration runs; build_model must
+// resolve the same speed, bit for bit, in the same number of iterates. Two modes over 50 s: the
+// peak's noise (~5e-4, the sum of two modes is not one sinusoid) ends it by the second rule.
+TEST(HardwareChecks, SeveralModesCalibrationStopsAtTheFirstIterateNoBetterThanItsBest) {
+  Scenario s = bounds_scenario(read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json"));
+  s.modes = 2;
+  s.simulation.t_end_s = 50.0;
+  const double target = *s.impact.target_peak_m, tol = std::min(1e-4, std::max(1e-6, 10.0 * s.simulation.rtol));
+  const Model raw = Model::uncalibrated(s);
+  Workspace ws(raw);
+  SimulateOptions o;
+  o.reference_peak_m = 0.0;  // the bare arm's reference is not known yet
+  const auto peak = [&](double v) {
+    const SimulationResult r = simulate(raw.with_calibration(v, 0, {}), ws, std::nullopt, o);
+    EXPECT_TRUE(r.ok) << r.failure;
+    return r.metrics.peak_endpoint_deflection_m;
+  };
+  double v0 = 0.3, p0 = peak(v0), v1 = v0 * target / p0;
+  double best_v = v0, best_err = std::abs(p0 / target - 1.0);
+  int iterates = 0;
+  bool by_tolerance = false, by_stall = false;
+  while (iterates < 12) {
+    ++iterates;
+    const double p1 = peak(v1), err = std::abs(p1 / target - 1.0);
+    const bool better = err < best_err;
+    if (better) best_err = err, best_v = v1;
+    if (err < tol) { by_tolerance = true; break; }
+    if (!better && best_err <= 1e-3) { by_stall = true; break; }
+    const double v2 = v1 + (target - p1) * (v1 - v0) / (p1 - p0);
+    v0 = v1, p0 = p1, v1 = v2;
+  }
+  ASSERT_TRUE(by_stall) << "this case no longer exercises the noise rule (tolerance reached: " << by_tolerance << ")";
+  const Model m = build_model(s);
+  EXPECT_EQ(m.impact_speed_m_s(), best_v);
+  EXPECT_EQ(m.calibration_iterations(), iterates);
+  EXPECT_NEAR(m.uncontrolled().peak_endpoint_deflection_m / target, 1.0, 1e-3);  // the 0.1 % promised
+}
+
 TEST(HardwareChecks, DampingTableRowsAreTheirOwnScenarios) {
   const Model m = build_model(main_job_scenario(0.0));
   const std::vector<DampingRow> rows = damping_sensitivity(m, kMainOptimum, {0.002, 0.01}, 2);

@@ -79,9 +79,10 @@ void Calibration::take(const SimulationResult& run) {
       // Above the integration noise of the peak (~rtol), far inside the 0.1 % asked.
       if (err < tolerance_) return end_secant();
       // With several modes the peak's noise (~5e-4) is above that tolerance and the secant wanders
-      // there: two iterates in a row no better than the best, with the best inside the 0.1 %
-      // promised, is as close as it gets.
-      if (stalled_ >= 2 && best_err_ <= 1e-3) return end_secant();
+      // there: an iterate no better than the best, with the best inside the 0.1 % promised, says
+      // the noise is reached; more iterates only sample the noise (each a bare-arm run to the
+      // horizon, 1.4 s of CPU with three modes), so the best is kept.
+      if (stalled_ >= 1 && best_err_ <= 1e-3) return end_secant();
       const double v2 = (p1 != p0_) ? v1_ + (target_ - p1) * (v1_ - v0_) / (p1 - p0_) : v1_ * target_ / p1;
       v0_ = v1_;
       p0_ = p1;
