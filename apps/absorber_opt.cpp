@@ -163,7 +163,7 @@ void add_options(CLI::App& app, CommandLine& c) {
   app.add_option("--resume", c.resume_file, "continue the run from a --checkpoint FILE and its FILE.journal (same bounds file and flags; a larger --iterations extends it)");
   app.add_flag("--no-report", c.no_report, "no report.html (by default written, with its figures and their data)");
   app.add_flag("--no-reproduction", c.no_reproduction,
-               "the report without the reproduction table (which simulates the paper's cases: ~20 s)");
+               "the report without the reproduction table (which simulates the paper's cases, about 1 s of CPU)");
 }
 
 // --checkpoint: the state after every iteration, a snapshot and its journal (its directory tried

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   bool reproduce = false;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("dir", dir, "the run's --out directory")->required();
-  app.add_flag("--reproduce", reproduce, "compute DIR/reproduction.json (simulates; ~20 s) before the report");
+  app.add_flag("--reproduce", reproduce, "compute DIR/reproduction.json (simulates the paper's cases, about 1 s of CPU) before the report");
   app.add_option("--threads", threads, "threads of --reproduce");
   app.add_option("--gnuplot", gnuplot, "the gnuplot program (default: gnuplot on PATH)");
   std::string export_format;
