@@ -26,7 +26,16 @@ using json = nlohmann::json;
 
 namespace {
 
-using namespace detail::cmp;
+// The shared helpers this file uses, by name: a using-directive here would reach every later
+// file of the library's unity unit.
+using detail::cmp::columns;
+using detail::cmp::exact;
+using detail::cmp::horizon_s;
+using detail::cmp::Measure;
+using detail::cmp::num;
+using detail::cmp::rank_key;
+using detail::cmp::show;
+using detail::cmp::sweep_json;
 
 // The families compared, in the registry's order (compare_families() runs them so).
 int count(const ComparisonResult& r) { return static_cast<int>(r.families.size()); }
