@@ -1,7 +1,7 @@
 #pragma once
 // The exact model's right-hand side with prescribed joints (floating_frame.hpp), templated over
 // the number type: T = double for the scalar path (FloatingFrameArm, every SUNDIALS run and one
-// lane), T = a SIMD register for the ensemble's lanes (ensemble/exact_lanes_w*.cpp). One source,
+// lane), T = a SIMD register for the ensemble's lanes (ensemble/exact_lanes_simd.hpp). One source,
 // the same operations in the same order for both, so a lane's slopes are the scalar path's bit
 // for bit. The arm's numbers come through FFData: each array laid out [index * W + lane], W the
 // lane count (1 for the scalar path), so the scalar arm and a lane pack share the code.

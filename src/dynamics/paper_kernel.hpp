@@ -2,7 +2,7 @@
 // The paper model's right-hand side, eqs (25)-(26) (dynamics.hpp's PaperDynamics), templated over
 // the number type as the exact model's is (floating_frame_kernel.hpp): T = double for the scalar
 // path (every SUNDIALS run and one lane), T = a SIMD register for the ensemble's lanes
-// (ensemble/paper_lanes_w*.cpp). One source, the same operations in the same order for both
+// (ensemble/paper_lanes_simd.hpp). One source, the same operations in the same order for both
 // (the files are compiled with -ffp-contract=off), so a lane's slopes are the scalar path's bit
 // for bit. The design's numbers come as one array laid out [field * W + lane], W the lane count
 // (1 for the scalar path), so a design's own array and a lane pack share the code.
