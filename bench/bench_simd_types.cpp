@@ -24,7 +24,7 @@
 
 namespace absorber::detail::ensemble::simd_bench {
 
-// One lane-RHS over any Traits type: exact_lanes_w8.cpp's lanes_n written with Traits only.
+// One lane-RHS over any Traits type: exact_lanes_simd.hpp's exact_lanes_n written with Traits only.
 template <class T, int W, int N>
 void lanes_n(const ExactLanePack& p, bool sec8, const double* t, const double* Y, double* F, unsigned char* bad) {
   using L = lanes::Traits<T>;
@@ -275,8 +275,9 @@ Inputs make_inputs(int W, int modes, int points) {
     }
     const FloatingFrameArm* arm = run->dynamics().prescribed_arm();
     const double force = run->dynamics().pulse_force_N();
-    if (!arm || force == 0.0 || !in.pulsed->pack(l, arm->data(), force) || !in.unpulsed->pack(l, arm->data(), 0.0) ||
-        !in.mixed->pack(l, arm->data(), l % 2 ? force : 0.0)) {
+    // The Sec8 joints' motion (the slopes below are taken with sec8 = true); lane 0 sets the kind.
+    if (!arm || force == 0.0 || !in.pulsed->pack(l, arm->data(), true, force, l == 0) ||
+        !in.unpulsed->pack(l, arm->data(), true, 0.0, l == 0) || !in.mixed->pack(l, arm->data(), true, l % 2 ? force : 0.0, l == 0)) {
       std::fprintf(stderr, "bench_simd_types: design %d has no prescribed exact arm with a pulse\n", l);
       std::exit(1);
     }

@@ -4,6 +4,7 @@
 // 9(8) pair at the same rtol (an independent implementation of the integration: SUNDIALS).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 
@@ -114,6 +115,46 @@ TEST(EnsembleLanes, PaperLanesWithAPulseAndABareArmAreTheRunAloneBitForBit) {
     for (std::size_t i = 0; i < d.size(); ++i) expect_same_bits(batch[i], alone[i], static_cast<int>(i));
   }
   EXPECT_TRUE(alone[0].ok && alone[1].ok);  // real runs, not two equal failures
+}
+
+// The exact model's pack after a bare-arm run first: its kind (bare arm) holds the register only
+// while that run lasts, then the rod designs take it and run packed (PackKind's rule). The count's
+// reference is the schedule, replayed from each run's attempts alone (on one lane): every lane
+// makes one attempt per register iteration, and a lane whose run ends takes the batch's next run,
+// in lane order. A rod begun once the bare arm (lane 0) has ended finds the pack free or held by
+// rods, so all its attempts are packed, as are all the bare arm's. With the kind kept for the
+// register's life they were not (the packed count was the bare arm's alone). Each lane is still
+// the run alone, bit for bit.
+TEST(EnsembleLanes, ExactRodsAfterABareArmRunFirstArePackedAndTheRunAloneBitForBit) {
+  const Model m = build_model(calibrated("exact", 12.0, IntegratorKind::EnsembleVerner98));
+  for (int width : {4, 8}) {
+    if (width > detail::ensemble_width()) continue;  // this CPU has no such registers
+    auto d = designs(m, 3 * width);
+    d.insert(d.begin(), std::nullopt);
+    std::vector<SimulationResult> alone;
+    std::vector<long> attempts;  // each run's step attempts alone, on one lane
+    for (const auto& x : d) {
+      detail::EnsembleStats one;
+      alone.push_back(detail::simulate_batch(m, {x}, {SimulateOptions{}}, 1, &one).front());
+      attempts.push_back(one.lane_attempts);
+    }
+    std::vector<long> lane_end(static_cast<std::size_t>(width));  // the iteration its run ends at
+    long expected_at_least = attempts[0];
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      std::size_t l = i;  // the first W runs start at once; then the earliest to end, lowest lane first
+      if (i >= lane_end.size()) l = static_cast<std::size_t>(std::min_element(lane_end.begin(), lane_end.end()) - lane_end.begin());
+      const long start = i < lane_end.size() ? 0 : lane_end[l];
+      if (i > 0 && start >= attempts[0]) expected_at_least += attempts[i];
+      lane_end[l] = start + attempts[i];
+    }
+    ASSERT_GT(expected_at_least, attempts[0]) << "W " << width << ": no rod begins after the bare arm";
+    detail::EnsembleStats st;
+    const auto batch = detail::simulate_batch(m, d, {SimulateOptions{}}, width, &st);
+    for (std::size_t i = 0; i < d.size(); ++i) expect_same_bits(batch[i], alone[i], static_cast<int>(i));
+    EXPECT_GE(st.packed_lane_attempts, expected_at_least) << "W " << width;
+    EXPECT_LE(st.packed_lane_attempts, st.lane_attempts) << "W " << width;
+    EXPECT_TRUE(alone[0].ok && alone[1].ok);  // real runs, not equal failures
+  }
 }
 
 // The lane kernels of every width against the scalar one on the same numbers (the arithmetic the

@@ -125,6 +125,7 @@ class Ensemble {
     stats_->iterations += counts_.iterations;
     stats_->lane_attempts += counts_.lane_attempts;
     stats_->lane_slots += counts_.lane_slots;
+    stats_->packed_lane_attempts += counts_.packed_lane_attempts;
     stats_->rhs_evaluations += counts_.rhs_evaluations;
   }
   Ensemble(const Ensemble&) = delete;
@@ -200,8 +201,8 @@ class Ensemble {
       if (const FloatingFrameArm* arm = r.dynamics().prescribed_arm()) {
         if (!pack_) pack_.emplace(W, arm->modes());
         const bool sec8 = r.scenario().motion == MotionKind::Sec8;
-        if (!sec8_) sec8_ = sec8;
-        if (pack_->modes() == arm->modes() && *sec8_ == sec8 && pack_->pack(l, arm->data(), r.dynamics().pulse_force_N()))
+        if (pack_->modes() == arm->modes() &&
+            pack_->pack(l, arm->data(), sec8, r.dynamics().pulse_force_N(), !pack_used_by_another(l, Lane::Simd::Exact)))
           a.simd = Lane::Simd::Exact;
       }
     }
@@ -269,7 +270,10 @@ class Ensemble {
     }
     if (stats_) {
       ++counts_.iterations;
-      for (int l = 0; l < W; ++l) counts_.lane_attempts += lanes_[l].run != nullptr;
+      for (int l = 0; l < W; ++l) {
+        counts_.lane_attempts += lanes_[l].run != nullptr;
+        counts_.packed_lane_attempts += lanes_[l].run && lanes_[l].simd != Lane::Simd::None;
+      }
       counts_.lane_slots += W;
     }
     bool any_exact = false, any_paper = false;
@@ -311,17 +315,23 @@ class Ensemble {
   }
 
   // The paper model's lane l on the paper pack when the register's other paper lanes share its
-  // kind (or there are none: then the pack takes its kind).
+  // kind (or there are none: then the pack takes its kind), as the exact model's in start_phase.
   void pack_paper(int l) {
     Lane& a = lanes_[l];
     const Dynamics& d = a.run->dynamics();
     const double* numbers = d.paper_numbers();
     if (!numbers) return;
     if (!paper_pack_) paper_pack_.emplace(W);
-    bool others = false;
-    for (int k = 0; k < W; ++k) others = others || (k != l && lanes_[k].run && lanes_[k].simd == Lane::Simd::Paper);
-    if (paper_pack_->pack(l, numbers, d.paper_absorber(), a.run->scenario().motion == MotionKind::Sec8, !others))
+    if (paper_pack_->pack(l, numbers, d.paper_absorber(), a.run->scenario().motion == MotionKind::Sec8,
+                          !pack_used_by_another(l, Lane::Simd::Paper)))
       a.simd = Lane::Simd::Paper;
+  }
+
+  // Whether a lane other than l runs on the pack s (then the pack keeps its kind: PackKind).
+  bool pack_used_by_another(int l, Lane::Simd s) const {
+    for (int k = 0; k < W; ++k)
+      if (k != l && lanes_[k].run && lanes_[k].simd == s) return true;
+    return false;
   }
 
   // Stage s's slopes of the lanes on a SIMD right-hand side, every lane of a pack at once (the
@@ -331,7 +341,7 @@ class Ensemble {
     double ts[W];
     unsigned char bad[W] = {}, bad_paper[W] = {};
     for (int l = 0; l < W; ++l) ts[l] = lanes_[l].run ? lanes_[l].t + T_.c[s] * lanes_[l].h : 0.0;
-    if (any_exact) exact_(*pack_, *sec8_, ts, Y_, Ks, bad);
+    if (any_exact) exact_(*pack_, pack_->sec8(), ts, Y_, Ks, bad);
     if (any_paper) {
       double* F = any_exact ? scratch_ : Ks;
       paper_(*paper_pack_, ts, Y_, F, bad_paper);
@@ -466,7 +476,6 @@ class Ensemble {
   const Table& T_;
   ensemble::ExactLanesFn exact_;                 // the SIMD right-hand side (nullptr for W = 1)
   std::optional<ensemble::ExactLanePack> pack_;  // its lanes' arms, made with the first
-  std::optional<bool> sec8_;                     // the joints' motion of the packed lanes
   ensemble::PaperLanesFn paper_;                 // the paper model's SIMD right-hand side (nullptr for W = 1)
   std::optional<ensemble::PaperLanePack> paper_pack_;  // its lanes' numbers, made with the first
   int m_ = 0;

@@ -27,6 +27,7 @@ struct EnsembleStats {
   long iterations = 0;      // step attempts of the whole register
   long lane_attempts = 0;   // of lanes with a run (the useful share: lane_attempts / lane_slots)
   long lane_slots = 0;      // W per step attempt, summed (registers of several widths add up right)
+  long packed_lane_attempts = 0;  // of lanes whose slopes came from a SIMD pack (not one by one)
   long rhs_evaluations = 0;
   int width = 1;            // the widest register's
   double utilisation() const { return lane_slots ? static_cast<double>(lane_attempts) / static_cast<double>(lane_slots) : 0.0; }

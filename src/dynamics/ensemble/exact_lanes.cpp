@@ -37,14 +37,10 @@ ExactOneLaneFn exact_one_lane(int modes) {
   }
 }
 
-bool ExactLanePack::pack(int l, const ff::FFData& a, double pulse_force_N) {
-  if (!kind_set_) {
-    d_.absorber = a.absorber;
-    d_.point = a.point;
-    kind_set_ = true;
-  } else if (d_.absorber != a.absorber || d_.point != a.point) {
-    return false;
-  }
+bool ExactLanePack::pack(int l, const ff::FFData& a, bool sec8, double pulse_force_N, bool reset) {
+  if (!kind_.admit({a.absorber, a.point, sec8}, reset)) return false;
+  d_.absorber = a.absorber;
+  d_.point = a.point;
   const int N = N_, n = N_ + 1;
   auto put = [&](std::vector<double>& dst, const double* src, int len) {
     for (int i = 0; i < len; ++i) dst[static_cast<std::size_t>(i * W_ + l)] = src ? src[i] : 0.0;

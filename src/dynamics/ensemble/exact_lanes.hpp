@@ -1,28 +1,39 @@
 #pragma once
 // The exact model's right-hand side (prescribed joints) over a register of lanes: each lane's
 // arm numbers packed side by side (ExactLanePack), then the one templated source of
-// floating_frame_kernel.hpp instantiated for std::experimental::simd of width W in a file
-// compiled for that width (exact_lanes_w4.cpp: AVX2, exact_lanes_w8.cpp: AVX-512).
+// floating_frame_kernel.hpp instantiated for std::experimental::simd of width W
+// (exact_lanes_simd.hpp) in a file compiled for that width (exact_lanes_w4.cpp: AVX2,
+// exact_lanes_w8.cpp: AVX-512).
 #include <vector>
 
+#include "dynamics/ensemble/pack_kind.hpp"
 #include "dynamics/floating_frame_kernel.hpp"
 
 namespace absorber::detail::ensemble {
+
+// The exact model's branches a pack runs: with the rod or without, a point absorber, the joints'
+// motion. (The mode count is the pack's size: one per batch, since its runs have one state size.)
+struct ExactKind {
+  bool absorber = false, point = false, sec8 = false;
+  bool operator==(const ExactKind&) const = default;
+};
 
 class ExactLanePack {
  public:
   ExactLanePack(int width, int modes);
   int width() const { return W_; }
   int modes() const { return N_; }
-  // Lane l takes an arm's numbers (FloatingFrameArm::data()) and its pulse force. false when the
-  // arm's kind (absorber, point) differs from the pack's (set by the first lane packed).
-  bool pack(int l, const ff::FFData& arm, double pulse_force_N);
+  bool sec8() const { return kind_.get().sec8; }
+  // Lane l takes an arm's numbers (FloatingFrameArm::data()), its joints' motion and its pulse
+  // force. reset: no other lane uses the pack now, so its kind may change (PackKind). false when
+  // the kind differs and another lane holds the pack: that lane's slopes come one by one.
+  bool pack(int l, const ff::FFData& arm, bool sec8, double pulse_force_N, bool reset);
   const ff::FFData& data() const { return d_; }
   const double* pulse() const { return pulse_.data(); }
 
  private:
   int W_, N_;
-  bool kind_set_ = false;
+  PackKind<ExactKind> kind_;
   std::vector<double> mu_, mxu_, Muu_, Mc_, Mxc_, P_, Q_, imp_u_, imp_C_, r_u_, r_du_, r_C_, K_, D_;
   std::vector<double> l1_, r_, rod_m_, rod_h_, rod_I2_, k3_, dir_x_, dir_y_, pulse_, stop_gap_, stop_k_, stop_c_, stop_w_;
   ff::FFData d_;

@@ -1,41 +1,42 @@
 #pragma once
 // The paper model's right-hand side (eqs 25-26) over a register of lanes: each lane's numbers
 // (PaperDynamics::paper_numbers) packed side by side, then the one templated source of
-// paper_kernel.hpp instantiated for std::experimental::simd of width W in a file compiled for
-// that width (paper_lanes_w4.cpp: AVX2, paper_lanes_w8.cpp: AVX-512), as the exact model's lanes.
+// paper_kernel.hpp instantiated for std::experimental::simd of width W (paper_lanes_simd.hpp)
+// in a file compiled for that width (paper_lanes_w4.cpp: AVX2, paper_lanes_w8.cpp: AVX-512), as
+// the exact model's lanes.
 #include <algorithm>
 #include <vector>
 
+#include "dynamics/ensemble/pack_kind.hpp"
 #include "dynamics/paper_kernel.hpp"
 
 namespace absorber::detail::ensemble {
+
+// The paper model's branches a pack runs: with the rod or without, the joints' motion.
+struct PaperKind {
+  bool absorber = false, sec8 = false;
+  bool operator==(const PaperKind&) const = default;
+};
 
 class PaperLanePack {
  public:
   explicit PaperLanePack(int width) : W_(width), v_(static_cast<std::size_t>(paper::kFields * width), 0.0) {}
   int width() const { return W_; }
-  bool absorber() const { return absorber_; }
-  bool sec8() const { return sec8_; }
+  bool absorber() const { return kind_.get().absorber; }
+  bool sec8() const { return kind_.get().sec8; }
   const double* numbers() const { return v_.data(); }
-  // Lane l takes a design's numbers. The pack's kind (with the rod or without, the joints' motion)
-  // is one for all its lanes; reset is true when no other lane uses the pack now, so the kind may
-  // change (a batch's bare-arm reference run first does not hold the register's later lanes).
-  // false when the kind differs and another lane holds it: that lane's slopes come one by one.
+  // Lane l takes a design's numbers. reset: no other lane uses the pack now, so its kind may
+  // change (PackKind). false when the kind differs and another lane holds the pack: that lane's
+  // slopes come one by one.
   bool pack(int l, const double* numbers, bool absorber, bool sec8, bool reset) {
-    if (!kind_set_ || reset) {
-      absorber_ = absorber;
-      sec8_ = sec8;
-      kind_set_ = true;
-    } else if (absorber_ != absorber || sec8_ != sec8) {
-      return false;
-    }
+    if (!kind_.admit({absorber, sec8}, reset)) return false;
     for (int f = 0; f < paper::kFields; ++f) v_[static_cast<std::size_t>(f * W_ + l)] = numbers[f];
     return true;
   }
 
  private:
   int W_;
-  bool kind_set_ = false, absorber_ = false, sec8_ = false;
+  PackKind<PaperKind> kind_;
   std::vector<double> v_;
 };
 
