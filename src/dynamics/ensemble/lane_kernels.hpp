@@ -95,4 +95,26 @@ LaneKernels lane_kernels_w1();
 LaneKernels lane_kernels_w4();  // AVX2 (compiled with -mavx2)
 LaneKernels lane_kernels_w8();  // AVX-512 (compiled with -mavx512f)
 
+// The step's end with the common component counts unrolled (the one-lane runs' 2 (modes + 1),
+// 1 to 3 modes, and the modal models' 4), for every width, and the kernels of a register of W = 4
+// or 8 lanes (the stage's state by component). Each width is instantiated in its own file only
+// (lane_kernels_w1.cpp, _w4.cpp, _w8.cpp), compiled for its instruction set (CMakeLists.txt): the
+// linker keeps one copy of each instance, and one compiled for another instruction set would run
+// there.
+template <int W>
+void step_end_unrolled(int m, int stages, const double* b, const double* e, const double* y, const double* K, const double* h,
+                       double rtol, const double* atol, double* y_new, double* norm) {
+  switch (m) {
+    case 4: return step_end<W, 4>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+    case 6: return step_end<W, 6>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+    case 8: return step_end<W, 8>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+    default: return step_end<W>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
+  }
+}
+
+template <int W>
+LaneKernels wide_lane_kernels() {
+  return {W, &stage_state_by_component<W>, &step_end_unrolled<W>};
+}
+
 }  // namespace absorber::detail::ensemble

@@ -5,7 +5,8 @@ namespace absorber::detail::ensemble {
 
 namespace {
 // Every single run is one lane: its usual state sizes (2 (modes + 1), 1 to 3 modes; the modal
-// models' 4) with the loops unrolled at compile time, the same operations as the run-time loop.
+// models' 4) with the loops unrolled at compile time, the same operations as the run-time loop
+// (the step's end likewise: step_end_unrolled).
 void stage_state_w(int m, int nonzero, const int* j, const double* a, const double* y, const double* K, const double* h,
                    double* Y) {
   switch (m) {
@@ -15,17 +16,8 @@ void stage_state_w(int m, int nonzero, const int* j, const double* a, const doub
     default: return stage_state<1>(m, nonzero, j, a, y, K, h, Y);
   }
 }
-void step_end_w(int m, int stages, const double* b, const double* e, const double* y, const double* K, const double* h,
-                double rtol, const double* atol, double* y_new, double* norm) {
-  switch (m) {
-    case 4: return step_end<1, 4>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
-    case 6: return step_end<1, 6>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
-    case 8: return step_end<1, 8>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
-    default: return step_end<1>(m, stages, b, e, y, K, h, rtol, atol, y_new, norm);
-  }
-}
 }  // namespace
 
-LaneKernels lane_kernels_w1() { return {1, &stage_state_w, &step_end_w}; }
+LaneKernels lane_kernels_w1() { return {1, &stage_state_w, &step_end_unrolled<1>}; }
 
 }  // namespace absorber::detail::ensemble
