@@ -19,6 +19,8 @@ namespace absorber::detail {
 
 namespace {
 
+constexpr long kWidest = 8;  // ensemble_width_for()'s widest register
+
 using ShapeKey = std::tuple<std::uintptr_t, int, bool>;
 ShapeKey key_of(const RunShape& s) {
   return {reinterpret_cast<std::uintptr_t>(s.model), s.family ? static_cast<int>(*s.family) : -1, s.track_energy};
@@ -65,23 +67,34 @@ void parallel_for(long n, int threads, const Body& body) {
   if (fatal) std::rethrow_exception(fatal);
 }
 
-// One state size's items, in index order, pulled by every thread its lanes refill.
+// One register kind's items (a state size and an absorber family: lanes of another family than
+// the register's first fall back to one-by-one right-hand sides, ensemble/exact_lanes.hpp), in
+// index order, pulled by every thread its lanes refill.
 struct Group {
   std::vector<long> queue;
   std::atomic<long> next{0};
 };
+// By state size, widest first (the slowest runs), then family and tracked energies.
+using GroupKey = std::tuple<int, int, bool>;
+struct WidestFirst {
+  bool operator()(const GroupKey& a, const GroupKey& b) const {
+    return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) > std::get<0>(b) : a < b;
+  }
+};
+using Groups = std::map<GroupKey, Group, WidestFirst>;
 
-// The ensemble's items by state size, widest first. A shape's state size comes from its first
-// item that sets up, kept as that item's run (ready[i]); those first items are set up in parallel.
-std::map<int, Group, std::greater<int>> group_by_state_size(const BatchItems& items, int threads, std::map<ShapeKey, std::vector<long>>& shapes,
-                                                           std::vector<std::unique_ptr<KernelRun>>& ready) {
+// The ensemble's items by state size and family. A shape's state size comes from its first item
+// that sets up, kept as that item's run (ready[i]); those first items are set up in parallel.
+Groups group_by_kind(const BatchItems& items, int threads, std::map<ShapeKey, std::vector<long>>& shapes,
+                     std::vector<std::unique_ptr<KernelRun>>& ready) {
   struct Probe {
+    const ShapeKey* key;
     const std::vector<long>* items;
     std::size_t tried = 0;
     int size = 0;
   };
   std::vector<Probe> probes;
-  for (const auto& [key, of_shape] : shapes) probes.push_back({&of_shape});
+  for (const auto& [key, of_shape] : shapes) probes.push_back({&key, &of_shape});
   for (;;) {
     std::vector<Probe*> round;
     for (Probe& p : probes)
@@ -96,10 +109,13 @@ std::map<int, Group, std::greater<int>> group_by_state_size(const BatchItems& it
       if (ready[static_cast<std::size_t>(i)]) p->size = ready[static_cast<std::size_t>(i)]->state_size();
     }
   }
-  std::map<int, Group, std::greater<int>> groups;
+  Groups groups;
   for (const Probe& p : probes)  // the items before the first that set up are done (nothing to run, or failed)
-    if (p.size) groups[p.size].queue.insert(groups[p.size].queue.end(), p.items->begin() + static_cast<long>(p.tried) - 1, p.items->end());
-  for (auto& [size, g] : groups) std::sort(g.queue.begin(), g.queue.end());
+    if (p.size) {
+      Group& g = groups[{p.size, std::get<1>(*p.key), std::get<2>(*p.key)}];
+      g.queue.insert(g.queue.end(), p.items->begin() + static_cast<long>(p.tried) - 1, p.items->end());
+    }
+  for (auto& [key, g] : groups) std::sort(g.queue.begin(), g.queue.end());
   return groups;
 }
 
@@ -142,7 +158,7 @@ void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* wor
     }
   }
   std::vector<std::unique_ptr<KernelRun>> ready(static_cast<std::size_t>(items.count));
-  std::map<int, Group, std::greater<int>> groups = group_by_state_size(items, threads, shapes, ready);
+  Groups groups = group_by_kind(items, threads, shapes, ready);
   // A thread's task: a register on one group (as wide as a thread's share of it), or one SUNDIALS run.
   struct Task {
     Group* group = nullptr;
@@ -150,9 +166,17 @@ void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* wor
     long item = -1;
   };
   std::vector<Task> tasks;
-  for (auto& [size, g] : groups) {
+  // Registers: with enough kinds to give every thread a full one, a register per 8 of a kind's
+  // runs (up to one per thread, refilled from its queue: a kind's few runs in one register, not
+  // spread as one-lane registers over the threads); else each kind on every thread, as wide as
+  // a thread's share of it.
+  long full = 0;
+  for (const auto& [key, g] : groups) full += (static_cast<long>(g.queue.size()) + kWidest - 1) / kWidest;
+  for (auto& [key, g] : groups) {
     const long n = static_cast<long>(g.queue.size());
-    for (long t = 0; t < std::min<long>(threads, n); ++t) tasks.push_back({&g, size, ensemble_width_for((n + threads - 1) / threads)});
+    const long registers = full >= threads ? std::min<long>(threads, (n + kWidest - 1) / kWidest) : std::min<long>(threads, n);
+    const long share = full >= threads ? registers : threads;
+    for (long t = 0; t < registers; ++t) tasks.push_back({&g, std::get<0>(key), ensemble_width_for((n + share - 1) / share)});
   }
   for (long i : sundials) tasks.push_back({nullptr, 0, 0, i});
   std::vector<Workspace> own;

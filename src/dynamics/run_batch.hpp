@@ -1,8 +1,9 @@
 #pragma once
 // Independent single runs of any models, designs and options as one batch: what simulate()
 // gives for each, bit for bit, on `threads` threads. On the ensemble integrator the runs of one
-// state size share registers (a lane's run is the run alone, ensemble.hpp), the wider state sizes
-// (more modes: the slowest runs) handed out first; on a SUNDIALS integrator one run a thread at a
+// state size and absorber family share registers (a lane's run is the run alone, ensemble.hpp;
+// a register's SIMD right-hand side takes one family's arms), the wider state sizes (more modes:
+// the slowest runs) handed out first; on a SUNDIALS integrator one run a thread at a
 // time. Every batch of runs goes through run_batch(): the search's designs (search/ensemble_batch),
 // the checks after a search (the bare-arm calibrations, the modal and damping checks, the
 // report's recorded runs).

@@ -2,11 +2,12 @@
 #include "search/compare_lockstep.hpp"
 
 #include <algorithm>
-#include <map>
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "dynamics/run_batch.hpp"
 #include "search/ensemble_batch.hpp"
 
 namespace absorber::detail {
@@ -57,6 +58,17 @@ void prepare(LockstepBatches::Pending& p) {
   p.out.assign(p.requests->size(), DesignEvaluation{});
 }
 
+// The failure of a design whose evaluation threw (evaluate_requests()'s words).
+std::string failure_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return std::string("the evaluation threw: ") + x.what();
+  } catch (...) {
+    return "the evaluation threw an unknown exception";
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const OptimizeOptions& options, std::size_t group) {
@@ -95,33 +107,64 @@ void LockstepBatches::run_round(std::unique_lock<std::mutex>& lock) {
   ran_.notify_all();
 }
 
-// The round's runs by group and run mode, each part one ensemble batch (LocalRunner's path).
+// The round's runs as one batch of runs (dynamics/run_batch.hpp), every search's with its own
+// evaluation options: the runs of one state size share registers whatever their family, limit or
+// run mode, so a round of small batches (polish steps) fills wide registers instead of a narrow
+// register per family and mode one after another. What evaluate_requests() does for one set of
+// options, item by item.
 void LockstepBatches::evaluate(const std::vector<Pending*>& round) {
-  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::pair<Pending*, std::size_t>>> parts;
-  for (Pending* p : round) {
+  struct Item {
+    Pending* p;
+    std::size_t i;  // into p's requests
+    const Model* model;
+    const EvaluationOptions* options;
+  };
+  std::vector<Item> items;
+  std::vector<std::array<EvaluationOptions, kRunModes>> options(round.size());
+  for (std::size_t k = 0; k < round.size(); ++k) {
+    Pending* p = round[k];
     try {
       prepare(*p);
-      for (std::size_t i = 0; i < p->requests->size(); ++i) parts[{p->group, static_cast<std::size_t>((*p->requests)[i].mode)}].push_back({p, i});
+      for (std::size_t mode = 0; mode < kRunModes; ++mode) options[k][mode] = evaluation_options(*p->options, static_cast<RunMode>(mode));
+      for (std::size_t i = 0; i < p->requests->size(); ++i) {
+        const RunRequest& r = (*p->requests)[i];
+        items.push_back({p, i, &p->models->at(r.model), &options[k][static_cast<std::size_t>(r.mode)]});
+      }
     } catch (...) {
       p->error = std::current_exception();
     }
   }
-  for (const auto& [key, part] : parts) {
-    std::vector<EnsembleRequest> req;
-    for (const auto& [p, i] : part) req.push_back({&p->models->at((*p->requests)[i].model), &p->designs[i], (*p->requests)[i].cutoff});
-    try {
-      std::vector<DesignEvaluation> got;
-      // One thread per workspace, made once: a workspace holds no model data, and one round runs
-      // at a time (every search still running is in it or has not sent its batch).
-      if (workspaces_.empty())
-        for (int t = 0; t < std::max(1, threads_); ++t) workspaces_.emplace_back(*req.front().model);
-      // One evaluation for the group: its searches differ only in the added mass's range.
-      evaluate_requests(req, evaluation_options(*part.front().first->options, static_cast<RunMode>(key.second)), workspaces_, got);
-      for (std::size_t j = 0; j < part.size(); ++j) part[j].first->out[part[j].second] = std::move(got[j]);
-    } catch (...) {
-      for (const auto& [p, i] : part) p->error = std::current_exception();
+  if (items.empty()) return;
+  // One thread per workspace, made once: a workspace holds no model data, and one round runs
+  // at a time (every search still running is in it or has not sent its batch).
+  if (workspaces_.empty())
+    for (int t = 0; t < std::max(1, threads_); ++t) workspaces_.emplace_back(*items.front().model);
+  const auto design = [&items](long k) -> const AbsorberDesign& { return items[static_cast<std::size_t>(k)].p->designs[items[static_cast<std::size_t>(k)].i]; };
+  const auto cutoff = [&items](long k) { return (*items[static_cast<std::size_t>(k)].p->requests)[items[static_cast<std::size_t>(k)].i].cutoff; };
+  const auto slot = [&items](long k) -> DesignEvaluation& { return items[static_cast<std::size_t>(k)].p->out[items[static_cast<std::size_t>(k)].i]; };
+  BatchItems batch;
+  batch.count = static_cast<long>(items.size());
+  batch.shape = [&](long k) {
+    const Item& it = items[static_cast<std::size_t>(k)];
+    return shape_of(*it.model, design(k), evaluation_simulate_options(*it.model, cutoff(k), *it.options));
+  };
+  batch.spec = [&](long k) -> std::optional<RunSpec> {
+    const Item& it = items[static_cast<std::size_t>(k)];
+    if (auto rejected = rejected_evaluation(*it.model, design(k), *it.options)) {
+      slot(k) = std::move(*rejected);
+      return std::nullopt;
     }
-  }
+    return RunSpec{it.model, design(k), evaluation_simulate_options(*it.model, cutoff(k), *it.options)};
+  };
+  batch.done = [&](long k, SimulationResult&& res) {
+    const Item& it = items[static_cast<std::size_t>(k)];
+    slot(k) = evaluation_from_result(*it.model, design(k), res, *it.options);
+  };
+  batch.failed = [&](long k, std::exception_ptr e) {
+    const Item& it = items[static_cast<std::size_t>(k)];
+    slot(k) = failed_evaluation(*it.model, design(k), failure_of(e), it.options->objective);
+  };
+  run_batch(batch, static_cast<int>(workspaces_.size()), &workspaces_);
 }
 
 }  // namespace absorber::detail

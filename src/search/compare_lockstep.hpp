@@ -1,9 +1,9 @@
 #pragma once
 // absorber-compare's searches in lockstep (compare_searches.hpp): each search on a thread of its
 // own sends its batch and waits; when every search still running has sent one (or ended), the
-// round runs, the batches of searches with one evaluation (the same family and limit) and run mode
-// together as one ensemble batch on the study's threads, so a register's lanes are filled from
-// many searches' designs (a polish step's single design beside the other searches'). A design's
+// round runs, every batch of it as one batch of runs on the study's threads (each design with its
+// own search's evaluation options), so a register's lanes are filled from many searches' designs
+// of one family (a polish step's single design beside the other searches'). A design's
 // run does not depend on its lane-mates, the order or the thread count (the ensemble's invariant),
 // so every search gets what it would get alone. Internal to the search layer.
 #include <condition_variable>
