@@ -141,10 +141,11 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
   std::size_t next = 0;
   std::atomic<int> running{0};
   // Lockstep: a thread per search, idle but while its own runs go, at most
-  // kLockstepSearchesPerThread per study thread at a time (enough designs to fill every register;
-  // each thread that runs a round keeps a pool of OpenMP workers, so not one per search of a large
-  // study). Side by side: `threads` workers, a search each at a time.
-  constexpr int kLockstepSearchesPerThread = 8;
+  // kLockstepSearchesPerThread per study thread at a time (the default study's searches all at
+  // once: a search that starts after others end runs its rounds with fewer lane-mates; each thread
+  // that runs a round keeps a pool of OpenMP workers, so not one per search of a large study).
+  // Side by side: `threads` workers, a search each at a time.
+  constexpr int kLockstepSearchesPerThread = 16;
   const std::vector<std::size_t> group = lockstep ? lockstep_groups(jobs) : std::vector<std::size_t>(jobs.size(), 0);
   const std::size_t workers = lockstep ? std::min<std::size_t>(jobs.size(), static_cast<std::size_t>(kLockstepSearchesPerThread * std::max(1, o.threads)))
                                        : static_cast<std::size_t>(threads);
