@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cstring>
+#include <exception>
 #include <stdexcept>
 #include <type_traits>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/dynamics/simulate.hpp"
+#include "dynamics/run_batch.hpp"
 
 namespace absorber::detail {
 
@@ -88,23 +90,29 @@ void SweepRuns::run(const std::vector<RunRequest>& requests, std::vector<DesignE
     if (r.x.size() != 1 || r.model >= models_.size() || !models_[r.model] || static_cast<std::size_t>(r.x[0]) >= designs_.size() ||
         !designs_[static_cast<std::size_t>(r.x[0])])
       throw std::out_of_range("a sweep's request of scenario " + std::to_string(r.model));
-  const long n = static_cast<long>(requests.size());
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-  for (long i = 0; i < n; ++i) {
-    const RunRequest& r = requests[static_cast<std::size_t>(i)];
-    DesignEvaluation& e = out[static_cast<std::size_t>(i)];
-    const Model& model = *models_[r.model];
-    e.design = design(r);
-    try {
-      Workspace ws(model);
-      const SimulationResult run = simulate(model, ws, e.design, SimulateOptions{});
-      e.status = run.ok ? EvaluationStatus::Exact : EvaluationStatus::Failed;
-      e.reason = run.failure;
-      e.metrics = run.metrics;
-    } catch (const std::exception& ex) {
+  // One batch of runs (dynamics/run_batch.hpp): a family's cases share a register's lanes, each
+  // run what simulate() gives alone.
+  std::vector<RunSpec> runs;
+  for (const RunRequest& r : requests) runs.push_back({&*models_[r.model], design(r), SimulateOptions{}});
+  std::vector<std::exception_ptr> errors;
+  const std::vector<SimulationResult> done = simulate_runs(runs, threads_, &errors);
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    DesignEvaluation& e = out[i];
+    e.design = *runs[i].design;
+    if (errors[i]) {
       e.status = EvaluationStatus::Rejected;  // the run threw: its words, no metrics
-      e.reason = ex.what();
+      try {
+        std::rethrow_exception(errors[i]);
+      } catch (const std::exception& ex) {
+        e.reason = ex.what();
+      } catch (...) {
+        e.reason = "the run threw an unknown exception";
+      }
+      continue;
     }
+    e.status = done[i].ok ? EvaluationStatus::Exact : EvaluationStatus::Failed;
+    e.reason = done[i].failure;
+    e.metrics = done[i].metrics;
   }
 }
 
