@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/core/error.hpp"
@@ -125,6 +127,26 @@ TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
   EXPECT_LE(st.lane_slots, st.width * st.iterations);  // each register at most the widest
   EXPECT_LE(st.lane_attempts, st.lane_slots);
   EXPECT_EQ(st.width, std::min(8, detail::ensemble_width()));  // the state size 4's register
+}
+
+// The register plan (run_batch.hpp's rule, counted by hand). A step of W = 8 costs about 2.5 of
+// W = 1 and 1.5 of W = 4 (bench/README.md), so four kinds of 3 runs on 2 threads cost 4 x 1.67
+// steps on one W = 4 register each, against 8 x 1.67 on two per kind; a lone kind of 2 runs keeps
+// a one-lane register on each thread (the wall time of one run).
+TEST(RunBatch, AKindsFewRunsShareOneRegisterWhenTheKindsFillTheThreads) {
+  const auto plan = [](const std::vector<long>& runs, int threads) {
+    std::vector<std::pair<long, int>> out;
+    for (const detail::RegisterPlan& p : detail::plan_registers(runs, threads)) out.push_back({p.registers, p.width});
+    return out;
+  };
+  using P = std::vector<std::pair<long, int>>;
+  EXPECT_EQ(plan({3, 3, 3, 3}, 2), (P{{1, 4}, {1, 4}, {1, 4}, {1, 4}}));  // a polish round of four families
+  EXPECT_EQ(plan({140, 140}, 2), (P{{2, 8}, {2, 8}}));                    // a swarm's batches: every thread on each
+  EXPECT_EQ(plan({2}, 2), (P{{2, 1}}));                                   // one kind, fewer runs than 8 per thread
+  EXPECT_EQ(plan({5}, 2), (P{{2, 4}}));
+  EXPECT_EQ(plan({9, 1}, 2), (P{{2, 8}, {1, 1}}));                        // 2 + 1 full registers: one each
+  EXPECT_EQ(plan({1}, 1), (P{{1, 1}}));
+  EXPECT_EQ(plan({20, 3}, 1), (P{{1, 8}, {1, 4}}));
 }
 
 TEST(RunBatch, AnItemThatThrowsIsThatItemsErrorAndTheOthersRunAlone) {

@@ -143,6 +143,19 @@ void run_lanes(const BatchItems& items, Group& g, int state_size, int width, std
 
 }  // namespace
 
+std::vector<RegisterPlan> plan_registers(const std::vector<long>& runs, int threads) {
+  threads = std::max(1, threads);
+  long full = 0;
+  for (long n : runs) full += (n + kWidest - 1) / kWidest;
+  std::vector<RegisterPlan> plan;
+  for (long n : runs) {
+    const long registers = full >= threads ? std::min<long>(threads, (n + kWidest - 1) / kWidest) : std::min<long>(threads, n);
+    const long share = full >= threads ? registers : threads;  // the runs each register starts with
+    plan.push_back({registers, ensemble_width_for(share > 0 ? (n + share - 1) / share : 0)});
+  }
+  return plan;
+}
+
 void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* workspaces, EnsembleStats* stats) {
   threads = std::max(1, threads);
   std::map<ShapeKey, std::vector<long>> shapes;
@@ -166,17 +179,13 @@ void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* wor
     long item = -1;
   };
   std::vector<Task> tasks;
-  // Registers: with enough kinds to give every thread a full one, a register per 8 of a kind's
-  // runs (up to one per thread, refilled from its queue: a kind's few runs in one register, not
-  // spread as one-lane registers over the threads); else each kind on every thread, as wide as
-  // a thread's share of it.
-  long full = 0;
-  for (const auto& [key, g] : groups) full += (static_cast<long>(g.queue.size()) + kWidest - 1) / kWidest;
+  std::vector<long> runs;
+  for (const auto& [key, g] : groups) runs.push_back(static_cast<long>(g.queue.size()));
+  const std::vector<RegisterPlan> plan = plan_registers(runs, threads);
+  std::size_t at = 0;
   for (auto& [key, g] : groups) {
-    const long n = static_cast<long>(g.queue.size());
-    const long registers = full >= threads ? std::min<long>(threads, (n + kWidest - 1) / kWidest) : std::min<long>(threads, n);
-    const long share = full >= threads ? registers : threads;
-    for (long t = 0; t < registers; ++t) tasks.push_back({&g, std::get<0>(key), ensemble_width_for((n + share - 1) / share)});
+    for (long t = 0; t < plan[at].registers; ++t) tasks.push_back({&g, std::get<0>(key), plan[at].width});
+    ++at;
   }
   for (long i : sundials) tasks.push_back({nullptr, 0, 0, i});
   std::vector<Workspace> own;

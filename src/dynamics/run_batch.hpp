@@ -54,6 +54,17 @@ struct BatchItems {
 // same numbers at any width).
 inline int ensemble_width_for(long runs_per_thread) { return runs_per_thread <= 1 ? 1 : runs_per_thread <= 4 ? 4 : 8; }
 
+// The registers of a batch's kinds (a state size and family each, `runs[g]` runs of kind g) on
+// `threads` threads: plan[g] = {registers, width}. With enough kinds to give every thread a full
+// register, one per 8 of a kind's runs (up to one per thread, refilled from the kind's queue), so
+// a kind's few runs share one register instead of one-lane registers on every thread; else each
+// kind on every thread, as wide as a thread's share of it.
+struct RegisterPlan {
+  long registers = 0;
+  int width = 1;
+};
+std::vector<RegisterPlan> plan_registers(const std::vector<long>& runs, int threads);
+
 // workspaces: the SUNDIALS runs' (one per thread; kept by callers that run many batches, made
 // here when missing; a workspace holds no model data). stats: the registers', summed.
 void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* workspaces = nullptr, EnsembleStats* stats = nullptr);
