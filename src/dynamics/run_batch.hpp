@@ -1,8 +1,9 @@
 #pragma once
 // Independent single runs of any models, designs and options as one batch: what simulate()
 // gives for each, bit for bit, on `threads` threads. On the ensemble integrator the runs of one
-// state size share registers (a lane's run is the run alone, ensemble.hpp), the wider state sizes
-// (more modes: the slowest runs) handed out first; on a SUNDIALS integrator one run a thread at a
+// state size and absorber family share registers (a lane's run is the run alone, ensemble.hpp;
+// a register's SIMD right-hand side takes one family's arms), the wider state sizes (more modes:
+// the slowest runs) handed out first; on a SUNDIALS integrator one run a thread at a
 // time. Every batch of runs goes through run_batch(): the search's designs (search/ensemble_batch),
 // the checks after a search (the bare-arm calibrations, the modal and damping checks, the
 // report's recorded runs).
@@ -52,6 +53,17 @@ struct BatchItems {
 // and 2.5 of W = 1 (bench/README.md), so a few runs go on narrower lanes (the lanes give the
 // same numbers at any width).
 inline int ensemble_width_for(long runs_per_thread) { return runs_per_thread <= 1 ? 1 : runs_per_thread <= 4 ? 4 : 8; }
+
+// The registers of a batch's kinds (a state size and family each, `runs[g]` runs of kind g) on
+// `threads` threads: plan[g] = {registers, width}. With enough kinds to give every thread a full
+// register, one per 8 of a kind's runs (up to one per thread, refilled from the kind's queue), so
+// a kind's few runs share one register instead of one-lane registers on every thread; else each
+// kind on every thread, as wide as a thread's share of it.
+struct RegisterPlan {
+  long registers = 0;
+  int width = 1;
+};
+std::vector<RegisterPlan> plan_registers(const std::vector<long>& runs, int threads);
 
 // workspaces: the SUNDIALS runs' (one per thread; kept by callers that run many batches, made
 // here when missing; a workspace holds no model data). stats: the registers', summed.
