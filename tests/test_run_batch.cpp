@@ -127,6 +127,10 @@ TEST(SimulateRuns, EveryRunOfAMixedBatchIsTheRunAlone) {
   EXPECT_LE(st.lane_slots, st.width * st.iterations);  // each register at most the widest
   EXPECT_LE(st.lane_attempts, st.lane_slots);
   EXPECT_EQ(st.width, std::min(8, detail::ensemble_width()));  // the state size 4's register
+  // The nine paper-model rods share a register's SIMD pack (one kind), so some attempts were packed,
+  // and the batch's sum over its tasks carries that count (0 if the sum dropped it).
+  if (detail::ensemble_width() > 1) EXPECT_GT(st.packed_lane_attempts, 0);
+  EXPECT_LE(st.packed_lane_attempts, st.lane_attempts);
 }
 
 // The register plan (run_batch.hpp's rule, counted by hand). A step of W = 8 costs about 2.5 of

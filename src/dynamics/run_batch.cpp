@@ -207,6 +207,7 @@ void run_batch(const BatchItems& items, int threads, std::vector<Workspace>* wor
       stats->iterations += s.iterations;
       stats->lane_attempts += s.lane_attempts;
       stats->lane_slots += s.lane_slots;
+      stats->packed_lane_attempts += s.packed_lane_attempts;
       stats->rhs_evaluations += s.rhs_evaluations;
       stats->width = std::max(stats->width, s.width);
     }
