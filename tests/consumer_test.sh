@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix, builds apps/sweep_mass_bound.cpp as a separate
 # project with find_package(absorber), and runs it on a tiny problem. Reference: it must build,
-# run, and print one row per swept bound with the bound it was given.
+# run, and print one row per swept bound with the bound it was given. The sweep's optimum is not
+# re-run with more modes or at other link dampings (checks off: ~90 % of its time otherwise; what
+# this test checks, the rows and their bounds, does not depend on them).
 set -euo pipefail
 build_dir=$1
 source_dir=$2
@@ -15,7 +17,8 @@ cat > "$work/b.json" <<'JSON'
 {"scenario": {"impact": {"target_peak_m": 0.0881}, "simulation": {"t_end_s": 20}},
  "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
- "pso": {"swarm_size": 2, "iterations": 1}, "polish": {"algorithm": "none"}}
+ "pso": {"swarm_size": 2, "iterations": 1}, "polish": {"algorithm": "none"},
+ "checks": {"modal_extra_modes": 0, "damping_table": false}}
 JSON
 out=$("$work/build/sweep" "$work/b.json" 0.1 0.2)
 echo "$out"

@@ -119,13 +119,15 @@ int main() {
                                     });
   check(pr.best_f < 1e-6, "pso: sphere minimum value", pr.best_f, 0.0);
 
-  // search/optimize: a tiny search; its optimum is the best of all it evaluated (by construction:
+  // search/optimize: a tiny search (without the optimum's re-runs at more modes and other dampings,
+  // which nothing here reads); its optimum is the best of all it evaluated (by construction:
   // the exact re-run of the best design, never worse than the PSO's).
   OptimizeProblem p = parse_bounds(nlohmann::json::parse(R"({
     "scenario": {"impact": {"target_peak_m": 0.0881}, "simulation": {"t_end_s": 20}},
     "variables": {"m3_kg": {"lower": 0.05, "upper": 0.3}, "c2_N_m_s_per_rad": {"lower": 0.0001, "upper": 0.001},
                   "rc3_m": {"lower": 0.1, "upper": 0.5}, "r_m": {"lower": 0.2, "upper": 0.8}},
-    "pso": {"swarm_size": 4, "iterations": 2}, "polish": {"algorithm": "none"}})"));
+    "pso": {"swarm_size": 4, "iterations": 2}, "polish": {"algorithm": "none"},
+    "checks": {"modal_extra_modes": 0, "damping_table": false}})"));
   const Model m2 = build_model(p.scenario);
   std::atomic<bool> stop{false};
   int progress_calls = 0;
