@@ -46,6 +46,12 @@ async function canvasHash(page, id) {
   }, id);
 }
 
+// After a click: its handler ran in the input event (select() is synchronous) and ECharts paints
+// on the next animation frame; two frames later the panel and the canvases show it (no fixed wait).
+async function settle(page) {
+  await page.evaluate(() => new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(ok))));
+}
+
 async function clickPoint(page, figure, seriesName, value) {
   const xy = await page.evaluate((figure, seriesName, value) => {
     const r = window.absorberReport;
@@ -59,7 +65,7 @@ async function clickPoint(page, figure, seriesName, value) {
   }, figure, seriesName, value);
   await page.mouse.move(xy[0], xy[1]);
   await page.mouse.click(xy[0], xy[1]);
-  await new Promise((ok) => setTimeout(ok, 300));
+  await settle(page);
 }
 
 async function checkOptimisation(page, name, dir) {
@@ -193,7 +199,7 @@ async function checkAlternative(page, name, dir, o) {
   const before = await canvasHash(page, 'response');
   await row.evaluate((tr) => tr.scrollIntoView({ block: 'center' }));
   await row.click();
-  await new Promise((ok) => setTimeout(ok, 300));
+  await settle(page);
   const shown = await page.evaluate(() => {
     const r = window.absorberReport;
     const k = r.data.figures.find((f) => f.id === 'response').series.findIndex((s) => s.role === 'selected-response');
@@ -324,7 +330,7 @@ async function checkLandscape(page, name, dir) {
     else fail(name, 'unknown kind ' + kind);
     for (const e of errors) fail(name, 'console: ' + e);
     const shot = path.join(shots, path.basename(dir) + '.png');
-    await page.screenshot({ path: shot, fullPage: true });
+    await page.screenshot({ path: shot, fullPage: true, optimizeForSpeed: true });  // PNG, a faster zlib level
     console.log(`${name}: ${ids.length} figures drawn; screenshot ${shot}`);
     await page.close();
   }
