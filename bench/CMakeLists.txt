@@ -16,6 +16,18 @@ target_link_libraries(bench_shared_counters PRIVATE absorber_internal)
 add_executable(bench_checkpoint_run bench_checkpoint_run.cpp)
 target_link_libraries(bench_checkpoint_run PRIVATE absorber_internal)
 
+# The heaviest common headers (the library's, ABSORBER_PCH) parsed once for every benchmark
+# instead of once a program: one precompiled header, reused by the programs with the same flags.
+if(ABSORBER_PCH)
+  target_precompile_headers(bench_simulate PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath> <functional>
+                            <map> <memory> <optional> <sstream> <string> <vector>)
+  # The same definitions as the header was compiled with (GCC takes it only then).
+  foreach(b bench_optimize bench_ensemble bench_checkpoint bench_shared_counters bench_checkpoint_run)
+    target_precompile_headers(${b} REUSE_FROM bench_simulate)
+    target_compile_definitions(${b} PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
+
 # A peer: pagmo2's pso_gen on the same objective (Debian libpagmo-dev, in setup.sh).
 find_package(Pagmo QUIET)
 if(Pagmo_FOUND)
@@ -34,6 +46,12 @@ if(Pagmo_FOUND)
   add_executable(bench_runtime_distribution bench_runtime_distribution.cpp)
   target_link_libraries(bench_runtime_distribution PRIVATE absorber_internal Pagmo::pagmo NLopt::nlopt OpenMP::OpenMP_CXX)
   target_compile_definitions(bench_runtime_distribution PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(ABSORBER_PCH)  # not bench_runtime_distribution: OpenMP's flags change what Eigen's headers compile to
+    foreach(b bench_pagmo bench_mopso_pagmo bench_mopso_suite)
+      target_precompile_headers(${b} REUSE_FROM bench_simulate)
+      target_compile_definitions(${b} PRIVATE ABSORBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endforeach()
+  endif()
 else()
   message(STATUS "pagmo2 not found: bench_pagmo is not built (apt-get install libpagmo-dev)")
 endif()
