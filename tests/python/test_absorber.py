@@ -28,6 +28,11 @@ SMALL_BOUNDS = {
     "checks": {"modal_extra_modes": 1},  # the hardware checks run, with 2 modes only (cheap)
 }
 
+# The same search without the optimum's re-runs at more modes and other link dampings, for the
+# tests whose checks do not read them (the callback's stop, the multi-objective archive): about a
+# second less each.
+NO_CHECKS = {"modal_extra_modes": 0, "damping_table": False}
+
 SCENARIO = {"model": "exact", "simulation": {"t_end_s": 30.0}, "impact": {"speed_m_s": 200.0}}
 
 
@@ -100,7 +105,7 @@ def test_the_callback_may_stop_the_search():
         seen.append(p["iteration"])
         return not (p["phase"] == "pso" and p["iteration"] >= 1)  # False after iteration 1
 
-    s = absorber.optimize(SMALL_BOUNDS, threads=1, callback=callback)
+    s = absorber.optimize(dict(SMALL_BOUNDS, checks=NO_CHECKS), threads=1, callback=callback)
     assert s["interrupted"] is True
     assert s["pso"]["iterations_done"] == 1
     assert seen[:2] == [0, 1]
@@ -171,6 +176,7 @@ def test_a_multi_objective_search_returns_its_archive():
     b["variables"]["m3_kg"]["lower"] = 0.01
     b["variables"]["c2_N_m_s_per_rad"]["upper"] = 0.01
     b["objectives"] = ["attenuation_time_s", "residual_deflection_m"]
+    b["checks"] = NO_CHECKS
     mo = absorber.optimize(b, threads=2)["multi_objective"]
     names = mo["objectives"]
     pts = [[m["objectives"][n] for n in names] for m in mo["archive"]]
