@@ -29,6 +29,8 @@ grep -q 'id="report-data"' "$work/sim/report.html" || skip "the programs were bu
 # Two objectives: the page of a multi-objective search, its front of several members.
 "$build/absorber-opt" --bounds "$src/tests/browser/multi_objective.json" --out "$work/multi" --quiet --threads 2 --no-reproduction
 "$build/absorber-landscape" --bounds "$work/b.json" --vars m3_kg,r_m --grid 5 --center "$work/opt/optimum.json" --out "$work/landscape" --threads 2 > /dev/null
-(cd "$src" && "$build/absorber-compare" --quick --peaks 0.01 0.0881 --iterations 2 --threads 2 --out "$work/compare" --quiet)
+# The comparison on the paper model, as the other runs here: the same seven figures and six tables as
+# on the exact model (what the page check reads), a quarter less CPU.
+(cd "$src" && "$build/absorber-compare" --quick --model paper --peaks 0.01 0.0881 --iterations 2 --threads 2 --out "$work/compare" --quiet)
 cd "$src/tests/browser"
 node check_pages.js "$build/browser-screenshots" "opt:$work/opt" "opt:$work/multi" "sim:$work/sim" "compare:$work/compare" "landscape:$work/landscape"
