@@ -93,5 +93,5 @@ endif()
 # CI runs each benchmark program once at a tiny size: they still build and run (no timing asserted).
 if(ABSORBER_BUILD_TESTS)
   add_test(NAME Bench.Smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${PROJECT_BINARY_DIR} --quick)
-  set_tests_properties(Bench.Smoke PROPERTIES TIMEOUT 300 COST 27)  # COST: started early (tests/CMakeLists.txt)
+  set_tests_properties(Bench.Smoke PROPERTIES TIMEOUT 300 COST 37)  # COST: started early (tests/CMakeLists.txt)
 endif()

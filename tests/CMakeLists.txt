@@ -133,11 +133,12 @@ set_tests_properties(Docs.RelativeLinksResolve PROPERTIES PASS_REGULAR_EXPRESSIO
 
 # The longest tests first on a new build directory: ctest -j starts tests by COST until it has
 # timings of its own (build/Testing/Temporary/CTestCostData.txt), and in declaration order these
-# would start last, one core waiting for them at the end. Seconds measured on a fresh clone's
-# suite on a 2-core machine (only their order matters; Bench.Smoke, 27 s, is bench/CMakeLists.txt's).
-foreach(entry Mpi.CompareSameStudyAsThreads:79 Browser.ReportPages:62 Install.ConsumerProjectBuildsAndRuns:50
-              Faults.interrupt.nominal:40 Faults.interrupt.robust:37 Faults.interrupt.multi:37
-              Mpi.SameOptimumAsThreads:33 Peer.ScipyAgreesOnTheSec8Design:21 Python.Module:21)
+# would start last, one core waiting for them at the end. Seconds measured in one suite run on a
+# 2-core machine shared with other builds (load ~6; only their order matters; Bench.Smoke, 37 s, is
+# bench/CMakeLists.txt's).
+foreach(entry Mpi.CompareSameStudyAsThreads:117 Browser.ReportPages:107 Mpi.SameOptimumAsThreads:55
+              Install.ConsumerProjectBuildsAndRuns:52 Faults.interrupt.robust:48 Faults.interrupt.nominal:45
+              Faults.interrupt.multi:34 Peer.ScipyAgreesOnTheSec8Design:33 Python.Module:25)
   string(REPLACE ":" ";" pair "${entry}")
   list(GET pair 0 name)
   list(GET pair 1 seconds)
