@@ -54,7 +54,7 @@ TEST(CompareLockstep, EveryBatchGetsWhatItGetsAlone) {
     threads.emplace_back([&, s] {
       OptimizeOptions o = p.families[searches[s].family].options;
       o.threads = 1;
-      const auto executor = batches.executor(models[searches[s].family], o, searches[s].family);
+      const auto executor = batches.executor(models[searches[s].family], o);
       for (std::size_t b = 0; b < searches[s].sizes.size(); ++b)
         got[s].push_back(executor->run(batch(o, searches[s].sizes[b], static_cast<int>(s * 10 + b), b == 1 ? RunMode::Exact : RunMode::Search)));
       batches.leave();

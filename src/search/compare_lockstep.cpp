@@ -13,7 +13,6 @@
 namespace absorber::detail {
 
 struct LockstepBatches::Pending {
-  std::size_t group = 0;
   const SearchModels* models = nullptr;
   const OptimizeOptions* options = nullptr;
   const std::vector<RunRequest>* requests = nullptr;
@@ -27,14 +26,13 @@ namespace {
 
 class LockstepExecutor : public RunExecutor {
  public:
-  LockstepExecutor(LockstepBatches& batches, const Model& model, const OptimizeOptions& options, std::size_t group)
-      : batches_(batches), options_(options), group_(group) {
+  LockstepExecutor(LockstepBatches& batches, const Model& model, const OptimizeOptions& options)
+      : batches_(batches), options_(options) {
     options_.executor.reset();
     models_ = search_models(model, options_);
   }
   std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override {
     LockstepBatches::Pending p;
-    p.group = group_;
     p.models = &models_;
     p.options = &options_;
     p.requests = &requests;
@@ -47,7 +45,6 @@ class LockstepExecutor : public RunExecutor {
   LockstepBatches& batches_;
   OptimizeOptions options_;
   SearchModels models_;
-  std::size_t group_;
 };
 
 // A batch's designs, checked as LocalRunner checks them (a wrong request is the caller's bug).
@@ -71,8 +68,8 @@ std::string failure_of(const std::exception_ptr& e) {
 
 }  // namespace
 
-std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const OptimizeOptions& options, std::size_t group) {
-  auto e = std::make_shared<LockstepExecutor>(*this, model, options, group);
+std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const OptimizeOptions& options) {
+  auto e = std::make_shared<LockstepExecutor>(*this, model, options);
   const std::lock_guard<std::mutex> lock(m_);
   ++live_;
   return e;

@@ -20,10 +20,9 @@ class LockstepBatches {
  public:
   // `threads`: the rounds' threads.
   explicit LockstepBatches(int threads) : threads_(threads) {}
-  // The executor of one search on `model` with `options` (both kept); `group`: equal for searches
-  // whose runs share one evaluation (the same family, limit and therefore constraints). From here
-  // the rounds wait for this search's batch, until its leave().
-  std::shared_ptr<RunExecutor> executor(const Model& model, const OptimizeOptions& options, std::size_t group);
+  // The executor of one search on `model` with `options` (both kept). From here the rounds wait
+  // for this search's batch, until its leave().
+  std::shared_ptr<RunExecutor> executor(const Model& model, const OptimizeOptions& options);
   // A search that has an executor has ended: the rounds no longer wait for it.
   void leave();
 

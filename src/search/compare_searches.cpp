@@ -62,8 +62,7 @@ class SharingExecutor : public RunExecutor {
 // through its run-wide executor).
 struct Beside {
   const std::atomic<int>* running = nullptr;  // side by side: the searches still running
-  LockstepBatches* lockstep = nullptr;        // in lockstep, in this group
-  std::size_t group = 0;
+  LockstepBatches* lockstep = nullptr;        // in lockstep
 };
 
 // A job: its model (built here when the study has none), then its search, whatever throws kept.
@@ -81,7 +80,7 @@ void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, Searc
       // A robust search side by side keeps one thread (its evaluator runs some designs itself).
       opt.threads = 1;
       if (beside.lockstep) {
-        opt.executor = beside.lockstep->executor(model, opt, beside.group);
+        opt.executor = beside.lockstep->executor(model, opt);
         in_lockstep = true;
       } else if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *beside.running, o.threads);
     }
@@ -100,19 +99,6 @@ bool lockstep_fits(const ComparisonProblem& problem, const std::vector<SearchJob
   for (const SearchJob& j : jobs)
     if (!is_ensemble(j.scenario.simulation.integrator)) return false;
   return true;
-}
-
-// The lockstep groups: one per family and limit (one evaluation: constraints, objective, stop).
-std::vector<std::size_t> lockstep_groups(const std::vector<SearchJob>& jobs) {
-  std::vector<std::pair<std::size_t, std::optional<double>>> keys;
-  std::vector<std::size_t> group;
-  for (const SearchJob& j : jobs) {
-    const std::pair<std::size_t, std::optional<double>> key{j.family, j.limit};
-    const auto at = std::find(keys.begin(), keys.end(), key);
-    group.push_back(static_cast<std::size_t>(at - keys.begin()));
-    if (at == keys.end()) keys.push_back(key);
-  }
-  return group;
 }
 
 }  // namespace
@@ -146,7 +132,6 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
   // that runs a round keeps a pool of OpenMP workers, so not one per search of a large study).
   // Side by side: `threads` workers, a search each at a time.
   constexpr int kLockstepSearchesPerThread = 16;
-  const std::vector<std::size_t> group = lockstep ? lockstep_groups(jobs) : std::vector<std::size_t>(jobs.size(), 0);
   const std::size_t workers = lockstep ? std::min<std::size_t>(jobs.size(), static_cast<std::size_t>(kLockstepSearchesPerThread * std::max(1, o.threads)))
                                        : static_cast<std::size_t>(threads);
   for (std::size_t t = 0; t < workers; ++t)
@@ -159,7 +144,7 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
           k = next++;
           if (!lockstep) ++running;
         }
-        run_job(problem, o, jobs[k], lockstep ? Beside{nullptr, &batches, group[k]} : Beside{&running, nullptr, 0});
+        run_job(problem, o, jobs[k], lockstep ? Beside{nullptr, &batches} : Beside{&running, nullptr});
         if (!lockstep) --running;
         finish(k);
       }
