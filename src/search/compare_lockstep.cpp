@@ -55,17 +55,6 @@ void prepare(LockstepBatches::Pending& p) {
   p.out.assign(p.requests->size(), DesignEvaluation{});
 }
 
-// The failure of a design whose evaluation threw (evaluate_requests()'s words).
-std::string failure_of(const std::exception_ptr& e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const std::exception& x) {
-    return std::string("the evaluation threw: ") + x.what();
-  } catch (...) {
-    return "the evaluation threw an unknown exception";
-  }
-}
-
 }  // namespace
 
 std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const OptimizeOptions& options) {
@@ -159,7 +148,7 @@ void LockstepBatches::evaluate(const std::vector<Pending*>& round) {
   };
   batch.failed = [&](long k, std::exception_ptr e) {
     const Item& it = items[static_cast<std::size_t>(k)];
-    slot(k) = failed_evaluation(*it.model, design(k), failure_of(e), it.options->objective);
+    slot(k) = failed_evaluation(*it.model, design(k), evaluation_failure(e), it.options->objective);
   };
   run_batch(batch, static_cast<int>(workspaces_.size()), &workspaces_);
 }

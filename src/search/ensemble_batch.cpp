@@ -36,8 +36,10 @@ BatchItems evaluation_items(const std::vector<EnsembleRequest>& req, const std::
   return items;
 }
 
-// The failure of a design whose evaluation threw.
-std::string failure_of(const std::exception_ptr& e) {
+}  // namespace
+
+// One text wherever the batch ran (evaluate_requests(), the lockstep rounds).
+std::string evaluation_failure(const std::exception_ptr& e) {
   try {
     std::rethrow_exception(e);
   } catch (const std::exception& x) {
@@ -47,8 +49,6 @@ std::string failure_of(const std::exception_ptr& e) {
   }
 }
 
-}  // namespace
-
 void evaluate_requests(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, std::vector<Workspace>& workspaces,
                        std::vector<DesignEvaluation>& out) {
   out.resize(req.size());
@@ -57,7 +57,7 @@ void evaluate_requests(const std::vector<EnsembleRequest>& req, const Evaluation
   for (std::size_t i = 0; i < req.size(); ++i) at[i] = static_cast<long>(i);
   const BatchItems items = evaluation_items(req, at, options, out, [&](long i, std::exception_ptr e) {
     const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
-    out[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, failure_of(e), options.objective);
+    out[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, evaluation_failure(e), options.objective);
   });
   run_batch(items, static_cast<int>(std::max<std::size_t>(1, workspaces.size())), &workspaces);
 }

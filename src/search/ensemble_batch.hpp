@@ -5,6 +5,7 @@
 // stays the same with 1 and 2 threads.
 #include <exception>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "absorber/search/objective.hpp"
@@ -14,6 +15,8 @@ namespace absorber::detail {
 
 // evaluate_design() in its three parts, for the batch drivers.
 std::optional<DesignEvaluation> rejected_evaluation(const Model& model, const AbsorberDesign& d, const EvaluationOptions& options);
+// The failure text of a design whose evaluation threw: "the evaluation threw: <what>".
+std::string evaluation_failure(const std::exception_ptr& e);
 SimulateOptions evaluation_simulate_options(const Model& model, double cutoff, const EvaluationOptions& options);
 DesignEvaluation evaluation_from_result(const Model& model, const AbsorberDesign& d, const SimulationResult& r,
                                         const EvaluationOptions& options);
