@@ -17,6 +17,7 @@
 #include "absorber/search/hardware_checks.hpp"
 #include "absorber/search/optimize.hpp"
 #include "absorber/search/robust.hpp"
+#include "analysis/model_batch.hpp"
 #include "dynamics/exact_model.hpp"
 #include "test_helpers.hpp"
 
@@ -212,26 +213,17 @@ TEST(HardwareChecks, ModalConvergenceReRunsEachModeCountAsItsOwnCalibratedModel)
   EXPECT_EQ(none.skipped_modes.size(), 2u);
 }
 
-// The calibration's stopping rule with several modes (docs/model.md, "The calibrated scenario"),
-// run here on its own: the secant from 0.3 m/s on the bare arm's peak, stopped at the first iterate
-// within 1e-5 of the target, or at the first one no better than the best once the best is within
-// 0.1 %. Reference: this independent loop over Model::with_calibration runs; build_model must
-// resolve the same speed, bit for bit, in the same number of iterates. Two modes over 50 s: the
-// peak's noise (~5e-4, the sum of two modes is not one sinusoid) ends it by the second rule.
-TEST(HardwareChecks, SeveralModesCalibrationStopsAtTheFirstIterateNoBetterThanItsBest) {
+// The calibration's stopping rule (docs/model.md, "The calibrated scenario") on a peak with noise
+// above its tolerance: the secant from 0.3 m/s, stopped at the first iterate within 1e-5 of the
+// target, or at the first one no better than the best once the best is within 0.1 %. The bare-arm
+// runs are replaced by a synthetic peak, affine in the speed with a deterministic ripple of
+// 3e-4 (the size the crest fit's noise had with several modes), fed to the calibration's steps.
+// Reference: this independent loop over the same function; the calibration must end on the same
+// iterate and keep the same (best) speed, bit for bit.
+TEST(HardwareChecks, CalibrationInNoiseStopsAtTheFirstIterateNoBetterThanItsBest) {
   Scenario s = bounds_scenario(read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json"));
-  s.modes = 2;
-  s.simulation.t_end_s = 50.0;
   const double target = *s.impact.target_peak_m, tol = std::min(1e-4, std::max(1e-6, 10.0 * s.simulation.rtol));
-  const Model raw = Model::uncalibrated(s);
-  Workspace ws(raw);
-  SimulateOptions o;
-  o.reference_peak_m = 0.0;  // the bare arm's reference is not known yet
-  const auto peak = [&](double v) {
-    const SimulationResult r = simulate(raw.with_calibration(v, 0, {}), ws, std::nullopt, o);
-    EXPECT_TRUE(r.ok) << r.failure;
-    return r.metrics.peak_endpoint_deflection_m;
-  };
+  const auto peak = [](double v) { return 1.9e-4 * v + 2e-6 + 3e-4 * 0.088 * std::sin(1e3 * v); };
   double v0 = 0.3, p0 = peak(v0), v1 = v0 * target / p0;
   double best_v = v0, best_err = std::abs(p0 / target - 1.0);
   int iterates = 0;
@@ -246,11 +238,46 @@ TEST(HardwareChecks, SeveralModesCalibrationStopsAtTheFirstIterateNoBetterThanIt
     const double v2 = v1 + (target - p1) * (v1 - v0) / (p1 - p0);
     v0 = v1, p0 = p1, v1 = v2;
   }
-  ASSERT_TRUE(by_stall) << "this case no longer exercises the noise rule (tolerance reached: " << by_tolerance << ")";
-  const Model m = build_model(s);
-  EXPECT_EQ(m.impact_speed_m_s(), best_v);
-  EXPECT_EQ(m.calibration_iterations(), iterates);
-  EXPECT_NEAR(m.uncontrolled().peak_endpoint_deflection_m / target, 1.0, 1e-3);  // the 0.1 % promised
+  ASSERT_TRUE(by_stall) << "this ripple no longer exercises the noise rule (tolerance reached: " << by_tolerance << ")";
+  detail::Calibration c(s);
+  int runs = 0;
+  while (!c.done() && runs < 20) {
+    SimulationResult r;
+    r.ok = true;
+    r.metrics.peak_endpoint_deflection_m = peak(c.pending().impact_speed_m_s());
+    c.take(r);
+    ++runs;
+  }
+  ASSERT_TRUE(c.done());
+  EXPECT_EQ(c.model().impact_speed_m_s(), best_v);
+  EXPECT_EQ(c.model().calibration_iterations(), iterates);
+  EXPECT_EQ(runs, iterates + 1);  // the first peak, then one run an iterate; the best's run is the reference
+}
+
+// With several modes the peak is the maximum of the endpoint's signal between step points, not a
+// one-mode sinusoid through a step point (which the higher modes' rates inflated, by about 4 % with
+// two modes). Reference: an independent estimate, the maximum of the recorded response on a grid
+// of 2000 samples a first-mode period from the integrator's degree-5 dense output (measured: 5e-7
+// apart with two modes, 5e-5 with three; the cubic between step points is the larger error). And
+// the calibration then reaches its 1e-5 tolerance in a few iterates, as with one mode.
+TEST(HardwareChecks, SeveralModesPeakIsTheResponsesMaximumAndCalibrates) {
+  for (int modes : {2, 3}) {
+    Scenario s = bounds_scenario(read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json"));
+    s.modes = modes;
+    s.simulation.t_end_s = 20.0;
+    s.simulation.samples_per_period = 2000;
+    const Model m = build_model(s);
+    EXPECT_NEAR(m.uncontrolled().peak_endpoint_deflection_m / *s.impact.target_peak_m, 1.0, 1e-5) << modes << " modes";
+    EXPECT_LE(m.calibration_iterations(), 4) << modes << " modes";
+    SimulateOptions o;
+    o.record = true;
+    Workspace ws(m);
+    const SimulationResult r = simulate(m, ws, std::nullopt, o);
+    ASSERT_TRUE(r.ok) << r.failure;
+    double grid_max = 0.0;
+    for (double d : r.response.endpoint_deflection_m) grid_max = std::max(grid_max, std::abs(d));
+    EXPECT_NEAR(r.metrics.peak_endpoint_deflection_m / grid_max, 1.0, modes == 2 ? 5e-6 : 2e-4) << modes << " modes";
+  }
 }
 
 TEST(HardwareChecks, DampingTableRowsAreTheirOwnScenarios) {

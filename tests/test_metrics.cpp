@@ -141,3 +141,64 @@ TEST(Metrics, EnvelopeOfAConstantAmplitudeIsCensored) {
   EXPECT_TRUE(m.envelope_attenuation.censored);
   EXPECT_NEAR(m.decay_integral_m2_s, 0.03 * 0.03 * 20.0, 1e-3 * 0.03 * 0.03 * 20.0);  // A^2 T
 }
+
+// Several modes (one_mode false): a two-tone signal, the first mode and one 6.27 times faster
+// (a clamped-free beam's second), fed with its exact rate at steps of ~1/12 of the fast period
+// (irregular, as an integrator's). The one-mode crest model would count the fast tone's rate as
+// amplitude; the step's cubic Hermite interpolant must give the signal's true maximum and its
+// last crossing of the threshold. Reference: the closed form, its maximum found on a 100 times
+// finer grid refined by golden-section search, and its last crossing by bisection.
+TEST(Metrics, SeveralModesCrestsAreTheSignalsMaximumAndLastCrossing) {
+  MetricsConfig c = config(12.0);
+  c.one_mode = false;
+  const double w2 = 6.27 * kW, a1 = 0.0101, a2 = 0.002;
+  // From rest at the impact, as a struck arm; decays so that its last time above 0.01 m falls
+  // within the run.
+  const auto d = [&](double s) { return std::exp(-s / 0.6) * (a1 * std::sin(kW * s) + a2 * std::sin(w2 * s)); };
+  const auto rate = [&](double s) {
+    const double e = std::exp(-s / 0.6);
+    return e * (a1 * kW * std::cos(kW * s) + a2 * w2 * std::cos(w2 * s)) - d(s) / 0.6;
+  };
+  MetricsAccumulator acc(c);
+  const double dt = 2 * std::numbers::pi / w2 / 12;
+  long k = 0;
+  for (double t = 0; t <= c.t_end_s; t += dt * (1.0 + 0.2 * std::sin(1.7 * k++))) {
+    const double s = t - c.impact_time_s;
+    acc.add(t, s < 0 ? 0.0 : d(s), s < 0 ? 0.0 : rate(s), 0.0);
+  }
+  const Metrics m = acc.finish();
+  // The true maximum of |d| after the impact: a fine grid, then golden-section on its best cell.
+  double best_s = 0, best = 0;
+  for (double s = 0; s < 2.0; s += dt / 100)
+    if (std::abs(d(s)) > best) best = std::abs(d(s)), best_s = s;
+  double lo = best_s - dt / 100, hi = best_s + dt / 100;
+  for (int i = 0; i < 100; ++i) {
+    const double m1 = hi - 0.618 * (hi - lo), m2 = lo + 0.618 * (hi - lo);
+    (std::abs(d(m1)) > std::abs(d(m2)) ? hi : lo) = std::abs(d(m1)) > std::abs(d(m2)) ? m2 : m1;
+  }
+  best = std::max(best, std::abs(d(0.5 * (lo + hi))));
+  // A cubic Hermite interpolant's error on a step h: at most h^4 / 384 max|d''''| (the textbook
+  // bound), with the longest step, 1.2 dt, and |d''''| <= a1 w^4 + a2 w2^4 (the decay aside).
+  const double bound = std::pow(1.2 * dt, 4) / 384 * (a1 * std::pow(kW, 4) + a2 * std::pow(w2, 4));
+  EXPECT_NEAR(m.peak_endpoint_deflection_m, best, bound);
+  // The last time |d| >= 0.01: scan back from the end for the last fine cell above, then bisect.
+  double s_hi = c.t_end_s - c.impact_time_s;
+  while (std::abs(d(s_hi)) < 0.01 && s_hi > 0) s_hi -= dt / 100;
+  double up = s_hi, down = s_hi + dt / 100;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (up + down);
+    (std::abs(d(mid)) >= 0.01 ? up : down) = mid;
+  }
+  ASSERT_TRUE(m.attenuation.ever_reached);
+  EXPECT_FALSE(m.attenuation.censored);
+  EXPECT_NEAR(m.attenuation.time_s, up, 1e-6);
+  // The one-mode model on the same samples overstates the peak (the fast tone's rate / omega).
+  c.one_mode = true;
+  MetricsAccumulator one(c);
+  k = 0;
+  for (double t = 0; t <= c.t_end_s; t += dt * (1.0 + 0.2 * std::sin(1.7 * k++))) {
+    const double s = t - c.impact_time_s;
+    one.add(t, s < 0 ? 0.0 : d(s), s < 0 ? 0.0 : rate(s), 0.0);
+  }
+  EXPECT_GT(one.finish().peak_endpoint_deflection_m - best, 10 * bound);
+}

@@ -78,10 +78,9 @@ void Calibration::take(const SimulationResult& run) {
       }
       // Above the integration noise of the peak (~rtol), far inside the 0.1 % asked.
       if (err < tolerance_) return end_secant();
-      // With several modes the peak's noise (~5e-4) is above that tolerance and the secant wanders
-      // there: an iterate no better than the best, with the best inside the 0.1 % promised, says
-      // the noise is reached; more iterates only sample the noise (each a bare-arm run to the
-      // horizon, 1.4 s of CPU with three modes), so the best is kept.
+      // A peak with noise above that tolerance would keep the secant wandering: an iterate no
+      // better than the best, with the best inside the 0.1 % promised, says the noise is reached;
+      // more iterates would only sample it (each a bare-arm run to the horizon), so the best is kept.
       if (stalled_ >= 1 && best_err_ <= 1e-3) return end_secant();
       const double v2 = (p1 != p0_) ? v1_ + (target_ - p1) * (v1_ - v0_) / (p1 - p0_) : v1_ * target_ / p1;
       v0_ = v1_;
@@ -100,8 +99,8 @@ void Calibration::take(const SimulationResult& run) {
 }
 
 void Calibration::end_secant() {
-  // The peak estimate carries a little noise (more with several modes, whose sum is not one
-  // sinusoid): the best iterate is kept if it is within the 0.1 % promised.
+  // The peak estimate carries a little integration noise: the best iterate is kept if it is
+  // within the 0.1 % promised.
   if (best_err_ > 1e-3) throw SimulationError("impact calibration did not reach the target peak within 0.1 %");
   speed_ = best_v_;
   reference(best_run_);

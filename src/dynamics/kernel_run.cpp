@@ -18,6 +18,7 @@ MetricsConfig metrics_config(const Model& model, const Dynamics& dyn, const Simu
   mc.censor_window_s = censor_window_s(dyn.omega_phi);
   mc.omega_rad_s = dyn.omega_phi;
   mc.omega_beta_rad_s = dyn.omega_beta;
+  mc.one_mode = link_modes(s) == 1;
   return mc;
 }
 

@@ -35,6 +35,60 @@ void MetricsAccumulator::crest(double t, double d, double rate) {
   }
 }
 
+// The step from the last sample to (t, d, rate) with several modes: the cubic Hermite
+// interpolant H(s) of delta through both ends, its largest |H| (at the ends or where H' = 0) for
+// the peak and the residual, and for each level it reaches but the step's end does not, the
+// time it falls below: on the monotone piece from the last point at or above the level to the
+// next critical point or the end, by bisection.
+void MetricsAccumulator::hermite_interval(double t, double d, double rate) {
+  const double t0 = t_prev_[1], d0 = d_prev_[1], r0 = r_prev_[1], h = t - t0;
+  if (!(h > 0.0)) return;
+  const double slope = (d - d0) / h;
+  const double c2 = (3.0 * slope - 2.0 * r0 - rate) / h, c3 = (r0 + rate - 2.0 * slope) / (h * h);
+  const auto H = [&](double s) { return d0 + s * (r0 + s * (c2 + s * c3)); };
+  // H'(s) = r0 + 2 c2 s + 3 c3 s^2: its roots inside the step, in order, between the two ends.
+  double pts[4] = {0.0, 0.0, 0.0, 0.0};
+  int n = 1;
+  const double qa = 3.0 * c3, qb = 2.0 * c2, qc = r0;
+  double roots[2];
+  int nr = 0;
+  if (qa == 0.0) {
+    if (qb != 0.0) roots[nr++] = -qc / qb;
+  } else if (const double disc = qb * qb - 4.0 * qa * qc; disc >= 0.0) {
+    const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));
+    roots[nr++] = q / qa;
+    if (q != 0.0) roots[nr++] = qc / q;
+  }
+  if (nr == 2 && roots[1] < roots[0]) std::swap(roots[0], roots[1]);
+  for (int i = 0; i < nr; ++i)
+    if (roots[i] > 0.0 && roots[i] < h) pts[n++] = roots[i];
+  pts[n++] = h;
+  double top = 0.0, s_top = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (const double v = std::abs(H(pts[i])); v > top) {
+      top = v;
+      s_top = pts[i];
+    }
+  if (top > peak_) {
+    peak_ = top;
+    peak_time_ = t0 + s_top;
+  }
+  if (t0 + s_top >= cfg_.t_end_s - cfg_.residual_window_s) residual_ = std::max(residual_, top);
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    const double level = levels_[k];
+    if (!(level > 0.0) || top < level || std::abs(d) >= level) continue;
+    int last = n - 2;  // the last point at or above the level (the end is below it)
+    while (std::abs(H(pts[last])) < level) --last;
+    const double sign = H(pts[last]) < 0.0 ? -1.0 : 1.0;
+    double lo = pts[last], hi = pts[last + 1];
+    for (int i = 0; i < 48; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (sign * H(mid) >= level ? lo : hi) = mid;
+    }
+    last_above_[k] = std::max(last_above_[k], t0 + lo);
+  }
+}
+
 // A(t) at a step point after the impact: its last time at or above the threshold (linear between
 // step points, where A varies slowly) and the trapezoid rule for the integral of A^2.
 void MetricsAccumulator::envelope(double t, double A) {
@@ -62,7 +116,13 @@ void MetricsAccumulator::add(double t, double d, double rate, double beta, doubl
       peak_time_ = t;
     }
     if (t >= cfg_.t_end_s - cfg_.residual_window_s) residual_ = std::max(residual_, a);
-    for (std::size_t k = 0; k < levels_.size(); ++k) {
+    if (!cfg_.one_mode) {
+      for (std::size_t k = 0; k < levels_.size(); ++k)
+        if (levels_[k] > 0.0 && a >= levels_[k]) last_above_[k] = std::max(last_above_[k], t);
+      // The step's interpolant, on steps wholly after the impact (the rate jumps there).
+      if (count_ > 0 && t_prev_[1] > cfg_.impact_time_s) hermite_interval(t, d, rate);
+    }
+    for (std::size_t k = 0; cfg_.one_mode && k < levels_.size(); ++k) {
       const double level = levels_[k];
       if (!(level > 0.0)) continue;
       if (a >= level) {
@@ -79,7 +139,7 @@ void MetricsAccumulator::add(double t, double d, double rate, double beta, doubl
   }
   // The middle of the last three samples is a crest sample of |delta|: reconstruct the crest.
   // Only triples wholly after the impact: the velocity jumps there.
-  if (count_ >= 2 && t_prev_[0] >= cfg_.impact_time_s) {
+  if (cfg_.one_mode && count_ >= 2 && t_prev_[0] >= cfg_.impact_time_s) {
     const double d0 = d_prev_[0], d1 = d_prev_[1];
     const bool crest_sample = std::abs(d1) >= std::abs(d0) && std::abs(d1) >= a && d1 * d0 > 0.0 && d1 * d >= 0.0;
     if (crest_sample) crest(t_prev_[1], d1, r_prev_[1]);

@@ -352,7 +352,7 @@ std::string comparison_markdown(const ComparisonResult& r) {
        << (ok ? num(e.metrics.max_abs_beta_rad, "%.3g") + families::get(fc.family).coordinate_unit_text() : "-") << " | "
        << (fc.energy_ok ? num(100.0 * fc.absorber_share_at_end, "%.1f") + " %" : "failed: " + fc.energy_failure) << " |\n";
   }
-  const int modes = r.scenario.model == "exact" ? r.scenario.modes : 1;
+  const int modes = link_modes(r.scenario);
   os << "| bare arm (no absorber; the same model, " << modes << (modes == 1 ? " mode" : " modes") << ", damping and impact) | - | - | "
      << (r.bare_arm.censored ? "> " : "") << num(r.bare_arm.attenuation_time_s, "%.4g") << " | 1 | "
      << num(r.bare_arm.peak_endpoint_deflection_m, "%.4g") << " | " << num(r.bare_arm.residual_deflection_m, "%.3g") << " | - | - |\n";

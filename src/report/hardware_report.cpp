@@ -40,7 +40,7 @@ std::string time_cell(double t, bool censored) { return hardware_num(t) + (censo
 json bare_arm_json(const Model& model) { return bare_arm_json(model.scenario(), model.uncontrolled(), model.impact_speed_m_s()); }
 
 json bare_arm_json(const Scenario& s, const UncontrolledReference& bare, double impact_speed_m_s) {
-  const int modes = s.model == "exact" ? s.modes : 1;
+  const int modes = link_modes(s);
   json j = bare_json(bare);
   json z = json::array();
   for (int i = 0; i < modes; ++i) z.push_back(s.arm.damping_ratio(i));

@@ -146,8 +146,8 @@ void Optimization::evaluate_beta0_sensitivity() {
 // The modal check's models do not depend on the design: with two threads or more they are built
 // on a thread of their own from the search's start, and the optimum's runs in them follow there
 // as soon as it is known, beside the other checks. Their calibrations are the run's longest chain
-// of runs that must run one after another (with 2 and 3 modes the peak's noise keeps the secant
-// from its tolerance: it runs until it stalls). The same check either way: build_models() gives
+// of runs that must run one after another (four bare-arm runs each, a three-mode run about 28
+// times a one-mode run). The same check either way: build_models() gives
 // build_model()'s on any thread count.
 void Optimization::start_modal_models() {
   if (!options_.companion_runs || options_.modal_check_extra_modes <= 0 || options_.threads < 2) return;

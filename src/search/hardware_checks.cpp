@@ -24,7 +24,7 @@ std::string fmt(double v, const char* f = "%.3g") {
 // "exact model, 2 modes, link damping 0.5 %": what a bare-arm comparison holds fixed.
 std::string scenario_context(const Model& model) {
   const Scenario& s = model.scenario();
-  const int modes = s.model == "exact" ? s.modes : 1;
+  const int modes = link_modes(s);
   std::string damping;
   bool uniform = true;
   for (int i = 1; i < modes; ++i) uniform = uniform && s.arm.damping_ratio(i) == s.arm.damping_ratio(0);
@@ -108,7 +108,7 @@ Benefit benefit_over_bare_arm(const Model& model, const Metrics& m) {
 
 std::vector<Scenario> modal_check_scenarios(const Model& model, int extra_modes) {
   const Scenario& s = model.scenario();
-  const int base = s.model == "exact" ? s.modes : 1;
+  const int base = link_modes(s);
   std::vector<Scenario> scenarios;
   for (int k = 1; k <= extra_modes && base + k <= kMaxModesAccepted; ++k) {
     Scenario sc = same_impact(model);
@@ -146,7 +146,7 @@ ModalConvergence modal_convergence(const Model& model, const AbsorberDesign& des
                                    const std::vector<detail::ModelOutcome>& built) {
   ModalConvergence c;
   const Scenario& s = model.scenario();
-  const int base = s.model == "exact" ? s.modes : 1;
+  const int base = link_modes(s);
   std::vector<int> modes{base};
   for (int k = 1; k <= extra_modes; ++k) {
     if (base + k <= kMaxModesAccepted) modes.push_back(base + k);

@@ -128,7 +128,7 @@ int draw_mode_count(double u, int lower, int upper) {
 ScenarioSample nominal_sample(const Scenario& s) {
   // The paper's equations have one mode whatever the scenario's (unused) mode count says.
   return {1.0, s.impact.position_m.value_or(s.arm.l2_m), s.impact.time_s, s.absorber.beta0_rad, s.arm.tip_mass_kg, s.arm.link_damping_ratio,
-          s.model == "exact" ? s.modes : 1, std::nullopt};
+          link_modes(s), std::nullopt};
 }
 
 namespace {

@@ -48,6 +48,11 @@ struct MetricsConfig {
   // Frequencies of the crest models: the link's omega_phi, the absorber's omega_beta.
   double omega_rad_s = 1.0;
   double omega_beta_rad_s = 1.0;
+  // The endpoint's signal between step points: with one link mode the local sinusoid at
+  // omega_rad_s (exact for a pure oscillation); with several (false) a sum of modes, which no
+  // one sinusoid fits, so the cubic Hermite interpolant of delta and its rate between step
+  // points, whose steps the fastest mode sets (error O(h^4)).
+  bool one_mode = true;
 };
 
 // The crossing of a level from the last (absolute) time the response was at or above it, -inf if
@@ -60,11 +65,13 @@ LevelCrossing level_crossing(double level_m, double last_above_s, const MetricsC
 inline double censor_window_s(double omega_phi_rad_s) { return 2.0 * (2.0 * std::numbers::pi / omega_phi_rad_s); }
 
 // Streaming accumulator, fed the integrator's own step points (irregular, ~18 a period).
-// Samples must come in increasing time. At each sample that is a local maximum of |delta| the
-// crest is reconstructed from delta and its rate with the local sinusoid model
+// Samples must come in increasing time. One link mode: at each sample that is a local maximum
+// of |delta| the crest is reconstructed from delta and its rate with the local sinusoid model
 // delta(t1 + s) = A cos(w s - psi): A = hypot(delta, rate / w), exact for a pure oscillation at w
 // wherever the sample falls, and the level crossing after it at acos(L / A) / w. A frequency
 // error e of the model costs at most sin^2(w h / 2) e in A (h the step), ~0.03 e here.
+// Several modes (MetricsConfig::one_mode false): the crests and the level crossings are those of
+// the cubic Hermite interpolant through each step's two ends (delta and its rate at both).
 class MetricsAccumulator {
  public:
   explicit MetricsAccumulator(const MetricsConfig& config);
@@ -76,6 +83,7 @@ class MetricsAccumulator {
 
  private:
   void crest(double t, double delta, double rate);
+  void hermite_interval(double t, double delta, double rate);
   MetricsConfig cfg_;
   std::vector<double> levels_;      // [threshold, reductions...]
   std::vector<double> last_above_;  // absolute times

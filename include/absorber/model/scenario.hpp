@@ -192,6 +192,9 @@ inline constexpr int kMaxModalDampingRatios = 8;
 // the paper's 0.0881 m. The Scenario struct's own member defaults are the paper as printed (eqs
 // (25)-(26), 0.05 kg at 0.3 m/s): paper_scenario(), one scenario file or --set away.
 inline constexpr double kDefaultTargetPeak_m = 0.0881;  // Fig 5's uncontrolled peak
+// The link's modes in the scenario's model: the exact model's `modes`, the paper model's one.
+inline int link_modes(const Scenario& s) { return s.model == "exact" ? s.modes : 1; }
+
 Scenario default_scenario();
 Scenario paper_scenario();
 
