@@ -42,6 +42,11 @@ SEED = {"nominal": 11, "robust": 12, "multi": 13}[PROBLEM]
 TIMING = re.compile(r"(wall|elapsed|seconds|duration|timing|time_taken|started|finished|date|cpu_s|run_time|runtime|threads|host|version|git)", re.I)
 WALL = re.compile(r"in [0-9.e+-]+ s on")  # optimum.md's wall time: "... in 3.9 s on 2 thread(s)"
 CHECKS = {"modal_extra_modes": 0, "damping_table": False}
+IMPACT_S, T_END_S = 1.0, 6.0
+# The runs' OpenMP threads sleep when idle instead of spinning: a quarter of a run's CPU was
+# libgomp's spin-wait (perf), time taken from the tests beside this one on a shared machine. The
+# files do not depend on it: a result is the same on any thread count, and waiting is not work.
+ENV = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
 
 
 def problem_file(work):
@@ -49,7 +54,12 @@ def problem_file(work):
     name = {"nominal": "paper", "robust": "robust", "multi": "wide"}[PROBLEM]
     d = json.load(open(os.path.join(SRC, "bounds", name + ".json")))
     d["scenario"]["model"] = "paper"
-    d["scenario"].setdefault("simulation", {})["t_end_s"] = 20.0
+    # A short horizon: the impact at 1 s, 5 s after it (the residual window's length). Every
+    # simulation of every phase is shorter (a run's CPU a third of a 20 s horizon's with the impact
+    # at 10 s: bench/README.md, "Test suite"); the phases, their checkpoints and the files
+    # compared are the same.
+    d["scenario"].setdefault("impact", {})["time_s"] = IMPACT_S
+    d["scenario"].setdefault("simulation", {})["t_end_s"] = T_END_S
     d.setdefault("checks", {}).update(CHECKS)
     d["pso"].update({"iterations": 3, "swarm_size": 4})
     d.setdefault("polish", {})["max_evaluations"] = 6
@@ -63,14 +73,14 @@ def problem_file(work):
         d["pso"]["restarts"] = 2
     if PROBLEM == "robust":
         d["pso"]["iterations"] = 2
-        d["uncertainty"].update({"samples": 3, "validation_samples": 4, "impact_time_s": {"lower": 10.0, "upper": 14.0}})
+        d["uncertainty"].update({"samples": 3, "validation_samples": 4, "impact_time_s": {"lower": IMPACT_S, "upper": IMPACT_S + 2.0}})
     path = os.path.join(work, PROBLEM + ".json")
     json.dump(d, open(path, "w"))
     return path
 
 
 def run(args, **kw):
-    return subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report"] + args, capture_output=True, text=True, errors="replace", **kw)
+    return subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report"] + args, capture_output=True, text=True, errors="replace", env=ENV, **kw)
 
 
 def strip(o):
@@ -141,7 +151,7 @@ def reference(work, bounds):
     ck = os.path.join(work, "ref.ck")
     start = time.time()
     p = subprocess.Popen([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(work, "ref"),
-                          "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace")
+                          "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace", env=ENV)
     writes = watch(p, ck)
     _, err = p.communicate()
     if p.returncode != 0:
@@ -183,7 +193,7 @@ def interrupt(work, bounds):
         os.makedirs(d)
         ck = os.path.join(d, "ck.json")
         p = subprocess.Popen([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(d, "a"),
-                              "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace")
+                              "--checkpoint", ck], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace", env=ENV)
         watch(p, ck, until_writes=k)
         time.sleep(delay)
         ended = p.poll() is not None  # the run finished before the moment (a faster machine than the reference's)
@@ -238,7 +248,7 @@ def disk_full(work, bounds):
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
     r = subprocess.run([OPT, "--threads", "2", "--quiet", "--no-report", "--bounds", bounds, "--out", os.path.join(work, "a"),
-                        "--checkpoint", ck], capture_output=True, text=True, errors="replace", preexec_fn=limited)
+                        "--checkpoint", ck], capture_output=True, text=True, errors="replace", env=ENV, preexec_fn=limited)
     if r.returncode in (0, 2) or r.returncode < 0:
         failures.append("a checkpoint past the size limit gave exit %d (want a run failure): %s" % (r.returncode, r.stderr[-300:]))
     if "checkpoint could not be written" not in r.stderr or "File too large" not in r.stderr:
@@ -363,7 +373,7 @@ def mpi_rank_pids(out_dir, rank):
 
 def rank_kill(work, bounds):
     reference(work, bounds)
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    env = dict(ENV, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     out, ck = os.path.join(work, "a"), os.path.join(work, "ck.json")
     p = subprocess.Popen(["mpirun", "-np", "2", "--oversubscribe", OPT, "--threads", "1", "--quiet", "--no-report", "--bounds", bounds,
                           "--out", out, "--checkpoint", ck], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
