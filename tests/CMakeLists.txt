@@ -64,6 +64,7 @@ endif()
 # seeded moments each across a restarted, a robust and a multi-objective run (21 a signal), chosen
 # by progress over the run's stretches between checkpoints, each resume against the uninterrupted
 # run's files; a file size limit during a checkpoint's write; checkpoints with bytes changed or cut.
+# The problems are small copies of bounds/ files on a 6 s horizon (fault_injection.py, problem_file).
 foreach(mode interrupt disk-full corrupt)
   foreach(problem nominal robust multi)
     if(mode STREQUAL "interrupt" OR problem STREQUAL "nominal")
@@ -135,10 +136,11 @@ set_tests_properties(Docs.RelativeLinksResolve PROPERTIES PASS_REGULAR_EXPRESSIO
 # timings of its own (build/Testing/Temporary/CTestCostData.txt), and in declaration order these
 # would start last, one core waiting for them at the end. Seconds measured in one suite run on a
 # 2-core machine shared with other builds (load ~6; only their order matters; Bench.Smoke, 37 s, is
-# bench/CMakeLists.txt's).
+# bench/CMakeLists.txt's). The three Faults.interrupt tests' are those seconds times the ratio of
+# their ctest times after and before their runs' 6 s horizon (bench/README.md, "Test suite").
 foreach(entry Mpi.CompareSameStudyAsThreads:117 Browser.ReportPages:107 Mpi.SameOptimumAsThreads:55
-              Install.ConsumerProjectBuildsAndRuns:52 Faults.interrupt.robust:48 Faults.interrupt.nominal:45
-              Faults.interrupt.multi:34 Peer.ScipyAgreesOnTheSec8Design:33 Python.Module:25)
+              Install.ConsumerProjectBuildsAndRuns:52 Peer.ScipyAgreesOnTheSec8Design:33 Python.Module:25
+              Faults.interrupt.nominal:24 Faults.interrupt.robust:21 Faults.interrupt.multi:11)
   string(REPLACE ":" ";" pair "${entry}")
   list(GET pair 0 name)
   list(GET pair 1 seconds)
