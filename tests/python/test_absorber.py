@@ -29,8 +29,8 @@ SMALL_BOUNDS = {
 }
 
 # The same search without the optimum's re-runs at more modes and other link dampings, for the
-# tests whose checks do not read them (the callback's stop, the multi-objective archive): about a
-# second less each.
+# tests whose checks do not read them (the callback's stop, the multi-objective archive, the GIL's
+# release): about a second less each.
 NO_CHECKS = {"modal_extra_modes": 0, "damping_table": False}
 
 SCENARIO = {"model": "exact", "simulation": {"t_end_s": 30.0}, "impact": {"speed_m_s": 200.0}}
@@ -89,7 +89,9 @@ def test_optimize_equals_absorber_opt_to_the_last_digit():
         cli = json.load(open(os.path.join(d, "o", "optimum.json")))
         rows = open(os.path.join(d, "o", "evaluations.csv")).read().strip().split("\n")[1:]
     py = absorber.optimize(SMALL_BOUNDS, threads=2)
-    for k in ("optimum", "polish", "paper_optimum", "scenario_design", "active_bounds", "local_robustness", "evaluations"):
+    # The hardware checks' rows too (SMALL_BOUNDS runs them): every companion run the dict carries.
+    for k in ("optimum", "polish", "paper_optimum", "scenario_design", "active_bounds", "local_robustness", "evaluations",
+              "modal_convergence", "damping_sensitivity", "scans", "beta0_sensitivity", "in_other_model"):
         assert py[k] == cli[k], k
     assert len(py["history"]) == 4  # the initial swarm and 3 iterations
     assert py["history"][-1]["best_objective_s"] == cli["pso"]["best_objective_s"]
@@ -129,7 +131,7 @@ def test_the_gil_is_released_during_simulation_and_search():
         absorber.simulate(absorber.Model(dict(SCENARIO, modes=2, simulation={"t_end_s": 100.0})))
         during_sim = count[0] - before
         before = count[0]
-        absorber.optimize(SMALL_BOUNDS, threads=1)
+        absorber.optimize(dict(SMALL_BOUNDS, checks=NO_CHECKS), threads=1)  # ~1 s of C++ without the checks' re-runs
         during_opt = count[0] - before
     finally:
         done.set()
