@@ -50,7 +50,7 @@ ENV = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
 
 
 def problem_file(work):
-    """A small copy of one of the repository's bounds files (seconds a run)."""
+    """A small copy of one of the repository's bounds files (a fraction of a second a run)."""
     name = {"nominal": "paper", "robust": "robust", "multi": "wide"}[PROBLEM]
     d = json.load(open(os.path.join(SRC, "bounds", name + ".json")))
     d["scenario"]["model"] = "paper"
