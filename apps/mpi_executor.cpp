@@ -66,21 +66,14 @@ DesignEvaluation unpack(const char*& p, const AbsorberDesign& design) {
   return e;
 }
 
-// A request travels as model, its design vector, the cutoff, the mode: 3 + width doubles, with
-// the batch's width (the family's variable count) broadcast beside the batch's size.
-std::size_t values_per_request(std::size_t width) { return 3 + width; }
-
-std::size_t batch_width(const std::vector<RunRequest>& requests) {
-  const std::size_t width = requests.empty() ? 0 : requests.front().x.size();
-  for (const RunRequest& r : requests)
-    if (r.x.size() != width) throw std::logic_error("mpi executor: a batch of designs of different lengths");
-  return width;
-}
-
+// A request travels as its model, its design vector's length and values, the cutoff, the mode:
+// 4 + length doubles (a batch of absorber-compare's searches in lockstep mixes families), the
+// batch's size and its values' count broadcast before them.
 std::vector<double> encode(const std::vector<RunRequest>& requests) {
   std::vector<double> flat;
   for (const RunRequest& r : requests) {
     flat.push_back(r.model);
+    flat.push_back(static_cast<double>(r.x.size()));
     flat.insert(flat.end(), r.x.begin(), r.x.end());
     flat.push_back(r.cutoff);
     flat.push_back(static_cast<double>(r.mode));
@@ -88,13 +81,13 @@ std::vector<double> encode(const std::vector<RunRequest>& requests) {
   return flat;
 }
 
-std::vector<RunRequest> decode(const std::vector<double>& flat, std::size_t width) {
-  const std::size_t stride = values_per_request(width);
-  std::vector<RunRequest> requests(flat.size() / stride);
-  for (std::size_t i = 0; i < requests.size(); ++i) {
-    const double* v = flat.data() + i * stride;
-    requests[i] = {static_cast<std::uint32_t>(v[0]), std::vector<double>(v + 1, v + 1 + width), v[1 + width],
-                   static_cast<RunMode>(static_cast<int>(v[2 + width]))};
+std::vector<RunRequest> decode(const std::vector<double>& flat, std::size_t count) {
+  std::vector<RunRequest> requests(count);
+  const double* v = flat.data();
+  for (RunRequest& r : requests) {
+    const auto width = static_cast<std::size_t>(v[1]);
+    r = {static_cast<std::uint32_t>(v[0]), std::vector<double>(v + 2, v + 2 + width), v[2 + width], static_cast<RunMode>(static_cast<int>(v[3 + width]))};
+    v += 4 + width;
   }
   return requests;
 }
@@ -179,9 +172,9 @@ namespace {
 // Rank 0's side of one batch: broadcast, handed out in chunks, rank 0 running chunks too; each
 // result placed by its index (its design rebuilt by `local`), runs counted per rank.
 std::vector<DesignEvaluation> run_batch(LocalRuns& local, const std::vector<RunRequest>& requests, int size, std::vector<long>& runs_per_rank) {
-  std::uint64_t header[2] = {requests.size(), batch_width(requests)};  // the batch's size and width
-  MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   std::vector<double> flat = encode(requests);
+  std::uint64_t header[2] = {requests.size(), flat.size()};  // the batch's size and values
+  MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
   std::vector<DesignEvaluation> out(requests.size());
   const auto place = [&](const char* p, std::size_t begin, std::size_t end, int rank) {
@@ -245,7 +238,7 @@ void release_workers() {
 // A worker's loop over contexts and batches until rank 0 ends the work.
 void serve_batches(std::shared_ptr<LocalRuns> local, const ContextFactory& factory, int rank) {
   for (;;) {
-    std::uint64_t header[2] = {0, 0};  // the batch's size and its designs' width (or a new context)
+    std::uint64_t header[2] = {0, 0};  // the batch's size and its values' count (or a new context)
     MPI_Bcast(header, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     if (header[0] == kEndOfWork) return;
     if (header[0] == kNewContext) {
@@ -261,10 +254,9 @@ void serve_batches(std::shared_ptr<LocalRuns> local, const ContextFactory& facto
       continue;
     }
     if (!local) abort_job(rank, "a batch before its context");
-    const std::size_t width = static_cast<std::size_t>(header[1]);
-    std::vector<double> flat(static_cast<std::size_t>(header[0]) * values_per_request(width));
+    std::vector<double> flat(static_cast<std::size_t>(header[1]));
     MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    const std::vector<RunRequest> requests = decode(flat, width);
+    const std::vector<RunRequest> requests = decode(flat, static_cast<std::size_t>(header[0]));
     std::vector<char> sending;  // the result in flight (its buffer lives until the send completes)
     MPI_Request pending = MPI_REQUEST_NULL;
     for (;;) {

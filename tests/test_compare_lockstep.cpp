@@ -47,14 +47,14 @@ TEST(CompareLockstep, EveryBatchGetsWhatItGetsAlone) {
   const std::vector<Search> searches{{0, {5, 1, 3}}, {0, {1, 1}}, {1, {7, 2, 1}}, {0, {}}, {1, {1}}};
   std::vector<Model> models;
   for (const OptimizeProblem& f : p.families) models.push_back(build_model(f.scenario));
-  detail::LockstepBatches batches(2);
+  detail::LockstepBatches batches(std::make_shared<detail::LockstepRuns>(searches.size(), 2));
   std::vector<std::vector<std::vector<DesignEvaluation>>> got(searches.size());
   std::vector<std::thread> threads;
   for (std::size_t s = 0; s < searches.size(); ++s)
     threads.emplace_back([&, s] {
       OptimizeOptions o = p.families[searches[s].family].options;
       o.threads = 1;
-      const auto executor = batches.executor(models[searches[s].family], o);
+      const auto executor = batches.executor(s, models[searches[s].family], o);
       for (std::size_t b = 0; b < searches[s].sizes.size(); ++b)
         got[s].push_back(executor->run(batch(o, searches[s].sizes[b], static_cast<int>(s * 10 + b), b == 1 ? RunMode::Exact : RunMode::Search)));
       batches.leave();

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <new>
@@ -19,7 +20,7 @@ namespace absorber::detail {
 
 namespace {
 
-constexpr long kWidest = 8;  // ensemble_width_for()'s widest register
+constexpr long kWidest = ensemble_width_for(std::numeric_limits<long>::max());  // the widest register
 
 using ShapeKey = std::tuple<std::uintptr_t, int, bool>;
 ShapeKey key_of(const RunShape& s) {

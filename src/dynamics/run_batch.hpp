@@ -52,7 +52,7 @@ struct BatchItems {
 // The register width for a thread's share of a batch: a step of W = 8 costs about 1.5 of W = 4
 // and 2.5 of W = 1 (bench/README.md), so a few runs go on narrower lanes (the lanes give the
 // same numbers at any width).
-inline int ensemble_width_for(long runs_per_thread) { return runs_per_thread <= 1 ? 1 : runs_per_thread <= 4 ? 4 : 8; }
+constexpr int ensemble_width_for(long runs_per_thread) { return runs_per_thread <= 1 ? 1 : runs_per_thread <= 4 ? 4 : 8; }
 
 // The registers of a batch's kinds (a state size and family each, `runs[g]` runs of kind g) on
 // `threads` threads: plan[g] = {registers, width}. With enough kinds to give every thread a full

@@ -2,21 +2,83 @@
 #include "search/compare_lockstep.hpp"
 
 #include <algorithm>
-#include <array>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include "dynamics/run_batch.hpp"
 #include "search/ensemble_batch.hpp"
 
 namespace absorber::detail {
 
+LockstepRuns::LockstepRuns(std::size_t searches, int threads) : searches_(searches), threads_(std::max(1, threads)) {}
+
+void LockstepRuns::add(std::size_t k, std::unique_ptr<Search> s, const Model& model) {
+  if (k >= searches_.size() || searches_[k]) throw std::logic_error("lockstep: search " + std::to_string(k) + " added twice or out of range");
+  s->options.executor.reset();  // the search's runs are this context's, not the other way round
+  if (s->options.uncertainty.active()) throw std::logic_error("lockstep: a search with scenario models");
+  s->models = search_models(model, s->options);
+  for (std::size_t mode = 0; mode < kRunModes; ++mode) s->evaluation[mode] = evaluation_options(s->options, static_cast<RunMode>(mode));
+  searches_[k] = std::move(s);
+}
+
+void LockstepRuns::add(std::size_t k, const Model& model, const OptimizeOptions& options) {
+  auto s = std::make_unique<Search>();
+  s->options = options;
+  add(k, std::move(s), model);
+}
+
+void LockstepRuns::add(std::size_t k, Model&& model, const OptimizeOptions& options) {
+  auto s = std::make_unique<Search>();
+  s->options = options;
+  const Model& m = s->owned.emplace(std::move(model));
+  add(k, std::move(s), m);
+}
+
+const LockstepRuns::Search& LockstepRuns::search(std::size_t k) const {
+  if (k >= searches_.size() || !searches_[k]) throw std::out_of_range("lockstep: a request of search " + std::to_string(k) + ", which is not one");
+  return *searches_[k];
+}
+
+void LockstepRuns::check(std::size_t k, const std::vector<RunRequest>& requests) const {
+  const Search& s = search(k);
+  std::vector<std::size_t> all(requests.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  checked_designs(requests, all, s.models, s.options.bounds);
+}
+
+AbsorberDesign LockstepRuns::design(const RunRequest& r) const {
+  const Search& s = search(r.model);
+  return s.options.bounds.to_design(r.x, s.models.nominal->scenario().absorber.design);
+}
+
+// One batch of runs whatever the requests' searches (evaluate_requests(), each design with its
+// search's evaluation options for its run mode): runs of one state size share registers whatever
+// their family, limit or run mode, so a round of small batches (polish steps) fills wide
+// registers instead of a narrow register per search and mode one after another.
+void LockstepRuns::run(const std::vector<RunRequest>& requests, std::vector<DesignEvaluation>& out) {
+  std::vector<AbsorberDesign> designs;
+  designs.reserve(requests.size());
+  for (const RunRequest& r : requests) {
+    if (static_cast<std::size_t>(r.mode) >= kRunModes) throw std::out_of_range("RunRequest::mode " + std::to_string(static_cast<int>(r.mode)));
+    designs.push_back(design(r));
+  }
+  std::vector<EnsembleRequest> req;
+  req.reserve(requests.size());
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const Search& s = search(requests[i].model);
+    req.push_back({s.models.nominal, &designs[i], requests[i].cutoff, &s.evaluation[static_cast<std::size_t>(requests[i].mode)]});
+  }
+  // One thread per workspace, made once: a workspace holds no model data, and one batch runs at
+  // a time (a round, or a rank's chunk of one).
+  if (workspaces_.empty() && !req.empty())
+    for (int t = 0; t < threads_; ++t) workspaces_.emplace_back(*req.front().model);
+  evaluate_requests(req, EvaluationOptions{}, workspaces_, out);  // every request has its own options
+}
+
 struct LockstepBatches::Pending {
-  const SearchModels* models = nullptr;
-  const OptimizeOptions* options = nullptr;
+  std::size_t search = 0;
   const std::vector<RunRequest>* requests = nullptr;
-  std::vector<AbsorberDesign> designs;  // of the requests
   std::vector<DesignEvaluation> out;
   std::exception_ptr error;
   bool done = false;
@@ -26,15 +88,10 @@ namespace {
 
 class LockstepExecutor : public RunExecutor {
  public:
-  LockstepExecutor(LockstepBatches& batches, const Model& model, const OptimizeOptions& options)
-      : batches_(batches), options_(options) {
-    options_.executor.reset();
-    models_ = search_models(model, options_);
-  }
+  LockstepExecutor(LockstepBatches& batches, std::size_t search) : batches_(batches), search_(search) {}
   std::vector<DesignEvaluation> run(const std::vector<RunRequest>& requests) override {
     LockstepBatches::Pending p;
-    p.models = &models_;
-    p.options = &options_;
+    p.search = search_;
     p.requests = &requests;
     batches_.submit(p);
     if (p.error) std::rethrow_exception(p.error);
@@ -43,22 +100,17 @@ class LockstepExecutor : public RunExecutor {
 
  private:
   LockstepBatches& batches_;
-  OptimizeOptions options_;
-  SearchModels models_;
+  std::size_t search_;
 };
-
-// A batch's designs, checked as LocalRunner checks them (a wrong request is the caller's bug).
-void prepare(LockstepBatches::Pending& p) {
-  std::vector<std::size_t> all(p.requests->size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  p.designs = checked_designs(*p.requests, all, *p.models, p.options->bounds);
-  p.out.assign(p.requests->size(), DesignEvaluation{});
-}
 
 }  // namespace
 
-std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const OptimizeOptions& options) {
-  auto e = std::make_shared<LockstepExecutor>(*this, model, options);
+LockstepBatches::LockstepBatches(std::shared_ptr<LockstepRuns> runs, std::shared_ptr<RunExecutor> through, std::function<void()> wake)
+    : runs_(std::move(runs)), through_(std::move(through)), wake_(std::move(wake)) {}
+
+std::shared_ptr<RunExecutor> LockstepBatches::executor(std::size_t k, const Model& model, const OptimizeOptions& options) {
+  runs_->add(k, model, options);
+  auto e = std::make_shared<LockstepExecutor>(*this, k);
   const std::lock_guard<std::mutex> lock(m_);
   ++live_;
   return e;
@@ -67,24 +119,42 @@ std::shared_ptr<RunExecutor> LockstepBatches::executor(const Model& model, const
 void LockstepBatches::submit(Pending& batch) {
   std::unique_lock<std::mutex> lock(m_);
   waiting_.push_back(&batch);
-  if (waiting_.size() == live_) run_round(lock);  // the last to send runs the round
-  else ran_.wait(lock, [&] { return batch.done; });
+  if (waiting_.size() == live_) complete(lock);
+  ran_.wait(lock, [&] { return batch.done; });
 }
 
 void LockstepBatches::leave() {
   std::unique_lock<std::mutex> lock(m_);
   --live_;
-  if (!waiting_.empty() && waiting_.size() == live_) run_round(lock);
+  if (!waiting_.empty() && waiting_.size() == live_) complete(lock);
 }
 
-// Every other search waits in submit() meanwhile: nothing is sent or left while the round runs.
+// Locally the last to send runs the round; through a context its driver does (wake_).
+void LockstepBatches::complete(std::unique_lock<std::mutex>& lock) {
+  if (!through_) return run_round(lock);
+  ready_ = true;
+  lock.unlock();
+  if (wake_) wake_();
+  lock.lock();
+}
+
+bool LockstepBatches::run_ready_round() {
+  std::unique_lock<std::mutex> lock(m_);
+  if (!ready_) return false;
+  ready_ = false;
+  run_round(lock);
+  return true;
+}
+
+// Every search whose batch is in the round waits in submit() meanwhile; a search that starts
+// meanwhile sends its first batch to the next round.
 void LockstepBatches::run_round(std::unique_lock<std::mutex>& lock) {
   std::vector<Pending*> round;
   round.swap(waiting_);
   lock.unlock();
   try {
     evaluate(round);
-  } catch (...) {  // (a lost allocation outside a part): every search of the round gets it, none waits on
+  } catch (...) {  // (a lost allocation outside a part, the executor's failure): every search of the round gets it, none waits on
     for (Pending* p : round)
       if (!p->error) p->error = std::current_exception();
   }
@@ -93,64 +163,36 @@ void LockstepBatches::run_round(std::unique_lock<std::mutex>& lock) {
   ran_.notify_all();
 }
 
-// The round's runs as one batch of runs (dynamics/run_batch.hpp), every search's with its own
-// evaluation options: the runs of one state size share registers whatever their family, limit or
-// run mode, so a round of small batches (polish steps) fills wide registers instead of a narrow
-// register per family and mode one after another. What evaluate_requests() does for one set of
-// options, item by item.
+// The round's batches as one batch of LockstepRuns (a request naming its search), the results
+// handed back in the same order.
 void LockstepBatches::evaluate(const std::vector<Pending*>& round) {
-  struct Item {
-    Pending* p;
-    std::size_t i;  // into p's requests
-    const Model* model;
-    const EvaluationOptions* options;
-  };
-  std::vector<Item> items;
-  std::vector<std::array<EvaluationOptions, kRunModes>> options(round.size());
-  for (std::size_t k = 0; k < round.size(); ++k) {
-    Pending* p = round[k];
+  std::vector<RunRequest> all;
+  std::vector<Pending*> sent;
+  for (Pending* p : round) {
     try {
-      prepare(*p);
-      for (std::size_t mode = 0; mode < kRunModes; ++mode) options[k][mode] = evaluation_options(*p->options, static_cast<RunMode>(mode));
-      for (std::size_t i = 0; i < p->requests->size(); ++i) {
-        const RunRequest& r = (*p->requests)[i];
-        items.push_back({p, i, &p->models->at(r.model), &options[k][static_cast<std::size_t>(r.mode)]});
-      }
+      runs_->check(p->search, *p->requests);
     } catch (...) {
       p->error = std::current_exception();
+      continue;
     }
+    for (const RunRequest& r : *p->requests) {
+      all.push_back(r);
+      all.back().model = static_cast<std::uint32_t>(p->search);
+    }
+    sent.push_back(p);
   }
-  if (items.empty()) return;
-  // One thread per workspace, made once: a workspace holds no model data, and one round runs
-  // at a time (every search still running is in it or has not sent its batch).
-  if (workspaces_.empty())
-    for (int t = 0; t < std::max(1, threads_); ++t) workspaces_.emplace_back(*items.front().model);
-  const auto design = [&items](long k) -> const AbsorberDesign& { return items[static_cast<std::size_t>(k)].p->designs[items[static_cast<std::size_t>(k)].i]; };
-  const auto cutoff = [&items](long k) { return (*items[static_cast<std::size_t>(k)].p->requests)[items[static_cast<std::size_t>(k)].i].cutoff; };
-  const auto slot = [&items](long k) -> DesignEvaluation& { return items[static_cast<std::size_t>(k)].p->out[items[static_cast<std::size_t>(k)].i]; };
-  BatchItems batch;
-  batch.count = static_cast<long>(items.size());
-  batch.shape = [&](long k) {
-    const Item& it = items[static_cast<std::size_t>(k)];
-    return shape_of(*it.model, design(k), evaluation_simulate_options(*it.model, cutoff(k), *it.options));
-  };
-  batch.spec = [&](long k) -> std::optional<RunSpec> {
-    const Item& it = items[static_cast<std::size_t>(k)];
-    if (auto rejected = rejected_evaluation(*it.model, design(k), *it.options)) {
-      slot(k) = std::move(*rejected);
-      return std::nullopt;
-    }
-    return RunSpec{it.model, design(k), evaluation_simulate_options(*it.model, cutoff(k), *it.options)};
-  };
-  batch.done = [&](long k, SimulationResult&& res) {
-    const Item& it = items[static_cast<std::size_t>(k)];
-    slot(k) = evaluation_from_result(*it.model, design(k), res, *it.options);
-  };
-  batch.failed = [&](long k, std::exception_ptr e) {
-    const Item& it = items[static_cast<std::size_t>(k)];
-    slot(k) = failed_evaluation(*it.model, design(k), evaluation_failure(e), it.options->objective);
-  };
-  run_batch(batch, static_cast<int>(workspaces_.size()), &workspaces_);
+  std::vector<DesignEvaluation> out;
+  if (!all.empty()) {
+    if (through_) out = through_->run(all);
+    else runs_->run(all, out);
+  }
+  if (out.size() != all.size()) throw std::logic_error("lockstep: a round's runs came back " + std::to_string(out.size()) + " of " + std::to_string(all.size()));
+  auto at = out.begin();
+  for (Pending* p : sent) {
+    const auto n = static_cast<std::ptrdiff_t>(p->requests->size());
+    p->out.assign(std::make_move_iterator(at), std::make_move_iterator(at + n));
+    at += n;
+  }
 }
 
 }  // namespace absorber::detail

@@ -12,6 +12,8 @@
 #include "absorber/analysis/calibration.hpp"
 #include "absorber/dynamics/simulate.hpp"
 #include "dynamics/run_batch.hpp"
+#include "search/compare_lockstep.hpp"
+#include "search/compare_searches.hpp"
 
 namespace absorber::detail {
 
@@ -54,9 +56,46 @@ OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const Compariso
 }
 
 // JSON keeps a double's every digit (nlohmann writes the shortest form that reads back exactly).
-std::string search_context(std::size_t family, double mass_kg, std::optional<double> limit, const Scenario& scenario) {
+namespace {
+nlohmann::json search_json(std::size_t family, double mass_kg, std::optional<double> limit, const Scenario& scenario) {
   nlohmann::json j{{"kind", "search"}, {"family", family}, {"mass_kg", mass_kg}, {"scenario", to_json(scenario)}};
   j["limit"] = limit ? nlohmann::json(*limit) : nlohmann::json();
+  return j;
+}
+// The search a description names: its options (the study's, pinned) and its scenario's model.
+OptimizeOptions search_options(const ComparisonProblem& problem, const ComparisonOptions& options, const nlohmann::json& j) {
+  const auto f = j.at("family").get<std::size_t>();
+  const std::optional<double> limit = j.at("limit").is_null() ? std::nullopt : std::optional<double>(j.at("limit").get<double>());
+  return pinned(problem.families.at(f), j.at("mass_kg").get<double>(), options, limit);
+}
+
+// Every search's model built on the threads, as the study's jobs build theirs; a scenario that
+// cannot be built leaves its search out (the driver's job failed the same way and sends none).
+std::shared_ptr<LocalRuns> lockstep_runs(const ComparisonProblem& problem, const ComparisonOptions& options, const nlohmann::json& searches) {
+  const long n = static_cast<long>(searches.size());
+  std::vector<std::optional<Model>> models(searches.size());
+#pragma omp parallel for num_threads(std::max(1, options.threads)) schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    const nlohmann::json& s = searches[static_cast<std::size_t>(i)];
+    try {
+      if (!s.is_null()) models[static_cast<std::size_t>(i)].emplace(build_model(parse_scenario(s.at("scenario"))));
+    } catch (const std::exception&) {
+    }
+  }
+  auto runs = std::make_shared<LockstepRuns>(searches.size(), options.threads);
+  for (std::size_t k = 0; k < models.size(); ++k)
+    if (models[k]) runs->add(k, std::move(*models[k]), search_options(problem, options, searches[k]));
+  return runs;
+}
+}  // namespace
+
+std::string search_context(std::size_t family, double mass_kg, std::optional<double> limit, const Scenario& scenario) {
+  return search_json(family, mass_kg, limit, scenario).dump();
+}
+
+std::string lockstep_context(const std::vector<SearchJob>& jobs) {
+  nlohmann::json j{{"kind", "lockstep"}, {"searches", nlohmann::json::array()}};
+  for (const SearchJob& job : jobs) j["searches"].push_back(job.search ? search_json(job.family, job.mass_kg, job.limit, job.scenario) : nlohmann::json());
   return j.dump();
 }
 
@@ -123,12 +162,8 @@ namespace absorber {
 std::shared_ptr<LocalRuns> comparison_runs(const ComparisonProblem& problem, const ComparisonOptions& options, const std::string& context) {
   using namespace detail;
   const nlohmann::json j = nlohmann::json::parse(context);
-  if (j.at("kind") == "search") {
-    const auto f = j.at("family").get<std::size_t>();
-    const std::optional<double> limit = j.at("limit").is_null() ? std::nullopt : std::optional<double>(j.at("limit").get<double>());
-    const OptimizeOptions opt = pinned(problem.families.at(f), j.at("mass_kg").get<double>(), options, limit);
-    return search_runs(build_model(parse_scenario(j.at("scenario"))), opt);
-  }
+  if (j.at("kind") == "search") return search_runs(build_model(parse_scenario(j.at("scenario"))), search_options(problem, options, j));
+  if (j.at("kind") == "lockstep") return lockstep_runs(problem, options, j.at("searches"));
   std::vector<std::optional<Scenario>> scenarios;
   for (const auto& s : j.at("cases")) scenarios.push_back(s.is_null() ? std::nullopt : std::optional<Scenario>(parse_scenario(s)));
   std::vector<std::optional<AbsorberDesign>> designs;

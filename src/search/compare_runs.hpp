@@ -23,6 +23,12 @@ OptimizeOptions pinned(const OptimizeProblem& p, double mass_kg, const Compariso
 // The description of family f's search on `scenario` (the one its model was built from).
 std::string search_context(std::size_t family, double mass_kg, std::optional<double> limit, const Scenario& scenario);
 
+// The description of every job's search as one context in lockstep (LockstepRuns,
+// compare_lockstep.hpp: search k is job k's; a job with no search has none). A worker builds
+// every search's model from it, on the study's threads.
+struct SearchJob;
+std::string lockstep_context(const std::vector<SearchJob>& jobs);
+
 // A sweep's runs: request i names the scenario (model) and, in x[0], the family whose built
 // design runs on it, one full run (SimulateOptions{}) on a fresh workspace. A run that throws
 // comes back Rejected with the exception's words as its reason; a failed run Failed.

@@ -1,5 +1,5 @@
-// absorber-compare's searches side by side on threads, or one after another through the study's
-// run-wide executor (compare_searches.hpp).
+// absorber-compare's searches in lockstep (on threads or through the study's run-wide executor),
+// side by side on threads, or one after another (compare_searches.hpp).
 #include "search/compare_searches.hpp"
 
 #include <algorithm>
@@ -59,30 +59,31 @@ class SharingExecutor : public RunExecutor {
 };
 
 // How a job's search runs beside the others: nothing given, alone with the study's threads (or
-// through its run-wide executor).
+// through its run-wide executor, a context of its own).
 struct Beside {
   const std::atomic<int>* running = nullptr;  // side by side: the searches still running
-  LockstepBatches* lockstep = nullptr;        // in lockstep
+  LockstepBatches* lockstep = nullptr;        // in lockstep (on threads or through the executor)
 };
 
-// A job: its model (built here when the study has none), then its search, whatever throws kept.
-void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, SearchJob& job, const Beside& beside) {
+// Job k: its model (built here when the study has none), then its search, whatever throws kept.
+void run_job(const ComparisonProblem& problem, const ComparisonOptions& o, std::vector<SearchJob>& jobs, std::size_t k, const Beside& beside) {
+  SearchJob& job = jobs[k];
   bool in_lockstep = false;  // from its executor on, the lockstep rounds wait for this search
   try {
     if (!job.model) job.built.emplace(build_model(job.scenario));
     if (!job.search) return;
     const Model& model = job.used_model();
     OptimizeOptions opt = pinned(problem.families[job.family], job.mass_kg, o, job.limit);
-    if (o.executor) {
-      opt.executor = o.executor->open(search_runs(model, opt), search_context(job.family, job.mass_kg, job.limit, job.scenario));
-    } else if (beside.lockstep || beside.running) {
+    if (beside.lockstep || beside.running) {
       // The search's own runs (the reference designs) on its thread, its batches where they go.
       // A robust search side by side keeps one thread (its evaluator runs some designs itself).
       opt.threads = 1;
       if (beside.lockstep) {
-        opt.executor = beside.lockstep->executor(model, opt);
+        opt.executor = beside.lockstep->executor(k, model, opt);
         in_lockstep = true;
       } else if (!opt.uncertainty.active()) opt.executor = std::make_shared<SharingExecutor>(model, opt, *beside.running, o.threads);
+    } else if (o.executor) {
+      opt.executor = o.executor->open(search_runs(model, opt), search_context(job.family, job.mass_kg, job.limit, job.scenario));
     }
     job.summary = optimize(model, opt);
     job.summary->options.executor.reset();  // it refers to this run's executors, which end here
@@ -105,25 +106,33 @@ bool lockstep_fits(const ComparisonProblem& problem, const std::vector<SearchJob
 
 void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, std::vector<SearchJob>& jobs,
                   const std::function<void(std::size_t)>& done) {
-  const bool lockstep = !o.executor && lockstep_fits(problem, jobs);
+  const bool lockstep = lockstep_fits(problem, jobs);
   const int threads = std::min<int>(o.threads, static_cast<int>(jobs.size()));
-  if (o.executor || (!lockstep && threads <= 1)) {  // one context at a time (the executor's rule), or one thread
+  if (!lockstep && (o.executor || threads <= 1)) {  // one context at a time (the executor's rule), or one thread
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-      run_job(problem, o, jobs[k], Beside{});
+      run_job(problem, o, jobs, k, Beside{});
       done(k);
     }
     return;
   }
   std::mutex m;
-  std::condition_variable ended;
+  std::condition_variable ended;  // a job ended, or (through the executor) a round is ready
   std::deque<std::size_t> finished;
   const auto finish = [&](std::size_t k) {
     const std::lock_guard<std::mutex> lock(m);
     finished.push_back(k);
     ended.notify_one();
   };
+  // Lockstep through the run-wide executor: one context, every search's runs (compare_lockstep.hpp),
+  // a round one run() on this thread (the executor's calls come from one thread).
+  const auto runs = std::make_shared<LockstepRuns>(jobs.size(), o.threads);
+  std::shared_ptr<RunExecutor> through;
+  if (lockstep && o.executor) through = o.executor->open(runs, lockstep_context(jobs));
+  LockstepBatches batches(runs, through, [&] {
+    const std::lock_guard<std::mutex> lock(m);
+    ended.notify_one();
+  });
   std::vector<std::thread> pool;
-  LockstepBatches batches(o.threads);
   std::size_t next = 0;
   std::atomic<int> running{0};
   // Lockstep: a thread per search, idle but while its own runs go, at most
@@ -144,20 +153,26 @@ void run_searches(const ComparisonProblem& problem, const ComparisonOptions& o, 
           k = next++;
           if (!lockstep) ++running;
         }
-        run_job(problem, o, jobs[k], lockstep ? Beside{nullptr, &batches} : Beside{&running, nullptr});
+        run_job(problem, o, jobs, k, lockstep ? Beside{nullptr, &batches} : Beside{&running, nullptr});
         if (!lockstep) --running;
         finish(k);
       }
     });
   std::exception_ptr failed;  // of done(): the threads are joined first
-  for (std::size_t reported = 0; reported < jobs.size(); ++reported) {
+  for (std::size_t reported = 0; reported < jobs.size();) {
     std::size_t k;
     {
       std::unique_lock<std::mutex> lock(m);
-      ended.wait(lock, [&] { return !finished.empty(); });
+      ended.wait(lock, [&] { return !finished.empty() || batches.round_ready(); });
+      if (finished.empty()) {
+        lock.unlock();
+        batches.run_ready_round();
+        continue;
+      }
       k = finished.front();
       finished.pop_front();
     }
+    ++reported;
     try {
       if (!failed) done(k);
     } catch (...) {

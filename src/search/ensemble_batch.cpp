@@ -9,6 +9,9 @@ namespace absorber::detail {
 
 namespace {
 
+// A request's evaluation options: its own, else the batch's.
+const EvaluationOptions& options_of(const EnsembleRequest& r, const EvaluationOptions& batch) { return r.options ? *r.options : batch; }
+
 // evaluate_design()'s parts as a batch's items: a rejected design is never run; errors go to failed.
 BatchItems evaluation_items(const std::vector<EnsembleRequest>& req, const std::vector<long>& at, const EvaluationOptions& options,
                             std::vector<DesignEvaluation>& out, const std::function<void(long, std::exception_ptr)>& failed) {
@@ -18,19 +21,20 @@ BatchItems evaluation_items(const std::vector<EnsembleRequest>& req, const std::
   items.count = static_cast<long>(at.size());
   items.shape = [&options, request](long k) {
     const EnsembleRequest& r = request(k);
-    return shape_of(*r.model, *r.design, evaluation_simulate_options(*r.model, r.cutoff, options));
+    return shape_of(*r.model, *r.design, evaluation_simulate_options(*r.model, r.cutoff, options_of(r, options)));
   };
   items.spec = [&options, request, slot](long k) -> std::optional<RunSpec> {
     const EnsembleRequest& r = request(k);
-    if (auto rejected = rejected_evaluation(*r.model, *r.design, options)) {
+    const EvaluationOptions& o = options_of(r, options);
+    if (auto rejected = rejected_evaluation(*r.model, *r.design, o)) {
       slot(k) = std::move(*rejected);
       return std::nullopt;
     }
-    return RunSpec{r.model, *r.design, evaluation_simulate_options(*r.model, r.cutoff, options)};
+    return RunSpec{r.model, *r.design, evaluation_simulate_options(*r.model, r.cutoff, o)};
   };
   items.done = [&options, request, slot](long k, SimulationResult&& res) {
     const EnsembleRequest& r = request(k);
-    slot(k) = evaluation_from_result(*r.model, *r.design, res, options);
+    slot(k) = evaluation_from_result(*r.model, *r.design, res, options_of(r, options));
   };
   items.failed = failed;
   return items;
@@ -57,7 +61,7 @@ void evaluate_requests(const std::vector<EnsembleRequest>& req, const Evaluation
   for (std::size_t i = 0; i < req.size(); ++i) at[i] = static_cast<long>(i);
   const BatchItems items = evaluation_items(req, at, options, out, [&](long i, std::exception_ptr e) {
     const EnsembleRequest& r = req[static_cast<std::size_t>(i)];
-    out[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, evaluation_failure(e), options.objective);
+    out[static_cast<std::size_t>(i)] = failed_evaluation(*r.model, *r.design, evaluation_failure(e), options_of(r, options).objective);
   });
   run_batch(items, static_cast<int>(std::max<std::size_t>(1, workspaces.size())), &workspaces);
 }

@@ -25,11 +25,15 @@ struct EnsembleRequest {
   const Model* model = nullptr;
   const AbsorberDesign* design = nullptr;
   double cutoff = HUGE_VAL;
+  // The request's own evaluation options (nullptr: the batch's): a batch of many searches'
+  // designs (the lockstep rounds, search/compare_lockstep.hpp), each with its search's.
+  const EvaluationOptions* options = nullptr;
 };
 
 // out[k] = evaluate_design(*req[k].model, ws, *req[k].design, req[k].cutoff, options) for every
-// request (any models: dynamics/run_batch.hpp), one thread per workspace; the workspaces are the
-// SUNDIALS runs' (kept across a search's batches). A design that throws is a failed evaluation.
+// request (any models: dynamics/run_batch.hpp; a request's own options in place of `options`),
+// one thread per workspace; the workspaces are the SUNDIALS runs' (kept across a search's
+// batches). A design that throws is a failed evaluation.
 void evaluate_requests(const std::vector<EnsembleRequest>& req, const EvaluationOptions& options, std::vector<Workspace>& workspaces,
                        std::vector<DesignEvaluation>& out);
 
