@@ -6,7 +6,9 @@
 // or a polish step's single design no longer leaves most lanes idle). Otherwise side by side, a
 // search per thread (the last one's batches on the idle threads too). A search's numbers do not
 // depend on where its batches ran, so the results are those of the searches one after another.
-// Under the study's run-wide executor (mpirun: one context open at a time) they do run one after
+// Under the study's run-wide executor (mpirun) the lockstep's searches are one context (every
+// search's model built by every rank from its description) and a round one batch of it, which the
+// ranks share; a search off the lockstep (a SUNDIALS integrator, a robust search) goes one after
 // another, each its own context. Internal to the search layer: compare.cpp calls it.
 #include <cstddef>
 #include <exception>
