@@ -182,9 +182,22 @@ void LockstepBatches::evaluate(const std::vector<Pending*>& round) {
     sent.push_back(p);
   }
   std::vector<DesignEvaluation> out;
-  if (!all.empty()) {
-    if (through_) out = through_->run(all);
-    else runs_->run(all, out);
+  if (through_ && !all.empty()) {
+    // The executor hands a batch out in chunks of consecutive runs, each chunk a batch of runs on
+    // its rank: a family's runs side by side fill a chunk's registers (runs of another family take
+    // registers of their own), so the round goes family by family.
+    std::vector<std::size_t> order(all.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return runs_->family(all[a].model) < runs_->family(all[b].model); });
+    std::vector<RunRequest> sorted;
+    sorted.reserve(all.size());
+    for (std::size_t i : order) sorted.push_back(all[i]);
+    std::vector<DesignEvaluation> got = through_->run(sorted);
+    if (got.size() != all.size()) throw std::logic_error("lockstep: a round's runs came back " + std::to_string(got.size()) + " of " + std::to_string(all.size()));
+    out.resize(all.size());
+    for (std::size_t j = 0; j < order.size(); ++j) out[order[j]] = std::move(got[j]);
+  } else if (!all.empty()) {
+    runs_->run(all, out);
   }
   if (out.size() != all.size()) throw std::logic_error("lockstep: a round's runs came back " + std::to_string(out.size()) + " of " + std::to_string(all.size()));
   auto at = out.begin();

@@ -38,6 +38,8 @@ class LockstepRuns : public LocalRuns {
   void check(std::size_t k, const std::vector<RunRequest>& requests) const;
   void run(const std::vector<RunRequest>& requests, std::vector<DesignEvaluation>& out) override;
   AbsorberDesign design(const RunRequest& request) const override;
+  // The absorber family of search k's designs (what a register's lanes share).
+  AbsorberFamily family(std::size_t k) const { return search(k).models.nominal->scenario().absorber.design.family; }
 
  private:
   struct Search {
