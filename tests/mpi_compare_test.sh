@@ -5,7 +5,8 @@
 # the threaded run (an invariant of the run-wide executor: where a run happens changes no number).
 # And the work is shared: rank 1 made runs of the searches and sweeps ("MPI: runs per rank"),
 # which a study that ran everything on rank 0, or every rank the whole study, would not print.
-# The study: --quick (measured: 33 s of CPU time threaded, 2 threads; the test took 238 s on a shared 2-core machine).
+# The study: --quick (25 Dec 2026, a shared 2-core machine at load 6: the test took 36 s, the
+# threaded run about 14 s of CPU time, the mpirun run about 22 s; bench/README.md).
 set -euo pipefail
 B=$1 S=$2
 CMP=$B/absorber-compare
