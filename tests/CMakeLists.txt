@@ -135,12 +135,11 @@ set_tests_properties(Docs.RelativeLinksResolve PROPERTIES PASS_REGULAR_EXPRESSIO
 # The longest tests first on a new build directory: ctest -j starts tests by COST until it has
 # timings of its own (build/Testing/Temporary/CTestCostData.txt), and in declaration order these
 # would start last, one core waiting for them at the end. Seconds measured in one suite run on a
-# 2-core machine shared with other builds (load ~6; only their order matters; Bench.Smoke, 37 s, is
-# bench/CMakeLists.txt's). The three Faults.interrupt tests' are those seconds times the ratio of
-# their ctest times after and before their runs' 6 s horizon (bench/README.md, "Test suite").
-foreach(entry Mpi.CompareSameStudyAsThreads:117 Browser.ReportPages:107 Mpi.SameOptimumAsThreads:55
-              Install.ConsumerProjectBuildsAndRuns:52 Peer.ScipyAgreesOnTheSec8Design:33 Python.Module:25
-              Faults.interrupt.nominal:24 Faults.interrupt.robust:21 Faults.interrupt.multi:11)
+# 2-core machine shared with another build (load ~3; only their order matters; Bench.Smoke, 19 s, is
+# bench/CMakeLists.txt's).
+foreach(entry Browser.ReportPages:50 Mpi.CompareSameStudyAsThreads:44 Mpi.SameOptimumAsThreads:34
+              Install.ConsumerProjectBuildsAndRuns:29 Peer.ScipyAgreesOnTheSec8Design:20 Python.Module:18
+              Faults.interrupt.nominal:11 Faults.interrupt.robust:11 Faults.interrupt.multi:7)
   string(REPLACE ":" ";" pair "${entry}")
   list(GET pair 0 name)
   list(GET pair 1 seconds)
