@@ -95,6 +95,7 @@ add_library(absorber
   src/search/optimize_summary.cpp
   src/search/bounds_file.cpp
   src/search/optimization.cpp
+  src/search/reference_runs.cpp
   src/search/optimization_multi.cpp
   src/search/checkpoint.cpp
   src/search/checkpoint_file.cpp

@@ -15,6 +15,7 @@
 #include "search/compare_points.hpp"
 #include "search/compare_runs.hpp"
 #include "search/compare_searches.hpp"
+#include "search/reference_runs.hpp"
 
 namespace absorber {
 
@@ -148,8 +149,14 @@ class Comparison {
       map_jobs_.push_back(add_job(f, sf, nullptr, o_.added_mass_kg, tighter(p_.families[f].options.constraints.max_abs_beta_rad, budget)));
       return ComparisonPoint{};
     });
-    detail::run_searches(p_, o_, jobs_, [this](std::size_t k) {
-      if (const auto& s = jobs_[k].summary) {
+    // A family's searches at every added mass (and under its own budget) run the same reference
+    // designs on the same model: each distinct one runs once (reference_runs.hpp).
+    ComparisonProblem searched = p_;
+    const auto reference_runs = std::make_shared<detail::ReferenceRuns>();
+    for (OptimizeProblem& f : searched.families) f.options.reference_runs = reference_runs;
+    detail::run_searches(searched, o_, jobs_, [this](std::size_t k) {
+      if (auto& s = jobs_[k].summary) {
+        s->options.reference_runs.reset();  // the store ends with the searches
         r_.simulations += s->simulations;
         r_.failed += s->failed;
       }

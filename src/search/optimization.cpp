@@ -1,6 +1,7 @@
 // The run's order of phases; optimize(), the single-objective search and polish, the reruns of the bests.
 #include "optimization.hpp"
 #include "search/cross_check.hpp"
+#include "search/reference_runs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -104,13 +105,21 @@ std::vector<DesignEvaluation> Optimization::rerun(Evaluator& e, const std::vecto
 // The paper's optimum is a rod design in every family and the scenario's own design may give a
 // TMD's k and c instead of its ratios: neither is a point of the search's design space, which
 // is what an evaluator takes, so these two run here, on the nominal model.
+// A study's searches may share them (OptimizeOptions::reference_runs): then only the search that
+// ran them counts them.
 void Optimization::evaluate_reference_designs() {
   const std::vector<AbsorberDesign> ds{paper_optimum_design(), resolve_design(model_, model_.scenario().absorber.design)};
-  BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), exact_run());
-  const auto refs = full.evaluate(ds, {});
+  std::vector<DesignEvaluation> refs;
+  bool ran = true;
+  if (options_.reference_runs) {
+    refs = options_.reference_runs->evaluate(model_, ds, exact_run(), options_.threads, ran);
+  } else {
+    BatchDesignEvaluator full(model_, std::min<int>(options_.threads, static_cast<int>(ds.size())), exact_run());
+    refs = full.evaluate(ds, {});
+  }
   s_.paper_optimum = refs[0];
   s_.scenario_design = refs[1];
-  eval_->add(2);
+  if (ran) eval_->add(static_cast<long>(ds.size()));
 }
 
 Box Optimization::free_box() const {

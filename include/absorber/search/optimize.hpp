@@ -90,6 +90,9 @@ inline constexpr double kFailedViolation = 1e6;
 std::vector<std::string> design_objective_names(AbsorberFamily family);
 
 class RunExecutor;  // executor.hpp
+namespace detail {
+class ReferenceRuns;  // the search layer's (src/search/reference_runs.hpp)
+}
 
 struct OptimizeOptions {
   DesignBounds bounds;
@@ -126,6 +129,10 @@ struct OptimizeOptions {
   RobustOptions robust;
   // Where the search's and the polish's runs happen (executor.hpp); empty: this process's threads.
   std::shared_ptr<RunExecutor> executor;
+  // The reference designs' runs (the paper's optimum, the scenario's own design) shared by the
+  // searches of one study: a search whose model, designs and options were asked for before takes
+  // that ask's runs (the same bits) and counts none. Empty: every search runs its own.
+  std::shared_ptr<detail::ReferenceRuns> reference_runs;
   // Checkpoint and resume: `checkpoint` receives, after every search iteration, the whole run's
   // state as JSON (the restarts done, the swarm under way with its bests and random engine's
   // state, every evaluation so far, the counters, a fingerprint of the problem; in a robust run's
