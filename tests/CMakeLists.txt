@@ -16,7 +16,7 @@ set(ABSORBER_TEST_FILES
   test_robust_validation.cpp test_robust_modes.cpp test_robust_placement.cpp test_optimize.cpp
   test_optimize_multi.cpp test_faults.cpp test_checkpoint_journal.cpp test_algorithms.cpp
   test_de.cpp test_families.cpp test_family_registry.cpp test_tmd_end_stops.cpp
-  test_hardware_checks.cpp test_compare.cpp test_compare_executor.cpp test_compare_lockstep.cpp
+  test_hardware_checks.cpp test_compare.cpp test_compare_executor.cpp test_compare_lockstep.cpp test_compare_references.cpp
   test_effective_damping.cpp test_compare_axes.cpp test_compare_maps.cpp test_web_page.cpp
   test_report_links.cpp test_cli.cpp test_cli_defaults.cpp)
 add_executable(absorber_tests ${ABSORBER_TEST_FILES})
