@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <sstream>
 
 #include "absorber/analysis/calibration.hpp"
@@ -104,8 +105,10 @@ class Comparison {
     for (std::size_t f = 0; f < registered.size(); ++f) {
       Scenario s = r_.scenario;
       s.absorber = p.families[f].scenario.absorber;
-      family_models_.push_back(build_model(s));
       family_scenarios_.push_back(s);
+    }
+    build_family_models();
+    for (std::size_t f = 0; f < registered.size(); ++f) {
       FamilyComparison fc;
       fc.family = registered[f]->id();
       fc.budget = tighter(p.families[f].options.constraints.max_abs_beta_rad, option_budget(fc.family, o, &fc.budget_unit));
@@ -117,6 +120,27 @@ class Comparison {
   ComparisonResult result() { return std::move(r_); }
 
  private:
+  // Each family's model on the design impact, threads at a time (each a bare-arm run); what a
+  // build threw is rethrown after the loop, the first family's first.
+  void build_family_models() {
+    const long n = static_cast<long>(family_scenarios_.size());
+    std::vector<std::optional<Model>> built(static_cast<std::size_t>(n));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+#pragma omp parallel for num_threads(std::max(1, o_.threads)) schedule(dynamic, 1)
+    for (long i = 0; i < n; ++i) {
+      const auto f = static_cast<std::size_t>(i);
+      try {
+        built[f].emplace(build_model(family_scenarios_[f]));
+      } catch (...) {  // nothing may leave the parallel loop
+        errors[f] = std::current_exception();
+      }
+    }
+    for (std::size_t f = 0; f < built.size(); ++f) {
+      if (errors[f]) std::rethrow_exception(errors[f]);
+      family_models_.push_back(std::move(*built[f]));
+    }
+  }
+
   // The study's steps, planned before the first so that progress can say how far it is.
   int planned_steps() const {
     const int n = static_cast<int>(r_.families.size());
@@ -195,10 +219,7 @@ class Comparison {
         fc.mass.push_back(std::move(point));
       }
     }
-    for (std::size_t f = 0; f < n_families; ++f) {
-      energy_run(f);
-      if (!r_.families[f].energy_ok) r_.families[f].amplitude_damping.note = "no recorded run: " + r_.families[f].energy_failure;
-    }
+    energy_runs();
     bare_arm_run();
     advance();
     // The rod's own studies (the slow flow's activation estimate, its spring as built): the first
@@ -368,9 +389,37 @@ class Comparison {
       if (jobs_[j].summary) r_.winner_maps.simulations += jobs_[j].summary->simulations;
   }
 
+  // The simulations of the recorded runs, and how many failed.
+  struct RunCounts {
+    long simulations = 0, failed = 0;
+  };
+  // Every family's recorded runs, a family a thread at a time (each writes only its own family
+  // and counts, summed in order: the same study on any thread count). What a family's runs
+  // threw is rethrown after the loop, the first family's first, as one after another would.
+  void energy_runs() {
+    const long n = static_cast<long>(r_.families.size());
+    std::vector<RunCounts> counts(static_cast<std::size_t>(n));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+#pragma omp parallel for num_threads(std::max(1, o_.threads)) schedule(dynamic, 1)
+    for (long i = 0; i < n; ++i) {
+      const auto f = static_cast<std::size_t>(i);
+      try {
+        energy_run(f, counts[f]);
+      } catch (...) {  // nothing may leave the parallel loop
+        errors[f] = std::current_exception();
+      }
+    }
+    for (std::size_t f = 0; f < counts.size(); ++f) {
+      if (errors[f]) std::rethrow_exception(errors[f]);
+      r_.simulations += counts[f].simulations;
+      r_.failed += counts[f].failed;
+      if (!r_.families[f].energy_ok) r_.families[f].amplitude_damping.note = "no recorded run: " + r_.families[f].energy_failure;
+    }
+  }
+
   // The optimum at the design impact, recorded with the energy tracked: the built absorber's
   // constants, and the share of the impact's energy its damper has taken over time.
-  void energy_run(std::size_t f) {
+  void energy_run(std::size_t f, RunCounts& counts) {
     FamilyComparison& fc = r_.families[f];
     fc.fixed_design = fc.optimum.design;
     if (fc.optimum.status == EvaluationStatus::Failed || fc.optimum.status == EvaluationStatus::Rejected) {
@@ -384,9 +433,9 @@ class Comparison {
     so.record = true;
     so.track_energy = true;
     const SimulationResult r = simulate(model, ws, fc.optimum.design, so);
-    ++r_.simulations;
+    ++counts.simulations;
     if (!r.ok) {
-      ++r_.failed;
+      ++counts.failed;
       fc.energy_failure = r.failure;
       return;
     }
@@ -423,11 +472,11 @@ class Comparison {
     fc.absorber_share_at_end = (r.energy.absorber_dissipated_J - a0) / input;
     fc.energy_ok = true;
     fc.amplitude_damping = effective_damping(r, amplitude_damping_options());
-    if (fc.point_constants && fc.point_constants->omega_absorber_rad_s > 0.0) linear_response(fc, model);
+    if (fc.point_constants && fc.point_constants->omega_absorber_rad_s > 0.0) linear_response(fc, model, counts);
   }
 
   // The built absorber's linear frequency response and Den Hartog's fixed points beside it.
-  void linear_response(FamilyComparison& fc, const Model& model) {
+  void linear_response(FamilyComparison& fc, const Model& model, RunCounts& counts) {
     LinearResponse l;
     const PointAbsorberConstants& k = *fc.point_constants;
     l.mu = k.mu;
@@ -439,12 +488,12 @@ class Comparison {
     g.push_back(l.den_hartog[0].frequency_ratio);
     g.push_back(l.den_hartog[1].frequency_ratio);
     l.curve = tip_frequency_response(model, fc.fixed_design, g);
-    r_.simulations += 2;  // the impact's direction, with and without the absorber
+    counts.simulations += 2;  // the impact's direction, with and without the absorber
     if (l.curve.ok) {
       for (std::size_t i = 0; i < 2; ++i) l.measured[i] = l.curve.with_absorber[n + i];
       for (auto* v : {&l.curve.frequency_ratio, &l.curve.bare_arm, &l.curve.with_absorber}) v->resize(n);
     } else {
-      ++r_.failed;
+      ++counts.failed;
     }
     fc.linear_response = std::move(l);
   }
