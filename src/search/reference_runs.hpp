@@ -19,8 +19,8 @@ class ReferenceRuns {
   // the first time this model, these designs and these options are asked for; later, the first
   // ask's result (waited for while it runs; what it threw, rethrown). A run does not depend on
   // the thread count, so the result is the same bits whichever search asks first. `ran`: whether
-  // the runs were made by this call (a search counts only the runs it made). `model` must
-  // outlive the store (its address is part of its identity).
+  // the runs were made by this call (a search counts only the runs it made). The store keeps
+  // no reference to `model`: its address is part of the identity, beside what it was built from.
   std::vector<DesignEvaluation> evaluate(const Model& model, const std::vector<AbsorberDesign>& designs,
                                          const EvaluationOptions& options, int threads, bool& ran);
   long asks() const;      // evaluate() calls
