@@ -216,10 +216,11 @@ TEST(HardwareChecks, ModalConvergenceReRunsEachModeCountAsItsOwnCalibratedModel)
 // The calibration's stopping rule (docs/model.md, "The calibrated scenario") on a peak with noise
 // above its tolerance: the secant from 0.3 m/s, stopped at the first iterate within 1e-5 of the
 // target, or at the first one no better than the best once the best is within 0.1 %. The bare-arm
-// runs are replaced by a synthetic peak, affine in the speed with a deterministic ripple of
-// 3e-4 (the size the crest fit's noise had with several modes), fed to the calibration's steps.
-// Reference: this independent loop over the same function; the calibration must end on the same
-// iterate and keep the same (best) speed, bit for bit.
+// runs are replaced by a synthetic peak, affine in the speed plus a deterministic ripple of 3e-4
+// of the target (the size of the noise the one-mode crest fit once gave several modes) whose
+// slope dominates near the target, as noise does: fed to the calibration's steps. Reference:
+// this independent loop over the same function (the stated rule); the calibration must end on
+// the same iterate and keep the same (best) speed, bit for bit.
 TEST(HardwareChecks, CalibrationInNoiseStopsAtTheFirstIterateNoBetterThanItsBest) {
   Scenario s = bounds_scenario(read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json"));
   const double target = *s.impact.target_peak_m, tol = std::min(1e-4, std::max(1e-6, 10.0 * s.simulation.rtol));
@@ -239,6 +240,7 @@ TEST(HardwareChecks, CalibrationInNoiseStopsAtTheFirstIterateNoBetterThanItsBest
     v0 = v1, p0 = p1, v1 = v2;
   }
   ASSERT_TRUE(by_stall) << "this ripple no longer exercises the noise rule (tolerance reached: " << by_tolerance << ")";
+  ASSERT_FALSE(s.metrics.threshold_relative);  // else the reference would take one more run
   detail::Calibration c(s);
   int runs = 0;
   while (!c.done() && runs < 20) {
@@ -257,18 +259,22 @@ TEST(HardwareChecks, CalibrationInNoiseStopsAtTheFirstIterateNoBetterThanItsBest
 // With several modes the peak is the maximum of the endpoint's signal between step points, not a
 // one-mode sinusoid through a step point (which the higher modes' rates inflated, by about 4 % with
 // two modes). Reference: an independent estimate, the maximum of the recorded response on a grid
-// of 2000 samples a first-mode period from the integrator's degree-5 dense output (measured: 5e-7
-// apart with two modes, 5e-5 with three; the cubic between step points is the larger error). And
-// the calibration then reaches its 1e-5 tolerance in a few iterates, as with one mode.
+// of 8000 samples a first-mode period from the integrator's degree-5 dense output. The grid's own
+// error is at most 1 - cos(pi / 457) = 2.4e-5 (457 samples a third-mode period, a crest halfway
+// between two); the tolerances are that plus the measured gap of the cubic between step points
+// (5e-7 with two modes, 5e-5 with three, on runs to 20 s), with a margin. And the calibration then
+// reaches its 1e-5 tolerance in four bare-arm runs at most (three secant iterates), as with one mode.
 TEST(HardwareChecks, SeveralModesPeakIsTheResponsesMaximumAndCalibrates) {
   for (int modes : {2, 3}) {
     Scenario s = bounds_scenario(read_json_file(std::string(ABSORBER_SOURCE_DIR) + "/bounds/paper.json"));
     s.modes = modes;
-    s.simulation.t_end_s = 20.0;
-    s.simulation.samples_per_period = 2000;
+    s.impact.time_s = 1.0;  // a short run (the grid holds every sample): 3 s after the impact
+    s.simulation.t_end_s = 4.0;
+    s.metrics.residual_window_s = 1.0;
+    s.simulation.samples_per_period = 8000;
     const Model m = build_model(s);
     EXPECT_NEAR(m.uncontrolled().peak_endpoint_deflection_m / *s.impact.target_peak_m, 1.0, 1e-5) << modes << " modes";
-    EXPECT_LE(m.calibration_iterations(), 4) << modes << " modes";
+    EXPECT_LE(m.calibration_iterations(), 3) << modes << " modes";
     SimulateOptions o;
     o.record = true;
     Workspace ws(m);
@@ -276,7 +282,7 @@ TEST(HardwareChecks, SeveralModesPeakIsTheResponsesMaximumAndCalibrates) {
     ASSERT_TRUE(r.ok) << r.failure;
     double grid_max = 0.0;
     for (double d : r.response.endpoint_deflection_m) grid_max = std::max(grid_max, std::abs(d));
-    EXPECT_NEAR(r.metrics.peak_endpoint_deflection_m / grid_max, 1.0, modes == 2 ? 5e-6 : 2e-4) << modes << " modes";
+    EXPECT_NEAR(r.metrics.peak_endpoint_deflection_m / grid_max, 1.0, modes == 2 ? 3e-5 : 2e-4) << modes << " modes";
   }
 }
 

@@ -191,6 +191,7 @@ TEST(Metrics, SeveralModesCrestsAreTheSignalsMaximumAndLastCrossing) {
   }
   ASSERT_TRUE(m.attenuation.ever_reached);
   EXPECT_FALSE(m.attenuation.censored);
+  // The crossing's error: the value bound over the signal's slope there (~1.6 m/s), under 1e-6 s.
   EXPECT_NEAR(m.attenuation.time_s, up, 1e-6);
   // The one-mode model on the same samples overstates the peak (the fast tone's rate / omega).
   c.one_mode = true;

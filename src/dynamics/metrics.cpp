@@ -63,10 +63,15 @@ void MetricsAccumulator::hermite_interval(double t, double d, double rate) {
   for (int i = 0; i < nr; ++i)
     if (roots[i] > 0.0 && roots[i] < h) pts[n++] = roots[i];
   pts[n++] = h;
+  // |H| at those points, the ends exactly the samples (H(h) may differ from d in the last bits).
+  double vals[4];
+  for (int i = 0; i < n; ++i) vals[i] = std::abs(H(pts[i]));
+  vals[0] = std::abs(d0);
+  vals[n - 1] = std::abs(d);
   double top = 0.0, s_top = 0.0;
   for (int i = 0; i < n; ++i)
-    if (const double v = std::abs(H(pts[i])); v > top) {
-      top = v;
+    if (vals[i] > top) {
+      top = vals[i];
       s_top = pts[i];
     }
   if (top > peak_) {
@@ -78,7 +83,8 @@ void MetricsAccumulator::hermite_interval(double t, double d, double rate) {
     const double level = levels_[k];
     if (!(level > 0.0) || top < level || std::abs(d) >= level) continue;
     int last = n - 2;  // the last point at or above the level (the end is below it)
-    while (std::abs(H(pts[last])) < level) --last;
+    while (last > 0 && vals[last] < level) --last;
+    if (vals[last] < level) continue;
     const double sign = H(pts[last]) < 0.0 ? -1.0 : 1.0;
     double lo = pts[last], hi = pts[last + 1];
     for (int i = 0; i < 48; ++i) {

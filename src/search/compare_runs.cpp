@@ -79,7 +79,7 @@ std::shared_ptr<LocalRuns> lockstep_runs(const ComparisonProblem& problem, const
     const nlohmann::json& s = searches[static_cast<std::size_t>(i)];
     try {
       if (!s.is_null()) models[static_cast<std::size_t>(i)].emplace(build_model(parse_scenario(s.at("scenario"))));
-    } catch (const std::exception&) {
+    } catch (...) {  // nothing may leave the parallel region
     }
   }
   auto runs = std::make_shared<LockstepRuns>(searches.size(), options.threads);
